@@ -1,0 +1,553 @@
+//! Coded diagnostics: the one error type of every stage.
+//!
+//! A [`Diagnostic`] carries a stable [`Code`] (`PLPnnnn`, listed with a failing
+//! example in `docs/errors.md`), a [`Severity`], a message, the [`ModelPath`] of
+//! the model element it concerns, optionally a [`TextSpan`] inside that element's
+//! text (an expression or query), optionally a [`SourceLocation`] in a file, and
+//! a hint. Stages collect every diagnostic they find into [`Diagnostics`] rather
+//! than stopping at the first.
+//!
+//! Code ranges: `PLP00xx` expressions, `PLP01xx` model validation, `PLP02xx`
+//! queries, `PLP03xx` the PTA network IR, `PLP04xx` the original tool's XML
+//! formats, `PLP05xx` translation, `PLP06xx` macros, `PLP07xx` verification.
+//!
+//! ```
+//! use plp_core::diagnostic::{Code, Diagnostic, ModelPath};
+//! let d = Diagnostic::error(Code::ProbabilityOutOfRange, "probability 1.2 is above 1")
+//!     .at(ModelPath::plp("open_door").field("success_probability"))
+//!     .with_help("a probability lies in [0, 1]");
+//! assert_eq!(d.code.as_str(), "PLP0101");
+//! assert_eq!(
+//!     d.to_string(),
+//!     "error[PLP0101]: probability 1.2 is above 1\n  --> plp `open_door` › success_probability\n  = help: a probability lies in [0, 1]"
+//! );
+//! ```
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+macro_rules! codes {
+    ($( $(#[$doc:meta])* $variant:ident = $num:literal, $title:literal; )*) => {
+        /// A stable diagnostic code. Its number never changes meaning once released.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+        #[non_exhaustive]
+        pub enum Code {
+            $( $(#[$doc])* $variant, )*
+        }
+
+        impl Code {
+            /// Every code, in numeric order.
+            pub const ALL: &'static [Code] = &[ $( Code::$variant, )* ];
+
+            /// The code as written in messages and docs, e.g. `PLP0101`.
+            pub fn as_str(self) -> &'static str {
+                match self { $( Code::$variant => concat!("PLP", $num), )* }
+            }
+
+            /// A short title for the code.
+            pub fn title(self) -> &'static str {
+                match self { $( Code::$variant => $title, )* }
+            }
+
+            /// The code with that text (`PLP0101`), if it exists.
+            pub fn from_code_str(text: &str) -> Option<Code> {
+                Code::ALL.iter().copied().find(|c| c.as_str() == text)
+            }
+        }
+    };
+}
+
+codes! {
+    // ── expressions: PLP00xx ────────────────────────────────────────────
+    /// An expression or assignment text does not follow the syntax.
+    ExprSyntax = "0001", "malformed expression";
+    /// A name in an expression is not a declared variable, constant or parameter.
+    UnknownName = "0002", "unknown name";
+    /// An operand has the wrong type (a number where a boolean is needed, …).
+    TypeMismatch = "0003", "type mismatch";
+    /// An assignment writes to a constant.
+    AssignToConstant = "0004", "assignment to a constant";
+    /// An assignment's target is not a variable (a literal, a parameter that is read-only, …).
+    InvalidAssignTarget = "0005", "invalid assignment target";
+    /// A `forall`/`exists` domain is empty, inverted or too large to expand.
+    InvalidQuantifierDomain = "0006", "invalid quantifier domain";
+    /// A numeric literal cannot be represented exactly.
+    InvalidNumber = "0007", "invalid number";
+
+    // ── model validation: PLP01xx ───────────────────────────────────────
+    /// A probability lies outside [0, 1].
+    ProbabilityOutOfRange = "0101", "probability out of range";
+    /// The probabilities of one choice do not sum to 1 (within 1e-9), or exceed it.
+    ProbabilitySum = "0102", "probabilities do not sum to 1";
+    /// A distribution has impossible parameters (b < a, sd <= 0, rate <= 0, …).
+    InvalidDistribution = "0103", "invalid distribution parameters";
+    /// Two items of the same kind share a name.
+    DuplicateName = "0104", "duplicate name";
+    /// A control graph or concurrent module names a PLP that does not exist.
+    UnknownPlp = "0105", "unknown PLP";
+    /// A control graph names a node that does not exist.
+    UnknownNode = "0106", "unknown node";
+    /// A control graph has no root, or its root is not one of its nodes.
+    MissingRoot = "0107", "graph without root";
+    /// A control node cannot be reached from the root.
+    UnreachableNode = "0108", "unreachable node";
+    /// A conditional or probabilistic node has no branches, or a launcher runs nothing.
+    EmptyNode = "0109", "node without branches";
+    /// The same PLP may be started by two concurrently running branches.
+    ConcurrentStart = "0110", "PLP started concurrently";
+    /// A value lies outside its variable's declared range or resolution.
+    ValueOutOfRange = "0111", "value out of range";
+    /// A variable declaration is impossible (empty range, resolution <= 0, …).
+    InvalidDeclaration = "0112", "invalid variable declaration";
+    /// A binding names a parameter the PLP does not declare.
+    UnknownParameter = "0113", "unknown parameter";
+    /// An invocation leaves an input parameter of the PLP unbound.
+    MissingBinding = "0114", "parameter not bound";
+    /// A PLP requires a resource the system does not declare.
+    UnknownResource = "0115", "unknown resource";
+    /// A concurrent module relation is impossible (the PLP itself, or both parallel and mutex).
+    InvalidConcurrentModule = "0116", "invalid concurrent module";
+    /// A time (wait, time-out, frequency) is negative or zero where it must be positive.
+    InvalidTime = "0117", "invalid time";
+    /// A name is not an identifier, or is a reserved word.
+    InvalidName = "0118", "invalid name";
+    /// The system has no control graph, so nothing ever runs.
+    NoControlGraph = "0119", "system without control graph";
+    /// An observe PLP's output is not a declared output parameter or variable.
+    InvalidObservation = "0120", "invalid observation target";
+
+    // ── queries: PLP02xx ────────────────────────────────────────────────
+    /// A query does not follow the query syntax.
+    QuerySyntax = "0201", "malformed query";
+    /// A query bound or threshold is impossible (negative time, θ outside [0,1], zero runs).
+    InvalidQueryBound = "0202", "invalid query bound";
+    /// `deadlock` is used where UPPAAL forbids it (only inside `E<>` and `A[]`).
+    MisplacedDeadlock = "0203", "deadlock outside E<> / A[]";
+}
+
+impl fmt::Display for Code {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// How bad a diagnostic is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    /// The input is rejected.
+    Error,
+    /// The input is accepted, but probably not what was meant.
+    Warning,
+}
+
+/// One step of a [`ModelPath`].
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PathItem {
+    /// The system as a whole.
+    System,
+    /// A variable declaration.
+    Variable(String),
+    /// A constant declaration.
+    Constant(String),
+    /// A resource declaration.
+    Resource(String),
+    /// A PLP.
+    Plp(String),
+    /// A control graph.
+    Graph(String),
+    /// A node of a control graph.
+    Node(String),
+    /// A named field (`success_probability`, `preconditions`, …).
+    Field(String),
+    /// An element of a list field, counted from 0.
+    Index(usize),
+    /// A query, counted from 0.
+    Query(usize),
+}
+
+/// Where in the model a diagnostic points: a path from the system down to a field.
+///
+/// ```
+/// use plp_core::diagnostic::ModelPath;
+/// let p = ModelPath::plp("move_to").field("failure_modes").index(1);
+/// assert_eq!(p.to_string(), "plp `move_to` › failure_modes[1]");
+/// ```
+#[derive(Debug, Clone, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct ModelPath(pub Vec<PathItem>);
+
+impl ModelPath {
+    /// The empty path (the system).
+    pub fn root() -> ModelPath {
+        ModelPath(Vec::new())
+    }
+    /// A path starting at a PLP.
+    pub fn plp(name: impl Into<String>) -> ModelPath {
+        ModelPath(vec![PathItem::Plp(name.into())])
+    }
+    /// A path starting at a control graph.
+    pub fn graph(name: impl Into<String>) -> ModelPath {
+        ModelPath(vec![PathItem::Graph(name.into())])
+    }
+    /// A path starting at a variable.
+    pub fn variable(name: impl Into<String>) -> ModelPath {
+        ModelPath(vec![PathItem::Variable(name.into())])
+    }
+    /// A path starting at a constant.
+    pub fn constant(name: impl Into<String>) -> ModelPath {
+        ModelPath(vec![PathItem::Constant(name.into())])
+    }
+    /// A path starting at a query.
+    pub fn query(index: usize) -> ModelPath {
+        ModelPath(vec![PathItem::Query(index)])
+    }
+    /// This path extended by one item.
+    pub fn push(mut self, item: PathItem) -> ModelPath {
+        self.0.push(item);
+        self
+    }
+    /// This path extended by a node.
+    pub fn node(self, name: impl Into<String>) -> ModelPath {
+        self.push(PathItem::Node(name.into()))
+    }
+    /// This path extended by a field.
+    pub fn field(self, name: impl Into<String>) -> ModelPath {
+        self.push(PathItem::Field(name.into()))
+    }
+    /// This path extended by a list index.
+    pub fn index(self, i: usize) -> ModelPath {
+        self.push(PathItem::Index(i))
+    }
+    /// Whether the path is empty.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+impl fmt::Display for ModelPath {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.0.is_empty() {
+            return f.write_str("system");
+        }
+        let mut first = true;
+        for item in &self.0 {
+            if let PathItem::Index(i) = item {
+                write!(f, "[{i}]")?;
+                continue;
+            }
+            if !first {
+                f.write_str(" › ")?;
+            }
+            first = false;
+            match item {
+                PathItem::System => f.write_str("system")?,
+                PathItem::Variable(n) => write!(f, "variable `{n}`")?,
+                PathItem::Constant(n) => write!(f, "constant `{n}`")?,
+                PathItem::Resource(n) => write!(f, "resource `{n}`")?,
+                PathItem::Plp(n) => write!(f, "plp `{n}`")?,
+                PathItem::Graph(n) => write!(f, "graph `{n}`")?,
+                PathItem::Node(n) => write!(f, "node `{n}`")?,
+                PathItem::Field(n) => f.write_str(n)?,
+                PathItem::Query(i) => write!(f, "query {}", i + 1)?,
+                PathItem::Index(_) => {}
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A byte range inside the text of one field (an expression, a query).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct TextSpan {
+    /// First byte.
+    pub start: usize,
+    /// One past the last byte.
+    pub end: usize,
+}
+
+impl TextSpan {
+    /// A span from `start` to `end`.
+    pub fn new(start: usize, end: usize) -> TextSpan {
+        TextSpan { start, end }
+    }
+    /// The 1-based column of the span's start in `text` (counted in characters).
+    pub fn column(&self, text: &str) -> usize {
+        text.get(..self.start.min(text.len()))
+            .map_or(self.start, |prefix| prefix.chars().count())
+            + 1
+    }
+}
+
+/// A position in an input file.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct SourceLocation {
+    /// The file, as given by the user.
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+}
+
+impl fmt::Display for SourceLocation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}", self.file, self.line, self.column)
+    }
+}
+
+/// One finding of a stage.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Diagnostic {
+    /// The stable code.
+    pub code: Code,
+    /// Error or warning.
+    pub severity: Severity,
+    /// What is wrong, in one sentence.
+    pub message: String,
+    /// The model element concerned.
+    pub path: ModelPath,
+    /// The offending part of the element's text, when it is an expression or query.
+    pub span: Option<TextSpan>,
+    /// The text the span points into, to show the offending part.
+    pub text: Option<String>,
+    /// Where in an input file, when the model came from one.
+    pub source: Option<SourceLocation>,
+    /// How to fix it.
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    /// A new error.
+    pub fn error(code: Code, message: impl Into<String>) -> Diagnostic {
+        Diagnostic::new(code, Severity::Error, message)
+    }
+
+    /// A new warning.
+    pub fn warning(code: Code, message: impl Into<String>) -> Diagnostic {
+        Diagnostic::new(code, Severity::Warning, message)
+    }
+
+    fn new(code: Code, severity: Severity, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            code,
+            severity,
+            message: message.into(),
+            path: ModelPath::root(),
+            span: None,
+            text: None,
+            source: None,
+            help: None,
+        }
+    }
+
+    /// Points the diagnostic at a model element.
+    pub fn at(mut self, path: ModelPath) -> Diagnostic {
+        self.path = path;
+        self
+    }
+
+    /// Points the diagnostic at a part of a text.
+    pub fn in_text(mut self, text: impl Into<String>, span: TextSpan) -> Diagnostic {
+        self.text = Some(text.into());
+        self.span = Some(span);
+        self
+    }
+
+    /// Adds a hint.
+    pub fn with_help(mut self, help: impl Into<String>) -> Diagnostic {
+        self.help = Some(help.into());
+        self
+    }
+
+    /// Places the diagnostic in a file.
+    pub fn in_file(mut self, source: SourceLocation) -> Diagnostic {
+        self.source = Some(source);
+        self
+    }
+
+    /// Whether this is an error.
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+
+    /// The 1-based column of the span in its text, when both are known.
+    pub fn column(&self) -> Option<usize> {
+        Some(self.span?.column(self.text.as_deref()?))
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let kind = match self.severity {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        };
+        write!(f, "{kind}[{}]: {}", self.code, self.message)?;
+        match (&self.source, self.path.is_empty()) {
+            (Some(src), true) => write!(f, "\n  --> {src}")?,
+            (Some(src), false) => write!(f, "\n  --> {src} ({})", self.path)?,
+            (None, false) => write!(f, "\n  --> {}", self.path)?,
+            (None, true) => {}
+        }
+        if let (Some(text), Some(span)) = (&self.text, self.span) {
+            let col = span.column(text);
+            let width = text
+                .get(span.start.min(text.len())..span.end.min(text.len()))
+                .map_or(1, |s| s.chars().count().max(1));
+            write!(
+                f,
+                "\n   | {text}\n   | {}{}",
+                " ".repeat(col - 1),
+                "^".repeat(width)
+            )?;
+        }
+        if let Some(help) = &self.help {
+            write!(f, "\n  = help: {help}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for Diagnostic {}
+
+/// A collection of diagnostics, in the order they were found.
+///
+/// ```
+/// use plp_core::diagnostic::{Code, Diagnostic, Diagnostics};
+/// let mut all = Diagnostics::new();
+/// all.push(Diagnostic::warning(Code::UnreachableNode, "node `n3` is never reached"));
+/// assert!(!all.has_errors());
+/// all.push(Diagnostic::error(Code::UnknownPlp, "no PLP named `opn_door`"));
+/// assert!(all.has_errors());
+/// assert_eq!(all.len(), 2);
+/// ```
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Diagnostics(pub Vec<Diagnostic>);
+
+impl Diagnostics {
+    /// No diagnostics.
+    pub fn new() -> Diagnostics {
+        Diagnostics(Vec::new())
+    }
+    /// Adds one.
+    pub fn push(&mut self, d: Diagnostic) {
+        self.0.push(d);
+    }
+    /// Adds all of another collection.
+    pub fn extend(&mut self, other: impl IntoIterator<Item = Diagnostic>) {
+        self.0.extend(other);
+    }
+    /// Whether any is an error.
+    pub fn has_errors(&self) -> bool {
+        self.0.iter().any(Diagnostic::is_error)
+    }
+    /// The errors.
+    pub fn errors(&self) -> impl Iterator<Item = &Diagnostic> {
+        self.0.iter().filter(|d| d.is_error())
+    }
+    /// The warnings.
+    pub fn warnings(&self) -> impl Iterator<Item = &Diagnostic> {
+        self.0.iter().filter(|d| !d.is_error())
+    }
+    /// How many there are.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+    /// Iterates over them.
+    pub fn iter(&self) -> std::slice::Iter<'_, Diagnostic> {
+        self.0.iter()
+    }
+    /// Whether one with this code is present.
+    pub fn contains(&self, code: Code) -> bool {
+        self.0.iter().any(|d| d.code == code)
+    }
+    /// `Err(self)` when there are errors, else `Ok(value)`.
+    pub fn into_result<T>(self, value: T) -> Result<T, Diagnostics> {
+        if self.has_errors() { Err(self) } else { Ok(value) }
+    }
+}
+
+impl From<Diagnostic> for Diagnostics {
+    fn from(d: Diagnostic) -> Self {
+        Diagnostics(vec![d])
+    }
+}
+
+impl IntoIterator for Diagnostics {
+    type Item = Diagnostic;
+    type IntoIter = std::vec::IntoIter<Diagnostic>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.0.into_iter()
+    }
+}
+
+impl<'a> IntoIterator for &'a Diagnostics {
+    type Item = &'a Diagnostic;
+    type IntoIter = std::slice::Iter<'a, Diagnostic>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.0.iter()
+    }
+}
+
+impl FromIterator<Diagnostic> for Diagnostics {
+    fn from_iter<I: IntoIterator<Item = Diagnostic>>(iter: I) -> Self {
+        Diagnostics(iter.into_iter().collect())
+    }
+}
+
+impl fmt::Display for Diagnostics {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, d) in self.0.iter().enumerate() {
+            if i > 0 {
+                f.write_str("\n\n")?;
+            }
+            write!(f, "{d}")?;
+        }
+        let errors = self.errors().count();
+        let warnings = self.len() - errors;
+        if !self.0.is_empty() {
+            write!(f, "\n\n{errors} error(s), {warnings} warning(s)")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for Diagnostics {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn codes_are_unique_and_well_formed() {
+        let mut seen = std::collections::HashSet::new();
+        for c in Code::ALL {
+            let s = c.as_str();
+            assert!(seen.insert(s), "duplicate code {s}");
+            assert_eq!(s.len(), 7);
+            assert!(s.starts_with("PLP") && s[3..].bytes().all(|b| b.is_ascii_digit()));
+            assert_eq!(Code::from_code_str(s), Some(*c));
+        }
+    }
+
+    #[test]
+    fn display_shows_caret_under_span() {
+        let d = Diagnostic::error(Code::UnknownName, "unknown variable `dor_open`")
+            .at(ModelPath::plp("open_door").field("preconditions").index(0))
+            .in_text("at_door && !dor_open", TextSpan::new(12, 20))
+            .with_help("did you mean `door_open`?");
+        let text = d.to_string();
+        assert!(text.contains("plp `open_door` › preconditions[0]"), "{text}");
+        assert!(
+            text.contains("   | at_door && !dor_open\n   |             ^^^^^^^^"),
+            "{text}"
+        );
+        assert_eq!(d.column(), Some(13));
+    }
+}

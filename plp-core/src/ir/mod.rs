@@ -1,0 +1,1 @@
+//! The network of probabilistic timed automata (placeholder until the IR lands).
