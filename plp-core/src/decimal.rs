@@ -127,7 +127,8 @@ impl Decimal {
         if scale < self.scale {
             return None;
         }
-        self.mantissa.checked_mul(10i128.checked_pow(scale - self.scale)?)
+        self.mantissa
+            .checked_mul(10i128.checked_pow(scale - self.scale)?)
     }
 
     /// Whether the value is a whole number.
@@ -315,7 +316,11 @@ impl FromStr for Decimal {
         if int_part.is_empty() && frac_part.is_empty() {
             return Err(invalid());
         }
-        if !int_part.bytes().chain(frac_part.bytes()).all(|b| b.is_ascii_digit()) {
+        if !int_part
+            .bytes()
+            .chain(frac_part.bytes())
+            .all(|b| b.is_ascii_digit())
+        {
             return Err(invalid());
         }
         let mut mantissa: i128 = 0;
@@ -325,7 +330,8 @@ impl FromStr for Decimal {
                 .and_then(|m| m.checked_add(i128::from(b - b'0')))
                 .ok_or_else(overflow)?;
         }
-        let mut scale = i64::try_from(frac_part.len()).map_err(|_| overflow())? - i64::from(exponent);
+        let mut scale =
+            i64::try_from(frac_part.len()).map_err(|_| overflow())? - i64::from(exponent);
         while scale < 0 {
             mantissa = mantissa.checked_mul(10).ok_or_else(overflow)?;
             scale += 1;

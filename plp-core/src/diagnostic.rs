@@ -469,7 +469,11 @@ impl Diagnostics {
     }
     /// `Err(self)` when there are errors, else `Ok(value)`.
     pub fn into_result<T>(self, value: T) -> Result<T, Diagnostics> {
-        if self.has_errors() { Err(self) } else { Ok(value) }
+        if self.has_errors() {
+            Err(self)
+        } else {
+            Ok(value)
+        }
     }
 }
 
@@ -543,7 +547,10 @@ mod tests {
             .in_text("at_door && !dor_open", TextSpan::new(12, 20))
             .with_help("did you mean `door_open`?");
         let text = d.to_string();
-        assert!(text.contains("plp `open_door` › preconditions[0]"), "{text}");
+        assert!(
+            text.contains("plp `open_door` › preconditions[0]"),
+            "{text}"
+        );
         assert!(
             text.contains("   | at_door && !dor_open\n   |             ^^^^^^^^"),
             "{text}"

@@ -12,6 +12,7 @@
 
 pub mod decimal;
 pub mod diagnostic;
+pub mod expr;
 pub mod ir;
 
 pub use decimal::Decimal;

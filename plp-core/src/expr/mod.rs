@@ -9,14 +9,16 @@
 //! | `door_open`, `open_door.succeeded` | names: variables, constants, parameters; dotted names in queries |
 //! | `-e`, `!e` (also `not e`) | negation |
 //! | `e * e`, `e / e`, `e % e`, `e + e`, `e - e` | arithmetic |
-//! | `<  <=  >  >=  ==  !=` | comparison (`=` is accepted as `==` inside conditions written for the original tool) |
+//! | `<  <=  >  >=  ==  !=` | comparison (`=` alone is an error with a hint: it assigns) |
 //! | `e && e`, `e \|\| e`, `e -> e` (also `and`, `or`, `imply`) | logic, `->` is implication |
 //! | `e in lo..=hi`, `e in lo..hi` | range membership (inclusive / half-open) |
 //! | `forall (i : lo..=hi) e`, `exists (i : lo..=hi) e` | finite-domain quantifiers |
 //! | `x = e`, `x := e` | assignment (in assignment lists, separated by `,` or `;`) |
 //!
-//! Precedence, loosest first: `->`, `||`, `&&`, `!`, comparisons and `in`, `+ -`,
-//! `* / %`, unary `-`.
+//! Precedence, loosest first, as in C: `->` (right-associative), `||`, `&&`,
+//! `== !=`, `< <= > >=` and `in`, `+ -`, `* / %`, then the prefix operators `!`
+//! and `-`. The keywords `and`, `or`, `imply`, `not` are exact aliases of the
+//! symbols. `-3` is the literal minus three; `-(3)` negates the literal three.
 //!
 //! ```
 //! use plp_core::expr::{BinOp, Expr};
@@ -29,16 +31,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::decimal::Decimal;
 
-mod nnf;
-mod parse;
+pub mod lex;
+pub mod parse;
 mod print;
-mod quantifier;
-mod typeck;
 
-pub use nnf::to_nnf;
-pub use parse::{parse_assignments, parse_effects, parse_expr};
-pub use quantifier::expand_quantifiers;
-pub use typeck::{Scope, Type, TypeEnv, check_assignment, check_condition, check_numeric};
+pub use parse::{Parser, parse_assignments, parse_effects, parse_expr};
 
 /// A unary operator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
