@@ -476,7 +476,7 @@ mod tests {
             hi: Box::new(Expr::num(1)),
             body: Box::new(Expr::var("i").eq(Expr::num(0))),
         });
-        let s = e.substitute(&|n| (n == "i").then(|| Expr::Bool(true)));
+        let s = e.substitute(&|n| (n == "i").then_some(Expr::Bool(true)));
         let Expr::Binary { lhs, rhs, .. } = s else {
             panic!("shape changed")
         };
