@@ -14,6 +14,8 @@ pub mod decimal;
 pub mod diagnostic;
 pub mod expr;
 pub mod ir;
+pub mod model;
+pub mod validate;
 
 pub use decimal::Decimal;
 pub use diagnostic::{Code, Diagnostic, Diagnostics, ModelPath, Severity};
