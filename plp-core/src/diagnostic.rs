@@ -124,6 +124,46 @@ codes! {
     InvalidQueryBound = "0202", "invalid query bound";
     /// `deadlock` is used where UPPAAL forbids it (only inside `E<>` and `A[]`).
     MisplacedDeadlock = "0203", "deadlock outside E<> / A[]";
+
+    // ── the PTA network IR: PLP03xx ─────────────────────────────────────
+    /// An IR name is not an UPPAAL identifier, or is an UPPAAL keyword or built-in.
+    IrInvalidName = "0301", "invalid IR name";
+    /// Two IR items share a name in UPPAAL's global namespace, or two locations of one automaton share a name.
+    IrDuplicateName = "0302", "duplicate IR name";
+    /// An IR id (variable, constant, clock, channel, location, branchpoint, automaton) does not resolve.
+    IrDanglingId = "0303", "dangling IR reference";
+    /// An automaton has no initial location.
+    IrMissingInitial = "0304", "automaton without initial location";
+    /// An IR expression, guard, assignment or index has the wrong type.
+    IrTypeMismatch = "0305", "IR type mismatch";
+    /// A clock is used outside a clock constraint of a guard or invariant.
+    IrMisplacedClock = "0306", "misplaced clock";
+    /// A clock constraint appears under `||`, `!` or `?:`, or is compared with `!=`.
+    IrClockDisjunction = "0307", "disjunctive clock constraint";
+    /// An invariant is not a conjunction of clock upper bounds.
+    IrInvalidInvariant = "0308", "invalid invariant";
+    /// A `random*` built-in is used outside the value of an update.
+    IrMisplacedRandom = "0309", "random draw outside an update";
+    /// An IR declaration is impossible (empty int range, empty array or channel array).
+    IrInvalidDeclaration = "0310", "invalid IR declaration";
+    /// A constant initial value, assigned value or index lies outside its range, or a clock is reset to a negative value.
+    IrValueOutOfRange = "0311", "IR value out of range";
+    /// A number cannot be represented in UPPAAL (beyond its 32-bit int, or a non-finite double).
+    IrNumberRange = "0312", "number not representable in UPPAAL";
+    /// A probability weight is missing or zero on an edge leaving a branchpoint, or present on another edge.
+    IrInvalidWeight = "0313", "invalid probability weight";
+    /// An edge leaving a branchpoint has a guard or a synchronisation.
+    IrBranchpointLabel = "0314", "guard or sync after a branchpoint";
+    /// A branchpoint has no outgoing edge.
+    IrDeadBranchpoint = "0315", "branchpoint without edges";
+    /// A normal location without invariant and with outgoing edges has no exponential rate.
+    IrMissingRate = "0316", "unbounded location without rate";
+    /// An exponential rate has a zero numerator or denominator.
+    IrInvalidRate = "0317", "invalid exponential rate";
+    /// A channel array is synchronised on without an index, or a single channel with one.
+    IrInvalidSync = "0318", "invalid synchronisation";
+    /// An invariant uses a strict bound `t < e` (a warning; UPPAAL warns too).
+    IrStrictInvariant = "0319", "strict invariant";
 }
 
 impl fmt::Display for Code {

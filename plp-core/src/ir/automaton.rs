@@ -1,0 +1,639 @@
+//! Automata: locations, branchpoints and edges, with their labels (guards,
+//! synchronisations, updates, probability weights, invariants, exponential
+//! rates).
+//!
+//! Semantics are UPPAAL's (`uppaal-format.md` §2.5, §3, §4):
+//! - a **normal** location lets time pass within its invariant; when it has no
+//!   invariant, UPPAAL-SMC draws the delay from an exponential distribution with
+//!   the location's [`Rate`] (validation requires a rate there);
+//! - **urgent** and **committed** locations let no time pass; a committed
+//!   location also forces the next transition to leave some committed location;
+//! - an edge into a [`Branchpoint`] carries the guard, sync and updates; the
+//!   edges leaving it carry only a positive integer weight and updates, and one
+//!   of them is taken with probability weight / sum of weights;
+//! - updates run **in order** (`x = 1, y = 2 * x` sets `y` to 2);
+//! - every channel is broadcast: a `c!` edge fires with all enabled `c?` edges,
+//!   whose updates run after the sender's, in automaton order.
+
+use std::collections::HashMap;
+use std::sync::OnceLock;
+
+use serde::{Deserialize, Serialize};
+
+use super::{
+    BranchpointId, ChannelId, ClockId, EdgeId, Expr, LocationId, LocationOrigin, Origin, VarId,
+};
+
+/// How time behaves in a location.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LocationKind {
+    /// Time may pass (within the invariant).
+    #[default]
+    Normal,
+    /// No time passes (`<urgent/>`).
+    Urgent,
+    /// No time passes and the next transition leaves a committed location (`<committed/>`).
+    Committed,
+}
+
+/// An exponential rate `num / den` (positive integers), the `exponentialrate`
+/// label of an unbounded location, printed `num:den` (or `num` when `den` is 1).
+///
+/// ```
+/// use plp_core::ir::Rate;
+/// assert_eq!(Rate::new(3, 1000).to_string(), "3:1000");
+/// assert_eq!(Rate::new(2, 1).to_string(), "2");
+/// assert_eq!(Rate::new(3, 1000).value(), 0.003);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Rate {
+    /// Numerator, > 0.
+    pub num: u64,
+    /// Denominator, > 0.
+    pub den: u64,
+}
+
+impl Rate {
+    /// The rate `num / den`.
+    pub fn new(num: u64, den: u64) -> Rate {
+        Rate { num, den }
+    }
+    /// The rate as a double (events per tick).
+    pub fn value(self) -> f64 {
+        self.num as f64 / self.den as f64
+    }
+}
+
+impl std::fmt::Display for Rate {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.den == 1 {
+            write!(f, "{}", self.num)
+        } else {
+            write!(f, "{}:{}", self.num, self.den)
+        }
+    }
+}
+
+/// A location.
+///
+/// ```
+/// use plp_core::ir::{Location, LocationKind, LocationOrigin, Rate};
+/// let l = Location::normal("wait").with_rate(Rate::new(1, 1)).with_origin(LocationOrigin::role("wait"));
+/// assert_eq!((l.name(), l.kind), ("wait", LocationKind::Normal));
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Location {
+    name: String,
+    /// Normal, urgent or committed.
+    pub kind: LocationKind,
+    /// A conjunction of clock upper bounds `t <= e` / `t < e`, or none.
+    pub invariant: Option<Expr>,
+    /// The exponential rate of the delay where time is unbounded.
+    pub rate: Option<Rate>,
+    /// What the location stands for.
+    #[serde(default)]
+    pub origin: LocationOrigin,
+}
+
+impl Location {
+    /// A location of any kind.
+    pub fn new(name: impl Into<String>, kind: LocationKind) -> Location {
+        Location {
+            name: name.into(),
+            kind,
+            invariant: None,
+            rate: None,
+            origin: LocationOrigin::default(),
+        }
+    }
+    /// A normal location.
+    pub fn normal(name: impl Into<String>) -> Location {
+        Location::new(name, LocationKind::Normal)
+    }
+    /// An urgent location.
+    pub fn urgent(name: impl Into<String>) -> Location {
+        Location::new(name, LocationKind::Urgent)
+    }
+    /// A committed location.
+    pub fn committed(name: impl Into<String>) -> Location {
+        Location::new(name, LocationKind::Committed)
+    }
+    /// The same location with an invariant.
+    pub fn with_invariant(mut self, invariant: Expr) -> Location {
+        self.invariant = Some(invariant);
+        self
+    }
+    /// The same location with an exponential rate.
+    pub fn with_rate(mut self, rate: Rate) -> Location {
+        self.rate = Some(rate);
+        self
+    }
+    /// The same location with an origin.
+    pub fn with_origin(mut self, origin: LocationOrigin) -> Location {
+        self.origin = origin;
+        self
+    }
+    /// The location's name (unique in its automaton).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+}
+
+/// A probabilistic branchpoint (unnamed in UPPAAL; the origin names its role).
+///
+/// ```
+/// use plp_core::ir::{Branchpoint, LocationOrigin};
+/// let b = Branchpoint::new().with_origin(LocationOrigin::role("choose"));
+/// assert_eq!(b.origin.role, "choose");
+/// ```
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Branchpoint {
+    /// What the branchpoint stands for.
+    #[serde(default)]
+    pub origin: LocationOrigin,
+}
+
+impl Branchpoint {
+    /// A branchpoint without origin.
+    pub fn new() -> Branchpoint {
+        Branchpoint::default()
+    }
+    /// The same branchpoint with an origin.
+    pub fn with_origin(mut self, origin: LocationOrigin) -> Branchpoint {
+        self.origin = origin;
+        self
+    }
+}
+
+/// The source or target of an edge.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Node {
+    /// A location.
+    Location(LocationId),
+    /// A branchpoint.
+    Branchpoint(BranchpointId),
+}
+
+impl From<LocationId> for Node {
+    fn from(l: LocationId) -> Node {
+        Node::Location(l)
+    }
+}
+
+impl From<BranchpointId> for Node {
+    fn from(b: BranchpointId) -> Node {
+        Node::Branchpoint(b)
+    }
+}
+
+/// Sending (`!`) or receiving (`?`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SyncDir {
+    /// `c!`
+    Send,
+    /// `c?`
+    Recv,
+}
+
+/// A synchronisation on a broadcast channel, `c!` / `c?` or `c[i]!` / `c[i]?`.
+///
+/// ```
+/// use plp_core::ir::{Expr, Network, Sync};
+/// let mut net = Network::new();
+/// let start = net.add_channel_array("start", 3);
+/// assert_eq!(Sync::recv(start).at(Expr::int(2)).to_uppaal(&net), "start[2]?");
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sync {
+    /// The channel or channel array.
+    pub channel: ChannelId,
+    /// The element of a channel array (an int expression); `None` for a single channel.
+    pub index: Option<Expr>,
+    /// Send or receive.
+    pub dir: SyncDir,
+}
+
+impl Sync {
+    /// `c!`
+    pub fn send(channel: ChannelId) -> Sync {
+        Sync {
+            channel,
+            index: None,
+            dir: SyncDir::Send,
+        }
+    }
+    /// `c?`
+    pub fn recv(channel: ChannelId) -> Sync {
+        Sync {
+            channel,
+            index: None,
+            dir: SyncDir::Recv,
+        }
+    }
+    /// The same sync on element `index` of a channel array.
+    pub fn at(mut self, index: Expr) -> Sync {
+        self.index = Some(index);
+        self
+    }
+}
+
+/// The target of an assignment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LValue {
+    /// A scalar variable.
+    Var(VarId),
+    /// An array element `a[i]`.
+    Elem(VarId, Expr),
+}
+
+impl LValue {
+    /// The variable written.
+    pub fn var(&self) -> VarId {
+        match self {
+            LValue::Var(v) | LValue::Elem(v, _) => *v,
+        }
+    }
+}
+
+/// One update of an edge.
+///
+/// ```
+/// use plp_core::ir::{Expr, Network, Update, updates_to_uppaal};
+/// let mut net = Network::new();
+/// let d = net.add_double("d", 0.0);
+/// let t = net.add_clock("t");
+/// let ups = [
+///     Update::assign(d, Expr::random_normal(Expr::int(100), Expr::int(5))),
+///     Update::reset(t),
+/// ];
+/// assert_eq!(updates_to_uppaal(&ups, &net), "d = random_normal(100, 5), t = 0");
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Update {
+    /// `x = e` or `a[i] = e` (bool, int or double target; `random*` allowed in `e`).
+    Assign {
+        /// What is written.
+        target: LValue,
+        /// The value.
+        value: Expr,
+    },
+    /// `t = e`: a clock reset to a non-negative int value.
+    Reset {
+        /// The clock.
+        clock: ClockId,
+        /// The new value (an int expression, usually `0`).
+        value: Expr,
+    },
+}
+
+impl Update {
+    /// `x = e`
+    pub fn assign(var: VarId, value: Expr) -> Update {
+        Update::Assign {
+            target: LValue::Var(var),
+            value,
+        }
+    }
+    /// `a[i] = e`
+    pub fn assign_elem(array: VarId, index: Expr, value: Expr) -> Update {
+        Update::Assign {
+            target: LValue::Elem(array, index),
+            value,
+        }
+    }
+    /// `t = 0`
+    pub fn reset(clock: ClockId) -> Update {
+        Update::Reset {
+            clock,
+            value: Expr::Int(0),
+        }
+    }
+    /// `t = value`
+    pub fn reset_to(clock: ClockId, value: Expr) -> Update {
+        Update::Reset { clock, value }
+    }
+}
+
+/// An edge (`<transition>`).
+///
+/// ```
+/// use plp_core::ir::{Edge, LocationId, Node};
+/// let e = Edge::new(LocationId(0), LocationId(1));
+/// assert_eq!(e.source, Node::Location(LocationId(0)));
+/// assert!(e.guard.is_none() && e.sync.is_none() && e.updates.is_empty() && e.weight.is_none());
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Edge {
+    /// Where the edge starts.
+    pub source: Node,
+    /// Where it ends.
+    pub target: Node,
+    /// The guard (clock constraints conjoined with a data condition), or none (`true`).
+    pub guard: Option<Expr>,
+    /// The synchronisation, if any.
+    pub sync: Option<Sync>,
+    /// Updates, run in order.
+    pub updates: Vec<Update>,
+    /// The probability weight; present exactly on edges leaving a branchpoint.
+    pub weight: Option<u64>,
+}
+
+impl Edge {
+    /// An edge without labels.
+    pub fn new(source: impl Into<Node>, target: impl Into<Node>) -> Edge {
+        Edge {
+            source: source.into(),
+            target: target.into(),
+            guard: None,
+            sync: None,
+            updates: Vec::new(),
+            weight: None,
+        }
+    }
+    /// The same edge with a guard.
+    pub fn with_guard(mut self, guard: Expr) -> Edge {
+        self.guard = Some(guard);
+        self
+    }
+    /// The same edge with a synchronisation.
+    pub fn with_sync(mut self, sync: Sync) -> Edge {
+        self.sync = Some(sync);
+        self
+    }
+    /// The same edge with one more update (run after the earlier ones).
+    pub fn with_update(mut self, update: Update) -> Edge {
+        self.updates.push(update);
+        self
+    }
+    /// The same edge with a probability weight.
+    pub fn with_weight(mut self, weight: u64) -> Edge {
+        self.weight = Some(weight);
+        self
+    }
+}
+
+/// One automaton (an UPPAAL process).
+///
+/// Built with [`Automaton::add_location`], [`Automaton::add_branchpoint`],
+/// [`Automaton::add_edge`] and [`Automaton::set_initial`]; ids are indices into
+/// [`Automaton::locations`], [`Automaton::branchpoints`], [`Automaton::edges`].
+///
+/// ```
+/// use plp_core::ir::{Automaton, Edge, Location, Origin};
+/// let mut a = Automaton::new("P", Origin::Plp { name: "P".into() });
+/// let w = a.add_location(Location::urgent("wait"));
+/// let d = a.add_location(Location::normal("done"));
+/// a.set_initial(w);
+/// a.add_edge(Edge::new(w, d));
+/// assert_eq!(a.location_by_name("done"), Some(d));
+/// assert_eq!(a.initial(), Some(w));
+/// ```
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Automaton {
+    name: String,
+    origin: Origin,
+    locations: Vec<Location>,
+    #[serde(default)]
+    branchpoints: Vec<Branchpoint>,
+    edges: Vec<Edge>,
+    initial: Option<LocationId>,
+    /// Name → location, built on first look-up in large automata.
+    #[serde(skip)]
+    index: OnceLock<HashMap<String, LocationId>>,
+}
+
+impl PartialEq for Automaton {
+    fn eq(&self, other: &Automaton) -> bool {
+        self.name == other.name
+            && self.origin == other.origin
+            && self.locations == other.locations
+            && self.branchpoints == other.branchpoints
+            && self.edges == other.edges
+            && self.initial == other.initial
+    }
+}
+
+/// Automata with at most this many locations are searched linearly by name.
+const LINEAR_LOOKUP: usize = 16;
+
+impl Automaton {
+    /// An empty automaton.
+    pub fn new(name: impl Into<String>, origin: Origin) -> Automaton {
+        Automaton {
+            name: name.into(),
+            origin,
+            locations: Vec::new(),
+            branchpoints: Vec::new(),
+            edges: Vec::new(),
+            initial: None,
+            index: OnceLock::new(),
+        }
+    }
+
+    /// The automaton's (process) name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// What the automaton was translated from.
+    pub fn origin(&self) -> &Origin {
+        &self.origin
+    }
+    /// Changes the origin.
+    pub fn set_origin(&mut self, origin: Origin) {
+        self.origin = origin;
+    }
+    /// The locations, indexed by [`LocationId`].
+    pub fn locations(&self) -> &[Location] {
+        &self.locations
+    }
+    /// The branchpoints, indexed by [`BranchpointId`].
+    pub fn branchpoints(&self) -> &[Branchpoint] {
+        &self.branchpoints
+    }
+    /// The edges, indexed by [`EdgeId`], in document order.
+    pub fn edges(&self) -> &[Edge] {
+        &self.edges
+    }
+    /// The initial location (`None` until [`Automaton::set_initial`]; validation requires one).
+    pub fn initial(&self) -> Option<LocationId> {
+        self.initial
+    }
+
+    /// Adds a location.
+    pub fn add_location(&mut self, location: Location) -> LocationId {
+        let id = LocationId::from_index(self.locations.len());
+        if let Some(map) = self.index.get_mut() {
+            map.entry(location.name.clone()).or_insert(id);
+        }
+        self.locations.push(location);
+        id
+    }
+    /// Adds a branchpoint.
+    pub fn add_branchpoint(&mut self, branchpoint: Branchpoint) -> BranchpointId {
+        let id = BranchpointId::from_index(self.branchpoints.len());
+        self.branchpoints.push(branchpoint);
+        id
+    }
+    /// Adds an edge.
+    pub fn add_edge(&mut self, edge: Edge) -> EdgeId {
+        let id = EdgeId::from_index(self.edges.len());
+        self.edges.push(edge);
+        id
+    }
+    /// Sets the initial location.
+    pub fn set_initial(&mut self, location: LocationId) {
+        self.initial = Some(location);
+    }
+
+    /// One location.
+    pub fn location(&self, id: LocationId) -> Option<&Location> {
+        self.locations.get(id.index())
+    }
+    /// One location, to set its invariant, rate or origin.
+    pub fn location_mut(&mut self, id: LocationId) -> Option<&mut Location> {
+        self.locations.get_mut(id.index())
+    }
+    /// One branchpoint.
+    pub fn branchpoint(&self, id: BranchpointId) -> Option<&Branchpoint> {
+        self.branchpoints.get(id.index())
+    }
+    /// One edge.
+    pub fn edge(&self, id: EdgeId) -> Option<&Edge> {
+        self.edges.get(id.index())
+    }
+    /// One edge, to change its labels.
+    pub fn edge_mut(&mut self, id: EdgeId) -> Option<&mut Edge> {
+        self.edges.get_mut(id.index())
+    }
+
+    /// The location with this name (the first one if duplicated).
+    ///
+    /// Small automata are searched linearly; larger ones build a hash index on
+    /// the first look-up, kept up to date by [`Automaton::add_location`].
+    pub fn location_by_name(&self, name: &str) -> Option<LocationId> {
+        if self.locations.len() <= LINEAR_LOOKUP && self.index.get().is_none() {
+            return self
+                .locations
+                .iter()
+                .position(|l| l.name == name)
+                .map(LocationId::from_index);
+        }
+        let map = self.index.get_or_init(|| {
+            let mut m = HashMap::with_capacity(self.locations.len());
+            for (i, l) in self.locations.iter().enumerate() {
+                m.entry(l.name.clone()).or_insert(LocationId::from_index(i));
+            }
+            m
+        });
+        map.get(name).copied()
+    }
+
+    /// The name of a node, for messages: the location's name, or `_bp<i>`.
+    pub fn node_name(&self, node: Node) -> String {
+        match node {
+            Node::Location(l) => self
+                .location(l)
+                .map_or_else(|| format!("?{l}"), |l| l.name.clone()),
+            Node::Branchpoint(b) => format!("_{b}"),
+        }
+    }
+
+    /// The outgoing edges of every location and branchpoint (one pass).
+    pub fn adjacency(&self) -> Adjacency {
+        Adjacency::new(self)
+    }
+}
+
+/// Outgoing edges per location and branchpoint, in compressed-row form: built
+/// once in O(edges), then each look-up is a slice.
+///
+/// Edges whose source does not resolve are left out.
+///
+/// ```
+/// use plp_core::ir::{Automaton, Branchpoint, Edge, EdgeId, Location, Origin};
+/// let mut a = Automaton::new("P", Origin::Other(String::new()));
+/// let l = a.add_location(Location::normal("l"));
+/// let b = a.add_branchpoint(Branchpoint::new());
+/// let e0 = a.add_edge(Edge::new(l, b));
+/// let e1 = a.add_edge(Edge::new(b, l).with_weight(1));
+/// let e2 = a.add_edge(Edge::new(b, l).with_weight(2));
+/// let adj = a.adjacency();
+/// assert_eq!(adj.from_location(l), &[e0]);
+/// assert_eq!(adj.from_branchpoint(b), &[e1, e2]);
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Adjacency {
+    /// `offsets[n]..offsets[n + 1]` are the edges of node `n` (locations first, then branchpoints).
+    offsets: Vec<u32>,
+    edges: Vec<EdgeId>,
+    locations: usize,
+}
+
+impl Adjacency {
+    fn new(a: &Automaton) -> Adjacency {
+        let nl = a.locations.len();
+        let n = nl + a.branchpoints.len();
+        let slot = |node: Node| -> Option<usize> {
+            match node {
+                Node::Location(l) if l.index() < nl => Some(l.index()),
+                Node::Branchpoint(b) if b.index() < a.branchpoints.len() => Some(nl + b.index()),
+                _ => None,
+            }
+        };
+        let mut counts = vec![0u32; n + 1];
+        for e in &a.edges {
+            if let Some(s) = slot(e.source) {
+                counts[s + 1] += 1;
+            }
+        }
+        for i in 0..n {
+            counts[i + 1] += counts[i];
+        }
+        let mut fill = counts.clone();
+        let mut edges = vec![EdgeId(0); counts[n] as usize];
+        for (i, e) in a.edges.iter().enumerate() {
+            if let Some(s) = slot(e.source) {
+                edges[fill[s] as usize] = EdgeId::from_index(i);
+                fill[s] += 1;
+            }
+        }
+        Adjacency {
+            offsets: counts,
+            edges,
+            locations: nl,
+        }
+    }
+
+    fn range(&self, slot: usize) -> &[EdgeId] {
+        match (self.offsets.get(slot), self.offsets.get(slot + 1)) {
+            (Some(&s), Some(&e)) => &self.edges[s as usize..e as usize],
+            _ => &[],
+        }
+    }
+
+    /// The edges leaving a location, in document order.
+    pub fn from_location(&self, l: LocationId) -> &[EdgeId] {
+        if l.index() >= self.locations {
+            return &[];
+        }
+        self.range(l.index())
+    }
+
+    /// The edges leaving a branchpoint, in document order.
+    pub fn from_branchpoint(&self, b: BranchpointId) -> &[EdgeId] {
+        self.range(self.locations + b.index())
+    }
+
+    /// The edges leaving a node.
+    pub fn from_node(&self, n: Node) -> &[EdgeId] {
+        match n {
+            Node::Location(l) => self.from_location(l),
+            Node::Branchpoint(b) => self.from_branchpoint(b),
+        }
+    }
+}

@@ -1,0 +1,659 @@
+//! Well-formedness of a [`Network`]: everything an engine or the UPPAAL writer
+//! relies on, checked in one linear pass, every problem reported (codes
+//! `PLP03xx`).
+//!
+//! | code | what |
+//! |---|---|
+//! | `PLP0301` [`Code::IrInvalidName`] | a name is not an identifier, or is an UPPAAL keyword/built-in |
+//! | `PLP0302` [`Code::IrDuplicateName`] | a global name is declared twice; a location name repeats in its automaton or equals a global name |
+//! | `PLP0303` [`Code::IrDanglingId`] | an id (variable, constant, clock, channel, location, branchpoint, clock owner) does not resolve |
+//! | `PLP0304` [`Code::IrMissingInitial`] | an automaton has no initial location |
+//! | `PLP0305` [`Code::IrTypeMismatch`] | an expression, guard, assignment or index has the wrong type |
+//! | `PLP0306` [`Code::IrMisplacedClock`] | a clock outside a clock constraint |
+//! | `PLP0307` [`Code::IrClockDisjunction`] | a clock constraint under `\|\|`, `!`, `?:`, or with `!=` |
+//! | `PLP0308` [`Code::IrInvalidInvariant`] | an invariant that is not a conjunction of clock upper bounds |
+//! | `PLP0309` [`Code::IrMisplacedRandom`] | `random*` outside the value of an update |
+//! | `PLP0310` [`Code::IrInvalidDeclaration`] | an empty int range, an empty array or channel array |
+//! | `PLP0311` [`Code::IrValueOutOfRange`] | a constant initial value, assigned value or index outside its range; a negative clock reset |
+//! | `PLP0312` [`Code::IrNumberRange`] | a number UPPAAL cannot hold (beyond 32-bit `int`, non-finite double) |
+//! | `PLP0313` [`Code::IrInvalidWeight`] | a weight missing or zero after a branchpoint, or present elsewhere |
+//! | `PLP0314` [`Code::IrBranchpointLabel`] | a guard or sync on an edge leaving a branchpoint |
+//! | `PLP0315` [`Code::IrDeadBranchpoint`] | a branchpoint without outgoing edges |
+//! | `PLP0316` [`Code::IrMissingRate`] | a normal location without invariant, with outgoing edges, and without rate |
+//! | `PLP0317` [`Code::IrInvalidRate`] | a rate with a zero numerator or denominator |
+//! | `PLP0318` [`Code::IrInvalidSync`] | a channel array used without index, or a single channel with one |
+//! | `PLP0319` [`Code::IrStrictInvariant`] (warning) | an invariant `t < e` (UPPAAL warns `$Strict_invariant`) |
+
+use std::collections::HashMap;
+
+use super::expr::{TypeError, check_index, fits_i32};
+use super::{
+    Automaton, ClockId, Edge, LValue, LocationKind, Network, Node, Ty, Update, VarKind, eval,
+    invariant_bounds, is_valid_identifier, split_guard,
+};
+use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
+
+fn help(code: Code) -> &'static str {
+    match code {
+        Code::IrInvalidName => {
+            "names are [A-Za-z_][A-Za-z0-9_]* and must not be UPPAAL keywords or built-ins"
+        }
+        Code::IrDuplicateName => {
+            "UPPAAL has one global namespace for variables, constants, clocks, channels, processes and location names; rename one of them"
+        }
+        Code::IrDanglingId => {
+            "ids index the network's tables; use the id returned by the add_* call that created the item"
+        }
+        Code::IrMissingInitial => "call Automaton::set_initial with one of its locations",
+        Code::IrTypeMismatch => {
+            "guards are bool, arithmetic takes int or double, `%` takes ints; bool and int do not convert implicitly"
+        }
+        Code::IrMisplacedClock => {
+            "clocks appear only in guard and invariant constraints `t ≺ e` / `t - u ≺ e` with a clock-free bound; reset clocks with Update::Reset"
+        }
+        Code::IrClockDisjunction => {
+            "a zone is convex: split the disjunction into separate edges (negation normal form first)"
+        }
+        Code::IrInvalidInvariant => {
+            "an invariant is a conjunction of upper bounds `t <= e` / `t < e`; move other conditions to the guards of the outgoing edges"
+        }
+        Code::IrMisplacedRandom => {
+            "draw the value in an update into a double (`d = random_normal(m, s)`) and use the double"
+        }
+        Code::IrInvalidDeclaration => {
+            "an int range needs lo <= hi; arrays and channel arrays need at least one element"
+        }
+        Code::IrValueOutOfRange => {
+            "UPPAAL aborts on out-of-range assignments and indices; widen the range or fix the value"
+        }
+        Code::IrNumberRange => {
+            "UPPAAL's int is 32-bit: choose a coarser scale or divide weights by their gcd; doubles must be finite"
+        }
+        Code::IrInvalidWeight => {
+            "edges leaving a branchpoint carry a positive integer weight; other edges carry none"
+        }
+        Code::IrBranchpointLabel => "put the guard and sync on the edge into the branchpoint",
+        Code::IrDeadBranchpoint => "a branchpoint needs at least one outgoing weighted edge",
+        Code::IrMissingRate => {
+            "UPPAAL-SMC has no default delay where time is unbounded: give the location an exponential rate or an invariant, or make it urgent"
+        }
+        Code::IrInvalidRate => "a rate num:den needs num > 0 and den > 0",
+        Code::IrInvalidSync => {
+            "use a channel array as `c[i]!` with an int index in range, and a single channel without index"
+        }
+        Code::IrStrictInvariant => "prefer `t <= e`; UPPAAL warns about strict invariants",
+        _ => "",
+    }
+}
+
+fn err(code: Code, msg: impl Into<String>, path: &ModelPath) -> Diagnostic {
+    Diagnostic::error(code, msg)
+        .at(path.clone())
+        .with_help(help(code))
+}
+
+fn from_type_error(e: TypeError, path: &ModelPath) -> Diagnostic {
+    err(e.code, e.message, path)
+}
+
+fn automaton_path(a: &Automaton) -> ModelPath {
+    ModelPath::root().field(format!("automaton `{}`", a.name()))
+}
+
+struct Validator<'a> {
+    net: &'a Network,
+    out: Diagnostics,
+    /// Global name → description of its first declaration.
+    globals: HashMap<&'a str, &'static str>,
+}
+
+impl Network {
+    /// Checks the network's well-formedness and returns every problem found
+    /// (empty when the network is fine). Linear in the network's size.
+    ///
+    /// See the [`validate` module table](self) for every check and code.
+    ///
+    /// ```
+    /// use plp_core::ir::{Location, Network, Origin};
+    /// use plp_core::Code;
+    /// let mut net = Network::new();
+    /// let a = net.add_automaton("P", Origin::Other(String::new()));
+    /// net.automaton_mut(a).expect("exists").add_location(Location::normal("idle"));
+    /// let d = net.validate();
+    /// assert!(d.contains(Code::IrMissingInitial));
+    /// ```
+    pub fn validate(&self) -> Diagnostics {
+        let mut v = Validator {
+            net: self,
+            out: Diagnostics::new(),
+            globals: HashMap::with_capacity(
+                self.vars().len()
+                    + self.constants().len()
+                    + self.clocks().len()
+                    + self.channels().len()
+                    + self.automata().len(),
+            ),
+        };
+        v.declarations();
+        let mut scratch = Scratch::default();
+        for a in self.automata() {
+            v.automaton(a, &mut scratch);
+        }
+        v.out
+    }
+}
+
+#[derive(Default)]
+struct Scratch<'a> {
+    names: HashMap<&'a str, usize>,
+    out_degree: Vec<u32>,
+    bp_degree: Vec<u32>,
+}
+
+impl<'a> Validator<'a> {
+    fn push(&mut self, d: Diagnostic) {
+        self.out.push(d);
+    }
+
+    fn name(&mut self, name: &'a str, what: &'static str, path: &ModelPath) {
+        if !is_valid_identifier(name) {
+            self.push(err(
+                Code::IrInvalidName,
+                format!("{what} name `{name}` is not a valid UPPAAL identifier"),
+                path,
+            ));
+        }
+        if let Some(first) = self.globals.get(name) {
+            self.push(err(
+                Code::IrDuplicateName,
+                format!("`{name}` is declared as a {first} and again as a {what}"),
+                path,
+            ));
+        } else {
+            self.globals.insert(name, what);
+        }
+    }
+
+    fn int_range(&mut self, lo: i64, hi: i64, path: &ModelPath) -> bool {
+        let mut ok = true;
+        if lo > hi {
+            self.push(err(
+                Code::IrInvalidDeclaration,
+                format!("the range int[{lo},{hi}] is empty"),
+                path,
+            ));
+            ok = false;
+        }
+        for b in [lo, hi] {
+            if !fits_i32(b) {
+                self.push(err(
+                    Code::IrNumberRange,
+                    format!("range bound {b} does not fit UPPAAL's 32-bit int"),
+                    path,
+                ));
+                ok = false;
+            }
+        }
+        ok
+    }
+
+    fn init_values(&mut self, lo: i64, hi: i64, init: &[i64], path: &ModelPath) {
+        for (i, v) in init.iter().enumerate() {
+            if *v < lo || *v > hi {
+                let at = if init.len() == 1 {
+                    String::new()
+                } else {
+                    format!(" of element {i}")
+                };
+                self.push(err(
+                    Code::IrValueOutOfRange,
+                    format!("initial value {v}{at} is outside int[{lo},{hi}]"),
+                    path,
+                ));
+            }
+        }
+    }
+
+    fn declarations(&mut self) {
+        let net = self.net;
+        for c in net.constants() {
+            let path = ModelPath::constant(c.name());
+            self.name(c.name(), "constant", &path);
+            if !fits_i32(c.value) {
+                self.push(err(
+                    Code::IrNumberRange,
+                    format!(
+                        "constant value {} does not fit UPPAAL's 32-bit int",
+                        c.value
+                    ),
+                    &path,
+                ));
+            }
+        }
+        for v in net.vars() {
+            let path = ModelPath::variable(v.name());
+            self.name(v.name(), "variable", &path);
+            match &v.kind {
+                VarKind::Bool { .. } => {}
+                VarKind::Int { lo, hi, init } => {
+                    if self.int_range(*lo, *hi, &path) {
+                        self.init_values(*lo, *hi, std::slice::from_ref(init), &path);
+                    }
+                }
+                VarKind::Double { init } => {
+                    if !init.is_finite() {
+                        self.push(err(
+                            Code::IrNumberRange,
+                            format!("initial value {init} is not finite"),
+                            &path,
+                        ));
+                    }
+                }
+                VarKind::BoolArray { init } => {
+                    if init.is_empty() {
+                        self.push(err(
+                            Code::IrInvalidDeclaration,
+                            "the array has no elements",
+                            &path,
+                        ));
+                    }
+                }
+                VarKind::IntArray { lo, hi, init } => {
+                    if init.is_empty() {
+                        self.push(err(
+                            Code::IrInvalidDeclaration,
+                            "the array has no elements",
+                            &path,
+                        ));
+                    }
+                    if self.int_range(*lo, *hi, &path) {
+                        self.init_values(*lo, *hi, init, &path);
+                    }
+                }
+            }
+        }
+        for c in net.clocks() {
+            let path = ModelPath::root().field(format!("clock `{}`", c.name()));
+            self.name(c.name(), "clock", &path);
+            if let Some(o) = c.owner {
+                if net.automaton(o).is_none() {
+                    self.push(err(
+                        Code::IrDanglingId,
+                        format!("the owner {o} of clock `{}` does not exist", c.name()),
+                        &path,
+                    ));
+                }
+            }
+        }
+        for c in net.channels() {
+            let path = ModelPath::root().field(format!("channel `{}`", c.name()));
+            self.name(c.name(), "channel", &path);
+            if c.len == Some(0) {
+                self.push(err(
+                    Code::IrInvalidDeclaration,
+                    format!("channel array `{}` has no elements", c.name()),
+                    &path,
+                ));
+            }
+        }
+        for a in net.automata() {
+            self.name(a.name(), "automaton", &automaton_path(a));
+        }
+    }
+
+    fn automaton(&mut self, a: &'a Automaton, s: &mut Scratch<'a>) {
+        let apath = automaton_path(a);
+        let nl = a.locations().len();
+        let nb = a.branchpoints().len();
+
+        // Location names: valid, unique in the automaton, distinct from global names.
+        s.names.clear();
+        for l in a.locations() {
+            let path = apath.clone().field(format!("location `{}`", l.name()));
+            if !is_valid_identifier(l.name()) {
+                self.push(err(
+                    Code::IrInvalidName,
+                    format!(
+                        "location name `{}` is not a valid UPPAAL identifier",
+                        l.name()
+                    ),
+                    &path,
+                ));
+            }
+            *s.names.entry(l.name()).or_insert(0) += 1;
+            if s.names[l.name()] == 2 {
+                self.push(err(
+                    Code::IrDuplicateName,
+                    format!("two locations of `{}` are named `{}`", a.name(), l.name()),
+                    &path,
+                ));
+            }
+            if s.names[l.name()] == 1 {
+                if let Some(what) = self.globals.get(l.name()) {
+                    self.push(err(
+                        Code::IrDuplicateName,
+                        format!(
+                            "location name `{}` is also the name of a {what}; location names share UPPAAL's global namespace",
+                            l.name()
+                        ),
+                        &path,
+                    ));
+                }
+            }
+        }
+
+        // Initial location.
+        match a.initial() {
+            None => self.push(err(
+                Code::IrMissingInitial,
+                format!("automaton `{}` has no initial location", a.name()),
+                &apath,
+            )),
+            Some(l) if l.index() >= nl => self.push(err(
+                Code::IrDanglingId,
+                format!("the initial location {l} of `{}` does not exist", a.name()),
+                &apath,
+            )),
+            Some(_) => {}
+        }
+
+        // Edges (and out-degrees for the location and branchpoint checks).
+        s.out_degree.clear();
+        s.out_degree.resize(nl, 0);
+        s.bp_degree.clear();
+        s.bp_degree.resize(nb, 0);
+        for (i, e) in a.edges().iter().enumerate() {
+            let path = apath.clone().field("edges").index(i);
+            let resolves = |n: Node, end: &str, this: &mut Self| -> bool {
+                let ok = match n {
+                    Node::Location(l) => l.index() < nl,
+                    Node::Branchpoint(b) => b.index() < nb,
+                };
+                if !ok {
+                    let what = match n {
+                        Node::Location(l) => format!("location {l}"),
+                        Node::Branchpoint(b) => format!("branchpoint {b}"),
+                    };
+                    this.push(err(
+                        Code::IrDanglingId,
+                        format!("the {end} of edge {i}, {what}, does not exist"),
+                        &path,
+                    ));
+                }
+                ok
+            };
+            let src_ok = resolves(e.source, "source", self);
+            resolves(e.target, "target", self);
+            if src_ok {
+                match e.source {
+                    Node::Location(l) => s.out_degree[l.index()] += 1,
+                    Node::Branchpoint(b) => s.bp_degree[b.index()] += 1,
+                }
+            }
+            self.edge(a, i, e, &path);
+        }
+
+        // Locations: invariants and rates.
+        for (i, l) in a.locations().iter().enumerate() {
+            let path = apath.clone().field(format!("location `{}`", l.name()));
+            if let Some(inv) = &l.invariant {
+                match invariant_bounds(inv, self.net) {
+                    Err(e) => self.push(from_type_error(e, &path.clone().field("invariant"))),
+                    Ok(bounds) => {
+                        if bounds.iter().any(|b| b.strict) {
+                            self.push(
+                                Diagnostic::warning(
+                                    Code::IrStrictInvariant,
+                                    format!(
+                                        "the invariant `{}` is strict",
+                                        inv.to_uppaal(self.net)
+                                    ),
+                                )
+                                .at(path.clone().field("invariant"))
+                                .with_help(help(Code::IrStrictInvariant)),
+                            );
+                        }
+                    }
+                }
+            }
+            match l.rate {
+                Some(r) => {
+                    if r.num == 0 || r.den == 0 {
+                        self.push(err(
+                            Code::IrInvalidRate,
+                            format!("the exponential rate {}:{} is not positive", r.num, r.den),
+                            &path,
+                        ));
+                    }
+                    for x in [r.num, r.den] {
+                        if x > i32::MAX as u64 {
+                            self.push(err(
+                                Code::IrNumberRange,
+                                format!("rate term {x} does not fit UPPAAL's 32-bit int"),
+                                &path,
+                            ));
+                        }
+                    }
+                }
+                None => {
+                    if l.kind == LocationKind::Normal
+                        && l.invariant.is_none()
+                        && s.out_degree[i] > 0
+                    {
+                        self.push(err(
+                            Code::IrMissingRate,
+                            format!(
+                                "location `{}` of `{}` lets time pass without bound but has no exponential rate",
+                                l.name(),
+                                a.name()
+                            ),
+                            &path,
+                        ));
+                    }
+                }
+            }
+        }
+
+        // Branchpoints need an outgoing edge.
+        for (i, d) in s.bp_degree.iter().enumerate() {
+            if *d == 0 {
+                self.push(err(
+                    Code::IrDeadBranchpoint,
+                    format!("branchpoint {i} of `{}` has no outgoing edge", a.name()),
+                    &apath.clone().field("branchpoints").index(i),
+                ));
+            }
+        }
+    }
+
+    fn edge(&mut self, a: &Automaton, i: usize, e: &Edge, path: &ModelPath) {
+        let net = self.net;
+        let from_bp = matches!(e.source, Node::Branchpoint(_));
+        let desc = || {
+            format!(
+                "edge {i} (`{}` → `{}`)",
+                a.node_name(e.source),
+                a.node_name(e.target)
+            )
+        };
+        if from_bp {
+            if e.guard.is_some() || e.sync.is_some() {
+                self.push(err(
+                    Code::IrBranchpointLabel,
+                    format!("{} leaves a branchpoint but has a guard or sync", desc()),
+                    path,
+                ));
+            }
+            match e.weight {
+                None => self.push(err(
+                    Code::IrInvalidWeight,
+                    format!("{} leaves a branchpoint but has no weight", desc()),
+                    path,
+                )),
+                Some(0) => self.push(err(
+                    Code::IrInvalidWeight,
+                    format!("{} has weight 0", desc()),
+                    path,
+                )),
+                Some(w) if w > i32::MAX as u64 => self.push(err(
+                    Code::IrNumberRange,
+                    format!(
+                        "the weight {w} of {} does not fit UPPAAL's 32-bit int",
+                        desc()
+                    ),
+                    path,
+                )),
+                Some(_) => {}
+            }
+        } else if let Some(w) = e.weight {
+            self.push(err(
+                Code::IrInvalidWeight,
+                format!("{} has weight {w} but does not leave a branchpoint", desc()),
+                path,
+            ));
+        }
+
+        if let Some(g) = &e.guard {
+            if let Err(t) = split_guard(g, net) {
+                self.push(from_type_error(t, &path.clone().field("guard")));
+            }
+        }
+
+        if let Some(sync) = &e.sync {
+            let spath = path.clone().field("sync");
+            match net.channel_decl(sync.channel) {
+                None => self.push(err(
+                    Code::IrDanglingId,
+                    format!("channel {} does not exist", sync.channel),
+                    &spath,
+                )),
+                Some(c) => match (c.len, &sync.index) {
+                    (Some(n), Some(idx)) => {
+                        if let Err(t) = check_index(net, idx, n as usize, c.name(), false) {
+                            self.push(from_type_error(t, &spath));
+                        }
+                    }
+                    (Some(n), None) => self.push(err(
+                        Code::IrInvalidSync,
+                        format!(
+                            "`{}` is an array of {n} channels but the sync has no index",
+                            c.name()
+                        ),
+                        &spath,
+                    )),
+                    (None, Some(_)) => self.push(err(
+                        Code::IrInvalidSync,
+                        format!(
+                            "`{}` is a single channel but the sync has an index",
+                            c.name()
+                        ),
+                        &spath,
+                    )),
+                    (None, None) => {}
+                },
+            }
+        }
+
+        for (k, u) in e.updates.iter().enumerate() {
+            let upath = path.clone().field("updates").index(k);
+            if let Err(t) = self.update(u) {
+                self.push(from_type_error(t, &upath));
+            }
+        }
+    }
+
+    fn update(&self, u: &Update) -> Result<(), TypeError> {
+        let net = self.net;
+        match u {
+            Update::Reset { clock, value } => {
+                clock_exists(net, *clock)?;
+                let t = value.check(net, false)?;
+                if t != Ty::Int {
+                    return Err(TypeError::new(
+                        Code::IrTypeMismatch,
+                        format!(
+                            "clock `{}` is reset to a {t}; clocks are reset to ints",
+                            net.clock_name(*clock).unwrap_or("?")
+                        ),
+                    ));
+                }
+                if let Some(eval::Value::Int(v)) = eval::fold(value, net) {
+                    if v < 0 {
+                        return Err(TypeError::new(
+                            Code::IrValueOutOfRange,
+                            format!(
+                                "clock `{}` is reset to the negative value {v}",
+                                net.clock_name(*clock).unwrap_or("?")
+                            ),
+                        ));
+                    }
+                }
+                Ok(())
+            }
+            Update::Assign { target, value } => {
+                let var = target.var();
+                let d = net.var_decl(var).ok_or_else(|| {
+                    TypeError::new(
+                        Code::IrDanglingId,
+                        format!("variable {var} does not exist in this network"),
+                    )
+                })?;
+                match (target, d.kind.is_array()) {
+                    (LValue::Var(_), true) => {
+                        return Err(TypeError::new(
+                            Code::IrTypeMismatch,
+                            format!(
+                                "array `{}` is assigned as a whole; assign elements",
+                                d.name()
+                            ),
+                        ));
+                    }
+                    (LValue::Elem(..), false) => {
+                        return Err(TypeError::new(
+                            Code::IrTypeMismatch,
+                            format!("`{}` is not an array but is indexed", d.name()),
+                        ));
+                    }
+                    (LValue::Elem(_, idx), true) => {
+                        check_index(net, idx, d.kind.len(), d.name(), false)?;
+                    }
+                    (LValue::Var(_), false) => {}
+                }
+                let target_ty = d.kind.elem_ty();
+                let t = value.check(net, true)?;
+                let ok = match target_ty {
+                    Ty::Double => t.is_number(),
+                    other => other == t,
+                };
+                if !ok {
+                    return Err(TypeError::new(
+                        Code::IrTypeMismatch,
+                        format!("a {t} is assigned to the {target_ty} `{}`", d.name()),
+                    ));
+                }
+                if let (Some((lo, hi)), Some(eval::Value::Int(v))) =
+                    (d.kind.range(), eval::fold(value, net))
+                {
+                    if target_ty == Ty::Int && (v < lo || v > hi) {
+                        return Err(TypeError::new(
+                            Code::IrValueOutOfRange,
+                            format!("{v} is assigned to `{}` of range int[{lo},{hi}]", d.name()),
+                        ));
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+fn clock_exists(net: &Network, c: ClockId) -> Result<(), TypeError> {
+    if net.clock_decl(c).is_some() {
+        Ok(())
+    } else {
+        Err(TypeError::new(
+            Code::IrDanglingId,
+            format!("clock {c} does not exist in this network"),
+        ))
+    }
+}
