@@ -597,6 +597,7 @@ pub fn apply_update<S: Sampler + ?Sized>(
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -328,7 +328,8 @@ impl Expr {
     pub fn or(self, r: Expr) -> Expr {
         Expr::binary(BinOp::Or, self, r)
     }
-    /// `!self`
+    /// `!self` (also available as the `!` operator).
+    #[allow(clippy::should_implement_trait)]
     pub fn not(self) -> Expr {
         Expr::Unary(UnOp::Not, Box::new(self))
     }
@@ -578,13 +579,13 @@ pub(crate) fn check_index(
             "the index of `{what}` must be an int, found {it}"
         )));
     }
-    if let Some(super::eval::Value::Int(i)) = super::eval::fold(idx, net) {
-        if i < 0 || i as u64 >= len as u64 {
-            return Err(TypeError::new(
-                Code::IrValueOutOfRange,
-                format!("index {i} is outside `{what}[0..{len}]`"),
-            ));
-        }
+    if let Some(super::eval::Value::Int(i)) = super::eval::fold(idx, net)
+        && (i < 0 || i as u64 >= len as u64)
+    {
+        return Err(TypeError::new(
+            Code::IrValueOutOfRange,
+            format!("index {i} is outside `{what}[0..{len}]`"),
+        ));
     }
     Ok(())
 }
@@ -672,6 +673,7 @@ impl std::ops::Not for Expr {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

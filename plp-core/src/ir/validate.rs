@@ -275,14 +275,14 @@ impl<'a> Validator<'a> {
         for c in net.clocks() {
             let path = ModelPath::root().field(format!("clock `{}`", c.name()));
             self.name(c.name(), "clock", &path);
-            if let Some(o) = c.owner {
-                if net.automaton(o).is_none() {
-                    self.push(err(
-                        Code::IrDanglingId,
-                        format!("the owner {o} of clock `{}` does not exist", c.name()),
-                        &path,
-                    ));
-                }
+            if let Some(o) = c.owner
+                && net.automaton(o).is_none()
+            {
+                self.push(err(
+                    Code::IrDanglingId,
+                    format!("the owner {o} of clock `{}` does not exist", c.name()),
+                    &path,
+                ));
             }
         }
         for c in net.channels() {
@@ -328,17 +328,17 @@ impl<'a> Validator<'a> {
                     &path,
                 ));
             }
-            if s.names[l.name()] == 1 {
-                if let Some(what) = self.globals.get(l.name()) {
-                    self.push(err(
-                        Code::IrDuplicateName,
-                        format!(
-                            "location name `{}` is also the name of a {what}; location names share UPPAAL's global namespace",
-                            l.name()
-                        ),
-                        &path,
-                    ));
-                }
+            if s.names[l.name()] == 1
+                && let Some(what) = self.globals.get(l.name())
+            {
+                self.push(err(
+                    Code::IrDuplicateName,
+                    format!(
+                        "location name `{}` is also the name of a {what}; location names share UPPAAL's global namespace",
+                        l.name()
+                    ),
+                    &path,
+                ));
             }
         }
 
@@ -513,10 +513,10 @@ impl<'a> Validator<'a> {
             ));
         }
 
-        if let Some(g) = &e.guard {
-            if let Err(t) = split_guard(g, net) {
-                self.push(from_type_error(t, &path.clone().field("guard")));
-            }
+        if let Some(g) = &e.guard
+            && let Err(t) = split_guard(g, net)
+        {
+            self.push(from_type_error(t, &path.clone().field("guard")));
         }
 
         if let Some(sync) = &e.sync {
@@ -577,16 +577,16 @@ impl<'a> Validator<'a> {
                         ),
                     ));
                 }
-                if let Some(eval::Value::Int(v)) = eval::fold(value, net) {
-                    if v < 0 {
-                        return Err(TypeError::new(
-                            Code::IrValueOutOfRange,
-                            format!(
-                                "clock `{}` is reset to the negative value {v}",
-                                net.clock_name(*clock).unwrap_or("?")
-                            ),
-                        ));
-                    }
+                if let Some(eval::Value::Int(v)) = eval::fold(value, net)
+                    && v < 0
+                {
+                    return Err(TypeError::new(
+                        Code::IrValueOutOfRange,
+                        format!(
+                            "clock `{}` is reset to the negative value {v}",
+                            net.clock_name(*clock).unwrap_or("?")
+                        ),
+                    ));
                 }
                 Ok(())
             }
@@ -633,13 +633,13 @@ impl<'a> Validator<'a> {
                 }
                 if let (Some((lo, hi)), Some(eval::Value::Int(v))) =
                     (d.kind.range(), eval::fold(value, net))
+                    && target_ty == Ty::Int
+                    && (v < lo || v > hi)
                 {
-                    if target_ty == Ty::Int && (v < lo || v > hi) {
-                        return Err(TypeError::new(
-                            Code::IrValueOutOfRange,
-                            format!("{v} is assigned to `{}` of range int[{lo},{hi}]", d.name()),
-                        ));
-                    }
+                    return Err(TypeError::new(
+                        Code::IrValueOutOfRange,
+                        format!("{v} is assigned to `{}` of range int[{lo},{hi}]", d.name()),
+                    ));
                 }
                 Ok(())
             }
