@@ -164,6 +164,8 @@ codes! {
     IrInvalidSync = "0318", "invalid synchronisation";
     /// An invariant uses a strict bound `t < e` (a warning; UPPAAL warns too).
     IrStrictInvariant = "0319", "strict invariant";
+    /// An automaton reads or resets a clock owned by another automaton.
+    IrForeignClock = "0320", "clock used outside its owner";
 }
 
 impl fmt::Display for Code {

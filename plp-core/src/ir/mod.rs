@@ -43,7 +43,9 @@
 //! checker's difference-bound matrices index `ClockId + 1` directly, and the
 //! owner gives it the "active clocks" of an automaton
 //! ([`Network::clocks_by_owner`]). The price is that clock names must be unique
-//! network-wide; translation names them after their automaton.
+//! network-wide; translation names them after their automaton. Validation
+//! rejects an automaton that reads or resets a clock owned by another one
+//! (`PLP0320`); a clock without owner is shared.
 //!
 //! # Names
 //!
@@ -58,6 +60,31 @@
 //! Adding an item never fails: a duplicate name is stored (look-ups keep finding
 //! the first one) and reported by [`Network::validate`], which collects every
 //! problem at once.
+//!
+//! # Using a network
+//!
+//! - [`Network::validate`] checks well-formedness (ids, names, types, clock
+//!   constraints, weights, rates; codes `PLP0301`–`PLP0320`, listed there) in
+//!   one linear pass. Engines and the writer may assume a network without
+//!   errors.
+//! - [`split_guard`] turns a guard into atomic clock constraints
+//!   `x_i - x_j ≺ bound` plus a clock-free data guard; [`invariant_bounds`] reads
+//!   an invariant as clock upper bounds. Clock constraints must be conjunctive:
+//!   no clock under `||`, `!`, `?:` or `!=` (UPPAAL forbids disjunctive
+//!   invariants, and a zone is convex).
+//! - [`eval::Layout`] places variables in flat `i64`/`f64` stores;
+//!   [`eval::eval`] and [`eval::apply_updates`] evaluate clock-free expressions
+//!   and run updates without allocating, drawing random numbers from a
+//!   caller-supplied [`eval::Sampler`].
+//! - [`Automaton::adjacency`] gives the outgoing edges of every location and
+//!   branchpoint; [`Network::clocks_by_owner`] the clocks of every automaton.
+//! - [`print`](mod@print) writes labels and declarations in UPPAAL syntax, streaming.
+//!
+//! Semantics are UPPAAL's throughout: sequential updates, broadcast
+//! synchronisation (receivers' updates after the sender's, in automaton order),
+//! branchpoints resolved by weight (SMC) or as non-determinism (symbolic),
+//! uniform delays within invariants and exponential delays (the location's
+//! [`Rate`]) where time is unbounded.
 //!
 //! # Example
 //!

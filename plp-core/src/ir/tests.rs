@@ -642,6 +642,20 @@ fn plp0319_strict_invariant_is_a_warning() {
 }
 
 #[test]
+fn plp0320_foreign_clock() {
+    let (mut net, p) = base();
+    let q = net.add_automaton("Q", Origin::Other(String::new()));
+    let z = net.add_clock_owned("z", q);
+    first_edge(&mut net, p).updates.push(Update::reset(z));
+    assert_code(&net, Code::IrForeignClock);
+    // Unowned clocks are shared.
+    let (mut net, p) = base();
+    let g = net.add_clock("global_time");
+    first_edge(&mut net, p).updates.push(Update::reset(g));
+    assert!(net.validate().is_empty(), "{}", net.validate());
+}
+
+#[test]
 fn every_ir_code_has_a_test() {
     // Keep this list in sync with the tests above (one per code).
     let tested = [
@@ -664,6 +678,7 @@ fn every_ir_code_has_a_test() {
         Code::IrInvalidRate,
         Code::IrInvalidSync,
         Code::IrStrictInvariant,
+        Code::IrForeignClock,
     ];
     let ir_codes: Vec<Code> = Code::ALL
         .iter()

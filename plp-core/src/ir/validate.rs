@@ -1,35 +1,13 @@
 //! Well-formedness of a [`Network`]: everything an engine or the UPPAAL writer
 //! relies on, checked in one linear pass, every problem reported (codes
-//! `PLP03xx`).
-//!
-//! | code | what |
-//! |---|---|
-//! | `PLP0301` [`Code::IrInvalidName`] | a name is not an identifier, or is an UPPAAL keyword/built-in |
-//! | `PLP0302` [`Code::IrDuplicateName`] | a global name is declared twice; a location name repeats in its automaton or equals a global name |
-//! | `PLP0303` [`Code::IrDanglingId`] | an id (variable, constant, clock, channel, location, branchpoint, clock owner) does not resolve |
-//! | `PLP0304` [`Code::IrMissingInitial`] | an automaton has no initial location |
-//! | `PLP0305` [`Code::IrTypeMismatch`] | an expression, guard, assignment or index has the wrong type |
-//! | `PLP0306` [`Code::IrMisplacedClock`] | a clock outside a clock constraint |
-//! | `PLP0307` [`Code::IrClockDisjunction`] | a clock constraint under `\|\|`, `!`, `?:`, or with `!=` |
-//! | `PLP0308` [`Code::IrInvalidInvariant`] | an invariant that is not a conjunction of clock upper bounds |
-//! | `PLP0309` [`Code::IrMisplacedRandom`] | `random*` outside the value of an update |
-//! | `PLP0310` [`Code::IrInvalidDeclaration`] | an empty int range, an empty array or channel array |
-//! | `PLP0311` [`Code::IrValueOutOfRange`] | a constant initial value, assigned value or index outside its range; a negative clock reset |
-//! | `PLP0312` [`Code::IrNumberRange`] | a number UPPAAL cannot hold (beyond 32-bit `int`, non-finite double) |
-//! | `PLP0313` [`Code::IrInvalidWeight`] | a weight missing or zero after a branchpoint, or present elsewhere |
-//! | `PLP0314` [`Code::IrBranchpointLabel`] | a guard or sync on an edge leaving a branchpoint |
-//! | `PLP0315` [`Code::IrDeadBranchpoint`] | a branchpoint without outgoing edges |
-//! | `PLP0316` [`Code::IrMissingRate`] | a normal location without invariant, with outgoing edges, and without rate |
-//! | `PLP0317` [`Code::IrInvalidRate`] | a rate with a zero numerator or denominator |
-//! | `PLP0318` [`Code::IrInvalidSync`] | a channel array used without index, or a single channel with one |
-//! | `PLP0319` [`Code::IrStrictInvariant`] (warning) | an invariant `t < e` (UPPAAL warns `$Strict_invariant`) |
+//! `PLP03xx`)..
 
 use std::collections::HashMap;
 
 use super::expr::{TypeError, check_index, fits_i32};
 use super::{
-    Automaton, ClockId, Edge, LValue, LocationKind, Network, Node, Ty, Update, VarKind, eval,
-    invariant_bounds, is_valid_identifier, split_guard,
+    Automaton, AutomatonId, ClockId, Edge, Expr, LValue, LocationKind, Network, Node, Ty, Update,
+    VarKind, eval, invariant_bounds, is_valid_identifier, split_guard,
 };
 use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 
@@ -82,6 +60,9 @@ fn help(code: Code) -> &'static str {
             "use a channel array as `c[i]!` with an int index in range, and a single channel without index"
         }
         Code::IrStrictInvariant => "prefer `t <= e`; UPPAAL warns about strict invariants",
+        Code::IrForeignClock => {
+            "give the clock no owner (shared), or make the automaton that uses it its owner"
+        }
         _ => "",
     }
 }
@@ -111,7 +92,28 @@ impl Network {
     /// Checks the network's well-formedness and returns every problem found
     /// (empty when the network is fine). Linear in the network's size.
     ///
-    /// See the [`validate` module table](self) for every check and code.
+    /// | code | what |
+    /// |---|---|
+    /// | `PLP0301` [`Code::IrInvalidName`] | a name is not an identifier, or is an UPPAAL keyword/built-in |
+    /// | `PLP0302` [`Code::IrDuplicateName`] | a global name is declared twice; a location name repeats in its automaton or equals a global name |
+    /// | `PLP0303` [`Code::IrDanglingId`] | an id (variable, constant, clock, channel, location, branchpoint, clock owner) does not resolve |
+    /// | `PLP0304` [`Code::IrMissingInitial`] | an automaton has no initial location |
+    /// | `PLP0305` [`Code::IrTypeMismatch`] | an expression, guard, assignment or index has the wrong type |
+    /// | `PLP0306` [`Code::IrMisplacedClock`] | a clock outside a clock constraint |
+    /// | `PLP0307` [`Code::IrClockDisjunction`] | a clock constraint under `\|\|`, `!`, `?:`, or with `!=` |
+    /// | `PLP0308` [`Code::IrInvalidInvariant`] | an invariant that is not a conjunction of clock upper bounds |
+    /// | `PLP0309` [`Code::IrMisplacedRandom`] | `random*` outside the value of an update |
+    /// | `PLP0310` [`Code::IrInvalidDeclaration`] | an empty int range, an empty array or channel array |
+    /// | `PLP0311` [`Code::IrValueOutOfRange`] | a constant initial value, assigned value or index outside its range; a negative clock reset |
+    /// | `PLP0312` [`Code::IrNumberRange`] | a number UPPAAL cannot hold (beyond 32-bit `int`, non-finite double) |
+    /// | `PLP0313` [`Code::IrInvalidWeight`] | a weight missing or zero after a branchpoint, or present elsewhere |
+    /// | `PLP0314` [`Code::IrBranchpointLabel`] | a guard or sync on an edge leaving a branchpoint |
+    /// | `PLP0315` [`Code::IrDeadBranchpoint`] | a branchpoint without outgoing edges |
+    /// | `PLP0316` [`Code::IrMissingRate`] | a normal location without invariant, with outgoing edges, and without rate |
+    /// | `PLP0317` [`Code::IrInvalidRate`] | a rate with a zero numerator or denominator |
+    /// | `PLP0318` [`Code::IrInvalidSync`] | a channel array used without index, or a single channel with one |
+    /// | `PLP0319` [`Code::IrStrictInvariant`] (warning) | an invariant `t < e` (UPPAAL warns `$Strict_invariant`) |
+    /// | `PLP0320` [`Code::IrForeignClock`] | an automaton reads or resets a clock owned by another automaton |
     ///
     /// ```
     /// use plp_core::ir::{Location, Network, Origin};
@@ -136,8 +138,8 @@ impl Network {
         };
         v.declarations();
         let mut scratch = Scratch::default();
-        for a in self.automata() {
-            v.automaton(a, &mut scratch);
+        for (i, a) in self.automata().iter().enumerate() {
+            v.automaton(AutomatonId::from_index(i), a, &mut scratch);
         }
         v.out
     }
@@ -301,8 +303,9 @@ impl<'a> Validator<'a> {
         }
     }
 
-    fn automaton(&mut self, a: &'a Automaton, s: &mut Scratch<'a>) {
+    fn automaton(&mut self, id: AutomatonId, a: &'a Automaton, s: &mut Scratch<'a>) {
         let apath = automaton_path(a);
+        self.foreign_clocks(id, a, &apath);
         let nl = a.locations().len();
         let nb = a.branchpoints().len();
 
@@ -463,6 +466,60 @@ impl<'a> Validator<'a> {
                     &apath.clone().field("branchpoints").index(i),
                 ));
             }
+        }
+    }
+
+    /// Clocks with an owner may be used (read or reset) only by that owner:
+    /// the zone checker's active-clock analysis relies on it.
+    fn foreign_clocks(&mut self, id: AutomatonId, a: &Automaton, apath: &ModelPath) {
+        let net = self.net;
+        let mut foreign: Vec<ClockId> = Vec::new();
+        let mut note = |c: ClockId| {
+            if let Some(owner) = net.clock_decl(c).and_then(|d| d.owner)
+                && owner != id
+                && !foreign.contains(&c)
+            {
+                foreign.push(c);
+            }
+        };
+        let scan = |e: &Expr, note: &mut dyn FnMut(ClockId)| {
+            e.any_node(&mut |x| {
+                if let Expr::Clock(c) = x {
+                    note(*c);
+                }
+                false
+            });
+        };
+        for l in a.locations() {
+            if let Some(inv) = &l.invariant {
+                scan(inv, &mut note);
+            }
+        }
+        for e in a.edges() {
+            if let Some(g) = &e.guard {
+                scan(g, &mut note);
+            }
+            for u in &e.updates {
+                if let Update::Reset { clock, .. } = u {
+                    note(*clock);
+                }
+            }
+        }
+        for c in foreign {
+            let owner = net
+                .clock_decl(c)
+                .and_then(|d| d.owner)
+                .and_then(|o| net.automaton(o))
+                .map_or("?", |o| o.name());
+            self.push(err(
+                Code::IrForeignClock,
+                format!(
+                    "`{}` uses clock `{}`, which is owned by `{owner}`",
+                    a.name(),
+                    net.clock_name(c).unwrap_or("?")
+                ),
+                apath,
+            ));
         }
     }
 
