@@ -124,6 +124,9 @@ codes! {
     InvalidQueryBound = "0202", "invalid query bound";
     /// `deadlock` is used where UPPAAL forbids it (only inside `E<>` and `A[]`).
     MisplacedDeadlock = "0203", "deadlock outside E<> / A[]";
+    /// A query reads a name the model does not define (a variable, constant,
+    /// PLP outcome, node, graph or location).
+    UnknownQueryName = "0204", "unknown name in query";
 
     // ── the PTA network IR: PLP03xx ─────────────────────────────────────
     /// An IR name is not an UPPAAL identifier, or is an UPPAAL keyword or built-in.

@@ -15,7 +15,9 @@ pub mod diagnostic;
 pub mod expr;
 pub mod ir;
 pub mod model;
+pub mod query;
 pub mod validate;
 
 pub use decimal::Decimal;
 pub use diagnostic::{Code, Diagnostic, Diagnostics, ModelPath, Severity};
+pub use query::{Query, parse_query};
