@@ -73,8 +73,8 @@ fn logical_lines(text: &str, errors: &mut Diagnostics) -> Vec<Logical> {
             i = end;
             continue;
         }
-        if rest.starts_with("/*") {
-            let close = rest[2..].find("*/").map(|n| i + 2 + n);
+        if let Some(body) = rest.strip_prefix("/*") {
+            let close = body.find("*/").map(|n| i + 2 + n);
             let end = close.unwrap_or(text.len());
             if close.is_none() {
                 let loc = location(text, i);
@@ -257,6 +257,10 @@ mod tests {
         let err = parse_queries("E<> a \\ b").expect_err("stray backslash");
         assert_eq!(err.0[0].source.as_ref().map(|s| s.column), Some(7));
         assert!(parse_queries("").expect("empty file").is_empty());
-        assert!(parse_queries("\n  \n// only a comment\n").expect("no queries").is_empty());
+        assert!(
+            parse_queries("\n  \n// only a comment\n")
+                .expect("no queries")
+                .is_empty()
+        );
     }
 }

@@ -71,16 +71,28 @@
 //! | name | true when / value |
 //! |---|---|
 //! | `door_open`, `battery` | the value of a declared variable or constant |
-//! | `open_door.succeeded` | the PLP `open_door` has finished successfully (at least once) |
-//! | `open_door.failed` | the PLP `open_door` has failed (any failure mode) |
+//! | `open_door.succeeded` | the PLP `open_door` has ended in success |
+//! | `open_door.failed` | the PLP `open_door` has ended in failure (any failure mode) |
 //! | `open_door.running` | the PLP `open_door` is running now |
 //! | `cross.done` | the control node `cross` has finished |
 //! | `door_script.done` | the control graph `door_script` has finished |
 //! | `open_door.trap_failure_gripper_slip` | raw location test `automaton.location` on the PTA network |
 //!
+//! Dotted names are single names to the parser (`Expr::Var("open_door.succeeded")`);
+//! translation decides what each one means in the PTA network, and the
+//! exporter rewrites them with [`Query::map_predicates`].
+//!
 //! Parsing does not know the model; [`Query::check_names`] checks the names
 //! against it and suggests the nearest known one for a misspelling
 //! ([`Code::UnknownQueryName`]).
+//!
+//! # Printing
+//!
+//! `Display` writes one line of UPPAAL syntax, the text of `<formula>`:
+//! canonical spacing (`Pr[<=100; 50](<> p) >= 0.9`), the fewest parentheses,
+//! implication as `imply` and quantifier domains as `int[lo,hi]` (UPPAAL's
+//! spellings; the parser accepts both these and `->` / `lo..=hi`). UPPAAL has
+//! no `in` range test: [`Query::lower_ranges`] rewrites those as comparisons.
 //!
 //! # Time
 //!

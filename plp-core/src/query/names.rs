@@ -109,7 +109,10 @@ mod tests {
         assert_eq!(edit_distance("", "abc"), 3);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
         assert_eq!(edit_distance("dor_open", "door_open"), 1);
-        assert_eq!(closest("dor_open", &["door_open", "battery"]), Some("door_open"));
+        assert_eq!(
+            closest("dor_open", &["door_open", "battery"]),
+            Some("door_open")
+        );
         assert_eq!(closest("xyz", &["door_open", "battery"]), None);
         assert_eq!(closest("x", &["y", "xx"]), None);
         assert_eq!(closest("Battery", &["battery"]), Some("battery"));
@@ -134,8 +137,20 @@ mod tests {
         assert_eq!(found.0[1].column(), Some(21));
         assert_eq!(found.0[2].column(), Some(24));
         // One letter is too short to guess from.
-        assert!(!found.0[1].help.as_deref().unwrap_or("").contains("did you mean"));
-        assert!(found.0[0].help.as_deref().unwrap_or("").contains("plp.succeeded"));
+        assert!(
+            !found.0[1]
+                .help
+                .as_deref()
+                .unwrap_or("")
+                .contains("did you mean")
+        );
+        assert!(
+            found.0[0]
+                .help
+                .as_deref()
+                .unwrap_or("")
+                .contains("plp.succeeded")
+        );
         let e: Query = "E[<=1; 2](max: max)".parse().expect("parses");
         let found = e.check_names(&|_| false, &[]);
         assert_eq!(found.0[0].column(), Some(16));

@@ -80,7 +80,8 @@ const BINARY_SYMBOLS: &[&str] = &[
     "-->", "->", "||", "&&", "==", "!=", "<", "<=", ">", ">=", "+", "-", "*", "/", "%",
 ];
 
-const SYMBOLIC_FORMS: &str = "the symbolic queries are `E<> p`, `A[] p`, `E[] p`, `A<> p` and `p --> q`";
+const SYMBOLIC_FORMS: &str =
+    "the symbolic queries are `E<> p`, `A[] p`, `E[] p`, `A<> p` and `p --> q`";
 
 struct QueryParser<'a> {
     p: Parser<'a>,
@@ -95,7 +96,12 @@ impl<'a> QueryParser<'a> {
         Ok(QueryParser { p, text, tokens })
     }
 
-    fn err(&self, span: TextSpan, message: impl Into<String>, help: impl Into<String>) -> Diagnostic {
+    fn err(
+        &self,
+        span: TextSpan,
+        message: impl Into<String>,
+        help: impl Into<String>,
+    ) -> Diagnostic {
         Diagnostic::error(Code::QuerySyntax, message)
             .in_text(self.text, span)
             .with_help(help)
@@ -126,10 +132,7 @@ impl<'a> QueryParser<'a> {
 
     /// The text from the current token to the end, trimmed.
     fn rest(&self) -> &'a str {
-        self.text
-            .get(self.peek().span.start..)
-            .unwrap_or("")
-            .trim()
+        self.text.get(self.peek().span.start..).unwrap_or("").trim()
     }
 
     /// How many tokens form `<>` here (0 when it is not there).
@@ -213,10 +216,13 @@ impl<'a> QueryParser<'a> {
             Tok::Sym("<>") | Tok::Sym("[]") => Err(self.err(
                 t.span,
                 format!("{} needs a path quantifier before it", t.describe()),
-                format!("write `E{0} p` (on some path) or `A{0} p` (on all paths)", match &t.tok {
-                    Tok::Sym(s) => s,
-                    _ => "",
-                }),
+                format!(
+                    "write `E{0} p` (on some path) or `A{0} p` (on all paths)",
+                    match &t.tok {
+                        Tok::Sym(s) => s,
+                        _ => "",
+                    }
+                ),
             )),
             Tok::Ident(w) => self.query_at_word(&t, w.clone()),
             _ => self.leads_to(),
@@ -270,22 +276,21 @@ impl<'a> QueryParser<'a> {
                     format!("write `{uppaal} p`"),
                 ))
             }
-            "sup" | "inf" | "bounds"
-                if self.p.peek_at(1).is(":") || self.p.peek_at(1).is("{") =>
-            {
+            "sup" | "inf" | "bounds" if self.p.peek_at(1).is(":") || self.p.peek_at(1).is("{") => {
                 Err(self.err(
                     t.span,
                     format!("`{w}` queries are not supported"),
-                    format!("{SYMBOLIC_FORMS}; a maximum can be estimated with `E[<=T; N](max: e)`"),
+                    format!(
+                        "{SYMBOLIC_FORMS}; a maximum can be estimated with `E[<=T; N](max: e)`"
+                    ),
                 ))
             }
-            "strategy" | "control" | "saveStrategy" | "loadStrategy" | "minE" | "maxE" => {
-                Err(self.err(
+            "strategy" | "control" | "saveStrategy" | "loadStrategy" | "minE" | "maxE" => Err(self
+                .err(
                     t.span,
                     format!("strategy queries (`{w}`) are not supported"),
                     "plp answers symbolic and statistical queries; strategies need UPPAAL Stratego",
-                ))
-            }
+                )),
             _ if quantified => {
                 let help = if w == "e" || w == "a" {
                     format!("path quantifiers are upper case: `{}`", w.to_uppercase())
@@ -327,7 +332,10 @@ impl<'a> QueryParser<'a> {
             return self.expectation();
         }
         Err(self.err_here(
-            format!("expected `<>` or `[]` after `A`, found {}", self.describe_next()),
+            format!(
+                "expected `<>` or `[]` after `A`, found {}",
+                self.describe_next()
+            ),
             "write `A[] p` or `A<> p`",
         ))
     }
@@ -343,8 +351,9 @@ impl<'a> QueryParser<'a> {
             let example = match ctx {
                 "E<>" => "`E<> door_script.done` or `E<> deadlock`".to_string(),
                 "A[]" => "`A[] !deadlock` or `A[] battery > 0`".to_string(),
-                "-->" => "`open_door.running --> open_door.succeeded || open_door.failed`"
-                    .to_string(),
+                "-->" => {
+                    "`open_door.running --> open_door.succeeded || open_door.failed`".to_string()
+                }
                 _ => format!("`{ctx} door_open`"),
             };
             return Err(self.err(
@@ -363,7 +372,9 @@ impl<'a> QueryParser<'a> {
             let span = self
                 .tokens
                 .iter()
-                .find(|tok| tok.is_word("deadlock") && tok.span.start >= start && tok.span.start < end)
+                .find(|tok| {
+                    tok.is_word("deadlock") && tok.span.start >= start && tok.span.start < end
+                })
                 .map_or(t.span, |tok| tok.span);
             return Err(Diagnostic::error(
                 Code::MisplacedDeadlock,
@@ -406,12 +417,12 @@ impl<'a> QueryParser<'a> {
     /// A number literal, possibly negative, and its span.
     fn literal(&mut self, what: &str, help: &str) -> Result<(Decimal, TextSpan), Diagnostic> {
         let t = self.peek().clone();
-        if t.is("-") {
-            if let Tok::Num(d) = self.p.peek_at(1).tok {
-                let end = self.p.peek_at(1).span.end;
-                self.skip(2);
-                return Ok((-d, TextSpan::new(t.span.start, end)));
-            }
+        if t.is("-")
+            && let Tok::Num(d) = self.p.peek_at(1).tok
+        {
+            let end = self.p.peek_at(1).span.end;
+            self.skip(2);
+            return Ok((-d, TextSpan::new(t.span.start, end)));
         }
         if let Tok::Num(d) = t.tok {
             self.p.bump();
@@ -431,7 +442,11 @@ impl<'a> QueryParser<'a> {
             Some(v) if v >= min => Ok(v),
             _ => Err(self.bound_err(
                 span,
-                format!("{what} must be a whole number of at least {min}, not {d}"),
+                if min == 0 {
+                    format!("{what} must be a non-negative whole number, not {d}")
+                } else {
+                    format!("{what} must be a whole number of at least {min}, not {d}")
+                },
                 help.to_string(),
             )),
         }
@@ -459,7 +474,8 @@ impl<'a> QueryParser<'a> {
                 "write a bound such as `[<=100]`, `[<=100; 500]`, `[#<=50]` or `[x<=10]`",
             ));
         }
-        const TIME_HELP: &str = "a time bound is a non-negative number in the model's time units, e.g. `[<=100]`";
+        const TIME_HELP: &str =
+            "a time bound is a non-negative number in the model's time units, e.g. `[<=100]`";
         let bound = if self.p.eat("<=") {
             Bound::Time(self.non_negative("a time bound", TIME_HELP)?)
         } else if self.p.eat("#") {
@@ -531,16 +547,16 @@ impl<'a> QueryParser<'a> {
         let open = self.peek().clone();
         if !self.p.eat("(") {
             let help = if self.diamond_len() > 0 || self.box_len() > 0 {
-                format!(
-                    "parentheses are required: `Pr{bounds}({})`",
-                    self.rest()
-                )
+                format!("parentheses are required: `Pr{bounds}({})`", self.rest())
             } else {
                 "write the run property in parentheses: `Pr[<=100](<> p)` or `Pr[<=100]([] p)`"
                     .to_string()
             };
             return Err(self.err_here(
-                format!("expected `(` after `Pr{bounds}`, found {}", self.describe_next()),
+                format!(
+                    "expected `(` after `Pr{bounds}`, found {}",
+                    self.describe_next()
+                ),
                 help,
             ));
         }
@@ -632,7 +648,10 @@ impl<'a> QueryParser<'a> {
         let open = self.peek().clone();
         if !self.p.eat("(") {
             return Err(self.err_here(
-                format!("expected `(` after `E{bounds}`, found {}", self.describe_next()),
+                format!(
+                    "expected `(` after `E{bounds}`, found {}",
+                    self.describe_next()
+                ),
                 format!("write `E{bounds}(max: e)` or `E{bounds}(min: e)`"),
             ));
         }
@@ -642,8 +661,14 @@ impl<'a> QueryParser<'a> {
             Aggregate::Min
         } else if self.diamond_len() > 0 || self.box_len() > 0 {
             return Err(self.err_here(
-                format!("an expectation takes `max:` or `min:`, not {}", self.describe_next()),
-                format!("for a probability write `Pr{bounds}({})`", self.rest().trim_end_matches(')').trim()),
+                format!(
+                    "an expectation takes `max:` or `min:`, not {}",
+                    self.describe_next()
+                ),
+                format!(
+                    "for a probability write `Pr{bounds}({})`",
+                    self.rest().trim_end_matches(')').trim()
+                ),
             ));
         } else {
             return Err(self.err_here(
@@ -654,7 +679,10 @@ impl<'a> QueryParser<'a> {
         let keyword = aggregate.keyword();
         if !self.p.eat(":") {
             return Err(self.err_here(
-                format!("expected `:` after `{keyword}`, found {}", self.describe_next()),
+                format!(
+                    "expected `:` after `{keyword}`, found {}",
+                    self.describe_next()
+                ),
                 format!("write `{keyword}: e`"),
             ));
         }
@@ -696,7 +724,10 @@ impl<'a> QueryParser<'a> {
         let open = self.peek().clone();
         if !self.p.eat("{") {
             return Err(self.err_here(
-                format!("expected `{{` after `simulate {bounds}`, found {}", self.describe_next()),
+                format!(
+                    "expected `{{` after `simulate {bounds}`, found {}",
+                    self.describe_next()
+                ),
                 format!("list the expressions to record: `simulate {bounds} {{x, y}}`"),
             ));
         }

@@ -25,13 +25,37 @@ fn time(t: &str) -> SmcBounds {
 #[test]
 fn valid_queries_have_the_expected_shape() {
     let cases: Vec<(&str, Query, &str)> = vec![
-        ("E<> door_crossed", Query::possibly(e("door_crossed")), "E<> door_crossed"),
-        ("  E <>   deadlock ", Query::possibly(Expr::Deadlock), "E<> deadlock"),
+        (
+            "E<> door_crossed",
+            Query::possibly(e("door_crossed")),
+            "E<> door_crossed",
+        ),
+        (
+            "  E <>   deadlock ",
+            Query::possibly(Expr::Deadlock),
+            "E<> deadlock",
+        ),
         ("E< >x", Query::possibly(e("x")), "E<> x"),
-        ("A[] !deadlock", Query::invariantly(e("!deadlock")), "A[] !deadlock"),
-        ("A [ ] battery>0", Query::invariantly(e("battery > 0")), "A[] battery > 0"),
-        ("E[] open_door.running", Query::potentially(e("open_door.running")), "E[] open_door.running"),
-        ("A<>door_script.done", Query::eventually(e("door_script.done")), "A<> door_script.done"),
+        (
+            "A[] !deadlock",
+            Query::invariantly(e("!deadlock")),
+            "A[] !deadlock",
+        ),
+        (
+            "A [ ] battery>0",
+            Query::invariantly(e("battery > 0")),
+            "A[] battery > 0",
+        ),
+        (
+            "E[] open_door.running",
+            Query::potentially(e("open_door.running")),
+            "E[] open_door.running",
+        ),
+        (
+            "A<>door_script.done",
+            Query::eventually(e("door_script.done")),
+            "A<> door_script.done",
+        ),
         (
             "open_door.running-->open_door.succeeded||open_door.failed",
             Query::leads_to(
@@ -170,11 +194,7 @@ fn valid_queries_have_the_expected_shape() {
             Query::possibly(e("exists (i : 0..=2) i == x")),
             "E<> exists (i : int[0,2]) i == x",
         ),
-        (
-            "E --> F",
-            Query::leads_to(e("E"), e("F")),
-            "E --> F",
-        ),
+        ("E --> F", Query::leads_to(e("E"), e("F")), "E --> F"),
     ];
     for (text, expected, printed) in cases {
         let q = parse_query(text).unwrap_or_else(|d| panic!("{text}: {d}"));
@@ -197,13 +217,43 @@ fn invalid_queries_are_located() {
         ("Pr[<=100](<> deadlock)", Code::MisplacedDeadlock, 14, "E<>"),
         ("E[] !deadlock", Code::MisplacedDeadlock, 6, "E<>"),
         ("a && deadlock --> b", Code::MisplacedDeadlock, 6, "E<>"),
-        ("simulate [<=1] {x} : deadlock", Code::MisplacedDeadlock, 22, "E<>"),
-        ("Pr[<=100](<> p) >= 1.5", Code::InvalidQueryBound, 20, "[0, 1]"),
-        ("Pr[<=100](<> p) <= -0.5", Code::InvalidQueryBound, 20, "[0, 1]"),
+        (
+            "simulate [<=1] {x} : deadlock",
+            Code::MisplacedDeadlock,
+            22,
+            "E<>",
+        ),
+        (
+            "Pr[<=100](<> p) >= 1.5",
+            Code::InvalidQueryBound,
+            20,
+            "[0, 1]",
+        ),
+        (
+            "Pr[<=100](<> p) <= -0.5",
+            Code::InvalidQueryBound,
+            20,
+            "[0, 1]",
+        ),
         ("Pr[<=-5](<> p)", Code::InvalidQueryBound, 6, "non-negative"),
-        ("Pr[<=10; 0](<> p)", Code::InvalidQueryBound, 10, "at least 1"),
-        ("Pr[<=10; 2.5](<> p)", Code::InvalidQueryBound, 10, "at least 1"),
-        ("simulate 10 [<=100] {x}", Code::QuerySyntax, 10, "simulate [<=100; 10] {x}"),
+        (
+            "Pr[<=10; 0](<> p)",
+            Code::InvalidQueryBound,
+            10,
+            "at least 1",
+        ),
+        (
+            "Pr[<=10; 2.5](<> p)",
+            Code::InvalidQueryBound,
+            10,
+            "at least 1",
+        ),
+        (
+            "simulate 10 [<=100] {x}",
+            Code::QuerySyntax,
+            10,
+            "simulate [<=100; 10] {x}",
+        ),
         ("Pr[<=100] <> p", Code::QuerySyntax, 11, "Pr[<=100](<> p)"),
         ("E<> p q", Code::QuerySyntax, 7, "one query per line"),
         ("", Code::QuerySyntax, 1, "E<>"),
@@ -212,8 +262,18 @@ fn invalid_queries_are_located() {
         ("A[]]", Code::QuerySyntax, 4, "A[] !deadlock"),
         ("p -->", Code::QuerySyntax, 6, "-->"),
         ("E[<=10; 5](avg: x)", Code::QuerySyntax, 12, "`max`"),
-        ("Pr[#<=-1](<> p)", Code::InvalidQueryBound, 7, "whole number"),
-        ("Pr[#<=1.5](<> p)", Code::InvalidQueryBound, 7, "whole number"),
+        (
+            "Pr[#<=-1](<> p)",
+            Code::InvalidQueryBound,
+            7,
+            "whole number",
+        ),
+        (
+            "Pr[#<=1.5](<> p)",
+            Code::InvalidQueryBound,
+            7,
+            "whole number",
+        ),
         ("Pr[<=10](<> p) > 0.5", Code::QuerySyntax, 16, "`>=`"),
         ("Pr[<=10](<> p) >= theta", Code::QuerySyntax, 19, "literal"),
         ("Pr[<=10](<> p) ?", Code::QuerySyntax, 16, "old"),
@@ -222,7 +282,12 @@ fn invalid_queries_are_located() {
         ("Pr[<=10, 5](<> p)", Code::QuerySyntax, 8, ";"),
         ("Pr[<=10](p)", Code::QuerySyntax, 10, "(<> p)"),
         ("Pr(<> p)", Code::QuerySyntax, 3, "bound"),
-        ("E[<=10; 5](<> p)", Code::QuerySyntax, 12, "Pr[<=10; 5](<> p)"),
+        (
+            "E[<=10; 5](<> p)",
+            Code::QuerySyntax,
+            12,
+            "Pr[<=10; 5](<> p)",
+        ),
         ("door_open", Code::QuerySyntax, 1, "E<> door_open"),
         ("A<> (a && b", Code::QuerySyntax, 12, "expected `)`"),
         ("A p", Code::QuerySyntax, 3, "A[] p"),
@@ -230,7 +295,12 @@ fn invalid_queries_are_located() {
         ("<> p", Code::QuerySyntax, 1, "E<> p"),
         ("simulate [<=10] {}", Code::QuerySyntax, 18, "at least one"),
         ("simulate [<=10] {x y}", Code::QuerySyntax, 20, "`,`"),
-        ("simulate [<=10] {x} : 0 : p", Code::InvalidQueryBound, 23, "at least 1"),
+        (
+            "simulate [<=10] {x} : 0 : p",
+            Code::InvalidQueryBound,
+            23,
+            "at least 1",
+        ),
         ("sup: x", Code::QuerySyntax, 1, "E[<=T; N](max: e)"),
         ("E<> a = 1", Code::QuerySyntax, 7, "=="),
         ("E<> a $ b", Code::QuerySyntax, 7, "operators"),
@@ -293,7 +363,10 @@ fn scaled_time_multiplies_time_and_clock_bounds() {
     let err = q.scaled_time(10).expect_err("0.25 is 2.5 ticks");
     assert_eq!(err.code, Code::InvalidQueryBound);
     assert!(err.message.contains("2.5 ticks"), "{}", err.message);
-    assert_eq!(q.scaled_time(0).map_err(|d| d.code), Err(Code::InvalidQueryBound));
+    assert_eq!(
+        q.scaled_time(0).map_err(|d| d.code),
+        Err(Code::InvalidQueryBound)
+    );
 
     let steps = parse_query("simulate [#<=7; 3] {x}").expect("parses");
     assert_eq!(steps.scaled_time(1000), Ok(steps.clone()));
@@ -390,8 +463,8 @@ fn arb_expr(deadlock: bool) -> impl Strategy<Value = Expr> {
                     inclusive
                 }
             ),
-            (inner.clone(), inner.clone(), inner, any::<bool>()).prop_map(
-                |(lo, hi, body, all)| Expr::Quant {
+            (inner.clone(), inner.clone(), inner, any::<bool>()).prop_map(|(lo, hi, body, all)| {
+                Expr::Quant {
                     kind: if all {
                         Quantifier::Forall
                     } else {
@@ -400,9 +473,9 @@ fn arb_expr(deadlock: bool) -> impl Strategy<Value = Expr> {
                     var: "i".into(),
                     lo: Box::new(lo),
                     hi: Box::new(hi),
-                    body: Box::new(body)
+                    body: Box::new(body),
                 }
-            ),
+            }),
         ]
     })
 }
