@@ -125,7 +125,7 @@ mod print;
 mod tests;
 mod transform;
 
-pub use file::{QueryEntry, parse_queries};
+pub use file::{QUERY_FILE, QueryEntry, parse_queries};
 pub use parse::parse_query;
 
 /// A query: symbolic (exhaustive) or statistical.

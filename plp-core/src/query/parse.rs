@@ -83,6 +83,38 @@ const BINARY_SYMBOLS: &[&str] = &[
 const SYMBOLIC_FORMS: &str =
     "the symbolic queries are `E<> p`, `A[] p`, `E[] p`, `A<> p` and `p --> q`";
 
+/// The deepest nesting of brackets, prefix operators, implications and
+/// quantifiers a query may have. Parsing recurses once per level, and a
+/// query is parsed on whatever stack the caller has (2 MiB for a test
+/// thread), so the limit is kept well below what overflows it.
+const MAX_NESTING: usize = 64;
+
+/// The most tokens a query may have.
+const MAX_TOKENS: usize = 4096;
+
+/// The deepest expression tree a query may hold (a long flat chain `a && b
+/// && …` is parsed without recursion but is deep as a tree, and printing,
+/// comparing and dropping it recurse).
+const MAX_DEPTH: usize = 512;
+
+/// The depth of an expression tree, giving up (returning `limit + 1`) past `limit`.
+fn depth(e: &Expr, limit: usize) -> usize {
+    if limit == 0 {
+        return 1;
+    }
+    1 + match e {
+        Expr::Bool(_) | Expr::Num(_) | Expr::Var(_) | Expr::Deadlock => 0,
+        Expr::Unary { expr, .. } => depth(expr, limit - 1),
+        Expr::Binary { lhs, rhs, .. } => depth(lhs, limit - 1).max(depth(rhs, limit - 1)),
+        Expr::InRange { expr, lo, hi, .. } => depth(expr, limit - 1)
+            .max(depth(lo, limit - 1))
+            .max(depth(hi, limit - 1)),
+        Expr::Quant { lo, hi, body, .. } => depth(lo, limit - 1)
+            .max(depth(hi, limit - 1))
+            .max(depth(body, limit - 1)),
+    }
+}
+
 struct QueryParser<'a> {
     p: Parser<'a>,
     text: &'a str,
@@ -93,7 +125,54 @@ impl<'a> QueryParser<'a> {
     fn new(text: &'a str) -> Result<QueryParser<'a>, Diagnostic> {
         let p = Parser::new(text).map_err(recode)?;
         let tokens = tokenize(text).map_err(recode)?;
-        Ok(QueryParser { p, text, tokens })
+        let qp = QueryParser { p, text, tokens };
+        qp.check_nesting()?;
+        Ok(qp)
+    }
+
+    /// Rejects queries that nest so deeply that parsing them (which
+    /// recurses) could exhaust the stack: no real query comes close.
+    fn check_nesting(&self) -> Result<(), Diagnostic> {
+        if let Some(t) = self.tokens.get(MAX_TOKENS) {
+            return Err(self.err(
+                t.span,
+                format!("the query has more than {MAX_TOKENS} tokens"),
+                "split it into several queries, or name parts of the condition in the model",
+            ));
+        }
+        let mut depth: usize = 0;
+        let mut chained: usize = 0;
+        let mut prev: Option<&Token> = None;
+        for t in &self.tokens {
+            if ["(", "[", "{"].iter().any(|s| t.is(s)) {
+                depth += 1;
+            } else if [")", "]", "}"].iter().any(|s| t.is(s)) {
+                depth = depth.saturating_sub(1);
+            }
+            let operand_before = prev.is_some_and(|p| {
+                matches!(p.tok, Tok::Num(_))
+                    || matches!(&p.tok, Tok::Ident(w) if !KEYWORDS.contains(&w.as_str()) || w == "true" || w == "false" || w == "deadlock")
+                    || [")", "]", "}"].iter().any(|s| p.is(s))
+            });
+            let recursive = t.is("!")
+                || t.is("->")
+                || (t.is("-") && !operand_before)
+                || ["not", "imply", "forall", "exists"]
+                    .iter()
+                    .any(|w| t.is_word(w));
+            if recursive {
+                chained += 1;
+            }
+            if depth + chained > MAX_NESTING {
+                return Err(self.err(
+                    t.span,
+                    format!("the query nests more than {MAX_NESTING} levels deep"),
+                    "split the condition into named parts, or simplify it",
+                ));
+            }
+            prev = Some(t);
+        }
+        Ok(())
     }
 
     fn err(
@@ -368,6 +447,13 @@ impl<'a> QueryParser<'a> {
         let start = t.span.start;
         let e = self.p.expr().map_err(recode)?;
         let end = self.peek().span.start;
+        if depth(&e, MAX_DEPTH) > MAX_DEPTH {
+            return Err(self.err(
+                TextSpan::new(start, end),
+                format!("the expression nests more than {MAX_DEPTH} operators deep"),
+                "split the condition into named parts, or simplify it",
+            ));
+        }
         if !allow_deadlock && contains_deadlock(&e) {
             let span = self
                 .tokens

@@ -581,3 +581,37 @@ proptest! {
         let _ = parse_queries(&s);
     }
 }
+
+#[test]
+fn deep_nesting_is_an_error_not_a_stack_overflow() {
+    let at_limit = format!("E<> {}a{}", "(".repeat(63), ")".repeat(63));
+    let q = parse_query(&at_limit).expect("63 levels are fine");
+    assert_eq!(parse_query(&q.to_string()), Ok(q));
+    let mixed = format!(
+        "A[] {}{}a{}",
+        "!(".repeat(20),
+        "-".repeat(20),
+        ")".repeat(20)
+    );
+    assert!(parse_query(&mixed).is_ok(), "{mixed}");
+    for text in [
+        format!("E<> {}a{}", "(".repeat(100_000), ")".repeat(100_000)),
+        format!("E<> {}a", "!".repeat(100_000)),
+        format!("E<> a{}", " -> a".repeat(100_000)),
+        format!("Pr[<=1](<> {}a)", "forall (i : 0..=1) ".repeat(100)),
+        format!("E<> a{}", " && b".repeat(600)),
+        format!("E<> a{}", " && b".repeat(100_000)),
+    ] {
+        let err = parse_query(&text).expect_err("too deep");
+        assert_eq!(err.code, Code::QuerySyntax);
+        assert!(
+            err.message.contains("nests") || err.message.contains("tokens"),
+            "{}",
+            err.message
+        );
+    }
+    // A long flat chain is fine up to the depth limit.
+    let flat = format!("E<> a{}", " - b && c".repeat(200));
+    let q = parse_query(&flat).expect("400 deep");
+    assert_eq!(parse_query(&q.to_string()), Ok(q));
+}
