@@ -1,0 +1,3 @@
+//! What a PLP system does: the engines over the PTA network.
+
+#![forbid(unsafe_code)]
