@@ -74,6 +74,8 @@ codes! {
     InvalidQuantifierDomain = "0006", "invalid quantifier domain";
     /// A numeric literal cannot be represented exactly.
     InvalidNumber = "0007", "invalid number";
+    /// `deadlock` appears in a model condition; it is only meaningful in queries.
+    DeadlockInModel = "0008", "deadlock in a model condition";
 
     // ── model validation: PLP01xx ───────────────────────────────────────
     /// A probability lies outside [0, 1].

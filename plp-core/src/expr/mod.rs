@@ -31,11 +31,22 @@ use serde::{Deserialize, Serialize};
 
 use crate::decimal::Decimal;
 
+pub mod eval;
 pub mod lex;
+pub mod nnf;
 pub mod parse;
 mod print;
+pub mod quantifier;
+pub mod typeck;
 
+pub use eval::{EvalError, evaluate};
+pub use nnf::to_nnf;
 pub use parse::{Parser, parse_assignments, parse_effects, parse_expr};
+pub use quantifier::{expand_effects, expand_quantifiers};
+pub use typeck::{
+    Scope, Symbol, Type, TypeEnv, check_assignment, check_condition, check_effect, check_numeric,
+    check_value,
+};
 
 /// A unary operator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
