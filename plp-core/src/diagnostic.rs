@@ -118,6 +118,8 @@ codes! {
     NoControlGraph = "0119", "system without control graph";
     /// An observe PLP's output is not a declared output parameter or variable.
     InvalidObservation = "0120", "invalid observation target";
+    /// A resource requirement is impossible (a quantity <= 0, or above the resource's capacity).
+    InvalidResourceUse = "0121", "invalid resource requirement";
 
     // ── queries: PLP02xx ────────────────────────────────────────────────
     /// A query does not follow the query syntax.

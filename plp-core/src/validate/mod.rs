@@ -1,12 +1,202 @@
 //! Validation of a model: every rule of the model, every diagnostic collected.
 //!
-//! (Being written: until it lands, `validate` accepts every system.)
+//! [`validate`] checks a whole [`System`] in one pass and returns every
+//! problem it finds, errors and warnings, each with a stable [`Code`], a
+//! message naming the element, a [`ModelPath`] pointing at it and a hint.
+//! It never stops at the first problem, and it does not cascade: a problem is
+//! reported once, where it is, and what depends on it is skipped (an
+//! invocation of an unknown PLP does not also report its bindings; an
+//! ill-declared variable does not also report every value assigned to it; an
+//! unknown PLP name is reported once, with the number of places using it).
+//!
+//! The rules, by concept:
+//! - [`names`]: identifiers, reserved words, uniqueness per namespace;
+//! - [`declarations`]: variable types, initial values, constants, resources;
+//! - [`plp`]: the expressions, probabilities, distributions, times and
+//!   references of each PLP, in the PLP's scope (system variables and
+//!   constants, and its own parameters);
+//! - [`probability`]: probabilities in [0, 1] and the sums of each choice;
+//! - [`distribution`]: distribution parameters and times;
+//! - [`graph`]: control graphs (roots, targets, reachability, empty nodes,
+//!   invocations and their bindings);
+//! - [`concurrency`]: PLPs that two concurrent branches may both start.
+//!
+//! Cost is linear in the size of the system (hash indexes are built once);
+//! only the "did you mean" hints scan the names in scope, and only for the
+//! names that are wrong.
+//!
+//! ```
+//! use plp_core::model::{System, Variable, VarType, Value};
+//! use plp_core::validate::validate;
+//! let mut sys = System::default();
+//! sys.variables.push(Variable::new("x", VarType::Int { lo: 0, hi: 5 }, Value::from(7)));
+//! let diags = validate(&sys);
+//! assert_eq!(diags.len(), 1);
+//! assert_eq!(diags.0[0].code.as_str(), "PLP0111");
+//! assert_eq!(diags.0[0].path.to_string(), "variable `x` › initial");
+//! ```
 
-use crate::diagnostic::Diagnostics;
+pub mod concurrency;
+pub mod declarations;
+pub mod distribution;
+pub mod graph;
+pub mod names;
+pub mod plp;
+pub mod probability;
+
+#[cfg(test)]
+mod tests;
+
+use std::collections::HashMap;
+
+use indexmap::IndexMap;
+
+use crate::decimal::Decimal;
+use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
+use crate::expr::typeck::{self, Scope, TypeEnv};
+use crate::expr::{Assignment, Effect, Expr};
 use crate::model::System;
 
 /// Checks a system and returns every problem found (errors and warnings).
+///
+/// See the [module documentation](self) for the rules; `docs/errors.md`
+/// lists every code with a failing example.
 pub fn validate(system: &System) -> Diagnostics {
-    let _ = system;
-    Diagnostics::new()
+    let scope = declarations::system_scope(system);
+    let mut ctx = Ctx::new(system, &scope, Diagnostics::new());
+    declarations::check(&mut ctx);
+    for (i, p) in system.plps.iter().enumerate() {
+        plp::check(&mut ctx, i, p);
+    }
+    graph::check_all(&mut ctx);
+    concurrency::check_all(&mut ctx);
+    ctx.finish()
+}
+
+/// The absolute tolerance of probability sums, `1e-9`.
+pub fn tolerance() -> Decimal {
+    Decimal::new(1, 9).unwrap_or(Decimal::ZERO)
+}
+
+/// What validation shares between its rules: the system, its indexes, and
+/// the diagnostics found so far.
+pub(crate) struct Ctx<'s> {
+    pub sys: &'s System,
+    /// System variables and constants (the first declaration of a name wins).
+    pub scope: &'s TypeEnv<'s>,
+    /// The first PLP of each name.
+    pub plps: HashMap<&'s str, usize>,
+    /// The first resource of each name.
+    pub resources: HashMap<&'s str, usize>,
+    /// References to PLPs that do not exist, reported once per name at the end.
+    pub unknown_plps: IndexMap<&'s str, Vec<ModelPath>>,
+    pub out: Diagnostics,
+}
+
+impl<'s> Ctx<'s> {
+    fn new(sys: &'s System, scope: &'s TypeEnv<'s>, out: Diagnostics) -> Ctx<'s> {
+        let mut plps = HashMap::with_capacity(sys.plps.len());
+        for (i, p) in sys.plps.iter().enumerate() {
+            plps.entry(p.name.as_str()).or_insert(i);
+        }
+        let mut resources = HashMap::with_capacity(sys.resources.len());
+        for (i, r) in sys.resources.iter().enumerate() {
+            resources.entry(r.name.as_str()).or_insert(i);
+        }
+        Ctx {
+            sys,
+            scope,
+            plps,
+            resources,
+            unknown_plps: IndexMap::new(),
+            out,
+        }
+    }
+
+    fn finish(mut self) -> Diagnostics {
+        let unknown = std::mem::take(&mut self.unknown_plps);
+        for (name, paths) in unknown {
+            let mut paths = paths.into_iter();
+            let Some(first) = paths.next() else { continue };
+            let more = paths.len();
+            let help = match typeck::suggest(name, self.sys.plps.iter().map(|p| p.name.as_str())) {
+                Some(s) => format!("did you mean `{s}`?"),
+                None => format!("declare a PLP named `{name}`, or use one of the declared PLPs"),
+            };
+            let message = if more == 0 {
+                format!("no PLP named `{name}`")
+            } else {
+                format!(
+                    "no PLP named `{name}` (used here and in {more} other place{})",
+                    if more == 1 { "" } else { "s" }
+                )
+            };
+            self.out.push(
+                Diagnostic::error(Code::UnknownPlp, message)
+                    .at(first)
+                    .with_help(help),
+            );
+        }
+        self.out
+    }
+
+    /// Adds an error.
+    pub fn error(&mut self, code: Code, path: ModelPath, message: String, help: impl Into<String>) {
+        self.out
+            .push(Diagnostic::error(code, message).at(path).with_help(help));
+    }
+
+    /// Adds a warning.
+    pub fn warning(
+        &mut self,
+        code: Code,
+        path: ModelPath,
+        message: String,
+        help: impl Into<String>,
+    ) {
+        self.out
+            .push(Diagnostic::warning(code, message).at(path).with_help(help));
+    }
+
+    /// Records the diagnostics of an expression check at `path`; `true` when
+    /// there were none.
+    pub fn expr_result(&mut self, r: Result<(), Diagnostics>, path: &ModelPath) -> bool {
+        match r {
+            Ok(()) => true,
+            Err(ds) => {
+                for d in ds {
+                    self.out.push(d.at(path.clone()));
+                }
+                false
+            }
+        }
+    }
+
+    /// Checks a condition in `scope`.
+    pub fn condition(&mut self, e: &Expr, scope: &dyn Scope, path: ModelPath) -> bool {
+        self.expr_result(typeck::check_condition(e, scope), &path)
+    }
+
+    /// Checks a list of conditions, each at `path[i]`.
+    pub fn conditions(&mut self, es: &[Expr], scope: &dyn Scope, path: &ModelPath) {
+        for (i, e) in es.iter().enumerate() {
+            self.condition(e, scope, path.clone().index(i));
+        }
+    }
+
+    /// Checks a list of assignments, each at `path[i]`.
+    pub fn assignments(&mut self, asg: &[Assignment], scope: &dyn Scope, path: &ModelPath) {
+        for (i, a) in asg.iter().enumerate() {
+            let r = typeck::check_assignment(a, scope);
+            self.expr_result(r, &path.clone().index(i));
+        }
+    }
+
+    /// Checks a list of effects, each at `path[i]`.
+    pub fn effects(&mut self, fx: &[Effect], scope: &dyn Scope, path: &ModelPath) {
+        for (i, e) in fx.iter().enumerate() {
+            let r = typeck::check_effect(e, scope);
+            self.expr_result(r, &path.clone().index(i));
+        }
+    }
 }
