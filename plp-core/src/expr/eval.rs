@@ -11,7 +11,7 @@
 //!   38-digit mantissa is an [`EvalError::Overflow`]);
 //! - `/` on two integers truncates towards zero (C's and UPPAAL's integer
 //!   division); on other numbers it is exact when the quotient has at most
-//!   [`MAX_SCALE`](crate::decimal::MAX_SCALE) digits after the point, and is
+//!   [`MAX_SCALE`] digits after the point, and is
 //!   truncated to that many digits otherwise. Literals are normalised
 //!   decimals, so `3.0` *is* the integer 3 and `1 / 3.0` is `0`;
 //! - `%` needs two integers and takes the sign of the dividend (C);

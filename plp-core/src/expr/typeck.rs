@@ -992,6 +992,25 @@ impl<'s> Checker<'s> {
         self.set_text(text, 0);
         let target_span = TextSpan::new(0, a.target.len());
         let target_desc = format!("`{}`", a.target);
+        let is_literal = a.target.is_empty()
+            || a.target == "true"
+            || a.target == "false"
+            || a.target.parse::<crate::Decimal>().is_ok();
+        if is_literal {
+            let d = self.error(
+                Code::InvalidAssignTarget,
+                format!(
+                    "`{}` is a literal, not a variable, and cannot be assigned",
+                    a.target
+                ),
+                target_span,
+                "the left side of an assignment names the variable to write",
+            );
+            self.diags.push(d);
+            self.from = value_from;
+            let _ = self.infer(&a.value);
+            return;
+        }
         match self.lookup(&a.target) {
             None => {
                 self.unknown(&a.target, "assignment target");
@@ -1209,6 +1228,10 @@ mod tests {
             all.0[0].clone()
         };
         assert_eq!(err("at_door = 1").code, Code::AssignToConstant);
+        let literal = check_assignment(&Assignment::new("3", 1), &env()).expect_err("literal");
+        assert_eq!(literal.0[0].code, Code::InvalidAssignTarget);
+        let literal = check_assignment(&Assignment::new("true", 1), &env()).expect_err("literal");
+        assert_eq!(literal.0[0].code, Code::InvalidAssignTarget);
         assert_eq!(err("destination = 1").code, Code::InvalidAssignTarget);
         assert_eq!(
             err("forall (i : 0..=2) { i = 1 }").code,

@@ -73,6 +73,9 @@ pub fn validate(system: &System) -> Diagnostics {
     ctx.finish()
 }
 
+/// How many distinct unknown PLP names get a "did you mean" hint.
+const MAX_PLP_SUGGESTIONS: usize = 100;
+
 /// The absolute tolerance of probability sums, `1e-9`.
 pub fn tolerance() -> Decimal {
     Decimal::new(1, 9).unwrap_or(Decimal::ZERO)
@@ -115,11 +118,16 @@ impl<'s> Ctx<'s> {
 
     fn finish(mut self) -> Diagnostics {
         let unknown = std::mem::take(&mut self.unknown_plps);
-        for (name, paths) in unknown {
+        for (k, (name, paths)) in unknown.into_iter().enumerate() {
             let mut paths = paths.into_iter();
             let Some(first) = paths.next() else { continue };
             let more = paths.len();
-            let help = match typeck::suggest(name, self.sys.plps.iter().map(|p| p.name.as_str())) {
+            // Each suggestion scans every PLP name: bound the work when a
+            // system has many distinct unknown names.
+            let suggestion = (k < MAX_PLP_SUGGESTIONS)
+                .then(|| typeck::suggest(name, self.sys.plps.iter().map(|p| p.name.as_str())))
+                .flatten();
+            let help = match suggestion {
                 Some(s) => format!("did you mean `{s}`?"),
                 None => format!("declare a PLP named `{name}`, or use one of the declared PLPs"),
             };

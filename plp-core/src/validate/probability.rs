@@ -1,7 +1,7 @@
 //! Probabilities: each in [0, 1], and each choice summing to 1.
 //!
 //! Sums are computed exactly with [`Decimal`]s; the tolerance of
-//! [`tolerance`](super::tolerance) (1e-9) still applies, for inputs that
+//! [`tolerance`] (1e-9) still applies, for inputs that
 //! were given as `f64` and converted.
 //!
 //! **Achieve and maintain outcomes.** success + Σ failure modes (+ the general
