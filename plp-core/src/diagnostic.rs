@@ -116,6 +116,10 @@ codes! {
     NoControlGraph = "0119", "system without control graph";
     /// An observe PLP's output is not a declared output parameter or variable.
     InvalidObservation = "0120", "invalid observation target";
+    /// A builder left a required field unset (an achieve PLP without a runtime, …).
+    MissingField = "0150", "required field missing";
+    /// A generated system (a benchmark family member) would exceed the supported size.
+    TooLarge = "0151", "system too large";
 
     // ── queries: PLP02xx ────────────────────────────────────────────────
     /// A query does not follow the query syntax.

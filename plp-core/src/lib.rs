@@ -10,14 +10,18 @@
 
 #![forbid(unsafe_code)]
 
+pub mod builder;
 pub mod decimal;
 pub mod diagnostic;
 pub mod expr;
 pub mod ir;
 pub mod model;
 pub mod query;
+pub mod reference;
 pub mod validate;
 
+pub use builder::prelude;
+pub use builder::{ControlGraphBuilder, PlpBuilder, SystemBuilder};
 pub use decimal::Decimal;
 pub use diagnostic::{Code, Diagnostic, Diagnostics, ModelPath, Severity};
 pub use query::{Query, parse_query};
