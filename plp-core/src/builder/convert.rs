@@ -309,10 +309,9 @@ impl IntoGivenDecimal for Given<f64> {
             Given::Cases(cases) => cases
                 .into_iter()
                 .map(|c| {
-                    c.then.into_decimal().map(|then| Case {
-                        when: c.when,
-                        then,
-                    })
+                    c.then
+                        .into_decimal()
+                        .map(|then| Case { when: c.when, then })
                 })
                 .collect::<Result<Vec<_>, _>>()
                 .map(Given::Cases),

@@ -12,7 +12,9 @@ use super::convert::{IntoAssignments, IntoDecimal, IntoExpr};
 use crate::decimal::Decimal;
 use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath, PathItem};
 use crate::expr::{Assignment, Expr};
-use crate::model::{Binding, CondBranch, ControlGraph, Invocation, Join, Node, NodeKind, ProbBranch};
+use crate::model::{
+    Binding, CondBranch, ControlGraph, Invocation, Join, Node, NodeKind, ProbBranch,
+};
 
 /// A fluent builder of one [`ControlGraph`]. The root defaults to the first
 /// node added.
@@ -441,7 +443,11 @@ impl<K> NodeBuilder<K> {
         })
     }
 
-    fn decimal(&mut self, v: impl IntoDecimal, path: impl FnOnce(ModelPath) -> ModelPath) -> Decimal {
+    fn decimal(
+        &mut self,
+        v: impl IntoDecimal,
+        path: impl FnOnce(ModelPath) -> ModelPath,
+    ) -> Decimal {
         v.into_decimal().unwrap_or_else(|d| {
             self.fail(d, path);
             Decimal::ZERO
@@ -567,7 +573,11 @@ impl NodeBuilder<LauncherKind> {
     /// assert_eq!(runs[0].bindings[0].value, Expr::var("doorway"));
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn run_with<P, V>(mut self, plp: impl Into<String>, bindings: impl IntoIterator<Item = (P, V)>) -> Self
+    pub fn run_with<P, V>(
+        mut self,
+        plp: impl Into<String>,
+        bindings: impl IntoIterator<Item = (P, V)>,
+    ) -> Self
     where
         P: Into<String>,
         V: IntoExpr,
@@ -575,7 +585,9 @@ impl NodeBuilder<LauncherKind> {
         let i = self.kind.runs.len();
         let mut invocation = Invocation::new(plp);
         for (j, (param, value)) in bindings.into_iter().enumerate() {
-            let value = self.expr(value, |p| p.field("runs").index(i).field("bindings").index(j));
+            let value = self.expr(value, |p| {
+                p.field("runs").index(i).field("bindings").index(j)
+            });
             invocation.bindings.push(Binding {
                 param: param.into(),
                 value,
@@ -598,7 +610,11 @@ impl NodeBuilder<LauncherKind> {
     /// assert_eq!(runs[0].updates[0].target, "moving");
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn invoke(mut self, plp: impl Into<String>, configure: impl FnOnce(RunBuilder) -> RunBuilder) -> Self {
+    pub fn invoke(
+        mut self,
+        plp: impl Into<String>,
+        configure: impl FnOnce(RunBuilder) -> RunBuilder,
+    ) -> Self {
         let base = self.path().field("runs").index(self.kind.runs.len());
         let run = configure(RunBuilder {
             invocation: Invocation::new(plp),
@@ -709,7 +725,9 @@ impl NodeBuilder<ProbabilisticKind> {
         updates: Result<Vec<Assignment>, Diagnostic>,
     ) -> Self {
         let i = self.kind.branches.len();
-        let probability = self.decimal(probability, |p| p.field("branches").index(i).field("probability"));
+        let probability = self.decimal(probability, |p| {
+            p.field("branches").index(i).field("probability")
+        });
         let updates = match updates {
             Ok(a) => a,
             Err(d) => {
@@ -770,11 +788,7 @@ impl NodeBuilder<ProbabilisticKind> {
         target: impl Into<String>,
         updates: impl IntoAssignments,
     ) -> Self {
-        self.prob_branch(
-            probability,
-            Some(target.into()),
-            updates.into_assignments(),
-        )
+        self.prob_branch(probability, Some(target.into()), updates.into_assignments())
     }
 
     /// Adds a terminal branch that makes assignments when taken.
@@ -797,7 +811,9 @@ impl NodeBuilder<ConditionalKind> {
         updates: Result<Vec<Assignment>, Diagnostic>,
     ) -> Self {
         let i = self.kind.branches.len();
-        let condition = self.expr(condition, |p| p.field("branches").index(i).field("condition"));
+        let condition = self.expr(condition, |p| {
+            p.field("branches").index(i).field("condition")
+        });
         let updates = match updates {
             Ok(a) => a,
             Err(d) => {
@@ -856,11 +872,7 @@ impl NodeBuilder<ConditionalKind> {
         target: impl Into<String>,
         updates: impl IntoAssignments,
     ) -> Self {
-        self.cond_branch(
-            condition,
-            Some(target.into()),
-            updates.into_assignments(),
-        )
+        self.cond_branch(condition, Some(target.into()), updates.into_assignments())
     }
 
     /// Adds a terminal guarded branch that makes assignments.

@@ -97,10 +97,13 @@ mod graph;
 mod plp;
 mod system;
 
-pub use convert::{IntoAssignments, IntoDecimal, IntoEffects, IntoExpr, IntoGivenDecimal, IntoValue};
+pub use convert::{
+    IntoAssignments, IntoDecimal, IntoEffects, IntoExpr, IntoGivenDecimal, IntoValue,
+};
 pub use graph::{
     ConcurrentBuilder, ConcurrentKind, ConditionalBuilder, ConditionalKind, ControlGraphBuilder,
-    LauncherBuilder, LauncherKind, NodeBuilder, ProbabilisticBuilder, ProbabilisticKind, RunBuilder,
+    LauncherBuilder, LauncherKind, NodeBuilder, ProbabilisticBuilder, ProbabilisticKind,
+    RunBuilder,
 };
 pub use plp::{
     AchieveBuilder, AchieveKind, DetectBuilder, DetectKind, FailureModeBuilder, MaintainBuilder,

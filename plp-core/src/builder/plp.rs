@@ -22,14 +22,16 @@
 
 use std::marker::PhantomData;
 
-use super::convert::{GivenAcc, IntoAssignments, IntoDecimal, IntoEffects, IntoExpr, IntoGivenDecimal, IntoValue};
+use super::convert::{
+    GivenAcc, IntoAssignments, IntoDecimal, IntoEffects, IntoExpr, IntoGivenDecimal, IntoValue,
+};
 use crate::decimal::Decimal;
 use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 use crate::expr::{Assignment, Effect, Expr};
 use crate::model::{
     Achieve, ConcurrentModule, Detect, Distribution, FailureMode, Given, Initially, Maintain,
-    Observe, Parameter, ParameterKind, Plp, PlpBody, PlpKind, ProgressMeasure,
-    ResourceRequirement, ResourceUse, Termination, VarType,
+    Observe, Parameter, ParameterKind, Plp, PlpBody, PlpKind, ProgressMeasure, ResourceRequirement,
+    ResourceUse, Termination, VarType,
 };
 
 mod sealed {
@@ -313,7 +315,11 @@ impl<K> PlpBuilder<K> {
         })
     }
 
-    fn decimal(&mut self, v: impl IntoDecimal, path: impl FnOnce(ModelPath) -> ModelPath) -> Decimal {
+    fn decimal(
+        &mut self,
+        v: impl IntoDecimal,
+        path: impl FnOnce(ModelPath) -> ModelPath,
+    ) -> Decimal {
         v.into_decimal().unwrap_or_else(|d| {
             self.fail(d, path);
             Decimal::ZERO
@@ -356,7 +362,13 @@ impl<K> PlpBuilder<K> {
         sel(&mut self.body).push(when, value);
     }
 
-    fn param(mut self, name: &str, ty: VarType, kind: ParameterKind, default: Option<crate::model::Value>) -> Self {
+    fn param(
+        mut self,
+        name: &str,
+        ty: VarType,
+        kind: ParameterKind,
+        default: Option<crate::model::Value>,
+    ) -> Self {
         self.parameters.push(Parameter {
             name: name.to_string(),
             ty,
@@ -366,7 +378,6 @@ impl<K> PlpBuilder<K> {
         });
         self
     }
-
 }
 
 impl<K: PlpKindMarker> PlpBuilder<K> {
@@ -499,7 +510,11 @@ impl<K: PlpKindMarker> PlpBuilder<K> {
     /// assert_eq!(p.resources[0].usage, ResourceUse::Quantity("2.5".parse().unwrap()));
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn requires_quantity(mut self, resource: impl Into<String>, amount: impl IntoDecimal) -> Self {
+    pub fn requires_quantity(
+        mut self,
+        resource: impl Into<String>,
+        amount: impl IntoDecimal,
+    ) -> Self {
         let i = self.resources.len();
         let amount = self.decimal(amount, |p| p.field("resources").index(i));
         self.resources.push(ResourceRequirement {
@@ -565,7 +580,8 @@ impl<K: PlpKindMarker> PlpBuilder<K> {
     /// # Ok::<(), Diagnostics>(())
     /// ```
     pub fn mutex_with(mut self, plp: impl Into<String>) -> Self {
-        self.concurrent_modules.push(ConcurrentModule::Mutex(plp.into()));
+        self.concurrent_modules
+            .push(ConcurrentModule::Mutex(plp.into()));
         self
     }
 
@@ -609,7 +625,11 @@ impl<K: PlpKindMarker> PlpBuilder<K> {
     /// assert_eq!(p.progress_measures[0].frequency.to_string(), "0.5");
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn progress_measure(mut self, condition: impl IntoExpr, frequency: impl IntoDecimal) -> Self {
+    pub fn progress_measure(
+        mut self,
+        condition: impl IntoExpr,
+        frequency: impl IntoDecimal,
+    ) -> Self {
         let i = self.progress_measures.len();
         let condition = self.expr(condition, |p| p.field("progress_measures").index(i));
         let frequency = self.decimal(frequency, |p| p.field("progress_measures").index(i));
@@ -740,7 +760,10 @@ impl<K: PlpKindMarker> PlpBuilder<K> {
         let runtime_success = self.required_runtime(b.runtime_success);
         PlpBody::Maintain(Maintain {
             maintained,
-            initially: b.true_after.finish().map_or(Initially::True, Initially::After),
+            initially: b
+                .true_after
+                .finish()
+                .map_or(Initially::True, Initially::After),
             success_termination: b.success_termination,
             failure_termination: b.failure_termination,
             success: b.success.finish().unwrap_or(Given::Always(Decimal::ONE)),
@@ -835,7 +858,11 @@ impl<K: WithOutcomes> PlpBuilder<K> {
     /// assert_eq!(a.success.conditions().count(), 2);
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn success_given(mut self, condition: impl IntoExpr, probability: impl IntoDecimal) -> Self {
+    pub fn success_given(
+        mut self,
+        condition: impl IntoExpr,
+        probability: impl IntoDecimal,
+    ) -> Self {
         self.push_prob("success", condition, probability, |b| &mut b.success);
         self
     }
@@ -910,8 +937,14 @@ impl<K: WithOutcomes> PlpBuilder<K> {
     /// assert!(!a.general_failure.as_ref().unwrap().is_fixed());
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn general_failure_given(mut self, condition: impl IntoExpr, probability: impl IntoDecimal) -> Self {
-        self.push_prob("general_failure", condition, probability, |b| &mut b.general_failure);
+    pub fn general_failure_given(
+        mut self,
+        condition: impl IntoExpr,
+        probability: impl IntoDecimal,
+    ) -> Self {
+        self.push_prob("general_failure", condition, probability, |b| {
+            &mut b.general_failure
+        });
         self
     }
 }
@@ -943,7 +976,9 @@ impl<K: WithRuntimes> PlpBuilder<K> {
     /// # Ok::<(), Diagnostics>(())
     /// ```
     pub fn runtime_given(mut self, condition: impl IntoExpr, distribution: Distribution) -> Self {
-        self.push_dist("runtime_success", condition, distribution, |b| &mut b.runtime_success);
+        self.push_dist("runtime_success", condition, distribution, |b| {
+            &mut b.runtime_success
+        });
         self
     }
 
@@ -972,8 +1007,14 @@ impl<K: WithRuntimes> PlpBuilder<K> {
     /// assert_eq!(a.runtime_failure.as_ref().unwrap().conditions().count(), 1);
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn failure_runtime_given(mut self, condition: impl IntoExpr, distribution: Distribution) -> Self {
-        self.push_dist("runtime_failure", condition, distribution, |b| &mut b.runtime_failure);
+    pub fn failure_runtime_given(
+        mut self,
+        condition: impl IntoExpr,
+        distribution: Distribution,
+    ) -> Self {
+        self.push_dist("runtime_failure", condition, distribution, |b| {
+            &mut b.runtime_failure
+        });
         self
     }
 }
@@ -1163,7 +1204,9 @@ impl PlpBuilder<ObserveKind> {
     /// # Ok::<(), Diagnostics>(())
     /// ```
     pub fn failure_to_observe(mut self, probability: impl IntoGivenDecimal) -> Self {
-        self.set_prob("failure_to_observe", probability, |b| &mut b.failure_to_observe);
+        self.set_prob("failure_to_observe", probability, |b| {
+            &mut b.failure_to_observe
+        });
         self
     }
 
@@ -1177,8 +1220,14 @@ impl PlpBuilder<ObserveKind> {
     /// assert_eq!(o.failure_to_observe.values().count(), 2);
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn failure_to_observe_given(mut self, condition: impl IntoExpr, probability: impl IntoDecimal) -> Self {
-        self.push_prob("failure_to_observe", condition, probability, |b| &mut b.failure_to_observe);
+    pub fn failure_to_observe_given(
+        mut self,
+        condition: impl IntoExpr,
+        probability: impl IntoDecimal,
+    ) -> Self {
+        self.push_prob("failure_to_observe", condition, probability, |b| {
+            &mut b.failure_to_observe
+        });
         self
     }
 
@@ -1207,7 +1256,11 @@ impl PlpBuilder<ObserveKind> {
     /// assert_eq!(o.correct.conditions().count(), 2);
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn correct_given(mut self, condition: impl IntoExpr, probability: impl IntoDecimal) -> Self {
+    pub fn correct_given(
+        mut self,
+        condition: impl IntoExpr,
+        probability: impl IntoDecimal,
+    ) -> Self {
         self.push_prob("correct", condition, probability, |b| &mut b.correct);
         self
     }
@@ -1252,8 +1305,14 @@ impl PlpBuilder<DetectKind> {
     /// assert_eq!(d.true_positive.values().count(), 2);
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn true_positive_given(mut self, condition: impl IntoExpr, probability: impl IntoDecimal) -> Self {
-        self.push_prob("true_positive", condition, probability, |b| &mut b.true_positive);
+    pub fn true_positive_given(
+        mut self,
+        condition: impl IntoExpr,
+        probability: impl IntoDecimal,
+    ) -> Self {
+        self.push_prob("true_positive", condition, probability, |b| {
+            &mut b.true_positive
+        });
         self
     }
 
@@ -1297,7 +1356,9 @@ impl PlpBuilder<DetectKind> {
     /// # Ok::<(), Diagnostics>(())
     /// ```
     pub fn detection_time_given(mut self, condition: impl IntoExpr, delay: Distribution) -> Self {
-        self.push_dist("detection_time", condition, delay, |b| &mut b.detection_time);
+        self.push_dist("detection_time", condition, delay, |b| {
+            &mut b.detection_time
+        });
         self
     }
 }
@@ -1371,7 +1432,11 @@ impl FailureModeBuilder {
     ///     .runtime(Distribution::uniform(1.0, 2.0)).build()?;
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn probability_given(mut self, condition: impl IntoExpr, probability: impl IntoDecimal) -> Self {
+    pub fn probability_given(
+        mut self,
+        condition: impl IntoExpr,
+        probability: impl IntoDecimal,
+    ) -> Self {
         let i = self.probability.next_index();
         let when = match condition.into_expr() {
             Ok(e) => e,

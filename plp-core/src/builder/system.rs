@@ -161,7 +161,12 @@ impl SystemBuilder {
     /// assert_eq!(s.variable("robot_location").unwrap().ty, VarType::Int { lo: 0, hi: 5 });
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn int_var(mut self, name: impl Into<String>, range: RangeInclusive<i64>, initial: i64) -> Self {
+    pub fn int_var(
+        mut self,
+        name: impl Into<String>,
+        range: RangeInclusive<i64>,
+        initial: i64,
+    ) -> Self {
         let ty = VarType::Int {
             lo: *range.start(),
             hi: *range.end(),
@@ -271,7 +276,11 @@ impl SystemBuilder {
     /// assert_eq!(s.resource("power").unwrap().capacity, Some(Decimal::from(10)));
     /// # Ok::<(), Diagnostics>(())
     /// ```
-    pub fn resource_with_capacity(mut self, name: impl Into<String>, capacity: impl IntoDecimal) -> Self {
+    pub fn resource_with_capacity(
+        mut self,
+        name: impl Into<String>,
+        capacity: impl IntoDecimal,
+    ) -> Self {
         let name = name.into();
         let capacity = match capacity.into_decimal() {
             Ok(c) => Some(c),
