@@ -427,14 +427,11 @@ fn big_benchmarks_build_quickly() {
 
 #[test]
 fn sizes_out_of_range_are_errors_not_panics() {
-    let err = benchmarks::tree(benchmarks::MAX_TREE_HEIGHT + 1)
-        .err()
-        .expect("too tall");
-    assert!(err.contains(Code::TooLarge));
-    let err = benchmarks::tree(u32::MAX).err().expect("too tall");
-    assert!(err.contains(Code::TooLarge));
-    let err = benchmarks::sequence(u32::MAX).err().expect("too long");
-    assert!(err.contains(Code::TooLarge));
+    let too_large =
+        |r: Result<System, Diagnostics>| matches!(r, Err(e) if e.contains(Code::TooLarge));
+    assert!(too_large(benchmarks::tree(benchmarks::MAX_TREE_HEIGHT + 1)));
+    assert!(too_large(benchmarks::tree(u32::MAX)));
+    assert!(too_large(benchmarks::sequence(u32::MAX)));
     assert_eq!(benchmarks::tree_plp_count(u32::MAX), u64::MAX);
     assert_eq!(benchmarks::tree_last_leaf_success_probability(0), 0.4995);
 }

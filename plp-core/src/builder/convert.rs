@@ -25,6 +25,11 @@ use crate::model::{Case, Given, Value};
 pub trait IntoExpr {
     /// The expression, or the parse error.
     ///
+    /// ```
+    /// use plp_core::builder::IntoExpr;
+    /// assert_eq!("a && b".into_expr().unwrap().to_string(), "a && b");
+    /// ```
+    ///
     /// # Errors
     /// A syntax error with the text and span (text input), or a non-finite
     /// number (`f64` input).
@@ -104,6 +109,11 @@ impl IntoExpr for Decimal {
 pub trait IntoAssignments {
     /// The assignments, or the parse error.
     ///
+    /// ```
+    /// use plp_core::builder::IntoAssignments;
+    /// assert_eq!("x = 1, y = 2".into_assignments().unwrap().len(), 2);
+    /// ```
+    ///
     /// # Errors
     /// A syntax error with the text and span.
     fn into_assignments(self) -> Result<Vec<Assignment>, Diagnostic>;
@@ -158,6 +168,11 @@ impl IntoAssignments for Vec<Assignment> {
 pub trait IntoEffects {
     /// The effects, or the parse error.
     ///
+    /// ```
+    /// use plp_core::builder::IntoEffects;
+    /// assert_eq!("x = 1".into_effects().unwrap().len(), 1);
+    /// ```
+    ///
     /// # Errors
     /// A syntax error with the text and span.
     fn into_effects(self) -> Result<Vec<Effect>, Diagnostic>;
@@ -211,6 +226,11 @@ impl IntoEffects for Vec<Effect> {
 /// ```
 pub trait IntoDecimal {
     /// The exact number.
+    ///
+    /// ```
+    /// use plp_core::builder::IntoDecimal;
+    /// assert_eq!(2.5.into_decimal().unwrap().to_string(), "2.5");
+    /// ```
     ///
     /// # Errors
     /// A [`Code::InvalidNumber`] diagnostic for NaN, infinities, numbers that
@@ -285,6 +305,11 @@ impl IntoDecimal for &str {
 pub trait IntoGivenDecimal {
     /// The value.
     ///
+    /// ```
+    /// use plp_core::builder::IntoGivenDecimal;
+    /// assert_eq!(0.5.into_given().unwrap().fixed().map(|p| p.to_string()), Some("0.5".into()));
+    /// ```
+    ///
     /// # Errors
     /// As [`IntoDecimal`], for the first value that does not convert.
     fn into_given(self) -> Result<Given<Decimal>, Diagnostic>;
@@ -330,6 +355,11 @@ impl IntoGivenDecimal for Given<f64> {
 /// ```
 pub trait IntoValue {
     /// The value.
+    ///
+    /// ```
+    /// use plp_core::builder::IntoValue;
+    /// assert_eq!(3.into_value().unwrap().to_string(), "3");
+    /// ```
     ///
     /// # Errors
     /// A [`Code::InvalidNumber`] diagnostic for a non-finite `f64`.

@@ -47,6 +47,11 @@ mod sealed {
 /// ```
 pub trait PlpKindMarker: sealed::Sealed {
     /// The kind.
+    ///
+    /// ```
+    /// use plp_core::builder::{DetectKind, PlpKindMarker};
+    /// assert_eq!(DetectKind::KIND.to_string(), "detect");
+    /// ```
     const KIND: PlpKind;
 }
 

@@ -23,6 +23,13 @@ use crate::validate::validate;
 /// ```
 pub trait IntoPlp {
     /// The PLP, and the problems recorded while building it.
+    ///
+    /// ```
+    /// use plp_core::prelude::*;
+    /// let (plp, problems) = Plp::achieve("a").into_plp();
+    /// assert_eq!(problems.len(), 1); // no runtime
+    /// assert_eq!(plp.name, "a");
+    /// ```
     fn into_plp(self) -> (Plp, Diagnostics);
 }
 
@@ -49,6 +56,12 @@ impl<K: PlpKindMarker> IntoPlp for PlpBuilder<K> {
 /// ```
 pub trait IntoGraph {
     /// The graph, and the problems recorded while building it.
+    ///
+    /// ```
+    /// use plp_core::prelude::*;
+    /// let (graph, problems) = ControlGraph::builder("empty").into_graph();
+    /// assert!(problems.has_errors()); // no nodes, so no root
+    /// ```
     fn into_graph(self) -> (ControlGraph, Diagnostics);
 }
 
