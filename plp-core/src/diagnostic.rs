@@ -120,6 +120,10 @@ codes! {
     InvalidObservation = "0120", "invalid observation target";
     /// A resource requirement is impossible (a quantity <= 0, or above the resource's capacity).
     InvalidResourceUse = "0121", "invalid resource requirement";
+    /// A builder left a required field unset (an achieve PLP without a runtime, …).
+    MissingField = "0150", "required field missing";
+    /// A generated system (a benchmark family member) would exceed the supported size.
+    TooLarge = "0151", "system too large";
 
     // ── queries: PLP02xx ────────────────────────────────────────────────
     /// A query does not follow the query syntax.
