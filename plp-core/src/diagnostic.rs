@@ -177,6 +177,16 @@ codes! {
     IrStrictInvariant = "0319", "strict invariant";
     /// An automaton reads or resets a clock owned by another automaton.
     IrForeignClock = "0320", "clock used outside its owner";
+
+    // ── translation: PLP05xx ────────────────────────────────────────────
+    /// An expression cannot be translated (unknown name, wrong type, not constant where it must be).
+    TranslateExpr = "0501", "expression cannot be translated";
+    /// A number cannot be represented exactly at the system's scale, or beyond UPPAAL's 32-bit integers.
+    InexactNumber = "0502", "number not representable";
+    /// An observation's output has too many values to enumerate.
+    ObservationDomain = "0503", "observation domain too large";
+    /// The conditions of a failure mode's probability do not match those of the success probability.
+    ConditionMismatch = "0504", "probability conditions do not match";
 }
 
 impl fmt::Display for Code {

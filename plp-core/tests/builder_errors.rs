@@ -14,6 +14,9 @@ fn errors_of(result: Result<System, Diagnostics>) -> Diagnostics {
 fn three_bad_strings_give_three_diagnostics_with_paths_and_columns() {
     let err = errors_of(
         System::builder("door")
+            .int_var("robot_location", 0..=5, 0)
+            .bool_var("door_open", false)
+            .constant("doorway", 3)
             .plp(
                 Plp::achieve("open_door")
                     .precondition("robot_location == doorway")
@@ -124,7 +127,13 @@ fn errors_in_every_kind_of_field_are_collected() {
             )
             .build(),
     );
-    let paths: Vec<String> = err.iter().map(|d| d.path.to_string()).collect();
+    // The builder's own findings (syntax and number errors) come first, in
+    // field order; validation then adds what it finds in the rest of the model.
+    let paths: Vec<String> = err
+        .iter()
+        .filter(|d| matches!(d.code, Code::ExprSyntax | Code::InvalidNumber))
+        .map(|d| d.path.to_string())
+        .collect();
     let expected = [
         "variable `battery`",
         "constant `c`",
@@ -166,9 +175,10 @@ fn errors_in_every_kind_of_field_are_collected() {
         "graph `g` › node `co` › branches[0] › updates",
     ];
     assert_eq!(paths, expected, "{err}");
-    assert!(err.iter().all(Diagnostic::is_error));
+    assert!(err.iter().take(expected.len()).all(Diagnostic::is_error));
     assert!(
         err.iter()
+            .take(expected.len())
             .all(|d| matches!(d.code, Code::ExprSyntax | Code::InvalidNumber)),
         "{err}"
     );

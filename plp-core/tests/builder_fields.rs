@@ -473,10 +473,13 @@ fn graph_fields() -> Result<(), Diagnostics> {
 
 #[test]
 fn default_root_is_the_first_node_and_graphs_can_be_many() -> Result<(), Diagnostics> {
+    let plp = |name: &str| Plp::achieve(name).runtime(Distribution::constant(1.0));
     let s = System::builder("two")
+        .plp(plp("p"))
+        .plp(plp("q"))
         .graph(
             ControlGraph::builder("a")
-                .launcher("a1", |l| l.run("p"))
+                .launcher("a1", |l| l.run("p").then("a2"))
                 .launcher("a2", |l| l.run("p")),
         )
         .graph(ControlGraph::builder("b").launcher("b1", |l| l.run("q")))
@@ -484,12 +487,21 @@ fn default_root_is_the_first_node_and_graphs_can_be_many() -> Result<(), Diagnos
             name: "c".into(),
             doc: String::new(),
             root: "c1".into(),
-            nodes: vec![Node::new(
-                "c1",
-                NodeKind::Concurrent {
-                    targets: Vec::new(),
-                },
-            )],
+            nodes: vec![
+                Node::new(
+                    "c1",
+                    NodeKind::Concurrent {
+                        targets: vec!["c2".into()],
+                    },
+                ),
+                Node::new(
+                    "c2",
+                    NodeKind::Launcher {
+                        runs: vec![Invocation::new("q")],
+                        next: None,
+                    },
+                ),
+            ],
         })
         .build()?;
     assert_eq!(s.graphs.len(), 3);
@@ -512,12 +524,17 @@ fn ready_made_plps_and_iterators() -> Result<(), Diagnostics> {
         }),
     );
     let s = System::builder("s")
+        .bool_var("v", false)
         .plp(ready.clone())
         .plps((0..3).map(|i| {
             Plp::observe(format!("o{i}"))
                 .output("v")
                 .runtime(Distribution::constant(1.0))
         }))
+        .graph(
+            ControlGraph::builder("g")
+                .launcher("n", |l| l.run("raw").run("o0").run("o1").run("o2")),
+        )
         .build()?;
     assert_eq!(s.plps.len(), 4);
     assert_eq!(s.plps[0], ready);

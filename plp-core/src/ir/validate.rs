@@ -109,7 +109,7 @@ impl Network {
     /// | `PLP0313` [`Code::IrInvalidWeight`] | a weight missing or zero after a branchpoint, or present elsewhere |
     /// | `PLP0314` [`Code::IrBranchpointLabel`] | a guard or sync on an edge leaving a branchpoint |
     /// | `PLP0315` [`Code::IrDeadBranchpoint`] | a branchpoint without outgoing edges |
-    /// | `PLP0316` [`Code::IrMissingRate`] | a normal location without invariant, with outgoing edges, and without rate |
+    /// | `PLP0316` [`Code::IrMissingRate`] | a normal location without invariant, with outgoing edges that are not receives, and without rate |
     /// | `PLP0317` [`Code::IrInvalidRate`] | a rate with a zero numerator or denominator |
     /// | `PLP0318` [`Code::IrInvalidSync`] | a channel array used without index, or a single channel with one |
     /// | `PLP0319` [`Code::IrStrictInvariant`] (warning) | an invariant `t < e` (UPPAAL warns `$Strict_invariant`) |
@@ -143,6 +143,12 @@ impl Network {
         }
         v.out
     }
+}
+
+fn is_receive(e: &super::Edge) -> bool {
+    e.sync
+        .as_ref()
+        .is_some_and(|s| s.dir == super::SyncDir::Recv)
 }
 
 #[derive(Default)]
@@ -389,7 +395,10 @@ impl<'a> Validator<'a> {
             resolves(e.target, "target", self);
             if src_ok {
                 match e.source {
-                    Node::Location(l) => s.out_degree[l.index()] += 1,
+                    // Receive edges never fire on their own: only edges a
+                    // location can take by itself need a delay distribution.
+                    Node::Location(l) if !is_receive(e) => s.out_degree[l.index()] += 1,
+                    Node::Location(_) => {}
                     Node::Branchpoint(b) => s.bp_degree[b.index()] += 1,
                 }
             }
