@@ -18,6 +18,7 @@ pub mod ir;
 pub mod model;
 pub mod query;
 pub mod reference;
+pub mod translate;
 pub mod validate;
 
 pub use builder::prelude;

@@ -1,0 +1,752 @@
+//! Translation: a checked [`System`] becomes a network of probabilistic timed
+//! automata ([`crate::ir::Network`]) with the semantics below. This is the
+//! formal meaning of every PLP field and control node; queries and traces use
+//! the location and variable names given here.
+//!
+//! # Numbers
+//!
+//! One clock tick is `1 / Scales::time` time units, chosen so that every time
+//! literal (uniform bounds, constant runtimes, waits, time-outs, query bounds)
+//! is a whole number of ticks; reals are integers in units of
+//! `1 / Scales::value` ([`scale`]). Branch weights are the exact decimals of
+//! the probabilities scaled to a common denominator: never truncated.
+//!
+//! # Variables
+//!
+//! | IR name | what it is |
+//! |---|---|
+//! | the model's name (`door_open`) | each system variable: `bool`, `int[lo,hi]`, or a real as `int[lo·V, hi·V]` |
+//! | the model's name | each constant: `const int` (booleans are inlined) |
+//! | `<plp>_<param>` | each PLP parameter, written by invocations (inputs) or by the PLP (outputs) |
+//! | `<plp>_status` | `0` never run, `1` running, `2` last run succeeded, `3` failed (a trap) |
+//! | `<plp>_t` | the PLP's clock |
+//! | `<resource>_used` | how much of a resource running PLPs hold |
+//! | `<a>_to_<b>` | control flag: node `a` finished and lets `b` start |
+//! | `<graph>_busy` | number of active nodes of a graph |
+//!
+//! Channels (all broadcast): `start_<plp>`, `done_<plp>`, `go_<node>`, and
+//! `changed` (see [`emit`]). A name that collides with another gets a numeric
+//! suffix; [`Translation::lower_query`] maps the model's names for you.
+//!
+//! # A PLP
+//!
+//! ```text
+//! wait ─start_p?─▶ start ─¬pre─▶ trap_precondition
+//!                    │ pre ∧ case_k (status = 1, resources taken)
+//!                    ▼
+//!                 choose_k ─w(success)─▶ [check] ─▶ main ─runtime─▶ main_done ─goal, effects─▶ end ─done_p!─▶ wait
+//!                    ├─w(mode m)─▶ failure_m ─failure runtime─▶ trap_failure_m
+//!                    └─w(rest)───▶ failure_general ─▶ trap_failure_general
+//! ```
+//!
+//! - `start` and every intermediate step are committed: a PLP's decisions at
+//!   start are atomic. Preconditions are evaluated at start; if they fail, the
+//!   PLP stops in `trap_precondition`. Conditional probabilities pick the first
+//!   case whose condition holds; if none holds, `trap_no_condition`.
+//! - Weights: success, each failure mode, and the general failure (given, or
+//!   the remainder up to 1), all at the scale of their most precise literal.
+//! - `main` holds for the success runtime ([`runtime`]). While there, and once
+//!   on entry (`check`), these leave at once: a violated concurrency
+//!   condition, a `parallel` module that is not running, a `mutex` module that
+//!   is, another running PLP under `complete_mutex` → `trap_concurrent_<k>`
+//!   (numbered in that order); a resource over capacity → `trap_resource_<k>`
+//!   (both holders fail: a conflict hurts everyone); a success termination
+//!   condition → `main_done`; a failure termination → `trap_failure_termination`.
+//! - `main_done → end` applies the goal's assignments, then the side effects
+//!   (conditional effects as `x = c ? v : x`), sets the status to 2, releases
+//!   resources; `end` sends `done_p!` and returns to `wait`, or, when `repeat`
+//!   holds, starts again without reporting done.
+//! - Every trap sets the status to 3 and releases resources. Traps are final:
+//!   the launcher that started the PLP waits for ever, so a script whose PLP
+//!   failed does not finish (`graph.done` stays false).
+//!
+//! **Maintain**: the success branch first waits `wait_maintain_true` (the
+//! `time_until_true` distribution) unless the condition is initially true,
+//! then makes the maintained condition true (its assignments, when it is a
+//! conjunction of `x == c`, `b`, `!b`) and enters `main`; if the condition
+//! becomes false while in `main`, `trap_maintained`. Success terminations
+//! (conditions, or time-outs `t >= T`) end the run successfully; failure
+//! terminations go to `trap_failure_termination`. Time-outs bound `main`'s
+//! invariant.
+//!
+//! **Observe**: the choice is between observing (`1 − failure_to_observe`) and
+//! `failure_observe → trap_failure_observe`. After `main` the result is written
+//! to the output: with the `correct` probability the ground truth, otherwise
+//! another value of the output's type (uniformly); without ground truth, any
+//! value of the type (uniformly).
+//!
+//! **Detect**: `main` waits until the condition holds (checked on entry and on
+//! every change), then `detected` decides by the true-positive probability
+//! between success (after the `detection_time`, if any) and `trap_missed`.
+//! With a false-positive rate λ, `main` also leaves, at rate λ while the
+//! condition is false, through `false_positive` to success.
+//!
+//! # A control node
+//!
+//! ```text
+//! idle ─go_n? [join]─▶ start ─updates─▶ [waiting] ─▶ work ─▶ done ─[join again]─▶ start
+//!                                                             └─[else]──────────▶ idle
+//! ```
+//!
+//! - A predecessor that finishes sets its flag `<pred>_to_<n>` and then sends
+//!   `go_n!`; the join is `any` (some flag set) or `all` (every flag set since
+//!   the node last started); starting clears the flags. A node that is busy
+//!   when a predecessor finishes starts again from `done`, so no signal is lost.
+//!   The root starts at time 0 in `start`, also when it sits in a loop.
+//! - **launcher**: for each invocation, an optional delay (`delay_<i>`), the
+//!   bindings and updates, `start_p!` (`running_<i>`, waiting for `done_p?`;
+//!   output bindings are copied when it arrives). Starting a PLP that is still
+//!   running leads to `start_conflict`.
+//! - **probabilistic**: a branchpoint with the branch probabilities as exact
+//!   weights; **conditional**: every branch whose condition holds may be taken
+//!   (nondeterminism); none → `no_branch`; **concurrent**: sets every
+//!   successor's flag, then signals them one by one.
+//! - `<node>.done` is the location `done`, passed each time the node finishes;
+//!   `<graph>.done` holds when no node of the graph is active.
+
+use std::collections::{HashMap, HashSet};
+
+use serde::{Deserialize, Serialize};
+
+use crate::decimal::Decimal;
+use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
+use crate::ir::{self, AutomatonId, ChannelId, ClockId, Network, VarId, VarKind, VarOrigin};
+use crate::model::{ConcurrentModule, PlpBody, ResourceUse, System, Value, VarType};
+
+mod emit;
+mod graph;
+mod lower;
+mod names;
+mod plp;
+mod query;
+mod runtime;
+pub mod scale;
+
+pub use runtime::RuntimeEncoding;
+pub use scale::Scales;
+
+use lower::{IrSink, Kind, Literal, Lowerer, Resolved};
+use names::NameAllocator;
+
+/// How to translate.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TranslateOptions {
+    /// How normal, gamma and lognormal runtimes are encoded.
+    pub runtime: RuntimeEncoding,
+    /// Time literals of queries that must be exact in ticks (their bounds).
+    pub query_times: Vec<Decimal>,
+}
+
+/// The result of translation: the network and what is needed to speak about
+/// it in the model's terms.
+#[derive(Debug, Clone)]
+pub struct Translation {
+    /// The network of automata.
+    pub network: Network,
+    /// Ticks per time unit and units per real value.
+    pub scales: Scales,
+    /// How it was translated.
+    pub options: TranslateOptions,
+    names: query::QueryNames,
+}
+
+/// Translates a system with default options.
+///
+/// # Errors
+/// Diagnostics for anything that has no meaning (validation should have
+/// caught it first: run [`crate::validate::validate`] or build with the builder).
+///
+/// ```
+/// use plp_core::reference::benchmarks;
+/// let t = plp_core::translate::translate(&benchmarks::sequence(3).unwrap()).unwrap();
+/// // three PLPs and one launcher
+/// assert_eq!(t.network.automata().len(), 4);
+/// assert_eq!(t.scales.time, 1);
+/// ```
+pub fn translate(system: &System) -> Result<Translation, Diagnostics> {
+    translate_with(system, &TranslateOptions::default())
+}
+
+/// Translates a system.
+///
+/// # Errors
+/// As [`translate`].
+pub fn translate_with(
+    system: &System,
+    options: &TranslateOptions,
+) -> Result<Translation, Diagnostics> {
+    let mut avoid = HashSet::new();
+    // A model name may equal a location name of the network (a variable
+    // called `main`); the first attempt finds such names, the second avoids them.
+    for _ in 0..2 {
+        let t = Ctx::new(system, options, avoid.clone()).run()?;
+        let clashes = t.location_name_clashes();
+        if clashes.is_empty() {
+            return Ok(t);
+        }
+        avoid.extend(clashes);
+    }
+    Ctx::new(system, options, avoid).run()
+}
+
+impl Translation {
+    fn location_name_clashes(&self) -> HashSet<String> {
+        let net = &self.network;
+        let mut out = HashSet::new();
+        for a in net.automata() {
+            for l in a.locations() {
+                if net.lookup(l.name()).is_some() {
+                    out.insert(l.name().to_string());
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Status values of a PLP.
+pub mod status {
+    /// Never run (or waiting for its first start).
+    pub const IDLE: i64 = 0;
+    /// Running.
+    pub const RUNNING: i64 = 1;
+    /// The last run succeeded.
+    pub const SUCCEEDED: i64 = 2;
+    /// Failed: the PLP sits in a trap.
+    pub const FAILED: i64 = 3;
+}
+
+/// What translation knows about one PLP.
+#[derive(Debug, Clone)]
+pub(crate) struct PlpInfo {
+    pub aut_name: String,
+    pub start: ChannelId,
+    pub done: ChannelId,
+    pub status: VarId,
+    pub clock: ClockId,
+    pub params: HashMap<String, (VarId, Kind, VarType)>,
+}
+
+pub(crate) struct Ctx<'s> {
+    pub system: &'s System,
+    pub options: &'s TranslateOptions,
+    pub scales: Scales,
+    pub net: Network,
+    pub alloc: NameAllocator,
+    pub vars: HashMap<String, (VarId, Kind, VarType)>,
+    pub consts: HashMap<String, Resolved>,
+    pub plps: Vec<PlpInfo>,
+    pub plp_index: HashMap<String, usize>,
+    pub resources: HashMap<String, (VarId, i64)>,
+    pub running_count: Option<VarId>,
+    pub watched: HashSet<VarId>,
+    pub changed: Option<ChannelId>,
+    pub diags: Diagnostics,
+    pub node_auts: HashMap<(String, String), AutomatonId>,
+    pub graph_busy: HashMap<String, VarId>,
+}
+
+pub(crate) fn kind_of(ty: &VarType) -> Kind {
+    match ty {
+        VarType::Bool => Kind::Bool,
+        VarType::Int { .. } => Kind::Int,
+        VarType::Real { .. } => Kind::Real,
+    }
+}
+
+impl<'s> Ctx<'s> {
+    fn new(system: &'s System, options: &'s TranslateOptions, avoid: HashSet<String>) -> Ctx<'s> {
+        Ctx {
+            system,
+            options,
+            scales: Scales::of(system, &options.query_times),
+            net: Network::new(),
+            alloc: NameAllocator::avoiding(avoid),
+            vars: HashMap::new(),
+            consts: HashMap::new(),
+            plps: Vec::new(),
+            plp_index: HashMap::new(),
+            resources: HashMap::new(),
+            running_count: None,
+            watched: HashSet::new(),
+            changed: None,
+            diags: Diagnostics::new(),
+            node_auts: HashMap::new(),
+            graph_busy: HashMap::new(),
+        }
+    }
+
+    pub fn error(&mut self, d: Diagnostic) {
+        self.diags.push(d);
+    }
+
+    /// An integer value that must fit UPPAAL's 32-bit int.
+    pub fn int32(&mut self, v: i128, what: &str, path: &ModelPath) -> i64 {
+        match i32::try_from(v) {
+            Ok(v) => i64::from(v),
+            Err(_) => {
+                self.error(
+                    Diagnostic::error(
+                        Code::InexactNumber,
+                        format!("{what} is {v} after scaling, beyond UPPAAL's 32-bit integers"),
+                    )
+                    .at(path.clone())
+                    .with_help("use smaller numbers or a coarser resolution"),
+                );
+                0
+            }
+        }
+    }
+
+    /// A time in ticks.
+    pub fn ticks(&mut self, t: Decimal, path: &ModelPath) -> i64 {
+        match t.scaled_to(self.scales.time.ilog10()) {
+            Some(v) => self.int32(v, &format!("the time {t}"), path),
+            None => {
+                self.error(
+                    Diagnostic::error(
+                        Code::InexactNumber,
+                        format!("the time {t} is finer than 10^-9 time units"),
+                    )
+                    .at(path.clone())
+                    .with_help("round the time to at most 9 digits after the point"),
+                );
+                0
+            }
+        }
+    }
+
+    /// A value of a variable's type as an IR integer.
+    pub fn value_units(&mut self, v: &Value, ty: &VarType, path: &ModelPath) -> i64 {
+        match (v, ty) {
+            (Value::Bool(b), _) => i64::from(*b),
+            (Value::Num(d), VarType::Real { .. }) => {
+                match d.scaled_to(self.scales.value.ilog10()) {
+                    Some(x) => self.int32(x, &format!("the value {d}"), path),
+                    None => 0,
+                }
+            }
+            (Value::Num(d), _) => match d.to_i64() {
+                Some(x) => self.int32(i128::from(x), &format!("the value {d}"), path),
+                None => {
+                    self.error(
+                        Diagnostic::error(Code::InexactNumber, format!("{d} is not an integer"))
+                            .at(path.clone())
+                            .with_help("integer variables hold whole numbers"),
+                    );
+                    0
+                }
+            },
+        }
+    }
+
+    /// The IR range of a type.
+    pub fn range_of(&mut self, ty: &VarType, path: &ModelPath) -> (i64, i64) {
+        match ty {
+            VarType::Bool => (0, 1),
+            VarType::Int { lo, hi } => (
+                self.int32(i128::from(*lo), "the lower bound", path),
+                self.int32(i128::from(*hi), "the upper bound", path),
+            ),
+            VarType::Real { lo, hi, .. } => {
+                let lo = self.value_units(&Value::Num(*lo), ty, path);
+                let hi = self.value_units(&Value::Num(*hi), ty, path);
+                (lo, hi)
+            }
+        }
+    }
+
+    /// Declares a model-typed variable.
+    pub fn declare(
+        &mut self,
+        name: &str,
+        ty: &VarType,
+        init: &Value,
+        origin: VarOrigin,
+        path: &ModelPath,
+    ) -> VarId {
+        let ir_name = self.alloc.claim(name);
+        let init = self.value_units(init, ty, path);
+        let kind = match ty {
+            VarType::Bool => VarKind::Bool { init: init != 0 },
+            _ => {
+                let (lo, hi) = self.range_of(ty, path);
+                VarKind::Int { lo, hi, init }
+            }
+        };
+        self.net
+            .add_var(ir::VarDecl::new(ir_name, kind).with_origin(origin))
+    }
+
+    /// The name resolver of a scope: a PLP's parameters (if any), then the
+    /// system's variables and constants.
+    pub fn resolver(&self, plp: Option<usize>) -> impl Fn(&str) -> Option<Resolved> + '_ {
+        move |name: &str| {
+            if let Some(i) = plp
+                && let Some((v, k, _)) = self.plps.get(i).and_then(|p| p.params.get(name))
+            {
+                return Some(Resolved::Var(*v, *k));
+            }
+            if let Some((v, k, _)) = self.vars.get(name) {
+                return Some(Resolved::Var(*v, *k));
+            }
+            self.consts.get(name).cloned()
+        }
+    }
+
+    /// Lowers a condition in a scope, recording errors at `path`.
+    pub fn condition(
+        &mut self,
+        e: &crate::expr::Expr,
+        plp: Option<usize>,
+        path: &ModelPath,
+    ) -> ir::Expr {
+        let what = path.to_string();
+        let result = {
+            let resolve = self.resolver(plp);
+            Lowerer {
+                sink: &IrSink,
+                resolve: &resolve,
+                value_scale: self.scales.value as i64,
+                what: &what,
+            }
+            .condition(e)
+        };
+        result.unwrap_or_else(|d| {
+            self.error(d.at(path.clone()));
+            ir::Expr::Bool(false)
+        })
+    }
+
+    /// Lowers a value for a target kind.
+    pub fn value_for(
+        &mut self,
+        e: &crate::expr::Expr,
+        target: Kind,
+        plp: Option<usize>,
+        path: &ModelPath,
+    ) -> ir::Expr {
+        let what = path.to_string();
+        let result = {
+            let resolve = self.resolver(plp);
+            Lowerer {
+                sink: &IrSink,
+                resolve: &resolve,
+                value_scale: self.scales.value as i64,
+                what: &what,
+            }
+            .value_for(e, target)
+        };
+        result.unwrap_or_else(|d| {
+            self.error(d.at(path.clone()));
+            ir::Expr::Int(0)
+        })
+    }
+
+    /// The IR variable an assignment target names, with its kind.
+    pub fn target(
+        &mut self,
+        name: &str,
+        plp: Option<usize>,
+        path: &ModelPath,
+    ) -> Option<(VarId, Kind)> {
+        let resolved = self.resolver(plp)(name);
+        match resolved {
+            Some(Resolved::Var(v, k)) => Some((v, k)),
+            _ => {
+                self.error(
+                    Diagnostic::error(
+                        Code::TranslateExpr,
+                        format!("`{name}` is not a variable that can be assigned"),
+                    )
+                    .at(path.clone())
+                    .with_help("assign to a declared variable or parameter"),
+                );
+                None
+            }
+        }
+    }
+
+    fn declare_model(&mut self) {
+        for v in &self.system.variables {
+            let path = ModelPath::variable(&v.name);
+            let origin = VarOrigin::Model {
+                name: v.name.clone(),
+                unit: match v.ty {
+                    VarType::Real { .. } => Decimal::new(1, self.scales.value.ilog10()),
+                    _ => None,
+                },
+            };
+            let id = self.declare(&v.name, &v.ty, &v.initial, origin, &path);
+            self.vars
+                .insert(v.name.clone(), (id, kind_of(&v.ty), v.ty.clone()));
+        }
+        for c in &self.system.constants {
+            let resolved = match c.value {
+                Value::Bool(b) => Resolved::Literal(Literal::Bool(b)),
+                Value::Num(d) => {
+                    let path = ModelPath::constant(&c.name);
+                    let (units, kind) = match d.to_i64() {
+                        Some(v) => (i128::from(v), Kind::Int),
+                        None => (
+                            d.scaled_to(self.scales.value.ilog10()).unwrap_or(0),
+                            Kind::Real,
+                        ),
+                    };
+                    let units = self.int32(units, &format!("the constant {}", c.name), &path);
+                    let name = self.alloc.claim(&c.name);
+                    Resolved::Const(self.net.add_const(name, units), kind)
+                }
+            };
+            self.consts.insert(c.name.clone(), resolved);
+        }
+    }
+
+    /// Names and ids of every PLP automaton, parameters, status, clocks, channels.
+    fn declare_plps(&mut self) {
+        let system = self.system;
+        for (i, p) in system.plps.iter().enumerate() {
+            let aut_name = self.alloc.claim(&p.name);
+            let aut = AutomatonId::from_index(i);
+            let path = ModelPath::plp(&p.name);
+            let status_name = self.alloc.claim(&format!("{}_status", p.name));
+            let status = self.net.add_var(
+                ir::VarDecl::new(
+                    status_name,
+                    VarKind::Int {
+                        lo: 0,
+                        hi: 3,
+                        init: status::IDLE,
+                    },
+                )
+                .with_origin(VarOrigin::Running {
+                    plp: p.name.clone(),
+                }),
+            );
+            let clock_name = self.alloc.claim(&format!("{}_t", p.name));
+            let clock = self.net.add_clock_owned(clock_name, aut);
+            let start = {
+                let n = self.alloc.claim(&format!("start_{}", p.name));
+                self.net.add_channel(n)
+            };
+            let done = {
+                let n = self.alloc.claim(&format!("done_{}", p.name));
+                self.net.add_channel(n)
+            };
+            let mut params = HashMap::new();
+            for (k, param) in p.parameters.iter().enumerate() {
+                let ppath = path.clone().field("parameters").index(k);
+                let init = param.default.unwrap_or(match param.ty {
+                    VarType::Bool => Value::Bool(false),
+                    VarType::Int { lo, .. } => Value::from(lo),
+                    VarType::Real { lo, .. } => Value::Num(lo),
+                });
+                let id = self.declare(
+                    &format!("{}_{}", p.name, param.name),
+                    &param.ty,
+                    &init,
+                    VarOrigin::PlpParameter {
+                        plp: p.name.clone(),
+                        param: param.name.clone(),
+                    },
+                    &ppath,
+                );
+                params.insert(
+                    param.name.clone(),
+                    (id, kind_of(&param.ty), param.ty.clone()),
+                );
+            }
+            self.plp_index.insert(p.name.clone(), i);
+            self.plps.push(PlpInfo {
+                aut_name,
+                start,
+                done,
+                status,
+                clock,
+                params,
+            });
+        }
+        if system.plps.iter().any(|p| p.complete_mutex) {
+            let n = self.alloc.claim("plps_running");
+            let count = self.net.add_var(
+                ir::VarDecl::new(
+                    n,
+                    VarKind::Int {
+                        lo: 0,
+                        hi: i64::try_from(system.plps.len())
+                            .unwrap_or(i64::from(i32::MAX))
+                            .min(i64::from(i32::MAX)),
+                        init: 0,
+                    },
+                )
+                .with_origin(VarOrigin::Other("number of running PLPs".into())),
+            );
+            self.running_count = Some(count);
+        }
+        // Resources: a usage counter in units of the finest quantity.
+        for r in &system.resources {
+            let cap = r.capacity.unwrap_or(Decimal::ONE);
+            let path =
+                ModelPath::root().push(crate::diagnostic::PathItem::Resource(r.name.clone()));
+            let cap_units = self.resource_units(cap, &r.name, &path);
+            let total: i64 = system
+                .plps
+                .iter()
+                .flat_map(|p| &p.resources)
+                .filter(|q| q.resource == r.name)
+                .map(|q| match q.usage {
+                    ResourceUse::Exclusive => cap_units,
+                    ResourceUse::Quantity(d) => self.resource_units_quiet(d, &r.name),
+                })
+                .sum();
+            let n = self.alloc.claim(&format!("{}_used", r.name));
+            let used = self.net.add_var(
+                ir::VarDecl::new(
+                    n,
+                    VarKind::Int {
+                        lo: 0,
+                        hi: total.max(cap_units).max(1),
+                        init: 0,
+                    },
+                )
+                .with_origin(VarOrigin::Other(format!("use of resource `{}`", r.name))),
+            );
+            self.resources.insert(r.name.clone(), (used, cap_units));
+        }
+    }
+
+    /// The common scale of a resource's capacity and quantities.
+    fn resource_scale(&self, name: &str) -> u32 {
+        let r = self.system.resource(name);
+        let mut s = r.and_then(|r| r.capacity).map_or(0, Decimal::scale);
+        for p in &self.system.plps {
+            for q in &p.resources {
+                if q.resource == name
+                    && let ResourceUse::Quantity(d) = q.usage
+                {
+                    s = s.max(d.scale());
+                }
+            }
+        }
+        s
+    }
+
+    fn resource_units_quiet(&self, d: Decimal, name: &str) -> i64 {
+        d.scaled_to(self.resource_scale(name))
+            .and_then(|v| i64::try_from(v).ok())
+            .unwrap_or(0)
+    }
+
+    fn resource_units(&mut self, d: Decimal, name: &str, path: &ModelPath) -> i64 {
+        let v = d.scaled_to(self.resource_scale(name)).unwrap_or(0);
+        self.int32(v, &format!("the quantity {d}"), path)
+    }
+
+    /// The units a PLP takes of a resource.
+    pub fn resource_take(&self, name: &str, usage: ResourceUse) -> Option<(VarId, i64, i64)> {
+        let (used, cap) = *self.resources.get(name)?;
+        let q = match usage {
+            ResourceUse::Exclusive => cap,
+            ResourceUse::Quantity(d) => self.resource_units_quiet(d, name),
+        };
+        Some((used, q, cap))
+    }
+
+    /// Variables read by conditions that must take effect at once.
+    fn compute_watched(&mut self) {
+        let system = self.system;
+        let mut watched: HashSet<VarId> = HashSet::new();
+        let note = |e: &ir::Expr, out: &mut HashSet<VarId>| {
+            e.any_node(&mut |n| {
+                if let ir::Expr::Var(v) | ir::Expr::Elem(v, _) = n {
+                    out.insert(*v);
+                }
+                false
+            });
+        };
+        for (i, p) in system.plps.iter().enumerate() {
+            let path = ModelPath::plp(&p.name);
+            let mut conds: Vec<&crate::expr::Expr> = p.concurrency_conditions.iter().collect();
+            match &p.body {
+                PlpBody::Achieve(a) => {
+                    conds.extend(&a.success_termination);
+                    conds.extend(&a.failure_termination);
+                }
+                PlpBody::Maintain(m) => {
+                    conds.push(&m.maintained);
+                    for t in m.success_termination.iter().chain(&m.failure_termination) {
+                        if let crate::model::Termination::When(c) = t {
+                            conds.push(c);
+                        }
+                    }
+                }
+                PlpBody::Observe(o) => conds.extend(&o.failure_termination),
+                PlpBody::Detect(d) => {
+                    conds.push(&d.condition);
+                    conds.extend(&d.failure_termination);
+                }
+            }
+            for c in conds {
+                let lowered = self.condition(c, Some(i), &path);
+                note(&lowered, &mut watched);
+            }
+            for m in &p.concurrent_modules {
+                let other = match m {
+                    ConcurrentModule::Parallel(q) | ConcurrentModule::Mutex(q) => q,
+                };
+                if let Some(&j) = self.plp_index.get(other) {
+                    watched.insert(self.plps[j].status);
+                }
+            }
+            for r in &p.resources {
+                if let Some((used, _)) = self.resources.get(&r.resource) {
+                    watched.insert(*used);
+                }
+            }
+        }
+        if let Some(c) = self.running_count {
+            watched.insert(c);
+        }
+        if !watched.is_empty() {
+            let n = self.alloc.claim("changed");
+            self.changed = Some(self.net.add_channel(n));
+        }
+        self.watched = watched;
+    }
+
+    fn run(mut self) -> Result<Translation, Diagnostics> {
+        self.declare_model();
+        self.declare_plps();
+        self.compute_watched();
+        // Lowering during compute_watched only served to find names; real
+        // errors are reported again where the expressions are translated.
+        self.diags = Diagnostics::new();
+        let watched = std::mem::take(&mut self.watched);
+        for i in 0..self.system.plps.len() {
+            let aut = plp::translate_plp(&mut self, &watched, i);
+            self.net.push_automaton(aut);
+        }
+        graph::translate_graphs(&mut self, &watched);
+        self.watched = watched;
+        if self.diags.has_errors() {
+            return Err(self.diags);
+        }
+        let problems = self.net.validate();
+        if problems.has_errors() {
+            let mut out = Diagnostics::new();
+            out.push(Diagnostic::error(
+                Code::TranslateExpr,
+                "translation produced an ill-formed network (a bug in plp: please report it)",
+            ));
+            out.extend(problems);
+            return Err(out);
+        }
+        let names = query::QueryNames::build(&self);
+        Ok(Translation {
+            network: self.net,
+            scales: self.scales,
+            options: self.options.clone(),
+            names,
+        })
+    }
+}

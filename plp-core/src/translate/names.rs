@@ -1,0 +1,84 @@
+//! Allocation of IR names.
+//!
+//! UPPAAL has one namespace for variables, constants, clocks, channels and
+//! processes, and location names must differ from all of them. Model names
+//! are kept where possible; a name that is taken, reserved, or equal to a
+//! location name used in the network gets a numeric suffix (`main_1`). The
+//! mapping back to the model is kept by translation, so queries keep using the
+//! model's names.
+
+use std::collections::HashSet;
+
+use crate::ir::{is_reserved, is_valid_identifier};
+
+/// Hands out unique global identifiers.
+#[derive(Debug, Default)]
+pub(crate) struct NameAllocator {
+    taken: HashSet<String>,
+    avoid: HashSet<String>,
+}
+
+impl NameAllocator {
+    /// An allocator that also avoids the given names (location names found
+    /// by an earlier attempt).
+    pub fn avoiding(avoid: HashSet<String>) -> NameAllocator {
+        NameAllocator {
+            taken: HashSet::new(),
+            avoid,
+        }
+    }
+
+    /// A unique identifier as close to `wanted` as possible.
+    pub fn claim(&mut self, wanted: &str) -> String {
+        let mut base: String = wanted
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        if !is_valid_identifier(&base) {
+            base.insert(0, '_');
+        }
+        let free = |n: &str, me: &Self| {
+            !me.taken.contains(n)
+                && !me.avoid.contains(n)
+                && !is_reserved(n)
+                && is_valid_identifier(n)
+        };
+        let name = if free(&base, self) {
+            base
+        } else {
+            (1u64..)
+                .map(|i| format!("{base}_{i}"))
+                .find(|n| free(n, self))
+                .unwrap_or(base)
+        };
+        self.taken.insert(name.clone());
+        name
+    }
+
+    /// Whether a name has been handed out.
+    pub fn is_taken(&self, name: &str) -> bool {
+        self.taken.contains(name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suffixes_on_collision_and_reserved_words() {
+        let mut n = NameAllocator::avoiding(["main".to_string()].into());
+        assert_eq!(n.claim("door_open"), "door_open");
+        assert_eq!(n.claim("door_open"), "door_open_1");
+        assert_eq!(n.claim("main"), "main_1");
+        assert_eq!(n.claim("int"), "int_1");
+        assert_eq!(n.claim("a.b"), "a_b");
+        assert_eq!(n.claim("1x"), "_1x");
+    }
+}

@@ -1,0 +1,1394 @@
+//! The automaton of one PLP (semantics in the [module docs](super)).
+
+use std::collections::HashSet;
+
+use super::emit::{AutomatonBuilder, EdgeSpec, all, and, any, not};
+use super::lower::Kind;
+use super::runtime::{RuntimeEncoding, rate_per_tick, windows};
+use super::{Ctx, status};
+use crate::decimal::Decimal;
+use crate::diagnostic::{Code, Diagnostic, ModelPath};
+use crate::expr::{Assignment, BinOp, Effect, Expr as MExpr, UnOp};
+use crate::ir::{
+    self, Automaton, Expr, Location, LocationId, Node, Origin, Rate, Sync, Update, VarId, VarKind,
+    VarOrigin,
+};
+use crate::model::{
+    ConcurrentModule, Distribution, FailureMode, Given, Initially, Plp, PlpBody, Termination,
+    VarType,
+};
+
+/// One uniform-like window of a timed location.
+struct Window {
+    invariant: Option<Expr>,
+    rate: Option<Rate>,
+    exit: Option<Expr>,
+    updates: Vec<Update>,
+    weight: u64,
+}
+
+/// A timed phase: one or more timed locations with a common entry.
+struct Phase {
+    locs: Vec<(LocationId, Option<Expr>)>,
+    entry: Node,
+    entry_updates: Vec<Update>,
+}
+
+/// Where a watcher leads.
+#[derive(Clone)]
+struct Watcher {
+    guard: Expr,
+    target: LocationId,
+    updates: Vec<Update>,
+}
+
+struct PlpCx<'c, 's, 'w> {
+    cx: &'c mut Ctx<'s>,
+    b: AutomatonBuilder<'w>,
+    i: usize,
+    plp: &'s Plp,
+    path: ModelPath,
+    clock: ir::ClockId,
+    status: VarId,
+    sample: Option<VarId>,
+    /// Updates when a run starts (status, counters, resources).
+    start_updates: Vec<Update>,
+    /// Updates that release what a run holds.
+    release: Vec<Update>,
+    traps: Vec<(String, LocationId)>,
+    wait: Option<LocationId>,
+    start: Option<LocationId>,
+}
+
+pub(super) fn translate_plp(cx: &mut Ctx<'_>, watched: &HashSet<VarId>, i: usize) -> Automaton {
+    let plp = &cx.system.plps[i];
+    let info = cx.plps[i].clone();
+    let aut = Automaton::new(
+        info.aut_name.clone(),
+        Origin::Plp {
+            name: plp.name.clone(),
+        },
+    );
+    let changed = cx.changed;
+    let mut p = PlpCx {
+        b: AutomatonBuilder::new(aut, watched, changed),
+        i,
+        plp,
+        path: ModelPath::plp(&plp.name),
+        clock: info.clock,
+        status: info.status,
+        sample: None,
+        start_updates: Vec::new(),
+        release: Vec::new(),
+        traps: Vec::new(),
+        wait: None,
+        start: None,
+        cx,
+    };
+    p.build(&info);
+    p.b.finish()
+}
+
+fn set(v: VarId, value: i64) -> Update {
+    Update::assign(v, Expr::Int(value))
+}
+
+fn add(v: VarId, delta: i64) -> Update {
+    Update::assign(v, Expr::var(v) + Expr::Int(delta))
+}
+
+impl PlpCx<'_, '_, '_> {
+    fn field(&self, name: &str) -> ModelPath {
+        self.path.clone().field(name)
+    }
+
+    fn cond(&mut self, e: &MExpr, field: &str) -> Expr {
+        let path = self.field(field);
+        self.cx.condition(e, Some(self.i), &path)
+    }
+
+    fn conds<'e>(&mut self, es: impl IntoIterator<Item = &'e MExpr>, field: &str) -> Vec<Expr> {
+        let path = self.field(field);
+        es.into_iter()
+            .enumerate()
+            .map(|(k, e)| self.cx.condition(e, Some(self.i), &path.clone().index(k)))
+            .collect()
+    }
+
+    /// A trap location, created on first use.
+    fn trap(&mut self, name: &str, element: &str) -> LocationId {
+        if let Some((_, l)) = self.traps.iter().find(|(n, _)| n == name) {
+            return *l;
+        }
+        let l = self.b.loc_for(Location::normal(name), "trap", element);
+        self.traps.push((name.to_string(), l));
+        l
+    }
+
+    fn fail_updates(&self) -> Vec<Update> {
+        let mut u = self.release.clone();
+        u.push(set(self.status, status::FAILED));
+        u
+    }
+
+    fn assignments(&mut self, list: &[Assignment], field: &str) -> Vec<Update> {
+        let path = self.field(field);
+        let mut out = Vec::new();
+        for (k, a) in list.iter().enumerate() {
+            let p = path.clone().index(k);
+            if let Some(u) = self.assignment(a, None, &p) {
+                out.push(u);
+            }
+        }
+        out
+    }
+
+    fn assignment(
+        &mut self,
+        a: &Assignment,
+        when: Option<&Expr>,
+        path: &ModelPath,
+    ) -> Option<Update> {
+        let (v, kind) = self.cx.target(&a.target, Some(self.i), path)?;
+        let value = self.cx.value_for(&a.value, kind, Some(self.i), path);
+        let value = match when {
+            None => value,
+            Some(c) => Expr::cond(c.clone(), value, Expr::var(v)),
+        };
+        Some(Update::assign(v, value))
+    }
+
+    fn effects(
+        &mut self,
+        fx: &[Effect],
+        when: Option<Expr>,
+        path: &ModelPath,
+        out: &mut Vec<Update>,
+    ) {
+        for (k, e) in fx.iter().enumerate() {
+            let p = path.clone().index(k);
+            match e {
+                Effect::Assign(a) => {
+                    if let Some(u) = self.assignment(a, when.as_ref(), &p) {
+                        out.push(u);
+                    }
+                }
+                Effect::When { condition, effects } => {
+                    let c = self.cx.condition(condition, Some(self.i), &p);
+                    let c = match &when {
+                        None => c,
+                        Some(w) => and(w.clone(), c),
+                    };
+                    self.effects(effects, Some(c), &p, out);
+                }
+                Effect::Forall {
+                    var,
+                    lo,
+                    hi,
+                    effects,
+                } => {
+                    let bounds = [lo, hi].map(|e| {
+                        let v = self.cx.value_for(e, Kind::Int, Some(self.i), &p);
+                        match v {
+                            Expr::Int(x) => Some(x),
+                            _ => None,
+                        }
+                    });
+                    let [Some(lo), Some(hi)] = bounds else {
+                        self.cx.error(
+                            Diagnostic::error(
+                                Code::TranslateExpr,
+                                format!("the domain of `{var}` is not a constant integer range"),
+                            )
+                            .at(p.clone())
+                            .with_help("quantify over literals or named constants"),
+                        );
+                        continue;
+                    };
+                    for v in lo..=hi.min(lo.saturating_add(10_000)) {
+                        let substituted: Vec<Effect> = effects
+                            .iter()
+                            .map(|e| substitute_effect(e, var, v))
+                            .collect();
+                        self.effects(&substituted, when.clone(), &p, out);
+                    }
+                }
+            }
+        }
+    }
+
+    fn sample_var(&mut self) -> VarId {
+        if let Some(v) = self.sample {
+            return v;
+        }
+        let name = self.cx.alloc.claim(&format!("{}_d", self.plp.name));
+        let v = self.cx.net.add_var(
+            ir::VarDecl::new(name, VarKind::Double { init: 0.0 }).with_origin(VarOrigin::Runtime {
+                plp: self.plp.name.clone(),
+            }),
+        );
+        self.sample = Some(v);
+        v
+    }
+
+    /// The windows of one distribution, with extra upper bounds `t <= T`.
+    fn windows(&mut self, d: &Distribution, bounds: &[i64], path: &ModelPath) -> Vec<Window> {
+        let t = Expr::clock(self.clock);
+        let extra = all(bounds.iter().map(|b| t.clone().le(Expr::Int(*b))));
+        let scale = self.cx.scales.time;
+        let window =
+            |inv: Option<Expr>, exit: Option<Expr>, updates: Vec<Update>, weight: u64| Window {
+                invariant: match inv {
+                    Some(i) => Some(and(i, extra.clone())),
+                    None if bounds.is_empty() => None,
+                    None => Some(extra.clone()),
+                },
+                rate: None,
+                exit,
+                updates,
+                weight,
+            };
+        match *d {
+            Distribution::Uniform { lo, hi } => {
+                let (lo, hi) = (self.cx.ticks(lo, path), self.cx.ticks(hi, path));
+                let exit = (lo > 0).then(|| t.clone().ge(Expr::Int(lo)));
+                vec![window(
+                    Some(t.clone().le(Expr::Int(hi))),
+                    exit,
+                    Vec::new(),
+                    1,
+                )]
+            }
+            Distribution::Constant { value } => {
+                let c = self.cx.ticks(value, path);
+                vec![window(
+                    Some(t.clone().le(Expr::Int(c))),
+                    (c > 0).then(|| t.clone().ge(Expr::Int(c))),
+                    Vec::new(),
+                    1,
+                )]
+            }
+            Distribution::Exponential { rate } if bounds.is_empty() => {
+                match rate_per_tick(rate, scale) {
+                    Some((num, den)) if num > 0 => vec![Window {
+                        invariant: None,
+                        rate: Some(Rate::new(num, den)),
+                        exit: None,
+                        updates: Vec::new(),
+                        weight: 1,
+                    }],
+                    _ => {
+                        self.cx.error(
+                            Diagnostic::error(
+                                Code::InexactNumber,
+                                format!("the rate {rate} cannot be written as a rate per tick"),
+                            )
+                            .at(path.clone())
+                            .with_help("use a positive rate with at most 9 digits after the point"),
+                        );
+                        Vec::new()
+                    }
+                }
+            }
+            _ => match self.cx.options.runtime {
+                RuntimeEncoding::Discretised { windows: k }
+                    if !matches!(d, Distribution::Exponential { .. }) =>
+                {
+                    windows(d, k, scale as f64)
+                        .into_iter()
+                        .map(|w| {
+                            window(
+                                Some(t.clone().le(Expr::Int(w.hi))),
+                                (w.lo > 0).then(|| t.clone().ge(Expr::Int(w.lo))),
+                                Vec::new(),
+                                w.weight,
+                            )
+                        })
+                        .collect()
+                }
+                _ => {
+                    let s = self.sample_var();
+                    let sv = Expr::var(s);
+                    let sf = scale as f64;
+                    let draw = match *d {
+                        Distribution::Normal { mean, sd } => Expr::random_normal(
+                            Expr::double(mean.to_f64() * sf),
+                            Expr::double(sd.to_f64() * sf),
+                        ),
+                        Distribution::Gamma { shape, scale: th } => Expr::random_gamma(
+                            Expr::double(shape.to_f64()),
+                            Expr::double(th.to_f64() * sf),
+                        ),
+                        Distribution::LogNormal { mu, sigma } => {
+                            Expr::exp(Expr::random_normal(
+                                Expr::double(mu.to_f64()),
+                                Expr::double(sigma.to_f64()),
+                            )) * Expr::double(sf)
+                        }
+                        Distribution::Exponential { rate } => {
+                            // -ln(1 - U) / λ, in ticks.
+                            -(Expr::ln(Expr::double(1.0) - Expr::random(Expr::double(1.0))))
+                                * Expr::double(sf / rate.to_f64())
+                        }
+                        Distribution::Uniform { .. } | Distribution::Constant { .. } => {
+                            Expr::double(0.0)
+                        }
+                    };
+                    let clamp = Expr::cond(
+                        sv.clone().lt(Expr::double(0.0)),
+                        Expr::double(0.0),
+                        sv.clone(),
+                    );
+                    vec![window(
+                        Some(t.clone().le(sv.clone())),
+                        Some(t.clone().ge(sv)),
+                        vec![Update::assign(s, draw), Update::assign(s, clamp)],
+                        1,
+                    )]
+                }
+            },
+        }
+    }
+
+    /// Builds a timed phase for a runtime.
+    fn phase(
+        &mut self,
+        name: &str,
+        runtime: &Given<Distribution>,
+        bounds: &[i64],
+        field: &str,
+    ) -> Phase {
+        let path = self.field(field);
+        let reset = Update::reset(self.clock);
+        let cases: Vec<(Option<Expr>, &Distribution)> = match runtime {
+            Given::Always(d) => vec![(None, d)],
+            Given::Cases(cs) => cs
+                .iter()
+                .enumerate()
+                .map(|(k, c)| {
+                    let g = self
+                        .cx
+                        .condition(&c.when, Some(self.i), &path.clone().index(k));
+                    (Some(g), &c.then)
+                })
+                .collect(),
+        };
+        let mut per_case: Vec<Vec<Window>> = Vec::new();
+        for (k, (_, d)) in cases.iter().enumerate() {
+            let p = if runtime.is_fixed() {
+                path.clone()
+            } else {
+                path.clone().index(k)
+            };
+            per_case.push(self.windows(d, bounds, &p));
+        }
+        let total: usize = per_case.iter().map(Vec::len).sum();
+        let mut locs = Vec::new();
+        let mut made: Vec<Vec<LocationId>> = Vec::new();
+        for ws in &per_case {
+            let mut ids = Vec::new();
+            for w in ws {
+                let lname = if locs.is_empty() {
+                    name.to_string()
+                } else {
+                    format!("{name}_{}", locs.len())
+                };
+                let mut l = Location::normal(lname);
+                if let Some(inv) = &w.invariant {
+                    l = l.with_invariant(inv.clone());
+                }
+                if let Some(r) = w.rate {
+                    l = l.with_rate(r);
+                }
+                let id = self.b.loc_for(l, "timed", field);
+                locs.push((id, w.exit.clone()));
+                ids.push(id);
+            }
+            made.push(ids);
+        }
+        if total == 0 {
+            let id = self.b.loc_for(Location::urgent(name), "timed", field);
+            return Phase {
+                locs: vec![(id, None)],
+                entry: id.into(),
+                entry_updates: vec![reset],
+            };
+        }
+        if runtime.is_fixed() && total == 1 {
+            let mut entry_updates = vec![reset];
+            entry_updates.extend(per_case[0][0].updates.iter().cloned());
+            return Phase {
+                entry: locs[0].0.into(),
+                locs,
+                entry_updates,
+            };
+        }
+        // A committed setup step picks the case (first match) and the window.
+        let setup = self.b.loc_for(
+            Location::committed(format!("{name}_setup")),
+            "runtime setup",
+            field,
+        );
+        let mut earlier: Vec<Expr> = Vec::new();
+        for (k, ((g, _), ws)) in cases.iter().zip(&per_case).enumerate() {
+            let guard = match g {
+                None => Expr::Bool(true),
+                Some(g) => and(g.clone(), not(any(earlier.iter().cloned()))),
+            };
+            if let Some(g) = g {
+                earlier.push(g.clone());
+            }
+            let ids = &made[k];
+            if ws.len() == 1 {
+                self.b.edge(
+                    setup,
+                    ids[0],
+                    EdgeSpec::guard(guard).with_updates(ws[0].updates.iter().cloned()),
+                );
+            } else {
+                let bp = self.b.branchpoint("runtime window");
+                self.b.edge(setup, bp, EdgeSpec::guard(guard));
+                for (w, id) in ws.iter().zip(ids) {
+                    self.b.edge(
+                        bp,
+                        *id,
+                        EdgeSpec::updates(w.updates.clone()).with_weight(w.weight),
+                    );
+                }
+            }
+        }
+        if !runtime.is_fixed() {
+            let none = not(any(earlier));
+            let trap = self.trap("trap_no_runtime", field);
+            let fail = self.fail_updates();
+            self.b
+                .edge(setup, trap, EdgeSpec::guard(none).with_updates(fail));
+        }
+        Phase {
+            locs,
+            entry: setup.into(),
+            entry_updates: vec![reset],
+        }
+    }
+
+    /// The watchers of the running phase common to all kinds.
+    fn common_watchers(&mut self) -> Vec<Watcher> {
+        let mut out = Vec::new();
+        let fail = self.fail_updates();
+        let conds = self.conds(&self.plp.concurrency_conditions, "concurrency_conditions");
+        let mut k = 0usize;
+        for c in conds {
+            let trap = self.trap(&format!("trap_concurrent_{k}"), "concurrency condition");
+            out.push(Watcher {
+                guard: not(c),
+                target: trap,
+                updates: fail.clone(),
+            });
+            k += 1;
+        }
+        for m in &self.plp.concurrent_modules {
+            let Some(&j) = self.cx.plp_index.get(m.plp()) else {
+                self.cx.error(
+                    Diagnostic::error(Code::UnknownPlp, format!("no PLP named `{}`", m.plp()))
+                        .at(self.field("concurrent_modules"))
+                        .with_help("name a PLP of the system"),
+                );
+                continue;
+            };
+            let st = Expr::var(self.cx.plps[j].status);
+            let guard = match m {
+                ConcurrentModule::Parallel(_) => st.not_equals(Expr::Int(status::RUNNING)),
+                ConcurrentModule::Mutex(_) => st.equals(Expr::Int(status::RUNNING)),
+            };
+            let trap = self.trap(&format!("trap_concurrent_{k}"), m.plp());
+            out.push(Watcher {
+                guard,
+                target: trap,
+                updates: fail.clone(),
+            });
+            k += 1;
+        }
+        if self.plp.complete_mutex
+            && let Some(count) = self.cx.running_count
+        {
+            let trap = self.trap(&format!("trap_concurrent_{k}"), "complete mutex");
+            out.push(Watcher {
+                guard: Expr::var(count).gt(Expr::Int(1)),
+                target: trap,
+                updates: fail.clone(),
+            });
+        }
+        for (r, req) in self.plp.resources.iter().enumerate() {
+            if let Some((used, _, cap)) = self.cx.resource_take(&req.resource, req.usage) {
+                let trap = self.trap(&format!("trap_resource_{r}"), &req.resource);
+                out.push(Watcher {
+                    guard: Expr::var(used).gt(Expr::Int(cap)),
+                    target: trap,
+                    updates: fail.clone(),
+                });
+            }
+        }
+        out
+    }
+
+    /// `check` (on entry) and the watcher edges of the running locations.
+    fn watch(
+        &mut self,
+        watchers: &[Watcher],
+        locs: &[LocationId],
+        then: Node,
+        then_updates: Vec<Update>,
+    ) -> (Node, Vec<Update>) {
+        if watchers.is_empty() {
+            return (then, then_updates);
+        }
+        let check = self.b.loc(Location::committed("check"), "check on entry");
+        for w in watchers {
+            self.b.edge(
+                check,
+                w.target,
+                EdgeSpec::guard(w.guard.clone()).with_updates(w.updates.iter().cloned()),
+            );
+        }
+        let ok = not(any(watchers.iter().map(|w| w.guard.clone())));
+        self.b
+            .edge(check, then, EdgeSpec::guard(ok).with_updates(then_updates));
+        if let Some(changed) = self.b.changed() {
+            for &l in locs {
+                for w in watchers {
+                    self.b.edge(
+                        l,
+                        w.target,
+                        EdgeSpec::guard(w.guard.clone())
+                            .with_sync(Sync::recv(changed))
+                            .with_updates(w.updates.iter().cloned()),
+                    );
+                }
+            }
+        }
+        (check.into(), Vec::new())
+    }
+
+    /// The probabilities of each case of the initial choice.
+    fn outcome_cases(
+        &mut self,
+        success: &Given<Decimal>,
+        modes: &[FailureMode],
+        general: Option<&Given<Decimal>>,
+        field: &str,
+    ) -> Vec<(Option<MExpr>, Vec<Decimal>)> {
+        // The case list comes from the first conditional probability.
+        let mut all_given: Vec<&Given<Decimal>> = vec![success];
+        all_given.extend(modes.iter().map(|m| &m.probability));
+        all_given.extend(general);
+        let conditions: Option<Vec<MExpr>> = all_given.iter().find_map(|g| match g {
+            Given::Cases(cs) => Some(cs.iter().map(|c| c.when.clone()).collect()),
+            Given::Always(_) => None,
+        });
+        let pick = |g: &Given<Decimal>, cond: Option<&MExpr>| -> Option<Decimal> {
+            match (g, cond) {
+                (Given::Always(p), _) => Some(*p),
+                (Given::Cases(cs), Some(c)) => cs.iter().find(|x| &x.when == c).map(|x| x.then),
+                (Given::Cases(_), None) => None,
+            }
+        };
+        let conds: Vec<Option<MExpr>> = match conditions {
+            None => vec![None],
+            Some(cs) => cs.into_iter().map(Some).collect(),
+        };
+        let mut out = Vec::new();
+        for c in conds {
+            let mut probs = Vec::new();
+            for g in &all_given {
+                match pick(g, c.as_ref()) {
+                    Some(p) => probs.push(p),
+                    None => {
+                        self.cx.error(
+                            Diagnostic::error(
+                                Code::ConditionMismatch,
+                                format!(
+                                    "a probability of `{}` has no case for the condition `{}`",
+                                    self.plp.name,
+                                    c.as_ref().map_or_else(String::new, ToString::to_string)
+                                ),
+                            )
+                            .at(self.field(field))
+                            .with_help("give every conditional probability the same conditions, or make it unconditional"),
+                        );
+                        probs.push(Decimal::ZERO);
+                    }
+                }
+            }
+            if general.is_none() {
+                let used: Decimal = probs.iter().copied().sum();
+                let rest = Decimal::ONE - used;
+                probs.push(if rest.is_negative() {
+                    Decimal::ZERO
+                } else {
+                    rest
+                });
+            }
+            out.push((c, probs));
+        }
+        out
+    }
+
+    /// Exact integer weights for probabilities.
+    fn weights(&mut self, probs: &[Decimal], field: &str) -> Vec<u64> {
+        let scale = Decimal::common_scale(probs.iter().copied());
+        let path = self.field(field);
+        probs
+            .iter()
+            .map(|p| {
+                let w = p.scaled_to(scale).unwrap_or(0).max(0);
+                u64::try_from(self.cx.int32(w, &format!("the weight of {p}"), &path)).unwrap_or(0)
+            })
+            .collect()
+    }
+
+    fn build(&mut self, info: &super::PlpInfo) {
+        let plp = self.plp;
+        // Counters and resources.
+        self.start_updates.push(set(self.status, status::RUNNING));
+        if let Some(c) = self.cx.running_count {
+            self.start_updates.push(add(c, 1));
+            self.release.push(add(c, -1));
+        }
+        for req in &plp.resources {
+            match self.cx.resource_take(&req.resource, req.usage) {
+                Some((used, q, _)) => {
+                    self.start_updates.push(add(used, q));
+                    self.release.push(add(used, -q));
+                }
+                None => self.cx.error(
+                    Diagnostic::error(
+                        Code::UnknownResource,
+                        format!("no resource named `{}`", req.resource),
+                    )
+                    .at(self.field("resources"))
+                    .with_help("declare the resource in the system"),
+                ),
+            }
+        }
+
+        let wait = self.b.loc(Location::normal("wait"), "waiting for a start");
+        self.b.aut.set_initial(wait);
+        let start = self.b.loc(Location::committed("start"), "started");
+        self.b
+            .edge(wait, start, EdgeSpec::sync(Sync::recv(info.start)));
+        self.wait = Some(wait);
+        self.start = Some(start);
+        let main_done = self.b.loc(Location::committed("main_done"), "run finished");
+        let end = self.b.loc(Location::committed("end"), "reporting done");
+
+        // Preconditions.
+        let pre = all(self.conds(&plp.preconditions, "preconditions"));
+        if pre != Expr::Bool(true) {
+            let trap = self.trap("trap_precondition", "preconditions");
+            self.b.edge(
+                start,
+                trap,
+                EdgeSpec::guard(not(pre.clone())).with_updates([set(self.status, status::FAILED)]),
+            );
+        }
+
+        match &plp.body {
+            PlpBody::Achieve(a) => {
+                let cases = self.outcome_cases(
+                    &a.success,
+                    &a.failure_modes,
+                    a.general_failure.as_ref(),
+                    "success",
+                );
+                let mut watchers = self.common_watchers();
+                let fail = self.fail_updates();
+                if !a.failure_termination.is_empty() {
+                    let f = any(self.conds(&a.failure_termination, "failure_termination"));
+                    let trap = self.trap("trap_failure_termination", "failure termination");
+                    watchers.push(Watcher {
+                        guard: f,
+                        target: trap,
+                        updates: fail,
+                    });
+                }
+                if !a.success_termination.is_empty() {
+                    let s = any(self.conds(&a.success_termination, "success_termination"));
+                    watchers.push(Watcher {
+                        guard: s,
+                        target: main_done,
+                        updates: Vec::new(),
+                    });
+                }
+                let main = self.phase("main", &a.runtime_success, &[], "runtime_success");
+                self.exits(&main, main_done, Vec::new());
+                let locs: Vec<LocationId> = main.locs.iter().map(|(l, _)| *l).collect();
+                let (entry, entry_updates) =
+                    self.watch(&watchers, &locs, main.entry, main.entry_updates.clone());
+                let failure_runtime = a.runtime_failure.as_ref().unwrap_or(&a.runtime_success);
+                let outcomes = self.failure_outcomes(&a.failure_modes, failure_runtime, &cases);
+                self.choice(
+                    start,
+                    &pre,
+                    cases,
+                    (entry, entry_updates),
+                    outcomes,
+                    "success",
+                );
+                let mut fin = self.assignments(&a.goal, "goal");
+                self.finish(main_done, end, &mut fin, info);
+            }
+            PlpBody::Maintain(m) => {
+                let cases = self.outcome_cases(
+                    &m.success,
+                    &m.failure_modes,
+                    m.general_failure.as_ref(),
+                    "success",
+                );
+                let mut watchers = self.common_watchers();
+                let fail = self.fail_updates();
+                let maintained = self.cond(&m.maintained, "maintained");
+                let trap_m = self.trap("trap_maintained", "maintained condition");
+                watchers.push(Watcher {
+                    guard: not(maintained),
+                    target: trap_m,
+                    updates: fail.clone(),
+                });
+                let mut timeouts_ok = Vec::new();
+                let mut timeouts_fail = Vec::new();
+                let mut succ = Vec::new();
+                let mut failc = Vec::new();
+                for (k, t) in m.success_termination.iter().enumerate() {
+                    match t {
+                        Termination::When(c) => succ.push(self.cx.condition(
+                            c,
+                            Some(self.i),
+                            &self.field("success_termination").index(k),
+                        )),
+                        Termination::After(d) => timeouts_ok.push(
+                            self.cx
+                                .ticks(*d, &self.field("success_termination").index(k)),
+                        ),
+                    }
+                }
+                for (k, t) in m.failure_termination.iter().enumerate() {
+                    match t {
+                        Termination::When(c) => failc.push(self.cx.condition(
+                            c,
+                            Some(self.i),
+                            &self.field("failure_termination").index(k),
+                        )),
+                        Termination::After(d) => timeouts_fail.push(
+                            self.cx
+                                .ticks(*d, &self.field("failure_termination").index(k)),
+                        ),
+                    }
+                }
+                let trap_ft = (!failc.is_empty() || !timeouts_fail.is_empty())
+                    .then(|| self.trap("trap_failure_termination", "failure termination"));
+                if let Some(trap) = trap_ft
+                    && !failc.is_empty()
+                {
+                    watchers.push(Watcher {
+                        guard: any(failc),
+                        target: trap,
+                        updates: fail.clone(),
+                    });
+                }
+                if !succ.is_empty() {
+                    watchers.push(Watcher {
+                        guard: any(succ),
+                        target: main_done,
+                        updates: Vec::new(),
+                    });
+                }
+                let bounds: Vec<i64> = timeouts_ok.iter().chain(&timeouts_fail).copied().collect();
+                let main = self.phase("main", &m.runtime_success, &bounds, "runtime_success");
+                self.exits(&main, main_done, Vec::new());
+                let t = Expr::clock(self.clock);
+                for &(l, _) in &main.locs {
+                    for &to in &timeouts_ok {
+                        self.b
+                            .edge(l, main_done, EdgeSpec::guard(t.clone().ge(Expr::Int(to))));
+                    }
+                    if let Some(trap) = trap_ft {
+                        for &to in &timeouts_fail {
+                            self.b.edge(
+                                l,
+                                trap,
+                                EdgeSpec::guard(t.clone().ge(Expr::Int(to)))
+                                    .with_updates(fail.clone()),
+                            );
+                        }
+                    }
+                }
+                let locs: Vec<LocationId> = main.locs.iter().map(|(l, _)| *l).collect();
+                let mut establish = self.maintained_assignments(&m.maintained);
+                let (entry, entry_updates) = match &m.initially {
+                    Initially::True => {
+                        // Make the condition true first, then check it with the rest.
+                        let (entry, updates) =
+                            self.watch(&watchers, &locs, main.entry, main.entry_updates.clone());
+                        establish.extend(updates);
+                        (entry, establish)
+                    }
+                    Initially::After(dist) => {
+                        let (check, check_updates) =
+                            self.watch(&watchers, &locs, main.entry, main.entry_updates.clone());
+                        let wait_true = self.phase("wait_maintain_true", dist, &[], "initially");
+                        let mut exit_updates = establish;
+                        exit_updates.extend(check_updates);
+                        self.exits(&wait_true, check, exit_updates);
+                        (wait_true.entry, wait_true.entry_updates.clone())
+                    }
+                };
+                let failure_runtime = m.runtime_failure.as_ref().unwrap_or(&m.runtime_success);
+                let outcomes = self.failure_outcomes(&m.failure_modes, failure_runtime, &cases);
+                self.choice(
+                    start,
+                    &pre,
+                    cases,
+                    (entry, entry_updates),
+                    outcomes,
+                    "success",
+                );
+                let mut fin = Vec::new();
+                self.finish(main_done, end, &mut fin, info);
+            }
+            PlpBody::Observe(o) => {
+                let success: Given<Decimal> = o.failure_to_observe.map(|p| Decimal::ONE - *p);
+                let mut cases = self.outcome_cases(&success, &[], None, "failure_to_observe");
+                // outcome_cases appended the remainder: [success, failure].
+                for (_, probs) in &mut cases {
+                    probs.truncate(2);
+                }
+                let mut watchers = self.common_watchers();
+                let fail = self.fail_updates();
+                if !o.failure_termination.is_empty() {
+                    let f = any(self.conds(&o.failure_termination, "failure_termination"));
+                    let trap = self.trap("trap_failure_termination", "failure termination");
+                    watchers.push(Watcher {
+                        guard: f,
+                        target: trap,
+                        updates: fail,
+                    });
+                }
+                let main = self.phase("main", &o.runtime_success, &[], "runtime_success");
+                self.exits(&main, main_done, Vec::new());
+                let locs: Vec<LocationId> = main.locs.iter().map(|(l, _)| *l).collect();
+                let (entry, entry_updates) =
+                    self.watch(&watchers, &locs, main.entry, main.entry_updates.clone());
+                let failure_runtime = o.runtime_failure.as_ref().unwrap_or(&o.runtime_success);
+                let failure = cases
+                    .iter()
+                    .any(|(_, p)| p.get(1).is_some_and(|x| *x > Decimal::ZERO))
+                    .then(|| {
+                        self.failure_phase(
+                            "observe",
+                            failure_runtime,
+                            Vec::new(),
+                            "runtime_failure",
+                        )
+                    });
+                self.choice(
+                    start,
+                    &pre,
+                    cases,
+                    (entry, entry_updates),
+                    vec![failure],
+                    "failure_to_observe",
+                );
+                let observed = self
+                    .b
+                    .loc(Location::committed("observed"), "observation written");
+                self.observation(o, main_done, observed);
+                let mut fin = Vec::new();
+                self.finish(observed, end, &mut fin, info);
+            }
+            PlpBody::Detect(d) => {
+                let mut watchers = self.common_watchers();
+                let fail = self.fail_updates();
+                if !d.failure_termination.is_empty() {
+                    let f = any(self.conds(&d.failure_termination, "failure_termination"));
+                    let trap = self.trap("trap_failure_termination", "failure termination");
+                    watchers.push(Watcher {
+                        guard: f,
+                        target: trap,
+                        updates: fail.clone(),
+                    });
+                }
+                let c = self.cond(&d.condition, "condition");
+                let detected = self
+                    .b
+                    .loc(Location::committed("detected"), "condition detected");
+                watchers.push(Watcher {
+                    guard: c.clone(),
+                    target: detected,
+                    updates: Vec::new(),
+                });
+                let mut main = Location::normal("main");
+                let fp = d.false_positive_rate.filter(|r| !r.is_zero());
+                let fp_rate = fp.and_then(|r| rate_per_tick(r, self.cx.scales.time));
+                if let Some((num, den)) = fp_rate {
+                    main = main.with_rate(Rate::new(num, den));
+                }
+                let main = self.b.loc_for(main, "timed", "condition");
+                if fp_rate.is_some() {
+                    let fpl = self
+                        .b
+                        .loc(Location::committed("false_positive"), "false detection");
+                    self.b.edge(main, fpl, EdgeSpec::guard(not(c.clone())));
+                    self.b.edge(fpl, main_done, EdgeSpec::default());
+                }
+                let (entry, entry_updates) =
+                    self.watch(&watchers, &[main], main.into(), Vec::new());
+                let mut su = self.start_updates.clone();
+                su.extend(entry_updates);
+                self.b
+                    .edge(start, entry, EdgeSpec::guard(pre.clone()).with_updates(su));
+                // True positive or missed.
+                let cases = self.outcome_cases(&d.true_positive, &[], None, "true_positive");
+                let success_entry = match &d.detection_time {
+                    None => (Node::from(main_done), Vec::new()),
+                    Some(dt) => {
+                        let ph = self.phase("detecting", dt, &[], "detection_time");
+                        self.exits(&ph, main_done, Vec::new());
+                        (ph.entry, ph.entry_updates.clone())
+                    }
+                };
+                let trap = self.trap("trap_missed", "missed detection");
+                let missed = Outcome {
+                    entry: trap.into(),
+                    updates: self.fail_updates(),
+                };
+                self.decide(
+                    detected,
+                    &Expr::Bool(true),
+                    cases,
+                    success_entry,
+                    vec![Some(missed)],
+                    "true_positive",
+                );
+                let mut fin = Vec::new();
+                self.finish(main_done, end, &mut fin, info);
+            }
+        }
+    }
+
+    /// Exit edges of a phase's timed locations.
+    fn exits(&mut self, phase: &Phase, to: impl Into<Node> + Copy, updates: Vec<Update>) {
+        for (l, exit) in &phase.locs {
+            let mut spec = EdgeSpec::updates(updates.clone());
+            if let Some(g) = exit {
+                spec = spec.with_guard(g.clone());
+            }
+            self.b.edge(*l, to.into(), spec);
+        }
+    }
+
+    /// A failure phase `failure_<name>` leading to `trap_failure_<name>`.
+    fn failure_phase(
+        &mut self,
+        name: &str,
+        runtime: &Given<Distribution>,
+        effects: Vec<Update>,
+        field: &str,
+    ) -> Outcome {
+        let trap = self.trap(&format!("trap_failure_{name}"), name);
+        let ph = self.phase(&format!("failure_{name}"), runtime, &[], field);
+        let mut u = effects;
+        u.extend(self.fail_updates());
+        self.exits(&ph, trap, u);
+        Outcome {
+            entry: ph.entry,
+            updates: ph.entry_updates,
+        }
+    }
+
+    /// The failure outcomes of a choice; those that no case gives a positive
+    /// probability get no locations.
+    fn failure_outcomes(
+        &mut self,
+        modes: &[FailureMode],
+        runtime: &Given<Distribution>,
+        cases: &[(Option<MExpr>, Vec<Decimal>)],
+    ) -> Vec<Option<Outcome>> {
+        let live = |j: usize| {
+            cases
+                .iter()
+                .any(|(_, p)| p.get(j).is_some_and(|x| *x > Decimal::ZERO))
+        };
+        let mut out = Vec::new();
+        for (k, m) in modes.iter().enumerate() {
+            if live(k + 1) {
+                let fx = self.assignments(&m.effects, &format!("failure_modes[{k}].effects"));
+                out.push(Some(self.failure_phase(
+                    &m.name,
+                    runtime,
+                    fx,
+                    "runtime_failure",
+                )));
+            } else {
+                out.push(None);
+            }
+        }
+        if live(modes.len() + 1) {
+            out.push(Some(self.failure_phase(
+                "general",
+                runtime,
+                Vec::new(),
+                "runtime_failure",
+            )));
+        } else {
+            out.push(None);
+        }
+        out
+    }
+
+    /// The start edges: one per case of the probabilities, each into a
+    /// branchpoint over success and the failure outcomes.
+    fn choice(
+        &mut self,
+        start: LocationId,
+        pre: &Expr,
+        cases: Vec<(Option<MExpr>, Vec<Decimal>)>,
+        success: (Node, Vec<Update>),
+        failures: Vec<Option<Outcome>>,
+        field: &str,
+    ) {
+        let mut outcomes = vec![Some(Outcome {
+            entry: success.0,
+            updates: success.1,
+        })];
+        outcomes.extend(failures);
+        let su = self.start_updates.clone();
+        self.branch_cases(start, pre, su, cases, outcomes, field);
+    }
+
+    /// A decision from a committed location (no start updates).
+    fn decide(
+        &mut self,
+        from: LocationId,
+        pre: &Expr,
+        cases: Vec<(Option<MExpr>, Vec<Decimal>)>,
+        success: (Node, Vec<Update>),
+        failures: Vec<Option<Outcome>>,
+        field: &str,
+    ) {
+        let mut outcomes = vec![Some(Outcome {
+            entry: success.0,
+            updates: success.1,
+        })];
+        outcomes.extend(failures);
+        self.branch_cases(from, pre, Vec::new(), cases, outcomes, field);
+    }
+
+    fn branch_cases(
+        &mut self,
+        from: LocationId,
+        pre: &Expr,
+        first_updates: Vec<Update>,
+        cases: Vec<(Option<MExpr>, Vec<Decimal>)>,
+        outcomes: Vec<Option<Outcome>>,
+        field: &str,
+    ) {
+        let path = self.field(field);
+        let mut earlier: Vec<Expr> = Vec::new();
+        let conditional = cases.iter().any(|(c, _)| c.is_some());
+        for (k, (c, probs)) in cases.into_iter().enumerate() {
+            let cond = c.map(|c| self.cx.condition(&c, Some(self.i), &path.clone().index(k)));
+            let guard = match &cond {
+                None => pre.clone(),
+                Some(g) => and(
+                    and(pre.clone(), g.clone()),
+                    not(any(earlier.iter().cloned())),
+                ),
+            };
+            if let Some(g) = cond {
+                earlier.push(g);
+            }
+            let weights = self.weights(&probs, field);
+            let live: Vec<(usize, &Outcome)> = (0..outcomes.len().min(weights.len()))
+                .filter(|&j| weights[j] > 0)
+                .filter_map(|j| outcomes[j].as_ref().map(|o| (j, o)))
+                .collect();
+            match live.as_slice() {
+                [] => {
+                    // Every probability is zero: the run cannot proceed.
+                    let trap = self.trap("trap_no_outcome", field);
+                    self.b.edge(
+                        from,
+                        trap,
+                        EdgeSpec::guard(guard).with_updates([set(self.status, status::FAILED)]),
+                    );
+                }
+                [(_, o)] => {
+                    let mut u = first_updates.clone();
+                    u.extend(o.updates.iter().cloned());
+                    self.b
+                        .edge(from, o.entry, EdgeSpec::guard(guard).with_updates(u));
+                }
+                _ => {
+                    let bp = self.b.branchpoint("choose");
+                    self.b.edge(
+                        from,
+                        bp,
+                        EdgeSpec::guard(guard).with_updates(first_updates.clone()),
+                    );
+                    for (j, o) in &live {
+                        self.b.edge(
+                            bp,
+                            o.entry,
+                            EdgeSpec::updates(o.updates.clone()).with_weight(weights[*j]),
+                        );
+                    }
+                }
+            }
+        }
+        if conditional {
+            let none = and(pre.clone(), not(any(earlier)));
+            let trap = self.trap("trap_no_condition", field);
+            self.b.edge(
+                from,
+                trap,
+                EdgeSpec::guard(none).with_updates([set(self.status, status::FAILED)]),
+            );
+        }
+    }
+
+    /// The assignments that make a maintained condition true, when it is a
+    /// conjunction of `x == c`, `b` and `!b`.
+    fn maintained_assignments(&mut self, e: &MExpr) -> Vec<Update> {
+        let mut out = Vec::new();
+        let mut parts = Vec::new();
+        conjuncts(e, &mut parts);
+        let resolve_var = |cx: &Ctx<'_>, n: &str, i: usize| {
+            matches!(
+                cx.resolver(Some(i))(n),
+                Some(super::lower::Resolved::Var(..))
+            )
+        };
+        let mut list = Vec::new();
+        for p in parts {
+            match p {
+                MExpr::Var(n) if resolve_var(self.cx, n, self.i) => {
+                    list.push(Assignment::new(n.clone(), true))
+                }
+                MExpr::Unary {
+                    op: UnOp::Not,
+                    expr,
+                } => match &**expr {
+                    MExpr::Var(n) if resolve_var(self.cx, n, self.i) => {
+                        list.push(Assignment::new(n.clone(), false))
+                    }
+                    _ => return Vec::new(),
+                },
+                MExpr::Binary {
+                    op: BinOp::Eq,
+                    lhs,
+                    rhs,
+                } => match (&**lhs, &**rhs) {
+                    (MExpr::Var(n), v) if resolve_var(self.cx, n, self.i) => {
+                        list.push(Assignment::new(n.clone(), v.clone()))
+                    }
+                    (v, MExpr::Var(n)) if resolve_var(self.cx, n, self.i) => {
+                        list.push(Assignment::new(n.clone(), v.clone()))
+                    }
+                    _ => return Vec::new(),
+                },
+                _ => return Vec::new(),
+            }
+        }
+        let path = self.field("maintained");
+        for a in &list {
+            if let Some(u) = self.assignment(a, None, &path) {
+                out.push(u);
+            }
+        }
+        out
+    }
+
+    /// The observation result edges from `from` to `to`.
+    fn observation(&mut self, o: &crate::model::Observe, from: LocationId, to: LocationId) {
+        let path = self.field("output");
+        let Some((out, kind)) = self.cx.target(&o.output, Some(self.i), &path) else {
+            return;
+        };
+        let ty = self.output_type(&o.output);
+        let truth = o.ground_truth.as_ref().map(|g| {
+            self.cx
+                .value_for(g, kind, Some(self.i), &self.field("ground_truth"))
+        });
+        let Some(truth) = truth else {
+            for v in self.domain(&ty, &path) {
+                self.b
+                    .edge(from, to, EdgeSpec::updates(vec![Update::assign(out, v)]));
+            }
+            return;
+        };
+        let cases = self.outcome_cases(&o.correct, &[], None, "correct");
+        let correct = Outcome {
+            entry: to.into(),
+            updates: vec![Update::assign(out, truth.clone())],
+        };
+        let wrong = if kind == Kind::Bool {
+            Outcome {
+                entry: to.into(),
+                updates: vec![Update::assign(out, not(truth.clone()))],
+            }
+        } else {
+            let wrong_loc = self.b.loc(
+                Location::committed("observe_wrong"),
+                "incorrect observation",
+            );
+            for v in self.domain(&ty, &path) {
+                self.b.edge(
+                    wrong_loc,
+                    to,
+                    EdgeSpec::guard(truth.clone().not_equals(v.clone()))
+                        .with_updates([Update::assign(out, v)]),
+                );
+            }
+            Outcome {
+                entry: wrong_loc.into(),
+                updates: Vec::new(),
+            }
+        };
+        self.decide(
+            from,
+            &Expr::Bool(true),
+            cases,
+            (correct.entry, correct.updates),
+            vec![Some(wrong)],
+            "correct",
+        );
+    }
+
+    fn output_type(&self, name: &str) -> VarType {
+        self.cx.plps[self.i]
+            .params
+            .get(name)
+            .map(|(_, _, t)| t.clone())
+            .or_else(|| self.cx.vars.get(name).map(|(_, _, t)| t.clone()))
+            .unwrap_or(VarType::Bool)
+    }
+
+    /// Every value of a type, as IR literals (at most 256).
+    fn domain(&mut self, ty: &VarType, path: &ModelPath) -> Vec<Expr> {
+        let (lo, hi, step) = match ty {
+            VarType::Bool => return vec![Expr::Bool(false), Expr::Bool(true)],
+            VarType::Int { lo, hi } => (*lo, *hi, 1),
+            VarType::Real { lo, hi, resolution } => {
+                let e = self.cx.scales.value.ilog10();
+                let f = |d: Decimal| {
+                    d.scaled_to(e)
+                        .and_then(|v| i64::try_from(v).ok())
+                        .unwrap_or(0)
+                };
+                (f(*lo), f(*hi), f(*resolution).max(1))
+            }
+        };
+        let count = (hi - lo) / step + 1;
+        if count > 256 {
+            self.cx.error(
+                Diagnostic::error(
+                    Code::ObservationDomain,
+                    format!("the observed output has {count} values, too many to enumerate"),
+                )
+                .at(path.clone())
+                .with_help("observe into a variable with at most 256 values, or give a ground truth observed correctly with probability 1"),
+            );
+            return Vec::new();
+        }
+        (0..count).map(|k| Expr::Int(lo + k * step)).collect()
+    }
+
+    /// `from → end` with the goal, side effects and release; `end` reports done.
+    fn finish(
+        &mut self,
+        from: LocationId,
+        end: LocationId,
+        updates: &mut Vec<Update>,
+        info: &super::PlpInfo,
+    ) {
+        let mut fx = Vec::new();
+        let path = self.field("side_effects");
+        self.effects(&self.plp.side_effects, None, &path, &mut fx);
+        updates.extend(fx);
+        updates.extend(self.release.iter().cloned());
+        updates.push(set(self.status, status::SUCCEEDED));
+        self.b
+            .edge(from, end, EdgeSpec::updates(std::mem::take(updates)));
+        let (Some(wait), Some(start)) = (self.wait, self.start) else {
+            return;
+        };
+        match &self.plp.repeat {
+            None => self
+                .b
+                .edge(end, wait, EdgeSpec::sync(Sync::send(info.done))),
+            Some(r) => {
+                let r = self.cond(r, "repeat");
+                self.b.edge(end, start, EdgeSpec::guard(r.clone()));
+                self.b.edge(
+                    end,
+                    wait,
+                    EdgeSpec::guard(not(r)).with_sync(Sync::send(info.done)),
+                );
+            }
+        }
+    }
+}
+
+/// An outcome of a probabilistic choice: where it leads, and its updates.
+struct Outcome {
+    entry: Node,
+    updates: Vec<Update>,
+}
+
+fn conjuncts<'e>(e: &'e MExpr, out: &mut Vec<&'e MExpr>) {
+    match e {
+        MExpr::Binary {
+            op: BinOp::And,
+            lhs,
+            rhs,
+        } => {
+            conjuncts(lhs, out);
+            conjuncts(rhs, out);
+        }
+        other => out.push(other),
+    }
+}
+
+fn substitute_effect(e: &Effect, var: &str, v: i64) -> Effect {
+    let map = |n: &str| (n == var).then(|| MExpr::num(v));
+    match e {
+        Effect::Assign(a) => Effect::Assign(Assignment {
+            target: a.target.clone(),
+            value: a.value.substitute(&map),
+        }),
+        Effect::When { condition, effects } => Effect::When {
+            condition: condition.substitute(&map),
+            effects: effects
+                .iter()
+                .map(|x| substitute_effect(x, var, v))
+                .collect(),
+        },
+        Effect::Forall {
+            var: w,
+            lo,
+            hi,
+            effects,
+        } => Effect::Forall {
+            var: w.clone(),
+            lo: lo.substitute(&map),
+            hi: hi.substitute(&map),
+            effects: if w == var {
+                effects.clone()
+            } else {
+                effects
+                    .iter()
+                    .map(|x| substitute_effect(x, var, v))
+                    .collect()
+            },
+        },
+    }
+}

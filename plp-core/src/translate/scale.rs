@@ -1,0 +1,285 @@
+//! The system-wide scales that make every literal an exact integer.
+//!
+//! Time: every time literal of the system (uniform bounds, constant runtimes,
+//! waits, time-outs) and of its queries is a decimal; the clock tick is
+//! `1 / 10^k` time units where `k` is the largest number of digits after the
+//! point among them, so every bound becomes an integer number of ticks.
+//!
+//! Values: real variables are stored as integers in units of `1 / 10^m`, where
+//! `m` is the largest number of digits after the point among the real
+//! variables' ranges, resolutions and initial values and the decimal literals
+//! of all expressions.
+
+use crate::decimal::Decimal;
+use crate::expr::{Assignment, Effect, Expr};
+use crate::model::{
+    Distribution, Given, Initially, NodeKind, PlpBody, System, Termination, Value, VarType,
+};
+
+/// The largest exponent a scale may have: `10^9` ticks per time unit keeps
+/// `i32`-sized clock bounds for runtimes up to about two time units, and
+/// UPPAAL's 32-bit integers for everything realistic.
+pub const MAX_SCALE_EXPONENT: u32 = 9;
+
+/// Ticks per time unit and value units per real unit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Scales {
+    /// Clock ticks per time unit (a power of ten).
+    pub time: u64,
+    /// Integer units per unit of a real variable (a power of ten).
+    pub value: u64,
+}
+
+impl Scales {
+    /// Computes the scales of a system, also making the given extra time
+    /// literals (query bounds) exact.
+    pub fn of(system: &System, extra_times: &[Decimal]) -> Scales {
+        let mut time = TimeCollector::default();
+        time.system(system);
+        for t in extra_times {
+            time.push(*t);
+        }
+        let mut value = 0u32;
+        let mut note = |d: Decimal| value = value.max(d.scale());
+        for v in &system.variables {
+            if let VarType::Real { lo, hi, resolution } = v.ty {
+                note(lo);
+                note(hi);
+                note(resolution);
+                if let Value::Num(d) = v.initial {
+                    note(d);
+                }
+            }
+        }
+        for c in &system.constants {
+            if let Value::Num(d) = c.value {
+                note(d);
+            }
+        }
+        visit_literals(system, &mut note);
+        let exp = |e: u32| 10u64.pow(e.min(MAX_SCALE_EXPONENT));
+        Scales {
+            time: exp(time.exponent),
+            value: exp(value),
+        }
+    }
+
+    /// A time in ticks, if it is exact at this scale.
+    pub fn ticks(&self, t: Decimal) -> Option<i64> {
+        let exp = self.time.ilog10();
+        t.scaled_to(exp).and_then(|v| i64::try_from(v).ok())
+    }
+
+    /// A real value in integer units, if it is exact at this scale.
+    pub fn units(&self, v: Decimal) -> Option<i64> {
+        let exp = self.value.ilog10();
+        v.scaled_to(exp).and_then(|v| i64::try_from(v).ok())
+    }
+}
+
+#[derive(Default)]
+struct TimeCollector {
+    exponent: u32,
+}
+
+impl TimeCollector {
+    fn push(&mut self, t: Decimal) {
+        self.exponent = self.exponent.max(t.scale());
+    }
+
+    fn dist(&mut self, d: &Distribution) {
+        match *d {
+            Distribution::Uniform { lo, hi } => {
+                self.push(lo);
+                self.push(hi);
+            }
+            Distribution::Constant { value } => self.push(value),
+            // Sampled (or discretised on a grid of their own): no exactness needed.
+            Distribution::Exponential { .. }
+            | Distribution::Normal { .. }
+            | Distribution::Gamma { .. }
+            | Distribution::LogNormal { .. } => {}
+        }
+    }
+
+    fn given(&mut self, g: &Given<Distribution>) {
+        for d in g.values() {
+            self.dist(d);
+        }
+    }
+
+    fn terminations(&mut self, ts: &[Termination]) {
+        for t in ts {
+            if let Termination::After(d) = t {
+                self.push(*d);
+            }
+        }
+    }
+
+    fn system(&mut self, system: &System) {
+        for plp in &system.plps {
+            match &plp.body {
+                PlpBody::Achieve(a) => {
+                    self.given(&a.runtime_success);
+                    if let Some(r) = &a.runtime_failure {
+                        self.given(r);
+                    }
+                }
+                PlpBody::Maintain(m) => {
+                    if let Initially::After(g) = &m.initially {
+                        self.given(g);
+                    }
+                    self.given(&m.runtime_success);
+                    if let Some(r) = &m.runtime_failure {
+                        self.given(r);
+                    }
+                    self.terminations(&m.success_termination);
+                    self.terminations(&m.failure_termination);
+                }
+                PlpBody::Observe(o) => {
+                    self.given(&o.runtime_success);
+                    if let Some(r) = &o.runtime_failure {
+                        self.given(r);
+                    }
+                }
+                PlpBody::Detect(d) => {
+                    if let Some(r) = &d.detection_time {
+                        self.given(r);
+                    }
+                }
+            }
+        }
+        for g in &system.graphs {
+            for n in &g.nodes {
+                if let Some(w) = n.wait {
+                    self.push(w);
+                }
+                if let NodeKind::Launcher { runs, .. } = &n.kind {
+                    for r in runs {
+                        if let Some(w) = r.wait {
+                            self.push(w);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn expr_literals(e: &Expr, f: &mut dyn FnMut(Decimal)) {
+    match e {
+        Expr::Num(d) => f(*d),
+        Expr::Bool(_) | Expr::Var(_) | Expr::Deadlock => {}
+        Expr::Unary { expr, .. } => expr_literals(expr, f),
+        Expr::Binary { lhs, rhs, .. } => {
+            expr_literals(lhs, f);
+            expr_literals(rhs, f);
+        }
+        Expr::InRange { expr, lo, hi, .. } => {
+            expr_literals(expr, f);
+            expr_literals(lo, f);
+            expr_literals(hi, f);
+        }
+        Expr::Quant { lo, hi, body, .. } => {
+            expr_literals(lo, f);
+            expr_literals(hi, f);
+            expr_literals(body, f);
+        }
+    }
+}
+
+fn assignment_literals(a: &[Assignment], f: &mut dyn FnMut(Decimal)) {
+    for a in a {
+        expr_literals(&a.value, f);
+    }
+}
+
+fn effect_literals(fx: &[Effect], f: &mut dyn FnMut(Decimal)) {
+    for e in fx {
+        match e {
+            Effect::Assign(a) => expr_literals(&a.value, f),
+            Effect::When { condition, effects } => {
+                expr_literals(condition, f);
+                effect_literals(effects, f);
+            }
+            Effect::Forall {
+                lo, hi, effects, ..
+            } => {
+                expr_literals(lo, f);
+                expr_literals(hi, f);
+                effect_literals(effects, f);
+            }
+        }
+    }
+}
+
+/// Calls `f` on every numeric literal of every expression of the system.
+fn visit_literals(system: &System, f: &mut dyn FnMut(Decimal)) {
+    for plp in &system.plps {
+        for e in plp.preconditions.iter().chain(&plp.concurrency_conditions) {
+            expr_literals(e, f);
+        }
+        effect_literals(&plp.side_effects, f);
+        if let Some(r) = &plp.repeat {
+            expr_literals(r, f);
+        }
+        let (goal, modes): (&[Assignment], &[crate::model::FailureMode]) = match &plp.body {
+            PlpBody::Achieve(a) => {
+                for e in a.success_termination.iter().chain(&a.failure_termination) {
+                    expr_literals(e, f);
+                }
+                (&a.goal, &a.failure_modes)
+            }
+            PlpBody::Maintain(m) => {
+                expr_literals(&m.maintained, f);
+                for t in m.success_termination.iter().chain(&m.failure_termination) {
+                    if let Termination::When(e) = t {
+                        expr_literals(e, f);
+                    }
+                }
+                (&[], &m.failure_modes)
+            }
+            PlpBody::Observe(o) => {
+                if let Some(g) = &o.ground_truth {
+                    expr_literals(g, f);
+                }
+                (&[], &[])
+            }
+            PlpBody::Detect(d) => {
+                expr_literals(&d.condition, f);
+                (&[], &[])
+            }
+        };
+        assignment_literals(goal, f);
+        for m in modes {
+            assignment_literals(&m.effects, f);
+        }
+    }
+    for g in &system.graphs {
+        for n in &g.nodes {
+            assignment_literals(&n.updates, f);
+            match &n.kind {
+                NodeKind::Launcher { runs, .. } => {
+                    for r in runs {
+                        assignment_literals(&r.updates, f);
+                        for b in &r.bindings {
+                            expr_literals(&b.value, f);
+                        }
+                    }
+                }
+                NodeKind::Probabilistic { branches } => {
+                    for b in branches {
+                        assignment_literals(&b.updates, f);
+                    }
+                }
+                NodeKind::Conditional { branches } => {
+                    for b in branches {
+                        expr_literals(&b.condition, f);
+                        assignment_literals(&b.updates, f);
+                    }
+                }
+                NodeKind::Concurrent { .. } => {}
+            }
+        }
+    }
+}
