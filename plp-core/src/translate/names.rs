@@ -40,7 +40,7 @@ impl NameAllocator {
                 }
             })
             .collect();
-        if !is_valid_identifier(&base) {
+        if base.is_empty() || base.starts_with(|c: char| c.is_ascii_digit()) {
             base.insert(0, '_');
         }
         let free = |n: &str, me: &Self| {
