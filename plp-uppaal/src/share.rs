@@ -1,0 +1,802 @@
+//! Shared templates: finding automata that are identical up to the names of
+//! the globals they use, and writing each such group as one parameterised
+//! UPPAAL template.
+//!
+//! # The fingerprint
+//!
+//! An automaton is walked in document order (locations, branchpoints, initial
+//! location, edges, every label expression in prefix form) and turned into a
+//! token stream in which every **variable, clock and channel** it refers to is
+//! replaced by a positional parameter, numbered by first occurrence. The
+//! declared type of each parameter (`bool`, `int[lo,hi]`, array length,
+//! `clock`, `broadcast chan[n]`) is part of the stream, because UPPAAL's
+//! reference parameters must match their argument's type exactly; initial
+//! values are not (they stay in the global declarations). Constants stay
+//! global: they are part of the stream by identity. Location names, kinds and
+//! (when comments are written) location origins are part of the stream too.
+//!
+//! Two automata with the same token stream and parameter types are the same
+//! template applied to different arguments: the stream numbering makes the
+//! argument lists a bijection, so no two globals of one automaton collapse into
+//! one parameter of another. The stream is hashed to find candidates; a hash
+//! match is always **confirmed** by comparing the streams themselves (the
+//! representative's stream is recomputed for that, so memory stays at one
+//! hash and one argument list per automaton).
+//!
+//! # When a group is shared
+//!
+//! A group of at least two automata is written as one template (one member
+//! alone gains nothing). A parameter position to which every member passes the
+//! same global is not a parameter at all: the template names the global
+//! directly. Parameter and template names are derived from what the members'
+//! names have in common (`running_00001`, `running_00002` → `running`) and are
+//! made distinct from every global name, every location name of the template
+//! and each other.
+
+use std::collections::{HashMap, HashSet};
+use std::hash::{DefaultHasher, Hash, Hasher};
+
+use plp_core::ir::{
+    Automaton, AutomatonId, Branchpoint, ChannelId, ClockId, ConstId, Edge, Expr, LValue,
+    Location, Network, Sync, Update, VarId, VarKind, is_valid_identifier,
+};
+
+/// A global that an automaton refers to and that can become a template
+/// parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub(crate) enum GlobalRef {
+    Var(VarId),
+    Clock(ClockId),
+    Chan(ChannelId),
+}
+
+/// The type of a reference parameter, as UPPAAL must see it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum ParamType {
+    Bool,
+    Int(i64, i64),
+    Double,
+    BoolArray(usize),
+    IntArray(i64, i64, usize),
+    Clock,
+    Chan(Option<u32>),
+    /// A dangling id (never in a validated network); never shared.
+    Unknown,
+}
+
+/// One token of the canonical stream.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Tok<'a> {
+    Tag(u8),
+    Int(i64),
+    Bits(u64),
+    Str(&'a str),
+    Param(u32),
+    Const(u32),
+}
+
+// Tags of the stream (any distinct bytes).
+const T_LOC: u8 = 1;
+const T_INV: u8 = 2;
+const T_RATE: u8 = 3;
+const T_BP: u8 = 4;
+const T_INIT: u8 = 5;
+const T_EDGE: u8 = 6;
+const T_GUARD: u8 = 7;
+const T_SYNC: u8 = 8;
+const T_UPD: u8 = 9;
+const T_WEIGHT: u8 = 10;
+const T_NONE: u8 = 11;
+const T_ORIGIN: u8 = 12;
+const T_NODE_L: u8 = 13;
+const T_NODE_B: u8 = 14;
+const E_BOOL: u8 = 20;
+const E_INT: u8 = 21;
+const E_DOUBLE: u8 = 22;
+const E_ELEM: u8 = 23;
+const E_UN: u8 = 24;
+const E_BIN: u8 = 25;
+const E_COND: u8 = 26;
+const E_CALL: u8 = 27;
+const E_VAR: u8 = 28;
+const U_ASSIGN: u8 = 30;
+const U_ASSIGN_ELEM: u8 = 31;
+const U_RESET: u8 = 32;
+
+/// The canonical form of one automaton.
+struct Canon<'a> {
+    toks: Vec<Tok<'a>>,
+    refs: Vec<GlobalRef>,
+    consts: Vec<ConstId>,
+    index: HashMap<GlobalRef, u32>,
+}
+
+impl<'a> Canon<'a> {
+    fn of(a: &'a Automaton, with_origins: bool) -> Canon<'a> {
+        let mut c = Canon {
+            toks: Vec::with_capacity(16 * (a.locations().len() + a.edges().len()) + 8),
+            refs: Vec::new(),
+            consts: Vec::new(),
+            index: HashMap::new(),
+        };
+        for l in a.locations() {
+            c.location(l, with_origins);
+        }
+        for b in a.branchpoints() {
+            c.branchpoint(b, with_origins);
+        }
+        c.toks.push(Tok::Tag(T_INIT));
+        match a.initial() {
+            Some(l) => c.toks.push(Tok::Int(i64::from(l.0))),
+            None => c.toks.push(Tok::Tag(T_NONE)),
+        }
+        for e in a.edges() {
+            c.edge(e);
+        }
+        c
+    }
+
+    fn param(&mut self, r: GlobalRef) -> Tok<'a> {
+        let next = u32::try_from(self.refs.len()).unwrap_or(u32::MAX);
+        let i = *self.index.entry(r).or_insert_with(|| {
+            self.refs.push(r);
+            next
+        });
+        Tok::Param(i)
+    }
+
+    fn constant(&mut self, c: ConstId) -> Tok<'a> {
+        if !self.consts.contains(&c) {
+            self.consts.push(c);
+        }
+        Tok::Const(c.0)
+    }
+
+    fn location(&mut self, l: &'a Location, with_origins: bool) {
+        self.toks.push(Tok::Tag(T_LOC));
+        self.toks.push(Tok::Str(l.name()));
+        self.toks.push(Tok::Int(l.kind as i64));
+        match &l.invariant {
+            Some(e) => {
+                self.toks.push(Tok::Tag(T_INV));
+                self.expr(e);
+            }
+            None => self.toks.push(Tok::Tag(T_NONE)),
+        }
+        match l.rate {
+            Some(r) => {
+                self.toks.push(Tok::Tag(T_RATE));
+                self.toks.push(Tok::Bits(r.num));
+                self.toks.push(Tok::Bits(r.den));
+            }
+            None => self.toks.push(Tok::Tag(T_NONE)),
+        }
+        if with_origins {
+            self.origin(&l.origin.role, l.origin.element.as_deref());
+        }
+    }
+
+    fn branchpoint(&mut self, b: &'a Branchpoint, with_origins: bool) {
+        self.toks.push(Tok::Tag(T_BP));
+        if with_origins {
+            self.origin(&b.origin.role, b.origin.element.as_deref());
+        }
+    }
+
+    fn origin(&mut self, role: &'a str, element: Option<&'a str>) {
+        self.toks.push(Tok::Tag(T_ORIGIN));
+        self.toks.push(Tok::Str(role));
+        match element {
+            Some(e) => self.toks.push(Tok::Str(e)),
+            None => self.toks.push(Tok::Tag(T_NONE)),
+        }
+    }
+
+    fn node(&mut self, n: plp_core::ir::Node) {
+        match n {
+            plp_core::ir::Node::Location(l) => {
+                self.toks.push(Tok::Tag(T_NODE_L));
+                self.toks.push(Tok::Int(i64::from(l.0)));
+            }
+            plp_core::ir::Node::Branchpoint(b) => {
+                self.toks.push(Tok::Tag(T_NODE_B));
+                self.toks.push(Tok::Int(i64::from(b.0)));
+            }
+        }
+    }
+
+    fn edge(&mut self, e: &'a Edge) {
+        self.toks.push(Tok::Tag(T_EDGE));
+        self.node(e.source);
+        self.node(e.target);
+        match &e.guard {
+            Some(g) => {
+                self.toks.push(Tok::Tag(T_GUARD));
+                self.expr(g);
+            }
+            None => self.toks.push(Tok::Tag(T_NONE)),
+        }
+        match &e.sync {
+            Some(s) => {
+                self.toks.push(Tok::Tag(T_SYNC));
+                let p = self.param(GlobalRef::Chan(s.channel));
+                self.toks.push(p);
+                self.toks.push(Tok::Int(s.dir as i64));
+                match &s.index {
+                    Some(i) => self.expr(i),
+                    None => self.toks.push(Tok::Tag(T_NONE)),
+                }
+            }
+            None => self.toks.push(Tok::Tag(T_NONE)),
+        }
+        self.toks.push(Tok::Tag(T_UPD));
+        self.toks
+            .push(Tok::Int(i64::try_from(e.updates.len()).unwrap_or(i64::MAX)));
+        for u in &e.updates {
+            self.update(u);
+        }
+        match e.weight {
+            Some(w) => {
+                self.toks.push(Tok::Tag(T_WEIGHT));
+                self.toks.push(Tok::Bits(w));
+            }
+            None => self.toks.push(Tok::Tag(T_NONE)),
+        }
+    }
+
+    fn update(&mut self, u: &'a Update) {
+        match u {
+            Update::Assign {
+                target: LValue::Var(v),
+                value,
+            } => {
+                self.toks.push(Tok::Tag(U_ASSIGN));
+                let p = self.param(GlobalRef::Var(*v));
+                self.toks.push(p);
+                self.expr(value);
+            }
+            Update::Assign {
+                target: LValue::Elem(v, i),
+                value,
+            } => {
+                self.toks.push(Tok::Tag(U_ASSIGN_ELEM));
+                let p = self.param(GlobalRef::Var(*v));
+                self.toks.push(p);
+                self.expr(i);
+                self.expr(value);
+            }
+            Update::Reset { clock, value } => {
+                self.toks.push(Tok::Tag(U_RESET));
+                let p = self.param(GlobalRef::Clock(*clock));
+                self.toks.push(p);
+                self.expr(value);
+            }
+        }
+    }
+
+    fn expr(&mut self, e: &'a Expr) {
+        match e {
+            Expr::Bool(b) => {
+                self.toks.push(Tok::Tag(E_BOOL));
+                self.toks.push(Tok::Int(i64::from(*b)));
+            }
+            Expr::Int(v) => {
+                self.toks.push(Tok::Tag(E_INT));
+                self.toks.push(Tok::Int(*v));
+            }
+            Expr::Double(v) => {
+                self.toks.push(Tok::Tag(E_DOUBLE));
+                self.toks.push(Tok::Bits(v.to_bits()));
+            }
+            Expr::Const(c) => {
+                let t = self.constant(*c);
+                self.toks.push(t);
+            }
+            Expr::Var(v) => {
+                self.toks.push(Tok::Tag(E_VAR));
+                let p = self.param(GlobalRef::Var(*v));
+                self.toks.push(p);
+            }
+            Expr::Elem(v, i) => {
+                self.toks.push(Tok::Tag(E_ELEM));
+                let p = self.param(GlobalRef::Var(*v));
+                self.toks.push(p);
+                self.expr(i);
+            }
+            Expr::Clock(c) => {
+                let p = self.param(GlobalRef::Clock(*c));
+                self.toks.push(p);
+            }
+            Expr::Unary(op, x) => {
+                self.toks.push(Tok::Tag(E_UN));
+                self.toks.push(Tok::Int(*op as i64));
+                self.expr(x);
+            }
+            Expr::Binary(op, l, r) => {
+                self.toks.push(Tok::Tag(E_BIN));
+                self.toks.push(Tok::Int(*op as i64));
+                self.expr(l);
+                self.expr(r);
+            }
+            Expr::Cond(c) => {
+                self.toks.push(Tok::Tag(E_COND));
+                self.expr(&c.0);
+                self.expr(&c.1);
+                self.expr(&c.2);
+            }
+            Expr::Call(f, args) => {
+                self.toks.push(Tok::Tag(E_CALL));
+                self.toks.push(Tok::Int(*f as i64));
+                self.toks
+                    .push(Tok::Int(i64::try_from(args.len()).unwrap_or(i64::MAX)));
+                for a in args.iter() {
+                    self.expr(a);
+                }
+            }
+        }
+    }
+
+    fn types(&self, net: &Network) -> Vec<ParamType> {
+        self.refs.iter().map(|r| param_type(net, *r)).collect()
+    }
+}
+
+fn param_type(net: &Network, r: GlobalRef) -> ParamType {
+    match r {
+        GlobalRef::Var(v) => match net.var_decl(v).map(|d| &d.kind) {
+            Some(VarKind::Bool { .. }) => ParamType::Bool,
+            Some(VarKind::Int { lo, hi, .. }) => ParamType::Int(*lo, *hi),
+            Some(VarKind::Double { .. }) => ParamType::Double,
+            Some(VarKind::BoolArray { init }) => ParamType::BoolArray(init.len()),
+            Some(VarKind::IntArray { lo, hi, init }) => ParamType::IntArray(*lo, *hi, init.len()),
+            None => ParamType::Unknown,
+        },
+        GlobalRef::Clock(c) => match net.clock_decl(c) {
+            Some(_) => ParamType::Clock,
+            None => ParamType::Unknown,
+        },
+        GlobalRef::Chan(c) => match net.channel_decl(c) {
+            Some(d) => ParamType::Chan(d.len),
+            None => ParamType::Unknown,
+        },
+    }
+}
+
+fn global_name(net: &Network, r: GlobalRef) -> Option<&str> {
+    match r {
+        GlobalRef::Var(v) => net.var_name(v),
+        GlobalRef::Clock(c) => net.clock_name(c),
+        GlobalRef::Chan(c) => net.channel_name(c),
+    }
+}
+
+/// One `<template>` of the document.
+#[derive(Debug, Clone)]
+pub(crate) struct Template {
+    /// The first member; its structure is the template's.
+    pub rep: AutomatonId,
+    /// The members, in automaton order (one for an unshared template).
+    pub members: Vec<AutomatonId>,
+    /// Shared only: the template's name, its parameters, and each member's arguments.
+    pub shared: Option<SharedTemplate>,
+}
+
+/// The parameterised form of a template with several members.
+#[derive(Debug, Clone)]
+pub(crate) struct SharedTemplate {
+    /// The template's name (distinct from every global and every other template).
+    pub name: String,
+    /// The representative's references, in stream order, with what each becomes.
+    pub slots: Vec<Slot>,
+    /// The representative's constants (they stay global).
+    pub consts: Vec<ConstId>,
+    /// Per member (same order as `members`), the argument of each parameter slot.
+    pub args: Vec<Vec<GlobalRef>>,
+}
+
+/// What one reference of the representative becomes in a shared template.
+#[derive(Debug, Clone)]
+pub(crate) struct Slot {
+    /// The representative's global.
+    pub rep: GlobalRef,
+    /// `Some(name)`: a reference parameter of that name; `None`: every member
+    /// passes the same global, which the template names directly.
+    pub param: Option<String>,
+}
+
+/// Groups the automata of `net` into templates (shared when `share` and the
+/// group has several members). Templates come in the order of their first
+/// member.
+pub(crate) fn plan(net: &Network, share: bool, with_origins: bool) -> Vec<Template> {
+    let n = net.automata().len();
+    let mut templates: Vec<Template> = Vec::with_capacity(n);
+    if !share {
+        for i in 0..n {
+            let id = AutomatonId::from_index(i);
+            templates.push(Template {
+                rep: id,
+                members: vec![id],
+                shared: None,
+            });
+        }
+        return templates;
+    }
+
+    // hash → indices of groups with that hash
+    let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::with_capacity(n);
+    // per group: members and their argument lists
+    let mut groups: Vec<(Vec<AutomatonId>, Vec<Vec<GlobalRef>>)> = Vec::new();
+    let automata = net.automata();
+    for (i, a) in automata.iter().enumerate() {
+        let id = AutomatonId::from_index(i);
+        let canon = Canon::of(a, with_origins);
+        let types = canon.types(net);
+        let shareable = !types.contains(&ParamType::Unknown);
+        let mut h = DefaultHasher::new();
+        canon.toks.hash(&mut h);
+        types.hash(&mut h);
+        canon.consts.hash(&mut h);
+        let hash = h.finish();
+        let mut found = None;
+        if shareable && let Some(candidates) = by_hash.get(&hash) {
+            for &g in candidates {
+                let rep = groups[g].0[0];
+                let Some(rep_a) = automata.get(rep.index()) else {
+                    continue;
+                };
+                // Confirm: never trust the hash alone.
+                let rc = Canon::of(rep_a, with_origins);
+                if rc.toks == canon.toks && rc.types(net) == types {
+                    found = Some(g);
+                    break;
+                }
+            }
+        }
+        match found {
+            Some(g) => {
+                let grp = &mut groups[g];
+                grp.0.push(id);
+                grp.1.push(canon.refs);
+            }
+            None => {
+                let g = groups.len();
+                if shareable {
+                    by_hash.entry(hash).or_default().push(g);
+                }
+                groups.push((vec![id], vec![canon.refs]));
+            }
+        }
+    }
+    drop(by_hash);
+
+    let mut taken: HashSet<String> = HashSet::new();
+    for (members, args) in groups {
+        let rep = members[0];
+        if members.len() < 2 {
+            templates.push(Template {
+                rep,
+                members,
+                shared: None,
+            });
+            continue;
+        }
+        let Some(rep_a) = automata.get(rep.index()) else {
+            continue;
+        };
+        let canon = Canon::of(rep_a, with_origins);
+        let loc_names: HashSet<&str> = rep_a.locations().iter().map(Location::name).collect();
+        let mut local: HashSet<String> = HashSet::new();
+        let mut slots = Vec::with_capacity(canon.refs.len());
+        for (k, r) in canon.refs.iter().enumerate() {
+            let same = args.iter().all(|a| a.get(k) == Some(r));
+            let param = if same {
+                None
+            } else {
+                let names = args.iter().filter_map(|a| a.get(k)).map(|g| global_name(net, *g).unwrap_or(""));
+                let base = common_name(names, fallback_param(*r));
+                let name = unique(&base, |s| {
+                    net.lookup(s).is_some() || loc_names.contains(s) || local.contains(s)
+                });
+                local.insert(name.clone());
+                Some(name)
+            };
+            slots.push(Slot { rep: *r, param });
+        }
+        let names = members.iter().filter_map(|m| automata.get(m.index())).map(Automaton::name);
+        let base = common_name(names, "T".to_owned());
+        let name = unique(&base, |s| {
+            net.lookup(s).is_some() || taken.contains(s) || local.contains(s) || loc_names.contains(s)
+        });
+        taken.insert(name.clone());
+        templates.push(Template {
+            rep,
+            members,
+            shared: Some(SharedTemplate {
+                name,
+                slots,
+                consts: canon.consts,
+                args,
+            }),
+        });
+    }
+    // Names of unshared templates are automaton names, which are globals and
+    // already avoided above.
+    templates
+}
+
+fn fallback_param(r: GlobalRef) -> String {
+    match r {
+        GlobalRef::Var(_) => "v",
+        GlobalRef::Clock(_) => "c",
+        GlobalRef::Chan(_) => "ch",
+    }
+    .to_owned()
+}
+
+/// A readable name for what all `names` have in common: their common prefix
+/// and suffix, trimmed of digits and underscores at the seam
+/// (`running_00001`, `running_00002` → `running`; `P1_t`, `P2_t` → `P_t`).
+pub(crate) fn common_name<'a>(names: impl Iterator<Item = &'a str>, fallback: String) -> String {
+    let mut prefix: Option<&str> = None;
+    let mut suffix: Option<&str> = None;
+    for n in names {
+        prefix = Some(match prefix {
+            None => n,
+            Some(p) => &p[..common_prefix_len(p, n)],
+        });
+        suffix = Some(match suffix {
+            None => n,
+            Some(s) => &s[s.len() - common_suffix_len(s, n)..],
+        });
+    }
+    let (Some(p), Some(s)) = (prefix, suffix) else {
+        return fallback;
+    };
+    if p.len() == s.len() && p == s {
+        // All names equal (cannot happen for distinct globals): keep it.
+        return sanitize(p, fallback);
+    }
+    let p = p.trim_end_matches(|c: char| c.is_ascii_digit() || c == '_');
+    let s = s.trim_start_matches(|c: char| c.is_ascii_digit() || c == '_');
+    let joined = match (p.is_empty(), s.is_empty()) {
+        (true, true) => String::new(),
+        (false, true) => p.to_owned(),
+        (true, false) => s.to_owned(),
+        (false, false) => format!("{p}_{s}"),
+    };
+    sanitize(&joined, fallback)
+}
+
+fn sanitize(s: &str, fallback: String) -> String {
+    let cleaned: String = s
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' })
+        .collect();
+    if cleaned.is_empty() {
+        return fallback;
+    }
+    if cleaned.starts_with(|c: char| c.is_ascii_digit()) {
+        return format!("_{cleaned}");
+    }
+    cleaned
+}
+
+fn common_prefix_len(a: &str, b: &str) -> usize {
+    a.char_indices()
+        .zip(b.chars())
+        .find(|((_, x), y)| x != y)
+        .map_or(a.len().min(b.len()), |((i, _), _)| i)
+}
+
+fn common_suffix_len(a: &str, b: &str) -> usize {
+    let mut n = 0;
+    for (x, y) in a.chars().rev().zip(b.chars().rev()) {
+        if x != y {
+            break;
+        }
+        n += x.len_utf8();
+    }
+    n
+}
+
+/// `base`, or `base_2`, `base_3`, … — the first that is a valid identifier
+/// and not `taken`.
+fn unique(base: &str, taken: impl Fn(&str) -> bool) -> String {
+    if is_valid_identifier(base) && !taken(base) {
+        return base.to_owned();
+    }
+    let mut k = 2u64;
+    loop {
+        let cand = format!("{base}_{k}");
+        if is_valid_identifier(&cand) && !taken(&cand) {
+            return cand;
+        }
+        k += 1;
+    }
+}
+
+/// The representative of a shared template rewritten over a small network
+/// whose declarations carry the parameter names, so that the ordinary IR
+/// printer writes the template's labels; also returns the `<parameter>` text.
+pub(crate) fn template_view(
+    net: &Network,
+    rep: &Automaton,
+    t: &SharedTemplate,
+) -> (Network, Automaton, String) {
+    let mut mini = Network::new();
+    let mut vars: HashMap<VarId, VarId> = HashMap::new();
+    let mut clocks: HashMap<ClockId, ClockId> = HashMap::new();
+    let mut chans: HashMap<ChannelId, ChannelId> = HashMap::new();
+    let mut consts: HashMap<ConstId, ConstId> = HashMap::new();
+    let mut params = String::new();
+    for s in &t.slots {
+        let name = match &s.param {
+            Some(p) => p.clone(),
+            None => global_name(net, s.rep).unwrap_or("_").to_owned(),
+        };
+        if let Some(p) = &s.param {
+            if !params.is_empty() {
+                params.push_str(", ");
+            }
+            params.push_str(&param_decl(net, s.rep, p));
+        }
+        match s.rep {
+            GlobalRef::Var(v) => {
+                let kind = net
+                    .var_decl(v)
+                    .map_or(VarKind::Bool { init: false }, |d| d.kind.clone());
+                let id = mini.add_var(plp_core::ir::VarDecl::new(name, kind));
+                vars.insert(v, id);
+            }
+            GlobalRef::Clock(c) => {
+                clocks.insert(c, mini.add_clock(name));
+            }
+            GlobalRef::Chan(c) => {
+                let id = match net.channel_decl(c).and_then(|d| d.len) {
+                    Some(n) => mini.add_channel_array(name, n),
+                    None => mini.add_channel(name),
+                };
+                chans.insert(c, id);
+            }
+        }
+    }
+    for c in &t.consts {
+        if let Some(d) = net.const_decl(*c) {
+            consts.insert(*c, mini.add_const(d.name(), d.value));
+        }
+    }
+    let m = Remap {
+        vars: &vars,
+        clocks: &clocks,
+        chans: &chans,
+        consts: &consts,
+    };
+    let mut a = Automaton::new(t.name.clone(), rep.origin().clone());
+    for l in rep.locations() {
+        let mut nl = l.clone();
+        nl.invariant = l.invariant.as_ref().map(|e| m.expr(e));
+        a.add_location(nl);
+    }
+    for b in rep.branchpoints() {
+        a.add_branchpoint(b.clone());
+    }
+    if let Some(i) = rep.initial() {
+        a.set_initial(i);
+    }
+    for e in rep.edges() {
+        let mut ne = Edge::new(e.source, e.target);
+        ne.guard = e.guard.as_ref().map(|g| m.expr(g));
+        ne.sync = e.sync.as_ref().map(|s| Sync {
+            channel: m.chan(s.channel),
+            index: s.index.as_ref().map(|i| m.expr(i)),
+            dir: s.dir,
+        });
+        ne.updates = e.updates.iter().map(|u| m.update(u)).collect();
+        ne.weight = e.weight;
+        a.add_edge(ne);
+    }
+    (mini, a, params)
+}
+
+/// `bool &running`, `int[0,5] &n`, `int[0,1] &a[3]`, `clock &t`, `broadcast chan &go[2]`.
+fn param_decl(net: &Network, r: GlobalRef, name: &str) -> String {
+    match param_type(net, r) {
+        ParamType::Bool => format!("bool &{name}"),
+        ParamType::Int(lo, hi) => format!("int[{lo},{hi}] &{name}"),
+        ParamType::Double => format!("double &{name}"),
+        ParamType::BoolArray(n) => format!("bool &{name}[{n}]"),
+        ParamType::IntArray(lo, hi, n) => format!("int[{lo},{hi}] &{name}[{n}]"),
+        ParamType::Clock => format!("clock &{name}"),
+        ParamType::Chan(None) => format!("broadcast chan &{name}"),
+        ParamType::Chan(Some(n)) => format!("broadcast chan &{name}[{n}]"),
+        ParamType::Unknown => format!("int &{name}"),
+    }
+}
+
+/// The global names of one member's arguments, for its instantiation line.
+pub(crate) fn argument_names<'n>(net: &'n Network, t: &SharedTemplate, member: usize) -> Vec<&'n str> {
+    let Some(args) = t.args.get(member) else {
+        return Vec::new();
+    };
+    t.slots
+        .iter()
+        .zip(args)
+        .filter(|(s, _)| s.param.is_some())
+        .map(|(_, a)| global_name(net, *a).unwrap_or("?"))
+        .collect()
+}
+
+struct Remap<'m> {
+    vars: &'m HashMap<VarId, VarId>,
+    clocks: &'m HashMap<ClockId, ClockId>,
+    chans: &'m HashMap<ChannelId, ChannelId>,
+    consts: &'m HashMap<ConstId, ConstId>,
+}
+
+impl Remap<'_> {
+    fn var(&self, v: VarId) -> VarId {
+        self.vars.get(&v).copied().unwrap_or(VarId(u32::MAX))
+    }
+    fn clock(&self, c: ClockId) -> ClockId {
+        self.clocks.get(&c).copied().unwrap_or(ClockId(u32::MAX))
+    }
+    fn chan(&self, c: ChannelId) -> ChannelId {
+        self.chans.get(&c).copied().unwrap_or(ChannelId(u32::MAX))
+    }
+    fn constant(&self, c: ConstId) -> ConstId {
+        self.consts.get(&c).copied().unwrap_or(ConstId(u32::MAX))
+    }
+
+    fn update(&self, u: &Update) -> Update {
+        match u {
+            Update::Assign { target, value } => Update::Assign {
+                target: match target {
+                    LValue::Var(v) => LValue::Var(self.var(*v)),
+                    LValue::Elem(v, i) => LValue::Elem(self.var(*v), self.expr(i)),
+                },
+                value: self.expr(value),
+            },
+            Update::Reset { clock, value } => Update::Reset {
+                clock: self.clock(*clock),
+                value: self.expr(value),
+            },
+        }
+    }
+
+    fn expr(&self, e: &Expr) -> Expr {
+        match e {
+            Expr::Bool(_) | Expr::Int(_) | Expr::Double(_) => e.clone(),
+            Expr::Const(c) => Expr::Const(self.constant(*c)),
+            Expr::Var(v) => Expr::Var(self.var(*v)),
+            Expr::Elem(v, i) => Expr::Elem(self.var(*v), Box::new(self.expr(i))),
+            Expr::Clock(c) => Expr::Clock(self.clock(*c)),
+            Expr::Unary(op, x) => Expr::Unary(*op, Box::new(self.expr(x))),
+            Expr::Binary(op, l, r) => Expr::Binary(*op, Box::new(self.expr(l)), Box::new(self.expr(r))),
+            Expr::Cond(c) => Expr::cond(self.expr(&c.0), self.expr(&c.1), self.expr(&c.2)),
+            Expr::Call(f, args) => Expr::Call(*f, args.iter().map(|a| self.expr(a)).collect()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn common_names() {
+        let f = || "x".to_owned();
+        assert_eq!(common_name(["running_00001", "running_00002"].into_iter(), f()), "running");
+        assert_eq!(common_name(["running_00001", "running_10000"].into_iter(), f()), "running");
+        assert_eq!(common_name(["P1_t", "P2_t"].into_iter(), f()), "P_t");
+        assert_eq!(common_name(["a1", "b2"].into_iter(), f()), "x");
+        assert_eq!(common_name(["t_move_1", "t_move_2"].into_iter(), f()), "t_move");
+        assert_eq!(common_name(std::iter::empty(), f()), "x");
+        assert_eq!(common_name(["é1", "é2"].into_iter(), f()), "_");
+    }
+
+    #[test]
+    fn unique_names() {
+        assert_eq!(unique("int", |_| false), "int_2");
+        assert_eq!(unique("a", |s| s == "a" || s == "a_2"), "a_3");
+    }
+}
