@@ -856,18 +856,19 @@ impl State {
                         .take_while(|(_, t)| !matches!(*t, ";" | "{" | "}"))
                         .any(|(_, t)| *t == "(");
                     if !broadcast && !priority && !in_params {
-                        let name = toks
-                            .iter()
-                            .skip(i + 1)
-                            .find(|(_, t)| t.starts_with(|c: char| c.is_alphabetic() || c == '_'))
-                            .map_or("", |(_, t)| *t);
+                        let names = declared_names(&toks[i + 1..]);
+                        let msg = match names.as_slice() {
+                            [one] => format!("channel `{one}` is not broadcast"),
+                            many => format!(
+                                "channels {} are not broadcast",
+                                many.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+                            ),
+                        };
                         let d = Diagnostic::error(
                             Code::UppaalNonBroadcastChannel,
-                            format!(
-                                "channel `{name}` is not broadcast; UPPAAL-SMC requires every channel to be"
-                            ),
+                            format!("{msg}; UPPAAL-SMC requires every channel to be"),
                         )
-                        .with_help("declare it `broadcast chan`");
+                        .with_help("declare them `broadcast chan`");
                         self.push_smc(at.advance(text, off), d);
                     }
                 }
@@ -979,6 +980,27 @@ impl State {
             })
             .collect()
     }
+}
+
+/// The names a declaration introduces: `a[N], b, c[2][3];` → `a`, `b`, `c`.
+fn declared_names<'t>(toks: &[(usize, &'t str)]) -> Vec<&'t str> {
+    let mut names = Vec::new();
+    let mut depth = 0usize;
+    let mut expect = true;
+    for &(_, t) in toks {
+        match t {
+            ";" | "{" | "}" if depth == 0 => break,
+            "[" | "(" => depth += 1,
+            "]" | ")" => depth = depth.saturating_sub(1),
+            "," if depth == 0 => expect = true,
+            _ if expect && depth == 0 && t.starts_with(|c: char| c.is_alphabetic() || c == '_') => {
+                names.push(t);
+                expect = false;
+            }
+            _ => {}
+        }
+    }
+    names
 }
 
 /// Whether a formula is statistical (libutap then applies the SMC rules).

@@ -408,6 +408,25 @@ pub(crate) struct Slot {
 /// group has several members). Templates come in the order of their first
 /// member.
 pub(crate) fn plan(net: &Network, share: bool, with_origins: bool) -> Vec<Template> {
+    plan_with(net, share, with_origins, fingerprint)
+}
+
+/// The fingerprint of a canonical stream and its parameter types.
+fn fingerprint(canon: &Canon<'_>, types: &[ParamType]) -> u64 {
+    let mut h = DefaultHasher::new();
+    canon.toks.hash(&mut h);
+    types.hash(&mut h);
+    canon.consts.hash(&mut h);
+    h.finish()
+}
+
+/// [`plan`] with a given fingerprint function (tests use a colliding one).
+fn plan_with(
+    net: &Network,
+    share: bool,
+    with_origins: bool,
+    hash_of: fn(&Canon<'_>, &[ParamType]) -> u64,
+) -> Vec<Template> {
     let n = net.automata().len();
     let mut templates: Vec<Template> = Vec::with_capacity(n);
     if !share {
@@ -432,11 +451,7 @@ pub(crate) fn plan(net: &Network, share: bool, with_origins: bool) -> Vec<Templa
         let canon = Canon::of(a, with_origins);
         let types = canon.types(net);
         let shareable = !types.contains(&ParamType::Unknown);
-        let mut h = DefaultHasher::new();
-        canon.toks.hash(&mut h);
-        types.hash(&mut h);
-        canon.consts.hash(&mut h);
-        let hash = h.finish();
+        let hash = hash_of(&canon, &types);
         let mut found = None;
         if shareable && let Some(candidates) = by_hash.get(&hash) {
             for &g in candidates {
@@ -446,7 +461,7 @@ pub(crate) fn plan(net: &Network, share: bool, with_origins: bool) -> Vec<Templa
                 };
                 // Confirm: never trust the hash alone.
                 let rc = Canon::of(rep_a, with_origins);
-                if rc.toks == canon.toks && rc.types(net) == types {
+                if rc.toks == canon.toks && rc.consts == canon.consts && rc.types(net) == types {
                     found = Some(g);
                     break;
                 }
@@ -792,6 +807,74 @@ mod tests {
         assert_eq!(common_name(["t_move_1", "t_move_2"].into_iter(), f()), "t_move");
         assert_eq!(common_name(std::iter::empty(), f()), "x");
         assert_eq!(common_name(["é1", "é2"].into_iter(), f()), "_");
+    }
+
+    /// An automaton `name` with one location `l` and one self-loop
+    /// `a = b` over the given variables.
+    fn copy_automaton(net: &mut Network, name: &str, a: VarId, b: VarId) -> AutomatonId {
+        let p = net.add_automaton(name, plp_core::ir::Origin::Other(String::new()));
+        let au = net.automaton_mut(p).expect("exists");
+        let l = au.add_location(Location::normal("l").with_rate(plp_core::ir::Rate::new(1, 1)));
+        au.set_initial(l);
+        au.add_edge(Edge::new(l, l).with_update(Update::assign(a, Expr::var(b))));
+        p
+    }
+
+    fn groups(t: &[Template]) -> Vec<Vec<u32>> {
+        t.iter().map(|t| t.members.iter().map(|m| m.0).collect()).collect()
+    }
+
+    fn colliding(_: &Canon<'_>, _: &[ParamType]) -> u64 {
+        0
+    }
+
+    #[test]
+    fn equality_is_confirmed_on_hash_collisions() {
+        let mut net = Network::new();
+        let v: Vec<VarId> = (0..8).map(|i| net.add_int(format!("v{i}"), 0, 5, 0)).collect();
+        let w = net.add_int("w", 0, 9, 0);
+        copy_automaton(&mut net, "A0", v[0], v[1]);
+        copy_automaton(&mut net, "A1", v[2], v[3]);
+        copy_automaton(&mut net, "B0", v[4], v[4]); // one variable twice: not a bijection of A's
+        copy_automaton(&mut net, "A2", v[5], v[6]);
+        copy_automaton(&mut net, "C0", v[7], w); // another range: not the same parameter type
+        copy_automaton(&mut net, "B1", v[6], v[6]);
+        let real = plan(&net, true, true);
+        let collide = plan_with(&net, true, true, colliding);
+        assert_eq!(groups(&real), vec![vec![0, 1, 3], vec![2, 5], vec![4]]);
+        assert_eq!(groups(&real), groups(&collide));
+        let shared = real[0].shared.as_ref().expect("shared");
+        // `A` is reserved (the query operator): the next free name
+        assert_eq!(shared.name, "A_2");
+        assert_eq!(argument_names(&net, shared, 2), ["v5", "v6"]);
+        assert!(real[2].shared.is_none());
+        assert_eq!(groups(&plan(&net, false, true)).len(), 6);
+    }
+
+    #[test]
+    fn common_globals_stay_global_and_names_avoid_clashes() {
+        let mut net = Network::new();
+        let shared_var = net.add_int("l", 0, 5, 0); // clashes with the location name `l`
+        let x1 = net.add_int("x_1", 0, 5, 0);
+        let x2 = net.add_int("x_2", 0, 5, 0);
+        net.add_bool("x", false); // the derived parameter name is taken by a global
+        copy_automaton(&mut net, "P_1", x1, shared_var);
+        copy_automaton(&mut net, "P_2", x2, shared_var);
+        net.add_bool("P", false); // the derived template name is taken too
+        let t = plan(&net, true, true);
+        let s = t[0].shared.as_ref().expect("shared");
+        assert_eq!(s.slots.len(), 2);
+        // `x` is a global and `x_2` too: the next free name
+        assert_eq!(s.slots[0].param.as_deref(), Some("x_3"));
+        assert!(s.slots[1].param.is_none(), "the common global is no parameter");
+        let p = s.slots[0].param.clone().expect("a parameter");
+        assert!(net.lookup(&p).is_none() && p != "l", "{p}");
+        assert!(net.lookup(&s.name).is_none(), "{}", s.name);
+        let rep = net.automaton(t[0].rep).expect("exists");
+        let (mini, a, params) = template_view(&net, rep, s);
+        assert_eq!(params, format!("int[0,5] &{p}"));
+        let e = &a.edges()[0];
+        assert_eq!(plp_core::ir::updates_to_uppaal(&e.updates, &mini), format!("{p} = l"));
     }
 
     #[test]
