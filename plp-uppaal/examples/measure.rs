@@ -43,12 +43,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "sink" => {
             let t = Instant::now();
             write_network(&net, &[], &WriteOptions::default(), io::sink())?;
-            eprintln!("wrote (default options) to io::sink() in {:.2?}", t.elapsed());
+            eprintln!(
+                "wrote (default options) to io::sink() in {:.2?}",
+                t.elapsed()
+            );
         }
         "file" => {
-            let path = args.get(4).map_or("/tmp/plp-uppaal-measure.xml", String::as_str);
+            let path = args
+                .get(4)
+                .map_or("/tmp/plp-uppaal-measure.xml", String::as_str);
             let t = Instant::now();
-            let opts = WriteOptions { share_templates: false, ..WriteOptions::default() };
+            let opts = WriteOptions {
+                share_templates: false,
+                ..WriteOptions::default()
+            };
             plp_uppaal::write_file(path, &net, &[], &opts)?;
             eprintln!("wrote {path} (unshared) in {:.2?}", t.elapsed());
         }
@@ -56,12 +64,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             println!("| layout | comments | share | indent | bytes | time |");
             println!("|---|---|---|---|---:|---:|");
             for share in [true, false] {
-                for (layout, comments, indent) in [(true, true, true), (false, true, true), (true, false, true), (false, false, true), (false, false, false)] {
-                    let opts = WriteOptions { layout, comments, share_templates: share, indent };
+                for (layout, comments, indent) in [
+                    (true, true, true),
+                    (false, true, true),
+                    (true, false, true),
+                    (false, false, true),
+                    (false, false, false),
+                ] {
+                    let opts = WriteOptions {
+                        layout,
+                        comments,
+                        share_templates: share,
+                        indent,
+                    };
                     let mut c = Counter::default();
                     let t = Instant::now();
                     write_network(&net, &[], &opts, &mut c)?;
-                    println!("| {layout} | {comments} | {share} | {indent} | {} | {:.2?} |", c.0, t.elapsed());
+                    println!(
+                        "| {layout} | {comments} | {share} | {indent} | {} | {:.2?} |",
+                        c.0,
+                        t.elapsed()
+                    );
                 }
             }
         }

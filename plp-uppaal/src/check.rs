@@ -48,8 +48,8 @@ use std::io::{self, BufRead, BufReader};
 use std::path::Path;
 
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, SourceLocation};
-use quick_xml::{Reader, XmlVersion};
 use quick_xml::events::{BytesStart, Event};
+use quick_xml::{Reader, XmlVersion};
 
 /// When the UPPAAL-SMC-only rules (`PLP0808` broadcast channels, `PLP0809`
 /// exponential rates) apply.
@@ -113,7 +113,10 @@ pub fn check_file(path: impl AsRef<Path>, options: &CheckOptions) -> io::Result<
     if options.file.is_none() {
         options.file = Some(path.display().to_string());
     }
-    Ok(check_reader(BufReader::with_capacity(1 << 16, file), &options))
+    Ok(check_reader(
+        BufReader::with_capacity(1 << 16, file),
+        &options,
+    ))
 }
 
 /// Checks a document read from `input`, streaming.
@@ -128,7 +131,13 @@ pub fn check_reader<R: BufRead>(input: R, options: &CheckOptions) -> Diagnostics
         match reader.read_event_into(&mut buf) {
             Err(e) => {
                 let at = reader.get_ref().here();
-                st.push(at, Diagnostic::error(Code::UppaalMalformedXml, format!("not well-formed XML: {e}")));
+                st.push(
+                    at,
+                    Diagnostic::error(
+                        Code::UppaalMalformedXml,
+                        format!("not well-formed XML: {e}"),
+                    ),
+                );
                 st.aborted = true;
                 break;
             }
@@ -314,9 +323,11 @@ fn child_kind(parent: Kind, name: &str) -> Kind {
         (Kind::Template, "location") => Kind::Location,
         (Kind::Template, "transition") => Kind::Transition,
         (Kind::Queries, "query") => Kind::Query,
-        (_, "declaration" | "name" | "parameter" | "label" | "formula" | "comment" | "system" | "instantiation" | "imports") => {
-            Kind::Text
-        }
+        (
+            _,
+            "declaration" | "name" | "parameter" | "label" | "formula" | "comment" | "system"
+            | "instantiation" | "imports",
+        ) => Kind::Text,
         _ => Kind::Opaque,
     }
 }
@@ -464,7 +475,9 @@ impl State {
     }
 
     fn text(&mut self, s: &str, at: Pos) {
-        let Some(top) = self.stack.last_mut() else { return };
+        let Some(top) = self.stack.last_mut() else {
+            return;
+        };
         match top.kind {
             Kind::Text => {
                 if top.text_at.is_none() {
@@ -502,11 +515,19 @@ impl State {
                 }
                 Err(err) => self.push(
                     at,
-                    Diagnostic::error(Code::UppaalMalformedXml, format!("attributes of <{name}>: {err}")),
+                    Diagnostic::error(
+                        Code::UppaalMalformedXml,
+                        format!("attributes of <{name}>: {err}"),
+                    ),
                 ),
             }
         }
-        let attr = |k: &str| attrs.iter().find(|(key, _)| key == k).map(|(_, v)| v.clone());
+        let attr = |k: &str| {
+            attrs
+                .iter()
+                .find(|(key, _)| key == k)
+                .map(|(_, v)| v.clone())
+        };
 
         if let Some(id) = attr("id") {
             self.id(&id, &name, at);
@@ -516,7 +537,13 @@ impl State {
         let kind = match parent {
             Kind::Root => {
                 if self.root_seen {
-                    self.push(at, Diagnostic::error(Code::UppaalMalformedXml, format!("a second root element <{name}>")));
+                    self.push(
+                        at,
+                        Diagnostic::error(
+                            Code::UppaalMalformedXml,
+                            format!("a second root element <{name}>"),
+                        ),
+                    );
                     Kind::Opaque
                 } else {
                     self.root_seen = true;
@@ -546,7 +573,10 @@ impl State {
             (Kind::Template, "location") => {
                 let id = attr("id");
                 if id.as_deref().is_none_or(|s| s.trim().is_empty()) {
-                    self.push(at, Diagnostic::error(Code::UppaalMissingId, "a location without `id`"));
+                    self.push(
+                        at,
+                        Diagnostic::error(Code::UppaalMissingId, "a location without `id`"),
+                    );
                 }
                 self.location = Some(LocInfo {
                     at,
@@ -560,12 +590,18 @@ impl State {
                         t.branchpoints.insert(id);
                     }
                 }
-                _ => self.push(at, Diagnostic::error(Code::UppaalMissingId, "a branchpoint without `id`")),
+                _ => self.push(
+                    at,
+                    Diagnostic::error(Code::UppaalMissingId, "a branchpoint without `id`"),
+                ),
             },
             (Kind::Template, "init") => {
                 let r = attr("ref");
                 if r.is_none() {
-                    self.push(at, Diagnostic::error(Code::UppaalMissingId, "<init> without `ref`"));
+                    self.push(
+                        at,
+                        Diagnostic::error(Code::UppaalMissingId, "<init> without `ref`"),
+                    );
                 }
                 if let Some(t) = self.template.as_mut() {
                     t.inits.push((r, at));
@@ -669,7 +705,11 @@ impl State {
             let after = order[top.slot].0;
             problem = Some(format!(
                 "<{name}> comes after <{after}> in <{parent_name}>; libutap reads {}",
-                order.iter().map(|(n, _)| format!("<{n}>")).collect::<Vec<_>>().join(", ")
+                order
+                    .iter()
+                    .map(|(n, _)| format!("<{n}>"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ));
         } else if j == top.slot && top.count > 0 {
             top.count += 1;
@@ -690,7 +730,9 @@ impl State {
     }
 
     fn close(&mut self, at: Pos) {
-        let Some(frame) = self.stack.pop() else { return };
+        let Some(frame) = self.stack.pop() else {
+            return;
+        };
         if frame.kind == Kind::Root {
             // unbalanced: quick-xml reports it; keep the root frame
             self.stack.push(frame);
@@ -708,7 +750,10 @@ impl State {
             if idx.is_some_and(|i| !frame.seen.get(i).copied().unwrap_or(false)) {
                 self.push(
                     frame.at,
-                    Diagnostic::error(Code::UppaalElementOrder, format!("<{}> has no <{r}>", frame.name)),
+                    Diagnostic::error(
+                        Code::UppaalElementOrder,
+                        format!("<{}> has no <{r}>", frame.name),
+                    ),
                 );
             }
         }
@@ -770,7 +815,11 @@ impl State {
                     TRANSITION_LABELS
                 };
                 if !known.contains(&kind.as_str()) {
-                    let what = if parent == Kind::Location { "location" } else { "transition" };
+                    let what = if parent == Kind::Location {
+                        "location"
+                    } else {
+                        "transition"
+                    };
                     let msg = if kind.is_empty() {
                         format!("a {what} label without `kind`; libutap ignores it")
                     } else {
@@ -861,7 +910,10 @@ impl State {
                             [one] => format!("channel `{one}` is not broadcast"),
                             many => format!(
                                 "channels {} are not broadcast",
-                                many.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+                                many.iter()
+                                    .map(|n| format!("`{n}`"))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
                             ),
                         };
                         let d = Diagnostic::error(
@@ -878,20 +930,32 @@ impl State {
     }
 
     fn end_template(&mut self, at: Pos) {
-        let Some(t) = self.template.take() else { return };
-        let name = if t.name.is_empty() { "?".to_owned() } else { t.name.clone() };
+        let Some(t) = self.template.take() else {
+            return;
+        };
+        let name = if t.name.is_empty() {
+            "?".to_owned()
+        } else {
+            t.name.clone()
+        };
         match t.inits.len() {
             0 => self.push(
                 at,
-                Diagnostic::error(Code::UppaalInitial, format!("template `{name}` has no <init>"))
-                    .with_help("add <init ref=\"…\"/> naming its initial location"),
+                Diagnostic::error(
+                    Code::UppaalInitial,
+                    format!("template `{name}` has no <init>"),
+                )
+                .with_help("add <init ref=\"…\"/> naming its initial location"),
             ),
             1 => {}
             n => {
                 let p = t.inits.get(1).map_or(at, |(_, p)| *p);
                 self.push(
                     p,
-                    Diagnostic::error(Code::UppaalInitial, format!("template `{name}` has {n} <init> elements")),
+                    Diagnostic::error(
+                        Code::UppaalInitial,
+                        format!("template `{name}` has {n} <init> elements"),
+                    ),
                 );
             }
         }
@@ -900,9 +964,13 @@ impl State {
                 && !t.locations.contains_key(r)
             {
                 let msg = if t.branchpoints.contains(r) {
-                    format!("<init> of template `{name}` refers to branchpoint `{r}`, not a location")
+                    format!(
+                        "<init> of template `{name}` refers to branchpoint `{r}`, not a location"
+                    )
                 } else {
-                    format!("<init> of template `{name}` refers to `{r}`, which is no location of it")
+                    format!(
+                        "<init> of template `{name}` refers to `{r}`, which is no location of it"
+                    )
                 };
                 self.push(*p, Diagnostic::error(Code::UppaalDanglingRef, msg));
             }
@@ -950,9 +1018,15 @@ impl State {
     fn finish(mut self) -> Diagnostics {
         if !self.aborted {
             if !self.root_seen {
-                self.push(Pos { line: 1, column: 1 }, Diagnostic::error(Code::UppaalMalformedXml, "the document has no root element"));
+                self.push(
+                    Pos { line: 1, column: 1 },
+                    Diagnostic::error(Code::UppaalMalformedXml, "the document has no root element"),
+                );
             } else if self.stack.len() > 1 {
-                let names: Vec<String> = self.stack[1..].iter().map(|f| format!("<{}>", f.name)).collect();
+                let names: Vec<String> = self.stack[1..]
+                    .iter()
+                    .map(|f| format!("<{}>", f.name))
+                    .collect();
                 let at = self.stack.last().map_or(Pos::default(), |f| f.at);
                 self.push(
                     at,
@@ -1102,10 +1176,24 @@ mod tests {
 
     #[test]
     fn tokenizer_skips_comments_and_strings() {
-        let t: Vec<&str> = tokens("// chan x;\n/* chan y; */ const string s = \"chan\"; broadcast chan z;")
-            .map(|(_, t)| t)
-            .collect();
-        assert_eq!(t, ["const", "string", "s", "=", ";", "broadcast", "chan", "z", ";"]);
+        let t: Vec<&str> =
+            tokens("// chan x;\n/* chan y; */ const string s = \"chan\"; broadcast chan z;")
+                .map(|(_, t)| t)
+                .collect();
+        assert_eq!(
+            t,
+            [
+                "const",
+                "string",
+                "s",
+                "=",
+                ";",
+                "broadcast",
+                "chan",
+                "z",
+                ";"
+            ]
+        );
     }
 
     #[test]

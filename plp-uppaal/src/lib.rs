@@ -40,5 +40,7 @@ mod layout;
 mod share;
 mod write;
 
-pub use check::{CheckOptions, SmcRules, check_document, check_document_with, check_file, check_reader};
+pub use check::{
+    CheckOptions, SmcRules, check_document, check_document_with, check_file, check_reader,
+};
 pub use write::{DOCTYPE, QueryText, WriteError, WriteOptions, write_file, write_network};

@@ -37,8 +37,8 @@ use std::collections::{HashMap, HashSet};
 use std::hash::{DefaultHasher, Hash, Hasher};
 
 use plp_core::ir::{
-    Automaton, AutomatonId, Branchpoint, ChannelId, ClockId, ConstId, Edge, Expr, LValue,
-    Location, Network, Sync, Update, VarId, VarKind, is_valid_identifier,
+    Automaton, AutomatonId, Branchpoint, ChannelId, ClockId, ConstId, Edge, Expr, LValue, Location,
+    Network, Sync, Update, VarId, VarKind, is_valid_identifier,
 };
 
 /// A global that an automaton refers to and that can become a template
@@ -507,7 +507,10 @@ fn plan_with(
             let param = if same {
                 None
             } else {
-                let names = args.iter().filter_map(|a| a.get(k)).map(|g| global_name(net, *g).unwrap_or(""));
+                let names = args
+                    .iter()
+                    .filter_map(|a| a.get(k))
+                    .map(|g| global_name(net, *g).unwrap_or(""));
                 let base = common_name(names, fallback_param(*r));
                 let name = unique(&base, |s| {
                     net.lookup(s).is_some() || loc_names.contains(s) || local.contains(s)
@@ -517,10 +520,16 @@ fn plan_with(
             };
             slots.push(Slot { rep: *r, param });
         }
-        let names = members.iter().filter_map(|m| automata.get(m.index())).map(Automaton::name);
+        let names = members
+            .iter()
+            .filter_map(|m| automata.get(m.index()))
+            .map(Automaton::name);
         let base = common_name(names, "T".to_owned());
         let name = unique(&base, |s| {
-            net.lookup(s).is_some() || taken.contains(s) || local.contains(s) || loc_names.contains(s)
+            net.lookup(s).is_some()
+                || taken.contains(s)
+                || local.contains(s)
+                || loc_names.contains(s)
         });
         taken.insert(name.clone());
         templates.push(Template {
@@ -585,7 +594,13 @@ pub(crate) fn common_name<'a>(names: impl Iterator<Item = &'a str>, fallback: St
 fn sanitize(s: &str, fallback: String) -> String {
     let cleaned: String = s
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     if cleaned.is_empty() {
         return fallback;
@@ -729,7 +744,11 @@ fn param_decl(net: &Network, r: GlobalRef, name: &str) -> String {
 }
 
 /// The global names of one member's arguments, for its instantiation line.
-pub(crate) fn argument_names<'n>(net: &'n Network, t: &SharedTemplate, member: usize) -> Vec<&'n str> {
+pub(crate) fn argument_names<'n>(
+    net: &'n Network,
+    t: &SharedTemplate,
+    member: usize,
+) -> Vec<&'n str> {
     let Some(args) = t.args.get(member) else {
         return Vec::new();
     };
@@ -786,7 +805,9 @@ impl Remap<'_> {
             Expr::Elem(v, i) => Expr::Elem(self.var(*v), Box::new(self.expr(i))),
             Expr::Clock(c) => Expr::Clock(self.clock(*c)),
             Expr::Unary(op, x) => Expr::Unary(*op, Box::new(self.expr(x))),
-            Expr::Binary(op, l, r) => Expr::Binary(*op, Box::new(self.expr(l)), Box::new(self.expr(r))),
+            Expr::Binary(op, l, r) => {
+                Expr::Binary(*op, Box::new(self.expr(l)), Box::new(self.expr(r)))
+            }
             Expr::Cond(c) => Expr::cond(self.expr(&c.0), self.expr(&c.1), self.expr(&c.2)),
             Expr::Call(f, args) => Expr::Call(*f, args.iter().map(|a| self.expr(a)).collect()),
         }
@@ -800,11 +821,20 @@ mod tests {
     #[test]
     fn common_names() {
         let f = || "x".to_owned();
-        assert_eq!(common_name(["running_00001", "running_00002"].into_iter(), f()), "running");
-        assert_eq!(common_name(["running_00001", "running_10000"].into_iter(), f()), "running");
+        assert_eq!(
+            common_name(["running_00001", "running_00002"].into_iter(), f()),
+            "running"
+        );
+        assert_eq!(
+            common_name(["running_00001", "running_10000"].into_iter(), f()),
+            "running"
+        );
         assert_eq!(common_name(["P1_t", "P2_t"].into_iter(), f()), "P_t");
         assert_eq!(common_name(["a1", "b2"].into_iter(), f()), "x");
-        assert_eq!(common_name(["t_move_1", "t_move_2"].into_iter(), f()), "t_move");
+        assert_eq!(
+            common_name(["t_move_1", "t_move_2"].into_iter(), f()),
+            "t_move"
+        );
         assert_eq!(common_name(std::iter::empty(), f()), "x");
         assert_eq!(common_name(["é1", "é2"].into_iter(), f()), "_");
     }
@@ -821,7 +851,9 @@ mod tests {
     }
 
     fn groups(t: &[Template]) -> Vec<Vec<u32>> {
-        t.iter().map(|t| t.members.iter().map(|m| m.0).collect()).collect()
+        t.iter()
+            .map(|t| t.members.iter().map(|m| m.0).collect())
+            .collect()
     }
 
     fn colliding(_: &Canon<'_>, _: &[ParamType]) -> u64 {
@@ -831,7 +863,9 @@ mod tests {
     #[test]
     fn equality_is_confirmed_on_hash_collisions() {
         let mut net = Network::new();
-        let v: Vec<VarId> = (0..8).map(|i| net.add_int(format!("v{i}"), 0, 5, 0)).collect();
+        let v: Vec<VarId> = (0..8)
+            .map(|i| net.add_int(format!("v{i}"), 0, 5, 0))
+            .collect();
         let w = net.add_int("w", 0, 9, 0);
         copy_automaton(&mut net, "A0", v[0], v[1]);
         copy_automaton(&mut net, "A1", v[2], v[3]);
@@ -866,7 +900,10 @@ mod tests {
         assert_eq!(s.slots.len(), 2);
         // `x` is a global and `x_2` too: the next free name
         assert_eq!(s.slots[0].param.as_deref(), Some("x_3"));
-        assert!(s.slots[1].param.is_none(), "the common global is no parameter");
+        assert!(
+            s.slots[1].param.is_none(),
+            "the common global is no parameter"
+        );
         let p = s.slots[0].param.clone().expect("a parameter");
         assert!(net.lookup(&p).is_none() && p != "l", "{p}");
         assert!(net.lookup(&s.name).is_none(), "{}", s.name);
@@ -874,7 +911,10 @@ mod tests {
         let (mini, a, params) = template_view(&net, rep, s);
         assert_eq!(params, format!("int[0,5] &{p}"));
         let e = &a.edges()[0];
-        assert_eq!(plp_core::ir::updates_to_uppaal(&e.updates, &mini), format!("{p} = l"));
+        assert_eq!(
+            plp_core::ir::updates_to_uppaal(&e.updates, &mini),
+            format!("{p} = l")
+        );
     }
 
     #[test]

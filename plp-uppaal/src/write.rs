@@ -494,10 +494,7 @@ impl<W: Write> Doc<W> {
         };
         match &t.shared {
             None => {
-                let decl = self
-                    .opts
-                    .comments
-                    .then(|| format!("// {}\n", rep.origin()));
+                let decl = self.opts.comments.then(|| format!("// {}\n", rep.origin()));
                 self.template_body(net, rep, rep.name(), None, decl.as_deref())
             }
             Some(s) => {
@@ -651,11 +648,15 @@ impl<W: Write> Doc<W> {
             for t in templates {
                 let Some(s) = &t.shared else { continue };
                 if !any_shared && comments {
-                    w.write_str("// Instances of shared templates: process = template(its globals);\n")?;
+                    w.write_str(
+                        "// Instances of shared templates: process = template(its globals);\n",
+                    )?;
                 }
                 any_shared = true;
                 for (m, id) in t.members.iter().enumerate() {
-                    let Some(a) = net.automaton(*id) else { continue };
+                    let Some(a) = net.automaton(*id) else {
+                        continue;
+                    };
                     write!(w, "{} = {}(", a.name(), s.name)?;
                     for (k, arg) in share::argument_names(net, s, m).iter().enumerate() {
                         if k > 0 {
@@ -674,7 +675,9 @@ impl<W: Write> Doc<W> {
                 w.write_char('\n')?;
             }
             if comments {
-                w.write_str("// Processes in IR order: broadcast receivers update in this order.\n")?;
+                w.write_str(
+                    "// Processes in IR order: broadcast receivers update in this order.\n",
+                )?;
             }
             w.write_str("system ")?;
             let mut col = "system ".len();

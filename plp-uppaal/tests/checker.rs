@@ -8,12 +8,10 @@ use plp_uppaal::{CheckOptions, SmcRules, check_document, check_document_with, ch
 const MODELS: &str = "../../shared/reference/uppaal-models";
 
 fn model(name: &str) -> Option<std::path::PathBuf> {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(MODELS).join(name);
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(MODELS)
+        .join(name);
     p.exists().then_some(p)
-}
-
-fn codes(d: &Diagnostics) -> Vec<&'static str> {
-    d.iter().map(|d| d.code.as_str()).collect()
 }
 
 /// The real models: the structural rules hold for all of them. Under the
@@ -21,16 +19,29 @@ fn codes(d: &Diagnostics) -> Vec<&'static str> {
 /// too, except for what is documented here.
 #[test]
 fn real_models_pass_structural_rules() {
-    let names = ["train-gate.xml", "fischer.xml", "firewire.cav.xml", "dice.xml", "ex-proba2.xml", "leader-election.xml"];
+    let names = [
+        "train-gate.xml",
+        "fischer.xml",
+        "firewire.cav.xml",
+        "dice.xml",
+        "ex-proba2.xml",
+        "leader-election.xml",
+    ];
     let mut checked = 0;
     for name in names {
         let Some(path) = model(name) else { continue };
         checked += 1;
-        let never = CheckOptions { smc: SmcRules::Never, ..CheckOptions::default() };
+        let never = CheckOptions {
+            smc: SmcRules::Never,
+            ..CheckOptions::default()
+        };
         let d = check_file(&path, &never).expect("readable");
         assert!(d.is_empty(), "{name}:\n{d}");
 
-        let auto = CheckOptions { smc: SmcRules::Auto, ..CheckOptions::default() };
+        let auto = CheckOptions {
+            smc: SmcRules::Auto,
+            ..CheckOptions::default()
+        };
         let d = check_file(&path, &auto).expect("readable");
         assert!(d.is_empty(), "{name} (auto SMC rules):\n{d}");
     }
@@ -48,10 +59,23 @@ fn symbolic_models_break_smc_rules() {
         let d = check_file(&p, &CheckOptions::default()).expect("readable");
         assert!(d.contains(Code::UppaalNonBroadcastChannel), "{d}");
         assert!(d.contains(Code::UppaalMissingRate), "{d}");
-        assert_eq!(d.iter().filter(|d| d.code == Code::UppaalNonBroadcastChannel).count(), 2, "{d}");
-        assert!(d.to_string().contains("channels `appr`, `stop`, `leave` are not broadcast"), "{d}");
+        assert_eq!(
+            d.iter()
+                .filter(|d| d.code == Code::UppaalNonBroadcastChannel)
+                .count(),
+            2,
+            "{d}"
+        );
+        assert!(
+            d.to_string()
+                .contains("channels `appr`, `stop`, `leave` are not broadcast"),
+            "{d}"
+        );
         // lines point into the file: `chan appr[N], stop[N], leave[N];` is line 14
-        let first = d.iter().find(|d| d.code == Code::UppaalNonBroadcastChannel).expect("one");
+        let first = d
+            .iter()
+            .find(|d| d.code == Code::UppaalNonBroadcastChannel)
+            .expect("one");
         assert_eq!(first.source.as_ref().map(|s| s.line), Some(14), "{first}");
     }
     if let Some(p) = model("fischer.xml") {
@@ -86,7 +110,10 @@ fn a_good_file_passes() {
 
 fn only(d: &Diagnostics, code: Code) {
     assert!(d.contains(code), "expected {code}: {d}");
-    assert!(d.iter().all(|x| x.code == code), "only {code} expected: {d}");
+    assert!(
+        d.iter().all(|x| x.code == code),
+        "only {code} expected: {d}"
+    );
 }
 
 #[test]
@@ -94,20 +121,33 @@ fn duplicate_id() {
     let t = OK_TEMPLATE.replace(r#"<branchpoint id="id2"/>"#, r#"<branchpoint id="id1"/>"#);
     let d = check_document(&doc(&t));
     assert!(d.contains(Code::UppaalDuplicateId), "{d}");
-    let dup = d.iter().find(|d| d.code == Code::UppaalDuplicateId).expect("found");
+    let dup = d
+        .iter()
+        .find(|d| d.code == Code::UppaalDuplicateId)
+        .expect("found");
     assert_eq!(dup.source.as_ref().map(|s| s.line), Some(8), "{dup}");
 }
 
 #[test]
 fn duplicate_id_across_templates() {
     let second = OK_TEMPLATE.replace("<name>P</name>", "<name>Q</name>");
-    let d = check_document(&doc(&format!("{OK_TEMPLATE}\n{second}")).replace("system P;", "system P, Q;"));
-    assert_eq!(d.iter().filter(|d| d.code == Code::UppaalDuplicateId).count(), 3, "{d}");
+    let d = check_document(
+        &doc(&format!("{OK_TEMPLATE}\n{second}")).replace("system P;", "system P, Q;"),
+    );
+    assert_eq!(
+        d.iter()
+            .filter(|d| d.code == Code::UppaalDuplicateId)
+            .count(),
+        3,
+        "{d}"
+    );
 }
 
 #[test]
 fn invalid_id() {
-    let t = OK_TEMPLATE.replace(r#"id="id2""#, r#"id="2""#).replace(r#"ref="id2""#, r#"ref="2""#);
+    let t = OK_TEMPLATE
+        .replace(r#"id="id2""#, r#"id="2""#)
+        .replace(r#"ref="id2""#, r#"ref="2""#);
     only(&check_document(&doc(&t)), Code::UppaalDuplicateId);
 }
 
@@ -122,7 +162,9 @@ fn dangling_ref() {
 #[test]
 fn ref_into_another_template() {
     let second = r#"<template><name>Q</name><location id="id7"><name>C</name></location><init ref="id0"/></template>"#;
-    let d = check_document(&doc(&format!("{OK_TEMPLATE}\n{second}")).replace("system P;", "system P, Q;"));
+    let d = check_document(
+        &doc(&format!("{OK_TEMPLATE}\n{second}")).replace("system P;", "system P, Q;"),
+    );
     only(&d, Code::UppaalDanglingRef);
 }
 
@@ -151,24 +193,39 @@ fn out_of_order_elements() {
     );
     only(&check_document(&doc(&t)), Code::UppaalElementOrder);
     // two declarations
-    let xml = doc(OK_TEMPLATE).replace("<declaration>broadcast chan go;</declaration>", "<declaration>broadcast chan go;</declaration><declaration/>");
+    let xml = doc(OK_TEMPLATE).replace(
+        "<declaration>broadcast chan go;</declaration>",
+        "<declaration>broadcast chan go;</declaration><declaration/>",
+    );
     only(&check_document(&xml), Code::UppaalElementOrder);
 }
 
 #[test]
 fn missing_required_children() {
-    let t = OK_TEMPLATE.replace(r#"<transition><source ref="id1"/><target ref="id0"/></transition>"#, r#"<transition><source ref="id1"/></transition>"#);
+    let t = OK_TEMPLATE.replace(
+        r#"<transition><source ref="id1"/><target ref="id0"/></transition>"#,
+        r#"<transition><source ref="id1"/></transition>"#,
+    );
     only(&check_document(&doc(&t)), Code::UppaalElementOrder);
 }
 
 #[test]
 fn unknown_label_kind() {
-    let t = OK_TEMPLATE.replace(r#"<label kind="synchronisation">go!</label>"#, r#"<label kind="gaurd">true</label>"#);
+    let t = OK_TEMPLATE.replace(
+        r#"<label kind="synchronisation">go!</label>"#,
+        r#"<label kind="gaurd">true</label>"#,
+    );
     let d = check_document(&doc(&t));
     only(&d, Code::UppaalUnknownLabelKind);
-    assert_eq!(d.iter().next().and_then(|d| d.help.as_deref()), Some("did you mean `guard`?"));
+    assert_eq!(
+        d.iter().next().and_then(|d| d.help.as_deref()),
+        Some("did you mean `guard`?")
+    );
     // a transition kind on a location
-    let t = OK_TEMPLATE.replace(r#"<label kind="exponentialrate">1</label>"#, r#"<label kind="guard">true</label><label kind="exponentialrate">1</label>"#);
+    let t = OK_TEMPLATE.replace(
+        r#"<label kind="exponentialrate">1</label>"#,
+        r#"<label kind="guard">true</label><label kind="exponentialrate">1</label>"#,
+    );
     only(&check_document(&doc(&t)), Code::UppaalUnknownLabelKind);
 }
 
@@ -187,7 +244,8 @@ fn multi_line_formula() {
     let d = check_document(&xml);
     only(&d, Code::UppaalMultiLineQuery);
     // a trailing newline (as the GUI writes) and a `\` continuation are fine
-    let q = "<queries><query><formula>Pr[&lt;=10](&lt;&gt; \\\n P.B)\n\t\t</formula></query></queries>";
+    let q =
+        "<queries><query><formula>Pr[&lt;=10](&lt;&gt; \\\n P.B)\n\t\t</formula></query></queries>";
     let xml = doc(OK_TEMPLATE).replace("</nta>", &format!("{q}\n</nta>"));
     assert!(check_document(&xml).is_empty());
 }
@@ -196,7 +254,10 @@ fn multi_line_formula() {
 fn missing_init() {
     let t = OK_TEMPLATE.replace("<init ref=\"id0\"/>\n", "");
     only(&check_document(&doc(&t)), Code::UppaalInitial);
-    let t = OK_TEMPLATE.replace("<init ref=\"id0\"/>", "<init ref=\"id0\"/><init ref=\"id1\"/>");
+    let t = OK_TEMPLATE.replace(
+        "<init ref=\"id0\"/>",
+        "<init ref=\"id0\"/><init ref=\"id1\"/>",
+    );
     only(&check_document(&doc(&t)), Code::UppaalInitial);
 }
 
@@ -204,7 +265,10 @@ fn missing_init() {
 fn missing_or_blank_system() {
     let xml = doc(OK_TEMPLATE).replace("<system>system P;</system>", "");
     only(&check_document(&xml), Code::UppaalMissingSystem);
-    let xml = doc(OK_TEMPLATE).replace("<system>system P;</system>", "<system>  // nothing\n</system>");
+    let xml = doc(OK_TEMPLATE).replace(
+        "<system>system P;</system>",
+        "<system>  // nothing\n</system>",
+    );
     only(&check_document(&xml), Code::UppaalMissingSystem);
 }
 
@@ -223,14 +287,27 @@ fn non_broadcast_channel() {
     let d = check_document(&xml);
     only(&d, Code::UppaalNonBroadcastChannel);
     assert_eq!(d.len(), 2, "{d}");
-    let lines: Vec<_> = d.iter().filter_map(|d| d.source.as_ref()).map(|s| (s.line, s.column)).collect();
+    let lines: Vec<_> = d
+        .iter()
+        .filter_map(|d| d.source.as_ref())
+        .map(|s| (s.line, s.column))
+        .collect();
     assert_eq!(lines, [(4, 1), (4, 16)]);
-    let relaxed = CheckOptions { smc: SmcRules::Never, ..CheckOptions::default() };
+    let relaxed = CheckOptions {
+        smc: SmcRules::Never,
+        ..CheckOptions::default()
+    };
     assert!(check_document_with(&xml, &relaxed).is_empty());
     // Auto: only with a statistical query
-    let auto = CheckOptions { smc: SmcRules::Auto, ..CheckOptions::default() };
+    let auto = CheckOptions {
+        smc: SmcRules::Auto,
+        ..CheckOptions::default()
+    };
     assert!(check_document_with(&xml, &auto).is_empty());
-    let with_smc = xml.replace("</nta>", "<queries><query><formula>Pr[&lt;=1](&lt;&gt; true)</formula></query></queries></nta>");
+    let with_smc = xml.replace(
+        "</nta>",
+        "<queries><query><formula>Pr[&lt;=1](&lt;&gt; true)</formula></query></queries></nta>",
+    );
     assert_eq!(check_document_with(&with_smc, &auto).len(), 2);
 }
 
@@ -261,9 +338,16 @@ fn malformed_xml() {
 #[test]
 fn diagnostics_carry_file_and_line() {
     let t = OK_TEMPLATE.replace(r#"<target ref="id2"/>"#, r#"<target ref="id9"/>"#);
-    let opts = CheckOptions { file: Some("m.xml".into()), ..CheckOptions::default() };
+    let opts = CheckOptions {
+        file: Some("m.xml".into()),
+        ..CheckOptions::default()
+    };
     let d = check_document_with(&doc(&t), &opts);
-    let s = d.iter().next().and_then(|d| d.source.clone()).expect("located");
+    let s = d
+        .iter()
+        .next()
+        .and_then(|d| d.source.clone())
+        .expect("located");
     assert_eq!((s.file.as_str(), s.line), ("m.xml", 10));
     assert!(d.to_string().contains("m.xml:10:"), "{d}");
 }

@@ -21,19 +21,28 @@ fn queries() -> Vec<QueryText> {
     vec![
         QueryText::new("Pr[<=100](<> open_door.main && count > 0)").with_comment("reach main"),
         QueryText::new("E<> door_script.finished"),
-        QueryText::new("Pr[<=100](<> door_script.finished) >= 0.5").with_comment("a hypothesis & a < b"),
+        QueryText::new("Pr[<=100](<> door_script.finished) >= 0.5")
+            .with_comment("a hypothesis & a < b"),
     ]
 }
 
 #[test]
 fn small_network_default() {
-    let xml = write(&common::small_network(), &queries(), &WriteOptions::default());
+    let xml = write(
+        &common::small_network(),
+        &queries(),
+        &WriteOptions::default(),
+    );
     insta::assert_snapshot!(xml);
 }
 
 #[test]
 fn small_network_compact() {
-    let xml = write(&common::small_network(), &queries(), &WriteOptions::compact());
+    let xml = write(
+        &common::small_network(),
+        &queries(),
+        &WriteOptions::compact(),
+    );
     insta::assert_snapshot!(xml);
 }
 
@@ -47,7 +56,11 @@ fn shared_templates_default() {
 #[test]
 fn shared_templates_off() {
     let q = [QueryText::new("Pr[<=100](<> controller.finished)")];
-    let opts = WriteOptions { share_templates: false, layout: false, ..WriteOptions::default() };
+    let opts = WriteOptions {
+        share_templates: false,
+        layout: false,
+        ..WriteOptions::default()
+    };
     let xml = write(&common::shared_network(2), &q, &opts);
     assert!(!xml.contains("<parameter>"));
     assert_eq!(xml.matches("<template>").count(), 3);

@@ -32,14 +32,24 @@ fn size(net: &plp_core::ir::Network, options: &WriteOptions) -> u64 {
 fn ninety_thousand_automata_to_sink() {
     let net = common::big_network(90_000, 1);
     write_network(&net, &[], &WriteOptions::default(), io::sink()).expect("writes");
-    let opts = WriteOptions { share_templates: false, ..WriteOptions::default() };
+    let opts = WriteOptions {
+        share_templates: false,
+        ..WriteOptions::default()
+    };
     write_network(&net, &[], &opts, io::sink()).expect("writes");
 }
 
 #[test]
 fn same_network_same_bytes() {
     let q = [QueryText::new("Pr[<=10](<> P_move_forward_00001.main)")];
-    for opts in [WriteOptions::default(), WriteOptions::compact(), WriteOptions { share_templates: false, ..WriteOptions::default() }] {
+    for opts in [
+        WriteOptions::default(),
+        WriteOptions::compact(),
+        WriteOptions {
+            share_templates: false,
+            ..WriteOptions::default()
+        },
+    ] {
         let write = |net: &plp_core::ir::Network| {
             let mut v = Vec::new();
             write_network(net, &q, &opts, &mut v).expect("writes");
@@ -80,12 +90,24 @@ fn big_outputs_pass_the_checker() {
 fn ids_are_unique_and_sequential() {
     let net = common::big_network(50, 2);
     let mut v = Vec::new();
-    write_network(&net, &[], &WriteOptions { share_templates: false, ..WriteOptions::default() }, &mut v).expect("writes");
+    write_network(
+        &net,
+        &[],
+        &WriteOptions {
+            share_templates: false,
+            ..WriteOptions::default()
+        },
+        &mut v,
+    )
+    .expect("writes");
     let xml = String::from_utf8(v).expect("utf-8");
-    let ids: Vec<&str> = xml.match_indices(" id=\"").map(|(i, _)| {
-        let rest = &xml[i + 5..];
-        &rest[..rest.find('"').unwrap_or(0)]
-    }).collect();
+    let ids: Vec<&str> = xml
+        .match_indices(" id=\"")
+        .map(|(i, _)| {
+            let rest = &xml[i + 5..];
+            &rest[..rest.find('"').unwrap_or(0)]
+        })
+        .collect();
     let expected: Vec<String> = (0..ids.len()).map(|i| format!("id{i}")).collect();
     assert_eq!(ids, expected);
     assert_eq!(ids.len(), 50 * 4);
@@ -108,7 +130,13 @@ fn sharing_keeps_the_file_smaller() {
     let net = common::big_network(10_000, 1);
     for base in [WriteOptions::default(), WriteOptions::compact()] {
         let shared = size(&net, &base);
-        let unshared = size(&net, &WriteOptions { share_templates: false, ..base });
+        let unshared = size(
+            &net,
+            &WriteOptions {
+                share_templates: false,
+                ..base
+            },
+        );
         eprintln!("10,000 identical automata, {base:?}: shared {shared} B, unshared {unshared} B");
         assert!(shared * 2 < unshared, "{shared} vs {unshared}");
     }
@@ -118,11 +146,20 @@ fn sharing_keeps_the_file_smaller() {
 fn multi_line_formula_is_rejected_before_writing() {
     let net = common::small_network();
     let mut v = Vec::new();
-    let q = [QueryText::new("E<> open_door.main"), QueryText::new("Pr[<=1](<>\nopen_door.main)")];
+    let q = [
+        QueryText::new("E<> open_door.main"),
+        QueryText::new("Pr[<=1](<>\nopen_door.main)"),
+    ];
     let err = write_network(&net, &q, &WriteOptions::default(), &mut v).expect_err("rejected");
-    assert!(matches!(err, WriteError::MultiLineQuery { index: 1 }), "{err}");
+    assert!(
+        matches!(err, WriteError::MultiLineQuery { index: 1 }),
+        "{err}"
+    );
     assert!(v.is_empty());
-    assert_eq!(err.to_diagnostic().code, plp_core::Code::UppaalMultiLineQuery);
+    assert_eq!(
+        err.to_diagnostic().code,
+        plp_core::Code::UppaalMultiLineQuery
+    );
     let io: io::Error = err.into();
     assert_eq!(io.kind(), io::ErrorKind::InvalidInput);
 }
@@ -134,13 +171,17 @@ fn broken_network_is_rejected_not_panicking() {
     let p = net.add_automaton("P", Origin::Other(String::new()));
     let a = net.automaton_mut(p).expect("exists");
     a.add_location(Location::normal("l"));
-    let err = write_network(&net, &[], &WriteOptions::default(), io::sink()).expect_err("no initial");
+    let err =
+        write_network(&net, &[], &WriteOptions::default(), io::sink()).expect_err("no initial");
     assert!(matches!(err, WriteError::InvalidNetwork { .. }), "{err}");
     let a = net.automaton_mut(p).expect("exists");
     a.set_initial(LocationId(0));
     a.add_edge(Edge::new(LocationId(0), BranchpointId(3)));
     let err = write_network(&net, &[], &WriteOptions::default(), io::sink()).expect_err("dangling");
-    assert_eq!(err.to_diagnostic().code, plp_core::Code::UppaalInvalidNetwork);
+    assert_eq!(
+        err.to_diagnostic().code,
+        plp_core::Code::UppaalInvalidNetwork
+    );
 }
 
 #[test]

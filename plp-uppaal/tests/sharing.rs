@@ -1,0 +1,197 @@
+//! Shared templates mean the same as the automata they replace: expanding
+//! each instantiation (parameters replaced by the arguments) gives exactly the
+//! labels of the unshared document.
+
+mod common;
+
+use std::collections::HashMap;
+
+use plp_core::ir::Network;
+use plp_uppaal::{WriteOptions, check_document, write_network};
+use quick_xml::Reader;
+use quick_xml::events::Event;
+
+#[derive(Debug, Default, Clone)]
+struct Tpl {
+    params: Vec<String>,
+    /// (what, text): location names, label kinds with text, urgent/committed, refs
+    items: Vec<(String, String)>,
+}
+
+fn parse(xml: &str) -> (HashMap<String, Tpl>, String) {
+    let mut p = Parser::default();
+    let mut r = Reader::from_str(xml);
+    loop {
+        match r.read_event().expect("well-formed") {
+            Event::Eof => break,
+            Event::Start(e) => p.open(&e, false),
+            Event::Empty(e) => p.open(&e, true),
+            Event::Text(t) => p.text.push_str(&t.xml10_content()),
+            Event::GeneralRef(g) => p.text.push_str(match &*g.xml10_content() {
+                "lt" => "<",
+                "gt" => ">",
+                "amp" => "&",
+                _ => "?",
+            }),
+            Event::End(_) => p.close(),
+            _ => {}
+        }
+    }
+    (p.templates, p.system)
+}
+
+#[derive(Default)]
+struct Parser {
+    templates: HashMap<String, Tpl>,
+    cur: Option<(String, Tpl)>,
+    stack: Vec<(String, Option<String>)>,
+    text: String,
+    system: String,
+    /// ids are renumbered between documents: map them to per-template ordinals
+    ids: HashMap<String, usize>,
+}
+
+impl Parser {
+    fn open(&mut self, e: &quick_xml::events::BytesStart<'_>, empty: bool) {
+        let name = e.name().as_ref().to_owned();
+        let get = |k: &str| {
+            e.attributes()
+                .flatten()
+                .find(|a| a.key.as_ref() == k)
+                .map(|a| a.value.as_ref().to_owned())
+        };
+        if name == "template" {
+            self.cur = Some((String::new(), Tpl::default()));
+            self.ids.clear();
+        }
+        if let Some(id) = get("id") {
+            let n = self.ids.len();
+            self.ids.insert(id, n);
+        }
+        if let Some((_, t)) = self.cur.as_mut() {
+            if matches!(name.as_str(), "urgent" | "committed") {
+                t.items.push((name.clone(), String::new()));
+            }
+            if let Some(rf) = get("ref") {
+                let n = self.ids.get(&rf).map_or(usize::MAX, |n| *n);
+                t.items.push((name.clone(), n.to_string()));
+            }
+        }
+        self.text.clear();
+        if !empty {
+            self.stack.push((name, get("kind")));
+        }
+    }
+
+    fn close(&mut self) {
+        let Some((name, kind)) = self.stack.pop() else {
+            return;
+        };
+        let parent = self
+            .stack
+            .last()
+            .map(|(n, _)| n.clone())
+            .unwrap_or_default();
+        let text = std::mem::take(&mut self.text);
+        match (parent.as_str(), name.as_str()) {
+            ("template", "name") => {
+                if let Some((n, _)) = self.cur.as_mut() {
+                    *n = text;
+                }
+            }
+            ("template", "parameter") => {
+                if let Some((_, t)) = self.cur.as_mut() {
+                    t.params = text
+                        .split(',')
+                        .map(|p| {
+                            let after = &p[p.find('&').expect("reference") + 1..];
+                            after.split('[').next().unwrap_or("").trim().to_owned()
+                        })
+                        .collect();
+                }
+            }
+            ("location", "name") => {
+                if let Some((_, t)) = self.cur.as_mut() {
+                    t.items.push(("name".into(), text));
+                }
+            }
+            (_, "label") => {
+                let kind = kind.unwrap_or_default();
+                if kind != "comments"
+                    && let Some((_, t)) = self.cur.as_mut()
+                {
+                    t.items.push((kind, text));
+                }
+            }
+            ("nta", "system") => self.system = text,
+            (_, "template") => {
+                if let Some((n, t)) = self.cur.take() {
+                    self.templates.insert(n, t);
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+fn substitute(text: &str, map: &HashMap<&str, &str>) -> String {
+    let mut out = String::new();
+    let mut word = String::new();
+    for c in text.chars().chain(std::iter::once('\u{0}')) {
+        if c.is_ascii_alphanumeric() || c == '_' {
+            word.push(c);
+            continue;
+        }
+        out.push_str(map.get(word.as_str()).copied().unwrap_or(&word));
+        word.clear();
+        if c != '\u{0}' {
+            out.push(c);
+        }
+    }
+    out
+}
+
+fn expanded_equals_unshared(net: &Network) -> usize {
+    let write = |share| {
+        let mut v = Vec::new();
+        let opts = WriteOptions {
+            share_templates: share,
+            ..WriteOptions::default()
+        };
+        write_network(net, &[], &opts, &mut v).expect("writes");
+        let xml = String::from_utf8(v).expect("utf-8");
+        assert!(check_document(&xml).is_empty());
+        xml
+    };
+    let (shared, system) = parse(&write(true));
+    let (plain, _) = parse(&write(false));
+    let mut instances = 0;
+    for line in system.lines() {
+        let line = line.split("//").next().unwrap_or("").trim();
+        let Some((inst, call)) = line.split_once(" = ") else {
+            continue;
+        };
+        let (tname, args) = call.trim_end_matches(");").split_once('(').expect("call");
+        let t = &shared[tname];
+        let args: Vec<&str> = args.split(", ").filter(|a| !a.is_empty()).collect();
+        assert_eq!(args.len(), t.params.len(), "{line}");
+        let map: HashMap<&str, &str> = t.params.iter().map(String::as_str).zip(args).collect();
+        let expanded: Vec<(String, String)> = t
+            .items
+            .iter()
+            .map(|(k, v)| (k.clone(), substitute(v, &map)))
+            .collect();
+        assert!(expanded.len() > 10, "{expanded:?}");
+        assert_eq!(expanded, plain[inst].items, "instance {inst}");
+        instances += 1;
+    }
+    instances
+}
+
+#[test]
+fn shared_templates_expand_to_the_unshared_automata() {
+    assert_eq!(expanded_equals_unshared(&common::shared_network(5)), 5);
+    assert_eq!(expanded_equals_unshared(&common::big_network(40, 3)), 40);
+    // the small network has nothing to share
+    assert_eq!(expanded_equals_unshared(&common::small_network()), 0);
+}
