@@ -485,6 +485,16 @@ fn plan_with(
     drop(by_hash);
 
     let mut taken: HashSet<String> = HashSet::new();
+    // Location names share UPPAAL's global namespace: a template name must
+    // avoid all of them (collected only when something is shared).
+    let all_locations: HashSet<&str> = if groups.iter().any(|g| g.0.len() > 1) {
+        automata
+            .iter()
+            .flat_map(|a| a.locations().iter().map(Location::name))
+            .collect()
+    } else {
+        HashSet::new()
+    };
     for (members, args) in groups {
         let rep = members[0];
         if members.len() < 2 {
@@ -529,7 +539,7 @@ fn plan_with(
             net.lookup(s).is_some()
                 || taken.contains(s)
                 || local.contains(s)
-                || loc_names.contains(s)
+                || all_locations.contains(s)
         });
         taken.insert(name.clone());
         templates.push(Template {

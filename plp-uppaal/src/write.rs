@@ -23,10 +23,11 @@
 //! **Ids** are `id0`, `id1`, … in document order — per template its locations,
 //! then its branchpoints — unique across the document. **Comments**: the
 //! automaton an unshared template comes from is named in a `//` line of its
-//! `<declaration>`; each location's origin is a `comments` label (both survive
-//! a round trip through the GUI); a branchpoint's origin, which UPPAAL has no
-//! label for, is an XML comment just before it. Instances of a shared template
-//! carry their origin as a `//` comment on their instantiation line.
+//! `<declaration>`; each location's origin is a `comments` label; a
+//! branchpoint's origin, which UPPAAL has no label for, is a `comments` label
+//! on the transitions into it (labels and declarations survive a round trip
+//! through the GUI, XML comments do not). Instances of a shared template carry
+//! their origin as a `//` comment on their instantiation line.
 //!
 //! **Process order**: the `system` line lists the automata in IR order, shared
 //! or not, because broadcast receivers' updates run in that order.
@@ -253,7 +254,9 @@ pub fn write_network<W: Write>(
 /// Writes the model to `path` atomically: into a temporary file in the same
 /// directory, renamed over `path` once complete, so a reader (or a build
 /// script's consumer) never sees half a file. On error the temporary file is
-/// removed and `path` is left as it was.
+/// removed and `path` is left as it was. The file is not `fsync`ed: the
+/// rename makes it appear whole to readers, which is what build scripts need;
+/// durability across a power cut is not attempted.
 ///
 /// ```
 /// use plp_core::ir::*;
@@ -281,7 +284,6 @@ pub fn write_file(
     let result = (|| -> Result<(), WriteError> {
         let file = fs::File::create(&tmp)?;
         write_network(net, queries, options, &file)?;
-        file.sync_data()?;
         drop(file);
         fs::rename(&tmp, path)?;
         Ok(())
@@ -347,12 +349,44 @@ struct Doc<W: Write> {
     scratch: String,
 }
 
+/// Formats a number into a stack buffer (no allocation).
+struct NumBuf {
+    buf: [u8; 24],
+    len: usize,
+}
+
+impl NumBuf {
+    fn new(prefix: &str, v: i64) -> NumBuf {
+        let mut b = NumBuf {
+            buf: [0; 24],
+            len: 0,
+        };
+        let mut cursor = io::Cursor::new(&mut b.buf[..]);
+        // 24 bytes hold "id" and any i64.
+        let _ = write!(cursor, "{prefix}{v}");
+        b.len = usize::try_from(cursor.position()).unwrap_or(0);
+        b
+    }
+    fn as_str(&self) -> &str {
+        std::str::from_utf8(&self.buf[..self.len]).unwrap_or("")
+    }
+}
+
+fn push_xy(s: &mut BytesStart<'_>, x: i32, y: i32) {
+    s.push_attribute(("x", NumBuf::new("", i64::from(x)).as_str()));
+    s.push_attribute(("y", NumBuf::new("", i64::from(y)).as_str()));
+}
+
+fn push_id(s: &mut BytesStart<'_>, key: &str, id: u64) {
+    let id = i64::try_from(id).unwrap_or(i64::MAX);
+    s.push_attribute((key, NumBuf::new("id", id).as_str()));
+}
+
 /// A start tag with optional coordinates.
 fn tag<'a>(name: &'a str, pos: Option<(i32, i32)>) -> BytesStart<'a> {
     let mut s = BytesStart::new(name);
     if let Some((x, y)) = pos {
-        s.push_attribute(("x", x.to_string().as_str()));
-        s.push_attribute(("y", y.to_string().as_str()));
+        push_xy(&mut s, x, y);
     }
     s
 }
@@ -361,19 +395,9 @@ fn label<'a>(kind: &'a str, pos: Option<(i32, i32)>) -> BytesStart<'a> {
     let mut s = BytesStart::new("label");
     s.push_attribute(("kind", kind));
     if let Some((x, y)) = pos {
-        s.push_attribute(("x", x.to_string().as_str()));
-        s.push_attribute(("y", y.to_string().as_str()));
+        push_xy(&mut s, x, y);
     }
     s
-}
-
-/// XML comments may not contain `--` nor end with `-`.
-fn comment_text(s: &str) -> String {
-    let mut t = s.replace("--", "- -");
-    if t.ends_with('-') {
-        t.push(' ');
-    }
-    format!(" {t} ")
 }
 
 impl<W: Write> Doc<W> {
@@ -523,10 +547,10 @@ impl<W: Write> Doc<W> {
         let base = self.next_id;
         let nl = a.locations().len() as u64;
         self.next_id += nl + a.branchpoints().len() as u64;
-        let id_of = |n: Node| -> String {
+        let id_of = |n: Node| -> u64 {
             match n {
-                Node::Location(l) => format!("id{}", base + u64::from(l.0)),
-                Node::Branchpoint(b) => format!("id{}", base + nl + u64::from(b.0)),
+                Node::Location(l) => base + u64::from(l.0),
+                Node::Branchpoint(b) => base + nl + u64::from(b.0),
             }
         };
 
@@ -540,12 +564,10 @@ impl<W: Write> Doc<W> {
         }
         for (i, l) in a.locations().iter().enumerate() {
             let pos = lay.as_ref().map(|ly| ly.location(i));
-            let id = format!("id{}", base + i as u64);
             let mut s = BytesStart::new("location");
-            s.push_attribute(("id", id.as_str()));
+            push_id(&mut s, "id", base + i as u64);
             if let Some((x, y)) = pos {
-                s.push_attribute(("x", x.to_string().as_str()));
-                s.push_attribute(("y", y.to_string().as_str()));
+                push_xy(&mut s, x, y);
             }
             self.start(s)?;
             self.text_elem(tag("name", pos.map(layout::location_name_pos)), l.name())?;
@@ -576,38 +598,27 @@ impl<W: Write> Doc<W> {
             }
             self.end("location")?;
         }
-        for (i, b) in a.branchpoints().iter().enumerate() {
-            if self.opts.comments {
-                let o = b.origin.to_string();
-                if !o.is_empty() {
-                    self.xml
-                        .write_event(Event::Comment(BytesText::from_escaped(comment_text(&o))))?;
-                }
-            }
-            let id = format!("id{}", base + nl + i as u64);
+        for (i, _) in a.branchpoints().iter().enumerate() {
             let mut s = BytesStart::new("branchpoint");
-            s.push_attribute(("id", id.as_str()));
+            push_id(&mut s, "id", base + nl + i as u64);
             if let Some((x, y)) = lay.as_ref().map(|ly| ly.branchpoint(i)) {
-                s.push_attribute(("x", x.to_string().as_str()));
-                s.push_attribute(("y", y.to_string().as_str()));
+                push_xy(&mut s, x, y);
             }
             self.empty(s)?;
         }
         if let Some(init) = a.initial() {
-            let r = id_of(Node::Location(init));
             let mut s = BytesStart::new("init");
-            s.push_attribute(("ref", r.as_str()));
+            push_id(&mut s, "ref", id_of(Node::Location(init)));
             self.empty(s)?;
         }
         for (i, e) in a.edges().iter().enumerate() {
             let el = lay.as_ref().and_then(|ly| ly.edge(i));
             self.start(BytesStart::new("transition"))?;
-            let (src, dst) = (id_of(e.source), id_of(e.target));
             let mut s = BytesStart::new("source");
-            s.push_attribute(("ref", src.as_str()));
+            push_id(&mut s, "ref", id_of(e.source));
             self.empty(s)?;
             let mut s = BytesStart::new("target");
-            s.push_attribute(("ref", dst.as_str()));
+            push_id(&mut s, "ref", id_of(e.target));
             self.empty(s)?;
             let mut k = 0;
             let mut next_pos = || {
@@ -625,6 +636,14 @@ impl<W: Write> Doc<W> {
                 self.label_with("assignment", next_pos(), |w| {
                     write_updates(w, &e.updates, net)
                 })?;
+            }
+            if self.opts.comments
+                && let Node::Branchpoint(b) = e.target
+                && let Some(bp) = a.branchpoint(b)
+                && !bp.origin.role.is_empty()
+            {
+                let text = format!("to branchpoint: {}", bp.origin);
+                self.text_elem(label("comments", next_pos()), &text)?;
             }
             if let Some(wt) = e.weight {
                 self.label_with("probability", next_pos(), |w| {

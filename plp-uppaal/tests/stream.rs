@@ -32,11 +32,11 @@ fn size(net: &plp_core::ir::Network, options: &WriteOptions) -> u64 {
 fn ninety_thousand_automata_to_sink() {
     let net = common::big_network(90_000, 1);
     write_network(&net, &[], &WriteOptions::default(), io::sink()).expect("writes");
-    let opts = WriteOptions {
+    let unshared = WriteOptions {
         share_templates: false,
-        ..WriteOptions::default()
+        ..WriteOptions::compact()
     };
-    write_network(&net, &[], &opts, io::sink()).expect("writes");
+    write_network(&net, &[], &unshared, io::sink()).expect("writes");
 }
 
 #[test]
