@@ -124,6 +124,46 @@ codes! {
     InvalidQueryBound = "0202", "invalid query bound";
     /// `deadlock` is used where UPPAAL forbids it (only inside `E<>` and `A[]`).
     MisplacedDeadlock = "0203", "deadlock outside E<> / A[]";
+
+    // ── the original tool's XML formats: PLP04xx ──
+    /// A file is not well-formed XML (syntax error, unclosed element, truncated file, bad encoding).
+    XmlSyntax = "0401", "malformed XML";
+    /// The document's root element is not the kind of document expected.
+    WrongRootElement = "0402", "wrong root element";
+    /// An element the schema does not allow at this place.
+    UnknownElement = "0403", "unknown element";
+    /// A required element is absent (or present but empty where content is required).
+    MissingElement = "0404", "missing element";
+    /// Elements appear in another order than the schema's sequence (read anyway).
+    ElementOrder = "0405", "elements out of order";
+    /// An element that may appear once appears several times, or two alternatives appear together.
+    DuplicateElement = "0406", "duplicate element";
+    /// A required attribute is absent.
+    MissingAttribute = "0407", "missing attribute";
+    /// An attribute value is not one the schema allows (bad number, bad boolean, unknown keyword).
+    InvalidAttribute = "0408", "invalid attribute value";
+    /// A resource with `frequency` status: the model has no frequency resources.
+    FrequencyResource = "0409", "frequency resource not representable";
+    /// An `other_dist` distribution: it has no parameters the tools could use.
+    UnsupportedDistribution = "0410", "unsupported distribution";
+    /// An observation correctness given as a confidence interval: not representable.
+    ConfidenceInterval = "0411", "confidence-interval observation not representable";
+    /// A condition that cannot be read as an assignment (goal, maintained condition, update).
+    NotAssignable = "0412", "condition is not an assignment";
+    /// A name declared with conflicting types in different places.
+    ConflictingDeclaration = "0413", "conflicting declarations";
+    /// A configuration setting the tools do not know (ignored).
+    UnknownSetting = "0414", "unknown setting";
+    /// A feature of the original format that the model does not represent (`@pre`, `read_frequency`, …).
+    UnsupportedFeature = "0415", "unsupported feature";
+    /// A file of the PLP directory that is not a PLP document (a glue file, …) was skipped.
+    SkippedFile = "0416", "file skipped";
+    /// A constant or distribution parameter whose value cannot be determined.
+    MissingValue = "0417", "value cannot be determined";
+    /// A configuration entry created a variable that no PLP declares.
+    UndeclaredVariable = "0418", "variable created by the configuration";
+    /// A file or directory cannot be read.
+    Io = "0419", "file cannot be read";
 }
 
 impl fmt::Display for Code {

@@ -1,0 +1,1173 @@
+//! Project assembly: PLP documents + control graph + configuration → one
+//! [`System`].
+//!
+//! Everything the original tool treats as a global becomes a system-level
+//! declaration:
+//!
+//! - PLP `<variables>`: system variables, deduplicated by name across files;
+//!   two declarations with different types are an error
+//!   ([`Code::ConflictingDeclaration`]); a variable declared without a type
+//!   takes the other's.
+//! - PLP `<constants>`: system constants; the same name in two files must
+//!   have the same value. A constant without a value takes it from the
+//!   configuration (`<variable name="req_speed" value="1"/>`); one that gets
+//!   no value anywhere is an error when it is used and a warning (and left
+//!   out) when it is not.
+//! - Predicates: boolean variables (see [`crate::names`]).
+//! - Parameters: variables `_<plp>_<param>` (the original's names), typed by a
+//!   `var` of the same name in the PLP or by the configuration's `parameter`
+//!   entry. `_<plp>_repeat` (achieve and observe) is declared when the
+//!   configuration or the graph names it, and becomes the PLP's `repeat`
+//!   condition, as the original's repeat flag.
+//! - `<required_resources>`: system resources; a configuration `variable`
+//!   naming a resource gives its capacity.
+//! - Configuration `variable`s: initial values and ranges, applied in file
+//!   order. A value (or bound) naming a constant or an already configured
+//!   variable copies its value. An unknown name creates a variable, as in the
+//!   original (a warning when nothing uses it: it is probably a typo).
+//!
+//! Types and ranges of variables:
+//! - `boolean`, predicates, and anything whose range or value is
+//!   `FALSE..TRUE`/`TRUE`/`FALSE` → `bool`. The numbers 0 and 1 are accepted
+//!   for booleans in configuration values, assignments and comparisons (the
+//!   original stored booleans as 0/1), and rewritten to `false`/`true`.
+//! - `real`, or an untyped variable given a fractional value anywhere
+//!   (configuration, assignments, comparisons) → `real`, with the resolution
+//!   1/`precision_multiplier` (the next finer power of ten when the
+//!   multiplier is not one, and finer still when a literal needs it, so
+//!   every value the files mention is exact).
+//! - otherwise `int` (`integer` and `string`).
+//! - The range comes from the configuration's `min_value`/`max_value`, else
+//!   the PLP's first `possible_range` (an excluded bound moves one step
+//!   inwards), else `-32768..=32767` (UPPAAL's default `int` range).
+//! - The initial value comes from the configuration, else `false` / 0 (the
+//!   lowest value when 0 is outside the range). The original left such
+//!   variables unset and aborted on the first read.
+//! - A configured value outside the range is an error
+//!   ([`Code::ValueOutOfRange`]); the original clamped it silently.
+//!
+//! Name checks: every name used in a PLP, the graph or the configuration must
+//! be declared ([`Code::UnknownName`] with did-you-mean, at its file, line and
+//! column); PLPs named by `run_plp` and concurrent modules must be loaded
+//! ([`Code::UnknownPlp`]); a progress measure with unknown names is dropped
+//! with a warning (the original ignored progress measures). Distribution
+//! parameters written as expressions are evaluated over constants and initial
+//! values (a warning when a variable is read: the model's distributions are
+//! fixed when the system is built).
+
+use std::collections::{HashMap, HashSet};
+
+use indexmap::IndexMap;
+use plp_core::Decimal;
+use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
+use plp_core::expr::{Assignment, BinOp, Expr};
+use plp_core::model::{
+    Constant, Distribution, Given, Initially, PlpBody, PlpKind, Resource, System, Value, VarType, Variable,
+};
+
+use crate::config::{ConfigEntry, Configuration, Settings};
+use crate::distribution::{DistField, PendingParam};
+use crate::graph::GraphFile;
+use crate::names;
+use crate::numbers;
+use crate::plp::{DeclType, PlpFile, RangeDecl};
+use crate::visit::{self, Visitor};
+use crate::xml::{Pos, location};
+
+/// A loaded project: the system, the original tool's settings, and every
+/// warning found on the way.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Project {
+    /// The system.
+    pub system: System,
+    /// The configuration's settings.
+    pub settings: Settings,
+    /// Warnings from every file and from assembly.
+    pub warnings: Diagnostics,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Kind {
+    Variable,
+    Constant,
+    Predicate,
+    Parameter,
+    Config,
+    Repeat(String),
+}
+
+#[derive(Debug, Clone)]
+struct Global {
+    kind: Kind,
+    ty: Option<DeclType>,
+    range: Option<(RangeDecl, String, Pos)>,
+    const_expr: Option<(Expr, String, Pos)>,
+    const_value: Option<Value>,
+    value: Option<(Value, String, Pos)>,
+    min: Option<(Value, String, Pos)>,
+    max: Option<(Value, String, Pos)>,
+    file: String,
+    pos: Pos,
+    doc: String,
+}
+
+impl Global {
+    fn new(kind: Kind, file: &str, pos: Pos) -> Global {
+        Global {
+            kind,
+            ty: None,
+            range: None,
+            const_expr: None,
+            const_value: None,
+            value: None,
+            min: None,
+            max: None,
+            file: file.to_string(),
+            pos,
+            doc: String::new(),
+        }
+    }
+
+    fn is_constant(&self) -> bool {
+        self.kind == Kind::Constant
+    }
+}
+
+fn diag(
+    error: bool,
+    code: Code,
+    file: &str,
+    pos: Pos,
+    path: ModelPath,
+    message: impl Into<String>,
+    help: impl Into<String>,
+) -> Diagnostic {
+    let d = if error { Diagnostic::error(code, message) } else { Diagnostic::warning(code, message) };
+    d.at(path).in_file(location(file, pos)).with_help(help)
+}
+
+struct Assembler {
+    globals: IndexMap<String, Global>,
+    diags: Diagnostics,
+    multiplier: u32,
+}
+
+/// Builds a system from read files. `name` names the system.
+///
+/// # Errors
+/// Every error found, with the files' warnings; see the module docs for the
+/// rules.
+pub fn assemble(
+    plps: Vec<PlpFile>,
+    graph: GraphFile,
+    config: Configuration,
+    name: &str,
+) -> Result<Project, Diagnostics> {
+    let mut a = Assembler {
+        globals: IndexMap::new(),
+        diags: Diagnostics::new(),
+        multiplier: config.settings.precision_multiplier,
+    };
+    let mut plps = plps;
+    let mut graph = graph;
+    for f in &plps {
+        a.diags.extend(f.warnings.iter().cloned());
+    }
+    a.diags.extend(config.warnings.iter().cloned());
+    a.diags.extend(graph.warnings.iter().cloned());
+
+    // PLP names are unique.
+    let mut seen: HashMap<String, String> = HashMap::new();
+    for f in &plps {
+        if let Some(first) = seen.get(&f.plp.name) {
+            a.diags.push(diag(
+                true,
+                Code::DuplicateName,
+                &f.file,
+                f.pos,
+                ModelPath::plp(f.plp.name.clone()),
+                format!("two PLPs are named `{}` (the other is in {first})", f.plp.name),
+                "PLP names are unique within a system; rename one of them",
+            ));
+        } else {
+            seen.insert(f.plp.name.clone(), f.file.clone());
+        }
+    }
+
+    let mut resources: Vec<Resource> = Vec::new();
+    for f in &plps {
+        a.declare_plp(f);
+        for r in &f.resources {
+            if !resources.iter().any(|x| x.name == r.name) {
+                resources.push(r.clone());
+            }
+        }
+    }
+    for p in &graph.predicates {
+        a.declare_predicate(&p.name, &graph.file, p.pos);
+    }
+    a.evaluate_constants(false);
+
+    // Repeat flags named by the configuration or the graph.
+    let repeatable: HashMap<String, String> = plps
+        .iter()
+        .filter(|f| matches!(f.plp.kind(), PlpKind::Achieve | PlpKind::Observe))
+        .map(|f| (format!("_{}_repeat", f.plp.name), f.plp.name.clone()))
+        .collect();
+    let mut repeat_names: Vec<String> = Vec::new();
+    let mut declare_repeat = |a: &mut Assembler, n: &str, file: &str, pos: Pos| {
+        if let Some(plp) = repeatable.get(n) {
+            if !a.globals.contains_key(n) {
+                let mut g = Global::new(Kind::Repeat(plp.clone()), file, pos);
+                g.ty = Some(DeclType::Boolean);
+                g.doc = format!("while true, `{plp}` starts again after each run");
+                a.globals.insert(n.to_string(), g);
+                repeat_names.push(n.to_string());
+            }
+        }
+    };
+    for e in &config.variables {
+        let n = names::normalize_config_name(&e.name);
+        declare_repeat(&mut a, &n, &config.file, e.pos);
+    }
+    for r in &graph.refs {
+        declare_repeat(&mut a, &r.name, &graph.file, r.pos);
+    }
+
+    // Configuration.
+    let mut config_created: Vec<(String, Pos)> = Vec::new();
+    for e in &config.variables {
+        a.apply_variable(e, &config.file, &mut resources, &mut config_created);
+    }
+    for e in &config.parameters {
+        a.apply_parameter(e, &config.file, &plps);
+    }
+    a.evaluate_constants(true);
+
+    // Names.
+    let plp_names: Vec<String> = plps.iter().map(|f| f.plp.name.clone()).collect();
+    let mut used: HashSet<String> = HashSet::new();
+    for f in &mut plps {
+        a.check_plp_names(f, &plp_names, &mut used);
+    }
+    a.check_graph_names(&mut graph, &plps, &plp_names, &mut used);
+    for (n, pos) in &config_created {
+        if !used.contains(n) {
+            let candidates: Vec<&str> = a.globals.keys().map(String::as_str).filter(|k| k != n).collect();
+            a.diags.push(diag(
+                false,
+                Code::UndeclaredVariable,
+                &config.file,
+                *pos,
+                ModelPath::variable(n.clone()),
+                format!("`{n}` is declared by no PLP and used nowhere; the configuration creates it anyway"),
+                names::hint(n, candidates, "remove the entry, or check its spelling"),
+            ));
+        }
+    }
+
+    // Types, initial values, constants.
+    let mut evidence = Evidence::default();
+    for f in &mut plps {
+        visit::walk_plp(&mut f.plp, &mut evidence);
+    }
+    visit::walk_graph(&mut graph.graph, &mut evidence);
+    let (variables, constants) = a.finish_declarations(&evidence, &used);
+
+    // Distribution parameters written as expressions.
+    for f in &mut plps {
+        let pending = std::mem::take(&mut f.pending);
+        for p in pending {
+            a.resolve_pending(f, &p, &variables, &constants);
+        }
+    }
+
+    // 0/1 for booleans.
+    let bools: HashSet<String> =
+        variables.iter().filter(|v| v.ty == VarType::Bool).map(|v| v.name.clone()).collect();
+    let mut coerce = Coerce { bools: &bools };
+    for f in &mut plps {
+        visit::walk_plp(&mut f.plp, &mut coerce);
+    }
+    visit::walk_graph(&mut graph.graph, &mut coerce);
+
+    let mut system = System {
+        name: names::sanitize(name),
+        doc: String::new(),
+        variables,
+        constants,
+        resources,
+        plps: Vec::new(),
+        graphs: vec![graph.graph],
+    };
+    for f in plps {
+        let mut plp = f.plp;
+        let flag = format!("_{}_repeat", plp.name);
+        if repeat_names.contains(&flag) {
+            plp.repeat = Some(Expr::Var(flag));
+        }
+        system.plps.push(plp);
+    }
+    if a.diags.has_errors() {
+        return Err(a.diags);
+    }
+    Ok(Project { system, settings: config.settings, warnings: a.diags })
+}
+
+impl Assembler {
+    fn conflict(&mut self, name: &str, file: &str, pos: Pos, what: String) {
+        let first = self.globals.get(name).map(|g| format!("{}:{}", g.file, g.pos.line)).unwrap_or_default();
+        self.diags.push(diag(
+            true,
+            Code::ConflictingDeclaration,
+            file,
+            pos,
+            ModelPath::variable(name.to_string()),
+            format!("`{name}` {what} (first declared at {first})"),
+            "declarations of the same global name must agree; rename one or make them equal",
+        ));
+    }
+
+    fn declare_var(&mut self, name: &str, kind: Kind, ty: Option<DeclType>, range: Option<&RangeDecl>, file: &str, pos: Pos) {
+        match self.globals.get_mut(name) {
+            None => {
+                let mut g = Global::new(kind, file, pos);
+                g.ty = ty;
+                g.range = range.map(|r| (r.clone(), file.to_string(), pos));
+                self.globals.insert(name.to_string(), g);
+            }
+            Some(g) if g.is_constant() => {
+                self.conflict(name, file, pos, "is declared as a variable and as a constant".to_string());
+            }
+            Some(g) => {
+                let bool_like = |t: Option<DeclType>| t.is_none() || t == Some(DeclType::Boolean);
+                let clash = match (g.ty, ty) {
+                    (Some(a), Some(b)) => a != b && !(is_int(a) && is_int(b)),
+                    _ => false,
+                } || (kind == Kind::Predicate && !bool_like(g.ty))
+                    || (g.kind == Kind::Predicate && !bool_like(ty));
+                if clash {
+                    let was = g.ty.map_or("a predicate".to_string(), |t| format!("{t:?}").to_lowercase());
+                    let now = ty.map_or("a predicate".to_string(), |t| format!("{t:?}").to_lowercase());
+                    self.conflict(name, file, pos, format!("is declared as {now} here and as {was} elsewhere"));
+                    return;
+                }
+                if g.ty.is_none() {
+                    g.ty = ty;
+                }
+                if kind == Kind::Predicate {
+                    g.ty = Some(DeclType::Boolean);
+                }
+                if g.range.is_none() {
+                    g.range = range.map(|r| (r.clone(), file.to_string(), pos));
+                }
+            }
+        }
+    }
+
+    fn declare_predicate(&mut self, name: &str, file: &str, pos: Pos) {
+        self.declare_var(name, Kind::Predicate, Some(DeclType::Boolean), None, file, pos);
+    }
+
+    fn declare_plp(&mut self, f: &PlpFile) {
+        for v in &f.variables {
+            self.declare_var(&v.name, Kind::Variable, v.ty, v.range.as_ref(), &f.file, v.pos);
+            if let Some(g) = self.globals.get_mut(&v.name) {
+                if g.range.is_none() && !v.values.is_empty() {
+                    g.range = values_range(&v.values).map(|r| (r, f.file.clone(), v.pos));
+                }
+            }
+        }
+        for c in &f.constants {
+            match self.globals.get_mut(&c.name) {
+                None => {
+                    let mut g = Global::new(Kind::Constant, &f.file, c.pos);
+                    g.ty = c.ty;
+                    g.const_expr = c.value.clone().map(|e| (e, f.file.clone(), c.pos));
+                    self.globals.insert(c.name.clone(), g);
+                }
+                Some(g) if g.is_constant() => match (&g.const_expr, &c.value) {
+                    (Some((a, _, _)), Some(b)) if a != b => {
+                        let (a, b) = (a.to_string(), b.to_string());
+                        self.conflict(&c.name, &f.file, c.pos, format!("has the value {b} here and {a} elsewhere"));
+                    }
+                    (None, Some(b)) => g.const_expr = Some((b.clone(), f.file.clone(), c.pos)),
+                    _ => {}
+                },
+                Some(_) => {
+                    self.conflict(&c.name, &f.file, c.pos, "is declared as a constant and as a variable".to_string());
+                }
+            }
+        }
+        for p in &f.parameters {
+            let (ty, range) = match &p.decl {
+                Some(d) => (d.ty, d.range.as_ref()),
+                None => (None, None),
+            };
+            self.declare_var(&p.variable, Kind::Parameter, ty, range, &f.file, p.pos);
+            if let Some(g) = self.globals.get_mut(&p.variable) {
+                g.doc = format!("parameter `{}` of `{}`", p.local, f.plp.name);
+            }
+        }
+        for p in &f.predicates {
+            self.declare_predicate(&p.name, &f.file, p.pos);
+        }
+    }
+
+    /// Evaluates constant expressions (a constant may name another); with
+    /// `report`, constants that still have no value are left for
+    /// `finish_declarations`, and bad expressions are reported.
+    fn evaluate_constants(&mut self, report: bool) {
+        loop {
+            let mut progress = false;
+            let names: Vec<String> = self
+                .globals
+                .iter()
+                .filter(|(_, g)| g.is_constant() && g.const_value.is_none() && g.const_expr.is_some())
+                .map(|(n, _)| n.clone())
+                .collect();
+            for n in names {
+                let Some((e, file, pos)) = self.globals.get(&n).and_then(|g| g.const_expr.clone()) else { continue };
+                let v = match &e {
+                    Expr::Bool(b) => Ok(Value::Bool(*b)),
+                    Expr::Var(other) if self.known_value(other).is_some_and(|v| matches!(v, Value::Bool(_))) => {
+                        Ok(self.known_value(other).unwrap_or(Value::Bool(false)))
+                    }
+                    _ => numbers::eval(&e, &|x| self.known_number(x)).map(|(d, _)| Value::Num(d)),
+                };
+                match v {
+                    Ok(v) => {
+                        if let Some(g) = self.globals.get_mut(&n) {
+                            g.const_value = Some(v);
+                        }
+                        progress = true;
+                    }
+                    Err(msg) if report => {
+                        self.diags.push(diag(
+                            true,
+                            Code::MissingValue,
+                            &file,
+                            pos,
+                            ModelPath::constant(n.clone()),
+                            format!("the value `{e}` of constant `{n}` cannot be computed: {msg}"),
+                            "a constant's value is a literal or arithmetic over other constants",
+                        ));
+                        if let Some(g) = self.globals.get_mut(&n) {
+                            g.const_expr = None;
+                        }
+                    }
+                    Err(_) => {}
+                }
+            }
+            if !progress {
+                break;
+            }
+        }
+    }
+
+    /// The value of a constant, or the configured initial value of a variable.
+    fn known_value(&self, name: &str) -> Option<Value> {
+        let g = self.globals.get(name)?;
+        if g.is_constant() { g.const_value } else { g.value.as_ref().map(|v| v.0) }
+    }
+
+    fn known_number(&self, name: &str) -> Option<Decimal> {
+        match self.known_value(name)? {
+            Value::Num(d) => Some(d),
+            Value::Bool(b) => Some(Decimal::from(i64::from(b))),
+        }
+    }
+
+    /// A configured literal or copied value.
+    fn config_value(&mut self, text: &str, file: &str, pos: Pos, entry: &str) -> Option<Value> {
+        let t = text.trim();
+        match t.to_ascii_uppercase().as_str() {
+            "TRUE" => return Some(Value::Bool(true)),
+            "FALSE" => return Some(Value::Bool(false)),
+            _ => {}
+        }
+        if t.starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '+' || c == '.') {
+            return match t.parse::<Decimal>() {
+                Ok(d) => Some(Value::Num(d)),
+                Err(e) => {
+                    self.diags.push(diag(
+                        true,
+                        Code::InvalidNumber,
+                        file,
+                        pos,
+                        ModelPath::variable(entry.to_string()),
+                        format!("`{t}` is not a number: {e}"),
+                        "write TRUE, FALSE, a decimal number, or the name of a constant or configured variable",
+                    ));
+                    None
+                }
+            };
+        }
+        let n = names::normalize_config_name(t);
+        match self.known_value(&n) {
+            Some(v) => Some(v),
+            None => {
+                let known: Vec<&str> = self
+                    .globals
+                    .iter()
+                    .filter(|(_, g)| g.const_value.is_some() || g.value.is_some())
+                    .map(|(k, _)| k.as_str())
+                    .collect();
+                let (code, msg) = if self.globals.contains_key(&n) {
+                    (Code::MissingValue, format!("`{n}` has no value yet, so `{entry}` cannot copy it"))
+                } else {
+                    (Code::UnknownName, format!("`{t}` is neither a literal nor a constant or configured variable"))
+                };
+                self.diags.push(diag(
+                    true,
+                    code,
+                    file,
+                    pos,
+                    ModelPath::variable(entry.to_string()),
+                    msg,
+                    names::hint(&n, known, "configure the named variable earlier in the file, or write a literal"),
+                ));
+                None
+            }
+        }
+    }
+
+    fn apply_entry(&mut self, target: &str, e: &ConfigEntry, file: &str) {
+        let value = e.value.as_deref().and_then(|t| self.config_value(t, file, e.attr_pos[0], target));
+        let min = e.min.as_deref().and_then(|t| self.config_value(t, file, e.attr_pos[1], target));
+        let max = e.max.as_deref().and_then(|t| self.config_value(t, file, e.attr_pos[2], target));
+        let Some(g) = self.globals.get_mut(target) else { return };
+        if g.is_constant() {
+            if let Some(v) = value {
+                match (g.const_value, g.const_expr.is_some()) {
+                    (Some(old), _) if old != v => {
+                        let d = diag(
+                            true,
+                            Code::ConflictingDeclaration,
+                            file,
+                            e.attr_pos[0],
+                            ModelPath::constant(target.to_string()),
+                            format!("the configuration gives constant `{target}` the value {v}, but it is {old}"),
+                            "a constant has one value; remove the configuration entry or the PLP's value",
+                        );
+                        self.diags.push(d);
+                    }
+                    _ => g.const_value = Some(v),
+                }
+            }
+            if min.is_some() || max.is_some() {
+                let d = diag(
+                    false,
+                    Code::UnsupportedFeature,
+                    file,
+                    e.pos,
+                    ModelPath::constant(target.to_string()),
+                    format!("a range for constant `{target}` is ignored"),
+                    "constants have one value; remove min_value/max_value",
+                );
+                self.diags.push(d);
+            }
+            return;
+        }
+        if let Some(v) = value {
+            g.value = Some((v, file.to_string(), e.attr_pos[0]));
+        }
+        if let Some(v) = min {
+            g.min = Some((v, file.to_string(), e.attr_pos[1]));
+        }
+        if let Some(v) = max {
+            g.max = Some((v, file.to_string(), e.attr_pos[2]));
+        }
+    }
+
+    fn apply_variable(
+        &mut self,
+        e: &ConfigEntry,
+        file: &str,
+        resources: &mut [Resource],
+        created: &mut Vec<(String, Pos)>,
+    ) {
+        let n = names::normalize_config_name(&e.name);
+        if !names::is_identifier(&n) {
+            self.diags.push(diag(
+                true,
+                Code::InvalidName,
+                file,
+                e.pos,
+                ModelPath::variable(n.clone()),
+                format!("`{}` is not a variable name", e.name),
+                "use letters, digits and `_`, or a predicate `name(field, …)`",
+            ));
+            return;
+        }
+        if !self.globals.contains_key(&n) {
+            if let Some(r) = resources.iter_mut().find(|r| r.name == n) {
+                match e.value.as_deref().and_then(|t| self.config_value(t, file, e.attr_pos[0], &n)) {
+                    Some(Value::Num(c)) => r.capacity = Some(c),
+                    Some(Value::Bool(_)) => self.diags.push(diag(
+                        true,
+                        Code::InvalidAttribute,
+                        file,
+                        e.attr_pos[0],
+                        ModelPath::root().push(plp_core::diagnostic::PathItem::Resource(n.clone())),
+                        format!("resource `{n}` is given a boolean capacity"),
+                        "a resource's value is the amount available, a number",
+                    )),
+                    None => {}
+                }
+                return;
+            }
+            self.globals.insert(n.clone(), Global::new(Kind::Config, file, e.pos));
+            created.push((n.clone(), e.pos));
+        }
+        self.apply_entry(&n, e, file);
+    }
+
+    fn apply_parameter(&mut self, e: &ConfigEntry, file: &str, plps: &[PlpFile]) {
+        let plp = e.plp.clone().unwrap_or_default();
+        let Some(f) = plps.iter().find(|f| f.plp.name == plp) else {
+            let known: Vec<&str> = plps.iter().map(|f| f.plp.name.as_str()).collect();
+            self.diags.push(diag(
+                true,
+                Code::UnknownPlp,
+                file,
+                e.pos,
+                ModelPath::plp(plp.clone()),
+                format!("the configuration names PLP `{plp}`, which is not loaded"),
+                names::hint(&plp, known, "name a PLP of the PLP directory"),
+            ));
+            return;
+        };
+        let local = names::normalize_config_name(&e.name);
+        let Some(p) = f.parameters.iter().find(|p| p.local == local) else {
+            let known: Vec<&str> = f.parameters.iter().map(|p| p.local.as_str()).collect();
+            self.diags.push(diag(
+                true,
+                Code::UnknownParameter,
+                file,
+                e.pos,
+                ModelPath::plp(plp.clone()),
+                format!("PLP `{plp}` has no parameter `{local}`"),
+                names::hint(&local, known, "name one of the PLP's parameters (a field `f` of `p` is `p_f`)"),
+            ));
+            return;
+        };
+        let target = p.variable.clone();
+        self.apply_entry(&target, e, file);
+    }
+
+    fn is_global(&self, name: &str) -> bool {
+        self.globals.contains_key(name)
+    }
+
+    fn unknown_name(&self, name: &str, written: &str, file: &str, pos: Pos, element: &str, path: ModelPath, extra: &[&str]) -> Diagnostic {
+        let candidates: Vec<&str> = self.globals.keys().map(String::as_str).chain(extra.iter().copied()).collect();
+        let shown = if name == written { format!("`{name}`") } else { format!("`{written}` (`{name}`)") };
+        diag(
+            true,
+            Code::UnknownName,
+            file,
+            pos,
+            path.field(element.to_string()),
+            format!("{shown} in `<{element}>` is not a declared variable, constant, parameter or predicate"),
+            names::hint(
+                name,
+                candidates,
+                "declare it in a PLP's `<variables>` or `<constants>`, or give it in the configuration",
+            ),
+        )
+    }
+
+    fn check_plp_names(&mut self, f: &mut PlpFile, plps: &[String], used: &mut HashSet<String>) {
+        let path = ModelPath::plp(f.plp.name.clone());
+        let mut dropped: Vec<usize> = Vec::new();
+        for r in &f.refs {
+            if self.is_global(&r.name) {
+                used.insert(r.name.clone());
+                continue;
+            }
+            let mut d = self.unknown_name(&r.name, &r.written, &f.file, r.pos, &r.element, path.clone(), &[]);
+            if let Some(m) = r.progress_measure {
+                if !dropped.contains(&m) {
+                    dropped.push(m);
+                }
+                d.severity = plp_core::Severity::Warning;
+                d.message = format!("progress measure {} skipped: {}", m + 1, d.message);
+            }
+            self.diags.push(d);
+        }
+        for m in dropped {
+            if let Some(i) = f.measure_ids.iter().position(|x| *x == m) {
+                f.measure_ids.remove(i);
+                f.plp.progress_measures.remove(i);
+            }
+        }
+        for (m, pos) in &f.module_refs {
+            if !plps.contains(m) {
+                self.diags.push(diag(
+                    true,
+                    Code::UnknownPlp,
+                    &f.file,
+                    *pos,
+                    path.clone().field("module"),
+                    format!("concurrent module `{m}` is not a loaded PLP"),
+                    names::hint(m, plps.iter().map(String::as_str), "name a PLP of the PLP directory"),
+                ));
+            }
+        }
+        for p in &f.parameters {
+            if let Some(g) = self.globals.get(&p.local) {
+                if g.kind != Kind::Parameter {
+                    self.diags.push(diag(
+                        false,
+                        Code::ConflictingDeclaration,
+                        &f.file,
+                        p.pos,
+                        path.clone().field("param"),
+                        format!(
+                            "parameter `{}` shadows the global `{}`; inside `{}` the name means the parameter `{}`",
+                            p.local, p.local, f.plp.name, p.variable
+                        ),
+                        "the original tool looked globals up first; rename the parameter or the global to avoid the ambiguity",
+                    ));
+                }
+            }
+        }
+    }
+
+    fn check_graph_names(&mut self, g: &mut GraphFile, plps: &[PlpFile], plp_names: &[String], used: &mut HashSet<String>) {
+        let path = ModelPath::graph(g.graph.name.clone());
+        for (p, pos) in &g.plp_refs {
+            if !plp_names.contains(p) {
+                self.diags.push(diag(
+                    true,
+                    Code::UnknownPlp,
+                    &g.file,
+                    *pos,
+                    path.clone().field("run_plp"),
+                    format!("`run_plp` names `{p}`, which is not a loaded PLP"),
+                    names::hint(p, plp_names.iter().map(String::as_str), "name a PLP of the PLP directory"),
+                ));
+            }
+        }
+        // Short parameter names inside run_plp updates.
+        let mut renames: Vec<(String, String, String)> = Vec::new();
+        for r in &g.refs {
+            if self.is_global(&r.name) {
+                used.insert(r.name.clone());
+                continue;
+            }
+            let short = r.run_plp.as_ref().and_then(|plp| {
+                plps.iter()
+                    .find(|f| &f.plp.name == plp)
+                    .and_then(|f| f.parameters.iter().find(|p| p.local == r.name))
+                    .map(|p| (plp.clone(), p.variable.clone()))
+            });
+            match short {
+                Some((plp, var)) => {
+                    used.insert(var.clone());
+                    renames.push((plp, r.name.clone(), var));
+                }
+                None => {
+                    let d = self.unknown_name(&r.name, &r.written, &g.file, r.pos, &r.element, path.clone(), &[]);
+                    self.diags.push(d);
+                }
+            }
+        }
+        if renames.is_empty() {
+            return;
+        }
+        for n in &mut g.graph.nodes {
+            if let plp_core::model::NodeKind::Launcher { runs, .. } = &mut n.kind {
+                for inv in runs {
+                    let map: HashMap<&str, &str> = renames
+                        .iter()
+                        .filter(|(p, _, _)| *p == inv.plp)
+                        .map(|(_, s, v)| (s.as_str(), v.as_str()))
+                        .collect();
+                    if map.is_empty() {
+                        continue;
+                    }
+                    for u in &mut inv.updates {
+                        if let Some(v) = map.get(u.target.as_str()) {
+                            u.target = (*v).to_string();
+                        }
+                        u.value = u.value.substitute(&|x| map.get(x).map(|v| Expr::Var((*v).to_string())));
+                    }
+                }
+            }
+        }
+    }
+
+    fn resolution(&self, evidence_scale: u32) -> Decimal {
+        let mut k = 0u32;
+        while 10u64.checked_pow(k).is_some_and(|p| p < u64::from(self.multiplier)) {
+            k += 1;
+        }
+        let k = k.max(evidence_scale).min(plp_core::decimal::MAX_SCALE);
+        Decimal::new(1, k).unwrap_or(Decimal::ONE)
+    }
+
+    fn range_values(&mut self, name: &str, g: &Global) -> (Option<Value>, Option<Value>) {
+        let eval = |this: &mut Self, e: &Expr, file: &str, pos: Pos| -> Option<Value> {
+            match e {
+                Expr::Bool(b) => Some(Value::Bool(*b)),
+                _ => match numbers::eval(e, &|x| this.known_number(x)) {
+                    Ok((d, _)) => Some(Value::Num(d)),
+                    Err(msg) => {
+                        this.diags.push(diag(
+                            true,
+                            Code::MissingValue,
+                            file,
+                            pos,
+                            ModelPath::variable(name.to_string()),
+                            format!("the range bound `{e}` of `{name}` cannot be computed: {msg}"),
+                            "range bounds are literals or arithmetic over constants",
+                        ));
+                        None
+                    }
+                },
+            }
+        };
+        let mut lo = g.min.as_ref().map(|v| v.0);
+        let mut hi = g.max.as_ref().map(|v| v.0);
+        if let Some((r, file, pos)) = &g.range {
+            if lo.is_none() {
+                lo = eval(self, &r.lo, file, *pos).map(|v| step(v, r.lo_incl, true));
+            }
+            if hi.is_none() {
+                hi = eval(self, &r.hi, file, *pos).map(|v| step(v, r.hi_incl, false));
+            }
+        }
+        (lo, hi)
+    }
+
+    fn finish_declarations(&mut self, ev: &Evidence, used: &HashSet<String>) -> (Vec<Variable>, Vec<Constant>) {
+        let mut vars = Vec::new();
+        let mut consts = Vec::new();
+        let entries: Vec<(String, Global)> = self.globals.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+        for (name, g) in entries {
+            if g.is_constant() {
+                match g.const_value {
+                    Some(v) => consts.push(Constant { name, value: v, doc: String::new() }),
+                    None => {
+                        let is_used = used.contains(&name);
+                        self.diags.push(diag(
+                            is_used,
+                            Code::MissingValue,
+                            &g.file,
+                            g.pos,
+                            ModelPath::constant(name.clone()),
+                            if is_used {
+                                format!("constant `{name}` is used but has no value")
+                            } else {
+                                format!("constant `{name}` has no value and is not used; it is left out")
+                            },
+                            format!("give it a value: `<constant name=\"{name}\" value=\"…\"/>`, or `<variable name=\"{name}\" value=\"…\"/>` in the configuration"),
+                        ));
+                    }
+                }
+                continue;
+            }
+            let (lo, hi) = self.range_values(&name, &g);
+            let init = g.value.as_ref().map(|v| v.0);
+            let evidence = ev.numbers.get(&name);
+            let frac_scale = [lo, hi, init]
+                .iter()
+                .flatten()
+                .filter_map(|v| match v {
+                    Value::Num(d) => Some(d.scale()),
+                    Value::Bool(_) => None,
+                })
+                .chain(evidence.into_iter().flatten().map(|d| d.scale()))
+                .max()
+                .unwrap_or(0);
+            let boolish = |v: &Option<Value>| matches!(v, Some(Value::Bool(_)));
+            let ty = match g.ty {
+                Some(DeclType::Boolean) => Kind2::Bool,
+                Some(DeclType::Real) => Kind2::Real,
+                Some(DeclType::Integer | DeclType::String) => Kind2::Int,
+                None if g.kind == Kind::Predicate || matches!(g.kind, Kind::Repeat(_)) => Kind2::Bool,
+                None if boolish(&lo) || boolish(&hi) || boolish(&init) => Kind2::Bool,
+                None if evidence.is_none() && ev.bools.contains(&name) && lo.is_none() && hi.is_none() => Kind2::Bool,
+                None if frac_scale > 0 => Kind2::Real,
+                None => Kind2::Int,
+            };
+            let at = |v: &Option<(Value, String, Pos)>| v.as_ref().map(|(_, f, p)| (f.clone(), *p)).unwrap_or((g.file.clone(), g.pos));
+            let bad = |this: &mut Self, which: &Option<(Value, String, Pos)>, msg: String, help: &str| {
+                let (f, p) = at(which);
+                this.diags.push(diag(true, Code::ValueOutOfRange, &f, p, ModelPath::variable(name.clone()), msg, help));
+            };
+            let (vt, initial) = match ty {
+                Kind2::Bool => {
+                    let to_bool = |v: Option<Value>| match v {
+                        Some(Value::Bool(b)) => Some(Some(b)),
+                        Some(Value::Num(d)) if d.is_zero() => Some(Some(false)),
+                        Some(Value::Num(d)) if d == Decimal::ONE => Some(Some(true)),
+                        Some(Value::Num(_)) => None,
+                        None => Some(None),
+                    };
+                    let Some(b) = to_bool(init) else {
+                        bad(self, &g.value, format!("`{name}` is boolean; its value must be TRUE, FALSE, 1 or 0"), "write TRUE or FALSE");
+                        continue;
+                    };
+                    if to_bool(lo).is_none() || to_bool(hi).is_none() {
+                        bad(self, &g.min, format!("`{name}` is boolean; its range must be FALSE..TRUE"), "write min_value=\"FALSE\" max_value=\"TRUE\"");
+                        continue;
+                    }
+                    (VarType::Bool, Value::Bool(b.unwrap_or(false)))
+                }
+                Kind2::Int | Kind2::Real => {
+                    let num = |v: Option<Value>| -> Result<Option<Decimal>, ()> {
+                        match v {
+                            None => Ok(None),
+                            Some(Value::Num(d)) => Ok(Some(d)),
+                            Some(Value::Bool(b)) => Ok(Some(Decimal::from(i64::from(b)))),
+                        }
+                    };
+                    let (Ok(lo), Ok(hi), Ok(init)) = (num(lo), num(hi), num(init)) else { continue };
+                    let lo = lo.unwrap_or(Decimal::from(-32768));
+                    let hi = hi.unwrap_or(Decimal::from(32767));
+                    if lo > hi {
+                        bad(self, &g.min, format!("the range of `{name}` is empty ({lo} > {hi})"), "the minimum is at most the maximum");
+                        continue;
+                    }
+                    let start = init.unwrap_or(if lo <= Decimal::ZERO && Decimal::ZERO <= hi { Decimal::ZERO } else { lo });
+                    if start < lo || start > hi {
+                        bad(
+                            self,
+                            &g.value,
+                            format!("the value {start} of `{name}` is outside its range [{lo}, {hi}]"),
+                            "the original tool clamped such values silently; give a value inside the range, or widen the range",
+                        );
+                        continue;
+                    }
+                    if ty == Kind2::Int {
+                        match (lo.to_i64(), hi.to_i64()) {
+                            (Some(l), Some(h)) if start.is_integer() => (VarType::Int { lo: l, hi: h }, Value::Num(start)),
+                            _ => {
+                                bad(self, &g.value, format!("`{name}` is an integer, but its range or value [{lo}, {hi}] / {start} is not whole"), "declare it `real`, or use whole numbers");
+                                continue;
+                            }
+                        }
+                    } else {
+                        (VarType::Real { lo, hi, resolution: self.resolution(frac_scale) }, Value::Num(start))
+                    }
+                }
+            };
+            vars.push(Variable { name, ty: vt, initial, doc: g.doc.clone() });
+        }
+        (vars, consts)
+    }
+
+    fn resolve_pending(&mut self, f: &mut PlpFile, p: &PendingParam, vars: &[Variable], consts: &[Constant]) {
+        let path = ModelPath::plp(f.plp.name.clone()).field(p.element.clone());
+        let read_vars: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
+        let lookup = |n: &str| -> Option<Decimal> {
+            let v = consts.iter().find(|c| c.name == n).map(|c| c.value).or_else(|| {
+                let v = vars.iter().find(|v| v.name == n).map(|v| v.initial);
+                if v.is_some() {
+                    read_vars.borrow_mut().push(n.to_string());
+                }
+                v
+            })?;
+            match v {
+                Value::Num(d) => Some(d),
+                Value::Bool(b) => Some(Decimal::from(i64::from(b))),
+            }
+        };
+        let value = match numbers::eval(&p.expr, &lookup) {
+            Ok((v, exact)) => {
+                if !exact {
+                    self.diags.push(diag(false, Code::InvalidNumber, &f.file, p.pos, path.clone(), format!("`{}` is not a finite decimal; it is rounded to {v}", p.expr), "use values whose quotient is a finite decimal for an exact result"));
+                }
+                if p.sqrt {
+                    match numbers::sqrt(v) {
+                        Some((sd, _)) => sd,
+                        None => {
+                            self.diags.push(diag(true, Code::InvalidDistribution, &f.file, p.pos, path, format!("the variance `{}` = {v} is negative", p.expr), "a variance is at least 0"));
+                            return;
+                        }
+                    }
+                } else {
+                    v
+                }
+            }
+            Err(msg) => {
+                self.diags.push(diag(true, Code::MissingValue, &f.file, p.pos, path, format!("the distribution parameter `{}` cannot be computed: {msg}", p.expr), "distribution parameters are numbers or arithmetic over constants and configured values"));
+                return;
+            }
+        };
+        let read = read_vars.into_inner();
+        if !read.is_empty() {
+            self.diags.push(diag(
+                false,
+                Code::UnsupportedFeature,
+                &f.file,
+                p.pos,
+                path,
+                format!("the distribution parameter `{}` reads {}; their initial values give {value}", p.expr, read.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")),
+                "the model's distributions have fixed parameters (the original read the variables when the PLP ran); use constants or conditional distributions",
+            ));
+        }
+        if let Some(d) = dist_slot(&mut f.plp.body, p.field, p.case) {
+            set_param(d, p.param, value);
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind2 {
+    Bool,
+    Int,
+    Real,
+}
+
+fn is_int(t: DeclType) -> bool {
+    matches!(t, DeclType::Integer | DeclType::String)
+}
+
+/// Moves an excluded bound one step inwards (integers by 1; reals by the
+/// smallest step of the literal's scale).
+fn step(v: Value, inclusive: bool, lower: bool) -> Value {
+    match v {
+        Value::Num(d) if !inclusive => {
+            let unit = Decimal::new(1, d.scale()).unwrap_or(Decimal::ONE);
+            Value::Num(if lower { d + unit } else { d - unit })
+        }
+        other => other,
+    }
+}
+
+/// A range covering `possible_value`s that are literals.
+fn values_range(values: &[Expr]) -> Option<RangeDecl> {
+    let nums: Vec<Decimal> = values
+        .iter()
+        .filter_map(|e| match e {
+            Expr::Num(d) => Some(*d),
+            _ => None,
+        })
+        .collect();
+    if nums.len() != values.len() || nums.is_empty() {
+        return None;
+    }
+    let lo = nums.iter().min().copied()?;
+    let hi = nums.iter().max().copied()?;
+    Some(RangeDecl { lo: Expr::Num(lo), lo_incl: true, hi: Expr::Num(hi), hi_incl: true })
+}
+
+fn dist_slot(body: &mut PlpBody, field: DistField, case: Option<usize>) -> Option<&mut Distribution> {
+    let given: &mut Given<Distribution> = match (body, field) {
+        (PlpBody::Achieve(a), DistField::RuntimeSuccess) => &mut a.runtime_success,
+        (PlpBody::Achieve(a), DistField::RuntimeFailure) => a.runtime_failure.as_mut()?,
+        (PlpBody::Maintain(m), DistField::RuntimeSuccess) => &mut m.runtime_success,
+        (PlpBody::Maintain(m), DistField::RuntimeFailure) => m.runtime_failure.as_mut()?,
+        (PlpBody::Maintain(m), DistField::TimeUntilTrue) => match &mut m.initially {
+            Initially::After(g) => g,
+            Initially::True => return None,
+        },
+        (PlpBody::Observe(o), DistField::RuntimeSuccess) => &mut o.runtime_success,
+        (PlpBody::Observe(o), DistField::RuntimeFailure) => o.runtime_failure.as_mut()?,
+        _ => return None,
+    };
+    match (given, case) {
+        (Given::Always(d), None) => Some(d),
+        (Given::Cases(cs), Some(i)) => cs.get_mut(i).map(|c| &mut c.then),
+        _ => None,
+    }
+}
+
+fn set_param(d: &mut Distribution, index: usize, v: Decimal) {
+    match (d, index) {
+        (Distribution::Uniform { lo, .. }, 0) => *lo = v,
+        (Distribution::Uniform { hi, .. }, 1) => *hi = v,
+        (Distribution::Normal { mean, .. }, 0) => *mean = v,
+        (Distribution::Normal { sd, .. }, 1) => *sd = v,
+        (Distribution::Gamma { shape, .. }, 0) => *shape = v,
+        (Distribution::Gamma { scale, .. }, 1) => *scale = v,
+        (Distribution::Exponential { rate }, 0) => *rate = v,
+        (Distribution::LogNormal { mu, .. }, 0) => *mu = v,
+        (Distribution::LogNormal { sigma, .. }, 1) => *sigma = v,
+        (Distribution::Constant { value }, 0) => *value = v,
+        _ => {}
+    }
+}
+
+/// Literals compared with or assigned to each variable.
+#[derive(Default)]
+struct Evidence {
+    numbers: HashMap<String, Vec<Decimal>>,
+    bools: HashSet<String>,
+}
+
+impl Evidence {
+    fn note(&mut self, var: &str, value: &Expr) {
+        match value {
+            Expr::Num(d) => self.numbers.entry(var.to_string()).or_default().push(*d),
+            Expr::Bool(_) => {
+                self.bools.insert(var.to_string());
+            }
+            _ => {}
+        }
+    }
+}
+
+impl Visitor for Evidence {
+    fn expr(&mut self, e: &mut Expr) {
+        if let Expr::Binary { op, lhs, rhs } = e {
+            if op.is_comparison() {
+                match (&**lhs, &**rhs) {
+                    (Expr::Var(v), lit) | (lit, Expr::Var(v)) => {
+                        let v = v.clone();
+                        let lit = lit.clone();
+                        self.note(&v, &lit);
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    fn assignment(&mut self, a: &mut Assignment) {
+        let v = a.value.clone();
+        self.note(&a.target.clone(), &v);
+    }
+}
+
+/// Rewrites 0/1 compared with or assigned to a boolean variable as false/true.
+struct Coerce<'a> {
+    bools: &'a HashSet<String>,
+}
+
+fn as_bool(e: &Expr) -> Option<bool> {
+    match e {
+        Expr::Num(d) if d.is_zero() => Some(false),
+        Expr::Num(d) if *d == Decimal::ONE => Some(true),
+        _ => None,
+    }
+}
+
+impl Visitor for Coerce<'_> {
+    fn expr(&mut self, e: &mut Expr) {
+        if let Expr::Binary { op: BinOp::Eq | BinOp::Ne, lhs, rhs } = e {
+            let lb = matches!(&**lhs, Expr::Var(v) if self.bools.contains(v));
+            let rb = matches!(&**rhs, Expr::Var(v) if self.bools.contains(v));
+            if lb {
+                if let Some(b) = as_bool(rhs) {
+                    **rhs = Expr::Bool(b);
+                }
+            }
+            if rb {
+                if let Some(b) = as_bool(lhs) {
+                    **lhs = Expr::Bool(b);
+                }
+            }
+        }
+    }
+    fn assignment(&mut self, a: &mut Assignment) {
+        if self.bools.contains(&a.target) {
+            if let Some(b) = as_bool(&a.value) {
+                a.value = Expr::Bool(b);
+            }
+        }
+    }
+}

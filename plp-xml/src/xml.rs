@@ -1,0 +1,413 @@
+//! A small XML element tree with source positions, read with quick-xml.
+//!
+//! The readers of this crate work on a whole-document tree: every element
+//! knows its local name (namespace prefixes are stripped, as the original
+//! tool did), its attributes, its child elements and the line and column of
+//! its `<`. Comments, processing instructions, the XML declaration and the
+//! document type are skipped; text content is kept only to report stray text.
+//!
+//! Reading never panics: malformed or truncated input gives one
+//! [`Code::XmlSyntax`] diagnostic at the place where the problem was found.
+//!
+//! ```
+//! use plp_xml::xml::parse_document;
+//! let root = parse_document("<a x=\"1\">\n  <b/>\n</a>", "t.xml").unwrap();
+//! assert_eq!(root.name, "a");
+//! assert_eq!(root.attr("x"), Some("1"));
+//! assert_eq!(root.children[0].pos.line, 2);
+//! assert_eq!(root.children[0].pos.column, 3);
+//! ```
+
+use plp_core::diagnostic::{Code, Diagnostic, SourceLocation};
+use quick_xml::XmlVersion;
+use quick_xml::events::{BytesStart, Event};
+use quick_xml::reader::Reader;
+
+/// A 1-based line and column (in characters) in a source text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Pos {
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column, counted in characters.
+    pub column: usize,
+}
+
+/// An attribute with where its name starts.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Attr {
+    /// The local name (a prefix such as `xsi:` is stripped).
+    pub name: String,
+    /// The value, with entities replaced.
+    pub value: String,
+    /// Where the attribute's name starts.
+    pub pos: Pos,
+}
+
+/// An element with its attributes and children.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Element {
+    /// The local name (`plps:achieve_plp` gives `achieve_plp`).
+    pub name: String,
+    /// The name as written, with its prefix.
+    pub qname: String,
+    /// The attributes, in document order.
+    pub attrs: Vec<Attr>,
+    /// The child elements, in document order.
+    pub children: Vec<Element>,
+    /// Non-whitespace text directly inside the element, concatenated.
+    pub text: String,
+    /// Where the element's `<` is.
+    pub pos: Pos,
+}
+
+impl Element {
+    /// The value of an attribute, by local name.
+    pub fn attr(&self, name: &str) -> Option<&str> {
+        self.attr_entry(name).map(|a| a.value.as_str())
+    }
+
+    /// The attribute entry, by local name.
+    pub fn attr_entry(&self, name: &str) -> Option<&Attr> {
+        self.attrs.iter().find(|a| a.name == name)
+    }
+
+    /// The first child with that name.
+    pub fn child(&self, name: &str) -> Option<&Element> {
+        self.children.iter().find(|c| c.name == name)
+    }
+
+    /// Every child with that name.
+    pub fn children_named<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a Element> + 'a {
+        self.children.iter().filter(move |c| c.name == name)
+    }
+}
+
+/// Maps byte offsets of a text to lines and columns.
+#[derive(Debug, Clone)]
+pub struct LineIndex<'a> {
+    text: &'a str,
+    starts: Vec<usize>,
+}
+
+impl<'a> LineIndex<'a> {
+    /// Indexes the line starts of `text`.
+    pub fn new(text: &'a str) -> LineIndex<'a> {
+        let mut starts = vec![0];
+        starts.extend(
+            text.bytes()
+                .enumerate()
+                .filter(|(_, b)| *b == b'\n')
+                .map(|(i, _)| i + 1),
+        );
+        LineIndex { text, starts }
+    }
+
+    /// The position of a byte offset (clamped to the text).
+    pub fn pos(&self, offset: usize) -> Pos {
+        let offset = offset.min(self.text.len());
+        let line = match self.starts.binary_search(&offset) {
+            Ok(i) => i,
+            Err(i) => i.saturating_sub(1),
+        };
+        let start = self.starts.get(line).copied().unwrap_or(0);
+        let mut end = offset;
+        while end > start && !self.text.is_char_boundary(end) {
+            end -= 1;
+        }
+        let column = self.text.get(start..end).map_or(1, |s| s.chars().count() + 1);
+        Pos {
+            line: line + 1,
+            column,
+        }
+    }
+}
+
+/// A source location in `file` at `pos`.
+pub fn location(file: &str, pos: Pos) -> SourceLocation {
+    SourceLocation {
+        file: file.to_string(),
+        line: pos.line,
+        column: pos.column,
+    }
+}
+
+fn syntax_error(file: &str, pos: Pos, message: impl Into<String>, help: &str) -> Diagnostic {
+    Diagnostic::error(Code::XmlSyntax, message)
+        .in_file(location(file, pos))
+        .with_help(help)
+}
+
+/// Decodes file bytes: UTF-8, with or without a byte-order mark.
+///
+/// # Errors
+/// A [`Code::XmlSyntax`] diagnostic at the first byte that is not UTF-8.
+pub fn decode(bytes: &[u8], file: &str) -> Result<String, Diagnostic> {
+    match std::str::from_utf8(bytes) {
+        Ok(s) => Ok(s.to_string()),
+        Err(e) => {
+            let good = e.valid_up_to();
+            let prefix = std::str::from_utf8(&bytes[..good]).unwrap_or("");
+            let pos = LineIndex::new(prefix).pos(good);
+            Err(syntax_error(
+                file,
+                pos,
+                format!("the file is not UTF-8 text (invalid byte at offset {good})"),
+                "save the file as UTF-8, the encoding the original tool's examples use",
+            ))
+        }
+    }
+}
+
+/// Parses a whole document into its root element.
+///
+/// # Errors
+/// A [`Code::XmlSyntax`] diagnostic for malformed XML, mismatched or missing
+/// end tags (a truncated file), content after the root, or no root at all.
+pub fn parse_document(text: &str, file: &str) -> Result<Element, Diagnostic> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let index = LineIndex::new(text);
+    let mut reader = Reader::from_str(text);
+    {
+        let config = reader.config_mut();
+        config.check_end_names = true;
+        config.expand_empty_elements = false;
+        config.trim_text(false);
+    }
+    let mut stack: Vec<Element> = Vec::new();
+    let mut root: Option<Element> = None;
+    loop {
+        let start = usize::try_from(reader.buffer_position()).unwrap_or(usize::MAX);
+        let event = match reader.read_event() {
+            Ok(ev) => ev,
+            Err(e) => {
+                let at = usize::try_from(reader.error_position()).unwrap_or(start);
+                let detail = e.to_string();
+                let (message, help) = if let Some(open) = stack.last() {
+                    (
+                        format!("malformed XML inside `<{}>`: {detail}", open.qname),
+                        format!(
+                            "check the markup near here; `<{}>` was opened at line {}",
+                            open.qname, open.pos.line
+                        ),
+                    )
+                } else {
+                    (
+                        format!("malformed XML: {detail}"),
+                        "check the markup near here".to_string(),
+                    )
+                };
+                return Err(syntax_error(file, index.pos(at), message, &help));
+            }
+        };
+        let end = usize::try_from(reader.buffer_position()).unwrap_or(usize::MAX);
+        match event {
+            Event::Start(e) | Event::Empty(e) if root.is_some() => {
+                let _ = e;
+                return Err(syntax_error(
+                    file,
+                    index.pos(start),
+                    "content after the root element",
+                    "an XML document has exactly one root element; remove what follows it",
+                ));
+            }
+            Event::Start(e) => {
+                let el = element(&e, text, start, end, &index, file)?;
+                stack.push(el);
+            }
+            Event::Empty(e) => {
+                let el = element(&e, text, start, end, &index, file)?;
+                match stack.last_mut() {
+                    Some(parent) => parent.children.push(el),
+                    None => root = Some(el),
+                }
+            }
+            Event::End(_) => {
+                let Some(done) = stack.pop() else {
+                    return Err(syntax_error(
+                        file,
+                        index.pos(start),
+                        "end tag without a matching start tag",
+                        "remove the end tag or add its start tag",
+                    ));
+                };
+                match stack.last_mut() {
+                    Some(parent) => parent.children.push(done),
+                    None => root = Some(done),
+                }
+            }
+            Event::Text(t) => {
+                let raw = t.xml_content(XmlVersion::Implicit1_0);
+                let trimmed = raw.trim();
+                if !trimmed.is_empty() {
+                    match stack.last_mut() {
+                        Some(parent) => parent.text.push_str(trimmed),
+                        None => {
+                            return Err(syntax_error(
+                                file,
+                                index.pos(start),
+                                format!(
+                                    "text `{}` outside the root element",
+                                    trimmed.chars().take(20).collect::<String>()
+                                ),
+                                "only markup may stand outside the root element",
+                            ));
+                        }
+                    }
+                }
+            }
+            Event::CData(t) => {
+                if let Some(parent) = stack.last_mut() {
+                    parent.text.push_str(t.xml_content(XmlVersion::Implicit1_0).trim());
+                }
+            }
+            Event::GeneralRef(_) => {
+                if let Some(parent) = stack.last_mut() {
+                    parent.text.push('&');
+                }
+            }
+            Event::Comment(_) | Event::Decl(_) | Event::PI(_) | Event::DocType(_) => {}
+            Event::Eof => break,
+        }
+    }
+    if let Some(open) = stack.last() {
+        return Err(syntax_error(
+            file,
+            index.pos(text.len()),
+            format!(
+                "unexpected end of file: `<{}>` opened at line {}, column {} is never closed",
+                open.qname, open.pos.line, open.pos.column
+            ),
+            "the file looks truncated; add the missing end tags",
+        ));
+    }
+    root.ok_or_else(|| {
+        syntax_error(
+            file,
+            index.pos(text.len()),
+            "the document has no root element",
+            "the file is empty or holds only comments",
+        )
+    })
+}
+
+fn element(
+    e: &BytesStart<'_>,
+    text: &str,
+    start: usize,
+    end: usize,
+    index: &LineIndex<'_>,
+    file: &str,
+) -> Result<Element, Diagnostic> {
+    let qname = e.name().as_ref().to_string();
+    let name = e.local_name().as_ref().to_string();
+    let pos = index.pos(start);
+    let tag = text.get(start..end.min(text.len())).unwrap_or("");
+    let mut attrs = Vec::new();
+    let mut search_from = qname.len() + 1;
+    for a in e.attributes() {
+        let a = match a {
+            Ok(a) => a,
+            Err(err) => {
+                return Err(syntax_error(
+                    file,
+                    pos,
+                    format!("malformed attribute in `<{qname}>`: {err}"),
+                    "attributes are written name=\"value\", each name once",
+                ));
+            }
+        };
+        let key = a.key.as_ref().to_string();
+        let value = match a.normalized_value(XmlVersion::Implicit1_0) {
+            Ok(v) => v.into_owned(),
+            Err(err) => {
+                return Err(syntax_error(
+                    file,
+                    pos,
+                    format!("bad value of attribute `{key}` in `<{qname}>`: {err}"),
+                    "escape `&` as `&amp;` and `<` as `&lt;`",
+                ));
+            }
+        };
+        let offset = find_attr(tag, &key, search_from).unwrap_or(0);
+        if offset > 0 {
+            search_from = offset + key.len();
+        }
+        let local = key.rsplit(':').next().unwrap_or(&key).to_string();
+        attrs.push(Attr {
+            name: local,
+            value,
+            pos: index.pos(start + offset),
+        });
+    }
+    Ok(Element {
+        name,
+        qname,
+        attrs,
+        children: Vec::new(),
+        text: String::new(),
+        pos,
+    })
+}
+
+/// The offset in `tag` of the attribute name `key` followed by `=`, searching from `from`.
+fn find_attr(tag: &str, key: &str, from: usize) -> Option<usize> {
+    let bytes = tag.as_bytes();
+    let mut i = from.min(tag.len());
+    while let Some(rel) = tag.get(i..)?.find(key) {
+        let at = i + rel;
+        let before_ok = at == 0 || bytes.get(at - 1).is_some_and(|b| b.is_ascii_whitespace());
+        let rest = tag.get(at + key.len()..).unwrap_or("");
+        let after_ok = rest.trim_start().starts_with('=');
+        if before_ok && after_ok {
+            return Some(at);
+        }
+        i = at + key.len().max(1);
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positions_of_elements_and_attributes() {
+        let t = "\u{feff}<?xml version=\"1.0\"?>\n<r:a  k='v'\n   b=\"2\">\n <c/><!-- x --></r:a>";
+        let root = parse_document(t, "f").expect("parses");
+        assert_eq!(root.name, "a");
+        assert_eq!(root.qname, "r:a");
+        assert_eq!(root.pos, Pos { line: 2, column: 1 });
+        assert_eq!(root.attr_entry("k").map(|a| a.pos), Some(Pos { line: 2, column: 7 }));
+        assert_eq!(root.attr_entry("b").map(|a| a.pos), Some(Pos { line: 3, column: 4 }));
+        assert_eq!(root.children[0].pos, Pos { line: 4, column: 2 });
+    }
+
+    #[test]
+    fn truncated_file_names_the_open_element() {
+        let err = parse_document("<a>\n  <b>\n", "f.xml").expect_err("truncated");
+        assert_eq!(err.code, Code::XmlSyntax);
+        assert!(err.message.contains("`<b>`"), "{}", err.message);
+        assert_eq!(err.source.map(|s| s.line), Some(3));
+    }
+
+    #[test]
+    fn mismatched_end_tag_is_located() {
+        let err = parse_document("<a>\n<b></c>\n</a>", "f.xml").expect_err("mismatch");
+        assert_eq!(err.code, Code::XmlSyntax);
+        assert_eq!(err.source.map(|s| s.line), Some(2));
+    }
+
+    #[test]
+    fn empty_and_trailing_content() {
+        assert!(parse_document("", "f").is_err());
+        assert!(parse_document("<!-- only -->", "f").is_err());
+        assert!(parse_document("<a/><b/>", "f").is_err());
+        assert!(parse_document("<a/>junk", "f").is_err());
+    }
+
+    #[test]
+    fn bad_utf8_is_located() {
+        let err = decode(b"<a>\n\xff</a>", "f").expect_err("not utf-8");
+        assert_eq!(err.source.map(|s| (s.line, s.column)), Some((2, 1)));
+    }
+}
