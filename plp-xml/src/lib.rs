@@ -123,7 +123,7 @@ pub use config::{Configuration, Settings, read_configurations_str};
 pub use graph::{GraphFile, read_control_graph_str};
 pub use plp::{PlpFile, read_plp_str};
 pub use project::{Project, assemble};
-pub use scope::{NameRef, PredicateUse};
+pub use scope::{Lenient, NameRef, PredicateUse};
 
 /// The PLP documents of a directory, and notes about the files skipped.
 #[derive(Debug, Clone, PartialEq)]

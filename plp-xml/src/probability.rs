@@ -140,7 +140,12 @@ fn failure_mode(d: &mut Doc, el: &Element, j: usize) -> Option<FailureMode> {
         }
         ([c], None) => {
             if assignment::is_assignable(c) {
-                effects = assignment::assignments(d, c, "failure mode")?;
+                // The original never used failure-mode conditions, so names
+                // unknown there drop the effects rather than the project.
+                d.scope.lenient = Some(crate::scope::Lenient::FailureMode(j));
+                let read = assignment::assignments(d, c, "failure mode");
+                d.scope.lenient = None;
+                effects = read?;
             } else {
                 let e = condition::condition(d, c)?;
                 doc = format!("holds after the failure: {e}");

@@ -71,6 +71,7 @@ use crate::graph::GraphFile;
 use crate::names;
 use crate::numbers;
 use crate::plp::{DeclType, PlpFile, RangeDecl};
+use crate::scope::Lenient;
 use crate::visit::{self, Visitor};
 use crate::xml::{Pos, location};
 
@@ -253,7 +254,13 @@ pub fn assemble(
     a.check_graph_names(&mut graph, &plps, &plp_names, &mut used);
     for (n, pos) in &config_created {
         if !used.contains(n) {
-            let candidates: Vec<&str> = a.globals.keys().map(String::as_str).filter(|k| k != n).collect();
+            let candidates: Vec<&str> = a
+                .globals
+                .keys()
+                .chain(repeatable.keys())
+                .map(String::as_str)
+                .filter(|k| k != n)
+                .collect();
             a.diags.push(diag(
                 false,
                 Code::UndeclaredVariable,
@@ -681,18 +688,32 @@ impl Assembler {
     fn check_plp_names(&mut self, f: &mut PlpFile, plps: &[String], used: &mut HashSet<String>) {
         let path = ModelPath::plp(f.plp.name.clone());
         let mut dropped: Vec<usize> = Vec::new();
+        let mut dropped_effects: Vec<usize> = Vec::new();
         for r in &f.refs {
             if self.is_global(&r.name) {
                 used.insert(r.name.clone());
                 continue;
             }
             let mut d = self.unknown_name(&r.name, &r.written, &f.file, r.pos, &r.element, path.clone(), &[]);
-            if let Some(m) = r.progress_measure {
-                if !dropped.contains(&m) {
-                    dropped.push(m);
+            match r.lenient {
+                Some(Lenient::ProgressMeasure(m)) => {
+                    if !dropped.contains(&m) {
+                        dropped.push(m);
+                    }
+                    d.severity = plp_core::Severity::Warning;
+                    d.message = format!("progress measure {} skipped: {}", m + 1, d.message);
                 }
-                d.severity = plp_core::Severity::Warning;
-                d.message = format!("progress measure {} skipped: {}", m + 1, d.message);
+                Some(Lenient::FailureMode(j)) => {
+                    if !dropped_effects.contains(&j) {
+                        dropped_effects.push(j);
+                    }
+                    d.severity = plp_core::Severity::Warning;
+                    d.message = format!(
+                        "the effects of failure mode `failure_{j}` are kept as documentation only: {}",
+                        d.message
+                    );
+                }
+                None => {}
             }
             self.diags.push(d);
         }
@@ -700,6 +721,20 @@ impl Assembler {
             if let Some(i) = f.measure_ids.iter().position(|x| *x == m) {
                 f.measure_ids.remove(i);
                 f.plp.progress_measures.remove(i);
+            }
+        }
+        let modes = match &mut f.plp.body {
+            PlpBody::Achieve(a) => Some(&mut a.failure_modes),
+            PlpBody::Maintain(m) => Some(&mut m.failure_modes),
+            _ => None,
+        };
+        if let Some(modes) = modes {
+            for j in dropped_effects {
+                if let Some(m) = modes.iter_mut().find(|m| m.name == format!("failure_{j}")) {
+                    let fx: Vec<String> = m.effects.drain(..).map(|a| a.to_string()).collect();
+                    let note = format!("holds after the failure: {}", fx.join(", "));
+                    m.doc = if m.doc.is_empty() { note } else { format!("{}: {note}", m.doc) };
+                }
             }
         }
         for (m, pos) in &f.module_refs {

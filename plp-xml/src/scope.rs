@@ -29,12 +29,22 @@ pub struct NameRef {
     pub pos: Pos,
     /// The element that holds it.
     pub element: String,
-    /// The index of the progress measure it belongs to, if any: unknown
-    /// names there drop the measure with a warning instead of an error.
-    pub progress_measure: Option<usize>,
+    /// Set where the original tool never resolved the name, so an unknown
+    /// name drops the part with a warning instead of failing the project.
+    pub lenient: Option<Lenient>,
     /// The PLP whose short parameter names may still apply (graph `run_plp`
     /// updates), resolved during project assembly.
     pub run_plp: Option<String>,
+}
+
+/// A part of a PLP that the original tool ignored, and that is dropped
+/// (with a warning) when it names something unknown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lenient {
+    /// The progress measure with this id (its position among `progress_measure` elements).
+    ProgressMeasure(usize),
+    /// The effects of failure mode `failure_<j>`.
+    FailureMode(usize),
 }
 
 /// A predicate used by a document: a boolean variable declared on first use.
@@ -63,8 +73,8 @@ pub(crate) struct Scope {
     pub refs: Vec<NameRef>,
     /// Predicates used, in order of first use.
     pub predicates: Vec<PredicateUse>,
-    /// The progress measure being read.
-    pub measure: Option<usize>,
+    /// The lenient part being read.
+    pub lenient: Option<Lenient>,
     /// The PLP of the `run_plp` being read (control graphs).
     pub run_plp: Option<String>,
 }
@@ -100,7 +110,7 @@ impl Doc {
             written: written.to_string(),
             pos,
             element: el.name.clone(),
-            progress_measure: self.scope.measure,
+            lenient: self.scope.lenient,
             run_plp: self.scope.run_plp.clone(),
         });
         name

@@ -720,7 +720,7 @@ fn progress_measures(r: &mut PlpReader, el: &Element) -> (Vec<ProgressMeasure>, 
         let mark = r.d.cx.mark();
         let refs_mark = r.d.scope.refs.len();
         let preds_mark = r.d.scope.predicates.len();
-        r.d.scope.measure = Some(i);
+        r.d.scope.lenient = Some(crate::scope::Lenient::ProgressMeasure(i));
         schema::check_allowed(&mut r.d.cx, m, condition::CONDITION_KINDS);
         let frequency = match m.attr("frequency") {
             Some(_) => r.d.decimal_attr(m, "frequency"),
@@ -730,7 +730,7 @@ fn progress_measures(r: &mut PlpReader, el: &Element) -> (Vec<ProgressMeasure>, 
             }
         };
         let cond = condition::the_condition(&mut r.d, m).and_then(|c| condition::condition(&mut r.d, c));
-        r.d.scope.measure = None;
+        r.d.scope.lenient = None;
         if r.d.cx.errors_since(mark) {
             // The original ignored progress measures altogether; one we cannot
             // represent is dropped with warnings rather than failing the PLP.
