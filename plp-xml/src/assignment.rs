@@ -35,9 +35,14 @@ pub(crate) fn is_assignable(el: &Element) -> bool {
         "not_condition" => el.children.len() == 1 && el.children[0].name == "predicate_condition",
         "AND" => el.children.iter().all(is_assignable),
         "formula_condition" => {
-            let op = el.child("operator").and_then(|o| o.attr("type")).map(str::trim);
-            matches!(op, Some("=" | "==" | "less_equal" | "greater_equal" | "<=" | ">="))
-                && el.child("inside_range").is_none()
+            let op = el
+                .child("operator")
+                .and_then(|o| o.attr("type"))
+                .map(str::trim);
+            matches!(
+                op,
+                Some("=" | "==" | "less_equal" | "greater_equal" | "<=" | ">=")
+            ) && el.child("inside_range").is_none()
         }
         _ => false,
     }
@@ -47,7 +52,10 @@ fn not_assignable(d: &mut Doc, el: &Element, context: &str, what: &str, help: &s
     d.cx.error(
         Code::NotAssignable,
         el,
-        format!("in the {context}, `<{}>` {what} cannot be read as an assignment", el.name),
+        format!(
+            "in the {context}, `<{}>` {what} cannot be read as an assignment",
+            el.name
+        ),
         help,
     );
     false
@@ -63,7 +71,8 @@ fn collect(d: &mut Doc, el: &Element, context: &str, out: &mut Vec<Assignment>) 
             None => false,
         },
         "not_condition" => {
-            let only_predicate = el.children.len() == 1 && el.children[0].name == "predicate_condition";
+            let only_predicate =
+                el.children.len() == 1 && el.children[0].name == "predicate_condition";
             if !only_predicate {
                 return not_assignable(
                     d,
@@ -119,7 +128,8 @@ fn collect(d: &mut Doc, el: &Element, context: &str, out: &mut Vec<Assignment>) 
                 ),
                 Formula::Compare { lhs, op, rhs } => match op {
                     BinOp::Eq | BinOp::Le | BinOp::Ge => {
-                        let lhs_const = matches!(&lhs, Expr::Var(n) if d.scope.constants.contains(n));
+                        let lhs_const =
+                            matches!(&lhs, Expr::Var(n) if d.scope.constants.contains(n));
                         match (lhs, rhs) {
                             (Expr::Var(t), v) if !lhs_const => {
                                 out.push(Assignment::new(t, v));

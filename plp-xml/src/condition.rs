@@ -39,20 +39,37 @@ pub(crate) fn is_condition(el: &Element) -> bool {
 }
 
 /// The comparison operators of `operator@type`.
-pub(crate) const OPERATORS: &[&str] = &["=", "!=", "less", "less_equal", "greater", "greater_equal"];
+pub(crate) const OPERATORS: &[&str] =
+    &["=", "!=", "less", "less_equal", "greater", "greater_equal"];
 
 /// A formula: a comparison or a range test.
 #[derive(Debug, Clone)]
 pub(crate) enum Formula {
-    Compare { lhs: Expr, op: BinOp, rhs: Expr },
-    Range { x: Expr, lo: Expr, lo_incl: bool, hi: Expr, hi_incl: bool },
+    Compare {
+        lhs: Expr,
+        op: BinOp,
+        rhs: Expr,
+    },
+    Range {
+        x: Expr,
+        lo: Expr,
+        lo_incl: bool,
+        hi: Expr,
+        hi_incl: bool,
+    },
 }
 
 impl Formula {
     pub fn to_expr(&self) -> Expr {
         match self.clone() {
             Formula::Compare { lhs, op, rhs } => Expr::binary(op, lhs, rhs),
-            Formula::Range { x, lo, lo_incl, hi, hi_incl } => {
+            Formula::Range {
+                x,
+                lo,
+                lo_incl,
+                hi,
+                hi_incl,
+            } => {
                 if lo_incl {
                     Expr::InRange {
                         expr: Box::new(x),
@@ -202,7 +219,13 @@ pub(crate) fn formula(d: &mut Doc, el: &Element) -> Option<Formula> {
         schema::check_sequence(&mut d.cx, range, &[slot("range", 0, Occurs::Required)]);
         let r = range.child("range")?;
         let (lo, lo_incl, hi, hi_incl) = range_bounds(d, r)?;
-        return Some(Formula::Range { x: lhs?, lo, lo_incl, hi, hi_incl });
+        return Some(Formula::Range {
+            x: lhs?,
+            lo,
+            lo_incl,
+            hi,
+            hi_incl,
+        });
     }
     let Some(op_el) = el.child("operator") else {
         d.cx.error(
@@ -244,7 +267,11 @@ pub(crate) fn formula(d: &mut Doc, el: &Element) -> Option<Formula> {
         }
     };
     let rhs = d.value(second);
-    Some(Formula::Compare { lhs: lhs?, op, rhs: rhs? })
+    Some(Formula::Compare {
+        lhs: lhs?,
+        op,
+        rhs: rhs?,
+    })
 }
 
 /// Reads a `range_type` element: both bounds with their own inclusivity.
@@ -322,7 +349,12 @@ fn quantified(d: &mut Doc, el: &Element) -> Option<Expr> {
 }
 
 /// An integer domain from a declared range (exclusive bounds moved inwards by one).
-pub(crate) fn integer_domain(lo: &Expr, lo_incl: bool, hi: &Expr, hi_incl: bool) -> Option<(Expr, Expr)> {
+pub(crate) fn integer_domain(
+    lo: &Expr,
+    lo_incl: bool,
+    hi: &Expr,
+    hi_incl: bool,
+) -> Option<(Expr, Expr)> {
     let (Expr::Num(l), Expr::Num(h)) = (lo, hi) else {
         return None;
     };

@@ -109,7 +109,10 @@ pub fn read_configurations_str(text: &str, file: &str) -> Result<Configuration, 
     if root.name != "configurations" {
         return Err(Diagnostic::error(
             Code::WrongRootElement,
-            format!("the root element `<{}>` is not `<configurations>`", root.name),
+            format!(
+                "the root element `<{}>` is not `<configurations>`",
+                root.name
+            ),
         )
         .at(ModelPath::root().field(root.name.clone()))
         .in_file(xml::location(file, root.pos))
@@ -126,7 +129,10 @@ pub fn read_configurations_str(text: &str, file: &str) -> Result<Configuration, 
             slot("parameter", 2, Occurs::Many),
         ],
     );
-    let mut out = Configuration { file: file.to_string(), ..Configuration::default() };
+    let mut out = Configuration {
+        file: file.to_string(),
+        ..Configuration::default()
+    };
     for el in &root.children {
         schema::check_empty(&mut cx, el);
         match el.name.as_str() {
@@ -154,7 +160,9 @@ pub fn read_configurations_str(text: &str, file: &str) -> Result<Configuration, 
 fn setting(cx: &mut Ctx, el: &Element, s: &mut Settings) {
     let name = cx.required_attr(el, "name").map(|n| n.trim().to_string());
     let value = cx.required_attr(el, "value").map(|v| v.trim().to_string());
-    let (Some(name), Some(value)) = (name, value) else { return };
+    let (Some(name), Some(value)) = (name, value) else {
+        return;
+    };
     let pos = Ctx::attr_pos(el, "value");
     let positive_int = |cx: &mut Ctx| -> Option<u32> {
         match value.parse::<u32>() {
@@ -202,7 +210,11 @@ fn setting(cx: &mut Ctx, el: &Element, s: &mut Settings) {
             Ctx::attr_pos(el, "name"),
             &el.name,
             format!("unknown setting `{name}` is ignored"),
-            names::hint(&name, SETTING_NAMES.iter().copied(), &format!("known settings: {}", SETTING_NAMES.join(", "))),
+            names::hint(
+                &name,
+                SETTING_NAMES.iter().copied(),
+                &format!("known settings: {}", SETTING_NAMES.join(", ")),
+            ),
         ),
     }
 }
@@ -215,10 +227,18 @@ fn entry(cx: &mut Ctx, el: &Element, parameter: bool) -> Option<ConfigEntry> {
     };
     let name = cx.required_attr(el, "name")?.trim().to_string();
     if name.is_empty() {
-        cx.error(Code::InvalidAttribute, el, format!("`<{}>` has an empty name", el.name), "name a variable");
+        cx.error(
+            Code::InvalidAttribute,
+            el,
+            format!("`<{}>` has an empty name", el.name),
+            "name a variable",
+        );
         return None;
     }
-    let exclusive = match el.attr("is_exclusive_access").map(|v| v.trim().to_ascii_lowercase()) {
+    let exclusive = match el
+        .attr("is_exclusive_access")
+        .map(|v| v.trim().to_ascii_lowercase())
+    {
         None => None,
         Some(v) if v == "true" || v == "1" => Some(true),
         Some(v) if v == "false" || v == "0" => Some(false),
@@ -227,7 +247,11 @@ fn entry(cx: &mut Ctx, el: &Element, parameter: bool) -> Option<ConfigEntry> {
             return None;
         }
     };
-    let get = |a: &str| el.attr(a).map(|v| v.trim().to_string()).filter(|v| !v.is_empty());
+    let get = |a: &str| {
+        el.attr(a)
+            .map(|v| v.trim().to_string())
+            .filter(|v| !v.is_empty())
+    };
     Some(ConfigEntry {
         plp,
         name,
@@ -258,7 +282,12 @@ mod tests {
         assert_eq!(c.settings, Settings::default());
         let w = c.warnings.iter().next().expect("warning");
         assert_eq!(w.code, Code::UnknownSetting);
-        assert!(w.help.as_deref().unwrap_or("").contains("observe_variable_samples"));
+        assert!(
+            w.help
+                .as_deref()
+                .unwrap_or("")
+                .contains("observe_variable_samples")
+        );
     }
 
     #[test]

@@ -137,7 +137,10 @@ impl Ctx {
 
     /// Whether an error was recorded since `mark` (a length of `diags`).
     pub fn errors_since(&self, mark: usize) -> bool {
-        self.diags.0.get(mark..).is_some_and(|d| d.iter().any(Diagnostic::is_error))
+        self.diags
+            .0
+            .get(mark..)
+            .is_some_and(|d| d.iter().any(Diagnostic::is_error))
     }
 
     /// The current number of diagnostics, to compare with [`Ctx::errors_since`].

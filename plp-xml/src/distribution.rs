@@ -83,7 +83,10 @@ pub(crate) fn runtimes(
         d.cx.error(
             Code::DuplicateElement,
             f,
-            format!("`<{}>` mixes `<distribution>` and `<conditional_distribution>`", el.name),
+            format!(
+                "`<{}>` mixes `<distribution>` and `<conditional_distribution>`",
+                el.name
+            ),
             "use either one `<distribution>` or a list of `<conditional_distribution>`",
         );
     }
@@ -97,7 +100,9 @@ pub(crate) fn runtimes(
             let mut allowed = vec!["distribution"];
             allowed.extend_from_slice(CONDITION_KINDS);
             schema::check_allowed(&mut d.cx, c, &allowed);
-            let Some(cond) = condition::the_condition(d, c) else { continue };
+            let Some(cond) = condition::the_condition(d, c) else {
+                continue;
+            };
             let when = condition::condition(d, cond);
             let Some(dist_el) = c.child("distribution") else {
                 d.cx.error(
@@ -108,13 +113,19 @@ pub(crate) fn runtimes(
                 );
                 continue;
             };
-            if let (Some(when), Some(then)) = (when, distribution(d, dist_el, field, Some(i), pending)) {
+            if let (Some(when), Some(then)) =
+                (when, distribution(d, dist_el, field, Some(i), pending))
+            {
                 out.push(Case { when, then });
             }
         }
         Some(Given::Cases(out))
     };
-    if d.cx.errors_since(mark) { Err(Reported) } else { Ok(result) }
+    if d.cx.errors_since(mark) {
+        Err(Reported)
+    } else {
+        Ok(result)
+    }
 }
 
 const KINDS: &[&str] = &["uniform", "normal", "gamma", "exp", "other_dist"];
@@ -127,7 +138,11 @@ fn distribution(
     pending: &mut Vec<PendingParam>,
 ) -> Option<Distribution> {
     schema::check_allowed(&mut d.cx, el, KINDS);
-    let kinds: Vec<&Element> = el.children.iter().filter(|c| KINDS.contains(&c.name.as_str())).collect();
+    let kinds: Vec<&Element> = el
+        .children
+        .iter()
+        .filter(|c| KINDS.contains(&c.name.as_str()))
+        .collect();
     let kind = match kinds.as_slice() {
         [k] => *k,
         [] => {
@@ -149,10 +164,20 @@ fn distribution(
             return None;
         }
     };
-    let mut p = Params { d, field, case, pending, ok: true };
+    let mut p = Params {
+        d,
+        field,
+        case,
+        pending,
+        ok: true,
+    };
     match kind.name.as_str() {
         "uniform" => {
-            let [lo, hi] = p.read(kind, [&["lower_bound"][..], &["upper_bound"][..]], [false, false])?;
+            let [lo, hi] = p.read(
+                kind,
+                [&["lower_bound"][..], &["upper_bound"][..]],
+                [false, false],
+            )?;
             Some(Distribution::Uniform { lo, hi })
         }
         "normal" => {
@@ -162,7 +187,15 @@ fn distribution(
         "gamma" => {
             let [shape, scale] = p.read(
                 kind,
-                [&["k-shape"][..], &["alpha-shape", "\u{398}-scale", "\u{3b8}-scale", "theta-scale"][..]],
+                [
+                    &["k-shape"][..],
+                    &[
+                        "alpha-shape",
+                        "\u{398}-scale",
+                        "\u{3b8}-scale",
+                        "theta-scale",
+                    ][..],
+                ],
                 [false, false],
             )?;
             Some(Distribution::Gamma { shape, scale })
@@ -207,7 +240,11 @@ impl Params<'_> {
         let mut slots = Vec::new();
         for (i, alts) in names.iter().enumerate() {
             for n in alts.iter() {
-                slots.push(slot(n, u8::try_from(i).unwrap_or(u8::MAX), Occurs::Optional));
+                slots.push(slot(
+                    n,
+                    u8::try_from(i).unwrap_or(u8::MAX),
+                    Occurs::Optional,
+                ));
             }
         }
         schema::check_sequence(&mut self.d.cx, kind, &slots);

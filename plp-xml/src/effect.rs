@@ -129,7 +129,12 @@ fn effect(d: &mut Doc, el: &Element) -> Option<Effect> {
             }
             let mut out = effects;
             for (var, lo, hi) in vars.into_iter().rev() {
-                out = vec![Effect::Forall { var, lo, hi, effects: out }];
+                out = vec![Effect::Forall {
+                    var,
+                    lo,
+                    hi,
+                    effects: out,
+                }];
             }
             out.pop()
         }

@@ -52,10 +52,19 @@ fn err(offset: usize, message: impl Into<String>, help: impl Into<String>) -> Ex
 /// # Errors
 /// An [`ExprError`] at the first character that does not fit the grammar.
 pub fn parse_value(text: &str) -> Result<Expr, ExprError> {
-    let mut p = P { s: text.as_bytes(), text, i: 0, depth: 0 };
+    let mut p = P {
+        s: text.as_bytes(),
+        text,
+        i: 0,
+        depth: 0,
+    };
     p.ws();
     if p.i >= p.s.len() {
-        return Err(err(0, "empty expression", "write a number, a name, TRUE or FALSE"));
+        return Err(err(
+            0,
+            "empty expression",
+            "write a number, a name, TRUE or FALSE",
+        ));
     }
     let e = p.sum()?;
     p.ws();
@@ -108,8 +117,16 @@ impl P<'_> {
                     "the model has no `@pre` values; remove it or use a variable that holds the start value",
                 )
             },
-            Some(c) => err(self.i, format!("unexpected `{c}`, expected {wanted}"), expression_help()),
-            None => err(self.i, format!("unexpected end, expected {wanted}"), expression_help()),
+            Some(c) => err(
+                self.i,
+                format!("unexpected `{c}`, expected {wanted}"),
+                expression_help(),
+            ),
+            None => err(
+                self.i,
+                format!("unexpected end, expected {wanted}"),
+                expression_help(),
+            ),
         }
     }
 
@@ -149,13 +166,20 @@ impl P<'_> {
             self.i += 1;
             self.depth += 1;
             if self.depth > MAX_DEPTH {
-                return Err(err(self.i, "expression nested too deeply", expression_help()));
+                return Err(err(
+                    self.i,
+                    "expression nested too deeply",
+                    expression_help(),
+                ));
             }
             let inner = self.unary()?;
             self.depth -= 1;
             return Ok(match inner {
                 Expr::Num(d) => Expr::Num(-d),
-                e => Expr::Unary { op: UnOp::Neg, expr: Box::new(e) },
+                e => Expr::Unary {
+                    op: UnOp::Neg,
+                    expr: Box::new(e),
+                },
             });
         }
         self.primary()
@@ -169,7 +193,11 @@ impl P<'_> {
                 self.i += 1;
                 self.depth += 1;
                 if self.depth > MAX_DEPTH {
-                    return Err(err(start, "expression nested too deeply", expression_help()));
+                    return Err(err(
+                        start,
+                        "expression nested too deeply",
+                        expression_help(),
+                    ));
                 }
                 let e = self.sum()?;
                 self.ws();
@@ -185,20 +213,32 @@ impl P<'_> {
                     self.i += 1;
                 }
                 let lit = &self.text[start..self.i];
-                if self.peek().is_some_and(|c| c.is_ascii_alphabetic() || c == b'_') {
+                if self
+                    .peek()
+                    .is_some_and(|c| c.is_ascii_alphabetic() || c == b'_')
+                {
                     return Err(err(
                         self.i,
                         format!("a name cannot start with a digit (`{lit}…`)"),
                         "names start with a letter or `_`",
                     ));
                 }
-                lit.parse::<Decimal>().map(Expr::Num).map_err(|e| ExprError {
-                    bad_number: true,
-                    ..err(start, format!("bad number `{lit}`: {e}"), "write a decimal number such as `0.5` or `12`")
-                })
+                lit.parse::<Decimal>()
+                    .map(Expr::Num)
+                    .map_err(|e| ExprError {
+                        bad_number: true,
+                        ..err(
+                            start,
+                            format!("bad number `{lit}`: {e}"),
+                            "write a decimal number such as `0.5` or `12`",
+                        )
+                    })
             }
             Some(c) if c.is_ascii_alphabetic() || c == b'_' => {
-                while self.peek().is_some_and(|c| c.is_ascii_alphanumeric() || c == b'_') {
+                while self
+                    .peek()
+                    .is_some_and(|c| c.is_ascii_alphanumeric() || c == b'_')
+                {
                     self.i += 1;
                 }
                 let name = &self.text[start..self.i];
@@ -226,7 +266,10 @@ mod tests {
         let e = parse_value("a + b * 2 - -3").expect("parses");
         assert_eq!(e.to_string(), "a + b * 2 - -3");
         assert_eq!(parse_value("false").expect("bool"), Expr::Bool(false));
-        assert_eq!(parse_value(" 7.05 ").expect("num"), Expr::num("7.05".parse::<Decimal>().expect("d")));
+        assert_eq!(
+            parse_value(" 7.05 ").expect("num"),
+            Expr::num("7.05".parse::<Decimal>().expect("d"))
+        );
     }
 
     #[test]
@@ -235,7 +278,11 @@ mod tests {
         assert_eq!(parse_value("(a").expect_err("bad").offset, 2);
         assert_eq!(parse_value("").expect_err("bad").offset, 0);
         assert!(parse_value("1.2.3").expect_err("bad").bad_number);
-        assert!(parse_value("9999999999999999999999999999999999999999999").expect_err("bad").bad_number);
+        assert!(
+            parse_value("9999999999999999999999999999999999999999999")
+                .expect_err("bad")
+                .bad_number
+        );
         assert!(parse_value(&"(".repeat(10_000)).is_err());
         assert!(parse_value(&"-".repeat(10_000)).is_err());
     }

@@ -47,7 +47,12 @@ pub struct GraphFile {
     pub warnings: Diagnostics,
 }
 
-const NODE_KINDS: &[&str] = &["node_sequential", "node_probability", "node_condition", "node_concurrent"];
+const NODE_KINDS: &[&str] = &[
+    "node_sequential",
+    "node_probability",
+    "node_condition",
+    "node_concurrent",
+];
 
 /// Reads a control graph from its text; `file` names it in diagnostics and
 /// gives the graph its name.
@@ -101,14 +106,24 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
             }
             schema::check_empty(&mut d.cx, r);
             root_pos = Ctx::attr_pos(r, "root_name");
-            root_name = d.cx.required_attr(r, "root_name").unwrap_or("").trim().to_string();
+            root_name =
+                d.cx.required_attr(r, "root_name")
+                    .unwrap_or("")
+                    .trim()
+                    .to_string();
         }
     }
     let mut nodes: Vec<Node> = Vec::new();
     let mut targets: Vec<(String, Pos, String)> = Vec::new();
     let mut plp_refs = Vec::new();
-    for el in root.children.iter().filter(|c| NODE_KINDS.contains(&c.name.as_str())) {
-        let Some(node) = node(&mut d, el, &mut targets, &mut plp_refs) else { continue };
+    for el in root
+        .children
+        .iter()
+        .filter(|c| NODE_KINDS.contains(&c.name.as_str()))
+    {
+        let Some(node) = node(&mut d, el, &mut targets, &mut plp_refs) else {
+            continue;
+        };
         if nodes.iter().any(|n| n.name == node.name) {
             d.cx.error_at(
                 Code::DuplicateName,
@@ -128,7 +143,11 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
             root_pos,
             "root",
             format!("the root `{root_name}` is not a node of the graph"),
-            names::hint(&root_name, known.iter().copied(), "name one of the graph's nodes"),
+            names::hint(
+                &root_name,
+                known.iter().copied(),
+                "name one of the graph's nodes",
+            ),
         );
     }
     for (target, pos, element) in &targets {
@@ -138,7 +157,11 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
                 *pos,
                 element,
                 format!("no node is named `{target}`"),
-                names::hint(target, known.iter().copied(), "name one of the graph's nodes, or \"\" for none"),
+                names::hint(
+                    target,
+                    known.iter().copied(),
+                    "name one of the graph's nodes, or \"\" for none",
+                ),
             );
         }
     }
@@ -147,7 +170,12 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
     }
     Ok(GraphFile {
         file: file.to_string(),
-        graph: ControlGraph { name, doc: String::new(), root: root_name, nodes },
+        graph: ControlGraph {
+            name,
+            doc: String::new(),
+            root: root_name,
+            nodes,
+        },
         refs: d.scope.refs,
         predicates: d.scope.predicates,
         plp_refs,
@@ -200,7 +228,12 @@ fn node_body(
         Some("any_predecessor_done") => Some(Join::Any),
         Some(other) => {
             let other = other.to_string();
-            d.cx.bad_keyword(el, "start_policy", &other, &["all_predecessor_done", "any_predecessor_done"]);
+            d.cx.bad_keyword(
+                el,
+                "start_policy",
+                &other,
+                &["all_predecessor_done", "any_predecessor_done"],
+            );
             None
         }
         None => None,
@@ -225,14 +258,21 @@ fn node_body(
             let mut runs = Vec::new();
             for r in el.children_named("run_plp") {
                 schema::check_allowed(&mut d.cx, r, &["update"]);
-                let plp = d.cx.required_attr(r, "plp_name").map(|s| s.trim().to_string());
+                let plp =
+                    d.cx.required_attr(r, "plp_name")
+                        .map(|s| s.trim().to_string());
                 let wait = wait_time(d, r);
                 let Some(plp) = plp else { continue };
                 plp_refs.push((plp.clone(), Ctx::attr_pos(r, "plp_name")));
                 d.scope.run_plp = Some(plp.clone());
                 let ups = element_updates(d, r);
                 d.scope.run_plp = None;
-                runs.push(Invocation { plp, bindings: Vec::new(), wait: wait?, updates: ups? });
+                runs.push(Invocation {
+                    plp,
+                    bindings: Vec::new(),
+                    wait: wait?,
+                    updates: ups?,
+                });
             }
             NodeKind::Launcher { runs, next }
         }
@@ -250,7 +290,11 @@ fn node_body(
                 };
                 let t = target(d, b, "node_name");
                 let ups = element_updates(d, b);
-                branches.push(ProbBranch { probability: p?, target: t?, updates: ups? });
+                branches.push(ProbBranch {
+                    probability: p?,
+                    target: t?,
+                    updates: ups?,
+                });
             }
             NodeKind::Probabilistic { branches }
         }
@@ -267,9 +311,15 @@ fn node_body(
                     ],
                 );
                 let t = target(d, b, "node_name");
-                let conds = b.child("preconditions").map(|p| condition::condition_list(d, p));
+                let conds = b
+                    .child("preconditions")
+                    .map(|p| condition::condition_list(d, p));
                 let ups = element_updates(d, b);
-                branches.push(CondBranch { condition: Expr::all(conds?), target: t?, updates: ups? });
+                branches.push(CondBranch {
+                    condition: Expr::all(conds?),
+                    target: t?,
+                    updates: ups?,
+                });
             }
             NodeKind::Conditional { branches }
         }

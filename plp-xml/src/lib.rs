@@ -137,7 +137,11 @@ pub struct PlpDir {
 
 fn io_error(path: &Path, e: &std::io::Error) -> Diagnostic {
     Diagnostic::error(Code::Io, format!("cannot read `{}`: {e}", path.display()))
-        .in_file(SourceLocation { file: path.display().to_string(), line: 1, column: 1 })
+        .in_file(SourceLocation {
+            file: path.display().to_string(),
+            line: 1,
+            column: 1,
+        })
         .with_help("check that the path exists and is readable")
 }
 
@@ -197,7 +201,10 @@ pub fn read_plp_dir(dir: impl AsRef<Path>) -> Result<PlpDir, Diagnostics> {
             Err(e) => errors.extend(e),
         }
     }
-    let refs: Vec<(&str, &str)> = texts.iter().map(|(t, f)| (t.as_str(), f.as_str())).collect();
+    let refs: Vec<(&str, &str)> = texts
+        .iter()
+        .map(|(t, f)| (t.as_str(), f.as_str()))
+        .collect();
     match read_plp_strs(&refs) {
         Ok(d) if errors.is_empty() => Ok(d),
         Ok(_) => Err(errors),
@@ -215,7 +222,10 @@ pub fn read_plp_dir(dir: impl AsRef<Path>) -> Result<PlpDir, Diagnostics> {
 /// # Errors
 /// Every error of every document.
 pub fn read_plp_strs(docs: &[(&str, &str)]) -> Result<PlpDir, Diagnostics> {
-    let mut out = PlpDir { files: Vec::new(), notes: Diagnostics::new() };
+    let mut out = PlpDir {
+        files: Vec::new(),
+        notes: Diagnostics::new(),
+    };
     let mut errors = Diagnostics::new();
     for (text, file) in docs {
         let root = match xml::parse_document(text, file) {
@@ -241,7 +251,11 @@ pub fn read_plp_strs(docs: &[(&str, &str)]) -> Result<PlpDir, Diagnostics> {
             Err(e) => errors.extend(e),
         }
     }
-    if errors.is_empty() { Ok(out) } else { Err(errors) }
+    if errors.is_empty() {
+        Ok(out)
+    } else {
+        Err(errors)
+    }
 }
 
 /// Reads a control graph.

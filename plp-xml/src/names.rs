@@ -53,7 +53,13 @@ pub fn sanitize(text: &str) -> String {
     let mut out: String = text
         .trim()
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
         out.insert(0, '_');
@@ -72,7 +78,10 @@ pub fn is_identifier(text: &str) -> bool {
 
 /// The candidate closest to `name` (edit distance at most a third of its
 /// length, at least 1), if any.
-pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
     let limit = (name.chars().count() / 3).max(1);
     let lower = name.to_ascii_lowercase();
     candidates
@@ -85,7 +94,11 @@ pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str
 }
 
 /// A "did you mean" hint, or `fallback`.
-pub fn hint<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>, fallback: &str) -> String {
+pub fn hint<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+    fallback: &str,
+) -> String {
     match did_you_mean(name, candidates) {
         Some(c) => format!("did you mean `{c}`?"),
         None => fallback.to_string(),
@@ -116,7 +129,10 @@ mod tests {
     fn config_predicate_names() {
         assert_eq!(normalize_config_name("at(areaA)"), "at_areaA");
         assert_eq!(normalize_config_name("wet_path()"), "wet_path");
-        assert_eq!(normalize_config_name("connected(areaA,areaB,gateway)"), "connected_areaA_areaB_gateway");
+        assert_eq!(
+            normalize_config_name("connected(areaA,areaB,gateway)"),
+            "connected_areaA_areaB_gateway"
+        );
         assert_eq!(normalize_config_name("plain"), "plain");
     }
 

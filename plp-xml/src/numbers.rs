@@ -134,7 +134,10 @@ pub fn eval(e: &Expr, lookup: &dyn Fn(&str) -> Option<Decimal>) -> Result<(Decim
         Expr::Var(n) => lookup(n)
             .map(|d| (d, true))
             .ok_or_else(|| format!("`{n}` has no known numeric value")),
-        Expr::Unary { op: UnOp::Neg, expr } => eval(expr, lookup).map(|(d, x)| (-d, x)),
+        Expr::Unary {
+            op: UnOp::Neg,
+            expr,
+        } => eval(expr, lookup).map(|(d, x)| (-d, x)),
         Expr::Binary { op, lhs, rhs } if op.is_arithmetic() => {
             let (a, xa) = eval(lhs, lookup)?;
             let (b, xb) = eval(rhs, lookup)?;
@@ -172,7 +175,10 @@ mod tests {
         assert_eq!(sqrt(d("0.09")), Some((d("0.3"), true)));
         assert_eq!(sqrt(d("0.9")).map(|r| r.1), Some(false));
         assert_eq!(sqrt(d("-1")), None);
-        assert_eq!(sqrt(d("2")).map(|r| r.0.to_string()), Some("1.41421356237".to_string()));
+        assert_eq!(
+            sqrt(d("2")).map(|r| r.0.to_string()),
+            Some("1.41421356237".to_string())
+        );
         assert!(sqrt(d("0.000000000000000002")).is_some());
         assert!(sqrt(d("99999999999999999999")).is_some());
     }

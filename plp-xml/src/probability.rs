@@ -51,7 +51,10 @@ pub(crate) fn probability_value(d: &mut Doc, el: &Element) -> Result<Decimal, Re
 }
 
 /// Reads a probability group; `Ok(None)` when it is empty.
-pub(crate) fn probability_group(d: &mut Doc, el: &Element) -> Result<Option<Given<Decimal>>, Reported> {
+pub(crate) fn probability_group(
+    d: &mut Doc,
+    el: &Element,
+) -> Result<Option<Given<Decimal>>, Reported> {
     let mark = d.cx.mark();
     schema::check_allowed(&mut d.cx, el, &["probability", "conditional_probability"]);
     let fixed: Vec<&Element> = el.children_named("probability").collect();
@@ -68,7 +71,10 @@ pub(crate) fn probability_group(d: &mut Doc, el: &Element) -> Result<Option<Give
         d.cx.error(
             Code::DuplicateElement,
             f,
-            format!("`<{}>` mixes `<probability>` and `<conditional_probability>`", el.name),
+            format!(
+                "`<{}>` mixes `<probability>` and `<conditional_probability>`",
+                el.name
+            ),
             "use either one `<probability>` or a list of `<conditional_probability>`",
         );
     }
@@ -108,7 +114,10 @@ fn conditional_probability(d: &mut Doc, el: &Element) -> Result<Case<Decimal>, R
         return Err(Reported);
     };
     let then = probability_value(d, p)?;
-    Ok(Case { when: when.ok_or(Reported)?, then })
+    Ok(Case {
+        when: when.ok_or(Reported)?,
+        then,
+    })
 }
 
 /// Reads `failure_modes`.
@@ -121,7 +130,11 @@ pub(crate) fn failure_modes(d: &mut Doc, el: &Element) -> Result<Vec<FailureMode
             out.push(m);
         }
     }
-    if d.cx.errors_since(mark) { Err(Reported) } else { Ok(out) }
+    if d.cx.errors_since(mark) {
+        Err(Reported)
+    } else {
+        Ok(out)
+    }
 }
 
 fn failure_mode(d: &mut Doc, el: &Element, j: usize) -> Option<FailureMode> {
@@ -131,7 +144,11 @@ fn failure_mode(d: &mut Doc, el: &Element, j: usize) -> Option<FailureMode> {
     let name = format!("failure_{j}");
     let mut effects = Vec::new();
     let mut doc = String::new();
-    let conds: Vec<&Element> = el.children.iter().filter(|c| condition::is_condition(c)).collect();
+    let conds: Vec<&Element> = el
+        .children
+        .iter()
+        .filter(|c| condition::is_condition(c))
+        .collect();
     let desc = el.child("description");
     match (conds.as_slice(), desc) {
         ([], Some(desc)) => {
@@ -157,7 +174,11 @@ fn failure_mode(d: &mut Doc, el: &Element, j: usize) -> Option<FailureMode> {
                 );
             }
             if let Some(k) = c.attr("key_description").filter(|k| !k.trim().is_empty()) {
-                doc = if doc.is_empty() { k.trim().to_string() } else { format!("{}: {doc}", k.trim()) };
+                doc = if doc.is_empty() {
+                    k.trim().to_string()
+                } else {
+                    format!("{}: {doc}", k.trim())
+                };
             }
         }
         ([], None) => {
@@ -210,5 +231,10 @@ fn failure_mode(d: &mut Doc, el: &Element, j: usize) -> Option<FailureMode> {
             return None;
         }
     };
-    Some(FailureMode { name, probability, effects, doc })
+    Some(FailureMode {
+        name,
+        probability,
+        effects,
+        doc,
+    })
 }

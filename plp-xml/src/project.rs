@@ -62,7 +62,8 @@ use plp_core::Decimal;
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 use plp_core::expr::{Assignment, BinOp, Expr};
 use plp_core::model::{
-    Constant, Distribution, Given, Initially, PlpBody, PlpKind, Resource, System, Value, VarType, Variable,
+    Constant, Distribution, Given, Initially, PlpBody, PlpKind, Resource, System, Value, VarType,
+    Variable,
 };
 
 use crate::config::{ConfigEntry, Configuration, Settings};
@@ -143,7 +144,11 @@ fn diag(
     message: impl Into<String>,
     help: impl Into<String>,
 ) -> Diagnostic {
-    let d = if error { Diagnostic::error(code, message) } else { Diagnostic::warning(code, message) };
+    let d = if error {
+        Diagnostic::error(code, message)
+    } else {
+        Diagnostic::warning(code, message)
+    };
     d.at(path).in_file(location(file, pos)).with_help(help)
 }
 
@@ -187,7 +192,10 @@ pub fn assemble(
                 &f.file,
                 f.pos,
                 ModelPath::plp(f.plp.name.clone()),
-                format!("two PLPs are named `{}` (the other is in {first})", f.plp.name),
+                format!(
+                    "two PLPs are named `{}` (the other is in {first})",
+                    f.plp.name
+                ),
                 "PLP names are unique within a system; rename one of them",
             ));
         } else {
@@ -217,14 +225,14 @@ pub fn assemble(
         .collect();
     let mut repeat_names: Vec<String> = Vec::new();
     let mut declare_repeat = |a: &mut Assembler, n: &str, file: &str, pos: Pos| {
-        if let Some(plp) = repeatable.get(n) {
-            if !a.globals.contains_key(n) {
-                let mut g = Global::new(Kind::Repeat(plp.clone()), file, pos);
-                g.ty = Some(DeclType::Boolean);
-                g.doc = format!("while true, `{plp}` starts again after each run");
-                a.globals.insert(n.to_string(), g);
-                repeat_names.push(n.to_string());
-            }
+        if let Some(plp) = repeatable.get(n)
+            && !a.globals.contains_key(n)
+        {
+            let mut g = Global::new(Kind::Repeat(plp.clone()), file, pos);
+            g.ty = Some(DeclType::Boolean);
+            g.doc = format!("while true, `{plp}` starts again after each run");
+            a.globals.insert(n.to_string(), g);
+            repeat_names.push(n.to_string());
         }
     };
     for e in &config.variables {
@@ -290,8 +298,11 @@ pub fn assemble(
     }
 
     // 0/1 for booleans.
-    let bools: HashSet<String> =
-        variables.iter().filter(|v| v.ty == VarType::Bool).map(|v| v.name.clone()).collect();
+    let bools: HashSet<String> = variables
+        .iter()
+        .filter(|v| v.ty == VarType::Bool)
+        .map(|v| v.name.clone())
+        .collect();
     let mut coerce = Coerce { bools: &bools };
     for f in &mut plps {
         visit::walk_plp(&mut f.plp, &mut coerce);
@@ -318,12 +329,20 @@ pub fn assemble(
     if a.diags.has_errors() {
         return Err(a.diags);
     }
-    Ok(Project { system, settings: config.settings, warnings: a.diags })
+    Ok(Project {
+        system,
+        settings: config.settings,
+        warnings: a.diags,
+    })
 }
 
 impl Assembler {
     fn conflict(&mut self, name: &str, file: &str, pos: Pos, what: String) {
-        let first = self.globals.get(name).map(|g| format!("{}:{}", g.file, g.pos.line)).unwrap_or_default();
+        let first = self
+            .globals
+            .get(name)
+            .map(|g| format!("{}:{}", g.file, g.pos.line))
+            .unwrap_or_default();
         self.diags.push(diag(
             true,
             Code::ConflictingDeclaration,
@@ -335,7 +354,15 @@ impl Assembler {
         ));
     }
 
-    fn declare_var(&mut self, name: &str, kind: Kind, ty: Option<DeclType>, range: Option<&RangeDecl>, file: &str, pos: Pos) {
+    fn declare_var(
+        &mut self,
+        name: &str,
+        kind: Kind,
+        ty: Option<DeclType>,
+        range: Option<&RangeDecl>,
+        file: &str,
+        pos: Pos,
+    ) {
         match self.globals.get_mut(name) {
             None => {
                 let mut g = Global::new(kind, file, pos);
@@ -344,7 +371,12 @@ impl Assembler {
                 self.globals.insert(name.to_string(), g);
             }
             Some(g) if g.is_constant() => {
-                self.conflict(name, file, pos, "is declared as a variable and as a constant".to_string());
+                self.conflict(
+                    name,
+                    file,
+                    pos,
+                    "is declared as a variable and as a constant".to_string(),
+                );
             }
             Some(g) => {
                 let bool_like = |t: Option<DeclType>| t.is_none() || t == Some(DeclType::Boolean);
@@ -354,9 +386,18 @@ impl Assembler {
                 } || (kind == Kind::Predicate && !bool_like(g.ty))
                     || (g.kind == Kind::Predicate && !bool_like(ty));
                 if clash {
-                    let was = g.ty.map_or("a predicate".to_string(), |t| format!("{t:?}").to_lowercase());
-                    let now = ty.map_or("a predicate".to_string(), |t| format!("{t:?}").to_lowercase());
-                    self.conflict(name, file, pos, format!("is declared as {now} here and as {was} elsewhere"));
+                    let was = g.ty.map_or("a predicate".to_string(), |t| {
+                        format!("{t:?}").to_lowercase()
+                    });
+                    let now = ty.map_or("a predicate".to_string(), |t| {
+                        format!("{t:?}").to_lowercase()
+                    });
+                    self.conflict(
+                        name,
+                        file,
+                        pos,
+                        format!("is declared as {now} here and as {was} elsewhere"),
+                    );
                     return;
                 }
                 if g.ty.is_none() {
@@ -373,16 +414,31 @@ impl Assembler {
     }
 
     fn declare_predicate(&mut self, name: &str, file: &str, pos: Pos) {
-        self.declare_var(name, Kind::Predicate, Some(DeclType::Boolean), None, file, pos);
+        self.declare_var(
+            name,
+            Kind::Predicate,
+            Some(DeclType::Boolean),
+            None,
+            file,
+            pos,
+        );
     }
 
     fn declare_plp(&mut self, f: &PlpFile) {
         for v in &f.variables {
-            self.declare_var(&v.name, Kind::Variable, v.ty, v.range.as_ref(), &f.file, v.pos);
-            if let Some(g) = self.globals.get_mut(&v.name) {
-                if g.range.is_none() && !v.values.is_empty() {
-                    g.range = values_range(&v.values).map(|r| (r, f.file.clone(), v.pos));
-                }
+            self.declare_var(
+                &v.name,
+                Kind::Variable,
+                v.ty,
+                v.range.as_ref(),
+                &f.file,
+                v.pos,
+            );
+            if let Some(g) = self.globals.get_mut(&v.name)
+                && g.range.is_none()
+                && !v.values.is_empty()
+            {
+                g.range = values_range(&v.values).map(|r| (r, f.file.clone(), v.pos));
             }
         }
         for c in &f.constants {
@@ -396,13 +452,23 @@ impl Assembler {
                 Some(g) if g.is_constant() => match (&g.const_expr, &c.value) {
                     (Some((a, _, _)), Some(b)) if a != b => {
                         let (a, b) = (a.to_string(), b.to_string());
-                        self.conflict(&c.name, &f.file, c.pos, format!("has the value {b} here and {a} elsewhere"));
+                        self.conflict(
+                            &c.name,
+                            &f.file,
+                            c.pos,
+                            format!("has the value {b} here and {a} elsewhere"),
+                        );
                     }
                     (None, Some(b)) => g.const_expr = Some((b.clone(), f.file.clone(), c.pos)),
                     _ => {}
                 },
                 Some(_) => {
-                    self.conflict(&c.name, &f.file, c.pos, "is declared as a constant and as a variable".to_string());
+                    self.conflict(
+                        &c.name,
+                        &f.file,
+                        c.pos,
+                        "is declared as a constant and as a variable".to_string(),
+                    );
                 }
             }
         }
@@ -430,14 +496,23 @@ impl Assembler {
             let names: Vec<String> = self
                 .globals
                 .iter()
-                .filter(|(_, g)| g.is_constant() && g.const_value.is_none() && g.const_expr.is_some())
+                .filter(|(_, g)| {
+                    g.is_constant() && g.const_value.is_none() && g.const_expr.is_some()
+                })
                 .map(|(n, _)| n.clone())
                 .collect();
             for n in names {
-                let Some((e, file, pos)) = self.globals.get(&n).and_then(|g| g.const_expr.clone()) else { continue };
+                let Some((e, file, pos)) = self.globals.get(&n).and_then(|g| g.const_expr.clone())
+                else {
+                    continue;
+                };
                 let v = match &e {
                     Expr::Bool(b) => Ok(Value::Bool(*b)),
-                    Expr::Var(other) if self.known_value(other).is_some_and(|v| matches!(v, Value::Bool(_))) => {
+                    Expr::Var(other)
+                        if self
+                            .known_value(other)
+                            .is_some_and(|v| matches!(v, Value::Bool(_))) =>
+                    {
                         Ok(self.known_value(other).unwrap_or(Value::Bool(false)))
                     }
                     _ => numbers::eval(&e, &|x| self.known_number(x)).map(|(d, _)| Value::Num(d)),
@@ -475,7 +550,11 @@ impl Assembler {
     /// The value of a constant, or the configured initial value of a variable.
     fn known_value(&self, name: &str) -> Option<Value> {
         let g = self.globals.get(name)?;
-        if g.is_constant() { g.const_value } else { g.value.as_ref().map(|v| v.0) }
+        if g.is_constant() {
+            g.const_value
+        } else {
+            g.value.as_ref().map(|v| v.0)
+        }
     }
 
     fn known_number(&self, name: &str) -> Option<Decimal> {
@@ -521,9 +600,15 @@ impl Assembler {
                     .map(|(k, _)| k.as_str())
                     .collect();
                 let (code, msg) = if self.globals.contains_key(&n) {
-                    (Code::MissingValue, format!("`{n}` has no value yet, so `{entry}` cannot copy it"))
+                    (
+                        Code::MissingValue,
+                        format!("`{n}` has no value yet, so `{entry}` cannot copy it"),
+                    )
                 } else {
-                    (Code::UnknownName, format!("`{t}` is neither a literal nor a constant or configured variable"))
+                    (
+                        Code::UnknownName,
+                        format!("`{t}` is neither a literal nor a constant or configured variable"),
+                    )
                 };
                 self.diags.push(diag(
                     true,
@@ -532,7 +617,11 @@ impl Assembler {
                     pos,
                     ModelPath::variable(entry.to_string()),
                     msg,
-                    names::hint(&n, known, "configure the named variable earlier in the file, or write a literal"),
+                    names::hint(
+                        &n,
+                        known,
+                        "configure the named variable earlier in the file, or write a literal",
+                    ),
                 ));
                 None
             }
@@ -540,10 +629,21 @@ impl Assembler {
     }
 
     fn apply_entry(&mut self, target: &str, e: &ConfigEntry, file: &str) {
-        let value = e.value.as_deref().and_then(|t| self.config_value(t, file, e.attr_pos[0], target));
-        let min = e.min.as_deref().and_then(|t| self.config_value(t, file, e.attr_pos[1], target));
-        let max = e.max.as_deref().and_then(|t| self.config_value(t, file, e.attr_pos[2], target));
-        let Some(g) = self.globals.get_mut(target) else { return };
+        let value = e
+            .value
+            .as_deref()
+            .and_then(|t| self.config_value(t, file, e.attr_pos[0], target));
+        let min = e
+            .min
+            .as_deref()
+            .and_then(|t| self.config_value(t, file, e.attr_pos[1], target));
+        let max = e
+            .max
+            .as_deref()
+            .and_then(|t| self.config_value(t, file, e.attr_pos[2], target));
+        let Some(g) = self.globals.get_mut(target) else {
+            return;
+        };
         if g.is_constant() {
             if let Some(v) = value {
                 match (g.const_value, g.const_expr.is_some()) {
@@ -554,7 +654,9 @@ impl Assembler {
                             file,
                             e.attr_pos[0],
                             ModelPath::constant(target.to_string()),
-                            format!("the configuration gives constant `{target}` the value {v}, but it is {old}"),
+                            format!(
+                                "the configuration gives constant `{target}` the value {v}, but it is {old}"
+                            ),
                             "a constant has one value; remove the configuration entry or the PLP's value",
                         );
                         self.diags.push(d);
@@ -609,7 +711,11 @@ impl Assembler {
         }
         if !self.globals.contains_key(&n) {
             if let Some(r) = resources.iter_mut().find(|r| r.name == n) {
-                match e.value.as_deref().and_then(|t| self.config_value(t, file, e.attr_pos[0], &n)) {
+                match e
+                    .value
+                    .as_deref()
+                    .and_then(|t| self.config_value(t, file, e.attr_pos[0], &n))
+                {
                     Some(Value::Num(c)) => r.capacity = Some(c),
                     Some(Value::Bool(_)) => self.diags.push(diag(
                         true,
@@ -624,7 +730,8 @@ impl Assembler {
                 }
                 return;
             }
-            self.globals.insert(n.clone(), Global::new(Kind::Config, file, e.pos));
+            self.globals
+                .insert(n.clone(), Global::new(Kind::Config, file, e.pos));
             created.push((n.clone(), e.pos));
         }
         self.apply_entry(&n, e, file);
@@ -655,7 +762,11 @@ impl Assembler {
                 e.pos,
                 ModelPath::plp(plp.clone()),
                 format!("PLP `{plp}` has no parameter `{local}`"),
-                names::hint(&local, known, "name one of the PLP's parameters (a field `f` of `p` is `p_f`)"),
+                names::hint(
+                    &local,
+                    known,
+                    "name one of the PLP's parameters (a field `f` of `p` is `p_f`)",
+                ),
             ));
             return;
         };
@@ -667,16 +778,28 @@ impl Assembler {
         self.globals.contains_key(name)
     }
 
-    fn unknown_name(&self, name: &str, written: &str, file: &str, pos: Pos, element: &str, path: ModelPath, extra: &[&str]) -> Diagnostic {
-        let candidates: Vec<&str> = self.globals.keys().map(String::as_str).chain(extra.iter().copied()).collect();
-        let shown = if name == written { format!("`{name}`") } else { format!("`{written}` (`{name}`)") };
+    fn unknown_name(&self, r: &crate::scope::NameRef, file: &str, path: ModelPath) -> Diagnostic {
+        let (name, written, pos, element) = (
+            r.name.as_str(),
+            r.written.as_str(),
+            r.pos,
+            r.element.as_str(),
+        );
+        let candidates: Vec<&str> = self.globals.keys().map(String::as_str).collect();
+        let shown = if name == written {
+            format!("`{name}`")
+        } else {
+            format!("`{written}` (`{name}`)")
+        };
         diag(
             true,
             Code::UnknownName,
             file,
             pos,
             path.field(element.to_string()),
-            format!("{shown} in `<{element}>` is not a declared variable, constant, parameter or predicate"),
+            format!(
+                "{shown} in `<{element}>` is not a declared variable, constant, parameter or predicate"
+            ),
             names::hint(
                 name,
                 candidates,
@@ -694,7 +817,7 @@ impl Assembler {
                 used.insert(r.name.clone());
                 continue;
             }
-            let mut d = self.unknown_name(&r.name, &r.written, &f.file, r.pos, &r.element, path.clone(), &[]);
+            let mut d = self.unknown_name(r, &f.file, path.clone());
             match r.lenient {
                 Some(Lenient::ProgressMeasure(m)) => {
                     if !dropped.contains(&m) {
@@ -733,7 +856,11 @@ impl Assembler {
                 if let Some(m) = modes.iter_mut().find(|m| m.name == format!("failure_{j}")) {
                     let fx: Vec<String> = m.effects.drain(..).map(|a| a.to_string()).collect();
                     let note = format!("holds after the failure: {}", fx.join(", "));
-                    m.doc = if m.doc.is_empty() { note } else { format!("{}: {note}", m.doc) };
+                    m.doc = if m.doc.is_empty() {
+                        note
+                    } else {
+                        format!("{}: {note}", m.doc)
+                    };
                 }
             }
         }
@@ -746,14 +873,19 @@ impl Assembler {
                     *pos,
                     path.clone().field("module"),
                     format!("concurrent module `{m}` is not a loaded PLP"),
-                    names::hint(m, plps.iter().map(String::as_str), "name a PLP of the PLP directory"),
+                    names::hint(
+                        m,
+                        plps.iter().map(String::as_str),
+                        "name a PLP of the PLP directory",
+                    ),
                 ));
             }
         }
         for p in &f.parameters {
-            if let Some(g) = self.globals.get(&p.local) {
-                if g.kind != Kind::Parameter {
-                    self.diags.push(diag(
+            if let Some(g) = self.globals.get(&p.local)
+                && g.kind != Kind::Parameter
+            {
+                self.diags.push(diag(
                         false,
                         Code::ConflictingDeclaration,
                         &f.file,
@@ -765,12 +897,17 @@ impl Assembler {
                         ),
                         "the original tool looked globals up first; rename the parameter or the global to avoid the ambiguity",
                     ));
-                }
             }
         }
     }
 
-    fn check_graph_names(&mut self, g: &mut GraphFile, plps: &[PlpFile], plp_names: &[String], used: &mut HashSet<String>) {
+    fn check_graph_names(
+        &mut self,
+        g: &mut GraphFile,
+        plps: &[PlpFile],
+        plp_names: &[String],
+        used: &mut HashSet<String>,
+    ) {
         let path = ModelPath::graph(g.graph.name.clone());
         for (p, pos) in &g.plp_refs {
             if !plp_names.contains(p) {
@@ -781,7 +918,11 @@ impl Assembler {
                     *pos,
                     path.clone().field("run_plp"),
                     format!("`run_plp` names `{p}`, which is not a loaded PLP"),
-                    names::hint(p, plp_names.iter().map(String::as_str), "name a PLP of the PLP directory"),
+                    names::hint(
+                        p,
+                        plp_names.iter().map(String::as_str),
+                        "name a PLP of the PLP directory",
+                    ),
                 ));
             }
         }
@@ -804,7 +945,7 @@ impl Assembler {
                     renames.push((plp, r.name.clone(), var));
                 }
                 None => {
-                    let d = self.unknown_name(&r.name, &r.written, &g.file, r.pos, &r.element, path.clone(), &[]);
+                    let d = self.unknown_name(r, &g.file, path.clone());
                     self.diags.push(d);
                 }
             }
@@ -827,7 +968,9 @@ impl Assembler {
                         if let Some(v) = map.get(u.target.as_str()) {
                             u.target = (*v).to_string();
                         }
-                        u.value = u.value.substitute(&|x| map.get(x).map(|v| Expr::Var((*v).to_string())));
+                        u.value = u
+                            .value
+                            .substitute(&|x| map.get(x).map(|v| Expr::Var((*v).to_string())));
                     }
                 }
             }
@@ -836,7 +979,10 @@ impl Assembler {
 
     fn resolution(&self, evidence_scale: u32) -> Decimal {
         let mut k = 0u32;
-        while 10u64.checked_pow(k).is_some_and(|p| p < u64::from(self.multiplier)) {
+        while 10u64
+            .checked_pow(k)
+            .is_some_and(|p| p < u64::from(self.multiplier))
+        {
             k += 1;
         }
         let k = k.max(evidence_scale).min(plp_core::decimal::MAX_SCALE);
@@ -877,14 +1023,26 @@ impl Assembler {
         (lo, hi)
     }
 
-    fn finish_declarations(&mut self, ev: &Evidence, used: &HashSet<String>) -> (Vec<Variable>, Vec<Constant>) {
+    fn finish_declarations(
+        &mut self,
+        ev: &Evidence,
+        used: &HashSet<String>,
+    ) -> (Vec<Variable>, Vec<Constant>) {
         let mut vars = Vec::new();
         let mut consts = Vec::new();
-        let entries: Vec<(String, Global)> = self.globals.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+        let entries: Vec<(String, Global)> = self
+            .globals
+            .iter()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect();
         for (name, g) in entries {
             if g.is_constant() {
                 match g.const_value {
-                    Some(v) => consts.push(Constant { name, value: v, doc: String::new() }),
+                    Some(v) => consts.push(Constant {
+                        name,
+                        value: v,
+                        doc: String::new(),
+                    }),
                     None => {
                         let is_used = used.contains(&name);
                         self.diags.push(diag(
@@ -922,17 +1080,38 @@ impl Assembler {
                 Some(DeclType::Boolean) => Kind2::Bool,
                 Some(DeclType::Real) => Kind2::Real,
                 Some(DeclType::Integer | DeclType::String) => Kind2::Int,
-                None if g.kind == Kind::Predicate || matches!(g.kind, Kind::Repeat(_)) => Kind2::Bool,
+                None if g.kind == Kind::Predicate || matches!(g.kind, Kind::Repeat(_)) => {
+                    Kind2::Bool
+                }
                 None if boolish(&lo) || boolish(&hi) || boolish(&init) => Kind2::Bool,
-                None if evidence.is_none() && ev.bools.contains(&name) && lo.is_none() && hi.is_none() => Kind2::Bool,
+                None if evidence.is_none()
+                    && ev.bools.contains(&name)
+                    && lo.is_none()
+                    && hi.is_none() =>
+                {
+                    Kind2::Bool
+                }
                 None if frac_scale > 0 => Kind2::Real,
                 None => Kind2::Int,
             };
-            let at = |v: &Option<(Value, String, Pos)>| v.as_ref().map(|(_, f, p)| (f.clone(), *p)).unwrap_or((g.file.clone(), g.pos));
-            let bad = |this: &mut Self, which: &Option<(Value, String, Pos)>, msg: String, help: &str| {
-                let (f, p) = at(which);
-                this.diags.push(diag(true, Code::ValueOutOfRange, &f, p, ModelPath::variable(name.clone()), msg, help));
+            let at = |v: &Option<(Value, String, Pos)>| {
+                v.as_ref()
+                    .map(|(_, f, p)| (f.clone(), *p))
+                    .unwrap_or((g.file.clone(), g.pos))
             };
+            let bad =
+                |this: &mut Self, which: &Option<(Value, String, Pos)>, msg: String, help: &str| {
+                    let (f, p) = at(which);
+                    this.diags.push(diag(
+                        true,
+                        Code::ValueOutOfRange,
+                        &f,
+                        p,
+                        ModelPath::variable(name.clone()),
+                        msg,
+                        help,
+                    ));
+                };
             let (vt, initial) = match ty {
                 Kind2::Bool => {
                     let to_bool = |v: Option<Value>| match v {
@@ -943,11 +1122,21 @@ impl Assembler {
                         None => Some(None),
                     };
                     let Some(b) = to_bool(init) else {
-                        bad(self, &g.value, format!("`{name}` is boolean; its value must be TRUE, FALSE, 1 or 0"), "write TRUE or FALSE");
+                        bad(
+                            self,
+                            &g.value,
+                            format!("`{name}` is boolean; its value must be TRUE, FALSE, 1 or 0"),
+                            "write TRUE or FALSE",
+                        );
                         continue;
                     };
                     if to_bool(lo).is_none() || to_bool(hi).is_none() {
-                        bad(self, &g.min, format!("`{name}` is boolean; its range must be FALSE..TRUE"), "write min_value=\"FALSE\" max_value=\"TRUE\"");
+                        bad(
+                            self,
+                            &g.min,
+                            format!("`{name}` is boolean; its range must be FALSE..TRUE"),
+                            "write min_value=\"FALSE\" max_value=\"TRUE\"",
+                        );
                         continue;
                     }
                     (VarType::Bool, Value::Bool(b.unwrap_or(false)))
@@ -960,52 +1149,96 @@ impl Assembler {
                             Some(Value::Bool(b)) => Ok(Some(Decimal::from(i64::from(b)))),
                         }
                     };
-                    let (Ok(lo), Ok(hi), Ok(init)) = (num(lo), num(hi), num(init)) else { continue };
+                    let (Ok(lo), Ok(hi), Ok(init)) = (num(lo), num(hi), num(init)) else {
+                        continue;
+                    };
                     let lo = lo.unwrap_or(Decimal::from(-32768));
                     let hi = hi.unwrap_or(Decimal::from(32767));
                     if lo > hi {
-                        bad(self, &g.min, format!("the range of `{name}` is empty ({lo} > {hi})"), "the minimum is at most the maximum");
+                        bad(
+                            self,
+                            &g.min,
+                            format!("the range of `{name}` is empty ({lo} > {hi})"),
+                            "the minimum is at most the maximum",
+                        );
                         continue;
                     }
-                    let start = init.unwrap_or(if lo <= Decimal::ZERO && Decimal::ZERO <= hi { Decimal::ZERO } else { lo });
+                    let start = init.unwrap_or(if lo <= Decimal::ZERO && Decimal::ZERO <= hi {
+                        Decimal::ZERO
+                    } else {
+                        lo
+                    });
                     if start < lo || start > hi {
                         bad(
                             self,
                             &g.value,
-                            format!("the value {start} of `{name}` is outside its range [{lo}, {hi}]"),
+                            format!(
+                                "the value {start} of `{name}` is outside its range [{lo}, {hi}]"
+                            ),
                             "the original tool clamped such values silently; give a value inside the range, or widen the range",
                         );
                         continue;
                     }
                     if ty == Kind2::Int {
                         match (lo.to_i64(), hi.to_i64()) {
-                            (Some(l), Some(h)) if start.is_integer() => (VarType::Int { lo: l, hi: h }, Value::Num(start)),
+                            (Some(l), Some(h)) if start.is_integer() => {
+                                (VarType::Int { lo: l, hi: h }, Value::Num(start))
+                            }
                             _ => {
-                                bad(self, &g.value, format!("`{name}` is an integer, but its range or value [{lo}, {hi}] / {start} is not whole"), "declare it `real`, or use whole numbers");
+                                bad(
+                                    self,
+                                    &g.value,
+                                    format!(
+                                        "`{name}` is an integer, but its range or value [{lo}, {hi}] / {start} is not whole"
+                                    ),
+                                    "declare it `real`, or use whole numbers",
+                                );
                                 continue;
                             }
                         }
                     } else {
-                        (VarType::Real { lo, hi, resolution: self.resolution(frac_scale) }, Value::Num(start))
+                        (
+                            VarType::Real {
+                                lo,
+                                hi,
+                                resolution: self.resolution(frac_scale),
+                            },
+                            Value::Num(start),
+                        )
                     }
                 }
             };
-            vars.push(Variable { name, ty: vt, initial, doc: g.doc.clone() });
+            vars.push(Variable {
+                name,
+                ty: vt,
+                initial,
+                doc: g.doc.clone(),
+            });
         }
         (vars, consts)
     }
 
-    fn resolve_pending(&mut self, f: &mut PlpFile, p: &PendingParam, vars: &[Variable], consts: &[Constant]) {
+    fn resolve_pending(
+        &mut self,
+        f: &mut PlpFile,
+        p: &PendingParam,
+        vars: &[Variable],
+        consts: &[Constant],
+    ) {
         let path = ModelPath::plp(f.plp.name.clone()).field(p.element.clone());
         let read_vars: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
         let lookup = |n: &str| -> Option<Decimal> {
-            let v = consts.iter().find(|c| c.name == n).map(|c| c.value).or_else(|| {
-                let v = vars.iter().find(|v| v.name == n).map(|v| v.initial);
-                if v.is_some() {
-                    read_vars.borrow_mut().push(n.to_string());
-                }
-                v
-            })?;
+            let v = consts
+                .iter()
+                .find(|c| c.name == n)
+                .map(|c| c.value)
+                .or_else(|| {
+                    let v = vars.iter().find(|v| v.name == n).map(|v| v.initial);
+                    if v.is_some() {
+                        read_vars.borrow_mut().push(n.to_string());
+                    }
+                    v
+                })?;
             match v {
                 Value::Num(d) => Some(d),
                 Value::Bool(b) => Some(Decimal::from(i64::from(b))),
@@ -1014,13 +1247,29 @@ impl Assembler {
         let value = match numbers::eval(&p.expr, &lookup) {
             Ok((v, exact)) => {
                 if !exact {
-                    self.diags.push(diag(false, Code::InvalidNumber, &f.file, p.pos, path.clone(), format!("`{}` is not a finite decimal; it is rounded to {v}", p.expr), "use values whose quotient is a finite decimal for an exact result"));
+                    self.diags.push(diag(
+                        false,
+                        Code::InvalidNumber,
+                        &f.file,
+                        p.pos,
+                        path.clone(),
+                        format!("`{}` is not a finite decimal; it is rounded to {v}", p.expr),
+                        "use values whose quotient is a finite decimal for an exact result",
+                    ));
                 }
                 if p.sqrt {
                     match numbers::sqrt(v) {
                         Some((sd, _)) => sd,
                         None => {
-                            self.diags.push(diag(true, Code::InvalidDistribution, &f.file, p.pos, path, format!("the variance `{}` = {v} is negative", p.expr), "a variance is at least 0"));
+                            self.diags.push(diag(
+                                true,
+                                Code::InvalidDistribution,
+                                &f.file,
+                                p.pos,
+                                path,
+                                format!("the variance `{}` = {v} is negative", p.expr),
+                                "a variance is at least 0",
+                            ));
                             return;
                         }
                     }
@@ -1088,10 +1337,19 @@ fn values_range(values: &[Expr]) -> Option<RangeDecl> {
     }
     let lo = nums.iter().min().copied()?;
     let hi = nums.iter().max().copied()?;
-    Some(RangeDecl { lo: Expr::Num(lo), lo_incl: true, hi: Expr::Num(hi), hi_incl: true })
+    Some(RangeDecl {
+        lo: Expr::Num(lo),
+        lo_incl: true,
+        hi: Expr::Num(hi),
+        hi_incl: true,
+    })
 }
 
-fn dist_slot(body: &mut PlpBody, field: DistField, case: Option<usize>) -> Option<&mut Distribution> {
+fn dist_slot(
+    body: &mut PlpBody,
+    field: DistField,
+    case: Option<usize>,
+) -> Option<&mut Distribution> {
     let given: &mut Given<Distribution> = match (body, field) {
         (PlpBody::Achieve(a), DistField::RuntimeSuccess) => &mut a.runtime_success,
         (PlpBody::Achieve(a), DistField::RuntimeFailure) => a.runtime_failure.as_mut()?,
@@ -1149,16 +1407,16 @@ impl Evidence {
 
 impl Visitor for Evidence {
     fn expr(&mut self, e: &mut Expr) {
-        if let Expr::Binary { op, lhs, rhs } = e {
-            if op.is_comparison() {
-                match (&**lhs, &**rhs) {
-                    (Expr::Var(v), lit) | (lit, Expr::Var(v)) => {
-                        let v = v.clone();
-                        let lit = lit.clone();
-                        self.note(&v, &lit);
-                    }
-                    _ => {}
+        if let Expr::Binary { op, lhs, rhs } = e
+            && op.is_comparison()
+        {
+            match (&**lhs, &**rhs) {
+                (Expr::Var(v), lit) | (lit, Expr::Var(v)) => {
+                    let v = v.clone();
+                    let lit = lit.clone();
+                    self.note(&v, &lit);
                 }
+                _ => {}
             }
         }
     }
@@ -1183,26 +1441,27 @@ fn as_bool(e: &Expr) -> Option<bool> {
 
 impl Visitor for Coerce<'_> {
     fn expr(&mut self, e: &mut Expr) {
-        if let Expr::Binary { op: BinOp::Eq | BinOp::Ne, lhs, rhs } = e {
+        if let Expr::Binary {
+            op: BinOp::Eq | BinOp::Ne,
+            lhs,
+            rhs,
+        } = e
+        {
             let lb = matches!(&**lhs, Expr::Var(v) if self.bools.contains(v));
             let rb = matches!(&**rhs, Expr::Var(v) if self.bools.contains(v));
-            if lb {
-                if let Some(b) = as_bool(rhs) {
-                    **rhs = Expr::Bool(b);
-                }
+            if lb && let Some(b) = as_bool(rhs) {
+                **rhs = Expr::Bool(b);
             }
-            if rb {
-                if let Some(b) = as_bool(lhs) {
-                    **lhs = Expr::Bool(b);
-                }
+            if rb && let Some(b) = as_bool(lhs) {
+                **lhs = Expr::Bool(b);
             }
         }
     }
     fn assignment(&mut self, a: &mut Assignment) {
-        if self.bools.contains(&a.target) {
-            if let Some(b) = as_bool(&a.value) {
-                a.value = Expr::Bool(b);
-            }
+        if self.bools.contains(&a.target)
+            && let Some(b) = as_bool(&a.value)
+        {
+            a.value = Expr::Bool(b);
         }
     }
 }

@@ -56,22 +56,25 @@ pub(crate) fn check_sequence(cx: &mut Ctx, el: &Element, slots: &[Slot]) -> bool
             cx.error(
                 Code::DuplicateElement,
                 child,
-                format!("`<{}>` appears more than once in `<{}>`", child.name, el.name),
+                format!(
+                    "`<{}>` appears more than once in `<{}>`",
+                    child.name, el.name
+                ),
                 "keep one of them; the schema allows it once",
             );
         }
-        if let Some((rank, prev)) = last_rank {
-            if s.rank < rank {
-                cx.warn(
-                    Code::ElementOrder,
-                    child,
-                    format!(
-                        "`<{}>` should come before `<{prev}>` in `<{}>`",
-                        child.name, el.name
-                    ),
-                    "the schema fixes the order of these elements; it is read anyway",
-                );
-            }
+        if let Some((rank, prev)) = last_rank
+            && s.rank < rank
+        {
+            cx.warn(
+                Code::ElementOrder,
+                child,
+                format!(
+                    "`<{}>` should come before `<{prev}>` in `<{}>`",
+                    child.name, el.name
+                ),
+                "the schema fixes the order of these elements; it is read anyway",
+            );
         }
         if last_rank.is_none_or(|(r, _)| s.rank >= r) {
             last_rank = Some((s.rank, s.name));
@@ -106,7 +109,12 @@ pub(crate) fn check_empty(cx: &mut Ctx, el: &Element) -> bool {
     check_allowed(cx, el, &[])
 }
 
-fn unknown<'a>(cx: &mut Ctx, parent: &Element, child: &Element, allowed: impl Iterator<Item = &'a str>) {
+fn unknown<'a>(
+    cx: &mut Ctx,
+    parent: &Element,
+    child: &Element,
+    allowed: impl Iterator<Item = &'a str>,
+) {
     let allowed: Vec<&str> = allowed.collect();
     let help = if allowed.is_empty() {
         format!("`<{}>` has no child elements", parent.name)

@@ -172,7 +172,10 @@ impl Doc {
                         format!("in `{attr}` of `<{}>`: {}", el.name, e.message),
                         e.help,
                     )
-                    .in_text(text, plp_core::diagnostic::TextSpan::new(e.offset, e.offset + 1));
+                    .in_text(
+                        text,
+                        plp_core::diagnostic::TextSpan::new(e.offset, e.offset + 1),
+                    );
                 self.cx.diags.push(d);
                 None
             }

@@ -57,7 +57,9 @@ fn walk_effect(e: &mut Effect, v: &mut dyn Visitor) {
             walk_expr(condition, v);
             effects.iter_mut().for_each(|e| walk_effect(e, v));
         }
-        Effect::Forall { lo, hi, effects, .. } => {
+        Effect::Forall {
+            lo, hi, effects, ..
+        } => {
             walk_expr(lo, v);
             walk_expr(hi, v);
             effects.iter_mut().for_each(|e| walk_effect(e, v));
@@ -76,9 +78,13 @@ fn walk_terminations(ts: &mut [Termination], v: &mut dyn Visitor) {
 /// Visits every expression and assignment of a PLP.
 pub(crate) fn walk_plp(p: &mut Plp, v: &mut dyn Visitor) {
     p.preconditions.iter_mut().for_each(|e| walk_expr(e, v));
-    p.concurrency_conditions.iter_mut().for_each(|e| walk_expr(e, v));
+    p.concurrency_conditions
+        .iter_mut()
+        .for_each(|e| walk_expr(e, v));
     p.side_effects.iter_mut().for_each(|e| walk_effect(e, v));
-    p.progress_measures.iter_mut().for_each(|m| walk_expr(&mut m.condition, v));
+    p.progress_measures
+        .iter_mut()
+        .for_each(|m| walk_expr(&mut m.condition, v));
     if let Some(r) = &mut p.repeat {
         walk_expr(r, v);
     }
@@ -97,8 +103,12 @@ pub(crate) fn walk_plp(p: &mut Plp, v: &mut dyn Visitor) {
             if let Some(g) = &mut a.runtime_failure {
                 walk_given(g, v);
             }
-            a.success_termination.iter_mut().for_each(|e| walk_expr(e, v));
-            a.failure_termination.iter_mut().for_each(|e| walk_expr(e, v));
+            a.success_termination
+                .iter_mut()
+                .for_each(|e| walk_expr(e, v));
+            a.failure_termination
+                .iter_mut()
+                .for_each(|e| walk_expr(e, v));
         }
         PlpBody::Maintain(m) => {
             walk_expr(&mut m.maintained, v);
@@ -126,7 +136,9 @@ pub(crate) fn walk_plp(p: &mut Plp, v: &mut dyn Visitor) {
             }
             walk_given(&mut o.failure_to_observe, v);
             walk_given(&mut o.correct, v);
-            o.failure_termination.iter_mut().for_each(|e| walk_expr(e, v));
+            o.failure_termination
+                .iter_mut()
+                .for_each(|e| walk_expr(e, v));
             walk_given(&mut o.runtime_success, v);
             if let Some(g) = &mut o.runtime_failure {
                 walk_given(g, v);
@@ -138,7 +150,9 @@ pub(crate) fn walk_plp(p: &mut Plp, v: &mut dyn Visitor) {
             if let Some(g) = &mut d.detection_time {
                 walk_given(g, v);
             }
-            d.failure_termination.iter_mut().for_each(|e| walk_expr(e, v));
+            d.failure_termination
+                .iter_mut()
+                .for_each(|e| walk_expr(e, v));
         }
     }
 }
@@ -151,7 +165,9 @@ pub(crate) fn walk_graph(g: &mut ControlGraph, v: &mut dyn Visitor) {
             NodeKind::Launcher { runs, .. } => {
                 for r in runs {
                     r.updates.iter_mut().for_each(|a| walk_assignment(a, v));
-                    r.bindings.iter_mut().for_each(|b| walk_expr(&mut b.value, v));
+                    r.bindings
+                        .iter_mut()
+                        .for_each(|b| walk_expr(&mut b.value, v));
                 }
             }
             NodeKind::Probabilistic { branches } => {

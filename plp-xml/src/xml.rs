@@ -114,7 +114,10 @@ impl<'a> LineIndex<'a> {
         while end > start && !self.text.is_char_boundary(end) {
             end -= 1;
         }
-        let column = self.text.get(start..end).map_or(1, |s| s.chars().count() + 1);
+        let column = self
+            .text
+            .get(start..end)
+            .map_or(1, |s| s.chars().count() + 1);
         Pos {
             line: line + 1,
             column,
@@ -257,7 +260,9 @@ pub fn parse_document(text: &str, file: &str) -> Result<Element, Diagnostic> {
             }
             Event::CData(t) => {
                 if let Some(parent) = stack.last_mut() {
-                    parent.text.push_str(t.xml_content(XmlVersion::Implicit1_0).trim());
+                    parent
+                        .text
+                        .push_str(t.xml_content(XmlVersion::Implicit1_0).trim());
                 }
             }
             Event::GeneralRef(_) => {
@@ -377,8 +382,14 @@ mod tests {
         assert_eq!(root.name, "a");
         assert_eq!(root.qname, "r:a");
         assert_eq!(root.pos, Pos { line: 2, column: 1 });
-        assert_eq!(root.attr_entry("k").map(|a| a.pos), Some(Pos { line: 2, column: 7 }));
-        assert_eq!(root.attr_entry("b").map(|a| a.pos), Some(Pos { line: 3, column: 4 }));
+        assert_eq!(
+            root.attr_entry("k").map(|a| a.pos),
+            Some(Pos { line: 2, column: 7 })
+        );
+        assert_eq!(
+            root.attr_entry("b").map(|a| a.pos),
+            Some(Pos { line: 3, column: 4 })
+        );
         assert_eq!(root.children[0].pos, Pos { line: 4, column: 2 });
     }
 

@@ -5,11 +5,15 @@ use std::path::{Path, PathBuf};
 use plp_core::model::{NodeKind, PlpKind};
 
 fn examples() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/reference/plps_verification/Examples");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/reference/plps_verification/Examples");
     if dir.is_dir() {
         Some(dir)
     } else {
-        eprintln!("skipped: the original tool's examples are not at {}", dir.display());
+        eprintln!(
+            "skipped: the original tool's examples are not at {}",
+            dir.display()
+        );
         None
     }
 }
@@ -24,7 +28,9 @@ fn load(example: &str, graph: &str, config: &str) -> Option<plp_xml::Project> {
 
 #[test]
 fn example_02_door_and_key() {
-    let Some(p) = load("example_02", "control_graph.xml", "configurations.xml") else { return };
+    let Some(p) = load("example_02", "control_graph.xml", "configurations.xml") else {
+        return;
+    };
     for w in &p.warnings {
         eprintln!("{w}");
     }
@@ -62,10 +68,18 @@ fn example_02_door_and_key() {
         ]
     );
     assert_eq!(p.settings.observe_samples, 10);
-    let NodeKind::Launcher { runs, next } = &g.nodes[0].kind else { panic!("launcher") };
+    let NodeKind::Launcher { runs, next } = &g.nodes[0].kind else {
+        panic!("launcher")
+    };
     assert_eq!(next.as_deref(), Some("node_concurrent_hold_and_move"));
-    assert_eq!(runs[0].updates[0].to_string(), "_achieve_move_to_destination = at_a_key");
-    assert_eq!(s.plp("maintain_key_hold").map(|p| p.kind()), Some(PlpKind::Maintain));
+    assert_eq!(
+        runs[0].updates[0].to_string(),
+        "_achieve_move_to_destination = at_a_key"
+    );
+    assert_eq!(
+        s.plp("maintain_key_hold").map(|p| p.kind()),
+        Some(PlpKind::Maintain)
+    );
     for v in &s.variables {
         eprintln!("{}: {} = {}", v.name, v.ty, v.initial);
     }
@@ -73,7 +87,9 @@ fn example_02_door_and_key() {
 
 #[test]
 fn example_00_all_kinds() {
-    let Some(p) = load("example_00", "control_graph.xml", "configurations.xml") else { return };
+    let Some(p) = load("example_00", "control_graph.xml", "configurations.xml") else {
+        return;
+    };
     for w in &p.warnings {
         eprintln!("{w}");
     }
@@ -85,14 +101,22 @@ fn example_loops_all_graphs() {
     for kind in ["concurrent", "condition", "probability", "sequential"] {
         let graph = format!("{kind}_control_graph.xml");
         let config = format!("{kind}_configurations.xml");
-        let Some(p) = load("example_loops", &graph, &config) else { return };
+        let Some(p) = load("example_loops", &graph, &config) else {
+            return;
+        };
         assert_eq!(p.system.plps.len(), 7);
     }
 }
 
 #[test]
 fn example_comprehensive_test() {
-    let Some(p) = load("example_comprehensive_test", "control_graph.xml", "configurations.xml") else { return };
+    let Some(p) = load(
+        "example_comprehensive_test",
+        "control_graph.xml",
+        "configurations.xml",
+    ) else {
+        return;
+    };
     assert_eq!(p.system.plps.len(), 8);
     assert_eq!(p.settings.precision_multiplier, 10);
 }
@@ -109,8 +133,17 @@ fn load_err(example: &str, graph: &str, config: &str) -> Option<plp_core::Diagno
 /// the generator fills in; as they stand they are rejected with located errors.
 #[test]
 fn comprehensive_templates_are_rejected_with_locations() {
-    let Some(e) = load_err("example_comprehensive_test", "control_graph_basic.xml", "configurations.xml") else { return };
-    let d = e.iter().find(|d| d.code == plp_core::Code::UnknownPlp).expect("unknown PLP");
+    let Some(e) = load_err(
+        "example_comprehensive_test",
+        "control_graph_basic.xml",
+        "configurations.xml",
+    ) else {
+        return;
+    };
+    let d = e
+        .iter()
+        .find(|d| d.code == plp_core::Code::UnknownPlp)
+        .expect("unknown PLP");
     assert!(d.message.contains("`maintain_`"), "{d}");
     assert_eq!(d.source.as_ref().map(|s| s.line), Some(12));
 }
@@ -119,19 +152,40 @@ fn comprehensive_templates_are_rejected_with_locations() {
 /// which the original rejected too; we point at them with a suggestion.
 #[test]
 fn stale_parameter_names_get_a_suggestion() {
-    let Some(e) = load_err("example_00", "control_graph_test_2_maintains.xml", "configurations.xml") else { return };
+    let Some(e) = load_err(
+        "example_00",
+        "control_graph_test_2_maintains.xml",
+        "configurations.xml",
+    ) else {
+        return;
+    };
     let d = e
         .errors()
-        .find(|d| d.message.contains("_maintain_direction_on_map_param_path_free"))
+        .find(|d| {
+            d.message
+                .contains("_maintain_direction_on_map_param_path_free")
+        })
         .expect("unknown name");
     assert_eq!(d.code, plp_core::Code::UnknownName);
     assert_eq!(d.source.as_ref().map(|s| s.line), Some(19));
-    assert!(d.help.as_deref().unwrap_or("").contains("did you mean `_maintain_direction_on_map"), "{d}");
+    assert!(
+        d.help
+            .as_deref()
+            .unwrap_or("")
+            .contains("did you mean `_maintain_direction_on_map"),
+        "{d}"
+    );
 }
 
 #[test]
 fn example_scalability_test() {
-    let Some(p) = load("example_scalability_test", "control_graph.xml", "configurations.xml") else { return };
+    let Some(p) = load(
+        "example_scalability_test",
+        "control_graph.xml",
+        "configurations.xml",
+    ) else {
+        return;
+    };
     assert_eq!(p.system.plps.len(), 1);
     assert_eq!(p.settings.precision_multiplier, 1000);
 }

@@ -44,7 +44,8 @@ pub(super) fn read(r: &mut PlpReader, root: &Element) -> Result<Achieve, Reporte
     let success_termination = r.conditions(root, "success_termination_condition");
     let failure_termination = r.conditions(root, "failure_termination_condition");
     let success = r.probability(root, "success_probability");
-    let runtime_success = r.required_runtime(root, "runtime_given_success", DistField::RuntimeSuccess);
+    let runtime_success =
+        r.required_runtime(root, "runtime_given_success", DistField::RuntimeSuccess);
     let failure_modes = match root.child("failure_modes") {
         Some(el) => probability::failure_modes(&mut r.d, el),
         None => Ok(Vec::new()),
@@ -78,7 +79,10 @@ pub(super) fn read(r: &mut PlpReader, root: &Element) -> Result<Achieve, Reporte
 
 /// Reports `failure_modes` and `general_failure_probability` together (a schema choice).
 pub(super) fn exclusive_failures(r: &mut PlpReader, root: &Element) {
-    if let (Some(_), Some(g)) = (root.child("failure_modes"), root.child("general_failure_probability")) {
+    if let (Some(_), Some(g)) = (
+        root.child("failure_modes"),
+        root.child("general_failure_probability"),
+    ) {
         r.d.cx.error(
             Code::DuplicateElement,
             g,

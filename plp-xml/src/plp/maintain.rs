@@ -45,7 +45,8 @@ pub(super) fn read(r: &mut PlpReader, root: &Element) -> Result<Maintain, Report
     let success_termination = terminations(r, root, "success_termination_condition");
     let failure_termination = terminations(r, root, "failure_termination_conditions");
     let success = r.probability(root, "success_probability");
-    let runtime_success = r.required_runtime(root, "runtime_given_success", DistField::RuntimeSuccess);
+    let runtime_success =
+        r.required_runtime(root, "runtime_given_success", DistField::RuntimeSuccess);
     let failure_modes = match root.child("failure_modes") {
         Some(el) => probability::failure_modes(&mut r.d, el),
         None => Ok(Vec::new()),
@@ -54,8 +55,13 @@ pub(super) fn read(r: &mut PlpReader, root: &Element) -> Result<Maintain, Report
     exclusive_failures(r, root);
     let runtime_failure = r.runtime(root, "runtime_given_failure", DistField::RuntimeFailure);
     let (maintained, initially) = (maintained.ok_or(Reported)?, initially.ok_or(Reported)?);
-    let (success, runtime_success, failure_modes, general_failure, runtime_failure) =
-        (success?, runtime_success?, failure_modes?, general_failure?, runtime_failure?);
+    let (success, runtime_success, failure_modes, general_failure, runtime_failure) = (
+        success?,
+        runtime_success?,
+        failure_modes?,
+        general_failure?,
+        runtime_failure?,
+    );
     let success = match success {
         Some(s) => s,
         None => implied(r, root, &failure_modes, general_failure.as_ref())?,
@@ -73,7 +79,10 @@ pub(super) fn read(r: &mut PlpReader, root: &Element) -> Result<Maintain, Report
     })
 }
 
-fn maintained(r: &mut PlpReader, el: &Element) -> (Option<plp_core::expr::Expr>, Option<Initially>) {
+fn maintained(
+    r: &mut PlpReader,
+    el: &Element,
+) -> (Option<plp_core::expr::Expr>, Option<Initially>) {
     let mut allowed = vec!["initially_true", "initially_false", "time_until_true"];
     allowed.extend_from_slice(condition::CONDITION_KINDS);
     schema::check_allowed(&mut r.d.cx, el, &allowed);
@@ -100,7 +109,12 @@ fn maintained(r: &mut PlpReader, el: &Element) -> (Option<plp_core::expr::Expr>,
         (None, Some(f)) => {
             schema::check_empty(&mut r.d.cx, f);
             match el.child("time_until_true") {
-                Some(tt) => match crate::distribution::runtimes(&mut r.d, tt, DistField::TimeUntilTrue, &mut r.pending) {
+                Some(tt) => match crate::distribution::runtimes(
+                    &mut r.d,
+                    tt,
+                    DistField::TimeUntilTrue,
+                    &mut r.pending,
+                ) {
                     Ok(Some(g)) if g.values().next().is_some() => Some(Initially::After(g)),
                     Ok(_) => {
                         r.d.cx.error(
@@ -146,8 +160,14 @@ fn maintained(r: &mut PlpReader, el: &Element) -> (Option<plp_core::expr::Expr>,
     (cond, initially)
 }
 
-fn terminations(r: &mut PlpReader, root: &Element, name: &str) -> Result<Vec<Termination>, Reported> {
-    let Some(el) = root.child(name) else { return Ok(Vec::new()) };
+fn terminations(
+    r: &mut PlpReader,
+    root: &Element,
+    name: &str,
+) -> Result<Vec<Termination>, Reported> {
+    let Some(el) = root.child(name) else {
+        return Ok(Vec::new());
+    };
     let mark = r.d.cx.mark();
     let mut allowed = vec!["time_exception"];
     allowed.extend_from_slice(condition::CONDITION_KINDS);
@@ -156,16 +176,20 @@ fn terminations(r: &mut PlpReader, root: &Element, name: &str) -> Result<Vec<Ter
     for c in &el.children {
         if c.name == "time_exception" {
             schema::check_empty(&mut r.d.cx, c);
-            if r.d.cx.required_attr(c, "value").is_some() {
-                if let Some(t) = r.d.decimal_attr(c, "value") {
-                    out.push(Termination::After(t));
-                }
+            if r.d.cx.required_attr(c, "value").is_some()
+                && let Some(t) = r.d.decimal_attr(c, "value")
+            {
+                out.push(Termination::After(t));
             }
-        } else if condition::is_condition(c) {
-            if let Some(e) = condition::condition(&mut r.d, c) {
-                out.push(Termination::When(e));
-            }
+        } else if condition::is_condition(c)
+            && let Some(e) = condition::condition(&mut r.d, c)
+        {
+            out.push(Termination::When(e));
         }
     }
-    if r.d.cx.errors_since(mark) { Err(Reported) } else { Ok(out) }
+    if r.d.cx.errors_since(mark) {
+        Err(Reported)
+    } else {
+        Ok(out)
+    }
 }

@@ -24,8 +24,8 @@ use plp_core::Decimal;
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath, Severity};
 use plp_core::expr::Expr;
 use plp_core::model::{
-    Achieve, ConcurrentModule, Distribution, Given, ParameterKind, Plp, PlpBody, PlpKind, ProgressMeasure, Resource,
-    ResourceRequirement, ResourceUse,
+    Achieve, ConcurrentModule, Distribution, Given, ParameterKind, Plp, PlpBody, PlpKind,
+    ProgressMeasure, Resource, ResourceRequirement, ResourceUse,
 };
 
 use crate::condition;
@@ -188,7 +188,11 @@ pub(crate) struct PlpReader {
 
 impl PlpReader {
     /// A probability group that must be present; `Ok(None)` when empty.
-    pub(crate) fn probability(&mut self, root: &Element, name: &str) -> Result<Option<Given<Decimal>>, Reported> {
+    pub(crate) fn probability(
+        &mut self,
+        root: &Element,
+        name: &str,
+    ) -> Result<Option<Given<Decimal>>, Reported> {
         match root.child(name) {
             Some(el) => crate::probability::probability_group(&mut self.d, el),
             None => Ok(None),
@@ -293,7 +297,10 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
         };
         return Err(Diagnostic::error(
             Code::WrongRootElement,
-            format!("the root element `<{}>` is not a PLP (achieve, maintain, observe or detect)", root.name),
+            format!(
+                "the root element `<{}>` is not a PLP (achieve, maintain, observe or detect)",
+                root.name
+            ),
         )
         .at(ModelPath::root().field(root.name.clone()))
         .in_file(xml::location(file, root.pos))
@@ -301,7 +308,9 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
         .into());
     };
     let mut d = Doc::new(file, ModelPath::root());
-    let name = d.cx.required_attr(root, "name").map(|s| s.trim().to_string());
+    let name =
+        d.cx.required_attr(root, "name")
+            .map(|s| s.trim().to_string());
     let Some(name) = name else {
         return Err(d.cx.diags);
     };
@@ -318,18 +327,23 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
     d.cx.path = ModelPath::plp(name.clone());
     d.scope.plp = Some(name.clone());
     // `version` is optional (the original crashed without it); it must be a number when present.
-    if let Some(v) = root.attr("version") {
-        if v.trim().parse::<f64>().is_err() {
-            d.cx.warn_at(
-                Code::InvalidAttribute,
-                Ctx::attr_pos(root, "version"),
-                &root.name,
-                format!("`version=\"{v}\"` is not a number"),
-                "the schema declares the version as a number, e.g. `1.0`; it is not used",
-            );
-        }
+    if let Some(v) = root.attr("version")
+        && v.trim().parse::<f64>().is_err()
+    {
+        d.cx.warn_at(
+            Code::InvalidAttribute,
+            Ctx::attr_pos(root, "version"),
+            &root.name,
+            format!("`version=\"{v}\"` is not a number"),
+            "the schema declares the version as a number, e.g. `1.0`; it is not used",
+        );
     }
-    let mut r = PlpReader { d, pending: Vec::new(), params: Vec::new(), module_refs: Vec::new() };
+    let mut r = PlpReader {
+        d,
+        pending: Vec::new(),
+        params: Vec::new(),
+        module_refs: Vec::new(),
+    };
     let mut plp = Plp::new(name.clone(), PlpBody::Achieve(placeholder_achieve()));
     let mut file_out = PlpFile {
         file: file.to_string(),
@@ -364,7 +378,10 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
     });
     schema::check_sequence(&mut r.d.cx, root, &slots);
 
-    let vars = root.child("variables").map(|el| variables(&mut r, el)).unwrap_or_default();
+    let vars = root
+        .child("variables")
+        .map(|el| variables(&mut r, el))
+        .unwrap_or_default();
     if let Some(el) = root.child("parameters") {
         parameters(&mut r, el, &name, &vars);
     }
@@ -424,7 +441,9 @@ fn placeholder_achieve() -> Achieve {
         success: Given::Always(Decimal::ONE),
         failure_modes: Vec::new(),
         general_failure: None,
-        runtime_success: Given::Always(Distribution::Constant { value: Decimal::ZERO }),
+        runtime_success: Given::Always(Distribution::Constant {
+            value: Decimal::ZERO,
+        }),
         runtime_failure: None,
         success_termination: Vec::new(),
         failure_termination: Vec::new(),
@@ -436,7 +455,13 @@ fn variables(r: &mut PlpReader, el: &Element) -> Vec<VarDecl> {
     let mut out = Vec::new();
     for v in el.children_named("var") {
         schema::check_allowed(&mut r.d.cx, v, &["possible_range", "possible_value"]);
-        let Some(name) = r.d.cx.required_attr(v, "name").map(|s| s.trim().to_string()) else { continue };
+        let Some(name) =
+            r.d.cx
+                .required_attr(v, "name")
+                .map(|s| s.trim().to_string())
+        else {
+            continue;
+        };
         if !names::is_identifier(&name) {
             r.d.cx.error_at(
                 Code::InvalidName,
@@ -462,7 +487,8 @@ fn variables(r: &mut PlpReader, el: &Element) -> Vec<VarDecl> {
                 }
                 Some(t) => Some(t),
                 None => {
-                    r.d.cx.bad_keyword(v, "type", t, &["boolean", "integer", "real", "string"]);
+                    r.d.cx
+                        .bad_keyword(v, "type", t, &["boolean", "integer", "real", "string"]);
                     continue;
                 }
             },
@@ -481,10 +507,16 @@ fn variables(r: &mut PlpReader, el: &Element) -> Vec<VarDecl> {
                                 "a variable has one range; use one `<possible_range>` covering all values",
                             );
                         } else {
-                            if let Some(dom) = condition::integer_domain(&lo, lo_incl, &hi, hi_incl) {
+                            if let Some(dom) = condition::integer_domain(&lo, lo_incl, &hi, hi_incl)
+                            {
                                 r.d.scope.domains.insert(name.clone(), dom);
                             }
-                            range = Some(RangeDecl { lo, lo_incl, hi, hi_incl });
+                            range = Some(RangeDecl {
+                                lo,
+                                lo_incl,
+                                hi,
+                                hi_incl,
+                            });
                         }
                     }
                 }
@@ -498,9 +530,17 @@ fn variables(r: &mut PlpReader, el: &Element) -> Vec<VarDecl> {
             }
         }
         if ty == Some(DeclType::Boolean) && range.is_none() {
-            r.d.scope.domains.insert(name.clone(), (Expr::num(0), Expr::num(1)));
+            r.d.scope
+                .domains
+                .insert(name.clone(), (Expr::num(0), Expr::num(1)));
         }
-        out.push(VarDecl { name, ty, range, values, pos: v.pos });
+        out.push(VarDecl {
+            name,
+            ty,
+            range,
+            values,
+            pos: v.pos,
+        });
     }
     out
 }
@@ -523,7 +563,13 @@ fn parameters(r: &mut PlpReader, el: &Element, plp: &str, vars: &[VarDecl]) {
         schema::check_allowed(&mut r.d.cx, l, &["param"]);
         for p in l.children_named("param") {
             schema::check_allowed(&mut r.d.cx, p, &["field"]);
-            let Some(name) = r.d.cx.required_attr(p, "name").map(|s| s.trim().to_string()) else { continue };
+            let Some(name) =
+                r.d.cx
+                    .required_attr(p, "name")
+                    .map(|s| s.trim().to_string())
+            else {
+                continue;
+            };
             if !names::is_identifier(&name) {
                 r.d.cx.error_at(
                     Code::InvalidName,
@@ -547,7 +593,11 @@ fn parameters(r: &mut PlpReader, el: &Element, plp: &str, vars: &[VarDecl]) {
             }
             let fields: Vec<String> = p
                 .children_named("field")
-                .filter_map(|f| r.d.cx.required_attr(f, "value").map(|s| s.trim().to_string()))
+                .filter_map(|f| {
+                    r.d.cx
+                        .required_attr(f, "value")
+                        .map(|s| s.trim().to_string())
+                })
                 .collect();
             let locals: Vec<String> = if fields.is_empty() {
                 vec![name.clone()]
@@ -570,13 +620,19 @@ fn parameters(r: &mut PlpReader, el: &Element, plp: &str, vars: &[VarDecl]) {
                 if let Some(dom) = r.d.scope.domains.get(local).cloned() {
                     r.d.scope.domains.insert(variable.clone(), dom);
                 }
-                r.params.push(ParamDecl { local: local.clone(), variable, kind, decl, pos: p.pos });
+                r.params.push(ParamDecl {
+                    local: local.clone(),
+                    variable,
+                    kind,
+                    decl,
+                    pos: p.pos,
+                });
             }
-            if let [only] = locals.as_slice() {
-                if only != &name {
-                    let v = names::mangle_param(plp, only);
-                    r.d.scope.params.insert(name.clone(), v);
-                }
+            if let [only] = locals.as_slice()
+                && only != &name
+            {
+                let v = names::mangle_param(plp, only);
+                r.d.scope.params.insert(name.clone(), v);
             }
         }
     }
@@ -587,7 +643,13 @@ fn constants(r: &mut PlpReader, el: &Element) -> Vec<ConstDecl> {
     let mut out = Vec::new();
     for c in el.children_named("constant") {
         schema::check_empty(&mut r.d.cx, c);
-        let Some(name) = r.d.cx.required_attr(c, "name").map(|s| s.trim().to_string()) else { continue };
+        let Some(name) =
+            r.d.cx
+                .required_attr(c, "name")
+                .map(|s| s.trim().to_string())
+        else {
+            continue;
+        };
         if !names::is_identifier(&name) {
             r.d.cx.error_at(
                 Code::InvalidName,
@@ -603,7 +665,8 @@ fn constants(r: &mut PlpReader, el: &Element) -> Vec<ConstDecl> {
             Some(t) => match DeclType::parse(t) {
                 Some(t) => Some(t),
                 None => {
-                    r.d.cx.bad_keyword(c, "type", t, &["boolean", "integer", "real", "string"]);
+                    r.d.cx
+                        .bad_keyword(c, "type", t, &["boolean", "integer", "real", "string"]);
                     continue;
                 }
             },
@@ -619,7 +682,12 @@ fn constants(r: &mut PlpReader, el: &Element) -> Vec<ConstDecl> {
             }
         };
         r.d.scope.constants.push(name.clone());
-        out.push(ConstDecl { name, ty, value, pos: c.pos });
+        out.push(ConstDecl {
+            name,
+            ty,
+            value,
+            pos: c.pos,
+        });
     }
     out
 }
@@ -630,7 +698,13 @@ fn resources(r: &mut PlpReader, el: &Element) -> (Vec<Resource>, Vec<ResourceReq
     let mut reqs = Vec::new();
     for e in el.children_named("resource") {
         schema::check_sequence(&mut r.d.cx, e, &[slot("status", 0, Occurs::Required)]);
-        let Some(name) = r.d.cx.required_attr(e, "name").map(|s| s.trim().to_string()) else { continue };
+        let Some(name) =
+            r.d.cx
+                .required_attr(e, "name")
+                .map(|s| s.trim().to_string())
+        else {
+            continue;
+        };
         if !names::is_identifier(&name) {
             r.d.cx.error_at(
                 Code::InvalidName,
@@ -641,10 +715,20 @@ fn resources(r: &mut PlpReader, el: &Element) -> (Vec<Resource>, Vec<ResourceReq
             );
             continue;
         }
-        let quantity = e.attr("quantity").and_then(|_| r.d.decimal_attr(e, "quantity"));
-        let Some(status) = e.child("status") else { continue };
+        let quantity = e
+            .attr("quantity")
+            .and_then(|_| r.d.decimal_attr(e, "quantity"));
+        let Some(status) = e.child("status") else {
+            continue;
+        };
         schema::check_empty(&mut r.d.cx, status);
-        let Some(ty) = r.d.cx.required_attr(status, "type").map(|s| s.trim().to_string()) else { continue };
+        let Some(ty) =
+            r.d.cx
+                .required_attr(status, "type")
+                .map(|s| s.trim().to_string())
+        else {
+            continue;
+        };
         match ty.as_str() {
             "exclusive" => {}
             "frequency" => {
@@ -658,7 +742,8 @@ fn resources(r: &mut PlpReader, el: &Element) -> (Vec<Resource>, Vec<ResourceReq
                 continue;
             }
             other => {
-                r.d.cx.bad_keyword(status, "type", other, &["exclusive", "frequency"]);
+                r.d.cx
+                    .bad_keyword(status, "type", other, &["exclusive", "frequency"]);
                 continue;
             }
         }
@@ -675,9 +760,16 @@ fn resources(r: &mut PlpReader, el: &Element) -> (Vec<Resource>, Vec<ResourceReq
             None => ResourceUse::Exclusive,
         };
         if !res.iter().any(|x: &Resource| x.name == name) {
-            res.push(Resource { name: name.clone(), capacity: None, doc: String::new() });
+            res.push(Resource {
+                name: name.clone(),
+                capacity: None,
+                doc: String::new(),
+            });
         }
-        reqs.push(ResourceRequirement { resource: name, usage });
+        reqs.push(ResourceRequirement {
+            resource: name,
+            usage,
+        });
     }
     (res, reqs)
 }
@@ -688,26 +780,38 @@ fn concurrent_modules(r: &mut PlpReader, el: &Element) -> (Vec<ConcurrentModule>
     let mut out = Vec::new();
     for m in el.children_named("module") {
         schema::check_empty(&mut r.d.cx, m);
-        let name = r.d.cx.required_attr(m, "name").map(|s| s.trim().to_string());
-        let ty = r.d.cx.required_attr(m, "concurrency_type").map(|s| s.trim().to_string());
-        let (Some(name), Some(ty)) = (name, ty) else { continue };
+        let name =
+            r.d.cx
+                .required_attr(m, "name")
+                .map(|s| s.trim().to_string());
+        let ty =
+            r.d.cx
+                .required_attr(m, "concurrency_type")
+                .map(|s| s.trim().to_string());
+        let (Some(name), Some(ty)) = (name, ty) else {
+            continue;
+        };
         let pos = Ctx::attr_pos(m, "name");
         r.module_refs.push((name.clone(), pos));
         match ty.as_str() {
             "parallel" => out.push(ConcurrentModule::Parallel(name)),
             "mutex" => out.push(ConcurrentModule::Mutex(name)),
-            other => r.d.cx.bad_keyword(m, "concurrency_type", other, &["parallel", "mutex"]),
+            other => {
+                r.d.cx
+                    .bad_keyword(m, "concurrency_type", other, &["parallel", "mutex"])
+            }
         }
     }
-    if complete && !out.is_empty() {
-        if let Some(c) = el.child("complete_mutex") {
-            r.d.cx.error(
-                Code::DuplicateElement,
-                c,
-                "`<complete_mutex>` cannot be combined with `<module>` entries",
-                "use either `<complete_mutex/>` or a list of modules",
-            );
-        }
+    if complete
+        && !out.is_empty()
+        && let Some(c) = el.child("complete_mutex")
+    {
+        r.d.cx.error(
+            Code::DuplicateElement,
+            c,
+            "`<complete_mutex>` cannot be combined with `<module>` entries",
+            "use either `<complete_mutex/>` or a list of modules",
+        );
     }
     (out, complete)
 }
@@ -729,7 +833,8 @@ fn progress_measures(r: &mut PlpReader, el: &Element) -> (Vec<ProgressMeasure>, 
                 None
             }
         };
-        let cond = condition::the_condition(&mut r.d, m).and_then(|c| condition::condition(&mut r.d, c));
+        let cond =
+            condition::the_condition(&mut r.d, m).and_then(|c| condition::condition(&mut r.d, c));
         r.d.scope.lenient = None;
         if r.d.cx.errors_since(mark) {
             // The original ignored progress measures altogether; one we cannot
@@ -747,7 +852,10 @@ fn progress_measures(r: &mut PlpReader, el: &Element) -> (Vec<ProgressMeasure>, 
             continue;
         }
         if let (Some(condition), Some(frequency)) = (cond, frequency) {
-            out.push(ProgressMeasure { condition, frequency });
+            out.push(ProgressMeasure {
+                condition,
+                frequency,
+            });
             ids.push(i);
         }
     }

@@ -38,14 +38,25 @@ pub(super) const SLOTS: &[Slot] = &[
     slot("observation_goal_parameter", 9, Occurs::Optional),
     slot("failure_to_observe_probability", 10, Occurs::Required),
     slot("failure_termination_condition", 11, Occurs::Optional),
-    slot("correct_condition_observation_probability", 12, Occurs::Optional),
-    slot("correct_param_observation_probability", 12, Occurs::Optional),
+    slot(
+        "correct_condition_observation_probability",
+        12,
+        Occurs::Optional,
+    ),
+    slot(
+        "correct_param_observation_probability",
+        12,
+        Occurs::Optional,
+    ),
     slot("runtime_given_success", 13, Occurs::Required),
     slot("runtime_given_failure", 14, Occurs::Optional),
 ];
 
 pub(super) fn read(r: &mut PlpReader, root: &Element) -> Result<Observe, Reported> {
-    let goal = match (root.child("observation_goal_parameter"), root.child("observation_goal_condition")) {
+    let goal = match (
+        root.child("observation_goal_parameter"),
+        root.child("observation_goal_condition"),
+    ) {
         (Some(p), None) => parameter_goal(r, p),
         (None, Some(c)) => condition_goal(r, c),
         (Some(_), Some(c)) => {
@@ -70,7 +81,8 @@ pub(super) fn read(r: &mut PlpReader, root: &Element) -> Result<Observe, Reporte
     let failure_to_observe = r.probability(root, "failure_to_observe_probability");
     let failure_termination = r.conditions(root, "failure_termination_condition");
     let correct = correct(r, root);
-    let runtime_success = r.required_runtime(root, "runtime_given_success", DistField::RuntimeSuccess);
+    let runtime_success =
+        r.required_runtime(root, "runtime_given_success", DistField::RuntimeSuccess);
     let runtime_failure = r.runtime(root, "runtime_given_failure", DistField::RuntimeFailure);
     let (output, ground_truth) = goal.ok_or(Reported)?;
     Ok(Observe {
@@ -84,12 +96,18 @@ pub(super) fn read(r: &mut PlpReader, root: &Element) -> Result<Observe, Reporte
     })
 }
 
-fn parameter_goal(r: &mut PlpReader, el: &Element) -> Option<(String, Option<plp_core::expr::Expr>)> {
+fn parameter_goal(
+    r: &mut PlpReader,
+    el: &Element,
+) -> Option<(String, Option<plp_core::expr::Expr>)> {
     schema::check_sequence(&mut r.d.cx, el, &[slot("param", 0, Occurs::Required)]);
     let p = el.child("param")?;
     let output = effect::param_target(&mut r.d, p)?;
     match r.param_by_variable(&output) {
-        Some(ParamDecl { kind: ParameterKind::Output, .. }) => {}
+        Some(ParamDecl {
+            kind: ParameterKind::Output,
+            ..
+        }) => {}
         Some(decl) => {
             let local = decl.local.clone();
             r.d.cx.warn(
@@ -114,10 +132,17 @@ fn parameter_goal(r: &mut PlpReader, el: &Element) -> Option<(String, Option<plp
     Some((output, None))
 }
 
-fn condition_goal(r: &mut PlpReader, el: &Element) -> Option<(String, Option<plp_core::expr::Expr>)> {
+fn condition_goal(
+    r: &mut PlpReader,
+    el: &Element,
+) -> Option<(String, Option<plp_core::expr::Expr>)> {
     schema::check_allowed(&mut r.d.cx, el, condition::CONDITION_KINDS);
-    let result = r.d.cx.required_attr(el, "result_parameter_name").map(|s| s.trim().to_string());
-    let truth = condition::the_condition(&mut r.d, el).and_then(|c| condition::condition(&mut r.d, c));
+    let result =
+        r.d.cx
+            .required_attr(el, "result_parameter_name")
+            .map(|s| s.trim().to_string());
+    let truth =
+        condition::the_condition(&mut r.d, el).and_then(|c| condition::condition(&mut r.d, c));
     let result = result?;
     if !names::is_identifier(&result) {
         r.d.cx.error_at(
@@ -172,7 +197,11 @@ fn correct(r: &mut PlpReader, root: &Element) -> Result<Given<Decimal>, Reported
     schema::check_allowed(
         &mut r.d.cx,
         el,
-        &["probability_given_observed_value", "confidence_interval", "confidence_level"],
+        &[
+            "probability_given_observed_value",
+            "confidence_interval",
+            "confidence_level",
+        ],
     );
     if let Some(ci) = el.child("confidence_interval") {
         r.d.cx.error(
