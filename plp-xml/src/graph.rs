@@ -114,6 +114,7 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
         }
     }
     let mut nodes: Vec<Node> = Vec::new();
+    let mut node_names: std::collections::HashSet<String> = std::collections::HashSet::new();
     let mut targets: Vec<(String, Pos, String)> = Vec::new();
     let mut plp_refs = Vec::new();
     for el in root
@@ -124,7 +125,7 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
         let Some(node) = node(&mut d, el, &mut targets, &mut plp_refs) else {
             continue;
         };
-        if nodes.iter().any(|n| n.name == node.name) {
+        if !node_names.insert(node.name.clone()) {
             d.cx.error_at(
                 Code::DuplicateName,
                 Ctx::attr_pos(el, "node_name"),
@@ -137,7 +138,7 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
         nodes.push(node);
     }
     let known: Vec<&str> = nodes.iter().map(|n| n.name.as_str()).collect();
-    if !root_name.is_empty() && !known.contains(&root_name.as_str()) {
+    if !root_name.is_empty() && !node_names.contains(&root_name) {
         d.cx.error_at(
             Code::MissingRoot,
             root_pos,
@@ -151,7 +152,7 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
         );
     }
     for (target, pos, element) in &targets {
-        if !known.contains(&target.as_str()) {
+        if !node_names.contains(target) {
             d.cx.error_at(
                 Code::UnknownNode,
                 *pos,

@@ -156,6 +156,7 @@ struct Assembler {
     globals: IndexMap<String, Global>,
     diags: Diagnostics,
     multiplier: u32,
+    plp_index: HashMap<String, usize>,
 }
 
 /// Builds a system from read files. `name` names the system.
@@ -173,6 +174,11 @@ pub fn assemble(
         globals: IndexMap::new(),
         diags: Diagnostics::new(),
         multiplier: config.settings.precision_multiplier,
+        plp_index: plps
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (f.plp.name.clone(), i))
+            .collect(),
     };
     let mut plps = plps;
     let mut graph = graph;
@@ -223,7 +229,7 @@ pub fn assemble(
         .filter(|f| matches!(f.plp.kind(), PlpKind::Achieve | PlpKind::Observe))
         .map(|f| (format!("_{}_repeat", f.plp.name), f.plp.name.clone()))
         .collect();
-    let mut repeat_names: Vec<String> = Vec::new();
+    let mut repeat_names: HashSet<String> = HashSet::new();
     let mut declare_repeat = |a: &mut Assembler, n: &str, file: &str, pos: Pos| {
         if let Some(plp) = repeatable.get(n)
             && !a.globals.contains_key(n)
@@ -232,7 +238,7 @@ pub fn assemble(
             g.ty = Some(DeclType::Boolean);
             g.doc = format!("while true, `{plp}` starts again after each run");
             a.globals.insert(n.to_string(), g);
-            repeat_names.push(n.to_string());
+            repeat_names.insert(n.to_string());
         }
     };
     for e in &config.variables {
@@ -254,7 +260,15 @@ pub fn assemble(
     a.evaluate_constants(true);
 
     // Names.
-    let plp_names: Vec<String> = plps.iter().map(|f| f.plp.name.clone()).collect();
+    let plp_names: PlpNames = PlpNames {
+        list: plps.iter().map(|f| f.plp.name.clone()).collect(),
+        set: plps.iter().map(|f| f.plp.name.clone()).collect(),
+        index: plps
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (f.plp.name.clone(), i))
+            .collect(),
+    };
     let mut used: HashSet<String> = HashSet::new();
     for f in &mut plps {
         a.check_plp_names(f, &plp_names, &mut used);
@@ -739,7 +753,7 @@ impl Assembler {
 
     fn apply_parameter(&mut self, e: &ConfigEntry, file: &str, plps: &[PlpFile]) {
         let plp = e.plp.clone().unwrap_or_default();
-        let Some(f) = plps.iter().find(|f| f.plp.name == plp) else {
+        let Some(f) = self.plp_index.get(&plp).and_then(|i| plps.get(*i)) else {
             let known: Vec<&str> = plps.iter().map(|f| f.plp.name.as_str()).collect();
             self.diags.push(diag(
                 true,
@@ -808,7 +822,7 @@ impl Assembler {
         )
     }
 
-    fn check_plp_names(&mut self, f: &mut PlpFile, plps: &[String], used: &mut HashSet<String>) {
+    fn check_plp_names(&mut self, f: &mut PlpFile, plps: &PlpNames, used: &mut HashSet<String>) {
         let path = ModelPath::plp(f.plp.name.clone());
         let mut dropped: Vec<usize> = Vec::new();
         let mut dropped_effects: Vec<usize> = Vec::new();
@@ -865,7 +879,7 @@ impl Assembler {
             }
         }
         for (m, pos) in &f.module_refs {
-            if !plps.contains(m) {
+            if !plps.set.contains(m) {
                 self.diags.push(diag(
                     true,
                     Code::UnknownPlp,
@@ -875,7 +889,7 @@ impl Assembler {
                     format!("concurrent module `{m}` is not a loaded PLP"),
                     names::hint(
                         m,
-                        plps.iter().map(String::as_str),
+                        plps.list.iter().map(String::as_str),
                         "name a PLP of the PLP directory",
                     ),
                 ));
@@ -905,12 +919,12 @@ impl Assembler {
         &mut self,
         g: &mut GraphFile,
         plps: &[PlpFile],
-        plp_names: &[String],
+        plp_names: &PlpNames,
         used: &mut HashSet<String>,
     ) {
         let path = ModelPath::graph(g.graph.name.clone());
         for (p, pos) in &g.plp_refs {
-            if !plp_names.contains(p) {
+            if !plp_names.set.contains(p) {
                 self.diags.push(diag(
                     true,
                     Code::UnknownPlp,
@@ -920,7 +934,7 @@ impl Assembler {
                     format!("`run_plp` names `{p}`, which is not a loaded PLP"),
                     names::hint(
                         p,
-                        plp_names.iter().map(String::as_str),
+                        plp_names.list.iter().map(String::as_str),
                         "name a PLP of the PLP directory",
                     ),
                 ));
@@ -934,8 +948,10 @@ impl Assembler {
                 continue;
             }
             let short = r.run_plp.as_ref().and_then(|plp| {
-                plps.iter()
-                    .find(|f| &f.plp.name == plp)
+                plp_names
+                    .index
+                    .get(plp)
+                    .and_then(|i| plps.get(*i))
                     .and_then(|f| f.parameters.iter().find(|p| p.local == r.name))
                     .map(|p| (plp.clone(), p.variable.clone()))
             });
@@ -1298,6 +1314,13 @@ impl Assembler {
             set_param(d, p.param, value);
         }
     }
+}
+
+/// The loaded PLPs' names, for lookups and suggestions.
+struct PlpNames {
+    list: Vec<String>,
+    set: HashSet<String>,
+    index: HashMap<String, usize>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -47,7 +47,12 @@ fn range_formula_uses_both_bounds() {
         (false, false, "1 < x && x < 5"),
     ];
     for (lo, hi, want) in cases {
-        let p = read(&achieve("a", &range_pre(lo, hi), &eq("done", "TRUE"), &tail()));
+        let p = read(&achieve(
+            "a",
+            &range_pre(lo, hi),
+            &eq("done", "TRUE"),
+            &tail(),
+        ));
         assert_eq!(p.plp.preconditions[0].to_string(), want);
     }
 }
@@ -60,7 +65,13 @@ fn or_in_goal_is_an_error() {
     let d = find(&e, Code::NotAssignable);
     assert_eq!(line(&d), line_of(&text, "<OR>"));
     assert!(d.message.contains("`<OR>`"), "{d}");
-    assert!(d.help.as_deref().unwrap_or("").contains("treated OR as AND"), "{d}");
+    assert!(
+        d.help
+            .as_deref()
+            .unwrap_or("")
+            .contains("treated OR as AND"),
+        "{d}"
+    );
 }
 
 #[test]
@@ -80,10 +91,25 @@ fn inequalities_in_goal_are_errors() {
 
 #[test]
 fn and_goal_assigns_every_part() {
-    let goal = format!("<AND>{}{}<not_condition><predicate_condition name=\"busy\"/></not_condition></AND>", eq("holding_key", "TRUE"), eq("key_location", "at_unknown"));
+    let goal = format!(
+        "<AND>{}{}<not_condition><predicate_condition name=\"busy\"/></not_condition></AND>",
+        eq("holding_key", "TRUE"),
+        eq("key_location", "at_unknown")
+    );
     let p = read(&achieve("a", "", &goal, &tail()));
-    let goal: Vec<String> = achieve_body(&p).goal.iter().map(ToString::to_string).collect();
-    assert_eq!(goal, ["holding_key = true", "key_location = at_unknown", "busy = false"]);
+    let goal: Vec<String> = achieve_body(&p)
+        .goal
+        .iter()
+        .map(ToString::to_string)
+        .collect();
+    assert_eq!(
+        goal,
+        [
+            "holding_key = true",
+            "key_location = at_unknown",
+            "busy = false"
+        ]
+    );
 }
 
 fn with_runtime(runtime: &str) -> String {
@@ -101,15 +127,26 @@ fn with_runtime(runtime: &str) -> String {
 
 #[test]
 fn exponential_rate_is_per_time_unit() {
-    let p = read(&with_runtime(r#"<distribution><exp><lambda-rate value="0.025"/></exp></distribution>"#));
-    assert_eq!(achieve_body(&p).runtime_success, Given::Always(Distribution::Exponential { rate: d("0.025") }));
+    let p = read(&with_runtime(
+        r#"<distribution><exp><lambda-rate value="0.025"/></exp></distribution>"#,
+    ));
+    assert_eq!(
+        achieve_body(&p).runtime_success,
+        Given::Always(Distribution::Exponential { rate: d("0.025") })
+    );
     // The precision multiplier does not scale it.
     let cfg = r#"<configurations><setting name="precision_multiplier_for_numbers_and_time" value="1000"/>
       <variable name="done" value="FALSE"/></configurations>"#;
-    let text = with_runtime(r#"<distribution><exp><lambda-rate value="0.025"/></exp></distribution>"#);
+    let text =
+        with_runtime(r#"<distribution><exp><lambda-rate value="0.025"/></exp></distribution>"#);
     let proj = ok(&[(&text, "a.xml")], &graph_running(&["a"]), cfg);
-    let PlpBody::Achieve(a) = &proj.system.plps[0].body else { panic!("achieve") };
-    assert_eq!(a.runtime_success, Given::Always(Distribution::Exponential { rate: d("0.025") }));
+    let PlpBody::Achieve(a) = &proj.system.plps[0].body else {
+        panic!("achieve")
+    };
+    assert_eq!(
+        a.runtime_success,
+        Given::Always(Distribution::Exponential { rate: d("0.025") })
+    );
 }
 
 #[test]
@@ -119,7 +156,10 @@ fn gamma_second_parameter_is_scale() {
     ));
     assert_eq!(
         achieve_body(&p).runtime_success,
-        Given::Always(Distribution::Gamma { shape: d("9"), scale: d("0.5") })
+        Given::Always(Distribution::Gamma {
+            shape: d("9"),
+            scale: d("0.5")
+        })
     );
     // PLP-repo's name for the same element.
     let p = read(&with_runtime(
@@ -127,19 +167,35 @@ fn gamma_second_parameter_is_scale() {
     ));
     assert_eq!(
         achieve_body(&p).runtime_success,
-        Given::Always(Distribution::Gamma { shape: d("2"), scale: d("3") })
+        Given::Always(Distribution::Gamma {
+            shape: d("2"),
+            scale: d("3")
+        })
     );
 }
 
 #[test]
 fn normal_variance_becomes_standard_deviation() {
-    let p = read(&with_runtime(r#"<distribution><normal><mean value="8"/><variance value="6.25"/></normal></distribution>"#));
-    assert_eq!(achieve_body(&p).runtime_success, Given::Always(Distribution::Normal { mean: d("8"), sd: d("2.5") }));
-    assert!(p.warnings.is_empty());
-    let p = read(&with_runtime(r#"<distribution><normal><mean value="8"/><variance value="5"/></normal></distribution>"#));
+    let p = read(&with_runtime(
+        r#"<distribution><normal><mean value="8"/><variance value="6.25"/></normal></distribution>"#,
+    ));
     assert_eq!(
         achieve_body(&p).runtime_success,
-        Given::Always(Distribution::Normal { mean: d("8"), sd: d("2.2360679775") })
+        Given::Always(Distribution::Normal {
+            mean: d("8"),
+            sd: d("2.5")
+        })
+    );
+    assert!(p.warnings.is_empty());
+    let p = read(&with_runtime(
+        r#"<distribution><normal><mean value="8"/><variance value="5"/></normal></distribution>"#,
+    ));
+    assert_eq!(
+        achieve_body(&p).runtime_success,
+        Given::Always(Distribution::Normal {
+            mean: d("8"),
+            sd: d("2.2360679775")
+        })
     );
     assert_eq!(p.warnings.len(), 1, "an inexact root is reported");
 }
@@ -160,10 +216,18 @@ fn conditional_runtimes_all_kept() {
         eq("fast", "TRUE"),
         eq("fast", "FALSE")
     )));
-    let Given::Cases(cases) = &achieve_body(&p).runtime_success else { panic!("cases") };
+    let Given::Cases(cases) = &achieve_body(&p).runtime_success else {
+        panic!("cases")
+    };
     assert_eq!(cases.len(), 2);
     assert_eq!(cases[1].when.to_string(), "fast == false");
-    assert_eq!(cases[1].then, Distribution::Uniform { lo: d("3"), hi: d("4") });
+    assert_eq!(
+        cases[1].then,
+        Distribution::Uniform {
+            lo: d("3"),
+            hi: d("4")
+        }
+    );
 }
 
 #[test]
@@ -213,7 +277,10 @@ fn unconditional_failure_modes_kept_with_conditional_success() {
     assert_eq!(a.failure_modes.len(), 2);
     assert_eq!(a.failure_modes[0].name, "failure_0");
     assert_eq!(a.failure_modes[0].probability, Given::Always(d("0.05")));
-    assert_eq!(a.failure_modes[0].effects[0].to_string(), "collision_alert = true");
+    assert_eq!(
+        a.failure_modes[0].effects[0].to_string(),
+        "collision_alert = true"
+    );
     // A description (the original crashed on it) is the doc.
     assert_eq!(a.failure_modes[1].doc, "the gripper slips");
     assert!(a.failure_modes[1].effects.is_empty());
@@ -258,11 +325,20 @@ fn detect(goal: &str, terminations: &str) -> String {
 #[test]
 fn detect_goal_is_loaded() {
     let goal = r#"<formula_condition key_description="close"><expression value="distance"/><operator type="less_equal"/><expression value="1"/></formula_condition>"#;
-    let p = read(&detect(goal, &format!("{}{}", eq("off_road", "TRUE"), eq("stuck", "TRUE"))));
-    let PlpBody::Detect(det) = &p.plp.body else { panic!("detect") };
+    let p = read(&detect(
+        goal,
+        &format!("{}{}", eq("off_road", "TRUE"), eq("stuck", "TRUE")),
+    ));
+    let PlpBody::Detect(det) = &p.plp.body else {
+        panic!("detect")
+    };
     assert_eq!(det.condition.to_string(), "distance <= 1");
     assert_eq!(det.true_positive, Given::Always(d("0.95")));
-    assert_eq!(det.failure_termination.len(), 2, "every termination is kept");
+    assert_eq!(
+        det.failure_termination.len(),
+        2,
+        "every termination is kept"
+    );
     // An empty failure termination (the original crashed) is fine.
     read(&detect(goal, ""));
 }
@@ -279,7 +355,11 @@ fn version_attribute_optional() {
 fn files_read_in_sorted_order() {
     let dir = std::env::temp_dir().join(format!("plp-xml-sorted-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    for (file, name) in [("zeta.xml", "zeta"), ("Alpha.XML", "alpha"), ("mid.xml", "mid")] {
+    for (file, name) in [
+        ("zeta.xml", "zeta"),
+        ("Alpha.XML", "alpha"),
+        ("mid.xml", "mid"),
+    ] {
         std::fs::write(dir.join(file), simple(name)).expect("write");
     }
     std::fs::write(dir.join("glue.xml"), "<code_generator_glue/>").expect("write");
@@ -290,7 +370,10 @@ fn files_read_in_sorted_order() {
     let names: Vec<&str> = read.files.iter().map(|f| f.plp.name.as_str()).collect();
     assert_eq!(names, ["alpha", "mid", "zeta"]);
     assert_eq!(read.notes.len(), 1);
-    assert_eq!(read.notes.iter().next().map(|n| n.code), Some(Code::SkippedFile));
+    assert_eq!(
+        read.notes.iter().next().map(|n| n.code),
+        Some(Code::SkippedFile)
+    );
 }
 
 #[test]
@@ -312,18 +395,38 @@ fn parameters_become_global_variables_with_the_original_names() {
 </node_sequential></control_graph>"#;
     let cfg = r#"<configurations><variable name="robot_location" value="at_a" min_value="0" max_value="5"/></configurations>"#;
     let p = ok(&[(&text, "m.xml")], graph, cfg);
-    let PlpBody::Achieve(a) = &p.system.plps[0].body else { panic!("achieve") };
-    assert_eq!(a.goal[0].to_string(), "robot_location = _achieve_move_to_destination");
+    let PlpBody::Achieve(a) = &p.system.plps[0].body else {
+        panic!("achieve")
+    };
+    assert_eq!(
+        a.goal[0].to_string(),
+        "robot_location = _achieve_move_to_destination"
+    );
     assert!(p.system.plps[0].parameters.is_empty());
-    let v = p.system.variable("_achieve_move_to_destination").expect("parameter variable");
+    let v = p
+        .system
+        .variable("_achieve_move_to_destination")
+        .expect("parameter variable");
     assert!(matches!(v.ty, VarType::Int { .. }));
     let r = p.system.variable("robot_location").expect("variable");
     assert_eq!(r.ty, VarType::Int { lo: 0, hi: 5 });
-    assert_eq!(r.initial.to_string(), "1", "value copied from the constant at_a");
-    let NodeKind::Launcher { runs, .. } = &p.system.graphs[0].nodes[0].kind else { panic!("launcher") };
+    assert_eq!(
+        r.initial.to_string(),
+        "1",
+        "value copied from the constant at_a"
+    );
+    let NodeKind::Launcher { runs, .. } = &p.system.graphs[0].nodes[0].kind else {
+        panic!("launcher")
+    };
     // The short parameter name inside run_plp updates, as the original allowed.
-    assert_eq!(runs[0].updates[0].to_string(), "_achieve_move_to_destination = at_b");
-    assert_eq!(runs[1].updates[0].to_string(), "_achieve_move_to_destination = at_a");
+    assert_eq!(
+        runs[0].updates[0].to_string(),
+        "_achieve_move_to_destination = at_b"
+    );
+    assert_eq!(
+        runs[1].updates[0].to_string(),
+        "_achieve_move_to_destination = at_a"
+    );
 }
 
 #[test]
@@ -337,10 +440,19 @@ fn boolean_parameter_range_from_configuration() {
   <runtime_given_failure/>
 </plps:observe_plp>"#;
     let cfg = r#"<configurations><parameter plp_name="observe_is_door_open" name="door_is_open" min_value="FALSE" max_value="TRUE"/></configurations>"#;
-    let p = ok(&[(text, "o.xml")], &graph_running(&["observe_is_door_open"]), cfg);
-    let v = p.system.variable("_observe_is_door_open_door_is_open").expect("output");
+    let p = ok(
+        &[(text, "o.xml")],
+        &graph_running(&["observe_is_door_open"]),
+        cfg,
+    );
+    let v = p
+        .system
+        .variable("_observe_is_door_open_door_is_open")
+        .expect("output");
     assert_eq!(v.ty, VarType::Bool);
-    let PlpBody::Observe(o) = &p.system.plps[0].body else { panic!("observe") };
+    let PlpBody::Observe(o) = &p.system.plps[0].body else {
+        panic!("observe")
+    };
     assert_eq!(o.output, "_observe_is_door_open_door_is_open");
     assert_eq!(o.ground_truth, None);
     // The correctness probability (ignored by the original) is kept.
@@ -361,11 +473,19 @@ fn observation_goal_condition_is_read() {
     );
     let cfg = r#"<configurations><variable name="door_open" value="TRUE"/></configurations>"#;
     let p = ok(&[(&text, "o.xml")], &graph_running(&["look"]), cfg);
-    let PlpBody::Observe(o) = &p.system.plps[0].body else { panic!("observe") };
+    let PlpBody::Observe(o) = &p.system.plps[0].body else {
+        panic!("observe")
+    };
     assert_eq!(o.output, "_look_is_open");
-    assert_eq!(o.ground_truth.as_ref().map(ToString::to_string).as_deref(), Some("door_open == true"));
+    assert_eq!(
+        o.ground_truth.as_ref().map(ToString::to_string).as_deref(),
+        Some("door_open == true")
+    );
     assert_eq!(o.correct, Given::Always(d("0.8")));
-    assert_eq!(p.system.variable("_look_is_open").map(|v| v.ty.clone()), Some(VarType::Bool));
+    assert_eq!(
+        p.system.variable("_look_is_open").map(|v| v.ty.clone()),
+        Some(VarType::Bool)
+    );
 }
 
 #[test]
@@ -381,7 +501,10 @@ fn confidence_interval_is_an_error() {
   <runtime_given_success><distribution><uniform><lower_bound value="1"/><upper_bound value="2"/></uniform></distribution></runtime_given_success>
 </plps:observe_plp>"#;
     let e = plp_xml::read_plp_str(text, "o.xml").expect_err("confidence interval");
-    assert_eq!(line(&find(&e, Code::ConfidenceInterval)), line_of(text, "<confidence_interval>"));
+    assert_eq!(
+        line(&find(&e, Code::ConfidenceInterval)),
+        line_of(text, "<confidence_interval>")
+    );
 }
 
 #[test]
@@ -389,7 +512,10 @@ fn frequency_resource_is_an_error() {
     let prefix = r#"<required_resources><resource name="camera"><status type="frequency" frequency="5"/></resource></required_resources>"#;
     let text = achieve("a", prefix, &eq("done", "TRUE"), &tail());
     let e = plp_xml::read_plp_str(&text, "t.xml").expect_err("frequency");
-    assert_eq!(line(&find(&e, Code::FrequencyResource)), line_of(&text, "<status"));
+    assert_eq!(
+        line(&find(&e, Code::FrequencyResource)),
+        line_of(&text, "<status")
+    );
 }
 
 #[test]
@@ -400,7 +526,10 @@ fn exclusive_resources_become_system_resources() {
     let cfg = r#"<configurations><variable name="fuel" value="10"/><variable name="done" value="FALSE"/></configurations>"#;
     let p = ok(&[(&text, "a.xml")], &graph_running(&["a"]), cfg);
     assert_eq!(p.system.resources.len(), 2);
-    assert_eq!(p.system.resource("fuel").and_then(|r| r.capacity), Some(d("10")));
+    assert_eq!(
+        p.system.resource("fuel").and_then(|r| r.capacity),
+        Some(d("10"))
+    );
     assert_eq!(p.system.plps[0].resources.len(), 2);
 }
 
@@ -409,12 +538,18 @@ fn quantifiers_are_kept() {
     let prefix = r#"<variables><var name="i" type="integer"><possible_range min_value="0" min_inclusive="true" max_value="3" max_inclusive="false"/></var></variables>
   <preconditions><exists_condition><param name="i"/><formula_condition key_description=""><expression value="i"/><operator type="="/><expression value="slot"/></formula_condition></exists_condition></preconditions>"#;
     let p = read(&achieve("a", prefix, &eq("done", "TRUE"), &tail()));
-    assert_eq!(p.plp.preconditions[0].to_string(), "exists (i : 0..=2) i == slot");
+    assert_eq!(
+        p.plp.preconditions[0].to_string(),
+        "exists (i : 0..=2) i == slot"
+    );
     // A quantifier over a name without a domain is a located error.
     let prefix = r#"<preconditions><forall_condition><param name="k"/><predicate_condition name="p"/></forall_condition></preconditions>"#;
     let text = achieve("a", prefix, &eq("done", "TRUE"), &tail());
     let e = plp_xml::read_plp_str(&text, "t.xml").expect_err("no domain");
-    assert_eq!(line(&find(&e, Code::InvalidQuantifierDomain)), line_of(&text, "<param name=\"k\""));
+    assert_eq!(
+        line(&find(&e, Code::InvalidQuantifierDomain)),
+        line_of(&text, "<param name=\"k\"")
+    );
 }
 
 #[test]
@@ -424,7 +559,13 @@ fn unknown_start_policy_is_an_error() {
     let e = plp_xml::read_control_graph_str(graph, "g.xml").expect_err("bad policy");
     let d = find(&e, Code::InvalidAttribute);
     assert_eq!(line(&d), 2);
-    assert!(d.help.as_deref().unwrap_or("").contains("all_predecessor_done"), "{d}");
+    assert!(
+        d.help
+            .as_deref()
+            .unwrap_or("")
+            .contains("all_predecessor_done"),
+        "{d}"
+    );
 }
 
 #[test]
@@ -437,13 +578,17 @@ fn graph_kinds_joins_waits_and_duplicate_edges() {
 </node_probability>
 <node_concurrent node_name="c" start_policy="any_predecessor_done"><run_node node_name="p"/></node_concurrent>
 </control_graph>"#;
-    let g = plp_xml::read_control_graph_str(graph, "loop.xml").expect("reads").graph;
+    let g = plp_xml::read_control_graph_str(graph, "loop.xml")
+        .expect("reads")
+        .graph;
     assert_eq!(g.name, "loop");
     assert_eq!(g.root, "p", "a root inside a loop is kept explicit");
     let p = &g.nodes[0];
     assert_eq!(p.join, Join::All);
     assert_eq!(p.wait, Some(d("1.5")));
-    let NodeKind::Probabilistic { branches } = &p.kind else { panic!("probabilistic") };
+    let NodeKind::Probabilistic { branches } = &p.kind else {
+        panic!("probabilistic")
+    };
     assert_eq!(branches.len(), 3, "duplicate edges stay distinct");
     assert_eq!(branches[2].target, None);
     assert_eq!(g.nodes[1].successors(), ["p"]);
@@ -469,9 +614,24 @@ fn unknown_setting_is_a_warning() {
 
 #[test]
 fn conflicting_variable_types_are_an_error() {
-    let a = achieve("a", r#"<variables><var name="x" type="boolean"/></variables>"#, &eq("x", "TRUE"), &tail());
-    let b = achieve("b", "\n<variables><var name=\"x\" type=\"real\"/></variables>", &eq("x", "1.5"), &tail());
-    let e = project(&[(&a, "a.xml"), (&b, "b.xml")], &graph_running(&["a", "b"]), CONFIG).expect_err("conflict");
+    let a = achieve(
+        "a",
+        r#"<variables><var name="x" type="boolean"/></variables>"#,
+        &eq("x", "TRUE"),
+        &tail(),
+    );
+    let b = achieve(
+        "b",
+        "\n<variables><var name=\"x\" type=\"real\"/></variables>",
+        &eq("x", "1.5"),
+        &tail(),
+    );
+    let e = project(
+        &[(&a, "a.xml"), (&b, "b.xml")],
+        &graph_running(&["a", "b"]),
+        CONFIG,
+    )
+    .expect_err("conflict");
     let d = find(&e, Code::ConflictingDeclaration);
     assert_eq!(d.source.as_ref().map(|s| s.file.as_str()), Some("b.xml"));
     assert_eq!(line(&d), line_of(&b, "<var name"));
@@ -489,10 +649,22 @@ fn types_are_inferred_and_booleans_accept_0_and_1() {
       <variable name="level" value="7" min_value="6" max_value="13"/><variable name="flag" value="0"/></configurations>"#;
     let p = ok(&[(&a, "a.xml")], &graph_running(&["a"]), cfg);
     let level = p.system.variable("level").expect("level");
-    assert_eq!(level.ty, VarType::Real { lo: d("6"), hi: d("13"), resolution: d("0.01") });
+    assert_eq!(
+        level.ty,
+        VarType::Real {
+            lo: d("6"),
+            hi: d("13"),
+            resolution: d("0.01")
+        }
+    );
     let flag = p.system.variable("flag").expect("flag");
-    assert_eq!((flag.ty.clone(), flag.initial.to_string()), (VarType::Bool, "false".to_string()));
-    let PlpBody::Achieve(g) = &p.system.plps[0].body else { panic!("achieve") };
+    assert_eq!(
+        (flag.ty.clone(), flag.initial.to_string()),
+        (VarType::Bool, "false".to_string())
+    );
+    let PlpBody::Achieve(g) = &p.system.plps[0].body else {
+        panic!("achieve")
+    };
     assert_eq!(g.goal[0].to_string(), "flag = true");
 }
 
@@ -509,7 +681,8 @@ fn probabilities_are_exact_decimals() {
     );
     let p = read(&text);
     let a = achieve_body(&p);
-    let total = *a.success.fixed().expect("fixed") + *a.failure_modes[0].probability.fixed().expect("fixed");
+    let total = *a.success.fixed().expect("fixed")
+        + *a.failure_modes[0].probability.fixed().expect("fixed");
     assert_eq!(total, Decimal::ONE);
 }
 
@@ -532,14 +705,23 @@ fn maintain_terminations_and_initially_false() {
         eq("broken", "TRUE")
     );
     let p = read(&text);
-    let PlpBody::Maintain(m) = &p.plp.body else { panic!("maintain") };
+    let PlpBody::Maintain(m) = &p.plp.body else {
+        panic!("maintain")
+    };
     assert_eq!(m.maintained.to_string(), "holding == true");
     assert!(matches!(m.initially, plp_core::model::Initially::After(_)));
     assert_eq!(m.success_termination, [Termination::After(d("30"))]);
     assert_eq!(m.failure_termination.len(), 2);
-    assert_eq!(m.success, Given::Always(Decimal::ONE), "empty success probability with no failures is 1");
+    assert_eq!(
+        m.success,
+        Given::Always(Decimal::ONE),
+        "empty success probability with no failures is 1"
+    );
     let bad = text.replace("<initially_false/>", "<initially_true/>");
-    assert!(plp_xml::read_plp_str(&bad, "m.xml").is_err(), "time_until_true needs initially_false");
+    assert!(
+        plp_xml::read_plp_str(&bad, "m.xml").is_err(),
+        "time_until_true needs initially_false"
+    );
 }
 
 #[test]
@@ -550,10 +732,17 @@ fn unknown_plp_and_node_get_suggestions() {
     assert_eq!(line(&d), 2);
     assert!(d.help.as_deref().unwrap_or("").contains("`m1`"), "{d}");
     let graph = graph.replace("m2", "m1");
-    let e = project(&[(&simple("achieve_move_to"), "a.xml")], &graph, CONFIG).expect_err("unknown plp");
+    let e =
+        project(&[(&simple("achieve_move_to"), "a.xml")], &graph, CONFIG).expect_err("unknown plp");
     let d = find(&e, Code::UnknownPlp);
     assert_eq!(line(&d), 3);
-    assert!(d.help.as_deref().unwrap_or("").contains("`achieve_move_to`"), "{d}");
+    assert!(
+        d.help
+            .as_deref()
+            .unwrap_or("")
+            .contains("`achieve_move_to`"),
+        "{d}"
+    );
 }
 
 #[test]
@@ -568,8 +757,15 @@ fn side_effects_of_every_kind() {
         eq("energy", "0")
     );
     let p = read(&achieve("a", &prefix, &eq("done", "TRUE"), &tail()));
-    let fx: Vec<String> = p.plp.side_effects.iter().map(|e| format!("{e:?}")).collect();
+    let fx: Vec<String> = p
+        .plp
+        .side_effects
+        .iter()
+        .map(|e| format!("{e:?}"))
+        .collect();
     assert_eq!(fx.len(), 4);
     assert!(fx[2].contains("at_a"), "{}", fx[2]);
-    assert!(matches!(&p.plp.side_effects[3], plp_core::expr::Effect::When { condition, .. } if *condition == Expr::var("energy").eq(Expr::num(0))));
+    assert!(
+        matches!(&p.plp.side_effects[3], plp_core::expr::Effect::When { condition, .. } if *condition == Expr::var("energy").eq(Expr::num(0)))
+    );
 }

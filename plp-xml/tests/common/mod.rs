@@ -45,12 +45,20 @@ pub fn tail() -> String {
 
 /// A simple achieve PLP setting `done = TRUE`.
 pub fn simple(name: &str) -> String {
-    achieve(name, r#"<variables><var name="done" type="boolean"/></variables>"#, &eq("done", "TRUE"), &tail())
+    achieve(
+        name,
+        r#"<variables><var name="done" type="boolean"/></variables>"#,
+        &eq("done", "TRUE"),
+        &tail(),
+    )
 }
 
 /// A graph running the PLPs one after another from one launcher.
 pub fn graph_running(plps: &[&str]) -> String {
-    let runs: String = plps.iter().map(|p| format!(r#"<run_plp plp_name="{p}"/>"#)).collect();
+    let runs: String = plps
+        .iter()
+        .map(|p| format!(r#"<run_plp plp_name="{p}"/>"#))
+        .collect();
     format!(
         r#"<control_graph><root root_name="start"/>
 <node_sequential node_name="start" start_policy="any_predecessor_done" next_node_name="">{runs}</node_sequential>
@@ -63,7 +71,12 @@ pub const CONFIG: &str = "<configurations/>";
 
 /// Loads a project from texts.
 pub fn project(plps: &[(&str, &str)], graph: &str, config: &str) -> Result<Project, Diagnostics> {
-    plp_xml::load_project_from_strs(plps, (graph, "control_graph.xml"), (config, "configurations.xml"), "test")
+    plp_xml::load_project_from_strs(
+        plps,
+        (graph, "control_graph.xml"),
+        (config, "configurations.xml"),
+        "test",
+    )
 }
 
 /// Loads a project that must load.
@@ -89,6 +102,8 @@ pub fn line(d: &Diagnostic) -> usize {
 
 /// The 1-based line of the first occurrence of `needle` in `text`.
 pub fn line_of(text: &str, needle: &str) -> usize {
-    let at = text.find(needle).unwrap_or_else(|| panic!("`{needle}` not in the text"));
+    let at = text
+        .find(needle)
+        .unwrap_or_else(|| panic!("`{needle}` not in the text"));
     text[..at].matches('\n').count() + 1
 }

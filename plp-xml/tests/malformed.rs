@@ -1,0 +1,242 @@
+//! Malformed inputs give located diagnostics: code, file, line and element.
+
+mod common;
+
+use common::*;
+use plp_core::diagnostic::{Code, Diagnostic, PathItem};
+
+/// The XML element a diagnostic names (the last field of its path).
+fn element(d: &Diagnostic) -> String {
+    d.path
+        .0
+        .iter()
+        .rev()
+        .find_map(|p| match p {
+            PathItem::Field(f) => Some(f.clone()),
+            _ => None,
+        })
+        .unwrap_or_default()
+}
+
+fn plp_err(text: &str) -> plp_core::Diagnostics {
+    plp_xml::read_plp_str(text, "bad.xml").expect_err("must be rejected")
+}
+
+#[test]
+fn missing_required_element() {
+    let text = simple("a").replace(
+        &format!(
+            "<achievement_goal>\n    {}\n  </achievement_goal>",
+            eq("done", "TRUE")
+        ),
+        "",
+    );
+    let d = find(&plp_err(&text), Code::MissingElement);
+    assert_eq!(line(&d), line_of(&text, "<plps:achieve_plp"));
+    assert_eq!(element(&d), "achieve_plp");
+    assert!(d.message.contains("<achievement_goal>"), "{d}");
+    assert_eq!(d.source.as_ref().map(|s| s.file.as_str()), Some("bad.xml"));
+    assert!(d.help.is_some());
+}
+
+#[test]
+fn empty_required_runtime() {
+    let text = simple("a").replace(RUNTIME, "<runtime_given_success/>");
+    let d = find(&plp_err(&text), Code::MissingElement);
+    assert_eq!(element(&d), "runtime_given_success");
+    assert_eq!(line(&d), line_of(&text, "<runtime_given_success/>"));
+}
+
+#[test]
+fn wrong_element_order_is_read_with_a_warning() {
+    let prefix = "<constants><constant name=\"k\" value=\"2\"/></constants>\n  <variables><var name=\"done\" type=\"boolean\"/></variables>";
+    let text = achieve("a", prefix, &eq("done", "TRUE"), &tail());
+    let p = plp_xml::read_plp_str(&text, "bad.xml").expect("read anyway");
+    let d = find(&p.warnings, Code::ElementOrder);
+    assert!(!d.is_error());
+    assert_eq!(line(&d), line_of(&text, "<variables>"));
+    assert_eq!(element(&d), "variables");
+    assert_eq!(p.constants.len(), 1);
+    assert_eq!(p.variables.len(), 1);
+}
+
+#[test]
+fn unknown_element_with_suggestion() {
+    let text = achieve(
+        "a",
+        "<preconditons></preconditons>",
+        &eq("done", "TRUE"),
+        &tail(),
+    );
+    let d = find(&plp_err(&text), Code::UnknownElement);
+    assert_eq!(line(&d), line_of(&text, "<preconditons>"));
+    assert_eq!(element(&d), "preconditons");
+    assert_eq!(d.help.as_deref(), Some("did you mean `<preconditions>`?"));
+}
+
+#[test]
+fn unknown_name_is_located() {
+    let prefix = format!(
+        "<variables><var name=\"done\" type=\"boolean\"/></variables>\n<preconditions>\n{}\n</preconditions>",
+        eq("robot_locaton", "1")
+    );
+    let text = achieve("a", &prefix, &eq("done", "TRUE"), &tail());
+    let cfg = r#"<configurations><variable name="robot_location" value="1"/></configurations>"#;
+    let e = project(&[(&text, "a.xml")], &graph_running(&["a"]), cfg).expect_err("unknown");
+    let d = find(&e, Code::UnknownName);
+    assert_eq!(line(&d), line_of(&text, "robot_locaton"));
+    assert_eq!(element(&d), "expression");
+    assert_eq!(d.help.as_deref(), Some("did you mean `robot_location`?"));
+    let col = d.source.as_ref().map_or(0, |s| s.column);
+    let l = text.lines().nth(line(&d) - 1).unwrap_or("");
+    assert_eq!(
+        l.chars().skip(col - 1).take(5).collect::<String>(),
+        "value",
+        "points at the attribute"
+    );
+}
+
+#[test]
+fn unknown_plp_reference() {
+    let text = simple("a");
+    let graph = graph_running(&["b"]);
+    let e = project(
+        &[(&text, "a.xml")],
+        &graph,
+        "<configurations><variable name=\"done\" value=\"FALSE\"/></configurations>",
+    )
+    .expect_err("unknown PLP");
+    let d = find(&e, Code::UnknownPlp);
+    assert_eq!(line(&d), 2);
+    assert_eq!(element(&d), "run_plp");
+}
+
+#[test]
+fn bad_numbers() {
+    let text = simple("a").replace(
+        "<probability value=\"1\"/>",
+        "<probability value=\"0.9x\"/>",
+    );
+    let d = find(&plp_err(&text), Code::InvalidNumber);
+    assert_eq!(line(&d), line_of(&text, "0.9x"));
+    assert_eq!(element(&d), "probability");
+    let text = simple("a").replace("<probability value=\"1\"/>", "<probability value=\"1.5\"/>");
+    assert_eq!(
+        line(&find(&plp_err(&text), Code::ProbabilityOutOfRange)),
+        line_of(&text, "1.5")
+    );
+    let text = simple("a").replace(
+        "<lower_bound value=\"1\"/>",
+        "<lower_bound value=\"1..2\"/>",
+    );
+    let d = find(&plp_err(&text), Code::InvalidNumber);
+    assert_eq!(element(&d), "lower_bound");
+    let g = "<control_graph><root root_name=\"n\"/>\n<node_probability node_name=\"n\" start_policy=\"any_predecessor_done\" wait_time=\"soon\"/></control_graph>";
+    let e = plp_xml::read_control_graph_str(g, "g.xml").expect_err("bad wait");
+    assert_eq!(line(&find(&e, Code::InvalidNumber)), 2);
+}
+
+#[test]
+fn malformed_expression_points_at_the_character() {
+    let text = simple("a").replace(
+        "<expression value=\"TRUE\"/>",
+        "<expression value=\"TRUE &amp;&amp; x\"/>",
+    );
+    let d = find(&plp_err(&text), Code::ExprSyntax);
+    assert_eq!(d.column(), Some(6));
+    assert_eq!(element(&d), "expression");
+}
+
+#[test]
+fn truncated_file() {
+    let text = simple("a");
+    for cut in [text.len() / 3, text.len() / 2, text.len() - 5] {
+        let mut end = cut;
+        while !text.is_char_boundary(end) {
+            end -= 1;
+        }
+        let d = find(&plp_err(&text[..end]), Code::XmlSyntax);
+        assert!(line(&d) >= 1);
+        assert!(
+            d.message.contains("never closed") || d.message.contains("malformed"),
+            "{d}"
+        );
+    }
+}
+
+#[test]
+fn wrong_root_elements() {
+    let d = find(&plp_err(CONFIG), Code::WrongRootElement);
+    assert_eq!(line(&d), 1);
+    assert_eq!(element(&d), "configurations");
+    let e = plp_xml::read_control_graph_str(&simple("a"), "g.xml").expect_err("not a graph");
+    assert_eq!(line(&find(&e, Code::WrongRootElement)), 2);
+    let e = plp_xml::read_configurations_str(&graph_running(&["a"]), "c.xml")
+        .expect_err("not a config");
+    assert_eq!(
+        find(&e, Code::WrongRootElement).code,
+        Code::WrongRootElement
+    );
+}
+
+#[test]
+fn missing_attributes() {
+    let g = "<control_graph><root root_name=\"n\"/>\n<node_sequential node_name=\"n\" start_policy=\"any_predecessor_done\">\n  <run_plp/>\n</node_sequential></control_graph>";
+    let e = plp_xml::read_control_graph_str(g, "g.xml").expect_err("no plp_name");
+    let d = find(&e, Code::MissingAttribute);
+    assert_eq!(line(&d), 3);
+    assert_eq!(element(&d), "run_plp");
+    let text = simple("a").replace(" name=\"a\"", "");
+    assert_eq!(
+        find(&plp_err(&text), Code::MissingAttribute).code,
+        Code::MissingAttribute
+    );
+}
+
+#[test]
+fn duplicates_are_errors() {
+    let g = "<control_graph><root root_name=\"n\"/>\n<node_concurrent node_name=\"n\" start_policy=\"any_predecessor_done\"/>\n<node_concurrent node_name=\"n\" start_policy=\"any_predecessor_done\"/></control_graph>";
+    let e = plp_xml::read_control_graph_str(g, "g.xml").expect_err("duplicate node");
+    assert_eq!(line(&find(&e, Code::DuplicateName)), 3);
+    let text = simple("a").replace("<failure_modes/>", "<failure_modes/><general_failure_probability><probability value=\"0\"/></general_failure_probability>");
+    assert!(plp_err(&text).contains(Code::DuplicateElement));
+    let e = project(
+        &[(&simple("a"), "a.xml"), (&simple("a"), "b.xml")],
+        &graph_running(&["a"]),
+        CONFIG,
+    )
+    .expect_err("two PLPs named a");
+    assert_eq!(
+        find(&e, Code::DuplicateName).source.map(|s| s.file),
+        Some("b.xml".to_string())
+    );
+}
+
+#[test]
+fn missing_root_node() {
+    let g = "<control_graph>\n<root root_name=\"strat\"/>\n<node_concurrent node_name=\"start\" start_policy=\"any_predecessor_done\"/></control_graph>";
+    let e = plp_xml::read_control_graph_str(g, "g.xml").expect_err("bad root");
+    let d = find(&e, Code::MissingRoot);
+    assert_eq!(line(&d), 2);
+    assert!(d.help.as_deref().unwrap_or("").contains("`start`"), "{d}");
+}
+
+#[test]
+fn bad_utf8_and_missing_files() {
+    let e = plp_xml::read_plp_file("/nonexistent/plp.xml").expect_err("no file");
+    assert_eq!(find(&e, Code::Io).code, Code::Io);
+    let e = plp_xml::read_plp_dir("/nonexistent-dir").expect_err("no dir");
+    assert!(e.contains(Code::Io));
+}
+
+#[test]
+fn all_errors_of_a_document_are_reported() {
+    let text = simple("a")
+        .replace("<probability value=\"1\"/>", "<probability value=\"x\"/>")
+        .replace("<lower_bound value=\"1\"/>", "<lower_bound value=\"y\"/>")
+        .replace("<failure_modes/>", "<failure_modez/>");
+    let e = plp_err(&text);
+    assert!(e.contains(Code::InvalidNumber));
+    assert!(e.contains(Code::UnknownElement));
+    assert!(e.errors().count() >= 2, "{e}");
+}
