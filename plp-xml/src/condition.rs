@@ -86,6 +86,34 @@ impl Formula {
     }
 }
 
+/// The conjunction of `parts` (`true` for none). Long lists are combined as
+/// a balanced tree, so that no input builds an expression deep enough to
+/// exhaust the stack of the passes that recurse over it.
+pub(crate) fn conjunction(parts: Vec<Expr>) -> Expr {
+    combine(parts, BinOp::And, Expr::Bool(true))
+}
+
+/// The disjunction of `parts` (`false` for none), balanced like [`conjunction`].
+pub(crate) fn disjunction(parts: Vec<Expr>) -> Expr {
+    combine(parts, BinOp::Or, Expr::Bool(false))
+}
+
+fn combine(mut parts: Vec<Expr>, op: BinOp, empty: Expr) -> Expr {
+    const FLAT: usize = 32;
+    if parts.len() <= FLAT {
+        return parts
+            .into_iter()
+            .reduce(|a, b| Expr::binary(op, a, b))
+            .unwrap_or(empty);
+    }
+    let right = parts.split_off(parts.len() / 2);
+    Expr::binary(
+        op,
+        combine(parts, op, empty.clone()),
+        combine(right, op, empty),
+    )
+}
+
 /// Reads a list of conditions (`conditions_type`): every child must be a condition.
 pub(crate) fn condition_list(d: &mut Doc, el: &Element) -> Vec<Expr> {
     schema::check_allowed(&mut d.cx, el, CONDITION_KINDS);
@@ -146,9 +174,9 @@ pub(crate) fn condition(d: &mut Doc, el: &Element) -> Option<Expr> {
                 return None;
             }
             Some(if el.name == "AND" {
-                Expr::all(parts)
+                conjunction(parts)
             } else {
-                Expr::any(parts)
+                disjunction(parts)
             })
         }
         "forall_condition" | "exists_condition" => quantified(d, el),

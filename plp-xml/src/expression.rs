@@ -52,6 +52,16 @@ fn err(offset: usize, message: impl Into<String>, help: impl Into<String>) -> Ex
 /// # Errors
 /// An [`ExprError`] at the first character that does not fit the grammar.
 pub fn parse_value(text: &str) -> Result<Expr, ExprError> {
+    let operators = text.bytes().filter(|b| b"+-*/".contains(b)).count();
+    if operators > MAX_OPERATORS {
+        return Err(err(
+            0,
+            format!(
+                "the expression has {operators} operators, more than the {MAX_OPERATORS} accepted"
+            ),
+            "split the computation with constants",
+        ));
+    }
     let mut p = P {
         s: text.as_bytes(),
         text,
@@ -88,6 +98,9 @@ pub fn parse_decimal(text: &str) -> Result<Decimal, (String, String)> {
 }
 
 const MAX_DEPTH: usize = 200;
+/// The most operators one expression string may hold (each adds a level to
+/// the tree that later passes recurse over).
+const MAX_OPERATORS: usize = 1000;
 
 struct P<'a> {
     s: &'a [u8],
@@ -285,5 +298,6 @@ mod tests {
         );
         assert!(parse_value(&"(".repeat(10_000)).is_err());
         assert!(parse_value(&"-".repeat(10_000)).is_err());
+        assert!(parse_value(&"a+".repeat(5_000)).is_err());
     }
 }

@@ -317,7 +317,7 @@ fn node_body(
                     .map(|p| condition::condition_list(d, p));
                 let ups = element_updates(d, b);
                 branches.push(CondBranch {
-                    condition: Expr::all(conds?),
+                    condition: condition::conjunction(conds?),
                     target: t?,
                     updates: ups?,
                 });

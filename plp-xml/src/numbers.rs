@@ -137,7 +137,13 @@ pub fn eval(e: &Expr, lookup: &dyn Fn(&str) -> Option<Decimal>) -> Result<(Decim
         Expr::Unary {
             op: UnOp::Neg,
             expr,
-        } => eval(expr, lookup).map(|(d, x)| (-d, x)),
+        } => {
+            let (d, x) = eval(expr, lookup)?;
+            let n = Decimal::ZERO
+                .checked_sub(d)
+                .ok_or_else(|| format!("`{e}` overflows"))?;
+            Ok((n, x))
+        }
         Expr::Binary { op, lhs, rhs } if op.is_arithmetic() => {
             let (a, xa) = eval(lhs, lookup)?;
             let (b, xb) = eval(rhs, lookup)?;

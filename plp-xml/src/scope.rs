@@ -73,6 +73,8 @@ pub(crate) struct Scope {
     pub refs: Vec<NameRef>,
     /// Predicates used, in order of first use.
     pub predicates: Vec<PredicateUse>,
+    /// The names in `predicates`.
+    pub predicate_names: std::collections::HashSet<String>,
     /// The lenient part being read.
     pub lenient: Option<Lenient>,
     /// The PLP of the `run_plp` being read (control graphs).
@@ -134,7 +136,7 @@ impl Doc {
 
     /// Records a predicate variable.
     pub fn use_predicate(&mut self, name: &str, pos: Pos, el: &Element) {
-        if !self.scope.predicates.iter().any(|p| p.name == name) {
+        if self.scope.predicate_names.insert(name.to_string()) {
             self.scope.predicates.push(PredicateUse {
                 name: name.to_string(),
                 pos,

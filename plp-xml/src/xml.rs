@@ -23,6 +23,9 @@ use quick_xml::XmlVersion;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
 
+/// The deepest element nesting accepted (the readers recurse over the tree).
+pub const MAX_DEPTH: usize = 256;
+
 /// A 1-based line and column (in characters) in a source text.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct Pos {
@@ -87,6 +90,10 @@ impl Element {
 pub struct LineIndex<'a> {
     text: &'a str,
     starts: Vec<usize>,
+    /// The last position computed (offset, line index, column), so that
+    /// positions computed in increasing order on one long line cost only the
+    /// distance between them.
+    last: std::cell::Cell<(usize, usize, usize)>,
 }
 
 impl<'a> LineIndex<'a> {
@@ -99,7 +106,11 @@ impl<'a> LineIndex<'a> {
                 .filter(|(_, b)| *b == b'\n')
                 .map(|(i, _)| i + 1),
         );
-        LineIndex { text, starts }
+        LineIndex {
+            text,
+            starts,
+            last: std::cell::Cell::new((0, 0, 1)),
+        }
     }
 
     /// The position of a byte offset (clamped to the text).
@@ -114,10 +125,17 @@ impl<'a> LineIndex<'a> {
         while end > start && !self.text.is_char_boundary(end) {
             end -= 1;
         }
+        let (last_off, last_line, last_col) = self.last.get();
+        let (from, base) = if last_line == line && start <= last_off && last_off <= end {
+            (last_off, last_col)
+        } else {
+            (start, 1)
+        };
         let column = self
             .text
-            .get(start..end)
-            .map_or(1, |s| s.chars().count() + 1);
+            .get(from..end)
+            .map_or(1, |s| s.chars().count() + base);
+        self.last.set((end, line, column));
         Pos {
             line: line + 1,
             column,
@@ -214,6 +232,14 @@ pub fn parse_document(text: &str, file: &str) -> Result<Element, Diagnostic> {
                 ));
             }
             Event::Start(e) => {
+                if stack.len() >= MAX_DEPTH {
+                    return Err(syntax_error(
+                        file,
+                        index.pos(start),
+                        format!("elements are nested more than {MAX_DEPTH} deep"),
+                        "no PLP, graph or configuration document needs this depth; check for unclosed elements",
+                    ));
+                }
                 let el = element(&e, text, start, end, &index, file)?;
                 stack.push(el);
             }
@@ -414,6 +440,13 @@ mod tests {
         assert!(parse_document("<!-- only -->", "f").is_err());
         assert!(parse_document("<a/><b/>", "f").is_err());
         assert!(parse_document("<a/>junk", "f").is_err());
+    }
+
+    #[test]
+    fn deep_nesting_is_rejected() {
+        let deep = "<a>".repeat(100_000);
+        let err = parse_document(&deep, "f").expect_err("too deep");
+        assert!(err.message.contains("nested"), "{}", err.message);
     }
 
     #[test]

@@ -848,7 +848,9 @@ fn progress_measures(r: &mut PlpReader, el: &Element) -> (Vec<ProgressMeasure>, 
                 r.d.cx.diags.push(d);
             }
             r.d.scope.refs.truncate(refs_mark);
-            r.d.scope.predicates.truncate(preds_mark);
+            for dropped in r.d.scope.predicates.drain(preds_mark..) {
+                r.d.scope.predicate_names.remove(&dropped.name);
+            }
             continue;
         }
         if let (Some(condition), Some(frequency)) = (cond, frequency) {
