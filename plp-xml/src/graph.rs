@@ -19,7 +19,7 @@
 
 use plp_core::Decimal;
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
-use plp_core::expr::{Assignment, Expr};
+use plp_core::expr::Assignment;
 use plp_core::model::{CondBranch, ControlGraph, Invocation, Join, Node, NodeKind, ProbBranch};
 
 use crate::assignment;
