@@ -31,10 +31,8 @@ fn example_files() -> Vec<(String, String)> {
                     .file_name()
                     .and_then(|n| n.to_str())
                     .is_some_and(|n| n.contains("generated"));
-            if is_input {
-                if let Ok(t) = std::fs::read_to_string(&p) {
-                    out.push((t, p.display().to_string()));
-                }
+            if is_input && let Ok(t) = std::fs::read_to_string(&p) {
+                out.push((t, p.display().to_string()));
             }
         }
     }
