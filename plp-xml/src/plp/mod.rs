@@ -12,8 +12,26 @@
 //! `concurrency_conditions`, `concurrent_modules`, `side_effects`,
 //! `progress_measures`. The schema makes each required when the body is not
 //! empty; since each is a (possibly empty) list, a missing one is read as
-//! empty. Kind-specific elements follow ([`achieve`], [`maintain`],
-//! [`observe`], [`detect`]).
+//! empty. Kind-specific elements follow, documented in the private modules
+//! `achieve`, `maintain`, `observe` and `detect`:
+//!
+//! - achieve: `achievement_goal` (assignments), optional
+//!   `success_termination_condition`, `success_probability`,
+//!   `runtime_given_success`, `failure_modes` or `general_failure_probability`,
+//!   optional `failure_termination_condition`, `runtime_given_failure`
+//!   (empty = the success runtime). Every termination condition is kept.
+//! - maintain: `maintained_condition` (+ `initially_true` or `initially_false`
+//!   and `time_until_true`), `success_termination_condition` and
+//!   `failure_termination_conditions` (conditions or `time_exception`), then
+//!   probabilities and runtimes as for achieve.
+//! - observe: a parameter goal (output `_<plp>_<param>`, no ground truth) or a
+//!   condition goal (output `_<plp>_<result>`, ground truth the condition),
+//!   failure-to-observe and correctness probabilities, runtimes.
+//! - detect: `detection_goal`, `success_prob_given_condition` (true
+//!   positive), `failure_termination_condition`.
+//!
+//! An empty `success_probability` means 1 minus the (unconditional) failure
+//! probabilities.
 
 mod achieve;
 mod detect;
