@@ -7,8 +7,188 @@
 //! automata, export it to UPPAAL and verify it.
 //!
 //! This facade re-exports the workspace crates; depend on it alone.
+//!
+//! ```
+//! use plp::prelude::*;
+//!
+//! let system = System::builder("door")
+//!     .bool_var("door_open", false)
+//!     .plp(Plp::achieve("open_door")
+//!         .precondition("!door_open")
+//!         .goal("door_open = true")
+//!         .success(0.9)
+//!         .failure_mode("stuck", 0.1)
+//!         .runtime(Distribution::uniform(2.0, 5.0)))
+//!     .graph(ControlGraph::builder("script").launcher("open", |l| l.run("open_door")))
+//!     .build()?;
+//!
+//! let model = plp::Model::new(&system, &["Pr[<=10](<> open_door.succeeded)"])?;
+//! let mut xml = Vec::new();
+//! model.write_uppaal(&mut xml, &plp::uppaal::WriteOptions::default())?;
+//! assert!(String::from_utf8_lossy(&xml).contains("open_door"));
+//! println!("{}", model.summary());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 #![forbid(unsafe_code)]
 
+use std::fmt;
+use std::io;
+use std::path::Path;
+
 pub use plp_core as core;
 pub use plp_core::*;
+pub use plp_uppaal as uppaal;
+pub use plp_verify as verify;
+pub use plp_xml as xml;
+
+use plp_core::translate::{TranslateOptions, Translation, translate_with};
+
+/// A system translated for export and verification, with its queries.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// The translation (network, scales, name map).
+    pub translation: Translation,
+    /// The queries as the user wrote them.
+    pub queries: Vec<Query>,
+    /// The same queries over the network's names, time bounds in ticks.
+    pub lowered: Vec<Query>,
+    /// The system's name.
+    pub name: String,
+}
+
+impl Model {
+    /// Translates a system with default options and lowers the queries.
+    ///
+    /// # Errors
+    /// Diagnostics for queries that do not parse or name unknown things,
+    /// and for anything translation cannot express.
+    pub fn new(system: &model::System, queries: &[&str]) -> Result<Model, Diagnostics> {
+        Model::with_options(system, queries, TranslateOptions::default())
+    }
+
+    /// As [`Model::new`], with translation options.
+    ///
+    /// # Errors
+    /// As [`Model::new`].
+    pub fn with_options(
+        system: &model::System,
+        queries: &[&str],
+        mut options: TranslateOptions,
+    ) -> Result<Model, Diagnostics> {
+        let mut parsed = Vec::new();
+        let mut errors = Diagnostics::new();
+        for (i, q) in queries.iter().enumerate() {
+            match parse_query(q) {
+                Ok(q) => parsed.push(q),
+                Err(d) => errors.push(d.at(ModelPath::query(i))),
+            }
+        }
+        if errors.has_errors() {
+            return Err(errors);
+        }
+        for q in &parsed {
+            for b in q.bounds() {
+                if let plp_core::query::Bound::Time(t) = b.bound {
+                    options.query_times.push(t);
+                }
+            }
+        }
+        let translation = translate_with(system, &options)?;
+        let mut lowered = Vec::new();
+        for (i, q) in parsed.iter().enumerate() {
+            match translation.lower_query(q) {
+                Ok(l) => lowered.push(l),
+                Err(ds) => errors.extend(ds.into_iter().map(|d| d.at(ModelPath::query(i)))),
+            }
+        }
+        errors.into_result(Model {
+            translation,
+            queries: parsed,
+            lowered,
+            name: system.name.clone(),
+        })
+    }
+
+    /// The network.
+    pub fn network(&self) -> &ir::Network {
+        &self.translation.network
+    }
+
+    /// The queries as UPPAAL formulas (one line each, decimal θ), with the
+    /// user's text as comment.
+    pub fn query_texts(&self) -> Vec<uppaal::QueryText> {
+        self.lowered
+            .iter()
+            .zip(&self.queries)
+            .map(|(l, q)| {
+                uppaal::QueryText::new(l.lower_ranges().to_string()).with_comment(q.to_string())
+            })
+            .collect()
+    }
+
+    /// Writes the UPPAAL model with the queries.
+    ///
+    /// # Errors
+    /// I/O errors, and a network the writer refuses.
+    pub fn write_uppaal(
+        &self,
+        out: impl io::Write,
+        options: &uppaal::WriteOptions,
+    ) -> Result<(), uppaal::WriteError> {
+        uppaal::write_network(self.network(), &self.query_texts(), options, out)
+    }
+
+    /// Writes the UPPAAL model to a file (atomically: a temporary file renamed).
+    ///
+    /// # Errors
+    /// As [`Model::write_uppaal`].
+    pub fn write_uppaal_file(
+        &self,
+        path: impl AsRef<Path>,
+        options: &uppaal::WriteOptions,
+    ) -> Result<(), uppaal::WriteError> {
+        uppaal::write_file(path, self.network(), &self.query_texts(), options)
+    }
+
+    /// A summary for people: sizes and scales.
+    pub fn summary(&self) -> Summary {
+        Summary {
+            name: self.name.clone(),
+            stats: self.network().stats(),
+            ticks: self.translation.scales.time,
+            value_scale: self.translation.scales.value,
+        }
+    }
+}
+
+/// Sizes of a translated system.
+#[derive(Debug, Clone)]
+pub struct Summary {
+    /// The system's name.
+    pub name: String,
+    /// Counts of the network.
+    pub stats: ir::Stats,
+    /// Clock ticks per time unit.
+    pub ticks: u64,
+    /// Units per real value.
+    pub value_scale: u64,
+}
+
+impl fmt::Display for Summary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "system `{}`", self.name)?;
+        writeln!(f, "  {}", self.stats)?;
+        write!(
+            f,
+            "  time scale: {} tick(s) per time unit; reals in units of 1/{}",
+            self.ticks, self.value_scale
+        )
+    }
+}
+
+/// Everything a user of the builder needs, plus [`Model`].
+pub mod prelude {
+    pub use crate::Model;
+    pub use plp_core::prelude::*;
+}

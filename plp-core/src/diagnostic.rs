@@ -178,43 +178,6 @@ codes! {
     /// An automaton reads or resets a clock owned by another automaton.
     IrForeignClock = "0320", "clock used outside its owner";
 
-    // ── translation: PLP05xx ────────────────────────────────────────────
-    /// An expression cannot be translated (unknown name, wrong type, not constant where it must be).
-    TranslateExpr = "0501", "expression cannot be translated";
-    /// A number cannot be represented exactly at the system's scale, or beyond UPPAAL's 32-bit integers.
-    InexactNumber = "0502", "number not representable";
-    /// An observation's output has too many values to enumerate.
-    ObservationDomain = "0503", "observation domain too large";
-    /// The conditions of a failure mode's probability do not match those of the success probability.
-    ConditionMismatch = "0504", "probability conditions do not match";
-    // ── UPPAAL export: PLP08xx ──────────────────────────────────────────
-    /// An UPPAAL file is not well-formed XML (or not UTF-8).
-    UppaalMalformedXml = "0801", "malformed XML";
-    /// An element is out of the order libutap reads, repeated where one is allowed, or a required child is missing.
-    UppaalElementOrder = "0802", "element out of order";
-    /// An element libutap does not know, which it skips silently (a warning).
-    UppaalUnknownElement = "0803", "unknown element";
-    /// An `id` attribute is used twice in the document, is blank or is not an XML name.
-    UppaalDuplicateId = "0804", "duplicate or invalid id";
-    /// A `source`, `target` or `init` ref does not name a location (or branchpoint) of its template.
-    UppaalDanglingRef = "0805", "dangling ref";
-    /// A template has no `<init>`, or more than one.
-    UppaalInitial = "0806", "template without exactly one init";
-    /// A `<label>` has a kind libutap ignores for its parent (or no kind).
-    UppaalUnknownLabelKind = "0807", "unknown label kind";
-    /// A channel is declared without `broadcast` (UPPAAL-SMC rejects it).
-    UppaalNonBroadcastChannel = "0808", "non-broadcast channel";
-    /// A normal location without invariant that can be left without a receive has no `exponentialrate` (SMC).
-    UppaalMissingRate = "0809", "unbounded location without rate";
-    /// A query formula spans several lines (libutap ends a query at a raw newline).
-    UppaalMultiLineQuery = "0810", "multi-line query formula";
-    /// The `<system>` element is missing or blank.
-    UppaalMissingSystem = "0811", "missing system";
-    /// A location or branchpoint has no `id`, or a `source`/`target`/`init` has no `ref`.
-    UppaalMissingId = "0812", "missing id or ref";
-    /// The network cannot be written: a node id does not resolve, or an automaton has no initial location.
-    UppaalInvalidNetwork = "0813", "network cannot be exported";
-
     // ── the original tool's XML formats: PLP04xx ──
     /// A file is not well-formed XML (syntax error, unclosed element, truncated file, bad encoding).
     XmlSyntax = "0401", "malformed XML";
@@ -254,6 +217,44 @@ codes! {
     UndeclaredVariable = "0418", "variable created by the configuration";
     /// A file or directory cannot be read.
     Io = "0419", "file cannot be read";
+
+    // ── translation: PLP05xx ────────────────────────────────────────────
+    /// An expression cannot be translated (unknown name, wrong type, not constant where it must be).
+    TranslateExpr = "0501", "expression cannot be translated";
+    /// A number cannot be represented exactly at the system's scale, or beyond UPPAAL's 32-bit integers.
+    InexactNumber = "0502", "number not representable";
+    /// An observation's output has too many values to enumerate.
+    ObservationDomain = "0503", "observation domain too large";
+    /// The conditions of a failure mode's probability do not match those of the success probability.
+    ConditionMismatch = "0504", "probability conditions do not match";
+    // ── UPPAAL export: PLP08xx ──────────────────────────────────────────
+    /// An UPPAAL file is not well-formed XML (or not UTF-8).
+    UppaalMalformedXml = "0801", "malformed XML";
+    /// An element is out of the order libutap reads, repeated where one is allowed, or a required child is missing.
+    UppaalElementOrder = "0802", "element out of order";
+    /// An element libutap does not know, which it skips silently (a warning).
+    UppaalUnknownElement = "0803", "unknown element";
+    /// An `id` attribute is used twice in the document, is blank or is not an XML name.
+    UppaalDuplicateId = "0804", "duplicate or invalid id";
+    /// A `source`, `target` or `init` ref does not name a location (or branchpoint) of its template.
+    UppaalDanglingRef = "0805", "dangling ref";
+    /// A template has no `<init>`, or more than one.
+    UppaalInitial = "0806", "template without exactly one init";
+    /// A `<label>` has a kind libutap ignores for its parent (or no kind).
+    UppaalUnknownLabelKind = "0807", "unknown label kind";
+    /// A channel is declared without `broadcast` (UPPAAL-SMC rejects it).
+    UppaalNonBroadcastChannel = "0808", "non-broadcast channel";
+    /// A normal location without invariant that can be left without a receive has no `exponentialrate` (SMC).
+    UppaalMissingRate = "0809", "unbounded location without rate";
+    /// A query formula spans several lines (libutap ends a query at a raw newline).
+    UppaalMultiLineQuery = "0810", "multi-line query formula";
+    /// The `<system>` element is missing or blank.
+    UppaalMissingSystem = "0811", "missing system";
+    /// A location or branchpoint has no `id`, or a `source`/`target`/`init` has no `ref`.
+    UppaalMissingId = "0812", "missing id or ref";
+    /// The network cannot be written: a node id does not resolve, or an automaton has no initial location.
+    UppaalInvalidNetwork = "0813", "network cannot be exported";
+
 }
 
 impl fmt::Display for Code {

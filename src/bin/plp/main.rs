@@ -1,0 +1,46 @@
+//! The `plp` command: export, compile, verify and benchmark PLP systems.
+//!
+//! Run `plp --help` for the commands and `plp <command> --help` for their
+//! options. Diagnostics go to stderr with their code, location and hint;
+//! the exit status is 0 on success, 1 when a verification fails, 2 on bad input.
+
+#![forbid(unsafe_code)]
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod export;
+mod source;
+
+/// Performance Level Profiles: model, translate, export and verify robot scripts.
+#[derive(Parser, Debug)]
+#[command(name = "plp", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Write the UPPAAL model of a system (built-in, or the original tool's inputs).
+    Export(export::ExportArgs),
+    /// Translate the original tool's inputs (PLP directory, control graph,
+    /// configurations) into an UPPAAL model, like its `-verify` mode.
+    Compile(export::CompileArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Export(args) => export::run(&args),
+        Command::Compile(args) => export::run_compile(&args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(diagnostics) => {
+            eprintln!("{diagnostics}");
+            ExitCode::from(2)
+        }
+    }
+}

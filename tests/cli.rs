@@ -1,0 +1,104 @@
+//! The `plp` command end to end: export, compile, and its errors.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn plp(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_plp"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn examples() -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/reference/plps_verification/Examples");
+    dir.is_dir().then_some(dir)
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("plp-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join(name)
+}
+
+#[test]
+fn export_writes_a_checked_file() {
+    let out = temp("door.xml");
+    let o = out.to_str().expect("utf-8 path");
+    let (code, stdout, stderr) = plp(&[
+        "export",
+        "--example",
+        "door",
+        "-o",
+        o,
+        "--query",
+        "Pr[<=30](<> cross_door.done)",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("7 automata"), "{stdout}");
+    let xml = std::fs::read_to_string(&out).expect("written");
+    let found = plp::uppaal::check_document(&xml);
+    assert!(found.is_empty(), "{found}");
+    assert!(
+        xml.contains("Pr[&lt;=30](&lt;&gt; cross_door_busy == 0)"),
+        "{xml}"
+    );
+}
+
+#[test]
+fn compile_reads_the_original_inputs() {
+    let Some(ex) = examples() else {
+        eprintln!("skipped: the reference examples are not beside the workspace");
+        return;
+    };
+    let dir = ex.join("example_02");
+    let out = temp("example_02.xml");
+    let (code, stdout, stderr) = plp(&[
+        "compile",
+        dir.join("plps").to_str().expect("path"),
+        dir.join("control_graph.xml").to_str().expect("path"),
+        dir.join("configurations.xml").to_str().expect("path"),
+        "-o",
+        out.to_str().expect("path"),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("7 PLPs, 10 control nodes"), "{stdout}");
+    assert!(stdout.contains("17 automata"), "{stdout}");
+}
+
+#[test]
+fn bad_input_gives_a_coded_error_and_status_2() {
+    let out = temp("x.xml");
+    let (code, _, stderr) = plp(&[
+        "export",
+        "--example",
+        "tree:x",
+        "-o",
+        out.to_str().expect("path"),
+    ]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("error[PLP0002]"), "{stderr}");
+    let (code, _, stderr) = plp(&[
+        "export",
+        "--example",
+        "door",
+        "-o",
+        out.to_str().expect("path"),
+        "--query",
+        "Pr[<=30](<> dor_open)",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("PLP0204") && stderr.contains("door_open"),
+        "{stderr}"
+    );
+    let (code, _, stderr) = plp(&["export", "-o", out.to_str().expect("path")]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("no system given"), "{stderr}");
+}
