@@ -42,8 +42,14 @@ pub(super) fn translate_graphs(cx: &mut Ctx<'_>, watched: &HashSet<VarId>) {
         infos.push(declare_graph(cx, g, &mut next_id));
     }
     for (g, info) in system.graphs.iter().zip(&infos) {
+        let index: HashMap<&str, usize> = g
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (n.name.as_str(), i))
+            .collect();
         for (k, n) in g.nodes.iter().enumerate() {
-            let aut = translate_node(cx, watched, g, info, k, n);
+            let aut = translate_node(cx, watched, g, &index, info, k, n);
             cx.node_auts
                 .insert((g.name.clone(), n.name.clone()), info.auts[k].1);
             cx.net.push_automaton(aut);
@@ -231,6 +237,7 @@ fn translate_node(
     cx: &mut Ctx<'_>,
     watched: &HashSet<VarId>,
     g: &ControlGraph,
+    index: &HashMap<&str, usize>,
     info: &GraphInfo,
     k: usize,
     n: &Node,
@@ -296,7 +303,7 @@ fn translate_node(
         cur = nc.delay(cur, clock, w, "waiting", &path.clone().field("wait"));
     }
     let flags = &info.outgoing[k];
-    let succ_index = |name: &str| g.nodes.iter().position(|m| m.name == name);
+    let succ_index = |name: &str| index.get(name).copied();
     match &n.kind {
         NodeKind::Launcher { runs, next } => {
             for (i, run) in runs.iter().enumerate() {
