@@ -169,6 +169,28 @@ codes! {
     IrStrictInvariant = "0319", "strict invariant";
     /// An automaton reads or resets a clock owned by another automaton.
     IrForeignClock = "0320", "clock used outside its owner";
+
+    // ── verification: PLP07xx ──────────────────────────────────────────
+    /// A query predicate reads a name the network does not define (variable, constant, clock, `automaton.location`).
+    UnknownPredicateName = "0701", "unknown name in predicate";
+    /// A query predicate or expression has the wrong type, or uses a construct the engine cannot evaluate.
+    PredicateType = "0702", "ill-typed predicate";
+    /// The query form is not answered by this engine (a symbolic query given to the statistical engine, or an unsupported form).
+    UnsupportedQuery = "0703", "unsupported query form";
+    /// A statistical option is impossible (ε, α, β or δ outside (0, 1), zero runs or threads).
+    InvalidOption = "0704", "invalid verification option";
+    /// The network cannot be simulated (an invalid network, a guard that cannot be decomposed).
+    NotSimulable = "0705", "network cannot be simulated";
+    /// A run aborted on a runtime error (division by zero, out-of-range assignment, bad distribution parameter).
+    SimulationError = "0706", "runtime error during simulation";
+    /// A run reached a time-lock: an invariant or an urgent/committed location forces leaving, but no edge can be taken.
+    TimeLock = "0707", "time-lock";
+    /// A run made too many discrete transitions without time advancing (Zeno behaviour or a livelock).
+    ZenoRun = "0708", "Zeno run";
+    /// A predicate never held, or never changed its value, in any run (the result is probably vacuous).
+    VacuousPredicate = "0709", "vacuous predicate";
+    /// A sequential procedure hit its run limit before deciding.
+    RunLimit = "0710", "run limit reached";
 }
 
 impl fmt::Display for Code {

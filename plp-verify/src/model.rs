@@ -1,0 +1,458 @@
+//! The network compiled for simulation: flat tables indexed by dense
+//! integers, built once in one linear pass over the [`Network`].
+//!
+//! Locations, branchpoints and edges of all automata are numbered globally
+//! (an automaton's items are contiguous). Per location the outgoing edges are
+//! split into **own moves** (no synchronisation or a send — they can fire on
+//! their own) and **receives** (they fire only when dragged along by a send);
+//! guards are pre-split into clock atoms with folded constant bounds plus a
+//! clock-free data guard. Per flat channel (an element of a channel array
+//! counts once) the compiled model lists the `(automaton, location)` pairs
+//! that can receive on it, in automaton order, so a broadcast visits only
+//! its potential receivers. Per variable and shared clock it lists the
+//! locations whose enabling window reads it, so a write re-schedules only
+//! the automata that sit in such a location.
+
+use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
+use plp_core::ir::eval::{Layout, Value, fold};
+use plp_core::ir::{
+    ClockConstraint, EdgeId, Expr, LValue, LocationKind, Network, Node, SyncDir, Update,
+    invariant_bounds, split_guard,
+};
+
+/// A clock bound, folded when constant.
+#[derive(Debug, Clone)]
+pub(crate) enum Num {
+    Const(f64),
+    Expr(Expr),
+}
+
+/// One atomic clock constraint `lhs - rhs ≺ bound` (clock indices).
+#[derive(Debug, Clone)]
+pub(crate) struct Atom {
+    pub lhs: Option<u32>,
+    pub rhs: Option<u32>,
+    pub strict: bool,
+    pub bound: Num,
+}
+
+/// Where an edge leads, in global numbering.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Target {
+    Loc(u32),
+    Bp(u32),
+}
+
+/// The channel of a send.
+#[derive(Debug, Clone)]
+pub(crate) enum SendChan {
+    /// A single channel or an array element with a constant index.
+    Fixed(u32),
+    /// An array element whose index is computed: base flat index, length, index.
+    Dynamic { base: u32, len: u32, index: Expr },
+}
+
+/// A compiled edge.
+#[derive(Debug, Clone)]
+pub(crate) struct EdgeM {
+    pub aut: u32,
+    pub local: EdgeId,
+    pub source: Node,
+    pub target: Target,
+    pub data: Option<Expr>,
+    pub atoms: Box<[Atom]>,
+    pub send: Option<SendChan>,
+    /// For receive edges on a channel array with a computed index: the index.
+    pub recv_index: Option<Expr>,
+    pub updates: Box<[Update]>,
+    /// Dependency keys written (variables, then `nvars + clock`).
+    pub writes: Box<[u32]>,
+}
+
+/// A compiled location.
+#[derive(Debug, Clone)]
+pub(crate) struct Loc {
+    pub aut: u32,
+    pub kind: LocationKind,
+    pub inv: Box<[Atom]>,
+    pub rate: f64,
+    pub own: (u32, u32),
+    /// Normal, no invariant and no own move: nothing to schedule.
+    pub idle: bool,
+}
+
+/// A compiled branchpoint: `(edge, cumulative weight)`.
+#[derive(Debug, Clone)]
+pub(crate) struct Bp {
+    pub edges: Box<[(u32, u64)]>,
+    pub total: u64,
+}
+
+/// A potential receiver of one flat channel.
+#[derive(Debug, Clone)]
+pub(crate) struct Receiver {
+    pub aut: u32,
+    pub loc: u32,
+    /// The element of the channel array this entry is for (checked for computed indices).
+    pub elem: u32,
+    pub edges: Box<[u32]>,
+}
+
+/// An automaton's place in the global numbering.
+#[derive(Debug, Clone)]
+pub(crate) struct AutInfo {
+    pub loc_base: u32,
+    pub bp_base: u32,
+    pub edge_base: u32,
+    pub initial: u32,
+}
+
+/// The compiled network.
+#[derive(Debug)]
+pub(crate) struct Model {
+    pub layout: Layout,
+    pub nvars: usize,
+    pub nclocks: usize,
+    pub auts: Vec<AutInfo>,
+    pub locs: Vec<Loc>,
+    pub bps: Vec<Bp>,
+    pub edges: Vec<EdgeM>,
+    pub own: Vec<u32>,
+    pub recv: Vec<Vec<Receiver>>,
+    pub deps: Vec<Vec<u32>>,
+    pub init_ints: Vec<i64>,
+    pub init_doubles: Vec<f64>,
+    /// Automata whose initial location needs a schedule.
+    pub active_init: Vec<u32>,
+}
+
+fn to_u32(n: usize) -> u32 {
+    u32::try_from(n).unwrap_or(u32::MAX)
+}
+
+fn num(e: &Expr, net: &Network) -> Num {
+    match fold(e, net) {
+        Some(Value::Int(i)) => Num::Const(i as f64),
+        Some(Value::Double(d)) => Num::Const(d),
+        None => Num::Expr(e.clone()),
+    }
+}
+
+fn atoms(cs: &[ClockConstraint], net: &Network) -> Box<[Atom]> {
+    cs.iter()
+        .map(|c| Atom {
+            lhs: c.lhs.map(|x| x.0),
+            rhs: c.rhs.map(|x| x.0),
+            strict: c.strict,
+            bound: num(&c.bound, net),
+        })
+        .collect()
+}
+
+/// Every variable an expression reads.
+fn vars_of(e: &Expr, out: &mut Vec<u32>) {
+    e.any_node(&mut |n| {
+        match n {
+            Expr::Var(v) | Expr::Elem(v, _) => out.push(v.0),
+            _ => {}
+        }
+        false
+    });
+}
+
+impl Model {
+    /// Compiles a network; the network should be valid ([`Network::validate`]).
+    pub(crate) fn compile(net: &Network) -> Result<Model, Diagnostics> {
+        let layout = Layout::new(net);
+        let nvars = net.vars().len();
+        let nclocks = net.clocks().len();
+        let store = layout.initial_store(net);
+        let mut errors = Diagnostics::new();
+        let mut auts = Vec::with_capacity(net.automata().len());
+        let mut locs = Vec::new();
+        let mut bps = Vec::new();
+        let mut edges = Vec::new();
+        let mut own = Vec::new();
+        let mut recv: Vec<Vec<Receiver>> = vec![Vec::new(); layout.channel_count()];
+        let mut deps: Vec<Vec<u32>> = vec![Vec::new(); nvars + nclocks];
+        let mut active_init = Vec::new();
+        let clock_owner: Vec<Option<u32>> =
+            net.clocks().iter().map(|c| c.owner.map(|o| o.0)).collect();
+        let mut keys: Vec<u32> = Vec::new();
+
+        for (ai, a) in net.automata().iter().enumerate() {
+            let aid = to_u32(ai);
+            let loc_base = to_u32(locs.len());
+            let bp_base = to_u32(bps.len());
+            let edge_base = to_u32(edges.len());
+            let path = || ModelPath::root().field(format!("automaton `{}`", a.name()));
+            let mut bad = |msg: String| {
+                errors.push(
+                    Diagnostic::error(Code::NotSimulable, msg)
+                        .at(path())
+                        .with_help("run `Network::validate` for the full list of problems"),
+                );
+            };
+            let target_of = |n: Node| match n {
+                Node::Location(l) => Target::Loc(loc_base + l.0),
+                Node::Branchpoint(b) => Target::Bp(bp_base + b.0),
+            };
+            // Edges.
+            for (ei, e) in a.edges().iter().enumerate() {
+                let (data, atoms_) = match &e.guard {
+                    None => (None, Box::default()),
+                    Some(g) => match split_guard(g, net) {
+                        Ok(p) => (p.data, atoms(&p.clocks, net)),
+                        Err(err) => {
+                            bad(format!("edge {ei} has a guard that cannot be simulated: {err}"));
+                            (None, Box::default())
+                        }
+                    },
+                };
+                let mut send = None;
+                let mut recv_index = None;
+                if let Some(s) = &e.sync {
+                    let decl = net.channel_decl(s.channel);
+                    let base = layout.channel_index(s.channel, 0);
+                    let len = decl.map_or(0, |d| to_u32(d.count()));
+                    let fixed = match &s.index {
+                        None => base,
+                        Some(ix) => match fold(ix, net) {
+                            Some(Value::Int(i)) => layout.channel_index(s.channel, i),
+                            _ => None,
+                        },
+                    };
+                    match (s.dir, fixed, base) {
+                        (SyncDir::Send, Some(k), _) => send = Some(SendChan::Fixed(to_u32(k))),
+                        (SyncDir::Send, None, Some(b)) if s.index.is_some() => {
+                            send = Some(SendChan::Dynamic {
+                                base: to_u32(b),
+                                len,
+                                index: s.index.clone().unwrap_or(Expr::Int(0)),
+                            })
+                        }
+                        (SyncDir::Recv, None, Some(_)) if s.index.is_some() => {
+                            recv_index = s.index.clone();
+                        }
+                        (SyncDir::Recv, Some(_), _) => {}
+                        _ => bad(format!("edge {ei} synchronises on an invalid channel")),
+                    }
+                }
+                let mut writes: Vec<u32> = e
+                    .updates
+                    .iter()
+                    .map(|u| match u {
+                        Update::Assign { target, .. } => match target {
+                            LValue::Var(v) | LValue::Elem(v, _) => v.0,
+                        },
+                        Update::Reset { clock, .. } => to_u32(nvars) + clock.0,
+                    })
+                    .collect();
+                writes.sort_unstable();
+                writes.dedup();
+                edges.push(EdgeM {
+                    aut: aid,
+                    local: EdgeId::from_index(ei),
+                    source: e.source,
+                    target: target_of(e.target),
+                    data,
+                    atoms: atoms_,
+                    send,
+                    recv_index,
+                    updates: e.updates.clone().into_boxed_slice(),
+                    writes: writes.into_boxed_slice(),
+                });
+            }
+            let adj = a.adjacency();
+            // Branchpoints.
+            for (bi, _) in a.branchpoints().iter().enumerate() {
+                let mut acc = 0u64;
+                let list: Box<[(u32, u64)]> = adj
+                    .from_branchpoint(plp_core::ir::BranchpointId::from_index(bi))
+                    .iter()
+                    .filter_map(|e| {
+                        let w = a.edges().get(e.index())?.weight.unwrap_or(0);
+                        if w == 0 {
+                            return None;
+                        }
+                        acc = acc.saturating_add(w);
+                        Some((edge_base + e.0, acc))
+                    })
+                    .collect();
+                if list.is_empty() {
+                    bad(format!("branchpoint _bp{bi} has no edge with a positive weight"));
+                }
+                bps.push(Bp {
+                    edges: list,
+                    total: acc,
+                });
+            }
+            // Locations.
+            for (li, l) in a.locations().iter().enumerate() {
+                let gl = loc_base + to_u32(li);
+                let inv = match &l.invariant {
+                    None => Box::default(),
+                    Some(i) => match invariant_bounds(i, net) {
+                        Ok(b) => atoms(&b, net),
+                        Err(err) => {
+                            bad(format!(
+                                "location `{}` has an invariant that cannot be simulated: {err}",
+                                l.name()
+                            ));
+                            Box::default()
+                        }
+                    },
+                };
+                let start = to_u32(own.len());
+                keys.clear();
+                let read_atoms = |atoms: &[Atom], keys: &mut Vec<u32>| {
+                    for at in atoms {
+                        for c in [at.lhs, at.rhs].into_iter().flatten() {
+                            if clock_owner.get(c as usize).copied().flatten() != Some(aid) {
+                                keys.push(to_u32(nvars) + c);
+                            }
+                        }
+                        if let Num::Expr(e) = &at.bound {
+                            vars_of(e, keys);
+                        }
+                    }
+                };
+                read_atoms(&inv, &mut keys);
+                for e in adj.from_location(plp_core::ir::LocationId::from_index(li)) {
+                    let ge = edge_base + e.0;
+                    let Some(em) = edges.get(ge as usize) else {
+                        continue;
+                    };
+                    let is_recv = a
+                        .edges()
+                        .get(e.index())
+                        .and_then(|x| x.sync.as_ref())
+                        .is_some_and(|s| s.dir == SyncDir::Recv);
+                    if is_recv {
+                        continue;
+                    }
+                    own.push(ge);
+                    if let Some(d) = &em.data {
+                        vars_of(d, &mut keys);
+                    }
+                    read_atoms(&em.atoms, &mut keys);
+                    if let Some(SendChan::Dynamic { index, .. }) = &em.send {
+                        vars_of(index, &mut keys);
+                    }
+                }
+                let end = to_u32(own.len());
+                keys.sort_unstable();
+                keys.dedup();
+                for &k in &keys {
+                    if let Some(d) = deps.get_mut(k as usize) {
+                        d.push(gl);
+                    }
+                }
+                let idle = l.kind == LocationKind::Normal && inv.is_empty() && start == end;
+                locs.push(Loc {
+                    aut: aid,
+                    kind: l.kind,
+                    inv,
+                    rate: l.rate.map_or(1.0, |r| r.value()),
+                    own: (start, end),
+                    idle,
+                });
+            }
+            // Receivers, per flat channel and location, in automaton order.
+            for (li, _) in a.locations().iter().enumerate() {
+                let gl = loc_base + to_u32(li);
+                let mut by_chan: Vec<(u32, u32, u32)> = Vec::new(); // (flat, elem, edge)
+                for e in adj.from_location(plp_core::ir::LocationId::from_index(li)) {
+                    let Some(s) = a.edges().get(e.index()).and_then(|x| x.sync.as_ref()) else {
+                        continue;
+                    };
+                    if s.dir != SyncDir::Recv {
+                        continue;
+                    }
+                    let ge = edge_base + e.0;
+                    let count = net.channel_decl(s.channel).map_or(1, |d| d.count());
+                    let Some(base) = layout.channel_index(s.channel, 0) else {
+                        continue;
+                    };
+                    let dynamic = edges.get(ge as usize).is_some_and(|x| x.recv_index.is_some());
+                    if dynamic {
+                        for i in 0..count {
+                            by_chan.push((to_u32(base + i), to_u32(i), ge));
+                        }
+                    } else {
+                        let k = match &s.index {
+                            None => Some(base),
+                            Some(ix) => match fold(ix, net) {
+                                Some(Value::Int(i)) => layout.channel_index(s.channel, i),
+                                _ => None,
+                            },
+                        };
+                        if let Some(k) = k {
+                            by_chan.push((to_u32(k), to_u32(k - base), ge));
+                        }
+                    }
+                }
+                by_chan.sort_unstable();
+                let mut i = 0;
+                while i < by_chan.len() {
+                    let (flat, elem, _) = by_chan[i];
+                    let mut j = i;
+                    while j < by_chan.len() && by_chan[j].0 == flat {
+                        j += 1;
+                    }
+                    let list: Box<[u32]> = by_chan[i..j].iter().map(|x| x.2).collect();
+                    if let Some(r) = recv.get_mut(flat as usize) {
+                        r.push(Receiver {
+                            aut: aid,
+                            loc: gl,
+                            elem,
+                            edges: list,
+                        });
+                    }
+                    i = j;
+                }
+            }
+            let initial = match a.initial() {
+                Some(l) if l.index() < a.locations().len() => loc_base + l.0,
+                _ => {
+                    bad("the automaton has no (valid) initial location".to_owned());
+                    loc_base
+                }
+            };
+            if locs.get(initial as usize).is_some_and(|l| !l.idle) {
+                active_init.push(aid);
+            }
+            auts.push(AutInfo {
+                loc_base,
+                bp_base,
+                edge_base,
+                initial,
+            });
+        }
+        if errors.has_errors() {
+            return Err(errors);
+        }
+        Ok(Model {
+            layout,
+            nvars,
+            nclocks,
+            auts,
+            locs,
+            bps,
+            edges,
+            own,
+            recv,
+            deps,
+            init_ints: store.ints,
+            init_doubles: store.doubles,
+            active_init,
+        })
+    }
+
+    /// The automaton index and local location id of a global location.
+    pub(crate) fn local_loc(&self, gl: u32) -> (u32, u32) {
+        let aut = self.locs.get(gl as usize).map_or(0, |l| l.aut);
+        let base = self.auts.get(aut as usize).map_or(0, |a| a.loc_base);
+        (aut, gl - base)
+    }
+}

@@ -1,0 +1,233 @@
+//! Special functions for the statistics: log-gamma, the regularized
+//! incomplete beta function, and the quantiles built on it (Beta and
+//! Student-t). No external crate: these are small, well-known algorithms
+//! (Lanczos' log-gamma, Lentz's continued fraction for `I_x(a, b)`,
+//! bisection refined by the monotone CDF), tested against reference values.
+//!
+//! ```
+//! use plp_verify::special::{beta_cdf, beta_quantile, t_quantile};
+//! // I_0.5(2, 3) = 11/16
+//! assert!((beta_cdf(0.5, 2.0, 3.0) - 0.6875).abs() < 1e-12);
+//! let q = beta_quantile(0.025, 1.0, 72.0);
+//! assert!((q - (1.0 - 0.975f64.powf(1.0 / 72.0))).abs() < 1e-10);
+//! assert!((t_quantile(0.975, 10.0) - 2.228138851986).abs() < 1e-8);
+//! ```
+
+/// `ln Γ(x)` for `x > 0` (Lanczos approximation, g = 7, 9 terms; relative
+/// error below 1e-13 on the positive axis).
+pub fn ln_gamma(x: f64) -> f64 {
+    const G: f64 = 7.0;
+    const C: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        // Reflection: Γ(x)Γ(1-x) = π / sin(πx).
+        let s = (std::f64::consts::PI * x).sin();
+        return (std::f64::consts::PI / s.abs()).ln() - ln_gamma(1.0 - x);
+    }
+    let x = x - 1.0;
+    let mut a = C[0];
+    let t = x + G + 0.5;
+    for (i, c) in C.iter().enumerate().skip(1) {
+        a += c / (x + i as f64);
+    }
+    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
+}
+
+/// The continued fraction of the incomplete beta function (modified Lentz).
+fn beta_cf(x: f64, a: f64, b: f64) -> f64 {
+    const TINY: f64 = 1e-300;
+    const EPS: f64 = 1e-15;
+    let qab = a + b;
+    let qap = a + 1.0;
+    let qam = a - 1.0;
+    let mut c = 1.0;
+    let mut d = 1.0 - qab * x / qap;
+    if d.abs() < TINY {
+        d = TINY;
+    }
+    d = 1.0 / d;
+    let mut h = d;
+    // Converges in O(sqrt(max(a, b))) iterations; the cap is generous.
+    for m in 1..100_000 {
+        let m = m as f64;
+        let m2 = 2.0 * m;
+        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
+        d = 1.0 + aa * d;
+        if d.abs() < TINY {
+            d = TINY;
+        }
+        c = 1.0 + aa / c;
+        if c.abs() < TINY {
+            c = TINY;
+        }
+        d = 1.0 / d;
+        h *= d * c;
+        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
+        d = 1.0 + aa * d;
+        if d.abs() < TINY {
+            d = TINY;
+        }
+        c = 1.0 + aa / c;
+        if c.abs() < TINY {
+            c = TINY;
+        }
+        d = 1.0 / d;
+        let del = d * c;
+        h *= del;
+        if (del - 1.0).abs() < EPS {
+            break;
+        }
+    }
+    h
+}
+
+/// The regularized incomplete beta function `I_x(a, b)`, the CDF of the
+/// Beta(a, b) distribution at `x` (`a, b > 0`; `x` is clamped to `[0, 1]`).
+pub fn beta_cdf(x: f64, a: f64, b: f64) -> f64 {
+    if x.is_nan() || a.is_nan() || b.is_nan() {
+        return f64::NAN;
+    }
+    if x <= 0.0 {
+        return 0.0;
+    }
+    if x >= 1.0 {
+        return 1.0;
+    }
+    let ln_front = ln_gamma(a + b) - ln_gamma(a) - ln_gamma(b) + a * x.ln() + b * (-x).ln_1p();
+    let front = ln_front.exp();
+    if x < (a + 1.0) / (a + b + 2.0) {
+        (front * beta_cf(x, a, b) / a).clamp(0.0, 1.0)
+    } else {
+        (1.0 - front * beta_cf(1.0 - x, b, a) / b).clamp(0.0, 1.0)
+    }
+}
+
+/// The `p`-quantile of Beta(a, b): the `x` with `I_x(a, b) = p`, by
+/// bisection on the monotone CDF to full double precision.
+pub fn beta_quantile(p: f64, a: f64, b: f64) -> f64 {
+    if p <= 0.0 {
+        return 0.0;
+    }
+    if p >= 1.0 {
+        return 1.0;
+    }
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if beta_cdf(mid, a, b) < p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The CDF of Student's t distribution with `nu > 0` degrees of freedom.
+pub fn t_cdf(t: f64, nu: f64) -> f64 {
+    if t.is_nan() {
+        return f64::NAN;
+    }
+    let x = nu / (nu + t * t);
+    let tail = 0.5 * beta_cdf(x, nu / 2.0, 0.5);
+    if t > 0.0 { 1.0 - tail } else { tail }
+}
+
+/// The `p`-quantile of Student's t distribution with `nu > 0` degrees of
+/// freedom (bisection on [`t_cdf`]).
+pub fn t_quantile(p: f64, nu: f64) -> f64 {
+    if p <= 0.0 {
+        return f64::NEG_INFINITY;
+    }
+    if p >= 1.0 {
+        return f64::INFINITY;
+    }
+    if p == 0.5 {
+        return 0.0;
+    }
+    // Bracket: expand until the CDF crosses p.
+    let (mut lo, mut hi) = (-1.0f64, 1.0f64);
+    while t_cdf(lo, nu) > p && lo > -1e300 {
+        lo *= 2.0;
+    }
+    while t_cdf(hi, nu) < p && hi < 1e300 {
+        hi *= 2.0;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if t_cdf(mid, nu) < p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol * b.abs().max(1.0)
+    }
+
+    #[test]
+    fn ln_gamma_known_values() {
+        assert!(close(ln_gamma(1.0), 0.0, 1e-14));
+        assert!(close(ln_gamma(0.5), std::f64::consts::PI.sqrt().ln(), 1e-13));
+        // ln(10!) = ln Γ(11)
+        assert!(close(ln_gamma(11.0), 3_628_800f64.ln(), 1e-13));
+        assert!(close(ln_gamma(100.0), 359.134_205_369_575_4, 1e-13));
+    }
+
+    #[test]
+    fn incomplete_beta_known_values() {
+        // I_x(1, 1) = x; I_x(a, 1) = x^a; I_x(1, b) = 1 - (1-x)^b.
+        assert!(close(beta_cdf(0.3, 1.0, 1.0), 0.3, 1e-13));
+        assert!(close(beta_cdf(0.3, 4.0, 1.0), 0.3f64.powi(4), 1e-12));
+        assert!(close(beta_cdf(0.3, 1.0, 7.0), 1.0 - 0.7f64.powi(7), 1e-12));
+        // scipy.special.betainc(5, 10, 0.4) = 0.782722294...
+        assert!(close(beta_cdf(0.4, 5.0, 10.0), 0.782_722_294_4, 1e-8));
+        // scipy.special.betainc(200, 210, 0.5) = 0.6906... (large parameters)
+        let v = beta_cdf(0.5, 200.0, 210.0);
+        assert!((0.68..0.70).contains(&v), "{v}");
+        // symmetry
+        assert!(close(
+            beta_cdf(0.2, 3.5, 2.0),
+            1.0 - beta_cdf(0.8, 2.0, 3.5),
+            1e-12
+        ));
+    }
+
+    #[test]
+    fn quantiles_invert_the_cdf() {
+        for &(a, b) in &[(1.0, 72.0), (3.0, 5.0), (201.0, 202.0), (0.5, 0.5)] {
+            for &p in &[0.025, 0.5, 0.975] {
+                let q = beta_quantile(p, a, b);
+                assert!(close(beta_cdf(q, a, b), p, 1e-9), "{a} {b} {p}");
+            }
+        }
+        // Student t: known table values.
+        assert!(close(t_quantile(0.975, 1.0), 12.706_204_736, 1e-8));
+        assert!(close(t_quantile(0.975, 30.0), 2.042_272_456, 1e-8));
+        assert!(close(t_quantile(0.95, 5.0), 2.015_048_373, 1e-8));
+        assert!(close(t_quantile(0.025, 10.0), -2.228_138_852, 1e-8));
+        assert!(close(t_quantile(0.975, 1e6), 1.959_966, 1e-5));
+    }
+}
