@@ -57,7 +57,6 @@ pub(crate) enum SendChan {
 pub(crate) struct EdgeM {
     pub aut: u32,
     pub local: EdgeId,
-    pub source: Node,
     pub target: Target,
     pub data: Option<Expr>,
     pub atoms: Box<[Atom]>,
@@ -102,8 +101,6 @@ pub(crate) struct Receiver {
 #[derive(Debug, Clone)]
 pub(crate) struct AutInfo {
     pub loc_base: u32,
-    pub bp_base: u32,
-    pub edge_base: u32,
     pub initial: u32,
 }
 
@@ -253,7 +250,6 @@ impl Model {
                 edges.push(EdgeM {
                     aut: aid,
                     local: EdgeId::from_index(ei),
-                    source: e.source,
                     target: target_of(e.target),
                     data,
                     atoms: atoms_,
@@ -424,8 +420,6 @@ impl Model {
             }
             auts.push(AutInfo {
                 loc_base,
-                bp_base,
-                edge_base,
                 initial,
             });
         }
