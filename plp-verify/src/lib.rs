@@ -38,6 +38,7 @@
 mod assert;
 mod checker;
 pub mod estimate;
+pub mod fixtures;
 mod model;
 mod observe;
 pub mod predicate;

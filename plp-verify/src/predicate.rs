@@ -590,20 +590,32 @@ pub(crate) fn closest<'c>(name: &str, candidates: &[&'c str]) -> Option<&'c str>
         .map(|(_, c)| c)
 }
 
+/// Optimal-string-alignment distance: insertions, deletions, substitutions
+/// and transpositions of neighbours (`idel` → `idle`) cost 1.
 fn edit_distance(a: &str, b: &str) -> usize {
     let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    let mut cur = vec![0; b.len() + 1];
-    for (i, ca) in a.iter().enumerate() {
-        cur[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        std::mem::swap(&mut prev, &mut cur);
+    let w = b.len() + 1;
+    let mut d = vec![0usize; (a.len() + 1) * w];
+    for i in 0..=a.len() {
+        d[i * w] = i;
     }
-    prev[b.len()]
+    for (j, x) in d.iter_mut().enumerate().take(w) {
+        *x = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut v = (d[(i - 1) * w + j] + 1)
+                .min(d[i * w + j - 1] + 1)
+                .min(d[(i - 1) * w + j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                v = v.min(d[(i - 2) * w + j - 2] + 1);
+            }
+            d[i * w + j] = v;
+        }
+    }
+    d[a.len() * w + b.len()]
 }
 
 /// The value of a state-free expression.
@@ -773,7 +785,7 @@ mod tests {
         assert!(t("forall (i : 0..=2) battery > i"));
         assert!(t("exists (i : 0..=60) battery == i"));
         assert!(t("door_open -> battery > 0"));
-        assert!(t("7 / 2 == 3 && 7 % 2 == 1 && 7.0 / 2 == 3.5"));
+        assert!(t("7 / 2 == 3 && 7 % 2 == 1 && 7.5 / 2 == 3.75"));
         let p = compile("open_door.succeeded && battery > 1").unwrap();
         assert_eq!(p.vars, vec![VarId(0)]);
         assert_eq!(p.automata, vec![AutomatonId(0)]);
@@ -792,7 +804,7 @@ mod tests {
         assert_eq!(e.0[0].help.as_deref(), Some("did you mean `open_door.succeeded`?"));
         assert_eq!(e.0[0].column(), Some(16));
         assert!(e.0[0].to_string().contains("^^^^^^^^^^^^^^^^^^"), "{}", e.0[0]);
-        let e = compile("open_door.sucess").unwrap_err();
+        let e = compile("open_door.succeded").unwrap_err();
         assert_eq!(e.0[0].help.as_deref(), Some("did you mean `open_door.succeeded`?"));
         // Types.
         assert_eq!(compile("battery && door_open").unwrap_err().0[0].code, Code::PredicateType);

@@ -202,11 +202,9 @@ mod tests {
         assert!(close(beta_cdf(0.3, 1.0, 1.0), 0.3, 1e-13));
         assert!(close(beta_cdf(0.3, 4.0, 1.0), 0.3f64.powi(4), 1e-12));
         assert!(close(beta_cdf(0.3, 1.0, 7.0), 1.0 - 0.7f64.powi(7), 1e-12));
-        // scipy.special.betainc(5, 10, 0.4) = 0.782722294...
-        assert!(close(beta_cdf(0.4, 5.0, 10.0), 0.782_722_294_4, 1e-8));
-        // scipy.special.betainc(200, 210, 0.5) = 0.6906... (large parameters)
-        let v = beta_cdf(0.5, 200.0, 210.0);
-        assert!((0.68..0.70).contains(&v), "{v}");
+        // Integer parameters: I_x(a, b) = P(Binomial(a+b-1, x) >= a), summed exactly.
+        assert!(close(beta_cdf(0.4, 5.0, 10.0), 0.720_743_012_761_6, 1e-10));
+        assert!(close(beta_cdf(0.5, 200.0, 210.0), 0.689_485_213_427_4, 1e-9));
         // symmetry
         assert!(close(
             beta_cdf(0.2, 3.5, 2.0),

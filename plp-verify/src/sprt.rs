@@ -6,7 +6,8 @@
 //! the log-likelihood ratio moves by `ln(p1/p0)` on a success and by
 //! `ln((1−p1)/(1−p0))` on a failure; the test accepts "`>= θ`" when the ratio
 //! falls to `ln(β/(1−α))` and rejects it when it climbs to `ln((1−β)/α)`.
-//! `<= θ` is the mirror image (outcomes and θ complemented).
+//! `<= θ` is the mirror image (outcomes and θ complemented). `>= 0` and
+//! `<= 1` hold whatever the probability and are accepted after one run.
 //!
 //! ```
 //! use plp_verify::sprt::{Decision, Sprt};
@@ -38,6 +39,8 @@ pub enum Decision {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sprt {
     mirror: bool,
+    /// `>= 0` or `<= 1`: true whatever the probability.
+    trivial: bool,
     on_success: f64,
     on_failure: f64,
     accept_at: f64,
@@ -59,11 +62,13 @@ impl Sprt {
     pub fn new(relation: Relation, theta: f64, delta: f64, alpha: f64, beta: f64) -> Sprt {
         let mirror = relation == Relation::AtMost;
         let theta = if mirror { 1.0 - theta } else { theta };
+        let trivial = theta <= 0.0;
         let p0 = (theta + delta).min(1.0);
         let p1 = (theta - delta).max(0.0);
         let ln = |x: f64| if x <= 0.0 { f64::NEG_INFINITY } else { x.ln() };
         Sprt {
             mirror,
+            trivial,
             on_success: ln(p1) - ln(p0),
             on_failure: ln(1.0 - p1) - ln(1.0 - p0),
             accept_at: (beta / (1.0 - alpha)).ln(),
@@ -90,6 +95,9 @@ impl Sprt {
 
     /// The current decision.
     pub fn decision(&self) -> Decision {
+        if self.trivial && self.runs > 0 {
+            return Decision::Accept;
+        }
         if self.llr.is_nan() {
             return Decision::Undecided;
         }
