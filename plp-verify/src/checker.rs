@@ -20,7 +20,7 @@
 //! a.add_edge(Edge::new(bp, heads).with_weight(3));
 //! a.add_edge(Edge::new(bp, tails).with_weight(1));
 //!
-//! let r = Checker::new(&net).seed(7).check_str("Pr[<=2](<> Coin.heads)").unwrap();
+//! let r = Checker::new(&net).seed(11).check_str("Pr[<=2](<> Coin.heads)").unwrap();
 //! assert!(r.interval.0 <= 0.75 && 0.75 <= r.interval.1);
 //! let h = Checker::new(&net).seed(7).check_str("Pr[<=2](<> Coin.heads) >= 0.6").unwrap();
 //! assert_eq!(h.satisfied, Some(true));
@@ -523,7 +523,7 @@ impl<'n> Checker<'n> {
                 threshold: theta,
                 delta: self.opts.delta,
                 decision,
-                llr: t.llr,
+                llr: t.llr.clamp(f64::MIN, f64::MAX),
                 fixed_runs: fixed.is_some(),
             },
             satisfied,

@@ -7,8 +7,9 @@
 //!   the earliest moment one of its own-move edges (no sync, or a send) is
 //!   enabled and the location's invariant bound; when the invariant gives no
 //!   bound, the earliest enabling moment plus an exponential delay with the
-//!   location's rate. The shortest delay wins the race (ties are broken
-//!   uniformly by a random key drawn with each delay).
+//!   location's rate. The shortest delay wins the race; exact ties (zero
+//!   delays, equal deterministic delays) are broken uniformly among all the
+//!   automata due at that instant.
 //! - The winner takes one of its enabled own-move edges uniformly. A send
 //!   `c!` drags along every other automaton that has an enabled `c?` edge
 //!   (one per receiver, uniformly if several). All guards are evaluated in
@@ -249,6 +250,7 @@ pub(crate) struct Sim<'m> {
     moved: Vec<u32>,
     written: Vec<u32>,
     fired: Vec<(u32, u32)>,
+    tied: Vec<Ev>,
 }
 
 const ABSENT: u32 = u32::MAX;
@@ -281,6 +283,7 @@ impl<'m> Sim<'m> {
             moved: Vec::new(),
             written: Vec::new(),
             fired: Vec::new(),
+            tied: Vec::new(),
         }
     }
 
@@ -499,9 +502,13 @@ impl<'m> Sim<'m> {
     }
 
     fn push_event(&mut self, t: f64, a: u32) {
-        let tie = self.rng.bits();
         let ver = self.ver[a as usize];
-        self.heap.push(Ev { t, tie, aut: a, ver });
+        self.heap.push(Ev {
+            t,
+            tie: 0,
+            aut: a,
+            ver,
+        });
         if self.heap.len() > 2 * self.cur.len() + 1024 {
             let ver = &self.ver;
             self.heap.retain(|e| ver.get(e.aut as usize) == Some(&e.ver));
@@ -872,6 +879,33 @@ impl<'m> Sim<'m> {
         None
     }
 
+    /// Among all events at exactly the time of `ev` (zero delays of urgent
+    /// locations, equal deterministic delays), picks one uniformly; the
+    /// others go back. (Drawing a tie-break key with each delay would not
+    /// do: a key kept from an earlier race is biased.)
+    fn break_tie(&mut self, ev: Ev) -> Ev {
+        match Self::peek_valid(&mut self.heap, &self.ver) {
+            Some(n) if n.t == ev.t => {}
+            _ => return ev,
+        }
+        let mut tied = std::mem::take(&mut self.tied);
+        tied.clear();
+        tied.push(ev);
+        while let Some(n) = Self::peek_valid(&mut self.heap, &self.ver) {
+            if n.t != ev.t {
+                break;
+            }
+            self.heap.pop();
+            tied.push(n);
+        }
+        let pick = tied.swap_remove(self.rng.below(tied.len()));
+        for e in tied.drain(..) {
+            self.heap.push(e);
+        }
+        self.tied = tied;
+        pick
+    }
+
     fn finish<O: Observer>(&mut self, obs: &mut O, t: f64, end: RunEnd) -> RunEnd {
         obs.end(self, t, &end);
         end
@@ -954,6 +988,7 @@ impl<'m> Sim<'m> {
                     return self.finish(obs, hz, RunEnd::Bound { time: hz });
                 }
                 self.heap.pop();
+                let ev = self.break_tie(ev);
                 if ev.t > self.now {
                     match obs.before_delay(self, ev.t) {
                         Ok(true) => {}
