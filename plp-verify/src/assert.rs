@@ -130,13 +130,21 @@ macro_rules! assert_probability {
         $crate::assert_probability!($net, $q <= $theta, $crate::Options::default())
     };
     ($net:expr, $q:literal >= $theta:expr, $opts:expr) => {
-        match $crate::assert_query(&$net, &format!("{} >= {}", $q, $crate::__theta($theta)), &$opts) {
+        match $crate::assert_query(
+            &$net,
+            &format!("{} >= {}", $q, $crate::__theta($theta)),
+            &$opts,
+        ) {
             Ok(r) => r,
             Err(f) => panic!("{}", f),
         }
     };
     ($net:expr, $q:literal <= $theta:expr, $opts:expr) => {
-        match $crate::assert_query(&$net, &format!("{} <= {}", $q, $crate::__theta($theta)), &$opts) {
+        match $crate::assert_query(
+            &$net,
+            &format!("{} <= {}", $q, $crate::__theta($theta)),
+            &$opts,
+        ) {
             Ok(r) => r,
             Err(f) => panic!("{}", f),
         }

@@ -111,8 +111,11 @@ impl Options {
         let unit = |name: &str, v: f64, out: &mut Diagnostics| {
             if !(v > 0.0 && v < 1.0) {
                 out.push(
-                    Diagnostic::error(Code::InvalidOption, format!("{name} = {v} is not in (0, 1)"))
-                        .with_help(format!("UPPAAL's default {name} is 0.05 (δ: 0.01)")),
+                    Diagnostic::error(
+                        Code::InvalidOption,
+                        format!("{name} = {v} is not in (0, 1)"),
+                    )
+                    .with_help(format!("UPPAAL's default {name} is 0.05 (δ: 0.01)")),
                 );
             }
         };
@@ -121,10 +124,16 @@ impl Options {
         unit("beta", self.beta, &mut out);
         unit("delta", self.delta, &mut out);
         if self.runs == Some(0) {
-            out.push(Diagnostic::error(Code::InvalidOption, "runs = 0: at least one run is needed"));
+            out.push(Diagnostic::error(
+                Code::InvalidOption,
+                "runs = 0: at least one run is needed",
+            ));
         }
         if self.threads == Some(0) {
-            out.push(Diagnostic::error(Code::InvalidOption, "threads = 0: at least one thread is needed"));
+            out.push(Diagnostic::error(
+                Code::InvalidOption,
+                "threads = 0: at least one thread is needed",
+            ));
         }
         if self.max_runs == 0 || self.zeno_limit == 0 || self.max_steps == 0 {
             out.push(Diagnostic::error(
@@ -163,13 +172,21 @@ pub struct Trace {
 
 impl std::fmt::Display for Trace {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        writeln!(f, "run {} of seed {} for {}", self.run, self.seed, self.query)?;
+        writeln!(
+            f,
+            "run {} of seed {} for {}",
+            self.run, self.seed, self.query
+        )?;
         for s in &self.steps {
             writeln!(f, "  {s}")?;
         }
         write!(f, "  end: {}", self.end)?;
         if let Some(s) = self.satisfied {
-            write!(f, " — the path formula {}", if s { "held" } else { "did not hold" })?;
+            write!(
+                f,
+                " — the path formula {}",
+                if s { "held" } else { "did not hold" }
+            )?;
         }
         Ok(())
     }
@@ -277,8 +294,11 @@ impl<'n> Checker<'n> {
             let v = self.net.validate();
             if v.has_errors() {
                 let mut out = Diagnostics::from(
-                    Diagnostic::error(Code::NotSimulable, "the network is not valid, so it cannot be simulated")
-                        .with_help("fix the errors below (from `Network::validate`)"),
+                    Diagnostic::error(
+                        Code::NotSimulable,
+                        "the network is not valid, so it cannot be simulated",
+                    )
+                    .with_help("fix the errors below (from `Network::validate`)"),
                 );
                 out.extend(v.into_iter().filter(Diagnostic::is_error));
                 return Err(out);
@@ -347,7 +367,11 @@ impl<'n> Checker<'n> {
                 .build()
                 .map(Some)
                 .map_err(|e| {
-                    Diagnostic::error(Code::InvalidOption, format!("cannot start {k} threads: {e}")).into()
+                    Diagnostic::error(
+                        Code::InvalidOption,
+                        format!("cannot start {k} threads: {e}"),
+                    )
+                    .into()
                 }),
         }
     }
@@ -364,7 +388,9 @@ impl<'n> Checker<'n> {
                     let names: Vec<&str> = self.net.clocks().iter().map(|c| c.name()).collect();
                     let span = text
                         .find(clock.as_str())
-                        .map_or(TextSpan::new(0, text.len()), |s| TextSpan::new(s, s + clock.len()));
+                        .map_or(TextSpan::new(0, text.len()), |s| {
+                            TextSpan::new(s, s + clock.len())
+                        });
                     let help = closest(clock, &names).map_or_else(
                         || "the bound `x<=C` names a clock of the network".to_owned(),
                         |c| format!("did you mean `{c}`?"),
@@ -428,7 +454,13 @@ impl<'n> Checker<'n> {
 
     fn path_run(&self, sim: &mut Sim<'_>, plan: &PathPlan, run: u64) -> PathRec {
         let mut obs = PathObs::new(Watched::new(&plan.pred, sim.m.nvars), plan.always, true);
-        let end = sim.run(self.opts.seed, run, plan.horizon, self.opts.limits(), &mut obs);
+        let end = sim.run(
+            self.opts.seed,
+            run,
+            plan.horizon,
+            self.opts.limits(),
+            &mut obs,
+        );
         PathRec {
             success: obs.outcome(),
             initial: obs.initial.unwrap_or(false),
@@ -471,11 +503,18 @@ impl<'n> Checker<'n> {
         Ok(s)
     }
 
-    fn probability(&self, model: &Model, p: &ProbabilityQuery, text: &str) -> Result<CheckResult, Diagnostics> {
+    fn probability(
+        &self,
+        model: &Model,
+        p: &ProbabilityQuery,
+        text: &str,
+    ) -> Result<CheckResult, Diagnostics> {
         let plan = self.path_plan(p, text)?;
         let fixed = p.bounds.runs.or(self.opts.runs);
         let mut est = Estimator::new(self.opts.alpha, self.opts.epsilon);
-        let s = self.sequential(model, &plan, fixed, text, |ok| fixed.is_none() && est.push(ok))?;
+        let s = self.sequential(model, &plan, fixed, text, |ok| {
+            fixed.is_none() && est.push(ok)
+        })?;
         let mut warnings = s.warnings(&plan.pred);
         if fixed.is_none() && !s.decided {
             warnings.push(run_limit(s.runs, "the interval did not reach ±ε"));
@@ -494,12 +533,25 @@ impl<'n> Checker<'n> {
         ))
     }
 
-    fn hypothesis(&self, model: &Model, h: &HypothesisQuery, text: &str) -> Result<CheckResult, Diagnostics> {
+    fn hypothesis(
+        &self,
+        model: &Model,
+        h: &HypothesisQuery,
+        text: &str,
+    ) -> Result<CheckResult, Diagnostics> {
         let plan = self.path_plan(&h.probability, text)?;
         let fixed = h.probability.bounds.runs.or(self.opts.runs);
         let theta = h.threshold.to_f64();
-        let mut t = Sprt::new(h.relation, theta, self.opts.delta, self.opts.alpha, self.opts.beta);
-        let s = self.sequential(model, &plan, fixed, text, |ok| t.push(ok) != Decision::Undecided)?;
+        let mut t = Sprt::new(
+            h.relation,
+            theta,
+            self.opts.delta,
+            self.opts.alpha,
+            self.opts.beta,
+        );
+        let s = self.sequential(model, &plan, fixed, text, |ok| {
+            t.push(ok) != Decision::Undecided
+        })?;
         let decision = t.decision();
         let mut warnings = s.warnings(&plan.pred);
         if decision == Decision::Undecided {
@@ -532,7 +584,12 @@ impl<'n> Checker<'n> {
         ))
     }
 
-    fn comparison(&self, model: &Model, c: &ComparisonQuery, text: &str) -> Result<CheckResult, Diagnostics> {
+    fn comparison(
+        &self,
+        model: &Model,
+        c: &ComparisonQuery,
+        text: &str,
+    ) -> Result<CheckResult, Diagnostics> {
         let left = self.path_plan(&c.left, text);
         let right = self.path_plan(&c.right, text);
         let (left, right) = match (left, right) {
@@ -548,11 +605,22 @@ impl<'n> Checker<'n> {
                 return Err(out);
             }
         };
-        let fixed = c.left.bounds.runs.or(c.right.bounds.runs).or(self.opts.runs);
+        let fixed = c
+            .left
+            .bounds
+            .runs
+            .or(c.right.bounds.runs)
+            .or(self.opts.runs);
         let limit = fixed.unwrap_or(self.opts.max_runs / 2);
         // Discordant pairs: the fraction where only the left side holds is
         // ≥ 1/2 exactly when Pr(left) ≥ Pr(right).
-        let mut t = Sprt::new(c.relation, 0.5, self.opts.delta, self.opts.alpha, self.opts.beta);
+        let mut t = Sprt::new(
+            c.relation,
+            0.5,
+            self.opts.delta,
+            self.opts.alpha,
+            self.opts.beta,
+        );
         let mut ls = PathSummary::default();
         let mut rs = PathSummary::default();
         let (mut lo, mut ro) = (0u64, 0u64);
@@ -589,7 +657,10 @@ impl<'n> Checker<'n> {
         let mut warnings = ls.warnings(&left.pred);
         warnings.extend(rs.warnings(&right.pred));
         if decision == Decision::Undecided {
-            warnings.push(run_limit(ls.runs, "the comparison did not decide (the probabilities may be equal)"));
+            warnings.push(run_limit(
+                ls.runs,
+                "the comparison did not decide (the probabilities may be equal)",
+            ));
         }
         let satisfied = match decision {
             Decision::Accept => Some(true),
@@ -621,11 +692,20 @@ impl<'n> Checker<'n> {
         Ok(r)
     }
 
-    fn expectation(&self, model: &Model, e: &ExpectationQuery, text: &str) -> Result<CheckResult, Diagnostics> {
+    fn expectation(
+        &self,
+        model: &Model,
+        e: &ExpectationQuery,
+        text: &str,
+    ) -> Result<CheckResult, Diagnostics> {
         let horizon = self.horizon(&e.bounds.bound, text)?;
         let p = compile_expr(&e.expr, self.net, Some(text))?;
         no_deadlock(&p, text)?;
-        let n = e.bounds.runs.or(self.opts.runs).unwrap_or(DEFAULT_EXPECTATION_RUNS);
+        let n = e
+            .bounds
+            .runs
+            .or(self.opts.runs)
+            .unwrap_or(DEFAULT_EXPECTATION_RUNS);
         let max = e.aggregate == Aggregate::Max;
         let recs = self.batch(model, 0, n, |sim, i| {
             let mut obs = ExtremeObs::new(Watched::new(&p, sim.m.nvars), max);
@@ -685,12 +765,19 @@ impl<'n> Checker<'n> {
         })
     }
 
-    fn simulate(&self, model: &Model, q: &SimulateQuery, text: &str) -> Result<CheckResult, Diagnostics> {
+    fn simulate(
+        &self,
+        model: &Model,
+        q: &SimulateQuery,
+        text: &str,
+    ) -> Result<CheckResult, Diagnostics> {
         let horizon = self.horizon(&q.bounds.bound, text)?;
         let mut errors = Diagnostics::new();
         let mut exprs = Vec::new();
         for e in &q.exprs {
-            match compile_expr(e, self.net, Some(text)).and_then(|p| no_deadlock(&p, text).map(|_| p)) {
+            match compile_expr(e, self.net, Some(text))
+                .and_then(|p| no_deadlock(&p, text).map(|_| p))
+            {
                 Ok(p) => exprs.push(p),
                 Err(d) => errors.extend(d),
             }
@@ -851,7 +938,11 @@ impl<'n> Checker<'n> {
             .into()),
             Query::Probability(p) => path(p),
             Query::Hypothesis(h) => path(&h.probability),
-            Query::Comparison(c) => path(if run % 2 == 0 { &c.left } else { &c.right }),
+            Query::Comparison(c) => path(if run.is_multiple_of(2) {
+                &c.left
+            } else {
+                &c.right
+            }),
             Query::Expectation(e) => plain(&mut sim, &e.bounds.bound),
             Query::Simulate(s) => plain(&mut sim, &s.bounds.bound),
         }
@@ -970,7 +1061,10 @@ impl PathSummary {
             out.push(
                 Diagnostic::warning(
                     Code::VacuousPredicate,
-                    format!("the predicate `{}` never held in any of the {} runs", p.text, self.runs),
+                    format!(
+                        "the predicate `{}` never held in any of the {} runs",
+                        p.text, self.runs
+                    ),
                 )
                 .with_help("check the names and the time bound; the estimate is probably vacuous"),
             );
@@ -1035,7 +1129,13 @@ pub fn throughput(net: &Network, runs: u64, time_bound: f64) -> Result<(u64, f64
     let mut total = 0;
     for i in 0..runs {
         let mut obs = Nothing;
-        let _ = sim.run(checker.opts.seed, i, Horizon::Time(time_bound), limits, &mut obs);
+        let _ = sim.run(
+            checker.opts.seed,
+            i,
+            Horizon::Time(time_bound),
+            limits,
+            &mut obs,
+        );
         total += sim.steps;
     }
     Ok((total, started.elapsed().as_secs_f64()))

@@ -53,7 +53,8 @@ pub fn precise_enough(k: u64, n: u64, alpha: f64, epsilon: f64) -> bool {
     let (kf, nf) = (k as f64, n as f64);
     let p = kf / nf;
     // lower >= p - ε  ⇔  CDF_{Beta(k, n-k+1)}(p - ε) <= α/2
-    let low_ok = k == 0 || p - epsilon <= 0.0 || beta_cdf(p - epsilon, kf, nf - kf + 1.0) <= alpha / 2.0;
+    let low_ok =
+        k == 0 || p - epsilon <= 0.0 || beta_cdf(p - epsilon, kf, nf - kf + 1.0) <= alpha / 2.0;
     if !low_ok {
         return false;
     }

@@ -18,9 +18,7 @@
 //! assert!(r.interval.0 <= exact && exact <= r.interval.1);
 //! ```
 
-use plp_core::ir::{
-    Branchpoint, Edge, Expr, Location, Network, Origin, Rate, Sync, Update,
-};
+use plp_core::ir::{Branchpoint, Edge, Expr, Location, Network, Origin, Rate, Sync, Update};
 
 /// The chain of `n` stages with success weight `ok` and failure weight `fail`.
 pub fn chain(n: usize, ok: u64, fail: u64) -> Network {
@@ -33,9 +31,8 @@ pub fn chain(n: usize, ok: u64, fail: u64) -> Network {
             continue;
         };
         let wait = a.add_location(Location::normal("wait").with_rate(Rate::new(1, 1)));
-        let work = a.add_location(
-            Location::normal("work").with_invariant(Expr::clock(t).le(Expr::int(2))),
-        );
+        let work = a
+            .add_location(Location::normal("work").with_invariant(Expr::clock(t).le(Expr::int(2))));
         let succ = a.add_location(Location::urgent("succ"));
         let failed = a.add_location(Location::normal("fail"));
         let done = a.add_location(Location::normal("done"));

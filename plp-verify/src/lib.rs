@@ -51,7 +51,7 @@ pub mod sprt;
 
 pub use assert::{AssertionFailure, assert_query};
 pub use checker::{
-    Checker, DEFAULT_EXPECTATION_RUNS, DEFAULT_SEED, Options, Trace, __theta, replay, throughput,
+    __theta, Checker, DEFAULT_EXPECTATION_RUNS, DEFAULT_SEED, Options, Trace, replay, throughput,
 };
 pub use observe::TraceStep;
 pub use report::{CheckResult, Details, Trajectory, Vacuity};

@@ -201,7 +201,9 @@ impl Model {
                     Some(g) => match split_guard(g, net) {
                         Ok(p) => (p.data, atoms(&p.clocks, net)),
                         Err(err) => {
-                            bad(format!("edge {ei} has a guard that cannot be simulated: {err}"));
+                            bad(format!(
+                                "edge {ei} has a guard that cannot be simulated: {err}"
+                            ));
                             (None, Box::default())
                         }
                     },
@@ -276,7 +278,9 @@ impl Model {
                     })
                     .collect();
                 if list.is_empty() {
-                    bad(format!("branchpoint _bp{bi} has no edge with a positive weight"));
+                    bad(format!(
+                        "branchpoint _bp{bi} has no edge with a positive weight"
+                    ));
                 }
                 bps.push(Bp {
                     edges: list,
@@ -370,7 +374,9 @@ impl Model {
                     let Some(base) = layout.channel_index(s.channel, 0) else {
                         continue;
                     };
-                    let dynamic = edges.get(ge as usize).is_some_and(|x| x.recv_index.is_some());
+                    let dynamic = edges
+                        .get(ge as usize)
+                        .is_some_and(|x| x.recv_index.is_some());
                     if dynamic {
                         for i in 0..count {
                             by_chan.push((to_u32(base + i), to_u32(i), ge));
@@ -418,10 +424,7 @@ impl Model {
             if locs.get(initial as usize).is_some_and(|l| !l.idle) {
                 active_init.push(aid);
             }
-            auts.push(AutInfo {
-                loc_base,
-                initial,
-            });
+            auts.push(AutInfo { loc_base, initial });
         }
         if errors.has_errors() {
             return Err(errors);

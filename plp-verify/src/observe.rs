@@ -119,10 +119,11 @@ impl Observer for PathObs<'_> {
         }
     }
     fn end(&mut self, s: &Sim<'_>, t: f64, end: &RunEnd) {
-        if self.w.p.reads_clock && !matches!(end, RunEnd::Decided { .. } | RunEnd::Error { .. }) {
-            if let Ok(v) = self.w.p.holds(&s.at(t)) {
-                self.record(v);
-            }
+        if self.w.p.reads_clock
+            && !matches!(end, RunEnd::Decided { .. } | RunEnd::Error { .. })
+            && let Ok(v) = self.w.p.holds(&s.at(t))
+        {
+            self.record(v);
         }
     }
 }
@@ -140,12 +141,20 @@ impl<'p> ExtremeObs<'p> {
         ExtremeObs {
             w,
             max,
-            best: if max { f64::NEG_INFINITY } else { f64::INFINITY },
+            best: if max {
+                f64::NEG_INFINITY
+            } else {
+                f64::INFINITY
+            },
         }
     }
     fn see(&mut self, s: &Sim<'_>, t: f64) -> Result<bool, EvalError> {
         let v = self.w.p.value(&s.at(t))?;
-        self.best = if self.max { self.best.max(v) } else { self.best.min(v) };
+        self.best = if self.max {
+            self.best.max(v)
+        } else {
+            self.best.min(v)
+        };
         Ok(true)
     }
 }
@@ -155,10 +164,18 @@ impl Observer for ExtremeObs<'_> {
         self.see(s, s.now)
     }
     fn before_delay(&mut self, s: &Sim<'_>, t: f64) -> Result<bool, EvalError> {
-        if self.w.p.reads_clock { self.see(s, t) } else { Ok(true) }
+        if self.w.p.reads_clock {
+            self.see(s, t)
+        } else {
+            Ok(true)
+        }
     }
     fn after_step(&mut self, s: &Sim<'_>) -> Result<bool, EvalError> {
-        if self.w.touched(s) { self.see(s, s.now) } else { Ok(true) }
+        if self.w.touched(s) {
+            self.see(s, s.now)
+        } else {
+            Ok(true)
+        }
     }
     fn end(&mut self, s: &Sim<'_>, t: f64, end: &RunEnd) {
         if self.w.p.reads_clock && !matches!(end, RunEnd::Error { .. }) {

@@ -241,9 +241,11 @@ pub fn compile_expr(
         return Err(c.errors);
     }
     let Some((root, ty)) = out else {
-        return Err(Diagnostic::error(Code::PredicateType, "the expression cannot be compiled")
-            .in_text(text.clone(), TextSpan::new(0, text.len()))
-            .into());
+        return Err(
+            Diagnostic::error(Code::PredicateType, "the expression cannot be compiled")
+                .in_text(text.clone(), TextSpan::new(0, text.len()))
+                .into(),
+        );
     };
     c.vars.sort_unstable();
     c.vars.dedup();
@@ -376,7 +378,11 @@ impl Compiler<'_> {
             Some(s) => format!("did you mean `{s}`?"),
             None => "a predicate reads variables, constants, clocks and locations `automaton.location` of the network".to_owned(),
         };
-        let what = if name.contains('.') { "location" } else { "name" };
+        let what = if name.contains('.') {
+            "location"
+        } else {
+            "name"
+        };
         self.errors.push(
             Diagnostic::error(
                 Code::UnknownPredicateName,
@@ -424,11 +430,17 @@ impl Compiler<'_> {
                     (MUn::Not, PTy::Bool) => Some((PExpr::Not(Box::new(x)), PTy::Bool)),
                     (MUn::Neg, t) if t.is_number() => Some((PExpr::Neg(Box::new(x)), t)),
                     (MUn::Not, t) => {
-                        self.type_error(format!("`!` needs a bool, found {}", t.name()), "compare the value, e.g. `n == 0`");
+                        self.type_error(
+                            format!("`!` needs a bool, found {}", t.name()),
+                            "compare the value, e.g. `n == 0`",
+                        );
                         None
                     }
                     (MUn::Neg, t) => {
-                        self.type_error(format!("`-` needs a number, found {}", t.name()), "negate a number");
+                        self.type_error(
+                            format!("`-` needs a number, found {}", t.name()),
+                            "negate a number",
+                        );
                         None
                     }
                 }
@@ -478,7 +490,10 @@ impl Compiler<'_> {
                     let (p, t) = part?;
                     if t != PTy::Bool {
                         self.type_error(
-                            format!("the body of a quantifier must be a bool, found {}", t.name()),
+                            format!(
+                                "the body of a quantifier must be a bool, found {}",
+                                t.name()
+                            ),
                             "quantify over a condition",
                         );
                         return None;
@@ -496,37 +511,48 @@ impl Compiler<'_> {
     fn binary(&mut self, op: MBin, l: PExpr, lt: PTy, r: PExpr, rt: PTy) -> Option<(PExpr, PTy)> {
         let s = op.symbol();
         let bin = |o: POp, l: PExpr, r: PExpr| PExpr::Bin(o, Box::new(l), Box::new(r));
-        let arith = |o| match (lt, rt) {
-            (PTy::Int, PTy::Int) => Some(PTy::Int),
-            (a, b) if a.is_number() && b.is_number() => Some(PTy::Double),
-            _ => None,
-        }
-        .map(|t| (bin(o, l.clone(), r.clone()), t));
+        let arith = |o| {
+            match (lt, rt) {
+                (PTy::Int, PTy::Int) => Some(PTy::Int),
+                (a, b) if a.is_number() && b.is_number() => Some(PTy::Double),
+                _ => None,
+            }
+            .map(|t| (bin(o, l.clone(), r.clone()), t))
+        };
         let out = match op {
             MBin::Add => arith(POp::Add),
             MBin::Sub => arith(POp::Sub),
             MBin::Mul => arith(POp::Mul),
             MBin::Div => arith(POp::Div),
-            MBin::Rem => (lt == PTy::Int && rt == PTy::Int).then(|| (bin(POp::Rem, l.clone(), r.clone()), PTy::Int)),
-            MBin::Lt | MBin::Le | MBin::Gt | MBin::Ge => (lt.is_number() && rt.is_number()).then(|| {
-                let o = match op {
-                    MBin::Lt => POp::Lt,
-                    MBin::Le => POp::Le,
-                    MBin::Gt => POp::Gt,
-                    _ => POp::Ge,
-                };
-                (bin(o, l.clone(), r.clone()), PTy::Bool)
-            }),
-            MBin::Eq | MBin::Ne => ((lt.is_number() && rt.is_number()) || (lt == PTy::Bool && rt == PTy::Bool)).then(|| {
-                let o = if op == MBin::Eq { POp::Eq } else { POp::Ne };
-                (bin(o, l.clone(), r.clone()), PTy::Bool)
-            }),
+            MBin::Rem => (lt == PTy::Int && rt == PTy::Int)
+                .then(|| (bin(POp::Rem, l.clone(), r.clone()), PTy::Int)),
+            MBin::Lt | MBin::Le | MBin::Gt | MBin::Ge => {
+                (lt.is_number() && rt.is_number()).then(|| {
+                    let o = match op {
+                        MBin::Lt => POp::Lt,
+                        MBin::Le => POp::Le,
+                        MBin::Gt => POp::Gt,
+                        _ => POp::Ge,
+                    };
+                    (bin(o, l.clone(), r.clone()), PTy::Bool)
+                })
+            }
+            MBin::Eq | MBin::Ne => ((lt.is_number() && rt.is_number())
+                || (lt == PTy::Bool && rt == PTy::Bool))
+                .then(|| {
+                    let o = if op == MBin::Eq { POp::Eq } else { POp::Ne };
+                    (bin(o, l.clone(), r.clone()), PTy::Bool)
+                }),
             MBin::And | MBin::Or => (lt == PTy::Bool && rt == PTy::Bool).then(|| {
                 let o = if op == MBin::And { POp::And } else { POp::Or };
                 (bin(o, l.clone(), r.clone()), PTy::Bool)
             }),
-            MBin::Imply => (lt == PTy::Bool && rt == PTy::Bool)
-                .then(|| (bin(POp::Or, PExpr::Not(Box::new(l.clone())), r.clone()), PTy::Bool)),
+            MBin::Imply => (lt == PTy::Bool && rt == PTy::Bool).then(|| {
+                (
+                    bin(POp::Or, PExpr::Not(Box::new(l.clone())), r.clone()),
+                    PTy::Bool,
+                )
+            }),
         };
         if out.is_none() {
             let want = match op {
@@ -801,17 +827,42 @@ mod tests {
         assert_eq!(d.help.as_deref(), Some("did you mean `battery`?"));
         assert_eq!(d.column(), Some(1));
         let e = compile("battery > 3 && open_dor.succeeded").unwrap_err();
-        assert_eq!(e.0[0].help.as_deref(), Some("did you mean `open_door.succeeded`?"));
+        assert_eq!(
+            e.0[0].help.as_deref(),
+            Some("did you mean `open_door.succeeded`?")
+        );
         assert_eq!(e.0[0].column(), Some(16));
-        assert!(e.0[0].to_string().contains("^^^^^^^^^^^^^^^^^^"), "{}", e.0[0]);
+        assert!(
+            e.0[0].to_string().contains("^^^^^^^^^^^^^^^^^^"),
+            "{}",
+            e.0[0]
+        );
         let e = compile("open_door.succeded").unwrap_err();
-        assert_eq!(e.0[0].help.as_deref(), Some("did you mean `open_door.succeeded`?"));
+        assert_eq!(
+            e.0[0].help.as_deref(),
+            Some("did you mean `open_door.succeeded`?")
+        );
         // Types.
-        assert_eq!(compile("battery && door_open").unwrap_err().0[0].code, Code::PredicateType);
-        assert_eq!(compile("battery + 1").unwrap_err().0[0].code, Code::PredicateType);
-        assert_eq!(compile("d % 2 == 0").unwrap_err().0[0].code, Code::PredicateType);
-        assert_eq!(compile("arr == 1").unwrap_err().0[0].code, Code::PredicateType);
-        assert_eq!(compile("open_door").unwrap_err().0[0].code, Code::PredicateType);
+        assert_eq!(
+            compile("battery && door_open").unwrap_err().0[0].code,
+            Code::PredicateType
+        );
+        assert_eq!(
+            compile("battery + 1").unwrap_err().0[0].code,
+            Code::PredicateType
+        );
+        assert_eq!(
+            compile("d % 2 == 0").unwrap_err().0[0].code,
+            Code::PredicateType
+        );
+        assert_eq!(
+            compile("arr == 1").unwrap_err().0[0].code,
+            Code::PredicateType
+        );
+        assert_eq!(
+            compile("open_door").unwrap_err().0[0].code,
+            Code::PredicateType
+        );
         assert!(compile("door_open == true").is_ok());
         assert!(compile("deadlock").unwrap().uses_deadlock);
     }

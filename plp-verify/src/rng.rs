@@ -105,7 +105,9 @@ impl SimRng {
 impl Sampler for SimRng {
     fn random(&mut self, max: f64) -> Result<f64, EvalError> {
         if !max.is_finite() || max < 0.0 {
-            return Err(self.fail(format!("random({max}): the bound must be a finite number >= 0")));
+            return Err(self.fail(format!(
+                "random({max}): the bound must be a finite number >= 0"
+            )));
         }
         Ok(self.unit() * max)
     }

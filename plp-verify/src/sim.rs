@@ -141,7 +141,10 @@ impl std::fmt::Display for RunEnd {
                 "Zeno run: {steps} transitions without time advancing at time {time}"
             ),
             RunEnd::StepLimit { time, steps } => {
-                write!(f, "step limit of {steps} transitions reached at time {time}")
+                write!(
+                    f,
+                    "step limit of {steps} transitions reached at time {time}"
+                )
             }
             RunEnd::Error { message, time } => write!(f, "runtime error at time {time}: {message}"),
         }
@@ -193,7 +196,6 @@ enum Sched {
 #[derive(Debug, Clone, Copy)]
 struct Ev {
     t: f64,
-    tie: u64,
     aut: u32,
     ver: u32,
 }
@@ -212,9 +214,7 @@ impl PartialOrd for Ev {
 impl Ord for Ev {
     /// Reversed: the heap pops the earliest event.
     fn cmp(&self, o: &Ev) -> std::cmp::Ordering {
-        o.t.total_cmp(&self.t)
-            .then(o.tie.cmp(&self.tie))
-            .then(o.aut.cmp(&self.aut))
+        o.t.total_cmp(&self.t).then(o.aut.cmp(&self.aut))
     }
 }
 
@@ -251,6 +251,12 @@ pub(crate) struct Sim<'m> {
     written: Vec<u32>,
     fired: Vec<(u32, u32)>,
     tied: Vec<Ev>,
+    /// Automata whose location or schedule changed in this run (reset lazily).
+    touched: Vec<u32>,
+    is_touched: Vec<bool>,
+    /// Clocks reset in this run.
+    touched_clocks: Vec<u32>,
+    clock_touched: Vec<bool>,
 }
 
 const ABSENT: u32 = u32::MAX;
@@ -284,6 +290,10 @@ impl<'m> Sim<'m> {
             written: Vec::new(),
             fired: Vec::new(),
             tied: Vec::new(),
+            touched: Vec::new(),
+            is_touched: vec![false; n],
+            touched_clocks: Vec::new(),
+            clock_touched: vec![false; m.nclocks],
         }
     }
 
@@ -312,13 +322,31 @@ impl<'m> Sim<'m> {
         self.rng = SimRng::for_run(seed, run);
         self.now = 0.0;
         self.steps = 0;
-        for (c, a) in self.cur.iter_mut().zip(&m.auts) {
-            *c = a.initial;
+        // Only what the last run touched differs from the initial state.
+        for &a in &self.touched {
+            let i = a as usize;
+            if let (Some(c), Some(init)) = (self.cur.get_mut(i), m.auts.get(i)) {
+                *c = init.initial;
+            }
+            if let Some(s) = self.sched.get_mut(i) {
+                *s = Sched::Idle;
+            }
+            if let Some(t) = self.is_touched.get_mut(i) {
+                *t = false;
+            }
         }
+        self.touched.clear();
+        for &c in &self.touched_clocks {
+            if let Some(o) = self.off.get_mut(c as usize) {
+                *o = 0.0;
+            }
+            if let Some(t) = self.clock_touched.get_mut(c as usize) {
+                *t = false;
+            }
+        }
+        self.touched_clocks.clear();
         self.ints.copy_from_slice(&m.init_ints);
         self.doubles.copy_from_slice(&m.init_doubles);
-        self.off.fill(0.0);
-        self.sched.fill(Sched::Idle);
         self.heap.clear();
         self.deadlines.clear();
         for &a in &self.ready {
@@ -345,7 +373,7 @@ impl<'m> Sim<'m> {
             .map_or(LocationKind::Normal, |l| l.kind)
     }
 
-    #[inline]
+    #[inline(always)]
     fn bound(&self, n: &Num) -> Result<f64, EvalError> {
         match n {
             Num::Const(c) => Ok(*c),
@@ -356,14 +384,14 @@ impl<'m> Sim<'m> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn off(&self, c: u32) -> f64 {
         self.off.get(c as usize).copied().unwrap_or(0.0)
     }
 
     /// The window of absolute times in which an edge is enabled:
     /// `(lo, lo_strict, hi, hi_strict)`, or `None` when never (data guard false).
-    #[inline]
+    #[inline(always)]
     fn window(&self, e: &EdgeM) -> Result<Option<(f64, bool, f64, bool)>, EvalError> {
         if let Some(d) = &e.data {
             let env = self.m.layout.env(&self.ints, &self.doubles);
@@ -374,7 +402,7 @@ impl<'m> Sim<'m> {
         self.atoms_window(&e.atoms)
     }
 
-    #[inline]
+    #[inline(always)]
     fn atoms_window(&self, atoms: &[Atom]) -> Result<Option<(f64, bool, f64, bool)>, EvalError> {
         let (mut lo, mut ls, mut hi, mut hs) = (f64::NEG_INFINITY, false, f64::INFINITY, false);
         for at in atoms {
@@ -414,14 +442,12 @@ impl<'m> Sim<'m> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn enabled_now(&self, e: &EdgeM) -> Result<bool, EvalError> {
         let t = self.now;
         Ok(match self.window(e)? {
             None => false,
-            Some((lo, ls, hi, hs)) => {
-                (lo < t || (lo == t && !ls)) && (t < hi || (t == hi && !hs))
-            }
+            Some((lo, ls, hi, hs)) => (lo < t || (lo == t && !ls)) && (t < hi || (t == hi && !hs)),
         })
     }
 
@@ -459,10 +485,16 @@ impl<'m> Sim<'m> {
                 format!("value {value} is outside the range{range} of `{name}`")
             }
             EvalError::IndexOutOfRange { var, index } => {
-                format!("index {index} is outside array `{}`", self.net.var_name(var).unwrap_or("?"))
+                format!(
+                    "index {index} is outside array `{}`",
+                    self.net.var_name(var).unwrap_or("?")
+                )
             }
             EvalError::NegativeClock(c) => {
-                format!("clock `{}` reset to a negative value", self.net.clock_name(c).unwrap_or("?"))
+                format!(
+                    "clock `{}` reset to a negative value",
+                    self.net.clock_name(c).unwrap_or("?")
+                )
             }
             other => other.to_string(),
         }
@@ -503,15 +535,11 @@ impl<'m> Sim<'m> {
 
     fn push_event(&mut self, t: f64, a: u32) {
         let ver = self.ver[a as usize];
-        self.heap.push(Ev {
-            t,
-            tie: 0,
-            aut: a,
-            ver,
-        });
+        self.heap.push(Ev { t, aut: a, ver });
         if self.heap.len() > 2 * self.cur.len() + 1024 {
             let ver = &self.ver;
-            self.heap.retain(|e| ver.get(e.aut as usize) == Some(&e.ver));
+            self.heap
+                .retain(|e| ver.get(e.aut as usize) == Some(&e.ver));
         }
     }
 
@@ -550,7 +578,11 @@ impl<'m> Sim<'m> {
                             Err(err) => return Err(Stop::Error(self.error_text(err, a, Some(ge)))),
                         }
                     }
-                    if any { Sched::Now } else { Sched::Blocked(self.now) }
+                    if any {
+                        Sched::Now
+                    } else {
+                        Sched::Blocked(self.now)
+                    }
                 }
                 LocationKind::Normal => {
                     let mut earliest = f64::INFINITY;
@@ -570,7 +602,11 @@ impl<'m> Sim<'m> {
                         }
                     }
                     if earliest == f64::INFINITY {
-                        if inv.is_finite() { Sched::Blocked(inv) } else { Sched::Idle }
+                        if inv.is_finite() {
+                            Sched::Blocked(inv)
+                        } else {
+                            Sched::Idle
+                        }
                     } else if inv.is_finite() {
                         Sched::Uniform(earliest, inv)
                     } else {
@@ -584,6 +620,7 @@ impl<'m> Sim<'m> {
             return Ok(());
         }
         self.sched[ai] = new;
+        self.touch(a);
         self.ver[ai] = self.ver[ai].wrapping_add(1);
         self.remove_ready(a);
         let committed = loc.kind == LocationKind::Committed;
@@ -593,12 +630,7 @@ impl<'m> Sim<'m> {
             Sched::Now => self.push_event(self.now, a),
             Sched::Blocked(d) => {
                 let ver = self.ver[ai];
-                self.deadlines.push(Ev {
-                    t: d,
-                    tie: 0,
-                    aut: a,
-                    ver,
-                });
+                self.deadlines.push(Ev { t: d, aut: a, ver });
             }
             Sched::Uniform(lo, hi) => {
                 let t = self.rng.uniform(lo.max(self.now), hi);
@@ -624,6 +656,12 @@ impl<'m> Sim<'m> {
                         Ok(Some(v)) if v >= 0 => {
                             if let Some(o) = self.off.get_mut(clock.index()) {
                                 *o = self.now - v as f64;
+                            }
+                            if let Some(t) = self.clock_touched.get_mut(clock.index())
+                                && !*t
+                            {
+                                *t = true;
+                                self.touched_clocks.push(clock.0);
                             }
                             Ok(())
                         }
@@ -672,20 +710,38 @@ impl<'m> Sim<'m> {
         }
         Err(Stop::Error(format!(
             "{}: more than 10,000 branchpoints in a row (a branchpoint cycle)",
-            self.net.automata().get(aut as usize).map_or("?", |a| a.name())
+            self.net
+                .automata()
+                .get(aut as usize)
+                .map_or("?", |a| a.name())
         )))
     }
 
+    #[inline]
+    fn touch(&mut self, a: u32) {
+        if let Some(t) = self.is_touched.get_mut(a as usize)
+            && !*t
+        {
+            *t = true;
+            self.touched.push(a);
+        }
+    }
+
+    #[inline]
     fn set_loc(&mut self, a: u32, l: u32) {
-        let old = self.kind_of(a);
-        self.cur[a as usize] = l;
-        let new = self.kind_of(a);
-        if old == LocationKind::Committed {
-            self.committed -= 1;
-        }
-        if new == LocationKind::Committed {
-            self.committed += 1;
-        }
+        self.touch(a);
+        let locs = &self.m.locs;
+        let Some(c) = self.cur.get_mut(a as usize) else {
+            return;
+        };
+        let was = locs
+            .get(*c as usize)
+            .is_some_and(|x| x.kind == LocationKind::Committed);
+        let is = locs
+            .get(l as usize)
+            .is_some_and(|x| x.kind == LocationKind::Committed);
+        *c = l;
+        self.committed = (self.committed + usize::from(is)).saturating_sub(usize::from(was));
     }
 
     /// Fires automaton `a` at `now`. `Ok(false)`: it had no enabled edge (drew again).

@@ -26,7 +26,11 @@ fn quote(s: &str) -> String {
 }
 
 /// Writes trajectories as CSV (`run,expr,time,value`).
-pub fn write_csv<W: Write>(out: &mut W, exprs: &[String], trajectories: &[Trajectory]) -> io::Result<()> {
+pub fn write_csv<W: Write>(
+    out: &mut W,
+    exprs: &[String],
+    trajectories: &[Trajectory],
+) -> io::Result<()> {
     writeln!(out, "run,expr,time,value")?;
     for t in trajectories {
         for (i, series) in t.series.iter().enumerate() {
@@ -43,7 +47,10 @@ pub fn write_csv<W: Write>(out: &mut W, exprs: &[String], trajectories: &[Trajec
 /// write only the header.
 pub fn result_csv<W: Write>(out: &mut W, r: &CheckResult) -> io::Result<()> {
     match &r.details {
-        Details::Simulate { exprs, trajectories } => write_csv(out, exprs, trajectories),
+        Details::Simulate {
+            exprs,
+            trajectories,
+        } => write_csv(out, exprs, trajectories),
         _ => write_csv(out, &[], &[]),
     }
 }

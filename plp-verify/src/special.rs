@@ -190,7 +190,11 @@ mod tests {
     #[test]
     fn ln_gamma_known_values() {
         assert!(close(ln_gamma(1.0), 0.0, 1e-14));
-        assert!(close(ln_gamma(0.5), std::f64::consts::PI.sqrt().ln(), 1e-13));
+        assert!(close(
+            ln_gamma(0.5),
+            std::f64::consts::PI.sqrt().ln(),
+            1e-13
+        ));
         // ln(10!) = ln Γ(11)
         assert!(close(ln_gamma(11.0), 3_628_800f64.ln(), 1e-13));
         assert!(close(ln_gamma(100.0), 359.134_205_369_575_4, 1e-13));
@@ -204,7 +208,11 @@ mod tests {
         assert!(close(beta_cdf(0.3, 1.0, 7.0), 1.0 - 0.7f64.powi(7), 1e-12));
         // Integer parameters: I_x(a, b) = P(Binomial(a+b-1, x) >= a), summed exactly.
         assert!(close(beta_cdf(0.4, 5.0, 10.0), 0.720_743_012_761_6, 1e-10));
-        assert!(close(beta_cdf(0.5, 200.0, 210.0), 0.689_485_213_427_4, 1e-9));
+        assert!(close(
+            beta_cdf(0.5, 200.0, 210.0),
+            0.689_485_213_427_4,
+            1e-9
+        ));
         // symmetry
         assert!(close(
             beta_cdf(0.2, 3.5, 2.0),

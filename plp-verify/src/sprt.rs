@@ -139,7 +139,10 @@ mod tests {
     #[test]
     fn extreme_thresholds_decide_at_once() {
         assert_eq!(run(Relation::AtLeast, 0.0, |_| true), (Decision::Accept, 1));
-        assert_eq!(run(Relation::AtLeast, 1.0, |_| false), (Decision::Reject, 1));
+        assert_eq!(
+            run(Relation::AtLeast, 1.0, |_| false),
+            (Decision::Reject, 1)
+        );
         assert_eq!(run(Relation::AtMost, 1.0, |_| true).0, Decision::Accept);
     }
 }

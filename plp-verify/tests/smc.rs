@@ -26,7 +26,8 @@ fn uniform(a_: i64, b: i64) -> Network {
     let p = net.add_automaton("P", other());
     net.set_clock_owner(t, p);
     let a = net.automaton_mut(p).unwrap();
-    let w = a.add_location(Location::normal("work").with_invariant(Expr::clock(t).le(Expr::int(b))));
+    let w =
+        a.add_location(Location::normal("work").with_invariant(Expr::clock(t).le(Expr::int(b))));
     let d = a.add_location(Location::normal("done"));
     a.set_initial(w);
     a.add_edge(Edge::new(w, d).with_guard(Expr::clock(t).ge(Expr::int(a_))));
@@ -73,12 +74,19 @@ fn bernoulli(yes: u64, no: u64) -> Network {
 #[test]
 fn chain_of_10_and_700() {
     let net = fixtures::chain(10, 999, 1);
-    let r = Checker::new(&net).seed(11).epsilon(0.01).check_str(&fixtures::chain_query(10)).unwrap();
+    let r = Checker::new(&net)
+        .seed(11)
+        .epsilon(0.01)
+        .check_str(&fixtures::chain_query(10))
+        .unwrap();
     inside(&r, 0.999f64.powi(10));
     assert!(r.runs > 72, "{r}");
 
     let net = fixtures::chain(700, 999, 1);
-    let r = Checker::new(&net).seed(12).check_str(&fixtures::chain_query(700)).unwrap();
+    let r = Checker::new(&net)
+        .seed(12)
+        .check_str(&fixtures::chain_query(700))
+        .unwrap();
     inside(&r, 0.999f64.powi(700));
     assert!((380..=411).contains(&r.runs), "{r}");
     assert!(r.transitions > 100_000, "{r}");
@@ -88,16 +96,28 @@ fn chain_of_10_and_700() {
 #[test]
 fn uniform_delay_under_a_time_bound() {
     let net = uniform(2, 6);
-    let r = Checker::new(&net).seed(5).epsilon(0.01).check_str("Pr[<=3](<> P.done)").unwrap();
+    let r = Checker::new(&net)
+        .seed(5)
+        .epsilon(0.01)
+        .check_str("Pr[<=3](<> P.done)")
+        .unwrap();
     inside(&r, 0.25);
     // The same with a clock bound (t is never reset) and a fixed run count.
-    let r = Checker::new(&net).seed(5).check_str("Pr[t<=3; 4000](<> P.done)").unwrap();
+    let r = Checker::new(&net)
+        .seed(5)
+        .check_str("Pr[t<=3; 4000](<> P.done)")
+        .unwrap();
     assert_eq!(r.runs, 4000);
     inside(&r, 0.25);
     // Before the window opens nothing can happen.
-    let r = Checker::new(&net).check_str("Pr[<=1.5](<> P.done)").unwrap();
+    let r = Checker::new(&net)
+        .check_str("Pr[<=1.5](<> P.done)")
+        .unwrap();
     assert_eq!((r.successes, r.runs), (0, 72));
-    assert!(r.warnings.iter().any(|w| w.code == Code::VacuousPredicate), "{r}");
+    assert!(
+        r.warnings.iter().any(|w| w.code == Code::VacuousPredicate),
+        "{r}"
+    );
 }
 
 #[test]
@@ -109,22 +129,39 @@ fn exponential_delay_with_a_rational_rate() {
     let d = a.add_location(Location::normal("done"));
     a.set_initial(w);
     a.add_edge(Edge::new(w, d));
-    let r = Checker::new(&net).seed(9).epsilon(0.01).check_str("Pr[<=2](<> P.done)").unwrap();
+    let r = Checker::new(&net)
+        .seed(9)
+        .epsilon(0.01)
+        .check_str("Pr[<=2](<> P.done)")
+        .unwrap();
     inside(&r, 1.0 - (-0.6f64).exp());
 }
 
 #[test]
 fn race_of_two_exponentials() {
     let net = race(Rate::new(1, 1), Rate::new(3, 1));
-    let r = Checker::new(&net).seed(2).epsilon(0.01).check_str("Pr[<=1000](<> winner == 1)").unwrap();
+    let r = Checker::new(&net)
+        .seed(2)
+        .epsilon(0.01)
+        .check_str("Pr[<=1000](<> winner == 1)")
+        .unwrap();
     inside(&r, 0.25);
     // Nobody wins twice: the loser's guard became false and it went idle.
-    let r = Checker::new(&net).seed(2).check_str("Pr[<=1000](<> Pa.won && Pb.won)").unwrap();
+    let r = Checker::new(&net)
+        .seed(2)
+        .check_str("Pr[<=1000](<> Pa.won && Pb.won)")
+        .unwrap();
     assert_eq!(r.successes, 0);
     // Comparison: Pr(B wins) >= Pr(A wins).
-    let r = Checker::new(&net).seed(2).check_str("Pr[<=1000](<> Pb.won) >= Pr[<=1000](<> Pa.won)").unwrap();
+    let r = Checker::new(&net)
+        .seed(2)
+        .check_str("Pr[<=1000](<> Pb.won) >= Pr[<=1000](<> Pa.won)")
+        .unwrap();
     assert_eq!(r.satisfied, Some(true), "{r}");
-    let r = Checker::new(&net).seed(2).check_str("Pr[<=1000](<> Pb.won) <= Pr[<=1000](<> Pa.won)").unwrap();
+    let r = Checker::new(&net)
+        .seed(2)
+        .check_str("Pr[<=1000](<> Pb.won) <= Pr[<=1000](<> Pa.won)")
+        .unwrap();
     assert_eq!(r.satisfied, Some(false), "{r}");
 }
 
@@ -159,11 +196,18 @@ fn atomic(kind: LocationKind) -> Network {
 #[test]
 fn committed_locations_are_atomic() {
     let net = atomic(LocationKind::Committed);
-    let r = Checker::new(&net).seed(4).check_str("Pr[<=1](<> seen == 1)").unwrap();
+    let r = Checker::new(&net)
+        .seed(4)
+        .check_str("Pr[<=1](<> seen == 1)")
+        .unwrap();
     assert_eq!(r.successes, 0, "{r}");
     // Control: with urgent locations B interleaves (A first, then B before A's second step).
     let net = atomic(LocationKind::Urgent);
-    let r = Checker::new(&net).seed(4).epsilon(0.01).check_str("Pr[<=1](<> seen == 1)").unwrap();
+    let r = Checker::new(&net)
+        .seed(4)
+        .epsilon(0.01)
+        .check_str("Pr[<=1](<> seen == 1)")
+        .unwrap();
     inside(&r, 0.25);
 }
 
@@ -195,9 +239,19 @@ fn broadcast_with_guarded_receivers() {
         let g2 = a.add_location(Location::normal("got2"));
         a.set_initial(w);
         let up = Update::assign(v, Expr::var(v) * Expr::int(10) + Expr::int(digit));
-        a.add_edge(Edge::new(w, g1).with_guard(guard.clone()).with_sync(Sync::recv(go)).with_update(up.clone()));
+        a.add_edge(
+            Edge::new(w, g1)
+                .with_guard(guard.clone())
+                .with_sync(Sync::recv(go))
+                .with_update(up.clone()),
+        );
         if two {
-            a.add_edge(Edge::new(w, g2).with_guard(guard).with_sync(Sync::recv(go)).with_update(up));
+            a.add_edge(
+                Edge::new(w, g2)
+                    .with_guard(guard)
+                    .with_sync(Sync::recv(go))
+                    .with_update(up),
+            );
         }
     };
     recv(&mut net, "R1", Expr::var(v).equals(Expr::int(0)), 2, false);
@@ -205,11 +259,21 @@ fn broadcast_with_guarded_receivers() {
     recv(&mut net, "R3", Expr::bool(true), 3, true);
     assert!(net.validate().is_empty(), "{}", net.validate());
     let c = Checker::new(&net).seed(8);
-    assert_eq!(c.check_str("Pr[<=2; 200](<> R1.got)").unwrap().successes, 200);
+    assert_eq!(
+        c.check_str("Pr[<=2; 200](<> R1.got)").unwrap().successes,
+        200
+    );
     assert_eq!(c.check_str("Pr[<=2; 200](<> R2.got)").unwrap().successes, 0);
     // Sender's update first, then receivers in automaton order: v = 1, 12, 123.
-    assert_eq!(c.check_str("Pr[<=2; 200](<> v == 123)").unwrap().successes, 200);
-    let r = Checker::new(&net).seed(8).epsilon(0.01).check_str("Pr[<=2](<> R3.got)").unwrap();
+    assert_eq!(
+        c.check_str("Pr[<=2; 200](<> v == 123)").unwrap().successes,
+        200
+    );
+    let r = Checker::new(&net)
+        .seed(8)
+        .epsilon(0.01)
+        .check_str("Pr[<=2](<> R3.got)")
+        .unwrap();
     inside(&r, 0.5);
 }
 
@@ -227,7 +291,9 @@ fn urgent_locations_take_no_time() {
     let r = Checker::new(&net).check_str("Pr[<=0](<> P.done)").unwrap();
     assert_eq!((r.successes, r.runs), (72, 72), "{r}");
     // A normal location with a window [0, 1] almost surely takes time.
-    let r = Checker::new(&uniform(0, 1)).check_str("Pr[<=0](<> P.done)").unwrap();
+    let r = Checker::new(&uniform(0, 1))
+        .check_str("Pr[<=0](<> P.done)")
+        .unwrap();
     assert_eq!(r.successes, 0, "{r}");
 }
 
@@ -239,7 +305,8 @@ fn retry_loop_is_geometric() {
     let p = net.add_automaton("Retry", other());
     net.set_clock_owner(t, p);
     let a = net.automaton_mut(p).unwrap();
-    let tr = a.add_location(Location::normal("try").with_invariant(Expr::clock(t).le(Expr::int(1))));
+    let tr =
+        a.add_location(Location::normal("try").with_invariant(Expr::clock(t).le(Expr::int(1))));
     let d = a.add_location(Location::normal("done"));
     let bp = a.add_branchpoint(Branchpoint::new());
     a.set_initial(tr);
@@ -249,13 +316,20 @@ fn retry_loop_is_geometric() {
             .with_update(Update::assign(tries, Expr::var(tries) + Expr::int(1))),
     );
     a.add_edge(Edge::new(bp, d).with_weight(1));
-    a.add_edge(Edge::new(bp, tr).with_weight(1).with_update(Update::reset(t)));
+    a.add_edge(
+        Edge::new(bp, tr)
+            .with_weight(1)
+            .with_update(Update::reset(t)),
+    );
     let c = Checker::new(&net).seed(23).epsilon(0.01);
     inside(&c.check_str("Pr[<=3.5](<> Retry.done)").unwrap(), 0.875);
     inside(&c.check_str("Pr[#<=2](<> Retry.done)").unwrap(), 0.75);
     inside(&c.check_str("Pr[<=100]([] tries <= 2)").unwrap(), 0.75);
     // E[max: tries] of a geometric(1/2) is 2.
-    let r = Checker::new(&net).seed(21).check_str("E[<=100; 4000](max: tries)").unwrap();
+    let r = Checker::new(&net)
+        .seed(21)
+        .check_str("E[<=100; 4000](max: tries)")
+        .unwrap();
     inside(&r, 2.0);
     assert!(matches!(r.details, Details::Expectation { .. }));
 }
@@ -267,15 +341,26 @@ fn time_lock_is_detected_and_reported() {
     let p = net.add_automaton("P", other());
     net.set_clock_owner(t, p);
     let a = net.automaton_mut(p).unwrap();
-    let s = a.add_location(Location::normal("stuck").with_invariant(Expr::clock(t).le(Expr::int(5))));
+    let s =
+        a.add_location(Location::normal("stuck").with_invariant(Expr::clock(t).le(Expr::int(5))));
     let d = a.add_location(Location::normal("done"));
     a.set_initial(s);
     a.add_edge(Edge::new(s, d).with_guard(Expr::clock(t).ge(Expr::int(10))));
-    let r = Checker::new(&net).check_str("Pr[<=100](<> P.done)").unwrap();
+    let r = Checker::new(&net)
+        .check_str("Pr[<=100](<> P.done)")
+        .unwrap();
     assert_eq!((r.successes, r.runs), (0, 72));
     assert_eq!(r.abnormal.time_locks, 72);
-    let w = r.warnings.iter().find(|w| w.code == Code::TimeLock).unwrap();
-    assert!(w.message.contains("time-lock in P.stuck at time 5"), "{}", w.message);
+    let w = r
+        .warnings
+        .iter()
+        .find(|w| w.code == Code::TimeLock)
+        .unwrap();
+    assert!(
+        w.message.contains("time-lock in P.stuck at time 5"),
+        "{}",
+        w.message
+    );
     let q = "Pr[<=100](<> P.done)".parse().unwrap();
     let trace = plp_verify::replay(&net, &q, r.seed, 0).unwrap();
     assert_eq!(
@@ -300,7 +385,11 @@ fn zeno_loop_is_detected() {
     let u = a.add_location(Location::urgent("spin"));
     a.set_initial(u);
     a.add_edge(Edge::new(u, u).with_update(Update::assign(n, Expr::int(1) - Expr::var(n))));
-    let r = Checker::new(&net).zeno_limit(1000).runs(5).check_str("Pr[<=10](<> n == 2)").unwrap();
+    let r = Checker::new(&net)
+        .zeno_limit(1000)
+        .runs(5)
+        .check_str("Pr[<=10](<> n == 2)")
+        .unwrap();
     assert_eq!(r.abnormal.zeno, 5, "{r}");
     assert!(r.warnings.iter().any(|w| w.code == Code::ZenoRun), "{r}");
 }
@@ -320,12 +409,19 @@ fn runtime_errors_are_reported_once_with_the_run() {
             .with_update(Update::assign(n, Expr::var(n) + Expr::int(1)))
             .with_update(Update::reset(t)),
     );
-    let e = Checker::new(&net).check_str("Pr[<=100](<> n == 5)").unwrap_err();
+    let e = Checker::new(&net)
+        .check_str("Pr[<=100](<> n == 5)")
+        .unwrap_err();
     assert_eq!(e.len(), 1);
     let d = &e.0[0];
     assert_eq!(d.code, Code::SimulationError);
     assert!(d.message.starts_with("run 0 aborted"), "{}", d.message);
-    assert!(d.message.contains("value 3 is outside the range [0, 2] of `n`"), "{}", d.message);
+    assert!(
+        d.message
+            .contains("value 3 is outside the range [0, 2] of `n`"),
+        "{}",
+        d.message
+    );
     assert!(d.message.contains("P.l → P.l"), "{}", d.message);
     assert!(d.help.as_deref().unwrap_or("").contains("replay"), "{d}");
 }
@@ -335,7 +431,10 @@ fn coverage_of_the_clopper_pearson_interval() {
     let net = bernoulli(3, 7);
     let mut covered = 0;
     for seed in 0..200 {
-        let r = Checker::new(&net).seed(seed).check_str("Pr[<=2; 60](<> B.yes)").unwrap();
+        let r = Checker::new(&net)
+            .seed(seed)
+            .check_str("Pr[<=2; 60](<> B.yes)")
+            .unwrap();
         if r.interval.0 <= 0.3 && 0.3 <= r.interval.1 {
             covered += 1;
         }
@@ -376,9 +475,27 @@ fn results_do_not_depend_on_the_thread_count() {
         r.wall_time_s = 0.0;
         r
     };
-    let one = strip(Checker::new(&net).seed(99).threads(1).check_str(&q).unwrap());
-    let two = strip(Checker::new(&net).seed(99).threads(2).check_str(&q).unwrap());
-    let four = strip(Checker::new(&net).seed(99).threads(4).check_str(&q).unwrap());
+    let one = strip(
+        Checker::new(&net)
+            .seed(99)
+            .threads(1)
+            .check_str(&q)
+            .unwrap(),
+    );
+    let two = strip(
+        Checker::new(&net)
+            .seed(99)
+            .threads(2)
+            .check_str(&q)
+            .unwrap(),
+    );
+    let four = strip(
+        Checker::new(&net)
+            .seed(99)
+            .threads(4)
+            .check_str(&q)
+            .unwrap(),
+    );
     assert_eq!(one, two);
     assert_eq!(one, four);
     inside(&one, 0.95f64.powi(60));
@@ -400,10 +517,16 @@ fn replay_reproduces_a_failing_run() {
     assert_eq!(last.to, "fail", "{t}");
     assert_eq!(t, plp_verify::replay(&net, &q, 5, i).unwrap());
     // A successful run goes through every stage; broadcasts show the receiver.
-    let ok = (0..).find(|&j| plp_verify::replay(&net, &q, 5, j).unwrap().satisfied == Some(true)).unwrap();
+    let ok = (0..)
+        .find(|&j| plp_verify::replay(&net, &q, 5, j).unwrap().satisfied == Some(true))
+        .unwrap();
     let t = plp_verify::replay(&net, &q, 5, ok).unwrap();
     assert_eq!(t.steps.len(), 2 * 20 + 19, "{t}");
-    assert!(t.steps.iter().any(|s| s.received && s.automaton == "S1" && s.sync.as_deref() == Some("go[1]?")));
+    assert!(
+        t.steps
+            .iter()
+            .any(|s| s.received && s.automaton == "S1" && s.sync.as_deref() == Some("go[1]?"))
+    );
     assert!(matches!(t.end, RunEnd::Decided { .. }));
     assert!(t.to_string().contains("S0: work → succ"), "{t}");
 }
@@ -417,17 +540,25 @@ fn normal_delays_via_random_normal() {
     net.set_clock_owner(x, p);
     let a = net.automaton_mut(p).unwrap();
     let s = a.add_location(Location::urgent("start"));
-    let w = a.add_location(Location::normal("work").with_invariant(Expr::clock(x).le(Expr::var(d))));
+    let w =
+        a.add_location(Location::normal("work").with_invariant(Expr::clock(x).le(Expr::var(d))));
     let e = a.add_location(Location::normal("done"));
     a.set_initial(s);
     a.add_edge(
         Edge::new(s, w)
-            .with_update(Update::assign(d, Expr::random_normal(Expr::int(10), Expr::int(2))))
+            .with_update(Update::assign(
+                d,
+                Expr::random_normal(Expr::int(10), Expr::int(2)),
+            ))
             .with_update(Update::reset(x)),
     );
     a.add_edge(Edge::new(w, e).with_guard(Expr::clock(x).ge(Expr::var(d))));
     assert!(net.validate().is_empty(), "{}", net.validate());
-    let r = Checker::new(&net).seed(6).epsilon(0.01).check_str("Pr[<=11](<> P.done)").unwrap();
+    let r = Checker::new(&net)
+        .seed(6)
+        .epsilon(0.01)
+        .check_str("Pr[<=11](<> P.done)")
+        .unwrap();
     // P(N(10, 2) <= 11) = Φ(0.5)
     inside(&r, 0.691_462_461_274_013);
 }
@@ -435,8 +566,15 @@ fn normal_delays_via_random_normal() {
 #[test]
 fn simulate_records_trajectories_and_writes_csv() {
     let net = race(Rate::new(1, 1), Rate::new(1, 1));
-    let r = Checker::new(&net).seed(1).check_str("simulate [<=100; 5] {winner, Pa.won}").unwrap();
-    let Details::Simulate { exprs, trajectories } = &r.details else {
+    let r = Checker::new(&net)
+        .seed(1)
+        .check_str("simulate [<=100; 5] {winner, Pa.won}")
+        .unwrap();
+    let Details::Simulate {
+        exprs,
+        trajectories,
+    } = &r.details
+    else {
         panic!("not a simulation");
     };
     assert_eq!(trajectories.len(), 5);
@@ -449,9 +587,15 @@ fn simulate_records_trajectories_and_writes_csv() {
     let mut out = Vec::new();
     simulate::write_csv(&mut out, exprs, trajectories).unwrap();
     let csv = String::from_utf8(out).unwrap();
-    assert!(csv.starts_with("run,expr,time,value\n0,winner,0,0\n"), "{csv}");
+    assert!(
+        csv.starts_with("run,expr,time,value\n0,winner,0,0\n"),
+        "{csv}"
+    );
     // A filter keeps only the runs where A won, at most 2 of them.
-    let r = Checker::new(&net).seed(1).check_str("simulate [<=100; 20] {winner} : 2 : Pa.won").unwrap();
+    let r = Checker::new(&net)
+        .seed(1)
+        .check_str("simulate [<=100; 20] {winner} : 2 : Pa.won")
+        .unwrap();
     let Details::Simulate { trajectories, .. } = &r.details else {
         panic!("not a simulation");
     };
@@ -472,23 +616,39 @@ fn diagnostics_for_bad_queries() {
     assert_eq!(e.0[0].column(), Some(12));
     let e = c.check_str("Pr[s<=3](<> P.done)").unwrap_err();
     assert_eq!(e.0[0].code, Code::UnknownPredicateName);
-    let e = Checker::new(&net).epsilon(0.0).check_str("Pr[<=3](<> P.done)").unwrap_err();
+    let e = Checker::new(&net)
+        .epsilon(0.0)
+        .check_str("Pr[<=3](<> P.done)")
+        .unwrap_err();
     assert_eq!(e.0[0].code, Code::InvalidOption);
     // An invalid network is refused, never simulated.
     let mut bad = uniform(1, 2);
-    bad.automaton_mut(AutomatonId(0)).unwrap().add_edge(Edge::new(LocationId(0), LocationId(9)));
-    let e = Checker::new(&bad).check_str("Pr[<=3](<> P.done)").unwrap_err();
+    bad.automaton_mut(AutomatonId(0))
+        .unwrap()
+        .add_edge(Edge::new(LocationId(0), LocationId(9)));
+    let e = Checker::new(&bad)
+        .check_str("Pr[<=3](<> P.done)")
+        .unwrap_err();
     assert_eq!(e.0[0].code, Code::NotSimulable);
 }
 
 #[test]
 fn results_serialise_and_print() {
     let net = bernoulli(1, 1);
-    let r = Checker::new(&net).seed(3).check_str("Pr[<=2](<> B.yes) >= 0.3").unwrap();
+    let r = Checker::new(&net)
+        .seed(3)
+        .check_str("Pr[<=2](<> B.yes) >= 0.3")
+        .unwrap();
     let text = r.to_string();
-    assert!(text.contains("satisfied") && text.contains("seed 3"), "{text}");
+    assert!(
+        text.contains("satisfied") && text.contains("seed 3"),
+        "{text}"
+    );
     let json = serde_json::to_string(&r).unwrap();
-    assert!(json.contains("\"kind\":\"hypothesis\"") && json.contains("\"interval\":["), "{json}");
+    assert!(
+        json.contains("\"kind\":\"hypothesis\"") && json.contains("\"interval\":["),
+        "{json}"
+    );
     let back: plp_verify::CheckResult = serde_json::from_str(&json).unwrap();
     assert_eq!(back, r);
 }

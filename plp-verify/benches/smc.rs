@@ -1,0 +1,37 @@
+//! Simulation throughput on the hand-built sequence chains (700 and 90,000
+//! stages, success weight 999:1), and a full `Pr[<=T](<> end)` check of the
+//! 700-chain with UPPAAL's defaults.
+//!
+//! `cargo bench -p plp-verify --bench smc`
+
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use plp_verify::{Checker, fixtures, throughput};
+
+fn chains(c: &mut Criterion) {
+    let mut g = c.benchmark_group("simulate");
+    g.sample_size(10);
+    for (n, runs) in [(700usize, 200u64), (90_000, 20)] {
+        let net = fixtures::chain(n, 999, 1);
+        let bound = (2 * n + 1) as f64;
+        let (per, _) = throughput(&net, runs, bound).unwrap();
+        g.throughput(Throughput::Elements(per));
+        g.bench_function(format!("chain{n}_x{runs}_runs"), |b| {
+            b.iter(|| throughput(&net, runs, bound).unwrap())
+        });
+    }
+    g.finish();
+
+    let net = fixtures::chain(700, 999, 1);
+    let q = fixtures::chain_query(700);
+    let mut g = c.benchmark_group("check");
+    g.sample_size(10);
+    g.bench_function("chain700_probability_default_eps", |b| {
+        b.iter(|| Checker::new(&net).check_str(&q).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, chains);
+criterion_main!(benches);
