@@ -452,6 +452,30 @@ impl<'n> Checker<'n> {
             .collect()
     }
 
+    /// Runs `n` runs in batches of bounded size, handing each result to
+    /// `take` in run-index order (memory stays bounded for any `n`).
+    fn chunked<R, F>(
+        &self,
+        model: &Model,
+        n: u64,
+        f: F,
+        mut take: impl FnMut(u64, R) -> Result<(), Diagnostics>,
+    ) -> Result<(), Diagnostics>
+    where
+        R: Send,
+        F: Fn(&mut Sim<'_>, u64) -> R + Sync + Send,
+    {
+        let mut next = 0u64;
+        while next < n {
+            let k = (n - next).min(16_384);
+            for (j, r) in self.batch(model, next, k, &f).into_iter().enumerate() {
+                take(next + j as u64, r)?;
+            }
+            next += k;
+        }
+        Ok(())
+    }
+
     fn path_run(&self, sim: &mut Sim<'_>, plan: &PathPlan, run: u64) -> PathRec {
         let mut obs = PathObs::new(Watched::new(&plan.pred, sim.m.nvars), plan.always, true);
         let end = sim.run(
@@ -707,21 +731,25 @@ impl<'n> Checker<'n> {
             .or(self.opts.runs)
             .unwrap_or(DEFAULT_EXPECTATION_RUNS);
         let max = e.aggregate == Aggregate::Max;
-        let recs = self.batch(model, 0, n, |sim, i| {
-            let mut obs = ExtremeObs::new(Watched::new(&p, sim.m.nvars), max);
-            let end = sim.run(self.opts.seed, i, horizon, self.opts.limits(), &mut obs);
-            (obs.best, end, sim.steps)
-        });
         let mut abnormal = Abnormal::default();
-        let mut values = Vec::with_capacity(recs.len());
+        let mut values = Vec::new();
         let mut transitions = 0;
-        for (i, (v, end, steps)) in recs.into_iter().enumerate() {
-            let i = i as u64;
-            runtime_error(&end, i, text, self.opts.seed)?;
-            abnormal.count(i, &end);
-            transitions += steps;
-            values.push(v);
-        }
+        self.chunked(
+            model,
+            n,
+            |sim, i| {
+                let mut obs = ExtremeObs::new(Watched::new(&p, sim.m.nvars), max);
+                let end = sim.run(self.opts.seed, i, horizon, self.opts.limits(), &mut obs);
+                (obs.best, end, sim.steps)
+            },
+            |i, (v, end, steps)| {
+                runtime_error(&end, i, text, self.opts.seed)?;
+                abnormal.count(i, &end);
+                transitions += steps;
+                values.push(v);
+                Ok(())
+            },
+        )?;
         let nf = values.len() as f64;
         let mean = values.iter().sum::<f64>() / nf.max(1.0);
         let var = if values.len() > 1 {
@@ -796,37 +824,41 @@ impl<'n> Checker<'n> {
             return Err(errors);
         }
         let n = q.bounds.runs.or(self.opts.runs).unwrap_or(1);
-        let recs = self.batch(model, 0, n, |sim, i| {
-            let ws = exprs.iter().map(|p| Watched::new(p, sim.m.nvars)).collect();
-            let f = filter
-                .as_ref()
-                .map(|(_, p)| PathObs::new(Watched::new(p, sim.m.nvars), false, false));
-            let mut obs = TrajObs::new(ws, f);
-            let end = sim.run(self.opts.seed, i, horizon, self.opts.limits(), &mut obs);
-            let ok = obs.filter.as_ref().is_none_or(|f| f.outcome());
-            (obs.series, ok, end, sim.steps)
-        });
         let mut abnormal = Abnormal::default();
         let mut transitions = 0;
         let mut kept = Vec::new();
         let mut successes = 0;
         let limit = filter.as_ref().and_then(|(k, _)| *k).unwrap_or(u64::MAX);
-        for (i, (series, ok, end, steps)) in recs.into_iter().enumerate() {
-            let i = i as u64;
-            runtime_error(&end, i, text, self.opts.seed)?;
-            abnormal.count(i, &end);
-            transitions += steps;
-            if ok {
-                successes += 1;
-                if (kept.len() as u64) < limit {
-                    kept.push(Trajectory {
-                        run: i,
-                        series,
-                        satisfied: true,
-                    });
+        self.chunked(
+            model,
+            n,
+            |sim, i| {
+                let ws = exprs.iter().map(|p| Watched::new(p, sim.m.nvars)).collect();
+                let f = filter
+                    .as_ref()
+                    .map(|(_, p)| PathObs::new(Watched::new(p, sim.m.nvars), false, false));
+                let mut obs = TrajObs::new(ws, f);
+                let end = sim.run(self.opts.seed, i, horizon, self.opts.limits(), &mut obs);
+                let ok = obs.filter.as_ref().is_none_or(|f| f.outcome());
+                (obs.series, ok, end, sim.steps)
+            },
+            |i, (series, ok, end, steps)| {
+                runtime_error(&end, i, text, self.opts.seed)?;
+                abnormal.count(i, &end);
+                transitions += steps;
+                if ok {
+                    successes += 1;
+                    if (kept.len() as u64) < limit {
+                        kept.push(Trajectory {
+                            run: i,
+                            series,
+                            satisfied: true,
+                        });
+                    }
                 }
-            }
-        }
+                Ok(())
+            },
+        )?;
         let (lo, hi) = clopper_pearson(successes, n, self.opts.alpha);
         Ok(CheckResult {
             query: text.to_owned(),
