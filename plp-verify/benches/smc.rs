@@ -6,6 +6,8 @@
 
 #![allow(missing_docs, clippy::unwrap_used)]
 
+use std::time::Duration;
+
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use plp_verify::{Checker, fixtures, throughput};
 
@@ -17,8 +19,15 @@ fn chains(c: &mut Criterion) {
         let bound = (2 * n + 1) as f64;
         let (per, _) = throughput(&net, runs, bound).unwrap();
         g.throughput(Throughput::Elements(per));
+        // Time only the simulation (`throughput` also validates and compiles).
         g.bench_function(format!("chain{n}_x{runs}_runs"), |b| {
-            b.iter(|| throughput(&net, runs, bound).unwrap())
+            b.iter_custom(|iters| {
+                let mut secs = 0.0;
+                for _ in 0..iters {
+                    secs += throughput(&net, runs, bound).unwrap().1;
+                }
+                Duration::from_secs_f64(secs)
+            })
         });
     }
     g.finish();

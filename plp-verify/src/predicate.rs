@@ -163,7 +163,7 @@ pub struct Predicate {
     pub root: PExpr,
     /// Its type.
     pub ty: PTy,
-    /// The text it was compiled from.
+    /// The expression, printed.
     pub text: String,
     /// Variables read (sorted, unique).
     pub vars: Vec<VarId>,
@@ -205,11 +205,17 @@ pub fn compile_predicate(
 ) -> Result<Predicate, Diagnostics> {
     let p = compile_expr(expr, net, text)?;
     if p.ty != PTy::Bool {
+        let shown = text.map_or_else(|| p.text.clone(), str::to_owned);
+        let span = shown
+            .find(p.text.as_str())
+            .map_or(TextSpan::new(0, shown.len()), |s| {
+                TextSpan::new(s, s + p.text.len())
+            });
         return Err(Diagnostic::error(
             Code::PredicateType,
             format!("a state predicate must be a bool, found {}", p.ty.name()),
         )
-        .in_text(p.text.clone(), TextSpan::new(0, p.text.len()))
+        .in_text(shown, span)
         .with_help("compare the value, e.g. `n > 0`")
         .into());
     }
@@ -258,7 +264,7 @@ pub fn compile_expr(
         automata: c.automata,
         reads_clock: c.reads_clock,
         uses_deadlock: c.uses_deadlock,
-        text,
+        text: expr.to_string(),
     })
 }
 
