@@ -151,6 +151,47 @@ impl Model {
         uppaal::write_file(path, self.network(), &self.query_texts(), options)
     }
 
+    /// Answers query `index` with the statistical engine. The result speaks
+    /// of the query as the user wrote it; times stay in the model's units.
+    ///
+    /// # Errors
+    /// An index out of range, invalid options, or a query the statistical
+    /// engine does not answer (symbolic queries go to the symbolic engine).
+    pub fn check(
+        &self,
+        index: usize,
+        options: &verify::Options,
+    ) -> Result<verify::CheckResult, Diagnostics> {
+        let (lowered, user) = self.query(index)?;
+        let mut result =
+            verify::Checker::with_options(self.network(), options.clone()).check(lowered)?;
+        result.query = user.to_string();
+        Ok(result)
+    }
+
+    /// Replays run `run` of query `index` under `seed`: every transition, in order.
+    ///
+    /// # Errors
+    /// As [`Model::check`].
+    pub fn replay(&self, index: usize, seed: u64, run: u64) -> Result<verify::Trace, Diagnostics> {
+        let (lowered, _) = self.query(index)?;
+        verify::replay(self.network(), lowered, seed, run)
+    }
+
+    fn query(&self, index: usize) -> Result<(&Query, &Query), Diagnostics> {
+        match (self.lowered.get(index), self.queries.get(index)) {
+            (Some(l), Some(q)) => Ok((l, q)),
+            _ => Err(Diagnostics::from(Diagnostic::error(
+                Code::InvalidQueryBound,
+                format!(
+                    "there is no query {} (the model has {})",
+                    index + 1,
+                    self.queries.len()
+                ),
+            ))),
+        }
+    }
+
     /// A summary for people: sizes and scales.
     pub fn summary(&self) -> Summary {
         Summary {
@@ -159,6 +200,88 @@ impl Model {
             ticks: self.translation.scales.time,
             value_scale: self.translation.scales.value,
         }
+    }
+}
+
+/// Checks one query on a system with the statistical engine.
+///
+/// ```
+/// let system = plp::reference::benchmarks::sequence(10).unwrap();
+/// let r = plp::check(&system, "Pr[<=30](<> node_sequential_00001.done)", &Default::default()).unwrap();
+/// let (lo, hi) = r.interval;
+/// assert!(lo <= 0.999f64.powi(10) && 0.999f64.powi(10) <= hi, "{r}");
+/// ```
+///
+/// # Errors
+/// As [`Model::new`] and [`Model::check`].
+pub fn check(
+    system: &model::System,
+    query: &str,
+    options: &verify::Options,
+) -> Result<verify::CheckResult, Diagnostics> {
+    Model::new(system, &[query])?.check(0, options)
+}
+
+/// Asserts in a test that a probability lies above (`>=`) or below (`<=`) a
+/// threshold, decided by Wald's sequential test with the default (or the
+/// given) statistical options and a fixed seed. On failure it panics with the
+/// estimate, the interval, the runs, the seed, and how to replay a failing run.
+///
+/// ```
+/// let system = plp::reference::benchmarks::sequence(10).unwrap();
+/// plp::assert_probability!(system, "Pr[<=30](<> node_sequential_00001.done)" >= 0.95);
+/// plp::assert_probability!(system, "Pr[<=30](<> move_forward_00003.failed)" <= 0.05);
+/// ```
+#[macro_export]
+macro_rules! assert_probability {
+    ($system:expr, $q:literal >= $theta:expr) => {
+        $crate::assert_probability!($system, $q >= $theta, $crate::verify::Options::default())
+    };
+    ($system:expr, $q:literal <= $theta:expr) => {
+        $crate::assert_probability!($system, $q <= $theta, $crate::verify::Options::default())
+    };
+    ($system:expr, $q:literal >= $theta:expr, $opts:expr) => {
+        $crate::__private::assert_probability(&$system, $q, ">=", $theta, &$opts)
+    };
+    ($system:expr, $q:literal <= $theta:expr, $opts:expr) => {
+        $crate::__private::assert_probability(&$system, $q, "<=", $theta, &$opts)
+    };
+}
+
+/// Support for macros; not part of the API.
+#[doc(hidden)]
+pub mod __private {
+    use super::{Model, model, verify};
+
+    /// The body of [`assert_probability!`](crate::assert_probability).
+    #[track_caller]
+    pub fn assert_probability(
+        system: &model::System,
+        query: &str,
+        relation: &str,
+        theta: f64,
+        options: &verify::Options,
+    ) -> verify::CheckResult {
+        let text = format!("{query} {relation} {}", verify::__theta(theta));
+        let model = match Model::new(system, &[&text]) {
+            Ok(m) => m,
+            Err(d) => panic!("cannot check `{text}`:\n{d}"),
+        };
+        let result = match model.check(0, options) {
+            Ok(r) => r,
+            Err(d) => panic!("cannot check `{text}`:\n{d}"),
+        };
+        if result.satisfied != Some(true) {
+            let replay = result.failing_run.map_or_else(String::new, |run| {
+                format!(
+                    "\nreplay a run that violated it: `Model::new(&system, &[{text:?}])?.replay(0, {}, {run})` \
+                     or `plp verify … --query {text:?} --seed {} --replay {run}`",
+                    result.seed, result.seed
+                )
+            });
+            panic!("assertion failed: {text}\n{result}{replay}",);
+        }
+        result
     }
 }
 

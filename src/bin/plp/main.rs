@@ -12,6 +12,7 @@ use clap::{Parser, Subcommand};
 
 mod export;
 mod source;
+mod verify;
 
 /// Performance Level Profiles: model, translate, export and verify robot scripts.
 #[derive(Parser, Debug)]
@@ -28,6 +29,9 @@ enum Command {
     /// Translate the original tool's inputs (PLP directory, control graph,
     /// configurations) into an UPPAAL model, like its `-verify` mode.
     Compile(export::CompileArgs),
+    /// Answer queries (`Pr[<=T](<> p)`, `Pr[…] >= θ`, `E[…](max: e)`, `simulate …`)
+    /// about a system with the built-in statistical engine.
+    Verify(verify::VerifyArgs),
 }
 
 fn main() -> ExitCode {
@@ -35,6 +39,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Export(args) => export::run(&args),
         Command::Compile(args) => export::run_compile(&args),
+        Command::Verify(args) => verify::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -1,0 +1,175 @@
+//! `plp verify`: answer queries about a system with the built-in engines.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::Args;
+use plp::translate::{RuntimeEncoding, TranslateOptions};
+use plp::verify::{CheckResult, Options};
+use plp::{Code, Diagnostic, Diagnostics, Model};
+
+use crate::source::SourceArgs;
+
+/// `plp verify`.
+#[derive(Args, Debug)]
+pub struct VerifyArgs {
+    #[command(flatten)]
+    pub source: SourceArgs,
+    /// A query, in UPPAAL syntax over the model's names (may be given several times).
+    #[arg(short, long = "query", value_name = "QUERY")]
+    pub queries: Vec<String>,
+    /// A file of queries, one per line (`//` comments, `\` continues a line).
+    #[arg(long, value_name = "FILE")]
+    pub query_file: Option<PathBuf>,
+    /// Master seed; run i is seeded from (seed, i), so results do not depend on threads.
+    #[arg(long, default_value_t = plp::verify::DEFAULT_SEED)]
+    pub seed: u64,
+    /// ε: half-width of probability estimates.
+    #[arg(long, default_value_t = 0.05)]
+    pub epsilon: f64,
+    /// α: 1 − confidence of intervals; Type-I error of hypothesis tests.
+    #[arg(long, default_value_t = 0.05)]
+    pub alpha: f64,
+    /// β: Type-II error of hypothesis tests.
+    #[arg(long, default_value_t = 0.05)]
+    pub beta: f64,
+    /// δ: half-width of the indifference region of hypothesis tests.
+    #[arg(long, default_value_t = 0.01)]
+    pub delta: f64,
+    /// A fixed number of runs instead of the sequential stopping rule.
+    #[arg(long, value_name = "N")]
+    pub runs: Option<u64>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "K")]
+    pub threads: Option<usize>,
+    /// Print one JSON object per query instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Print the transitions of run N of the first query (after checking it).
+    #[arg(long, value_name = "N")]
+    pub replay: Option<u64>,
+    /// Encode normal, gamma and lognormal runtimes as K weighted windows.
+    #[arg(long, value_name = "K")]
+    pub discretise: Option<u32>,
+}
+
+impl VerifyArgs {
+    fn options(&self) -> Options {
+        Options {
+            seed: self.seed,
+            epsilon: self.epsilon,
+            alpha: self.alpha,
+            beta: self.beta,
+            delta: self.delta,
+            runs: self.runs,
+            threads: self.threads,
+            ..Options::default()
+        }
+    }
+
+    fn query_texts(&self) -> Result<Vec<String>, Diagnostics> {
+        let mut out = self.queries.clone();
+        if let Some(path) = &self.query_file {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                Diagnostics::from(
+                    Diagnostic::error(
+                        Code::QuerySyntax,
+                        format!("cannot read {}: {e}", path.display()),
+                    )
+                    .with_help("give a readable query file"),
+                )
+            })?;
+            let entries = plp::query::parse_queries(&text)?;
+            out.extend(entries.into_iter().map(|e| e.query.to_string()));
+        }
+        if out.is_empty() {
+            return Err(Diagnostics::from(
+                Diagnostic::error(Code::QuerySyntax, "no query given")
+                    .with_help("add --query 'Pr[<=100](<> goal)' or --query-file FILE"),
+            ));
+        }
+        Ok(out)
+    }
+}
+
+fn json(result: &CheckResult) -> String {
+    serde_json::json!({
+        "query": result.query,
+        "kind": result.kind,
+        "estimate": result.estimate,
+        "lower": result.interval.0,
+        "upper": result.interval.1,
+        "confidence": result.confidence,
+        "runs": result.runs,
+        "successes": result.successes,
+        "satisfied": result.satisfied,
+        "seed": result.seed,
+        "seconds": result.wall_time_s,
+        "transitions": result.transitions,
+        "warnings": result.warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),
+    })
+    .to_string()
+}
+
+/// Runs `plp verify`.
+pub fn run(args: &VerifyArgs) -> Result<ExitCode, Diagnostics> {
+    let loaded = args.source.load()?;
+    if !loaded.warnings.is_empty() {
+        eprintln!("{}", loaded.warnings);
+    }
+    let texts = args.query_texts()?;
+    let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
+    let options = TranslateOptions {
+        runtime: match args.discretise {
+            Some(k) => RuntimeEncoding::Discretised { windows: k.max(1) },
+            None => RuntimeEncoding::Exact,
+        },
+        query_times: Vec::new(),
+    };
+    let model = Model::with_options(&loaded.system, &refs, options)?;
+    let opts = args.options();
+    let progress = std::io::stderr().is_terminal() && !args.json;
+    let mut failed = false;
+    let mut errors = Diagnostics::new();
+    for (i, text) in texts.iter().enumerate() {
+        if progress {
+            eprint!("[{}/{}] checking {text} …\r", i + 1, texts.len());
+        }
+        let started = Instant::now();
+        match model.check(i, &opts) {
+            Ok(result) => {
+                if progress {
+                    eprint!("\x1b[2K");
+                }
+                failed |= result.satisfied == Some(false);
+                if args.json {
+                    println!("{}", json(&result));
+                } else {
+                    println!("{result}");
+                    for w in &result.warnings {
+                        eprintln!("{w}");
+                    }
+                }
+                if i == 0
+                    && let Some(run) = args.replay
+                {
+                    println!("{}", model.replay(0, args.seed, run)?);
+                }
+            }
+            Err(d) => {
+                let _ = started;
+                errors.extend(d.into_iter().map(|d| d.at(plp::ModelPath::query(i))));
+            }
+        }
+    }
+    if errors.has_errors() {
+        return Err(errors);
+    }
+    Ok(if failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
