@@ -310,6 +310,11 @@ impl fmt::Display for Summary {
     }
 }
 
+/// The README's examples, compiled and run as doc tests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
 /// Everything a user of the builder needs, plus [`Model`].
 pub mod prelude {
     pub use crate::Model;
