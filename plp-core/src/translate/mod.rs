@@ -178,18 +178,35 @@ pub fn translate_with(
     let mut avoid = HashSet::new();
     // A model name may equal a location name of the network (a variable
     // called `main`); the first attempt finds such names, the second avoids them.
+    // The network is validated only once the names are settled: an attempt
+    // with a clash is ill-formed on purpose.
     for _ in 0..2 {
         let t = Ctx::new(system, options, avoid.clone()).run()?;
         let clashes = t.location_name_clashes();
         if clashes.is_empty() {
-            return Ok(t);
+            return t.validated();
         }
         avoid.extend(clashes);
     }
-    Ctx::new(system, options, avoid).run()
+    Ctx::new(system, options, avoid).run()?.validated()
 }
 
 impl Translation {
+    /// The translation, if its network is well-formed.
+    fn validated(self) -> Result<Translation, Diagnostics> {
+        let problems = self.network.validate();
+        if problems.has_errors() {
+            let mut out = Diagnostics::new();
+            out.push(Diagnostic::error(
+                Code::TranslateExpr,
+                "translation produced an ill-formed network (a bug in plp: please report it)",
+            ));
+            out.extend(problems);
+            return Err(out);
+        }
+        Ok(self)
+    }
+
     fn location_name_clashes(&self) -> HashSet<String> {
         let net = &self.network;
         let mut out = HashSet::new();
@@ -730,16 +747,6 @@ impl<'s> Ctx<'s> {
         self.watched = watched;
         if self.diags.has_errors() {
             return Err(self.diags);
-        }
-        let problems = self.net.validate();
-        if problems.has_errors() {
-            let mut out = Diagnostics::new();
-            out.push(Diagnostic::error(
-                Code::TranslateExpr,
-                "translation produced an ill-formed network (a bug in plp: please report it)",
-            ));
-            out.extend(problems);
-            return Err(out);
         }
         let names = query::QueryNames::build(&self);
         Ok(Translation {
