@@ -734,10 +734,12 @@ impl<'s> Ctx<'s> {
     fn run(mut self) -> Result<Translation, Diagnostics> {
         self.declare_model();
         self.declare_plps();
-        self.compute_watched();
         // Lowering during compute_watched only served to find names; real
         // errors are reported again where the expressions are translated.
-        self.diags = Diagnostics::new();
+        // Errors of the declarations (ranges beyond 32 bits) are kept.
+        let declared = std::mem::take(&mut self.diags);
+        self.compute_watched();
+        self.diags = declared;
         let watched = std::mem::take(&mut self.watched);
         for i in 0..self.system.plps.len() {
             let aut = plp::translate_plp(&mut self, &watched, i);
