@@ -213,12 +213,60 @@ fn effect_literals(fx: &[Effect], f: &mut dyn FnMut(Decimal)) {
     }
 }
 
+fn given_literals<T>(g: &Given<T>, f: &mut dyn FnMut(Decimal)) {
+    for c in g.conditions() {
+        expr_literals(c, f);
+    }
+}
+
+/// The conditions of every conditional probability and duration of a PLP.
+fn case_literals(body: &PlpBody, f: &mut dyn FnMut(Decimal)) {
+    let mut probs: Vec<&Given<Decimal>> = Vec::new();
+    let mut dists: Vec<&Given<Distribution>> = Vec::new();
+    match body {
+        PlpBody::Achieve(a) => {
+            probs.push(&a.success);
+            probs.extend(a.failure_modes.iter().map(|m| &m.probability));
+            probs.extend(&a.general_failure);
+            dists.push(&a.runtime_success);
+            dists.extend(&a.runtime_failure);
+        }
+        PlpBody::Maintain(m) => {
+            probs.push(&m.success);
+            probs.extend(m.failure_modes.iter().map(|m| &m.probability));
+            probs.extend(&m.general_failure);
+            dists.push(&m.runtime_success);
+            dists.extend(&m.runtime_failure);
+            if let Initially::After(g) = &m.initially {
+                dists.push(g);
+            }
+        }
+        PlpBody::Observe(o) => {
+            probs.push(&o.failure_to_observe);
+            probs.push(&o.correct);
+            dists.push(&o.runtime_success);
+            dists.extend(&o.runtime_failure);
+        }
+        PlpBody::Detect(d) => {
+            probs.push(&d.true_positive);
+            dists.extend(&d.detection_time);
+        }
+    }
+    for g in probs {
+        given_literals(g, f);
+    }
+    for g in dists {
+        given_literals(g, f);
+    }
+}
+
 /// Calls `f` on every numeric literal of every expression of the system.
 fn visit_literals(system: &System, f: &mut dyn FnMut(Decimal)) {
     for plp in &system.plps {
         for e in plp.preconditions.iter().chain(&plp.concurrency_conditions) {
             expr_literals(e, f);
         }
+        case_literals(&plp.body, f);
         effect_literals(&plp.side_effects, f);
         if let Some(r) = &plp.repeat {
             expr_literals(r, f);
@@ -243,10 +291,16 @@ fn visit_literals(system: &System, f: &mut dyn FnMut(Decimal)) {
                 if let Some(g) = &o.ground_truth {
                     expr_literals(g, f);
                 }
+                for e in &o.failure_termination {
+                    expr_literals(e, f);
+                }
                 (&[], &[])
             }
             PlpBody::Detect(d) => {
                 expr_literals(&d.condition, f);
+                for e in &d.failure_termination {
+                    expr_literals(e, f);
+                }
                 (&[], &[])
             }
         };
