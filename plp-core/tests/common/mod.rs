@@ -1,0 +1,370 @@
+//! Helpers shared by the translation tests: a readable view of automata.
+#![allow(dead_code)]
+
+use plp_core::ir::{Automaton, Edge, LocationKind, Network, Node, updates_to_uppaal};
+use plp_core::prelude::*;
+use plp_core::translate::{TranslateOptions, Translation, translate, translate_with};
+
+/// Builds and translates a system, panicking with the diagnostics on failure,
+/// and checks that the network validates.
+pub fn tr(b: SystemBuilder) -> Translation {
+    tr_with(b, &TranslateOptions::default())
+}
+
+pub fn tr_with(b: SystemBuilder, options: &TranslateOptions) -> Translation {
+    let system = b.build().unwrap_or_else(|e| panic!("build: {e}"));
+    let t = translate_with(&system, options).unwrap_or_else(|e| panic!("translate: {e}"));
+    let problems = t.network.validate();
+    assert!(!problems.has_errors(), "invalid network: {problems}");
+    t
+}
+
+/// The translation's errors.
+pub fn tr_err(b: SystemBuilder) -> Diagnostics {
+    let system = b.build().unwrap_or_else(|e| panic!("build: {e}"));
+    match translate(&system) {
+        Ok(_) => panic!("translation should fail"),
+        Err(d) => d,
+    }
+}
+
+pub fn aut<'n>(net: &'n Network, name: &str) -> &'n Automaton {
+    let id = net
+        .automaton_id(name)
+        .unwrap_or_else(|| panic!("no automaton `{name}`"));
+    net.automaton(id).expect("automaton")
+}
+
+/// A node's name: the location's, or `_bp<i>` for a branchpoint.
+pub fn node(a: &Automaton, n: Node) -> String {
+    a.node_name(n)
+}
+
+/// One edge, as text: `src -> tgt [guard] sync {updates} w=k`.
+pub fn edge_text(net: &Network, a: &Automaton, e: &Edge) -> String {
+    let mut s = format!("{} -> {}", node(a, e.source), node(a, e.target));
+    if let Some(g) = &e.guard {
+        s += &format!(" [{}]", g.to_uppaal(net));
+    }
+    if let Some(y) = &e.sync {
+        s += &format!(" {}", y.to_uppaal(net));
+    }
+    if !e.updates.is_empty() {
+        s += &format!(" {{{}}}", updates_to_uppaal(&e.updates, net));
+    }
+    if let Some(w) = e.weight {
+        s += &format!(" w={w}");
+    }
+    s
+}
+
+/// Every edge of an automaton as text, in order.
+pub fn edges(net: &Network, name: &str) -> Vec<String> {
+    let a = aut(net, name);
+    a.edges().iter().map(|e| edge_text(net, a, e)).collect()
+}
+
+/// Every location as `name:kind[:inv][:rate]`.
+pub fn locations(net: &Network, name: &str) -> Vec<String> {
+    let a = aut(net, name);
+    a.locations()
+        .iter()
+        .map(|l| {
+            let k = match l.kind {
+                LocationKind::Normal => "N",
+                LocationKind::Urgent => "U",
+                LocationKind::Committed => "C",
+            };
+            let mut s = format!("{}:{k}", l.name());
+            if let Some(i) = &l.invariant {
+                s += &format!(":{}", i.to_uppaal(net));
+            }
+            if let Some(r) = l.rate {
+                s += &format!(":rate={r}");
+            }
+            s
+        })
+        .collect()
+}
+
+/// A full dump, for failure messages and exploration.
+pub fn dump(net: &Network, name: &str) -> String {
+    let mut s = format!("automaton {name}\n");
+    for l in locations(net, name) {
+        s += &format!("  loc {l}\n");
+    }
+    for e in edges(net, name) {
+        s += &format!("  {e}\n");
+    }
+    s
+}
+
+/// Edges from `src` to `tgt` (node names as in [`node`]).
+pub fn edges_between<'n>(net: &'n Network, name: &str, src: &str, tgt: &str) -> Vec<&'n Edge> {
+    let a = aut(net, name);
+    a.edges()
+        .iter()
+        .filter(|e| node(a, e.source) == src && node(a, e.target) == tgt)
+        .collect()
+}
+
+/// The one edge from `src` to `tgt`, as text.
+pub fn the_edge(net: &Network, name: &str, src: &str, tgt: &str) -> String {
+    let a = aut(net, name);
+    let es = edges_between(net, name, src, tgt);
+    assert_eq!(
+        es.len(),
+        1,
+        "expected one edge {src} -> {tgt}\n{}",
+        dump(net, name)
+    );
+    edge_text(net, a, es[0])
+}
+
+/// Texts of all edges leaving `src`.
+pub fn edges_from(net: &Network, name: &str, src: &str) -> Vec<String> {
+    let a = aut(net, name);
+    a.edges()
+        .iter()
+        .filter(|e| node(a, e.source) == src)
+        .map(|e| edge_text(net, a, e))
+        .collect()
+}
+
+/// The edges leaving the branchpoint that `src` leads to (the single
+/// edge `src -> _bp<i>`), as text.
+pub fn branch_of(net: &Network, name: &str, src: &str) -> Vec<String> {
+    let a = aut(net, name);
+    let bps: Vec<Node> = a
+        .edges()
+        .iter()
+        .filter(|e| node(a, e.source) == src && matches!(e.target, Node::Branchpoint(_)))
+        .map(|e| e.target)
+        .collect();
+    assert_eq!(bps.len(), 1, "one branchpoint after {src}\n{}", dump(net, name));
+    a.edges()
+        .iter()
+        .filter(|e| e.source == bps[0])
+        .map(|e| edge_text(net, a, e))
+        .collect()
+}
+
+/// A location's kind, invariant and rate as in [`locations`].
+pub fn loc(net: &Network, name: &str, l: &str) -> String {
+    locations(net, name)
+        .into_iter()
+        .find(|s| s.split(':').next() == Some(l))
+        .unwrap_or_else(|| panic!("no location `{l}`\n{}", dump(net, name)))
+}
+
+pub fn has_loc(net: &Network, name: &str, l: &str) -> bool {
+    aut(net, name).location_by_name(l).is_some()
+}
+
+/// The declaration line of a global, from `declarations_to_string`.
+pub fn decl(net: &Network, needle: &str) -> String {
+    net.declarations_to_string()
+        .lines()
+        .find(|l| {
+            l.trim_end_matches(';')
+                .split([' ', '='])
+                .any(|w| w == needle)
+        })
+        .unwrap_or_else(|| panic!("no declaration of `{needle}`\n{}", net.declarations_to_string()))
+        .to_string()
+}
+
+/// A one-launcher graph running `plp`.
+pub fn run_graph(plp: &str) -> ControlGraphBuilder {
+    ControlGraph::builder("g").launcher("l", |l| l.run(plp.to_string()))
+}
+
+/// A scripted, untimed run of a network: the test chooses each step, the
+/// helper applies UPPAAL's broadcast semantics (receivers' guards are read
+/// before any update; the sender's updates run first, then the receivers' in
+/// automaton order) and the committed-location priority. Clock constraints in
+/// guards are ignored (the script decides when time has passed).
+pub struct Run<'n> {
+    pub net: &'n Network,
+    layout: plp_core::ir::eval::Layout,
+    pub store: plp_core::ir::eval::Store,
+    clocks: Vec<f64>,
+    pub at: Vec<Node>,
+}
+
+impl<'n> Run<'n> {
+    pub fn new(net: &'n Network) -> Run<'n> {
+        let layout = plp_core::ir::eval::Layout::new(net);
+        let store = layout.initial_store(net);
+        let at = net
+            .automata()
+            .iter()
+            .map(|a| Node::Location(a.initial().expect("initial")))
+            .collect();
+        Run {
+            net,
+            layout,
+            store,
+            clocks: vec![0.0; net.clocks().len()],
+            at,
+        }
+    }
+
+    fn index(&self, name: &str) -> usize {
+        self.net.automaton_id(name).expect("automaton").index()
+    }
+
+    fn holds(&self, guard: &Option<plp_core::ir::Expr>) -> bool {
+        use plp_core::ir::eval::{NoRandom, eval};
+        let Some(g) = guard else { return true };
+        let parts = plp_core::ir::split_guard(g, self.net).expect("guard");
+        match parts.data {
+            None => true,
+            Some(d) => {
+                let env = self.layout.env(&self.store.ints, &self.store.doubles);
+                eval(&d, &env, &mut NoRandom).expect("eval").as_bool()
+            }
+        }
+    }
+
+    fn apply(&mut self, e: &Edge) {
+        use plp_core::ir::eval::{NoRandom, apply_updates};
+        apply_updates(
+            &e.updates,
+            &self.layout,
+            &mut self.store.ints,
+            &mut self.store.doubles,
+            &mut self.clocks,
+            &mut NoRandom,
+        )
+        .expect("updates");
+    }
+
+    fn committed(&self, i: usize) -> bool {
+        let a = &self.net.automata()[i];
+        match self.at[i] {
+            Node::Location(l) => a.location(l).expect("loc").kind == LocationKind::Committed,
+            Node::Branchpoint(_) => true,
+        }
+    }
+
+    /// The location (name) an automaton is in.
+    pub fn loc(&self, name: &str) -> String {
+        let i = self.index(name);
+        self.net.automata()[i].node_name(self.at[i])
+    }
+
+    /// The value of a variable.
+    pub fn var(&self, name: &str) -> i64 {
+        let v = self.net.var(name).expect("var");
+        let env = self.layout.env(&self.store.ints, &self.store.doubles);
+        plp_core::ir::eval::eval(
+            &plp_core::ir::Expr::var(v),
+            &env,
+            &mut plp_core::ir::eval::NoRandom,
+        )
+        .expect("eval")
+        .as_int()
+        .expect("int")
+    }
+
+    /// Takes the enabled edge of `name` to `target` (through a branchpoint
+    /// if needed: then the branch to `target` is chosen).
+    pub fn step(&mut self, name: &str, target: &str) -> &mut Self {
+        let i = self.index(name);
+        let a = &self.net.automata()[i];
+        if !self.committed(i) && (0..self.at.len()).any(|j| self.committed(j)) {
+            panic!("{name} cannot move while another automaton is committed");
+        }
+        let from = self.at[i];
+        let direct: Vec<&Edge> = a
+            .edges()
+            .iter()
+            .filter(|e| e.source == from && self.holds(&e.guard))
+            .filter(|e| e.sync.as_ref().is_none_or(|s| s.dir == plp_core::ir::SyncDir::Send))
+            .collect();
+        let mut path: Vec<&Edge> = direct
+            .iter()
+            .filter(|e| a.node_name(e.target) == target)
+            .take(1)
+            .copied()
+            .collect();
+        if path.is_empty() {
+            for e in &direct {
+                if let Node::Branchpoint(_) = e.target
+                    && let Some(b) = a
+                        .edges()
+                        .iter()
+                        .find(|b| b.source == e.target && a.node_name(b.target) == target)
+                {
+                    path = vec![*e, b];
+                    break;
+                }
+            }
+        }
+        assert!(
+            !path.is_empty(),
+            "{name}: no enabled edge from {} to {target}\n{}",
+            a.node_name(from),
+            dump(self.net, name)
+        );
+        for e in path {
+            self.fire(i, e);
+        }
+        self
+    }
+
+    /// Lets every automaton in a committed location or a branchpoint move
+    /// along its only enabled edge, until none is committed.
+    pub fn settle(&mut self) -> &mut Self {
+        for _ in 0..1000 {
+            let Some(i) = (0..self.at.len()).find(|&j| self.committed(j)) else {
+                return self;
+            };
+            let a = &self.net.automata()[i];
+            let from = self.at[i];
+            let enabled: Vec<&Edge> = a
+                .edges()
+                .iter()
+                .filter(|e| e.source == from && self.holds(&e.guard))
+                .filter(|e| e.sync.as_ref().is_none_or(|s| s.dir == plp_core::ir::SyncDir::Send))
+                .collect();
+            assert_eq!(
+                enabled.len(),
+                1,
+                "settle: {} at {} has {} enabled edges",
+                a.name(),
+                a.node_name(from),
+                enabled.len()
+            );
+            self.fire(i, enabled[0]);
+        }
+        panic!("settle did not terminate");
+    }
+
+    fn fire(&mut self, i: usize, e: &'n Edge) {
+        let mut receivers: Vec<(usize, &'n Edge)> = Vec::new();
+        if let Some(s) = &e.sync {
+            for (j, b) in self.net.automata().iter().enumerate() {
+                if j == i {
+                    continue;
+                }
+                if let Some(r) = b.edges().iter().find(|r| {
+                    r.source == self.at[j]
+                        && r.sync.as_ref().is_some_and(|rs| {
+                            rs.channel == s.channel && rs.dir == plp_core::ir::SyncDir::Recv
+                        })
+                        && self.holds(&r.guard)
+                }) {
+                    receivers.push((j, r));
+                }
+            }
+        }
+        self.apply(e);
+        self.at[i] = e.target;
+        for (j, r) in receivers {
+            self.apply(r);
+            self.at[j] = r.target;
+        }
+    }
+}
