@@ -342,6 +342,24 @@ impl<'n> Run<'n> {
         panic!("settle did not terminate");
     }
 
+    /// Moves one automaton along its only enabled edge while it is committed.
+    pub fn advance(&mut self, name: &str) -> &mut Self {
+        let i = self.index(name);
+        while self.committed(i) {
+            let a = &self.net.automata()[i];
+            let from = self.at[i];
+            let enabled: Vec<&Edge> = a
+                .edges()
+                .iter()
+                .filter(|e| e.source == from && self.holds(&e.guard))
+                .filter(|e| e.sync.as_ref().is_none_or(|s| s.dir == plp_core::ir::SyncDir::Send))
+                .collect();
+            assert_eq!(enabled.len(), 1, "advance: {name} at {}", a.node_name(from));
+            self.fire(i, enabled[0]);
+        }
+        self
+    }
+
     fn fire(&mut self, i: usize, e: &'n Edge) {
         let mut receivers: Vec<(usize, &'n Edge)> = Vec::new();
         if let Some(s) = &e.sync {
@@ -367,4 +385,60 @@ impl<'n> Run<'n> {
             self.at[j] = r.target;
         }
     }
+}
+
+/// Every edge that writes a variable read by a `changed?` watcher leads to a
+/// committed `notify_<k>` location whose only edge broadcasts `changed!`.
+/// Returns how many such edges there are.
+pub fn assert_notifies(net: &Network) -> usize {
+    use plp_core::ir::{Expr, SyncDir, Update};
+    let Some(changed) = net.channel("changed") else {
+        return 0;
+    };
+    let mut watched = std::collections::HashSet::new();
+    for a in net.automata() {
+        for e in a.edges() {
+            if e.sync.as_ref().is_some_and(|s| s.channel == changed && s.dir == SyncDir::Recv)
+                && let Some(g) = &e.guard
+            {
+                g.any_node(&mut |n| {
+                    if let Expr::Var(v) = n {
+                        watched.insert(*v);
+                    }
+                    false
+                });
+            }
+        }
+    }
+    let mut count = 0;
+    for a in net.automata() {
+        for e in a.edges() {
+            let writes = e.updates.iter().any(|u| match u {
+                Update::Assign { target, .. } => watched.contains(&target.var()),
+                Update::Reset { .. } => false,
+            });
+            if !writes {
+                continue;
+            }
+            count += 1;
+            let Node::Location(l) = e.target else {
+                panic!("{}: {} writes a watched variable into a branchpoint", a.name(), edge_text(net, a, e));
+            };
+            let target = a.location(l).expect("location");
+            assert!(
+                target.name().starts_with("notify_") && target.kind == LocationKind::Committed,
+                "{}: {} is not followed by a notification",
+                a.name(),
+                edge_text(net, a, e)
+            );
+            let out: Vec<&Edge> = a.edges().iter().filter(|x| x.source == e.target).collect();
+            assert_eq!(out.len(), 1, "{}: {} has one edge", a.name(), target.name());
+            assert_eq!(
+                out[0].sync.as_ref().map(|s| s.to_uppaal(net)),
+                Some("changed!".to_string())
+            );
+            assert!(out[0].guard.is_none() && out[0].updates.is_empty());
+        }
+    }
+    count
 }
