@@ -369,16 +369,17 @@ fn achieve_terminations_checked_on_entry_and_on_change_and_repeat() {
 }
 
 #[test]
-fn achieve_failure_termination_fires_when_another_plp_writes_the_variable() {
+fn achieve_repeat_restarts_without_reporting_done() {
     let t = tr(terminations());
     let mut run = Run::new(&t.network);
     run.settle(); // the launcher starts p
     assert_eq!(run.loc("p"), "main");
-    // p finishes, repeat does not hold after x = 1? x < 2 holds: p runs again.
+    // p finishes with x = 1; x < 2 still holds: p runs again, no done_p!.
     run.step("p", "main_done").settle();
     assert_eq!(run.loc("p"), "main");
     assert_eq!(run.var("x"), 1);
     assert_eq!(run.var("p_status"), 1);
+    assert_eq!(run.loc("l"), "running_0");
 }
 
 fn concurrency() -> SystemBuilder {
