@@ -21,6 +21,8 @@ struct Cursor {
 }
 
 struct GraphInfo {
+    /// Node name → position in the graph.
+    index: HashMap<String, usize>,
     /// Per node: its automaton's IR name and id.
     auts: Vec<(String, AutomatonId)>,
     /// Per node: the flags of its incoming edges.
@@ -144,7 +146,9 @@ fn declare_graph(cx: &mut Ctx<'_>, g: &ControlGraph, next_id: &mut usize) -> Gra
             .with_help("name one of the graph's nodes as root"),
         );
     }
+    let index = index.into_iter().map(|(n, i)| (n.to_string(), i)).collect();
     GraphInfo {
+        index,
         auts,
         incoming,
         outgoing,
@@ -296,7 +300,8 @@ fn translate_node(
         cur = nc.delay(cur, clock, w, "waiting", &path.clone().field("wait"));
     }
     let flags = &info.outgoing[k];
-    let succ_index = |name: &str| g.nodes.iter().position(|m| m.name == name);
+    // A hash look-up: a linear search here made large graphs quadratic.
+    let succ_index = |name: &str| info.index.get(name).copied();
     match &n.kind {
         NodeKind::Launcher { runs, next } => {
             for (i, run) in runs.iter().enumerate() {
