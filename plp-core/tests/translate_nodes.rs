@@ -1,6 +1,8 @@
 //! Translation of control-graph nodes: launchers, probabilistic, conditional
 //! and concurrent nodes, joins, loops, `<graph>_busy`, two graphs.
 
+#![allow(clippy::unwrap_used)]
+
 mod common;
 use common::*;
 use plp_core::prelude::*;
@@ -11,34 +13,48 @@ fn script() -> SystemBuilder {
         .bool_var("seen", false)
         .bool_var("flag", false)
         .int_var("tries", 0..=9, 0)
-        .plp(Plp::achieve("pa")
-            .input("dest", VarType::Int { lo: 0, hi: 5 })
-            .goal("x = dest")
-            .runtime(Distribution::uniform(1.0, 2.0)))
-        .plp(Plp::observe("pb")
-            .output_param("res", VarType::Bool)
-            .output("res")
-            .runtime(Distribution::uniform(1.0, 2.0)))
-        .graph(ControlGraph::builder("g")
-            .launcher("a", |l| {
-                l.invoke("pa", |r| r.bind("dest", "x + 1").wait(1.5).update("tries = tries + 1"))
+        .plp(
+            Plp::achieve("pa")
+                .input("dest", VarType::Int { lo: 0, hi: 5 })
+                .goal("x = dest")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
+        .plp(
+            Plp::observe("pb")
+                .output_param("res", VarType::Bool)
+                .output("res")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
+        .graph(
+            ControlGraph::builder("g")
+                .launcher("a", |l| {
+                    l.invoke("pa", |r| {
+                        r.bind("dest", "x + 1")
+                            .wait(1.5)
+                            .update("tries = tries + 1")
+                    })
                     .invoke("pb", |r| r.bind("res", "seen"))
                     .then("b")
                     .update("flag = true")
                     .wait(2)
-            })
-            .probabilistic("b", |p| p.branch(0.75, "c").end_with(0.25, "flag = false"))
-            .conditional("c", |c| {
-                c.branch("seen", "j").branch_with("x > 2", "j", "tries = 0").end("x == 1")
-            })
-            .launcher("j", |l| l.run_with("pa", [("dest", 2)]).then("a"))
-            .root("a"))
-        .graph(ControlGraph::builder("h")
-            .concurrent("c", |c| c.targets(["u", "v"]))
-            .launcher("u", |l| l.run("pb").then("w"))
-            .launcher("v", |l| l.run("pb").then("w"))
-            .launcher("w", |l| l.run("pb").join(Join::All))
-            .root("c"))
+                })
+                .probabilistic("b", |p| p.branch(0.75, "c").end_with(0.25, "flag = false"))
+                .conditional("c", |c| {
+                    c.branch("seen", "j")
+                        .branch_with("x > 2", "j", "tries = 0")
+                        .end("x == 1")
+                })
+                .launcher("j", |l| l.run_with("pa", [("dest", 2)]).then("a"))
+                .root("a"),
+        )
+        .graph(
+            ControlGraph::builder("h")
+                .concurrent("c", |c| c.targets(["u", "v"]))
+                .launcher("u", |l| l.run("pb").then("w"))
+                .launcher("v", |l| l.run("pb").then("w"))
+                .launcher("w", |l| l.run("pb").join(Join::All))
+                .root("c"),
+        )
 }
 
 #[test]
@@ -136,10 +152,12 @@ fn conditional_node_trap_is_guarded_by_the_negation_of_every_branch() {
     let t = tr(System::builder("s")
         .bool_var("b", false)
         .plp(Plp::achieve("p").runtime(Distribution::uniform(1.0, 2.0)))
-        .graph(ControlGraph::builder("g")
-            .conditional("c", |c| c.branch("b", "l").end("!b"))
-            .launcher("l", |l| l.run("p"))
-            .root("c")));
+        .graph(
+            ControlGraph::builder("g")
+                .conditional("c", |c| c.branch("b", "l").end("!b"))
+                .launcher("l", |l| l.run("p"))
+                .root("c"),
+        ));
     // `!(b || !b)` is not folded; the trap edge is simply never enabled.
     assert_eq!(
         edges_from(&t.network, "c", "start"),
@@ -224,10 +242,12 @@ fn an_all_join_waits_for_every_predecessor() {
 fn busy_counts_active_nodes_and_graph_done() {
     let t = tr(System::builder("s")
         .plp(Plp::achieve("p").runtime(Distribution::uniform(1.0, 2.0)))
-        .graph(ControlGraph::builder("g")
-            .launcher("l1", |l| l.run("p").then("l2"))
-            .launcher("l2", |l| l.run("p"))
-            .root("l1")));
+        .graph(
+            ControlGraph::builder("g")
+                .launcher("l1", |l| l.run("p").then("l2"))
+                .launcher("l2", |l| l.run("p"))
+                .root("l1"),
+        ));
     let mut run = Run::new(&t.network);
     assert_eq!(run.var("g_busy"), 1);
     run.settle();
@@ -248,11 +268,17 @@ fn busy_counts_active_nodes_and_graph_done() {
 fn a_loop_through_the_root_restarts_it() {
     let t = tr(System::builder("s")
         .int_var("n", 0..=3, 0)
-        .plp(Plp::achieve("p").goal("n = n + 1").runtime(Distribution::uniform(1.0, 2.0)))
-        .graph(ControlGraph::builder("g")
-            .launcher("l", |l| l.run("p").then("c"))
-            .conditional("c", |c| c.branch("n < 2", "l").end("n >= 2"))
-            .root("l")));
+        .plp(
+            Plp::achieve("p")
+                .goal("n = n + 1")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
+        .graph(
+            ControlGraph::builder("g")
+                .launcher("l", |l| l.run("p").then("c"))
+                .conditional("c", |c| c.branch("n < 2", "l").end("n >= 2"))
+                .root("l"),
+        ));
     let net = &t.network;
     assert_eq!(
         edges_from(net, "l", "done"),
@@ -300,17 +326,26 @@ fn node_and_plp_with_the_same_name() {
 fn node_writes_of_watched_variables_notify() {
     let t = tr(System::builder("s")
         .bool_var("stop", false)
-        .plp(Plp::achieve("p").success_termination("stop").runtime(Distribution::uniform(1.0, 9.0)))
-        .graph(ControlGraph::builder("g")
-            .concurrent("c", |c| c.targets(["l", "k"]))
-            .launcher("l", |l| l.run("p"))
-            .launcher("k", |l| l.invoke("p", |r| r.wait(1)).update("stop = true"))
-            .root("c")));
+        .plp(
+            Plp::achieve("p")
+                .success_termination("stop")
+                .runtime(Distribution::uniform(1.0, 9.0)),
+        )
+        .graph(
+            ControlGraph::builder("g")
+                .concurrent("c", |c| c.targets(["l", "k"]))
+                .launcher("l", |l| l.run("p"))
+                .launcher("k", |l| l.invoke("p", |r| r.wait(1)).update("stop = true"))
+                .root("c"),
+        ));
     let net = &t.network;
     assert_eq!(
         edges_from(net, "k", "start"),
         ["start -> notify_0 {stop = true, k_t = 0}"]
     );
-    assert_eq!(the_edge(net, "k", "notify_0", "delay_0"), "notify_0 -> delay_0 changed!");
+    assert_eq!(
+        the_edge(net, "k", "notify_0", "delay_0"),
+        "notify_0 -> delay_0 changed!"
+    );
     assert_eq!(assert_notifies(net), 1);
 }

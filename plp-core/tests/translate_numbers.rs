@@ -1,6 +1,8 @@
 //! Translation of numbers: the time scale, scaled reals, exact rates, and
 //! diagnostics for numbers UPPAAL cannot hold.
 
+#![allow(clippy::unwrap_used)]
+
 mod common;
 use common::*;
 use plp_core::prelude::*;
@@ -17,7 +19,10 @@ fn time_scale_comes_from_the_finest_time_literal() {
     let t = tr(one_plp(Distribution::uniform(4.2, 5.0)));
     assert_eq!(t.scales.time, 10);
     assert_eq!(loc(&t.network, "p", "main"), "main:N:p_t <= 50");
-    assert_eq!(the_edge(&t.network, "p", "main", "main_done"), "main -> main_done [p_t >= 42]");
+    assert_eq!(
+        the_edge(&t.network, "p", "main", "main_done"),
+        "main -> main_done [p_t >= 42]"
+    );
 
     let t = tr(one_plp(Distribution::constant(25.01)));
     assert_eq!(t.scales.time, 100);
@@ -61,18 +66,23 @@ fn exponential_rates_are_exact_fractions_per_tick() {
     assert_eq!(t.scales.time, 10);
     assert_eq!(loc(&t.network, "p", "main"), "main:N:rate=1:20");
     // An exponential location is left without a guard.
-    assert_eq!(the_edge(&t.network, "p", "main", "main_done"), "main -> main_done");
+    assert_eq!(
+        the_edge(&t.network, "p", "main", "main_done"),
+        "main -> main_done"
+    );
 }
 
 fn battery_system() -> SystemBuilder {
     System::builder("s")
         .real_var("battery", 0.0..=100.0, 0.5, 80.5)
         .int_var("n", 0..=10, 0)
-        .plp(Plp::achieve("p")
-            .precondition("battery > 20.25")
-            .goal("battery = battery - 2 * 1.5")
-            .side_effect("n = 3")
-            .runtime(Distribution::uniform(1.0, 2.0)))
+        .plp(
+            Plp::achieve("p")
+                .precondition("battery > 20.25")
+                .goal("battery = battery - 2 * 1.5")
+                .side_effect("n = 3")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
         .graph(run_graph("p"))
 }
 
@@ -99,9 +109,11 @@ fn real_products_and_int_promotion() {
         .real_var("a", 0.0..=10.0, 0.1, 1.0)
         .real_var("b", 0.0..=10.0, 0.1, 2.0)
         .int_var("k", 0..=10, 2)
-        .plp(Plp::achieve("p")
-            .precondition("a * b > k && a + k < 9.5")
-            .runtime(Distribution::uniform(1.0, 2.0)))
+        .plp(
+            Plp::achieve("p")
+                .precondition("a * b > k && a + k < 9.5")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
         .graph(run_graph("p")));
     assert_eq!(t.scales.value, 10);
     assert_eq!(decl(&t.network, "a"), "int[0,100] a = 10;");
@@ -117,21 +129,25 @@ fn real_literals_in_conditional_probabilities_set_the_value_scale() {
     // 50.25 appears only in the conditions of the success probability.
     let t = tr(System::builder("s")
         .real_var("battery", 0.0..=100.0, 0.5, 80.0)
-        .plp(Plp::achieve("p")
-            .success_given("battery > 50.25", 0.9)
-            .success_given("battery <= 50.25", 0.5)
-            .runtime_given("battery > 10.125", Distribution::uniform(1.0, 2.0))
-            .runtime(Distribution::uniform(2.0, 3.0)))
+        .plp(
+            Plp::achieve("p")
+                .success_given("battery > 50.25", 0.9)
+                .success_given("battery <= 50.25", 0.5)
+                .runtime_given("battery > 10.125", Distribution::uniform(1.0, 2.0))
+                .runtime(Distribution::uniform(2.0, 3.0)),
+        )
         .graph(run_graph("p")));
     assert_eq!(t.scales.value, 1000);
-    assert_eq!(decl(&t.network, "battery"), "int[0,100000] battery = 80000;");
     assert_eq!(
-        loc(&t.network, "p", "main"),
-        "main:N:p_t <= 2"
+        decl(&t.network, "battery"),
+        "int[0,100000] battery = 80000;"
     );
+    assert_eq!(loc(&t.network, "p", "main"), "main:N:p_t <= 2");
     let from_start = edges_from(&t.network, "p", "start");
     assert!(
-        from_start.iter().any(|e| e.starts_with("start -> _bp0 [battery > 50250]")),
+        from_start
+            .iter()
+            .any(|e| e.starts_with("start -> _bp0 [battery > 50250]")),
         "{from_start:?}"
     );
     assert_eq!(
@@ -145,9 +161,17 @@ fn real_literals_in_observe_and_detect_failure_terminations_set_the_value_scale(
     let t = tr(System::builder("s")
         .real_var("battery", 0.0..=100.0, 1.0, 80.0)
         .bool_var("seen", false)
-        .plp(Plp::observe("o").output("seen").failure_termination("battery < 5.5")
-            .runtime(Distribution::uniform(1.0, 2.0)))
-        .plp(Plp::detect("d").condition("seen").failure_termination("battery < 2.25"))
+        .plp(
+            Plp::observe("o")
+                .output("seen")
+                .failure_termination("battery < 5.5")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
+        .plp(
+            Plp::detect("d")
+                .condition("seen")
+                .failure_termination("battery < 2.25"),
+        )
         .graph(ControlGraph::builder("g").launcher("l", |l| l.run("o").run("d"))));
     assert_eq!(t.scales.value, 100);
     assert_eq!(
@@ -161,10 +185,13 @@ fn a_time_finer_than_a_nanosecond_is_reported() {
     let system = one_plp(Distribution::Uniform {
         lo: "1.0000000001".parse().unwrap(),
         hi: Decimal::from_int(2),
-    }).build().unwrap();
+    })
+    .build()
+    .unwrap();
     let err = translate(&system).unwrap_err();
     assert!(
-        err.iter().any(|d| d.code == Code::InexactNumber && d.message.contains("finer than 10^-9")),
+        err.iter()
+            .any(|d| d.code == Code::InexactNumber && d.message.contains("finer than 10^-9")),
         "{err}"
     );
 }
@@ -173,26 +200,36 @@ fn a_time_finer_than_a_nanosecond_is_reported() {
 fn numbers_beyond_32_bits_are_reported() {
     let system = System::builder("s")
         .int_var("big", 0..=5_000_000_000, 0)
-        .plp(Plp::achieve("p").goal("big = 1").runtime(Distribution::uniform(1.0, 2.0)))
+        .plp(
+            Plp::achieve("p")
+                .goal("big = 1")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
         .graph(run_graph("p"))
         .build()
         .unwrap();
     let err = translate(&system).unwrap_err();
     assert!(
-        err.iter().any(|d| d.code == Code::InexactNumber && d.message.contains("32-bit")),
+        err.iter()
+            .any(|d| d.code == Code::InexactNumber && d.message.contains("32-bit")),
         "{err}"
     );
 
     // A real whose scaled range overflows.
     let system = System::builder("s")
         .real_var("r", "0"..="1000", "0.0000001", "0")
-        .plp(Plp::achieve("p").goal("r = 1").runtime(Distribution::uniform(1.0, 2.0)))
+        .plp(
+            Plp::achieve("p")
+                .goal("r = 1")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
         .graph(run_graph("p"))
         .build()
         .unwrap();
     let err = translate(&system).unwrap_err();
     assert!(
-        err.iter().any(|d| d.code == Code::InexactNumber && d.message.contains("32-bit")),
+        err.iter()
+            .any(|d| d.code == Code::InexactNumber && d.message.contains("32-bit")),
         "{err}"
     );
 }

@@ -2,6 +2,8 @@
 //! updates and exact branch weights, held to the module docs of
 //! `plp_core::translate`.
 
+#![allow(clippy::unwrap_used)]
+
 mod common;
 use common::*;
 use plp_core::prelude::*;
@@ -14,14 +16,16 @@ fn achieve_preconditions_weights_goal_and_side_effects() {
     let t = tr(System::builder("s")
         .bool_var("door_open", false)
         .int_var("x", 0..=5, 0)
-        .plp(Plp::achieve("p")
-            .precondition("x > 1 && !door_open")
-            .goal("door_open = true")
-            .success(0.7)
-            .failure_mode("stuck", 0.2)
-            .side_effect("if (door_open) { x = 1 }")
-            .runtime(Distribution::uniform(2.0, 5.0))
-            .failure_runtime(Distribution::uniform(1.0, 2.0)))
+        .plp(
+            Plp::achieve("p")
+                .precondition("x > 1 && !door_open")
+                .goal("door_open = true")
+                .success(0.7)
+                .failure_mode("stuck", 0.2)
+                .side_effect("if (door_open) { x = 1 }")
+                .runtime(Distribution::uniform(2.0, 5.0))
+                .failure_runtime(Distribution::uniform(1.0, 2.0)),
+        )
         .graph(run_graph("p")));
     let net = &t.network;
     assert_eq!(
@@ -66,19 +70,25 @@ fn achieve_preconditions_weights_goal_and_side_effects() {
 
 fn weights_system() -> SystemBuilder {
     System::builder("s")
-        .plp(Plp::achieve("p")
-            .success(0.999)
-            .failure_mode("a", 0.001)
-            .runtime(Distribution::uniform(2.0, 5.0)))
-        .plp(Plp::achieve("q")
-            .success(0.8)
-            .failure_mode("a", 0.15)
-            .general_failure(0.05)
-            .runtime(Distribution::constant(3.0)))
-        .plp(Plp::achieve("r")
-            .success(0.5)
-            .failure_mode("a", 0.5)
-            .runtime(Distribution::constant(3.0)))
+        .plp(
+            Plp::achieve("p")
+                .success(0.999)
+                .failure_mode("a", 0.001)
+                .runtime(Distribution::uniform(2.0, 5.0)),
+        )
+        .plp(
+            Plp::achieve("q")
+                .success(0.8)
+                .failure_mode("a", 0.15)
+                .general_failure(0.05)
+                .runtime(Distribution::constant(3.0)),
+        )
+        .plp(
+            Plp::achieve("r")
+                .success(0.5)
+                .failure_mode("a", 0.5)
+                .runtime(Distribution::constant(3.0)),
+        )
         .graph(ControlGraph::builder("g").launcher("l", |l| l.run("p").run("q").run("r")))
 }
 
@@ -89,7 +99,10 @@ fn achieve_weights_are_exact() {
     // 0.999 / 0.001, no remainder: no general failure location.
     assert_eq!(
         branch_of(net, "p", "start"),
-        ["_bp0 -> main {p_t = 0} w=999", "_bp0 -> failure_a {p_t = 0} w=1"]
+        [
+            "_bp0 -> main {p_t = 0} w=999",
+            "_bp0 -> failure_a {p_t = 0} w=1"
+        ]
     );
     assert!(!has_loc(net, "p", "failure_general"));
     // An explicit general failure.
@@ -101,7 +114,10 @@ fn achieve_weights_are_exact() {
             "_bp0 -> failure_general {q_t = 0} w=5",
         ]
     );
-    assert_eq!(loc(net, "q", "failure_general"), "failure_general:N:q_t <= 3");
+    assert_eq!(
+        loc(net, "q", "failure_general"),
+        "failure_general:N:q_t <= 3"
+    );
     assert_eq!(
         the_edge(net, "q", "failure_general", "trap_failure_general"),
         "failure_general -> trap_failure_general [q_t >= 3] {q_status = 3}"
@@ -109,7 +125,10 @@ fn achieve_weights_are_exact() {
     // Weights are reduced to the precision of the most precise literal: 5:5.
     assert_eq!(
         branch_of(net, "r", "start"),
-        ["_bp0 -> main {r_t = 0} w=5", "_bp0 -> failure_a {r_t = 0} w=5"]
+        [
+            "_bp0 -> main {r_t = 0} w=5",
+            "_bp0 -> failure_a {r_t = 0} w=5"
+        ]
     );
 }
 
@@ -135,13 +154,16 @@ fn achieve_success_one_has_no_branchpoint() {
 fn achieve_conditional_probabilities_first_match() {
     let t = tr(System::builder("s")
         .bool_var("wet", false)
-        .plp(Plp::achieve("p")
-            .success_given("wet", 0.5)
-            .success_given("!wet", 0.9)
-            .failure_mode_with("slip", |m| {
-                m.probability_given("wet", 0.5).probability_given("!wet", 0.1)
-            })
-            .runtime(Distribution::uniform(2.0, 5.0)))
+        .plp(
+            Plp::achieve("p")
+                .success_given("wet", 0.5)
+                .success_given("!wet", 0.9)
+                .failure_mode_with("slip", |m| {
+                    m.probability_given("wet", 0.5)
+                        .probability_given("!wet", 0.1)
+                })
+                .runtime(Distribution::uniform(2.0, 5.0)),
+        )
         .graph(run_graph("p")));
     assert_eq!(
         edges(&t.network, "p"),
@@ -161,20 +183,30 @@ fn achieve_conditional_probabilities_first_match() {
             "end -> wait done_p!",
         ]
     );
-    assert_eq!(loc(&t.network, "p", "trap_no_condition"), "trap_no_condition:N");
+    assert_eq!(
+        loc(&t.network, "p", "trap_no_condition"),
+        "trap_no_condition:N"
+    );
 }
 
 #[test]
 fn achieve_mismatched_conditional_failure_mode_is_an_error() {
-    let err = tr_err(System::builder("s")
-        .bool_var("wet", false)
-        .bool_var("dry", false)
-        .plp(Plp::achieve("p")
-            .success_given("wet", 0.5)
-            .failure_mode_with("slip", |m| m.probability_given("dry", 0.5))
-            .runtime(Distribution::uniform(2.0, 5.0)))
-        .graph(run_graph("p")));
-    assert!(err.iter().any(|d| d.code == Code::ConditionMismatch), "{err}");
+    let err = tr_err(
+        System::builder("s")
+            .bool_var("wet", false)
+            .bool_var("dry", false)
+            .plp(
+                Plp::achieve("p")
+                    .success_given("wet", 0.5)
+                    .failure_mode_with("slip", |m| m.probability_given("dry", 0.5))
+                    .runtime(Distribution::uniform(2.0, 5.0)),
+            )
+            .graph(run_graph("p")),
+    );
+    assert!(
+        err.iter().any(|d| d.code == Code::ConditionMismatch),
+        "{err}"
+    );
 }
 
 #[test]
@@ -190,7 +222,10 @@ fn runtime_uniform_constant_exponential() {
     assert_eq!(loc(net, "u", "main"), "main:N:u_t <= 5");
     assert_eq!(the_edge(net, "u", "main", "main_done"), "main -> main_done");
     assert_eq!(loc(net, "c", "main"), "main:N:c_t <= 3");
-    assert_eq!(the_edge(net, "c", "main", "main_done"), "main -> main_done [c_t >= 3]");
+    assert_eq!(
+        the_edge(net, "c", "main", "main_done"),
+        "main -> main_done [c_t >= 3]"
+    );
     // exponential(0.25) per unit at 1 tick per unit: rate 1:4, unbounded.
     assert_eq!(loc(net, "e", "main"), "main:N:rate=1:4");
     assert_eq!(the_edge(net, "e", "main", "main_done"), "main -> main_done");
@@ -209,7 +244,10 @@ fn runtime_normal_exact_samples_a_double() {
         the_edge(net, "p", "start", "main"),
         "start -> main {p_status = 1, p_t = 0, p_d = random_normal(10.0, 2.0), p_d = p_d < 0.0 ? 0.0 : p_d}"
     );
-    assert_eq!(the_edge(net, "p", "main", "main_done"), "main -> main_done [p_t >= p_d]");
+    assert_eq!(
+        the_edge(net, "p", "main", "main_done"),
+        "main -> main_done [p_t >= p_d]"
+    );
 }
 
 #[test]
@@ -256,17 +294,25 @@ fn runtime_normal_discretised_into_weighted_windows() {
         ]
     );
     // Symmetric windows between the 0.15 % and 99.85 % quantiles (4.06 .. 15.94).
-    assert_eq!(the_edge(net, "p", "main", "main_done"), "main -> main_done [p_t >= 4]");
-    assert_eq!(the_edge(net, "p", "main_4", "main_done"), "main_4 -> main_done [p_t >= 13]");
+    assert_eq!(
+        the_edge(net, "p", "main", "main_done"),
+        "main -> main_done [p_t >= 4]"
+    );
+    assert_eq!(
+        the_edge(net, "p", "main_4", "main_done"),
+        "main_4 -> main_done [p_t >= 13]"
+    );
 }
 
 #[test]
 fn conditional_runtimes_one_timed_location_per_case() {
     let t = tr(System::builder("s")
         .bool_var("wet", false)
-        .plp(Plp::achieve("p")
-            .runtime_given("wet", Distribution::uniform(2.0, 5.0))
-            .runtime_given("!wet", Distribution::exponential(0.5)))
+        .plp(
+            Plp::achieve("p")
+                .runtime_given("wet", Distribution::uniform(2.0, 5.0))
+                .runtime_given("!wet", Distribution::exponential(0.5)),
+        )
         .graph(run_graph("p")));
     assert_eq!(
         locations(&t.network, "p"),
@@ -301,16 +347,20 @@ fn conditional_runtimes_one_timed_location_per_case() {
 fn conditional_runtime_with_fallback_has_no_trap_no_runtime() {
     let t = tr(System::builder("s")
         .bool_var("wet", false)
-        .plp(Plp::achieve("p")
-            .runtime_given("wet", Distribution::uniform(2.0, 5.0))
-            .runtime(Distribution::uniform(1.0, 2.0)))
+        .plp(
+            Plp::achieve("p")
+                .runtime_given("wet", Distribution::uniform(2.0, 5.0))
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
         .graph(run_graph("p")));
     let from_setup = edges_from(&t.network, "p", "main_setup");
     assert_eq!(from_setup[0], "main_setup -> main [wet]");
     assert_eq!(from_setup[1], "main_setup -> main_1 [!wet]");
     assert!(
         !has_loc(&t.network, "p", "trap_no_runtime")
-            || from_setup.iter().all(|e| !e.contains("trap_no_runtime [true]")),
+            || from_setup
+                .iter()
+                .all(|e| !e.contains("trap_no_runtime [true]")),
         "{from_setup:?}"
     );
 }
@@ -320,13 +370,19 @@ fn terminations() -> SystemBuilder {
         .bool_var("stop", false)
         .bool_var("abort", false)
         .int_var("x", 0..=5, 0)
-        .plp(Plp::achieve("p")
-            .success_termination("stop")
-            .failure_termination("abort")
-            .goal("x = 1")
-            .repeat_while("x < 2")
-            .runtime(Distribution::uniform(2.0, 5.0)))
-        .plp(Plp::achieve("w").goal("abort = true").runtime(Distribution::uniform(1.0, 2.0)))
+        .plp(
+            Plp::achieve("p")
+                .success_termination("stop")
+                .failure_termination("abort")
+                .goal("x = 1")
+                .repeat_while("x < 2")
+                .runtime(Distribution::uniform(2.0, 5.0)),
+        )
+        .plp(
+            Plp::achieve("w")
+                .goal("abort = true")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
         .graph(ControlGraph::builder("g").launcher("l", |l| l.run("p").run("w")))
 }
 
@@ -386,14 +442,20 @@ fn concurrency() -> SystemBuilder {
     System::builder("s")
         .int_var("x", 0..=5, 0)
         .resource("arm")
-        .plp(Plp::achieve("p")
-            .concurrency_condition("x < 3")
-            .parallel_with("q")
-            .mutex_with("r")
-            .requires_exclusive("arm")
-            .runtime(Distribution::uniform(2.0, 5.0)))
+        .plp(
+            Plp::achieve("p")
+                .concurrency_condition("x < 3")
+                .parallel_with("q")
+                .mutex_with("r")
+                .requires_exclusive("arm")
+                .runtime(Distribution::uniform(2.0, 5.0)),
+        )
         .plp(Plp::achieve("q").runtime(Distribution::uniform(1.0, 2.0)))
-        .plp(Plp::achieve("r").requires_exclusive("arm").runtime(Distribution::uniform(1.0, 2.0)))
+        .plp(
+            Plp::achieve("r")
+                .requires_exclusive("arm")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
         .graph(ControlGraph::builder("g").launcher("l", |l| l.run("p").run("q").run("r")))
 }
 
@@ -482,7 +544,11 @@ fn concurrency_conditions_modules_and_resources() {
 #[test]
 fn complete_mutex_counts_running_plps() {
     let t = tr(System::builder("s")
-        .plp(Plp::achieve("p").complete_mutex().runtime(Distribution::uniform(2.0, 5.0)))
+        .plp(
+            Plp::achieve("p")
+                .complete_mutex()
+                .runtime(Distribution::uniform(2.0, 5.0)),
+        )
         .plp(Plp::achieve("q").runtime(Distribution::uniform(1.0, 2.0)))
         .graph(ControlGraph::builder("g").launcher("l", |l| l.run("p").run("q"))));
     let net = &t.network;
@@ -516,13 +582,23 @@ fn complete_mutex_counts_running_plps() {
 fn arm_conflict() -> SystemBuilder {
     System::builder("s")
         .resource("arm")
-        .plp(Plp::achieve("p").requires_exclusive("arm").runtime(Distribution::uniform(2.0, 5.0)))
-        .plp(Plp::achieve("r").requires_exclusive("arm").runtime(Distribution::uniform(1.0, 2.0)))
-        .graph(ControlGraph::builder("g")
-            .concurrent("both", |c| c.targets(["lp", "lr"]))
-            .launcher("lp", |l| l.run("p"))
-            .launcher("lr", |l| l.run("r"))
-            .root("both"))
+        .plp(
+            Plp::achieve("p")
+                .requires_exclusive("arm")
+                .runtime(Distribution::uniform(2.0, 5.0)),
+        )
+        .plp(
+            Plp::achieve("r")
+                .requires_exclusive("arm")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
+        .graph(
+            ControlGraph::builder("g")
+                .concurrent("both", |c| c.targets(["lp", "lr"]))
+                .launcher("lp", |l| l.run("p"))
+                .launcher("lr", |l| l.run("r"))
+                .root("both"),
+        )
 }
 
 /// Runs the conflict: p starts and runs, then r starts and takes the arm.
@@ -568,19 +644,23 @@ fn maintain_system() -> SystemBuilder {
         .int_var("x", 0..=3, 0)
         .bool_var("bad", false)
         .bool_var("ok", false)
-        .plp(Plp::maintain("m")
-            .maintained("holding && x == 2")
-            .initially_true()
-            .success(0.9)
-            .success_termination("ok")
-            .failure_termination("bad")
-            .success_timeout(20)
-            .failure_timeout(30)
-            .runtime(Distribution::uniform(1.0, 50.0)))
-        .plp(Plp::maintain("m2")
-            .maintained("!holding")
-            .true_after(Distribution::uniform(1.0, 2.0))
-            .runtime(Distribution::uniform(1.0, 50.0)))
+        .plp(
+            Plp::maintain("m")
+                .maintained("holding && x == 2")
+                .initially_true()
+                .success(0.9)
+                .success_termination("ok")
+                .failure_termination("bad")
+                .success_timeout(20)
+                .failure_timeout(30)
+                .runtime(Distribution::uniform(1.0, 50.0)),
+        )
+        .plp(
+            Plp::maintain("m2")
+                .maintained("!holding")
+                .true_after(Distribution::uniform(1.0, 2.0))
+                .runtime(Distribution::uniform(1.0, 50.0)),
+        )
         .graph(ControlGraph::builder("g").launcher("l", |l| l.run("m").run("m2")))
 }
 
@@ -671,14 +751,24 @@ fn maintain_losing_the_condition_traps() {
     // m keeps `holding`; `drop` makes it false while m runs.
     let t = tr(System::builder("s")
         .bool_var("holding", false)
-        .plp(Plp::maintain("m").maintained("holding").initially_true()
-            .runtime(Distribution::uniform(1.0, 50.0)))
-        .plp(Plp::achieve("drop").goal("holding = false").runtime(Distribution::uniform(1.0, 2.0)))
-        .graph(ControlGraph::builder("g")
-            .concurrent("both", |c| c.targets(["lm", "ld"]))
-            .launcher("lm", |l| l.run("m"))
-            .launcher("ld", |l| l.run("drop"))
-            .root("both")));
+        .plp(
+            Plp::maintain("m")
+                .maintained("holding")
+                .initially_true()
+                .runtime(Distribution::uniform(1.0, 50.0)),
+        )
+        .plp(
+            Plp::achieve("drop")
+                .goal("holding = false")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
+        .graph(
+            ControlGraph::builder("g")
+                .concurrent("both", |c| c.targets(["lm", "ld"]))
+                .launcher("lm", |l| l.run("m"))
+                .launcher("ld", |l| l.run("drop"))
+                .root("both"),
+        ));
     let net = &t.network;
     assert_eq!(
         edges(net, "m"),
@@ -714,18 +804,26 @@ fn observe_system() -> SystemBuilder {
         .bool_var("door", false)
         .bool_var("seen", false)
         .int_var("n", 0..=2, 0)
-        .plp(Plp::observe("o")
-            .output("seen")
-            .ground_truth("door")
-            .correct(0.98)
-            .failure_to_observe(0.1)
-            .runtime(Distribution::uniform(1.0, 2.0)))
-        .plp(Plp::observe("o2").output("n").runtime(Distribution::uniform(1.0, 2.0)))
-        .plp(Plp::observe("o3")
-            .output("n")
-            .ground_truth("n")
-            .correct(0.5)
-            .runtime(Distribution::uniform(1.0, 2.0)))
+        .plp(
+            Plp::observe("o")
+                .output("seen")
+                .ground_truth("door")
+                .correct(0.98)
+                .failure_to_observe(0.1)
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
+        .plp(
+            Plp::observe("o2")
+                .output("n")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
+        .plp(
+            Plp::observe("o3")
+                .output("n")
+                .ground_truth("n")
+                .correct(0.5)
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
         .graph(ControlGraph::builder("g").launcher("l", |l| l.run("o").run("o2").run("o3")))
 }
 
@@ -797,11 +895,20 @@ fn observe_int_with_ground_truth_wrong_values_differ_from_the_truth() {
 
 #[test]
 fn observe_a_too_large_domain_is_reported() {
-    let err = tr_err(System::builder("s")
-        .int_var("n", 0..=1000, 0)
-        .plp(Plp::observe("o").output("n").runtime(Distribution::uniform(1.0, 2.0)))
-        .graph(run_graph("o")));
-    assert!(err.iter().any(|d| d.code == Code::ObservationDomain), "{err}");
+    let err = tr_err(
+        System::builder("s")
+            .int_var("n", 0..=1000, 0)
+            .plp(
+                Plp::observe("o")
+                    .output("n")
+                    .runtime(Distribution::uniform(1.0, 2.0)),
+            )
+            .graph(run_graph("o")),
+    );
+    assert!(
+        err.iter().any(|d| d.code == Code::ObservationDomain),
+        "{err}"
+    );
 }
 
 // ---------------------------------------------------------------- detect
@@ -811,12 +918,14 @@ fn detect_on_entry_on_change_true_positive_false_positive_and_detection_time() {
     let t = tr(System::builder("s")
         .bool_var("wall", false)
         .bool_var("bad", false)
-        .plp(Plp::detect("d")
-            .condition("wall")
-            .true_positive(0.95)
-            .false_positive_rate(0.01)
-            .failure_termination("bad")
-            .detection_time(Distribution::uniform(0.5, 1.0)))
+        .plp(
+            Plp::detect("d")
+                .condition("wall")
+                .true_positive(0.95)
+                .false_positive_rate(0.01)
+                .failure_termination("bad")
+                .detection_time(Distribution::uniform(0.5, 1.0)),
+        )
         .graph(run_graph("d")));
     assert_eq!(t.scales.time, 10);
     assert_eq!(

@@ -141,7 +141,12 @@ pub fn branch_of(net: &Network, name: &str, src: &str) -> Vec<String> {
         .filter(|e| node(a, e.source) == src && matches!(e.target, Node::Branchpoint(_)))
         .map(|e| e.target)
         .collect();
-    assert_eq!(bps.len(), 1, "one branchpoint after {src}\n{}", dump(net, name));
+    assert_eq!(
+        bps.len(),
+        1,
+        "one branchpoint after {src}\n{}",
+        dump(net, name)
+    );
     a.edges()
         .iter()
         .filter(|e| e.source == bps[0])
@@ -170,7 +175,12 @@ pub fn decl(net: &Network, needle: &str) -> String {
                 .split([' ', '='])
                 .any(|w| w == needle)
         })
-        .unwrap_or_else(|| panic!("no declaration of `{needle}`\n{}", net.declarations_to_string()))
+        .unwrap_or_else(|| {
+            panic!(
+                "no declaration of `{needle}`\n{}",
+                net.declarations_to_string()
+            )
+        })
         .to_string()
 }
 
@@ -281,7 +291,11 @@ impl<'n> Run<'n> {
             .edges()
             .iter()
             .filter(|e| e.source == from && self.holds(&e.guard))
-            .filter(|e| e.sync.as_ref().is_none_or(|s| s.dir == plp_core::ir::SyncDir::Send))
+            .filter(|e| {
+                e.sync
+                    .as_ref()
+                    .is_none_or(|s| s.dir == plp_core::ir::SyncDir::Send)
+            })
             .collect();
         let mut path: Vec<&Edge> = direct
             .iter()
@@ -327,7 +341,11 @@ impl<'n> Run<'n> {
                 .edges()
                 .iter()
                 .filter(|e| e.source == from && self.holds(&e.guard))
-                .filter(|e| e.sync.as_ref().is_none_or(|s| s.dir == plp_core::ir::SyncDir::Send))
+                .filter(|e| {
+                    e.sync
+                        .as_ref()
+                        .is_none_or(|s| s.dir == plp_core::ir::SyncDir::Send)
+                })
                 .collect();
             assert_eq!(
                 enabled.len(),
@@ -352,7 +370,11 @@ impl<'n> Run<'n> {
                 .edges()
                 .iter()
                 .filter(|e| e.source == from && self.holds(&e.guard))
-                .filter(|e| e.sync.as_ref().is_none_or(|s| s.dir == plp_core::ir::SyncDir::Send))
+                .filter(|e| {
+                    e.sync
+                        .as_ref()
+                        .is_none_or(|s| s.dir == plp_core::ir::SyncDir::Send)
+                })
                 .collect();
             assert_eq!(enabled.len(), 1, "advance: {name} at {}", a.node_name(from));
             self.fire(i, enabled[0]);
@@ -398,7 +420,9 @@ pub fn assert_notifies(net: &Network) -> usize {
     let mut watched = std::collections::HashSet::new();
     for a in net.automata() {
         for e in a.edges() {
-            if e.sync.as_ref().is_some_and(|s| s.channel == changed && s.dir == SyncDir::Recv)
+            if e.sync
+                .as_ref()
+                .is_some_and(|s| s.channel == changed && s.dir == SyncDir::Recv)
                 && let Some(g) = &e.guard
             {
                 g.any_node(&mut |n| {
@@ -422,7 +446,11 @@ pub fn assert_notifies(net: &Network) -> usize {
             }
             count += 1;
             let Node::Location(l) = e.target else {
-                panic!("{}: {} writes a watched variable into a branchpoint", a.name(), edge_text(net, a, e));
+                panic!(
+                    "{}: {} writes a watched variable into a branchpoint",
+                    a.name(),
+                    edge_text(net, a, e)
+                );
             };
             let target = a.location(l).expect("location");
             assert!(

@@ -1,0 +1,88 @@
+//! The reference systems translate into valid networks of the expected size,
+//! the large benchmarks translate in linear time, and translation is
+//! deterministic.
+
+#![allow(clippy::unwrap_used)]
+
+use std::time::Instant;
+
+use plp_core::reference::{self, benchmarks};
+use plp_core::translate::translate;
+
+fn json(t: &plp_core::translate::Translation) -> String {
+    serde_json::to_string(&t.network).expect("serialise")
+}
+
+#[test]
+fn reference_systems_validate() {
+    for (name, system, automata) in [
+        ("door_crossing", reference::door_crossing().unwrap(), None),
+        ("door_and_key", reference::door_and_key().unwrap(), None),
+        ("tree(1)", benchmarks::tree(1).unwrap(), Some(11 * 2 - 1)),
+        ("tree(3)", benchmarks::tree(3).unwrap(), Some(11 * 8 - 1)),
+        ("sequence(1)", benchmarks::sequence(1).unwrap(), Some(2)),
+        ("sequence(25)", benchmarks::sequence(25).unwrap(), Some(26)),
+    ] {
+        let t = translate(&system).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let problems = t.network.validate();
+        assert!(!problems.has_errors(), "{name}: {problems}");
+        if let Some(n) = automata {
+            assert_eq!(t.network.automata().len(), n, "{name}");
+        }
+    }
+}
+
+#[test]
+fn translation_is_deterministic() {
+    use plp_core::prelude::*;
+    // Names that collide with locations take the renaming path.
+    let renamed = System::builder("s")
+        .bool_var("main", false)
+        .bool_var("done", false)
+        .plp(
+            Plp::achieve("p")
+                .precondition("main")
+                .success_termination("done")
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
+        .graph(ControlGraph::builder("g").launcher("p", |l| l.run("p")))
+        .build()
+        .unwrap();
+    for system in [
+        renamed,
+        reference::door_crossing().unwrap(),
+        reference::door_and_key().unwrap(),
+        benchmarks::tree(2).unwrap(),
+    ] {
+        let a = translate(&system).unwrap();
+        let b = translate(&system).unwrap();
+        assert_eq!(json(&a), json(&b));
+        assert_eq!(
+            a.network.declarations_to_string(),
+            b.network.declarations_to_string()
+        );
+    }
+}
+
+#[test]
+fn large_benchmarks_translate() {
+    let system = benchmarks::tree(13).unwrap();
+    let start = Instant::now();
+    let t = translate(&system).unwrap();
+    println!(
+        "tree(13): {} automata in {:?}",
+        t.network.automata().len(),
+        start.elapsed()
+    );
+    assert_eq!(t.network.automata().len(), 11 * (1 << 13) - 1);
+
+    let system = benchmarks::sequence(90_000).unwrap();
+    let start = Instant::now();
+    let t = translate(&system).unwrap();
+    println!(
+        "sequence(90000): {} automata in {:?}",
+        t.network.automata().len(),
+        start.elapsed()
+    );
+    assert_eq!(t.network.automata().len(), 90_001);
+}
