@@ -21,6 +21,8 @@ struct Cursor {
 }
 
 struct GraphInfo {
+    /// Node name → position in the graph.
+    index: HashMap<String, usize>,
     /// Per node: its automaton's IR name and id.
     auts: Vec<(String, AutomatonId)>,
     /// Per node: the flags of its incoming edges.
@@ -42,14 +44,8 @@ pub(super) fn translate_graphs(cx: &mut Ctx<'_>, watched: &HashSet<VarId>) {
         infos.push(declare_graph(cx, g, &mut next_id));
     }
     for (g, info) in system.graphs.iter().zip(&infos) {
-        let index: HashMap<&str, usize> = g
-            .nodes
-            .iter()
-            .enumerate()
-            .map(|(i, n)| (n.name.as_str(), i))
-            .collect();
         for (k, n) in g.nodes.iter().enumerate() {
-            let aut = translate_node(cx, watched, g, &index, info, k, n);
+            let aut = translate_node(cx, watched, g, info, k, n);
             cx.node_auts
                 .insert((g.name.clone(), n.name.clone()), info.auts[k].1);
             cx.net.push_automaton(aut);
@@ -150,7 +146,9 @@ fn declare_graph(cx: &mut Ctx<'_>, g: &ControlGraph, next_id: &mut usize) -> Gra
             .with_help("name one of the graph's nodes as root"),
         );
     }
+    let index = index.into_iter().map(|(n, i)| (n.to_string(), i)).collect();
     GraphInfo {
+        index,
         auts,
         incoming,
         outgoing,
@@ -237,7 +235,6 @@ fn translate_node(
     cx: &mut Ctx<'_>,
     watched: &HashSet<VarId>,
     g: &ControlGraph,
-    index: &HashMap<&str, usize>,
     info: &GraphInfo,
     k: usize,
     n: &Node,
@@ -303,7 +300,8 @@ fn translate_node(
         cur = nc.delay(cur, clock, w, "waiting", &path.clone().field("wait"));
     }
     let flags = &info.outgoing[k];
-    let succ_index = |name: &str| index.get(name).copied();
+    // A hash look-up: a linear search here made large graphs quadratic.
+    let succ_index = |name: &str| info.index.get(name).copied();
     match &n.kind {
         NodeKind::Launcher { runs, next } => {
             for (i, run) in runs.iter().enumerate() {
