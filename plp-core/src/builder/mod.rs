@@ -66,11 +66,15 @@
 //! ```
 //! use plp_core::prelude::*;
 //! let err = System::builder("typos")
+//!     .int_var("robot_location", 0..=5, 0)
+//!     .bool_var("door_open", false)
 //!     .plp(Plp::achieve("open_door")
 //!         .precondition("robot_location == && door_open")
 //!         .goal("door_open == true")
 //!         .runtime(Distribution::uniform(2.0, 5.0)))
-//!     .graph(ControlGraph::builder("g").conditional("decide", |c| c.branch("door_open)", "x")))
+//!     .graph(ControlGraph::builder("g")
+//!         .conditional("decide", |c| c.branch("door_open)", "open"))
+//!         .launcher("open", |l| l.run("open_door")))
 //!     .build()
 //!     .unwrap_err();
 //! let paths: Vec<String> = err.iter().map(|d| d.path.to_string()).collect();

@@ -329,7 +329,9 @@ impl SystemBuilder {
     /// ```
     /// use plp_core::prelude::*;
     /// let s = System::builder("door")
+    ///     .bool_var("door_seen_open", false)
     ///     .plp(Plp::observe("is_door_open").output("door_seen_open").runtime(Distribution::uniform(1.0, 2.0)))
+    ///     .graph(ControlGraph::builder("look").launcher("l", |l| l.run("is_door_open")))
     ///     .build()?;
     /// assert!(s.plp("is_door_open").is_some());
     /// # Ok::<(), Diagnostics>(())
@@ -365,6 +367,8 @@ impl SystemBuilder {
     /// ```
     /// use plp_core::prelude::*;
     /// let s = System::builder("two")
+    ///     .plp(Plp::achieve("p").runtime(Distribution::constant(1.0)))
+    ///     .plp(Plp::achieve("q").runtime(Distribution::constant(1.0)))
     ///     .graph(ControlGraph::builder("left").launcher("l", |l| l.run("p")))
     ///     .graph(ControlGraph::builder("right").launcher("r", |l| l.run("q")))
     ///     .build()?;
@@ -389,6 +393,7 @@ impl SystemBuilder {
     /// use plp_core::prelude::*;
     /// let err = System::builder("bad")
     ///     .plp(Plp::achieve("a").precondition("x ==").goal("y := ").runtime(Distribution::uniform(1.0, 2.0)))
+    ///     .graph(ControlGraph::builder("g").launcher("n", |l| l.run("a")))
     ///     .build()
     ///     .unwrap_err();
     /// assert_eq!(err.len(), 2);

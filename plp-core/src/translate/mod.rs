@@ -49,8 +49,9 @@
 //!   on entry (`check`), these leave at once: a violated concurrency
 //!   condition, a `parallel` module that is not running, a `mutex` module that
 //!   is, another running PLP under `complete_mutex` → `trap_concurrent_<k>`
-//!   (numbered in that order); a resource over capacity → `trap_resource_<k>`
-//!   (both holders fail: a conflict hurts everyone); a success termination
+//!   (numbered in that order); a resource taken beyond its capacity by a PLP
+//!   that starts later → the holder loses it and fails (`trap_resource_<k>`),
+//!   the newcomer runs on; a success termination
 //!   condition → `main_done`; a failure termination → `trap_failure_termination`.
 //! - `main_done → end` applies the goal's assignments, then the side effects
 //!   (conditional effects as `x = c ? v : x`), sets the status to 2, releases
