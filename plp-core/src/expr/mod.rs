@@ -42,7 +42,7 @@ pub mod typeck;
 pub use eval::{EvalError, evaluate};
 pub use nnf::to_nnf;
 pub use parse::{Parser, parse_assignments, parse_effects, parse_expr};
-pub use quantifier::{expand_effects, expand_quantifiers};
+pub use quantifier::{expand_effects, expand_quantifiers, substitute_effect};
 pub use typeck::{
     Scope, Symbol, Type, TypeEnv, check_assignment, check_condition, check_effect, check_numeric,
     check_value,

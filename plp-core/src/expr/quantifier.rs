@@ -254,8 +254,9 @@ fn balanced(mut parts: Vec<Expr>, op: BinOp, empty: bool) -> Expr {
     }
 }
 
-/// `effect` with every free `var` replaced by `value`.
-fn substitute_effect(effect: &Effect, var: &str, value: &Expr) -> Effect {
+/// `effect` with the free occurrences of `var` replaced by `value` (an inner
+/// `forall` over the same name shadows it).
+pub fn substitute_effect(effect: &Effect, var: &str, value: &Expr) -> Effect {
     let map = |n: &str| (n == var).then(|| value.clone());
     match effect {
         Effect::Assign(a) => Effect::Assign(Assignment {

@@ -412,6 +412,31 @@ impl<'s> Ctx<'s> {
         }
     }
 
+    /// Runs a lowering in a scope; an error is recorded at `path` and
+    /// `fallback` returned, so translation goes on and reports everything.
+    fn lowering<T>(
+        &mut self,
+        plp: Option<usize>,
+        path: &ModelPath,
+        fallback: T,
+        f: impl FnOnce(&Lowerer<'_, IrSink>) -> Result<T, Diagnostic>,
+    ) -> T {
+        let what = path.to_string();
+        let result = {
+            let resolve = self.resolver(plp);
+            f(&Lowerer {
+                sink: &IrSink,
+                resolve: &resolve,
+                value_scale: self.scales.value as i64,
+                what: &what,
+            })
+        };
+        result.unwrap_or_else(|d| {
+            self.error(d.at(path.clone()));
+            fallback
+        })
+    }
+
     /// Lowers a condition in a scope, recording errors at `path`.
     pub fn condition(
         &mut self,
@@ -419,21 +444,7 @@ impl<'s> Ctx<'s> {
         plp: Option<usize>,
         path: &ModelPath,
     ) -> ir::Expr {
-        let what = path.to_string();
-        let result = {
-            let resolve = self.resolver(plp);
-            Lowerer {
-                sink: &IrSink,
-                resolve: &resolve,
-                value_scale: self.scales.value as i64,
-                what: &what,
-            }
-            .condition(e)
-        };
-        result.unwrap_or_else(|d| {
-            self.error(d.at(path.clone()));
-            ir::Expr::Bool(false)
-        })
+        self.lowering(plp, path, ir::Expr::Bool(false), |l| l.condition(e))
     }
 
     /// Lowers a value for a target kind.
@@ -444,21 +455,7 @@ impl<'s> Ctx<'s> {
         plp: Option<usize>,
         path: &ModelPath,
     ) -> ir::Expr {
-        let what = path.to_string();
-        let result = {
-            let resolve = self.resolver(plp);
-            Lowerer {
-                sink: &IrSink,
-                resolve: &resolve,
-                value_scale: self.scales.value as i64,
-                what: &what,
-            }
-            .value_for(e, target)
-        };
-        result.unwrap_or_else(|d| {
-            self.error(d.at(path.clone()));
-            ir::Expr::Int(0)
-        })
+        self.lowering(plp, path, ir::Expr::Int(0), |l| l.value_for(e, target))
     }
 
     /// The IR variable an assignment target names, with its kind.

@@ -208,7 +208,7 @@ impl PlpCx<'_, '_, '_> {
                     for v in lo..=hi.min(lo.saturating_add(10_000)) {
                         let substituted: Vec<Effect> = effects
                             .iter()
-                            .map(|e| substitute_effect(e, var, v))
+                            .map(|e| crate::expr::substitute_effect(e, var, &MExpr::num(v)))
                             .collect();
                         self.effects(&substituted, when.clone(), &p, out);
                     }
@@ -726,9 +726,10 @@ impl PlpCx<'_, '_, '_> {
                     self.watch(&watchers, &locs, main.entry, main.entry_updates.clone());
                 let failure_runtime = a.runtime_failure.as_ref().unwrap_or(&a.runtime_success);
                 let outcomes = self.failure_outcomes(&a.failure_modes, failure_runtime, &cases);
-                self.choice(
+                self.decide(
                     start,
                     &pre,
+                    self.start_updates.clone(),
                     cases,
                     (entry, entry_updates),
                     outcomes,
@@ -843,9 +844,10 @@ impl PlpCx<'_, '_, '_> {
                 };
                 let failure_runtime = m.runtime_failure.as_ref().unwrap_or(&m.runtime_success);
                 let outcomes = self.failure_outcomes(&m.failure_modes, failure_runtime, &cases);
-                self.choice(
+                self.decide(
                     start,
                     &pre,
+                    self.start_updates.clone(),
                     cases,
                     (entry, entry_updates),
                     outcomes,
@@ -889,9 +891,10 @@ impl PlpCx<'_, '_, '_> {
                             "runtime_failure",
                         )
                     });
-                self.choice(
+                self.decide(
                     start,
                     &pre,
+                    self.start_updates.clone(),
                     cases,
                     (entry, entry_updates),
                     vec![failure],
@@ -963,6 +966,7 @@ impl PlpCx<'_, '_, '_> {
                 self.decide(
                     detected,
                     &Expr::Bool(true),
+                    Vec::new(),
                     cases,
                     success_entry,
                     vec![Some(missed)],
@@ -1044,31 +1048,15 @@ impl PlpCx<'_, '_, '_> {
         out
     }
 
-    /// The start edges: one per case of the probabilities, each into a
-    /// branchpoint over success and the failure outcomes.
-    fn choice(
-        &mut self,
-        start: LocationId,
-        pre: &Expr,
-        cases: Vec<(Option<MExpr>, Vec<Decimal>)>,
-        success: (Node, Vec<Update>),
-        failures: Vec<Option<Outcome>>,
-        field: &str,
-    ) {
-        let mut outcomes = vec![Some(Outcome {
-            entry: success.0,
-            updates: success.1,
-        })];
-        outcomes.extend(failures);
-        let su = self.start_updates.clone();
-        self.branch_cases(start, pre, su, cases, outcomes, field);
-    }
-
-    /// A decision from a committed location (no start updates).
+    /// The edges of a probabilistic decision from `from`: one per case of the
+    /// probabilities (first match), each into a branchpoint over success and
+    /// the failure outcomes, with `first_updates` on every edge leaving `from`.
+    #[allow(clippy::too_many_arguments)]
     fn decide(
         &mut self,
         from: LocationId,
         pre: &Expr,
+        first_updates: Vec<Update>,
         cases: Vec<(Option<MExpr>, Vec<Decimal>)>,
         success: (Node, Vec<Update>),
         failures: Vec<Option<Outcome>>,
@@ -1079,7 +1067,7 @@ impl PlpCx<'_, '_, '_> {
             updates: success.1,
         })];
         outcomes.extend(failures);
-        self.branch_cases(from, pre, Vec::new(), cases, outcomes, field);
+        self.branch_cases(from, pre, first_updates, cases, outcomes, field);
     }
 
     fn branch_cases(
@@ -1256,6 +1244,7 @@ impl PlpCx<'_, '_, '_> {
         self.decide(
             from,
             &Expr::Bool(true),
+            Vec::new(),
             cases,
             (correct.entry, correct.updates),
             vec![Some(wrong)],
@@ -1355,40 +1344,5 @@ fn conjuncts<'e>(e: &'e MExpr, out: &mut Vec<&'e MExpr>) {
             conjuncts(rhs, out);
         }
         other => out.push(other),
-    }
-}
-
-fn substitute_effect(e: &Effect, var: &str, v: i64) -> Effect {
-    let map = |n: &str| (n == var).then(|| MExpr::num(v));
-    match e {
-        Effect::Assign(a) => Effect::Assign(Assignment {
-            target: a.target.clone(),
-            value: a.value.substitute(&map),
-        }),
-        Effect::When { condition, effects } => Effect::When {
-            condition: condition.substitute(&map),
-            effects: effects
-                .iter()
-                .map(|x| substitute_effect(x, var, v))
-                .collect(),
-        },
-        Effect::Forall {
-            var: w,
-            lo,
-            hi,
-            effects,
-        } => Effect::Forall {
-            var: w.clone(),
-            lo: lo.substitute(&map),
-            hi: hi.substitute(&map),
-            effects: if w == var {
-                effects.clone()
-            } else {
-                effects
-                    .iter()
-                    .map(|x| substitute_effect(x, var, v))
-                    .collect()
-            },
-        },
     }
 }
