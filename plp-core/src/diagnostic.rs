@@ -227,6 +227,8 @@ codes! {
     ObservationDomain = "0503", "observation domain too large";
     /// The conditions of a failure mode's probability do not match those of the success probability.
     ConditionMismatch = "0504", "probability conditions do not match";
+    /// A model element that the translated automata do not represent (a warning).
+    NotTranslated = "0505", "element not represented in the automata";
     // ── UPPAAL export: PLP08xx ──────────────────────────────────────────
     /// An UPPAAL file is not well-formed XML (or not UTF-8).
     UppaalMalformedXml = "0801", "malformed XML";

@@ -22,3 +22,23 @@ fn reference_systems_translate() {
         );
     }
 }
+
+#[test]
+fn progress_measures_are_reported_as_not_translated() {
+    use plp_core::prelude::*;
+    let system = System::builder("walk")
+        .bool_var("moved", false)
+        .plp(
+            Plp::achieve("walk")
+                .progress_measure("moved", 0.5)
+                .runtime(Distribution::uniform(1.0, 2.0)),
+        )
+        .graph(ControlGraph::builder("g").launcher("n", |l| l.run("walk")))
+        .build()
+        .expect("builds");
+    let t = translate(&system).expect("translates");
+    assert_eq!(t.warnings.len(), 1);
+    let w = t.warnings.iter().next().expect("one warning");
+    assert_eq!(w.code, plp_core::Code::NotTranslated);
+    assert_eq!(w.path.to_string(), "plp `walk` › progress_measures");
+}

@@ -148,6 +148,8 @@ pub struct Translation {
     pub scales: Scales,
     /// How it was translated.
     pub options: TranslateOptions,
+    /// Warnings: model elements the automata do not represent.
+    pub warnings: Diagnostics,
     names: query::QueryNames,
 }
 
@@ -749,10 +751,29 @@ impl<'s> Ctx<'s> {
             return Err(self.diags);
         }
         let names = query::QueryNames::build(&self);
+        let mut warnings = Diagnostics::new();
+        for p in &self.system.plps {
+            if !p.progress_measures.is_empty() {
+                warnings.push(
+                    Diagnostic::warning(
+                        Code::NotTranslated,
+                        format!(
+                            "the progress measures of `{}` are not represented in the automata",
+                            p.name
+                        ),
+                    )
+                    .at(ModelPath::plp(&p.name).field("progress_measures"))
+                    .with_help(
+                        "they describe what a run monitor checks on the robot; verification results do not depend on them",
+                    ),
+                );
+            }
+        }
         Ok(Translation {
             network: self.net,
             scales: self.scales,
             options: self.options.clone(),
+            warnings,
             names,
         })
     }

@@ -110,6 +110,9 @@ fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics>
     };
     let queries: Vec<&str> = out.queries.iter().map(String::as_str).collect();
     let model = Model::with_options(&loaded.system, &queries, options)?;
+    if !model.translation.warnings.is_empty() {
+        eprintln!("{}", model.translation.warnings);
+    }
     model
         .write_uppaal_file(&out.output, &out.write_options())
         .map_err(|e| Diagnostics::from(e.to_diagnostic()))?;

@@ -129,6 +129,9 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode, Diagnostics> {
         query_times: Vec::new(),
     };
     let model = Model::with_options(&loaded.system, &refs, options)?;
+    if !model.translation.warnings.is_empty() {
+        eprintln!("{}", model.translation.warnings);
+    }
     let opts = args.options();
     let progress = std::io::stderr().is_terminal() && !args.json;
     let mut failed = false;
