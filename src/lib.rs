@@ -154,6 +154,15 @@ impl Model {
     /// Answers query `index` with the statistical engine. The result speaks
     /// of the query as the user wrote it; times stay in the model's units.
     ///
+    /// For a probability or hypothesis query, it also watches every PLP with
+    /// preconditions: when some runs started it and every one of them ended
+    /// with it in `trap_precondition` (traps are final, so the end state
+    /// tells whether its last start failed its preconditions), the result
+    /// carries a [`Code::PreconditionsNeverHeld`] warning. The end
+    /// predicates it adds for this are not reported in
+    /// [`CheckResult::end_states`](verify::CheckResult::end_states), which
+    /// lists only those of `options`.
+    ///
     /// # Errors
     /// An index out of range, invalid options, or a query the statistical
     /// engine does not answer (symbolic queries go to the symbolic engine).
@@ -163,10 +172,73 @@ impl Model {
         options: &verify::Options,
     ) -> Result<verify::CheckResult, Diagnostics> {
         let (lowered, user) = self.query(index)?;
-        let mut result =
-            verify::Checker::with_options(self.network(), options.clone()).check(lowered)?;
+        let watched = match lowered {
+            Query::Probability(_) | Query::Hypothesis(_) => self.precondition_watches(),
+            _ => Vec::new(),
+        };
+        let mut options = options.clone();
+        let own = options.end_predicates.len();
+        for w in &watched {
+            options.end_predicates.push(w.trapped.clone());
+            options.end_predicates.push(w.started.clone());
+        }
+        let mut result = verify::Checker::with_options(self.network(), options).check(lowered)?;
         result.query = user.to_string();
+        if result.end_states.len() == own + 2 * watched.len() {
+            let ours = result.end_states.split_off(own);
+            for (w, pair) in watched.iter().zip(ours.chunks_exact(2)) {
+                let (trapped, started) = (pair[0].held_in_runs, pair[1].held_in_runs);
+                if started > 0 && trapped == started {
+                    let runs = if started == 1 { "run" } else { "runs" };
+                    result.warnings.push(
+                        Diagnostic::warning(
+                            Code::PreconditionsNeverHeld,
+                            format!(
+                                "the preconditions of `{}` never held in the {started} {runs} that started it",
+                                w.plp
+                            ),
+                        )
+                        .at(ModelPath::plp(&w.plp).field("preconditions"))
+                        .with_help(format!(
+                            "check the state the script leaves before starting `{}`",
+                            w.plp
+                        )),
+                    );
+                }
+            }
+        }
         Ok(result)
+    }
+
+    /// Every PLP with a `trap_precondition` location, with the end
+    /// predicates "it is in `trap_precondition`" and "it has started",
+    /// over the network's names.
+    fn precondition_watches(&self) -> Vec<PreconditionWatch> {
+        let lower = |e: expr::Expr| -> Option<String> {
+            match self.translation.lower_query(&Query::possibly(e)).ok()? {
+                Query::Symbolic(plp_core::query::SymbolicQuery::Possibly(e)) => Some(e.to_string()),
+                _ => None,
+            }
+        };
+        let mut out = Vec::new();
+        for a in self.network().automata() {
+            let ir::Origin::Plp { name } = a.origin() else {
+                continue;
+            };
+            if a.location_by_name("trap_precondition").is_none() {
+                continue;
+            }
+            let trapped = lower(expr::Expr::var(format!("{name}.trap_precondition")));
+            let started = lower(expr::Expr::var(format!("{name}.idle")).not());
+            if let (Some(trapped), Some(started)) = (trapped, started) {
+                out.push(PreconditionWatch {
+                    plp: name.clone(),
+                    trapped,
+                    started,
+                });
+            }
+        }
+        out
     }
 
     /// Replays run `run` of query `index` under `seed`: every transition, in order.
@@ -201,6 +273,14 @@ impl Model {
             value_scale: self.translation.scales.value,
         }
     }
+}
+
+/// A PLP whose preconditions [`Model::check`] watches: end predicates over
+/// the network's names.
+struct PreconditionWatch {
+    plp: String,
+    trapped: String,
+    started: String,
 }
 
 /// Checks one query on a system with the statistical engine.

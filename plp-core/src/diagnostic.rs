@@ -278,6 +278,8 @@ codes! {
     VacuousPredicate = "0709", "vacuous predicate";
     /// A sequential procedure hit its run limit before deciding.
     RunLimit = "0710", "run limit reached";
+    /// Every run that started a PLP ended with it in `trap_precondition`: its preconditions never held when it started.
+    PreconditionsNeverHeld = "0711", "preconditions never held";
 }
 
 impl fmt::Display for Code {

@@ -39,8 +39,9 @@ use std::time::Instant;
 
 use plp_core::Decimal;
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, TextSpan};
-use plp_core::expr::Expr as MExpr;
+use plp_core::expr::{Expr as MExpr, parse_expr};
 use plp_core::ir::Network;
+use plp_core::ir::eval::EvalError;
 use plp_core::query::{
     Aggregate, Bound, ComparisonQuery, ExpectationQuery, HypothesisQuery, PathFormula,
     ProbabilityQuery, Query, Relation, SimulateQuery,
@@ -52,8 +53,8 @@ use crate::estimate::{Estimator, clopper_pearson};
 use crate::model::Model;
 use crate::observe::{ExtremeObs, Nothing, PathObs, TraceStep, Tracing, TrajObs, Watched};
 use crate::predicate::{Predicate, closest, compile_expr, compile_predicate};
-use crate::report::{Abnormal, CheckResult, Details, Trajectory, Vacuity};
-use crate::sim::{Horizon, Limits, RunEnd, Sim};
+use crate::report::{Abnormal, CheckResult, Details, EndState, Trajectory, Vacuity};
+use crate::sim::{Horizon, Limits, Observer, RunEnd, Sim};
 use crate::special::t_quantile;
 use crate::sprt::{Decision, Sprt};
 
@@ -86,6 +87,15 @@ pub struct Options {
     pub max_steps: u64,
     /// Runs a sequential procedure may use before giving up.
     pub max_runs: u64,
+    /// Predicates over the network's names (the texts of query predicates,
+    /// e.g. `P.trap || n > 2`) evaluated on the final state of every counted
+    /// run of probability and hypothesis queries; how many runs ended with
+    /// each one true is in [`CheckResult::end_states`], in this order. A
+    /// run's final state is where it stopped: at its bound, or earlier when
+    /// its path formula was decided (`<> p` once `p` holds). Other query
+    /// forms ignore them.
+    #[serde(default)]
+    pub end_predicates: Vec<String>,
 }
 
 impl Default for Options {
@@ -101,6 +111,7 @@ impl Default for Options {
             zeno_limit: 100_000,
             max_steps: 1_000_000_000,
             max_runs: 10_000_000,
+            end_predicates: Vec::new(),
         }
     }
 }
@@ -207,6 +218,44 @@ struct PathRec {
     changed: bool,
     end: RunEnd,
     steps: u64,
+    /// Per end predicate, whether it held in the final state (empty without
+    /// end predicates: no allocation).
+    end_held: Vec<bool>,
+}
+
+/// Forwards to another observer and, when the run ends, evaluates the end
+/// predicates on the final state.
+struct AtEnd<'o, 'p, O> {
+    inner: &'o mut O,
+    preds: &'p [Predicate],
+    held: Vec<bool>,
+}
+
+impl<O: Observer> Observer for AtEnd<'_, '_, O> {
+    #[inline]
+    fn start(&mut self, s: &Sim<'_>) -> Result<bool, EvalError> {
+        self.inner.start(s)
+    }
+    #[inline]
+    fn before_delay(&mut self, s: &Sim<'_>, t: f64) -> Result<bool, EvalError> {
+        self.inner.before_delay(s, t)
+    }
+    #[inline]
+    fn after_step(&mut self, s: &Sim<'_>) -> Result<bool, EvalError> {
+        self.inner.after_step(s)
+    }
+    fn end(&mut self, s: &Sim<'_>, t: f64, end: &RunEnd) {
+        self.inner.end(s, t, end);
+        if !matches!(end, RunEnd::Error { .. }) {
+            let v = s.at(t);
+            // An end predicate that cannot be evaluated counts as false.
+            self.held = self
+                .preds
+                .iter()
+                .map(|p| p.holds(&v).unwrap_or(false))
+                .collect();
+        }
+    }
 }
 
 /// The statistical model checker over one network.
@@ -286,6 +335,11 @@ impl<'n> Checker<'n> {
     /// Sets the maximal runs of sequential procedures.
     pub fn max_runs(mut self, n: u64) -> Self {
         self.opts.max_runs = n;
+        self
+    }
+    /// Adds an end predicate (see [`Options::end_predicates`]).
+    pub fn end_predicate(mut self, text: impl Into<String>) -> Self {
+        self.opts.end_predicates.push(text.into());
         self
     }
 
@@ -413,6 +467,22 @@ impl<'n> Checker<'n> {
         Ok(p)
     }
 
+    /// The compiled end predicates, in option order.
+    fn end_predicates(&self) -> Result<Vec<Predicate>, Diagnostics> {
+        let mut out = Vec::new();
+        let mut errors = Diagnostics::new();
+        for text in &self.opts.end_predicates {
+            let compiled = parse_expr(text)
+                .map_err(Diagnostics::from)
+                .and_then(|e| self.predicate(&e, text));
+            match compiled {
+                Ok(p) => out.push(p),
+                Err(d) => errors.extend(d),
+            }
+        }
+        errors.into_result(out)
+    }
+
     fn path_plan(&self, p: &ProbabilityQuery, text: &str) -> Result<PathPlan, Diagnostics> {
         let horizon = self.horizon(&p.bounds.bound, text);
         let pred = self.predicate(p.path.predicate(), text);
@@ -476,15 +546,29 @@ impl<'n> Checker<'n> {
         Ok(())
     }
 
-    fn path_run(&self, sim: &mut Sim<'_>, plan: &PathPlan, run: u64) -> PathRec {
+    fn path_run(
+        &self,
+        sim: &mut Sim<'_>,
+        plan: &PathPlan,
+        ends: &[Predicate],
+        run: u64,
+    ) -> PathRec {
         let mut obs = PathObs::new(Watched::new(&plan.pred, sim.m.nvars), plan.always, true);
-        let end = sim.run(
-            self.opts.seed,
-            run,
-            plan.horizon,
-            self.opts.limits(),
-            &mut obs,
-        );
+        let (seed, limits) = (self.opts.seed, self.opts.limits());
+        let (end, end_held) = if ends.is_empty() {
+            (
+                sim.run(seed, run, plan.horizon, limits, &mut obs),
+                Vec::new(),
+            )
+        } else {
+            let mut at_end = AtEnd {
+                inner: &mut obs,
+                preds: ends,
+                held: Vec::new(),
+            };
+            let end = sim.run(seed, run, plan.horizon, limits, &mut at_end);
+            (end, at_end.held)
+        };
         PathRec {
             success: obs.outcome(),
             initial: obs.initial.unwrap_or(false),
@@ -492,6 +576,7 @@ impl<'n> Checker<'n> {
             changed: obs.changed(),
             end,
             steps: sim.steps,
+            end_held,
         }
     }
 
@@ -501,6 +586,7 @@ impl<'n> Checker<'n> {
         &self,
         model: &Model,
         plan: &PathPlan,
+        ends: &[Predicate],
         fixed: Option<u64>,
         text: &str,
         mut decide: impl FnMut(bool) -> bool,
@@ -508,11 +594,14 @@ impl<'n> Checker<'n> {
         let limit = fixed.unwrap_or(self.opts.max_runs);
         let threads = rayon::current_num_threads() as u64;
         let mut batch = (8 * threads).max(32);
-        let mut s = PathSummary::default();
+        let mut s = PathSummary {
+            end_counts: vec![0; ends.len()],
+            ..PathSummary::default()
+        };
         let mut next = 0u64;
         'outer: while next < limit {
             let n = batch.min(limit - next);
-            let recs = self.batch(model, next, n, |sim, i| self.path_run(sim, plan, i));
+            let recs = self.batch(model, next, n, |sim, i| self.path_run(sim, plan, ends, i));
             for (j, r) in recs.into_iter().enumerate() {
                 let i = next + j as u64;
                 s.add(i, r, text, self.opts.seed)?;
@@ -534,9 +623,10 @@ impl<'n> Checker<'n> {
         text: &str,
     ) -> Result<CheckResult, Diagnostics> {
         let plan = self.path_plan(p, text)?;
+        let ends = self.end_predicates()?;
         let fixed = p.bounds.runs.or(self.opts.runs);
         let mut est = Estimator::new(self.opts.alpha, self.opts.epsilon);
-        let s = self.sequential(model, &plan, fixed, text, |ok| {
+        let s = self.sequential(model, &plan, &ends, fixed, text, |ok| {
             fixed.is_none() && est.push(ok)
         })?;
         let mut warnings = s.warnings(&plan.pred);
@@ -564,6 +654,7 @@ impl<'n> Checker<'n> {
         text: &str,
     ) -> Result<CheckResult, Diagnostics> {
         let plan = self.path_plan(&h.probability, text)?;
+        let ends = self.end_predicates()?;
         let fixed = h.probability.bounds.runs.or(self.opts.runs);
         let theta = h.threshold.to_f64();
         let mut t = Sprt::new(
@@ -573,7 +664,7 @@ impl<'n> Checker<'n> {
             self.opts.alpha,
             self.opts.beta,
         );
-        let s = self.sequential(model, &plan, fixed, text, |ok| {
+        let s = self.sequential(model, &plan, &ends, fixed, text, |ok| {
             t.push(ok) != Decision::Undecided
         })?;
         let decision = t.decision();
@@ -655,8 +746,8 @@ impl<'n> Checker<'n> {
         'outer: while next < limit {
             let n = batch.min(limit - next);
             let recs = self.batch(model, next, n, |sim, i| {
-                let a = self.path_run(sim, &left, 2 * i);
-                let b = self.path_run(sim, &right, 2 * i + 1);
+                let a = self.path_run(sim, &left, &[], 2 * i);
+                let b = self.path_run(sim, &right, &[], 2 * i + 1);
                 (a, b)
             });
             for (j, (a, b)) in recs.into_iter().enumerate() {
@@ -783,6 +874,7 @@ impl<'n> Checker<'n> {
             wall_time_s: 0.0,
             transitions,
             vacuity: None,
+            end_states: Vec::new(),
             abnormal,
             failing_run: None,
             details: Details::Expectation {
@@ -873,6 +965,7 @@ impl<'n> Checker<'n> {
             wall_time_s: 0.0,
             transitions,
             vacuity: None,
+            end_states: Vec::new(),
             warnings: abnormal_warnings(&abnormal, n),
             abnormal,
             failing_run: None,
@@ -908,6 +1001,16 @@ impl<'n> Checker<'n> {
             wall_time_s: 0.0,
             transitions: s.transitions,
             vacuity: Some(s.vacuity.clone()),
+            end_states: self
+                .opts
+                .end_predicates
+                .iter()
+                .zip(&s.end_counts)
+                .map(|(p, &k)| EndState {
+                    predicate: p.clone(),
+                    held_in_runs: k,
+                })
+                .collect(),
             abnormal: s.abnormal.clone(),
             failing_run: failing,
             details,
@@ -1066,6 +1169,8 @@ struct PathSummary {
     first_true: Option<u64>,
     last: bool,
     decided: bool,
+    /// Per end predicate, the runs whose final state satisfied it.
+    end_counts: Vec<u64>,
 }
 
 impl PathSummary {
@@ -1078,6 +1183,9 @@ impl PathSummary {
         self.vacuity.changed_in_runs += u64::from(r.changed);
         self.vacuity.held_initially_in_runs += u64::from(r.initial);
         self.abnormal.count(i, &r.end);
+        for (k, held) in self.end_counts.iter_mut().zip(&r.end_held) {
+            *k += u64::from(*held);
+        }
         if r.success {
             self.first_true.get_or_insert(i);
         } else {

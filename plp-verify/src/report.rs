@@ -37,6 +37,16 @@ impl Vacuity {
     }
 }
 
+/// How many runs ended in a state satisfying an end predicate
+/// ([`Options::end_predicates`](crate::Options::end_predicates)).
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct EndState {
+    /// The predicate, as given.
+    pub predicate: String,
+    /// Counted runs whose final state satisfied it.
+    pub held_in_runs: u64,
+}
+
 /// Runs that ended abnormally.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Abnormal {
@@ -180,6 +190,11 @@ pub struct CheckResult {
     pub transitions: u64,
     /// How often the predicate held and changed (path formulas only).
     pub vacuity: Option<Vacuity>,
+    /// Per end predicate ([`Options::end_predicates`](crate::Options::end_predicates)),
+    /// in how many counted runs it held in the final state (probability and
+    /// hypothesis queries; empty otherwise).
+    #[serde(default)]
+    pub end_states: Vec<EndState>,
     /// Runs that ended abnormally.
     pub abnormal: Abnormal,
     /// A run that violated the property (for replay), if any.
