@@ -14,6 +14,7 @@ pub mod builder;
 pub mod decimal;
 pub mod diagnostic;
 pub mod expr;
+pub mod hash;
 pub mod ir;
 pub mod model;
 pub mod query;

@@ -14,7 +14,9 @@
 //! The layout is a pure function of the automaton's structure, so it is
 //! deterministic and identical for every member of a shared template.
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
+
+use plp_core::hash::HashMap;
 
 use plp_core::ir::{Automaton, Node};
 
@@ -97,7 +99,7 @@ impl Layout {
             rows_used[c] += 1;
             pos[u] = (to_i32(c) * DX, row * DY);
         }
-        let mut parallel: HashMap<(usize, usize), i32> = HashMap::new();
+        let mut parallel: HashMap<(usize, usize), i32> = HashMap::default();
         let mut edges = Vec::with_capacity(a.edges().len());
         for e in a.edges() {
             let (Some(s), Some(t)) = (slot(e.source), slot(e.target)) else {

@@ -33,7 +33,7 @@
 //! made distinct from every global name, every location name of the template
 //! and each other.
 
-use std::collections::{HashMap, HashSet};
+use plp_core::hash::{HashMap, HashSet};
 use std::hash::{DefaultHasher, Hash, Hasher};
 
 use plp_core::ir::{
@@ -117,7 +117,7 @@ impl<'a> Canon<'a> {
             toks: Vec::with_capacity(16 * (a.locations().len() + a.edges().len()) + 8),
             refs: Vec::new(),
             consts: Vec::new(),
-            index: HashMap::new(),
+            index: HashMap::default(),
         };
         for l in a.locations() {
             c.location(l, with_origins);
@@ -442,7 +442,7 @@ fn plan_with(
     }
 
     // hash → indices of groups with that hash
-    let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::with_capacity(n);
+    let mut by_hash: HashMap<u64, Vec<usize>> = plp_core::hash::map_with_capacity(n);
     // per group: members and their argument lists
     let mut groups: Vec<(Vec<AutomatonId>, Vec<Vec<GlobalRef>>)> = Vec::new();
     let automata = net.automata();
@@ -484,7 +484,7 @@ fn plan_with(
     }
     drop(by_hash);
 
-    let mut taken: HashSet<String> = HashSet::new();
+    let mut taken: HashSet<String> = HashSet::default();
     // Location names share UPPAAL's global namespace: a template name must
     // avoid all of them (collected only when something is shared).
     let all_locations: HashSet<&str> = if groups.iter().any(|g| g.0.len() > 1) {
@@ -493,7 +493,7 @@ fn plan_with(
             .flat_map(|a| a.locations().iter().map(Location::name))
             .collect()
     } else {
-        HashSet::new()
+        HashSet::default()
     };
     for (members, args) in groups {
         let rep = members[0];
@@ -510,7 +510,7 @@ fn plan_with(
         };
         let canon = Canon::of(rep_a, with_origins);
         let loc_names: HashSet<&str> = rep_a.locations().iter().map(Location::name).collect();
-        let mut local: HashSet<String> = HashSet::new();
+        let mut local: HashSet<String> = HashSet::default();
         let mut slots = Vec::with_capacity(canon.refs.len());
         for (k, r) in canon.refs.iter().enumerate() {
             let same = args.iter().all(|a| a.get(k) == Some(r));
@@ -664,10 +664,10 @@ pub(crate) fn template_view(
     t: &SharedTemplate,
 ) -> (Network, Automaton, String) {
     let mut mini = Network::new();
-    let mut vars: HashMap<VarId, VarId> = HashMap::new();
-    let mut clocks: HashMap<ClockId, ClockId> = HashMap::new();
-    let mut chans: HashMap<ChannelId, ChannelId> = HashMap::new();
-    let mut consts: HashMap<ConstId, ConstId> = HashMap::new();
+    let mut vars: HashMap<VarId, VarId> = HashMap::default();
+    let mut clocks: HashMap<ClockId, ClockId> = HashMap::default();
+    let mut chans: HashMap<ChannelId, ChannelId> = HashMap::default();
+    let mut consts: HashMap<ConstId, ConstId> = HashMap::default();
     let mut params = String::new();
     for s in &t.slots {
         let name = match &s.param {

@@ -2,7 +2,7 @@
 //! [`build`](SystemBuilder::build) that reports every problem — the builder's
 //! own (syntax, numbers, missing fields) and all of [`validate`]'s.
 
-use std::collections::HashSet;
+use crate::hash::HashSet;
 use std::ops::RangeInclusive;
 
 use super::convert::{IntoDecimal, IntoValue};

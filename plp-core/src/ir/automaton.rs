@@ -15,7 +15,7 @@
 //! - every channel is broadcast: a `c!` edge fires with all enabled `c?` edges,
 //!   whose updates run after the sender's, in automaton order.
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 use std::sync::OnceLock;
 
 use serde::{Deserialize, Serialize};
@@ -524,7 +524,7 @@ impl Automaton {
                 .map(LocationId::from_index);
         }
         let map = self.index.get_or_init(|| {
-            let mut m = HashMap::with_capacity(self.locations.len());
+            let mut m = crate::hash::map_with_capacity(self.locations.len());
             for (i, l) in self.locations.iter().enumerate() {
                 m.entry(l.name.clone()).or_insert(LocationId::from_index(i));
             }

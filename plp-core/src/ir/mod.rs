@@ -131,7 +131,7 @@
 //! assert_eq!(net.stats().edges, 4);
 //! ```
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
@@ -317,7 +317,7 @@ impl From<NetworkData> for Network {
             clocks: d.clocks,
             channels: d.channels,
             automata: d.automata,
-            names: HashMap::new(),
+            names: HashMap::default(),
         };
         net.rebuild_names();
         net
@@ -331,7 +331,7 @@ impl Network {
     }
 
     fn rebuild_names(&mut self) {
-        let mut names = HashMap::with_capacity(
+        let mut names = crate::hash::map_with_capacity(
             self.vars.len()
                 + self.consts.len()
                 + self.clocks.len()

@@ -6,7 +6,7 @@
 //! that the query language uses as operators, so that every name can also be
 //! written in a query.
 
-use std::collections::HashSet;
+use crate::hash::HashSet;
 use std::sync::OnceLock;
 
 const RESERVED: &[&str] = &[

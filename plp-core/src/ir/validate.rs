@@ -2,7 +2,7 @@
 //! relies on, checked in one linear pass, every problem reported (codes
 //! `PLP03xx`)..
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 
 use super::expr::{TypeError, check_index, fits_i32};
 use super::{
@@ -128,7 +128,7 @@ impl Network {
         let mut v = Validator {
             net: self,
             out: Diagnostics::new(),
-            globals: HashMap::with_capacity(
+            globals: crate::hash::map_with_capacity(
                 self.vars().len()
                     + self.constants().len()
                     + self.clocks().len()
@@ -310,15 +310,16 @@ impl<'a> Validator<'a> {
     }
 
     fn automaton(&mut self, id: AutomatonId, a: &'a Automaton, s: &mut Scratch<'a>) {
-        let apath = automaton_path(a);
-        self.foreign_clocks(id, a, &apath);
+        // Paths are built only when a diagnostic needs one.
+        let apath = || automaton_path(a);
+        self.foreign_clocks(id, a);
         let nl = a.locations().len();
         let nb = a.branchpoints().len();
 
         // Location names: valid, unique in the automaton, distinct from global names.
         s.names.clear();
         for l in a.locations() {
-            let path = apath.clone().field(format!("location `{}`", l.name()));
+            let path = || apath().field(format!("location `{}`", l.name()));
             if !is_valid_identifier(l.name()) {
                 self.push(err(
                     Code::IrInvalidName,
@@ -326,7 +327,7 @@ impl<'a> Validator<'a> {
                         "location name `{}` is not a valid UPPAAL identifier",
                         l.name()
                     ),
-                    &path,
+                    &path(),
                 ));
             }
             *s.names.entry(l.name()).or_insert(0) += 1;
@@ -334,7 +335,7 @@ impl<'a> Validator<'a> {
                 self.push(err(
                     Code::IrDuplicateName,
                     format!("two locations of `{}` are named `{}`", a.name(), l.name()),
-                    &path,
+                    &path(),
                 ));
             }
             if s.names[l.name()] == 1
@@ -346,7 +347,7 @@ impl<'a> Validator<'a> {
                         "location name `{}` is also the name of a {what}; location names share UPPAAL's global namespace",
                         l.name()
                     ),
-                    &path,
+                    &path(),
                 ));
             }
         }
@@ -356,12 +357,12 @@ impl<'a> Validator<'a> {
             None => self.push(err(
                 Code::IrMissingInitial,
                 format!("automaton `{}` has no initial location", a.name()),
-                &apath,
+                &apath(),
             )),
             Some(l) if l.index() >= nl => self.push(err(
                 Code::IrDanglingId,
                 format!("the initial location {l} of `{}` does not exist", a.name()),
-                &apath,
+                &apath(),
             )),
             Some(_) => {}
         }
@@ -372,7 +373,7 @@ impl<'a> Validator<'a> {
         s.bp_degree.clear();
         s.bp_degree.resize(nb, 0);
         for (i, e) in a.edges().iter().enumerate() {
-            let path = apath.clone().field("edges").index(i);
+            let path = || apath().field("edges").index(i);
             let resolves = |n: Node, end: &str, this: &mut Self| -> bool {
                 let ok = match n {
                     Node::Location(l) => l.index() < nl,
@@ -386,7 +387,7 @@ impl<'a> Validator<'a> {
                     this.push(err(
                         Code::IrDanglingId,
                         format!("the {end} of edge {i}, {what}, does not exist"),
-                        &path,
+                        &path(),
                     ));
                 }
                 ok
@@ -407,10 +408,10 @@ impl<'a> Validator<'a> {
 
         // Locations: invariants and rates.
         for (i, l) in a.locations().iter().enumerate() {
-            let path = apath.clone().field(format!("location `{}`", l.name()));
+            let path = || apath().field(format!("location `{}`", l.name()));
             if let Some(inv) = &l.invariant {
                 match invariant_bounds(inv, self.net) {
-                    Err(e) => self.push(from_type_error(e, &path.clone().field("invariant"))),
+                    Err(e) => self.push(from_type_error(e, &path().field("invariant"))),
                     Ok(bounds) => {
                         if bounds.iter().any(|b| b.strict) {
                             self.push(
@@ -421,7 +422,7 @@ impl<'a> Validator<'a> {
                                         inv.to_uppaal(self.net)
                                     ),
                                 )
-                                .at(path.clone().field("invariant"))
+                                .at(path().field("invariant"))
                                 .with_help(help(Code::IrStrictInvariant)),
                             );
                         }
@@ -434,7 +435,7 @@ impl<'a> Validator<'a> {
                         self.push(err(
                             Code::IrInvalidRate,
                             format!("the exponential rate {}:{} is not positive", r.num, r.den),
-                            &path,
+                            &path(),
                         ));
                     }
                     for x in [r.num, r.den] {
@@ -442,7 +443,7 @@ impl<'a> Validator<'a> {
                             self.push(err(
                                 Code::IrNumberRange,
                                 format!("rate term {x} does not fit UPPAAL's 32-bit int"),
-                                &path,
+                                &path(),
                             ));
                         }
                     }
@@ -459,7 +460,7 @@ impl<'a> Validator<'a> {
                                 l.name(),
                                 a.name()
                             ),
-                            &path,
+                            &path(),
                         ));
                     }
                 }
@@ -472,7 +473,7 @@ impl<'a> Validator<'a> {
                 self.push(err(
                     Code::IrDeadBranchpoint,
                     format!("branchpoint {i} of `{}` has no outgoing edge", a.name()),
-                    &apath.clone().field("branchpoints").index(i),
+                    &apath().field("branchpoints").index(i),
                 ));
             }
         }
@@ -480,7 +481,7 @@ impl<'a> Validator<'a> {
 
     /// Clocks with an owner may be used (read or reset) only by that owner:
     /// the zone checker's active-clock analysis relies on it.
-    fn foreign_clocks(&mut self, id: AutomatonId, a: &Automaton, apath: &ModelPath) {
+    fn foreign_clocks(&mut self, id: AutomatonId, a: &Automaton) {
         let net = self.net;
         let mut foreign: Vec<ClockId> = Vec::new();
         let mut note = |c: ClockId| {
@@ -527,12 +528,12 @@ impl<'a> Validator<'a> {
                     a.name(),
                     net.clock_name(c).unwrap_or("?")
                 ),
-                apath,
+                &automaton_path(a),
             ));
         }
     }
 
-    fn edge(&mut self, a: &Automaton, i: usize, e: &Edge, path: &ModelPath) {
+    fn edge(&mut self, a: &Automaton, i: usize, e: &Edge, path: &dyn Fn() -> ModelPath) {
         let net = self.net;
         let from_bp = matches!(e.source, Node::Branchpoint(_));
         let desc = || {
@@ -547,19 +548,19 @@ impl<'a> Validator<'a> {
                 self.push(err(
                     Code::IrBranchpointLabel,
                     format!("{} leaves a branchpoint but has a guard or sync", desc()),
-                    path,
+                    &path(),
                 ));
             }
             match e.weight {
                 None => self.push(err(
                     Code::IrInvalidWeight,
                     format!("{} leaves a branchpoint but has no weight", desc()),
-                    path,
+                    &path(),
                 )),
                 Some(0) => self.push(err(
                     Code::IrInvalidWeight,
                     format!("{} has weight 0", desc()),
-                    path,
+                    &path(),
                 )),
                 Some(w) if w > i32::MAX as u64 => self.push(err(
                     Code::IrNumberRange,
@@ -567,7 +568,7 @@ impl<'a> Validator<'a> {
                         "the weight {w} of {} does not fit UPPAAL's 32-bit int",
                         desc()
                     ),
-                    path,
+                    &path(),
                 )),
                 Some(_) => {}
             }
@@ -575,28 +576,28 @@ impl<'a> Validator<'a> {
             self.push(err(
                 Code::IrInvalidWeight,
                 format!("{} has weight {w} but does not leave a branchpoint", desc()),
-                path,
+                &path(),
             ));
         }
 
         if let Some(g) = &e.guard
             && let Err(t) = split_guard(g, net)
         {
-            self.push(from_type_error(t, &path.clone().field("guard")));
+            self.push(from_type_error(t, &path().field("guard")));
         }
 
         if let Some(sync) = &e.sync {
-            let spath = path.clone().field("sync");
+            let spath = || path().field("sync");
             match net.channel_decl(sync.channel) {
                 None => self.push(err(
                     Code::IrDanglingId,
                     format!("channel {} does not exist", sync.channel),
-                    &spath,
+                    &spath(),
                 )),
                 Some(c) => match (c.len, &sync.index) {
                     (Some(n), Some(idx)) => {
                         if let Err(t) = check_index(net, idx, n as usize, c.name(), false) {
-                            self.push(from_type_error(t, &spath));
+                            self.push(from_type_error(t, &spath()));
                         }
                     }
                     (Some(n), None) => self.push(err(
@@ -605,7 +606,7 @@ impl<'a> Validator<'a> {
                             "`{}` is an array of {n} channels but the sync has no index",
                             c.name()
                         ),
-                        &spath,
+                        &spath(),
                     )),
                     (None, Some(_)) => self.push(err(
                         Code::IrInvalidSync,
@@ -613,7 +614,7 @@ impl<'a> Validator<'a> {
                             "`{}` is a single channel but the sync has an index",
                             c.name()
                         ),
-                        &spath,
+                        &spath(),
                     )),
                     (None, None) => {}
                 },
@@ -621,9 +622,8 @@ impl<'a> Validator<'a> {
         }
 
         for (k, u) in e.updates.iter().enumerate() {
-            let upath = path.clone().field("updates").index(k);
             if let Err(t) = self.update(u) {
-                self.push(from_type_error(t, &upath));
+                self.push(from_type_error(t, &path().field("updates").index(k)));
             }
         }
     }

@@ -8,7 +8,7 @@
 //! `changed!`, so the watchers see the new values (UPPAAL evaluates a
 //! receiver's guard before the sender's updates, hence the separate step).
 
-use std::collections::HashSet;
+use crate::hash::HashSet;
 
 use crate::ir::{
     Automaton, Branchpoint, BranchpointId, ChannelId, Edge, Expr, Location, LocationId,

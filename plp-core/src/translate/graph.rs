@@ -1,6 +1,6 @@
 //! The automata of control-graph nodes (semantics in the [module docs](super)).
 
-use std::collections::{HashMap, HashSet};
+use crate::hash::{HashMap, HashSet};
 
 use super::emit::{AutomatonBuilder, EdgeSpec, all, and, any, not};
 use super::{Ctx, status};

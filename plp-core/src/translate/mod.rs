@@ -105,7 +105,7 @@
 //! - `<node>.done` is the location `done`, passed each time the node finishes;
 //!   `<graph>.done` holds when no node of the graph is active.
 
-use std::collections::{HashMap, HashSet};
+use crate::hash::{HashMap, HashSet};
 
 use serde::{Deserialize, Serialize};
 
@@ -178,7 +178,7 @@ pub fn translate_with(
     system: &System,
     options: &TranslateOptions,
 ) -> Result<Translation, Diagnostics> {
-    let mut avoid = HashSet::new();
+    let mut avoid = HashSet::default();
     // A model name may equal a location name of the network (a variable
     // called `main`); the first attempt finds such names, the second avoids them.
     // The network is validated only once the names are settled: an attempt
@@ -212,7 +212,7 @@ impl Translation {
 
     fn location_name_clashes(&self) -> HashSet<String> {
         let net = &self.network;
-        let mut out = HashSet::new();
+        let mut out = HashSet::default();
         for a in net.automata() {
             for l in a.locations() {
                 if net.lookup(l.name()).is_some() {
@@ -282,17 +282,17 @@ impl<'s> Ctx<'s> {
             scales: Scales::of(system, &options.query_times),
             net: Network::new(),
             alloc: NameAllocator::avoiding(avoid),
-            vars: HashMap::new(),
-            consts: HashMap::new(),
+            vars: HashMap::default(),
+            consts: HashMap::default(),
             plps: Vec::new(),
-            plp_index: HashMap::new(),
-            resources: HashMap::new(),
+            plp_index: HashMap::default(),
+            resources: HashMap::default(),
             running_count: None,
-            watched: HashSet::new(),
+            watched: HashSet::default(),
             changed: None,
             diags: Diagnostics::new(),
-            node_auts: HashMap::new(),
-            graph_busy: HashMap::new(),
+            node_auts: HashMap::default(),
+            graph_busy: HashMap::default(),
         }
     }
 
@@ -550,7 +550,7 @@ impl<'s> Ctx<'s> {
                 let n = self.alloc.claim(&format!("done_{}", p.name));
                 self.net.add_channel(n)
             };
-            let mut params = HashMap::new();
+            let mut params = HashMap::default();
             for (k, param) in p.parameters.iter().enumerate() {
                 let ppath = path.clone().field("parameters").index(k);
                 let init = param.default.unwrap_or(match param.ty {
@@ -672,7 +672,7 @@ impl<'s> Ctx<'s> {
     /// Variables read by conditions that must take effect at once.
     fn compute_watched(&mut self) {
         let system = self.system;
-        let mut watched: HashSet<VarId> = HashSet::new();
+        let mut watched: HashSet<VarId> = HashSet::default();
         let note = |e: &ir::Expr, out: &mut HashSet<VarId>| {
             e.any_node(&mut |n| {
                 if let ir::Expr::Var(v) | ir::Expr::Elem(v, _) = n {

@@ -7,7 +7,7 @@
 //! mapping back to the model is kept by translation, so queries keep using the
 //! model's names.
 
-use std::collections::HashSet;
+use crate::hash::HashSet;
 
 use crate::ir::{is_reserved, is_valid_identifier};
 
@@ -23,7 +23,7 @@ impl NameAllocator {
     /// by an earlier attempt).
     pub fn avoiding(avoid: HashSet<String>) -> NameAllocator {
         NameAllocator {
-            taken: HashSet::new(),
+            taken: HashSet::default(),
             avoid,
         }
     }
@@ -73,7 +73,7 @@ mod tests {
 
     #[test]
     fn suffixes_on_collision_and_reserved_words() {
-        let mut n = NameAllocator::avoiding(["main".to_string()].into());
+        let mut n = NameAllocator::avoiding(["main".to_string()].into_iter().collect());
         assert_eq!(n.claim("door_open"), "door_open");
         assert_eq!(n.claim("door_open"), "door_open_1");
         assert_eq!(n.claim("main"), "main_1");

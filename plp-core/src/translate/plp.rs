@@ -1,6 +1,6 @@
 //! The automaton of one PLP (semantics in the [module docs](super)).
 
-use std::collections::HashSet;
+use crate::hash::HashSet;
 
 use super::emit::{AutomatonBuilder, EdgeSpec, all, and, any, not};
 use super::lower::Kind;

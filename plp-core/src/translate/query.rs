@@ -16,7 +16,7 @@
 //!
 //! Time bounds are multiplied by the ticks per time unit.
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 
 use super::lower::{Kind, Lowerer, NameSink, Resolved};
 use super::{Ctx, Translation, status};
@@ -48,14 +48,14 @@ pub(crate) struct QueryNames {
 
 impl QueryNames {
     pub fn build(cx: &Ctx<'_>) -> QueryNames {
-        let mut globals = HashMap::new();
+        let mut globals = HashMap::default();
         for (name, (v, k, _)) in &cx.vars {
             globals.insert(name.clone(), Resolved::Var(*v, *k));
         }
         for (name, r) in &cx.consts {
             globals.insert(name.clone(), r.clone());
         }
-        let mut plps = HashMap::new();
+        let mut plps = HashMap::default();
         for (p, info) in cx.system.plps.iter().zip(&cx.plps) {
             plps.insert(
                 p.name.clone(),
@@ -71,8 +71,8 @@ impl QueryNames {
                 },
             );
         }
-        let mut nodes: HashMap<String, Vec<String>> = HashMap::new();
-        let mut graph_nodes = HashMap::new();
+        let mut nodes: HashMap<String, Vec<String>> = HashMap::default();
+        let mut graph_nodes = HashMap::default();
         for ((g, n), id) in &cx.node_auts {
             let name = cx
                 .net

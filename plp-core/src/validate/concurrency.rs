@@ -30,7 +30,7 @@
 //! and the door-and-key example (`maintain_key_hold` in one branch,
 //! `achieve_move_to` and the rest in the other) it gives no warning.
 
-use std::collections::{HashMap, HashSet};
+use crate::hash::{HashMap, HashSet};
 
 use super::Ctx;
 use super::graph::node_index;
@@ -151,7 +151,7 @@ impl<'g> Walker<'g> {
         // 1-2: the join points every branch reaches.
         let mut joins: Option<HashSet<usize>> = None;
         for &(s, _) in starts {
-            let mut reached = HashSet::new();
+            let mut reached = HashSet::default();
             let is_all = |i: usize| i == c || g.nodes[i].join == Join::All;
             self.walk(
                 s,
@@ -171,9 +171,9 @@ impl<'g> Walker<'g> {
         }
         let joins = joins.unwrap_or_default();
         // 3-4: the PLPs of each branch up to the join points.
-        let mut owner: HashMap<&'g str, usize> = HashMap::new();
+        let mut owner: HashMap<&'g str, usize> = HashMap::default();
         let mut shared: Vec<(&'g str, (&'g str, &'g str))> = Vec::new();
-        let mut reported: HashSet<&'g str> = HashSet::new();
+        let mut reported: HashSet<&'g str> = HashSet::default();
         for (b, &(s, name)) in starts.iter().enumerate() {
             let mut plps: Vec<&'g str> = Vec::new();
             let stop = |i: usize| i == c || joins.contains(&i);

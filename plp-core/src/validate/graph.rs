@@ -23,7 +23,9 @@
 //!   ([`Code::TypeMismatch`]; a narrower integer range is a
 //!   [`Code::ValueOutOfRange`] warning).
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
+
+use crate::hash::HashMap;
 
 use super::plp::plp_scope;
 use super::{Ctx, distribution, names, probability};
@@ -34,7 +36,7 @@ use crate::model::{ControlGraph, Invocation, NodeKind, ParameterKind, VarType};
 
 /// The first node of each name in a graph.
 pub(crate) fn node_index(g: &ControlGraph) -> HashMap<&str, usize> {
-    let mut idx = HashMap::with_capacity(g.nodes.len());
+    let mut idx = crate::hash::map_with_capacity(g.nodes.len());
     for (i, n) in g.nodes.iter().enumerate() {
         idx.entry(n.name.as_str()).or_insert(i);
     }
@@ -250,7 +252,7 @@ fn check_invocation<'s>(ctx: &mut Ctx<'s>, inv: &'s Invocation, path: ModelPath)
     };
     let plp = &sys.plps[pi];
     let scope = plp_scope(ctx.scope, plp, true);
-    let mut bound: HashMap<&str, usize> = HashMap::new();
+    let mut bound: HashMap<&str, usize> = HashMap::default();
     for (j, b) in inv.bindings.iter().enumerate() {
         let at = path.clone().field("bindings").index(j);
         let Some(param) = plp.parameter(&b.param) else {

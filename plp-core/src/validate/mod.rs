@@ -47,7 +47,7 @@ pub mod probability;
 #[cfg(test)]
 mod tests;
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 
 use indexmap::IndexMap;
 
@@ -98,11 +98,11 @@ pub(crate) struct Ctx<'s> {
 
 impl<'s> Ctx<'s> {
     fn new(sys: &'s System, scope: &'s TypeEnv<'s>, out: Diagnostics) -> Ctx<'s> {
-        let mut plps = HashMap::with_capacity(sys.plps.len());
+        let mut plps = crate::hash::map_with_capacity(sys.plps.len());
         for (i, p) in sys.plps.iter().enumerate() {
             plps.entry(p.name.as_str()).or_insert(i);
         }
-        let mut resources = HashMap::with_capacity(sys.resources.len());
+        let mut resources = crate::hash::map_with_capacity(sys.resources.len());
         for (i, r) in sys.resources.iter().enumerate() {
             resources.entry(r.name.as_str()).or_insert(i);
         }

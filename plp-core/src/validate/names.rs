@@ -24,7 +24,7 @@
 //! assert!(!is_identifier("forall"));
 //! ```
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 
 use super::Ctx;
 use crate::diagnostic::{Code, ModelPath};
@@ -90,7 +90,7 @@ pub(crate) fn check_unique<'a>(
     what: &str,
     items: impl IntoIterator<Item = (&'a str, ModelPath)>,
 ) {
-    let mut first: HashMap<&'a str, usize> = HashMap::new();
+    let mut first: HashMap<&'a str, usize> = HashMap::default();
     for (i, (name, path)) in items.into_iter().enumerate() {
         if let Some(&j) = first.get(name) {
             ctx.error(

@@ -13,7 +13,7 @@
 //! target of observe PLPs (an output parameter of the PLP, or a variable, of
 //! a type compatible with the ground truth).
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 
 use super::{Ctx, declarations, distribution, names, probability};
 use crate::decimal::Decimal;
@@ -301,7 +301,7 @@ fn check_resources(ctx: &mut Ctx<'_>, p: &Plp, base: &ModelPath) {
 }
 
 fn check_modules<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp, base: &ModelPath) {
-    let mut seen: HashMap<&'s str, bool> = HashMap::new();
+    let mut seen: HashMap<&'s str, bool> = HashMap::default();
     for (i, m) in p.concurrent_modules.iter().enumerate() {
         let at = base.clone().field("concurrent_modules").index(i);
         let other = m.plp();
