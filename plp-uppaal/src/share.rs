@@ -34,7 +34,7 @@
 //! and each other.
 
 use plp_core::hash::{HashMap, HashSet};
-use std::hash::{DefaultHasher, Hash, Hasher};
+use std::hash::{Hash, Hasher};
 
 use plp_core::ir::{
     Automaton, AutomatonId, Branchpoint, ChannelId, ClockId, ConstId, Edge, Expr, LValue, Location,
@@ -413,7 +413,7 @@ pub(crate) fn plan(net: &Network, share: bool, with_origins: bool) -> Vec<Templa
 
 /// The fingerprint of a canonical stream and its parameter types.
 fn fingerprint(canon: &Canon<'_>, types: &[ParamType]) -> u64 {
-    let mut h = DefaultHasher::new();
+    let mut h = plp_core::hash::FxHasher::default();
     canon.toks.hash(&mut h);
     types.hash(&mut h);
     canon.consts.hash(&mut h);
@@ -445,6 +445,10 @@ fn plan_with(
     let mut by_hash: HashMap<u64, Vec<usize>> = plp_core::hash::map_with_capacity(n);
     // per group: members and their argument lists
     let mut groups: Vec<(Vec<AutomatonId>, Vec<Vec<GlobalRef>>)> = Vec::new();
+    // per group: the representative's stream and types, kept once a second
+    // member has been confirmed (so that only groups that are shared pay for
+    // it, and a group's stream is computed twice, not once per member)
+    let mut rep_canon: Vec<Option<(Canon<'_>, Vec<ParamType>)>> = Vec::new();
     let automata = net.automata();
     for (i, a) in automata.iter().enumerate() {
         let id = AutomatonId::from_index(i);
@@ -460,8 +464,12 @@ fn plan_with(
                     continue;
                 };
                 // Confirm: never trust the hash alone.
-                let rc = Canon::of(rep_a, with_origins);
-                if rc.toks == canon.toks && rc.consts == canon.consts && rc.types(net) == types {
+                let (rc, rtypes) = rep_canon[g].get_or_insert_with(|| {
+                    let rc = Canon::of(rep_a, with_origins);
+                    let t = rc.types(net);
+                    (rc, t)
+                });
+                if rc.toks == canon.toks && rc.consts == canon.consts && *rtypes == types {
                     found = Some(g);
                     break;
                 }
@@ -479,10 +487,12 @@ fn plan_with(
                     by_hash.entry(hash).or_default().push(g);
                 }
                 groups.push((vec![id], vec![canon.refs]));
+                rep_canon.push(None);
             }
         }
     }
     drop(by_hash);
+    drop(rep_canon);
 
     let mut taken: HashSet<String> = HashSet::default();
     // Location names share UPPAAL's global namespace: a template name must
