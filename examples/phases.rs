@@ -18,6 +18,16 @@ fn cpu_seconds() -> f64 {
         .map_or(0.0, |ns| ns / 1e9)
 }
 
+fn status_mb(field: &str) -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            let line = s.lines().find(|l| l.starts_with(field))?;
+            line.split_whitespace().nth(1)?.parse::<u64>().ok()
+        })
+        .map_or(0, |kb| kb / 1024)
+}
+
 impl Clock {
     fn start() -> Clock {
         Clock {
@@ -27,9 +37,11 @@ impl Clock {
     }
     fn show(&self) -> String {
         format!(
-            "{:>7.3} s wall {:>7.3} s cpu",
+            "{:>7.3} s wall {:>7.3} s cpu  (rss {:>5} MB, peak {:>5} MB)",
             self.wall.elapsed().as_secs_f64(),
-            cpu_seconds() - self.cpu
+            cpu_seconds() - self.cpu,
+            status_mb("VmRSS:"),
+            status_mb("VmHWM:")
         )
     }
 }
@@ -39,6 +51,7 @@ use plp::translate::translate;
 use plp::uppaal::{WriteOptions, write_network};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    sizes();
     let args: Vec<String> = std::env::args().collect();
     let family = args.get(1).map_or("tree", String::as_str);
     let size: u32 = args.get(2).map_or(Ok(13), |s| s.parse())?;
@@ -68,6 +81,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         problems.len()
     );
     println!("  {}", net.stats());
+    let t = Clock::start();
+    drop(system);
+    println!("drop system      {}", t.show());
     for (name, options) in [
         ("write default", WriteOptions::default()),
         ("write compact", WriteOptions::compact()),
@@ -76,5 +92,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         write_network(net, &[], &options, io::sink())?;
         println!("{name}    {}", t.show());
     }
+    let t = Clock::start();
+    drop(translation);
+    println!("drop network     {}", t.show());
     Ok(())
+}
+
+#[allow(dead_code)]
+fn sizes() {
+    use plp::ir::*;
+    use std::mem::size_of;
+    println!(
+        "sizes: Location {} Edge {} Automaton {} Expr {} Update {} Sync {} LocationOrigin {} Branchpoint {}",
+        size_of::<Location>(),
+        size_of::<Edge>(),
+        size_of::<Automaton>(),
+        size_of::<Expr>(),
+        size_of::<Update>(),
+        size_of::<Sync>(),
+        size_of::<LocationOrigin>(),
+        size_of::<Branchpoint>()
+    );
 }

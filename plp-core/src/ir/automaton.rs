@@ -485,6 +485,16 @@ impl Automaton {
         self.edges.push(edge);
         id
     }
+    /// Gives back the spare capacity of the tables (a network holds
+    /// many automata, built by pushing one item at a time).
+    pub(crate) fn shrink_to_fit(&mut self) {
+        self.locations.shrink_to_fit();
+        self.branchpoints.shrink_to_fit();
+        self.edges.shrink_to_fit();
+        for e in &mut self.edges {
+            e.updates.shrink_to_fit();
+        }
+    }
     /// Sets the initial location.
     pub fn set_initial(&mut self, location: LocationId) {
         self.initial = Some(location);

@@ -475,7 +475,8 @@ impl Network {
     }
 
     /// Adds an automaton built on its own (e.g. in parallel).
-    pub fn push_automaton(&mut self, automaton: Automaton) -> AutomatonId {
+    pub fn push_automaton(&mut self, mut automaton: Automaton) -> AutomatonId {
+        automaton.shrink_to_fit();
         let id = AutomatonId::from_index(self.automata.len());
         self.register(automaton.name(), GlobalName::Automaton(id));
         self.automata.push(automaton);

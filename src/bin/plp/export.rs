@@ -113,16 +113,19 @@ fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics>
     if !model.translation.warnings.is_empty() {
         eprintln!("{}", model.translation.warnings);
     }
-    model
-        .write_uppaal_file(&out.output, &out.write_options())
-        .map_err(|e| Diagnostics::from(e.to_diagnostic()))?;
-    let size = std::fs::metadata(&out.output).map(|m| m.len()).unwrap_or(0);
     let system = &loaded.system;
-    println!(
+    let counts = format!(
         "{} PLPs, {} control nodes",
         system.plps.len(),
         system.graphs.iter().map(|g| g.nodes.len()).sum::<usize>()
     );
+    // The system is not needed any more: free it before the writer needs memory.
+    drop(loaded);
+    model
+        .write_uppaal_file(&out.output, &out.write_options())
+        .map_err(|e| Diagnostics::from(e.to_diagnostic()))?;
+    let size = std::fs::metadata(&out.output).map(|m| m.len()).unwrap_or(0);
+    println!("{counts}");
     println!("{}", model.summary());
     println!(
         "wrote {} ({:.1} MB, {} queries) in {:.2} s",
@@ -131,5 +134,7 @@ fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics>
         model.queries.len(),
         started.elapsed().as_secs_f64()
     );
+    // The process ends here: freeing a large network item by item only costs time.
+    std::mem::forget(model);
     Ok(ExitCode::SUCCESS)
 }
