@@ -2,6 +2,10 @@
 //! relies on, checked in one linear pass, every problem reported (codes
 //! `PLP03xx`)..
 
+use std::borrow::Cow;
+
+use rayon::prelude::*;
+
 use crate::hash::HashMap;
 
 use super::expr::{TypeError, check_index, fits_i32};
@@ -85,8 +89,12 @@ struct Validator<'a> {
     net: &'a Network,
     out: Diagnostics,
     /// Global name → description of its first declaration.
-    globals: HashMap<&'a str, &'static str>,
+    globals: Cow<'a, HashMap<&'a str, &'static str>>,
 }
+
+/// Automata per parallel work item of [`Network::validate`]; networks with
+/// fewer automata are checked on the calling thread.
+const CHUNK: usize = 2048;
 
 impl Network {
     /// Checks the network's well-formedness and returns every problem found
@@ -128,20 +136,48 @@ impl Network {
         let mut v = Validator {
             net: self,
             out: Diagnostics::new(),
-            globals: crate::hash::map_with_capacity(
+            globals: Cow::Owned(crate::hash::map_with_capacity(
                 self.vars().len()
                     + self.constants().len()
                     + self.clocks().len()
                     + self.channels().len()
                     + self.automata().len(),
-            ),
+            )),
         };
         v.declarations();
-        let mut scratch = Scratch::default();
-        for (i, a) in self.automata().iter().enumerate() {
-            v.automaton(AutomatonId::from_index(i), a, &mut scratch);
+        let automata = self.automata();
+        if automata.len() <= CHUNK {
+            let mut scratch = Scratch::default();
+            for (i, a) in automata.iter().enumerate() {
+                v.automaton(AutomatonId::from_index(i), a, &mut scratch);
+            }
+            return v.out;
         }
-        v.out
+        // Automata are checked independently: in parallel, in chunks whose
+        // diagnostics are concatenated in order (the result does not depend
+        // on the number of threads).
+        let globals = &*v.globals;
+        let found: Vec<Diagnostics> = automata
+            .par_chunks(CHUNK)
+            .enumerate()
+            .map(|(c, chunk)| {
+                let mut w = Validator {
+                    net: self,
+                    out: Diagnostics::new(),
+                    globals: Cow::Borrowed(globals),
+                };
+                let mut scratch = Scratch::default();
+                for (k, a) in chunk.iter().enumerate() {
+                    w.automaton(AutomatonId::from_index(c * CHUNK + k), a, &mut scratch);
+                }
+                w.out
+            })
+            .collect();
+        let mut out = v.out;
+        for d in found {
+            out.extend(d);
+        }
+        out
     }
 }
 
@@ -163,32 +199,32 @@ impl<'a> Validator<'a> {
         self.out.push(d);
     }
 
-    fn name(&mut self, name: &'a str, what: &'static str, path: &ModelPath) {
+    fn name(&mut self, name: &'a str, what: &'static str, path: &dyn Fn() -> ModelPath) {
         if !is_valid_identifier(name) {
             self.push(err(
                 Code::IrInvalidName,
                 format!("{what} name `{name}` is not a valid UPPAAL identifier"),
-                path,
+                &path(),
             ));
         }
         if let Some(first) = self.globals.get(name) {
             self.push(err(
                 Code::IrDuplicateName,
                 format!("`{name}` is declared as a {first} and again as a {what}"),
-                path,
+                &path(),
             ));
         } else {
-            self.globals.insert(name, what);
+            self.globals.to_mut().insert(name, what);
         }
     }
 
-    fn int_range(&mut self, lo: i64, hi: i64, path: &ModelPath) -> bool {
+    fn int_range(&mut self, lo: i64, hi: i64, path: &dyn Fn() -> ModelPath) -> bool {
         let mut ok = true;
         if lo > hi {
             self.push(err(
                 Code::IrInvalidDeclaration,
                 format!("the range int[{lo},{hi}] is empty"),
-                path,
+                &path(),
             ));
             ok = false;
         }
@@ -197,7 +233,7 @@ impl<'a> Validator<'a> {
                 self.push(err(
                     Code::IrNumberRange,
                     format!("range bound {b} does not fit UPPAAL's 32-bit int"),
-                    path,
+                    &path(),
                 ));
                 ok = false;
             }
@@ -205,7 +241,7 @@ impl<'a> Validator<'a> {
         ok
     }
 
-    fn init_values(&mut self, lo: i64, hi: i64, init: &[i64], path: &ModelPath) {
+    fn init_values(&mut self, lo: i64, hi: i64, init: &[i64], path: &dyn Fn() -> ModelPath) {
         for (i, v) in init.iter().enumerate() {
             if *v < lo || *v > hi {
                 let at = if init.len() == 1 {
@@ -216,7 +252,7 @@ impl<'a> Validator<'a> {
                 self.push(err(
                     Code::IrValueOutOfRange,
                     format!("initial value {v}{at} is outside int[{lo},{hi}]"),
-                    path,
+                    &path(),
                 ));
             }
         }
@@ -225,7 +261,7 @@ impl<'a> Validator<'a> {
     fn declarations(&mut self) {
         let net = self.net;
         for c in net.constants() {
-            let path = ModelPath::constant(c.name());
+            let path = || ModelPath::constant(c.name());
             self.name(c.name(), "constant", &path);
             if !fits_i32(c.value) {
                 self.push(err(
@@ -234,12 +270,12 @@ impl<'a> Validator<'a> {
                         "constant value {} does not fit UPPAAL's 32-bit int",
                         c.value
                     ),
-                    &path,
+                    &path(),
                 ));
             }
         }
         for v in net.vars() {
-            let path = ModelPath::variable(v.name());
+            let path = || ModelPath::variable(v.name());
             self.name(v.name(), "variable", &path);
             match &v.kind {
                 VarKind::Bool { .. } => {}
@@ -253,7 +289,7 @@ impl<'a> Validator<'a> {
                         self.push(err(
                             Code::IrNumberRange,
                             format!("initial value {init} is not finite"),
-                            &path,
+                            &path(),
                         ));
                     }
                 }
@@ -262,7 +298,7 @@ impl<'a> Validator<'a> {
                         self.push(err(
                             Code::IrInvalidDeclaration,
                             "the array has no elements",
-                            &path,
+                            &path(),
                         ));
                     }
                 }
@@ -271,7 +307,7 @@ impl<'a> Validator<'a> {
                         self.push(err(
                             Code::IrInvalidDeclaration,
                             "the array has no elements",
-                            &path,
+                            &path(),
                         ));
                     }
                     if self.int_range(*lo, *hi, &path) {
@@ -281,7 +317,7 @@ impl<'a> Validator<'a> {
             }
         }
         for c in net.clocks() {
-            let path = ModelPath::root().field(format!("clock `{}`", c.name()));
+            let path = || ModelPath::root().field(format!("clock `{}`", c.name()));
             self.name(c.name(), "clock", &path);
             if let Some(o) = c.owner
                 && net.automaton(o).is_none()
@@ -289,23 +325,23 @@ impl<'a> Validator<'a> {
                 self.push(err(
                     Code::IrDanglingId,
                     format!("the owner {o} of clock `{}` does not exist", c.name()),
-                    &path,
+                    &path(),
                 ));
             }
         }
         for c in net.channels() {
-            let path = ModelPath::root().field(format!("channel `{}`", c.name()));
+            let path = || ModelPath::root().field(format!("channel `{}`", c.name()));
             self.name(c.name(), "channel", &path);
             if c.len == Some(0) {
                 self.push(err(
                     Code::IrInvalidDeclaration,
                     format!("channel array `{}` has no elements", c.name()),
-                    &path,
+                    &path(),
                 ));
             }
         }
         for a in net.automata() {
-            self.name(a.name(), "automaton", &automaton_path(a));
+            self.name(a.name(), "automaton", &|| automaton_path(a));
         }
     }
 
