@@ -33,8 +33,8 @@
 //! made distinct from every global name, every location name of the template
 //! and each other.
 
-use std::collections::{HashMap, HashSet};
-use std::hash::{DefaultHasher, Hash, Hasher};
+use plp_core::hash::{HashMap, HashSet};
+use std::hash::{Hash, Hasher};
 
 use plp_core::ir::{
     Automaton, AutomatonId, Branchpoint, ChannelId, ClockId, ConstId, Edge, Expr, LValue, Location,
@@ -117,7 +117,7 @@ impl<'a> Canon<'a> {
             toks: Vec::with_capacity(16 * (a.locations().len() + a.edges().len()) + 8),
             refs: Vec::new(),
             consts: Vec::new(),
-            index: HashMap::new(),
+            index: HashMap::default(),
         };
         for l in a.locations() {
             c.location(l, with_origins);
@@ -413,7 +413,7 @@ pub(crate) fn plan(net: &Network, share: bool, with_origins: bool) -> Vec<Templa
 
 /// The fingerprint of a canonical stream and its parameter types.
 fn fingerprint(canon: &Canon<'_>, types: &[ParamType]) -> u64 {
-    let mut h = DefaultHasher::new();
+    let mut h = plp_core::hash::FxHasher::default();
     canon.toks.hash(&mut h);
     types.hash(&mut h);
     canon.consts.hash(&mut h);
@@ -442,9 +442,13 @@ fn plan_with(
     }
 
     // hash → indices of groups with that hash
-    let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::with_capacity(n);
+    let mut by_hash: HashMap<u64, Vec<usize>> = plp_core::hash::map_with_capacity(n);
     // per group: members and their argument lists
     let mut groups: Vec<(Vec<AutomatonId>, Vec<Vec<GlobalRef>>)> = Vec::new();
+    // per group: the representative's stream and types, kept once a second
+    // member has been confirmed (so that only groups that are shared pay for
+    // it, and a group's stream is computed twice, not once per member)
+    let mut rep_canon: Vec<Option<(Canon<'_>, Vec<ParamType>)>> = Vec::new();
     let automata = net.automata();
     for (i, a) in automata.iter().enumerate() {
         let id = AutomatonId::from_index(i);
@@ -460,8 +464,12 @@ fn plan_with(
                     continue;
                 };
                 // Confirm: never trust the hash alone.
-                let rc = Canon::of(rep_a, with_origins);
-                if rc.toks == canon.toks && rc.consts == canon.consts && rc.types(net) == types {
+                let (rc, rtypes) = rep_canon[g].get_or_insert_with(|| {
+                    let rc = Canon::of(rep_a, with_origins);
+                    let t = rc.types(net);
+                    (rc, t)
+                });
+                if rc.toks == canon.toks && rc.consts == canon.consts && *rtypes == types {
                     found = Some(g);
                     break;
                 }
@@ -479,12 +487,14 @@ fn plan_with(
                     by_hash.entry(hash).or_default().push(g);
                 }
                 groups.push((vec![id], vec![canon.refs]));
+                rep_canon.push(None);
             }
         }
     }
     drop(by_hash);
+    drop(rep_canon);
 
-    let mut taken: HashSet<String> = HashSet::new();
+    let mut taken: HashSet<String> = HashSet::default();
     // Location names share UPPAAL's global namespace: a template name must
     // avoid all of them (collected only when something is shared).
     let all_locations: HashSet<&str> = if groups.iter().any(|g| g.0.len() > 1) {
@@ -493,7 +503,7 @@ fn plan_with(
             .flat_map(|a| a.locations().iter().map(Location::name))
             .collect()
     } else {
-        HashSet::new()
+        HashSet::default()
     };
     for (members, args) in groups {
         let rep = members[0];
@@ -510,7 +520,7 @@ fn plan_with(
         };
         let canon = Canon::of(rep_a, with_origins);
         let loc_names: HashSet<&str> = rep_a.locations().iter().map(Location::name).collect();
-        let mut local: HashSet<String> = HashSet::new();
+        let mut local: HashSet<String> = HashSet::default();
         let mut slots = Vec::with_capacity(canon.refs.len());
         for (k, r) in canon.refs.iter().enumerate() {
             let same = args.iter().all(|a| a.get(k) == Some(r));
@@ -664,10 +674,10 @@ pub(crate) fn template_view(
     t: &SharedTemplate,
 ) -> (Network, Automaton, String) {
     let mut mini = Network::new();
-    let mut vars: HashMap<VarId, VarId> = HashMap::new();
-    let mut clocks: HashMap<ClockId, ClockId> = HashMap::new();
-    let mut chans: HashMap<ChannelId, ChannelId> = HashMap::new();
-    let mut consts: HashMap<ConstId, ConstId> = HashMap::new();
+    let mut vars: HashMap<VarId, VarId> = HashMap::default();
+    let mut clocks: HashMap<ClockId, ClockId> = HashMap::default();
+    let mut chans: HashMap<ChannelId, ChannelId> = HashMap::default();
+    let mut consts: HashMap<ConstId, ConstId> = HashMap::default();
     let mut params = String::new();
     for s in &t.slots {
         let name = match &s.param {

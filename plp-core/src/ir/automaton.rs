@@ -15,7 +15,7 @@
 //! - every channel is broadcast: a `c!` edge fires with all enabled `c?` edges,
 //!   whose updates run after the sender's, in automaton order.
 
-use std::collections::HashMap;
+use crate::hash::HashMap;
 use std::sync::OnceLock;
 
 use serde::{Deserialize, Serialize};
@@ -485,6 +485,16 @@ impl Automaton {
         self.edges.push(edge);
         id
     }
+    /// Gives back the spare capacity of the tables (a network holds
+    /// many automata, built by pushing one item at a time).
+    pub(crate) fn shrink_to_fit(&mut self) {
+        self.locations.shrink_to_fit();
+        self.branchpoints.shrink_to_fit();
+        self.edges.shrink_to_fit();
+        for e in &mut self.edges {
+            e.updates.shrink_to_fit();
+        }
+    }
     /// Sets the initial location.
     pub fn set_initial(&mut self, location: LocationId) {
         self.initial = Some(location);
@@ -524,7 +534,7 @@ impl Automaton {
                 .map(LocationId::from_index);
         }
         let map = self.index.get_or_init(|| {
-            let mut m = HashMap::with_capacity(self.locations.len());
+            let mut m = crate::hash::map_with_capacity(self.locations.len());
             for (i, l) in self.locations.iter().enumerate() {
                 m.entry(l.name.clone()).or_insert(LocationId::from_index(i));
             }

@@ -2,7 +2,11 @@
 //! relies on, checked in one linear pass, every problem reported (codes
 //! `PLP03xx`)..
 
-use std::collections::HashMap;
+use std::borrow::Cow;
+
+use rayon::prelude::*;
+
+use crate::hash::HashMap;
 
 use super::expr::{TypeError, check_index, fits_i32};
 use super::{
@@ -85,8 +89,12 @@ struct Validator<'a> {
     net: &'a Network,
     out: Diagnostics,
     /// Global name → description of its first declaration.
-    globals: HashMap<&'a str, &'static str>,
+    globals: Cow<'a, HashMap<&'a str, &'static str>>,
 }
+
+/// Automata per parallel work item of [`Network::validate`]; networks with
+/// fewer automata are checked on the calling thread.
+const CHUNK: usize = 2048;
 
 impl Network {
     /// Checks the network's well-formedness and returns every problem found
@@ -128,20 +136,48 @@ impl Network {
         let mut v = Validator {
             net: self,
             out: Diagnostics::new(),
-            globals: HashMap::with_capacity(
+            globals: Cow::Owned(crate::hash::map_with_capacity(
                 self.vars().len()
                     + self.constants().len()
                     + self.clocks().len()
                     + self.channels().len()
                     + self.automata().len(),
-            ),
+            )),
         };
         v.declarations();
-        let mut scratch = Scratch::default();
-        for (i, a) in self.automata().iter().enumerate() {
-            v.automaton(AutomatonId::from_index(i), a, &mut scratch);
+        let automata = self.automata();
+        if automata.len() <= CHUNK {
+            let mut scratch = Scratch::default();
+            for (i, a) in automata.iter().enumerate() {
+                v.automaton(AutomatonId::from_index(i), a, &mut scratch);
+            }
+            return v.out;
         }
-        v.out
+        // Automata are checked independently: in parallel, in chunks whose
+        // diagnostics are concatenated in order (the result does not depend
+        // on the number of threads).
+        let globals = &*v.globals;
+        let found: Vec<Diagnostics> = automata
+            .par_chunks(CHUNK)
+            .enumerate()
+            .map(|(c, chunk)| {
+                let mut w = Validator {
+                    net: self,
+                    out: Diagnostics::new(),
+                    globals: Cow::Borrowed(globals),
+                };
+                let mut scratch = Scratch::default();
+                for (k, a) in chunk.iter().enumerate() {
+                    w.automaton(AutomatonId::from_index(c * CHUNK + k), a, &mut scratch);
+                }
+                w.out
+            })
+            .collect();
+        let mut out = v.out;
+        for d in found {
+            out.extend(d);
+        }
+        out
     }
 }
 
@@ -163,32 +199,32 @@ impl<'a> Validator<'a> {
         self.out.push(d);
     }
 
-    fn name(&mut self, name: &'a str, what: &'static str, path: &ModelPath) {
+    fn name(&mut self, name: &'a str, what: &'static str, path: &dyn Fn() -> ModelPath) {
         if !is_valid_identifier(name) {
             self.push(err(
                 Code::IrInvalidName,
                 format!("{what} name `{name}` is not a valid UPPAAL identifier"),
-                path,
+                &path(),
             ));
         }
         if let Some(first) = self.globals.get(name) {
             self.push(err(
                 Code::IrDuplicateName,
                 format!("`{name}` is declared as a {first} and again as a {what}"),
-                path,
+                &path(),
             ));
         } else {
-            self.globals.insert(name, what);
+            self.globals.to_mut().insert(name, what);
         }
     }
 
-    fn int_range(&mut self, lo: i64, hi: i64, path: &ModelPath) -> bool {
+    fn int_range(&mut self, lo: i64, hi: i64, path: &dyn Fn() -> ModelPath) -> bool {
         let mut ok = true;
         if lo > hi {
             self.push(err(
                 Code::IrInvalidDeclaration,
                 format!("the range int[{lo},{hi}] is empty"),
-                path,
+                &path(),
             ));
             ok = false;
         }
@@ -197,7 +233,7 @@ impl<'a> Validator<'a> {
                 self.push(err(
                     Code::IrNumberRange,
                     format!("range bound {b} does not fit UPPAAL's 32-bit int"),
-                    path,
+                    &path(),
                 ));
                 ok = false;
             }
@@ -205,7 +241,7 @@ impl<'a> Validator<'a> {
         ok
     }
 
-    fn init_values(&mut self, lo: i64, hi: i64, init: &[i64], path: &ModelPath) {
+    fn init_values(&mut self, lo: i64, hi: i64, init: &[i64], path: &dyn Fn() -> ModelPath) {
         for (i, v) in init.iter().enumerate() {
             if *v < lo || *v > hi {
                 let at = if init.len() == 1 {
@@ -216,7 +252,7 @@ impl<'a> Validator<'a> {
                 self.push(err(
                     Code::IrValueOutOfRange,
                     format!("initial value {v}{at} is outside int[{lo},{hi}]"),
-                    path,
+                    &path(),
                 ));
             }
         }
@@ -225,7 +261,7 @@ impl<'a> Validator<'a> {
     fn declarations(&mut self) {
         let net = self.net;
         for c in net.constants() {
-            let path = ModelPath::constant(c.name());
+            let path = || ModelPath::constant(c.name());
             self.name(c.name(), "constant", &path);
             if !fits_i32(c.value) {
                 self.push(err(
@@ -234,12 +270,12 @@ impl<'a> Validator<'a> {
                         "constant value {} does not fit UPPAAL's 32-bit int",
                         c.value
                     ),
-                    &path,
+                    &path(),
                 ));
             }
         }
         for v in net.vars() {
-            let path = ModelPath::variable(v.name());
+            let path = || ModelPath::variable(v.name());
             self.name(v.name(), "variable", &path);
             match &v.kind {
                 VarKind::Bool { .. } => {}
@@ -253,7 +289,7 @@ impl<'a> Validator<'a> {
                         self.push(err(
                             Code::IrNumberRange,
                             format!("initial value {init} is not finite"),
-                            &path,
+                            &path(),
                         ));
                     }
                 }
@@ -262,7 +298,7 @@ impl<'a> Validator<'a> {
                         self.push(err(
                             Code::IrInvalidDeclaration,
                             "the array has no elements",
-                            &path,
+                            &path(),
                         ));
                     }
                 }
@@ -271,7 +307,7 @@ impl<'a> Validator<'a> {
                         self.push(err(
                             Code::IrInvalidDeclaration,
                             "the array has no elements",
-                            &path,
+                            &path(),
                         ));
                     }
                     if self.int_range(*lo, *hi, &path) {
@@ -281,7 +317,7 @@ impl<'a> Validator<'a> {
             }
         }
         for c in net.clocks() {
-            let path = ModelPath::root().field(format!("clock `{}`", c.name()));
+            let path = || ModelPath::root().field(format!("clock `{}`", c.name()));
             self.name(c.name(), "clock", &path);
             if let Some(o) = c.owner
                 && net.automaton(o).is_none()
@@ -289,36 +325,37 @@ impl<'a> Validator<'a> {
                 self.push(err(
                     Code::IrDanglingId,
                     format!("the owner {o} of clock `{}` does not exist", c.name()),
-                    &path,
+                    &path(),
                 ));
             }
         }
         for c in net.channels() {
-            let path = ModelPath::root().field(format!("channel `{}`", c.name()));
+            let path = || ModelPath::root().field(format!("channel `{}`", c.name()));
             self.name(c.name(), "channel", &path);
             if c.len == Some(0) {
                 self.push(err(
                     Code::IrInvalidDeclaration,
                     format!("channel array `{}` has no elements", c.name()),
-                    &path,
+                    &path(),
                 ));
             }
         }
         for a in net.automata() {
-            self.name(a.name(), "automaton", &automaton_path(a));
+            self.name(a.name(), "automaton", &|| automaton_path(a));
         }
     }
 
     fn automaton(&mut self, id: AutomatonId, a: &'a Automaton, s: &mut Scratch<'a>) {
-        let apath = automaton_path(a);
-        self.foreign_clocks(id, a, &apath);
+        // Paths are built only when a diagnostic needs one.
+        let apath = || automaton_path(a);
+        self.foreign_clocks(id, a);
         let nl = a.locations().len();
         let nb = a.branchpoints().len();
 
         // Location names: valid, unique in the automaton, distinct from global names.
         s.names.clear();
         for l in a.locations() {
-            let path = apath.clone().field(format!("location `{}`", l.name()));
+            let path = || apath().field(format!("location `{}`", l.name()));
             if !is_valid_identifier(l.name()) {
                 self.push(err(
                     Code::IrInvalidName,
@@ -326,7 +363,7 @@ impl<'a> Validator<'a> {
                         "location name `{}` is not a valid UPPAAL identifier",
                         l.name()
                     ),
-                    &path,
+                    &path(),
                 ));
             }
             *s.names.entry(l.name()).or_insert(0) += 1;
@@ -334,7 +371,7 @@ impl<'a> Validator<'a> {
                 self.push(err(
                     Code::IrDuplicateName,
                     format!("two locations of `{}` are named `{}`", a.name(), l.name()),
-                    &path,
+                    &path(),
                 ));
             }
             if s.names[l.name()] == 1
@@ -346,7 +383,7 @@ impl<'a> Validator<'a> {
                         "location name `{}` is also the name of a {what}; location names share UPPAAL's global namespace",
                         l.name()
                     ),
-                    &path,
+                    &path(),
                 ));
             }
         }
@@ -356,12 +393,12 @@ impl<'a> Validator<'a> {
             None => self.push(err(
                 Code::IrMissingInitial,
                 format!("automaton `{}` has no initial location", a.name()),
-                &apath,
+                &apath(),
             )),
             Some(l) if l.index() >= nl => self.push(err(
                 Code::IrDanglingId,
                 format!("the initial location {l} of `{}` does not exist", a.name()),
-                &apath,
+                &apath(),
             )),
             Some(_) => {}
         }
@@ -372,7 +409,7 @@ impl<'a> Validator<'a> {
         s.bp_degree.clear();
         s.bp_degree.resize(nb, 0);
         for (i, e) in a.edges().iter().enumerate() {
-            let path = apath.clone().field("edges").index(i);
+            let path = || apath().field("edges").index(i);
             let resolves = |n: Node, end: &str, this: &mut Self| -> bool {
                 let ok = match n {
                     Node::Location(l) => l.index() < nl,
@@ -386,7 +423,7 @@ impl<'a> Validator<'a> {
                     this.push(err(
                         Code::IrDanglingId,
                         format!("the {end} of edge {i}, {what}, does not exist"),
-                        &path,
+                        &path(),
                     ));
                 }
                 ok
@@ -407,10 +444,10 @@ impl<'a> Validator<'a> {
 
         // Locations: invariants and rates.
         for (i, l) in a.locations().iter().enumerate() {
-            let path = apath.clone().field(format!("location `{}`", l.name()));
+            let path = || apath().field(format!("location `{}`", l.name()));
             if let Some(inv) = &l.invariant {
                 match invariant_bounds(inv, self.net) {
-                    Err(e) => self.push(from_type_error(e, &path.clone().field("invariant"))),
+                    Err(e) => self.push(from_type_error(e, &path().field("invariant"))),
                     Ok(bounds) => {
                         if bounds.iter().any(|b| b.strict) {
                             self.push(
@@ -421,7 +458,7 @@ impl<'a> Validator<'a> {
                                         inv.to_uppaal(self.net)
                                     ),
                                 )
-                                .at(path.clone().field("invariant"))
+                                .at(path().field("invariant"))
                                 .with_help(help(Code::IrStrictInvariant)),
                             );
                         }
@@ -434,7 +471,7 @@ impl<'a> Validator<'a> {
                         self.push(err(
                             Code::IrInvalidRate,
                             format!("the exponential rate {}:{} is not positive", r.num, r.den),
-                            &path,
+                            &path(),
                         ));
                     }
                     for x in [r.num, r.den] {
@@ -442,7 +479,7 @@ impl<'a> Validator<'a> {
                             self.push(err(
                                 Code::IrNumberRange,
                                 format!("rate term {x} does not fit UPPAAL's 32-bit int"),
-                                &path,
+                                &path(),
                             ));
                         }
                     }
@@ -459,7 +496,7 @@ impl<'a> Validator<'a> {
                                 l.name(),
                                 a.name()
                             ),
-                            &path,
+                            &path(),
                         ));
                     }
                 }
@@ -472,7 +509,7 @@ impl<'a> Validator<'a> {
                 self.push(err(
                     Code::IrDeadBranchpoint,
                     format!("branchpoint {i} of `{}` has no outgoing edge", a.name()),
-                    &apath.clone().field("branchpoints").index(i),
+                    &apath().field("branchpoints").index(i),
                 ));
             }
         }
@@ -480,7 +517,7 @@ impl<'a> Validator<'a> {
 
     /// Clocks with an owner may be used (read or reset) only by that owner:
     /// the zone checker's active-clock analysis relies on it.
-    fn foreign_clocks(&mut self, id: AutomatonId, a: &Automaton, apath: &ModelPath) {
+    fn foreign_clocks(&mut self, id: AutomatonId, a: &Automaton) {
         let net = self.net;
         let mut foreign: Vec<ClockId> = Vec::new();
         let mut note = |c: ClockId| {
@@ -527,12 +564,12 @@ impl<'a> Validator<'a> {
                     a.name(),
                     net.clock_name(c).unwrap_or("?")
                 ),
-                apath,
+                &automaton_path(a),
             ));
         }
     }
 
-    fn edge(&mut self, a: &Automaton, i: usize, e: &Edge, path: &ModelPath) {
+    fn edge(&mut self, a: &Automaton, i: usize, e: &Edge, path: &dyn Fn() -> ModelPath) {
         let net = self.net;
         let from_bp = matches!(e.source, Node::Branchpoint(_));
         let desc = || {
@@ -547,19 +584,19 @@ impl<'a> Validator<'a> {
                 self.push(err(
                     Code::IrBranchpointLabel,
                     format!("{} leaves a branchpoint but has a guard or sync", desc()),
-                    path,
+                    &path(),
                 ));
             }
             match e.weight {
                 None => self.push(err(
                     Code::IrInvalidWeight,
                     format!("{} leaves a branchpoint but has no weight", desc()),
-                    path,
+                    &path(),
                 )),
                 Some(0) => self.push(err(
                     Code::IrInvalidWeight,
                     format!("{} has weight 0", desc()),
-                    path,
+                    &path(),
                 )),
                 Some(w) if w > i32::MAX as u64 => self.push(err(
                     Code::IrNumberRange,
@@ -567,7 +604,7 @@ impl<'a> Validator<'a> {
                         "the weight {w} of {} does not fit UPPAAL's 32-bit int",
                         desc()
                     ),
-                    path,
+                    &path(),
                 )),
                 Some(_) => {}
             }
@@ -575,28 +612,28 @@ impl<'a> Validator<'a> {
             self.push(err(
                 Code::IrInvalidWeight,
                 format!("{} has weight {w} but does not leave a branchpoint", desc()),
-                path,
+                &path(),
             ));
         }
 
         if let Some(g) = &e.guard
             && let Err(t) = split_guard(g, net)
         {
-            self.push(from_type_error(t, &path.clone().field("guard")));
+            self.push(from_type_error(t, &path().field("guard")));
         }
 
         if let Some(sync) = &e.sync {
-            let spath = path.clone().field("sync");
+            let spath = || path().field("sync");
             match net.channel_decl(sync.channel) {
                 None => self.push(err(
                     Code::IrDanglingId,
                     format!("channel {} does not exist", sync.channel),
-                    &spath,
+                    &spath(),
                 )),
                 Some(c) => match (c.len, &sync.index) {
                     (Some(n), Some(idx)) => {
                         if let Err(t) = check_index(net, idx, n as usize, c.name(), false) {
-                            self.push(from_type_error(t, &spath));
+                            self.push(from_type_error(t, &spath()));
                         }
                     }
                     (Some(n), None) => self.push(err(
@@ -605,7 +642,7 @@ impl<'a> Validator<'a> {
                             "`{}` is an array of {n} channels but the sync has no index",
                             c.name()
                         ),
-                        &spath,
+                        &spath(),
                     )),
                     (None, Some(_)) => self.push(err(
                         Code::IrInvalidSync,
@@ -613,7 +650,7 @@ impl<'a> Validator<'a> {
                             "`{}` is a single channel but the sync has an index",
                             c.name()
                         ),
-                        &spath,
+                        &spath(),
                     )),
                     (None, None) => {}
                 },
@@ -621,9 +658,8 @@ impl<'a> Validator<'a> {
         }
 
         for (k, u) in e.updates.iter().enumerate() {
-            let upath = path.clone().field("updates").index(k);
             if let Err(t) = self.update(u) {
-                self.push(from_type_error(t, &upath));
+                self.push(from_type_error(t, &path().field("updates").index(k)));
             }
         }
     }
