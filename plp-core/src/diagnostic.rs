@@ -280,6 +280,10 @@ codes! {
     RunLimit = "0710", "run limit reached";
     /// Every run that started a PLP ended with it in `trap_precondition`: its preconditions never held when it started.
     PreconditionsNeverHeld = "0711", "preconditions never held";
+    /// The network is outside the symbolic (zone) fragment: `double` variables read by guards, invariants or updates (the exact-sampling runtime encoding), non-integer clock bounds, or 32-bit overflow of a clock constant.
+    NotSymbolic = "0712", "network outside the symbolic fragment";
+    /// A runtime error while exploring the zone graph (division by zero, out-of-range assignment, bad array index).
+    SymbolicError = "0713", "runtime error during symbolic exploration";
 }
 
 impl fmt::Display for Code {

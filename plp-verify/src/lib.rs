@@ -48,6 +48,7 @@ pub mod sim;
 pub mod simulate;
 pub mod special;
 pub mod sprt;
+pub mod symbolic;
 
 pub use assert::{AssertionFailure, assert_query};
 pub use checker::{

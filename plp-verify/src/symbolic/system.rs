@@ -1,0 +1,562 @@
+//! The network compiled for symbolic exploration: the simulator's flat
+//! tables ([`crate::model::Model`]) plus what zones need.
+//!
+//! # Active clocks
+//!
+//! A clock belongs to its owning automaton (validation forbids other automata
+//! to touch it). It is **live** in a location if some path from there reads
+//! it (in a guard or an invariant) before resetting it — a backwards
+//! fix-point over the automaton's locations and branchpoints:
+//! `live(n) = reads(inv n) ∪ ⋃_{e: n → m} reads(guard e) ∪ (live(m) ∖ resets(e))`.
+//! A state's zone holds exactly the live clocks of the automata's current
+//! locations, plus the **always active** clocks (clocks without owner, and
+//! clocks a query predicate reads). So a PLP's clock exists only while the
+//! PLP runs, and states that differ only in dead clocks coincide.
+//!
+//! # Who can move
+//!
+//! A location is **quiet** when it is normal, has no invariant, every
+//! outgoing edge receives on a channel, and no such channel has many
+//! receivers; an automaton in a quiet location costs nothing until a sender
+//! fires one of its channels (the sender then finds it through the
+//! per-channel receiver list). All other automata are *interesting*: each
+//! state carries the sorted set of its interesting automata, and only they
+//! are asked for moves. Channels with more than [`BIG_CHANNEL`] receiving
+//! locations (such as translation's `changed`) find their receivers by
+//! scanning the interesting set instead, so their receiving locations are
+//! made interesting.
+//!
+//! # Extrapolation constants
+//!
+//! For every clock, `L(x)` / `U(x)` are the largest constants it is compared
+//! with from below / above in guards, invariants and query predicates. A
+//! bound that is an expression over variables is bounded by interval
+//! arithmetic over the variables' declared ranges. Diagonal constraints
+//! `x - y ≺ c` make LU extrapolation unsound, so a network with one is
+//! explored without extrapolation (termination then relies on the limits).
+//!
+//! # The symbolic fragment
+//!
+//! `double` variables are not symbolic: a network whose guards, invariants,
+//! synchronisation indices or int updates read a `double` (translation's
+//! exact-sampling runtime encoding does) is rejected with
+//! [`Code::NotSymbolic`], suggesting the discretised encoding
+//! (`RuntimeEncoding::Discretised`, `--discretise`). Updates that only write
+//! a `double` never influence behaviour and are ignored.
+
+use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
+use plp_core::ir::eval::{SlotKind, Value, fold};
+use plp_core::ir::{
+    BinOp, ClockConstraint, Expr, LocationKind, Network, Node, UnOp, Update, VarKind,
+    invariant_bounds, split_guard,
+};
+
+use super::dbm::MAX_CONSTANT;
+use crate::model::{Model, Target};
+
+/// Channels with more receiving locations than this find receivers by scanning the interesting set.
+pub const BIG_CHANNEL: usize = 8;
+
+/// A clock bound: a constant or an expression evaluated in the state.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SNum {
+    /// A constant.
+    Const(i32),
+    /// An int expression over variables.
+    Expr(Expr),
+}
+
+/// An atomic clock constraint `lhs - rhs ≺ bound` over clock ids (`None`: the reference clock).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SAtom {
+    /// The positive clock.
+    pub lhs: Option<u32>,
+    /// The negative clock.
+    pub rhs: Option<u32>,
+    /// `<` rather than `≤`.
+    pub strict: bool,
+    /// The bound.
+    pub bound: SNum,
+}
+
+/// The compiled network.
+#[derive(Debug)]
+pub struct System<'n> {
+    /// The network.
+    pub net: &'n Network,
+    /// The simulator's tables (global numbering of locations, edges, receivers).
+    pub(crate) model: Model,
+    /// Number of automata (the first entries of a discrete state).
+    pub n_aut: usize,
+    /// Number of int-store slots (the rest of a discrete state).
+    pub n_ints: usize,
+    /// Constant values, by `ConstId`.
+    pub consts: Vec<i64>,
+    /// Clock guards per global edge.
+    pub edge_atoms: Vec<Box<[SAtom]>>,
+    /// Invariant bounds per global location.
+    pub inv_atoms: Vec<Box<[SAtom]>>,
+    /// Per global location: whether its automaton must be asked for moves.
+    pub interesting: Vec<bool>,
+    /// Per global location: the live clocks (sorted).
+    live: Vec<Box<[u32]>>,
+    /// Per global location: receive edges by flat channel `(channel, element, edges)`.
+    pub recv_at: Vec<Box<[(u32, u32, Box<[u32]>)]>>,
+    /// Per flat channel: find receivers by scanning the interesting set.
+    pub big_channel: Vec<bool>,
+    /// Per automaton: the clocks it owns (sorted).
+    pub owned: Vec<Box<[u32]>>,
+    /// Per clock: always in the zone.
+    pub always: Vec<bool>,
+    /// Per clock: largest lower-bound constant (−1: none).
+    pub lower: Vec<i32>,
+    /// Per clock: largest upper-bound constant (−1: none).
+    pub upper: Vec<i32>,
+    /// Whether LU extrapolation is sound (no diagonal constraints).
+    pub extrapolate: bool,
+    /// Per global edge: updates that write a `double` (ignored).
+    pub double_update: Vec<Box<[bool]>>,
+}
+
+fn to_u32(n: usize) -> u32 {
+    u32::try_from(n).unwrap_or(u32::MAX)
+}
+
+/// The interval an int expression can take given the variables' declared ranges.
+pub fn interval(e: &Expr, net: &Network) -> Option<(i64, i64)> {
+    let r = |e: &Expr| interval(e, net);
+    Some(match e {
+        Expr::Bool(b) => (i64::from(*b), i64::from(*b)),
+        Expr::Int(i) => (*i, *i),
+        Expr::Const(c) => {
+            let v = net.const_decl(*c)?.value;
+            (v, v)
+        }
+        Expr::Var(v) | Expr::Elem(v, _) => match &net.var_decl(*v)?.kind {
+            VarKind::Bool { .. } | VarKind::BoolArray { .. } => (0, 1),
+            VarKind::Int { lo, hi, .. } | VarKind::IntArray { lo, hi, .. } => (*lo, *hi),
+            VarKind::Double { .. } => return None,
+        },
+        Expr::Unary(UnOp::Neg, x) => {
+            let (a, b) = r(x)?;
+            (b.checked_neg()?, a.checked_neg()?)
+        }
+        Expr::Binary(BinOp::Add, a, b) => {
+            let (a, b) = (r(a)?, r(b)?);
+            (a.0.checked_add(b.0)?, a.1.checked_add(b.1)?)
+        }
+        Expr::Binary(BinOp::Sub, a, b) => {
+            let (a, b) = (r(a)?, r(b)?);
+            (a.0.checked_sub(b.1)?, a.1.checked_sub(b.0)?)
+        }
+        Expr::Binary(BinOp::Mul, a, b) => {
+            let (a, b) = (r(a)?, r(b)?);
+            let c = [
+                a.0.checked_mul(b.0)?,
+                a.0.checked_mul(b.1)?,
+                a.1.checked_mul(b.0)?,
+                a.1.checked_mul(b.1)?,
+            ];
+            (*c.iter().min()?, *c.iter().max()?)
+        }
+        Expr::Cond(c) => {
+            let (a, b) = (r(&c.1)?, r(&c.2)?);
+            (a.0.min(b.0), a.1.max(b.1))
+        }
+        Expr::Binary(op, ..) if op.is_comparison() || matches!(op, BinOp::And | BinOp::Or) => {
+            (0, 1)
+        }
+        Expr::Unary(UnOp::Not, _) => (0, 1),
+        _ => return None,
+    })
+}
+
+/// Whether an expression reads a `double` (a variable, a literal or a built-in).
+pub fn reads_double(e: &Expr, net: &Network) -> bool {
+    e.any_node(&mut |n| match n {
+        Expr::Double(_) | Expr::Call(..) => true,
+        Expr::Var(v) | Expr::Elem(v, _) => net
+            .var_decl(*v)
+            .is_some_and(|d| matches!(d.kind, VarKind::Double { .. })),
+        _ => false,
+    })
+}
+
+fn not_symbolic(what: String, path: ModelPath) -> Diagnostic {
+    Diagnostic::error(Code::NotSymbolic, what)
+        .at(path)
+        .with_help("doubles are not symbolic: translate with `RuntimeEncoding::Discretised { windows }` (`--discretise`) so runtimes become integer clock windows")
+}
+
+impl<'n> System<'n> {
+    /// Compiles a valid network, with the clocks `pred_clocks` read by the
+    /// query (always active) and their constants `(clock, lower, upper)`.
+    ///
+    /// # Errors
+    /// [`Code::NotSimulable`] for an invalid network, [`Code::NotSymbolic`]
+    /// for one outside the symbolic fragment.
+    pub fn compile(
+        net: &'n Network,
+        pred_clocks: &[(u32, i32, i32)],
+    ) -> Result<System<'n>, Diagnostics> {
+        let v = net.validate();
+        if v.has_errors() {
+            let mut out = Diagnostics::from(
+                Diagnostic::error(
+                    Code::NotSimulable,
+                    "the network is not valid, so it cannot be model-checked",
+                )
+                .with_help("fix the errors below (from `Network::validate`)"),
+            );
+            out.extend(v.into_iter().filter(Diagnostic::is_error));
+            return Err(out);
+        }
+        let mut errors = Diagnostics::new();
+        let nclocks = net.clocks().len();
+        let mut lower = vec![-1i32; nclocks];
+        let mut upper = vec![-1i32; nclocks];
+        let mut extrapolate = true;
+        let mut edge_atoms = Vec::new();
+        let mut inv_atoms = Vec::new();
+        let mut double_update = Vec::new();
+        let mut edge_clocks: Vec<Vec<ClockConstraint>> = Vec::new();
+
+        // Atoms, LU constants and the double check, in the Model's global order.
+        let mut lu = |c: &ClockConstraint,
+                      errors: &mut Diagnostics,
+                      path: &dyn Fn() -> ModelPath|
+         -> Option<SAtom> {
+            if reads_double(&c.bound, net) {
+                errors.push(not_symbolic(
+                    format!(
+                        "the clock constraint `{}` compares a clock with a double",
+                        c.to_uppaal(net)
+                    ),
+                    path(),
+                ));
+                return None;
+            }
+            let bound = match fold(&c.bound, net) {
+                Some(Value::Int(i)) if i.abs() < MAX_CONSTANT => SNum::Const(i as i32),
+                Some(_) => {
+                    errors.push(not_symbolic(
+                        format!(
+                            "the clock constraint `{}` has a constant beyond ±2^28",
+                            c.to_uppaal(net)
+                        ),
+                        path(),
+                    ));
+                    return None;
+                }
+                None => SNum::Expr(c.bound.clone()),
+            };
+            let (lo, hi) = match &bound {
+                SNum::Const(v) => (i64::from(*v), i64::from(*v)),
+                SNum::Expr(e) => {
+                    interval(e, net).unwrap_or((-(MAX_CONSTANT - 1), MAX_CONSTANT - 1))
+                }
+            };
+            let clamp = |x: i64| x.clamp(-1, MAX_CONSTANT - 1) as i32;
+            match (c.lhs, c.rhs) {
+                (Some(x), None) => {
+                    let u = &mut upper[x.index()];
+                    *u = (*u).max(clamp(hi));
+                }
+                (None, Some(y)) => {
+                    let l = &mut lower[y.index()];
+                    *l = (*l).max(clamp(-lo));
+                }
+                (Some(_), Some(_)) => extrapolate = false,
+                (None, None) => {}
+            }
+            Some(SAtom {
+                lhs: c.lhs.map(|x| x.0),
+                rhs: c.rhs.map(|x| x.0),
+                strict: c.strict,
+                bound,
+            })
+        };
+
+        for a in net.automata() {
+            let path = || ModelPath::root().field(format!("automaton `{}`", a.name()));
+            for (ei, e) in a.edges().iter().enumerate() {
+                let epath = || path().field(format!("edge {ei}"));
+                let mut atoms = Vec::new();
+                let mut cs = Vec::new();
+                if let Some(g) = &e.guard
+                    && let Ok(parts) = split_guard(g, net)
+                {
+                    if parts.data.as_ref().is_some_and(|d| reads_double(d, net)) {
+                        errors.push(not_symbolic(
+                            format!("the guard `{}` reads a double", g.to_uppaal(net)),
+                            epath(),
+                        ));
+                    }
+                    for c in &parts.clocks {
+                        if let Some(at) = lu(c, &mut errors, &epath) {
+                            atoms.push(at);
+                        }
+                    }
+                    cs = parts.clocks;
+                }
+                if let Some(ix) = e.sync.as_ref().and_then(|s| s.index.as_ref())
+                    && reads_double(ix, net)
+                {
+                    errors.push(not_symbolic(
+                        "a channel index reads a double".to_owned(),
+                        epath(),
+                    ));
+                }
+                let mut dbl = Vec::with_capacity(e.updates.len());
+                for u in &e.updates {
+                    let (writes_double, value) = match u {
+                        Update::Assign { target, value } => (
+                            net.var_decl(target.var())
+                                .is_some_and(|d| matches!(d.kind, VarKind::Double { .. })),
+                            value,
+                        ),
+                        Update::Reset { value, .. } => (false, value),
+                    };
+                    dbl.push(writes_double);
+                    if !writes_double && reads_double(value, net) {
+                        errors.push(not_symbolic(
+                            format!(
+                                "the update `{}` reads a double",
+                                plp_core::ir::updates_to_uppaal(std::slice::from_ref(u), net)
+                            ),
+                            epath(),
+                        ));
+                    }
+                }
+                edge_atoms.push(atoms.into_boxed_slice());
+                edge_clocks.push(cs);
+                double_update.push(dbl.into_boxed_slice());
+            }
+            for l in a.locations() {
+                let lpath = || path().field(format!("location `{}`", l.name()));
+                let mut atoms = Vec::new();
+                if let Some(i) = &l.invariant
+                    && let Ok(bs) = invariant_bounds(i, net)
+                {
+                    for c in &bs {
+                        if let Some(at) = lu(c, &mut errors, &lpath) {
+                            atoms.push(at);
+                        }
+                    }
+                }
+                inv_atoms.push(atoms.into_boxed_slice());
+            }
+        }
+        for &(c, l, u) in pred_clocks {
+            if let Some(x) = lower.get_mut(c as usize) {
+                *x = (*x).max(l);
+            }
+            if let Some(x) = upper.get_mut(c as usize) {
+                *x = (*x).max(u);
+            }
+        }
+        for d in net.vars() {
+            if let VarKind::Int { lo, hi, .. } | VarKind::IntArray { lo, hi, .. } = d.kind
+                && (lo < i64::from(i32::MIN) || hi > i64::from(i32::MAX))
+            {
+                errors.push(not_symbolic(
+                    format!(
+                        "variable `{}` has a range beyond 32-bit integers",
+                        d.name()
+                    ),
+                    ModelPath::root().field(format!("variable `{}`", d.name())),
+                ));
+            }
+        }
+        if errors.has_errors() {
+            return Err(errors);
+        }
+        let model = Model::compile(net)?;
+        let nlocs = model.locs.len();
+        let n_aut = net.automata().len();
+        let n_ints = model.layout.int_store_len();
+        let _ = SlotKind::Int;
+
+        // Owned clocks and the always-active ones.
+        let by_owner = net.clocks_by_owner();
+        let owned: Vec<Box<[u32]>> = by_owner
+            .iter()
+            .map(|cs| cs.iter().map(|c| c.0).collect())
+            .collect();
+        let mut always: Vec<bool> = net.clocks().iter().map(|c| c.owner.is_none()).collect();
+        for &(c, _, _) in pred_clocks {
+            if let Some(a) = always.get_mut(c as usize) {
+                *a = true;
+            }
+        }
+
+        // Receivers per location, and big channels.
+        let nchan = model.recv.len();
+        let mut big_channel = vec![false; nchan];
+        let mut recv_lists: Vec<Vec<(u32, u32, Box<[u32]>)>> = vec![Vec::new(); nlocs];
+        for (c, rs) in model.recv.iter().enumerate() {
+            big_channel[c] = rs.len() > BIG_CHANNEL;
+            for r in rs {
+                if let Some(l) = recv_lists.get_mut(r.loc as usize) {
+                    l.push((to_u32(c), r.elem, r.edges.clone()));
+                }
+            }
+        }
+        let mut interesting: Vec<bool> = model.locs.iter().map(|l| !l.idle).collect();
+        for (gl, l) in recv_lists.iter().enumerate() {
+            if l.iter().any(|(c, _, _)| big_channel[*c as usize]) {
+                interesting[gl] = true;
+            }
+        }
+        let recv_at: Vec<Box<[(u32, u32, Box<[u32]>)]>> = recv_lists
+            .into_iter()
+            .map(Vec::into_boxed_slice)
+            .collect();
+
+        // Live clocks per location: a backwards fix-point per automaton.
+        let mut live: Vec<Box<[u32]>> = vec![Box::default(); nlocs];
+        let mut edge_base = 0usize;
+        let mut bp_base = 0usize;
+        for (ai, a) in net.automata().iter().enumerate() {
+            let mine = &owned[ai];
+            let loc_base = model.auts.get(ai).map_or(0, |x| x.loc_base as usize);
+            let nl = a.locations().len();
+            let nb = a.branchpoints().len();
+            if mine.is_empty() || mine.len() > 64 {
+                // No clocks, or too many to track: all of them stay active.
+                if mine.len() > 64 {
+                    for &c in mine.iter() {
+                        always[c as usize] = true;
+                    }
+                }
+                edge_base += a.edges().len();
+                bp_base += nb;
+                continue;
+            }
+            let bit = |c: u32| mine.binary_search(&c).ok().map(|i| 1u64 << i);
+            let mask_of_atoms = |atoms: &[SAtom]| {
+                atoms
+                    .iter()
+                    .flat_map(|x| [x.lhs, x.rhs])
+                    .flatten()
+                    .filter_map(bit)
+                    .fold(0u64, |m, b| m | b)
+            };
+            // node index: locations 0..nl, branchpoints nl..nl+nb
+            let mut val = vec![0u64; nl + nb];
+            for li in 0..nl {
+                val[li] = inv_atoms
+                    .get(loc_base + li)
+                    .map_or(0, |x| mask_of_atoms(x));
+            }
+            let node_ix = |n: Node| match n {
+                Node::Location(l) => l.index(),
+                Node::Branchpoint(b) => nl + b.index(),
+            };
+            let edges: Vec<(usize, usize, u64, u64)> = a
+                .edges()
+                .iter()
+                .enumerate()
+                .map(|(ei, e)| {
+                    let reads = edge_atoms
+                        .get(edge_base + ei)
+                        .map_or(0, |x| mask_of_atoms(x));
+                    let resets = e
+                        .updates
+                        .iter()
+                        .filter_map(|u| match u {
+                            Update::Reset { clock, .. } => bit(clock.0),
+                            Update::Assign { .. } => None,
+                        })
+                        .fold(0u64, |m, b| m | b);
+                    (node_ix(e.source), node_ix(e.target), reads, resets)
+                })
+                .collect();
+            loop {
+                let mut changed = false;
+                for &(s, t, reads, resets) in &edges {
+                    let (Some(&vt), Some(&vs)) = (val.get(t), val.get(s)) else {
+                        continue;
+                    };
+                    let add = reads | (vt & !resets);
+                    if vs | add != vs {
+                        val[s] = vs | add;
+                        changed = true;
+                    }
+                }
+                if !changed {
+                    break;
+                }
+            }
+            for li in 0..nl {
+                let m = val[li];
+                live[loc_base + li] = mine
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| m >> i & 1 == 1)
+                    .map(|(_, c)| *c)
+                    .collect();
+            }
+            edge_base += a.edges().len();
+            bp_base += nb;
+        }
+        let _ = bp_base;
+        let _ = Target::Loc(0);
+        let consts = net.constants().iter().map(|c| c.value).collect();
+        Ok(System {
+            net,
+            model,
+            n_aut,
+            n_ints,
+            consts,
+            edge_atoms,
+            inv_atoms,
+            interesting,
+            live,
+            recv_at,
+            big_channel,
+            owned,
+            always,
+            lower,
+            upper,
+            extrapolate,
+            double_update,
+        })
+    }
+
+    /// The live clocks of a global location.
+    #[inline]
+    pub fn live(&self, gl: u32) -> &[u32] {
+        self.live.get(gl as usize).map_or(&[], |x| x)
+    }
+
+    /// The kind of a global location.
+    #[inline]
+    pub fn kind(&self, gl: u32) -> LocationKind {
+        self.model
+            .locs
+            .get(gl as usize)
+            .map_or(LocationKind::Normal, |l| l.kind)
+    }
+
+    /// The initial global location of an automaton.
+    pub fn initial(&self, a: usize) -> u32 {
+        self.model.auts.get(a).map_or(0, |x| x.initial)
+    }
+
+    /// `(automaton name, location name)` of a global location.
+    pub fn loc_name(&self, gl: u32) -> (String, String) {
+        let (a, l) = self.model.local_loc(gl);
+        let aut = self.net.automata().get(a as usize);
+        (
+            aut.map_or_else(|| format!("automaton{a}"), |x| x.name().to_owned()),
+            aut.and_then(|x| x.locations().get(l as usize))
+                .map_or_else(|| format!("loc{l}"), |x| x.name().to_owned()),
+        )
+    }
+
+    /// Bytes held by the tables, approximately.
+    pub fn heap_bytes(&self) -> usize {
+        self.model.locs.len() * 96 + self.model.edges.len() * 160 + self.n_aut * 64
+    }
+}
