@@ -50,3 +50,32 @@ fn tree_reaches_direction_one_and_the_last_leaf() {
     let r = SymbolicChecker::new(&t.network).check(&q).expect("checks");
     assert_eq!(r.satisfied, Some(true), "{r}");
 }
+
+/// Every maintain outlasts observe + achieve (4 < 4.2), so the parallel
+/// requirement of an achieve never fails: its `trap_concurrent_0` is unreachable,
+/// and the tree's scripts always finish their maintain successfully.
+#[test]
+fn tree_unreachable_location_and_invariants() {
+    let t = translate(&benchmarks::tree(2).expect("builds")).expect("translates");
+    let last = benchmarks::tree_last_achieve_false(2);
+    let c = SymbolicChecker::new(&t.network);
+    let r = c
+        .check_str(&format!("E<> {last}.trap_concurrent_0"))
+        .expect("checks");
+    assert_eq!(r.satisfied, Some(false), "{r}");
+    let r = c
+        .check_str(&format!("A[] !{last}.trap_concurrent_0"))
+        .expect("checks");
+    assert_eq!(r.satisfied, Some(true), "{r}");
+    // The sequence: a PLP's collision failure is a trap, so the script can stop
+    // there and `done` is not inevitable.
+    let s = translate(&benchmarks::sequence(3).expect("builds")).expect("translates");
+    let r = SymbolicChecker::new(&s.network)
+        .check_str("A<> node_sequential_00001.done")
+        .expect("checks");
+    assert_eq!(r.satisfied, Some(false), "{r}");
+    let r = SymbolicChecker::new(&s.network)
+        .check_str("A[] move_forward_00001_status != 1 || move_forward_00002_status != 1")
+        .expect("checks");
+    assert_eq!(r.satisfied, Some(true), "{r}");
+}

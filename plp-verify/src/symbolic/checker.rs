@@ -136,7 +136,8 @@ impl std::fmt::Display for SymbolicResult {
 /// let t = r.trace.unwrap();
 /// assert_eq!(t.steps[0].window.lower, 2);
 /// assert_eq!(SymbolicChecker::new(&net).check_str("A<> P.b").unwrap().satisfied, Some(true));
-/// assert_eq!(SymbolicChecker::new(&net).check_str("A[] !deadlock").unwrap().satisfied, Some(true));
+/// // `b` has no edge: UPPAAL calls that a deadlock, even though time passes there.
+/// assert_eq!(SymbolicChecker::new(&net).check_str("A[] !deadlock").unwrap().satisfied, Some(false));
 /// ```
 #[derive(Debug, Clone)]
 pub struct SymbolicChecker<'n> {
@@ -351,7 +352,8 @@ impl<'n> SymbolicChecker<'n> {
                     })
                     .collect();
                 let mut table = Passed::default();
-                let out = liveness::eg(&mut eng, &mut table, starts, &mut restrict, &mut budget, 0)?;
+                let out =
+                    liveness::eg(&mut eng, &mut table, starts, &mut restrict, &mut budget, 0)?;
                 match out {
                     LiveOutcome::Witness(l) => {
                         let states = table_states(&table, &l.path);
@@ -393,7 +395,15 @@ impl<'n> SymbolicChecker<'n> {
         c: &Compiled,
         eng: &mut Engine<'_>,
         budget: &mut Budget,
-    ) -> Result<(Option<bool>, Option<Vec<SymState>>, TraceEnd, Option<String>), Diagnostics> {
+    ) -> Result<
+        (
+            Option<bool>,
+            Option<Vec<SymState>>,
+            TraceEnd,
+            Option<String>,
+        ),
+        Diagnostics,
+    > {
         let p = &c.p;
         let Some(q) = &c.q else {
             return Ok((None, None, TraceEnd::Reached, None));
@@ -534,9 +544,8 @@ impl<'n> SymbolicChecker<'n> {
         let (clocks, _) = check_clock_usage(&p, predicate)?;
         let sys = System::compile(self.net, &clocks)?;
         let ts = trace.transitions(&sys);
-        let r = trace::replay(&sys, &ts).map_err(|m| {
-            Diagnostics::from(Diagnostic::error(Code::SymbolicError, m))
-        })?;
+        let r = trace::replay(&sys, &ts)
+            .map_err(|m| Diagnostics::from(Diagnostic::error(Code::SymbolicError, m)))?;
         let Some(last) = r.states.last() else {
             return Ok(false);
         };

@@ -24,16 +24,21 @@
 //! ([`Dbm::is_empty`]). Operations on an empty DBM keep it empty.
 //!
 //! ```
-//! use plp_verify::symbolic::dbm::{Dbm, le, lt};
+//! use plp_verify::symbolic::dbm::{Dbm, INF, le, lt};
+//! # fn dbm_inf() -> i32 { INF }
 //! // clocks 3 and 7, both 0
 //! let mut z = Dbm::zero(vec![3, 7]);
 //! z.up(); // let time pass: x3 = x7 ≥ 0
 //! z.constrain_clock_upper(3, le(5)); // x3 ≤ 5
 //! z.reset(7, 0); // x7 := 0
 //! assert_eq!(z.upper(3), le(5));
-//! assert_eq!(z.upper(7), le(5));
+//! assert_eq!(z.upper(7), le(0));
 //! assert!(!z.is_empty());
-//! z.constrain_clock_lower(7, lt(5)); // x7 > 5: impossible, x7 ≤ x3 ≤ 5
+//! z.up();
+//! assert_eq!(z.upper(7), dbm_inf());
+//! z.constrain_clock_lower(7, lt(5)); // x7 > 5 forces x3 > 5 too
+//! assert_eq!(z.lower(3), (5, false));
+//! z.constrain_clock_upper(3, le(5));
 //! assert!(z.is_empty());
 //! ```
 
@@ -610,11 +615,7 @@ impl Dbm {
             let l = if lo == LE_ZERO {
                 String::new()
             } else {
-                format!(
-                    "{} {} ",
-                    -value(lo),
-                    if is_weak(lo) { "<=" } else { "<" }
-                )
+                format!("{} {} ", -value(lo), if is_weak(lo) { "<=" } else { "<" })
             };
             let h = if hi == INF {
                 String::new()

@@ -228,9 +228,11 @@ impl Budget {
         if let Some(m) = self.limits.max_states
             && stored > m
         {
-            return Some(format!("state limit reached: {stored} states stored (limit {m})"));
+            return Some(format!(
+                "state limit reached: {stored} states stored (limit {m})"
+            ));
         }
-        if self.tick % 256 != 0 {
+        if !self.tick.is_multiple_of(256) {
             return None;
         }
         let mem = memory() as u64;

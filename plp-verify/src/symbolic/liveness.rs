@@ -30,8 +30,7 @@ use super::satisfy::deadlock_zone;
 use super::successor::{Engine, Succ, SymState};
 
 /// Restricts a state to the predicate: the pieces of its zone where it holds.
-pub type Restrict<'r> =
-    dyn FnMut(&Engine<'_>, &SymState) -> Result<Vec<Dbm>, Diagnostic> + 'r;
+pub type Restrict<'r> = dyn FnMut(&Engine<'_>, &SymState) -> Result<Vec<Dbm>, Diagnostic> + 'r;
 
 /// How a witness of `E[] p` ends.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -115,10 +114,10 @@ pub fn eg(
 ) -> Result<LiveOutcome, Diagnostic> {
     let mut buf = Vec::new();
     for st in starts {
-        if table
-            .bucket(st.disc)
-            .any(|i| table.entries[i as usize].done && st.zone.is_subset_of(&table.entries[i as usize].state.zone))
-        {
+        if table.bucket(st.disc).any(|i| {
+            table.entries[i as usize].done
+                && st.zone.is_subset_of(&table.entries[i as usize].state.zone)
+        }) {
             continue;
         }
         let Inserted::New(root) = insert_plain(table, st.clone(), NONE) else {

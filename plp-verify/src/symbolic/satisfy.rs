@@ -18,7 +18,7 @@ use plp_core::ir::eval::{EvalError, Value};
 
 use super::dbm::{Dbm, MAX_CONSTANT, le, lt};
 use super::successor::{Engine, SymState};
-use crate::predicate::{POp, PExpr, Predicate};
+use crate::predicate::{PExpr, POp, Predicate};
 
 /// Whether a subtree reads a clock or `deadlock`.
 pub fn is_symbolic(e: &PExpr) -> bool {
@@ -92,6 +92,9 @@ fn atom(e: &PExpr) -> Option<Atom<'_>> {
     }
 }
 
+/// The clocks a predicate reads with their constants `(clock, L, U)`.
+pub type PredClocks = Vec<(u32, i32, i32)>;
+
 /// Checks that clocks appear only in clock atoms and `deadlock` only where
 /// allowed; returns the clocks read with their constants `(clock, L, U)` and
 /// whether a diagonal `x - y` is compared.
@@ -99,10 +102,7 @@ fn atom(e: &PExpr) -> Option<Atom<'_>> {
 /// # Errors
 /// [`Code::PredicateType`] for a clock used outside an atom or compared with
 /// a non-integer constant.
-pub fn check_clock_usage(
-    p: &Predicate,
-    text: &str,
-) -> Result<(Vec<(u32, i32, i32)>, bool), Diagnostics> {
+pub fn check_clock_usage(p: &Predicate, text: &str) -> Result<(PredClocks, bool), Diagnostics> {
     let mut out = Vec::new();
     let mut diagonal = false;
     let mut errors = Diagnostics::new();
@@ -317,7 +317,11 @@ pub fn sat(
     }
     if !is_symbolic(e) {
         let v = eval_data(e, eng, s.disc)?.as_bool();
-        return Ok(if v != neg { vec![z.clone()] } else { Vec::new() });
+        return Ok(if v != neg {
+            vec![z.clone()]
+        } else {
+            Vec::new()
+        });
     }
     if let Some(a) = atom(e) {
         let c = match a.bound {

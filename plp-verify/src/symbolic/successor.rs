@@ -430,7 +430,10 @@ impl<'s> Engine<'s> {
             return Ok(());
         }
         let view = self.view(s.disc);
-        if !self.data_ok(ge, &view).map_err(|e| runtime_error(sys, a, ge, e))? {
+        if !self
+            .data_ok(ge, &view)
+            .map_err(|e| runtime_error(sys, a, ge, e))?
+        {
             return Ok(());
         }
         let mut zg = s.zone.clone();
@@ -466,33 +469,37 @@ impl<'s> Engine<'s> {
             let Some(c) = chan else {
                 return Ok(());
             };
-            let mut consider = |r: u32, gl: u32, elem: u32, edges: &[u32]| -> Result<(), Diagnostic> {
-                if r == a {
-                    return Ok(());
-                }
-                let mut cands = Vec::new();
-                for &re in edges {
-                    let Some(rm) = sys.model.edges.get(re as usize) else {
-                        continue;
-                    };
-                    if let Some(ix) = &rm.recv_index {
-                        let i = eval::eval(ix, &view, &mut NoRandom)
-                            .map_err(|e| runtime_error(sys, r, re, e))?
-                            .as_int()
-                            .unwrap_or(-1);
-                        if i != i64::from(elem) {
+            let mut consider =
+                |r: u32, gl: u32, elem: u32, edges: &[u32]| -> Result<(), Diagnostic> {
+                    if r == a {
+                        return Ok(());
+                    }
+                    let mut cands = Vec::new();
+                    for &re in edges {
+                        let Some(rm) = sys.model.edges.get(re as usize) else {
                             continue;
+                        };
+                        if let Some(ix) = &rm.recv_index {
+                            let i = eval::eval(ix, &view, &mut NoRandom)
+                                .map_err(|e| runtime_error(sys, r, re, e))?
+                                .as_int()
+                                .unwrap_or(-1);
+                            if i != i64::from(elem) {
+                                continue;
+                            }
+                        }
+                        if self
+                            .data_ok(re, &view)
+                            .map_err(|e| runtime_error(sys, r, re, e))?
+                        {
+                            cands.push(re);
                         }
                     }
-                    if self.data_ok(re, &view).map_err(|e| runtime_error(sys, r, re, e))? {
-                        cands.push(re);
+                    if !cands.is_empty() {
+                        receivers.push((r, gl, cands));
                     }
-                }
-                if !cands.is_empty() {
-                    receivers.push((r, gl, cands));
-                }
-                Ok(())
-            };
+                    Ok(())
+                };
             if sys.big_channel.get(c as usize).copied().unwrap_or(false) {
                 for &r in active {
                     let gl = self.loc(s.disc, r);
@@ -510,7 +517,9 @@ impl<'s> Engine<'s> {
             receivers.sort_by_key(|r| r.0);
         }
         // Combine the receivers' choices (zone splits for clock guards).
-        let mut combos: Vec<(Dbm, Vec<(u32, u32, u32)>)> = vec![(zg, Vec::new())];
+        // (zone, chosen receivers as (automaton, location, edge))
+        type Combo = (Dbm, Vec<(u32, u32, u32)>);
+        let mut combos: Vec<Combo> = vec![(zg, Vec::new())];
         for (r, gl, cands) in &receivers {
             let mut next = Vec::new();
             for (z, chosen) in combos {
@@ -635,7 +644,10 @@ impl<'s> Engine<'s> {
                 // Branch edges may carry guards too (evaluated after the updates so far).
                 if k > 0 {
                     let view = View::new(sys, &self.pool, s.disc, &overlay);
-                    if !self.data_ok(e, &view).map_err(|x| runtime_error(sys, p.aut, e, x))? {
+                    if !self
+                        .data_ok(e, &view)
+                        .map_err(|x| runtime_error(sys, p.aut, e, x))?
+                    {
                         return Ok(None);
                     }
                     self.apply_atoms(&mut zone, &sys.edge_atoms[e as usize], &view)
@@ -669,7 +681,12 @@ impl<'s> Engine<'s> {
             .filter(|x| !parts.iter().any(|p| p.aut == *x))
             .collect();
         for p in parts {
-            if sys.interesting.get(p.target as usize).copied().unwrap_or(true) {
+            if sys
+                .interesting
+                .get(p.target as usize)
+                .copied()
+                .unwrap_or(true)
+            {
                 act.push(p.aut);
             }
         }

@@ -79,6 +79,9 @@ pub struct SAtom {
     pub bound: SNum,
 }
 
+/// Receive edges of one location on one flat channel: `(channel, element, edges)`.
+pub type RecvEntry = (u32, u32, Box<[u32]>);
+
 /// The compiled network.
 #[derive(Debug)]
 pub struct System<'n> {
@@ -101,7 +104,7 @@ pub struct System<'n> {
     /// Per global location: the live clocks (sorted).
     live: Vec<Box<[u32]>>,
     /// Per global location: receive edges by flat channel `(channel, element, edges)`.
-    pub recv_at: Vec<Box<[(u32, u32, Box<[u32]>)]>>,
+    pub recv_at: Vec<Box<[RecvEntry]>>,
     /// Per flat channel: find receivers by scanning the interesting set.
     pub big_channel: Vec<bool>,
     /// Per automaton: the clocks it owns (sorted).
@@ -360,10 +363,7 @@ impl<'n> System<'n> {
                 && (lo < i64::from(i32::MIN) || hi > i64::from(i32::MAX))
             {
                 errors.push(not_symbolic(
-                    format!(
-                        "variable `{}` has a range beyond 32-bit integers",
-                        d.name()
-                    ),
+                    format!("variable `{}` has a range beyond 32-bit integers", d.name()),
                     ModelPath::root().field(format!("variable `{}`", d.name())),
                 ));
             }
@@ -393,7 +393,7 @@ impl<'n> System<'n> {
         // Receivers per location, and big channels.
         let nchan = model.recv.len();
         let mut big_channel = vec![false; nchan];
-        let mut recv_lists: Vec<Vec<(u32, u32, Box<[u32]>)>> = vec![Vec::new(); nlocs];
+        let mut recv_lists: Vec<Vec<RecvEntry>> = vec![Vec::new(); nlocs];
         for (c, rs) in model.recv.iter().enumerate() {
             big_channel[c] = rs.len() > BIG_CHANNEL;
             for r in rs {
@@ -408,10 +408,8 @@ impl<'n> System<'n> {
                 interesting[gl] = true;
             }
         }
-        let recv_at: Vec<Box<[(u32, u32, Box<[u32]>)]>> = recv_lists
-            .into_iter()
-            .map(Vec::into_boxed_slice)
-            .collect();
+        let recv_at: Vec<Box<[RecvEntry]>> =
+            recv_lists.into_iter().map(Vec::into_boxed_slice).collect();
 
         // Live clocks per location: a backwards fix-point per automaton.
         let mut live: Vec<Box<[u32]>> = vec![Box::default(); nlocs];
@@ -444,10 +442,8 @@ impl<'n> System<'n> {
             };
             // node index: locations 0..nl, branchpoints nl..nl+nb
             let mut val = vec![0u64; nl + nb];
-            for li in 0..nl {
-                val[li] = inv_atoms
-                    .get(loc_base + li)
-                    .map_or(0, |x| mask_of_atoms(x));
+            for (li, v) in val.iter_mut().take(nl).enumerate() {
+                *v = inv_atoms.get(loc_base + li).map_or(0, |x| mask_of_atoms(x));
             }
             let node_ix = |n: Node| match n {
                 Node::Location(l) => l.index(),

@@ -161,7 +161,8 @@ pub fn replay<'s>(sys: &'s System<'s>, transitions: &[Transition]) -> Result<Rep
     let mut buf: Vec<Succ> = Vec::new();
     for (k, t) in transitions.iter().enumerate() {
         buf.clear();
-        eng.successors(&s, &mut buf).map_err(|d| d.message.clone())?;
+        eng.successors(&s, &mut buf)
+            .map_err(|d| d.message.clone())?;
         let Some(next) = buf.iter().find(|x| &x.via == t) else {
             return Err(format!(
                 "step {} ({}) is not enabled in the state reached by the steps before it",
@@ -228,8 +229,16 @@ fn trace_move(sys: &System<'_>, m: &Move) -> TraceMove {
             if let Some((_, n)) = &aut {
                 path.push(n.clone());
             }
-            guard = e.guard.as_ref().map(|g| g.to_uppaal(net)).unwrap_or_default();
-            sync = e.sync.as_ref().map(|s| s.to_uppaal(net)).unwrap_or_default();
+            guard = e
+                .guard
+                .as_ref()
+                .map(|g| g.to_uppaal(net))
+                .unwrap_or_default();
+            sync = e
+                .sync
+                .as_ref()
+                .map(|s| s.to_uppaal(net))
+                .unwrap_or_default();
         }
         if !e.updates.is_empty() {
             updates.push(updates_to_uppaal(&e.updates, net));
@@ -238,7 +247,9 @@ fn trace_move(sys: &System<'_>, m: &Move) -> TraceMove {
             match e.target {
                 Node::Location(l) => {
                     path.push(a.node_name(e.target));
-                    role = a.location(l).map_or_else(String::new, |x| x.origin.to_string());
+                    role = a
+                        .location(l)
+                        .map_or_else(String::new, |x| x.origin.to_string());
                 }
                 Node::Branchpoint(b) => {
                     let r = a
@@ -306,7 +317,11 @@ fn ticks(t: i64, scale: u64) -> String {
         return whole.to_string();
     }
     let digits = (scale as f64).log10().ceil() as usize;
-    let f = format!("{:0>width$}", frac * 10i64.pow(digits as u32) / s, width = digits);
+    let f = format!(
+        "{:0>width$}",
+        frac * 10i64.pow(digits as u32) / s,
+        width = digits
+    );
     format!("{whole}.{}", f.trim_end_matches('0'))
 }
 
@@ -355,9 +370,10 @@ impl fmt::Display for SymbolicTrace {
         }
         match &self.end {
             TraceEnd::Reached => write!(f, "      reached: ")?,
-            TraceEnd::Cycle { back_to } => {
-                write!(f, "      then loops back to the state after step {back_to}: ")?
-            }
+            TraceEnd::Cycle { back_to } => write!(
+                f,
+                "      then loops back to the state after step {back_to}: "
+            )?,
             TraceEnd::TimeDiverges => write!(f, "      then time passes for ever in: ")?,
             TraceEnd::Deadlock => write!(f, "      then deadlocks in: ")?,
         }
