@@ -42,6 +42,13 @@ pub use plp_uppaal as uppaal;
 pub use plp_verify as verify;
 pub use plp_xml as xml;
 
+pub use plp_macros::{control_graph, plp, system, world};
+
+pub mod build;
+#[doc(hidden)]
+#[path = "private.rs"]
+pub mod __private;
+
 use plp_core::translate::{TranslateOptions, Translation, translate_with};
 
 /// A system translated for export and verification, with its queries.

@@ -1,0 +1,16 @@
+//! The exported file passes the exporter's own structure checks.
+
+#[test]
+fn exported_file_is_well_formed() {
+    let ds = plp::uppaal::check_document(door_robot::UPPAAL_XML);
+    assert!(!ds.has_errors(), "{ds}");
+    assert!(door_robot::UPPAAL_XML.contains("move_to"));
+    assert!(door_robot::UPPAAL_XML.contains("<queries>"));
+}
+
+#[test]
+fn components_keep_their_code() {
+    assert_eq!(door_robot::system::move_to(2), 2);
+    assert!(door_robot::system::is_door_open::look());
+    assert_eq!(door_robot::system::move_to::plp().name, "move_to");
+}

@@ -1,0 +1,96 @@
+//! Error collection for the macros: every problem becomes a spanned
+//! `compile_error!`, all of them at once (serde_derive's habit), with "did you
+//! mean" hints for misspelt keys.
+
+use proc_macro2::{Span, TokenStream};
+
+/// The problems found so far.
+#[derive(Default)]
+pub struct Errors {
+    errors: Vec<syn::Error>,
+}
+
+impl Errors {
+    /// Records an error at a span.
+    pub fn at(&mut self, span: Span, message: impl std::fmt::Display) {
+        self.errors.push(syn::Error::new(span, message));
+    }
+
+    /// Records a syn error.
+    pub fn push(&mut self, e: syn::Error) {
+        self.errors.push(e);
+    }
+
+    /// Whether nothing was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.errors.is_empty()
+    }
+
+    /// How many errors were recorded.
+    pub fn len(&self) -> usize {
+        self.errors.len()
+    }
+
+    /// The errors as `compile_error!` invocations.
+    pub fn to_compile_errors(&self) -> TokenStream {
+        self.errors.iter().map(syn::Error::to_compile_error).collect()
+    }
+}
+
+/// The Levenshtein distance between two words.
+fn distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != *cb);
+            cur.push(sub.min(prev[j + 1] + 1).min(cur[j] + 1));
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// The candidate closest to `word`, if it is close enough to be a typo.
+pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = (word.chars().count() / 3).max(1) + 1;
+    candidates
+        .into_iter()
+        .map(|c| (distance(word, c), c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+/// "unknown key `x`", with a hint.
+pub fn unknown_key(errors: &mut Errors, span: Span, what: &str, word: &str, known: &[&str]) {
+    let hint = match did_you_mean(word, known.iter().copied()) {
+        Some(s) => format!("; did you mean `{s}`?"),
+        None => format!("; expected one of: {}", known.join(", ")),
+    };
+    errors.at(span, format!("unknown {what} `{word}`{hint}"));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions() {
+        assert_eq!(did_you_mean("sucess", ["success", "runtime"]), Some("success"));
+        assert_eq!(did_you_mean("zzz", ["success", "runtime"]), None);
+        assert_eq!(distance("kitten", "sitting"), 3);
+    }
+}
+
+/// A `plp-core` diagnostic as a compile-error message: the message with its
+/// code, then the hint.
+pub fn render(d: &plp_core::Diagnostic) -> String {
+    let mut s = format!("{} [{}]", d.message, d.code);
+    if let Some(h) = &d.help {
+        s.push_str("\n  = help: ");
+        s.push_str(h);
+    }
+    s
+}

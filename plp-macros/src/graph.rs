@@ -1,0 +1,718 @@
+//! `control_graph! { … }`: a control graph as a Rust item. Parse (statement
+//! by statement, so every mistake is reported) → build and validate with
+//! the `plp-core` graph builder → generate a module with `graph()`, a type
+//! alias per PLP path (the one place rustc resolves it: a typo is one
+//! "cannot find" error) and, with a world, the check code for conditions,
+//! updates and parameter bindings.
+//!
+//! ```text
+//! control_graph! {
+//!     /// Doc of the graph.
+//!     pub cross_door(world = Door, root = go_to_door) {
+//!         launcher go_to_door {
+//!             run move_to(destination = doorway);
+//!             run is_door_open;
+//!             then decide;
+//!         }
+//!         conditional decide {
+//!             if door_seen_open => go_through;
+//!             if !door_seen_open => open;
+//!         }
+//!         probabilistic pick { 0.75 => room_b; 0.25 => end update gave_up = true; }
+//!         concurrent fork { start a; start b; }
+//!         launcher both { join all; wait 2.0; update attempts = 0; run p wait 1.0 update x = 1; }
+//!     }
+//! }
+//! ```
+
+use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
+use quote::{format_ident, quote, quote_spanned};
+use syn::parse::{ParseStream, Parser};
+use syn::spanned::Spanned;
+use syn::{Expr, Ident};
+
+use plp_core::diagnostic::{Code, PathItem};
+use plp_core::model::{ControlGraph, Join};
+
+use crate::args::{ArgValue, Args, doc_of, list, rebase};
+use crate::diag::{Errors, did_you_mean, unknown_key};
+use crate::expr::{self, Num};
+
+struct Run {
+    path: syn::Path,
+    alias: Ident,
+    name: String,
+    bindings: Vec<(Ident, String, Expr)>,
+    wait: Option<Num>,
+    updates: Vec<String>,
+}
+
+struct Branch<C> {
+    on: C,
+    target: Option<Ident>,
+    updates: Vec<String>,
+    span: Span,
+}
+
+enum Kind {
+    Launcher { runs: Vec<Run>, then: Option<Ident> },
+    Probabilistic(Vec<Branch<Num>>),
+    Conditional(Vec<Branch<String>>),
+    Concurrent(Vec<Ident>),
+}
+
+struct Node {
+    name: Ident,
+    doc: String,
+    join: Option<Join>,
+    wait: Option<Num>,
+    updates: Vec<String>,
+    kind: Kind,
+}
+
+struct Graph {
+    name: String,
+    ident: Ident,
+    vis: syn::Visibility,
+    doc: String,
+    world: Option<syn::Path>,
+    root: Option<Ident>,
+    deny_warnings: bool,
+    nodes: Vec<Node>,
+    /// Distinct PLP paths, each with its alias.
+    plps: Vec<(String, Ident, syn::Path)>,
+    conds: Vec<Expr>,
+    stmts: Vec<TokenStream>,
+}
+
+const NODE_KINDS: &[&str] = &["launcher", "probabilistic", "conditional", "concurrent"];
+
+/// Splits tokens at top-level `;`.
+fn statements(ts: TokenStream) -> Vec<TokenStream> {
+    let mut out = vec![TokenStream::new()];
+    for t in ts {
+        match &t {
+            TokenTree::Punct(p) if p.as_char() == ';' => out.push(TokenStream::new()),
+            _ => out.last_mut().into_iter().for_each(|l| l.extend([t.clone()])),
+        }
+    }
+    out.into_iter().filter(|s| !s.is_empty()).collect()
+}
+
+/// Parses `x = 1, y = 2` as assignments, recording them for the check code.
+fn updates(g: &mut Graph, ts: TokenStream, errors: &mut Errors) -> Vec<String> {
+    let exprs = match list::<Expr>(&ts) {
+        Ok(e) => e,
+        Err(e) => {
+            errors.push(e);
+            return Vec::new();
+        }
+    };
+    let mut out = Vec::new();
+    for e in exprs {
+        if let Some(t) = expr::assignment(&e, errors) {
+            g.stmts.push(quote!(#e));
+            out.push(t);
+        }
+    }
+    out
+}
+
+/// Splits a statement's tail at the keywords `wait` / `update`.
+fn tail(ts: TokenStream) -> (TokenStream, Option<TokenStream>, Option<TokenStream>, Span) {
+    let mut head = TokenStream::new();
+    let mut wait = None;
+    let mut update: Option<TokenStream> = None;
+    let mut span = Span::call_site();
+    let mut mode = 0;
+    for t in ts {
+        if let TokenTree::Ident(i) = &t {
+            if i == "wait" && mode != 2 {
+                mode = 1;
+                wait = Some(TokenStream::new());
+                span = i.span();
+                continue;
+            }
+            if i == "update" {
+                mode = 2;
+                update = Some(TokenStream::new());
+                continue;
+            }
+        }
+        match mode {
+            0 => head.extend([t]),
+            1 => wait.iter_mut().for_each(|w| w.extend([t.clone()])),
+            _ => update.iter_mut().for_each(|w| w.extend([t.clone()])),
+        }
+    }
+    (head, wait, update, span)
+}
+
+fn number(ts: TokenStream, span: Span, errors: &mut Errors) -> Option<Num> {
+    match syn::parse2::<Expr>(ts) {
+        Ok(e) => expr::num(&e, errors),
+        Err(_) => {
+            errors.at(span, "expected a number of time units after `wait`");
+            None
+        }
+    }
+}
+
+fn target(ts: TokenStream, errors: &mut Errors, span: Span) -> Option<Option<Ident>> {
+    match syn::parse2::<Ident>(ts) {
+        Ok(i) if i == "end" => Some(None),
+        Ok(i) => Some(Some(i)),
+        Err(_) => {
+            errors.at(span, "expected the name of the next node (or `end`)");
+            None
+        }
+    }
+}
+
+/// Splits `a => b` at the top-level `=>`.
+fn arrow(ts: TokenStream) -> Option<(TokenStream, TokenStream)> {
+    let toks: Vec<TokenTree> = ts.into_iter().collect();
+    let at = toks.windows(2).position(|w| {
+        matches!((&w[0], &w[1]), (TokenTree::Punct(a), TokenTree::Punct(b)) if a.as_char() == '=' && b.as_char() == '>')
+    })?;
+    Some((toks[..at].iter().cloned().collect(), toks[at + 2..].iter().cloned().collect()))
+}
+
+fn plp_alias(g: &mut Graph, path: &syn::Path) -> (Ident, String) {
+    let key = quote!(#path).to_string();
+    let name = path.segments.last().map(|s| s.ident.to_string()).unwrap_or_default();
+    if let Some((_, a, _)) = g.plps.iter().find(|(k, _, _)| *k == key) {
+        return (a.clone(), name);
+    }
+    let alias = format_ident!("__plp_{}", g.plps.len());
+    g.plps.push((key, alias.clone(), path.clone()));
+    (alias, name)
+}
+
+fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Errors) {
+    let span = stmt.clone().into_iter().next().map_or(Span::call_site(), |t| t.span());
+    let mut toks = stmt.clone().into_iter();
+    let first = toks.next();
+    let rest: TokenStream = toks.collect();
+    let word = match &first {
+        Some(TokenTree::Ident(i)) => i.to_string(),
+        _ => String::new(),
+    };
+    let statement_words: &[&str] = match node.kind {
+        Kind::Launcher { .. } => &["join", "wait", "update", "run", "then"],
+        Kind::Conditional(_) => &["join", "wait", "update", "if"],
+        Kind::Probabilistic(_) => &["join", "wait", "update"],
+        Kind::Concurrent(_) => &["join", "wait", "update", "start"],
+    };
+    match word.as_str() {
+        "join" => match syn::parse2::<Ident>(rest) {
+            Ok(j) if j == "all" => node.join = Some(Join::All),
+            Ok(j) if j == "any" => node.join = Some(Join::Any),
+            _ => errors.at(span, "write `join all;` or `join any;`"),
+        },
+        "wait" if !matches!(node.kind, Kind::Launcher { .. }) || !rest.is_empty() => {
+            node.wait = number(rest, span, errors);
+        }
+        "update" => node.updates.extend(updates(g, rest, errors)),
+        "run" if matches!(node.kind, Kind::Launcher { .. }) => {
+            let (head, wait, upd, wspan) = tail(rest);
+            let parsed = (|input: ParseStream| {
+                let path: syn::Path = input.parse()?;
+                let args = if input.peek(syn::token::Paren) {
+                    let c;
+                    syn::parenthesized!(c in input);
+                    Some(c.parse::<TokenStream>()?)
+                } else {
+                    None
+                };
+                Ok((path, args))
+            })
+            .parse2(head);
+            let (path, args) = match parsed {
+                Ok(p) => p,
+                Err(e) => return errors.push(e),
+            };
+            let (alias, name) = plp_alias(g, &path);
+            let mut bindings = Vec::new();
+            if let Some(a) = args {
+                for e in list::<Expr>(&a).unwrap_or_else(|e| {
+                    errors.push(e);
+                    Vec::new()
+                }) {
+                    let Expr::Assign(asg) = &e else {
+                        errors.at(e.span(), "write a binding as `parameter = value`");
+                        continue;
+                    };
+                    let Some(p) = expr::single_ident(&asg.left).cloned() else {
+                        errors.at(asg.left.span(), "expected a parameter name");
+                        continue;
+                    };
+                    if let Some(t) = expr::text(&asg.right, errors) {
+                        bindings.push((p, t, (*asg.right).clone()));
+                    }
+                }
+            }
+            let fields = bindings.iter().map(|(p, _, v)| quote!(#p: #v));
+            g.stmts.push(quote!(#alias { #(#fields,)* ..::plp::__private::any() }));
+            let wait = wait.and_then(|w| number(w, wspan, errors));
+            let updates = upd.map(|u| updates(g, u, errors)).unwrap_or_default();
+            if let Kind::Launcher { runs, .. } = &mut node.kind {
+                runs.push(Run { path, alias, name, bindings, wait, updates });
+            }
+        }
+        "then" if matches!(node.kind, Kind::Launcher { .. }) => {
+            if let Some(t) = target(rest, errors, span)
+                && let Kind::Launcher { then, .. } = &mut node.kind
+            {
+                *then = t;
+            }
+        }
+        "start" if matches!(node.kind, Kind::Concurrent(_)) => match syn::parse2::<Ident>(rest) {
+            Ok(t) => {
+                if let Kind::Concurrent(ts) = &mut node.kind {
+                    ts.push(t);
+                }
+            }
+            Err(_) => errors.at(span, "write `start node_name;`"),
+        },
+        "if" if matches!(node.kind, Kind::Conditional(_)) => {
+            let Some((cond, to)) = arrow(rest) else {
+                return errors.at(span, "write `if condition => next_node;`");
+            };
+            let (to, _, upd, _) = tail(to);
+            let c = match syn::parse2::<Expr>(cond) {
+                Ok(c) => c,
+                Err(e) => return errors.push(e),
+            };
+            let Some(text) = expr::text(&c, errors) else { return };
+            g.conds.push(c.clone());
+            let Some(t) = target(to, errors, span) else { return };
+            let updates = upd.map(|u| updates(g, u, errors)).unwrap_or_default();
+            if let Kind::Conditional(bs) = &mut node.kind {
+                bs.push(Branch { on: text, target: t, updates, span: c.span() });
+            }
+        }
+        _ if matches!(node.kind, Kind::Probabilistic(_)) && arrow(stmt.clone()).is_some() => {
+            let Some((p, to)) = arrow(stmt) else { return };
+            let (to, _, upd, _) = tail(to);
+            let n = match syn::parse2::<Expr>(p) {
+                Ok(e) => expr::num(&e, errors),
+                Err(e) => return errors.push(e),
+            };
+            let Some(n) = n else { return };
+            let Some(t) = target(to, errors, span) else { return };
+            let updates = upd.map(|u| updates(g, u, errors)).unwrap_or_default();
+            if let Kind::Probabilistic(bs) = &mut node.kind {
+                bs.push(Branch { span: n.span, on: n, target: t, updates });
+            }
+        }
+        w => {
+            let kind = match node.kind {
+                Kind::Launcher { .. } => "launcher",
+                Kind::Conditional(_) => "conditional",
+                Kind::Probabilistic(_) => "probabilistic",
+                Kind::Concurrent(_) => "concurrent",
+            };
+            let hint = if matches!(node.kind, Kind::Probabilistic(_)) { " (branches are `0.5 => node;`)" } else { "" };
+            match did_you_mean(w, statement_words.iter().copied()) {
+                Some(s) if !w.is_empty() => errors.at(span, format!("unknown statement `{w}` in a {kind} node; did you mean `{s}`?")),
+                _ => errors.at(span, format!("unexpected statement in a {kind} node; expected one of: {}{hint}", statement_words.join(", "))),
+            }
+        }
+    }
+}
+
+fn parse(input: TokenStream, errors: &mut Errors) -> Option<Graph> {
+    let head = |input: ParseStream| {
+        let attrs = input.call(syn::Attribute::parse_outer)?;
+        let vis: syn::Visibility = input.parse()?;
+        let ident: Ident = input.parse()?;
+        let opts = if input.peek(syn::token::Paren) {
+            let c;
+            syn::parenthesized!(c in input);
+            c.parse::<Args>()?
+        } else {
+            Args(Vec::new())
+        };
+        let body;
+        syn::braced!(body in input);
+        let body: TokenStream = body.parse()?;
+        Ok((attrs, vis, ident, opts, body))
+    };
+    let (attrs, vis, ident, opts, body) = match head.parse2(input) {
+        Ok(h) => h,
+        Err(e) => {
+            errors.push(e);
+            return None;
+        }
+    };
+    let mut g = Graph {
+        name: ident.to_string(),
+        ident: ident.clone(),
+        vis,
+        doc: doc_of(&attrs),
+        world: None,
+        root: None,
+        deny_warnings: false,
+        nodes: Vec::new(),
+        plps: Vec::new(),
+        conds: Vec::new(),
+        stmts: Vec::new(),
+    };
+    for a in &opts.0 {
+        match (a.key.to_string().as_str(), &a.value) {
+            ("world", ArgValue::Eq(Expr::Path(p))) => g.world = Some(p.path.clone()),
+            ("root", ArgValue::Eq(e)) => match expr::single_ident(e) {
+                Some(r) => g.root = Some(r.clone()),
+                None => errors.at(e.span(), "expected a node name"),
+            },
+            ("name", ArgValue::Eq(Expr::Lit(syn::ExprLit { lit: syn::Lit::Str(s), .. }))) => g.name = s.value(),
+            ("deny_warnings", ArgValue::Flag) => g.deny_warnings = true,
+            (k, _) => unknown_key(errors, a.span(), "graph option", k, &["world = World", "root = node", "name = \"…\"", "deny_warnings"]),
+        }
+    }
+    // Nodes: [attrs] kind name { statements }
+    let mut toks = body.into_iter().peekable();
+    let mut pending_attrs: Vec<TokenTree> = Vec::new();
+    while let Some(t) = toks.next() {
+        match &t {
+            TokenTree::Punct(p) if p.as_char() == '#' => {
+                pending_attrs.push(t.clone());
+                if let Some(a) = toks.next() {
+                    pending_attrs.push(a);
+                }
+            }
+            TokenTree::Ident(kind) => {
+                let kind_word = kind.to_string();
+                let name = match toks.next() {
+                    Some(TokenTree::Ident(n)) => n,
+                    _ => {
+                        errors.at(kind.span(), "expected `<kind> <name> { … }`");
+                        break;
+                    }
+                };
+                let body = match toks.next() {
+                    Some(TokenTree::Group(b)) if b.delimiter() == Delimiter::Brace => b.stream(),
+                    _ => {
+                        errors.at(name.span(), format!("expected `{{ … }}` after the node name `{name}`"));
+                        break;
+                    }
+                };
+                let attr_ts: TokenStream = std::mem::take(&mut pending_attrs).into_iter().collect();
+                let doc = Parser::parse2(syn::Attribute::parse_outer, attr_ts).map(|a| doc_of(&a)).unwrap_or_default();
+                let kind = match kind_word.as_str() {
+                    "launcher" => Kind::Launcher { runs: Vec::new(), then: None },
+                    "probabilistic" => Kind::Probabilistic(Vec::new()),
+                    "conditional" => Kind::Conditional(Vec::new()),
+                    "concurrent" => Kind::Concurrent(Vec::new()),
+                    other => {
+                        unknown_key(errors, kind.span(), "node kind", other, NODE_KINDS);
+                        continue;
+                    }
+                };
+                if g.nodes.iter().any(|n| n.name == name) {
+                    errors.at(name.span(), format!("duplicate node `{name}`: node names are unique within a graph [PLP0104]"));
+                    continue;
+                }
+                let mut node = Node { name, doc, join: None, wait: None, updates: Vec::new(), kind };
+                for s in statements(body) {
+                    node_stmt(&mut g, &mut node, s, errors);
+                }
+                g.nodes.push(node);
+            }
+            other => {
+                errors.at(other.span(), "expected a node: `launcher name { … }`, `conditional`, `probabilistic` or `concurrent`");
+                break;
+            }
+        }
+    }
+    Some(g)
+}
+
+fn common<K>(n: &Node, mut nb: plp_core::builder::NodeBuilder<K>) -> plp_core::builder::NodeBuilder<K> {
+    if let Some(j) = n.join {
+        nb = nb.join(j);
+    }
+    if let Some(w) = &n.wait {
+        nb = nb.wait(w.text.as_str());
+    }
+    for u in &n.updates {
+        nb = nb.update(u.as_str());
+    }
+    if !n.doc.is_empty() {
+        nb = nb.doc(n.doc.as_str());
+    }
+    nb
+}
+
+type Table = Vec<(Vec<PathItem>, Span)>;
+
+fn build(g: &Graph) -> (plp_core::builder::ControlGraphBuilder, Table) {
+    let mut spans: Table = vec![(vec![], g.ident.span())];
+    let mut b = ControlGraph::builder(g.name.as_str()).doc(g.doc.as_str());
+    for n in &g.nodes {
+        let np = vec![PathItem::Node(n.name.to_string())];
+        spans.push((np.clone(), n.name.span()));
+        let f = |p: &Vec<PathItem>, items: &[PathItem]| {
+            let mut v = p.clone();
+            v.extend_from_slice(items);
+            v
+        };
+        let name = n.name.to_string();
+        match &n.kind {
+            Kind::Launcher { runs, then } => {
+                for (i, r) in runs.iter().enumerate() {
+                    let rp = f(&np, &[PathItem::Field("runs".into()), PathItem::Index(i)]);
+                    spans.push((rp.clone(), r.path.span()));
+                    for (j, (p, _, _)) in r.bindings.iter().enumerate() {
+                        spans.push((f(&rp, &[PathItem::Field("bindings".into()), PathItem::Index(j)]), p.span()));
+                    }
+                }
+                if let Some(t) = then {
+                    spans.push((f(&np, &[PathItem::Field("then".into())]), t.span()));
+                    spans.push((f(&np, &[PathItem::Field("next".into())]), t.span()));
+                }
+                b = b.launcher(name, |l| {
+                    let mut l = common(n, l);
+                    for r in runs {
+                        l = l.invoke(r.name.as_str(), |mut rb| {
+                            for (p, t, _) in &r.bindings {
+                                rb = rb.bind(p.to_string(), t.as_str());
+                            }
+                            if let Some(w) = &r.wait {
+                                rb = rb.wait(w.text.as_str());
+                            }
+                            for u in &r.updates {
+                                rb = rb.update(u.as_str());
+                            }
+                            rb
+                        });
+                    }
+                    if let Some(t) = then {
+                        l = l.then(t.to_string());
+                    }
+                    l
+                });
+            }
+            Kind::Probabilistic(bs) => {
+                for (i, br) in bs.iter().enumerate() {
+                    spans.push((f(&np, &[PathItem::Field("branches".into()), PathItem::Index(i)]), br.span));
+                }
+                b = b.probabilistic(name, |mut p| {
+                    p = common(n, p);
+                    for br in bs {
+                        let u = br.updates.join("; ");
+                        p = match &br.target {
+                            Some(t) => p.branch_with(br.on.text.as_str(), t.to_string(), u.as_str()),
+                            None => p.end_with(br.on.text.as_str(), u.as_str()),
+                        };
+                    }
+                    p
+                });
+            }
+            Kind::Conditional(bs) => {
+                for (i, br) in bs.iter().enumerate() {
+                    let bp = f(&np, &[PathItem::Field("branches".into()), PathItem::Index(i)]);
+                    spans.push((bp.clone(), br.span));
+                    if let Some(t) = &br.target {
+                        spans.push((f(&bp, &[PathItem::Field("target".into())]), t.span()));
+                    }
+                }
+                b = b.conditional(name, |mut c| {
+                    c = common(n, c);
+                    for br in bs {
+                        let u = br.updates.join("; ");
+                        c = match &br.target {
+                            Some(t) => c.branch_with(br.on.as_str(), t.to_string(), u.as_str()),
+                            None => c.end_with(br.on.as_str(), u.as_str()),
+                        };
+                    }
+                    c
+                });
+            }
+            Kind::Concurrent(ts) => {
+                for (i, t) in ts.iter().enumerate() {
+                    spans.push((f(&np, &[PathItem::Field("targets".into()), PathItem::Index(i)]), t.span()));
+                }
+                b = b.concurrent(name, |mut c| {
+                    c = common(n, c);
+                    for t in ts {
+                        c = c.target(t.to_string());
+                    }
+                    c
+                });
+            }
+        }
+    }
+    if let Some(r) = &g.root {
+        spans.push((vec![PathItem::Field("root".into())], r.span()));
+        b = b.root(r.to_string());
+    }
+    (b, spans)
+}
+
+/// Codes that need the PLPs or the world: rustc and the assembled system check them.
+const NEEDS_SYSTEM: &[Code] = &[
+    Code::UnknownPlp,
+    Code::UnknownParameter,
+    Code::MissingBinding,
+    Code::UnknownName,
+    Code::TypeMismatch,
+    Code::AssignToConstant,
+    Code::InvalidAssignTarget,
+    Code::NoControlGraph,
+    Code::ConcurrentStart,
+    Code::TranslateExpr,
+];
+
+fn validate(g: &Graph, errors: &mut Errors) {
+    if g.nodes.is_empty() {
+        errors.at(g.ident.span(), format!("control graph `{}` has no nodes, so it has no root [PLP0107]", g.name));
+        return;
+    }
+    let (b, spans) = build(g);
+    let found = match plp_core::model::System::builder("__plp_graph").graph(b).build_with_warnings() {
+        Ok((_, w)) => w,
+        Err(ds) => ds,
+    };
+    for d in found.iter() {
+        if NEEDS_SYSTEM.contains(&d.code) || (!d.is_error() && !g.deny_warnings) {
+            continue;
+        }
+        let path = match d.path.0.first() {
+            Some(PathItem::Graph(_)) => &d.path.0[1..],
+            _ => &d.path.0[..],
+        };
+        let span = crate::plp::span_for(&spans, path).unwrap_or(g.ident.span());
+        let mut msg = crate::diag::render(d);
+        if !d.is_error() {
+            msg.push_str("\n  = note: a warning, made an error by `deny_warnings`");
+        }
+        errors.at(span, msg);
+    }
+}
+
+fn codegen(g: &Graph, valid: bool) -> TokenStream {
+    let name = &g.name;
+    let aliases = g.plps.iter().map(|(_, a, p)| {
+        let based = rebase(p);
+        quote_spanned!(p.span()=> #[doc(hidden)] #[allow(non_camel_case_types)] pub type #a = #based::__Params;)
+    });
+    let doc = &g.doc;
+    let nodes = g.nodes.iter().map(|n| {
+        let nn = n.name.to_string();
+        let join = n.join.map(|j| match j {
+            Join::All => quote!(.join(::plp::__private::Join::All)),
+            Join::Any => quote!(.join(::plp::__private::Join::Any)),
+        });
+        let wait = n.wait.as_ref().map(|w| {
+            let t = &w.text;
+            quote!(.wait(#t))
+        });
+        let ups = &n.updates;
+        let ndoc = (!n.doc.is_empty()).then(|| {
+            let d = &n.doc;
+            quote!(.doc(#d))
+        });
+        let common = quote!(n #join #wait #(.update(#ups))* #ndoc);
+        match &n.kind {
+            Kind::Launcher { runs, then } => {
+                let runs = runs.iter().map(|r| {
+                    let a = &r.alias;
+                    let binds = r.bindings.iter().map(|(p, t, _)| {
+                        let p = p.to_string();
+                        quote!(.bind(#p, #t))
+                    });
+                    let wait = r.wait.as_ref().map(|w| {
+                        let t = &w.text;
+                        quote!(.wait(#t))
+                    });
+                    let ups = &r.updates;
+                    quote!(.invoke(#a::NAME, |r| r #(#binds)* #wait #(.update(#ups))*))
+                });
+                let then = then.as_ref().map(|t| {
+                    let t = t.to_string();
+                    quote!(.then(#t))
+                });
+                quote!(.launcher(#nn, |n| #common #(#runs)* #then))
+            }
+            Kind::Probabilistic(bs) => {
+                let bs = bs.iter().map(|b| {
+                    let p = &b.on.text;
+                    let u = b.updates.join("; ");
+                    match &b.target {
+                        Some(t) => {
+                            let t = t.to_string();
+                            quote!(.branch_with(#p, #t, #u))
+                        }
+                        None => quote!(.end_with(#p, #u)),
+                    }
+                });
+                quote!(.probabilistic(#nn, |n| #common #(#bs)*))
+            }
+            Kind::Conditional(bs) => {
+                let bs = bs.iter().map(|b| {
+                    let c = &b.on;
+                    let u = b.updates.join("; ");
+                    match &b.target {
+                        Some(t) => {
+                            let t = t.to_string();
+                            quote!(.branch_with(#c, #t, #u))
+                        }
+                        None => quote!(.end_with(#c, #u)),
+                    }
+                });
+                quote!(.conditional(#nn, |n| #common #(#bs)*))
+            }
+            Kind::Concurrent(ts) => {
+                let ts = ts.iter().map(|t| t.to_string());
+                quote!(.concurrent(#nn, |n| #common #(.target(#ts))*))
+            }
+        }
+    });
+    let root = g.root.as_ref().map(|r| {
+        let r = r.to_string();
+        quote!(.root(#r))
+    });
+    let body = if valid {
+        quote!(::plp::__private::finish_graph(::plp::__private::ControlGraph::builder(NAME).doc(#doc) #(#nodes)* #root))
+    } else {
+        quote!(::plp::__private::invalid(NAME))
+    };
+    let check = g.world.as_ref().map(|w| {
+        let w = rebase(w);
+        let conds = g.conds.iter().map(|c| quote!({ #c }));
+        let stmts = g.stmts.iter().map(|s| quote!({ #s }));
+        quote!(#w! { @check { params {} conds { #(#conds)* } stmts { #(#stmts)* } } })
+    });
+    let vis = &g.vis;
+    let ident = &g.ident;
+    let mdoc = if g.doc.is_empty() { format!("The control graph `{name}` (generated by `control_graph!`).") } else { g.doc.clone() };
+    quote! {
+        #[doc = #mdoc]
+        #vis mod #ident {
+            /// The name of this graph in the model.
+            pub const NAME: &str = #name;
+            #(#aliases)*
+            /// The control graph (generated by `control_graph!`).
+            pub fn graph() -> ::plp::__private::ControlGraph {
+                #body
+            }
+            #check
+        }
+    }
+}
+
+/// The whole expansion of `control_graph!`.
+pub fn expand(input: TokenStream) -> TokenStream {
+    let mut errors = Errors::default();
+    let Some(g) = parse(input, &mut errors) else {
+        return errors.to_compile_errors();
+    };
+    if errors.is_empty() {
+        validate(&g, &mut errors);
+    }
+    let mut out = errors.to_compile_errors();
+    out.extend(codegen(&g, errors.is_empty()));
+    out
+}

@@ -1,0 +1,218 @@
+//! `#[plp::world(constants(…), resources(…))]` on a struct: the system's
+//! variables, stated once. Parse the fields → validate the declarations with
+//! `plp-core` → generate the struct, its constants, the `World` impl that
+//! declares them in a system builder, and the callback macro (named like the
+//! struct, in the macro namespace) through which `#[plp(world = …)]` and
+//! `control_graph!` learn the fields to type-check their conditions.
+
+use proc_macro2::{Span, TokenStream};
+use quote::{format_ident, quote, quote_spanned};
+use syn::spanned::Spanned;
+use syn::{Expr, ItemStruct, Lit};
+
+use plp_core::diagnostic::{Code, PathItem};
+use plp_core::model::VarType;
+
+use crate::args::{ArgValue, Args, list};
+use crate::diag::{Errors, unknown_key};
+use crate::expr;
+use crate::values;
+
+/// Expands the attribute.
+pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
+    let mut errors = Errors::default();
+    let mut st: ItemStruct = match syn::parse2(item.clone()) {
+        Ok(s) => s,
+        Err(_) => {
+            return syn::Error::new(Span::call_site(), "`#[plp::world]` goes on a struct with named fields")
+                .to_compile_error();
+        }
+    };
+    let args: Args = match syn::parse2(attr) {
+        Ok(a) => a,
+        Err(e) => {
+            let e = e.to_compile_error();
+            return quote!(#e #st);
+        }
+    };
+    let name = st.ident.clone();
+    let vis = st.vis.clone();
+    let mut declare = Vec::new();
+    let mut consts = Vec::new();
+    let mut spans: Vec<(Vec<PathItem>, Span)> = Vec::new();
+    let mut builder = plp_core::model::System::builder("__plp_world");
+
+    for a in &args.0 {
+        match (a.key.to_string().as_str(), &a.value) {
+            ("constants", ArgValue::List(ts, _)) => {
+                let items = match list::<Expr>(ts) {
+                    Ok(i) => i,
+                    Err(e) => {
+                        errors.push(e);
+                        continue;
+                    }
+                };
+                for it in items {
+                    let Expr::Assign(asg) = &it else {
+                        errors.at(it.span(), "write `NAME = value`");
+                        continue;
+                    };
+                    let Some(id) = expr::single_ident(&asg.left).cloned() else {
+                        errors.at(asg.left.span(), "expected a constant name");
+                        continue;
+                    };
+                    let n = id.to_string();
+                    spans.push((vec![PathItem::Constant(n.clone())], id.span()));
+                    match &*asg.right {
+                        Expr::Lit(syn::ExprLit { lit: Lit::Bool(b), .. }) => {
+                            let v = b.value;
+                            builder = builder.constant(n.as_str(), v);
+                            declare.push(quote!(.constant(#n, #v)));
+                            consts.push(quote_spanned!(id.span()=> #[allow(non_upper_case_globals, dead_code)] #vis const #id: bool = #v;));
+                        }
+                        value => {
+                            let Some(num) = expr::num(value, &mut errors) else { continue };
+                            let Ok(d) = num.text.parse::<plp_core::Decimal>() else {
+                                errors.at(num.span, "this number cannot be represented exactly");
+                                continue;
+                            };
+                            builder = builder.constant(n.as_str(), d);
+                            let text = &num.text;
+                            declare.push(quote!(.constant(#n, ::plp::__private::num(#text))));
+                            let (ty, lit) = if d.is_integer() {
+                                (quote!(i64), {
+                                    let v: i64 = d.to_i64().unwrap_or_default();
+                                    let mut l = proc_macro2::Literal::i64_unsuffixed(v);
+                                    l.set_span(num.span);
+                                    quote!(#l)
+                                })
+                            } else {
+                                let l = num.f64_lit();
+                                (quote!(f64), quote!(#l))
+                            };
+                            consts.push(quote_spanned!(id.span()=> #[allow(non_upper_case_globals, dead_code)] #vis const #id: #ty = #lit;));
+                        }
+                    }
+                }
+            }
+            ("resources", ArgValue::List(ts, _)) => {
+                let rs: Args = match syn::parse2(ts.clone()) {
+                    Ok(r) => r,
+                    Err(e) => {
+                        errors.push(e);
+                        continue;
+                    }
+                };
+                for r in &rs.0 {
+                    let n = r.key.to_string();
+                    spans.push((vec![PathItem::Resource(n.clone())], r.span()));
+                    match &r.value {
+                        ArgValue::Flag => {
+                            builder = builder.resource(n.as_str());
+                            declare.push(quote!(.resource(#n)));
+                        }
+                        ArgValue::Eq(e) => {
+                            let Some(num) = expr::num(e, &mut errors) else { continue };
+                            let text = num.text.clone();
+                            builder = builder.resource_with_capacity(n.as_str(), text.as_str());
+                            declare.push(quote!(.resource_with_capacity(#n, #text)));
+                        }
+                        ArgValue::List(_, s) => errors.at(*s, "write `resources(arm, power = 4)`"),
+                    }
+                }
+            }
+            (k, _) => unknown_key(&mut errors, a.span(), "world option", k, &["constants", "resources"]),
+        }
+    }
+
+    let syn::Fields::Named(fields) = &mut st.fields else {
+        return syn::Error::new(st.span(), "a world struct has named fields: `struct World { door_open: bool }`")
+            .to_compile_error();
+    };
+    let mut field_list = Vec::new();
+    for f in fields.named.iter_mut() {
+        let Some(id) = f.ident.clone() else { continue };
+        let mut range = None;
+        let mut resolution = None;
+        let mut init = None;
+        let mut keep = Vec::new();
+        for a in f.attrs.drain(..) {
+            if !a.path().is_ident("plp") {
+                keep.push(a);
+                continue;
+            }
+            let fa: Args = match a.parse_args() {
+                Ok(x) => x,
+                Err(e) => {
+                    errors.push(e);
+                    continue;
+                }
+            };
+            for x in fa.0 {
+                match (x.key.to_string().as_str(), x.value) {
+                    ("range", ArgValue::Eq(e)) => range = Some(e),
+                    ("resolution", ArgValue::Eq(e)) => resolution = Some(e),
+                    ("init", ArgValue::Eq(e)) => init = Some(e),
+                    (k, _) => unknown_key(&mut errors, x.key.span(), "field option", k, &["range", "resolution", "init"]),
+                }
+            }
+        }
+        f.attrs = keep;
+        let Some(ty) = values::ty(&f.ty, range.as_ref(), resolution.as_ref(), &mut errors) else { continue };
+        let n = id.to_string();
+        spans.push((vec![PathItem::Variable(n.clone())], id.span()));
+        if let Some(i) = &init {
+            spans.push((vec![PathItem::Variable(n.clone()), PathItem::Field("initial".into())], i.span()));
+        }
+        let (value, tokens) = match &init {
+            Some(e) => match values::value(e, &ty.model, &mut errors) {
+                Some(v) => v,
+                None => continue,
+            },
+            None => match &ty.model {
+                VarType::Bool => (plp_core::model::Value::Bool(false), quote!(false)),
+                VarType::Int { lo, .. } => (plp_core::model::Value::from(*lo), quote!(::plp::__private::num(#lo))),
+                VarType::Real { lo, .. } => {
+                    let t = lo.to_string();
+                    (plp_core::model::Value::Num(*lo), quote!(::plp::__private::num(#t)))
+                }
+            },
+        };
+        builder = builder.add_variable(plp_core::model::Variable::new(n.as_str(), ty.model.clone(), value));
+        let t = values::ty_tokens(&ty.model);
+        declare.push(quote!(.add_variable(::plp::__private::Variable::new(#n, #t, #tokens))));
+        let rust = ty.rust;
+        field_list.push(quote!(#id: #rust));
+    }
+
+    if errors.is_empty()
+        && let Err(ds) = builder.build_with_warnings()
+    {
+        for d in ds.iter().filter(|d| d.is_error() && d.code != Code::NoControlGraph) {
+            let span = crate::plp::span_for(&spans, &d.path.0).unwrap_or_else(|| name.span());
+            errors.at(span, crate::diag::render(d));
+        }
+    }
+
+    let mac = format_ident!("__plp_world_{}", name);
+    let errs = errors.to_compile_errors();
+    quote! {
+        #errs
+        #st
+        #(#consts)*
+        impl ::plp::__private::World for #name {
+            fn declare(builder: ::plp::__private::SystemBuilder) -> ::plp::__private::SystemBuilder {
+                builder #(#declare)*
+            }
+        }
+        #[doc(hidden)]
+        macro_rules! #mac {
+            ($($payload:tt)*) => {
+                ::plp::__private::with_world! { { fields { #(#field_list,)* } } $($payload)* }
+            };
+        }
+        #[doc(hidden)]
+        #[allow(unused_imports)]
+        pub(crate) use #mac as #name;
+    }
+}

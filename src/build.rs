@@ -1,0 +1,87 @@
+//! Writing UPPAAL files from a build script.
+//!
+//! Macros never write files. A crate that wants its systems as UPPAAL models
+//! calls [`write_uppaal`] from `build.rs`; the file lands in `OUT_DIR` (or
+//! wherever [`write_uppaal_to`] is told). A build script cannot use the
+//! crate's own items, so the system is shared through a module file both
+//! compile — `#[path = "src/system.rs"] mod system;` in `build.rs`, `mod
+//! system;` in the crate (see `examples/door-robot`).
+//!
+//! ```no_run
+//! // build.rs
+//! # fn door() -> plp::model::System { unimplemented!() }
+//! fn main() {
+//!     let path = plp::build::write_uppaal(&door(), &["Pr[<=30](<> cross_door.done)"], "door.xml")
+//!         .unwrap_or_else(|e| panic!("{e}"));
+//!     println!("cargo:rerun-if-changed=src/system.rs");
+//!     println!("cargo:warning=wrote {}", path.display());
+//! }
+//! ```
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use crate::Model;
+use plp_core::Diagnostics;
+use plp_core::model::System;
+
+/// Why a build-script export failed.
+#[derive(Debug)]
+pub enum BuildError {
+    /// `OUT_DIR` is not set (not running inside a build script).
+    NoOutDir,
+    /// The system or a query is invalid.
+    Model(Diagnostics),
+    /// The file could not be written.
+    Write(plp_uppaal::WriteError),
+}
+
+impl fmt::Display for BuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BuildError::NoOutDir => f.write_str("OUT_DIR is not set: call this from a build script, or use write_uppaal_to"),
+            BuildError::Model(ds) => write!(f, "the system cannot be exported:\n{ds}"),
+            BuildError::Write(e) => write!(f, "cannot write the UPPAAL file: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for BuildError {}
+
+/// Translates `system`, and writes it with `queries` as `OUT_DIR/<file_name>`;
+/// returns the path.
+///
+/// # Errors
+/// [`BuildError`]: no `OUT_DIR`, an invalid system or query, an I/O error.
+pub fn write_uppaal(system: &System, queries: &[&str], file_name: &str) -> Result<PathBuf, BuildError> {
+    let dir = std::env::var_os("OUT_DIR").ok_or(BuildError::NoOutDir)?;
+    write_uppaal_to(Path::new(&dir), system, queries, file_name)
+}
+
+/// As [`write_uppaal`], into a chosen folder (created if missing).
+///
+/// ```
+/// let dir = std::env::temp_dir().join("plp-build-doc");
+/// let system = plp::reference::door_crossing()?;
+/// let path = plp::build::write_uppaal_to(&dir, &system, &["Pr[<=30](<> cross_door.done)"], "door.xml")?;
+/// let xml = std::fs::read_to_string(&path)?;
+/// assert!(plp::uppaal::check_document(&xml).iter().all(|d| !d.is_error()));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// As [`write_uppaal`].
+pub fn write_uppaal_to(
+    dir: &Path,
+    system: &System,
+    queries: &[&str],
+    file_name: &str,
+) -> Result<PathBuf, BuildError> {
+    let model = Model::new(system, queries).map_err(BuildError::Model)?;
+    std::fs::create_dir_all(dir).map_err(|e| BuildError::Write(plp_uppaal::WriteError::from(e)))?;
+    let path = dir.join(file_name);
+    model
+        .write_uppaal_file(&path, &plp_uppaal::WriteOptions::default())
+        .map_err(BuildError::Write)?;
+    Ok(path)
+}
