@@ -13,7 +13,7 @@ use quote::{format_ident, quote, quote_spanned};
 use syn::spanned::Spanned;
 use syn::{Expr, Ident, Item};
 
-use plp_core::builder::{PlpBuilder, PlpKindMarker, WithOutcomes, WithRuntimes, WithSuccessTermination};
+use plp_core::builder::{IntoPlp, PlpBuilder, PlpKindMarker, WithOutcomes, WithRuntimes, WithSuccessTermination};
 use plp_core::diagnostic::{Code, Diagnostics, PathItem};
 use plp_core::model::{ParameterKind, Plp, PlpKind, VarType};
 
@@ -681,7 +681,7 @@ fn success_term<K: WithSuccessTermination>(b: PlpBuilder<K>, s: &Step) -> PlpBui
 }
 
 /// Builds the PLP with the `plp-core` builder, as the generated code will.
-pub fn build(def: &PlpDef) -> Result<Plp, Diagnostics> {
+pub fn build(def: &PlpDef) -> (Plp, Diagnostics) {
     let name = def.name.as_str();
     let steps = &def.steps;
     match def.kind {
@@ -694,7 +694,7 @@ pub fn build(def: &PlpDef) -> Result<Plp, Diagnostics> {
                     _ => b,
                 }
             })
-            .build(),
+            .into_plp(),
         PlpKind::Maintain => steps
             .iter()
             .fold(Plp::maintain(name), |b, s| {
@@ -709,7 +709,7 @@ pub fn build(def: &PlpDef) -> Result<Plp, Diagnostics> {
                     _ => b,
                 }
             })
-            .build(),
+            .into_plp(),
         PlpKind::Observe => steps
             .iter()
             .fold(Plp::observe(name), |b, s| {
@@ -724,7 +724,7 @@ pub fn build(def: &PlpDef) -> Result<Plp, Diagnostics> {
                     _ => b,
                 }
             })
-            .build(),
+            .into_plp(),
         PlpKind::Detect => steps
             .iter()
             .fold(Plp::detect(name), |b, s| {
@@ -739,7 +739,7 @@ pub fn build(def: &PlpDef) -> Result<Plp, Diagnostics> {
                     _ => b,
                 }
             })
-            .build(),
+            .into_plp(),
     }
 }
 
@@ -763,16 +763,20 @@ pub const NEEDS_SYSTEM: &[Code] = &[
 /// Validates the PLP alone: the builder's checks, then `plp-core`
 /// validation of a system holding just this PLP, keeping the findings that
 /// do not depend on the rest of the system.
-pub fn validate(def: &PlpDef, errors: &mut Errors, fallback: Span) {
-    let mut found = Diagnostics::new();
-    match build(def) {
-        Err(ds) => found.extend(ds),
-        Ok(plp) => match plp_core::model::System::builder("__plp_item").plp(plp).build_with_warnings() {
-            Ok(_) => {}
-            Err(ds) => found.extend(ds),
-        },
+pub fn validate(def: &PlpDef, errors: &mut Errors, fallback: Span, skip_missing: bool) {
+    let (plp, mut found) = build(def);
+    let flagged: Vec<Vec<PathItem>> = found.iter().map(|d| d.path.0.clone()).collect();
+    let system = plp_core::model::System { plps: vec![plp], ..Default::default() };
+    for d in plp_core::validate::validate(&system) {
+        let repeats = (1..=d.path.0.len()).any(|n| flagged.iter().any(|f| f.as_slice() == &d.path.0[..n]));
+        if !repeats {
+            found.push(d);
+        }
     }
-    for d in found.iter().filter(|d| d.is_error() && !NEEDS_SYSTEM.contains(&d.code)) {
+    let keep = |d: &&plp_core::Diagnostic| {
+        d.is_error() && !NEEDS_SYSTEM.contains(&d.code) && !(skip_missing && d.code == Code::MissingField)
+    };
+    for d in found.iter().filter(keep) {
         let path = match d.path.0.first() {
             Some(PathItem::Plp(_)) => &d.path.0[1..],
             _ => &d.path.0[..],
@@ -970,9 +974,10 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
         let e = errors.to_compile_errors();
         return quote!(#e #item);
     };
-    if errors.is_empty() {
-        validate(&def, &mut errors, def.kind_span);
-    }
+    // Validate even after key errors (all errors at once), but leave out
+    // missing fields then: a misspelt `runtim` would also report "no runtime".
+    let parse_failed = !errors.is_empty();
+    validate(&def, &mut errors, def.kind_span, parse_failed);
     let mut extra = errors.to_compile_errors();
     extra.extend(generated(&def, errors.is_empty()));
     match item {

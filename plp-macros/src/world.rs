@@ -171,7 +171,10 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
             },
             None => match &ty.model {
                 VarType::Bool => (plp_core::model::Value::Bool(false), quote!(false)),
-                VarType::Int { lo, .. } => (plp_core::model::Value::from(*lo), quote!(::plp::__private::num(#lo))),
+                VarType::Int { lo, .. } => {
+                    let t = lo.to_string();
+                    (plp_core::model::Value::from(*lo), quote!(::plp::__private::num(#t)))
+                }
                 VarType::Real { lo, .. } => {
                     let t = lo.to_string();
                     (plp_core::model::Value::Num(*lo), quote!(::plp::__private::num(#t)))

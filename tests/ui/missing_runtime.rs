@@ -1,0 +1,11 @@
+#[plp::world(constants(doorway = 1))]
+pub struct W {
+    #[plp(range = 0..=3)]
+    robot_location: i64,
+    door_open: bool,
+}
+
+#[plp::plp(achieve, world = W, goal(door_open = true), success = 0.9)]
+pub fn open_door() {}
+
+fn main() {}

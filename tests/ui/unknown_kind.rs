@@ -1,0 +1,11 @@
+#[plp::world(constants(doorway = 1))]
+pub struct W {
+    #[plp(range = 0..=3)]
+    robot_location: i64,
+    door_open: bool,
+}
+
+#[plp::plp(acheive, world = W, goal(door_open = true), runtime = uniform(2.0, 5.0))]
+pub fn open_door() {}
+
+fn main() {}
