@@ -39,7 +39,9 @@ pub enum BuildError {
 impl fmt::Display for BuildError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            BuildError::NoOutDir => f.write_str("OUT_DIR is not set: call this from a build script, or use write_uppaal_to"),
+            BuildError::NoOutDir => f.write_str(
+                "OUT_DIR is not set: call this from a build script, or use write_uppaal_to",
+            ),
             BuildError::Model(ds) => write!(f, "the system cannot be exported:\n{ds}"),
             BuildError::Write(e) => write!(f, "cannot write the UPPAAL file: {e}"),
         }
@@ -53,7 +55,11 @@ impl std::error::Error for BuildError {}
 ///
 /// # Errors
 /// [`BuildError`]: no `OUT_DIR`, an invalid system or query, an I/O error.
-pub fn write_uppaal(system: &System, queries: &[&str], file_name: &str) -> Result<PathBuf, BuildError> {
+pub fn write_uppaal(
+    system: &System,
+    queries: &[&str],
+    file_name: &str,
+) -> Result<PathBuf, BuildError> {
     let dir = std::env::var_os("OUT_DIR").ok_or(BuildError::NoOutDir)?;
     write_uppaal_to(Path::new(&dir), system, queries, file_name)
 }

@@ -44,10 +44,10 @@ pub use plp_xml as xml;
 
 pub use plp_macros::{control_graph, plp, system, world};
 
-pub mod build;
 #[doc(hidden)]
 #[path = "private.rs"]
 pub mod __private;
+pub mod build;
 
 use plp_core::translate::{TranslateOptions, Translation, translate_with};
 

@@ -4,11 +4,13 @@
 use std::fmt::Display;
 
 pub use plp_core::builder::SystemBuilder;
-pub use plp_core::model::{ControlGraph, Distribution, Join, Plp, System, Value, VarType, Variable};
+pub use plp_core::model::{
+    ControlGraph, Distribution, Join, Plp, System, Value, VarType, Variable,
+};
 pub use plp_macros::with_world;
 
-use plp_core::builder::{ControlGraphBuilder, IntoPlp};
 use plp_core::Decimal;
+use plp_core::builder::{ControlGraphBuilder, IntoPlp};
 
 /// A world struct (`#[plp::world]`): declares its variables, constants and
 /// resources in a system builder.
@@ -96,10 +98,19 @@ fn model(system: &System, query: &str) -> crate::Model {
 /// must be computable.
 pub fn verify(system: &System, query: &str, seed: u64) {
     let m = model(system, query);
-    let r = plp_verify::Checker::new(m.network()).seed(seed).check(&m.lowered[0]);
+    let r = plp_verify::Checker::new(m.network())
+        .seed(seed)
+        .check(&m.lowered[0]);
     match r {
-        Ok(r) if r.satisfied == Some(false) || (r.satisfied.is_none() && matches!(r.kind.as_str(), "hypothesis" | "comparison")) => {
-            panic!("`{query}` does not hold on `{}` (seed {seed}):\n{r}", system.name)
+        Ok(r)
+            if r.satisfied == Some(false)
+                || (r.satisfied.is_none()
+                    && matches!(r.kind.as_str(), "hypothesis" | "comparison")) =>
+        {
+            panic!(
+                "`{query}` does not hold on `{}` (seed {seed}):\n{r}",
+                system.name
+            )
         }
         Ok(r) => println!("{r}"),
         Err(ds) => fail("query", query, &ds),
@@ -110,7 +121,10 @@ pub fn verify(system: &System, query: &str, seed: u64) {
 /// fall in the interval.
 pub fn estimate(system: &System, query: &str, lo: f64, hi: f64, seed: u64) {
     let m = model(system, query);
-    match plp_verify::Checker::new(m.network()).seed(seed).check(&m.lowered[0]) {
+    match plp_verify::Checker::new(m.network())
+        .seed(seed)
+        .check(&m.lowered[0])
+    {
         Ok(r) if lo <= r.estimate && r.estimate <= hi => println!("{r}"),
         Ok(r) => panic!(
             "estimate of `{query}` on `{}` is {}, outside {lo}..={hi} (seed {seed}):\n{r}",

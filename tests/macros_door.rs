@@ -15,9 +15,12 @@ fn macros_and_builder_give_the_same_model() {
 
 #[test]
 fn macros_and_builder_give_the_same_ir() {
-    let macros = plp::translate::translate(&system::door_crossing()).unwrap_or_else(|e| panic!("{e}"));
-    let builder = plp::translate::translate(&plp::reference::door_crossing().unwrap_or_else(|e| panic!("{e}")))
-        .unwrap_or_else(|e| panic!("{e}"));
+    let macros =
+        plp::translate::translate(&system::door_crossing()).unwrap_or_else(|e| panic!("{e}"));
+    let builder = plp::translate::translate(
+        &plp::reference::door_crossing().unwrap_or_else(|e| panic!("{e}")),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
     let a = serde_json::to_string(&macros.network).unwrap_or_default();
     let b = serde_json::to_string(&builder.network).unwrap_or_default();
     assert!(!a.is_empty());
@@ -27,6 +30,12 @@ fn macros_and_builder_give_the_same_ir() {
 #[test]
 fn docs_come_from_doc_comments() {
     let s = system::door_crossing();
-    assert_eq!(s.plp("open_door").map(|p| p.doc.as_str()), Some("Pushes the door open."));
-    assert_eq!(s.doc, "The paper's Fig. 4: go to the door, look, open it if it is closed, go through.");
+    assert_eq!(
+        s.plp("open_door").map(|p| p.doc.as_str()),
+        Some("Pushes the door open.")
+    );
+    assert_eq!(
+        s.doc,
+        "The paper's Fig. 4: go to the door, look, open it if it is closed, go through."
+    );
 }

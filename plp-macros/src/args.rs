@@ -73,9 +73,15 @@ impl Parse for Case {
             input.parse::<Token![if]>()?;
             let when = Expr::parse_without_eager_brace(input)?;
             input.parse::<Token![=>]>()?;
-            Ok(Case { when: Some(when), value: input.parse()? })
+            Ok(Case {
+                when: Some(when),
+                value: input.parse()?,
+            })
         } else {
-            Ok(Case { when: None, value: input.parse()? })
+            Ok(Case {
+                when: None,
+                value: input.parse()?,
+            })
         }
     }
 }
@@ -83,7 +89,9 @@ impl Parse for Case {
 /// Parses `a, b, c` of some item type from tokens.
 pub fn list<T: Parse>(tokens: &TokenStream) -> syn::Result<Vec<T>> {
     let p = Punctuated::<T, Token![,]>::parse_terminated;
-    Ok(syn::parse::Parser::parse2(p, tokens.clone())?.into_iter().collect())
+    Ok(syn::parse::Parser::parse2(p, tokens.clone())?
+        .into_iter()
+        .collect())
 }
 
 /// The doc comment of an item: its `#[doc = "…"]` lines, trimmed and joined.
@@ -94,12 +102,18 @@ pub fn doc_of(attrs: &[syn::Attribute]) -> String {
             continue;
         }
         if let syn::Meta::NameValue(nv) = &a.meta
-            && let Expr::Lit(syn::ExprLit { lit: syn::Lit::Str(s), .. }) = &nv.value
+            && let Expr::Lit(syn::ExprLit {
+                lit: syn::Lit::Str(s),
+                ..
+            }) = &nv.value
         {
             lines.push(s.value());
         }
     }
-    let text: Vec<String> = lines.iter().map(|l| l.strip_prefix(' ').unwrap_or(l).to_string()).collect();
+    let text: Vec<String> = lines
+        .iter()
+        .map(|l| l.strip_prefix(' ').unwrap_or(l).to_string())
+        .collect();
     text.join("\n").trim().to_string()
 }
 

@@ -20,7 +20,10 @@ impl Parse for Field {
     fn parse(input: ParseStream) -> syn::Result<Field> {
         let name = input.parse()?;
         input.parse::<Token![:]>()?;
-        Ok(Field { name, ty: input.parse()? })
+        Ok(Field {
+            name,
+            ty: input.parse()?,
+        })
     }
 }
 
@@ -43,7 +46,9 @@ fn parse_fields(input: ParseStream, word: &str) -> syn::Result<Vec<Field>> {
     keyword(input, word)?;
     let c;
     braced!(c in input);
-    Ok(Punctuated::<Field, Token![,]>::parse_terminated(&c)?.into_iter().collect())
+    Ok(Punctuated::<Field, Token![,]>::parse_terminated(&c)?
+        .into_iter()
+        .collect())
 }
 
 fn groups(input: ParseStream, word: &str) -> syn::Result<Vec<TokenStream>> {
@@ -72,12 +77,18 @@ impl Parse for Input {
         let params = parse_fields(&p, "params")?;
         let conds = groups(&p, "conds")?;
         let stmts = groups(&p, "stmts")?;
-        Ok(Input { fields, params, conds, stmts })
+        Ok(Input {
+            fields,
+            params,
+            conds,
+            stmts,
+        })
     }
 }
 
 fn first_span(ts: &[TokenStream]) -> Option<Span> {
-    ts.iter().find_map(|t| t.clone().into_iter().next().map(|t| t.span()))
+    ts.iter()
+        .find_map(|t| t.clone().into_iter().next().map(|t| t.span()))
 }
 
 /// Expands `with_world! { { fields {…} } @check { params {…} conds {…} stmts {…} } }`.

@@ -33,7 +33,10 @@ impl Errors {
 
     /// The errors as `compile_error!` invocations.
     pub fn to_compile_errors(&self) -> TokenStream {
-        self.errors.iter().map(syn::Error::to_compile_error).collect()
+        self.errors
+            .iter()
+            .map(syn::Error::to_compile_error)
+            .collect()
     }
 }
 
@@ -53,7 +56,10 @@ fn distance(a: &str, b: &str) -> usize {
 }
 
 /// The candidate closest to `word`, if it is close enough to be a typo.
-pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn did_you_mean<'a>(
+    word: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
     let limit = (word.chars().count() / 3).max(1) + 1;
     candidates
         .into_iter()
@@ -72,18 +78,6 @@ pub fn unknown_key(errors: &mut Errors, span: Span, what: &str, word: &str, know
     errors.at(span, format!("unknown {what} `{word}`{hint}"));
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn suggestions() {
-        assert_eq!(did_you_mean("sucess", ["success", "runtime"]), Some("success"));
-        assert_eq!(did_you_mean("zzz", ["success", "runtime"]), None);
-        assert_eq!(distance("kitten", "sitting"), 3);
-    }
-}
-
 /// A `plp-core` diagnostic as a compile-error message: the message with its
 /// code, then the hint.
 pub fn render(d: &plp_core::Diagnostic) -> String {
@@ -93,4 +87,19 @@ pub fn render(d: &plp_core::Diagnostic) -> String {
         s.push_str(h);
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions() {
+        assert_eq!(
+            did_you_mean("sucess", ["success", "runtime"]),
+            Some("success")
+        );
+        assert_eq!(did_you_mean("zzz", ["success", "runtime"]), None);
+        assert_eq!(distance("kitten", "sitting"), 3);
+    }
 }

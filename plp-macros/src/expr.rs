@@ -40,12 +40,20 @@ pub fn num(e: &Expr, errors: &mut Errors) -> Option<Num> {
             Lit::Int(i) => {
                 let text = i.base10_digits().to_string();
                 let value = text.parse().ok()?;
-                Some(Num { text, value, span: e.span() })
+                Some(Num {
+                    text,
+                    value,
+                    span: e.span(),
+                })
             }
             Lit::Float(f) => {
                 let text = f.base10_digits().to_string();
                 let value = text.parse().ok()?;
-                Some(Num { text, value, span: e.span() })
+                Some(Num {
+                    text,
+                    value,
+                    span: e.span(),
+                })
             }
             _ => {
                 errors.at(e.span(), "expected a number");
@@ -54,7 +62,11 @@ pub fn num(e: &Expr, errors: &mut Errors) -> Option<Num> {
         },
         Expr::Unary(u) if matches!(u.op, UnOp::Neg(_)) => {
             let n = num(&u.expr, errors)?;
-            Some(Num { text: format!("-{}", n.text), value: -n.value, span: e.span() })
+            Some(Num {
+                text: format!("-{}", n.text),
+                value: -n.value,
+                span: e.span(),
+            })
         }
         Expr::Paren(p) => num(&p.expr, errors),
         Expr::Group(g) => num(&g.expr, errors),
@@ -79,7 +91,10 @@ pub fn assignment(e: &Expr, errors: &mut Errors) -> Option<String> {
         Expr::Assign(a) => {
             let target = single_ident(&a.left);
             let Some(target) = target else {
-                errors.at(a.left.span(), "the target of an assignment must be a variable name");
+                errors.at(
+                    a.left.span(),
+                    "the target of an assignment must be a variable name",
+                );
                 return None;
             };
             let value = text(&a.right, errors)?;

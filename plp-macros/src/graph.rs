@@ -93,7 +93,10 @@ fn statements(ts: TokenStream) -> Vec<TokenStream> {
     for t in ts {
         match &t {
             TokenTree::Punct(p) if p.as_char() == ';' => out.push(TokenStream::new()),
-            _ => out.last_mut().into_iter().for_each(|l| l.extend([t.clone()])),
+            _ => out
+                .last_mut()
+                .into_iter()
+                .for_each(|l| l.extend([t.clone()])),
         }
     }
     out.into_iter().filter(|s| !s.is_empty()).collect()
@@ -175,12 +178,19 @@ fn arrow(ts: TokenStream) -> Option<(TokenStream, TokenStream)> {
     let at = toks.windows(2).position(|w| {
         matches!((&w[0], &w[1]), (TokenTree::Punct(a), TokenTree::Punct(b)) if a.as_char() == '=' && b.as_char() == '>')
     })?;
-    Some((toks[..at].iter().cloned().collect(), toks[at + 2..].iter().cloned().collect()))
+    Some((
+        toks[..at].iter().cloned().collect(),
+        toks[at + 2..].iter().cloned().collect(),
+    ))
 }
 
 fn plp_alias(g: &mut Graph, path: &syn::Path) -> (Ident, String) {
     let key = quote!(#path).to_string();
-    let name = path.segments.last().map(|s| s.ident.to_string()).unwrap_or_default();
+    let name = path
+        .segments
+        .last()
+        .map(|s| s.ident.to_string())
+        .unwrap_or_default();
     if let Some((_, a, _)) = g.plps.iter().find(|(k, _, _)| *k == key) {
         return (a.clone(), name);
     }
@@ -190,7 +200,11 @@ fn plp_alias(g: &mut Graph, path: &syn::Path) -> (Ident, String) {
 }
 
 fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Errors) {
-    let span = stmt.clone().into_iter().next().map_or(Span::call_site(), |t| t.span());
+    let span = stmt
+        .clone()
+        .into_iter()
+        .next()
+        .map_or(Span::call_site(), |t| t.span());
     let mut toks = stmt.clone().into_iter();
     let first = toks.next();
     let rest: TokenStream = toks.collect();
@@ -253,11 +267,19 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
                 }
             }
             let fields = bindings.iter().map(|(p, _, v)| quote!(#p: #v));
-            g.stmts.push(quote!(#alias { #(#fields,)* ..::plp::__private::any() }));
+            g.stmts
+                .push(quote!(#alias { #(#fields,)* ..::plp::__private::any() }));
             let wait = wait.and_then(|w| number(w, wspan, errors));
             let updates = upd.map(|u| updates(g, u, errors)).unwrap_or_default();
             if let Kind::Launcher { runs, .. } = &mut node.kind {
-                runs.push(Run { path, alias, name, bindings, wait, updates });
+                runs.push(Run {
+                    path,
+                    alias,
+                    name,
+                    bindings,
+                    wait,
+                    updates,
+                });
             }
         }
         "then" if matches!(node.kind, Kind::Launcher { .. }) => {
@@ -284,12 +306,21 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
                 Ok(c) => c,
                 Err(e) => return errors.push(e),
             };
-            let Some(text) = expr::text(&c, errors) else { return };
+            let Some(text) = expr::text(&c, errors) else {
+                return;
+            };
             g.conds.push(c.clone());
-            let Some(t) = target(to, errors, span) else { return };
+            let Some(t) = target(to, errors, span) else {
+                return;
+            };
             let updates = upd.map(|u| updates(g, u, errors)).unwrap_or_default();
             if let Kind::Conditional(bs) = &mut node.kind {
-                bs.push(Branch { on: text, target: t, updates, span: c.span() });
+                bs.push(Branch {
+                    on: text,
+                    target: t,
+                    updates,
+                    span: c.span(),
+                });
             }
         }
         _ if matches!(node.kind, Kind::Probabilistic(_)) && arrow(stmt.clone()).is_some() => {
@@ -300,10 +331,17 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
                 Err(e) => return errors.push(e),
             };
             let Some(n) = n else { return };
-            let Some(t) = target(to, errors, span) else { return };
+            let Some(t) = target(to, errors, span) else {
+                return;
+            };
             let updates = upd.map(|u| updates(g, u, errors)).unwrap_or_default();
             if let Kind::Probabilistic(bs) = &mut node.kind {
-                bs.push(Branch { span: n.span, on: n, target: t, updates });
+                bs.push(Branch {
+                    span: n.span,
+                    on: n,
+                    target: t,
+                    updates,
+                });
             }
         }
         w => {
@@ -313,10 +351,23 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
                 Kind::Probabilistic(_) => "probabilistic",
                 Kind::Concurrent(_) => "concurrent",
             };
-            let hint = if matches!(node.kind, Kind::Probabilistic(_)) { " (branches are `0.5 => node;`)" } else { "" };
+            let hint = if matches!(node.kind, Kind::Probabilistic(_)) {
+                " (branches are `0.5 => node;`)"
+            } else {
+                ""
+            };
             match did_you_mean(w, statement_words.iter().copied()) {
-                Some(s) if !w.is_empty() => errors.at(span, format!("unknown statement `{w}` in a {kind} node; did you mean `{s}`?")),
-                _ => errors.at(span, format!("unexpected statement in a {kind} node; expected one of: {}{hint}", statement_words.join(", "))),
+                Some(s) if !w.is_empty() => errors.at(
+                    span,
+                    format!("unknown statement `{w}` in a {kind} node; did you mean `{s}`?"),
+                ),
+                _ => errors.at(
+                    span,
+                    format!(
+                        "unexpected statement in a {kind} node; expected one of: {}{hint}",
+                        statement_words.join(", ")
+                    ),
+                ),
             }
         }
     }
@@ -366,9 +417,26 @@ fn parse(input: TokenStream, errors: &mut Errors) -> Option<Graph> {
                 Some(r) => g.root = Some(r.clone()),
                 None => errors.at(e.span(), "expected a node name"),
             },
-            ("name", ArgValue::Eq(Expr::Lit(syn::ExprLit { lit: syn::Lit::Str(s), .. }))) => g.name = s.value(),
+            (
+                "name",
+                ArgValue::Eq(Expr::Lit(syn::ExprLit {
+                    lit: syn::Lit::Str(s),
+                    ..
+                })),
+            ) => g.name = s.value(),
             ("deny_warnings", ArgValue::Flag) => g.deny_warnings = true,
-            (k, _) => unknown_key(errors, a.span(), "graph option", k, &["world = World", "root = node", "name = \"…\"", "deny_warnings"]),
+            (k, _) => unknown_key(
+                errors,
+                a.span(),
+                "graph option",
+                k,
+                &[
+                    "world = World",
+                    "root = node",
+                    "name = \"…\"",
+                    "deny_warnings",
+                ],
+            ),
         }
     }
     // Nodes: [attrs] kind name { statements }
@@ -394,14 +462,22 @@ fn parse(input: TokenStream, errors: &mut Errors) -> Option<Graph> {
                 let body = match toks.next() {
                     Some(TokenTree::Group(b)) if b.delimiter() == Delimiter::Brace => b.stream(),
                     _ => {
-                        errors.at(name.span(), format!("expected `{{ … }}` after the node name `{name}`"));
+                        errors.at(
+                            name.span(),
+                            format!("expected `{{ … }}` after the node name `{name}`"),
+                        );
                         break;
                     }
                 };
                 let attr_ts: TokenStream = std::mem::take(&mut pending_attrs).into_iter().collect();
-                let doc = Parser::parse2(syn::Attribute::parse_outer, attr_ts).map(|a| doc_of(&a)).unwrap_or_default();
+                let doc = Parser::parse2(syn::Attribute::parse_outer, attr_ts)
+                    .map(|a| doc_of(&a))
+                    .unwrap_or_default();
                 let kind = match kind_word.as_str() {
-                    "launcher" => Kind::Launcher { runs: Vec::new(), then: None },
+                    "launcher" => Kind::Launcher {
+                        runs: Vec::new(),
+                        then: None,
+                    },
                     "probabilistic" => Kind::Probabilistic(Vec::new()),
                     "conditional" => Kind::Conditional(Vec::new()),
                     "concurrent" => Kind::Concurrent(Vec::new()),
@@ -414,7 +490,14 @@ fn parse(input: TokenStream, errors: &mut Errors) -> Option<Graph> {
                     errors.at(name.span(), format!("duplicate node `{name}`: node names are unique within a graph [PLP0104]"));
                     continue;
                 }
-                let mut node = Node { name, doc, join: None, wait: None, updates: Vec::new(), kind };
+                let mut node = Node {
+                    name,
+                    doc,
+                    join: None,
+                    wait: None,
+                    updates: Vec::new(),
+                    kind,
+                };
                 for s in statements(body) {
                     node_stmt(&mut g, &mut node, s, errors);
                 }
@@ -429,7 +512,10 @@ fn parse(input: TokenStream, errors: &mut Errors) -> Option<Graph> {
     Some(g)
 }
 
-fn common<K>(n: &Node, mut nb: plp_core::builder::NodeBuilder<K>) -> plp_core::builder::NodeBuilder<K> {
+fn common<K>(
+    n: &Node,
+    mut nb: plp_core::builder::NodeBuilder<K>,
+) -> plp_core::builder::NodeBuilder<K> {
     if let Some(j) = n.join {
         nb = nb.join(j);
     }
@@ -465,7 +551,13 @@ fn build(g: &Graph) -> (plp_core::builder::ControlGraphBuilder, Table) {
                     let rp = f(&np, &[PathItem::Field("runs".into()), PathItem::Index(i)]);
                     spans.push((rp.clone(), r.path.span()));
                     for (j, (p, _, _)) in r.bindings.iter().enumerate() {
-                        spans.push((f(&rp, &[PathItem::Field("bindings".into()), PathItem::Index(j)]), p.span()));
+                        spans.push((
+                            f(
+                                &rp,
+                                &[PathItem::Field("bindings".into()), PathItem::Index(j)],
+                            ),
+                            p.span(),
+                        ));
                     }
                 }
                 if let Some(t) = then {
@@ -496,14 +588,22 @@ fn build(g: &Graph) -> (plp_core::builder::ControlGraphBuilder, Table) {
             }
             Kind::Probabilistic(bs) => {
                 for (i, br) in bs.iter().enumerate() {
-                    spans.push((f(&np, &[PathItem::Field("branches".into()), PathItem::Index(i)]), br.span));
+                    spans.push((
+                        f(
+                            &np,
+                            &[PathItem::Field("branches".into()), PathItem::Index(i)],
+                        ),
+                        br.span,
+                    ));
                 }
                 b = b.probabilistic(name, |mut p| {
                     p = common(n, p);
                     for br in bs {
                         let u = br.updates.join("; ");
                         p = match &br.target {
-                            Some(t) => p.branch_with(br.on.text.as_str(), t.to_string(), u.as_str()),
+                            Some(t) => {
+                                p.branch_with(br.on.text.as_str(), t.to_string(), u.as_str())
+                            }
                             None => p.end_with(br.on.text.as_str(), u.as_str()),
                         };
                     }
@@ -512,7 +612,10 @@ fn build(g: &Graph) -> (plp_core::builder::ControlGraphBuilder, Table) {
             }
             Kind::Conditional(bs) => {
                 for (i, br) in bs.iter().enumerate() {
-                    let bp = f(&np, &[PathItem::Field("branches".into()), PathItem::Index(i)]);
+                    let bp = f(
+                        &np,
+                        &[PathItem::Field("branches".into()), PathItem::Index(i)],
+                    );
                     spans.push((bp.clone(), br.span));
                     if let Some(t) = &br.target {
                         spans.push((f(&bp, &[PathItem::Field("target".into())]), t.span()));
@@ -532,7 +635,13 @@ fn build(g: &Graph) -> (plp_core::builder::ControlGraphBuilder, Table) {
             }
             Kind::Concurrent(ts) => {
                 for (i, t) in ts.iter().enumerate() {
-                    spans.push((f(&np, &[PathItem::Field("targets".into()), PathItem::Index(i)]), t.span()));
+                    spans.push((
+                        f(
+                            &np,
+                            &[PathItem::Field("targets".into()), PathItem::Index(i)],
+                        ),
+                        t.span(),
+                    ));
                 }
                 b = b.concurrent(name, |mut c| {
                     c = common(n, c);
@@ -567,11 +676,20 @@ const NEEDS_SYSTEM: &[Code] = &[
 
 fn validate(g: &Graph, errors: &mut Errors) {
     if g.nodes.is_empty() {
-        errors.at(g.ident.span(), format!("control graph `{}` has no nodes, so it has no root [PLP0107]", g.name));
+        errors.at(
+            g.ident.span(),
+            format!(
+                "control graph `{}` has no nodes, so it has no root [PLP0107]",
+                g.name
+            ),
+        );
         return;
     }
     let (b, spans) = build(g);
-    let found = match plp_core::model::System::builder("__plp_graph").graph(b).build_with_warnings() {
+    let found = match plp_core::model::System::builder("__plp_graph")
+        .graph(b)
+        .build_with_warnings()
+    {
         Ok((_, w)) => w,
         Err(ds) => ds,
     };
@@ -687,7 +805,11 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
     });
     let vis = &g.vis;
     let ident = &g.ident;
-    let mdoc = if g.doc.is_empty() { format!("The control graph `{name}` (generated by `control_graph!`).") } else { g.doc.clone() };
+    let mdoc = if g.doc.is_empty() {
+        format!("The control graph `{name}` (generated by `control_graph!`).")
+    } else {
+        g.doc.clone()
+    };
     quote! {
         #[doc = #mdoc]
         #vis mod #ident {

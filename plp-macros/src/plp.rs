@@ -13,7 +13,9 @@ use quote::{format_ident, quote, quote_spanned};
 use syn::spanned::Spanned;
 use syn::{Expr, Ident, Item};
 
-use plp_core::builder::{IntoPlp, PlpBuilder, PlpKindMarker, WithOutcomes, WithRuntimes, WithSuccessTermination};
+use plp_core::builder::{
+    IntoPlp, PlpBuilder, PlpKindMarker, WithOutcomes, WithRuntimes, WithSuccessTermination,
+};
 use plp_core::diagnostic::{Code, Diagnostics, PathItem};
 use plp_core::model::{ParameterKind, Plp, PlpKind, VarType};
 
@@ -26,7 +28,12 @@ use crate::values::{self, Dist, Ty};
 #[derive(Clone)]
 pub enum Step {
     Doc(String),
-    Param { kind: ParameterKind, name: String, ty: VarType, default: Option<(plp_core::model::Value, TokenStream)> },
+    Param {
+        kind: ParameterKind,
+        name: String,
+        ty: VarType,
+        default: Option<(plp_core::model::Value, TokenStream)>,
+    },
     Exclusive(String),
     Quantity(String, Num),
     Precondition(String),
@@ -40,7 +47,12 @@ pub enum Step {
     FailureTermination(String),
     Success(Num),
     SuccessGiven(String, Num),
-    Failure { name: String, cases: Vec<(Option<String>, Num)>, effects: Vec<String>, doc: String },
+    Failure {
+        name: String,
+        cases: Vec<(Option<String>, Num)>,
+        effects: Vec<String>,
+        doc: String,
+    },
     GeneralFailure(Num),
     GeneralFailureGiven(String, Num),
     Runtime(Dist),
@@ -96,9 +108,22 @@ pub struct PlpDef {
 
 const KINDS: &[&str] = &["achieve", "maintain", "observe", "detect"];
 const COMMON: &[&str] = &[
-    "name", "world", "input", "output_param", "execution", "non_observable", "resource",
-    "precondition", "concurrency", "parallel", "mutex", "complete_mutex", "side_effect",
-    "progress", "repeat", "failure_termination",
+    "name",
+    "world",
+    "input",
+    "output_param",
+    "execution",
+    "non_observable",
+    "resource",
+    "precondition",
+    "concurrency",
+    "parallel",
+    "mutex",
+    "complete_mutex",
+    "side_effect",
+    "progress",
+    "repeat",
+    "failure_termination",
 ];
 const OUTCOMES: &[&str] = &["success", "failure", "general_failure"];
 const RUNTIMES: &[&str] = &["runtime", "failure_runtime"];
@@ -113,20 +138,47 @@ fn kind_keys(kind: PlpKind) -> Vec<&'static str> {
         PlpKind::Maintain => {
             k.extend(OUTCOMES);
             k.extend(RUNTIMES);
-            k.extend(["maintained", "initially_true", "true_after", "success_termination", "success_timeout", "failure_timeout"]);
+            k.extend([
+                "maintained",
+                "initially_true",
+                "true_after",
+                "success_termination",
+                "success_timeout",
+                "failure_timeout",
+            ]);
         }
         PlpKind::Observe => {
             k.extend(RUNTIMES);
             k.extend(["output", "ground_truth", "failure_to_observe", "correct"]);
         }
-        PlpKind::Detect => k.extend(["condition", "true_positive", "false_positive_rate", "detection_time"]),
+        PlpKind::Detect => k.extend([
+            "condition",
+            "true_positive",
+            "false_positive_rate",
+            "detection_time",
+        ]),
     }
     k
 }
 const ONCE: &[&str] = &[
-    "name", "world", "complete_mutex", "repeat", "success", "general_failure", "runtime",
-    "failure_runtime", "maintained", "initially_true", "true_after", "output", "ground_truth",
-    "failure_to_observe", "correct", "condition", "true_positive", "false_positive_rate",
+    "name",
+    "world",
+    "complete_mutex",
+    "repeat",
+    "success",
+    "general_failure",
+    "runtime",
+    "failure_runtime",
+    "maintained",
+    "initially_true",
+    "true_after",
+    "output",
+    "ground_truth",
+    "failure_to_observe",
+    "correct",
+    "condition",
+    "true_positive",
+    "false_positive_rate",
     "detection_time",
 ];
 
@@ -144,7 +196,12 @@ impl Parser<'_> {
             path.push(PathItem::Index(*c));
             *c += 1;
         }
-        if !self.def.spans.iter().any(|(p, _)| p.len() == 1 && p[0] == path[0]) {
+        if !self
+            .def
+            .spans
+            .iter()
+            .any(|(p, _)| p.len() == 1 && p[0] == path[0])
+        {
             self.def.spans.push((vec![path[0].clone()], span));
         }
         self.def.spans.push((path, span));
@@ -171,7 +228,10 @@ impl Parser<'_> {
         match &arg.value {
             ArgValue::List(ts, span) => match list::<Expr>(ts) {
                 Ok(v) if v.is_empty() => {
-                    self.errors.at(*span, format!("`{}(…)` needs at least one expression", arg.key));
+                    self.errors.at(
+                        *span,
+                        format!("`{}(…)` needs at least one expression", arg.key),
+                    );
                     Vec::new()
                 }
                 Ok(v) => v,
@@ -182,7 +242,10 @@ impl Parser<'_> {
             },
             ArgValue::Eq(e) => vec![e.clone()],
             ArgValue::Flag => {
-                self.errors.at(arg.span(), format!("`{0}` needs a value: `{0}(…)`", arg.key));
+                self.errors.at(
+                    arg.span(),
+                    format!("`{0}` needs a value: `{0}(…)`", arg.key),
+                );
                 Vec::new()
             }
         }
@@ -190,22 +253,39 @@ impl Parser<'_> {
 
     fn cases(&mut self, arg: &Arg) -> Vec<Case> {
         match &arg.value {
-            ArgValue::Eq(e) => vec![Case { when: None, value: e.clone() }],
+            ArgValue::Eq(e) => vec![Case {
+                when: None,
+                value: e.clone(),
+            }],
             ArgValue::List(ts, _) => list::<Case>(ts).unwrap_or_else(|e| {
                 self.errors.push(e);
                 Vec::new()
             }),
             ArgValue::Flag => {
-                self.errors.at(arg.span(), format!("`{0}` needs a value: `{0} = …` or `{0}(if condition => …, …)`", arg.key));
+                self.errors.at(
+                    arg.span(),
+                    format!(
+                        "`{0}` needs a value: `{0} = …` or `{0}(if condition => …, …)`",
+                        arg.key
+                    ),
+                );
                 Vec::new()
             }
         }
     }
 
     /// A probability key with optional conditional cases.
-    fn prob(&mut self, arg: &Arg, field: &'static str, fixed: fn(Num) -> Step, given: fn(String, Num) -> Step) {
+    fn prob(
+        &mut self,
+        arg: &Arg,
+        field: &'static str,
+        fixed: fn(Num) -> Step,
+        given: fn(String, Num) -> Step,
+    ) {
         for c in self.cases(arg) {
-            let Some(n) = expr::num(&c.value, self.errors) else { continue };
+            let Some(n) = expr::num(&c.value, self.errors) else {
+                continue;
+            };
             let span = n.span;
             match &c.when {
                 None => self.push(fixed(n), span, field, false),
@@ -218,9 +298,17 @@ impl Parser<'_> {
         }
     }
 
-    fn dist(&mut self, arg: &Arg, field: &'static str, fixed: fn(Dist) -> Step, given: fn(String, Dist) -> Step) {
+    fn dist(
+        &mut self,
+        arg: &Arg,
+        field: &'static str,
+        fixed: fn(Dist) -> Step,
+        given: fn(String, Dist) -> Step,
+    ) {
         for c in self.cases(arg) {
-            let Some(d) = values::dist(&c.value, self.errors) else { continue };
+            let Some(d) = values::dist(&c.value, self.errors) else {
+                continue;
+            };
             let span = d.span;
             match &c.when {
                 None => self.push(fixed(d), span, field, false),
@@ -237,7 +325,8 @@ impl Parser<'_> {
         match &arg.value {
             ArgValue::Eq(e) => expr::num(e, self.errors),
             _ => {
-                self.errors.at(arg.span(), format!("write `{} = <number>`", arg.key));
+                self.errors
+                    .at(arg.span(), format!("write `{} = <number>`", arg.key));
                 None
             }
         }
@@ -245,7 +334,10 @@ impl Parser<'_> {
 
     fn param(&mut self, arg: &Arg, kind: ParameterKind) {
         let ArgValue::List(ts, _) = &arg.value else {
-            self.errors.at(arg.span(), format!("write `{}(name: i64 in 0..=5)`", arg.key));
+            self.errors.at(
+                arg.span(),
+                format!("write `{}(name: i64 in 0..=5)`", arg.key),
+            );
             return;
         };
         let decl: ParamDecl = match syn::parse2(ts.clone()) {
@@ -258,33 +350,56 @@ impl Parser<'_> {
             match (a.key.to_string().as_str(), &a.value) {
                 ("resolution", ArgValue::Eq(e)) => resolution = Some(e.clone()),
                 ("default", ArgValue::Eq(e)) => default = Some(e.clone()),
-                (k, _) => unknown_key(self.errors, a.span(), "parameter option", k, &["resolution", "default"]),
+                (k, _) => unknown_key(
+                    self.errors,
+                    a.span(),
+                    "parameter option",
+                    k,
+                    &["resolution", "default"],
+                ),
             }
         }
-        let Some(Ty { model, rust }) = values::ty(&decl.ty, decl.range.as_ref(), resolution.as_ref(), self.errors) else {
+        let Some(Ty { model, rust }) = values::ty(
+            &decl.ty,
+            decl.range.as_ref(),
+            resolution.as_ref(),
+            self.errors,
+        ) else {
             return;
         };
         let default = match (&default, kind) {
             (Some(d), ParameterKind::Execution) => values::value(d, &model, self.errors),
             (Some(d), _) => {
-                self.errors.at(d.span(), "only `execution(…)` parameters have a default");
+                self.errors
+                    .at(d.span(), "only `execution(…)` parameters have a default");
                 None
             }
             (None, ParameterKind::Execution) => {
-                self.errors.at(decl.name.span(), "an execution parameter needs a `default = …`");
+                self.errors.at(
+                    decl.name.span(),
+                    "an execution parameter needs a `default = …`",
+                );
                 None
             }
             (None, _) => None,
         };
         let bindable = matches!(kind, ParameterKind::Input | ParameterKind::Execution);
         self.def.params.push((decl.name.clone(), rust, bindable));
-        let step = Step::Param { kind, name: decl.name.to_string(), ty: model, default };
+        let step = Step::Param {
+            kind,
+            name: decl.name.to_string(),
+            ty: model,
+            default,
+        };
         self.push(step, decl.name.span(), "parameters", true);
     }
 
     fn failure(&mut self, arg: &Arg) {
         let ArgValue::List(ts, span) = &arg.value else {
-            self.errors.at(arg.span(), "write `failure(name = probability)`, e.g. `failure(stuck = 0.1)`");
+            self.errors.at(
+                arg.span(),
+                "write `failure(name = probability)`, e.g. `failure(stuck = 0.1)`",
+            );
             return;
         };
         let args: Args = match syn::parse2(ts.clone()) {
@@ -293,19 +408,30 @@ impl Parser<'_> {
         };
         let mut it = args.0.iter();
         let Some(mode) = it.next() else {
-            self.errors.at(*span, "a failure mode needs a name and a probability: `failure(stuck = 0.1)`");
+            self.errors.at(
+                *span,
+                "a failure mode needs a name and a probability: `failure(stuck = 0.1)`",
+            );
             return;
         };
         let mut cases = Vec::new();
         let pcases = match &mode.value {
             ArgValue::Flag => {
-                self.errors.at(mode.span(), format!("failure mode `{}` has no probability: `{} = 0.1`", mode.key, mode.key));
+                self.errors.at(
+                    mode.span(),
+                    format!(
+                        "failure mode `{}` has no probability: `{} = 0.1`",
+                        mode.key, mode.key
+                    ),
+                );
                 return;
             }
             _ => self.cases(mode),
         };
         for c in pcases {
-            let Some(n) = expr::num(&c.value, self.errors) else { continue };
+            let Some(n) = expr::num(&c.value, self.errors) else {
+                continue;
+            };
             let when = match &c.when {
                 Some(w) => match self.cond(w) {
                     Some(t) => Some(t),
@@ -327,11 +453,28 @@ impl Parser<'_> {
                         }
                     }
                 }
-                ("doc", ArgValue::Eq(Expr::Lit(syn::ExprLit { lit: syn::Lit::Str(s), .. }))) => doc = s.value(),
-                (k, _) => unknown_key(self.errors, a.span(), "failure mode option", k, &["effect", "doc"]),
+                (
+                    "doc",
+                    ArgValue::Eq(Expr::Lit(syn::ExprLit {
+                        lit: syn::Lit::Str(s),
+                        ..
+                    })),
+                ) => doc = s.value(),
+                (k, _) => unknown_key(
+                    self.errors,
+                    a.span(),
+                    "failure mode option",
+                    k,
+                    &["effect", "doc"],
+                ),
             }
         }
-        let step = Step::Failure { name: mode.key.to_string(), cases, effects, doc };
+        let step = Step::Failure {
+            name: mode.key.to_string(),
+            cases,
+            effects,
+            doc,
+        };
         self.push(step, mode.span(), "failure_modes", true);
     }
 
@@ -505,7 +648,10 @@ impl Parser<'_> {
 
     fn flag(&mut self, arg: &Arg, step: Step, field: &'static str) {
         if !matches!(arg.value, ArgValue::Flag) {
-            self.errors.at(arg.span(), format!("`{}` is a flag and takes no value", arg.key));
+            self.errors.at(
+                arg.span(),
+                format!("`{}` is a flag and takes no value", arg.key),
+            );
             return;
         }
         self.push(step, arg.span(), field, false);
@@ -537,7 +683,12 @@ impl syn::parse::Parse for ParamDecl {
         } else {
             Args(Vec::new())
         };
-        Ok(ParamDecl { name, ty, range, extras })
+        Ok(ParamDecl {
+            name,
+            ty,
+            range,
+            extras,
+        })
     }
 }
 
@@ -546,7 +697,10 @@ pub fn parse(args: Args, default_name: &Ident, doc: String, errors: &mut Errors)
     let mut it = args.0.into_iter().peekable();
     let kind_arg = it.next();
     let Some(kind_arg) = kind_arg else {
-        errors.at(Span::call_site(), "say what kind of PLP this is: `#[plp(achieve, …)]`, `maintain`, `observe` or `detect`");
+        errors.at(
+            Span::call_site(),
+            "say what kind of PLP this is: `#[plp(achieve, …)]`, `maintain`, `observe` or `detect`",
+        );
         return None;
     };
     let kind = match kind_arg.key.to_string().as_str() {
@@ -555,7 +709,13 @@ pub fn parse(args: Args, default_name: &Ident, doc: String, errors: &mut Errors)
         "observe" => PlpKind::Observe,
         "detect" => PlpKind::Detect,
         other => {
-            unknown_key(errors, kind_arg.span(), "PLP kind (the first argument)", other, KINDS);
+            unknown_key(
+                errors,
+                kind_arg.span(),
+                "PLP kind (the first argument)",
+                other,
+                KINDS,
+            );
             return None;
         }
     };
@@ -581,21 +741,35 @@ pub fn parse(args: Args, default_name: &Ident, doc: String, errors: &mut Errors)
     for arg in it {
         let key = arg.key.to_string();
         if !keys.contains(&key.as_str()) {
-            let other = [PlpKind::Achieve, PlpKind::Maintain, PlpKind::Observe, PlpKind::Detect]
-                .into_iter()
-                .filter(|k| kind_keys(*k).contains(&key.as_str()))
-                .map(|k| k.to_string())
-                .collect::<Vec<_>>();
+            let other = [
+                PlpKind::Achieve,
+                PlpKind::Maintain,
+                PlpKind::Observe,
+                PlpKind::Detect,
+            ]
+            .into_iter()
+            .filter(|k| kind_keys(*k).contains(&key.as_str()))
+            .map(|k| k.to_string())
+            .collect::<Vec<_>>();
             if other.is_empty() {
                 unknown_key(p.errors, arg.span(), "key", &key, &keys);
             } else {
-                p.errors.at(arg.span(), format!("`{key}` is not a key of {kind} PLPs (it belongs to {})", other.join(", ")));
+                p.errors.at(
+                    arg.span(),
+                    format!(
+                        "`{key}` is not a key of {kind} PLPs (it belongs to {})",
+                        other.join(", ")
+                    ),
+                );
             }
             continue;
         }
         if ONCE.contains(&key.as_str()) && arg_is_single(&arg) {
             if seen.iter().any(|(k, _)| *k == key) {
-                p.errors.at(arg.span(), format!("duplicate key `{key}`: it may be given once"));
+                p.errors.at(
+                    arg.span(),
+                    format!("duplicate key `{key}`: it may be given once"),
+                );
                 continue;
             }
             seen.push((key, arg.span()));
@@ -614,11 +788,19 @@ fn arg_is_single(_arg: &Arg) -> bool {
 fn common<K: PlpKindMarker>(b: PlpBuilder<K>, s: &Step) -> PlpBuilder<K> {
     match s {
         Step::Doc(d) => b.doc(d.as_str()),
-        Step::Param { kind, name, ty, default } => match kind {
+        Step::Param {
+            kind,
+            name,
+            ty,
+            default,
+        } => match kind {
             ParameterKind::Input => b.input(name, ty.clone()),
             ParameterKind::Output => b.output_param(name, ty.clone()),
             ParameterKind::Execution => {
-                let v = default.as_ref().map(|d| d.0.clone()).unwrap_or(plp_core::model::Value::Bool(false));
+                let v = default
+                    .as_ref()
+                    .map(|d| d.0)
+                    .unwrap_or(plp_core::model::Value::Bool(false));
                 b.execution_param(name, ty.clone(), v)
             }
             ParameterKind::NonObservable => b.non_observable_param(name, ty.clone()),
@@ -644,7 +826,12 @@ fn outcomes<K: WithOutcomes>(b: PlpBuilder<K>, s: &Step) -> PlpBuilder<K> {
         Step::SuccessGiven(c, n) => b.success_given(c.as_str(), n.text.as_str()),
         Step::GeneralFailure(n) => b.general_failure(n.text.as_str()),
         Step::GeneralFailureGiven(c, n) => b.general_failure_given(c.as_str(), n.text.as_str()),
-        Step::Failure { name, cases, effects, doc } => b.failure_mode_with(name.as_str(), |mut m| {
+        Step::Failure {
+            name,
+            cases,
+            effects,
+            doc,
+        } => b.failure_mode_with(name.as_str(), |mut m| {
             for (when, n) in cases {
                 m = match when {
                     Some(c) => m.probability_given(c.as_str(), n.text.as_str()),
@@ -718,7 +905,9 @@ pub fn build(def: &PlpDef) -> (Plp, Diagnostics) {
                     Step::Output(o) => b.output(o.as_str()),
                     Step::GroundTruth(t) => b.ground_truth(t.as_str()),
                     Step::FailureToObserve(n) => b.failure_to_observe(n.text.as_str()),
-                    Step::FailureToObserveGiven(c, n) => b.failure_to_observe_given(c.as_str(), n.text.as_str()),
+                    Step::FailureToObserveGiven(c, n) => {
+                        b.failure_to_observe_given(c.as_str(), n.text.as_str())
+                    }
                     Step::Correct(n) => b.correct(n.text.as_str()),
                     Step::CorrectGiven(c, n) => b.correct_given(c.as_str(), n.text.as_str()),
                     _ => b,
@@ -732,7 +921,9 @@ pub fn build(def: &PlpDef) -> (Plp, Diagnostics) {
                 match s {
                     Step::Condition(t) => b.condition(t.as_str()),
                     Step::TruePositive(n) => b.true_positive(n.text.as_str()),
-                    Step::TruePositiveGiven(c, n) => b.true_positive_given(c.as_str(), n.text.as_str()),
+                    Step::TruePositiveGiven(c, n) => {
+                        b.true_positive_given(c.as_str(), n.text.as_str())
+                    }
                     Step::FalsePositiveRate(n) => b.false_positive_rate(n.text.as_str()),
                     Step::DetectionTime(d) => b.detection_time(d.model()),
                     Step::DetectionTimeGiven(c, d) => b.detection_time_given(c.as_str(), d.model()),
@@ -766,15 +957,21 @@ pub const NEEDS_SYSTEM: &[Code] = &[
 pub fn validate(def: &PlpDef, errors: &mut Errors, fallback: Span, skip_missing: bool) {
     let (plp, mut found) = build(def);
     let flagged: Vec<Vec<PathItem>> = found.iter().map(|d| d.path.0.clone()).collect();
-    let system = plp_core::model::System { plps: vec![plp], ..Default::default() };
+    let system = plp_core::model::System {
+        plps: vec![plp],
+        ..Default::default()
+    };
     for d in plp_core::validate::validate(&system) {
-        let repeats = (1..=d.path.0.len()).any(|n| flagged.iter().any(|f| f.as_slice() == &d.path.0[..n]));
+        let repeats =
+            (1..=d.path.0.len()).any(|n| flagged.iter().any(|f| f.as_slice() == &d.path.0[..n]));
         if !repeats {
             found.push(d);
         }
     }
     let keep = |d: &&plp_core::Diagnostic| {
-        d.is_error() && !NEEDS_SYSTEM.contains(&d.code) && !(skip_missing && d.code == Code::MissingField)
+        d.is_error()
+            && !NEEDS_SYSTEM.contains(&d.code)
+            && !(skip_missing && d.code == Code::MissingField)
     };
     for d in found.iter().filter(keep) {
         let path = match d.path.0.first() {
@@ -782,15 +979,33 @@ pub fn validate(def: &PlpDef, errors: &mut Errors, fallback: Span, skip_missing:
             _ => &d.path.0[..],
         };
         let span = span_for(&def.spans, path).unwrap_or(fallback);
-        errors.at(span, crate::diag::render(d));
+        let mut d = d.clone();
+        if d.code == Code::MissingField {
+            let key = match path.first() {
+                Some(PathItem::Field(f)) if f == "runtime_success" => {
+                    Some("runtime = uniform(lo, hi)")
+                }
+                Some(PathItem::Field(f)) if f == "maintained" => Some("maintained(condition)"),
+                Some(PathItem::Field(f)) if f == "output" => Some("output = variable"),
+                Some(PathItem::Field(f)) if f == "condition" => Some("condition(expression)"),
+                _ => None,
+            };
+            if let Some(k) = key {
+                d.help = Some(format!("add the key `{k}` to the attribute"));
+            }
+        }
+        errors.at(span, crate::diag::render(&d));
     }
 }
 
 /// The span of the longest recorded prefix of `path`.
 pub fn span_for(table: &[(Vec<PathItem>, Span)], path: &[PathItem]) -> Option<Span> {
-    (1..=path.len())
-        .rev()
-        .find_map(|n| table.iter().find(|(p, _)| p.as_slice() == &path[..n]).map(|(_, s)| *s))
+    (1..=path.len()).rev().find_map(|n| {
+        table
+            .iter()
+            .find(|(p, _)| p.as_slice() == &path[..n])
+            .map(|(_, s)| *s)
+    })
 }
 
 // ── code generation ────────────────────────────────────────────────────────
@@ -798,14 +1013,22 @@ pub fn span_for(table: &[(Vec<PathItem>, Span)], path: &[PathItem]) -> Option<Sp
 fn step_tokens(s: &Step) -> TokenStream {
     match s {
         Step::Doc(d) => quote!(.doc(#d)),
-        Step::Param { kind, name, ty, default } => {
+        Step::Param {
+            kind,
+            name,
+            ty,
+            default,
+        } => {
             let t = values::ty_tokens(ty);
             match kind {
                 ParameterKind::Input => quote!(.input(#name, #t)),
                 ParameterKind::Output => quote!(.output_param(#name, #t)),
                 ParameterKind::NonObservable => quote!(.non_observable_param(#name, #t)),
                 ParameterKind::Execution => {
-                    let v = default.as_ref().map(|d| d.1.clone()).unwrap_or(quote!(false));
+                    let v = default
+                        .as_ref()
+                        .map(|d| d.1.clone())
+                        .unwrap_or(quote!(false));
                     quote!(.execution_param(#name, #t, #v))
                 }
             }
@@ -829,7 +1052,12 @@ fn step_tokens(s: &Step) -> TokenStream {
         Step::FailureTermination(t) => quote!(.failure_termination(#t)),
         Step::SuccessTermination(t) => quote!(.success_termination(#t)),
         Step::Goal(t) => quote!(.goal(#t)),
-        Step::Failure { name, cases, effects, doc } => {
+        Step::Failure {
+            name,
+            cases,
+            effects,
+            doc,
+        } => {
             let cs = cases.iter().map(|(w, n)| {
                 let n = &n.text;
                 match w {
@@ -898,7 +1126,11 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
     } else {
         quote!(::plp::__private::invalid(NAME))
     };
-    let fields = def.params.iter().filter(|p| p.2).map(|(n, t, _)| quote!(pub #n: #t));
+    let fields = def
+        .params
+        .iter()
+        .filter(|p| p.2)
+        .map(|(n, t, _)| quote!(pub #n: #t));
     let world = def.world.as_ref().map(|w| {
         let w = rebase(w);
         let params = def.params.iter().map(|(n, t, _)| quote!(#n: #t));
@@ -909,7 +1141,9 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
         let stmts = def.checks.iter().filter_map(|c| match c {
             Check::Stmt(e) => Some(quote!({ #e })),
             Check::Output(id, g) if id != "__plp_truth" => {
-                let v = g.as_ref().map_or_else(|| quote!(::plp::__private::any()), |g| quote!(#g));
+                let v = g
+                    .as_ref()
+                    .map_or_else(|| quote!(::plp::__private::any()), |g| quote!(#g));
                 Some(quote!({ #id = #v }))
             }
             _ => None,
@@ -959,13 +1193,19 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
         Item::Mod(m) if m.content.is_some() => (m.ident.clone(), &m.attrs, m.vis.clone()),
         Item::Fn(f) => (f.sig.ident.clone(), &f.attrs, f.vis.clone()),
         Item::Mod(m) => {
-            let e = syn::Error::new(m.span(), "`#[plp]` goes on an inline module (`mod name { … }`) or a function");
+            let e = syn::Error::new(
+                m.span(),
+                "`#[plp]` goes on an inline module (`mod name { … }`) or a function",
+            );
             let e = e.to_compile_error();
             return quote!(#e #item);
         }
         other => {
-            let e = syn::Error::new(other.span(), "`#[plp]` goes on an inline module (`mod name { … }`) or a function")
-                .to_compile_error();
+            let e = syn::Error::new(
+                other.span(),
+                "`#[plp]` goes on an inline module (`mod name { … }`) or a function",
+            )
+            .to_compile_error();
             return quote!(#e #item);
         }
     };

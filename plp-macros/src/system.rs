@@ -36,7 +36,10 @@ fn verify(attr: &syn::Attribute, errors: &mut Errors) -> Option<Verify> {
     let tokens = match &attr.meta {
         syn::Meta::List(l) => l.tokens.clone(),
         _ => {
-            errors.at(attr.span(), "write `#[verify(\"Pr[<=60](<> done) >= 0.9\")]`");
+            errors.at(
+                attr.span(),
+                "write `#[verify(\"Pr[<=60](<> done) >= 0.9\")]`",
+            );
             return None;
         }
     };
@@ -47,7 +50,13 @@ fn verify(attr: &syn::Attribute, errors: &mut Errors) -> Option<Verify> {
     let items = (|input: ParseStream| {
         let mut out = Vec::new();
         if input.peek(syn::LitStr) {
-            out.push((None, Expr::Lit(syn::ExprLit { attrs: vec![], lit: Lit::Str(input.parse()?) })));
+            out.push((
+                None,
+                Expr::Lit(syn::ExprLit {
+                    attrs: vec![],
+                    lit: Lit::Str(input.parse()?),
+                }),
+            ));
             if !input.is_empty() {
                 input.parse::<Token![,]>()?;
             }
@@ -72,8 +81,18 @@ fn verify(attr: &syn::Attribute, errors: &mut Errors) -> Option<Verify> {
     for (k, v) in items {
         let key = k.as_ref().map(|k| k.to_string());
         match (key.as_deref(), &v) {
-            (None | Some("query"), Expr::Lit(syn::ExprLit { lit: Lit::Str(s), .. })) => query = Some(s.clone()),
-            (Some("estimate"), Expr::Lit(syn::ExprLit { lit: Lit::Str(s), .. })) => {
+            (
+                None | Some("query"),
+                Expr::Lit(syn::ExprLit {
+                    lit: Lit::Str(s), ..
+                }),
+            ) => query = Some(s.clone()),
+            (
+                Some("estimate"),
+                Expr::Lit(syn::ExprLit {
+                    lit: Lit::Str(s), ..
+                }),
+            ) => {
                 query = Some(s.clone());
                 estimate = true;
             }
@@ -86,27 +105,48 @@ fn verify(attr: &syn::Attribute, errors: &mut Errors) -> Option<Verify> {
                     errors.at(v.span(), "write `within = 0.8..=1.0`");
                 }
             }
-            (Some("seed"), Expr::Lit(syn::ExprLit { lit: Lit::Int(i), .. })) => match i.base10_parse() {
+            (
+                Some("seed"),
+                Expr::Lit(syn::ExprLit {
+                    lit: Lit::Int(i), ..
+                }),
+            ) => match i.base10_parse() {
                 Ok(s) => seed = s,
                 Err(e) => errors.push(e),
             },
-            (Some(k), _) => unknown_key(errors, v.span(), "verify option", k, &["estimate", "within", "seed", "query"]),
+            (Some(k), _) => unknown_key(
+                errors,
+                v.span(),
+                "verify option",
+                k,
+                &["estimate", "within", "seed", "query"],
+            ),
             (None, _) => errors.at(v.span(), "expected the query text"),
         }
     }
     let Some(query) = query else {
-        errors.at(attr.span(), "`#[verify]` needs a query: `#[verify(\"Pr[<=60](<> done) >= 0.9\")]`");
+        errors.at(
+            attr.span(),
+            "`#[verify]` needs a query: `#[verify(\"Pr[<=60](<> done) >= 0.9\")]`",
+        );
         return None;
     };
     if estimate && within.is_none() {
-        errors.at(query.span(), "an estimate needs the interval it must fall in: `within = 0.8..=1.0`");
+        errors.at(
+            query.span(),
+            "an estimate needs the interval it must fall in: `within = 0.8..=1.0`",
+        );
         return None;
     }
     if let Err(d) = plp_core::parse_query(&query.value()) {
         errors.at(query.span(), crate::diag::render(&d));
         return None;
     }
-    Some(Verify { query, within, seed })
+    Some(Verify {
+        query,
+        within,
+        seed,
+    })
 }
 
 /// The whole expansion of `system!`.
@@ -141,8 +181,19 @@ pub fn expand(input: TokenStream) -> TokenStream {
             ("world", Expr::Path(p)) => world = Some(p.path),
             ("plps", Expr::Array(a)) => plps.extend(a.elems),
             ("graphs", Expr::Array(a)) => graphs.extend(a.elems),
-            ("name", Expr::Lit(syn::ExprLit { lit: Lit::Str(s), .. })) => name = s.value(),
-            (ks, _) => unknown_key(&mut errors, k.span(), "system field", ks, &["world", "plps", "graphs", "name"]),
+            (
+                "name",
+                Expr::Lit(syn::ExprLit {
+                    lit: Lit::Str(s), ..
+                }),
+            ) => name = s.value(),
+            (ks, _) => unknown_key(
+                &mut errors,
+                k.span(),
+                "system field",
+                ks,
+                &["world", "plps", "graphs", "name"],
+            ),
         }
     }
     let mut seen: Vec<String> = Vec::new();
@@ -165,9 +216,14 @@ pub fn expand(input: TokenStream) -> TokenStream {
         }
     }
     let doc = doc_of(&attrs);
-    let world = world.map(|w| quote_spanned!(w.span()=> let b = <#w as ::plp::__private::World>::declare(b);));
-    let plp_calls = plps.iter().map(|p| quote_spanned!(p.span()=> .plp(#p::plp())));
-    let graph_calls = graphs.iter().map(|g| quote_spanned!(g.span()=> .graph(#g::graph())));
+    let world = world
+        .map(|w| quote_spanned!(w.span()=> let b = <#w as ::plp::__private::World>::declare(b);));
+    let plp_calls = plps
+        .iter()
+        .map(|p| quote_spanned!(p.span()=> .plp(#p::plp())));
+    let graph_calls = graphs
+        .iter()
+        .map(|g| quote_spanned!(g.span()=> .graph(#g::graph())));
     // Duplicate PLP names (an explicit `name = "…"` can collide): a const
     // check, so the error is at compile time.
     let names: Vec<TokenStream> = plps.iter().map(|p| quote!(#p::NAME)).collect();
@@ -187,7 +243,10 @@ pub fn expand(input: TokenStream) -> TokenStream {
             }
             None => quote!(::plp::__private::verify(&#ident(), #q, #seed)),
         };
-        let tdoc = format!("Checks `{}` on the system `{name}` (generated by `#[verify]`).", q.value());
+        let tdoc = format!(
+            "Checks `{}` on the system `{name}` (generated by `#[verify]`).",
+            q.value()
+        );
         quote_spanned! {q.span()=>
             #[doc = #tdoc]
             #[test]

@@ -39,7 +39,11 @@ pub fn dist(e: &Expr, errors: &mut Errors) -> Option<Dist> {
         Expr::Call(c) => c,
         Expr::Lit(_) | Expr::Unary(_) => {
             let n = num(e, errors)?;
-            return Some(Dist { kind: "constant", params: vec![n], span: e.span() });
+            return Some(Dist {
+                kind: "constant",
+                params: vec![n],
+                span: e.span(),
+            });
         }
         _ => {
             errors.at(e.span(), "expected a distribution: uniform(lo, hi), normal(mean, sd), exponential(rate), gamma(shape, scale), lognormal(mu, sigma) or constant(value)");
@@ -75,7 +79,13 @@ pub fn dist(e: &Expr, errors: &mut Errors) -> Option<Dist> {
                 match names.iter().position(|n| *n == alias) {
                     Some(i) => (i, &*a.right),
                     None => {
-                        unknown_key(errors, id.span(), &format!("parameter of `{kind}`"), &pname, names);
+                        unknown_key(
+                            errors,
+                            id.span(),
+                            &format!("parameter of `{kind}`"),
+                            &pname,
+                            names,
+                        );
                         continue;
                     }
                 }
@@ -84,14 +94,24 @@ pub fn dist(e: &Expr, errors: &mut Errors) -> Option<Dist> {
                 let i = positional;
                 positional += 1;
                 if i >= names.len() {
-                    errors.at(other.span(), format!("`{kind}` takes {} parameter(s): {}", names.len(), names.join(", ")));
+                    errors.at(
+                        other.span(),
+                        format!(
+                            "`{kind}` takes {} parameter(s): {}",
+                            names.len(),
+                            names.join(", ")
+                        ),
+                    );
                     continue;
                 }
                 (i, other)
             }
         };
         if params[slot].is_some() {
-            errors.at(value.span(), format!("parameter `{}` of `{kind}` is given twice", names[slot]));
+            errors.at(
+                value.span(),
+                format!("parameter `{}` of `{kind}` is given twice", names[slot]),
+            );
             continue;
         }
         params[slot] = num(value, errors);
@@ -106,7 +126,11 @@ pub fn dist(e: &Expr, errors: &mut Errors) -> Option<Dist> {
             }
         }
     }
-    Some(Dist { kind, params: out, span: e.span() })
+    Some(Dist {
+        kind,
+        params: out,
+        span: e.span(),
+    })
 }
 
 impl Dist {
@@ -155,11 +179,17 @@ pub fn ty(
             if let Some(r) = range {
                 errors.at(r.span(), "a `bool` has no range");
             }
-            Some(Ty { model: VarType::Bool, rust: quote_spanned!(span=> bool) })
+            Some(Ty {
+                model: VarType::Bool,
+                rust: quote_spanned!(span=> bool),
+            })
         }
         "i64" => {
             let Some(r) = range else {
-                errors.at(span, "an `i64` needs a range, like `in 0..=5` / `range = 0..=5`");
+                errors.at(
+                    span,
+                    "an `i64` needs a range, like `in 0..=5` / `range = 0..=5`",
+                );
                 return None;
             };
             let (lo, hi) = bounds(r, errors)?;
@@ -171,7 +201,10 @@ pub fn ty(
                 errors.at(r.span(), format!("empty range: {lo} is above {hi}"));
                 return None;
             }
-            Some(Ty { model: VarType::Int { lo, hi }, rust: quote_spanned!(span=> i64) })
+            Some(Ty {
+                model: VarType::Int { lo, hi },
+                rust: quote_spanned!(span=> i64),
+            })
         }
         "f64" => {
             let Some(r) = range else {
@@ -179,13 +212,19 @@ pub fn ty(
                 return None;
             };
             let Some(res) = resolution else {
-                errors.at(span, "an `f64` needs a resolution (the smallest step), like `resolution = 0.5`");
+                errors.at(
+                    span,
+                    "an `f64` needs a resolution (the smallest step), like `resolution = 0.5`",
+                );
                 return None;
             };
             let (lo, hi) = bounds(r, errors)?;
             let res = num(res, errors)?;
             if lo.value > hi.value {
-                errors.at(r.span(), format!("empty range: {} is above {}", lo.text, hi.text));
+                errors.at(
+                    r.span(),
+                    format!("empty range: {} is above {}", lo.text, hi.text),
+                );
                 return None;
             }
             if res.value <= 0.0 {
@@ -193,7 +232,10 @@ pub fn ty(
                 return None;
             }
             let model = VarType::real(&lo.text, &hi.text, &res.text)?;
-            Some(Ty { model, rust: quote_spanned!(span=> f64) })
+            Some(Ty {
+                model,
+                rust: quote_spanned!(span=> f64),
+            })
         }
         _ => {
             errors.at(span, "the model knows `bool`, `i64` (with a range) and `f64` (with a range and resolution)");
@@ -238,7 +280,10 @@ pub fn ty_tokens(t: &VarType) -> TokenStream {
 pub fn value(e: &Expr, t: &VarType, errors: &mut Errors) -> Option<(Value, TokenStream)> {
     match t {
         VarType::Bool => match e {
-            Expr::Lit(syn::ExprLit { lit: syn::Lit::Bool(b), .. }) => {
+            Expr::Lit(syn::ExprLit {
+                lit: syn::Lit::Bool(b),
+                ..
+            }) => {
                 let v = b.value;
                 Some((Value::Bool(v), quote_spanned!(e.span()=> #v)))
             }
@@ -258,7 +303,10 @@ pub fn value(e: &Expr, t: &VarType, errors: &mut Errors) -> Option<(Value, Token
                 return None;
             }
             let text = n.text.clone();
-            Some((Value::Num(d), quote_spanned!(n.span=> ::plp::__private::num(#text))))
+            Some((
+                Value::Num(d),
+                quote_spanned!(n.span=> ::plp::__private::num(#text)),
+            ))
         }
     }
 }

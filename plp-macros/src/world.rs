@@ -24,8 +24,11 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut st: ItemStruct = match syn::parse2(item.clone()) {
         Ok(s) => s,
         Err(_) => {
-            return syn::Error::new(Span::call_site(), "`#[plp::world]` goes on a struct with named fields")
-                .to_compile_error();
+            return syn::Error::new(
+                Span::call_site(),
+                "`#[plp::world]` goes on a struct with named fields",
+            )
+            .to_compile_error();
         }
     };
     let args: Args = match syn::parse2(attr) {
@@ -64,14 +67,18 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                     let n = id.to_string();
                     spans.push((vec![PathItem::Constant(n.clone())], id.span()));
                     match &*asg.right {
-                        Expr::Lit(syn::ExprLit { lit: Lit::Bool(b), .. }) => {
+                        Expr::Lit(syn::ExprLit {
+                            lit: Lit::Bool(b), ..
+                        }) => {
                             let v = b.value;
                             builder = builder.constant(n.as_str(), v);
                             declare.push(quote!(.constant(#n, #v)));
                             consts.push(quote_spanned!(id.span()=> #[allow(non_upper_case_globals, dead_code)] #vis const #id: bool = #v;));
                         }
                         value => {
-                            let Some(num) = expr::num(value, &mut errors) else { continue };
+                            let Some(num) = expr::num(value, &mut errors) else {
+                                continue;
+                            };
                             let Ok(d) = num.text.parse::<plp_core::Decimal>() else {
                                 errors.at(num.span, "this number cannot be represented exactly");
                                 continue;
@@ -112,7 +119,9 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                             declare.push(quote!(.resource(#n)));
                         }
                         ArgValue::Eq(e) => {
-                            let Some(num) = expr::num(e, &mut errors) else { continue };
+                            let Some(num) = expr::num(e, &mut errors) else {
+                                continue;
+                            };
                             let text = num.text.clone();
                             builder = builder.resource_with_capacity(n.as_str(), text.as_str());
                             declare.push(quote!(.resource_with_capacity(#n, #text)));
@@ -121,13 +130,22 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                     }
                 }
             }
-            (k, _) => unknown_key(&mut errors, a.span(), "world option", k, &["constants", "resources"]),
+            (k, _) => unknown_key(
+                &mut errors,
+                a.span(),
+                "world option",
+                k,
+                &["constants", "resources"],
+            ),
         }
     }
 
     let syn::Fields::Named(fields) = &mut st.fields else {
-        return syn::Error::new(st.span(), "a world struct has named fields: `struct World { door_open: bool }`")
-            .to_compile_error();
+        return syn::Error::new(
+            st.span(),
+            "a world struct has named fields: `struct World { door_open: bool }`",
+        )
+        .to_compile_error();
     };
     let mut field_list = Vec::new();
     for f in fields.named.iter_mut() {
@@ -153,16 +171,30 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                     ("range", ArgValue::Eq(e)) => range = Some(e),
                     ("resolution", ArgValue::Eq(e)) => resolution = Some(e),
                     ("init", ArgValue::Eq(e)) => init = Some(e),
-                    (k, _) => unknown_key(&mut errors, x.key.span(), "field option", k, &["range", "resolution", "init"]),
+                    (k, _) => unknown_key(
+                        &mut errors,
+                        x.key.span(),
+                        "field option",
+                        k,
+                        &["range", "resolution", "init"],
+                    ),
                 }
             }
         }
         f.attrs = keep;
-        let Some(ty) = values::ty(&f.ty, range.as_ref(), resolution.as_ref(), &mut errors) else { continue };
+        let Some(ty) = values::ty(&f.ty, range.as_ref(), resolution.as_ref(), &mut errors) else {
+            continue;
+        };
         let n = id.to_string();
         spans.push((vec![PathItem::Variable(n.clone())], id.span()));
         if let Some(i) = &init {
-            spans.push((vec![PathItem::Variable(n.clone()), PathItem::Field("initial".into())], i.span()));
+            spans.push((
+                vec![
+                    PathItem::Variable(n.clone()),
+                    PathItem::Field("initial".into()),
+                ],
+                i.span(),
+            ));
         }
         let (value, tokens) = match &init {
             Some(e) => match values::value(e, &ty.model, &mut errors) {
@@ -173,15 +205,25 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                 VarType::Bool => (plp_core::model::Value::Bool(false), quote!(false)),
                 VarType::Int { lo, .. } => {
                     let t = lo.to_string();
-                    (plp_core::model::Value::from(*lo), quote!(::plp::__private::num(#t)))
+                    (
+                        plp_core::model::Value::from(*lo),
+                        quote!(::plp::__private::num(#t)),
+                    )
                 }
                 VarType::Real { lo, .. } => {
                     let t = lo.to_string();
-                    (plp_core::model::Value::Num(*lo), quote!(::plp::__private::num(#t)))
+                    (
+                        plp_core::model::Value::Num(*lo),
+                        quote!(::plp::__private::num(#t)),
+                    )
                 }
             },
         };
-        builder = builder.add_variable(plp_core::model::Variable::new(n.as_str(), ty.model.clone(), value));
+        builder = builder.add_variable(plp_core::model::Variable::new(
+            n.as_str(),
+            ty.model.clone(),
+            value,
+        ));
         let t = values::ty_tokens(&ty.model);
         declare.push(quote!(.add_variable(::plp::__private::Variable::new(#n, #t, #tokens))));
         let rust = ty.rust;
@@ -191,7 +233,10 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     if errors.is_empty()
         && let Err(ds) = builder.build_with_warnings()
     {
-        for d in ds.iter().filter(|d| d.is_error() && d.code != Code::NoControlGraph) {
+        for d in ds
+            .iter()
+            .filter(|d| d.is_error() && d.code != Code::NoControlGraph)
+        {
             let span = crate::plp::span_for(&spans, &d.path.0).unwrap_or_else(|| name.span());
             errors.at(span, crate::diag::render(d));
         }
