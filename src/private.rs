@@ -133,3 +133,37 @@ pub fn estimate(system: &System, query: &str, lo: f64, hi: f64, seed: u64) {
         Err(ds) => fail("query", query, &ds),
     }
 }
+
+// ── assert_probability! ──
+use crate::{Model, model, verify};
+
+/// The body of [`assert_probability!`](crate::assert_probability).
+#[track_caller]
+pub fn assert_probability(
+    system: &model::System,
+    query: &str,
+    relation: &str,
+    theta: f64,
+    options: &verify::Options,
+) -> verify::CheckResult {
+    let text = format!("{query} {relation} {}", verify::__theta(theta));
+    let model = match Model::new(system, &[&text]) {
+        Ok(m) => m,
+        Err(d) => panic!("cannot check `{text}`:\n{d}"),
+    };
+    let result = match model.check(0, options) {
+        Ok(r) => r,
+        Err(d) => panic!("cannot check `{text}`:\n{d}"),
+    };
+    if result.satisfied != Some(true) {
+        let replay = result.failing_run.map_or_else(String::new, |run| {
+            format!(
+                "\nreplay a run that violated it: `Model::new(&system, &[{text:?}])?.replay(0, {}, {run})` \
+                 or `plp verify … --query {text:?} --seed {} --replay {run}`",
+                result.seed, result.seed
+            )
+        });
+        panic!("assertion failed: {text}\n{result}{replay}",);
+    }
+    result
+}

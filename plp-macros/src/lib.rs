@@ -57,10 +57,15 @@ mod world;
 ///     runtime = uniform(2.0, 5.0))]
 /// pub fn open_door() {}
 ///
-/// let p = open_door::plp();
-/// assert_eq!(p.name, "open_door");
-/// assert_eq!(p.doc, "Pushes the door open.");
+/// fn main() {
+///     let p = open_door::plp();
+///     assert_eq!(p.name, "open_door");
+///     assert_eq!(p.doc, "Pushes the door open.");
+/// }
 /// ```
+///
+/// The macros generate paths relative to the enclosing module (`super::…`),
+/// so use them at module level, not inside a function body.
 ///
 /// The keys, by kind (see `docs/guide.md` for each one):
 /// - every kind: `name = "…"`, `world = Path`, `input(p: i64 in 0..=5)`,
@@ -107,7 +112,9 @@ pub fn plp(attr: TokenStream, item: TokenStream) -> TokenStream {
 ///     #[plp(range = 0.0..=100.0, resolution = 0.5, init = 100.0)]
 ///     battery: f64,
 /// }
-/// assert_eq!(doorway, 1);
+/// fn main() {
+///     assert_eq!(doorway, 1);
+/// }
 /// ```
 #[proc_macro_attribute]
 pub fn world(attr: TokenStream, item: TokenStream) -> TokenStream {
@@ -130,7 +137,9 @@ pub fn world(attr: TokenStream, item: TokenStream) -> TokenStream {
 ///         probabilistic again { 0.5 => first; 0.5 => end; }
 ///     }
 /// }
-/// assert_eq!(script::graph().nodes.len(), 2);
+/// fn main() {
+///     assert_eq!(script::graph().nodes.len(), 2);
+/// }
 /// ```
 ///
 /// Node statements: `run plp(param = value, …) [wait t] [update x = v, …];`,
@@ -161,7 +170,9 @@ pub fn control_graph(input: TokenStream) -> TokenStream {
 ///     #[verify(estimate = "Pr[<=5](<> busy)", within = 0.85..=0.95)]
 ///     pub fn busy_system { world: W, plps: [work], graphs: [script] }
 /// }
-/// assert_eq!(busy_system().plps.len(), 1);
+/// fn main() {
+///     assert_eq!(busy_system().plps.len(), 1);
+/// }
 /// ```
 #[proc_macro]
 pub fn system(input: TokenStream) -> TokenStream {
