@@ -42,6 +42,13 @@ pub use plp_uppaal as uppaal;
 pub use plp_verify as verify;
 pub use plp_xml as xml;
 
+pub use plp_macros::{control_graph, plp, system, world};
+
+#[doc(hidden)]
+#[path = "private.rs"]
+pub mod __private;
+pub mod build;
+
 use plp_core::translate::{TranslateOptions, Translation, translate_with};
 
 /// A system translated for export and verification, with its queries.
@@ -326,43 +333,6 @@ macro_rules! assert_probability {
     ($system:expr, $q:literal <= $theta:expr, $opts:expr) => {
         $crate::__private::assert_probability(&$system, $q, "<=", $theta, &$opts)
     };
-}
-
-/// Support for macros; not part of the API.
-#[doc(hidden)]
-pub mod __private {
-    use super::{Model, model, verify};
-
-    /// The body of [`assert_probability!`](crate::assert_probability).
-    #[track_caller]
-    pub fn assert_probability(
-        system: &model::System,
-        query: &str,
-        relation: &str,
-        theta: f64,
-        options: &verify::Options,
-    ) -> verify::CheckResult {
-        let text = format!("{query} {relation} {}", verify::__theta(theta));
-        let model = match Model::new(system, &[&text]) {
-            Ok(m) => m,
-            Err(d) => panic!("cannot check `{text}`:\n{d}"),
-        };
-        let result = match model.check(0, options) {
-            Ok(r) => r,
-            Err(d) => panic!("cannot check `{text}`:\n{d}"),
-        };
-        if result.satisfied != Some(true) {
-            let replay = result.failing_run.map_or_else(String::new, |run| {
-                format!(
-                    "\nreplay a run that violated it: `Model::new(&system, &[{text:?}])?.replay(0, {}, {run})` \
-                     or `plp verify … --query {text:?} --seed {} --replay {run}`",
-                    result.seed, result.seed
-                )
-            });
-            panic!("assertion failed: {text}\n{result}{replay}",);
-        }
-        result
-    }
 }
 
 /// Sizes of a translated system.
