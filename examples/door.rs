@@ -6,7 +6,7 @@
 //! with the builder API (`plp::reference::door_crossing`, whose numbers are
 //! documented there), translates it, prints a summary, writes `door.xml` (an
 //! UPPAAL model with the queries below) into the current directory, and
-//! answers the queries with the built-in statistical engine.
+//! answers the queries with the built-in statistical and symbolic engines.
 
 use plp::prelude::*;
 use plp::verify::Options;
@@ -23,6 +23,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "Pr[<=30](<> door_seen_open && !door_open)",
         // A hypothesis test: the script succeeds in at least 70% of the runs.
         "Pr[<=30](<> cross_door.done) >= 0.7",
+        // Exhaustively: can opening the door fail at all? Does every run finish?
+        "E<> open_door.failed",
+        "A<> cross_door.done",
     ];
     let model = Model::new(&system, &queries)?;
     println!("{}\n", model.summary());
@@ -31,7 +34,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("wrote {path} with {} queries\n", queries.len());
     let options = Options::default();
     for i in 0..queries.len() {
-        println!("{}", model.check(i, &options)?);
+        if model.lowered[i].is_symbolic() {
+            println!("{}", model.check_symbolic(i, |c| c)?);
+        } else {
+            println!("{}", model.check(i, &options)?);
+        }
     }
     println!(
         "exact probability that the robot reaches the target: {:.6}",

@@ -248,6 +248,36 @@ impl Model {
         out
     }
 
+    /// Answers symbolic query `index` (`E<>`, `A[]`, `E[]`, `A<>`, `-->`)
+    /// exhaustively with the zone-based checker, configured by `checker`
+    /// (order, limits); the result speaks of the query as the user wrote it.
+    ///
+    /// ```
+    /// let system = plp::reference::benchmarks::sequence(5).unwrap();
+    /// let model = plp::Model::new(&system, &["E<> node_sequential_00001.done"]).unwrap();
+    /// let r = model.check_symbolic(0, |c| c).unwrap();
+    /// assert_eq!(r.satisfied, Some(true), "{r}");
+    /// ```
+    ///
+    /// # Errors
+    /// An index out of range, a statistical query, or a network outside the
+    /// symbolic fragment (exact sampling of runtimes: translate with
+    /// [`RuntimeEncoding::Discretised`](translate::RuntimeEncoding)).
+    pub fn check_symbolic(
+        &self,
+        index: usize,
+        checker: impl FnOnce(
+            verify::symbolic::SymbolicChecker<'_>,
+        ) -> verify::symbolic::SymbolicChecker<'_>,
+    ) -> Result<verify::symbolic::SymbolicResult, Diagnostics> {
+        let (lowered, user) = self.query(index)?;
+        let c = verify::symbolic::SymbolicChecker::new(self.network())
+            .time_scale(self.translation.scales.time);
+        let mut result = checker(c).check(lowered)?;
+        result.query = user.to_string();
+        Ok(result)
+    }
+
     /// Replays run `run` of query `index` under `seed`: every transition, in order.
     ///
     /// # Errors

@@ -29,8 +29,9 @@ enum Command {
     /// Translate the original tool's inputs (PLP directory, control graph,
     /// configurations) into an UPPAAL model, like its `-verify` mode.
     Compile(export::CompileArgs),
-    /// Answer queries (`Pr[<=T](<> p)`, `Pr[…] >= θ`, `E[…](max: e)`, `simulate …`)
-    /// about a system with the built-in statistical engine.
+    /// Answer queries about a system: statistical ones (`Pr[<=T](<> p)`,
+    /// `Pr[…] >= θ`, `E[…](max: e)`, `simulate …`) by simulation, symbolic ones
+    /// (`E<> p`, `A[] p`, `E[] p`, `A<> p`, `p --> q`) exhaustively over zones.
     Verify(verify::VerifyArgs),
 }
 

@@ -3,7 +3,6 @@
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
 
 use clap::Args;
 use plp::translate::{RuntimeEncoding, TranslateOptions};
@@ -50,9 +49,31 @@ pub struct VerifyArgs {
     /// Print the transitions of run N of the first query (after checking it).
     #[arg(long, value_name = "N")]
     pub replay: Option<u64>,
-    /// Encode normal, gamma and lognormal runtimes as K weighted windows.
+    /// Encode normal, gamma and lognormal runtimes as K weighted windows
+    /// (needed for symbolic queries when such runtimes occur).
     #[arg(long, value_name = "K")]
     pub discretise: Option<u32>,
+    /// Search order of symbolic queries (`E<>`, `A[]`, `E[]`, `A<>`, `-->`).
+    #[arg(long, value_enum, default_value_t = SearchOrder::Bfs)]
+    pub order: SearchOrder,
+    /// Stop a symbolic search after this many stored states.
+    #[arg(long, value_name = "N")]
+    pub max_states: Option<u64>,
+    /// Stop a symbolic search after this many seconds.
+    #[arg(long, value_name = "S")]
+    pub time_limit: Option<f64>,
+    /// Stop a symbolic search when its state store exceeds this many MB.
+    #[arg(long, value_name = "MB")]
+    pub memory_limit: Option<u64>,
+}
+
+/// Search order of the symbolic engine.
+#[derive(clap::ValueEnum, Debug, Clone, Copy)]
+pub enum SearchOrder {
+    /// Breadth-first: shortest witnesses.
+    Bfs,
+    /// Depth-first.
+    Dfs,
 }
 
 impl VerifyArgs {
@@ -140,7 +161,51 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode, Diagnostics> {
         if progress {
             eprint!("[{}/{}] checking {text} …\r", i + 1, texts.len());
         }
-        let started = Instant::now();
+        if model.lowered[i].is_symbolic() {
+            let result = model.check_symbolic(i, |mut c| {
+                c = c.order(match args.order {
+                    SearchOrder::Bfs => plp::verify::symbolic::Order::Bfs,
+                    SearchOrder::Dfs => plp::verify::symbolic::Order::Dfs,
+                });
+                if let Some(n) = args.max_states {
+                    c = c.max_states(n);
+                }
+                if let Some(t) = args.time_limit {
+                    c = c.time_limit(t);
+                }
+                if let Some(mb) = args.memory_limit {
+                    c = c.max_memory(mb << 20);
+                }
+                c
+            });
+            if progress {
+                eprint!("\x1b[2K");
+            }
+            match result {
+                Ok(r) => {
+                    failed |= r.satisfied != Some(true);
+                    if args.json {
+                        println!(
+                            "{}",
+                            serde_json::json!({
+                                "query": r.query,
+                                "kind": r.kind,
+                                "satisfied": r.satisfied,
+                                "states": r.states_stored,
+                                "states_explored": r.states_explored,
+                                "seconds": r.seconds,
+                                "peak_memory_mb": r.peak_memory_bytes >> 20,
+                                "limit": r.limit,
+                            })
+                        );
+                    } else {
+                        println!("{r}");
+                    }
+                }
+                Err(d) => errors.extend(d.into_iter().map(|d| d.at(plp::ModelPath::query(i)))),
+            }
+            continue;
+        }
         match model.check(i, &opts) {
             Ok(result) => {
                 if progress {
@@ -162,7 +227,6 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode, Diagnostics> {
                 }
             }
             Err(d) => {
-                let _ = started;
                 errors.extend(d.into_iter().map(|d| d.at(plp::ModelPath::query(i))));
             }
         }
