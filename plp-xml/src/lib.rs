@@ -104,6 +104,7 @@ mod context;
 pub mod distribution;
 pub mod effect;
 pub mod expression;
+pub mod generate;
 pub mod graph;
 pub mod names;
 pub mod numbers;
