@@ -433,7 +433,7 @@ fn write_leaf_nodes(w: &mut impl Write, leaf: u64, k: u64) -> io::Result<()> {
 /// The tree's configuration: settings, per leaf the maintain variables, the
 /// shared variables, per leaf the observed parameter's range.
 fn write_tree_configuration(w: &mut impl Write, bases: &[u64]) -> io::Result<()> {
-    write!(w, "{BOM}{CONFIG_HEAD}{}\n", settings(10))?;
+    writeln!(w, "{BOM}{CONFIG_HEAD}{}", settings(10))?;
     for &k in bases {
         let m = k + 1;
         write!(
