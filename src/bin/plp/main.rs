@@ -10,7 +10,10 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod bench;
 mod export;
+#[path = "gen.rs"]
+mod generate; // `gen` is a reserved word in edition 2024
 mod source;
 mod verify;
 
@@ -32,6 +35,10 @@ enum Command {
     /// Answer queries (`Pr[<=T](<> p)`, `Pr[…] >= θ`, `E[…](max: e)`, `simulate …`)
     /// about a system with the built-in statistical engine.
     Verify(verify::VerifyArgs),
+    /// Write the paper's benchmark families in the original tool's XML format.
+    Gen(generate::GenArgs),
+    /// Measure compile time, peak memory and file size on the benchmark families.
+    Bench(bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -40,6 +47,8 @@ fn main() -> ExitCode {
         Command::Export(args) => export::run(&args),
         Command::Compile(args) => export::run_compile(&args),
         Command::Verify(args) => verify::run(&args),
+        Command::Gen(args) => generate::run(&args),
+        Command::Bench(args) => bench::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -1,0 +1,128 @@
+//! `plp gen` and `plp bench compile` end to end, on small sizes.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn plp(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_plp"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A fresh directory, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(tag: &str) -> TempDir {
+        let dir = std::env::temp_dir().join(format!("plp-cli-gen-{}-{tag}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        TempDir(dir)
+    }
+
+    fn path(&self, rest: &str) -> String {
+        self.0.join(rest).display().to_string()
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+#[test]
+fn gen_tree_then_compile() {
+    let dir = TempDir::new("tree");
+    let (code, stdout, stderr) = plp(&["gen", "tree", "2", &dir.path("")]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("wrote 16 PLP documents"), "{stdout}");
+    assert!(stdout.contains("27 nodes"), "{stdout}");
+    let files = std::fs::read_dir(dir.0.join("plps")).expect("plps").count();
+    assert_eq!(files, 16);
+    let (code, stdout, stderr) = plp(&[
+        "compile",
+        &dir.path("plps"),
+        &dir.path("control_graph.xml"),
+        &dir.path("configurations.xml"),
+        "-o",
+        &dir.path("system.xml"),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("43 automata"), "{stdout}");
+}
+
+#[test]
+fn gen_sequence_then_compile() {
+    let dir = TempDir::new("sequence");
+    let (code, stdout, stderr) = plp(&["gen", "sequence", "12", &dir.path("")]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("wrote 12 PLP documents"), "{stdout}");
+    let (code, stdout, stderr) = plp(&[
+        "compile",
+        &dir.path("plps"),
+        &dir.path("control_graph.xml"),
+        &dir.path("configurations.xml"),
+        "-o",
+        &dir.path("system.xml"),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("13 automata"), "{stdout}");
+}
+
+#[test]
+fn gen_rejects_bad_sizes() {
+    let dir = TempDir::new("bad");
+    let (code, _, stderr) = plp(&["gen", "sequence", "0", &dir.path("")]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("PLP0109"), "{stderr}");
+    let (code, _, stderr) = plp(&["gen", "tree", "17", &dir.path("")]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("PLP0151"), "{stderr}");
+}
+
+#[test]
+fn bench_compile_prints_a_table() {
+    let dir = TempDir::new("bench");
+    std::fs::create_dir_all(&dir.0).expect("temp dir");
+    for from in ["xml", "builder"] {
+        let (code, stdout, stderr) = plp(&[
+            "bench",
+            "compile",
+            "--tree",
+            "1..2",
+            "--sequence",
+            "10",
+            "--from",
+            from,
+            "--phases",
+            "--temp-dir",
+            &dir.path(""),
+        ]);
+        assert_eq!(code, 0, "{stderr}");
+        let lines: Vec<&str> = stdout.lines().collect();
+        assert_eq!(lines.len(), 5, "{stdout}");
+        assert!(lines[0].starts_with("| family | size | automata | wall time (s) | peak memory (MB) | UPPAAL file size (MB) |"), "{stdout}");
+        assert!(lines[2].starts_with("| tree | H=1 | 21 |"), "{stdout}");
+        assert!(lines[3].starts_with("| tree | H=2 | 43 |"), "{stdout}");
+        assert!(lines[4].starts_with("| sequence | N=10 | 11 |"), "{stdout}");
+        assert_eq!(lines[4].matches('|').count(), 11, "{stdout}");
+    }
+    // Nothing is left behind.
+    assert_eq!(std::fs::read_dir(&dir.0).expect("lists").count(), 0);
+}
+
+#[test]
+fn bench_rejects_a_bad_list() {
+    let (code, _, stderr) = plp(&["bench", "compile", "--tree", "5..2"]);
+    assert_ne!(code, 0);
+    assert!(
+        stderr.contains("`5..2` is not a size or a range"),
+        "{stderr}"
+    );
+}
