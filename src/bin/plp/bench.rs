@@ -72,9 +72,9 @@ pub struct CompileBench {
     /// --tree runs no sequences.
     #[arg(long, value_name = "LIST", value_parser = parse_sizes)]
     pub sequence: Option<Sizes>,
-    /// Where the system comes from: the original-format XML (load + validate
-    /// + translate + write) or the builder (build + validate + translate +
-    /// write).
+    /// Where the system comes from: the original-format XML (timed: load,
+    /// validate, translate, write) or the builder (build, validate,
+    /// translate, write).
     #[arg(long, value_enum, default_value = "xml")]
     pub from: From,
     /// Add a column per phase (load or build, validate, translate, write).
@@ -271,7 +271,7 @@ fn thousands(n: u64) -> String {
     let digits = n.to_string();
     let mut out = String::new();
     for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
             out.push(',');
         }
         out.push(c);
