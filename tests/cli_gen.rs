@@ -111,7 +111,7 @@ fn bench_compile_prints_a_table() {
         assert!(lines[2].starts_with("| tree | H=1 | 21 |"), "{stdout}");
         assert!(lines[3].starts_with("| tree | H=2 | 43 |"), "{stdout}");
         assert!(lines[4].starts_with("| sequence | N=10 | 11 |"), "{stdout}");
-        assert_eq!(lines[4].matches('|').count(), 11, "{stdout}");
+        assert_eq!(lines[4].matches('|').count(), 12, "{stdout}");
     }
     // Nothing is left behind.
     assert_eq!(std::fs::read_dir(&dir.0).expect("lists").count(), 0);

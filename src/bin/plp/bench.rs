@@ -77,7 +77,8 @@ pub struct CompileBench {
     /// translate, write).
     #[arg(long, value_enum, default_value = "xml")]
     pub from: From,
-    /// Add a column per phase (load or build, validate, translate, write).
+    /// Add the child's CPU time (from /proc/self/schedstat) and a column per
+    /// phase (load or build, validate, translate, write).
     #[arg(long)]
     pub phases: bool,
     /// Write the smallest file (no layout, comments or indentation) instead
@@ -133,6 +134,8 @@ struct Measured {
     file_bytes: u64,
     /// Peak resident set in kB, if the platform tells.
     peak_kb: Option<u64>,
+    /// CPU time of the whole child process in seconds, if the platform tells.
+    cpu: Option<f64>,
 }
 
 impl Measured {
@@ -206,11 +209,13 @@ fn run_compile(args: &CompileBench) -> Result<ExitCode, Diagnostics> {
 
     let phase_header = match (args.phases, args.from) {
         (false, _) => "",
-        (true, From::Xml) => " load (s) | validate (s) | translate (s) | write (s) |",
-        (true, From::Builder) => " build (s) | validate (s) | translate (s) | write (s) |",
+        (true, From::Xml) => " CPU time (s) | load (s) | validate (s) | translate (s) | write (s) |",
+        (true, From::Builder) => {
+            " CPU time (s) | build (s) | validate (s) | translate (s) | write (s) |"
+        }
     };
     let phase_rule = if args.phases {
-        "---:|---:|---:|---:|"
+        "---:|---:|---:|---:|---:|"
     } else {
         ""
     };
@@ -249,8 +254,9 @@ fn run_compile(args: &CompileBench) -> Result<ExitCode, Diagnostics> {
             m.file_bytes as f64 / 1e6,
         );
         if args.phases {
+            let cpu = m.cpu.map_or_else(|| "n/a".to_string(), |c| format!("{c:.3}"));
             row.push_str(&format!(
-                " {:.3} | {:.3} | {:.3} | {:.3} |",
+                " {cpu} | {:.3} | {:.3} | {:.3} | {:.3} |",
                 m.load, m.validate, m.translate, m.write
             ));
         }
@@ -374,6 +380,7 @@ fn run_child(
         write: f("write_s"),
         file_bytes: u("file_bytes").unwrap_or(0),
         peak_kb: u("peak_rss_kb"),
+        cpu: v.get("cpu_s").and_then(serde_json::Value::as_f64),
     })
 }
 
@@ -382,6 +389,15 @@ fn peak_rss_kb() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     line.split_whitespace().nth(1)?.parse().ok()
+}
+
+/// The CPU time this process has run so far, in seconds: the first field of
+/// `/proc/self/schedstat` (nanoseconds on a CPU), on Linux. On a busy machine
+/// it stays honest where wall time grows with the wait for a CPU.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/schedstat").ok()?;
+    let ns: u64 = stat.split_whitespace().next()?.parse().ok()?;
+    Some(ns as f64 / 1e9)
 }
 
 /// The child: load (or build), validate, translate, write; one JSON line.
@@ -430,6 +446,7 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
     let _ = std::fs::remove_file(&file);
     let automata = model.network().stats().automata;
     let peak = peak_rss_kb();
+    let cpu = cpu_seconds();
     println!(
         "{}",
         json!({
@@ -440,6 +457,7 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
             "write_s": write,
             "file_bytes": file_bytes,
             "peak_rss_kb": peak,
+            "cpu_s": cpu,
         })
     );
     Ok(ExitCode::SUCCESS)
