@@ -10,7 +10,10 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod bench;
 mod export;
+#[path = "gen.rs"]
+mod generate; // `gen` is a reserved word in edition 2024
 mod source;
 mod verify;
 
@@ -33,6 +36,10 @@ enum Command {
     /// `Pr[…] >= θ`, `E[…](max: e)`, `simulate …`) by simulation, symbolic ones
     /// (`E<> p`, `A[] p`, `E[] p`, `A<> p`, `p --> q`) exhaustively over zones.
     Verify(verify::VerifyArgs),
+    /// Write the paper's benchmark families in the original tool's XML format.
+    Gen(generate::GenArgs),
+    /// Measure compile time, peak memory and file size on the benchmark families.
+    Bench(bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +48,8 @@ fn main() -> ExitCode {
         Command::Export(args) => export::run(&args),
         Command::Compile(args) => export::run_compile(&args),
         Command::Verify(args) => verify::run(&args),
+        Command::Gen(args) => generate::run(&args),
+        Command::Bench(args) => bench::run(&args),
     };
     match result {
         Ok(code) => code,
