@@ -209,7 +209,9 @@ fn run_compile(args: &CompileBench) -> Result<ExitCode, Diagnostics> {
 
     let phase_header = match (args.phases, args.from) {
         (false, _) => "",
-        (true, From::Xml) => " CPU time (s) | load (s) | validate (s) | translate (s) | write (s) |",
+        (true, From::Xml) => {
+            " CPU time (s) | load (s) | validate (s) | translate (s) | write (s) |"
+        }
         (true, From::Builder) => {
             " CPU time (s) | build (s) | validate (s) | translate (s) | write (s) |"
         }
@@ -254,7 +256,9 @@ fn run_compile(args: &CompileBench) -> Result<ExitCode, Diagnostics> {
             m.file_bytes as f64 / 1e6,
         );
         if args.phases {
-            let cpu = m.cpu.map_or_else(|| "n/a".to_string(), |c| format!("{c:.3}"));
+            let cpu = m
+                .cpu
+                .map_or_else(|| "n/a".to_string(), |c| format!("{c:.3}"));
             row.push_str(&format!(
                 " {cpu} | {:.3} | {:.3} | {:.3} | {:.3} |",
                 m.load, m.validate, m.translate, m.write
