@@ -102,3 +102,16 @@ fn bad_input_gives_a_coded_error_and_status_2() {
     assert_eq!(code, 2);
     assert!(stderr.contains("no system given"), "{stderr}");
 }
+
+#[test]
+fn bench_smc_and_symbolic_print_a_row_per_size() {
+    let (code, stdout, stderr) = plp(&["bench", "smc", "--sequence", "10"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("| sequence | 10 | 11 |"), "{stdout}");
+    let (code, stdout, stderr) = plp(&["bench", "symbolic", "--tree", "1", "--order", "dfs"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.contains("| tree | 1 |") && stdout.contains("| true |"),
+        "{stdout}"
+    );
+}

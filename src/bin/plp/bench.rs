@@ -39,6 +39,12 @@ pub enum BenchCommand {
     /// One measurement, in a process of its own (used by `compile`).
     #[command(hide = true)]
     CompileOne(CompileOne),
+    /// The statistical engine on the paper's `Pr` queries (tree: `direction
+    /// == 1` within 100; sequence: the launcher done within 3N).
+    Smc(crate::bench_verify::VerifyBench),
+    /// The symbolic engine on the paper's `E<>` queries (the last leaf's
+    /// `achieve_false` succeeds; the sequence's launcher is done).
+    Symbolic(crate::bench_verify::VerifyBench),
 }
 
 /// Where the system comes from.
@@ -152,6 +158,11 @@ fn error(message: String, help: &str) -> Diagnostics {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Sizes(pub Vec<u32>);
 
+/// The size-list parser, for other benchmark commands.
+pub fn parse_sizes_arg(text: &str) -> Result<Sizes, String> {
+    parse_sizes(text)
+}
+
 /// Parses `2..13`, `50,100,700`, `2..4,8` (ranges are inclusive).
 fn parse_sizes(text: &str) -> Result<Sizes, String> {
     let bad = |part: &str| {
@@ -185,6 +196,8 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, Diagnostics> {
     match &args.command {
         BenchCommand::Compile(a) => run_compile(a),
         BenchCommand::CompileOne(a) => run_one(a),
+        BenchCommand::Smc(a) => crate::bench_verify::run_smc(a),
+        BenchCommand::Symbolic(a) => crate::bench_verify::run_symbolic(a),
     }
 }
 

@@ -1,0 +1,145 @@
+//! `plp bench smc` and `plp bench symbolic`: the paper's verification
+//! queries on both benchmark families, as a markdown table.
+
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Args, ValueEnum};
+use plp::reference::benchmarks;
+use plp::verify::Options;
+use plp::verify::symbolic::Order;
+use plp::{Diagnostics, Model};
+
+use crate::bench::Sizes;
+
+/// The sizes of `plp bench smc` / `plp bench symbolic`.
+#[derive(Args, Debug)]
+pub struct VerifyBench {
+    /// Tree heights (comma-separated numbers and inclusive ranges `a..b`).
+    #[arg(long, value_name = "LIST", value_parser = crate::bench::parse_sizes_arg)]
+    pub tree: Option<Sizes>,
+    /// Sequence lengths, as for --tree.
+    #[arg(long, value_name = "LIST", value_parser = crate::bench::parse_sizes_arg)]
+    pub sequence: Option<Sizes>,
+    /// Search order of the symbolic engine.
+    #[arg(long, value_enum, default_value_t = BenchOrder::Bfs)]
+    pub order: BenchOrder,
+    /// Master seed of the statistical engine.
+    #[arg(long, default_value_t = plp::verify::DEFAULT_SEED)]
+    pub seed: u64,
+}
+
+/// Search order.
+#[derive(ValueEnum, Debug, Clone, Copy)]
+pub enum BenchOrder {
+    /// Breadth-first.
+    Bfs,
+    /// Depth-first.
+    Dfs,
+}
+
+fn sizes(
+    args: &VerifyBench,
+    tree_default: &[u32],
+    seq_default: &[u32],
+) -> Vec<(&'static str, u32)> {
+    let (t, s) = match (&args.tree, &args.sequence) {
+        (None, None) => (tree_default.to_vec(), seq_default.to_vec()),
+        (t, s) => (
+            t.as_ref().map(|t| t.0.clone()).unwrap_or_default(),
+            s.as_ref().map(|s| s.0.clone()).unwrap_or_default(),
+        ),
+    };
+    t.into_iter()
+        .map(|h| ("tree", h))
+        .chain(s.into_iter().map(|n| ("sequence", n)))
+        .collect()
+}
+
+/// The system and the paper's query for one size.
+fn case(
+    family: &str,
+    size: u32,
+    symbolic: bool,
+) -> Result<(plp::model::System, String), Diagnostics> {
+    if family == "tree" {
+        let system = benchmarks::tree(size)?;
+        let query = if symbolic {
+            format!(
+                "E<> {}.succeeded",
+                benchmarks::tree_last_achieve_false(size)
+            )
+        } else {
+            "Pr[<=100](<> direction == 1)".to_string()
+        };
+        Ok((system, query))
+    } else {
+        let system = benchmarks::sequence(size)?;
+        let query = if symbolic {
+            "E<> node_sequential_00001.done".to_string()
+        } else {
+            format!("Pr[<={}](<> node_sequential_00001.done)", 3 * size)
+        };
+        Ok((system, query))
+    }
+}
+
+/// Runs `plp bench smc`.
+pub fn run_smc(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
+    println!(
+        "| family | size | automata | query | runs | transitions | engine (s) | wall (s) | M transitions/s | estimate | interval |"
+    );
+    println!("|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---|");
+    for (family, size) in sizes(args, &[2, 3, 4, 5, 6], &[50, 100, 200, 400, 700]) {
+        let started = Instant::now();
+        let (system, query) = case(family, size, false)?;
+        let model = Model::new(&system, &[query.as_str()])?;
+        let r = model.check(
+            0,
+            &Options {
+                seed: args.seed,
+                ..Options::default()
+            },
+        )?;
+        let wall = started.elapsed().as_secs_f64();
+        println!(
+            "| {family} | {size} | {} | `{query}` | {} | {} | {:.3} | {wall:.3} | {:.2} | {:.4} | [{:.4}, {:.4}] |",
+            model.network().automata().len(),
+            r.runs,
+            r.transitions,
+            r.wall_time_s,
+            r.transitions as f64 / r.wall_time_s.max(1e-9) / 1e6,
+            r.estimate,
+            r.interval.0,
+            r.interval.1,
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Runs `plp bench symbolic`.
+pub fn run_symbolic(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
+    let order = match args.order {
+        BenchOrder::Bfs => Order::Bfs,
+        BenchOrder::Dfs => Order::Dfs,
+    };
+    println!(
+        "| family | size | automata | query | order | states | engine (s) | wall (s) | satisfied |"
+    );
+    println!("|---|---:|---:|---|---|---:|---:|---:|---|");
+    for (family, size) in sizes(args, &[2, 3, 4, 5, 6], &[50, 100, 200, 400, 700]) {
+        let started = Instant::now();
+        let (system, query) = case(family, size, true)?;
+        let model = Model::new(&system, &[query.as_str()])?;
+        let r = model.check_symbolic(0, |c| c.order(order).trace(false))?;
+        let wall = started.elapsed().as_secs_f64();
+        println!(
+            "| {family} | {size} | {} | `{query}` | {order:?} | {} | {:.3} | {wall:.3} | {} |",
+            model.network().automata().len(),
+            r.states_stored,
+            r.seconds,
+            r.satisfied.map_or("unknown".to_string(), |s| s.to_string()),
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
