@@ -194,25 +194,62 @@ pub fn read_plp_dir(dir: impl AsRef<Path>) -> Result<PlpDir, Diagnostics> {
         }
     }
     paths.sort_by(|a, b| a.file_name().cmp(&b.file_name()));
-    let mut texts = Vec::new();
+    // Each file is read and parsed before the next is read, so only one
+    // text is in memory at a time.
+    let mut out = PlpDir {
+        files: Vec::new(),
+        notes: Diagnostics::new(),
+    };
     let mut errors = Diagnostics::new();
-    for p in paths {
-        match read_text(&p) {
-            Ok(t) => texts.push((t, p.display().to_string())),
+    for p in &paths {
+        match read_text(p) {
+            Ok(text) => out.add(read_one(&text, &p.display().to_string()), &mut errors),
             Err(e) => errors.extend(e),
         }
     }
-    let refs: Vec<(&str, &str)> = texts
-        .iter()
-        .map(|(t, f)| (t.as_str(), f.as_str()))
-        .collect();
-    match read_plp_strs(&refs) {
-        Ok(d) if errors.is_empty() => Ok(d),
-        Ok(_) => Err(errors),
-        Err(e) => {
-            errors.extend(e);
-            Err(errors)
+    if errors.is_empty() {
+        Ok(out)
+    } else {
+        Err(errors)
+    }
+}
+
+/// What one document gave.
+enum Read {
+    File(PlpFile),
+    Note(Diagnostic),
+    Errors(Diagnostics),
+}
+
+impl PlpDir {
+    fn add(&mut self, r: Read, errors: &mut Diagnostics) {
+        match r {
+            Read::File(f) => self.files.push(f),
+            Read::Note(n) => self.notes.push(n),
+            Read::Errors(e) => errors.extend(e),
         }
+    }
+}
+
+/// Parses one PLP document; a document whose root is not a PLP gives a note.
+fn read_one(text: &str, file: &str) -> Read {
+    let root = match xml::parse_document(text, file) {
+        Ok(r) => r,
+        Err(e) => return Read::Errors(Diagnostics::from(e)),
+    };
+    if plp::kind_of_root(&root.name).is_none() {
+        return Read::Note(
+            Diagnostic::warning(
+                Code::SkippedFile,
+                format!("`{file}` is skipped: its root `<{}>` is not a PLP", root.name),
+            )
+            .in_file(xml::location(file, root.pos))
+            .with_help("only achieve, maintain, observe and detect PLP documents are read; glue files are for code generation"),
+        );
+    }
+    match plp::read_plp_element(&root, file) {
+        Ok(f) => Read::File(f),
+        Err(e) => Read::Errors(e),
     }
 }
 
@@ -229,28 +266,7 @@ pub fn read_plp_strs(docs: &[(&str, &str)]) -> Result<PlpDir, Diagnostics> {
     };
     let mut errors = Diagnostics::new();
     for (text, file) in docs {
-        let root = match xml::parse_document(text, file) {
-            Ok(r) => r,
-            Err(e) => {
-                errors.push(e);
-                continue;
-            }
-        };
-        if plp::kind_of_root(&root.name).is_none() {
-            out.notes.push(
-                Diagnostic::warning(
-                    Code::SkippedFile,
-                    format!("`{file}` is skipped: its root `<{}>` is not a PLP", root.name),
-                )
-                .in_file(xml::location(file, root.pos))
-                .with_help("only achieve, maintain, observe and detect PLP documents are read; glue files are for code generation"),
-            );
-            continue;
-        }
-        match plp::read_plp_element(&root, file) {
-            Ok(f) => out.files.push(f),
-            Err(e) => errors.extend(e),
-        }
+        out.add(read_one(text, file), &mut errors);
     }
     if errors.is_empty() {
         Ok(out)
