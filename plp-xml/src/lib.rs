@@ -216,7 +216,7 @@ pub fn read_plp_dir(dir: impl AsRef<Path>) -> Result<PlpDir, Diagnostics> {
 
 /// What one document gave.
 enum Read {
-    File(PlpFile),
+    File(Box<PlpFile>),
     Note(Diagnostic),
     Errors(Diagnostics),
 }
@@ -224,7 +224,7 @@ enum Read {
 impl PlpDir {
     fn add(&mut self, r: Read, errors: &mut Diagnostics) {
         match r {
-            Read::File(f) => self.files.push(f),
+            Read::File(f) => self.files.push(*f),
             Read::Note(n) => self.notes.push(n),
             Read::Errors(e) => errors.extend(e),
         }
@@ -248,7 +248,7 @@ fn read_one(text: &str, file: &str) -> Read {
         );
     }
     match plp::read_plp_element(&root, file) {
-        Ok(f) => Read::File(f),
+        Ok(f) => Read::File(Box::new(f)),
         Err(e) => Read::Errors(e),
     }
 }
