@@ -9,7 +9,7 @@
 //!
 //! ```no_run
 //! // build.rs
-//! # fn door() -> plp::model::System { unimplemented!() }
+//! # fn door() -> plp::model::System { plp::reference::door_crossing().expect("builds") }
 //! fn main() {
 //!     let path = plp::build::write_uppaal(&door(), &["Pr[<=30](<> cross_door.done)"], "door.xml")
 //!         .unwrap_or_else(|e| panic!("{e}"));
