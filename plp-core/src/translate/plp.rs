@@ -724,16 +724,14 @@ impl PlpCx<'_, '_, '_> {
                 let locs: Vec<LocationId> = main.locs.iter().map(|(l, _)| *l).collect();
                 let (entry, entry_updates) =
                     self.watch(&watchers, &locs, main.entry, main.entry_updates.clone());
-                let failure_runtime = a.runtime_failure.as_ref().unwrap_or(&a.runtime_success);
-                let outcomes = self.failure_outcomes(&a.failure_modes, failure_runtime, &cases);
-                self.decide(
+                let runtimes = (&a.runtime_success, a.runtime_failure.as_ref());
+                self.start_choice(
                     start,
                     &pre,
-                    self.start_updates.clone(),
                     cases,
                     (entry, entry_updates),
-                    outcomes,
-                    "success",
+                    &a.failure_modes,
+                    runtimes,
                 );
                 let mut fin = self.assignments(&a.goal, "goal");
                 self.finish(main_done, end, &mut fin, info);
@@ -842,16 +840,14 @@ impl PlpCx<'_, '_, '_> {
                         (wait_true.entry, wait_true.entry_updates.clone())
                     }
                 };
-                let failure_runtime = m.runtime_failure.as_ref().unwrap_or(&m.runtime_success);
-                let outcomes = self.failure_outcomes(&m.failure_modes, failure_runtime, &cases);
-                self.decide(
+                let runtimes = (&m.runtime_success, m.runtime_failure.as_ref());
+                self.start_choice(
                     start,
                     &pre,
-                    self.start_updates.clone(),
                     cases,
                     (entry, entry_updates),
-                    outcomes,
-                    "success",
+                    &m.failure_modes,
+                    runtimes,
                 );
                 let mut fin = Vec::new();
                 self.finish(main_done, end, &mut fin, info);
@@ -1046,6 +1042,24 @@ impl PlpCx<'_, '_, '_> {
             out.push(None);
         }
         out
+    }
+
+    /// The start of an achieve or maintain run: success (into `success`) or
+    /// one of the failure modes or the general failure, each with the failure
+    /// runtime (the success runtime when none is given).
+    fn start_choice(
+        &mut self,
+        start: LocationId,
+        pre: &Expr,
+        cases: Vec<(Option<MExpr>, Vec<Decimal>)>,
+        success: (Node, Vec<Update>),
+        modes: &[FailureMode],
+        (runtime_success, runtime_failure): (&Given<Distribution>, Option<&Given<Distribution>>),
+    ) {
+        let failure_runtime = runtime_failure.unwrap_or(runtime_success);
+        let outcomes = self.failure_outcomes(modes, failure_runtime, &cases);
+        let first = self.start_updates.clone();
+        self.decide(start, pre, first, cases, success, outcomes, "success");
     }
 
     /// The edges of a probabilistic decision from `from`: one per case of the
