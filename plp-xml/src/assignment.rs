@@ -25,7 +25,9 @@ use crate::xml::Element;
 /// `context` names what is being read, for the messages (`achievement goal`).
 pub(crate) fn assignments(d: &mut Doc, el: &Element, context: &str) -> Option<Vec<Assignment>> {
     let mut out = Vec::new();
-    collect(d, el, context, &mut out).then_some(out)
+    let ok = collect(d, el, context, &mut out);
+    out.shrink_to_fit();
+    ok.then_some(out)
 }
 
 /// Whether `el` can be read as assignments, without reporting anything.

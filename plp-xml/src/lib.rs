@@ -119,6 +119,7 @@ pub mod xml;
 use std::path::Path;
 
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, SourceLocation};
+use rayon::prelude::*;
 
 pub use config::{Configuration, Settings, read_configurations_str};
 pub use graph::{GraphFile, read_control_graph_str};
@@ -129,8 +130,9 @@ pub use scope::{Lenient, NameRef, PredicateUse};
 /// The PLP documents of a directory, and notes about the files skipped.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlpDir {
-    /// The PLPs, in sorted file-name order.
-    pub files: Vec<PlpFile>,
+    /// The PLPs, in sorted file-name order (boxed: a read PLP is large, and
+    /// assembly frees each as soon as its PLP has moved into the system).
+    pub files: Vec<Box<PlpFile>>,
     /// A [`Code::SkippedFile`] warning per `.xml` file whose root is not a
     /// PLP (glue files, …).
     pub notes: Diagnostics,
@@ -148,7 +150,11 @@ fn io_error(path: &Path, e: &std::io::Error) -> Diagnostic {
 
 fn read_text(path: &Path) -> Result<String, Diagnostics> {
     let bytes = std::fs::read(path).map_err(|e| Diagnostics::from(io_error(path, &e)))?;
-    xml::decode(&bytes, &path.display().to_string()).map_err(Diagnostics::from)
+    // Valid UTF-8 (the common case) keeps its buffer; otherwise `decode`
+    // locates the first bad byte.
+    String::from_utf8(bytes).or_else(|e| {
+        xml::decode(e.as_bytes(), &path.display().to_string()).map_err(Diagnostics::from)
+    })
 }
 
 /// Reads one PLP document.
@@ -194,18 +200,23 @@ pub fn read_plp_dir(dir: impl AsRef<Path>) -> Result<PlpDir, Diagnostics> {
         }
     }
     paths.sort_by(|a, b| a.file_name().cmp(&b.file_name()));
-    // Each file is read and parsed before the next is read, so only one
-    // text is in memory at a time.
+    // Files are read and parsed in parallel, each text dropped as soon as
+    // it is parsed (so only one text per thread is in memory at a time);
+    // the results are kept in sorted order.
+    let reads: Vec<Read> = paths
+        .par_iter()
+        .map(|p| match read_text(p) {
+            Ok(text) => read_one(&text, &p.display().to_string()),
+            Err(e) => Read::Errors(e),
+        })
+        .collect();
     let mut out = PlpDir {
-        files: Vec::new(),
+        files: Vec::with_capacity(paths.len()),
         notes: Diagnostics::new(),
     };
     let mut errors = Diagnostics::new();
-    for p in &paths {
-        match read_text(p) {
-            Ok(text) => out.add(read_one(&text, &p.display().to_string()), &mut errors),
-            Err(e) => errors.extend(e),
-        }
+    for r in reads {
+        out.add(r, &mut errors);
     }
     if errors.is_empty() {
         Ok(out)
@@ -224,7 +235,7 @@ enum Read {
 impl PlpDir {
     fn add(&mut self, r: Read, errors: &mut Diagnostics) {
         match r {
-            Read::File(f) => self.files.push(*f),
+            Read::File(f) => self.files.push(f),
             Read::Note(n) => self.notes.push(n),
             Read::Errors(e) => errors.extend(e),
         }
@@ -261,7 +272,7 @@ fn read_one(text: &str, file: &str) -> Read {
 /// Every error of every document.
 pub fn read_plp_strs(docs: &[(&str, &str)]) -> Result<PlpDir, Diagnostics> {
     let mut out = PlpDir {
-        files: Vec::new(),
+        files: Vec::with_capacity(docs.len()),
         notes: Diagnostics::new(),
     };
     let mut errors = Diagnostics::new();

@@ -89,6 +89,7 @@ pub(crate) fn probability_group(
                 out.push(case);
             }
         }
+        out.shrink_to_fit();
         Some(Given::Cases(out))
     };
     if d.cx.errors_since(mark) {
@@ -130,6 +131,7 @@ pub(crate) fn failure_modes(d: &mut Doc, el: &Element) -> Result<Vec<FailureMode
             out.push(m);
         }
     }
+    out.shrink_to_fit();
     if d.cx.errors_since(mark) {
         Err(Reported)
     } else {
@@ -210,6 +212,7 @@ fn failure_mode(d: &mut Doc, el: &Element, j: usize) -> Option<FailureMode> {
             for c in cases {
                 out.push(conditional_probability(d, c).ok()?);
             }
+            out.shrink_to_fit();
             Given::Cases(out)
         }
         ([], true) => {

@@ -165,7 +165,7 @@ struct Assembler {
 /// Every error found, with the files' warnings; see the module docs for the
 /// rules.
 pub fn assemble(
-    plps: Vec<PlpFile>,
+    plps: Vec<Box<PlpFile>>,
     graph: GraphFile,
     config: Configuration,
     name: &str,
@@ -182,8 +182,8 @@ pub fn assemble(
     };
     let mut plps = plps;
     let mut graph = graph;
-    for f in &plps {
-        a.diags.extend(f.warnings.iter().cloned());
+    for f in &mut plps {
+        a.diags.extend(std::mem::take(&mut f.warnings));
     }
     a.diags.extend(config.warnings.iter().cloned());
     a.diags.extend(graph.warnings.iter().cloned());
@@ -329,11 +329,11 @@ pub fn assemble(
         variables,
         constants,
         resources,
-        plps: Vec::new(),
+        plps: Vec::with_capacity(plps.len()),
         graphs: vec![graph.graph],
     };
     for f in plps {
-        let mut plp = f.plp;
+        let mut plp = (*f).plp;
         let flag = format!("_{}_repeat", plp.name);
         if repeat_names.contains(&flag) {
             plp.repeat = Some(Expr::Var(flag));
@@ -751,7 +751,7 @@ impl Assembler {
         self.apply_entry(&n, e, file);
     }
 
-    fn apply_parameter(&mut self, e: &ConfigEntry, file: &str, plps: &[PlpFile]) {
+    fn apply_parameter(&mut self, e: &ConfigEntry, file: &str, plps: &[Box<PlpFile>]) {
         let plp = e.plp.clone().unwrap_or_default();
         let Some(f) = self.plp_index.get(&plp).and_then(|i| plps.get(*i)) else {
             let known: Vec<&str> = plps.iter().map(|f| f.plp.name.as_str()).collect();
@@ -826,7 +826,9 @@ impl Assembler {
         let path = ModelPath::plp(f.plp.name.clone());
         let mut dropped: Vec<usize> = Vec::new();
         let mut dropped_effects: Vec<usize> = Vec::new();
-        for r in &f.refs {
+        // Checked once, here: free them now rather than with the file.
+        let refs = std::mem::take(&mut f.refs);
+        for r in &refs {
             if self.is_global(&r.name) {
                 used.insert(r.name.clone());
                 continue;
@@ -918,7 +920,7 @@ impl Assembler {
     fn check_graph_names(
         &mut self,
         g: &mut GraphFile,
-        plps: &[PlpFile],
+        plps: &[Box<PlpFile>],
         plp_names: &PlpNames,
         used: &mut HashSet<String>,
     ) {

@@ -445,6 +445,8 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
 
     let t = Instant::now();
     let model = Model::new(&system, &[])?;
+    // As `plp compile` does: the writer needs only the network.
+    drop(system);
     let translate = t.elapsed().as_secs_f64();
 
     let t = Instant::now();

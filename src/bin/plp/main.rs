@@ -10,6 +10,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// mimalloc: the compile pipeline makes millions of small allocations, on
+/// several threads; it is faster than the system allocator on them and
+/// reuses memory freed by another thread (see the README's performance table).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 mod bench;
 mod bench_verify;
 mod export;
