@@ -32,7 +32,7 @@ pub(crate) fn assignments(d: &mut Doc, el: &Element, context: &str) -> Option<Ve
 
 /// Whether `el` can be read as assignments, without reporting anything.
 pub(crate) fn is_assignable(el: &Element) -> bool {
-    match el.name.as_str() {
+    match el.name {
         "predicate_condition" => true,
         "not_condition" => el.children.len() == 1 && el.children[0].name == "predicate_condition",
         "AND" => el.children.iter().all(is_assignable),
@@ -64,7 +64,7 @@ fn not_assignable(d: &mut Doc, el: &Element, context: &str, what: &str, help: &s
 }
 
 fn collect(d: &mut Doc, el: &Element, context: &str, out: &mut Vec<Assignment>) -> bool {
-    match el.name.as_str() {
+    match el.name {
         "predicate_condition" => match condition::predicate(d, el) {
             Some(p) => {
                 out.push(Assignment::new(p, true));

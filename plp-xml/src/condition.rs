@@ -35,7 +35,7 @@ pub(crate) const CONDITION_KINDS: &[&str] = &[
 
 /// Whether an element holds a condition.
 pub(crate) fn is_condition(el: &Element) -> bool {
-    CONDITION_KINDS.contains(&el.name.as_str())
+    CONDITION_KINDS.contains(&el.name)
 }
 
 /// The comparison operators of `operator@type`.
@@ -126,7 +126,7 @@ pub(crate) fn condition_list(d: &mut Doc, el: &Element) -> Vec<Expr> {
 
 /// The one condition child of `el` (others are checked by the caller);
 /// reports a missing or second condition.
-pub(crate) fn the_condition<'e>(d: &mut Doc, el: &'e Element) -> Option<&'e Element> {
+pub(crate) fn the_condition<'e, 'a>(d: &mut Doc, el: &'e Element<'a>) -> Option<&'e Element<'a>> {
     let mut conds = el.children.iter().filter(|c| is_condition(c));
     let first = conds.next();
     if let Some(second) = conds.next() {
@@ -150,7 +150,7 @@ pub(crate) fn the_condition<'e>(d: &mut Doc, el: &'e Element) -> Option<&'e Elem
 
 /// Reads one condition element.
 pub(crate) fn condition(d: &mut Doc, el: &Element) -> Option<Expr> {
-    match el.name.as_str() {
+    match el.name {
         "predicate_condition" => predicate(d, el).map(Expr::Var),
         "formula_condition" => formula(d, el).map(|f| f.to_expr()),
         "not_condition" => {

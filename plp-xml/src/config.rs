@@ -114,7 +114,7 @@ pub fn read_configurations_str(text: &str, file: &str) -> Result<Configuration, 
                 root.name
             ),
         )
-        .at(ModelPath::root().field(root.name.clone()))
+        .at(ModelPath::root().field(root.name))
         .in_file(xml::location(file, root.pos))
         .with_help("a configuration file starts with `<configurations>`")
         .into());
@@ -135,7 +135,7 @@ pub fn read_configurations_str(text: &str, file: &str) -> Result<Configuration, 
     };
     for el in &root.children {
         schema::check_empty(&mut cx, el);
-        match el.name.as_str() {
+        match el.name {
             "setting" => setting(&mut cx, el, &mut out.settings),
             "variable" => {
                 if let Some(e) = entry(&mut cx, el, false) {

@@ -141,7 +141,7 @@ fn distribution(
     let kinds: Vec<&Element> = el
         .children
         .iter()
-        .filter(|c| KINDS.contains(&c.name.as_str()))
+        .filter(|c| KINDS.contains(&c.name))
         .collect();
     let kind = match kinds.as_slice() {
         [k] => *k,
@@ -171,7 +171,7 @@ fn distribution(
         pending,
         ok: true,
     };
-    match kind.name.as_str() {
+    match kind.name {
         "uniform" => {
             let [lo, hi] = p.read(
                 kind,
@@ -307,7 +307,7 @@ impl Params<'_> {
                     expr: e,
                     sqrt,
                     pos,
-                    element: el.name.clone(),
+                    element: el.name.to_string(),
                 });
                 Some(Decimal::ZERO)
             }

@@ -34,7 +34,7 @@ pub(crate) fn side_effects(d: &mut Doc, el: &Element) -> Vec<Effect> {
 }
 
 fn effect(d: &mut Doc, el: &Element) -> Option<Effect> {
-    match el.name.as_str() {
+    match el.name {
         "predicate_effect" => {
             let p = condition::predicate(d, el)?;
             Some(Effect::Assign(Assignment::new(p, true)))
@@ -77,7 +77,7 @@ fn effect(d: &mut Doc, el: &Element) -> Option<Effect> {
             let effects: Vec<Effect> = el
                 .children
                 .iter()
-                .filter(|c| EFFECT_KINDS.contains(&c.name.as_str()))
+                .filter(|c| EFFECT_KINDS.contains(&c.name))
                 .filter_map(|c| effect(d, c))
                 .collect();
             if effects.is_empty() {
@@ -114,7 +114,7 @@ fn effect(d: &mut Doc, el: &Element) -> Option<Effect> {
             let effects: Vec<Effect> = el
                 .children
                 .iter()
-                .filter(|c| EFFECT_KINDS.contains(&c.name.as_str()))
+                .filter(|c| EFFECT_KINDS.contains(&c.name))
                 .filter_map(|c| effect(d, c))
                 .collect();
             d.scope.bound.truncate(depth);

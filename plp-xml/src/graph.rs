@@ -68,7 +68,7 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
             Code::WrongRootElement,
             format!("the root element `<{}>` is not `<control_graph>`", root.name),
         )
-        .at(ModelPath::graph(name).field(root.name.clone()))
+        .at(ModelPath::graph(name).field(root.name))
         .in_file(xml::location(file, root.pos))
         .with_help("a control graph file starts with `<control_graph>`; is this a PLP or configuration file?")
         .into());
@@ -120,7 +120,7 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
     for el in root
         .children
         .iter()
-        .filter(|c| NODE_KINDS.contains(&c.name.as_str()))
+        .filter(|c| NODE_KINDS.contains(&c.name))
     {
         let Some(node) = node(&mut d, el, &mut targets, &mut plp_refs) else {
             continue;
@@ -245,11 +245,11 @@ fn node_body(
         if t.is_empty() {
             return Some(None);
         }
-        targets.push((t.clone(), Ctx::attr_pos(e, attr), e.name.clone()));
+        targets.push((t.clone(), Ctx::attr_pos(e, attr), e.name.to_string()));
         Some(Some(t))
     };
     let mut updates = Vec::new();
-    let kind = match el.name.as_str() {
+    let kind = match el.name {
         "node_sequential" => {
             schema::check_allowed(&mut d.cx, el, &["run_plp"]);
             let next = match el.attr("next_node_name") {

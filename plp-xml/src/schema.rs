@@ -97,7 +97,7 @@ pub(crate) fn check_sequence(cx: &mut Ctx, el: &Element, slots: &[Slot]) -> bool
 pub(crate) fn check_allowed(cx: &mut Ctx, el: &Element, allowed: &[&str]) -> bool {
     let mark = cx.mark();
     for child in &el.children {
-        if !allowed.contains(&child.name.as_str()) {
+        if !allowed.contains(&child.name) {
             unknown(cx, el, child, allowed.iter().copied());
         }
     }

@@ -111,7 +111,7 @@ impl Doc {
             name: name.clone(),
             written: written.to_string(),
             pos,
-            element: el.name.clone(),
+            element: el.name.to_string(),
             lenient: self.scope.lenient,
             run_plp: self.scope.run_plp.clone(),
         });

@@ -5,6 +5,9 @@
 //! tool did), its attributes, its child elements and the line and column of
 //! its `<`. Comments, processing instructions, the XML declaration and the
 //! document type are skipped; text content is kept only to report stray text.
+//! Names and values borrow from the document's text (an attribute value is
+//! copied only when it holds an entity or a character reference), so reading
+//! a document allocates little more than its element vectors.
 //!
 //! Reading never panics: malformed or truncated input gives one
 //! [`Code::XmlSyntax`] diagnostic at the place where the problem was found.
@@ -17,6 +20,8 @@
 //! assert_eq!(root.children[0].pos.line, 2);
 //! assert_eq!(root.children[0].pos.column, 3);
 //! ```
+
+use std::borrow::Cow;
 
 use plp_core::diagnostic::{Code, Diagnostic, SourceLocation};
 use quick_xml::XmlVersion;
@@ -37,50 +42,53 @@ pub struct Pos {
 
 /// An attribute with where its name starts.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Attr {
+pub struct Attr<'a> {
     /// The local name (a prefix such as `xsi:` is stripped).
-    pub name: String,
+    pub name: &'a str,
     /// The value, with entities replaced.
-    pub value: String,
+    pub value: Cow<'a, str>,
     /// Where the attribute's name starts.
     pub pos: Pos,
 }
 
 /// An element with its attributes and children.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
-pub struct Element {
+pub struct Element<'a> {
     /// The local name (`plps:achieve_plp` gives `achieve_plp`).
-    pub name: String,
+    pub name: &'a str,
     /// The name as written, with its prefix.
-    pub qname: String,
+    pub qname: &'a str,
     /// The attributes, in document order.
-    pub attrs: Vec<Attr>,
+    pub attrs: Vec<Attr<'a>>,
     /// The child elements, in document order.
-    pub children: Vec<Element>,
+    pub children: Vec<Element<'a>>,
     /// Non-whitespace text directly inside the element, concatenated.
     pub text: String,
     /// Where the element's `<` is.
     pub pos: Pos,
 }
 
-impl Element {
+impl<'a> Element<'a> {
     /// The value of an attribute, by local name.
     pub fn attr(&self, name: &str) -> Option<&str> {
-        self.attr_entry(name).map(|a| a.value.as_str())
+        self.attr_entry(name).map(|a| a.value.as_ref())
     }
 
     /// The attribute entry, by local name.
-    pub fn attr_entry(&self, name: &str) -> Option<&Attr> {
+    pub fn attr_entry(&self, name: &str) -> Option<&Attr<'a>> {
         self.attrs.iter().find(|a| a.name == name)
     }
 
     /// The first child with that name.
-    pub fn child(&self, name: &str) -> Option<&Element> {
+    pub fn child(&self, name: &str) -> Option<&Element<'a>> {
         self.children.iter().find(|c| c.name == name)
     }
 
     /// Every child with that name.
-    pub fn children_named<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a Element> + 'a {
+    pub fn children_named<'s>(
+        &'s self,
+        name: &'s str,
+    ) -> impl Iterator<Item = &'s Element<'a>> + 's {
         self.children.iter().filter(move |c| c.name == name)
     }
 }
@@ -184,7 +192,7 @@ pub fn decode(bytes: &[u8], file: &str) -> Result<String, Diagnostic> {
 /// # Errors
 /// A [`Code::XmlSyntax`] diagnostic for malformed XML, mismatched or missing
 /// end tags (a truncated file), content after the root, or no root at all.
-pub fn parse_document(text: &str, file: &str) -> Result<Element, Diagnostic> {
+pub fn parse_document<'a>(text: &'a str, file: &str) -> Result<Element<'a>, Diagnostic> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let index = LineIndex::new(text);
     let mut reader = Reader::from_str(text);
@@ -194,8 +202,8 @@ pub fn parse_document(text: &str, file: &str) -> Result<Element, Diagnostic> {
         config.expand_empty_elements = false;
         config.trim_text(false);
     }
-    let mut stack: Vec<Element> = Vec::new();
-    let mut root: Option<Element> = None;
+    let mut stack: Vec<Element<'a>> = Vec::new();
+    let mut root: Option<Element<'a>> = None;
     loop {
         let start = usize::try_from(reader.buffer_position()).unwrap_or(usize::MAX);
         let event = match reader.read_event() {
@@ -321,20 +329,30 @@ pub fn parse_document(text: &str, file: &str) -> Result<Element, Diagnostic> {
     })
 }
 
-fn element(
+fn element<'a>(
     e: &BytesStart<'_>,
-    text: &str,
+    text: &'a str,
     start: usize,
     end: usize,
     index: &LineIndex<'_>,
     file: &str,
-) -> Result<Element, Diagnostic> {
-    let qname = e.name().as_ref().to_string();
-    let name = e.local_name().as_ref().to_string();
+) -> Result<Element<'a>, Diagnostic> {
     let pos = index.pos(start);
-    let tag = text.get(start..end.min(text.len())).unwrap_or("");
+    // The tag as written, `<qname attr="…" …>`: names and plain values are
+    // slices of it.
+    let tag: &'a str = text.get(start..end.min(text.len())).unwrap_or("");
+    let qlen = e.name().as_ref().len();
+    let Some(qname) = tag.get(1..1 + qlen) else {
+        return Err(syntax_error(
+            file,
+            pos,
+            "malformed start tag",
+            "write the element name right after `<`",
+        ));
+    };
+    let name = qname.rsplit(':').next().unwrap_or(qname);
     let mut attrs = Vec::new();
-    let mut search_from = qname.len() + 1;
+    let mut search_from = qlen + 1;
     for a in e.attributes() {
         let a = match a {
             Ok(a) => a,
@@ -347,10 +365,11 @@ fn element(
                 ));
             }
         };
-        let key = a.key.as_ref().to_string();
+        let key_written: &str = a.key.as_ref();
         let value = match a.normalized_value(XmlVersion::Implicit1_0) {
-            Ok(v) => v.into_owned(),
+            Ok(v) => v,
             Err(err) => {
+                let key = key_written;
                 return Err(syntax_error(
                     file,
                     pos,
@@ -359,11 +378,26 @@ fn element(
                 ));
             }
         };
-        let offset = find_attr(tag, &key, search_from).unwrap_or(0);
-        if offset > 0 {
-            search_from = offset + key.len();
-        }
-        let local = key.rsplit(':').next().unwrap_or(&key).to_string();
+        let found = find_attr(tag, key_written, search_from).map(|at| (at, key_written.len()));
+        let (offset, key): (usize, &'a str) = match found {
+            Some((at, len)) => {
+                search_from = at + len;
+                (at, tag.get(at..at + len).unwrap_or(""))
+            }
+            None => {
+                return Err(syntax_error(
+                    file,
+                    pos,
+                    format!("malformed attribute in `<{qname}>`"),
+                    "attributes are written name=\"value\", each name once",
+                ));
+            }
+        };
+        let value = match raw_value(tag, offset + key.len()) {
+            Some(raw) if raw == value.as_ref() => Cow::Borrowed(raw),
+            _ => Cow::Owned(value.into_owned()),
+        };
+        let local = key.rsplit(':').next().unwrap_or(key);
         attrs.push(Attr {
             name: local,
             value,
@@ -378,6 +412,19 @@ fn element(
         text: String::new(),
         pos,
     })
+}
+
+/// The value as written of the attribute whose name ends at `after_key` in
+/// `tag`: what stands between the quotes after `=`.
+fn raw_value(tag: &str, after_key: usize) -> Option<&str> {
+    let rest = tag
+        .get(after_key..)?
+        .trim_start()
+        .strip_prefix('=')?
+        .trim_start();
+    let quote = rest.chars().next().filter(|c| *c == '"' || *c == '\'')?;
+    let body = rest.get(1..)?;
+    body.find(quote).and_then(|end| body.get(..end))
 }
 
 /// The offset in `tag` of the attribute name `key` followed by `=`, searching from `from`.
@@ -417,6 +464,26 @@ mod tests {
             Some(Pos { line: 3, column: 4 })
         );
         assert_eq!(root.children[0].pos, Pos { line: 4, column: 2 });
+    }
+
+    #[test]
+    fn values_borrow_unless_an_entity_is_replaced() {
+        let t = "<p:a v=\"x &amp; y\" p:w = 'q' z=\"&#65;\" e=\"\"/>";
+        let root = parse_document(t, "f").expect("parses");
+        assert_eq!(root.name, "a");
+        assert_eq!(root.attr("v"), Some("x & y"));
+        assert!(matches!(root.attrs[0].value, Cow::Owned(_)));
+        assert_eq!(root.attr("w"), Some("q"));
+        assert!(matches!(root.attrs[1].value, Cow::Borrowed(_)));
+        assert_eq!(
+            root.attrs[1].pos,
+            Pos {
+                line: 1,
+                column: 20
+            }
+        );
+        assert_eq!(root.attr("z"), Some("A"));
+        assert_eq!(root.attr("e"), Some(""));
     }
 
     #[test]

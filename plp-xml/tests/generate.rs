@@ -173,8 +173,9 @@ fn shape(e: &Element) -> String {
 }
 
 fn same_elements(ours: &Path, theirs: &Path) {
-    let a = parse_document(&read(ours), "ours").expect("ours parses");
-    let b = parse_document(&read(theirs), "theirs").expect("theirs parses");
+    let (ours_text, theirs_text) = (read(ours), read(theirs));
+    let a = parse_document(&ours_text, "ours").expect("ours parses");
+    let b = parse_document(&theirs_text, "theirs").expect("theirs parses");
     assert_eq!(
         shape(&a),
         shape(&b),

@@ -320,7 +320,7 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
                 root.name
             ),
         )
-        .at(ModelPath::root().field(root.name.clone()))
+        .at(ModelPath::root().field(root.name))
         .in_file(xml::location(file, root.pos))
         .with_help(help)
         .into());
@@ -514,7 +514,7 @@ fn variables(r: &mut PlpReader, el: &Element) -> Vec<VarDecl> {
         let mut range = None;
         let mut values = Vec::new();
         for c in &v.children {
-            match c.name.as_str() {
+            match c.name {
                 "possible_range" => {
                     if let Some((lo, lo_incl, hi, hi_incl)) = condition::range_bounds(&mut r.d, c) {
                         if range.is_some() {
