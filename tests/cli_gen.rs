@@ -73,6 +73,33 @@ fn gen_sequence_then_compile() {
     ]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("13 automata"), "{stdout}");
+    // Each generated PLP gives the same warning: three are shown, nine counted.
+    assert_eq!(
+        stderr.matches("warning[PLP0002]: the effects").count(),
+        3,
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("9 more PLP0002 warnings like the ones above are not shown"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("0 error(s), 12 warning(s)"), "{stderr}");
+    let (code, _, stderr) = plp(&[
+        "compile",
+        "--all-warnings",
+        &dir.path("plps"),
+        &dir.path("control_graph.xml"),
+        &dir.path("configurations.xml"),
+        "-o",
+        &dir.path("system.xml"),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(
+        stderr.matches("warning[PLP0002]: the effects").count(),
+        12,
+        "{stderr}"
+    );
+    assert!(!stderr.contains("more PLP0002"), "{stderr}");
 }
 
 #[test]

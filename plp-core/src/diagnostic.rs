@@ -23,6 +23,7 @@
 //! );
 //! ```
 
+use std::collections::HashMap;
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
@@ -683,6 +684,80 @@ impl fmt::Display for Diagnostics {
 }
 
 impl std::error::Error for Diagnostics {}
+
+impl Diagnostics {
+    /// Displays every error, but at most `per_code` warnings of each code:
+    /// the rest of a code's warnings are folded into one line that counts
+    /// them (a system of 90,000 generated PLPs can give 90,000 copies of one
+    /// warning). The closing count line counts all of them.
+    ///
+    /// ```
+    /// use plp_core::diagnostic::{Code, Diagnostic, Diagnostics};
+    /// let ds: Diagnostics = (0..10)
+    ///     .map(|i| Diagnostic::warning(Code::UnknownName, format!("`x{i}` is unknown")))
+    ///     .collect();
+    /// let text = ds.folded(2).to_string();
+    /// assert!(text.contains("`x0`") && text.contains("`x1`") && !text.contains("`x2`"));
+    /// assert!(text.contains("8 more PLP0002 warnings"));
+    /// assert!(text.ends_with("0 error(s), 10 warning(s)"));
+    /// ```
+    pub fn folded(&self, per_code: usize) -> Folded<'_> {
+        Folded {
+            all: self,
+            per_code,
+        }
+    }
+}
+
+/// [`Diagnostics::folded`]: the display with repeated warnings counted.
+#[derive(Debug, Clone, Copy)]
+pub struct Folded<'a> {
+    all: &'a Diagnostics,
+    per_code: usize,
+}
+
+impl fmt::Display for Folded<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut shown: HashMap<Code, usize> = HashMap::new();
+        let mut folded: Vec<(Code, usize)> = Vec::new();
+        let mut first = true;
+        for d in &self.all.0 {
+            if !d.is_error() {
+                let n = shown.entry(d.code).or_insert(0);
+                *n += 1;
+                if *n > self.per_code {
+                    match folded.iter_mut().find(|(c, _)| *c == d.code) {
+                        Some((_, k)) => *k += 1,
+                        None => folded.push((d.code, 1)),
+                    }
+                    continue;
+                }
+            }
+            if !first {
+                f.write_str("\n\n")?;
+            }
+            first = false;
+            write!(f, "{d}")?;
+        }
+        for (code, k) in &folded {
+            if !first {
+                f.write_str("\n\n")?;
+            }
+            first = false;
+            write!(
+                f,
+                "warning[{code}]: {k} more {code} warnings like the ones above are not shown \
+                 (pass --all-warnings to list them)"
+            )?;
+        }
+        let errors = self.all.errors().count();
+        let warnings = self.all.len() - errors;
+        if !self.all.0.is_empty() {
+            write!(f, "\n\n{errors} error(s), {warnings} warning(s)")?;
+        }
+        Ok(())
+    }
+}
 
 #[cfg(test)]
 mod tests {

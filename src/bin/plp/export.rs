@@ -96,7 +96,7 @@ fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics>
     let started = Instant::now();
     let loaded = source.load()?;
     if !loaded.warnings.is_empty() {
-        eprintln!("{}", loaded.warnings);
+        crate::print_diagnostics(&loaded.warnings);
     }
     let windows = out
         .discretise
@@ -111,7 +111,7 @@ fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics>
     let queries: Vec<&str> = out.queries.iter().map(String::as_str).collect();
     let model = Model::with_options(&loaded.system, &queries, options)?;
     if !model.translation.warnings.is_empty() {
-        eprintln!("{}", model.translation.warnings);
+        crate::print_diagnostics(&model.translation.warnings);
     }
     let system = &loaded.system;
     let counts = format!(

@@ -7,6 +7,7 @@
 #![forbid(unsafe_code)]
 
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand};
 
@@ -28,8 +29,28 @@ mod verify;
 #[derive(Parser, Debug)]
 #[command(name = "plp", version, about, long_about = None)]
 struct Cli {
+    /// List every warning: by default at most 3 of each code are printed
+    /// and the rest counted.
+    #[arg(long, global = true)]
+    all_warnings: bool,
     #[command(subcommand)]
     command: Command,
+}
+
+/// Whether `--all-warnings` was given.
+static ALL_WARNINGS: AtomicBool = AtomicBool::new(false);
+
+/// How many warnings of one code are printed without `--all-warnings`.
+const WARNINGS_PER_CODE: usize = 3;
+
+/// Prints diagnostics to stderr: every error, and the warnings folded per
+/// code unless `--all-warnings` was given.
+pub fn print_diagnostics(diagnostics: &plp::Diagnostics) {
+    if ALL_WARNINGS.load(Ordering::Relaxed) {
+        eprintln!("{diagnostics}");
+    } else {
+        eprintln!("{}", diagnostics.folded(WARNINGS_PER_CODE));
+    }
 }
 
 #[derive(Subcommand, Debug)]
@@ -51,6 +72,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    ALL_WARNINGS.store(cli.all_warnings, Ordering::Relaxed);
     let result = match cli.command {
         Command::Export(args) => export::run(&args),
         Command::Compile(args) => export::run_compile(&args),
@@ -61,7 +83,7 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(diagnostics) => {
-            eprintln!("{diagnostics}");
+            print_diagnostics(&diagnostics);
             ExitCode::from(2)
         }
     }

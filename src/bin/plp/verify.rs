@@ -138,7 +138,7 @@ fn json(result: &CheckResult) -> String {
 pub fn run(args: &VerifyArgs) -> Result<ExitCode, Diagnostics> {
     let loaded = args.source.load()?;
     if !loaded.warnings.is_empty() {
-        eprintln!("{}", loaded.warnings);
+        crate::print_diagnostics(&loaded.warnings);
     }
     let texts = args.query_texts()?;
     let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
@@ -151,7 +151,7 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode, Diagnostics> {
     };
     let model = Model::with_options(&loaded.system, &refs, options)?;
     if !model.translation.warnings.is_empty() {
-        eprintln!("{}", model.translation.warnings);
+        crate::print_diagnostics(&model.translation.warnings);
     }
     let opts = args.options();
     let progress = std::io::stderr().is_terminal() && !args.json;
