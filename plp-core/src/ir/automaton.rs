@@ -16,6 +16,7 @@
 //!   whose updates run after the sender's, in automaton order.
 
 use crate::hash::HashMap;
+use std::borrow::Cow;
 use std::sync::OnceLock;
 
 use serde::{Deserialize, Serialize};
@@ -84,7 +85,9 @@ impl std::fmt::Display for Rate {
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Location {
-    name: String,
+    /// The name; the translation's fixed names (`wait`, `start`, …) are
+    /// literals and cost no allocation.
+    name: Cow<'static, str>,
     /// Normal, urgent or committed.
     pub kind: LocationKind,
     /// A conjunction of clock upper bounds `t <= e` / `t < e`, or none.
@@ -98,7 +101,7 @@ pub struct Location {
 
 impl Location {
     /// A location of any kind.
-    pub fn new(name: impl Into<String>, kind: LocationKind) -> Location {
+    pub fn new(name: impl Into<Cow<'static, str>>, kind: LocationKind) -> Location {
         Location {
             name: name.into(),
             kind,
@@ -108,15 +111,15 @@ impl Location {
         }
     }
     /// A normal location.
-    pub fn normal(name: impl Into<String>) -> Location {
+    pub fn normal(name: impl Into<Cow<'static, str>>) -> Location {
         Location::new(name, LocationKind::Normal)
     }
     /// An urgent location.
-    pub fn urgent(name: impl Into<String>) -> Location {
+    pub fn urgent(name: impl Into<Cow<'static, str>>) -> Location {
         Location::new(name, LocationKind::Urgent)
     }
     /// A committed location.
-    pub fn committed(name: impl Into<String>) -> Location {
+    pub fn committed(name: impl Into<Cow<'static, str>>) -> Location {
         Location::new(name, LocationKind::Committed)
     }
     /// The same location with an invariant.
@@ -404,7 +407,7 @@ pub struct Automaton {
     initial: Option<LocationId>,
     /// Name → location, built on first look-up in large automata.
     #[serde(skip)]
-    index: OnceLock<HashMap<String, LocationId>>,
+    index: OnceLock<HashMap<Cow<'static, str>, LocationId>>,
 }
 
 impl PartialEq for Automaton {
@@ -548,7 +551,7 @@ impl Automaton {
         match node {
             Node::Location(l) => self
                 .location(l)
-                .map_or_else(|| format!("?{l}"), |l| l.name.clone()),
+                .map_or_else(|| format!("?{l}"), |l| l.name.to_string()),
             Node::Branchpoint(b) => format!("_{b}"),
         }
     }

@@ -4,6 +4,8 @@
 //!
 //! Origins never affect semantics; engines and the UPPAAL writer ignore them.
 
+use std::borrow::Cow;
+
 use serde::{Deserialize, Serialize};
 
 use crate::Decimal;
@@ -57,15 +59,16 @@ impl std::fmt::Display for Origin {
 /// ```
 #[derive(Debug, Clone, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct LocationOrigin {
-    /// The role of the location in its automaton.
-    pub role: String,
+    /// The role of the location in its automaton (the translation's roles
+    /// are literals, so a role usually costs no allocation).
+    pub role: Cow<'static, str>,
     /// The model element the location is about, if any.
     pub element: Option<String>,
 }
 
 impl LocationOrigin {
     /// An origin with a role and no element.
-    pub fn role(role: impl Into<String>) -> LocationOrigin {
+    pub fn role(role: impl Into<Cow<'static, str>>) -> LocationOrigin {
         LocationOrigin {
             role: role.into(),
             element: None,

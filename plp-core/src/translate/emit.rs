@@ -147,19 +147,19 @@ impl<'a> AutomatonBuilder<'a> {
     }
 
     /// Adds a location with a role.
-    pub fn loc(&mut self, location: Location, role: &str) -> LocationId {
+    pub fn loc(&mut self, location: Location, role: &'static str) -> LocationId {
         self.aut
             .add_location(location.with_origin(LocationOrigin::role(role)))
     }
 
     /// Adds a location with a role naming a model element.
-    pub fn loc_for(&mut self, location: Location, role: &str, element: &str) -> LocationId {
+    pub fn loc_for(&mut self, location: Location, role: &'static str, element: &str) -> LocationId {
         self.aut
             .add_location(location.with_origin(LocationOrigin::role(role).with_element(element)))
     }
 
     /// Adds a branchpoint.
-    pub fn branchpoint(&mut self, role: &str) -> BranchpointId {
+    pub fn branchpoint(&mut self, role: &'static str) -> BranchpointId {
         self.aut
             .add_branchpoint(Branchpoint::new().with_origin(LocationOrigin::role(role)))
     }

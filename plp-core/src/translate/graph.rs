@@ -216,7 +216,7 @@ impl NodeCx<'_, '_, '_> {
         };
         let t = Expr::clock(clock);
         let l = self.b.loc(
-            Location::normal(name).with_invariant(t.clone().le(Expr::Int(ticks))),
+            Location::normal(name.to_string()).with_invariant(t.clone().le(Expr::Int(ticks))),
             "wait",
         );
         let mut updates = cur.updates;

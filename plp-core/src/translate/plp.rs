@@ -120,7 +120,9 @@ impl PlpCx<'_, '_, '_> {
         if let Some((_, l)) = self.traps.iter().find(|(n, _)| n == name) {
             return *l;
         }
-        let l = self.b.loc_for(Location::normal(name), "trap", element);
+        let l = self
+            .b
+            .loc_for(Location::normal(name.to_string()), "trap", element);
         self.traps.push((name.to_string(), l));
         l
     }
@@ -407,7 +409,9 @@ impl PlpCx<'_, '_, '_> {
             made.push(ids);
         }
         if total == 0 {
-            let id = self.b.loc_for(Location::urgent(name), "timed", field);
+            let id = self
+                .b
+                .loc_for(Location::urgent(name.to_string()), "timed", field);
             return Phase {
                 locs: vec![(id, None)],
                 entry: id.into(),
