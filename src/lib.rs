@@ -48,6 +48,7 @@ pub use plp_macros::{control_graph, plp, system, world};
 #[path = "private.rs"]
 pub mod __private;
 pub mod build;
+mod cross_item;
 
 use plp_core::translate::{TranslateOptions, Translation, translate_with};
 

@@ -9,12 +9,21 @@ pub use plp_core::model::{
 };
 pub use plp_macros::with_world;
 
+pub use crate::cross_item::*;
+
 use plp_core::Decimal;
 use plp_core::builder::{ControlGraphBuilder, IntoPlp};
 
 /// A world struct (`#[plp::world]`): declares its variables, constants and
-/// resources in a system builder.
+/// resources in a system builder, and describes itself to the compile-time
+/// checks of `system!`.
 pub trait World {
+    /// The world's identity (see [`WorldId`]).
+    const ID: WorldId;
+    /// The resources it declares.
+    const RESOURCES: &'static [Resource];
+    /// Its variables and constants.
+    const NAMES: Names;
     /// Adds the declarations.
     fn declare(builder: SystemBuilder) -> SystemBuilder;
 }
@@ -33,22 +42,6 @@ pub fn num(text: &str) -> Decimal {
 /// A real type from texts the macro already validated.
 pub fn real_type(lo: &str, hi: &str, resolution: &str) -> VarType {
     VarType::real(lo, hi, resolution).unwrap_or(VarType::Bool)
-}
-
-/// Const string equality (for the duplicate-name checks of `system!`).
-pub const fn str_eq(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    if a.len() != b.len() {
-        return false;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        if a[i] != b[i] {
-            return false;
-        }
-        i += 1;
-    }
-    true
 }
 
 fn fail(what: &str, name: &str, ds: &dyn Display) -> ! {

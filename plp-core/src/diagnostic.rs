@@ -9,7 +9,8 @@
 //!
 //! Code ranges: `PLP00xx` expressions, `PLP01xx` model validation, `PLP02xx`
 //! queries, `PLP03xx` the PTA network IR, `PLP04xx` the original tool's XML
-//! formats, `PLP05xx` translation, `PLP06xx` macros, `PLP07xx` verification.
+//! formats, `PLP05xx` translation, `PLP06xx` macros (checks across items),
+//! `PLP07xx` verification, `PLP08xx` UPPAAL export.
 //!
 //! ```
 //! use plp_core::diagnostic::{Code, Diagnostic, ModelPath};
@@ -41,7 +42,7 @@ macro_rules! codes {
             pub const ALL: &'static [Code] = &[ $( Code::$variant, )* ];
 
             /// The code as written in messages and docs, e.g. `PLP0101`.
-            pub fn as_str(self) -> &'static str {
+            pub const fn as_str(self) -> &'static str {
                 match self { $( Code::$variant => concat!("PLP", $num), )* }
             }
 
@@ -229,6 +230,15 @@ codes! {
     ConditionMismatch = "0504", "probability conditions do not match";
     /// A model element that the translated automata do not represent (a warning).
     NotTranslated = "0505", "element not represented in the automata";
+
+    // ── macros, across items: PLP06xx ───────────────────────────────────
+    /// A control graph in `system!` runs a PLP, or a PLP names a concurrent
+    /// module, that is not in the system's `plps: […]`.
+    PlpNotListed = "0601", "PLP not listed in the system";
+    /// A PLP or control graph names another world (`world = …`) than the
+    /// system it is listed in, or the system names no world.
+    WorldMismatch = "0602", "item written against another world";
+
     // ── UPPAAL export: PLP08xx ──────────────────────────────────────────
     /// An UPPAAL file is not well-formed XML (or not UTF-8).
     UppaalMalformedXml = "0801", "malformed XML";

@@ -50,6 +50,7 @@ impl Parse for Arg {
 }
 
 /// A comma-separated list of arguments.
+#[derive(Default)]
 pub struct Args(pub Vec<Arg>);
 
 impl Parse for Args {

@@ -1,15 +1,41 @@
 //! `with_world!` (hidden): the second stage of `#[plp(world = …)]` and
-//! `control_graph!`. The world's callback macro prepends its fields to the
-//! payload; this generates a never-called function where the fields (and the
-//! PLP's parameters) are local variables and every condition, assignment and
-//! binding is written out, so that rustc checks names and types against the
-//! world at the user's own tokens.
+//! `control_graph!`. The world's callback macro prepends what it declares
+//! (its name, fields, constants and resources) to the payload; this
+//!
+//! - reports, at the user's token, what needs the world but not rustc: an
+//!   assignment to a world constant ([`Code::AssignToConstant`]), and a
+//!   required resource the world does not declare ([`Code::UnknownResource`])
+//!   or has too little of ([`Code::InvalidResourceUse`]);
+//! - generates a never-called function where the fields (and the PLP's
+//!   parameters) are local variables and every condition, assignment and
+//!   binding is written out, so that rustc checks names and types against
+//!   the world at the user's own tokens.
+//!
+//! ```text
+//! with_world! {
+//!     { name { Door } fields { door_open: bool, … } constants { doorway, … } resources { arm, power = "4", } }
+//!     @check {
+//!         plp { "open_door" }                      // the item's name, for messages
+//!         params { destination: i64, }             // locals besides the fields
+//!         resources { arm, power = 2 }             // the PLP's requirements, as written
+//!         conds { { cond } … }
+//!         stmts { { stmt } … }
+//!     }
+//! }
+//! ```
 
 use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
 use quote::{quote, quote_spanned};
 use syn::parse::{Parse, ParseStream};
 use syn::punctuated::Punctuated;
-use syn::{Ident, Token, braced};
+use syn::spanned::Spanned;
+use syn::{Expr, Ident, Token, braced};
+
+use plp_core::Decimal;
+use plp_core::diagnostic::Code;
+
+use crate::args::{ArgValue, Args};
+use crate::diag::{Errors, did_you_mean};
 
 struct Field {
     name: Ident,
@@ -27,62 +53,103 @@ impl Parse for Field {
     }
 }
 
+#[derive(Default)]
 struct Input {
+    world: Option<Ident>,
     fields: Vec<Field>,
+    constants: Vec<Ident>,
+    /// The world's resources: name, capacity text.
+    world_resources: Vec<(String, Option<String>)>,
+    item: Option<String>,
     params: Vec<Field>,
+    /// The item's requirements, with the user's spans.
+    resources: Args,
     conds: Vec<TokenStream>,
     stmts: Vec<TokenStream>,
 }
 
-fn keyword(input: ParseStream, word: &str) -> syn::Result<()> {
-    let id: Ident = input.parse()?;
-    if id != word {
-        return Err(syn::Error::new(id.span(), format!("expected `{word}`")));
-    }
-    Ok(())
-}
-
-fn parse_fields(input: ParseStream, word: &str) -> syn::Result<Vec<Field>> {
-    keyword(input, word)?;
-    let c;
-    braced!(c in input);
-    Ok(Punctuated::<Field, Token![,]>::parse_terminated(&c)?
-        .into_iter()
-        .collect())
-}
-
-fn groups(input: ParseStream, word: &str) -> syn::Result<Vec<TokenStream>> {
-    keyword(input, word)?;
-    let c;
-    braced!(c in input);
-    let ts: TokenStream = c.parse()?;
-    Ok(ts
-        .into_iter()
+fn groups(ts: TokenStream) -> Vec<TokenStream> {
+    ts.into_iter()
         .filter_map(|t| match t {
             TokenTree::Group(g) if g.delimiter() == Delimiter::Brace => Some(g.stream()),
             _ => None,
         })
-        .collect())
+        .collect()
+}
+
+fn string(ts: TokenStream) -> syn::Result<String> {
+    Ok(syn::parse2::<syn::LitStr>(ts)?.value())
+}
+
+/// `ident { … }` sections, in any order, into `input`.
+fn sections(input: ParseStream, into: &mut Input) -> syn::Result<()> {
+    while !input.is_empty() {
+        let key: Ident = input.parse()?;
+        let c;
+        braced!(c in input);
+        let body: TokenStream = c.parse()?;
+        let fields = |ts: TokenStream| -> syn::Result<Vec<Field>> {
+            let p = Punctuated::<Field, Token![,]>::parse_terminated;
+            Ok(syn::parse::Parser::parse2(p, ts)?.into_iter().collect())
+        };
+        match key.to_string().as_str() {
+            "name" => into.world = Some(syn::parse2(body)?),
+            "fields" => into.fields = fields(body)?,
+            "constants" => {
+                let p = Punctuated::<Ident, Token![,]>::parse_terminated;
+                into.constants = syn::parse::Parser::parse2(p, body)?.into_iter().collect();
+            }
+            "plp" => into.item = Some(string(body)?),
+            "params" => into.params = fields(body)?,
+            "resources" => into.resources = syn::parse2(body)?,
+            "conds" => into.conds = groups(body),
+            "stmts" => into.stmts = groups(body),
+            other => {
+                return Err(syn::Error::new(
+                    key.span(),
+                    format!("unexpected section `{other}`"),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 impl Parse for Input {
     fn parse(input: ParseStream) -> syn::Result<Input> {
+        let mut out = Input::default();
         let w;
         braced!(w in input);
-        let fields = parse_fields(&w, "fields")?;
+        // The world's own sections: its `resources` are declarations.
+        let mut world = Input::default();
+        sections(&w, &mut world)?;
+        out.world = world.world;
+        out.fields = world.fields;
+        out.constants = world.constants;
+        out.world_resources = world
+            .resources
+            .0
+            .into_iter()
+            .map(|a| {
+                let cap = match a.value {
+                    ArgValue::Eq(Expr::Lit(syn::ExprLit {
+                        lit: syn::Lit::Str(s),
+                        ..
+                    })) => Some(s.value()),
+                    _ => None,
+                };
+                (a.key.to_string(), cap)
+            })
+            .collect();
         input.parse::<Token![@]>()?;
-        keyword(input, "check")?;
+        let check: Ident = input.parse()?;
+        if check != "check" {
+            return Err(syn::Error::new(check.span(), "expected `check`"));
+        }
         let p;
         braced!(p in input);
-        let params = parse_fields(&p, "params")?;
-        let conds = groups(&p, "conds")?;
-        let stmts = groups(&p, "stmts")?;
-        Ok(Input {
-            fields,
-            params,
-            conds,
-            stmts,
-        })
+        sections(&p, &mut out)?;
+        Ok(out)
     }
 }
 
@@ -91,14 +158,135 @@ fn first_span(ts: &[TokenStream]) -> Option<Span> {
         .find_map(|t| t.clone().into_iter().next().map(|t| t.span()))
 }
 
-/// Expands `with_world! { { fields {…} } @check { params {…} conds {…} stmts {…} } }`.
+impl Input {
+    fn world_name(&self) -> String {
+        self.world
+            .as_ref()
+            .map_or_else(|| "the world".to_string(), |w| format!("`{w}`"))
+    }
+
+    fn item_name(&self) -> &str {
+        self.item.as_deref().unwrap_or("this PLP")
+    }
+
+    /// The resources the item requires, against the world's.
+    fn check_resources(&self, errors: &mut Errors) {
+        for r in &self.resources.0 {
+            let name = r.key.to_string();
+            let Some((_, cap)) = self.world_resources.iter().find(|(n, _)| *n == name) else {
+                let help =
+                    match did_you_mean(&name, self.world_resources.iter().map(|(n, _)| n.as_str()))
+                    {
+                        Some(s) => format!("did you mean `{s}`?"),
+                        None => format!(
+                            "declare it in the world {}: `#[plp::world(resources({name}))]`",
+                            self.world_name()
+                        ),
+                    };
+                errors.at(
+                    r.span(),
+                    format!(
+                        "`{}` requires the unknown resource `{name}` [{}]\n  = help: {help}",
+                        self.item_name(),
+                        Code::UnknownResource
+                    ),
+                );
+                continue;
+            };
+            let ArgValue::Eq(Expr::Lit(syn::ExprLit {
+                lit: syn::Lit::Str(q),
+                ..
+            })) = &r.value
+            else {
+                continue;
+            };
+            let capacity = cap.as_deref().unwrap_or("1");
+            if let (Ok(qd), Ok(cd)) = (q.value().parse::<Decimal>(), capacity.parse::<Decimal>())
+                && qd > cd
+            {
+                errors.at(
+                    q.span(),
+                    format!(
+                        "`{}` requires {} of `{name}`, which has capacity {capacity} [{}]\n  = help: the PLP could never start: lower the quantity or raise the resource's capacity",
+                        self.item_name(),
+                        q.value(),
+                        Code::InvalidResourceUse
+                    ),
+                );
+            }
+        }
+    }
+
+    /// Why `target` cannot be assigned, if it cannot.
+    fn unassignable(&self, target: &Ident) -> Option<String> {
+        let n = target.to_string();
+        if self.params.iter().any(|p| p.name == n) {
+            return None;
+        }
+        if self.fields.iter().any(|f| f.name == n) {
+            return None;
+        }
+        self.constants.iter().any(|c| *c == n).then(|| {
+            format!(
+                "`{n}` is a constant of the world {} and cannot be assigned [{}]\n  = help: declare `{n}` as a field of the world if it changes, or assign another variable",
+                self.world_name(),
+                Code::AssignToConstant
+            )
+        })
+    }
+
+    /// Reports the assignments in `e` that cannot be made, and replaces each
+    /// by a plain evaluation of its value (so rustc adds no error of its own).
+    fn assignments(&self, e: &mut Expr, errors: &mut Errors) {
+        match e {
+            Expr::Assign(a) => {
+                if let Some(t) = crate::expr::single_ident(&a.left)
+                    && let Some(msg) = self.unassignable(t)
+                {
+                    errors.at(t.span(), msg);
+                    let right = &a.right;
+                    *e = syn::parse_quote_spanned!(right.span()=> { let _ = #right; });
+                }
+            }
+            Expr::If(i) => self.block(&mut i.then_branch, errors),
+            Expr::Block(b) => self.block(&mut b.block, errors),
+            Expr::Paren(p) => self.assignments(&mut p.expr, errors),
+            Expr::Group(g) => self.assignments(&mut g.expr, errors),
+            _ => {}
+        }
+    }
+
+    fn block(&self, b: &mut syn::Block, errors: &mut Errors) {
+        for s in &mut b.stmts {
+            if let syn::Stmt::Expr(e, _) = s {
+                self.assignments(e, errors);
+            }
+        }
+    }
+}
+
+/// Expands `with_world! { { … } @check { … } }`.
 pub fn expand(input: TokenStream) -> TokenStream {
     let input: Input = match syn::parse2(input) {
         Ok(i) => i,
         Err(e) => return e.to_compile_error(),
     };
+    let mut errors = Errors::default();
+    input.check_resources(&mut errors);
+    let stmts: Vec<TokenStream> = input
+        .stmts
+        .iter()
+        .map(|s| match syn::parse2::<Expr>(s.clone()) {
+            Ok(mut e) => {
+                input.assignments(&mut e, &mut errors);
+                quote!(#e)
+            }
+            Err(_) => s.clone(),
+        })
+        .collect();
+    let errs = errors.to_compile_errors();
     let Some(user) = first_span(&input.conds).or_else(|| first_span(&input.stmts)) else {
-        return TokenStream::new();
+        return errs;
     };
     let locals = input.fields.iter().chain(&input.params).map(|f| {
         let name = Ident::new(&f.name.to_string(), user);
@@ -109,9 +297,10 @@ pub fn expand(input: TokenStream) -> TokenStream {
         let span = c.clone().into_iter().next().map_or(user, |t| t.span());
         quote_spanned!(span=> let _: bool = #c;)
     });
-    let stmts = input.stmts.iter().map(|s| quote!(#s;));
+    let stmts = stmts.iter().map(|s| quote!(#s;));
     let use_super = quote_spanned!(user=> #[allow(unused_imports)] use super::*;);
     quote! {
+        #errs
         #[doc(hidden)]
         #[allow(unused, unused_mut, unused_assignments, unreachable_code, non_snake_case, clippy::all)]
         fn __plp_check() {

@@ -237,3 +237,77 @@ fn operand(e: &Expr, out: &mut String, errors: &mut Errors) {
         print(e, out, errors);
     }
 }
+
+/// The names an expression, assignment or effect reads and writes (its
+/// one-identifier paths), each once, in order of appearance: what
+/// `system!` checks against its world for items that name no world.
+#[derive(Default, Clone)]
+pub struct Access {
+    /// Names read.
+    pub reads: Vec<String>,
+    /// Names assigned.
+    pub writes: Vec<String>,
+}
+
+impl Access {
+    fn add(list: &mut Vec<String>, name: String) {
+        if !list.contains(&name) {
+            list.push(name);
+        }
+    }
+
+    /// Records what `e` reads and writes.
+    pub fn of(&mut self, e: &Expr) {
+        match e {
+            Expr::Assign(a) => {
+                if let Some(t) = single_ident(&a.left) {
+                    Access::add(&mut self.writes, t.to_string());
+                }
+                self.of(&a.right);
+            }
+            Expr::If(i) => {
+                self.of(&i.cond);
+                self.block(&i.then_branch);
+            }
+            Expr::Block(b) => self.block(&b.block),
+            Expr::Path(_) => {
+                if let Some(i) = single_ident(e) {
+                    Access::add(&mut self.reads, i.to_string());
+                }
+            }
+            Expr::Paren(p) => self.of(&p.expr),
+            Expr::Group(g) => self.of(&g.expr),
+            Expr::Unary(u) => self.of(&u.expr),
+            Expr::Binary(b) => {
+                self.of(&b.left);
+                self.of(&b.right);
+            }
+            _ => {}
+        }
+    }
+
+    fn block(&mut self, b: &syn::Block) {
+        for s in &b.stmts {
+            if let syn::Stmt::Expr(e, _) = s {
+                self.of(e);
+            }
+        }
+    }
+
+    /// Adds what `other` reads and writes.
+    pub fn merge(&mut self, other: Access) {
+        for r in other.reads {
+            Access::add(&mut self.reads, r);
+        }
+        for w in other.writes {
+            Access::add(&mut self.writes, w);
+        }
+    }
+
+    /// Forgets the names in `names` (parameters in scope).
+    pub fn without(mut self, names: &[String]) -> Access {
+        self.reads.retain(|r| !names.contains(r));
+        self.writes.retain(|w| !names.contains(w));
+        self
+    }
+}

@@ -2,8 +2,11 @@
 //! by statement, so every mistake is reported) → build and validate with
 //! the `plp-core` graph builder → generate a module with `graph()`, a type
 //! alias per PLP path (the one place rustc resolves it: a typo is one
-//! "cannot find" error) and, with a world, the check code for conditions,
-//! updates and parameter bindings.
+//! "cannot find" error), the graph's `__META` description for `system!`,
+//! const checks of each invocation's bindings against the PLP's parameters
+//! (unknown parameter, unbound input) and, with a world, the check code for
+//! conditions, updates and parameter bindings (each value typed against its
+//! parameter through `Param<i>::Ty`).
 //!
 //! ```text
 //! control_graph! {
@@ -36,7 +39,7 @@ use plp_core::model::{ControlGraph, Join};
 
 use crate::args::{ArgValue, Args, doc_of, list, rebase};
 use crate::diag::{Errors, did_you_mean, unknown_key};
-use crate::expr::{self, Num};
+use crate::expr::{self, Access, Num};
 
 struct Run {
     path: syn::Path,
@@ -45,6 +48,8 @@ struct Run {
     bindings: Vec<(Ident, String, Expr)>,
     wait: Option<Num>,
     updates: Vec<String>,
+    /// The names its bindings and updates read and write.
+    access: Access,
 }
 
 struct Branch<C> {
@@ -83,6 +88,8 @@ struct Graph {
     plps: Vec<(String, Ident, syn::Path)>,
     conds: Vec<Expr>,
     stmts: Vec<TokenStream>,
+    /// The names the guards and node and branch updates read and write.
+    access: Access,
 }
 
 const NODE_KINDS: &[&str] = &["launcher", "probabilistic", "conditional", "concurrent"];
@@ -102,8 +109,14 @@ fn statements(ts: TokenStream) -> Vec<TokenStream> {
     out.into_iter().filter(|s| !s.is_empty()).collect()
 }
 
-/// Parses `x = 1, y = 2` as assignments, recording them for the check code.
-fn updates(g: &mut Graph, ts: TokenStream, errors: &mut Errors) -> Vec<String> {
+/// Parses `x = 1, y = 2` as assignments, recording them for the check code
+/// and what they read and write in `access` (the graph's when `None`).
+fn updates(
+    g: &mut Graph,
+    ts: TokenStream,
+    errors: &mut Errors,
+    access: Option<&mut Access>,
+) -> Vec<String> {
     let exprs = match list::<Expr>(&ts) {
         Ok(e) => e,
         Err(e) => {
@@ -112,11 +125,17 @@ fn updates(g: &mut Graph, ts: TokenStream, errors: &mut Errors) -> Vec<String> {
         }
     };
     let mut out = Vec::new();
+    let mut local = Access::default();
     for e in exprs {
         if let Some(t) = expr::assignment(&e, errors) {
+            local.of(&e);
             g.stmts.push(quote!(#e));
             out.push(t);
         }
+    }
+    match access {
+        Some(a) => a.merge(local),
+        None => g.access.merge(local),
     }
     out
 }
@@ -227,7 +246,7 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
         "wait" if !matches!(node.kind, Kind::Launcher { .. }) || !rest.is_empty() => {
             node.wait = number(rest, span, errors);
         }
-        "update" => node.updates.extend(updates(g, rest, errors)),
+        "update" => node.updates.extend(updates(g, rest, errors, None)),
         "run" if matches!(node.kind, Kind::Launcher { .. }) => {
             let (head, wait, upd, wspan) = tail(rest);
             let parsed = (|input: ParseStream| {
@@ -261,16 +280,32 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
                         errors.at(asg.left.span(), "expected a parameter name");
                         continue;
                     };
+                    if bindings
+                        .iter()
+                        .any(|(b, _, _): &(Ident, String, Expr)| *b == p)
+                    {
+                        errors.at(
+                            p.span(),
+                            format!(
+                                "the parameter `{p}` of `{name}` is bound twice [{}]\n  = help: bind each parameter once",
+                                Code::DuplicateName
+                            ),
+                        );
+                        continue;
+                    }
                     if let Some(t) = expr::text(&asg.right, errors) {
                         bindings.push((p, t, (*asg.right).clone()));
                     }
                 }
             }
-            let fields = bindings.iter().map(|(p, _, v)| quote!(#p: #v));
-            g.stmts
-                .push(quote!(#alias { #(#fields,)* ..::plp::__private::any() }));
             let wait = wait.and_then(|w| number(w, wspan, errors));
-            let updates = upd.map(|u| updates(g, u, errors)).unwrap_or_default();
+            let mut access = Access::default();
+            for (_, _, v) in &bindings {
+                access.of(v);
+            }
+            let updates = upd
+                .map(|u| updates(g, u, errors, Some(&mut access)))
+                .unwrap_or_default();
             if let Kind::Launcher { runs, .. } = &mut node.kind {
                 runs.push(Run {
                     path,
@@ -279,6 +314,7 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
                     bindings,
                     wait,
                     updates,
+                    access,
                 });
             }
         }
@@ -309,11 +345,12 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
             let Some(text) = expr::text(&c, errors) else {
                 return;
             };
+            g.access.of(&c);
             g.conds.push(c.clone());
             let Some(t) = target(to, errors, span) else {
                 return;
             };
-            let updates = upd.map(|u| updates(g, u, errors)).unwrap_or_default();
+            let updates = upd.map(|u| updates(g, u, errors, None)).unwrap_or_default();
             if let Kind::Conditional(bs) = &mut node.kind {
                 bs.push(Branch {
                     on: text,
@@ -334,7 +371,7 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
             let Some(t) = target(to, errors, span) else {
                 return;
             };
-            let updates = upd.map(|u| updates(g, u, errors)).unwrap_or_default();
+            let updates = upd.map(|u| updates(g, u, errors, None)).unwrap_or_default();
             if let Kind::Probabilistic(bs) = &mut node.kind {
                 bs.push(Branch {
                     span: n.span,
@@ -409,6 +446,7 @@ fn parse(input: TokenStream, errors: &mut Errors) -> Option<Graph> {
         plps: Vec::new(),
         conds: Vec::new(),
         stmts: Vec::new(),
+        access: Access::default(),
     };
     for a in &opts.0 {
         match (a.key.to_string().as_str(), &a.value) {
@@ -797,11 +835,85 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
     } else {
         quote!(::plp::__private::invalid(NAME))
     };
+    let runs: Vec<&Run> = g
+        .nodes
+        .iter()
+        .flat_map(|n| match &n.kind {
+            Kind::Launcher { runs, .. } => runs.iter().collect(),
+            _ => Vec::new(),
+        })
+        .collect();
+    // Each invocation binds every required input of its PLP (PLP0114).
+    let missing = runs.iter().map(|r| {
+        let a = &r.alias;
+        let bound = r.bindings.iter().map(|(p, _, _)| p.to_string());
+        quote_spanned! {r.path.span()=>
+            const _: () = if let ::core::option::Option::Some(m) =
+                ::plp::__private::missing_bindings(&#a::META, &[#(#bound),*])
+            {
+                ::core::panic!("{}", m.as_str())
+            };
+        }
+    });
+    // Each binding names a parameter of the PLP (PLP0113): with a world, in
+    // the check code that also types the value against the parameter;
+    // without, in a const block of its own.
+    let index = |a: &Ident, p: &Ident| {
+        let pn = p.to_string();
+        quote_spanned! {p.span()=>
+            match ::plp::__private::param_index(&#a::META, #pn) {
+                ::core::result::Result::Ok(i) => i,
+                ::core::result::Result::Err(m) => ::core::panic!("{}", m.as_str()),
+            }
+        }
+    };
+    let typed: Vec<TokenStream> = runs
+        .iter()
+        .flat_map(|r| {
+            r.bindings.iter().map(|(p, _, v)| {
+                let i = index(&r.alias, p);
+                let a = &r.alias;
+                let ty = quote_spanned!(p.span()=> <#a as ::plp::__private::Param<{ #i }>>::Ty);
+                quote!(let _: #ty = #v;)
+            })
+        })
+        .collect();
+    let unknown = g.world.is_none().then(|| {
+        runs.iter()
+            .flat_map(|r| {
+                r.bindings.iter().map(|(p, _, _)| {
+                    let i = index(&r.alias, p);
+                    quote_spanned!(p.span()=> const _: usize = #i;)
+                })
+            })
+            .collect::<Vec<_>>()
+    });
+    let unknown = unknown.into_iter().flatten();
     let check = g.world.as_ref().map(|w| {
         let w = rebase(w);
         let conds = g.conds.iter().map(|c| quote!({ #c }));
-        let stmts = g.stmts.iter().map(|s| quote!({ #s }));
-        quote!(#w! { @check { params {} conds { #(#conds)* } stmts { #(#stmts)* } } })
+        let stmts = g.stmts.iter().chain(&typed).map(|s| quote!({ #s }));
+        quote!(#w! { @check { plp { #name } params {} conds { #(#conds)* } stmts { #(#stmts)* } } })
+    });
+    let world_id = g.world.as_ref().map_or_else(
+        || quote!(::core::option::Option::None),
+        |w| {
+            let w = rebase(w);
+            quote!(::core::option::Option::Some(#w!(@id)))
+        },
+    );
+    let plp_names = g.plps.iter().map(|(_, a, _)| quote!(#a::NAME));
+    let (reads, writes) = (&g.access.reads, &g.access.writes);
+    let run_metas = runs.iter().map(|r| {
+        let a = &r.alias;
+        let (reads, writes) = (&r.access.reads, &r.access.writes);
+        quote! {
+            ::plp::__private::RunMeta {
+                plp: &#a::META,
+                reads: &[#(#reads),*],
+                writes: &[#(#writes),*],
+            }
+        }
     });
     let vis = &g.vis;
     let ident = &g.ident;
@@ -820,6 +932,18 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
             pub fn graph() -> ::plp::__private::ControlGraph {
                 #body
             }
+            /// What the compile-time checks of systems know of this graph.
+            #[doc(hidden)]
+            pub const __META: ::plp::__private::GraphMeta = ::plp::__private::GraphMeta {
+                name: NAME,
+                plps: &[#(#plp_names),*],
+                reads: &[#(#reads),*],
+                writes: &[#(#writes),*],
+                runs: &[#(#run_metas),*],
+                world: #world_id,
+            };
+            #(#missing)*
+            #(#unknown)*
             #check
         }
     }

@@ -15,6 +15,20 @@
 //! error at the user's span. A PLP named in a graph is a Rust path, so a typo
 //! is a "cannot find" error.
 //!
+//! Mistakes that span items are compile errors too: each item leaves a
+//! hidden `const` description of itself (`__META`: a PLP's parameters,
+//! modules, resources, names and world; a graph's PLPs, names and world; a
+//! world's identity, resources and names), and the macro that uses the item
+//! emits `const _: () = …;` blocks that compare the descriptions with the
+//! `const fn`s of `plp::__private` and panic with a coded message, spanned at
+//! the user's token (the binding, the node's PLP, the entry of `plps: […]`).
+//! `control_graph!` checks its bindings against the PLPs' parameters;
+//! `system!` that its graphs' PLPs and its PLPs' modules are listed, that
+//! its items share its world, and the names and resources of the items that
+//! name no world. The generated `<system>_is_valid` test stays as the
+//! backstop for what needs values rather than names (see `docs/guide.md`,
+//! "What is checked when").
+//!
 //! The guide (`docs/guide.md`) walks through all of it; the example crate
 //! `examples/door-robot` uses every macro.
 

@@ -1,6 +1,7 @@
 //! `#[plp(kind, key = value, …)]`: parse → build and validate with the
 //! `plp-core` builder → generate the item, its `plp()` function (the same
-//! builder calls) and the code rustc type-checks against the world.
+//! builder calls), its `__META` description for the graphs and systems that
+//! use it, and the code rustc type-checks against the world.
 //!
 //! Parsing turns each key into one [`Step`], a builder call with its span and
 //! the model path it fills. The steps are applied twice: here, to a real
@@ -102,8 +103,10 @@ pub struct PlpDef {
     /// Span table: model path below the PLP → the token that produced it.
     pub spans: Vec<(Vec<PathItem>, Span)>,
     pub checks: Vec<Check>,
-    /// Parameters: name, Rust type, bindable.
-    pub params: Vec<(Ident, TokenStream, bool)>,
+    /// Parameters: name, Rust type, kind.
+    pub params: Vec<(Ident, TokenStream, ParameterKind)>,
+    /// Required resources as written: name, quantity (`None`: exclusive).
+    pub resources: Vec<(Ident, Option<Num>)>,
 }
 
 const KINDS: &[&str] = &["achieve", "maintain", "observe", "detect"];
@@ -383,8 +386,7 @@ impl Parser<'_> {
             }
             (None, _) => None,
         };
-        let bindable = matches!(kind, ParameterKind::Input | ParameterKind::Execution);
-        self.def.params.push((decl.name.clone(), rust, bindable));
+        self.def.params.push((decl.name.clone(), rust, kind));
         let step = Step::Param {
             kind,
             name: decl.name.to_string(),
@@ -506,9 +508,13 @@ impl Parser<'_> {
                 };
                 for a in &args.0 {
                     match &a.value {
-                        ArgValue::Flag => self.push(Step::Exclusive(a.key.to_string()), a.span(), "resources", true),
+                        ArgValue::Flag => {
+                            self.def.resources.push((a.key.clone(), None));
+                            self.push(Step::Exclusive(a.key.to_string()), a.span(), "resources", true);
+                        }
                         ArgValue::Eq(e) => {
                             if let Some(n) = expr::num(e, self.errors) {
+                                self.def.resources.push((a.key.clone(), Some(n.clone())));
                                 self.push(Step::Quantity(a.key.to_string(), n), a.span(), "resources", true);
                             }
                         }
@@ -730,6 +736,7 @@ pub fn parse(args: Args, default_name: &Ident, doc: String, errors: &mut Errors)
             spans: Vec::new(),
             checks: Vec::new(),
             params: Vec::new(),
+            resources: Vec::new(),
         },
         counts: Default::default(),
     };
@@ -936,12 +943,14 @@ pub fn build(def: &PlpDef) -> (Plp, Diagnostics) {
 
 /// Codes that need the rest of the system (other PLPs, the world's
 /// variables, resources, graphs): rustc checks names and types against the
-/// world; the rest is checked when the system is assembled.
+/// world, `with_world!` constants and resources, `system!` (in const
+/// blocks) what spans items; the generated `_is_valid` test the rest.
+/// (An assignment to a read-only parameter, `InvalidAssignTarget`, is the
+/// PLP's own business: its parameters are in the system validated here.)
 pub const NEEDS_SYSTEM: &[Code] = &[
     Code::UnknownName,
     Code::TypeMismatch,
     Code::AssignToConstant,
-    Code::InvalidAssignTarget,
     Code::UnknownPlp,
     Code::UnknownResource,
     Code::InvalidObservation,
@@ -952,19 +961,54 @@ pub const NEEDS_SYSTEM: &[Code] = &[
 ];
 
 /// Validates the PLP alone: the builder's checks, then `plp-core`
-/// validation of a system holding just this PLP, keeping the findings that
-/// do not depend on the rest of the system.
+/// validation of a system holding this PLP, keeping the findings that do
+/// not depend on the rest of the system.
+///
+/// The system also holds a stand-in for each PLP named in `parallel(…)` /
+/// `mutex(…)` and each resource the PLP requires (with a capacity no
+/// requirement reaches), so that the rules about them that are the PLP's own
+/// (a module both parallel and mutex, a parallel module of a complete mutex,
+/// a quantity <= 0) are checked here; whether those PLPs and resources exist,
+/// and the real capacities, are checked where the system is known
+/// (`system!`, and `with_world!` for a PLP that names its world).
 pub fn validate(def: &PlpDef, errors: &mut Errors, fallback: Span, skip_missing: bool) {
     let (plp, mut found) = build(def);
     let flagged: Vec<Vec<PathItem>> = found.iter().map(|d| d.path.0.clone()).collect();
+    let mut plps = vec![plp.clone()];
+    for m in &plp.concurrent_modules {
+        let other = m.plp();
+        if other != plp.name && !plps.iter().any(|p| p.name == other) {
+            let mut stub = plp.clone();
+            stub.name = other.to_string();
+            stub.concurrent_modules.clear();
+            stub.complete_mutex = false;
+            plps.push(stub);
+        }
+    }
+    let mut resources: Vec<plp_core::model::Resource> = Vec::new();
+    for r in &plp.resources {
+        if !resources.iter().any(|x| x.name == r.resource) {
+            resources.push(plp_core::model::Resource {
+                name: r.resource.clone(),
+                capacity: Some(plp_core::Decimal::from_int(i64::MAX)),
+                doc: String::new(),
+            });
+        }
+    }
     let system = plp_core::model::System {
-        plps: vec![plp],
+        plps,
+        resources,
         ..Default::default()
+    };
+    let own = |d: &plp_core::Diagnostic| match d.path.0.first() {
+        Some(PathItem::Plp(n)) => *n == plp.name,
+        Some(PathItem::Resource(_)) => false,
+        _ => true,
     };
     for d in plp_core::validate::validate(&system) {
         let repeats =
             (1..=d.path.0.len()).any(|n| flagged.iter().any(|f| f.as_slice() == &d.path.0[..n]));
-        if !repeats {
+        if !repeats && own(&d) {
             found.push(d);
         }
     }
@@ -1115,8 +1159,10 @@ fn dist(method: &str, cond: Option<&String>, d: &Dist) -> TokenStream {
     }
 }
 
-/// The items generated into the PLP's module: `NAME`, `plp()`, `__Params`
-/// and, with a world, the check code.
+/// The items generated into the PLP's module: `NAME`, `plp()`, the hidden
+/// `__Params` type (one `Param<i>` impl per parameter, for the type of each
+/// binding) and `__META` description (for the compile-time checks of the
+/// graphs and systems using the PLP), and, with a world, the check code.
 fn generated(def: &PlpDef, valid: bool) -> TokenStream {
     let name = &def.name;
     let ctor = format_ident!("{}", def.kind.to_string(), span = def.kind_span);
@@ -1126,14 +1172,64 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
     } else {
         quote!(::plp::__private::invalid(NAME))
     };
-    let fields = def
+    let param_impls = def.params.iter().enumerate().map(
+        |(i, (_, t, _))| quote!(impl ::plp::__private::Param<#i> for __Params { type Ty = #t; }),
+    );
+    let param_names = def.params.iter().map(|(n, _, _)| n.to_string());
+    let required = def
         .params
         .iter()
-        .filter(|p| p.2)
-        .map(|(n, t, _)| quote!(pub #n: #t));
+        .filter(|p| p.2 == ParameterKind::Input)
+        .map(|(n, _, _)| n.to_string());
+    let modules = def.steps.iter().filter_map(|s| match s {
+        Step::Parallel(_, t) | Step::Mutex(_, t) => Some(t),
+        _ => None,
+    });
+    let resources = def.resources.iter().map(|(r, q)| {
+        let r = r.to_string();
+        let q = q.as_ref().map_or_else(
+            || quote!(::core::option::Option::None),
+            |q| {
+                let q = values::quantity(&q.text);
+                quote!(::core::option::Option::Some(#q))
+            },
+        );
+        quote!(::plp::__private::ResourceUse { name: #r, quantity: #q })
+    });
+    let params: Vec<String> = def.params.iter().map(|(n, _, _)| n.to_string()).collect();
+    let mut access = expr::Access::default();
+    for c in &def.checks {
+        match c {
+            Check::Cond(e) | Check::Stmt(e) => access.of(e),
+            Check::Output(id, g) => {
+                if id != "__plp_truth" {
+                    access.writes.push(id.to_string());
+                }
+                if let Some(g) = g {
+                    access.of(g);
+                }
+            }
+        }
+    }
+    let access = access.without(&params);
+    let (reads, writes) = (&access.reads, &access.writes);
+    let world_id = def.world.as_ref().map_or_else(
+        || quote!(::core::option::Option::None),
+        |w| {
+            let w = rebase(w);
+            quote!(::core::option::Option::Some(#w!(@id)))
+        },
+    );
     let world = def.world.as_ref().map(|w| {
         let w = rebase(w);
         let params = def.params.iter().map(|(n, t, _)| quote!(#n: #t));
+        let resources = def.resources.iter().map(|(r, q)| match q {
+            None => quote!(#r),
+            Some(q) => {
+                let lit = syn::LitStr::new(&q.text, q.span);
+                quote!(#r = #lit)
+            }
+        });
         let conds = def.checks.iter().filter_map(|c| match c {
             Check::Cond(e) => Some(quote!({ #e })),
             _ => None,
@@ -1149,7 +1245,13 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
             _ => None,
         });
         quote! {
-            #w! { @check { params { #(#params,)* } conds { #(#conds)* } stmts { #(#stmts)* } } }
+            #w! { @check {
+                plp { #name }
+                params { #(#params,)* }
+                resources { #(#resources,)* }
+                conds { #(#conds)* }
+                stmts { #(#stmts)* }
+            } }
         }
     });
     quote! {
@@ -1161,15 +1263,31 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
             #body
         }
 
-        /// The parameters a control graph binds (type-checks the bindings).
+        /// The PLP as the graphs that run it see it (types the bindings).
         #[doc(hidden)]
-        #[allow(dead_code)]
-        pub struct __Params { #(#fields,)* }
+        pub struct __Params;
 
         impl __Params {
             /// The PLP's name.
             pub const NAME: &'static str = NAME;
+            /// What the compile-time checks know of the PLP.
+            pub const META: ::plp::__private::PlpMeta = __META;
         }
+
+        #(#param_impls)*
+
+        /// What the compile-time checks of graphs and systems know of this PLP.
+        #[doc(hidden)]
+        pub const __META: ::plp::__private::PlpMeta = ::plp::__private::PlpMeta {
+            name: NAME,
+            params: &[#(#param_names),*],
+            required: &[#(#required),*],
+            modules: &[#(#modules),*],
+            resources: &[#(#resources),*],
+            reads: &[#(#reads),*],
+            writes: &[#(#writes),*],
+            world: #world_id,
+        };
 
         #world
     }

@@ -1,6 +1,7 @@
-//! `system! { … }`: world + PLPs + graphs → `fn name() -> System`, and
-//! `#[verify(…)]` attributes → `#[test]` functions that run the built-in
-//! statistical checker with a fixed seed.
+//! `system! { … }`: world + PLPs + graphs → `fn name() -> System`, the
+//! compile-time checks across the items it lists (const blocks over their
+//! `__META` descriptions), and `#[verify(…)]` attributes → `#[test]`
+//! functions that run the built-in statistical checker with a fixed seed.
 //!
 //! ```text
 //! plp::system! {
@@ -149,6 +150,106 @@ fn verify(attr: &syn::Attribute, errors: &mut Errors) -> Option<Verify> {
     })
 }
 
+/// `const _: () = if let Some(m) = check { panic!(m) };` at `span`.
+fn panic_if(span: proc_macro2::Span, check: TokenStream) -> TokenStream {
+    quote_spanned! {span=>
+        const _: () = if let ::core::option::Option::Some(m) = #check {
+            ::core::panic!("{}", m.as_str())
+        };
+    }
+}
+
+/// The compile-time checks across the items the system lists, each a
+/// const block spanned at the item's entry in `plps: […]` / `graphs: […]`:
+/// distinct names (PLP0104), one world (PLP0602), every PLP a graph runs or
+/// a PLP names as a concurrent module listed (PLP0601), and, for the items
+/// that name no world (rustc and `with_world!` checked the others), their
+/// names (PLP0002, PLP0004) and resources (PLP0115, PLP0121) against the
+/// system's world.
+fn cross_checks(
+    system: &str,
+    world: Option<&syn::Path>,
+    plps: &[Expr],
+    graphs: &[Expr],
+) -> TokenStream {
+    let (world_id, resources, world_names) = match world {
+        Some(w) => (
+            quote_spanned!(w.span()=> ::core::option::Option::Some(<#w as ::plp::__private::World>::ID)),
+            quote_spanned!(w.span()=> <#w as ::plp::__private::World>::RESOURCES),
+            quote_spanned!(w.span()=> <#w as ::plp::__private::World>::NAMES),
+        ),
+        None => (
+            quote!(::core::option::Option::None),
+            quote!(&[]),
+            quote!(::plp::__private::Names {
+                world: ::core::option::Option::None,
+                variables: &[],
+                constants: &[]
+            }),
+        ),
+    };
+    let names: Vec<TokenStream> = plps.iter().map(|p| quote!(#p::NAME)).collect();
+    // An entry listed a second time is reported as such, and checked once.
+    let firsts = |items: &[Expr]| -> Vec<Expr> {
+        let mut seen: Vec<String> = Vec::new();
+        let mut out = Vec::new();
+        for e in items {
+            let key = quote!(#e).to_string();
+            if !seen.contains(&key) {
+                seen.push(key);
+                out.push(e.clone());
+            }
+        }
+        out
+    };
+    let (plps, graphs) = (&firsts(plps), &firsts(graphs));
+    let mut out = Vec::new();
+    for (what, items) in [("PLP", plps), ("control graph", graphs)] {
+        for i in 0..items.len() {
+            for j in 0..i {
+                let (a, b) = (&items[i], &items[j]);
+                out.push(panic_if(
+                    a.span(),
+                    quote!(::plp::__private::distinct_names(#what, #a::NAME, #b::NAME)),
+                ));
+            }
+        }
+    }
+    for p in plps.iter() {
+        out.push(panic_if(
+            p.span(),
+            quote!(::plp::__private::same_world("PLP", #p::NAME, #p::__META.world, #system, #world_id)),
+        ));
+        out.push(panic_if(
+            p.span(),
+            quote!(::plp::__private::modules_listed(&#p::__META, &[#(#names),*], #system)),
+        ));
+        out.push(panic_if(
+            p.span(),
+            quote!(::plp::__private::resources_declared(&#p::__META, #world_id, #resources)),
+        ));
+        out.push(panic_if(
+            p.span(),
+            quote!(::plp::__private::plp_names_declared(&#p::__META, &#world_names)),
+        ));
+    }
+    for g in graphs.iter() {
+        out.push(panic_if(
+            g.span(),
+            quote!(::plp::__private::same_world("control graph", #g::NAME, #g::__META.world, #system, #world_id)),
+        ));
+        out.push(panic_if(
+            g.span(),
+            quote!(::plp::__private::graph_plps_listed(&#g::__META, &[#(#names),*], #system)),
+        ));
+        out.push(panic_if(
+            g.span(),
+            quote!(::plp::__private::graph_names_declared(&#g::__META, &#world_names)),
+        ));
+    }
+    quote!(#(#out)*)
+}
+
 /// The whole expansion of `system!`.
 pub fn expand(input: TokenStream) -> TokenStream {
     let mut errors = Errors::default();
@@ -200,7 +301,13 @@ pub fn expand(input: TokenStream) -> TokenStream {
     for p in plps.iter().chain(&graphs) {
         let key = quote!(#p).to_string();
         if seen.contains(&key) {
-            errors.at(p.span(), format!("`{key}` is listed twice"));
+            errors.at(
+                p.span(),
+                format!(
+                    "`{key}` is listed twice [{}]\n  = help: remove one of them",
+                    plp_core::Code::DuplicateName
+                ),
+            );
         }
         seen.push(key);
     }
@@ -216,6 +323,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
         }
     }
     let doc = doc_of(&attrs);
+    let checks = cross_checks(&name, world.as_ref(), &plps, &graphs);
     let world = world
         .map(|w| quote_spanned!(w.span()=> let b = <#w as ::plp::__private::World>::declare(b);));
     let plp_calls = plps
@@ -224,14 +332,6 @@ pub fn expand(input: TokenStream) -> TokenStream {
     let graph_calls = graphs
         .iter()
         .map(|g| quote_spanned!(g.span()=> .graph(#g::graph())));
-    // Duplicate PLP names (an explicit `name = "…"` can collide): a const
-    // check, so the error is at compile time.
-    let names: Vec<TokenStream> = plps.iter().map(|p| quote!(#p::NAME)).collect();
-    let dup_checks = (0..names.len()).flat_map(|i| (0..i).map(move |j| (i, j))).map(|(i, j)| {
-        let (a, b) = (&names[i], &names[j]);
-        let span = plps[i].span();
-        quote_spanned!(span=> const _: () = ::core::assert!(!::plp::__private::str_eq(#a, #b), "duplicate PLP name: two PLPs of this system have the same name [PLP0104]");)
-    });
     let test_fns = tests.iter().enumerate().map(|(i, v)| {
         let f = format_ident!("{}_verify_{}", ident, i);
         let q = &v.query;
@@ -263,7 +363,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
             #world
             ::plp::__private::finish_system(b #(#plp_calls)* #(#graph_calls)*)
         }
-        #(#dup_checks)*
+        #checks
         /// The assembled system passes `plp-core` validation (generated by `system!`).
         #[test]
         fn #valid_test() { let _ = #ident(); }

@@ -310,3 +310,16 @@ pub fn value(e: &Expr, t: &VarType, errors: &mut Errors) -> Option<(Value, Token
         }
     }
 }
+
+/// A quantity (a resource capacity or requirement) for the compile-time
+/// checks: `::plp::__private::Quantity { scaled, text }`, exact at 10^-18.
+pub fn quantity(text: &str) -> TokenStream {
+    let scaled = text
+        .parse::<plp_core::Decimal>()
+        .ok()
+        .and_then(|d| d.scaled_to(plp_core::decimal::MAX_SCALE))
+        .unwrap_or(i128::MAX)
+        .max(0);
+    let scaled = proc_macro2::Literal::i128_unsuffixed(scaled);
+    quote!(::plp::__private::Quantity { scaled: #scaled, text: #text })
+}

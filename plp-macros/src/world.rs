@@ -18,6 +18,18 @@ use crate::diag::{Errors, unknown_key};
 use crate::expr;
 use crate::values;
 
+/// A hash of what the world declares: two worlds have the same identity
+/// only if they have the same name, fields and declarations.
+fn identity(st: &ItemStruct, declare: &[TokenStream]) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::hash::DefaultHasher::new();
+    quote!(#st).to_string().hash(&mut h);
+    for d in declare {
+        d.to_string().hash(&mut h);
+    }
+    h.finish()
+}
+
 /// Expands the attribute.
 pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut errors = Errors::default();
@@ -43,6 +55,11 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut declare = Vec::new();
     let mut consts = Vec::new();
     let mut spans: Vec<(Vec<PathItem>, Span)> = Vec::new();
+    // For the checks of the PLPs and graphs that name this world, and of
+    // `system!`: the constants' names, the resources with their capacities.
+    let mut constant_names = Vec::new();
+    let mut resource_payload = Vec::new();
+    let mut resource_consts = Vec::new();
     let mut builder = plp_core::model::System::builder("__plp_world");
 
     for a in &args.0 {
@@ -65,6 +82,7 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                         continue;
                     };
                     let n = id.to_string();
+                    constant_names.push(n.clone());
                     spans.push((vec![PathItem::Constant(n.clone())], id.span()));
                     match &*asg.right {
                         Expr::Lit(syn::ExprLit {
@@ -117,6 +135,11 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                         ArgValue::Flag => {
                             builder = builder.resource(n.as_str());
                             declare.push(quote!(.resource(#n)));
+                            let id = format_ident!("{}", n);
+                            resource_payload.push(quote!(#id,));
+                            resource_consts.push(
+                                quote!(::plp::__private::Resource { name: #n, capacity: ::core::option::Option::None }),
+                            );
                         }
                         ArgValue::Eq(e) => {
                             let Some(num) = expr::num(e, &mut errors) else {
@@ -125,6 +148,12 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                             let text = num.text.clone();
                             builder = builder.resource_with_capacity(n.as_str(), text.as_str());
                             declare.push(quote!(.resource_with_capacity(#n, #text)));
+                            let id = format_ident!("{}", n);
+                            resource_payload.push(quote!(#id = #text,));
+                            let q = crate::values::quantity(&text);
+                            resource_consts.push(
+                                quote!(::plp::__private::Resource { name: #n, capacity: ::core::option::Option::Some(#q) }),
+                            );
                         }
                         ArgValue::List(_, s) => errors.at(*s, "write `resources(arm, power = 4)`"),
                     }
@@ -148,6 +177,7 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
         .to_compile_error();
     };
     let mut field_list = Vec::new();
+    let mut variable_names: Vec<String> = Vec::new();
     for f in fields.named.iter_mut() {
         let Some(id) = f.ident.clone() else { continue };
         let mut range = None;
@@ -228,6 +258,7 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
         declare.push(quote!(.add_variable(::plp::__private::Variable::new(#n, #t, #tokens))));
         let rust = ty.rust;
         field_list.push(quote!(#id: #rust));
+        variable_names.push(n);
     }
 
     if errors.is_empty()
@@ -244,19 +275,39 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
 
     let mac = format_ident!("__plp_world_{}", name);
     let errs = errors.to_compile_errors();
+    let world_name = name.to_string();
+    let id = format!("{world_name}#{:016x}", identity(&st, &declare));
+    let world_id = quote!(::plp::__private::WorldId { name: #world_name, id: #id });
+    let constant_idents = constant_names.iter().map(|c| format_ident!("{}", c));
     quote! {
         #errs
         #st
         #(#consts)*
         impl ::plp::__private::World for #name {
+            const ID: ::plp::__private::WorldId = #world_id;
+            const RESOURCES: &'static [::plp::__private::Resource] = &[#(#resource_consts),*];
+            const NAMES: ::plp::__private::Names = ::plp::__private::Names {
+                world: ::core::option::Option::Some(#world_id),
+                variables: &[#(#variable_names),*],
+                constants: &[#(#constant_names),*],
+            };
             fn declare(builder: ::plp::__private::SystemBuilder) -> ::plp::__private::SystemBuilder {
                 builder #(#declare)*
             }
         }
         #[doc(hidden)]
         macro_rules! #mac {
+            (@id) => { #world_id };
             ($($payload:tt)*) => {
-                ::plp::__private::with_world! { { fields { #(#field_list,)* } } $($payload)* }
+                ::plp::__private::with_world! {
+                    {
+                        name { #name }
+                        fields { #(#field_list,)* }
+                        constants { #(#constant_idents,)* }
+                        resources { #(#resource_payload)* }
+                    }
+                    $($payload)*
+                }
             };
         }
         #[doc(hidden)]
