@@ -250,6 +250,20 @@ pub struct ResourceUse {
     pub quantity: Option<Quantity>,
 }
 
+/// The values a numeric parameter admits, scaled by 10^18 like
+/// [`Quantity`]: `lo, lo + step, …, hi`.
+#[derive(Clone, Copy, Debug)]
+pub struct ParamRange {
+    /// The lowest value.
+    pub lo: i128,
+    /// The highest value.
+    pub hi: i128,
+    /// The step (1 for integers, the resolution for reals).
+    pub step: i128,
+    /// The type as the model prints it (`int[0, 3]`).
+    pub text: &'static str,
+}
+
 /// What `#[plp]` records about a PLP for the other macros (`__META`).
 #[derive(Clone, Copy, Debug)]
 pub struct PlpMeta {
@@ -257,6 +271,8 @@ pub struct PlpMeta {
     pub name: &'static str,
     /// Its parameters, in order (their types are `Param<i>::Ty`).
     pub params: &'static [&'static str],
+    /// The range of each parameter (`None` for booleans).
+    pub ranges: &'static [Option<ParamRange>],
     /// The input parameters every invocation must bind.
     pub required: &'static [&'static str],
     /// The PLPs it names in `parallel(…)` and `mutex(…)`.
@@ -393,6 +409,45 @@ pub const fn missing_bindings(plp: &PlpMeta, bound: &[&str]) -> Option<Msg> {
         i += 1;
     }
     Some(m.push(")`"))
+}
+
+/// PLP0111: a binding gives the parameter `param` of `plp` the constant
+/// `value`, outside the parameter's type. (An unknown parameter is PLP0113,
+/// reported by the binding's other check.)
+pub const fn binding_in_range(plp: &PlpMeta, param: &str, value: Quantity) -> Option<Msg> {
+    let Ok(i) = param_index(plp, param) else {
+        return None;
+    };
+    if i >= plp.ranges.len() {
+        return None;
+    }
+    let Some(r) = plp.ranges[i] else {
+        return None;
+    };
+    let v = value.scaled;
+    let on_grid = r.step <= 0 || (v - r.lo) % r.step == 0;
+    if r.lo <= v && v <= r.hi && on_grid {
+        return None;
+    }
+    Some(Msg::new().all(&[
+        "the value ",
+        value.text,
+        " is outside the type ",
+        r.text,
+        " of the parameter `",
+        param,
+        "` of `",
+        plp.name,
+        "` [",
+        Code::ValueOutOfRange.as_str(),
+        "]\n  = help: values of ",
+        r.text,
+        if r.step == 1_000_000_000_000_000_000 {
+            " lie in its range"
+        } else {
+            " lie in its range and are multiples of its resolution from its lower bound"
+        },
+    ]))
 }
 
 /// PLP0601: the graph `graph` runs PLPs that are not among `plps`, the
@@ -774,6 +829,15 @@ mod tests {
     const MOVE_TO: PlpMeta = PlpMeta {
         name: "move_to",
         params: &["destination", "speed"],
+        ranges: &[
+            Some(ParamRange {
+                lo: 0,
+                hi: 3_000_000_000_000_000_000,
+                step: 1_000_000_000_000_000_000,
+                text: "int[0, 3]",
+            }),
+            None,
+        ],
         required: &["destination"],
         modules: &["hold_key"],
         resources: &[
@@ -857,6 +921,24 @@ mod tests {
             m.as_str(),
             "the input parameters `a`, `b` of `move_to` are not bound [PLP0114]\n  = help: bind them in the invocation: `run move_to(a = …, b = …)`"
         );
+    }
+
+    #[test]
+    fn binding_values() {
+        let q = |scaled, text| Quantity { scaled, text };
+        assert!(
+            binding_in_range(&MOVE_TO, "destination", q(2_000_000_000_000_000_000, "2")).is_none()
+        );
+        assert!(binding_in_range(&MOVE_TO, "speed", q(9, "9")).is_none());
+        assert!(binding_in_range(&MOVE_TO, "nowhere", q(9, "9")).is_none());
+        let m = binding_in_range(&MOVE_TO, "destination", q(9_000_000_000_000_000_000, "9"))
+            .unwrap_or_default();
+        assert_eq!(
+            m.as_str(),
+            "the value 9 is outside the type int[0, 3] of the parameter `destination` of `move_to` [PLP0111]\n  = help: values of int[0, 3] lie in its range"
+        );
+        let m = binding_in_range(&MOVE_TO, "destination", q(500_000_000_000_000_000, "0.5"));
+        assert!(m.is_some());
     }
 
     #[test]

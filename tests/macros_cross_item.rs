@@ -109,6 +109,8 @@ fn the_descriptions_match_the_items() {
     assert_eq!(m.name, "drive");
     assert_eq!(m.params, ["destination", "speed"]);
     assert_eq!(m.required, ["destination"]);
+    let ranges: Vec<_> = m.ranges.iter().map(|r| r.map(|r| r.text)).collect();
+    assert_eq!(ranges, [Some("int[0, 3]"), Some("real[0, 2] step 0.5")]);
     assert_eq!(m.resources.len(), 1);
     assert!(m.world.is_some());
     assert_eq!(lab::pick::__META.modules, ["steady"]);

@@ -855,35 +855,37 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
             };
         }
     });
-    // Each binding names a parameter of the PLP (PLP0113): with a world, in
-    // the check code that also types the value against the parameter;
-    // without, in a const block of its own.
-    let index = |a: &Ident, p: &Ident| {
-        let pn = p.to_string();
-        quote_spanned! {p.span()=>
-            match ::plp::__private::param_index(&#a::META, #pn) {
-                ::core::result::Result::Ok(i) => i,
-                ::core::result::Result::Err(m) => ::core::panic!("{}", m.as_str()),
-            }
-        }
-    };
-    let typed: Vec<TokenStream> = runs
-        .iter()
-        .flat_map(|r| {
-            r.bindings.iter().map(|(p, _, v)| {
-                let i = index(&r.alias, p);
-                let a = &r.alias;
-                let ty = quote_spanned!(p.span()=> <#a as ::plp::__private::Param<{ #i }>>::Ty);
-                quote!(let _: #ty = #v;)
-            })
-        })
-        .collect();
+    // Each binding names a parameter of the PLP (PLP0113) and a constant
+    // value lies in the parameter's type (PLP0111): with a world,
+    // `with_world!` checks them, types the value against the parameter and
+    // evaluates the world's constants; without, const blocks of their own
+    // (for literal values).
+    let binds = runs.iter().flat_map(|r| {
+        let a = &r.alias;
+        r.bindings
+            .iter()
+            .map(move |(p, _, v)| quote!({ #a #p { #v } }))
+    });
     let unknown = g.world.is_none().then(|| {
         runs.iter()
             .flat_map(|r| {
-                r.bindings.iter().map(|(p, _, _)| {
-                    let i = index(&r.alias, p);
-                    quote_spanned!(p.span()=> const _: usize = #i;)
+                r.bindings.iter().flat_map(|(p, _, v)| {
+                    let a = &r.alias;
+                    let pn = p.to_string();
+                    let i = crate::check::param_index(a, p);
+                    let mut out = vec![quote_spanned!(p.span()=> const _: usize = #i;)];
+                    let mut scratch = Errors::default();
+                    if let Some(n) = expr::num(v, &mut scratch) {
+                        let q = crate::values::quantity_at(&n.text, n.span);
+                        out.push(quote_spanned! {n.span=>
+                            const _: () = if let ::core::option::Option::Some(m) =
+                                ::plp::__private::binding_in_range(&#a::META, #pn, #q)
+                            {
+                                ::core::panic!("{}", m.as_str())
+                            };
+                        });
+                    }
+                    out
                 })
             })
             .collect::<Vec<_>>()
@@ -892,8 +894,8 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
     let check = g.world.as_ref().map(|w| {
         let w = rebase(w);
         let conds = g.conds.iter().map(|c| quote!({ #c }));
-        let stmts = g.stmts.iter().chain(&typed).map(|s| quote!({ #s }));
-        quote!(#w! { @check { plp { #name } params {} conds { #(#conds)* } stmts { #(#stmts)* } } })
+        let stmts = g.stmts.iter().map(|s| quote!({ #s }));
+        quote!(#w! { @check { plp { #name } params {} binds { #(#binds)* } conds { #(#conds)* } stmts { #(#stmts)* } } })
     });
     let world_id = g.world.as_ref().map_or_else(
         || quote!(::core::option::Option::None),

@@ -22,7 +22,8 @@
 //! emits `const _: () = …;` blocks that compare the descriptions with the
 //! `const fn`s of `plp::__private` and panic with a coded message, spanned at
 //! the user's token (the binding, the node's PLP, the entry of `plps: […]`).
-//! `control_graph!` checks its bindings against the PLPs' parameters;
+//! `control_graph!` checks its bindings against the PLPs' parameters (names,
+//! unbound inputs, constant values against the parameter's range);
 //! `system!` that its graphs' PLPs and its PLPs' modules are listed, that
 //! its items share its world, and the names and resources of the items that
 //! name no world. The generated `<system>_is_valid` test stays as the

@@ -1176,6 +1176,10 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
         |(i, (_, t, _))| quote!(impl ::plp::__private::Param<#i> for __Params { type Ty = #t; }),
     );
     let param_names = def.params.iter().map(|(n, _, _)| n.to_string());
+    let ranges = def.steps.iter().filter_map(|s| match s {
+        Step::Param { ty, .. } => Some(values::param_range(ty)),
+        _ => None,
+    });
     let required = def
         .params
         .iter()
@@ -1281,6 +1285,7 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
         pub const __META: ::plp::__private::PlpMeta = ::plp::__private::PlpMeta {
             name: NAME,
             params: &[#(#param_names),*],
+            ranges: &[#(#ranges),*],
             required: &[#(#required),*],
             modules: &[#(#modules),*],
             resources: &[#(#resources),*],

@@ -311,15 +311,89 @@ pub fn value(e: &Expr, t: &VarType, errors: &mut Errors) -> Option<(Value, Token
     }
 }
 
-/// A quantity (a resource capacity or requirement) for the compile-time
-/// checks: `::plp::__private::Quantity { scaled, text }`, exact at 10^-18.
+/// `d × 10^18` as an `i128` expression (saturating): exact for the model's
+/// decimals, and comparable in const context.
+fn scaled(d: plp_core::Decimal) -> TokenStream {
+    let v = d
+        .scaled_to(plp_core::decimal::MAX_SCALE)
+        .unwrap_or(if d.is_negative() {
+            -i128::MAX
+        } else {
+            i128::MAX
+        })
+        .max(-i128::MAX);
+    // A negative number is a `-` and a literal.
+    let l = proc_macro2::Literal::i128_unsuffixed(v.abs());
+    if v < 0 { quote!(-#l) } else { quote!(#l) }
+}
+
+/// A number (a resource capacity or requirement, a bound value) for the
+/// compile-time checks: `::plp::__private::Quantity { scaled, text }`.
 pub fn quantity(text: &str) -> TokenStream {
-    let scaled = text
+    quantity_at(text, Span::call_site())
+}
+
+/// [`quantity`], with the tokens at `span`.
+pub fn quantity_at(text: &str, span: Span) -> TokenStream {
+    let s = text
         .parse::<plp_core::Decimal>()
-        .ok()
-        .and_then(|d| d.scaled_to(plp_core::decimal::MAX_SCALE))
-        .unwrap_or(i128::MAX)
-        .max(0);
-    let scaled = proc_macro2::Literal::i128_unsuffixed(scaled);
-    quote!(::plp::__private::Quantity { scaled: #scaled, text: #text })
+        .map_or_else(|_| quote!(0), scaled);
+    quote_spanned!(span=> ::plp::__private::Quantity { scaled: #s, text: #text })
+}
+
+/// The range of a numeric parameter for the compile-time binding checks:
+/// `Option<::plp::__private::ParamRange>`.
+pub fn param_range(t: &VarType) -> TokenStream {
+    let (lo, hi, step) = match t {
+        VarType::Bool => return quote!(::core::option::Option::None),
+        VarType::Int { lo, hi } => (
+            plp_core::Decimal::from_int(*lo),
+            plp_core::Decimal::from_int(*hi),
+            plp_core::Decimal::from_int(1),
+        ),
+        VarType::Real { lo, hi, resolution } => (*lo, *hi, *resolution),
+    };
+    let (lo, hi, step) = (scaled(lo), scaled(hi), scaled(step));
+    let text = t.to_string();
+    quote!(::core::option::Option::Some(::plp::__private::ParamRange { lo: #lo, hi: #hi, step: #step, text: #text }))
+}
+
+/// A model type as text for the world's callback (`bool`, `int:0:3`,
+/// `real:0:100:0.5`), read back by [`decode_type`].
+pub fn encode_type(t: &VarType) -> String {
+    match t {
+        VarType::Bool => "bool".into(),
+        VarType::Int { lo, hi } => format!("int:{lo}:{hi}"),
+        VarType::Real { lo, hi, resolution } => format!("real:{lo}:{hi}:{resolution}"),
+    }
+}
+
+/// The type [`encode_type`] wrote.
+pub fn decode_type(text: &str) -> Option<VarType> {
+    let parts: Vec<&str> = text.split(':').collect();
+    match parts.as_slice() {
+        ["bool"] => Some(VarType::Bool),
+        ["int", lo, hi] => Some(VarType::Int {
+            lo: lo.parse().ok()?,
+            hi: hi.parse().ok()?,
+        }),
+        ["real", lo, hi, r] => VarType::real(lo, hi, r),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn types_survive_the_callback() {
+        for t in [
+            VarType::Bool,
+            VarType::Int { lo: -2, hi: 3 },
+            VarType::real("-1.5", "100", "0.25").unwrap_or(VarType::Bool),
+        ] {
+            assert_eq!(decode_type(&encode_type(&t)), Some(t));
+        }
+    }
 }

@@ -59,6 +59,8 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     // `system!`: the constants' names, the resources with their capacities.
     let mut constant_names = Vec::new();
     let mut resource_payload = Vec::new();
+    let mut constant_payload = Vec::new();
+    let mut type_payload = Vec::new();
     let mut resource_consts = Vec::new();
     let mut builder = plp_core::model::System::builder("__plp_world");
 
@@ -89,6 +91,7 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                             lit: Lit::Bool(b), ..
                         }) => {
                             let v = b.value;
+                            constant_payload.push(quote!(#id = #v,));
                             builder = builder.constant(n.as_str(), v);
                             declare.push(quote!(.constant(#n, #v)));
                             consts.push(quote_spanned!(id.span()=> #[allow(non_upper_case_globals, dead_code)] #vis const #id: bool = #v;));
@@ -103,6 +106,7 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                             };
                             builder = builder.constant(n.as_str(), d);
                             let text = &num.text;
+                            constant_payload.push(quote!(#id = #text,));
                             declare.push(quote!(.constant(#n, ::plp::__private::num(#text))));
                             let (ty, lit) = if d.is_integer() {
                                 (quote!(i64), {
@@ -258,6 +262,8 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
         declare.push(quote!(.add_variable(::plp::__private::Variable::new(#n, #t, #tokens))));
         let rust = ty.rust;
         field_list.push(quote!(#id: #rust));
+        let encoded = crate::values::encode_type(&ty.model);
+        type_payload.push(quote!(#id = #encoded,));
         variable_names.push(n);
     }
 
@@ -278,7 +284,6 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     let world_name = name.to_string();
     let id = format!("{world_name}#{:016x}", identity(&st, &declare));
     let world_id = quote!(::plp::__private::WorldId { name: #world_name, id: #id });
-    let constant_idents = constant_names.iter().map(|c| format_ident!("{}", c));
     quote! {
         #errs
         #st
@@ -303,7 +308,8 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                     {
                         name { #name }
                         fields { #(#field_list,)* }
-                        constants { #(#constant_idents,)* }
+                        types { #(#type_payload)* }
+                        constants { #(#constant_payload)* }
                         resources { #(#resource_payload)* }
                     }
                     $($payload)*
