@@ -6,7 +6,10 @@
 //! split into **own moves** (no synchronisation or a send — they can fire on
 //! their own) and **receives** (they fire only when dragged along by a send);
 //! guards are pre-split into clock atoms with folded constant bounds plus a
-//! clock-free data guard. Per flat channel (an element of a channel array
+//! clock-free data guard, simplified once here: constant parts are folded
+//! (`true == true && x` becomes `x`), a guard that is always true is dropped
+//! and an edge whose guard is always false is left out of every list, so the
+//! simulator never evaluates them. Per flat channel (an element of a channel array
 //! counts once) the compiled model lists the `(automaton, location)` pairs
 //! that can receive on it, in automaton order, so a broadcast visits only
 //! its potential receivers. Per variable and shared clock it lists the
@@ -16,8 +19,8 @@
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 use plp_core::ir::eval::{Layout, Value, fold};
 use plp_core::ir::{
-    ClockConstraint, EdgeId, Expr, LValue, LocationKind, Network, Node, SyncDir, Update,
-    invariant_bounds, split_guard,
+    BinOp, ClockConstraint, EdgeId, Expr, LValue, LocationKind, Network, Node, SyncDir, UnOp,
+    Update, invariant_bounds, split_guard,
 };
 
 /// A clock bound, folded when constant.
@@ -58,6 +61,8 @@ pub(crate) struct EdgeM {
     pub aut: u32,
     pub local: EdgeId,
     pub target: Target,
+    /// The data guard is always false: the edge is in no list.
+    pub never: bool,
     pub data: Option<Expr>,
     pub atoms: Box<[Atom]>,
     pub send: Option<SendChan>,
@@ -157,6 +162,60 @@ fn vars_of(e: &Expr, out: &mut Vec<u32>) {
     });
 }
 
+/// `e` with its constant parts folded: a closed subexpression becomes its
+/// value, and `true`/`false` operands of `&&`, `||` and `!` are simplified
+/// away. The result evaluates as `e` does in every store where `e`
+/// evaluates without error.
+fn simplify(e: &Expr, net: &Network) -> Expr {
+    if let Some(v) = fold(e, net) {
+        return match v {
+            Value::Int(i) if is_boolean(e) => Expr::Bool(i != 0),
+            Value::Int(i) => Expr::Int(i),
+            Value::Double(d) => Expr::Double(d),
+        };
+    }
+    match e {
+        Expr::Binary(BinOp::And, l, r) => match (simplify(l, net), simplify(r, net)) {
+            (Expr::Bool(false), _) => Expr::Bool(false),
+            (Expr::Bool(true), x) | (x, Expr::Bool(true)) => x,
+            (a, b) => a.and(b),
+        },
+        Expr::Binary(BinOp::Or, l, r) => match (simplify(l, net), simplify(r, net)) {
+            (Expr::Bool(true), _) => Expr::Bool(true),
+            (Expr::Bool(false), x) | (x, Expr::Bool(false)) => x,
+            (a, b) => a.or(b),
+        },
+        Expr::Unary(UnOp::Not, x) => match simplify(x, net) {
+            Expr::Bool(b) => Expr::Bool(!b),
+            y => Expr::Unary(UnOp::Not, Box::new(y)),
+        },
+        Expr::Unary(op, x) => Expr::Unary(*op, Box::new(simplify(x, net))),
+        Expr::Binary(op, l, r) => Expr::binary(*op, simplify(l, net), simplify(r, net)),
+        Expr::Elem(a, i) => Expr::Elem(*a, Box::new(simplify(i, net))),
+        other => other.clone(),
+    }
+}
+
+/// Whether `e` is boolean by its form (the evaluator represents booleans
+/// as ints, so a folded boolean is written back as `true`/`false`).
+fn is_boolean(e: &Expr) -> bool {
+    match e {
+        Expr::Bool(_) | Expr::Unary(UnOp::Not, _) => true,
+        Expr::Binary(op, ..) => op.is_comparison() || matches!(op, BinOp::And | BinOp::Or),
+        _ => false,
+    }
+}
+
+/// A data guard after [`simplify`]: `None` when always true, and whether
+/// it is always false.
+fn data_guard(data: Option<Expr>, net: &Network) -> (Option<Expr>, bool) {
+    match data.map(|d| simplify(&d, net)) {
+        None | Some(Expr::Bool(true)) => (None, false),
+        Some(Expr::Bool(false)) => (None, true),
+        Some(d) => (Some(d), false),
+    }
+}
+
 impl Model {
     /// Compiles a network; the network should be valid ([`Network::validate`]).
     pub(crate) fn compile(net: &Network) -> Result<Model, Diagnostics> {
@@ -249,10 +308,12 @@ impl Model {
                     .collect();
                 writes.sort_unstable();
                 writes.dedup();
+                let (data, never) = data_guard(data, net);
                 edges.push(EdgeM {
                     aut: aid,
                     local: EdgeId::from_index(ei),
                     target: target_of(e.target),
+                    never,
                     data,
                     atoms: atoms_,
                     send,
@@ -328,7 +389,7 @@ impl Model {
                         .get(e.index())
                         .and_then(|x| x.sync.as_ref())
                         .is_some_and(|s| s.dir == SyncDir::Recv);
-                    if is_recv {
+                    if is_recv || em.never {
                         continue;
                     }
                     own.push(ge);
@@ -370,6 +431,9 @@ impl Model {
                         continue;
                     }
                     let ge = edge_base + e.0;
+                    if edges.get(ge as usize).is_some_and(|x| x.never) {
+                        continue;
+                    }
                     let count = net.channel_decl(s.channel).map_or(1, |d| d.count());
                     let Some(base) = layout.channel_index(s.channel, 0) else {
                         continue;
@@ -451,5 +515,45 @@ impl Model {
         let aut = self.locs.get(gl as usize).map_or(0, |l| l.aut);
         let base = self.auts.get(aut as usize).map_or(0, |a| a.loc_base);
         (aut, gl - base)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constant_parts_of_data_guards_are_folded() {
+        let mut net = Network::new();
+        let v = net.add_bool("v", false);
+        let k = net.add_const("k", 2);
+        let always = Expr::bool(true).equals(Expr::bool(true));
+        let never = Expr::binary(BinOp::Ne, Expr::bool(true), Expr::bool(true));
+        // `true == true && v` is `v`.
+        assert_eq!(
+            data_guard(Some(always.clone().and(Expr::var(v))), &net),
+            (Some(Expr::var(v)), false)
+        );
+        assert_eq!(data_guard(Some(always.clone()), &net), (None, false));
+        assert_eq!(data_guard(Some(never.clone()), &net), (None, true));
+        assert_eq!(
+            data_guard(Some(never.clone().and(Expr::var(v))), &net),
+            (None, true)
+        );
+        assert_eq!(
+            data_guard(Some(never.clone().or(Expr::var(v))), &net),
+            (Some(Expr::var(v)), false)
+        );
+        assert_eq!(
+            data_guard(Some(Expr::Unary(UnOp::Not, Box::new(never))), &net),
+            (None, false)
+        );
+        // Arithmetic on constants folds to a number inside a comparison.
+        let cmp = Expr::var(v).equals(Expr::constant(k) * Expr::int(0));
+        assert_eq!(
+            data_guard(Some(cmp), &net),
+            (Some(Expr::var(v).equals(Expr::int(0))), false)
+        );
+        assert_eq!(data_guard(None, &net), (None, false));
     }
 }
