@@ -171,7 +171,7 @@ fn setting(cx: &mut Ctx, el: &Element, s: &mut Settings) {
                 cx.error_at(
                     Code::InvalidAttribute,
                     pos,
-                    &el.name,
+                    el.name,
                     format!("setting `{name}` has value `{value}`, not a positive integer"),
                     "write a whole number of at least 1",
                 );
@@ -200,7 +200,7 @@ fn setting(cx: &mut Ctx, el: &Element, s: &mut Settings) {
             _ => cx.error_at(
                 Code::InvalidAttribute,
                 pos,
-                &el.name,
+                el.name,
                 format!("setting `{name}` has value `{value}`, not a positive number"),
                 "write the maximum runtime of a PLP in time units, e.g. `100`",
             ),
@@ -208,7 +208,7 @@ fn setting(cx: &mut Ctx, el: &Element, s: &mut Settings) {
         _ => cx.warn_at(
             Code::UnknownSetting,
             Ctx::attr_pos(el, "name"),
-            &el.name,
+            el.name,
             format!("unknown setting `{name}` is ignored"),
             names::hint(
                 &name,

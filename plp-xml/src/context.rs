@@ -59,7 +59,7 @@ impl Ctx {
         message: impl Into<String>,
         help: impl Into<String>,
     ) {
-        let d = self.diag(true, code, el.pos, &el.name, message, help);
+        let d = self.diag(true, code, el.pos, el.name, message, help);
         self.diags.push(d);
     }
 
@@ -84,7 +84,7 @@ impl Ctx {
         message: impl Into<String>,
         help: impl Into<String>,
     ) {
-        let d = self.diag(false, code, el.pos, &el.name, message, help);
+        let d = self.diag(false, code, el.pos, el.name, message, help);
         self.diags.push(d);
     }
 
@@ -129,7 +129,7 @@ impl Ctx {
         self.error_at(
             Code::InvalidAttribute,
             Ctx::attr_pos(el, attr),
-            &el.name,
+            el.name,
             format!("`{attr}=\"{value}\"` in `<{}>` is not allowed", el.name),
             help,
         );

@@ -281,7 +281,7 @@ impl Params<'_> {
                         self.d.cx.warn_at(
                             Code::InvalidNumber,
                             pos,
-                            &el.name,
+                            el.name,
                             format!("the standard deviation sqrt({v}) is not a finite decimal; {sd} is used"),
                             "write a variance that is the square of a decimal (e.g. 6.25) for an exact value",
                         );
@@ -292,7 +292,7 @@ impl Params<'_> {
                     self.d.cx.error_at(
                         Code::InvalidDistribution,
                         pos,
-                        &el.name,
+                        el.name,
                         format!("a variance of {v} is negative"),
                         "a variance is at least 0",
                     );

@@ -129,7 +129,7 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
             d.cx.error_at(
                 Code::DuplicateName,
                 Ctx::attr_pos(el, "node_name"),
-                &el.name,
+                el.name,
                 format!("two nodes are named `{}`", node.name),
                 "node names are unique within a graph",
             );
@@ -204,7 +204,7 @@ fn node(
         d.cx.error_at(
             Code::InvalidName,
             Ctx::attr_pos(el, "node_name"),
-            &el.name,
+            el.name,
             format!("the node name `{name}` is not an identifier"),
             "use letters, digits and `_`, starting with a letter (the name becomes an automaton's name)",
         );
@@ -364,7 +364,7 @@ fn wait_time(d: &mut Doc, el: &Element) -> Option<Option<Decimal>> {
                 d.cx.error_at(
                     Code::InvalidTime,
                     Ctx::attr_pos(el, "wait_time"),
-                    &el.name,
+                    el.name,
                     format!("`wait_time=\"{w}\"` is negative"),
                     "a wait time is a delay in time units, at least 0",
                 );
@@ -381,7 +381,7 @@ fn probability(d: &mut Doc, el: &Element) -> Option<Decimal> {
         d.cx.error_at(
             Code::ProbabilityOutOfRange,
             Ctx::attr_pos(el, "probability"),
-            &el.name,
+            el.name,
             format!("branch probability {p} is outside [0, 1]"),
             "a probability lies between 0 and 1",
         );

@@ -248,7 +248,7 @@ fn read_one(text: &str, file: &str) -> Read {
         Ok(r) => r,
         Err(e) => return Read::Errors(Diagnostics::from(e)),
     };
-    if plp::kind_of_root(&root.name).is_none() {
+    if plp::kind_of_root(root.name).is_none() {
         return Read::Note(
             Diagnostic::warning(
                 Code::SkippedFile,

@@ -41,7 +41,7 @@ pub(crate) fn probability_value(d: &mut Doc, el: &Element) -> Result<Decimal, Re
         d.cx.error_at(
             Code::ProbabilityOutOfRange,
             crate::context::Ctx::attr_pos(el, "value"),
-            &el.name,
+            el.name,
             format!("probability {p} in `<{}>` is outside [0, 1]", el.name),
             "a probability lies between 0 and 1",
         );

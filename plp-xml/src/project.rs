@@ -333,7 +333,7 @@ pub fn assemble(
         graphs: vec![graph.graph],
     };
     for f in plps {
-        let mut plp = (*f).plp;
+        let mut plp = f.plp;
         let flag = format!("_{}_repeat", plp.name);
         if repeat_names.contains(&flag) {
             plp.repeat = Some(Expr::Var(flag));

@@ -119,7 +119,7 @@ fn unknown<'a>(
     let help = if allowed.is_empty() {
         format!("`<{}>` has no child elements", parent.name)
     } else {
-        match names::did_you_mean(&child.name, allowed.iter().copied()) {
+        match names::did_you_mean(child.name, allowed.iter().copied()) {
             Some(s) => format!("did you mean `<{s}>`?"),
             None => format!("allowed here: {}", allowed.join(", ")),
         }

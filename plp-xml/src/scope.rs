@@ -170,7 +170,7 @@ impl Doc {
                         true,
                         code,
                         pos,
-                        &el.name,
+                        el.name,
                         format!("in `{attr}` of `<{}>`: {}", el.name, e.message),
                         e.help,
                     )
@@ -193,7 +193,7 @@ impl Doc {
                 self.cx.error_at(
                     Code::InvalidNumber,
                     Ctx::attr_pos(el, attr),
-                    &el.name,
+                    el.name,
                     format!("`{attr}` of `<{}>`: {msg}", el.name),
                     help,
                 );

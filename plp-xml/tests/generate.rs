@@ -155,7 +155,7 @@ fn shape(e: &Element) -> String {
     let mut out = String::new();
     fn walk(e: &Element, depth: usize, out: &mut String) {
         out.push_str(&"  ".repeat(depth));
-        out.push_str(&e.qname);
+        out.push_str(e.qname);
         for a in &e.attrs {
             out.push_str(&format!(" {}={:?}", a.name, a.value));
         }

@@ -308,8 +308,8 @@ pub fn read_plp_str(text: &str, file: &str) -> Result<PlpFile, Diagnostics> {
 }
 
 pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Diagnostics> {
-    let Some(kind) = kind_of_root(&root.name) else {
-        let help = match names::did_you_mean(&root.name, PLP_ROOTS.iter().copied()) {
+    let Some(kind) = kind_of_root(root.name) else {
+        let help = match names::did_you_mean(root.name, PLP_ROOTS.iter().copied()) {
             Some(s) => format!("did you mean `<{s}>`?"),
             None => format!("a PLP document's root is one of {}", PLP_ROOTS.join(", ")),
         };
@@ -336,7 +336,7 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
         d.cx.error_at(
             Code::InvalidName,
             Ctx::attr_pos(root, "name"),
-            &root.name,
+            root.name,
             format!("the PLP name `{name}` is not an identifier"),
             "use letters, digits and `_`, starting with a letter (the name becomes an automaton's name)",
         );
@@ -351,7 +351,7 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
         d.cx.warn_at(
             Code::InvalidAttribute,
             Ctx::attr_pos(root, "version"),
-            &root.name,
+            root.name,
             format!("`version=\"{v}\"` is not a number"),
             "the schema declares the version as a number, e.g. `1.0`; it is not used",
         );
@@ -484,7 +484,7 @@ fn variables(r: &mut PlpReader, el: &Element) -> Vec<VarDecl> {
             r.d.cx.error_at(
                 Code::InvalidName,
                 Ctx::attr_pos(v, "name"),
-                &v.name,
+                v.name,
                 format!("the variable name `{name}` is not an identifier"),
                 "use letters, digits and `_`, starting with a letter",
             );
@@ -497,7 +497,7 @@ fn variables(r: &mut PlpReader, el: &Element) -> Vec<VarDecl> {
                     r.d.cx.warn_at(
                         Code::UnsupportedFeature,
                         Ctx::attr_pos(v, "type"),
-                        &v.name,
+                        v.name,
                         format!("variable `{name}` has type `string`, read as an integer"),
                         "the original stored every value as an integer; give the variable integer values (named by constants)",
                     );
@@ -592,7 +592,7 @@ fn parameters(r: &mut PlpReader, el: &Element, plp: &str, vars: &[VarDecl]) {
                 r.d.cx.error_at(
                     Code::InvalidName,
                     Ctx::attr_pos(p, "name"),
-                    &p.name,
+                    p.name,
                     format!("the parameter name `{name}` is not an identifier"),
                     "use letters, digits and `_`, starting with a letter",
                 );
@@ -603,7 +603,7 @@ fn parameters(r: &mut PlpReader, el: &Element, plp: &str, vars: &[VarDecl]) {
                     r.d.cx.warn_at(
                         Code::UnsupportedFeature,
                         Ctx::attr_pos(p, attr),
-                        &p.name,
+                        p.name,
                         format!("`{attr}=\"{v}\"` of parameter `{name}` is not modelled"),
                         "it concerns the robot's middleware, not the verified behaviour; it is ignored",
                     );
@@ -672,7 +672,7 @@ fn constants(r: &mut PlpReader, el: &Element) -> Vec<ConstDecl> {
             r.d.cx.error_at(
                 Code::InvalidName,
                 Ctx::attr_pos(c, "name"),
-                &c.name,
+                c.name,
                 format!("the constant name `{name}` is not an identifier"),
                 "use letters, digits and `_`, starting with a letter",
             );
@@ -727,7 +727,7 @@ fn resources(r: &mut PlpReader, el: &Element) -> (Vec<Resource>, Vec<ResourceReq
             r.d.cx.error_at(
                 Code::InvalidName,
                 Ctx::attr_pos(e, "name"),
-                &e.name,
+                e.name,
                 format!("the resource name `{name}` is not an identifier"),
                 "use letters, digits and `_`, starting with a letter",
             );
@@ -753,7 +753,7 @@ fn resources(r: &mut PlpReader, el: &Element) -> (Vec<Resource>, Vec<ResourceReq
                 r.d.cx.error_at(
                     Code::FrequencyResource,
                     Ctx::attr_pos(status, "type"),
-                    &status.name,
+                    status.name,
                     format!("resource `{name}` has `frequency` status, which the model cannot represent"),
                     "use `exclusive` status, or model the resource's availability with a variable and a concurrency condition",
                 );

@@ -148,7 +148,7 @@ fn condition_goal(
         r.d.cx.error_at(
             Code::InvalidName,
             crate::context::Ctx::attr_pos(el, "result_parameter_name"),
-            &el.name,
+            el.name,
             format!("the result parameter `{result}` is not an identifier"),
             "use letters, digits and `_`, starting with a letter",
         );
