@@ -13,7 +13,9 @@ use clap::{Parser, Subcommand};
 
 /// mimalloc: the compile pipeline makes millions of small allocations, on
 /// several threads; it is faster than the system allocator on them and
-/// reuses memory freed by another thread (see the README's performance table).
+/// reuses memory freed by another thread (see the README's performance
+/// table). Built with `no_thp`: with transparent huge pages the kernel
+/// zeroes 2 MB per first touch, which cost more system time than it saved.
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
