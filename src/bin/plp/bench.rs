@@ -83,8 +83,10 @@ pub struct CompileBench {
     /// translate, write).
     #[arg(long, value_enum, default_value = "xml")]
     pub from: From,
-    /// Add the child's CPU time (from /proc/self/schedstat) and a column per
-    /// phase (load or build, validate, translate, write).
+    /// Add the child's CPU time (all threads, user and system, from
+    /// /proc/self/stat), a column per phase (load or build, validate,
+    /// translate, write) and the peak memory after loading and after
+    /// translating.
     #[arg(long)]
     pub phases: bool,
     /// Write the smallest file (no layout, comments or indentation) instead
@@ -142,6 +144,9 @@ struct Measured {
     peak_kb: Option<u64>,
     /// CPU time of the whole child process in seconds, if the platform tells.
     cpu: Option<f64>,
+    /// Peak resident set in kB once loaded (or built), and once translated.
+    load_peak_kb: Option<u64>,
+    translate_peak_kb: Option<u64>,
 }
 
 impl Measured {
@@ -223,14 +228,14 @@ fn run_compile(args: &CompileBench) -> Result<ExitCode, Diagnostics> {
     let phase_header = match (args.phases, args.from) {
         (false, _) => "",
         (true, From::Xml) => {
-            " CPU time (s) | load (s) | validate (s) | translate (s) | write (s) |"
+            " CPU time (s) | load (s) | validate (s) | translate (s) | write (s) | peak after load (MB) | peak after translate (MB) |"
         }
         (true, From::Builder) => {
-            " CPU time (s) | build (s) | validate (s) | translate (s) | write (s) |"
+            " CPU time (s) | build (s) | validate (s) | translate (s) | write (s) | peak after build (MB) | peak after translate (MB) |"
         }
     };
     let phase_rule = if args.phases {
-        "---:|---:|---:|---:|---:|"
+        "---:|---:|---:|---:|---:|---:|---:|"
     } else {
         ""
     };
@@ -257,10 +262,13 @@ fn run_compile(args: &CompileBench) -> Result<ExitCode, Diagnostics> {
             FamilyName::Tree => format!("H={size}"),
             FamilyName::Sequence => format!("N={size}"),
         };
-        let peak = m.peak_kb.map_or_else(
-            || "n/a".to_string(),
-            |kb| format!("{:.0}", kb as f64 / 1024.0),
-        );
+        let mb = |kb: Option<u64>| {
+            kb.map_or_else(
+                || "n/a".to_string(),
+                |kb| format!("{:.0}", kb as f64 / 1024.0),
+            )
+        };
+        let peak = mb(m.peak_kb);
         let mut row = format!(
             "| {} | {size_text} | {} | {:.3} | {peak} | {:.1} |",
             family_name(family),
@@ -273,8 +281,13 @@ fn run_compile(args: &CompileBench) -> Result<ExitCode, Diagnostics> {
                 .cpu
                 .map_or_else(|| "n/a".to_string(), |c| format!("{c:.3}"));
             row.push_str(&format!(
-                " {cpu} | {:.3} | {:.3} | {:.3} | {:.3} |",
-                m.load, m.validate, m.translate, m.write
+                " {cpu} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {} |",
+                m.load,
+                m.validate,
+                m.translate,
+                m.write,
+                mb(m.load_peak_kb),
+                mb(m.translate_peak_kb)
             ));
         }
         println!("{row}");
@@ -398,6 +411,8 @@ fn run_child(
         file_bytes: u("file_bytes").unwrap_or(0),
         peak_kb: u("peak_rss_kb"),
         cpu: v.get("cpu_s").and_then(serde_json::Value::as_f64),
+        load_peak_kb: u("load_peak_rss_kb"),
+        translate_peak_kb: u("translate_peak_rss_kb"),
     })
 }
 
@@ -408,13 +423,19 @@ fn peak_rss_kb() -> Option<u64> {
     line.split_whitespace().nth(1)?.parse().ok()
 }
 
-/// The CPU time this process has run so far, in seconds: the first field of
-/// `/proc/self/schedstat` (nanoseconds on a CPU), on Linux. On a busy machine
-/// it stays honest where wall time grows with the wait for a CPU.
+/// The CPU time this process has used so far on all its threads, user and
+/// system, in seconds: `utime + stime` of `/proc/self/stat`, in the kernel's
+/// fixed 100 ticks per second, on Linux. On a busy machine it stays honest
+/// where wall time grows with the wait for a CPU.
 fn cpu_seconds() -> Option<f64> {
-    let stat = std::fs::read_to_string("/proc/self/schedstat").ok()?;
-    let ns: u64 = stat.split_whitespace().next()?.parse().ok()?;
-    Some(ns as f64 / 1e9)
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The command name (field 2) is parenthesised and may hold spaces.
+    let rest = stat.get(stat.rfind(')')? + 1..)?;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    // `rest` starts at field 3 (state): utime and stime are fields 14 and 15.
+    let utime: u64 = fields.get(11)?.parse().ok()?;
+    let stime: u64 = fields.get(12)?.parse().ok()?;
+    Some((utime + stime) as f64 / 100.0)
 }
 
 /// The child: load (or build), validate, translate, write; one JSON line.
@@ -435,6 +456,7 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
         },
     };
     let load = t.elapsed().as_secs_f64();
+    let load_peak = peak_rss_kb();
 
     let t = Instant::now();
     let found = plp::validate::validate(&system);
@@ -448,6 +470,7 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
     // As `plp compile` does: the writer needs only the network.
     drop(system);
     let translate = t.elapsed().as_secs_f64();
+    let translate_peak = peak_rss_kb();
 
     let t = Instant::now();
     let file = args.dir.join("system.xml");
@@ -476,6 +499,8 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
             "write_s": write,
             "file_bytes": file_bytes,
             "peak_rss_kb": peak,
+            "load_peak_rss_kb": load_peak,
+            "translate_peak_rss_kb": translate_peak,
             "cpu_s": cpu,
         })
     );
