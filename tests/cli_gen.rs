@@ -139,7 +139,10 @@ fn bench_compile_prints_a_table() {
         assert!(lines[3].starts_with("| tree | H=2 | 43 |"), "{stdout}");
         assert!(lines[4].starts_with("| sequence | N=10 | 11 |"), "{stdout}");
         assert_eq!(lines[4].matches('|').count(), 14, "{stdout}");
-        assert!(lines[0].ends_with("| peak after translate (MB) |"), "{stdout}");
+        assert!(
+            lines[0].ends_with("| peak after translate (MB) |"),
+            "{stdout}"
+        );
         // Peaks only grow: after load ≤ after translate ≤ overall.
         let cells: Vec<&str> = lines[4].split('|').map(str::trim).collect();
         let num = |i: usize| cells[i].parse::<f64>().unwrap_or(f64::NAN);

@@ -17,7 +17,7 @@
 //! the automata that sit in such a location.
 
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
-use plp_core::ir::eval::{Layout, Value, fold};
+use plp_core::ir::eval::{Layout, SlotKind, Value, fold};
 use plp_core::ir::{
     BinOp, ClockConstraint, EdgeId, Expr, LValue, LocationKind, Network, Node, SyncDir, UnOp,
     Update, invariant_bounds, split_guard,
@@ -64,6 +64,9 @@ pub(crate) struct EdgeM {
     /// The data guard is always false: the edge is in no list.
     pub never: bool,
     pub data: Option<Expr>,
+    /// `data` as a conjunction of integer tests, when it has that form
+    /// (the common `status == 2 && !busy`): checked without the evaluator.
+    pub tests: Option<Box<[IntTest]>>,
     pub atoms: Box<[Atom]>,
     pub send: Option<SendChan>,
     /// For receive edges on a channel array with a computed index: the index.
@@ -71,6 +74,107 @@ pub(crate) struct EdgeM {
     pub updates: Box<[Update]>,
     /// Dependency keys written (variables, then `nvars + clock`).
     pub writes: Box<[u32]>,
+}
+
+/// `ints[at] op k` for a scalar int or bool variable at `at` of the int store.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct IntTest {
+    pub at: u32,
+    pub op: BinOp,
+    pub k: i64,
+}
+
+impl IntTest {
+    #[inline(always)]
+    pub fn holds(&self, ints: &[i64]) -> bool {
+        let Some(&v) = ints.get(self.at as usize) else {
+            return false;
+        };
+        match self.op {
+            BinOp::Lt => v < self.k,
+            BinOp::Le => v <= self.k,
+            BinOp::Eq => v == self.k,
+            BinOp::Ne => v != self.k,
+            BinOp::Ge => v >= self.k,
+            BinOp::Gt => v > self.k,
+            _ => false,
+        }
+    }
+}
+
+/// `e` as a conjunction of [`IntTest`]s, if every conjunct is `x op k`,
+/// `k op x`, `x` or `!x` for a scalar int or bool variable `x` and an int
+/// literal `k` (what the evaluator would compute the same way).
+fn int_tests(e: &Expr, layout: &Layout) -> Option<Box<[IntTest]>> {
+    fn scalar(e: &Expr, layout: &Layout) -> Option<u32> {
+        let Expr::Var(v) = e else { return None };
+        let slot = layout.slot(*v)?;
+        (slot.len.is_none() && matches!(slot.kind, SlotKind::Int | SlotKind::Bool))
+            .then_some(slot.offset)
+    }
+    fn flipped(op: BinOp) -> BinOp {
+        match op {
+            BinOp::Lt => BinOp::Gt,
+            BinOp::Le => BinOp::Ge,
+            BinOp::Ge => BinOp::Le,
+            BinOp::Gt => BinOp::Lt,
+            other => other,
+        }
+    }
+    fn collect(e: &Expr, layout: &Layout, out: &mut Vec<IntTest>) -> Option<()> {
+        match e {
+            Expr::Binary(BinOp::And, l, r) => {
+                collect(l, layout, out)?;
+                collect(r, layout, out)
+            }
+            Expr::Binary(op, l, r) if op.is_comparison() => {
+                let t = match (l.as_ref(), r.as_ref()) {
+                    (x, Expr::Int(k)) => IntTest {
+                        at: scalar(x, layout)?,
+                        op: *op,
+                        k: *k,
+                    },
+                    (Expr::Int(k), x) => IntTest {
+                        at: scalar(x, layout)?,
+                        op: flipped(*op),
+                        k: *k,
+                    },
+                    (x, Expr::Bool(b)) => IntTest {
+                        at: scalar(x, layout)?,
+                        op: *op,
+                        k: i64::from(*b),
+                    },
+                    (Expr::Bool(b), x) => IntTest {
+                        at: scalar(x, layout)?,
+                        op: flipped(*op),
+                        k: i64::from(*b),
+                    },
+                    _ => return None,
+                };
+                out.push(t);
+                Some(())
+            }
+            Expr::Unary(UnOp::Not, x) => {
+                out.push(IntTest {
+                    at: scalar(x, layout)?,
+                    op: BinOp::Eq,
+                    k: 0,
+                });
+                Some(())
+            }
+            x => {
+                out.push(IntTest {
+                    at: scalar(x, layout)?,
+                    op: BinOp::Ne,
+                    k: 0,
+                });
+                Some(())
+            }
+        }
+    }
+    let mut out = Vec::new();
+    collect(e, layout, &mut out)?;
+    Some(out.into_boxed_slice())
 }
 
 /// A compiled location.
@@ -309,11 +413,13 @@ impl Model {
                 writes.sort_unstable();
                 writes.dedup();
                 let (data, never) = data_guard(data, net);
+                let tests = data.as_ref().and_then(|d| int_tests(d, &layout));
                 edges.push(EdgeM {
                     aut: aid,
                     local: EdgeId::from_index(ei),
                     target: target_of(e.target),
                     never,
+                    tests,
                     data,
                     atoms: atoms_,
                     send,
@@ -555,5 +661,43 @@ mod tests {
             (Some(Expr::var(v).equals(Expr::int(0))), false)
         );
         assert_eq!(data_guard(None, &net), (None, false));
+    }
+
+    #[test]
+    fn simple_guards_become_int_tests_that_agree_with_the_evaluator() {
+        use plp_core::ir::eval::{NoRandom, Store, eval};
+        let mut net = Network::new();
+        let b = net.add_bool("b", false);
+        let x = net.add_int("x", 0, 5, 0);
+        let d = net.add_double("d", 0.0);
+        let layout = Layout::new(&net);
+        let guards = [
+            Expr::var(x).equals(Expr::int(2)),
+            Expr::binary(BinOp::Lt, Expr::int(3), Expr::var(x)).and(Expr::var(b)),
+            Expr::Unary(UnOp::Not, Box::new(Expr::var(b))),
+            Expr::binary(BinOp::Ne, Expr::var(b), Expr::bool(true)),
+            Expr::binary(BinOp::Ge, Expr::var(x), Expr::int(4))
+                .and(Expr::var(x).equals(Expr::int(5))),
+        ];
+        for g in &guards {
+            let tests = int_tests(g, &layout).expect("a conjunction of int tests");
+            for xv in 0..=5 {
+                for bv in 0..=1 {
+                    let Store { mut ints, doubles } = layout.initial_store(&net);
+                    let xs = layout.slot(x).expect("slot").offset as usize;
+                    let bs = layout.slot(b).expect("slot").offset as usize;
+                    ints[xs] = xv;
+                    ints[bs] = bv;
+                    let env = layout.env(&ints, &doubles);
+                    let want = eval(g, &env, &mut NoRandom).expect("evaluates").as_bool();
+                    let got = tests.iter().all(|t| t.holds(&ints));
+                    assert_eq!(got, want, "{g:?} at x = {xv}, b = {bv}");
+                }
+            }
+        }
+        // Anything else stays with the evaluator.
+        assert!(int_tests(&Expr::var(x).equals(Expr::var(x)), &layout).is_none());
+        assert!(int_tests(&Expr::var(d).equals(Expr::int(0)), &layout).is_none());
+        assert!(int_tests(&Expr::var(b).or(Expr::var(b)), &layout).is_none());
     }
 }

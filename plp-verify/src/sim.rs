@@ -393,7 +393,11 @@ impl<'m> Sim<'m> {
     /// `(lo, lo_strict, hi, hi_strict)`, or `None` when never (data guard false).
     #[inline(always)]
     fn window(&self, e: &EdgeM) -> Result<Option<(f64, bool, f64, bool)>, EvalError> {
-        if let Some(d) = &e.data {
+        if let Some(tests) = &e.tests {
+            if !tests.iter().all(|t| t.holds(&self.ints)) {
+                return Ok(None);
+            }
+        } else if let Some(d) = &e.data {
             let env = self.m.layout.env(&self.ints, &self.doubles);
             if !eval(d, &env, &mut NoRandom)?.as_bool() {
                 return Ok(None);
