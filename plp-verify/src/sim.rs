@@ -753,26 +753,40 @@ impl<'m> Sim<'m> {
         let m = self.m;
         let gl = self.cur[a as usize];
         let (s, e) = m.locs[gl as usize].own;
-        let mut enabled = std::mem::take(&mut self.enabled);
-        enabled.clear();
-        for i in s..e {
-            let ge = m.own[i as usize];
+        let ge = if e == s + 1 {
+            // One own edge (the common case): no list to build.
+            let ge = m.own[s as usize];
             match self.enabled_now(&m.edges[ge as usize]) {
-                Ok(true) => enabled.push(ge),
-                Ok(false) => {}
-                Err(err) => {
-                    self.enabled = enabled;
-                    return Err(Stop::Error(self.error_text(err, a, Some(ge))));
+                Ok(true) => ge,
+                Ok(false) => {
+                    self.reschedule(a, true)?;
+                    return Ok(false);
+                }
+                Err(err) => return Err(Stop::Error(self.error_text(err, a, Some(ge)))),
+            }
+        } else {
+            let mut enabled = std::mem::take(&mut self.enabled);
+            enabled.clear();
+            for i in s..e {
+                let ge = m.own[i as usize];
+                match self.enabled_now(&m.edges[ge as usize]) {
+                    Ok(true) => enabled.push(ge),
+                    Ok(false) => {}
+                    Err(err) => {
+                        self.enabled = enabled;
+                        return Err(Stop::Error(self.error_text(err, a, Some(ge))));
+                    }
                 }
             }
-        }
-        if enabled.is_empty() {
+            if enabled.is_empty() {
+                self.enabled = enabled;
+                self.reschedule(a, true)?;
+                return Ok(false);
+            }
+            let ge = enabled[self.rng.below(enabled.len())];
             self.enabled = enabled;
-            self.reschedule(a, true)?;
-            return Ok(false);
-        }
-        let ge = enabled[self.rng.below(enabled.len())];
-        self.enabled = enabled;
+            ge
+        };
         let edge = &m.edges[ge as usize];
         // Receivers, in the source state.
         let mut recv = std::mem::take(&mut self.recv_buf);
