@@ -67,6 +67,9 @@ pub(crate) struct EdgeM {
     /// `data` as a conjunction of integer tests, when it has that form
     /// (the common `status == 2 && !busy`): checked without the evaluator.
     pub tests: Option<Box<[IntTest]>>,
+    /// `updates` when all of them write literals (`status = 2`, `t = 0`):
+    /// applied without the evaluator.
+    pub literal: Option<Box<[LiteralUpdate]>>,
     pub atoms: Box<[Atom]>,
     pub send: Option<SendChan>,
     /// For receive edges on a channel array with a computed index: the index.
@@ -175,6 +178,56 @@ fn int_tests(e: &Expr, layout: &Layout) -> Option<Box<[IntTest]>> {
     let mut out = Vec::new();
     collect(e, layout, &mut out)?;
     Some(out.into_boxed_slice())
+}
+
+/// An update that writes a literal: known in range when compiled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum LiteralUpdate {
+    /// `ints[at] = value` (a scalar int or bool variable).
+    Store { at: u32, value: i64 },
+    /// Clock `clock` reset to `value` (≥ 0).
+    Reset { clock: u32, value: f64 },
+}
+
+/// `updates` as [`LiteralUpdate`]s, if each assigns an int or bool literal
+/// within its range to a scalar variable or resets a clock to a literal
+/// (anything else, and any value the evaluator would reject, stays with it).
+fn literal_updates(updates: &[Update], layout: &Layout) -> Option<Box<[LiteralUpdate]>> {
+    updates
+        .iter()
+        .map(|u| match u {
+            Update::Reset {
+                clock,
+                value: Expr::Int(v),
+            } if *v >= 0 => Some(LiteralUpdate::Reset {
+                clock: clock.0,
+                value: *v as f64,
+            }),
+            Update::Assign {
+                target: LValue::Var(var),
+                value,
+            } => {
+                let slot = layout.slot(*var)?;
+                if slot.len.is_some() {
+                    return None;
+                }
+                let value = match (slot.kind, value) {
+                    (SlotKind::Bool, Expr::Bool(b)) => i64::from(*b),
+                    (SlotKind::Bool, Expr::Int(k)) => i64::from(*k != 0),
+                    (SlotKind::Int, Expr::Int(k)) => *k,
+                    (SlotKind::Int, Expr::Bool(b)) => i64::from(*b),
+                    _ => return None,
+                };
+                (slot.lo..=slot.hi)
+                    .contains(&value)
+                    .then_some(LiteralUpdate::Store {
+                        at: slot.offset,
+                        value,
+                    })
+            }
+            _ => None,
+        })
+        .collect()
 }
 
 /// A compiled location.
@@ -414,12 +467,14 @@ impl Model {
                 writes.dedup();
                 let (data, never) = data_guard(data, net);
                 let tests = data.as_ref().and_then(|d| int_tests(d, &layout));
+                let literal = literal_updates(&e.updates, &layout);
                 edges.push(EdgeM {
                     aut: aid,
                     local: EdgeId::from_index(ei),
                     target: target_of(e.target),
                     never,
                     tests,
+                    literal,
                     data,
                     atoms: atoms_,
                     send,
@@ -699,5 +754,44 @@ mod tests {
         assert!(int_tests(&Expr::var(x).equals(Expr::var(x)), &layout).is_none());
         assert!(int_tests(&Expr::var(d).equals(Expr::int(0)), &layout).is_none());
         assert!(int_tests(&Expr::var(b).or(Expr::var(b)), &layout).is_none());
+    }
+
+    #[test]
+    fn literal_updates_are_precompiled_only_when_in_range() {
+        let mut net = Network::new();
+        let b = net.add_bool("b", false);
+        let x = net.add_int("x", 0, 5, 0);
+        let t = net.add_clock("t");
+        let layout = Layout::new(&net);
+        let at = |v| layout.slot(v).expect("slot").offset;
+        let ups = [
+            Update::assign(x, Expr::int(3)),
+            Update::assign(b, Expr::bool(true)),
+            Update::reset(t),
+        ];
+        assert_eq!(
+            literal_updates(&ups, &layout).as_deref(),
+            Some(
+                &[
+                    LiteralUpdate::Store {
+                        at: at(x),
+                        value: 3
+                    },
+                    LiteralUpdate::Store {
+                        at: at(b),
+                        value: 1
+                    },
+                    LiteralUpdate::Reset {
+                        clock: t.0,
+                        value: 0.0
+                    },
+                ][..]
+            )
+        );
+        // Out of range: the evaluator reports it.
+        assert!(literal_updates(&[Update::assign(x, Expr::int(6))], &layout).is_none());
+        // Not a literal.
+        assert!(literal_updates(&[Update::assign(x, Expr::var(x))], &layout).is_none());
+        assert_eq!(literal_updates(&[], &layout).as_deref(), Some(&[][..]));
     }
 }

@@ -51,7 +51,7 @@ use plp_core::ir::eval::{EvalError, NoRandom, apply_update, eval};
 use plp_core::ir::{AutomatonId, ClockId, LocationId, LocationKind, Network, Node, Update};
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Atom, EdgeM, Model, Num, SendChan, Target};
+use crate::model::{Atom, EdgeM, LiteralUpdate, Model, Num, SendChan, Target};
 use crate::predicate::StateView;
 use crate::rng::SimRng;
 
@@ -649,24 +649,45 @@ impl<'m> Sim<'m> {
         Ok(())
     }
 
+    /// Resets clock `c` to `v` now.
+    #[inline]
+    fn reset_clock(&mut self, c: u32, v: f64) {
+        if let Some(o) = self.off.get_mut(c as usize) {
+            *o = self.now - v;
+        }
+        if let Some(t) = self.clock_touched.get_mut(c as usize)
+            && !*t
+        {
+            *t = true;
+            self.touched_clocks.push(c);
+        }
+    }
+
     fn apply_edge(&mut self, ge: u32) -> Result<(), Stop> {
         let m = self.m;
         let e = &m.edges[ge as usize];
+        if let Some(literal) = &e.literal {
+            for u in literal.iter() {
+                match *u {
+                    LiteralUpdate::Store { at, value } => {
+                        if let Some(x) = self.ints.get_mut(at as usize) {
+                            *x = value;
+                        }
+                    }
+                    LiteralUpdate::Reset { clock, value } => self.reset_clock(clock, value),
+                }
+            }
+            self.written.extend_from_slice(&e.writes);
+            self.fired.push((e.aut, ge));
+            return Ok(());
+        }
         for u in e.updates.iter() {
             let r = match u {
                 Update::Reset { clock, value } => {
                     let env = m.layout.env(&self.ints, &self.doubles);
                     match eval(value, &env, &mut self.rng).map(|v| v.as_int()) {
                         Ok(Some(v)) if v >= 0 => {
-                            if let Some(o) = self.off.get_mut(clock.index()) {
-                                *o = self.now - v as f64;
-                            }
-                            if let Some(t) = self.clock_touched.get_mut(clock.index())
-                                && !*t
-                            {
-                                *t = true;
-                                self.touched_clocks.push(clock.0);
-                            }
+                            self.reset_clock(clock.0, v as f64);
                             Ok(())
                         }
                         Ok(Some(_)) => Err(EvalError::NegativeClock(*clock)),
