@@ -714,7 +714,16 @@ impl<'m> Sim<'m> {
     }
 
     /// Follows branchpoints from `target` to a location, applying branch updates.
-    fn follow(&mut self, aut: u32, mut target: Target) -> Result<u32, Stop> {
+    #[inline(always)]
+    fn follow(&mut self, aut: u32, target: Target) -> Result<u32, Stop> {
+        match target {
+            Target::Loc(l) => Ok(l),
+            bp @ Target::Bp(_) => self.follow_branchpoints(aut, bp),
+        }
+    }
+
+    /// [`Sim::follow`] from a branchpoint.
+    fn follow_branchpoints(&mut self, aut: u32, mut target: Target) -> Result<u32, Stop> {
         let m = self.m;
         for _ in 0..10_000 {
             match target {
