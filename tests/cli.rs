@@ -115,3 +115,34 @@ fn bench_smc_and_symbolic_print_a_row_per_size() {
         "{stdout}"
     );
 }
+
+#[test]
+fn verify_symbolic_with_and_without_reduction() {
+    let q = "E<> direction == 1";
+    let (code, with, stderr) = plp(&["verify", "--example", "tree:3", "--query", q, "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        with.contains("\"satisfied\":true") && with.contains("\"reduction\":true"),
+        "{with}"
+    );
+    let (code, without, stderr) = plp(&[
+        "verify",
+        "--example",
+        "tree:3",
+        "--query",
+        q,
+        "--json",
+        "--no-reduction",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        without.contains("\"satisfied\":true") && without.contains("\"reduction\":false"),
+        "{without}"
+    );
+    let (code, stdout, stderr) = plp(&["bench", "symbolic", "--tree", "2", "--no-reduction"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.contains("| off |") && stdout.contains("| true |"),
+        "{stdout}"
+    );
+}

@@ -22,6 +22,7 @@ use serde::{Deserialize, Serialize};
 use super::dbm::Dbm;
 use super::explorer::{self, Budget, Limits, Order, Outcome, Passed, Stats};
 use super::liveness::{self, Ending, LiveOutcome};
+use super::reduction::{Reduction, Visible, deadlock_negative};
 use super::satisfy::{check_clock_usage, intersect, sat};
 use super::successor::{Engine, Succ, SymState};
 use super::system::System;
@@ -41,6 +42,14 @@ pub struct SymbolicOptions {
     pub trace: bool,
     /// Ticks per user time unit, for printing trace windows (translation's `Scales::time`).
     pub time_scale: u64,
+    /// Partial-order reduction of committed steps for `E<>` and `A[]`
+    /// ([`super::reduction`]; never used for liveness queries).
+    #[serde(default = "yes")]
+    pub reduction: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl Default for SymbolicOptions {
@@ -51,6 +60,7 @@ impl Default for SymbolicOptions {
             extrapolation: true,
             trace: true,
             time_scale: 1,
+            reduction: true,
         }
     }
 }
@@ -68,6 +78,13 @@ pub struct SymbolicResult {
     pub states_explored: u64,
     /// States stored.
     pub states_stored: u64,
+    /// States expanded with an ample set of the partial-order reduction
+    /// (only their committed moves of one automaton were explored).
+    #[serde(default)]
+    pub states_reduced: u64,
+    /// Whether the partial-order reduction was in force.
+    #[serde(default)]
+    pub reduction: bool,
     /// Wall-clock seconds.
     pub seconds: f64,
     /// Peak memory estimate of the search's tables, in bytes.
@@ -99,6 +116,13 @@ impl std::fmt::Display for SymbolicResult {
             self.peak_memory_bytes >> 20,
             self.order
         )?;
+        if self.reduction {
+            writeln!(
+                f,
+                "  partial-order reduction: {} states expanded with the moves of one committed automaton",
+                self.states_reduced
+            )?;
+        }
         if let Some(l) = &self.limit {
             writeln!(f, "  stopped: {l}")?;
         }
@@ -196,6 +220,12 @@ impl<'n> SymbolicChecker<'n> {
     /// Turns trace computation on or off.
     pub fn trace(mut self, on: bool) -> Self {
         self.opts.trace = on;
+        self
+    }
+    /// Turns the partial-order reduction of committed steps on or off
+    /// (on by default; it applies to `E<>` and `A[]` only, see [`super::reduction`]).
+    pub fn reduction(mut self, on: bool) -> Self {
+        self.opts.reduction = on;
         self
     }
     /// Sets the ticks per user time unit used to print trace windows.
@@ -306,6 +336,17 @@ impl<'n> SymbolicChecker<'n> {
                         )
                     })
                 };
+                if self.opts.reduction {
+                    if deadlock_negative(&p.root, neg) {
+                        notes.push(
+                            "partial-order reduction off: the goal uses `deadlock` negatively"
+                                .to_owned(),
+                        );
+                    } else {
+                        let vis = Visible::of(&p.root, self.net.vars().len());
+                        eng.reduction = Some(Box::new(Reduction::new(&sys, &vis)));
+                    }
+                }
                 let mut passed = Passed::default();
                 let out = explorer::reach(
                     &mut eng,
@@ -378,6 +419,8 @@ impl<'n> SymbolicChecker<'n> {
             satisfied,
             states_explored: stats.explored,
             states_stored: stats.stored,
+            states_reduced: stats.reduced,
+            reduction: eng.reduction.is_some(),
             seconds: started.elapsed().as_secs_f64(),
             peak_memory_bytes: stats
                 .peak_memory

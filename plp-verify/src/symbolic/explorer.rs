@@ -53,6 +53,9 @@ pub struct Stats {
     pub stored: u64,
     /// Largest memory estimate seen, in bytes.
     pub peak_memory: u64,
+    /// States expanded with an ample set of the partial-order reduction.
+    #[serde(default)]
+    pub reduced: u64,
 }
 
 /// No parent.
@@ -73,6 +76,8 @@ pub struct Entry {
     pub on_stack: bool,
     /// Liveness: fully explored without a witness.
     pub done: bool,
+    /// Reachability: its successors have been computed.
+    pub expanded: bool,
 }
 
 /// The passed/waiting table.
@@ -125,6 +130,7 @@ impl Passed {
             covered: false,
             on_stack: false,
             done: false,
+            expanded: false,
         });
         Inserted::New(id)
     }
@@ -142,8 +148,18 @@ impl Passed {
             covered: false,
             on_stack: false,
             done: false,
+            expanded: false,
         });
         Inserted::New(id)
+    }
+
+    /// Whether a state is included in a stored, uncovered state whose
+    /// successors have been computed (the cycle proviso of the reduction).
+    pub fn included_in_expanded(&self, state: &SymState) -> bool {
+        self.bucket(state.disc).any(|i| {
+            let e = &self.entries[i as usize];
+            e.expanded && !e.covered && state.zone.is_subset_of(&e.state.zone)
+        })
     }
 
     /// The stored states with a discrete state, newest first.
@@ -304,9 +320,21 @@ pub fn reach(
         if passed.entries[i as usize].covered {
             continue;
         }
+        passed.entries[i as usize].expanded = true;
         let s = passed.entries[i as usize].state.clone();
         succs.clear();
-        eng.successors(&s, &mut succs)?;
+        if eng.ample(&s, &mut succs)? {
+            if succs.iter().any(|x| passed.included_in_expanded(&x.state)) {
+                // Cycle proviso: an ample successor closes a cycle; expand in full.
+                if let Some(r) = eng.reduction.as_mut() {
+                    r.stats.proviso += 1;
+                }
+                succs.clear();
+                eng.successors(&s, &mut succs)?;
+            } else {
+                budget.stats.reduced += 1;
+            }
+        }
         budget.stats.explored += 1;
         if goal_needs_successors {
             let hit = goal(eng, &s, Some(&succs))?;

@@ -3,7 +3,12 @@
 //! `A<> p`, `p --> q` and `deadlock`, with witness and counterexample traces.
 //!
 //! The engine is built for the paper's largest systems (90,000 automata):
-//! scale comes from structure, not brute force.
+//! scale comes from structure, not brute force. Reachability (`E<>`, `A[]`)
+//! explores, where several automata sit in committed locations, only the
+//! moves of one of them when they provably commute with everything else
+//! that can happen in the same instant ([`reduction`]; switched off with
+//! [`SymbolicChecker::reduction`]`(false)` or `--no-reduction`, and never
+//! used for liveness).
 //!
 //! | module | what it holds |
 //! |---|---|
@@ -12,6 +17,7 @@
 //! | [`store`] | hash-consed persistent arrays: a discrete state (locations + variables) is one root id, sharing unchanged parts |
 //! | [`successor`] | symbolic states and action successors (committed/urgent locations, broadcast, branchpoints, invariants) |
 //! | [`satisfy`] | where a state predicate holds in a zone (clock constraints, `deadlock`) |
+//! | [`reduction`] | partial-order reduction of zero-time committed steps for `E<>` / `A[]`: ample sets, phase closure, safe counters, cycle proviso |
 //! | [`explorer`] | passed/waiting list with inclusion, BFS/DFS reachability, limits |
 //! | [`liveness`] | `E[]` by DFS with cycle, time-divergence and deadlock detection |
 //! | [`trace`] | traces as data, exact replay with global time windows, printing in user terms |
@@ -34,6 +40,7 @@ pub mod checker;
 pub mod dbm;
 pub mod explorer;
 pub mod liveness;
+pub mod reduction;
 pub mod satisfy;
 pub mod store;
 pub mod successor;

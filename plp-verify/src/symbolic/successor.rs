@@ -179,6 +179,8 @@ pub struct Engine<'s> {
     pub extra_clocks: Vec<u32>,
     /// Whether to extrapolate.
     pub extrapolate: bool,
+    /// The partial-order reduction of committed steps, when in force ([`Engine::ample`]).
+    pub reduction: Option<Box<super::reduction::Reduction>>,
 }
 
 /// Builds a runtime-error diagnostic.
@@ -213,6 +215,7 @@ impl<'s> Engine<'s> {
             sets: SetPool::default(),
             extra_clocks: Vec::new(),
             extrapolate: sys.extrapolate,
+            reduction: None,
         }
     }
 
@@ -392,6 +395,37 @@ impl<'s> Engine<'s> {
                 };
                 self.fire(s, a, la, ge, committed_now, &active, out)?;
             }
+        }
+        Ok(())
+    }
+
+    /// The action successors of `s` in which automaton `a` takes one of its
+    /// own edges (internal or send), appended to `out`; `active` is the
+    /// state's interesting set.
+    ///
+    /// # Errors
+    /// As [`Engine::successors`].
+    pub fn successors_of(
+        &mut self,
+        s: &SymState,
+        a: u32,
+        active: &[u32],
+        out: &mut Vec<Succ>,
+    ) -> Result<(), Diagnostic> {
+        let sys = self.sys;
+        let committed_now = active
+            .iter()
+            .any(|&b| sys.kind(self.loc(s.disc, b)) == LocationKind::Committed);
+        let la = self.loc(s.disc, a);
+        let Some(l) = sys.model.locs.get(la as usize) else {
+            return Ok(());
+        };
+        let (o0, o1) = l.own;
+        for oi in o0..o1 {
+            let Some(&ge) = sys.model.own.get(oi as usize) else {
+                continue;
+            };
+            self.fire(s, a, la, ge, committed_now, active, out)?;
         }
         Ok(())
     }

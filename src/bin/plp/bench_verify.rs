@@ -27,6 +27,9 @@ pub struct VerifyBench {
     /// Master seed of the statistical engine.
     #[arg(long, default_value_t = plp::verify::DEFAULT_SEED)]
     pub seed: u64,
+    /// Explore every interleaving of committed steps (no partial-order reduction).
+    #[arg(long)]
+    pub no_reduction: bool,
 }
 
 /// Search order.
@@ -124,19 +127,25 @@ pub fn run_symbolic(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
         BenchOrder::Dfs => Order::Dfs,
     };
     println!(
-        "| family | size | automata | query | order | states | engine (s) | wall (s) | satisfied |"
+        "| family | size | automata | query | order | states | reduced | engine (s) | wall (s) | satisfied |"
     );
-    println!("|---|---:|---:|---|---|---:|---:|---:|---|");
+    println!("|---|---:|---:|---|---|---:|---:|---:|---:|---|");
     for (family, size) in sizes(args, &[2, 3, 4, 5, 6], &[50, 100, 200, 400, 700]) {
         let started = Instant::now();
         let (system, query) = case(family, size, true)?;
         let model = Model::new(&system, &[query.as_str()])?;
-        let r = model.check_symbolic(0, |c| c.order(order).trace(false))?;
+        let reduction = !args.no_reduction;
+        let r = model.check_symbolic(0, |c| c.order(order).trace(false).reduction(reduction))?;
         let wall = started.elapsed().as_secs_f64();
         println!(
-            "| {family} | {size} | {} | `{query}` | {order:?} | {} | {:.3} | {wall:.3} | {} |",
+            "| {family} | {size} | {} | `{query}` | {order:?} | {} | {} | {:.3} | {wall:.3} | {} |",
             model.network().automata().len(),
             r.states_stored,
+            if r.reduction {
+                r.states_reduced.to_string()
+            } else {
+                "off".to_owned()
+            },
             r.seconds,
             r.satisfied.map_or("unknown".to_string(), |s| s.to_string()),
         );

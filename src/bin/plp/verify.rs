@@ -65,6 +65,10 @@ pub struct VerifyArgs {
     /// Stop a symbolic search when its state store exceeds this many MB.
     #[arg(long, value_name = "MB")]
     pub memory_limit: Option<u64>,
+    /// Explore every interleaving of committed steps: turn off the
+    /// partial-order reduction of `E<>` and `A[]` searches.
+    #[arg(long)]
+    pub no_reduction: bool,
 }
 
 /// Search order of the symbolic engine.
@@ -167,6 +171,7 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode, Diagnostics> {
                     SearchOrder::Bfs => plp::verify::symbolic::Order::Bfs,
                     SearchOrder::Dfs => plp::verify::symbolic::Order::Dfs,
                 });
+                c = c.reduction(!args.no_reduction);
                 if let Some(n) = args.max_states {
                     c = c.max_states(n);
                 }
@@ -193,6 +198,8 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode, Diagnostics> {
                                 "satisfied": r.satisfied,
                                 "states": r.states_stored,
                                 "states_explored": r.states_explored,
+                                "states_reduced": r.states_reduced,
+                                "reduction": r.reduction,
                                 "seconds": r.seconds,
                                 "peak_memory_mb": r.peak_memory_bytes >> 20,
                                 "limit": r.limit,
