@@ -406,11 +406,16 @@ impl<'n> SymbolicChecker<'n> {
             }
             SymbolicQuery::LeadsTo { .. } => self.leads_to(&c, &mut eng, &mut budget)?,
         };
+        let peak_memory = budget
+            .stats
+            .peak_memory
+            .max((eng.heap_bytes() + sys.heap_bytes()) as u64);
+        let reduction = eng.reduction.is_some();
         let mut trace = None;
         if self.opts.trace
             && let Some(states) = path
         {
-            trace = Some(self.make_trace(&sys, &mut eng, &states, end)?);
+            trace = Some(self.make_trace(&sys, eng, states, end)?);
         }
         let stats: Stats = budget.stats;
         Ok(SymbolicResult {
@@ -420,11 +425,9 @@ impl<'n> SymbolicChecker<'n> {
             states_explored: stats.explored,
             states_stored: stats.stored,
             states_reduced: stats.reduced,
-            reduction: eng.reduction.is_some(),
+            reduction,
             seconds: started.elapsed().as_secs_f64(),
-            peak_memory_bytes: stats
-                .peak_memory
-                .max((eng.heap_bytes() + sys.heap_bytes()) as u64),
+            peak_memory_bytes: peak_memory,
             order: self.opts.order,
             trace,
             limit,
@@ -547,11 +550,13 @@ impl<'n> SymbolicChecker<'n> {
         }
     }
 
-    fn make_trace(
+    /// The trace of a path of stored states; consumes the search's engine
+    /// (its stores are reused by the replay).
+    fn make_trace<'s>(
         &self,
-        sys: &System<'_>,
-        eng: &mut Engine<'_>,
-        states: &[SymState],
+        sys: &'s System<'s>,
+        mut eng: Engine<'s>,
+        states: Vec<SymState>,
         end: TraceEnd,
     ) -> Result<SymbolicTrace, Diagnostics> {
         let mut full: Vec<SymState> = Vec::with_capacity(states.len() + 1);
@@ -564,15 +569,18 @@ impl<'n> SymbolicChecker<'n> {
                 .is_some_and(|s| s.disc == init.disc && s.zone.is_subset_of(&init.zone)),
         );
         full.push(init);
-        full.extend(states.iter().skip(skip).cloned());
-        let ts = trace::transitions_of(eng, &full)?;
-        let r = trace::replay(sys, &ts).map_err(|m| {
+        full.extend(states.into_iter().skip(skip));
+        let ts = trace::transitions_of(&mut eng, &full)?;
+        drop(full);
+        eng.reduction = None;
+        let r = trace::replay_in(eng, &ts).map_err(|m| {
             Diagnostics::from(Diagnostic::error(
                 Code::SymbolicError,
                 format!("internal error: the trace does not replay: {m}"),
             ))
         })?;
-        Ok(trace::build(sys, &r, end, self.opts.time_scale))
+        drop(ts);
+        Ok(trace::build(sys, r, end, self.opts.time_scale))
     }
 
     /// Replays a trace step by step (exact zones): every step must be enabled
@@ -589,9 +597,7 @@ impl<'n> SymbolicChecker<'n> {
         let ts = trace.transitions(&sys);
         let r = trace::replay(&sys, &ts)
             .map_err(|m| Diagnostics::from(Diagnostic::error(Code::SymbolicError, m)))?;
-        let Some(last) = r.states.last() else {
-            return Ok(false);
-        };
+        let last = &r.last;
         let mut succ = Vec::new();
         let mut eng = r.engine;
         eng.successors(last, &mut succ)?;

@@ -1098,3 +1098,86 @@ impl Engine<'_> {
         Ok(false)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::predicate::compile_predicate;
+    use plp_core::ir::{Edge, Location, Origin, Rate, VarId};
+
+    fn pred(net: &Network, text: &str) -> PExpr {
+        compile_predicate(&text.parse().expect("parses"), net, None)
+            .expect("compiles")
+            .root
+    }
+
+    #[test]
+    fn the_graph_busy_counter_is_safe() {
+        let t = plp_core::translate::translate(
+            &plp_core::reference::benchmarks::tree(2).expect("builds"),
+        )
+        .expect("translates");
+        let sys = System::compile(&t.network, &[]).expect("compiles");
+        let r = Reduction::new(&sys, &Visible::default());
+        let busy = t.network.var("tree_busy").expect("declared");
+        assert!(r.is_safe_counter(busy.0));
+        let dir = t.network.var("direction").expect("declared");
+        assert!(!r.is_safe_counter(dir.0));
+    }
+
+    /// `k` counts automata in `on`; with the range `0..=hi` it is safe only for `hi >= 2`.
+    fn counting(hi: i64) -> (Network, VarId) {
+        let mut net = Network::new();
+        let k = net.add_int("k", 0, hi, 0);
+        for name in ["Pa", "Pb"] {
+            let id = net.add_automaton(name, Origin::Other(String::new()));
+            let a = net.automaton_mut(id).expect("added");
+            let off = a.add_location(Location::committed("off"));
+            let on = a.add_location(Location::normal("on").with_rate(Rate::new(1, 1)));
+            a.set_initial(off);
+            let inc = Expr::binary(BinOp::Add, Expr::var(k), Expr::int(1));
+            let dec = Expr::binary(BinOp::Sub, Expr::var(k), Expr::int(1));
+            a.add_edge(Edge::new(off, on).with_update(Update::assign(k, inc)));
+            a.add_edge(Edge::new(on, off).with_update(Update::assign(k, dec)));
+        }
+        (net, k)
+    }
+
+    #[test]
+    fn counters_are_safe_when_their_range_holds_every_sum() {
+        for (hi, safe) in [(2, true), (5, true), (1, false)] {
+            let (net, k) = counting(hi);
+            let sys = System::compile(&net, &[]).expect("compiles");
+            let r = Reduction::new(&sys, &Visible::default());
+            assert_eq!(r.is_safe_counter(k.0), safe, "range 0..={hi}");
+        }
+    }
+
+    #[test]
+    fn deadlock_polarity() {
+        let (net, _) = counting(2);
+        for (text, neg, negative) in [
+            ("deadlock", false, false),
+            ("!deadlock", true, false),
+            ("deadlock && k == 1", false, false),
+            ("deadlock || k == 1", false, false),
+            ("!deadlock && k == 1", false, true),
+            ("deadlock || k == 1", true, true),
+            ("k == 1", true, false),
+        ] {
+            assert_eq!(
+                deadlock_negative(&pred(&net, text), neg),
+                negative,
+                "{text} (negated: {neg})"
+            );
+        }
+    }
+
+    #[test]
+    fn what_a_predicate_observes() {
+        let (net, k) = counting(2);
+        let v = Visible::of(&pred(&net, "k == 1 && Pb.on"), net.vars().len());
+        assert_eq!(v.keys, vec![k.0]);
+        assert_eq!(v.automata, vec![1]);
+    }
+}

@@ -140,8 +140,8 @@ pub fn transitions_of(
 pub struct Replayed<'s> {
     /// The engine (with the global-time clock) the states live in.
     pub engine: Engine<'s>,
-    /// The states, from the initial one.
-    pub states: Vec<SymState>,
+    /// The state the steps reach (the initial state for no steps).
+    pub last: SymState,
     /// The steps with their windows.
     pub steps: Vec<TraceStep>,
 }
@@ -151,12 +151,23 @@ pub struct Replayed<'s> {
 /// # Errors
 /// A message naming the first step that is not enabled.
 pub fn replay<'s>(sys: &'s System<'s>, transitions: &[Transition]) -> Result<Replayed<'s>, String> {
-    let mut eng = Engine::new(sys);
+    replay_in(Engine::new(sys), transitions)
+}
+
+/// [`replay`] in an existing engine (a search's), whose stores of discrete
+/// states it reuses; its clocks and extrapolation are set up for the replay.
+///
+/// # Errors
+/// As [`replay`].
+pub fn replay_in<'s>(
+    mut eng: Engine<'s>,
+    transitions: &[Transition],
+) -> Result<Replayed<'s>, String> {
+    let sys = eng.sys;
     let tau = u32::try_from(sys.net.clocks().len()).unwrap_or(u32::MAX - 1);
     eng.extra_clocks = vec![tau];
     eng.extrapolate = false;
     let mut s = eng.initial().map_err(|d| d.message.clone())?;
-    let mut states = vec![s.clone()];
     let mut steps = Vec::with_capacity(transitions.len());
     let mut buf: Vec<Succ> = Vec::new();
     for (k, t) in transitions.iter().enumerate() {
@@ -182,11 +193,10 @@ pub fn replay<'s>(sys: &'s System<'s>, transitions: &[Transition]) -> Result<Rep
             },
         });
         s = next.state.clone();
-        states.push(s.clone());
     }
     Ok(Replayed {
         engine: eng,
-        states,
+        last: s,
         steps,
     })
 }
@@ -386,8 +396,8 @@ impl fmt::Display for SymbolicTrace {
 }
 
 /// Builds the printable trace of a replay.
-pub fn build(sys: &System<'_>, r: &Replayed<'_>, end: TraceEnd, time_scale: u64) -> SymbolicTrace {
-    let last = r.states.last();
+pub fn build(sys: &System<'_>, r: Replayed<'_>, end: TraceEnd, time_scale: u64) -> SymbolicTrace {
+    let last = Some(&r.last);
     let mut final_locations = Vec::new();
     let mut final_zone = String::new();
     if let Some(s) = last {
@@ -409,7 +419,7 @@ pub fn build(sys: &System<'_>, r: &Replayed<'_>, end: TraceEnd, time_scale: u64)
         });
     }
     SymbolicTrace {
-        steps: r.steps.clone(),
+        steps: r.steps,
         end,
         time_scale: time_scale.max(1),
         final_locations,
