@@ -22,6 +22,7 @@ use serde::{Deserialize, Serialize};
 use super::dbm::Dbm;
 use super::explorer::{self, Budget, Limits, Order, Outcome, Passed, Stats};
 use super::liveness::{self, Ending, LiveOutcome};
+use super::reduction::{Reduction, Visible, deadlock_negative};
 use super::satisfy::{check_clock_usage, intersect, sat};
 use super::successor::{Engine, Succ, SymState};
 use super::system::System;
@@ -41,6 +42,14 @@ pub struct SymbolicOptions {
     pub trace: bool,
     /// Ticks per user time unit, for printing trace windows (translation's `Scales::time`).
     pub time_scale: u64,
+    /// Partial-order reduction of committed steps for `E<>` and `A[]`
+    /// ([`super::reduction`]; never used for liveness queries).
+    #[serde(default = "yes")]
+    pub reduction: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl Default for SymbolicOptions {
@@ -51,6 +60,7 @@ impl Default for SymbolicOptions {
             extrapolation: true,
             trace: true,
             time_scale: 1,
+            reduction: true,
         }
     }
 }
@@ -68,6 +78,13 @@ pub struct SymbolicResult {
     pub states_explored: u64,
     /// States stored.
     pub states_stored: u64,
+    /// States expanded with an ample set of the partial-order reduction
+    /// (only their committed moves of one automaton were explored).
+    #[serde(default)]
+    pub states_reduced: u64,
+    /// Whether the partial-order reduction was in force.
+    #[serde(default)]
+    pub reduction: bool,
     /// Wall-clock seconds.
     pub seconds: f64,
     /// Peak memory estimate of the search's tables, in bytes.
@@ -99,6 +116,13 @@ impl std::fmt::Display for SymbolicResult {
             self.peak_memory_bytes >> 20,
             self.order
         )?;
+        if self.reduction {
+            writeln!(
+                f,
+                "  partial-order reduction: {} states expanded with the moves of one committed automaton",
+                self.states_reduced
+            )?;
+        }
         if let Some(l) = &self.limit {
             writeln!(f, "  stopped: {l}")?;
         }
@@ -196,6 +220,12 @@ impl<'n> SymbolicChecker<'n> {
     /// Turns trace computation on or off.
     pub fn trace(mut self, on: bool) -> Self {
         self.opts.trace = on;
+        self
+    }
+    /// Turns the partial-order reduction of committed steps on or off
+    /// (on by default; it applies to `E<>` and `A[]` only, see [`super::reduction`]).
+    pub fn reduction(mut self, on: bool) -> Self {
+        self.opts.reduction = on;
         self
     }
     /// Sets the ticks per user time unit used to print trace windows.
@@ -306,6 +336,17 @@ impl<'n> SymbolicChecker<'n> {
                         )
                     })
                 };
+                if self.opts.reduction {
+                    if deadlock_negative(&p.root, neg) {
+                        notes.push(
+                            "partial-order reduction off: the goal uses `deadlock` negatively"
+                                .to_owned(),
+                        );
+                    } else {
+                        let vis = Visible::of(&p.root, self.net.vars().len());
+                        eng.reduction = Some(Box::new(Reduction::new(&sys, &vis)));
+                    }
+                }
                 let mut passed = Passed::default();
                 let out = explorer::reach(
                     &mut eng,
@@ -365,11 +406,16 @@ impl<'n> SymbolicChecker<'n> {
             }
             SymbolicQuery::LeadsTo { .. } => self.leads_to(&c, &mut eng, &mut budget)?,
         };
+        let peak_memory = budget
+            .stats
+            .peak_memory
+            .max((eng.heap_bytes() + sys.heap_bytes()) as u64);
+        let reduction = eng.reduction.is_some();
         let mut trace = None;
         if self.opts.trace
             && let Some(states) = path
         {
-            trace = Some(self.make_trace(&sys, &mut eng, &states, end)?);
+            trace = Some(self.make_trace(&sys, eng, states, end)?);
         }
         let stats: Stats = budget.stats;
         Ok(SymbolicResult {
@@ -378,10 +424,10 @@ impl<'n> SymbolicChecker<'n> {
             satisfied,
             states_explored: stats.explored,
             states_stored: stats.stored,
+            states_reduced: stats.reduced,
+            reduction,
             seconds: started.elapsed().as_secs_f64(),
-            peak_memory_bytes: stats
-                .peak_memory
-                .max((eng.heap_bytes() + sys.heap_bytes()) as u64),
+            peak_memory_bytes: peak_memory,
             order: self.opts.order,
             trace,
             limit,
@@ -504,11 +550,13 @@ impl<'n> SymbolicChecker<'n> {
         }
     }
 
-    fn make_trace(
+    /// The trace of a path of stored states; consumes the search's engine
+    /// (its stores are reused by the replay).
+    fn make_trace<'s>(
         &self,
-        sys: &System<'_>,
-        eng: &mut Engine<'_>,
-        states: &[SymState],
+        sys: &'s System<'s>,
+        mut eng: Engine<'s>,
+        states: Vec<SymState>,
         end: TraceEnd,
     ) -> Result<SymbolicTrace, Diagnostics> {
         let mut full: Vec<SymState> = Vec::with_capacity(states.len() + 1);
@@ -521,15 +569,18 @@ impl<'n> SymbolicChecker<'n> {
                 .is_some_and(|s| s.disc == init.disc && s.zone.is_subset_of(&init.zone)),
         );
         full.push(init);
-        full.extend(states.iter().skip(skip).cloned());
-        let ts = trace::transitions_of(eng, &full)?;
-        let r = trace::replay(sys, &ts).map_err(|m| {
+        full.extend(states.into_iter().skip(skip));
+        let ts = trace::transitions_of(&mut eng, &full)?;
+        drop(full);
+        eng.reduction = None;
+        let r = trace::replay_in(eng, &ts).map_err(|m| {
             Diagnostics::from(Diagnostic::error(
                 Code::SymbolicError,
                 format!("internal error: the trace does not replay: {m}"),
             ))
         })?;
-        Ok(trace::build(sys, &r, end, self.opts.time_scale))
+        drop(ts);
+        Ok(trace::build(sys, r, end, self.opts.time_scale))
     }
 
     /// Replays a trace step by step (exact zones): every step must be enabled
@@ -546,9 +597,7 @@ impl<'n> SymbolicChecker<'n> {
         let ts = trace.transitions(&sys);
         let r = trace::replay(&sys, &ts)
             .map_err(|m| Diagnostics::from(Diagnostic::error(Code::SymbolicError, m)))?;
-        let Some(last) = r.states.last() else {
-            return Ok(false);
-        };
+        let last = &r.last;
         let mut succ = Vec::new();
         let mut eng = r.engine;
         eng.successors(last, &mut succ)?;
