@@ -314,6 +314,9 @@ impl<O: Observer> Observer for Tracing<'_, O> {
     fn start(&mut self, s: &Sim<'_>) -> Result<bool, EvalError> {
         self.inner.start(s)
     }
+    fn reads_fired(&self) -> bool {
+        true
+    }
     fn before_delay(&mut self, s: &Sim<'_>, t: f64) -> Result<bool, EvalError> {
         self.inner.before_delay(s, t)
     }

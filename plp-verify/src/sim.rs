@@ -179,6 +179,10 @@ pub(crate) trait Observer {
     fn after_step(&mut self, s: &Sim<'_>) -> Result<bool, EvalError>;
     /// The run ends at time `t` (the state is frozen from `s.now` to `t`).
     fn end(&mut self, s: &Sim<'_>, t: f64, end: &RunEnd);
+    /// Whether it reads `s.fired()` (only then are fired edges recorded).
+    fn reads_fired(&self) -> bool {
+        false
+    }
 }
 
 /// The schedule of one automaton (for keeping samples when nothing changed).
@@ -250,6 +254,8 @@ pub(crate) struct Sim<'m> {
     moved: Vec<u32>,
     written: Vec<u32>,
     fired: Vec<(u32, u32)>,
+    /// Whether `fired` is kept (the observer of the run reads it).
+    record_fired: bool,
     tied: Vec<Ev>,
     /// Automata whose location or schedule changed in this run (reset lazily).
     touched: Vec<u32>,
@@ -289,6 +295,7 @@ impl<'m> Sim<'m> {
             moved: Vec::new(),
             written: Vec::new(),
             fired: Vec::new(),
+            record_fired: false,
             tied: Vec::new(),
             touched: Vec::new(),
             is_touched: vec![false; n],
@@ -307,7 +314,8 @@ impl<'m> Sim<'m> {
         &self.written
     }
 
-    /// The edges taken in the last transition, `(automaton, global edge)`, in order.
+    /// The edges taken in the last transition, `(automaton, global edge)`, in
+    /// order; kept only for an observer that [`Observer::reads_fired`].
     pub(crate) fn fired(&self) -> &[(u32, u32)] {
         &self.fired
     }
@@ -678,7 +686,9 @@ impl<'m> Sim<'m> {
                 }
             }
             self.written.extend_from_slice(&e.writes);
-            self.fired.push((e.aut, ge));
+            if self.record_fired {
+                self.fired.push((e.aut, ge));
+            }
             return Ok(());
         }
         for u in e.updates.iter() {
@@ -709,7 +719,9 @@ impl<'m> Sim<'m> {
             }
         }
         self.written.extend_from_slice(&e.writes);
-        self.fired.push((e.aut, ge));
+        if self.record_fired {
+            self.fired.push((e.aut, ge));
+        }
         Ok(())
     }
 
@@ -1032,6 +1044,7 @@ impl<'m> Sim<'m> {
         obs: &mut O,
     ) -> RunEnd {
         self.reset(seed, run);
+        self.record_fired = obs.reads_fired();
         let m = self.m;
         for &a in &m.active_init {
             if let Err(s) = self.reschedule(a, true) {
