@@ -179,6 +179,31 @@ impl Model {
         index: usize,
         options: &verify::Options,
     ) -> Result<verify::CheckResult, Diagnostics> {
+        self.check_with(index, options, |c| c)
+    }
+
+    /// As [`Model::check`], with the checker adjusted by `configure` first,
+    /// e.g. to count runs for a progress display:
+    ///
+    /// ```
+    /// use std::sync::{Arc, atomic::{AtomicU64, Ordering}};
+    /// let system = plp::reference::door_crossing().unwrap();
+    /// let model = plp::Model::new(&system, &["Pr[<=30; 200](<> cross_door.done)"]).unwrap();
+    /// let runs_done = Arc::new(AtomicU64::new(0));
+    /// let r = model
+    ///     .check_with(0, &Default::default(), |c| c.progress(runs_done.clone()))
+    ///     .unwrap();
+    /// assert_eq!((r.runs, runs_done.load(Ordering::Relaxed)), (200, 200));
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Model::check`].
+    pub fn check_with<'m>(
+        &'m self,
+        index: usize,
+        options: &verify::Options,
+        configure: impl FnOnce(verify::Checker<'m>) -> verify::Checker<'m>,
+    ) -> Result<verify::CheckResult, Diagnostics> {
         let (lowered, user) = self.query(index)?;
         let watched = match lowered {
             Query::Probability(_) | Query::Hypothesis(_) => self.precondition_watches(),
@@ -190,7 +215,8 @@ impl Model {
             options.end_predicates.push(w.trapped.clone());
             options.end_predicates.push(w.started.clone());
         }
-        let mut result = verify::Checker::with_options(self.network(), options).check(lowered)?;
+        let mut result =
+            configure(verify::Checker::with_options(self.network(), options)).check(lowered)?;
         result.query = user.to_string();
         if result.end_states.len() == own + 2 * watched.len() {
             let ours = result.end_states.split_off(own);

@@ -34,7 +34,8 @@
 //! whatever the thread count. [`replay`] re-runs one run and returns its
 //! trace.
 
-use std::sync::OnceLock;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, OnceLock};
 use std::time::Instant;
 
 use plp_core::Decimal;
@@ -265,6 +266,7 @@ pub struct Checker<'n> {
     net: &'n Network,
     opts: Options,
     model: OnceLock<Result<Model, Diagnostics>>,
+    runs_done: Option<Arc<AtomicU64>>,
 }
 
 impl<'n> Checker<'n> {
@@ -279,12 +281,35 @@ impl<'n> Checker<'n> {
             net,
             opts,
             model: OnceLock::new(),
+            runs_done: None,
         }
     }
 
     /// The options in force.
     pub fn options(&self) -> &Options {
         &self.opts
+    }
+
+    /// Counts every simulated run into `runs_done`, so that another thread
+    /// can show progress (the `plp` command's status line does). Runs are
+    /// simulated in parallel batches, so the count can pass the result's
+    /// `runs`: the last batch's runs after the stopping rule's are simulated
+    /// and not counted in the estimate.
+    ///
+    /// ```
+    /// use std::sync::{Arc, atomic::{AtomicU64, Ordering}};
+    /// use plp_verify::{Checker, fixtures};
+    /// let net = fixtures::chain(5, 9, 1);
+    /// let runs_done = Arc::new(AtomicU64::new(0));
+    /// let r = Checker::new(&net)
+    ///     .progress(runs_done.clone())
+    ///     .check_str(&fixtures::chain_query(5))
+    ///     .unwrap();
+    /// assert!(runs_done.load(Ordering::Relaxed) >= r.runs);
+    /// ```
+    pub fn progress(mut self, runs_done: Arc<AtomicU64>) -> Self {
+        self.runs_done = Some(runs_done);
+        self
     }
 
     /// Sets the master seed.
@@ -518,7 +543,16 @@ impl<'n> Checker<'n> {
         (0..n)
             .into_par_iter()
             .with_min_len(4)
-            .map_init(|| Sim::new(model, net), |sim, i| f(sim, start + i as u64))
+            .map_init(
+                || Sim::new(model, net),
+                |sim, i| {
+                    let r = f(sim, start + i as u64);
+                    if let Some(done) = &self.runs_done {
+                        done.fetch_add(1, Ordering::Relaxed);
+                    }
+                    r
+                },
+            )
             .collect()
     }
 

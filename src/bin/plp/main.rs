@@ -25,6 +25,7 @@ mod export;
 #[path = "gen.rs"]
 mod generate; // `gen` is a reserved word in edition 2024
 mod source;
+mod status;
 mod verify;
 
 /// Performance Level Profiles: model, translate, export and verify robot scripts.

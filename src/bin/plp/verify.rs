@@ -162,10 +162,11 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode, Diagnostics> {
     let mut failed = false;
     let mut errors = Diagnostics::new();
     for (i, text) in texts.iter().enumerate() {
-        if progress {
-            eprint!("[{}/{}] checking {text} …\r", i + 1, texts.len());
-        }
+        let label = format!("[{}/{}] {text}", i + 1, texts.len());
         if model.lowered[i].is_symbolic() {
+            if progress {
+                eprint!("{label} …\r");
+            }
             let result = model.check_symbolic(i, |mut c| {
                 c = c.order(match args.order {
                     SearchOrder::Bfs => plp::verify::symbolic::Order::Bfs,
@@ -213,11 +214,15 @@ pub fn run(args: &VerifyArgs) -> Result<ExitCode, Diagnostics> {
             }
             continue;
         }
-        match model.check(i, &opts) {
+        let checked = if progress {
+            crate::status::with_run_counter(&label, |runs| {
+                model.check_with(i, &opts, |c| c.progress(runs))
+            })
+        } else {
+            model.check(i, &opts)
+        };
+        match checked {
             Ok(result) => {
-                if progress {
-                    eprint!("\x1b[2K");
-                }
                 failed |= result.satisfied == Some(false);
                 if args.json {
                     println!("{}", json(&result));
