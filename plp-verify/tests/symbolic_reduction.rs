@@ -433,7 +433,7 @@ impl Net {
                 Some((n, _)) => (n, LocationKind::Urgent),
                 None => (*l, LocationKind::Normal),
             };
-            let mut loc = Location::new(n, k);
+            let mut loc = Location::new(n.to_string(), k);
             if k == LocationKind::Normal {
                 loc = loc.with_rate(Rate::new(1, 1));
             }
