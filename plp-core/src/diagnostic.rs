@@ -678,18 +678,8 @@ impl FromIterator<Diagnostic> for Diagnostics {
 
 impl fmt::Display for Diagnostics {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, d) in self.0.iter().enumerate() {
-            if i > 0 {
-                f.write_str("\n\n")?;
-            }
-            write!(f, "{d}")?;
-        }
-        let errors = self.errors().count();
-        let warnings = self.len() - errors;
-        if !self.0.is_empty() {
-            write!(f, "\n\n{errors} error(s), {warnings} warning(s)")?;
-        }
-        Ok(())
+        // Every one of them: nothing is folded.
+        self.folded(usize::MAX).fmt(f)
     }
 }
 

@@ -324,14 +324,9 @@ fn vars_of(e: &Expr, out: &mut Vec<u32>) {
 /// away. The result evaluates as `e` does in every store where `e`
 /// evaluates without error.
 fn simplify(e: &Expr, net: &Network) -> Expr {
-    if let Some(v) = fold(e, net) {
-        return match v {
-            Value::Int(i) if is_boolean(e) => Expr::Bool(i != 0),
-            Value::Int(i) => Expr::Int(i),
-            Value::Double(d) => Expr::Double(d),
-        };
-    }
-    match e {
+    // Bottom-up: the operands first, so that folding a node only ever
+    // evaluates literals and the first variable it meets.
+    let e = match e {
         Expr::Binary(BinOp::And, l, r) => match (simplify(l, net), simplify(r, net)) {
             (Expr::Bool(false), _) => Expr::Bool(false),
             (Expr::Bool(true), x) | (x, Expr::Bool(true)) => x,
@@ -342,14 +337,16 @@ fn simplify(e: &Expr, net: &Network) -> Expr {
             (Expr::Bool(false), x) | (x, Expr::Bool(false)) => x,
             (a, b) => a.or(b),
         },
-        Expr::Unary(UnOp::Not, x) => match simplify(x, net) {
-            Expr::Bool(b) => Expr::Bool(!b),
-            y => Expr::Unary(UnOp::Not, Box::new(y)),
-        },
         Expr::Unary(op, x) => Expr::Unary(*op, Box::new(simplify(x, net))),
         Expr::Binary(op, l, r) => Expr::binary(*op, simplify(l, net), simplify(r, net)),
         Expr::Elem(a, i) => Expr::Elem(*a, Box::new(simplify(i, net))),
         other => other.clone(),
+    };
+    match fold(&e, net) {
+        Some(Value::Int(i)) if is_boolean(&e) => Expr::Bool(i != 0),
+        Some(Value::Int(i)) => Expr::Int(i),
+        Some(Value::Double(d)) => Expr::Double(d),
+        None => e,
     }
 }
 

@@ -674,23 +674,36 @@ impl<'m> Sim<'m> {
     fn apply_edge(&mut self, ge: u32) -> Result<(), Stop> {
         let m = self.m;
         let e = &m.edges[ge as usize];
-        if let Some(literal) = &e.literal {
-            for u in literal.iter() {
-                match *u {
-                    LiteralUpdate::Store { at, value } => {
-                        if let Some(x) = self.ints.get_mut(at as usize) {
-                            *x = value;
-                        }
-                    }
-                    LiteralUpdate::Reset { clock, value } => self.reset_clock(clock, value),
-                }
-            }
-            self.written.extend_from_slice(&e.writes);
-            if self.record_fired {
-                self.fired.push((e.aut, ge));
-            }
-            return Ok(());
+        match &e.literal {
+            Some(literal) => self.apply_literal(literal),
+            None => self.apply_updates(ge)?,
         }
+        self.written.extend_from_slice(&e.writes);
+        if self.record_fired {
+            self.fired.push((e.aut, ge));
+        }
+        Ok(())
+    }
+
+    /// Runs precompiled literal updates.
+    #[inline]
+    fn apply_literal(&mut self, literal: &[LiteralUpdate]) {
+        for u in literal {
+            match *u {
+                LiteralUpdate::Store { at, value } => {
+                    if let Some(x) = self.ints.get_mut(at as usize) {
+                        *x = value;
+                    }
+                }
+                LiteralUpdate::Reset { clock, value } => self.reset_clock(clock, value),
+            }
+        }
+    }
+
+    /// Runs the updates of edge `ge` through the evaluator.
+    fn apply_updates(&mut self, ge: u32) -> Result<(), Stop> {
+        let m = self.m;
+        let e = &m.edges[ge as usize];
         for u in e.updates.iter() {
             let r = match u {
                 Update::Reset { clock, value } => {
@@ -717,10 +730,6 @@ impl<'m> Sim<'m> {
             if let Err(err) = r {
                 return Err(Stop::Error(self.error_text(err, e.aut, Some(ge))));
             }
-        }
-        self.written.extend_from_slice(&e.writes);
-        if self.record_fired {
-            self.fired.push((e.aut, ge));
         }
         Ok(())
     }

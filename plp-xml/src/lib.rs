@@ -210,19 +210,7 @@ pub fn read_plp_dir(dir: impl AsRef<Path>) -> Result<PlpDir, Diagnostics> {
             Err(e) => Read::Errors(e),
         })
         .collect();
-    let mut out = PlpDir {
-        files: Vec::with_capacity(paths.len()),
-        notes: Diagnostics::new(),
-    };
-    let mut errors = Diagnostics::new();
-    for r in reads {
-        out.add(r, &mut errors);
-    }
-    if errors.is_empty() {
-        Ok(out)
-    } else {
-        Err(errors)
-    }
+    PlpDir::from_reads(reads)
 }
 
 /// What one document gave.
@@ -233,11 +221,25 @@ enum Read {
 }
 
 impl PlpDir {
-    fn add(&mut self, r: Read, errors: &mut Diagnostics) {
-        match r {
-            Read::File(f) => self.files.push(f),
-            Read::Note(n) => self.notes.push(n),
-            Read::Errors(e) => errors.extend(e),
+    /// The documents read, in order, or every error among them.
+    fn from_reads(reads: impl IntoIterator<Item = Read>) -> Result<PlpDir, Diagnostics> {
+        let reads = reads.into_iter();
+        let mut out = PlpDir {
+            files: Vec::with_capacity(reads.size_hint().0),
+            notes: Diagnostics::new(),
+        };
+        let mut errors = Diagnostics::new();
+        for r in reads {
+            match r {
+                Read::File(f) => out.files.push(f),
+                Read::Note(n) => out.notes.push(n),
+                Read::Errors(e) => errors.extend(e),
+            }
+        }
+        if errors.is_empty() {
+            Ok(out)
+        } else {
+            Err(errors)
         }
     }
 }
@@ -271,19 +273,7 @@ fn read_one(text: &str, file: &str) -> Read {
 /// # Errors
 /// Every error of every document.
 pub fn read_plp_strs(docs: &[(&str, &str)]) -> Result<PlpDir, Diagnostics> {
-    let mut out = PlpDir {
-        files: Vec::with_capacity(docs.len()),
-        notes: Diagnostics::new(),
-    };
-    let mut errors = Diagnostics::new();
-    for (text, file) in docs {
-        out.add(read_one(text, file), &mut errors);
-    }
-    if errors.is_empty() {
-        Ok(out)
-    } else {
-        Err(errors)
-    }
+    PlpDir::from_reads(docs.iter().map(|(text, file)| read_one(text, file)))
 }
 
 /// Reads a control graph.
