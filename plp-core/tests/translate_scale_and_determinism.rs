@@ -86,3 +86,82 @@ fn large_benchmarks_translate() {
     );
     assert_eq!(t.network.automata().len(), 90_001);
 }
+
+/// PLP automata are built in parallel; those that declare a sample variable
+/// of their own are built again in order. The variables must come out in PLP
+/// order, each automaton drawing into its own, and errors in PLP order too.
+#[test]
+fn sample_variables_keep_plp_order_when_built_in_parallel() {
+    use plp_core::ir::{Expr, LValue, Update, VarOrigin};
+    use plp_core::prelude::*;
+    let mut b = System::builder("s");
+    let mut names = Vec::new();
+    for i in 0..40 {
+        let name = format!("p{i:02}");
+        let runtime = match i % 3 {
+            0 => Distribution::normal(5.0, 1.0),
+            1 => Distribution::uniform(1.0, 2.0),
+            _ => Distribution::gamma(2.0, 1.5),
+        };
+        b = b.plp(Plp::achieve(name.as_str()).runtime(runtime));
+        names.push(name);
+    }
+    let system = b
+        .graph(ControlGraph::builder("g").launcher("all", |mut l| {
+            for n in &names {
+                l = l.run(n.as_str());
+            }
+            l
+        }))
+        .build()
+        .unwrap();
+    let t = translate(&system).unwrap();
+    let net = &t.network;
+    let sampled: Vec<&str> = net
+        .vars()
+        .iter()
+        .filter_map(|v| match &v.origin {
+            VarOrigin::Runtime { plp } => Some(plp.as_str()),
+            _ => None,
+        })
+        .collect();
+    let expected: Vec<&str> = names
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| i % 3 != 1)
+        .map(|(_, n)| n.as_str())
+        .collect();
+    assert_eq!(sampled, expected);
+    for n in &expected {
+        let own = net.var(&format!("{n}_d")).unwrap();
+        let a = &net.automata()[net.automata().iter().position(|a| a.name() == *n).unwrap()];
+        let mut reads = Vec::new();
+        let mut note = |e: &Expr| {
+            e.any_node(&mut |x| {
+                if let Expr::Var(v) = x {
+                    reads.push(*v);
+                }
+                false
+            });
+        };
+        for e in a.edges() {
+            if let Some(g) = &e.guard {
+                note(g);
+            }
+            for u in &e.updates {
+                if let Update::Assign { target, value } = u {
+                    note(value);
+                    if let LValue::Var(v) = target {
+                        note(&Expr::var(*v));
+                    }
+                }
+            }
+        }
+        assert!(reads.contains(&own), "{n} does not use {n}_d");
+        for v in &reads {
+            let name = net.vars()[v.index()].name();
+            assert!(!name.ends_with("_d") || name == format!("{n}_d"), "{n} uses {name}");
+        }
+    }
+    assert_eq!(json(&t), json(&translate(&system).unwrap()));
+}

@@ -107,6 +107,7 @@
 
 use crate::hash::{HashMap, HashSet};
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::decimal::Decimal;
@@ -247,23 +248,66 @@ pub(crate) struct PlpInfo {
     pub params: HashMap<String, (VarId, Kind, VarType)>,
 }
 
-pub(crate) struct Ctx<'s> {
+/// What translating one automaton reads: the system, the options and the
+/// global declarations made before the automata are built. It is shared
+/// (read-only) by the PLP automata, which are translated in parallel.
+pub(crate) struct Shared<'s> {
     pub system: &'s System,
     pub options: &'s TranslateOptions,
     pub scales: Scales,
-    pub net: Network,
-    pub alloc: NameAllocator,
     pub vars: HashMap<String, (VarId, Kind, VarType)>,
     pub consts: HashMap<String, Resolved>,
     pub plps: Vec<PlpInfo>,
     pub plp_index: HashMap<String, usize>,
     pub resources: HashMap<String, (VarId, i64)>,
+    /// The common scale of each resource's capacity and quantities.
+    pub resource_scales: HashMap<String, u32>,
     pub running_count: Option<VarId>,
-    pub watched: HashSet<VarId>,
     pub changed: Option<ChannelId>,
+}
+
+/// The translation under way: the shared part, the network being built, the
+/// names handed out and the diagnostics so far.
+pub(crate) struct Ctx<'s> {
+    pub shared: Shared<'s>,
+    pub net: Network,
+    pub alloc: NameAllocator,
+    pub watched: HashSet<VarId>,
     pub diags: Diagnostics,
     pub node_auts: HashMap<(String, String), AutomatonId>,
     pub graph_busy: HashMap<String, VarId>,
+}
+
+impl<'s> std::ops::Deref for Ctx<'s> {
+    type Target = Shared<'s>;
+    fn deref(&self) -> &Shared<'s> {
+        &self.shared
+    }
+}
+
+impl std::ops::DerefMut for Ctx<'_> {
+    fn deref_mut(&mut self) -> &mut Self::Target {
+        &mut self.shared
+    }
+}
+
+/// The common scale (digits after the point) of each resource's capacity
+/// and the quantities PLPs take of it, in one pass over the PLPs.
+fn resource_scales(system: &System) -> HashMap<String, u32> {
+    let mut out: HashMap<String, u32> = HashMap::default();
+    for r in &system.resources {
+        // As `System::resource`, the first declaration of a name counts.
+        out.entry(r.name.clone())
+            .or_insert_with(|| r.capacity.map_or(0, Decimal::scale));
+    }
+    for q in system.plps.iter().flat_map(|p| &p.resources) {
+        if let ResourceUse::Quantity(d) = q.usage
+            && let Some(s) = out.get_mut(&q.resource)
+        {
+            *s = (*s).max(d.scale());
+        }
+    }
+    out
 }
 
 pub(crate) fn kind_of(ty: &VarType) -> Kind {
@@ -277,19 +321,22 @@ pub(crate) fn kind_of(ty: &VarType) -> Kind {
 impl<'s> Ctx<'s> {
     fn new(system: &'s System, options: &'s TranslateOptions, avoid: HashSet<String>) -> Ctx<'s> {
         Ctx {
-            system,
-            options,
-            scales: Scales::of(system, &options.query_times),
+            shared: Shared {
+                system,
+                options,
+                scales: Scales::of(system, &options.query_times),
+                vars: HashMap::default(),
+                consts: HashMap::default(),
+                plps: Vec::new(),
+                plp_index: HashMap::default(),
+                resources: HashMap::default(),
+                resource_scales: HashMap::default(),
+                running_count: None,
+                changed: None,
+            },
             net: Network::new(),
             alloc: NameAllocator::avoiding(avoid),
-            vars: HashMap::default(),
-            consts: HashMap::default(),
-            plps: Vec::new(),
-            plp_index: HashMap::default(),
-            resources: HashMap::default(),
-            running_count: None,
             watched: HashSet::default(),
-            changed: None,
             diags: Diagnostics::new(),
             node_auts: HashMap::default(),
             graph_busy: HashMap::default(),
@@ -300,12 +347,77 @@ impl<'s> Ctx<'s> {
         self.diags.push(d);
     }
 
-    /// An integer value that must fit UPPAAL's 32-bit int.
+    /// [`Shared::int32`], reporting into the translation's diagnostics.
     pub fn int32(&mut self, v: i128, what: &str, path: &ModelPath) -> i64 {
+        self.shared.int32(&mut self.diags, v, what, path)
+    }
+
+    /// [`Shared::ticks`], reporting into the translation's diagnostics.
+    pub fn ticks(&mut self, t: Decimal, path: &ModelPath) -> i64 {
+        self.shared.ticks(&mut self.diags, t, path)
+    }
+
+    /// [`Shared::condition`], reporting into the translation's diagnostics.
+    pub fn condition(
+        &mut self,
+        e: &crate::expr::Expr,
+        plp: Option<usize>,
+        path: &ModelPath,
+    ) -> ir::Expr {
+        self.shared.condition(&mut self.diags, e, plp, path)
+    }
+
+    /// [`Shared::value_for`], reporting into the translation's diagnostics.
+    pub fn value_for(
+        &mut self,
+        e: &crate::expr::Expr,
+        target: Kind,
+        plp: Option<usize>,
+        path: &ModelPath,
+    ) -> ir::Expr {
+        self.shared.value_for(&mut self.diags, e, target, plp, path)
+    }
+
+    /// [`Shared::target`], reporting into the translation's diagnostics.
+    pub fn target(
+        &mut self,
+        name: &str,
+        plp: Option<usize>,
+        path: &ModelPath,
+    ) -> Option<(VarId, Kind)> {
+        self.shared.target(&mut self.diags, name, plp, path)
+    }
+
+    /// Declares a model-typed variable.
+    pub fn declare(
+        &mut self,
+        name: &str,
+        ty: &VarType,
+        init: &Value,
+        origin: VarOrigin,
+        path: &ModelPath,
+    ) -> VarId {
+        let ir_name = self.alloc.claim(name);
+        let init = self.shared.value_units(&mut self.diags, init, ty, path);
+        let kind = match ty {
+            VarType::Bool => VarKind::Bool { init: init != 0 },
+            _ => {
+                let (lo, hi) = self.shared.range_of(&mut self.diags, ty, path);
+                VarKind::Int { lo, hi, init }
+            }
+        };
+        self.net
+            .add_var(ir::VarDecl::new(ir_name, kind).with_origin(origin))
+    }
+}
+
+impl Shared<'_> {
+    /// An integer value that must fit UPPAAL's 32-bit int.
+    pub fn int32(&self, diags: &mut Diagnostics, v: i128, what: &str, path: &ModelPath) -> i64 {
         match i32::try_from(v) {
             Ok(v) => i64::from(v),
             Err(_) => {
-                self.error(
+                diags.push(
                     Diagnostic::error(
                         Code::InexactNumber,
                         format!("{what} is {v} after scaling, beyond UPPAAL's 32-bit integers"),
@@ -319,11 +431,11 @@ impl<'s> Ctx<'s> {
     }
 
     /// A time in ticks.
-    pub fn ticks(&mut self, t: Decimal, path: &ModelPath) -> i64 {
+    pub fn ticks(&self, diags: &mut Diagnostics, t: Decimal, path: &ModelPath) -> i64 {
         match t.scaled_to(self.scales.time.ilog10()) {
-            Some(v) => self.int32(v, &format!("the time {t}"), path),
+            Some(v) => self.int32(diags, v, &format!("the time {t}"), path),
             None => {
-                self.error(
+                diags.push(
                     Diagnostic::error(
                         Code::InexactNumber,
                         format!("the time {t} is finer than 10^-9 time units"),
@@ -337,19 +449,19 @@ impl<'s> Ctx<'s> {
     }
 
     /// A value of a variable's type as an IR integer.
-    pub fn value_units(&mut self, v: &Value, ty: &VarType, path: &ModelPath) -> i64 {
+    pub fn value_units(&self, diags: &mut Diagnostics, v: &Value, ty: &VarType, path: &ModelPath) -> i64 {
         match (v, ty) {
             (Value::Bool(b), _) => i64::from(*b),
             (Value::Num(d), VarType::Real { .. }) => {
                 match d.scaled_to(self.scales.value.ilog10()) {
-                    Some(x) => self.int32(x, &format!("the value {d}"), path),
+                    Some(x) => self.int32(diags, x, &format!("the value {d}"), path),
                     None => 0,
                 }
             }
             (Value::Num(d), _) => match d.to_i64() {
-                Some(x) => self.int32(i128::from(x), &format!("the value {d}"), path),
+                Some(x) => self.int32(diags, i128::from(x), &format!("the value {d}"), path),
                 None => {
-                    self.error(
+                    diags.push(
                         Diagnostic::error(Code::InexactNumber, format!("{d} is not an integer"))
                             .at(path.clone())
                             .with_help("integer variables hold whole numbers"),
@@ -361,41 +473,19 @@ impl<'s> Ctx<'s> {
     }
 
     /// The IR range of a type.
-    pub fn range_of(&mut self, ty: &VarType, path: &ModelPath) -> (i64, i64) {
+    pub fn range_of(&self, diags: &mut Diagnostics, ty: &VarType, path: &ModelPath) -> (i64, i64) {
         match ty {
             VarType::Bool => (0, 1),
             VarType::Int { lo, hi } => (
-                self.int32(i128::from(*lo), "the lower bound", path),
-                self.int32(i128::from(*hi), "the upper bound", path),
+                self.int32(diags, i128::from(*lo), "the lower bound", path),
+                self.int32(diags, i128::from(*hi), "the upper bound", path),
             ),
             VarType::Real { lo, hi, .. } => {
-                let lo = self.value_units(&Value::Num(*lo), ty, path);
-                let hi = self.value_units(&Value::Num(*hi), ty, path);
+                let lo = self.value_units(diags, &Value::Num(*lo), ty, path);
+                let hi = self.value_units(diags, &Value::Num(*hi), ty, path);
                 (lo, hi)
             }
         }
-    }
-
-    /// Declares a model-typed variable.
-    pub fn declare(
-        &mut self,
-        name: &str,
-        ty: &VarType,
-        init: &Value,
-        origin: VarOrigin,
-        path: &ModelPath,
-    ) -> VarId {
-        let ir_name = self.alloc.claim(name);
-        let init = self.value_units(init, ty, path);
-        let kind = match ty {
-            VarType::Bool => VarKind::Bool { init: init != 0 },
-            _ => {
-                let (lo, hi) = self.range_of(ty, path);
-                VarKind::Int { lo, hi, init }
-            }
-        };
-        self.net
-            .add_var(ir::VarDecl::new(ir_name, kind).with_origin(origin))
     }
 
     /// The name resolver of a scope: a PLP's parameters (if any), then the
@@ -417,7 +507,8 @@ impl<'s> Ctx<'s> {
     /// Runs a lowering in a scope; an error is recorded at `path` and
     /// `fallback` returned, so translation goes on and reports everything.
     fn lowering<T>(
-        &mut self,
+        &self,
+        diags: &mut Diagnostics,
         plp: Option<usize>,
         path: &ModelPath,
         fallback: T,
@@ -434,35 +525,60 @@ impl<'s> Ctx<'s> {
             })
         };
         result.unwrap_or_else(|d| {
-            self.error(d.at(path.clone()));
+            diags.push(d.at(path.clone()));
             fallback
         })
     }
 
     /// Lowers a condition in a scope, recording errors at `path`.
     pub fn condition(
-        &mut self,
+        &self,
+        diags: &mut Diagnostics,
         e: &crate::expr::Expr,
         plp: Option<usize>,
         path: &ModelPath,
     ) -> ir::Expr {
-        self.lowering(plp, path, ir::Expr::Bool(false), |l| l.condition(e))
+        self.lowering(diags, plp, path, ir::Expr::Bool(false), |l| l.condition(e))
     }
 
     /// Lowers a value for a target kind.
     pub fn value_for(
-        &mut self,
+        &self,
+        diags: &mut Diagnostics,
         e: &crate::expr::Expr,
         target: Kind,
         plp: Option<usize>,
         path: &ModelPath,
     ) -> ir::Expr {
-        self.lowering(plp, path, ir::Expr::Int(0), |l| l.value_for(e, target))
+        self.lowering(diags, plp, path, ir::Expr::Int(0), |l| l.value_for(e, target))
     }
+
+    /// The common scale of a resource's capacity and quantities.
+    fn resource_scale(&self, name: &str) -> u32 {
+        self.resource_scales.get(name).copied().unwrap_or(0)
+    }
+
+    fn resource_units_quiet(&self, d: Decimal, name: &str) -> i64 {
+        d.scaled_to(self.resource_scale(name))
+            .and_then(|v| i64::try_from(v).ok())
+            .unwrap_or(0)
+    }
+
+    /// The units a PLP takes of a resource.
+    pub fn resource_take(&self, name: &str, usage: ResourceUse) -> Option<(VarId, i64, i64)> {
+        let (used, cap) = *self.resources.get(name)?;
+        let q = match usage {
+            ResourceUse::Exclusive => cap,
+            ResourceUse::Quantity(d) => self.resource_units_quiet(d, name),
+        };
+        Some((used, q, cap))
+    }
+
 
     /// The IR variable an assignment target names, with its kind.
     pub fn target(
-        &mut self,
+        &self,
+        diags: &mut Diagnostics,
         name: &str,
         plp: Option<usize>,
         path: &ModelPath,
@@ -471,7 +587,7 @@ impl<'s> Ctx<'s> {
         match resolved {
             Some(Resolved::Var(v, k)) => Some((v, k)),
             _ => {
-                self.error(
+                diags.push(
                     Diagnostic::error(
                         Code::TranslateExpr,
                         format!("`{name}` is not a variable that can be assigned"),
@@ -484,6 +600,9 @@ impl<'s> Ctx<'s> {
         }
     }
 
+}
+
+impl Ctx<'_> {
     fn declare_model(&mut self) {
         for v in &self.system.variables {
             let path = ModelPath::variable(&v.name);
@@ -601,6 +720,7 @@ impl<'s> Ctx<'s> {
             self.running_count = Some(count);
         }
         // Resources: a usage counter in units of the finest quantity.
+        self.resource_scales = resource_scales(system);
         for r in &system.resources {
             let cap = r.capacity.unwrap_or(Decimal::ONE);
             let path =
@@ -632,41 +752,9 @@ impl<'s> Ctx<'s> {
         }
     }
 
-    /// The common scale of a resource's capacity and quantities.
-    fn resource_scale(&self, name: &str) -> u32 {
-        let r = self.system.resource(name);
-        let mut s = r.and_then(|r| r.capacity).map_or(0, Decimal::scale);
-        for p in &self.system.plps {
-            for q in &p.resources {
-                if q.resource == name
-                    && let ResourceUse::Quantity(d) = q.usage
-                {
-                    s = s.max(d.scale());
-                }
-            }
-        }
-        s
-    }
-
-    fn resource_units_quiet(&self, d: Decimal, name: &str) -> i64 {
-        d.scaled_to(self.resource_scale(name))
-            .and_then(|v| i64::try_from(v).ok())
-            .unwrap_or(0)
-    }
-
     fn resource_units(&mut self, d: Decimal, name: &str, path: &ModelPath) -> i64 {
         let v = d.scaled_to(self.resource_scale(name)).unwrap_or(0);
-        self.int32(v, &format!("the quantity {d}"), path)
-    }
-
-    /// The units a PLP takes of a resource.
-    pub fn resource_take(&self, name: &str, usage: ResourceUse) -> Option<(VarId, i64, i64)> {
-        let (used, cap) = *self.resources.get(name)?;
-        let q = match usage {
-            ResourceUse::Exclusive => cap,
-            ResourceUse::Quantity(d) => self.resource_units_quiet(d, name),
-        };
-        Some((used, q, cap))
+        self.shared.int32(&mut self.diags, v, &format!("the quantity {d}"), path)
     }
 
     /// Variables read by conditions that must take effect at once.
@@ -741,8 +829,27 @@ impl<'s> Ctx<'s> {
         self.compute_watched();
         self.diags = declared;
         let watched = std::mem::take(&mut self.watched);
-        for i in 0..self.system.plps.len() {
-            let aut = plp::translate_plp(&mut self, &watched, i);
+        // PLP automata depend only on the shared context: they are built in
+        // parallel, then added in PLP order with their diagnostics, so the
+        // result does not depend on the schedule. The few PLPs that declare a
+        // variable of their own are built again, in order, declaring it.
+        let built: Vec<_> = (0..self.system.plps.len())
+            .into_par_iter()
+            .map(|i| plp::translate_plp(&self.shared, &watched, i))
+            .collect();
+        self.net.reserve_automata(built.len() + self.system.graphs.len());
+        for (i, b) in built.into_iter().enumerate() {
+            let (aut, diags) = match b {
+                Some(done) => done,
+                None => plp::translate_plp_declaring(
+                    &self.shared,
+                    &watched,
+                    i,
+                    &mut self.alloc,
+                    &mut self.net,
+                ),
+            };
+            self.diags.extend(diags);
             self.net.push_automaton(aut);
         }
         graph::translate_graphs(&mut self, &watched);
@@ -771,8 +878,8 @@ impl<'s> Ctx<'s> {
         }
         Ok(Translation {
             network: self.net,
-            scales: self.scales,
-            options: self.options.clone(),
+            scales: self.shared.scales,
+            options: self.shared.options.clone(),
             warnings,
             names,
         })

@@ -5,13 +5,14 @@ use crate::hash::HashSet;
 use super::emit::{AutomatonBuilder, EdgeSpec, all, and, any, not};
 use super::lower::Kind;
 use super::runtime::{RuntimeEncoding, rate_per_tick, windows};
-use super::{Ctx, status};
+use super::names::NameAllocator;
+use super::{Shared, status};
 use crate::decimal::Decimal;
-use crate::diagnostic::{Code, Diagnostic, ModelPath};
+use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 use crate::expr::{Assignment, BinOp, Effect, Expr as MExpr, UnOp};
 use crate::ir::{
-    self, Automaton, Expr, Location, LocationId, Node, Origin, Rate, Sync, Update, VarId, VarKind,
-    VarOrigin,
+    self, Automaton, Expr, Location, LocationId, Network, Node, Origin, Rate, Sync, Update, VarId,
+    VarKind, VarOrigin,
 };
 use crate::model::{
     ConcurrentModule, Distribution, FailureMode, Given, Initially, Plp, PlpBody, Termination,
@@ -42,8 +43,19 @@ struct Watcher {
     updates: Vec<Update>,
 }
 
+/// Where a PLP's own declarations (its runtime sample variable) go.
+enum Declarer<'d> {
+    /// Declared at once.
+    Now(&'d mut NameAllocator, &'d mut Network),
+    /// Not possible in this pass: noted, and the PLP is translated again
+    /// with [`Declarer::Now`].
+    Deferred { needed: bool },
+}
+
 struct PlpCx<'c, 's, 'w> {
-    cx: &'c mut Ctx<'s>,
+    cx: &'c Shared<'s>,
+    diags: Diagnostics,
+    declarer: Declarer<'c>,
     b: AutomatonBuilder<'w>,
     i: usize,
     plp: &'s Plp,
@@ -60,18 +72,49 @@ struct PlpCx<'c, 's, 'w> {
     start: Option<LocationId>,
 }
 
-pub(super) fn translate_plp(cx: &mut Ctx<'_>, watched: &HashSet<VarId>, i: usize) -> Automaton {
+/// The automaton of PLP `i` and its diagnostics, translated from the shared
+/// context alone (so PLPs can be translated in parallel); `None` when the PLP
+/// declares a variable of its own, which [`translate_plp_declaring`] does.
+pub(super) fn translate_plp(
+    cx: &Shared<'_>,
+    watched: &HashSet<VarId>,
+    i: usize,
+) -> Option<(Automaton, Diagnostics)> {
+    match translate_one(cx, watched, i, Declarer::Deferred { needed: false }) {
+        (_, _, Declarer::Deferred { needed: true }) => None,
+        (aut, diags, _) => Some((aut, diags)),
+    }
+}
+
+/// The automaton of PLP `i` and its diagnostics, declaring what it needs in
+/// `net`; call in PLP order, so declarations keep their order.
+pub(super) fn translate_plp_declaring(
+    cx: &Shared<'_>,
+    watched: &HashSet<VarId>,
+    i: usize,
+    alloc: &mut NameAllocator,
+    net: &mut Network,
+) -> (Automaton, Diagnostics) {
+    let (aut, diags, _) = translate_one(cx, watched, i, Declarer::Now(alloc, net));
+    (aut, diags)
+}
+
+fn translate_one<'d>(
+    cx: &'d Shared<'_>,
+    watched: &HashSet<VarId>,
+    i: usize,
+    declarer: Declarer<'d>,
+) -> (Automaton, Diagnostics, Declarer<'d>) {
     let plp = &cx.system.plps[i];
-    let info = cx.plps[i].clone();
+    let info = &cx.plps[i];
     let aut = Automaton::new(
         info.aut_name.clone(),
         Origin::Plp {
             name: plp.name.clone(),
         },
     );
-    let changed = cx.changed;
     let mut p = PlpCx {
-        b: AutomatonBuilder::new(aut, watched, changed),
+        b: AutomatonBuilder::new(aut, watched, cx.changed),
         i,
         plp,
         path: ModelPath::plp(&plp.name),
@@ -84,9 +127,11 @@ pub(super) fn translate_plp(cx: &mut Ctx<'_>, watched: &HashSet<VarId>, i: usize
         wait: None,
         start: None,
         cx,
+        diags: Diagnostics::new(),
+        declarer,
     };
-    p.build(&info);
-    p.b.finish()
+    p.build(info);
+    (p.b.finish(), p.diags, p.declarer)
 }
 
 fn set(v: VarId, value: i64) -> Update {
@@ -104,14 +149,14 @@ impl PlpCx<'_, '_, '_> {
 
     fn cond(&mut self, e: &MExpr, field: &str) -> Expr {
         let path = self.field(field);
-        self.cx.condition(e, Some(self.i), &path)
+        self.cx.condition(&mut self.diags, e, Some(self.i), &path)
     }
 
     fn conds<'e>(&mut self, es: impl IntoIterator<Item = &'e MExpr>, field: &str) -> Vec<Expr> {
         let path = self.field(field);
         es.into_iter()
             .enumerate()
-            .map(|(k, e)| self.cx.condition(e, Some(self.i), &path.clone().index(k)))
+            .map(|(k, e)| self.cx.condition(&mut self.diags, e, Some(self.i), &path.clone().index(k)))
             .collect()
     }
 
@@ -151,8 +196,8 @@ impl PlpCx<'_, '_, '_> {
         when: Option<&Expr>,
         path: &ModelPath,
     ) -> Option<Update> {
-        let (v, kind) = self.cx.target(&a.target, Some(self.i), path)?;
-        let value = self.cx.value_for(&a.value, kind, Some(self.i), path);
+        let (v, kind) = self.cx.target(&mut self.diags, &a.target, Some(self.i), path)?;
+        let value = self.cx.value_for(&mut self.diags, &a.value, kind, Some(self.i), path);
         let value = match when {
             None => value,
             Some(c) => Expr::cond(c.clone(), value, Expr::var(v)),
@@ -176,7 +221,7 @@ impl PlpCx<'_, '_, '_> {
                     }
                 }
                 Effect::When { condition, effects } => {
-                    let c = self.cx.condition(condition, Some(self.i), &p);
+                    let c = self.cx.condition(&mut self.diags, condition, Some(self.i), &p);
                     let c = match &when {
                         None => c,
                         Some(w) => and(w.clone(), c),
@@ -190,14 +235,14 @@ impl PlpCx<'_, '_, '_> {
                     effects,
                 } => {
                     let bounds = [lo, hi].map(|e| {
-                        let v = self.cx.value_for(e, Kind::Int, Some(self.i), &p);
+                        let v = self.cx.value_for(&mut self.diags, e, Kind::Int, Some(self.i), &p);
                         match v {
                             Expr::Int(x) => Some(x),
                             _ => None,
                         }
                     });
                     let [Some(lo), Some(hi)] = bounds else {
-                        self.cx.error(
+                        self.diags.push(
                             Diagnostic::error(
                                 Code::TranslateExpr,
                                 format!("the domain of `{var}` is not a constant integer range"),
@@ -223,12 +268,23 @@ impl PlpCx<'_, '_, '_> {
         if let Some(v) = self.sample {
             return v;
         }
-        let name = self.cx.alloc.claim(&format!("{}_d", self.plp.name));
-        let v = self.cx.net.add_var(
-            ir::VarDecl::new(name, VarKind::Double { init: 0.0 }).with_origin(VarOrigin::Runtime {
-                plp: self.plp.name.clone(),
-            }),
-        );
+        let v = match &mut self.declarer {
+            Declarer::Now(alloc, net) => {
+                let name = alloc.claim(&format!("{}_d", self.plp.name));
+                net.add_var(
+                    ir::VarDecl::new(name, VarKind::Double { init: 0.0 }).with_origin(
+                        VarOrigin::Runtime {
+                            plp: self.plp.name.clone(),
+                        },
+                    ),
+                )
+            }
+            Declarer::Deferred { needed } => {
+                // Any id will do: this attempt is thrown away.
+                *needed = true;
+                VarId::from_index(0)
+            }
+        };
         self.sample = Some(v);
         v
     }
@@ -252,7 +308,7 @@ impl PlpCx<'_, '_, '_> {
             };
         match *d {
             Distribution::Uniform { lo, hi } => {
-                let (lo, hi) = (self.cx.ticks(lo, path), self.cx.ticks(hi, path));
+                let (lo, hi) = (self.cx.ticks(&mut self.diags, lo, path), self.cx.ticks(&mut self.diags, hi, path));
                 let exit = (lo > 0).then(|| t.clone().ge(Expr::Int(lo)));
                 vec![window(
                     Some(t.clone().le(Expr::Int(hi))),
@@ -262,7 +318,7 @@ impl PlpCx<'_, '_, '_> {
                 )]
             }
             Distribution::Constant { value } => {
-                let c = self.cx.ticks(value, path);
+                let c = self.cx.ticks(&mut self.diags, value, path);
                 vec![window(
                     Some(t.clone().le(Expr::Int(c))),
                     (c > 0).then(|| t.clone().ge(Expr::Int(c))),
@@ -280,7 +336,7 @@ impl PlpCx<'_, '_, '_> {
                         weight: 1,
                     }],
                     _ => {
-                        self.cx.error(
+                        self.diags.push(
                             Diagnostic::error(
                                 Code::InexactNumber,
                                 format!("the rate {rate} cannot be written as a rate per tick"),
@@ -368,9 +424,7 @@ impl PlpCx<'_, '_, '_> {
                 .iter()
                 .enumerate()
                 .map(|(k, c)| {
-                    let g = self
-                        .cx
-                        .condition(&c.when, Some(self.i), &path.clone().index(k));
+                    let g = self.cx.condition(&mut self.diags, &c.when, Some(self.i), &path.clone().index(k));
                     (Some(g), &c.then)
                 })
                 .collect(),
@@ -492,7 +546,7 @@ impl PlpCx<'_, '_, '_> {
         }
         for m in &self.plp.concurrent_modules {
             let Some(&j) = self.cx.plp_index.get(m.plp()) else {
-                self.cx.error(
+                self.diags.push(
                     Diagnostic::error(Code::UnknownPlp, format!("no PLP named `{}`", m.plp()))
                         .at(self.field("concurrent_modules"))
                         .with_help("name a PLP of the system"),
@@ -607,7 +661,7 @@ impl PlpCx<'_, '_, '_> {
                 match pick(g, c.as_ref()) {
                     Some(p) => probs.push(p),
                     None => {
-                        self.cx.error(
+                        self.diags.push(
                             Diagnostic::error(
                                 Code::ConditionMismatch,
                                 format!(
@@ -645,7 +699,7 @@ impl PlpCx<'_, '_, '_> {
             .iter()
             .map(|p| {
                 let w = p.scaled_to(scale).unwrap_or(0).max(0);
-                u64::try_from(self.cx.int32(w, &format!("the weight of {p}"), &path)).unwrap_or(0)
+                u64::try_from(self.cx.int32(&mut self.diags, w, &format!("the weight of {p}"), &path)).unwrap_or(0)
             })
             .collect()
     }
@@ -664,7 +718,7 @@ impl PlpCx<'_, '_, '_> {
                     self.start_updates.push(add(used, q));
                     self.release.push(add(used, -q));
                 }
-                None => self.cx.error(
+                None => self.diags.push(
                     Diagnostic::error(
                         Code::UnknownResource,
                         format!("no resource named `{}`", req.resource),
@@ -762,28 +816,26 @@ impl PlpCx<'_, '_, '_> {
                 let mut failc = Vec::new();
                 for (k, t) in m.success_termination.iter().enumerate() {
                     match t {
-                        Termination::When(c) => succ.push(self.cx.condition(
-                            c,
-                            Some(self.i),
-                            &self.field("success_termination").index(k),
-                        )),
-                        Termination::After(d) => timeouts_ok.push(
-                            self.cx
-                                .ticks(*d, &self.field("success_termination").index(k)),
-                        ),
+                        Termination::When(c) => {
+                            let path = self.field("success_termination").index(k);
+                            succ.push(self.cx.condition(&mut self.diags, c, Some(self.i), &path));
+                        }
+                        Termination::After(d) => {
+                            let path = self.field("success_termination").index(k);
+                            timeouts_ok.push(self.cx.ticks(&mut self.diags, *d, &path));
+                        }
                     }
                 }
                 for (k, t) in m.failure_termination.iter().enumerate() {
                     match t {
-                        Termination::When(c) => failc.push(self.cx.condition(
-                            c,
-                            Some(self.i),
-                            &self.field("failure_termination").index(k),
-                        )),
-                        Termination::After(d) => timeouts_fail.push(
-                            self.cx
-                                .ticks(*d, &self.field("failure_termination").index(k)),
-                        ),
+                        Termination::When(c) => {
+                            let path = self.field("failure_termination").index(k);
+                            failc.push(self.cx.condition(&mut self.diags, c, Some(self.i), &path));
+                        }
+                        Termination::After(d) => {
+                            let path = self.field("failure_termination").index(k);
+                            timeouts_fail.push(self.cx.ticks(&mut self.diags, *d, &path));
+                        }
                     }
                 }
                 let trap_ft = (!failc.is_empty() || !timeouts_fail.is_empty())
@@ -1101,7 +1153,7 @@ impl PlpCx<'_, '_, '_> {
         let mut earlier: Vec<Expr> = Vec::new();
         let conditional = cases.iter().any(|(c, _)| c.is_some());
         for (k, (c, probs)) in cases.into_iter().enumerate() {
-            let cond = c.map(|c| self.cx.condition(&c, Some(self.i), &path.clone().index(k)));
+            let cond = c.map(|c| self.cx.condition(&mut self.diags, &c, Some(self.i), &path.clone().index(k)));
             let guard = match &cond {
                 None => pre.clone(),
                 Some(g) => and(
@@ -1167,7 +1219,7 @@ impl PlpCx<'_, '_, '_> {
         let mut out = Vec::new();
         let mut parts = Vec::new();
         conjuncts(e, &mut parts);
-        let resolve_var = |cx: &Ctx<'_>, n: &str, i: usize| {
+        let resolve_var = |cx: &Shared<'_>, n: &str, i: usize| {
             matches!(
                 cx.resolver(Some(i))(n),
                 Some(super::lower::Resolved::Var(..))
@@ -1216,13 +1268,13 @@ impl PlpCx<'_, '_, '_> {
     /// The observation result edges from `from` to `to`.
     fn observation(&mut self, o: &crate::model::Observe, from: LocationId, to: LocationId) {
         let path = self.field("output");
-        let Some((out, kind)) = self.cx.target(&o.output, Some(self.i), &path) else {
+        let Some((out, kind)) = self.cx.target(&mut self.diags, &o.output, Some(self.i), &path) else {
             return;
         };
         let ty = self.output_type(&o.output);
         let truth = o.ground_truth.as_ref().map(|g| {
-            self.cx
-                .value_for(g, kind, Some(self.i), &self.field("ground_truth"))
+            let path = self.field("ground_truth");
+            self.cx.value_for(&mut self.diags, g, kind, Some(self.i), &path)
         });
         let Some(truth) = truth else {
             for v in self.domain(&ty, &path) {
@@ -1296,7 +1348,7 @@ impl PlpCx<'_, '_, '_> {
         };
         let count = (hi - lo) / step + 1;
         if count > 256 {
-            self.cx.error(
+            self.diags.push(
                 Diagnostic::error(
                     Code::ObservationDomain,
                     format!("the observed output has {count} values, too many to enumerate"),
