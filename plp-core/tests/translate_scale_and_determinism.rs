@@ -160,7 +160,10 @@ fn sample_variables_keep_plp_order_when_built_in_parallel() {
         assert!(reads.contains(&own), "{n} does not use {n}_d");
         for v in &reads {
             let name = net.vars()[v.index()].name();
-            assert!(!name.ends_with("_d") || name == format!("{n}_d"), "{n} uses {name}");
+            assert!(
+                !name.ends_with("_d") || name == format!("{n}_d"),
+                "{n} uses {name}"
+            );
         }
     }
     assert_eq!(json(&t), json(&translate(&system).unwrap()));

@@ -163,8 +163,9 @@ impl Symbol {
     }
 }
 
-/// Answers "what is this name" for the type checker.
-pub trait Scope {
+/// Answers "what is this name" for the type checker. Scopes are `Sync`, so
+/// validation can check PLPs in parallel against one system scope.
+pub trait Scope: Sync {
     /// The symbol named `name`, or `None` when the name is unknown.
     fn lookup(&self, name: &str) -> Option<Symbol>;
 

@@ -483,6 +483,15 @@ impl Network {
         id
     }
 
+    /// Makes room for more declarations: `vars` variables, `clocks` clocks
+    /// and `channels` channels.
+    pub fn reserve_declarations(&mut self, vars: usize, clocks: usize, channels: usize) {
+        self.vars.reserve(vars);
+        self.clocks.reserve(clocks);
+        self.channels.reserve(channels);
+        self.names.reserve(vars + clocks + channels);
+    }
+
     /// Makes room for `n` more automata (their table is large: growing it
     /// by doubling would copy it and, for a moment, hold it twice).
     pub fn reserve_automata(&mut self, n: usize) {

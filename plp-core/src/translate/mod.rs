@@ -449,7 +449,13 @@ impl Shared<'_> {
     }
 
     /// A value of a variable's type as an IR integer.
-    pub fn value_units(&self, diags: &mut Diagnostics, v: &Value, ty: &VarType, path: &ModelPath) -> i64 {
+    pub fn value_units(
+        &self,
+        diags: &mut Diagnostics,
+        v: &Value,
+        ty: &VarType,
+        path: &ModelPath,
+    ) -> i64 {
         match (v, ty) {
             (Value::Bool(b), _) => i64::from(*b),
             (Value::Num(d), VarType::Real { .. }) => {
@@ -550,7 +556,9 @@ impl Shared<'_> {
         plp: Option<usize>,
         path: &ModelPath,
     ) -> ir::Expr {
-        self.lowering(diags, plp, path, ir::Expr::Int(0), |l| l.value_for(e, target))
+        self.lowering(diags, plp, path, ir::Expr::Int(0), |l| {
+            l.value_for(e, target)
+        })
     }
 
     /// The common scale of a resource's capacity and quantities.
@@ -573,7 +581,6 @@ impl Shared<'_> {
         };
         Some((used, q, cap))
     }
-
 
     /// The IR variable an assignment target names, with its kind.
     pub fn target(
@@ -599,7 +606,6 @@ impl Shared<'_> {
             }
         }
     }
-
 }
 
 impl Ctx<'_> {
@@ -641,6 +647,13 @@ impl Ctx<'_> {
     /// Names and ids of every PLP automaton, parameters, status, clocks, channels.
     fn declare_plps(&mut self) {
         let system = self.system;
+        // Each PLP claims five names (automaton, status, clock, two channels).
+        self.alloc.reserve(5 * system.plps.len());
+        self.net.reserve_declarations(
+            2 * system.plps.len(),
+            system.plps.len(),
+            2 * system.plps.len(),
+        );
         for (i, p) in system.plps.iter().enumerate() {
             let aut_name = self.alloc.claim(&p.name);
             let aut = AutomatonId::from_index(i);
@@ -754,7 +767,8 @@ impl Ctx<'_> {
 
     fn resource_units(&mut self, d: Decimal, name: &str, path: &ModelPath) -> i64 {
         let v = d.scaled_to(self.resource_scale(name)).unwrap_or(0);
-        self.shared.int32(&mut self.diags, v, &format!("the quantity {d}"), path)
+        self.shared
+            .int32(&mut self.diags, v, &format!("the quantity {d}"), path)
     }
 
     /// Variables read by conditions that must take effect at once.
@@ -837,7 +851,8 @@ impl Ctx<'_> {
             .into_par_iter()
             .map(|i| plp::translate_plp(&self.shared, &watched, i))
             .collect();
-        self.net.reserve_automata(built.len() + self.system.graphs.len());
+        self.net
+            .reserve_automata(built.len() + self.system.graphs.len());
         for (i, b) in built.into_iter().enumerate() {
             let (aut, diags) = match b {
                 Some(done) => done,

@@ -30,16 +30,23 @@ impl NameAllocator {
 
     /// A unique identifier as close to `wanted` as possible.
     pub fn claim(&mut self, wanted: &str) -> String {
-        let mut base: String = wanted
-            .chars()
-            .map(|c| {
-                if c.is_ascii_alphanumeric() || c == '_' {
-                    c
-                } else {
-                    '_'
-                }
-            })
-            .collect();
+        let mut base: String = if wanted
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'_')
+        {
+            wanted.to_owned()
+        } else {
+            wanted
+                .chars()
+                .map(|c| {
+                    if c.is_ascii_alphanumeric() || c == '_' {
+                        c
+                    } else {
+                        '_'
+                    }
+                })
+                .collect()
+        };
         if base.is_empty() || base.starts_with(|c: char| c.is_ascii_digit()) {
             base.insert(0, '_');
         }
@@ -59,6 +66,11 @@ impl NameAllocator {
         };
         self.taken.insert(name.clone());
         name
+    }
+
+    /// Makes room for `n` more names.
+    pub fn reserve(&mut self, n: usize) {
+        self.taken.reserve(n);
     }
 
     /// Whether a name has been handed out.

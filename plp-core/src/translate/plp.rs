@@ -4,8 +4,8 @@ use crate::hash::HashSet;
 
 use super::emit::{AutomatonBuilder, EdgeSpec, all, and, any, not};
 use super::lower::Kind;
-use super::runtime::{RuntimeEncoding, rate_per_tick, windows};
 use super::names::NameAllocator;
+use super::runtime::{RuntimeEncoding, rate_per_tick, windows};
 use super::{Shared, status};
 use crate::decimal::Decimal;
 use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
@@ -156,7 +156,10 @@ impl PlpCx<'_, '_, '_> {
         let path = self.field(field);
         es.into_iter()
             .enumerate()
-            .map(|(k, e)| self.cx.condition(&mut self.diags, e, Some(self.i), &path.clone().index(k)))
+            .map(|(k, e)| {
+                self.cx
+                    .condition(&mut self.diags, e, Some(self.i), &path.clone().index(k))
+            })
             .collect()
     }
 
@@ -196,8 +199,12 @@ impl PlpCx<'_, '_, '_> {
         when: Option<&Expr>,
         path: &ModelPath,
     ) -> Option<Update> {
-        let (v, kind) = self.cx.target(&mut self.diags, &a.target, Some(self.i), path)?;
-        let value = self.cx.value_for(&mut self.diags, &a.value, kind, Some(self.i), path);
+        let (v, kind) = self
+            .cx
+            .target(&mut self.diags, &a.target, Some(self.i), path)?;
+        let value = self
+            .cx
+            .value_for(&mut self.diags, &a.value, kind, Some(self.i), path);
         let value = match when {
             None => value,
             Some(c) => Expr::cond(c.clone(), value, Expr::var(v)),
@@ -221,7 +228,9 @@ impl PlpCx<'_, '_, '_> {
                     }
                 }
                 Effect::When { condition, effects } => {
-                    let c = self.cx.condition(&mut self.diags, condition, Some(self.i), &p);
+                    let c = self
+                        .cx
+                        .condition(&mut self.diags, condition, Some(self.i), &p);
                     let c = match &when {
                         None => c,
                         Some(w) => and(w.clone(), c),
@@ -235,7 +244,9 @@ impl PlpCx<'_, '_, '_> {
                     effects,
                 } => {
                     let bounds = [lo, hi].map(|e| {
-                        let v = self.cx.value_for(&mut self.diags, e, Kind::Int, Some(self.i), &p);
+                        let v = self
+                            .cx
+                            .value_for(&mut self.diags, e, Kind::Int, Some(self.i), &p);
                         match v {
                             Expr::Int(x) => Some(x),
                             _ => None,
@@ -308,7 +319,10 @@ impl PlpCx<'_, '_, '_> {
             };
         match *d {
             Distribution::Uniform { lo, hi } => {
-                let (lo, hi) = (self.cx.ticks(&mut self.diags, lo, path), self.cx.ticks(&mut self.diags, hi, path));
+                let (lo, hi) = (
+                    self.cx.ticks(&mut self.diags, lo, path),
+                    self.cx.ticks(&mut self.diags, hi, path),
+                );
                 let exit = (lo > 0).then(|| t.clone().ge(Expr::Int(lo)));
                 vec![window(
                     Some(t.clone().le(Expr::Int(hi))),
@@ -424,7 +438,12 @@ impl PlpCx<'_, '_, '_> {
                 .iter()
                 .enumerate()
                 .map(|(k, c)| {
-                    let g = self.cx.condition(&mut self.diags, &c.when, Some(self.i), &path.clone().index(k));
+                    let g = self.cx.condition(
+                        &mut self.diags,
+                        &c.when,
+                        Some(self.i),
+                        &path.clone().index(k),
+                    );
                     (Some(g), &c.then)
                 })
                 .collect(),
@@ -699,7 +718,13 @@ impl PlpCx<'_, '_, '_> {
             .iter()
             .map(|p| {
                 let w = p.scaled_to(scale).unwrap_or(0).max(0);
-                u64::try_from(self.cx.int32(&mut self.diags, w, &format!("the weight of {p}"), &path)).unwrap_or(0)
+                u64::try_from(self.cx.int32(
+                    &mut self.diags,
+                    w,
+                    &format!("the weight of {p}"),
+                    &path,
+                ))
+                .unwrap_or(0)
             })
             .collect()
     }
@@ -1153,7 +1178,10 @@ impl PlpCx<'_, '_, '_> {
         let mut earlier: Vec<Expr> = Vec::new();
         let conditional = cases.iter().any(|(c, _)| c.is_some());
         for (k, (c, probs)) in cases.into_iter().enumerate() {
-            let cond = c.map(|c| self.cx.condition(&mut self.diags, &c, Some(self.i), &path.clone().index(k)));
+            let cond = c.map(|c| {
+                self.cx
+                    .condition(&mut self.diags, &c, Some(self.i), &path.clone().index(k))
+            });
             let guard = match &cond {
                 None => pre.clone(),
                 Some(g) => and(
@@ -1268,13 +1296,17 @@ impl PlpCx<'_, '_, '_> {
     /// The observation result edges from `from` to `to`.
     fn observation(&mut self, o: &crate::model::Observe, from: LocationId, to: LocationId) {
         let path = self.field("output");
-        let Some((out, kind)) = self.cx.target(&mut self.diags, &o.output, Some(self.i), &path) else {
+        let Some((out, kind)) = self
+            .cx
+            .target(&mut self.diags, &o.output, Some(self.i), &path)
+        else {
             return;
         };
         let ty = self.output_type(&o.output);
         let truth = o.ground_truth.as_ref().map(|g| {
             let path = self.field("ground_truth");
-            self.cx.value_for(&mut self.diags, g, kind, Some(self.i), &path)
+            self.cx
+                .value_for(&mut self.diags, g, kind, Some(self.i), &path)
         });
         let Some(truth) = truth else {
             for v in self.domain(&ty, &path) {

@@ -50,6 +50,7 @@ mod tests;
 use crate::hash::HashMap;
 
 use indexmap::IndexMap;
+use rayon::prelude::*;
 
 use crate::decimal::Decimal;
 use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
@@ -63,10 +64,26 @@ use crate::model::System;
 /// lists every code with a failing example.
 pub fn validate(system: &System) -> Diagnostics {
     let scope = declarations::system_scope(system);
-    let mut ctx = Ctx::new(system, &scope, Diagnostics::new());
+    let index = Index::new(system);
+    let mut ctx = Ctx::new(system, &scope, &index);
     declarations::check(&mut ctx);
-    for (i, p) in system.plps.iter().enumerate() {
-        plp::check(&mut ctx, i, p);
+    // Each PLP is checked on its own (in parallel); the findings are merged
+    // in PLP order, so the result does not depend on the schedule.
+    let per_plp: Vec<_> = system
+        .plps
+        .par_iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let mut c = Ctx::new(system, &scope, &index);
+            plp::check(&mut c, i, p);
+            (c.out, c.unknown_plps)
+        })
+        .collect();
+    for (out, unknown) in per_plp {
+        ctx.out.extend(out);
+        for (name, paths) in unknown {
+            ctx.unknown_plps.entry(name).or_default().extend(paths);
+        }
     }
     graph::check_all(&mut ctx);
     concurrency::check_all(&mut ctx);
@@ -81,23 +98,14 @@ pub fn tolerance() -> Decimal {
     Decimal::new(1, 9).unwrap_or(Decimal::ZERO)
 }
 
-/// What validation shares between its rules: the system, its indexes, and
-/// the diagnostics found so far.
-pub(crate) struct Ctx<'s> {
-    pub sys: &'s System,
-    /// System variables and constants (the first declaration of a name wins).
-    pub scope: &'s TypeEnv<'s>,
-    /// The first PLP of each name.
-    pub plps: HashMap<&'s str, usize>,
-    /// The first resource of each name.
-    pub resources: HashMap<&'s str, usize>,
-    /// References to PLPs that do not exist, reported once per name at the end.
-    pub unknown_plps: IndexMap<&'s str, Vec<ModelPath>>,
-    pub out: Diagnostics,
+/// The first PLP and the first resource of each name.
+struct Index<'s> {
+    plps: HashMap<&'s str, usize>,
+    resources: HashMap<&'s str, usize>,
 }
 
-impl<'s> Ctx<'s> {
-    fn new(sys: &'s System, scope: &'s TypeEnv<'s>, out: Diagnostics) -> Ctx<'s> {
+impl<'s> Index<'s> {
+    fn new(sys: &'s System) -> Index<'s> {
         let mut plps = crate::hash::map_with_capacity(sys.plps.len());
         for (i, p) in sys.plps.iter().enumerate() {
             plps.entry(p.name.as_str()).or_insert(i);
@@ -106,13 +114,34 @@ impl<'s> Ctx<'s> {
         for (i, r) in sys.resources.iter().enumerate() {
             resources.entry(r.name.as_str()).or_insert(i);
         }
+        Index { plps, resources }
+    }
+}
+
+/// What validation shares between its rules: the system, its indexes, and
+/// the diagnostics found so far.
+pub(crate) struct Ctx<'s> {
+    pub sys: &'s System,
+    /// System variables and constants (the first declaration of a name wins).
+    pub scope: &'s TypeEnv<'s>,
+    /// The first PLP of each name.
+    pub plps: &'s HashMap<&'s str, usize>,
+    /// The first resource of each name.
+    pub resources: &'s HashMap<&'s str, usize>,
+    /// References to PLPs that do not exist, reported once per name at the end.
+    pub unknown_plps: IndexMap<&'s str, Vec<ModelPath>>,
+    pub out: Diagnostics,
+}
+
+impl<'s> Ctx<'s> {
+    fn new(sys: &'s System, scope: &'s TypeEnv<'s>, index: &'s Index<'s>) -> Ctx<'s> {
         Ctx {
             sys,
             scope,
-            plps,
-            resources,
+            plps: &index.plps,
+            resources: &index.resources,
             unknown_plps: IndexMap::new(),
-            out,
+            out: Diagnostics::new(),
         }
     }
 

@@ -1366,3 +1366,60 @@ fn large_sequence_system_validates() {
         Some("did you mean `move_forward_25001`?")
     );
 }
+
+/// PLPs are checked in parallel: what each finds is merged in PLP order,
+/// and unknown PLP names keep the order and the places of their first use.
+#[test]
+fn per_plp_findings_keep_plp_order() {
+    let mut s = good();
+    let template = s.plps[0].clone();
+    for i in 0..60 {
+        let mut p = template.clone();
+        p.name = format!("copy_{i:02}");
+        // Every third copy names a missing module; every fifth another one.
+        if i % 3 == 0 {
+            p.concurrent_modules = vec![ConcurrentModule::Parallel("ghost_a".into())];
+        }
+        if i % 5 == 0 {
+            p.concurrent_modules
+                .push(ConcurrentModule::Mutex("ghost_b".into()));
+        }
+        p.preconditions = vec![Expr::var(format!("nowhere_{i:02}"))];
+        s.plps.push(p);
+    }
+    let all = validate(&s);
+    let unknown_names: Vec<String> = all
+        .0
+        .iter()
+        .filter(|d| d.code == Code::UnknownName && d.message.contains("nowhere_"))
+        .map(|d| d.path.to_string())
+        .collect();
+    let expected: Vec<String> = (0..60)
+        .map(|i| crate::diagnostic::ModelPath::plp(&format!("copy_{i:02}")).to_string())
+        .collect();
+    assert_eq!(unknown_names.len(), 60, "{all}");
+    for (got, want) in unknown_names.iter().zip(&expected) {
+        assert!(got.starts_with(want.as_str()), "{got} is not in {want}");
+    }
+    let unknown_plps: Vec<&Diagnostic> = all
+        .0
+        .iter()
+        .filter(|d| d.code == Code::UnknownPlp)
+        .collect();
+    assert_eq!(unknown_plps.len(), 2, "{all}");
+    assert!(
+        unknown_plps[0].message.contains("`ghost_a`")
+            && unknown_plps[0].message.contains("19 other places"),
+        "{all}"
+    );
+    assert!(
+        unknown_plps[0].path.to_string().starts_with(&expected[0]),
+        "{all}"
+    );
+    assert!(
+        unknown_plps[1].message.contains("`ghost_b`")
+            && unknown_plps[1].message.contains("11 other places"),
+        "{all}"
+    );
+    assert_eq!(all.to_string(), validate(&s).to_string());
+}
