@@ -1395,7 +1395,7 @@ fn per_plp_findings_keep_plp_order() {
         .map(|d| d.path.to_string())
         .collect();
     let expected: Vec<String> = (0..60)
-        .map(|i| crate::diagnostic::ModelPath::plp(&format!("copy_{i:02}")).to_string())
+        .map(|i| crate::diagnostic::ModelPath::plp(format!("copy_{i:02}")).to_string())
         .collect();
     assert_eq!(unknown_names.len(), 60, "{all}");
     for (got, want) in unknown_names.iter().zip(&expected) {
