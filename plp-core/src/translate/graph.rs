@@ -2,10 +2,12 @@
 
 use crate::hash::{HashMap, HashSet};
 
+use rayon::prelude::*;
+
 use super::emit::{AutomatonBuilder, EdgeSpec, all, and, any, not};
-use super::{Ctx, status};
+use super::{Ctx, Shared, status};
 use crate::decimal::Decimal;
-use crate::diagnostic::{Code, Diagnostic, ModelPath};
+use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 use crate::expr::Assignment;
 use crate::ir::{
     self, Automaton, AutomatonId, ChannelId, ClockId, Expr, Location, Node as IrNode, Origin, Sync,
@@ -44,8 +46,16 @@ pub(super) fn translate_graphs(cx: &mut Ctx<'_>, watched: &HashSet<VarId>) {
         infos.push(declare_graph(cx, g, &mut next_id));
     }
     for (g, info) in system.graphs.iter().zip(&infos) {
-        for (k, n) in g.nodes.iter().enumerate() {
-            let aut = translate_node(cx, watched, g, info, k, n);
+        // Node automata read only the shared context (everything they use is
+        // declared above): built in parallel, added in node order.
+        let built: Vec<(Automaton, Diagnostics)> = g
+            .nodes
+            .par_iter()
+            .enumerate()
+            .map(|(k, n)| translate_node(&cx.shared, watched, g, info, k, n))
+            .collect();
+        for ((k, n), (aut, diags)) in g.nodes.iter().enumerate().zip(built) {
+            cx.diags.extend(diags);
             cx.node_auts
                 .insert((g.name.clone(), n.name.clone()), info.auts[k].1);
             cx.net.push_automaton(aut);
@@ -174,7 +184,8 @@ fn clear(flags: &[VarId]) -> Vec<Update> {
 }
 
 struct NodeCx<'c, 's, 'w> {
-    cx: &'c mut Ctx<'s>,
+    cx: &'c Shared<'s>,
+    diags: Diagnostics,
     b: AutomatonBuilder<'w>,
     path: ModelPath,
 }
@@ -189,8 +200,8 @@ impl NodeCx<'_, '_, '_> {
         let mut out = Vec::new();
         for (k, a) in list.iter().enumerate() {
             let p = path.clone().index(k);
-            if let Some((v, kind)) = self.cx.target(&a.target, plp, &p) {
-                let value = self.cx.value_for(&a.value, kind, plp, &p);
+            if let Some((v, kind)) = self.cx.target(&mut self.diags, &a.target, plp, &p) {
+                let value = self.cx.value_for(&mut self.diags, &a.value, kind, plp, &p);
                 out.push(Update::assign(v, value));
             }
         }
@@ -198,7 +209,7 @@ impl NodeCx<'_, '_, '_> {
     }
 
     fn ticks(&mut self, d: Decimal, path: &ModelPath) -> i64 {
-        self.cx.ticks(d, path)
+        self.cx.ticks(&mut self.diags, d, path)
     }
 
     /// A delay of `w` time units from the cursor.
@@ -232,13 +243,13 @@ impl NodeCx<'_, '_, '_> {
 }
 
 fn translate_node(
-    cx: &mut Ctx<'_>,
+    cx: &Shared<'_>,
     watched: &HashSet<VarId>,
     g: &ControlGraph,
     info: &GraphInfo,
     k: usize,
     n: &Node,
-) -> Automaton {
+) -> (Automaton, Diagnostics) {
     let (aut_name, _) = info.auts[k].clone();
     let aut = Automaton::new(
         aut_name,
@@ -252,6 +263,7 @@ fn translate_node(
         b: AutomatonBuilder::new(aut, watched, changed),
         path: ModelPath::graph(&g.name).node(&n.name),
         cx,
+        diags: Diagnostics::new(),
     };
     let is_root = n.name == g.root;
     let incoming = &info.incoming[k];
@@ -307,7 +319,7 @@ fn translate_node(
             for (i, run) in runs.iter().enumerate() {
                 let rpath = path.clone().field("runs").index(i);
                 let Some(&pi) = nc.cx.plp_index.get(&run.plp) else {
-                    nc.cx.error(
+                    nc.diags.push(
                         Diagnostic::error(Code::UnknownPlp, format!("no PLP named `{}`", run.plp))
                             .at(rpath.clone().field("plp"))
                             .with_help("name a PLP of the system"),
@@ -335,7 +347,7 @@ fn translate_node(
                 for (bi, bnd) in run.bindings.iter().enumerate() {
                     let bpath = rpath.clone().field("bindings").index(bi);
                     let Some((pv, pk, _)) = info_p.params.get(&bnd.param).cloned() else {
-                        nc.cx.error(
+                        nc.diags.push(
                             Diagnostic::error(
                                 Code::UnknownParameter,
                                 format!("`{}` has no parameter `{}`", run.plp, bnd.param),
@@ -350,13 +362,15 @@ fn translate_node(
                         .is_some_and(|p| p.kind == ParameterKind::Output);
                     if output {
                         let target = match &bnd.value {
-                            crate::expr::Expr::Var(v) => nc.cx.target(v, None, &bpath),
+                            crate::expr::Expr::Var(v) => {
+                                nc.cx.target(&mut nc.diags, v, None, &bpath)
+                            }
                             _ => None,
                         };
                         if let Some((tv, _)) = target {
                             copies.push(Update::assign(tv, Expr::var(pv)));
                         } else {
-                            nc.cx.error(
+                            nc.diags.push(
                                 Diagnostic::error(
                                     Code::InvalidObservation,
                                     format!(
@@ -371,7 +385,9 @@ fn translate_node(
                             );
                         }
                     } else {
-                        let value = nc.cx.value_for(&bnd.value, pk, Some(pi), &bpath);
+                        let value =
+                            nc.cx
+                                .value_for(&mut nc.diags, &bnd.value, pk, Some(pi), &bpath);
                         updates.push(Update::assign(pv, value));
                     }
                 }
@@ -446,7 +462,8 @@ fn translate_node(
             for (bi, br) in branches.iter().enumerate() {
                 let bpath = path.clone().field("branches").index(bi);
                 let w = br.probability.scaled_to(scale).unwrap_or(0).max(0);
-                let w = u64::try_from(nc.cx.int32(w, "a branch weight", &bpath)).unwrap_or(0);
+                let w = u64::try_from(nc.cx.int32(&mut nc.diags, w, "a branch weight", &bpath))
+                    .unwrap_or(0);
                 let mut u = nc.assignments(&br.updates, None, &bpath.clone().field("updates"));
                 let target = br.target.as_deref().and_then(succ_index);
                 let flag = if target.is_some() {
@@ -477,9 +494,12 @@ fn translate_node(
             let mut flag_iter = flags.iter();
             for (bi, br) in branches.iter().enumerate() {
                 let bpath = path.clone().field("branches").index(bi);
-                let c = nc
-                    .cx
-                    .condition(&br.condition, None, &bpath.clone().field("condition"));
+                let c = nc.cx.condition(
+                    &mut nc.diags,
+                    &br.condition,
+                    None,
+                    &bpath.clone().field("condition"),
+                );
                 guards.push(c.clone());
                 let mut u = cur.updates.clone();
                 u.extend(nc.assignments(&br.updates, None, &bpath.clone().field("updates")));
@@ -535,5 +555,5 @@ fn translate_node(
             nc.b.edge(at, done, spec);
         }
     }
-    nc.b.finish()
+    (nc.b.finish(), nc.diags)
 }

@@ -352,11 +352,6 @@ impl<'s> Ctx<'s> {
         self.shared.int32(&mut self.diags, v, what, path)
     }
 
-    /// [`Shared::ticks`], reporting into the translation's diagnostics.
-    pub fn ticks(&mut self, t: Decimal, path: &ModelPath) -> i64 {
-        self.shared.ticks(&mut self.diags, t, path)
-    }
-
     /// [`Shared::condition`], reporting into the translation's diagnostics.
     pub fn condition(
         &mut self,
@@ -365,27 +360,6 @@ impl<'s> Ctx<'s> {
         path: &ModelPath,
     ) -> ir::Expr {
         self.shared.condition(&mut self.diags, e, plp, path)
-    }
-
-    /// [`Shared::value_for`], reporting into the translation's diagnostics.
-    pub fn value_for(
-        &mut self,
-        e: &crate::expr::Expr,
-        target: Kind,
-        plp: Option<usize>,
-        path: &ModelPath,
-    ) -> ir::Expr {
-        self.shared.value_for(&mut self.diags, e, target, plp, path)
-    }
-
-    /// [`Shared::target`], reporting into the translation's diagnostics.
-    pub fn target(
-        &mut self,
-        name: &str,
-        plp: Option<usize>,
-        path: &ModelPath,
-    ) -> Option<(VarId, Kind)> {
-        self.shared.target(&mut self.diags, name, plp, path)
     }
 
     /// Declares a model-typed variable.
