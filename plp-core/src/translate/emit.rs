@@ -206,7 +206,10 @@ impl<'a> AutomatonBuilder<'a> {
     }
 
     /// Finishes the automaton.
-    pub fn finish(self) -> Automaton {
+    /// The automaton, its tables trimmed to size (here, where automata are
+    /// built in parallel, rather than when they are added to the network).
+    pub fn finish(mut self) -> Automaton {
+        self.aut.shrink_to_fit();
         self.aut
     }
 }
