@@ -846,7 +846,7 @@ impl Ctx<'_> {
         if self.diags.has_errors() {
             return Err(self.diags);
         }
-        let names = query::QueryNames::build(&self);
+        let names = query::QueryNames::build(&mut self);
         let mut warnings = Diagnostics::new();
         for p in &self.system.plps {
             if !p.progress_measures.is_empty() {

@@ -47,47 +47,50 @@ pub(crate) struct QueryNames {
 }
 
 impl QueryNames {
-    pub fn build(cx: &Ctx<'_>) -> QueryNames {
-        let mut globals = HashMap::default();
-        for (name, (v, k, _)) in &cx.vars {
-            globals.insert(name.clone(), Resolved::Var(*v, *k));
+    /// The names, moved out of the finished translation context (its
+    /// tables are not needed afterwards, and are large for large systems).
+    pub fn build(cx: &mut Ctx<'_>) -> QueryNames {
+        let mut globals = crate::hash::map_with_capacity(cx.vars.len() + cx.consts.len());
+        for (name, (v, k, _)) in std::mem::take(&mut cx.vars) {
+            globals.insert(name, Resolved::Var(v, k));
         }
-        for (name, r) in &cx.consts {
-            globals.insert(name.clone(), r.clone());
+        for (name, r) in std::mem::take(&mut cx.consts) {
+            globals.insert(name, r);
         }
-        let mut plps = HashMap::default();
-        for (p, info) in cx.system.plps.iter().zip(&cx.plps) {
+        let infos = std::mem::take(&mut cx.plps);
+        let mut plps = crate::hash::map_with_capacity(infos.len());
+        for (p, info) in cx.system.plps.iter().zip(infos) {
             plps.insert(
                 p.name.clone(),
                 PlpNames {
-                    aut: info.aut_name.clone(),
+                    aut: info.aut_name,
                     status: info.status,
                     clock: info.clock,
                     params: info
                         .params
-                        .iter()
-                        .map(|(n, (v, k, _))| (n.clone(), (*v, *k)))
+                        .into_iter()
+                        .map(|(n, (v, k, _))| (n, (v, k)))
                         .collect(),
                 },
             );
         }
         let mut nodes: HashMap<String, Vec<String>> = HashMap::default();
         let mut graph_nodes = HashMap::default();
-        for ((g, n), id) in &cx.node_auts {
+        for ((g, n), id) in std::mem::take(&mut cx.node_auts) {
             let name = cx
                 .net
-                .automaton(*id)
+                .automaton(id)
                 .map(|a| a.name().to_string())
                 .unwrap_or_default();
-            nodes.entry(n.clone()).or_default().push(name.clone());
-            graph_nodes.insert(format!("{g}.{n}"), name);
+            graph_nodes.insert(format!("{g}.{n}"), name.clone());
+            nodes.entry(n).or_default().push(name);
         }
         QueryNames {
             globals,
             plps,
             nodes,
             graph_nodes,
-            graphs: cx.graph_busy.clone(),
+            graphs: std::mem::take(&mut cx.graph_busy),
         }
     }
 }

@@ -94,10 +94,13 @@ pub fn run_compile(args: &CompileArgs) -> Result<ExitCode, Diagnostics> {
 
 fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics> {
     let started = Instant::now();
-    let loaded = source.load()?;
-    if !loaded.warnings.is_empty() {
-        crate::print_diagnostics(&loaded.warnings);
+    let mut loaded = source.load()?;
+    // Printed, then freed: a generated system can carry a warning per PLP.
+    let warnings = std::mem::take(&mut loaded.warnings);
+    if !warnings.is_empty() {
+        crate::print_diagnostics(&warnings);
     }
+    drop(warnings);
     let windows = out
         .discretise
         .or(loaded.windows.filter(|_| out.discretise.is_some()));
