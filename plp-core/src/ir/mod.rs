@@ -131,7 +131,6 @@
 //! assert_eq!(net.stats().edges, 4);
 //! ```
 
-use crate::hash::HashMap;
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
@@ -141,6 +140,7 @@ mod clock;
 mod decl;
 pub mod eval;
 mod expr;
+mod name_index;
 mod names;
 mod origin;
 pub mod print;
@@ -286,7 +286,7 @@ impl fmt::Display for Stats {
 /// A network of probabilistic timed automata with global declarations.
 ///
 /// See the [module documentation](self) for how it maps onto UPPAAL.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(from = "NetworkData")]
 pub struct Network {
     vars: Vec<VarDecl>,
@@ -296,7 +296,19 @@ pub struct Network {
     automata: Vec<Automaton>,
     /// Global name → item; the first item wins on duplicates. Rebuilt on deserialisation.
     #[serde(skip)]
-    names: HashMap<String, GlobalName>,
+    names: name_index::NameIndex,
+}
+
+/// Networks are equal when their declarations and automata are (the name
+/// index is derived from them).
+impl PartialEq for Network {
+    fn eq(&self, other: &Network) -> bool {
+        self.vars == other.vars
+            && self.consts == other.consts
+            && self.clocks == other.clocks
+            && self.channels == other.channels
+            && self.automata == other.automata
+    }
 }
 
 /// The serialised form of a [`Network`] (everything but the name index).
@@ -317,7 +329,7 @@ impl From<NetworkData> for Network {
             clocks: d.clocks,
             channels: d.channels,
             automata: d.automata,
-            names: HashMap::default(),
+            names: name_index::NameIndex::default(),
         };
         net.rebuild_names();
         net
@@ -330,39 +342,55 @@ impl Network {
         Network::default()
     }
 
+    fn tables(&self) -> name_index::Tables<'_> {
+        name_index::tables(
+            &self.vars,
+            &self.consts,
+            &self.clocks,
+            &self.channels,
+            &self.automata,
+        )
+    }
+
     fn rebuild_names(&mut self) {
-        let mut names = crate::hash::map_with_capacity(
+        let mut names = name_index::NameIndex::default();
+        let tables = self.tables();
+        names.reserve(
+            tables,
             self.vars.len()
                 + self.consts.len()
                 + self.clocks.len()
                 + self.channels.len()
                 + self.automata.len(),
         );
-        let mut add = |n: &str, g| {
-            names.entry(n.to_owned()).or_insert(g);
-        };
-        for (i, v) in self.vars.iter().enumerate() {
-            add(v.name(), GlobalName::Var(VarId::from_index(i)));
-        }
-        for (i, c) in self.consts.iter().enumerate() {
-            add(c.name(), GlobalName::Const(ConstId::from_index(i)));
-        }
-        for (i, c) in self.clocks.iter().enumerate() {
-            add(c.name(), GlobalName::Clock(ClockId::from_index(i)));
-        }
-        for (i, c) in self.channels.iter().enumerate() {
-            add(c.name(), GlobalName::Channel(ChannelId::from_index(i)));
-        }
-        for (i, a) in self.automata.iter().enumerate() {
-            add(a.name(), GlobalName::Automaton(AutomatonId::from_index(i)));
+        let ids = (0..self.vars.len())
+            .map(|i| GlobalName::Var(VarId::from_index(i)))
+            .chain((0..self.consts.len()).map(|i| GlobalName::Const(ConstId::from_index(i))))
+            .chain((0..self.clocks.len()).map(|i| GlobalName::Clock(ClockId::from_index(i))))
+            .chain((0..self.channels.len()).map(|i| GlobalName::Channel(ChannelId::from_index(i))))
+            .chain(
+                (0..self.automata.len()).map(|i| GlobalName::Automaton(AutomatonId::from_index(i))),
+            );
+        for g in ids {
+            names.insert(tables, g);
         }
         self.names = names;
     }
 
-    fn register(&mut self, name: &str, g: GlobalName) {
-        if !self.names.contains_key(name) {
-            self.names.insert(name.to_owned(), g);
-        }
+    /// Indexes an item just added to its table.
+    fn register(&mut self, g: GlobalName) {
+        let Network {
+            vars,
+            consts,
+            clocks,
+            channels,
+            automata,
+            names,
+        } = self;
+        names.insert(
+            name_index::tables(vars, consts, clocks, channels, automata),
+            g,
+        );
     }
 
     // ── declarations ────────────────────────────────────────────────────
@@ -380,8 +408,8 @@ impl Network {
     /// ```
     pub fn add_var(&mut self, decl: VarDecl) -> VarId {
         let id = VarId::from_index(self.vars.len());
-        self.register(decl.name(), GlobalName::Var(id));
         self.vars.push(decl);
+        self.register(GlobalName::Var(id));
         id
     }
 
@@ -420,8 +448,8 @@ impl Network {
     pub fn add_const(&mut self, name: impl Into<String>, value: i64) -> ConstId {
         let decl = ConstDecl::new(name, value);
         let id = ConstId::from_index(self.consts.len());
-        self.register(decl.name(), GlobalName::Const(id));
         self.consts.push(decl);
+        self.register(GlobalName::Const(id));
         id
     }
 
@@ -429,8 +457,8 @@ impl Network {
     pub fn add_clock(&mut self, name: impl Into<String>) -> ClockId {
         let decl = ClockDecl::new(name);
         let id = ClockId::from_index(self.clocks.len());
-        self.register(decl.name(), GlobalName::Clock(id));
         self.clocks.push(decl);
+        self.register(GlobalName::Clock(id));
         id
     }
 
@@ -462,8 +490,8 @@ impl Network {
 
     fn push_channel(&mut self, decl: ChannelDecl) -> ChannelId {
         let id = ChannelId::from_index(self.channels.len());
-        self.register(decl.name(), GlobalName::Channel(id));
         self.channels.push(decl);
+        self.register(GlobalName::Channel(id));
         id
     }
 
@@ -478,8 +506,8 @@ impl Network {
     pub fn push_automaton(&mut self, mut automaton: Automaton) -> AutomatonId {
         automaton.shrink_to_fit();
         let id = AutomatonId::from_index(self.automata.len());
-        self.register(automaton.name(), GlobalName::Automaton(id));
         self.automata.push(automaton);
+        self.register(GlobalName::Automaton(id));
         id
     }
 
@@ -489,7 +517,18 @@ impl Network {
         self.vars.reserve(vars);
         self.clocks.reserve(clocks);
         self.channels.reserve(channels);
-        self.names.reserve(vars + clocks + channels);
+        let Network {
+            vars: v,
+            consts,
+            clocks: c,
+            channels: ch,
+            automata,
+            names,
+        } = self;
+        names.reserve(
+            name_index::tables(v, consts, c, ch, automata),
+            vars + clocks + channels,
+        );
     }
 
     /// Makes room for `n` more automata (their table is large: growing it
@@ -559,7 +598,7 @@ impl Network {
 
     /// What a global name stands for (the first declaration if it is duplicated).
     pub fn lookup(&self, name: &str) -> Option<GlobalName> {
-        self.names.get(name).copied()
+        self.names.get(self.tables(), name)
     }
     /// The variable with this name.
     pub fn var(&self, name: &str) -> Option<VarId> {
