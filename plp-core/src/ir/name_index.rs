@@ -112,7 +112,8 @@ mod tests {
         assert_eq!(net.lookup(""), None);
         assert!(net.automaton(aut).is_some());
         // The index is rebuilt on deserialisation, with the same answers.
-        let back: Network = serde_json::from_str(&serde_json::to_string(&net).unwrap()).unwrap();
+        let back: Network = serde_json::from_str(&serde_json::to_string(&net).expect("serialise"))
+            .expect("deserialise");
         assert_eq!(back, net);
         for name in ["v0", "v17", "v17_go", "v4999"] {
             assert_eq!(back.lookup(name), net.lookup(name), "{name}");
