@@ -168,3 +168,31 @@ fn sample_variables_keep_plp_order_when_built_in_parallel() {
     }
     assert_eq!(json(&t), json(&translate(&system).unwrap()));
 }
+
+/// Automata are built in parallel: one thread and several give the same
+/// network, byte for byte.
+#[test]
+fn translation_does_not_depend_on_the_thread_count() {
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a pool");
+    let four = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .expect("a pool");
+    for system in [
+        reference::door_crossing().unwrap(),
+        reference::door_and_key().unwrap(),
+        benchmarks::tree(4).unwrap(),
+        benchmarks::sequence(200).unwrap(),
+    ] {
+        let a = one.install(|| translate(&system)).unwrap();
+        let b = four.install(|| translate(&system)).unwrap();
+        assert_eq!(json(&a), json(&b));
+        assert_eq!(
+            a.network.declarations_to_string(),
+            b.network.declarations_to_string()
+        );
+    }
+}

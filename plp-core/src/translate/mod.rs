@@ -3,6 +3,17 @@
 //! formal meaning of every PLP field and control node; queries and traces use
 //! the location and variable names given here.
 //!
+//! # Order and parallelism
+//!
+//! Global names and ids are handed out sequentially, in model order (the
+//! model's variables and constants, then per PLP, then per graph). The
+//! automata themselves read only those declarations, so PLP automata and
+//! control-node automata are built in parallel and then added in model order
+//! with their diagnostics: the network, its names and the diagnostics do not
+//! depend on the number of threads. (A PLP that declares a variable of its own,
+//! the sample of an exact normal, gamma or lognormal runtime, is built again
+//! in order, so that its variable keeps its place.)
+//!
 //! # Numbers
 //!
 //! One clock tick is `1 / Scales::time` time units, chosen so that every time
