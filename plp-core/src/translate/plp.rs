@@ -147,6 +147,22 @@ impl PlpCx<'_, '_, '_> {
         self.path.clone().field(name)
     }
 
+    /// A maintain's termination list: its conditions, and its time-outs in ticks.
+    fn terminations(&mut self, ts: &[Termination], field: &str) -> (Vec<Expr>, Vec<i64>) {
+        let mut conditions = Vec::new();
+        let mut timeouts = Vec::new();
+        for (k, t) in ts.iter().enumerate() {
+            let path = self.field(field).index(k);
+            match t {
+                Termination::When(c) => {
+                    conditions.push(self.cx.condition(&mut self.diags, c, Some(self.i), &path));
+                }
+                Termination::After(d) => timeouts.push(self.cx.ticks(&mut self.diags, *d, &path)),
+            }
+        }
+        (conditions, timeouts)
+    }
+
     fn cond(&mut self, e: &MExpr, field: &str) -> Expr {
         let path = self.field(field);
         self.cx.condition(&mut self.diags, e, Some(self.i), &path)
@@ -835,34 +851,10 @@ impl PlpCx<'_, '_, '_> {
                     target: trap_m,
                     updates: fail.clone(),
                 });
-                let mut timeouts_ok = Vec::new();
-                let mut timeouts_fail = Vec::new();
-                let mut succ = Vec::new();
-                let mut failc = Vec::new();
-                for (k, t) in m.success_termination.iter().enumerate() {
-                    match t {
-                        Termination::When(c) => {
-                            let path = self.field("success_termination").index(k);
-                            succ.push(self.cx.condition(&mut self.diags, c, Some(self.i), &path));
-                        }
-                        Termination::After(d) => {
-                            let path = self.field("success_termination").index(k);
-                            timeouts_ok.push(self.cx.ticks(&mut self.diags, *d, &path));
-                        }
-                    }
-                }
-                for (k, t) in m.failure_termination.iter().enumerate() {
-                    match t {
-                        Termination::When(c) => {
-                            let path = self.field("failure_termination").index(k);
-                            failc.push(self.cx.condition(&mut self.diags, c, Some(self.i), &path));
-                        }
-                        Termination::After(d) => {
-                            let path = self.field("failure_termination").index(k);
-                            timeouts_fail.push(self.cx.ticks(&mut self.diags, *d, &path));
-                        }
-                    }
-                }
+                let (succ, timeouts_ok) =
+                    self.terminations(&m.success_termination, "success_termination");
+                let (failc, timeouts_fail) =
+                    self.terminations(&m.failure_termination, "failure_termination");
                 let trap_ft = (!failc.is_empty() || !timeouts_fail.is_empty())
                     .then(|| self.trap("trap_failure_termination", "failure termination"));
                 if let Some(trap) = trap_ft
