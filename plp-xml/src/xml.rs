@@ -12,6 +12,11 @@
 //! Reading never panics: malformed or truncated input gives one
 //! [`Code::XmlSyntax`] diagnostic at the place where the problem was found.
 //!
+//! Plain documents (the common case) are read in one pass by a small reader
+//! of their own (`plain`); anything else, and every document with an error,
+//! is read by quick-xml, which also gives the diagnostics. Both give the same
+//! tree.
+//!
 //! ```
 //! use plp_xml::xml::parse_document;
 //! let root = parse_document("<a x=\"1\">\n  <b/>\n</a>", "t.xml").unwrap();
@@ -27,6 +32,8 @@ use plp_core::diagnostic::{Code, Diagnostic, SourceLocation};
 use quick_xml::XmlVersion;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
+
+mod plain;
 
 /// The deepest element nesting accepted (the readers recurse over the tree).
 pub const MAX_DEPTH: usize = 256;
@@ -194,6 +201,15 @@ pub fn decode(bytes: &[u8], file: &str) -> Result<String, Diagnostic> {
 /// end tags (a truncated file), content after the root, or no root at all.
 pub fn parse_document<'a>(text: &'a str, file: &str) -> Result<Element<'a>, Diagnostic> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    match plain::parse(text) {
+        Some(root) => Ok(root),
+        None => parse_general(text, file),
+    }
+}
+
+/// Reads any document with quick-xml: what [`plain`] does not read, and
+/// every document with an error, which this reader locates and explains.
+fn parse_general<'a>(text: &'a str, file: &str) -> Result<Element<'a>, Diagnostic> {
     let index = LineIndex::new(text);
     let mut reader = Reader::from_str(text);
     {
@@ -514,6 +530,47 @@ mod tests {
         let deep = "<a>".repeat(100_000);
         let err = parse_document(&deep, "f").expect_err("too deep");
         assert!(err.message.contains("nested"), "{}", err.message);
+    }
+
+    #[test]
+    fn plain_agrees_with_general() {
+        let docs = [
+            "<a/>",
+            "\n<?xml version=\"1.0\"?>\n<!-- c -->\n<p:a x='1' p:y = \"2\">\n  <b/> t <!-- > -- --> u\n  <c z=\"&lt;=\"></c >\n</p:a>\n<?pi x?>\n",
+            "<a v=\"x\ty\"  w=\"a&amp;b\" e=''>é<b\r\nk=\"1\"/></a>",
+            "<a x=\"a = b\" b=\"1\"/>",
+            "<a>text &amp; more</a>",
+            "<a><![CDATA[x]]></a>",
+            "<!DOCTYPE a><a/>",
+            "<a x=\"1\" x=\"2\"/>",
+            "<a x=\"<\"/>",
+            "<a><b></a>",
+            "<a></b>",
+            "<a/><b/>",
+            "<a/>junk",
+            "junk<a/>",
+            "<?><a/>",
+            "<??><a/>",
+            "<!---><a/>-->",
+            "<!----><a/>",
+            "<a b=1/>",
+            "<a b/>",
+            "<a b=\"1\"c=\"2\"/>",
+            "< a/>",
+            "<a\u{85}b/>",
+            "<a>\r\n x\r\n</a>",
+            "<a>",
+            "",
+        ];
+        for d in docs {
+            let general = parse_general(d, "f");
+            if let Some(p) = plain::parse(d) {
+                assert_eq!(Ok(&p), general.as_ref(), "{d:?}");
+            }
+        }
+        // The plain reader takes the common documents.
+        assert!(plain::parse(docs[1]).is_some());
+        assert!(plain::parse(docs[2]).is_some());
     }
 
     #[test]
