@@ -187,19 +187,31 @@ pub fn read_plp_file(path: impl AsRef<Path>) -> Result<PlpFile, Diagnostics> {
 pub fn read_plp_dir(dir: impl AsRef<Path>) -> Result<PlpDir, Diagnostics> {
     let dir = dir.as_ref();
     let entries = std::fs::read_dir(dir).map_err(|e| Diagnostics::from(io_error(dir, &e)))?;
-    let mut paths = Vec::new();
+    // (file name, path): names compare as bytes, without parsing paths.
+    let mut found: Vec<(std::ffi::OsString, std::path::PathBuf)> = Vec::new();
     for e in entries {
         let e = e.map_err(|e| Diagnostics::from(io_error(dir, &e)))?;
-        let p = e.path();
-        let is_xml = p
+        let name = e.file_name();
+        let is_xml = Path::new(&name)
             .extension()
             .and_then(|x| x.to_str())
             .is_some_and(|x| x.eq_ignore_ascii_case("xml"));
-        if is_xml && p.is_file() {
-            paths.push(p);
+        if !is_xml {
+            continue;
+        }
+        // The entry's type needs no system call; a link is followed.
+        let is_file = match e.file_type() {
+            Ok(t) if !t.is_symlink() => t.is_file(),
+            _ => e.path().is_file(),
+        };
+        if is_file {
+            let path = e.path();
+            found.push((name, path));
         }
     }
-    paths.sort_by(|a, b| a.file_name().cmp(&b.file_name()));
+    // Names within a directory are distinct, so an unstable sort is exact.
+    found.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+    let paths: Vec<std::path::PathBuf> = found.into_iter().map(|(_, p)| p).collect();
     // Files are read and parsed in parallel, each text dropped as soon as
     // it is parsed (so only one text per thread is in memory at a time);
     // the results are kept in sorted order.

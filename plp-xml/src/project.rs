@@ -55,12 +55,11 @@
 //! values (a warning when a variable is read: the model's distributions are
 //! fixed when the system is built).
 
-use std::collections::{HashMap, HashSet};
-
 use indexmap::IndexMap;
 use plp_core::Decimal;
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 use plp_core::expr::{Assignment, BinOp, Expr};
+use plp_core::hash::{FxBuildHasher, HashMap, HashSet};
 use plp_core::model::{
     Constant, Distribution, Given, Initially, PlpBody, PlpKind, Resource, System, Value, VarType,
     Variable,
@@ -153,7 +152,7 @@ fn diag(
 }
 
 struct Assembler {
-    globals: IndexMap<String, Global>,
+    globals: IndexMap<String, Global, FxBuildHasher>,
     diags: Diagnostics,
     multiplier: u32,
     plp_index: HashMap<String, usize>,
@@ -171,7 +170,7 @@ pub fn assemble(
     name: &str,
 ) -> Result<Project, Diagnostics> {
     let mut a = Assembler {
-        globals: IndexMap::new(),
+        globals: IndexMap::default(),
         diags: Diagnostics::new(),
         multiplier: config.settings.precision_multiplier,
         plp_index: plps
@@ -189,9 +188,9 @@ pub fn assemble(
     a.diags.extend(graph.warnings.iter().cloned());
 
     // PLP names are unique.
-    let mut seen: HashMap<String, String> = HashMap::new();
+    let mut seen: HashMap<&str, &str> = plp_core::hash::map_with_capacity(plps.len());
     for f in &plps {
-        if let Some(first) = seen.get(&f.plp.name) {
+        if let Some(first) = seen.get(f.plp.name.as_str()) {
             a.diags.push(diag(
                 true,
                 Code::DuplicateName,
@@ -205,9 +204,10 @@ pub fn assemble(
                 "PLP names are unique within a system; rename one of them",
             ));
         } else {
-            seen.insert(f.plp.name.clone(), f.file.clone());
+            seen.insert(&f.plp.name, &f.file);
         }
     }
+    drop(seen);
 
     let mut resources: Vec<Resource> = Vec::new();
     for f in &plps {
@@ -229,7 +229,7 @@ pub fn assemble(
         .filter(|f| matches!(f.plp.kind(), PlpKind::Achieve | PlpKind::Observe))
         .map(|f| (format!("_{}_repeat", f.plp.name), f.plp.name.clone()))
         .collect();
-    let mut repeat_names: HashSet<String> = HashSet::new();
+    let mut repeat_names: HashSet<String> = HashSet::default();
     let mut declare_repeat = |a: &mut Assembler, n: &str, file: &str, pos: Pos| {
         if let Some(plp) = repeatable.get(n)
             && !a.globals.contains_key(n)
@@ -262,14 +262,8 @@ pub fn assemble(
     // Names.
     let plp_names: PlpNames = PlpNames {
         list: plps.iter().map(|f| f.plp.name.clone()).collect(),
-        set: plps.iter().map(|f| f.plp.name.clone()).collect(),
-        index: plps
-            .iter()
-            .enumerate()
-            .map(|(i, f)| (f.plp.name.clone(), i))
-            .collect(),
     };
-    let mut used: HashSet<String> = HashSet::new();
+    let mut used: HashSet<String> = HashSet::default();
     for f in &mut plps {
         a.check_plp_names(f, &plp_names, &mut used);
     }
@@ -881,7 +875,7 @@ impl Assembler {
             }
         }
         for (m, pos) in &f.module_refs {
-            if !plps.set.contains(m) {
+            if !self.plp_index.contains_key(m) {
                 self.diags.push(diag(
                     true,
                     Code::UnknownPlp,
@@ -926,7 +920,7 @@ impl Assembler {
     ) {
         let path = ModelPath::graph(g.graph.name.clone());
         for (p, pos) in &g.plp_refs {
-            if !plp_names.set.contains(p) {
+            if !self.plp_index.contains_key(p) {
                 self.diags.push(diag(
                     true,
                     Code::UnknownPlp,
@@ -950,8 +944,7 @@ impl Assembler {
                 continue;
             }
             let short = r.run_plp.as_ref().and_then(|plp| {
-                plp_names
-                    .index
+                self.plp_index
                     .get(plp)
                     .and_then(|i| plps.get(*i))
                     .and_then(|f| f.parameters.iter().find(|p| p.local == r.name))
@@ -1318,11 +1311,9 @@ impl Assembler {
     }
 }
 
-/// The loaded PLPs' names, for lookups and suggestions.
+/// The loaded PLPs' names, in order, for suggestions.
 struct PlpNames {
     list: Vec<String>,
-    set: HashSet<String>,
-    index: HashMap<String, usize>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -10,10 +10,9 @@
 //! every file is read, so every resolved name is recorded as a [`NameRef`]
 //! with its position, and project assembly reports the unknown ones.
 
-use std::collections::HashMap;
-
 use plp_core::diagnostic::{Code, ModelPath};
 use plp_core::expr::Expr;
+use plp_core::hash::{HashMap, HashSet};
 
 use crate::context::Ctx;
 use crate::xml::{Element, Pos};
@@ -74,7 +73,7 @@ pub(crate) struct Scope {
     /// Predicates used, in order of first use.
     pub predicates: Vec<PredicateUse>,
     /// The names in `predicates`.
-    pub predicate_names: std::collections::HashSet<String>,
+    pub predicate_names: HashSet<String>,
     /// The lenient part being read.
     pub lenient: Option<Lenient>,
     /// The PLP of the `run_plp` being read (control graphs).
@@ -121,7 +120,7 @@ impl Doc {
     /// Resolves every name of a parsed expression.
     pub fn resolve_expr(&mut self, e: &Expr, pos: Pos, el: &Element) -> Expr {
         let names: Vec<String> = e.names().into_iter().map(str::to_string).collect();
-        let mut map = HashMap::new();
+        let mut map = HashMap::default();
         for n in names {
             let r = self.resolve(&n, pos, el);
             if r != n {
