@@ -119,20 +119,24 @@ pub mod xml;
 use std::path::Path;
 
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, SourceLocation};
+use plp_core::model::Plp;
 use rayon::prelude::*;
 
 pub use config::{Configuration, Settings, read_configurations_str};
 pub use graph::{GraphFile, read_control_graph_str};
-pub use plp::{PlpFile, read_plp_str};
+pub use plp::{PlpDecls, PlpFile, read_plp_str};
 pub use project::{Project, assemble};
 pub use scope::{Lenient, NameRef, PredicateUse};
 
 /// The PLP documents of a directory, and notes about the files skipped.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlpDir {
-    /// The PLPs, in sorted file-name order (boxed: a read PLP is large, and
-    /// assembly frees each as soon as its PLP has moved into the system).
-    pub files: Vec<Box<PlpFile>>,
+    /// The PLPs, in sorted file-name order. Read in parallel straight into
+    /// this list, which becomes the system's: a PLP is large, and is never
+    /// copied.
+    pub plps: Vec<Plp>,
+    /// What each document declares and uses, in the same order.
+    pub decls: Vec<PlpDecls>,
     /// A [`Code::SkippedFile`] warning per `.xml` file whose root is not a
     /// PLP (glue files, …).
     pub notes: Diagnostics,
@@ -178,7 +182,7 @@ pub fn read_plp_file(path: impl AsRef<Path>) -> Result<PlpFile, Diagnostics> {
 ///
 /// ```no_run
 /// let dir = plp_xml::read_plp_dir("Examples/example_02/plps").unwrap();
-/// assert_eq!(dir.files.len(), 7);
+/// assert_eq!(dir.plps.len(), 7);
 /// ```
 ///
 /// # Errors
@@ -215,66 +219,71 @@ pub fn read_plp_dir(dir: impl AsRef<Path>) -> Result<PlpDir, Diagnostics> {
     // Files are read and parsed in parallel, each text dropped as soon as
     // it is parsed (so only one text per thread is in memory at a time);
     // the results are kept in sorted order.
-    let reads: Vec<Read> = paths
+    // Written straight into place (no per-thread lists to join).
+    let (mut plps, mut reads) = (Vec::new(), Vec::new());
+    paths
         .par_iter()
         .map(|p| match read_text(p) {
             Ok(text) => read_one(&text, &p.display().to_string()),
-            Err(e) => Read::Errors(e),
+            Err(e) => (None, Read::Errors(e)),
         })
-        .collect();
-    PlpDir::from_reads(reads)
+        .unzip_into_vecs(&mut plps, &mut reads);
+    PlpDir::from_reads(plps, reads)
 }
 
-/// What one document gave.
+/// What one document gave besides its PLP.
 enum Read {
-    File(Box<PlpFile>),
+    File(PlpDecls),
     Note(Diagnostic),
     Errors(Diagnostics),
 }
 
 impl PlpDir {
     /// The documents read, in order, or every error among them.
-    fn from_reads(reads: impl IntoIterator<Item = Read>) -> Result<PlpDir, Diagnostics> {
-        let reads = reads.into_iter();
-        let mut out = PlpDir {
-            files: Vec::with_capacity(reads.size_hint().0),
-            notes: Diagnostics::new(),
-        };
+    fn from_reads(plps: Vec<Option<Plp>>, reads: Vec<Read>) -> Result<PlpDir, Diagnostics> {
+        let mut decls = Vec::with_capacity(reads.len());
+        let mut notes = Diagnostics::new();
         let mut errors = Diagnostics::new();
         for r in reads {
             match r {
-                Read::File(f) => out.files.push(f),
-                Read::Note(n) => out.notes.push(n),
+                Read::File(d) => decls.push(d),
+                Read::Note(n) => notes.push(n),
                 Read::Errors(e) => errors.extend(e),
             }
         }
-        if errors.is_empty() {
-            Ok(out)
-        } else {
-            Err(errors)
+        if !errors.is_empty() {
+            return Err(errors);
         }
+        // `filter_map` collects in place (`flatten` would not): an
+        // `Option<Plp>` is as large as a `Plp`, and the list is large.
+        #[allow(clippy::filter_map_identity)]
+        let plps = plps
+            .into_iter()
+            .filter_map(std::convert::identity)
+            .collect();
+        Ok(PlpDir { plps, decls, notes })
     }
 }
 
 /// Parses one PLP document; a document whose root is not a PLP gives a note.
-fn read_one(text: &str, file: &str) -> Read {
+fn read_one(text: &str, file: &str) -> (Option<Plp>, Read) {
     let root = match xml::parse_document(text, file) {
         Ok(r) => r,
-        Err(e) => return Read::Errors(Diagnostics::from(e)),
+        Err(e) => return (None, Read::Errors(Diagnostics::from(e))),
     };
     if plp::kind_of_root(root.name).is_none() {
-        return Read::Note(
+        return (None, Read::Note(
             Diagnostic::warning(
                 Code::SkippedFile,
                 format!("`{file}` is skipped: its root `<{}>` is not a PLP", root.name),
             )
             .in_file(xml::location(file, root.pos))
             .with_help("only achieve, maintain, observe and detect PLP documents are read; glue files are for code generation"),
-        );
+        ));
     }
     match plp::read_plp_element(&root, file) {
-        Ok(f) => Read::File(Box::new(f)),
-        Err(e) => Read::Errors(e),
+        Ok(f) => (Some(f.plp), Read::File(f.decls)),
+        Err(e) => (None, Read::Errors(e)),
     }
 }
 
@@ -285,7 +294,8 @@ fn read_one(text: &str, file: &str) -> Read {
 /// # Errors
 /// Every error of every document.
 pub fn read_plp_strs(docs: &[(&str, &str)]) -> Result<PlpDir, Diagnostics> {
-    PlpDir::from_reads(docs.iter().map(|(text, file)| read_one(text, file)))
+    let (plps, reads) = docs.iter().map(|(text, file)| read_one(text, file)).unzip();
+    PlpDir::from_reads(plps, reads)
 }
 
 /// Reads a control graph.
@@ -359,14 +369,7 @@ fn finish(
     name: &str,
 ) -> Result<Project, Diagnostics> {
     match (dir, graph, config) {
-        (Ok(dir), Ok(graph), Ok(config)) => {
-            let mut p = assemble(dir.files, graph, config, name).map_err(|mut e| {
-                e.0.splice(0..0, dir.notes.0.clone());
-                e
-            })?;
-            p.warnings.0.splice(0..0, dir.notes.0);
-            Ok(p)
-        }
+        (Ok(dir), Ok(graph), Ok(config)) => assemble(dir, graph, config, name),
         (dir, graph, config) => {
             let mut all = Diagnostics::new();
             for r in [dir.err(), graph.err(), config.err()].into_iter().flatten() {

@@ -61,16 +61,17 @@ use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 use plp_core::expr::{Assignment, BinOp, Expr};
 use plp_core::hash::{FxBuildHasher, HashMap, HashSet};
 use plp_core::model::{
-    Constant, Distribution, Given, Initially, PlpBody, PlpKind, Resource, System, Value, VarType,
-    Variable,
+    Constant, Distribution, Given, Initially, Plp, PlpBody, PlpKind, Resource, System, Value,
+    VarType, Variable,
 };
 
+use crate::PlpDir;
 use crate::config::{ConfigEntry, Configuration, Settings};
 use crate::distribution::{DistField, PendingParam};
 use crate::graph::GraphFile;
 use crate::names;
 use crate::numbers;
-use crate::plp::{DeclType, PlpFile, RangeDecl};
+use crate::plp::{DeclType, PlpDecls, RangeDecl};
 use crate::scope::Lenient;
 use crate::visit::{self, Visitor};
 use crate::xml::{Pos, location};
@@ -158,30 +159,36 @@ struct Assembler {
     plp_index: HashMap<String, usize>,
 }
 
-/// Builds a system from read files. `name` names the system.
+/// Builds a system from read files. `name` names the system. The PLPs of
+/// `dir` become the system's (`dir.decls[i]` belongs to `dir.plps[i]`), and
+/// its notes come first among the warnings.
 ///
 /// # Errors
 /// Every error found, with the files' warnings; see the module docs for the
 /// rules.
 pub fn assemble(
-    plps: Vec<Box<PlpFile>>,
+    dir: PlpDir,
     graph: GraphFile,
     config: Configuration,
     name: &str,
 ) -> Result<Project, Diagnostics> {
+    let PlpDir {
+        mut plps,
+        decls: mut files,
+        notes,
+    } = dir;
     let mut a = Assembler {
         globals: IndexMap::default(),
-        diags: Diagnostics::new(),
+        diags: notes,
         multiplier: config.settings.precision_multiplier,
         plp_index: plps
             .iter()
             .enumerate()
-            .map(|(i, f)| (f.plp.name.clone(), i))
+            .map(|(i, p)| (p.name.clone(), i))
             .collect(),
     };
-    let mut plps = plps;
     let mut graph = graph;
-    for f in &mut plps {
+    for f in &mut files {
         a.diags.extend(std::mem::take(&mut f.warnings));
     }
     a.diags.extend(config.warnings.iter().cloned());
@@ -189,29 +196,29 @@ pub fn assemble(
 
     // PLP names are unique.
     let mut seen: HashMap<&str, &str> = plp_core::hash::map_with_capacity(plps.len());
-    for f in &plps {
-        if let Some(first) = seen.get(f.plp.name.as_str()) {
+    for (plp, f) in plps.iter().zip(&files) {
+        if let Some(first) = seen.get(plp.name.as_str()) {
             a.diags.push(diag(
                 true,
                 Code::DuplicateName,
                 &f.file,
                 f.pos,
-                ModelPath::plp(f.plp.name.clone()),
+                ModelPath::plp(plp.name.clone()),
                 format!(
                     "two PLPs are named `{}` (the other is in {first})",
-                    f.plp.name
+                    plp.name
                 ),
                 "PLP names are unique within a system; rename one of them",
             ));
         } else {
-            seen.insert(&f.plp.name, &f.file);
+            seen.insert(&plp.name, &f.file);
         }
     }
     drop(seen);
 
     let mut resources: Vec<Resource> = Vec::new();
-    for f in &plps {
-        a.declare_plp(f);
+    for (plp, f) in plps.iter().zip(&files) {
+        a.declare_plp(&plp.name, f);
         for r in &f.resources {
             if !resources.iter().any(|x| x.name == r.name) {
                 resources.push(r.clone());
@@ -226,8 +233,8 @@ pub fn assemble(
     // Repeat flags named by the configuration or the graph.
     let repeatable: HashMap<String, String> = plps
         .iter()
-        .filter(|f| matches!(f.plp.kind(), PlpKind::Achieve | PlpKind::Observe))
-        .map(|f| (format!("_{}_repeat", f.plp.name), f.plp.name.clone()))
+        .filter(|p| matches!(p.kind(), PlpKind::Achieve | PlpKind::Observe))
+        .map(|p| (format!("_{}_repeat", p.name), p.name.clone()))
         .collect();
     let mut repeat_names: HashSet<String> = HashSet::default();
     let mut declare_repeat = |a: &mut Assembler, n: &str, file: &str, pos: Pos| {
@@ -255,19 +262,19 @@ pub fn assemble(
         a.apply_variable(e, &config.file, &mut resources, &mut config_created);
     }
     for e in &config.parameters {
-        a.apply_parameter(e, &config.file, &plps);
+        a.apply_parameter(e, &config.file, &plps, &files);
     }
     a.evaluate_constants(true);
 
     // Names.
     let plp_names: PlpNames = PlpNames {
-        list: plps.iter().map(|f| f.plp.name.clone()).collect(),
+        list: plps.iter().map(|p| p.name.clone()).collect(),
     };
     let mut used: HashSet<String> = HashSet::default();
-    for f in &mut plps {
-        a.check_plp_names(f, &plp_names, &mut used);
+    for (plp, f) in plps.iter_mut().zip(&mut files) {
+        a.check_plp_names(plp, f, &plp_names, &mut used);
     }
-    a.check_graph_names(&mut graph, &plps, &plp_names, &mut used);
+    a.check_graph_names(&mut graph, &files, &plp_names, &mut used);
     for (n, pos) in &config_created {
         if !used.contains(n) {
             let candidates: Vec<&str> = a
@@ -291,19 +298,20 @@ pub fn assemble(
 
     // Types, initial values, constants.
     let mut evidence = Evidence::default();
-    for f in &mut plps {
-        visit::walk_plp(&mut f.plp, &mut evidence);
+    for plp in &mut plps {
+        visit::walk_plp(plp, &mut evidence);
     }
     visit::walk_graph(&mut graph.graph, &mut evidence);
     let (variables, constants) = a.finish_declarations(&evidence, &used);
 
     // Distribution parameters written as expressions.
-    for f in &mut plps {
+    for (plp, f) in plps.iter_mut().zip(&mut files) {
         let pending = std::mem::take(&mut f.pending);
         for p in pending {
-            a.resolve_pending(f, &p, &variables, &constants);
+            a.resolve_pending(plp, &f.file, &p, &variables, &constants);
         }
     }
+    drop(files);
 
     // 0/1 for booleans.
     let bools: HashSet<String> = variables
@@ -312,28 +320,28 @@ pub fn assemble(
         .map(|v| v.name.clone())
         .collect();
     let mut coerce = Coerce { bools: &bools };
-    for f in &mut plps {
-        visit::walk_plp(&mut f.plp, &mut coerce);
+    for plp in &mut plps {
+        visit::walk_plp(plp, &mut coerce);
     }
     visit::walk_graph(&mut graph.graph, &mut coerce);
 
-    let mut system = System {
+    if !repeat_names.is_empty() {
+        for plp in &mut plps {
+            let flag = format!("_{}_repeat", plp.name);
+            if repeat_names.contains(&flag) {
+                plp.repeat = Some(Expr::Var(flag));
+            }
+        }
+    }
+    let system = System {
         name: names::sanitize(name),
         doc: String::new(),
         variables,
         constants,
         resources,
-        plps: Vec::with_capacity(plps.len()),
+        plps,
         graphs: vec![graph.graph],
     };
-    for f in plps {
-        let mut plp = f.plp;
-        let flag = format!("_{}_repeat", plp.name);
-        if repeat_names.contains(&flag) {
-            plp.repeat = Some(Expr::Var(flag));
-        }
-        system.plps.push(plp);
-    }
     if a.diags.has_errors() {
         return Err(a.diags);
     }
@@ -432,7 +440,7 @@ impl Assembler {
         );
     }
 
-    fn declare_plp(&mut self, f: &PlpFile) {
+    fn declare_plp(&mut self, plp: &str, f: &PlpDecls) {
         for v in &f.variables {
             self.declare_var(
                 &v.name,
@@ -487,7 +495,7 @@ impl Assembler {
             };
             self.declare_var(&p.variable, Kind::Parameter, ty, range, &f.file, p.pos);
             if let Some(g) = self.globals.get_mut(&p.variable) {
-                g.doc = format!("parameter `{}` of `{}`", p.local, f.plp.name);
+                g.doc = format!("parameter `{}` of `{plp}`", p.local);
             }
         }
         for p in &f.predicates {
@@ -745,10 +753,10 @@ impl Assembler {
         self.apply_entry(&n, e, file);
     }
 
-    fn apply_parameter(&mut self, e: &ConfigEntry, file: &str, plps: &[Box<PlpFile>]) {
+    fn apply_parameter(&mut self, e: &ConfigEntry, file: &str, plps: &[Plp], files: &[PlpDecls]) {
         let plp = e.plp.clone().unwrap_or_default();
-        let Some(f) = self.plp_index.get(&plp).and_then(|i| plps.get(*i)) else {
-            let known: Vec<&str> = plps.iter().map(|f| f.plp.name.as_str()).collect();
+        let Some(f) = self.plp_index.get(&plp).and_then(|i| files.get(*i)) else {
+            let known: Vec<&str> = plps.iter().map(|p| p.name.as_str()).collect();
             self.diags.push(diag(
                 true,
                 Code::UnknownPlp,
@@ -816,8 +824,14 @@ impl Assembler {
         )
     }
 
-    fn check_plp_names(&mut self, f: &mut PlpFile, plps: &PlpNames, used: &mut HashSet<String>) {
-        let path = ModelPath::plp(f.plp.name.clone());
+    fn check_plp_names(
+        &mut self,
+        plp: &mut Plp,
+        f: &mut PlpDecls,
+        plps: &PlpNames,
+        used: &mut HashSet<String>,
+    ) {
+        let path = ModelPath::plp(plp.name.clone());
         let mut dropped: Vec<usize> = Vec::new();
         let mut dropped_effects: Vec<usize> = Vec::new();
         // Checked once, here: free them now rather than with the file.
@@ -853,10 +867,10 @@ impl Assembler {
         for m in dropped {
             if let Some(i) = f.measure_ids.iter().position(|x| *x == m) {
                 f.measure_ids.remove(i);
-                f.plp.progress_measures.remove(i);
+                plp.progress_measures.remove(i);
             }
         }
-        let modes = match &mut f.plp.body {
+        let modes = match &mut plp.body {
             PlpBody::Achieve(a) => Some(&mut a.failure_modes),
             PlpBody::Maintain(m) => Some(&mut m.failure_modes),
             _ => None,
@@ -903,7 +917,7 @@ impl Assembler {
                         path.clone().field("param"),
                         format!(
                             "parameter `{}` shadows the global `{}`; inside `{}` the name means the parameter `{}`",
-                            p.local, p.local, f.plp.name, p.variable
+                            p.local, p.local, plp.name, p.variable
                         ),
                         "the original tool looked globals up first; rename the parameter or the global to avoid the ambiguity",
                     ));
@@ -914,7 +928,7 @@ impl Assembler {
     fn check_graph_names(
         &mut self,
         g: &mut GraphFile,
-        plps: &[Box<PlpFile>],
+        files: &[PlpDecls],
         plp_names: &PlpNames,
         used: &mut HashSet<String>,
     ) {
@@ -946,7 +960,7 @@ impl Assembler {
             let short = r.run_plp.as_ref().and_then(|plp| {
                 self.plp_index
                     .get(plp)
-                    .and_then(|i| plps.get(*i))
+                    .and_then(|i| files.get(*i))
                     .and_then(|f| f.parameters.iter().find(|p| p.local == r.name))
                     .map(|p| (plp.clone(), p.variable.clone()))
             });
@@ -1231,12 +1245,13 @@ impl Assembler {
 
     fn resolve_pending(
         &mut self,
-        f: &mut PlpFile,
+        plp: &mut Plp,
+        file: &str,
         p: &PendingParam,
         vars: &[Variable],
         consts: &[Constant],
     ) {
-        let path = ModelPath::plp(f.plp.name.clone()).field(p.element.clone());
+        let path = ModelPath::plp(plp.name.clone()).field(p.element.clone());
         let read_vars: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
         let lookup = |n: &str| -> Option<Decimal> {
             let v = consts
@@ -1261,7 +1276,7 @@ impl Assembler {
                     self.diags.push(diag(
                         false,
                         Code::InvalidNumber,
-                        &f.file,
+                        file,
                         p.pos,
                         path.clone(),
                         format!("`{}` is not a finite decimal; it is rounded to {v}", p.expr),
@@ -1275,7 +1290,7 @@ impl Assembler {
                             self.diags.push(diag(
                                 true,
                                 Code::InvalidDistribution,
-                                &f.file,
+                                file,
                                 p.pos,
                                 path,
                                 format!("the variance `{}` = {v} is negative", p.expr),
@@ -1289,7 +1304,7 @@ impl Assembler {
                 }
             }
             Err(msg) => {
-                self.diags.push(diag(true, Code::MissingValue, &f.file, p.pos, path, format!("the distribution parameter `{}` cannot be computed: {msg}", p.expr), "distribution parameters are numbers or arithmetic over constants and configured values"));
+                self.diags.push(diag(true, Code::MissingValue, file, p.pos, path, format!("the distribution parameter `{}` cannot be computed: {msg}", p.expr), "distribution parameters are numbers or arithmetic over constants and configured values"));
                 return;
             }
         };
@@ -1298,14 +1313,14 @@ impl Assembler {
             self.diags.push(diag(
                 false,
                 Code::UnsupportedFeature,
-                &f.file,
+                file,
                 p.pos,
                 path,
                 format!("the distribution parameter `{}` reads {}; their initial values give {value}", p.expr, read.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")),
                 "the model's distributions have fixed parameters (the original read the variables when the PLP ran); use constants or conditional distributions",
             ));
         }
-        if let Some(d) = dist_slot(&mut f.plp.body, p.field, p.case) {
+        if let Some(d) = dist_slot(&mut plp.body, p.field, p.case) {
             set_param(d, p.param, value);
         }
     }

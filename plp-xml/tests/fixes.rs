@@ -186,7 +186,7 @@ fn normal_variance_becomes_standard_deviation() {
             sd: d("2.5")
         })
     );
-    assert!(p.warnings.is_empty());
+    assert!(p.decls.warnings.is_empty());
     let p = read(&with_runtime(
         r#"<distribution><normal><mean value="8"/><variance value="5"/></normal></distribution>"#,
     ));
@@ -197,7 +197,7 @@ fn normal_variance_becomes_standard_deviation() {
             sd: d("2.2360679775")
         })
     );
-    assert_eq!(p.warnings.len(), 1, "an inexact root is reported");
+    assert_eq!(p.decls.warnings.len(), 1, "an inexact root is reported");
 }
 
 #[test]
@@ -367,7 +367,7 @@ fn files_read_in_sorted_order() {
     let read = plp_xml::read_plp_dir(&dir);
     std::fs::remove_dir_all(&dir).ok();
     let read = read.expect("reads");
-    let names: Vec<&str> = read.files.iter().map(|f| f.plp.name.as_str()).collect();
+    let names: Vec<&str> = read.plps.iter().map(|p| p.name.as_str()).collect();
     assert_eq!(names, ["alpha", "mid", "zeta"]);
     assert_eq!(read.notes.len(), 1);
     assert_eq!(

@@ -52,12 +52,12 @@ fn wrong_element_order_is_read_with_a_warning() {
     let prefix = "<constants><constant name=\"k\" value=\"2\"/></constants>\n  <variables><var name=\"done\" type=\"boolean\"/></variables>";
     let text = achieve("a", prefix, &eq("done", "TRUE"), &tail());
     let p = plp_xml::read_plp_str(&text, "bad.xml").expect("read anyway");
-    let d = find(&p.warnings, Code::ElementOrder);
+    let d = find(&p.decls.warnings, Code::ElementOrder);
     assert!(!d.is_error());
     assert_eq!(line(&d), line_of(&text, "<variables>"));
     assert_eq!(element(&d), "variables");
-    assert_eq!(p.constants.len(), 1);
-    assert_eq!(p.variables.len(), 1);
+    assert_eq!(p.decls.constants.len(), 1);
+    assert_eq!(p.decls.variables.len(), 1);
 }
 
 #[test]

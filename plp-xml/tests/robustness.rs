@@ -187,7 +187,7 @@ fn huge_documents_do_not_exhaust_the_stack() {
         "1+".repeat(900)
     );
     let p = plp_xml::read_plp_str(&text, "a.xml").expect("reads");
-    assert_eq!(p.predicates.len(), 20_001);
+    assert_eq!(p.decls.predicates.len(), 20_001);
     let _ = p.plp.preconditions[0].to_string();
     let deep = format!("<control_graph>{}", "<node_concurrent>".repeat(10_000));
     assert!(plp_xml::read_control_graph_str(&deep, "g.xml").is_err());

@@ -141,11 +141,20 @@ pub struct ParamDecl {
 /// A PLP document, read.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlpFile {
-    /// The file name, as given.
-    pub file: String,
     /// The PLP. Its expressions use system names: parameters are already
     /// rewritten to their variables, so `plp.parameters` is empty.
     pub plp: Plp,
+    /// What the document declares and uses.
+    pub decls: PlpDecls,
+}
+
+/// What a PLP document declares for the whole system and the names it uses,
+/// for project assembly (kept apart from the [`Plp`], which goes into the
+/// system as it is).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlpDecls {
+    /// The file name, as given.
+    pub file: String,
     /// Declared variables (not counting those that type a parameter).
     pub variables: Vec<VarDecl>,
     /// Declared constants.
@@ -363,9 +372,8 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
         module_refs: Vec::new(),
     };
     let mut plp = Plp::new(name.clone(), PlpBody::Achieve(placeholder_achieve()));
-    let mut file_out = PlpFile {
+    let mut decls = PlpDecls {
         file: file.to_string(),
-        plp: Plp::new(name.clone(), PlpBody::Achieve(placeholder_achieve())),
         variables: Vec::new(),
         constants: Vec::new(),
         parameters: Vec::new(),
@@ -403,16 +411,16 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
     if let Some(el) = root.child("parameters") {
         parameters(&mut r, el, &name, &vars);
     }
-    file_out.variables = vars
+    decls.variables = vars
         .into_iter()
         .filter(|v| !r.params.iter().any(|p| p.local == v.name))
         .collect();
     if let Some(el) = root.child("constants") {
-        file_out.constants = constants(&mut r, el);
+        decls.constants = constants(&mut r, el);
     }
     if let Some(el) = root.child("required_resources") {
         let (res, reqs) = resources(&mut r, el);
-        file_out.resources = res;
+        decls.resources = res;
         plp.resources = reqs;
     }
     plp.preconditions = r.conditions(root, "preconditions");
@@ -428,7 +436,7 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
     if let Some(el) = root.child("progress_measures") {
         let (measures, ids) = progress_measures(&mut r, el);
         plp.progress_measures = measures;
-        file_out.measure_ids = ids;
+        decls.measure_ids = ids;
     }
     let body = match kind {
         PlpKind::Achieve => achieve::read(&mut r, root).map(PlpBody::Achieve),
@@ -443,14 +451,13 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
         return Err(r.d.cx.diags);
     };
     plp.body = body;
-    file_out.plp = plp;
-    file_out.parameters = r.params;
-    file_out.predicates = r.d.scope.predicates;
-    file_out.refs = r.d.scope.refs;
-    file_out.pending = r.pending;
-    file_out.module_refs = r.module_refs;
-    file_out.warnings = r.d.cx.diags;
-    Ok(file_out)
+    decls.parameters = r.params;
+    decls.predicates = r.d.scope.predicates;
+    decls.refs = r.d.scope.refs;
+    decls.pending = r.pending;
+    decls.module_refs = r.module_refs;
+    decls.warnings = r.d.cx.diags;
+    Ok(PlpFile { plp, decls })
 }
 
 fn placeholder_achieve() -> Achieve {
