@@ -256,7 +256,9 @@ fn node_body(
                 Some(_) => target(d, el, "next_node_name")?,
                 None => None,
             };
-            let mut runs = Vec::new();
+            // A large graph has one launcher with a run per PLP: no slack.
+            let mut runs = Vec::with_capacity(el.children.len());
+            plp_refs.reserve(el.children.len());
             for r in el.children_named("run_plp") {
                 schema::check_allowed(&mut d.cx, r, &["update"]);
                 let plp =

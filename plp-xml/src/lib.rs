@@ -241,21 +241,27 @@ enum Read {
 impl PlpDir {
     /// The documents read, in order, or every error among them.
     fn from_reads(plps: Vec<Option<Plp>>, reads: Vec<Read>) -> Result<PlpDir, Diagnostics> {
-        let mut decls = Vec::with_capacity(reads.len());
         let mut notes = Diagnostics::new();
         let mut errors = Diagnostics::new();
-        for r in reads {
-            match r {
-                Read::File(d) => decls.push(d),
-                Read::Note(n) => notes.push(n),
-                Read::Errors(e) => errors.extend(e),
-            }
-        }
+        // Both lists are large: `filter_map` collects them in place, in the
+        // allocations of `reads` and `plps` (`flatten` would not).
+        let decls = reads
+            .into_iter()
+            .filter_map(|r| match r {
+                Read::File(d) => Some(d),
+                Read::Note(n) => {
+                    notes.push(n);
+                    None
+                }
+                Read::Errors(e) => {
+                    errors.extend(e);
+                    None
+                }
+            })
+            .collect();
         if !errors.is_empty() {
             return Err(errors);
         }
-        // `filter_map` collects in place (`flatten` would not): an
-        // `Option<Plp>` is as large as a `Plp`, and the list is large.
         #[allow(clippy::filter_map_identity)]
         let plps = plps
             .into_iter()
@@ -339,9 +345,11 @@ pub fn load_project(
         .and_then(|n| n.to_str())
         .unwrap_or("system")
         .to_string();
-    let dir = read_plp_dir(plp_dir);
+    // The graph first: its element tree (one element per run of a PLP) is
+    // gone before the PLPs are read.
     let graph = read_control_graph(graph_path);
     let config = read_configurations(configurations);
+    let dir = read_plp_dir(plp_dir);
     finish(dir, graph, config, &name)
 }
 

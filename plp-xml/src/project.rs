@@ -156,7 +156,9 @@ struct Assembler {
     globals: IndexMap<String, Global, FxBuildHasher>,
     diags: Diagnostics,
     multiplier: u32,
-    plp_index: HashMap<String, usize>,
+    /// Each PLP name: the index of the (last) PLP so named, and whether one
+    /// of them can repeat (achieve and observe PLPs).
+    plp_index: HashMap<String, (usize, bool)>,
 }
 
 /// Builds a system from read files. `name` names the system. The PLPs of
@@ -181,12 +183,15 @@ pub fn assemble(
         globals: IndexMap::default(),
         diags: notes,
         multiplier: config.settings.precision_multiplier,
-        plp_index: plps
-            .iter()
-            .enumerate()
-            .map(|(i, p)| (p.name.clone(), i))
-            .collect(),
+        plp_index: plp_core::hash::map_with_capacity(plps.len()),
     };
+    for (i, p) in plps.iter().enumerate() {
+        let repeats = matches!(p.kind(), PlpKind::Achieve | PlpKind::Observe);
+        a.plp_index
+            .entry(p.name.clone())
+            .and_modify(|e| *e = (i, e.1 || repeats))
+            .or_insert((i, repeats));
+    }
     let mut graph = graph;
     for f in &mut files {
         a.diags.extend(std::mem::take(&mut f.warnings));
@@ -231,14 +236,9 @@ pub fn assemble(
     a.evaluate_constants(false);
 
     // Repeat flags named by the configuration or the graph.
-    let repeatable: HashMap<String, String> = plps
-        .iter()
-        .filter(|p| matches!(p.kind(), PlpKind::Achieve | PlpKind::Observe))
-        .map(|p| (format!("_{}_repeat", p.name), p.name.clone()))
-        .collect();
     let mut repeat_names: HashSet<String> = HashSet::default();
     let mut declare_repeat = |a: &mut Assembler, n: &str, file: &str, pos: Pos| {
-        if let Some(plp) = repeatable.get(n)
+        if let Some(plp) = a.repeats(n).map(str::to_string)
             && !a.globals.contains_key(n)
         {
             let mut g = Global::new(Kind::Repeat(plp.clone()), file, pos);
@@ -277,10 +277,15 @@ pub fn assemble(
     a.check_graph_names(&mut graph, &files, &plp_names, &mut used);
     for (n, pos) in &config_created {
         if !used.contains(n) {
+            let flags: Vec<String> = plps
+                .iter()
+                .filter(|p| matches!(p.kind(), PlpKind::Achieve | PlpKind::Observe))
+                .map(|p| format!("_{}_repeat", p.name))
+                .collect();
             let candidates: Vec<&str> = a
                 .globals
                 .keys()
-                .chain(repeatable.keys())
+                .chain(&flags)
                 .map(String::as_str)
                 .filter(|k| k != n)
                 .collect();
@@ -755,7 +760,7 @@ impl Assembler {
 
     fn apply_parameter(&mut self, e: &ConfigEntry, file: &str, plps: &[Plp], files: &[PlpDecls]) {
         let plp = e.plp.clone().unwrap_or_default();
-        let Some(f) = self.plp_index.get(&plp).and_then(|i| files.get(*i)) else {
+        let Some(f) = self.plp_index.get(&plp).and_then(|(i, _)| files.get(*i)) else {
             let known: Vec<&str> = plps.iter().map(|p| p.name.as_str()).collect();
             self.diags.push(diag(
                 true,
@@ -788,6 +793,13 @@ impl Assembler {
         };
         let target = p.variable.clone();
         self.apply_entry(&target, e, file);
+    }
+
+    /// The PLP whose repeat flag `_<plp>_repeat` is `name`, if it can repeat.
+    fn repeats(&self, name: &str) -> Option<&str> {
+        let plp = name.strip_prefix('_')?.strip_suffix("_repeat")?;
+        let (key, (_, repeats)) = self.plp_index.get_key_value(plp)?;
+        repeats.then_some(key.as_str())
     }
 
     fn is_global(&self, name: &str) -> bool {
@@ -960,7 +972,7 @@ impl Assembler {
             let short = r.run_plp.as_ref().and_then(|plp| {
                 self.plp_index
                     .get(plp)
-                    .and_then(|i| files.get(*i))
+                    .and_then(|(i, _)| files.get(*i))
                     .and_then(|f| f.parameters.iter().find(|p| p.local == r.name))
                     .map(|p| (plp.clone(), p.variable.clone()))
             });

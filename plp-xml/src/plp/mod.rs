@@ -453,7 +453,9 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
     plp.body = body;
     decls.parameters = r.params;
     decls.predicates = r.d.scope.predicates;
+    // Kept for every document until assembly: no slack.
     decls.refs = r.d.scope.refs;
+    decls.refs.shrink_to_fit();
     decls.pending = r.pending;
     decls.module_refs = r.module_refs;
     decls.warnings = r.d.cx.diags;
