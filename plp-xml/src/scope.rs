@@ -118,17 +118,16 @@ impl Doc {
     }
 
     /// Resolves every name of a parsed expression.
-    pub fn resolve_expr(&mut self, e: &Expr, pos: Pos, el: &Element) -> Expr {
-        let names: Vec<String> = e.names().into_iter().map(str::to_string).collect();
-        let mut map = HashMap::default();
-        for n in names {
-            let r = self.resolve(&n, pos, el);
+    pub fn resolve_expr(&mut self, e: Expr, pos: Pos, el: &Element) -> Expr {
+        let mut map: HashMap<String, String> = HashMap::default();
+        for n in e.names() {
+            let r = self.resolve(n, pos, el);
             if r != n {
-                map.insert(n, r);
+                map.insert(n.to_string(), r);
             }
         }
         if map.is_empty() {
-            return e.clone();
+            return e;
         }
         e.substitute(&|n| map.get(n).map(|r| Expr::Var(r.clone())))
     }
@@ -146,15 +145,15 @@ impl Doc {
 
     /// Reads `el@value` as an expression and resolves its names.
     pub fn value(&mut self, el: &Element) -> Option<Expr> {
-        let text = self.cx.required_attr(el, "value")?.to_string();
-        self.expr_text(&text, el, "value")
+        let text = self.cx.required_attr(el, "value")?;
+        self.expr_text(text, el, "value")
     }
 
     /// Parses and resolves the text of attribute `attr` of `el`.
     pub fn expr_text(&mut self, text: &str, el: &Element, attr: &str) -> Option<Expr> {
         let pos = Ctx::attr_pos(el, attr);
         match crate::expression::parse_value(text) {
-            Ok(e) => Some(self.resolve_expr(&e, pos, el)),
+            Ok(e) => Some(self.resolve_expr(e, pos, el)),
             Err(e) => {
                 let code = if e.unsupported {
                     Code::UnsupportedFeature

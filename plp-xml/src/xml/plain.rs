@@ -30,14 +30,24 @@ fn is_space(b: u8) -> bool {
 /// Bytes of the names this reader accepts: ASCII letters, digits, `_`, `-`,
 /// `.`, `:`, and any non-ASCII byte (quick-xml takes a name up to the next
 /// whitespace, `/` or `>`, so both readers end names at the same place).
-fn is_name_byte(b: u8) -> bool {
-    b.is_ascii_alphanumeric() || matches!(b, b'_' | b'-' | b'.' | b':') || b >= 0x80
-}
+const NAME_BYTES: [bool; 256] = {
+    let mut t = [false; 256];
+    let mut b = 0;
+    while b < 256 {
+        let c = b as u8;
+        t[b] = c.is_ascii_alphanumeric() || matches!(c, b'_' | b'-' | b'.' | b':') || c >= 0x80;
+        b += 1;
+    }
+    t
+};
 
 /// The local part of a name (after the last `:`), as the general reader
 /// computes it.
 fn local(qname: &str) -> &str {
-    qname.rsplit(':').next().unwrap_or(qname)
+    match qname.bytes().rposition(|b| b == b':') {
+        Some(colon) => qname.get(colon + 1..).unwrap_or(""),
+        None => qname,
+    }
 }
 
 /// Line and column of increasing byte offsets, each computed from the
@@ -54,9 +64,9 @@ impl Cursor<'_> {
         let seg = self.bytes.get(self.offset..to).unwrap_or(&[]);
         // Characters are counted as the bytes that do not continue one.
         let chars = |s: &[u8]| s.iter().filter(|b| (**b as i8) >= -0x40).count();
-        match seg.iter().rposition(|b| *b == b'\n') {
+        match memchr::memrchr(b'\n', seg) {
             Some(last) => {
-                self.pos.line += seg.iter().filter(|b| **b == b'\n').count();
+                self.pos.line += memchr::memchr_iter(b'\n', seg).count();
                 self.pos.column = 1 + chars(seg.get(last + 1..).unwrap_or(&[]));
             }
             None => self.pos.column += chars(seg),
@@ -71,9 +81,14 @@ struct Plain<'a> {
     text: &'a str,
     bytes: &'a [u8],
     cursor: Cursor<'a>,
-    stack: Vec<Element<'a>>,
+    /// The open elements, each with where its children start in `done`.
+    stack: Vec<(Element<'a>, usize)>,
+    /// The finished children of the open elements, in order: an element's
+    /// children move into a list of their exact size when it closes.
+    done: Vec<Element<'a>>,
     root: Option<Element<'a>>,
-    /// The attribute names of the tag being read, as written.
+    /// The attributes of the tag being read, and their names as written.
+    attrs: Vec<Attr<'a>>,
     keys: Vec<&'a str>,
 }
 
@@ -90,14 +105,13 @@ pub(super) fn parse(text: &str) -> Option<Element<'_>> {
             pos: Pos { line: 1, column: 1 },
         },
         stack: Vec::new(),
+        done: Vec::new(),
         root: None,
+        attrs: Vec::new(),
         keys: Vec::new(),
     };
     let mut i = 0;
-    loop {
-        let lt = text.get(i..)?.find('<').map(|k| i + k);
-        r.text_run(i, lt.unwrap_or(bytes.len()))?;
-        let Some(lt) = lt else { break };
+    while let Some(lt) = r.text_run(i)? {
         i = match bytes.get(lt + 1) {
             Some(b'/') => r.end_tag(lt)?,
             Some(b'?') => r.instruction(lt)?,
@@ -109,18 +123,29 @@ pub(super) fn parse(text: &str) -> Option<Element<'_>> {
 }
 
 impl<'a> Plain<'a> {
-    /// Text between markup: kept (trimmed) inside an element; outside the
-    /// root only whitespace is accepted.
-    fn text_run(&mut self, from: usize, to: usize) -> Option<()> {
-        let trimmed = self.text.get(from..to)?.trim();
+    /// Text from `from` to the next markup: kept (trimmed) inside an
+    /// element; outside the root only whitespace is accepted. Gives where
+    /// the next markup starts, `Some(None)` at the end of the text.
+    fn text_run(&mut self, from: usize) -> Option<Option<usize>> {
+        // Mostly only whitespace (as `str::trim` sees it) stands between tags.
+        let mut i = from;
+        while let Some(b) = self.bytes.get(i) {
+            match b {
+                b'<' => return Some(Some(i)),
+                b' ' | b'\t'..=b'\r' => i += 1,
+                _ => break,
+            }
+        }
+        let lt = memchr::memchr(b'<', self.bytes.get(i..)?).map(|k| i + k);
+        let trimmed = self.text.get(from..lt.unwrap_or(self.bytes.len()))?.trim();
         if !trimmed.is_empty() {
             // `&` starts an entity; `\r` is normalized by the general reader.
             if trimmed.contains(['&', '\r']) {
                 return None;
             }
-            self.stack.last_mut()?.text.push_str(trimmed);
+            self.stack.last_mut()?.0.text.push_str(trimmed);
         }
-        Some(())
+        Some(lt)
     }
 
     /// The offset of the first non-whitespace byte from `i`.
@@ -132,11 +157,12 @@ impl<'a> Plain<'a> {
     }
 
     /// The end of the name starting at `i`.
-    fn name_end(&self, mut i: usize) -> usize {
-        while self.bytes.get(i).copied().is_some_and(is_name_byte) {
-            i += 1;
-        }
-        i
+    fn name_end(&self, i: usize) -> usize {
+        let rest = self.bytes.get(i..).unwrap_or(&[]);
+        i + rest
+            .iter()
+            .position(|b| !NAME_BYTES[usize::from(*b)])
+            .unwrap_or(rest.len())
     }
 
     /// `<name attr="value" …>` or `<… />` at `lt`; returns the offset after it.
@@ -147,7 +173,6 @@ impl<'a> Plain<'a> {
         let name_end = self.name_end(lt + 1);
         let qname = self.text.get(lt + 1..name_end).filter(|n| !n.is_empty())?;
         let pos = self.cursor.pos(lt);
-        let mut attrs: Vec<Attr<'a>> = Vec::new();
         self.keys.clear();
         let mut i = name_end;
         let empty = loop {
@@ -161,14 +186,14 @@ impl<'a> Plain<'a> {
                     i = k + 2;
                     break true;
                 }
-                _ if k > i => i = self.attribute(k, &mut attrs)?,
+                _ if k > i => i = self.attribute(k)?,
                 _ => return None,
             }
         };
         let el = Element {
             name: local(qname),
             qname,
-            attrs,
+            attrs: self.attrs.drain(..).collect(),
             children: Vec::new(),
             text: String::new(),
             pos,
@@ -179,13 +204,13 @@ impl<'a> Plain<'a> {
             if self.stack.len() >= MAX_DEPTH {
                 return None;
             }
-            self.stack.push(el);
+            self.stack.push((el, self.done.len()));
         }
         Some(i)
     }
 
     /// `key="value"` at `at`; returns the offset after the closing quote.
-    fn attribute(&mut self, at: usize, attrs: &mut Vec<Attr<'a>>) -> Option<usize> {
+    fn attribute(&mut self, at: usize) -> Option<usize> {
         let key_end = self.name_end(at);
         let key = self.text.get(at..key_end).filter(|k| !k.is_empty())?;
         let eq = self.skip_space(key_end);
@@ -194,9 +219,8 @@ impl<'a> Plain<'a> {
         }
         let open = self.skip_space(eq + 1);
         let quote = *self.bytes.get(open).filter(|q| matches!(q, b'"' | b'\''))?;
-        let body = self.text.get(open + 1..)?;
-        let len = body.find(char::from(quote))?;
-        let raw = body.get(..len)?;
+        let len = memchr::memchr(quote, self.bytes.get(open + 1..)?)?;
+        let raw = self.text.get(open + 1..open + 1 + len)?;
         // `<` is not allowed in a value. The general reader finds each
         // attribute by searching the tag for `key=`, which a value holding
         // whitespace and `=` could mislead; quick-xml rejects duplicates.
@@ -224,7 +248,7 @@ impl<'a> Plain<'a> {
             Cow::Borrowed(raw)
         };
         self.keys.push(key);
-        attrs.push(Attr {
+        self.attrs.push(Attr {
             name: local(key),
             value,
             pos: self.cursor.pos(at),
@@ -234,9 +258,10 @@ impl<'a> Plain<'a> {
 
     /// Attaches a finished element to its parent, or makes it the root.
     fn close(&mut self, el: Element<'a>) {
-        match self.stack.last_mut() {
-            Some(parent) => parent.children.push(el),
-            None => self.root = Some(el),
+        if self.stack.is_empty() {
+            self.root = Some(el);
+        } else {
+            self.done.push(el);
         }
     }
 
@@ -245,11 +270,12 @@ impl<'a> Plain<'a> {
         let name_end = self.name_end(lt + 2);
         let name = self.text.get(lt + 2..name_end)?;
         let gt = self.skip_space(name_end);
-        if self.bytes.get(gt) != Some(&b'>') || self.stack.last()?.qname != name {
+        if self.bytes.get(gt) != Some(&b'>') || self.stack.last()?.0.qname != name {
             return None;
         }
-        let done = self.stack.pop()?;
-        self.close(done);
+        let (mut el, first) = self.stack.pop()?;
+        el.children = self.done.drain(first..).collect();
+        self.close(el);
         Some(gt + 1)
     }
 
@@ -258,7 +284,7 @@ impl<'a> Plain<'a> {
     fn instruction(&self, lt: usize) -> Option<usize> {
         let mut from = lt + 2;
         loop {
-            let gt = from + self.text.get(from..)?.find('>')?;
+            let gt = from + memchr::memchr(b'>', self.bytes.get(from..)?)?;
             if self.bytes.get(gt - 1) == Some(&b'?') {
                 // quick-xml rejects `<?>`; `<??>` is the shortest accepted.
                 return (gt - lt >= 3).then_some(gt + 1);
@@ -275,7 +301,7 @@ impl<'a> Plain<'a> {
         }
         let mut from = lt + 4;
         loop {
-            let gt = from + self.text.get(from..)?.find('>')?;
+            let gt = from + memchr::memchr(b'>', self.bytes.get(from..)?)?;
             if gt - lt > 5 && self.bytes.get(gt - 2..gt) == Some(b"--") {
                 return Some(gt + 1);
             }
