@@ -271,6 +271,14 @@ pub fn assemble(
         list: plps.iter().map(|p| p.name.clone()).collect(),
     };
     let mut used: HashSet<String> = HashSet::default();
+    // Room for a diagnostic per unknown name, reserved at once: growing a
+    // list of many warnings by doubling would hold two copies at its peak.
+    let unknown = files
+        .iter()
+        .flat_map(|f| &f.refs)
+        .filter(|r| !a.is_global(&r.name))
+        .count();
+    a.diags.0.reserve(unknown);
     for (plp, f) in plps.iter_mut().zip(&mut files) {
         a.check_plp_names(plp, f, &plp_names, &mut used);
     }
