@@ -55,23 +55,23 @@
 //! values (a warning when a variable is read: the model's distributions are
 //! fixed when the system is built).
 
-use std::collections::{HashMap, HashSet};
-
 use indexmap::IndexMap;
 use plp_core::Decimal;
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 use plp_core::expr::{Assignment, BinOp, Expr};
+use plp_core::hash::{FxBuildHasher, HashMap, HashSet};
 use plp_core::model::{
-    Constant, Distribution, Given, Initially, PlpBody, PlpKind, Resource, System, Value, VarType,
-    Variable,
+    Constant, Distribution, Given, Initially, Plp, PlpBody, PlpKind, Resource, System, Value,
+    VarType, Variable,
 };
 
+use crate::PlpDir;
 use crate::config::{ConfigEntry, Configuration, Settings};
 use crate::distribution::{DistField, PendingParam};
 use crate::graph::GraphFile;
 use crate::names;
 use crate::numbers;
-use crate::plp::{DeclType, PlpFile, RangeDecl};
+use crate::plp::{DeclType, PlpDecls, RangeDecl};
 use crate::scope::Lenient;
 use crate::visit::{self, Visitor};
 use crate::xml::{Pos, location};
@@ -153,65 +153,77 @@ fn diag(
 }
 
 struct Assembler {
-    globals: IndexMap<String, Global>,
+    globals: IndexMap<String, Global, FxBuildHasher>,
     diags: Diagnostics,
     multiplier: u32,
-    plp_index: HashMap<String, usize>,
+    /// Each PLP name: the index of the (last) PLP so named, and whether one
+    /// of them can repeat (achieve and observe PLPs).
+    plp_index: HashMap<String, (usize, bool)>,
 }
 
-/// Builds a system from read files. `name` names the system.
+/// Builds a system from read files. `name` names the system. The PLPs of
+/// `dir` become the system's (`dir.decls[i]` belongs to `dir.plps[i]`), and
+/// its notes come first among the warnings.
 ///
 /// # Errors
 /// Every error found, with the files' warnings; see the module docs for the
 /// rules.
 pub fn assemble(
-    plps: Vec<Box<PlpFile>>,
+    dir: PlpDir,
     graph: GraphFile,
     config: Configuration,
     name: &str,
 ) -> Result<Project, Diagnostics> {
+    let PlpDir {
+        mut plps,
+        decls: mut files,
+        notes,
+    } = dir;
     let mut a = Assembler {
-        globals: IndexMap::new(),
-        diags: Diagnostics::new(),
+        globals: IndexMap::default(),
+        diags: notes,
         multiplier: config.settings.precision_multiplier,
-        plp_index: plps
-            .iter()
-            .enumerate()
-            .map(|(i, f)| (f.plp.name.clone(), i))
-            .collect(),
+        plp_index: plp_core::hash::map_with_capacity(plps.len()),
     };
-    let mut plps = plps;
+    for (i, p) in plps.iter().enumerate() {
+        let repeats = matches!(p.kind(), PlpKind::Achieve | PlpKind::Observe);
+        a.plp_index
+            .entry(p.name.clone())
+            .and_modify(|e| *e = (i, e.1 || repeats))
+            .or_insert((i, repeats));
+    }
     let mut graph = graph;
-    for f in &mut plps {
+    for f in &mut files {
         a.diags.extend(std::mem::take(&mut f.warnings));
     }
     a.diags.extend(config.warnings.iter().cloned());
     a.diags.extend(graph.warnings.iter().cloned());
 
     // PLP names are unique.
-    let mut seen: HashMap<String, String> = HashMap::new();
-    for f in &plps {
-        if let Some(first) = seen.get(&f.plp.name) {
+    let mut seen: HashMap<&str, &str> = plp_core::hash::map_with_capacity(plps.len());
+    for (plp, f) in plps.iter().zip(&files) {
+        if let Some(first) = seen.get(plp.name.as_str()) {
             a.diags.push(diag(
                 true,
                 Code::DuplicateName,
                 &f.file,
                 f.pos,
-                ModelPath::plp(f.plp.name.clone()),
+                ModelPath::plp(plp.name.clone()),
                 format!(
                     "two PLPs are named `{}` (the other is in {first})",
-                    f.plp.name
+                    plp.name
                 ),
                 "PLP names are unique within a system; rename one of them",
             ));
         } else {
-            seen.insert(f.plp.name.clone(), f.file.clone());
+            seen.insert(&plp.name, &f.file);
         }
     }
+    drop(seen);
 
     let mut resources: Vec<Resource> = Vec::new();
-    for f in &plps {
-        a.declare_plp(f);
+    for (plp, f) in plps.iter().zip(&files) {
+        a.declare_plp(&plp.name, f);
         for r in &f.resources {
             if !resources.iter().any(|x| x.name == r.name) {
                 resources.push(r.clone());
@@ -224,14 +236,9 @@ pub fn assemble(
     a.evaluate_constants(false);
 
     // Repeat flags named by the configuration or the graph.
-    let repeatable: HashMap<String, String> = plps
-        .iter()
-        .filter(|f| matches!(f.plp.kind(), PlpKind::Achieve | PlpKind::Observe))
-        .map(|f| (format!("_{}_repeat", f.plp.name), f.plp.name.clone()))
-        .collect();
-    let mut repeat_names: HashSet<String> = HashSet::new();
+    let mut repeat_names: HashSet<String> = HashSet::default();
     let mut declare_repeat = |a: &mut Assembler, n: &str, file: &str, pos: Pos| {
-        if let Some(plp) = repeatable.get(n)
+        if let Some(plp) = a.repeats(n).map(str::to_string)
             && !a.globals.contains_key(n)
         {
             let mut g = Global::new(Kind::Repeat(plp.clone()), file, pos);
@@ -255,31 +262,38 @@ pub fn assemble(
         a.apply_variable(e, &config.file, &mut resources, &mut config_created);
     }
     for e in &config.parameters {
-        a.apply_parameter(e, &config.file, &plps);
+        a.apply_parameter(e, &config.file, &plps, &files);
     }
     a.evaluate_constants(true);
 
     // Names.
     let plp_names: PlpNames = PlpNames {
-        list: plps.iter().map(|f| f.plp.name.clone()).collect(),
-        set: plps.iter().map(|f| f.plp.name.clone()).collect(),
-        index: plps
-            .iter()
-            .enumerate()
-            .map(|(i, f)| (f.plp.name.clone(), i))
-            .collect(),
+        list: plps.iter().map(|p| p.name.clone()).collect(),
     };
-    let mut used: HashSet<String> = HashSet::new();
-    for f in &mut plps {
-        a.check_plp_names(f, &plp_names, &mut used);
+    let mut used: HashSet<String> = HashSet::default();
+    // Room for a diagnostic per unknown name, reserved at once: growing a
+    // list of many warnings by doubling would hold two copies at its peak.
+    let unknown = files
+        .iter()
+        .flat_map(|f| &f.refs)
+        .filter(|r| !a.is_global(&r.name))
+        .count();
+    a.diags.0.reserve(unknown);
+    for (plp, f) in plps.iter_mut().zip(&mut files) {
+        a.check_plp_names(plp, f, &plp_names, &mut used);
     }
-    a.check_graph_names(&mut graph, &plps, &plp_names, &mut used);
+    a.check_graph_names(&mut graph, &files, &plp_names, &mut used);
     for (n, pos) in &config_created {
         if !used.contains(n) {
+            let flags: Vec<String> = plps
+                .iter()
+                .filter(|p| matches!(p.kind(), PlpKind::Achieve | PlpKind::Observe))
+                .map(|p| format!("_{}_repeat", p.name))
+                .collect();
             let candidates: Vec<&str> = a
                 .globals
                 .keys()
-                .chain(repeatable.keys())
+                .chain(&flags)
                 .map(String::as_str)
                 .filter(|k| k != n)
                 .collect();
@@ -297,19 +311,20 @@ pub fn assemble(
 
     // Types, initial values, constants.
     let mut evidence = Evidence::default();
-    for f in &mut plps {
-        visit::walk_plp(&mut f.plp, &mut evidence);
+    for plp in &mut plps {
+        visit::walk_plp(plp, &mut evidence);
     }
     visit::walk_graph(&mut graph.graph, &mut evidence);
     let (variables, constants) = a.finish_declarations(&evidence, &used);
 
     // Distribution parameters written as expressions.
-    for f in &mut plps {
+    for (plp, f) in plps.iter_mut().zip(&mut files) {
         let pending = std::mem::take(&mut f.pending);
         for p in pending {
-            a.resolve_pending(f, &p, &variables, &constants);
+            a.resolve_pending(plp, &f.file, &p, &variables, &constants);
         }
     }
+    drop(files);
 
     // 0/1 for booleans.
     let bools: HashSet<String> = variables
@@ -318,28 +333,28 @@ pub fn assemble(
         .map(|v| v.name.clone())
         .collect();
     let mut coerce = Coerce { bools: &bools };
-    for f in &mut plps {
-        visit::walk_plp(&mut f.plp, &mut coerce);
+    for plp in &mut plps {
+        visit::walk_plp(plp, &mut coerce);
     }
     visit::walk_graph(&mut graph.graph, &mut coerce);
 
-    let mut system = System {
+    if !repeat_names.is_empty() {
+        for plp in &mut plps {
+            let flag = format!("_{}_repeat", plp.name);
+            if repeat_names.contains(&flag) {
+                plp.repeat = Some(Expr::Var(flag));
+            }
+        }
+    }
+    let system = System {
         name: names::sanitize(name),
         doc: String::new(),
         variables,
         constants,
         resources,
-        plps: Vec::with_capacity(plps.len()),
+        plps,
         graphs: vec![graph.graph],
     };
-    for f in plps {
-        let mut plp = f.plp;
-        let flag = format!("_{}_repeat", plp.name);
-        if repeat_names.contains(&flag) {
-            plp.repeat = Some(Expr::Var(flag));
-        }
-        system.plps.push(plp);
-    }
     if a.diags.has_errors() {
         return Err(a.diags);
     }
@@ -438,7 +453,7 @@ impl Assembler {
         );
     }
 
-    fn declare_plp(&mut self, f: &PlpFile) {
+    fn declare_plp(&mut self, plp: &str, f: &PlpDecls) {
         for v in &f.variables {
             self.declare_var(
                 &v.name,
@@ -493,7 +508,7 @@ impl Assembler {
             };
             self.declare_var(&p.variable, Kind::Parameter, ty, range, &f.file, p.pos);
             if let Some(g) = self.globals.get_mut(&p.variable) {
-                g.doc = format!("parameter `{}` of `{}`", p.local, f.plp.name);
+                g.doc = format!("parameter `{}` of `{plp}`", p.local);
             }
         }
         for p in &f.predicates {
@@ -751,10 +766,10 @@ impl Assembler {
         self.apply_entry(&n, e, file);
     }
 
-    fn apply_parameter(&mut self, e: &ConfigEntry, file: &str, plps: &[Box<PlpFile>]) {
+    fn apply_parameter(&mut self, e: &ConfigEntry, file: &str, plps: &[Plp], files: &[PlpDecls]) {
         let plp = e.plp.clone().unwrap_or_default();
-        let Some(f) = self.plp_index.get(&plp).and_then(|i| plps.get(*i)) else {
-            let known: Vec<&str> = plps.iter().map(|f| f.plp.name.as_str()).collect();
+        let Some(f) = self.plp_index.get(&plp).and_then(|(i, _)| files.get(*i)) else {
+            let known: Vec<&str> = plps.iter().map(|p| p.name.as_str()).collect();
             self.diags.push(diag(
                 true,
                 Code::UnknownPlp,
@@ -786,6 +801,13 @@ impl Assembler {
         };
         let target = p.variable.clone();
         self.apply_entry(&target, e, file);
+    }
+
+    /// The PLP whose repeat flag `_<plp>_repeat` is `name`, if it can repeat.
+    fn repeats(&self, name: &str) -> Option<&str> {
+        let plp = name.strip_prefix('_')?.strip_suffix("_repeat")?;
+        let (key, (_, repeats)) = self.plp_index.get_key_value(plp)?;
+        repeats.then_some(key.as_str())
     }
 
     fn is_global(&self, name: &str) -> bool {
@@ -822,8 +844,14 @@ impl Assembler {
         )
     }
 
-    fn check_plp_names(&mut self, f: &mut PlpFile, plps: &PlpNames, used: &mut HashSet<String>) {
-        let path = ModelPath::plp(f.plp.name.clone());
+    fn check_plp_names(
+        &mut self,
+        plp: &mut Plp,
+        f: &mut PlpDecls,
+        plps: &PlpNames,
+        used: &mut HashSet<String>,
+    ) {
+        let path = ModelPath::plp(plp.name.clone());
         let mut dropped: Vec<usize> = Vec::new();
         let mut dropped_effects: Vec<usize> = Vec::new();
         // Checked once, here: free them now rather than with the file.
@@ -859,10 +887,10 @@ impl Assembler {
         for m in dropped {
             if let Some(i) = f.measure_ids.iter().position(|x| *x == m) {
                 f.measure_ids.remove(i);
-                f.plp.progress_measures.remove(i);
+                plp.progress_measures.remove(i);
             }
         }
-        let modes = match &mut f.plp.body {
+        let modes = match &mut plp.body {
             PlpBody::Achieve(a) => Some(&mut a.failure_modes),
             PlpBody::Maintain(m) => Some(&mut m.failure_modes),
             _ => None,
@@ -881,7 +909,7 @@ impl Assembler {
             }
         }
         for (m, pos) in &f.module_refs {
-            if !plps.set.contains(m) {
+            if !self.plp_index.contains_key(m) {
                 self.diags.push(diag(
                     true,
                     Code::UnknownPlp,
@@ -909,7 +937,7 @@ impl Assembler {
                         path.clone().field("param"),
                         format!(
                             "parameter `{}` shadows the global `{}`; inside `{}` the name means the parameter `{}`",
-                            p.local, p.local, f.plp.name, p.variable
+                            p.local, p.local, plp.name, p.variable
                         ),
                         "the original tool looked globals up first; rename the parameter or the global to avoid the ambiguity",
                     ));
@@ -920,13 +948,13 @@ impl Assembler {
     fn check_graph_names(
         &mut self,
         g: &mut GraphFile,
-        plps: &[Box<PlpFile>],
+        files: &[PlpDecls],
         plp_names: &PlpNames,
         used: &mut HashSet<String>,
     ) {
         let path = ModelPath::graph(g.graph.name.clone());
         for (p, pos) in &g.plp_refs {
-            if !plp_names.set.contains(p) {
+            if !self.plp_index.contains_key(p) {
                 self.diags.push(diag(
                     true,
                     Code::UnknownPlp,
@@ -950,10 +978,9 @@ impl Assembler {
                 continue;
             }
             let short = r.run_plp.as_ref().and_then(|plp| {
-                plp_names
-                    .index
+                self.plp_index
                     .get(plp)
-                    .and_then(|i| plps.get(*i))
+                    .and_then(|(i, _)| files.get(*i))
                     .and_then(|f| f.parameters.iter().find(|p| p.local == r.name))
                     .map(|p| (plp.clone(), p.variable.clone()))
             });
@@ -1238,12 +1265,13 @@ impl Assembler {
 
     fn resolve_pending(
         &mut self,
-        f: &mut PlpFile,
+        plp: &mut Plp,
+        file: &str,
         p: &PendingParam,
         vars: &[Variable],
         consts: &[Constant],
     ) {
-        let path = ModelPath::plp(f.plp.name.clone()).field(p.element.clone());
+        let path = ModelPath::plp(plp.name.clone()).field(p.element.clone());
         let read_vars: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
         let lookup = |n: &str| -> Option<Decimal> {
             let v = consts
@@ -1268,7 +1296,7 @@ impl Assembler {
                     self.diags.push(diag(
                         false,
                         Code::InvalidNumber,
-                        &f.file,
+                        file,
                         p.pos,
                         path.clone(),
                         format!("`{}` is not a finite decimal; it is rounded to {v}", p.expr),
@@ -1282,7 +1310,7 @@ impl Assembler {
                             self.diags.push(diag(
                                 true,
                                 Code::InvalidDistribution,
-                                &f.file,
+                                file,
                                 p.pos,
                                 path,
                                 format!("the variance `{}` = {v} is negative", p.expr),
@@ -1296,7 +1324,7 @@ impl Assembler {
                 }
             }
             Err(msg) => {
-                self.diags.push(diag(true, Code::MissingValue, &f.file, p.pos, path, format!("the distribution parameter `{}` cannot be computed: {msg}", p.expr), "distribution parameters are numbers or arithmetic over constants and configured values"));
+                self.diags.push(diag(true, Code::MissingValue, file, p.pos, path, format!("the distribution parameter `{}` cannot be computed: {msg}", p.expr), "distribution parameters are numbers or arithmetic over constants and configured values"));
                 return;
             }
         };
@@ -1305,24 +1333,22 @@ impl Assembler {
             self.diags.push(diag(
                 false,
                 Code::UnsupportedFeature,
-                &f.file,
+                file,
                 p.pos,
                 path,
                 format!("the distribution parameter `{}` reads {}; their initial values give {value}", p.expr, read.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")),
                 "the model's distributions have fixed parameters (the original read the variables when the PLP ran); use constants or conditional distributions",
             ));
         }
-        if let Some(d) = dist_slot(&mut f.plp.body, p.field, p.case) {
+        if let Some(d) = dist_slot(&mut plp.body, p.field, p.case) {
             set_param(d, p.param, value);
         }
     }
 }
 
-/// The loaded PLPs' names, for lookups and suggestions.
+/// The loaded PLPs' names, in order, for suggestions.
 struct PlpNames {
     list: Vec<String>,
-    set: HashSet<String>,
-    index: HashMap<String, usize>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
