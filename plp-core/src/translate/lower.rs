@@ -209,8 +209,8 @@ pub(crate) struct Lowerer<'a, S: Sink> {
     pub resolve: &'a dyn Fn(&str) -> Option<Resolved>,
     /// Integer units per real unit.
     pub value_scale: i64,
-    /// The text of the element being lowered, for messages.
-    pub what: &'a str,
+    /// The element being lowered, for messages (formatted only for an error).
+    pub what: &'a dyn std::fmt::Display,
 }
 
 type R<T> = Result<T, Diagnostic>;

@@ -505,14 +505,13 @@ impl Shared<'_> {
         fallback: T,
         f: impl FnOnce(&Lowerer<'_, IrSink>) -> Result<T, Diagnostic>,
     ) -> T {
-        let what = path.to_string();
         let result = {
             let resolve = self.resolver(plp);
             f(&Lowerer {
                 sink: &IrSink,
                 resolve: &resolve,
                 value_scale: self.scales.value as i64,
-                what: &what,
+                what: path,
             })
         };
         result.unwrap_or_else(|d| {
