@@ -39,6 +39,7 @@ mod check;
 mod layout;
 mod share;
 mod write;
+mod xml;
 
 pub use check::{
     CheckOptions, SmcRules, check_document, check_document_with, check_file, check_reader,

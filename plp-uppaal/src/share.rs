@@ -766,18 +766,15 @@ fn param_decl(net: &Network, r: GlobalRef, name: &str) -> String {
 /// The global names of one member's arguments, for its instantiation line.
 pub(crate) fn argument_names<'n>(
     net: &'n Network,
-    t: &SharedTemplate,
+    t: &'n SharedTemplate,
     member: usize,
-) -> Vec<&'n str> {
-    let Some(args) = t.args.get(member) else {
-        return Vec::new();
-    };
+) -> impl Iterator<Item = &'n str> {
+    let args = t.args.get(member).map_or(&[][..], Vec::as_slice);
     t.slots
         .iter()
         .zip(args)
         .filter(|(s, _)| s.param.is_some())
         .map(|(_, a)| global_name(net, *a).unwrap_or("?"))
-        .collect()
 }
 
 struct Remap<'m> {
@@ -900,7 +897,10 @@ mod tests {
         let shared = real[0].shared.as_ref().expect("shared");
         // `A` is reserved (the query operator): the next free name
         assert_eq!(shared.name, "A_2");
-        assert_eq!(argument_names(&net, shared, 2), ["v5", "v6"]);
+        assert_eq!(
+            argument_names(&net, shared, 2).collect::<Vec<_>>(),
+            ["v5", "v6"]
+        );
         assert!(real[2].shared.is_none());
         assert_eq!(groups(&plan(&net, false, true)).len(), 6);
     }

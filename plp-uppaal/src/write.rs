@@ -15,10 +15,14 @@
 //! </nta>
 //! ```
 //!
-//! Every event goes straight to the output through [`quick_xml::Writer`]
-//! (buffered); nothing holds the document. Long texts (the global
-//! declarations, the `system` element) are streamed in chunks. Every text node
-//! is escaped by quick-xml (`<`, `>`, `&`).
+//! The markup is emitted by the `xml` module into a buffer that is handed to
+//! the output in blocks of about a megabyte; nothing holds the document.
+//! Long texts (the global declarations, the `system` element) are streamed.
+//! Every text node is escaped (`<`, `>`, `&`, `\r`). Templates and long lists
+//! of locations and transitions are rendered **in parallel** (rayon) into
+//! parts of about a thousand elements, a bounded batch of them at a time,
+//! and written in document order, so the output does not depend on the
+//! number of threads.
 //!
 //! **Ids** are `id0`, `id1`, … in document order — per template its locations,
 //! then its branchpoints — unique across the document. **Comments**: the
@@ -39,27 +43,24 @@
 
 use std::fmt;
 use std::fs;
-use std::io::{self, BufWriter, Write};
+use std::io::{self, Write};
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use plp_core::diagnostic::{Code, Diagnostic, ModelPath};
 use plp_core::ir::print::{write_declarations, write_expr, write_sync, write_updates};
 use plp_core::ir::{Automaton, LocationKind, Network, Node};
-use quick_xml::Writer;
-use quick_xml::escape::partial_escape;
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
+use rayon::prelude::*;
 
 use crate::layout::{self, Layout};
 use crate::share::{self, Template};
+use crate::xml::Xml;
 
 /// The DOCTYPE UPPAAL 4.x writes (libutap never loads the DTD).
 pub const DOCTYPE: &str = "nta PUBLIC '-//Uppaal Team//DTD Flat System 1.1//EN' 'http://www.it.uu.se/research/group/darts/uppaal/flat-1_2.dtd'";
 
 /// The `system` line is wrapped before it grows past this many bytes.
 const SYSTEM_LINE_WIDTH: usize = 100;
-
-/// Long texts are handed to the XML writer in chunks of about this size.
-const TEXT_CHUNK: usize = 64 * 1024;
 
 /// One query of the `<queries>` element: a formula in UPPAAL syntax (printed
 /// by the query module) and an optional comment.
@@ -229,25 +230,18 @@ pub fn write_network<W: Write>(
     net: &Network,
     queries: &[QueryText],
     options: &WriteOptions,
-    out: W,
+    mut out: W,
 ) -> Result<(), WriteError> {
     check_queries(queries)?;
     preflight(net)?;
     let templates = share::plan(net, options.share_templates, options.comments);
-    let buf = BufWriter::with_capacity(1 << 16, out);
-    let xml = if options.indent {
-        Writer::new_with_indent(buf, b'\t', 1)
-    } else {
-        Writer::new(buf)
-    };
-    let mut doc = Doc {
-        xml,
+    let mut xml = Xml::new(&mut out, options.indent);
+    let doc = Doc {
+        net,
         opts: *options,
-        next_id: 0,
-        scratch: String::new(),
     };
-    doc.document(net, &templates, queries)?;
-    doc.xml.get_mut().flush()?;
+    doc.document(&mut xml, &templates, queries)?;
+    xml.finish()?;
     Ok(())
 }
 
@@ -342,327 +336,190 @@ fn node_exists(a: &Automaton, n: Node) -> bool {
     }
 }
 
-struct Doc<W: Write> {
-    xml: Writer<W>,
+/// What the document is rendered from; shared by the threads that render
+/// templates and long element lists in parallel.
+#[derive(Clone, Copy)]
+struct Doc<'n> {
+    net: &'n Network,
     opts: WriteOptions,
-    next_id: u64,
-    scratch: String,
 }
 
-/// Formats a number into a stack buffer (no allocation).
-struct NumBuf {
-    buf: [u8; 24],
-    len: usize,
-}
-
-impl NumBuf {
-    fn new(prefix: &str, v: i64) -> NumBuf {
-        let mut b = NumBuf {
-            buf: [0; 24],
-            len: 0,
-        };
-        let mut cursor = io::Cursor::new(&mut b.buf[..]);
-        // 24 bytes hold "id" and any i64.
-        let _ = write!(cursor, "{prefix}{v}");
-        b.len = usize::try_from(cursor.position()).unwrap_or(0);
-        b
-    }
-    fn as_str(&self) -> &str {
-        std::str::from_utf8(&self.buf[..self.len]).unwrap_or("")
-    }
-}
-
-fn push_xy(s: &mut BytesStart<'_>, x: i32, y: i32) {
-    s.push_attribute(("x", NumBuf::new("", i64::from(x)).as_str()));
-    s.push_attribute(("y", NumBuf::new("", i64::from(y)).as_str()));
-}
-
-fn push_id(s: &mut BytesStart<'_>, key: &str, id: u64) {
-    let id = i64::try_from(id).unwrap_or(i64::MAX);
-    s.push_attribute((key, NumBuf::new("id", id).as_str()));
-}
-
-/// A start tag with optional coordinates.
-fn tag<'a>(name: &'a str, pos: Option<(i32, i32)>) -> BytesStart<'a> {
-    let mut s = BytesStart::new(name);
-    if let Some((x, y)) = pos {
-        push_xy(&mut s, x, y);
-    }
-    s
-}
-
-fn label<'a>(kind: &'a str, pos: Option<(i32, i32)>) -> BytesStart<'a> {
-    let mut s = BytesStart::new("label");
-    s.push_attribute(("kind", kind));
-    if let Some((x, y)) = pos {
-        push_xy(&mut s, x, y);
-    }
-    s
-}
-
-impl<W: Write> Doc<W> {
-    fn start(&mut self, s: BytesStart<'_>) -> io::Result<()> {
-        self.xml.write_event(Event::Start(s))
-    }
-
-    fn end(&mut self, name: &str) -> io::Result<()> {
-        self.xml.write_event(Event::End(BytesEnd::new(name)))
-    }
-
-    fn empty(&mut self, s: BytesStart<'_>) -> io::Result<()> {
-        self.xml.write_event(Event::Empty(s))
-    }
-
-    /// `<name …>text</name>`, the text escaped.
-    fn text_elem(&mut self, s: BytesStart<'_>, text: &str) -> io::Result<()> {
-        let name = s.name().as_ref().to_owned();
-        self.start(s)?;
-        self.xml
-            .write_event(Event::Text(BytesText::from_escaped(partial_escape(text))))?;
-        self.end(&name)
-    }
-
-    /// A label whose text is printed by `f` into the scratch buffer.
-    fn label_with(
-        &mut self,
-        kind: &str,
-        pos: Option<(i32, i32)>,
-        f: impl FnOnce(&mut String) -> fmt::Result,
-    ) -> io::Result<()> {
-        let mut text = std::mem::take(&mut self.scratch);
-        text.clear();
-        // Printing into a String cannot fail.
-        let _ = f(&mut text);
-        let r = self.text_elem(label(kind, pos), &text);
-        self.scratch = text;
-        r
-    }
-
-    fn newline_if_flat(&mut self) -> io::Result<()> {
+impl Doc<'_> {
+    fn newline_if_flat(&self, xml: &mut Xml<'_>) {
         if !self.opts.indent {
-            self.xml.get_mut().write_all(b"\n")?;
+            xml.raw(b"\n");
         }
-        Ok(())
-    }
-
-    /// Streams a long text as the content of `<name>`, in escaped chunks.
-    fn stream_elem(
-        &mut self,
-        name: &str,
-        f: impl FnOnce(&mut dyn fmt::Write) -> fmt::Result,
-    ) -> io::Result<()> {
-        self.start(BytesStart::new(name))?;
-        let mut sink = TextSink {
-            xml: &mut self.xml,
-            buf: String::with_capacity(TEXT_CHUNK + 256),
-            error: None,
-        };
-        let r = f(&mut sink).and_then(|()| sink.flush_chunk());
-        if r.is_err() {
-            return Err(sink
-                .error
-                .take()
-                .unwrap_or_else(|| io::Error::other("formatting failed")));
-        }
-        self.end(name)
     }
 
     fn document(
-        &mut self,
-        net: &Network,
+        &self,
+        xml: &mut Xml<'_>,
         templates: &[Template],
         queries: &[QueryText],
     ) -> io::Result<()> {
-        self.xml
-            .write_event(Event::Decl(BytesDecl::new("1.0", Some("utf-8"), None)))?;
-        self.newline_if_flat()?;
-        self.xml
-            .write_event(Event::DocType(BytesText::from_escaped(DOCTYPE)))?;
-        self.newline_if_flat()?;
-        self.start(BytesStart::new("nta"))?;
-        let comments = self.opts.comments;
-        self.stream_elem("declaration", |w| {
-            if comments {
+        xml.markup(r#"<?xml version="1.0" encoding="utf-8"?>"#);
+        self.newline_if_flat(xml);
+        xml.markup(&format!("<!DOCTYPE {DOCTYPE}>"));
+        self.newline_if_flat(xml);
+        xml.start("nta");
+        xml.start("declaration");
+        xml.stream(|w| {
+            if self.opts.comments {
                 w.write_str("// Generated by plp-uppaal from a PLP system. All channels are broadcast (UPPAAL-SMC).\n")?;
             }
-            write_declarations(w, net)
+            write_declarations(w, self.net)
         })?;
-        self.newline_if_flat()?;
-        for t in templates {
-            self.template(net, t)?;
-            self.newline_if_flat()?;
-        }
-        self.system(net, templates)?;
-        self.newline_if_flat()?;
+        xml.end("declaration");
+        self.newline_if_flat(xml);
+        self.templates(xml, templates)?;
+        self.system(xml, templates)?;
+        self.newline_if_flat(xml);
         if !queries.is_empty() {
-            self.start(BytesStart::new("queries"))?;
+            xml.start("queries");
             for q in queries {
-                self.start(BytesStart::new("query"))?;
-                self.text_elem(BytesStart::new("formula"), &q.formula)?;
-                self.text_elem(
-                    BytesStart::new("comment"),
-                    q.comment.as_deref().unwrap_or(""),
-                )?;
-                self.end("query")?;
+                xml.start("query");
+                xml.text_elem("formula", None, &q.formula);
+                xml.text_elem("comment", None, q.comment.as_deref().unwrap_or(""));
+                xml.end("query");
             }
-            self.end("queries")?;
-            self.newline_if_flat()?;
+            xml.end("queries");
+            self.newline_if_flat(xml);
         }
-        self.end("nta")?;
-        self.xml.get_mut().write_all(b"\n")
+        xml.end("nta");
+        xml.raw(b"\n");
+        Ok(())
     }
 
-    fn template(&mut self, net: &Network, t: &Template) -> io::Result<()> {
-        let Some(rep) = net.automaton(t.rep) else {
+    /// Every template, in order. Consecutive small templates are rendered in
+    /// parallel, in chunks of about [`CHUNK_WEIGHT`] elements; a large one
+    /// is written directly (its locations and transitions in parallel), so
+    /// that no part held in memory is large.
+    fn templates(&self, xml: &mut Xml<'_>, templates: &[Template]) -> io::Result<()> {
+        // Ids are numbered in document order: each template's first id.
+        let mut bases = Vec::with_capacity(templates.len());
+        let mut next = 0u64;
+        for t in templates {
+            bases.push(next);
+            if let Some(a) = self.net.automaton(t.rep) {
+                next += (a.locations().len() + a.branchpoints().len()) as u64;
+            }
+        }
+        let render = |x: &mut Xml<'_>, i: usize| -> io::Result<()> {
+            self.template(x, &templates[i], bases[i])?;
+            self.newline_if_flat(x);
+            Ok(())
+        };
+        let mut chunks = Vec::new();
+        let mut start = 0;
+        let mut weight = 0;
+        for (i, t) in templates.iter().enumerate() {
+            let w = self.net.automaton(t.rep).map_or(0, |a| {
+                a.locations().len() + a.branchpoints().len() + a.edges().len()
+            });
+            if w >= LARGE_TEMPLATE {
+                if start < i {
+                    chunks.push(start..i);
+                }
+                in_parallel(xml, &chunks, &render)?;
+                chunks.clear();
+                render(xml, i)?;
+                xml.flush_if_full()?;
+                start = i + 1;
+                weight = 0;
+                continue;
+            }
+            weight += w + 1;
+            if weight >= CHUNK_WEIGHT {
+                chunks.push(start..i + 1);
+                start = i + 1;
+                weight = 0;
+                if chunks.len() == BATCH {
+                    in_parallel(xml, &chunks, &render)?;
+                    chunks.clear();
+                }
+            }
+        }
+        if start < templates.len() {
+            chunks.push(start..templates.len());
+        }
+        in_parallel(xml, &chunks, &render)
+    }
+
+    /// One template; its ids start at `base`.
+    fn template(&self, xml: &mut Xml<'_>, t: &Template, base: u64) -> io::Result<()> {
+        let Some(rep) = self.net.automaton(t.rep) else {
             return Ok(());
         };
         match &t.shared {
-            None => {
-                let decl = self.opts.comments.then(|| format!("// {}\n", rep.origin()));
-                self.template_body(net, rep, rep.name(), None, decl.as_deref())
-            }
+            None => self.template_body(xml, self.net, rep, rep.name(), None, base, &|w| {
+                writeln!(w, "// {}", rep.origin())
+            }),
             Some(s) => {
-                let (mini, a, params) = share::template_view(net, rep, s);
-                let decl = self.opts.comments.then(|| {
-                    format!(
-                        "// Shared by {} automata (see their instantiations in <system>), e.g. {}\n",
+                let (mini, a, params) = share::template_view(self.net, rep, s);
+                self.template_body(xml, &mini, &a, &s.name, Some(&params), base, &|w| {
+                    writeln!(
+                        w,
+                        "// Shared by {} automata (see their instantiations in <system>), e.g. {}",
                         t.members.len(),
                         rep.origin()
                     )
-                });
-                self.template_body(&mini, &a, &s.name, Some(&params), decl.as_deref())
+                })
             }
         }
     }
 
+    /// A template: `a` over `net`, named `name`, with the `<declaration>`
+    /// printed by `decl` when comments are written.
+    #[allow(clippy::too_many_arguments)]
     fn template_body(
-        &mut self,
+        &self,
+        xml: &mut Xml<'_>,
         net: &Network,
         a: &Automaton,
         name: &str,
         params: Option<&str>,
-        decl: Option<&str>,
+        base: u64,
+        decl: &dyn Fn(&mut dyn fmt::Write) -> fmt::Result,
     ) -> io::Result<()> {
-        let lay = self.opts.layout.then(|| Layout::of(a));
-        let base = self.next_id;
-        let nl = a.locations().len() as u64;
-        self.next_id += nl + a.branchpoints().len() as u64;
-        let id_of = |n: Node| -> u64 {
-            match n {
-                Node::Location(l) => base + u64::from(l.0),
-                Node::Branchpoint(b) => base + nl + u64::from(b.0),
-            }
+        let body = Body {
+            net,
+            a,
+            lay: self.opts.layout.then(|| Layout::of(a)),
+            base,
+            comments: self.opts.comments,
         };
-
-        self.start(BytesStart::new("template"))?;
-        self.text_elem(tag("name", lay.as_ref().map(|_| (5, 5))), name)?;
+        xml.start("template");
+        xml.text_elem("name", body.lay.as_ref().map(|_| (5, 5)), name);
         if let Some(p) = params.filter(|p| !p.is_empty()) {
-            self.text_elem(BytesStart::new("parameter"), p)?;
+            xml.text_elem("parameter", None, p);
         }
-        if let Some(d) = decl {
-            self.text_elem(BytesStart::new("declaration"), d)?;
+        if self.opts.comments {
+            xml.start("declaration");
+            xml.text_with(decl)?;
+            xml.end("declaration");
         }
-        for (i, l) in a.locations().iter().enumerate() {
-            let pos = lay.as_ref().map(|ly| ly.location(i));
-            let mut s = BytesStart::new("location");
-            push_id(&mut s, "id", base + i as u64);
-            if let Some((x, y)) = pos {
-                push_xy(&mut s, x, y);
-            }
-            self.start(s)?;
-            self.text_elem(tag("name", pos.map(layout::location_name_pos)), l.name())?;
-            let mut k = 0;
-            let mut next_pos = || {
-                let p = pos.map(|p| layout::location_label_pos(p, k));
-                k += 1;
-                p
-            };
-            if let Some(inv) = &l.invariant {
-                self.label_with("invariant", next_pos(), |w| write_expr(w, inv, net))?;
-            }
-            if let Some(rate) = l.rate {
-                self.label_with("exponentialrate", next_pos(), |w| {
-                    fmt::Write::write_fmt(w, format_args!("{rate}"))
-                })?;
-            }
-            if self.opts.comments {
-                let o = l.origin.to_string();
-                if !o.is_empty() {
-                    self.text_elem(label("comments", next_pos()), &o)?;
-                }
-            }
-            match l.kind {
-                LocationKind::Normal => {}
-                LocationKind::Urgent => self.empty(BytesStart::new("urgent"))?,
-                LocationKind::Committed => self.empty(BytesStart::new("committed"))?,
-            }
-            self.end("location")?;
-        }
-        for (i, _) in a.branchpoints().iter().enumerate() {
-            let mut s = BytesStart::new("branchpoint");
-            push_id(&mut s, "id", base + nl + i as u64);
-            if let Some((x, y)) = lay.as_ref().map(|ly| ly.branchpoint(i)) {
-                push_xy(&mut s, x, y);
-            }
-            self.empty(s)?;
+        each(xml, a.locations().len(), |x, i| body.location(x, i))?;
+        for i in 0..a.branchpoints().len() {
+            xml.begin("branchpoint");
+            xml.attr_id("id", base + (a.locations().len() + i) as u64);
+            xml.xy(body.lay.as_ref().map(|ly| ly.branchpoint(i)));
+            xml.close();
         }
         if let Some(init) = a.initial() {
-            let mut s = BytesStart::new("init");
-            push_id(&mut s, "ref", id_of(Node::Location(init)));
-            self.empty(s)?;
+            xml.begin("init");
+            xml.attr_id("ref", body.id_of(Node::Location(init)));
+            xml.close();
         }
-        for (i, e) in a.edges().iter().enumerate() {
-            let el = lay.as_ref().and_then(|ly| ly.edge(i));
-            self.start(BytesStart::new("transition"))?;
-            let mut s = BytesStart::new("source");
-            push_id(&mut s, "ref", id_of(e.source));
-            self.empty(s)?;
-            let mut s = BytesStart::new("target");
-            push_id(&mut s, "ref", id_of(e.target));
-            self.empty(s)?;
-            let mut k = 0;
-            let mut next_pos = || {
-                let p = el.map(|el| layout::edge_label_pos(el.label, k));
-                k += 1;
-                p
-            };
-            if let Some(g) = &e.guard {
-                self.label_with("guard", next_pos(), |w| write_expr(w, g, net))?;
-            }
-            if let Some(sy) = &e.sync {
-                self.label_with("synchronisation", next_pos(), |w| write_sync(w, sy, net))?;
-            }
-            if !e.updates.is_empty() {
-                self.label_with("assignment", next_pos(), |w| {
-                    write_updates(w, &e.updates, net)
-                })?;
-            }
-            if self.opts.comments
-                && let Node::Branchpoint(b) = e.target
-                && let Some(bp) = a.branchpoint(b)
-                && !bp.origin.role.is_empty()
-            {
-                let text = format!("to branchpoint: {}", bp.origin);
-                self.text_elem(label("comments", next_pos()), &text)?;
-            }
-            if let Some(wt) = e.weight {
-                self.label_with("probability", next_pos(), |w| {
-                    fmt::Write::write_fmt(w, format_args!("{wt}"))
-                })?;
-            }
-            if let Some(el) = el {
-                for &(x, y) in &el.nails {
-                    self.empty(tag("nail", Some((x, y))))?;
-                }
-            }
-            self.end("transition")?;
-        }
-        self.end("template")
+        each(xml, a.edges().len(), |x, i| body.edge(x, i))?;
+        xml.end("template");
+        Ok(())
     }
 
-    fn system(&mut self, net: &Network, templates: &[Template]) -> io::Result<()> {
+    fn system(&self, xml: &mut Xml<'_>, templates: &[Template]) -> io::Result<()> {
+        let net = self.net;
         let comments = self.opts.comments;
-        self.stream_elem("system", |w| {
+        xml.start("system");
+        xml.stream(|w| {
             let mut any_shared = false;
             for t in templates {
                 let Some(s) = &t.shared else { continue };
@@ -676,8 +533,11 @@ impl<W: Write> Doc<W> {
                     let Some(a) = net.automaton(*id) else {
                         continue;
                     };
-                    write!(w, "{} = {}(", a.name(), s.name)?;
-                    for (k, arg) in share::argument_names(net, s, m).iter().enumerate() {
+                    w.write_str(a.name())?;
+                    w.write_str(" = ")?;
+                    w.write_str(&s.name)?;
+                    w.write_char('(')?;
+                    for (k, arg) in share::argument_names(net, s, m).enumerate() {
                         if k > 0 {
                             w.write_str(", ")?;
                         }
@@ -716,41 +576,205 @@ impl<W: Write> Doc<W> {
                 col += a.name().len();
             }
             w.write_str(";\n")
-        })
-    }
-}
-
-/// A [`fmt::Write`] that hands its text to the XML writer in escaped chunks.
-struct TextSink<'a, W: Write> {
-    xml: &'a mut Writer<W>,
-    buf: String,
-    error: Option<io::Error>,
-}
-
-impl<W: Write> TextSink<'_, W> {
-    fn flush_chunk(&mut self) -> fmt::Result {
-        if self.buf.is_empty() {
-            return Ok(());
-        }
-        let r = self
-            .xml
-            .write_event(Event::Text(BytesText::from_escaped(partial_escape(
-                self.buf.as_str(),
-            ))));
-        self.buf.clear();
-        r.map_err(|e| {
-            self.error = Some(e);
-            fmt::Error
-        })
-    }
-}
-
-impl<W: Write> fmt::Write for TextSink<'_, W> {
-    fn write_str(&mut self, s: &str) -> fmt::Result {
-        self.buf.push_str(s);
-        if self.buf.len() >= TEXT_CHUNK {
-            self.flush_chunk()?;
-        }
+        })?;
+        xml.end("system");
         Ok(())
     }
+}
+
+/// A template is written directly (not as a part of a parallel chunk) from
+/// this many elements (locations, branchpoints, transitions) on.
+const LARGE_TEMPLATE: usize = 4096;
+
+/// Parts rendered in parallel hold about this many elements each.
+const CHUNK_WEIGHT: usize = 1024;
+
+/// At most this many parts are held in memory at once.
+const BATCH: usize = 16;
+
+/// Renders the items of `chunks` (ranges of item indices, in order) in
+/// parallel, one part per chunk, and appends the parts in order.
+fn in_parallel<F>(xml: &mut Xml<'_>, chunks: &[Range<usize>], render: &F) -> io::Result<()>
+where
+    F: Fn(&mut Xml<'_>, usize) -> io::Result<()> + Sync,
+{
+    let fork = xml.fork();
+    let parts: Vec<io::Result<Vec<u8>>> = chunks
+        .par_iter()
+        .map(|r| {
+            let mut part = fork.part();
+            for i in r.clone() {
+                render(&mut part, i)?;
+            }
+            Ok(part.into_bytes())
+        })
+        .collect();
+    for p in parts {
+        xml.append(&p?)?;
+    }
+    Ok(())
+}
+
+/// Renders items `0..n` in order: a long list in parallel, in batches of
+/// parts of [`CHUNK_WEIGHT`] items.
+fn each<F>(xml: &mut Xml<'_>, n: usize, render: F) -> io::Result<()>
+where
+    F: Fn(&mut Xml<'_>, usize) -> io::Result<()> + Sync,
+{
+    if n < 2 * CHUNK_WEIGHT {
+        for i in 0..n {
+            render(xml, i)?;
+        }
+        return xml.flush_if_full();
+    }
+    let chunks: Vec<Range<usize>> = (0..n)
+        .step_by(CHUNK_WEIGHT)
+        .map(|s| s..n.min(s + CHUNK_WEIGHT))
+        .collect();
+    for batch in chunks.chunks(BATCH) {
+        in_parallel(xml, batch, &render)?;
+    }
+    Ok(())
+}
+
+/// The parts of one template's body: its automaton (over the network whose
+/// names it prints), layout and first id.
+struct Body<'a> {
+    net: &'a Network,
+    a: &'a Automaton,
+    lay: Option<Layout>,
+    base: u64,
+    comments: bool,
+}
+
+impl Body<'_> {
+    fn id_of(&self, n: Node) -> u64 {
+        match n {
+            Node::Location(l) => self.base + u64::from(l.0),
+            Node::Branchpoint(b) => self.base + self.a.locations().len() as u64 + u64::from(b.0),
+        }
+    }
+
+    fn location(&self, xml: &mut Xml<'_>, i: usize) -> io::Result<()> {
+        let Some(l) = self.a.locations().get(i) else {
+            return Ok(());
+        };
+        let pos = self.lay.as_ref().map(|ly| ly.location(i));
+        xml.begin("location");
+        xml.attr_id("id", self.base + i as u64);
+        xml.xy(pos);
+        xml.open();
+        xml.text_elem("name", pos.map(layout::location_name_pos), l.name());
+        let mut k = 0;
+        let mut next_pos = || {
+            let p = pos.map(|p| layout::location_label_pos(p, k));
+            k += 1;
+            p
+        };
+        if let Some(inv) = &l.invariant {
+            label(xml, "invariant", next_pos(), |w| {
+                write_expr(w, inv, self.net)
+            })?;
+        }
+        if let Some(rate) = l.rate {
+            label(xml, "exponentialrate", next_pos(), |w| write!(w, "{rate}"))?;
+        }
+        if self.comments && prints_something(&l.origin) {
+            label(xml, "comments", next_pos(), |w| write!(w, "{}", l.origin))?;
+        }
+        match l.kind {
+            LocationKind::Normal => {}
+            LocationKind::Urgent => xml.empty("urgent"),
+            LocationKind::Committed => xml.empty("committed"),
+        }
+        xml.end("location");
+        Ok(())
+    }
+
+    fn edge(&self, xml: &mut Xml<'_>, i: usize) -> io::Result<()> {
+        let Some(e) = self.a.edges().get(i) else {
+            return Ok(());
+        };
+        let el = self.lay.as_ref().and_then(|ly| ly.edge(i));
+        xml.start("transition");
+        xml.begin("source");
+        xml.attr_id("ref", self.id_of(e.source));
+        xml.close();
+        xml.begin("target");
+        xml.attr_id("ref", self.id_of(e.target));
+        xml.close();
+        let mut k = 0;
+        let mut next_pos = || {
+            let p = el.map(|el| layout::edge_label_pos(el.label, k));
+            k += 1;
+            p
+        };
+        let net = self.net;
+        if let Some(g) = &e.guard {
+            label(xml, "guard", next_pos(), |w| write_expr(w, g, net))?;
+        }
+        if let Some(sy) = &e.sync {
+            label(xml, "synchronisation", next_pos(), |w| {
+                write_sync(w, sy, net)
+            })?;
+        }
+        if !e.updates.is_empty() {
+            label(xml, "assignment", next_pos(), |w| {
+                write_updates(w, &e.updates, net)
+            })?;
+        }
+        if self.comments
+            && let Node::Branchpoint(b) = e.target
+            && let Some(bp) = self.a.branchpoint(b)
+            && !bp.origin.role.is_empty()
+        {
+            label(xml, "comments", next_pos(), |w| {
+                write!(w, "to branchpoint: {}", bp.origin)
+            })?;
+        }
+        if let Some(wt) = e.weight {
+            label(xml, "probability", next_pos(), |w| write!(w, "{wt}"))?;
+        }
+        if let Some(el) = el {
+            for &(x, y) in &el.nails {
+                xml.begin("nail");
+                xml.xy(Some((x, y)));
+                xml.close();
+            }
+        }
+        xml.end("transition");
+        Ok(())
+    }
+}
+
+/// `<label kind=… x=… y=…>text</label>`, the text printed by `f`.
+fn label(
+    xml: &mut Xml<'_>,
+    kind: &str,
+    pos: Option<(i32, i32)>,
+    f: impl FnOnce(&mut dyn fmt::Write) -> fmt::Result,
+) -> io::Result<()> {
+    xml.begin("label");
+    xml.attr("kind", kind);
+    xml.xy(pos);
+    xml.open();
+    xml.text_with(f)?;
+    xml.end("label");
+    Ok(())
+}
+
+/// Whether `v` prints as a non-empty text (a location without origin gets
+/// no comment).
+fn prints_something(v: &impl fmt::Display) -> bool {
+    struct Probe(bool);
+    impl fmt::Write for Probe {
+        fn write_str(&mut self, s: &str) -> fmt::Result {
+            self.0 |= !s.is_empty();
+            Ok(())
+        }
+    }
+    let mut p = Probe(false);
+    // The probe never fails.
+    let _ = fmt::Write::write_fmt(&mut p, format_args!("{v}"));
+    p.0
 }
