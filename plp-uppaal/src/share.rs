@@ -113,27 +113,42 @@ struct Canon<'a> {
 
 impl<'a> Canon<'a> {
     fn of(a: &'a Automaton, with_origins: bool) -> Canon<'a> {
-        let mut c = Canon {
-            toks: Vec::with_capacity(16 * (a.locations().len() + a.edges().len()) + 8),
+        let mut c = Canon::empty();
+        c.fill(a, with_origins);
+        c
+    }
+
+    fn empty() -> Canon<'a> {
+        Canon {
+            toks: Vec::new(),
             refs: Vec::new(),
             consts: Vec::new(),
             index: HashMap::default(),
-        };
+        }
+    }
+
+    /// Makes this the canonical form of `a`, reusing the buffers.
+    fn fill(&mut self, a: &'a Automaton, with_origins: bool) {
+        self.toks.clear();
+        self.refs.clear();
+        self.consts.clear();
+        self.index.clear();
+        self.toks
+            .reserve(16 * (a.locations().len() + a.edges().len()) + 8);
         for l in a.locations() {
-            c.location(l, with_origins);
+            self.location(l, with_origins);
         }
         for b in a.branchpoints() {
-            c.branchpoint(b, with_origins);
+            self.branchpoint(b, with_origins);
         }
-        c.toks.push(Tok::Tag(T_INIT));
+        self.toks.push(Tok::Tag(T_INIT));
         match a.initial() {
-            Some(l) => c.toks.push(Tok::Int(i64::from(l.0))),
-            None => c.toks.push(Tok::Tag(T_NONE)),
+            Some(l) => self.toks.push(Tok::Int(i64::from(l.0))),
+            None => self.toks.push(Tok::Tag(T_NONE)),
         }
         for e in a.edges() {
-            c.edge(e);
+            self.edge(e);
         }
-        c
     }
 
     fn param(&mut self, r: GlobalRef) -> Tok<'a> {
@@ -337,7 +352,14 @@ impl<'a> Canon<'a> {
     }
 
     fn types(&self, net: &Network) -> Vec<ParamType> {
-        self.refs.iter().map(|r| param_type(net, *r)).collect()
+        let mut t = Vec::new();
+        self.types_into(net, &mut t);
+        t
+    }
+
+    fn types_into(&self, net: &Network, out: &mut Vec<ParamType>) {
+        out.clear();
+        out.extend(self.refs.iter().map(|r| param_type(net, *r)));
     }
 }
 
@@ -390,8 +412,17 @@ pub(crate) struct SharedTemplate {
     pub slots: Vec<Slot>,
     /// The representative's constants (they stay global).
     pub consts: Vec<ConstId>,
-    /// Per member (same order as `members`), the argument of each parameter slot.
-    pub args: Vec<Vec<GlobalRef>>,
+    /// Per member (same order as `members`), its argument for each slot that
+    /// is a parameter, in slot order: `members.len()` rows of
+    /// [`SharedTemplate::arity`] globals.
+    pub args: Vec<GlobalRef>,
+}
+
+impl SharedTemplate {
+    /// How many parameters the template has.
+    pub fn arity(&self) -> usize {
+        self.slots.iter().filter(|s| s.param.is_some()).count()
+    }
 }
 
 /// What one reference of the representative becomes in a shared template.
@@ -443,23 +474,26 @@ fn plan_with(
 
     // hash → indices of groups with that hash
     let mut by_hash: HashMap<u64, Vec<usize>> = plp_core::hash::map_with_capacity(n);
-    // per group: members and their argument lists
-    let mut groups: Vec<(Vec<AutomatonId>, Vec<Vec<GlobalRef>>)> = Vec::new();
+    // per group: members and their references, one row per member
+    let mut groups: Vec<Group> = Vec::new();
     // per group: the representative's stream and types, kept once a second
     // member has been confirmed (so that only groups that are shared pay for
     // it, and a group's stream is computed twice, not once per member)
     let mut rep_canon: Vec<Option<(Canon<'_>, Vec<ParamType>)>> = Vec::new();
     let automata = net.automata();
+    // One stream and one type list, reused for every automaton.
+    let mut canon = Canon::empty();
+    let mut types = Vec::new();
     for (i, a) in automata.iter().enumerate() {
         let id = AutomatonId::from_index(i);
-        let canon = Canon::of(a, with_origins);
-        let types = canon.types(net);
+        canon.fill(a, with_origins);
+        canon.types_into(net, &mut types);
         let shareable = !types.contains(&ParamType::Unknown);
         let hash = hash_of(&canon, &types);
         let mut found = None;
         if shareable && let Some(candidates) = by_hash.get(&hash) {
             for &g in candidates {
-                let rep = groups[g].0[0];
+                let rep = groups[g].members[0];
                 let Some(rep_a) = automata.get(rep.index()) else {
                     continue;
                 };
@@ -478,34 +512,31 @@ fn plan_with(
         match found {
             Some(g) => {
                 let grp = &mut groups[g];
-                grp.0.push(id);
-                grp.1.push(canon.refs);
+                grp.members.push(id);
+                grp.refs.extend_from_slice(&canon.refs);
             }
             None => {
                 let g = groups.len();
                 if shareable {
                     by_hash.entry(hash).or_default().push(g);
                 }
-                groups.push((vec![id], vec![canon.refs]));
+                groups.push(Group {
+                    members: vec![id],
+                    refs: canon.refs.clone(),
+                });
                 rep_canon.push(None);
             }
         }
     }
     drop(by_hash);
     drop(rep_canon);
+    drop(canon);
 
     let mut taken: HashSet<String> = HashSet::default();
     // Location names share UPPAAL's global namespace: a template name must
-    // avoid all of them (collected only when something is shared).
-    let all_locations: HashSet<&str> = if groups.iter().any(|g| g.0.len() > 1) {
-        automata
-            .iter()
-            .flat_map(|a| a.locations().iter().map(Location::name))
-            .collect()
-    } else {
-        HashSet::default()
-    };
-    for (members, args) in groups {
+    // avoid all of them. Only names a template name could take matter.
+    let location_clashes = LocationClashes::new(net, &groups);
+    for Group { members, refs } in groups {
         let rep = members[0];
         if members.len() < 2 {
             templates.push(Template {
@@ -519,17 +550,18 @@ fn plan_with(
             continue;
         };
         let canon = Canon::of(rep_a, with_origins);
+        let width = canon.refs.len();
+        let rows = || refs.chunks_exact(width.max(1));
         let loc_names: HashSet<&str> = rep_a.locations().iter().map(Location::name).collect();
         let mut local: HashSet<String> = HashSet::default();
-        let mut slots = Vec::with_capacity(canon.refs.len());
+        let mut slots = Vec::with_capacity(width);
         for (k, r) in canon.refs.iter().enumerate() {
-            let same = args.iter().all(|a| a.get(k) == Some(r));
+            let same = rows().all(|row| row.get(k) == Some(r));
             let param = if same {
                 None
             } else {
-                let names = args
-                    .iter()
-                    .filter_map(|a| a.get(k))
+                let names = rows()
+                    .filter_map(|row| row.get(k))
                     .map(|g| global_name(net, *g).unwrap_or(""));
                 let base = common_name(names, fallback_param(*r));
                 let name = unique(&base, |s| {
@@ -540,16 +572,23 @@ fn plan_with(
             };
             slots.push(Slot { rep: *r, param });
         }
-        let names = members
-            .iter()
-            .filter_map(|m| automata.get(m.index()))
-            .map(Automaton::name);
-        let base = common_name(names, "T".to_owned());
+        // Keep only the arguments of parameters.
+        let mut args = Vec::with_capacity(members.len() * slots.len());
+        for row in rows() {
+            args.extend(
+                row.iter()
+                    .zip(&slots)
+                    .filter(|(_, s)| s.param.is_some())
+                    .map(|(g, _)| *g),
+            );
+        }
+        drop(refs);
+        let base = template_base(net, &members);
         let name = unique(&base, |s| {
             net.lookup(s).is_some()
                 || taken.contains(s)
                 || local.contains(s)
-                || all_locations.contains(s)
+                || location_clashes.contains(s)
         });
         taken.insert(name.clone());
         templates.push(Template {
@@ -566,6 +605,64 @@ fn plan_with(
     // Names of unshared templates are automaton names, which are globals and
     // already avoided above.
     templates
+}
+
+/// Automata whose canonical streams are equal: their ids and, per member,
+/// the globals of its stream (one row of the same width per member).
+struct Group {
+    members: Vec<AutomatonId>,
+    refs: Vec<GlobalRef>,
+}
+
+/// The name a shared template's name is derived from.
+fn template_base(net: &Network, members: &[AutomatonId]) -> String {
+    let names = members
+        .iter()
+        .filter_map(|m| net.automaton(*m))
+        .map(Automaton::name);
+    common_name(names, "T".to_owned())
+}
+
+/// The location names (of any automaton) that a shared template's name could
+/// take: its base name or the base name with a `_k` suffix.
+struct LocationClashes<'n> {
+    names: HashSet<&'n str>,
+}
+
+impl<'n> LocationClashes<'n> {
+    fn new(net: &'n Network, groups: &[Group]) -> LocationClashes<'n> {
+        let bases: HashSet<String> = groups
+            .iter()
+            .filter(|g| g.members.len() > 1)
+            .map(|g| template_base(net, &g.members))
+            .collect();
+        let mut names = HashSet::default();
+        if bases.is_empty() {
+            return LocationClashes { names };
+        }
+        let mut first = [false; 256];
+        for b in &bases {
+            if let Some(&c) = b.as_bytes().first() {
+                first[usize::from(c)] = true;
+            }
+        }
+        let could_take = |n: &str| {
+            bases.contains(n) || n.rmatch_indices('_').any(|(i, _)| bases.contains(&n[..i]))
+        };
+        for a in net.automata() {
+            for l in a.locations() {
+                let n = l.name();
+                if n.as_bytes().first().is_some_and(|&c| first[usize::from(c)]) && could_take(n) {
+                    names.insert(n);
+                }
+            }
+        }
+        LocationClashes { names }
+    }
+
+    fn contains(&self, s: &str) -> bool {
+        self.names.contains(s)
+    }
 }
 
 fn fallback_param(r: GlobalRef) -> String {
@@ -631,20 +728,32 @@ fn sanitize(s: &str, fallback: String) -> String {
     cleaned
 }
 
+/// The length of the longest common prefix of `a` and `b` that ends on a
+/// character boundary (compared byte by byte: equal leading bytes of two
+/// different characters are backed off).
 fn common_prefix_len(a: &str, b: &str) -> usize {
-    a.char_indices()
-        .zip(b.chars())
-        .find(|((_, x), y)| x != y)
-        .map_or(a.len().min(b.len()), |((i, _), _)| i)
+    let mut n = a
+        .bytes()
+        .zip(b.bytes())
+        .position(|(x, y)| x != y)
+        .unwrap_or(a.len().min(b.len()));
+    while !a.is_char_boundary(n) {
+        n -= 1;
+    }
+    n
 }
 
+/// The length of the longest common suffix of `a` and `b` that starts on a
+/// character boundary.
 fn common_suffix_len(a: &str, b: &str) -> usize {
-    let mut n = 0;
-    for (x, y) in a.chars().rev().zip(b.chars().rev()) {
-        if x != y {
-            break;
-        }
-        n += x.len_utf8();
+    let mut n = a
+        .bytes()
+        .rev()
+        .zip(b.bytes().rev())
+        .position(|(x, y)| x != y)
+        .unwrap_or(a.len().min(b.len()));
+    while !a.is_char_boundary(a.len() - n) {
+        n -= 1;
     }
     n
 }
@@ -769,12 +878,12 @@ pub(crate) fn argument_names<'n>(
     t: &'n SharedTemplate,
     member: usize,
 ) -> impl Iterator<Item = &'n str> {
-    let args = t.args.get(member).map_or(&[][..], Vec::as_slice);
-    t.slots
-        .iter()
-        .zip(args)
-        .filter(|(s, _)| s.param.is_some())
-        .map(|(_, a)| global_name(net, *a).unwrap_or("?"))
+    let arity = t.arity();
+    let row = t
+        .args
+        .get(member * arity..(member + 1) * arity)
+        .unwrap_or(&[]);
+    row.iter().map(|a| global_name(net, *a).unwrap_or("?"))
 }
 
 struct Remap<'m> {
@@ -935,6 +1044,16 @@ mod tests {
             plp_core::ir::updates_to_uppaal(&e.updates, &mini),
             format!("{p} = l")
         );
+    }
+
+    #[test]
+    fn common_affixes_end_on_characters() {
+        assert_eq!(common_prefix_len("é1", "è1"), 0);
+        assert_eq!(common_prefix_len("aé", "aè"), 1);
+        assert_eq!(common_prefix_len("abc", "ab"), 2);
+        assert_eq!(common_suffix_len("1é", "1è"), 0);
+        assert_eq!(common_suffix_len("éa", "èa"), 1);
+        assert_eq!(common_suffix_len("xbc", "bc"), 2);
     }
 
     #[test]
