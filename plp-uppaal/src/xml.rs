@@ -271,9 +271,20 @@ impl fmt::Write for Xml<'_> {
     }
 }
 
+/// Whether `b` is escaped in text: `<`, `>`, `&` or `\r` (`<` and `>`
+/// differ only in bit 1).
+fn needs_escape(b: u8) -> bool {
+    (b | 2) == b'>' || b == b'&' || b == b'\r'
+}
+
 /// Appends `s` with `<`, `>`, `&` and `\r` escaped.
 fn escape_into(buf: &mut Vec<u8>, s: &str) {
     let bytes = s.as_bytes();
+    // Most texts need nothing: one pass without branches finds out.
+    if !bytes.iter().fold(false, |any, &b| any | needs_escape(b)) {
+        buf.extend_from_slice(bytes);
+        return;
+    }
     let mut done = 0;
     for (i, &b) in bytes.iter().enumerate() {
         let escaped: &[u8] = match b {
@@ -317,6 +328,17 @@ mod tests {
             let mut buf = Vec::new();
             escape_into(&mut buf, s);
             assert_eq!(String::from_utf8(buf).expect("utf-8"), partial_escape(s));
+        }
+    }
+
+    #[test]
+    fn escaped_bytes() {
+        for b in 0..=u8::MAX {
+            assert_eq!(
+                needs_escape(b),
+                matches!(b, b'<' | b'>' | b'&' | b'\r'),
+                "{b}"
+            );
         }
     }
 
