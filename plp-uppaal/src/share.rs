@@ -18,10 +18,10 @@
 //! Two automata with the same token stream and parameter types are the same
 //! template applied to different arguments: the stream numbering makes the
 //! argument lists a bijection, so no two globals of one automaton collapse into
-//! one parameter of another. The stream is hashed to find candidates; a hash
-//! match is always **confirmed** by comparing the streams themselves (the
-//! representative's stream is recomputed for that, so memory stays at one
-//! hash and one argument list per automaton).
+//! one parameter of another. The stream is hashed to find candidates (in
+//! parallel); a hash match is always **confirmed** by comparing the streams
+//! themselves (both are computed again for that, so memory stays at one hash
+//! per automaton and one argument list per member of a shared group).
 //!
 //! # When a group is shared
 //!
@@ -34,6 +34,7 @@
 //! and each other.
 
 use plp_core::hash::{HashMap, HashSet};
+use rayon::prelude::*;
 use std::hash::{Hash, Hasher};
 
 use plp_core::ir::{
@@ -472,26 +473,41 @@ fn plan_with(
         return templates;
     }
 
+    let automata = net.automata();
+    // Fingerprints are computed in parallel (one stream per thread, reused);
+    // `None` for an automaton that is never shared.
+    let prints: Vec<Option<u64>> = automata
+        .par_iter()
+        .map_init(
+            || (Canon::empty(), Vec::new()),
+            |(canon, types), a| {
+                canon.fill(a, with_origins);
+                canon.types_into(net, types);
+                (!types.contains(&ParamType::Unknown)).then(|| hash_of(canon, types))
+            },
+        )
+        .collect();
     // hash → indices of groups with that hash
     let mut by_hash: HashMap<u64, Vec<usize>> = plp_core::hash::map_with_capacity(n);
-    // per group: members and their references, one row per member
+    // per group: members and their references, one row per member (none
+    // while the group has one member)
     let mut groups: Vec<Group> = Vec::new();
     // per group: the representative's stream and types, kept once a second
     // member has been confirmed (so that only groups that are shared pay for
     // it, and a group's stream is computed twice, not once per member)
     let mut rep_canon: Vec<Option<(Canon<'_>, Vec<ParamType>)>> = Vec::new();
-    let automata = net.automata();
-    // One stream and one type list, reused for every automaton.
+    // The stream of an automaton whose fingerprint was seen before: computed
+    // again to confirm the match and for its references.
     let mut canon = Canon::empty();
     let mut types = Vec::new();
-    for (i, a) in automata.iter().enumerate() {
+    for (i, (a, print)) in automata.iter().zip(&prints).enumerate() {
         let id = AutomatonId::from_index(i);
-        canon.fill(a, with_origins);
-        canon.types_into(net, &mut types);
-        let shareable = !types.contains(&ParamType::Unknown);
-        let hash = hash_of(&canon, &types);
         let mut found = None;
-        if shareable && let Some(candidates) = by_hash.get(&hash) {
+        if let Some(hash) = print
+            && let Some(candidates) = by_hash.get(hash)
+        {
+            canon.fill(a, with_origins);
+            canon.types_into(net, &mut types);
             for &g in candidates {
                 let rep = groups[g].members[0];
                 let Some(rep_a) = automata.get(rep.index()) else {
@@ -512,22 +528,28 @@ fn plan_with(
         match found {
             Some(g) => {
                 let grp = &mut groups[g];
+                if grp.members.len() == 1
+                    && let Some((rc, _)) = &rep_canon[g]
+                {
+                    grp.refs.extend_from_slice(&rc.refs);
+                }
                 grp.members.push(id);
                 grp.refs.extend_from_slice(&canon.refs);
             }
             None => {
                 let g = groups.len();
-                if shareable {
-                    by_hash.entry(hash).or_default().push(g);
+                if let Some(hash) = print {
+                    by_hash.entry(*hash).or_default().push(g);
                 }
                 groups.push(Group {
                     members: vec![id],
-                    refs: canon.refs.clone(),
+                    refs: Vec::new(),
                 });
                 rep_canon.push(None);
             }
         }
     }
+    drop(prints);
     drop(by_hash);
     drop(rep_canon);
     drop(canon);
@@ -607,8 +629,9 @@ fn plan_with(
     templates
 }
 
-/// Automata whose canonical streams are equal: their ids and, per member,
-/// the globals of its stream (one row of the same width per member).
+/// Automata whose canonical streams are equal: their ids and, once there are
+/// two, per member the globals of its stream (one row of the same width per
+/// member).
 struct Group {
     members: Vec<AutomatonId>,
     refs: Vec<GlobalRef>,
