@@ -109,8 +109,13 @@ struct Canon<'a> {
     toks: Vec<Tok<'a>>,
     refs: Vec<GlobalRef>,
     consts: Vec<ConstId>,
+    /// Position of each reference in `refs`, kept once there are
+    /// [`LINEAR_REFS`] of them.
     index: HashMap<GlobalRef, u32>,
 }
+
+/// Up to this many references, a reference's position is found by a scan.
+const LINEAR_REFS: usize = 16;
 
 impl<'a> Canon<'a> {
     fn of(a: &'a Automaton, with_origins: bool) -> Canon<'a> {
@@ -154,6 +159,22 @@ impl<'a> Canon<'a> {
 
     fn param(&mut self, r: GlobalRef) -> Tok<'a> {
         let next = u32::try_from(self.refs.len()).unwrap_or(u32::MAX);
+        if self.refs.len() < LINEAR_REFS {
+            // Few references (the usual case): a scan beats hashing.
+            if let Some(i) = self.refs.iter().position(|x| *x == r) {
+                return Tok::Param(u32::try_from(i).unwrap_or(u32::MAX));
+            }
+            self.refs.push(r);
+            if self.refs.len() == LINEAR_REFS {
+                self.index = self
+                    .refs
+                    .iter()
+                    .enumerate()
+                    .map(|(i, g)| (*g, u32::try_from(i).unwrap_or(u32::MAX)))
+                    .collect();
+            }
+            return Tok::Param(next);
+        }
         let i = *self.index.entry(r).or_insert_with(|| {
             self.refs.push(r);
             next
