@@ -495,85 +495,30 @@ fn plan_with(
     }
 
     let automata = net.automata();
-    // Fingerprints are computed in parallel (one stream per thread, reused);
-    // `None` for an automaton that is never shared.
-    let prints: Vec<Option<u64>> = automata
-        .par_iter()
-        .map_init(
-            || (Canon::empty(), Vec::new()),
-            |(canon, types), a| {
-                canon.fill(a, with_origins);
-                canon.types_into(net, types);
-                (!types.contains(&ParamType::Unknown)).then(|| hash_of(canon, types))
-            },
-        )
+    // Each chunk of automata is grouped on its own, in parallel; the chunks'
+    // groups are then merged in order (a stream is computed again only for
+    // a chunk's group whose fingerprint an earlier chunk has).
+    let chunks: Vec<Vec<(Group, Option<u64>)>> = automata
+        .par_chunks(GROUP_CHUNK)
+        .enumerate()
+        .map(|(k, chunk)| {
+            let mut local = Grouping::new(net, with_origins);
+            for (j, a) in chunk.iter().enumerate() {
+                let id = AutomatonId::from_index(k * GROUP_CHUNK + j);
+                local.canon.fill(a, with_origins);
+                local.canon.types_into(net, &mut local.types);
+                let print = (!local.types.contains(&ParamType::Unknown))
+                    .then(|| hash_of(&local.canon, &local.types));
+                local.insert(Group::single(id), print, true);
+            }
+            local.into_groups()
+        })
         .collect();
-    // hash → indices of groups with that hash
-    let mut by_hash: HashMap<u64, Vec<usize>> = plp_core::hash::map_with_capacity(n);
-    // per group: members and their references, one row per member (none
-    // while the group has one member)
-    let mut groups: Vec<Group> = Vec::new();
-    // per group: the representative's stream and types, kept once a second
-    // member has been confirmed (so that only groups that are shared pay for
-    // it, and a group's stream is computed twice, not once per member)
-    let mut rep_canon: Vec<Option<(Canon<'_>, Vec<ParamType>)>> = Vec::new();
-    // The stream of an automaton whose fingerprint was seen before: computed
-    // again to confirm the match and for its references.
-    let mut canon = Canon::empty();
-    let mut types = Vec::new();
-    for (i, (a, print)) in automata.iter().zip(&prints).enumerate() {
-        let id = AutomatonId::from_index(i);
-        let mut found = None;
-        if let Some(hash) = print
-            && let Some(candidates) = by_hash.get(hash)
-        {
-            canon.fill(a, with_origins);
-            canon.types_into(net, &mut types);
-            for &g in candidates {
-                let rep = groups[g].members[0];
-                let Some(rep_a) = automata.get(rep.index()) else {
-                    continue;
-                };
-                // Confirm: never trust the hash alone.
-                let (rc, rtypes) = rep_canon[g].get_or_insert_with(|| {
-                    let rc = Canon::of(rep_a, with_origins);
-                    let t = rc.types(net);
-                    (rc, t)
-                });
-                if rc.toks == canon.toks && rc.consts == canon.consts && *rtypes == types {
-                    found = Some(g);
-                    break;
-                }
-            }
-        }
-        match found {
-            Some(g) => {
-                let grp = &mut groups[g];
-                if grp.members.len() == 1
-                    && let Some((rc, _)) = &rep_canon[g]
-                {
-                    grp.refs.extend_from_slice(&rc.refs);
-                }
-                grp.members.push(id);
-                grp.refs.extend_from_slice(&canon.refs);
-            }
-            None => {
-                let g = groups.len();
-                if let Some(hash) = print {
-                    by_hash.entry(*hash).or_default().push(g);
-                }
-                groups.push(Group {
-                    members: vec![id],
-                    refs: Vec::new(),
-                });
-                rep_canon.push(None);
-            }
-        }
+    let mut all = Grouping::new(net, with_origins);
+    for (g, print) in chunks.into_iter().flatten() {
+        all.insert(g, print, false);
     }
-    drop(prints);
-    drop(by_hash);
-    drop(rep_canon);
-    drop(canon);
+    let groups = all.groups;
 
     let mut taken: HashSet<String> = HashSet::default();
     // Location names share UPPAAL's global namespace: a template name must
@@ -650,12 +595,120 @@ fn plan_with(
     templates
 }
 
+/// Automata are grouped in parallel chunks of this many.
+const GROUP_CHUNK: usize = 2048;
+
+/// Groups of automata with equal streams, being built in automaton order.
+struct Grouping<'n> {
+    net: &'n Network,
+    with_origins: bool,
+    groups: Vec<Group>,
+    /// Per group, its fingerprint (`None`: never shared).
+    prints: Vec<Option<u64>>,
+    /// Fingerprint → indices of the groups with it.
+    by_hash: HashMap<u64, Vec<usize>>,
+    /// Per group: the representative's stream and types, computed when a
+    /// candidate is first compared with it (so that only groups whose
+    /// fingerprint comes again pay for it).
+    rep_canon: Vec<Option<(Canon<'n>, Vec<ParamType>)>>,
+    /// The stream and types of the group being inserted (reused).
+    canon: Canon<'n>,
+    types: Vec<ParamType>,
+}
+
+impl<'n> Grouping<'n> {
+    fn new(net: &'n Network, with_origins: bool) -> Grouping<'n> {
+        Grouping {
+            net,
+            with_origins,
+            groups: Vec::new(),
+            prints: Vec::new(),
+            by_hash: HashMap::default(),
+            rep_canon: Vec::new(),
+            canon: Canon::empty(),
+            types: Vec::new(),
+        }
+    }
+
+    /// Adds `g` (whose members follow every member so far): merged into the
+    /// group with an equal stream if there is one, else a new group.
+    /// `filled`: `canon` and `types` already hold the stream of `g`'s
+    /// representative.
+    fn insert(&mut self, g: Group, print: Option<u64>, filled: bool) {
+        let automata = self.net.automata();
+        let mut found = None;
+        if let Some(hash) = print
+            && let Some(candidates) = self.by_hash.get(&hash)
+        {
+            if !filled && let Some(a) = automata.get(g.members[0].index()) {
+                self.canon.fill(a, self.with_origins);
+                self.canon.types_into(self.net, &mut self.types);
+            }
+            for &c in candidates {
+                let Some(rep_a) = automata.get(self.groups[c].members[0].index()) else {
+                    continue;
+                };
+                // Confirm: never trust the hash alone.
+                let (rc, rtypes) = self.rep_canon[c].get_or_insert_with(|| {
+                    let rc = Canon::of(rep_a, self.with_origins);
+                    let t = rc.types(self.net);
+                    (rc, t)
+                });
+                if rc.toks == self.canon.toks
+                    && rc.consts == self.canon.consts
+                    && *rtypes == self.types
+                {
+                    found = Some(c);
+                    break;
+                }
+            }
+        }
+        let Some(c) = found else {
+            let c = self.groups.len();
+            if let Some(hash) = print {
+                self.by_hash.entry(hash).or_default().push(c);
+            }
+            self.groups.push(g);
+            self.prints.push(print);
+            self.rep_canon.push(None);
+            return;
+        };
+        let dst = &mut self.groups[c];
+        // A group of one keeps no references: its representative's come first.
+        if dst.members.len() == 1
+            && let Some((rc, _)) = &self.rep_canon[c]
+        {
+            dst.refs.extend_from_slice(&rc.refs);
+        }
+        if g.members.len() == 1 {
+            dst.refs.extend_from_slice(&self.canon.refs);
+        } else {
+            dst.refs.extend_from_slice(&g.refs);
+        }
+        dst.members.extend_from_slice(&g.members);
+    }
+
+    /// The groups with their fingerprints.
+    fn into_groups(self) -> Vec<(Group, Option<u64>)> {
+        self.groups.into_iter().zip(self.prints).collect()
+    }
+}
+
 /// Automata whose canonical streams are equal: their ids and, once there are
 /// two, per member the globals of its stream (one row of the same width per
 /// member).
 struct Group {
     members: Vec<AutomatonId>,
     refs: Vec<GlobalRef>,
+}
+
+impl Group {
+    fn single(id: AutomatonId) -> Group {
+        Group {
+            members: vec![id],
+            refs: Vec::new(),
+        }
+    }
 }
 
 /// The name a shared template's name is derived from.
@@ -1056,6 +1109,38 @@ mod tests {
         );
         assert!(real[2].shared.is_none());
         assert_eq!(groups(&plan(&net, false, true)).len(), 6);
+    }
+
+    #[test]
+    fn groups_are_merged_across_chunks() {
+        let mut net = Network::new();
+        let n = 2 * GROUP_CHUNK + 3;
+        for i in 0..n {
+            let a = net.add_int(format!("a{i}"), 0, 5, 0);
+            let b = net.add_int(format!("b{i}"), 0, 5, 0);
+            // even: two variables; odd: one variable twice
+            let b = if i % 2 == 0 { b } else { a };
+            copy_automaton(&mut net, &format!("P{i}"), a, b);
+        }
+        let evens: Vec<u32> = (0..n).step_by(2).map(|i| i as u32).collect();
+        let odds: Vec<u32> = (1..n).step_by(2).map(|i| i as u32).collect();
+        for t in [
+            plan(&net, true, true),
+            plan_with(&net, true, true, colliding),
+        ] {
+            assert_eq!(groups(&t), vec![evens.clone(), odds.clone()]);
+            let s = t[0].shared.as_ref().expect("shared");
+            let last = evens.len() - 1;
+            assert_eq!(
+                argument_names(&net, s, last).collect::<Vec<_>>(),
+                [format!("a{}", n - 1), format!("b{}", n - 1)]
+            );
+            let s = t[1].shared.as_ref().expect("shared");
+            assert_eq!(
+                argument_names(&net, s, GROUP_CHUNK / 2).collect::<Vec<_>>(),
+                [format!("a{}", GROUP_CHUNK + 1)]
+            );
+        }
     }
 
     #[test]
