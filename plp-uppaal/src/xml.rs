@@ -91,6 +91,7 @@ impl<'o> Xml<'o> {
         Ok(())
     }
 
+    #[inline]
     fn new_line(&mut self) {
         if self.indent && self.line_break {
             self.buf.push(b'\n');
@@ -112,6 +113,7 @@ impl<'o> Xml<'o> {
     }
 
     /// `<name` — attributes follow, then [`Xml::open`] or [`Xml::close`].
+    #[inline]
     pub(crate) fn begin(&mut self, name: &str) {
         self.new_line();
         self.buf.push(b'<');
@@ -119,6 +121,7 @@ impl<'o> Xml<'o> {
     }
 
     /// ` key="value"`; `value` must need no escaping.
+    #[inline]
     pub(crate) fn attr(&mut self, key: &str, value: &str) {
         self.attr_key(key);
         self.buf.extend_from_slice(value.as_bytes());
@@ -126,6 +129,7 @@ impl<'o> Xml<'o> {
     }
 
     /// ` key="v"`.
+    #[inline]
     pub(crate) fn attr_int(&mut self, key: &str, v: i32) {
         self.attr_key(key);
         if v < 0 {
@@ -136,6 +140,7 @@ impl<'o> Xml<'o> {
     }
 
     /// ` key="idN"`.
+    #[inline]
     pub(crate) fn attr_id(&mut self, key: &str, id: u64) {
         self.attr_key(key);
         self.buf.extend_from_slice(b"id");
@@ -144,6 +149,7 @@ impl<'o> Xml<'o> {
     }
 
     /// ` x="…" y="…"` when there is a position.
+    #[inline]
     pub(crate) fn xy(&mut self, pos: Option<(i32, i32)>) {
         if let Some((x, y)) = pos {
             self.attr_int("x", x);
@@ -151,6 +157,7 @@ impl<'o> Xml<'o> {
         }
     }
 
+    #[inline]
     fn attr_key(&mut self, key: &str) {
         self.buf.push(b' ');
         self.buf.extend_from_slice(key.as_bytes());
@@ -158,6 +165,7 @@ impl<'o> Xml<'o> {
     }
 
     /// Ends a start tag: `>`.
+    #[inline]
     pub(crate) fn open(&mut self) {
         self.buf.push(b'>');
         self.depth += 1;
@@ -165,24 +173,28 @@ impl<'o> Xml<'o> {
     }
 
     /// Ends an empty element: `/>`.
+    #[inline]
     pub(crate) fn close(&mut self) {
         self.buf.extend_from_slice(b"/>");
         self.line_break = true;
     }
 
     /// `<name>`.
+    #[inline]
     pub(crate) fn start(&mut self, name: &str) {
         self.begin(name);
         self.open();
     }
 
     /// `<name/>`.
+    #[inline]
     pub(crate) fn empty(&mut self, name: &str) {
         self.begin(name);
         self.close();
     }
 
     /// `</name>`.
+    #[inline]
     pub(crate) fn end(&mut self, name: &str) {
         self.depth = self.depth.saturating_sub(1);
         self.new_line();
@@ -302,6 +314,7 @@ fn escape_into(buf: &mut Vec<u8>, s: &str) {
 }
 
 /// Appends the decimal digits of `v`.
+#[inline]
 fn push_u64(buf: &mut Vec<u8>, mut v: u64) {
     let mut digits = [0u8; 20];
     let mut i = digits.len();
