@@ -20,6 +20,10 @@ use std::io::{self, Write};
 /// The buffer is handed to the output once it holds this many bytes.
 const FLUSH_AT: usize = 1 << 20;
 
+/// The initial capacity of a forked part's buffer (parts of about a thousand
+/// elements take a few hundred kilobytes).
+const PART_CAPACITY: usize = 1 << 18;
+
 /// Markup into a byte buffer (see the module docs).
 pub(crate) struct Xml<'o> {
     buf: Vec<u8>,
@@ -58,11 +62,21 @@ impl<'o> Xml<'o> {
         self.buf
     }
 
-    /// Appends a forked part (which began and ended on a tag).
+    /// Appends a forked part (which began and ended on a tag); a large one
+    /// goes to the output as it is, without a copy.
     pub(crate) fn append(&mut self, part: &[u8]) -> io::Result<()> {
-        self.buf.extend_from_slice(part);
         self.line_break = true;
-        self.flush_if_full()
+        match self.out.as_mut() {
+            Some(out) if part.len() >= PART_CAPACITY => {
+                out.write_all(&self.buf)?;
+                self.buf.clear();
+                out.write_all(part)
+            }
+            _ => {
+                self.buf.extend_from_slice(part);
+                self.flush_if_full()
+            }
+        }
     }
 
     /// Hands the buffer to the output when it is full (a forked part keeps
@@ -256,7 +270,7 @@ impl Fork {
     /// An emitter for one part, rendered into its own buffer.
     pub(crate) fn part(self) -> Xml<'static> {
         Xml {
-            buf: Vec::new(),
+            buf: Vec::with_capacity(PART_CAPACITY),
             out: None,
             error: None,
             indent: self.indent,
@@ -327,7 +341,10 @@ fn push_u64(buf: &mut Vec<u8>, mut v: u64) {
             break;
         }
     }
-    buf.extend_from_slice(&digits[i..]);
+    // A few bytes: pushed one by one rather than copied by a call.
+    for &d in &digits[i..] {
+        buf.push(d);
+    }
 }
 
 #[cfg(test)]
