@@ -114,6 +114,9 @@ struct Canon<'a> {
     index: HashMap<GlobalRef, u32>,
 }
 
+/// A reused stream buffer larger than this many tokens is freed.
+const LARGE_STREAM: usize = 1 << 16;
+
 /// Up to this many references, a reference's position is found by a scan.
 const LINEAR_REFS: usize = 16;
 
@@ -130,6 +133,14 @@ impl<'a> Canon<'a> {
             refs: Vec::new(),
             consts: Vec::new(),
             index: HashMap::default(),
+        }
+    }
+
+    /// Frees the buffers after a very large automaton (reused buffers would
+    /// otherwise hold its stream until the end of the plan).
+    fn release_if_large(&mut self) {
+        if self.toks.capacity() > LARGE_STREAM {
+            *self = Canon::empty();
         }
     }
 
@@ -510,6 +521,7 @@ fn plan_with(
                 let print = (!local.types.contains(&ParamType::Unknown))
                     .then(|| hash_of(&local.canon, &local.types));
                 local.insert(Group::single(id), print, true);
+                local.canon.release_if_large();
             }
             local.into_groups()
         })
@@ -517,6 +529,7 @@ fn plan_with(
     let mut all = Grouping::new(net, with_origins);
     for (g, print) in chunks.into_iter().flatten() {
         all.insert(g, print, false);
+        all.canon.release_if_large();
     }
     let groups = all.groups;
 

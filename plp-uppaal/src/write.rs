@@ -590,7 +590,7 @@ const LARGE_TEMPLATE: usize = 4096;
 const CHUNK_WEIGHT: usize = 1024;
 
 /// At most this many parts are held in memory at once.
-const BATCH: usize = 16;
+const BATCH: usize = 4;
 
 /// Renders the items of `chunks` (ranges of item indices, in order) in
 /// parallel, one part per chunk, and appends the parts in order.
