@@ -106,7 +106,12 @@ const U_RESET: u8 = 32;
 
 /// The canonical form of one automaton.
 struct Canon<'a> {
+    /// The stream (empty when only its hash was computed).
     toks: Vec<Tok<'a>>,
+    /// Whether `toks` is kept.
+    store: bool,
+    /// The hash of the stream, token by token.
+    hash: plp_core::hash::FxHasher,
     refs: Vec<GlobalRef>,
     consts: Vec<ConstId>,
     /// Position of each reference in `refs`, kept once there are
@@ -130,6 +135,8 @@ impl<'a> Canon<'a> {
     fn empty() -> Canon<'a> {
         Canon {
             toks: Vec::new(),
+            store: true,
+            hash: plp_core::hash::FxHasher::default(),
             refs: Vec::new(),
             consts: Vec::new(),
             index: HashMap::default(),
@@ -146,25 +153,43 @@ impl<'a> Canon<'a> {
 
     /// Makes this the canonical form of `a`, reusing the buffers.
     fn fill(&mut self, a: &'a Automaton, with_origins: bool) {
+        self.fill_with(a, with_origins, true);
+    }
+
+    /// The references, constants and stream hash of `a`, without keeping
+    /// the stream itself (a very large automaton's would take much memory).
+    fn fill_hash_only(&mut self, a: &'a Automaton, with_origins: bool) {
+        self.fill_with(a, with_origins, false);
+    }
+
+    fn fill_with(&mut self, a: &'a Automaton, with_origins: bool, store: bool) {
+        self.store = store;
+        self.hash = plp_core::hash::FxHasher::default();
         self.toks.clear();
         self.refs.clear();
         self.consts.clear();
         self.index.clear();
-        self.toks
-            .reserve(16 * (a.locations().len() + a.edges().len()) + 8);
         for l in a.locations() {
             self.location(l, with_origins);
         }
         for b in a.branchpoints() {
             self.branchpoint(b, with_origins);
         }
-        self.toks.push(Tok::Tag(T_INIT));
+        self.push(Tok::Tag(T_INIT));
         match a.initial() {
-            Some(l) => self.toks.push(Tok::Int(i64::from(l.0))),
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            Some(l) => self.push(Tok::Int(i64::from(l.0))),
+            None => self.push(Tok::Tag(T_NONE)),
         }
         for e in a.edges() {
             self.edge(e);
+        }
+    }
+
+    /// Appends a token to the stream (and its hash).
+    fn push(&mut self, t: Tok<'a>) {
+        t.hash(&mut self.hash);
+        if self.store {
+            self.toks.push(t);
         }
     }
 
@@ -201,23 +226,23 @@ impl<'a> Canon<'a> {
     }
 
     fn location(&mut self, l: &'a Location, with_origins: bool) {
-        self.toks.push(Tok::Tag(T_LOC));
-        self.toks.push(Tok::Str(l.name()));
-        self.toks.push(Tok::Int(l.kind as i64));
+        self.push(Tok::Tag(T_LOC));
+        self.push(Tok::Str(l.name()));
+        self.push(Tok::Int(l.kind as i64));
         match &l.invariant {
             Some(e) => {
-                self.toks.push(Tok::Tag(T_INV));
+                self.push(Tok::Tag(T_INV));
                 self.expr(e);
             }
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            None => self.push(Tok::Tag(T_NONE)),
         }
         match l.rate {
             Some(r) => {
-                self.toks.push(Tok::Tag(T_RATE));
-                self.toks.push(Tok::Bits(r.num));
-                self.toks.push(Tok::Bits(r.den));
+                self.push(Tok::Tag(T_RATE));
+                self.push(Tok::Bits(r.num));
+                self.push(Tok::Bits(r.den));
             }
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            None => self.push(Tok::Tag(T_NONE)),
         }
         if with_origins {
             self.origin(&l.origin.role, l.origin.element.as_deref());
@@ -225,70 +250,69 @@ impl<'a> Canon<'a> {
     }
 
     fn branchpoint(&mut self, b: &'a Branchpoint, with_origins: bool) {
-        self.toks.push(Tok::Tag(T_BP));
+        self.push(Tok::Tag(T_BP));
         if with_origins {
             self.origin(&b.origin.role, b.origin.element.as_deref());
         }
     }
 
     fn origin(&mut self, role: &'a str, element: Option<&'a str>) {
-        self.toks.push(Tok::Tag(T_ORIGIN));
-        self.toks.push(Tok::Str(role));
+        self.push(Tok::Tag(T_ORIGIN));
+        self.push(Tok::Str(role));
         match element {
-            Some(e) => self.toks.push(Tok::Str(e)),
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            Some(e) => self.push(Tok::Str(e)),
+            None => self.push(Tok::Tag(T_NONE)),
         }
     }
 
     fn node(&mut self, n: plp_core::ir::Node) {
         match n {
             plp_core::ir::Node::Location(l) => {
-                self.toks.push(Tok::Tag(T_NODE_L));
-                self.toks.push(Tok::Int(i64::from(l.0)));
+                self.push(Tok::Tag(T_NODE_L));
+                self.push(Tok::Int(i64::from(l.0)));
             }
             plp_core::ir::Node::Branchpoint(b) => {
-                self.toks.push(Tok::Tag(T_NODE_B));
-                self.toks.push(Tok::Int(i64::from(b.0)));
+                self.push(Tok::Tag(T_NODE_B));
+                self.push(Tok::Int(i64::from(b.0)));
             }
         }
     }
 
     fn edge(&mut self, e: &'a Edge) {
-        self.toks.push(Tok::Tag(T_EDGE));
+        self.push(Tok::Tag(T_EDGE));
         self.node(e.source);
         self.node(e.target);
         match &e.guard {
             Some(g) => {
-                self.toks.push(Tok::Tag(T_GUARD));
+                self.push(Tok::Tag(T_GUARD));
                 self.expr(g);
             }
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            None => self.push(Tok::Tag(T_NONE)),
         }
         match &e.sync {
             Some(s) => {
-                self.toks.push(Tok::Tag(T_SYNC));
+                self.push(Tok::Tag(T_SYNC));
                 let p = self.param(GlobalRef::Chan(s.channel));
-                self.toks.push(p);
-                self.toks.push(Tok::Int(s.dir as i64));
+                self.push(p);
+                self.push(Tok::Int(s.dir as i64));
                 match &s.index {
                     Some(i) => self.expr(i),
-                    None => self.toks.push(Tok::Tag(T_NONE)),
+                    None => self.push(Tok::Tag(T_NONE)),
                 }
             }
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            None => self.push(Tok::Tag(T_NONE)),
         }
-        self.toks.push(Tok::Tag(T_UPD));
-        self.toks
-            .push(Tok::Int(i64::try_from(e.updates.len()).unwrap_or(i64::MAX)));
+        self.push(Tok::Tag(T_UPD));
+        self.push(Tok::Int(i64::try_from(e.updates.len()).unwrap_or(i64::MAX)));
         for u in &e.updates {
             self.update(u);
         }
         match e.weight {
             Some(w) => {
-                self.toks.push(Tok::Tag(T_WEIGHT));
-                self.toks.push(Tok::Bits(w));
+                self.push(Tok::Tag(T_WEIGHT));
+                self.push(Tok::Bits(w));
             }
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            None => self.push(Tok::Tag(T_NONE)),
         }
     }
 
@@ -298,25 +322,25 @@ impl<'a> Canon<'a> {
                 target: LValue::Var(v),
                 value,
             } => {
-                self.toks.push(Tok::Tag(U_ASSIGN));
+                self.push(Tok::Tag(U_ASSIGN));
                 let p = self.param(GlobalRef::Var(*v));
-                self.toks.push(p);
+                self.push(p);
                 self.expr(value);
             }
             Update::Assign {
                 target: LValue::Elem(v, i),
                 value,
             } => {
-                self.toks.push(Tok::Tag(U_ASSIGN_ELEM));
+                self.push(Tok::Tag(U_ASSIGN_ELEM));
                 let p = self.param(GlobalRef::Var(*v));
-                self.toks.push(p);
+                self.push(p);
                 self.expr(i);
                 self.expr(value);
             }
             Update::Reset { clock, value } => {
-                self.toks.push(Tok::Tag(U_RESET));
+                self.push(Tok::Tag(U_RESET));
                 let p = self.param(GlobalRef::Clock(*clock));
-                self.toks.push(p);
+                self.push(p);
                 self.expr(value);
             }
         }
@@ -325,58 +349,57 @@ impl<'a> Canon<'a> {
     fn expr(&mut self, e: &'a Expr) {
         match e {
             Expr::Bool(b) => {
-                self.toks.push(Tok::Tag(E_BOOL));
-                self.toks.push(Tok::Int(i64::from(*b)));
+                self.push(Tok::Tag(E_BOOL));
+                self.push(Tok::Int(i64::from(*b)));
             }
             Expr::Int(v) => {
-                self.toks.push(Tok::Tag(E_INT));
-                self.toks.push(Tok::Int(*v));
+                self.push(Tok::Tag(E_INT));
+                self.push(Tok::Int(*v));
             }
             Expr::Double(v) => {
-                self.toks.push(Tok::Tag(E_DOUBLE));
-                self.toks.push(Tok::Bits(v.to_bits()));
+                self.push(Tok::Tag(E_DOUBLE));
+                self.push(Tok::Bits(v.to_bits()));
             }
             Expr::Const(c) => {
                 let t = self.constant(*c);
-                self.toks.push(t);
+                self.push(t);
             }
             Expr::Var(v) => {
-                self.toks.push(Tok::Tag(E_VAR));
+                self.push(Tok::Tag(E_VAR));
                 let p = self.param(GlobalRef::Var(*v));
-                self.toks.push(p);
+                self.push(p);
             }
             Expr::Elem(v, i) => {
-                self.toks.push(Tok::Tag(E_ELEM));
+                self.push(Tok::Tag(E_ELEM));
                 let p = self.param(GlobalRef::Var(*v));
-                self.toks.push(p);
+                self.push(p);
                 self.expr(i);
             }
             Expr::Clock(c) => {
                 let p = self.param(GlobalRef::Clock(*c));
-                self.toks.push(p);
+                self.push(p);
             }
             Expr::Unary(op, x) => {
-                self.toks.push(Tok::Tag(E_UN));
-                self.toks.push(Tok::Int(*op as i64));
+                self.push(Tok::Tag(E_UN));
+                self.push(Tok::Int(*op as i64));
                 self.expr(x);
             }
             Expr::Binary(op, l, r) => {
-                self.toks.push(Tok::Tag(E_BIN));
-                self.toks.push(Tok::Int(*op as i64));
+                self.push(Tok::Tag(E_BIN));
+                self.push(Tok::Int(*op as i64));
                 self.expr(l);
                 self.expr(r);
             }
             Expr::Cond(c) => {
-                self.toks.push(Tok::Tag(E_COND));
+                self.push(Tok::Tag(E_COND));
                 self.expr(&c.0);
                 self.expr(&c.1);
                 self.expr(&c.2);
             }
             Expr::Call(f, args) => {
-                self.toks.push(Tok::Tag(E_CALL));
-                self.toks.push(Tok::Int(*f as i64));
-                self.toks
-                    .push(Tok::Int(i64::try_from(args.len()).unwrap_or(i64::MAX)));
+                self.push(Tok::Tag(E_CALL));
+                self.push(Tok::Int(*f as i64));
+                self.push(Tok::Int(i64::try_from(args.len()).unwrap_or(i64::MAX)));
                 for a in args.iter() {
                     self.expr(a);
                 }
@@ -478,7 +501,7 @@ pub(crate) fn plan(net: &Network, share: bool, with_origins: bool) -> Vec<Templa
 /// The fingerprint of a canonical stream and its parameter types.
 fn fingerprint(canon: &Canon<'_>, types: &[ParamType]) -> u64 {
     let mut h = plp_core::hash::FxHasher::default();
-    canon.toks.hash(&mut h);
+    h.write_u64(canon.hash.finish());
     types.hash(&mut h);
     canon.consts.hash(&mut h);
     h.finish()
@@ -516,11 +539,12 @@ fn plan_with(
             let mut local = Grouping::new(net, with_origins);
             for (j, a) in chunk.iter().enumerate() {
                 let id = AutomatonId::from_index(k * GROUP_CHUNK + j);
-                local.canon.fill(a, with_origins);
+                // The stream is kept only if it has to be compared.
+                local.canon.fill_hash_only(a, with_origins);
                 local.canon.types_into(net, &mut local.types);
                 let print = (!local.types.contains(&ParamType::Unknown))
                     .then(|| hash_of(&local.canon, &local.types));
-                local.insert(Group::single(id), print, true);
+                local.insert(Group::single(id), print, false);
                 local.canon.release_if_large();
             }
             local.into_groups()
