@@ -539,12 +539,18 @@ fn plan_with(
             let mut local = Grouping::new(net, with_origins);
             for (j, a) in chunk.iter().enumerate() {
                 let id = AutomatonId::from_index(k * GROUP_CHUNK + j);
-                // The stream is kept only if it has to be compared.
-                local.canon.fill_hash_only(a, with_origins);
+                // A large automaton's stream is kept only if it has to be
+                // compared; a small one's is at hand for the comparison.
+                let small = a.locations().len() + a.edges().len() <= SMALL_AUTOMATON;
+                if small {
+                    local.canon.fill(a, with_origins);
+                } else {
+                    local.canon.fill_hash_only(a, with_origins);
+                }
                 local.canon.types_into(net, &mut local.types);
                 let print = (!local.types.contains(&ParamType::Unknown))
                     .then(|| hash_of(&local.canon, &local.types));
-                local.insert(Group::single(id), print, false);
+                local.insert(Group::single(id), print, small);
                 local.canon.release_if_large();
             }
             local.into_groups()
@@ -631,6 +637,11 @@ fn plan_with(
     // already avoided above.
     templates
 }
+
+/// While grouping, the stream of an automaton with at most this many
+/// locations and edges is kept for the comparison; a larger one's is built
+/// again only if its fingerprint matches.
+const SMALL_AUTOMATON: usize = 4096;
 
 /// Automata are grouped in parallel chunks of this many.
 const GROUP_CHUNK: usize = 2048;
