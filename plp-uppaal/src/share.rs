@@ -18,10 +18,10 @@
 //! Two automata with the same token stream and parameter types are the same
 //! template applied to different arguments: the stream numbering makes the
 //! argument lists a bijection, so no two globals of one automaton collapse into
-//! one parameter of another. The stream is hashed to find candidates; a hash
-//! match is always **confirmed** by comparing the streams themselves (the
-//! representative's stream is recomputed for that, so memory stays at one
-//! hash and one argument list per automaton).
+//! one parameter of another. The stream is hashed to find candidates (in
+//! parallel); a hash match is always **confirmed** by comparing the streams
+//! themselves (both are computed again for that, so memory stays at one hash
+//! per automaton and one argument list per member of a shared group).
 //!
 //! # When a group is shared
 //!
@@ -34,6 +34,7 @@
 //! and each other.
 
 use plp_core::hash::{HashMap, HashSet};
+use rayon::prelude::*;
 use std::hash::{Hash, Hasher};
 
 use plp_core::ir::{
@@ -105,39 +106,111 @@ const U_RESET: u8 = 32;
 
 /// The canonical form of one automaton.
 struct Canon<'a> {
+    /// The stream (empty when only its hash was computed).
     toks: Vec<Tok<'a>>,
+    /// Whether `toks` is kept.
+    store: bool,
+    /// The hash of the stream, token by token.
+    hash: plp_core::hash::FxHasher,
     refs: Vec<GlobalRef>,
     consts: Vec<ConstId>,
+    /// Position of each reference in `refs`, kept once there are
+    /// [`LINEAR_REFS`] of them.
     index: HashMap<GlobalRef, u32>,
 }
 
+/// A reused stream buffer larger than this many tokens is freed.
+const LARGE_STREAM: usize = 1 << 16;
+
+/// Up to this many references, a reference's position is found by a scan.
+const LINEAR_REFS: usize = 16;
+
 impl<'a> Canon<'a> {
     fn of(a: &'a Automaton, with_origins: bool) -> Canon<'a> {
-        let mut c = Canon {
-            toks: Vec::with_capacity(16 * (a.locations().len() + a.edges().len()) + 8),
+        let mut c = Canon::empty();
+        c.fill(a, with_origins);
+        c
+    }
+
+    fn empty() -> Canon<'a> {
+        Canon {
+            toks: Vec::new(),
+            store: true,
+            hash: plp_core::hash::FxHasher::default(),
             refs: Vec::new(),
             consts: Vec::new(),
             index: HashMap::default(),
-        };
+        }
+    }
+
+    /// Frees the buffers after a very large automaton (reused buffers would
+    /// otherwise hold its stream until the end of the plan).
+    fn release_if_large(&mut self) {
+        if self.toks.capacity() > LARGE_STREAM {
+            *self = Canon::empty();
+        }
+    }
+
+    /// Makes this the canonical form of `a`, reusing the buffers.
+    fn fill(&mut self, a: &'a Automaton, with_origins: bool) {
+        self.fill_with(a, with_origins, true);
+    }
+
+    /// The references, constants and stream hash of `a`, without keeping
+    /// the stream itself (a very large automaton's would take much memory).
+    fn fill_hash_only(&mut self, a: &'a Automaton, with_origins: bool) {
+        self.fill_with(a, with_origins, false);
+    }
+
+    fn fill_with(&mut self, a: &'a Automaton, with_origins: bool, store: bool) {
+        self.store = store;
+        self.hash = plp_core::hash::FxHasher::default();
+        self.toks.clear();
+        self.refs.clear();
+        self.consts.clear();
+        self.index.clear();
         for l in a.locations() {
-            c.location(l, with_origins);
+            self.location(l, with_origins);
         }
         for b in a.branchpoints() {
-            c.branchpoint(b, with_origins);
+            self.branchpoint(b, with_origins);
         }
-        c.toks.push(Tok::Tag(T_INIT));
+        self.push(Tok::Tag(T_INIT));
         match a.initial() {
-            Some(l) => c.toks.push(Tok::Int(i64::from(l.0))),
-            None => c.toks.push(Tok::Tag(T_NONE)),
+            Some(l) => self.push(Tok::Int(i64::from(l.0))),
+            None => self.push(Tok::Tag(T_NONE)),
         }
         for e in a.edges() {
-            c.edge(e);
+            self.edge(e);
         }
-        c
+    }
+
+    /// Appends a token to the stream (and its hash).
+    fn push(&mut self, t: Tok<'a>) {
+        t.hash(&mut self.hash);
+        if self.store {
+            self.toks.push(t);
+        }
     }
 
     fn param(&mut self, r: GlobalRef) -> Tok<'a> {
         let next = u32::try_from(self.refs.len()).unwrap_or(u32::MAX);
+        if self.refs.len() < LINEAR_REFS {
+            // Few references (the usual case): a scan beats hashing.
+            if let Some(i) = self.refs.iter().position(|x| *x == r) {
+                return Tok::Param(u32::try_from(i).unwrap_or(u32::MAX));
+            }
+            self.refs.push(r);
+            if self.refs.len() == LINEAR_REFS {
+                self.index = self
+                    .refs
+                    .iter()
+                    .enumerate()
+                    .map(|(i, g)| (*g, u32::try_from(i).unwrap_or(u32::MAX)))
+                    .collect();
+            }
+            return Tok::Param(next);
+        }
         let i = *self.index.entry(r).or_insert_with(|| {
             self.refs.push(r);
             next
@@ -153,23 +226,23 @@ impl<'a> Canon<'a> {
     }
 
     fn location(&mut self, l: &'a Location, with_origins: bool) {
-        self.toks.push(Tok::Tag(T_LOC));
-        self.toks.push(Tok::Str(l.name()));
-        self.toks.push(Tok::Int(l.kind as i64));
+        self.push(Tok::Tag(T_LOC));
+        self.push(Tok::Str(l.name()));
+        self.push(Tok::Int(l.kind as i64));
         match &l.invariant {
             Some(e) => {
-                self.toks.push(Tok::Tag(T_INV));
+                self.push(Tok::Tag(T_INV));
                 self.expr(e);
             }
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            None => self.push(Tok::Tag(T_NONE)),
         }
         match l.rate {
             Some(r) => {
-                self.toks.push(Tok::Tag(T_RATE));
-                self.toks.push(Tok::Bits(r.num));
-                self.toks.push(Tok::Bits(r.den));
+                self.push(Tok::Tag(T_RATE));
+                self.push(Tok::Bits(r.num));
+                self.push(Tok::Bits(r.den));
             }
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            None => self.push(Tok::Tag(T_NONE)),
         }
         if with_origins {
             self.origin(&l.origin.role, l.origin.element.as_deref());
@@ -177,70 +250,69 @@ impl<'a> Canon<'a> {
     }
 
     fn branchpoint(&mut self, b: &'a Branchpoint, with_origins: bool) {
-        self.toks.push(Tok::Tag(T_BP));
+        self.push(Tok::Tag(T_BP));
         if with_origins {
             self.origin(&b.origin.role, b.origin.element.as_deref());
         }
     }
 
     fn origin(&mut self, role: &'a str, element: Option<&'a str>) {
-        self.toks.push(Tok::Tag(T_ORIGIN));
-        self.toks.push(Tok::Str(role));
+        self.push(Tok::Tag(T_ORIGIN));
+        self.push(Tok::Str(role));
         match element {
-            Some(e) => self.toks.push(Tok::Str(e)),
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            Some(e) => self.push(Tok::Str(e)),
+            None => self.push(Tok::Tag(T_NONE)),
         }
     }
 
     fn node(&mut self, n: plp_core::ir::Node) {
         match n {
             plp_core::ir::Node::Location(l) => {
-                self.toks.push(Tok::Tag(T_NODE_L));
-                self.toks.push(Tok::Int(i64::from(l.0)));
+                self.push(Tok::Tag(T_NODE_L));
+                self.push(Tok::Int(i64::from(l.0)));
             }
             plp_core::ir::Node::Branchpoint(b) => {
-                self.toks.push(Tok::Tag(T_NODE_B));
-                self.toks.push(Tok::Int(i64::from(b.0)));
+                self.push(Tok::Tag(T_NODE_B));
+                self.push(Tok::Int(i64::from(b.0)));
             }
         }
     }
 
     fn edge(&mut self, e: &'a Edge) {
-        self.toks.push(Tok::Tag(T_EDGE));
+        self.push(Tok::Tag(T_EDGE));
         self.node(e.source);
         self.node(e.target);
         match &e.guard {
             Some(g) => {
-                self.toks.push(Tok::Tag(T_GUARD));
+                self.push(Tok::Tag(T_GUARD));
                 self.expr(g);
             }
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            None => self.push(Tok::Tag(T_NONE)),
         }
         match &e.sync {
             Some(s) => {
-                self.toks.push(Tok::Tag(T_SYNC));
+                self.push(Tok::Tag(T_SYNC));
                 let p = self.param(GlobalRef::Chan(s.channel));
-                self.toks.push(p);
-                self.toks.push(Tok::Int(s.dir as i64));
+                self.push(p);
+                self.push(Tok::Int(s.dir as i64));
                 match &s.index {
                     Some(i) => self.expr(i),
-                    None => self.toks.push(Tok::Tag(T_NONE)),
+                    None => self.push(Tok::Tag(T_NONE)),
                 }
             }
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            None => self.push(Tok::Tag(T_NONE)),
         }
-        self.toks.push(Tok::Tag(T_UPD));
-        self.toks
-            .push(Tok::Int(i64::try_from(e.updates.len()).unwrap_or(i64::MAX)));
+        self.push(Tok::Tag(T_UPD));
+        self.push(Tok::Int(i64::try_from(e.updates.len()).unwrap_or(i64::MAX)));
         for u in &e.updates {
             self.update(u);
         }
         match e.weight {
             Some(w) => {
-                self.toks.push(Tok::Tag(T_WEIGHT));
-                self.toks.push(Tok::Bits(w));
+                self.push(Tok::Tag(T_WEIGHT));
+                self.push(Tok::Bits(w));
             }
-            None => self.toks.push(Tok::Tag(T_NONE)),
+            None => self.push(Tok::Tag(T_NONE)),
         }
     }
 
@@ -250,25 +322,25 @@ impl<'a> Canon<'a> {
                 target: LValue::Var(v),
                 value,
             } => {
-                self.toks.push(Tok::Tag(U_ASSIGN));
+                self.push(Tok::Tag(U_ASSIGN));
                 let p = self.param(GlobalRef::Var(*v));
-                self.toks.push(p);
+                self.push(p);
                 self.expr(value);
             }
             Update::Assign {
                 target: LValue::Elem(v, i),
                 value,
             } => {
-                self.toks.push(Tok::Tag(U_ASSIGN_ELEM));
+                self.push(Tok::Tag(U_ASSIGN_ELEM));
                 let p = self.param(GlobalRef::Var(*v));
-                self.toks.push(p);
+                self.push(p);
                 self.expr(i);
                 self.expr(value);
             }
             Update::Reset { clock, value } => {
-                self.toks.push(Tok::Tag(U_RESET));
+                self.push(Tok::Tag(U_RESET));
                 let p = self.param(GlobalRef::Clock(*clock));
-                self.toks.push(p);
+                self.push(p);
                 self.expr(value);
             }
         }
@@ -277,58 +349,57 @@ impl<'a> Canon<'a> {
     fn expr(&mut self, e: &'a Expr) {
         match e {
             Expr::Bool(b) => {
-                self.toks.push(Tok::Tag(E_BOOL));
-                self.toks.push(Tok::Int(i64::from(*b)));
+                self.push(Tok::Tag(E_BOOL));
+                self.push(Tok::Int(i64::from(*b)));
             }
             Expr::Int(v) => {
-                self.toks.push(Tok::Tag(E_INT));
-                self.toks.push(Tok::Int(*v));
+                self.push(Tok::Tag(E_INT));
+                self.push(Tok::Int(*v));
             }
             Expr::Double(v) => {
-                self.toks.push(Tok::Tag(E_DOUBLE));
-                self.toks.push(Tok::Bits(v.to_bits()));
+                self.push(Tok::Tag(E_DOUBLE));
+                self.push(Tok::Bits(v.to_bits()));
             }
             Expr::Const(c) => {
                 let t = self.constant(*c);
-                self.toks.push(t);
+                self.push(t);
             }
             Expr::Var(v) => {
-                self.toks.push(Tok::Tag(E_VAR));
+                self.push(Tok::Tag(E_VAR));
                 let p = self.param(GlobalRef::Var(*v));
-                self.toks.push(p);
+                self.push(p);
             }
             Expr::Elem(v, i) => {
-                self.toks.push(Tok::Tag(E_ELEM));
+                self.push(Tok::Tag(E_ELEM));
                 let p = self.param(GlobalRef::Var(*v));
-                self.toks.push(p);
+                self.push(p);
                 self.expr(i);
             }
             Expr::Clock(c) => {
                 let p = self.param(GlobalRef::Clock(*c));
-                self.toks.push(p);
+                self.push(p);
             }
             Expr::Unary(op, x) => {
-                self.toks.push(Tok::Tag(E_UN));
-                self.toks.push(Tok::Int(*op as i64));
+                self.push(Tok::Tag(E_UN));
+                self.push(Tok::Int(*op as i64));
                 self.expr(x);
             }
             Expr::Binary(op, l, r) => {
-                self.toks.push(Tok::Tag(E_BIN));
-                self.toks.push(Tok::Int(*op as i64));
+                self.push(Tok::Tag(E_BIN));
+                self.push(Tok::Int(*op as i64));
                 self.expr(l);
                 self.expr(r);
             }
             Expr::Cond(c) => {
-                self.toks.push(Tok::Tag(E_COND));
+                self.push(Tok::Tag(E_COND));
                 self.expr(&c.0);
                 self.expr(&c.1);
                 self.expr(&c.2);
             }
             Expr::Call(f, args) => {
-                self.toks.push(Tok::Tag(E_CALL));
-                self.toks.push(Tok::Int(*f as i64));
-                self.toks
-                    .push(Tok::Int(i64::try_from(args.len()).unwrap_or(i64::MAX)));
+                self.push(Tok::Tag(E_CALL));
+                self.push(Tok::Int(*f as i64));
+                self.push(Tok::Int(i64::try_from(args.len()).unwrap_or(i64::MAX)));
                 for a in args.iter() {
                     self.expr(a);
                 }
@@ -337,7 +408,14 @@ impl<'a> Canon<'a> {
     }
 
     fn types(&self, net: &Network) -> Vec<ParamType> {
-        self.refs.iter().map(|r| param_type(net, *r)).collect()
+        let mut t = Vec::new();
+        self.types_into(net, &mut t);
+        t
+    }
+
+    fn types_into(&self, net: &Network, out: &mut Vec<ParamType>) {
+        out.clear();
+        out.extend(self.refs.iter().map(|r| param_type(net, *r)));
     }
 }
 
@@ -390,8 +468,17 @@ pub(crate) struct SharedTemplate {
     pub slots: Vec<Slot>,
     /// The representative's constants (they stay global).
     pub consts: Vec<ConstId>,
-    /// Per member (same order as `members`), the argument of each parameter slot.
-    pub args: Vec<Vec<GlobalRef>>,
+    /// Per member (same order as `members`), its argument for each slot that
+    /// is a parameter, in slot order: `members.len()` rows of
+    /// [`SharedTemplate::arity`] globals.
+    pub args: Vec<GlobalRef>,
+}
+
+impl SharedTemplate {
+    /// How many parameters the template has.
+    pub fn arity(&self) -> usize {
+        self.slots.iter().filter(|s| s.param.is_some()).count()
+    }
 }
 
 /// What one reference of the representative becomes in a shared template.
@@ -414,7 +501,7 @@ pub(crate) fn plan(net: &Network, share: bool, with_origins: bool) -> Vec<Templa
 /// The fingerprint of a canonical stream and its parameter types.
 fn fingerprint(canon: &Canon<'_>, types: &[ParamType]) -> u64 {
     let mut h = plp_core::hash::FxHasher::default();
-    canon.toks.hash(&mut h);
+    h.write_u64(canon.hash.finish());
     types.hash(&mut h);
     canon.consts.hash(&mut h);
     h.finish()
@@ -441,71 +528,46 @@ fn plan_with(
         return templates;
     }
 
-    // hash → indices of groups with that hash
-    let mut by_hash: HashMap<u64, Vec<usize>> = plp_core::hash::map_with_capacity(n);
-    // per group: members and their argument lists
-    let mut groups: Vec<(Vec<AutomatonId>, Vec<Vec<GlobalRef>>)> = Vec::new();
-    // per group: the representative's stream and types, kept once a second
-    // member has been confirmed (so that only groups that are shared pay for
-    // it, and a group's stream is computed twice, not once per member)
-    let mut rep_canon: Vec<Option<(Canon<'_>, Vec<ParamType>)>> = Vec::new();
     let automata = net.automata();
-    for (i, a) in automata.iter().enumerate() {
-        let id = AutomatonId::from_index(i);
-        let canon = Canon::of(a, with_origins);
-        let types = canon.types(net);
-        let shareable = !types.contains(&ParamType::Unknown);
-        let hash = hash_of(&canon, &types);
-        let mut found = None;
-        if shareable && let Some(candidates) = by_hash.get(&hash) {
-            for &g in candidates {
-                let rep = groups[g].0[0];
-                let Some(rep_a) = automata.get(rep.index()) else {
-                    continue;
-                };
-                // Confirm: never trust the hash alone.
-                let (rc, rtypes) = rep_canon[g].get_or_insert_with(|| {
-                    let rc = Canon::of(rep_a, with_origins);
-                    let t = rc.types(net);
-                    (rc, t)
-                });
-                if rc.toks == canon.toks && rc.consts == canon.consts && *rtypes == types {
-                    found = Some(g);
-                    break;
+    // Each chunk of automata is grouped on its own, in parallel; the chunks'
+    // groups are then merged in order (a stream is computed again only for
+    // a chunk's group whose fingerprint an earlier chunk has).
+    let chunks: Vec<Vec<(Group, Option<u64>)>> = automata
+        .par_chunks(GROUP_CHUNK)
+        .enumerate()
+        .map(|(k, chunk)| {
+            let mut local = Grouping::new(net, with_origins);
+            for (j, a) in chunk.iter().enumerate() {
+                let id = AutomatonId::from_index(k * GROUP_CHUNK + j);
+                // A large automaton's stream is kept only if it has to be
+                // compared; a small one's is at hand for the comparison.
+                let small = a.locations().len() + a.edges().len() <= SMALL_AUTOMATON;
+                if small {
+                    local.canon.fill(a, with_origins);
+                } else {
+                    local.canon.fill_hash_only(a, with_origins);
                 }
+                local.canon.types_into(net, &mut local.types);
+                let print = (!local.types.contains(&ParamType::Unknown))
+                    .then(|| hash_of(&local.canon, &local.types));
+                local.insert(Group::single(id), print, small);
+                local.canon.release_if_large();
             }
-        }
-        match found {
-            Some(g) => {
-                let grp = &mut groups[g];
-                grp.0.push(id);
-                grp.1.push(canon.refs);
-            }
-            None => {
-                let g = groups.len();
-                if shareable {
-                    by_hash.entry(hash).or_default().push(g);
-                }
-                groups.push((vec![id], vec![canon.refs]));
-                rep_canon.push(None);
-            }
-        }
+            local.into_groups()
+        })
+        .collect();
+    let mut all = Grouping::new(net, with_origins);
+    for (g, print) in chunks.into_iter().flatten() {
+        all.insert(g, print, false);
+        all.canon.release_if_large();
     }
-    drop(by_hash);
-    drop(rep_canon);
+    let groups = all.groups;
 
     let mut taken: HashSet<String> = HashSet::default();
     // Location names share UPPAAL's global namespace: a template name must
-    // avoid all of them (collected only when something is shared).
-    let all_locations: HashSet<&str> = if groups.iter().any(|g| g.0.len() > 1) {
-        automata
-            .iter()
-            .flat_map(|a| a.locations().iter().map(Location::name))
-            .collect()
-    } else {
-        HashSet::default()
-    };
-    for (members, args) in groups {
+    // avoid all of them. Only names a template name could take matter.
+    let location_clashes = LocationClashes::new(net, &groups);
+    for Group { members, refs } in groups {
         let rep = members[0];
         if members.len() < 2 {
             templates.push(Template {
@@ -519,17 +581,18 @@ fn plan_with(
             continue;
         };
         let canon = Canon::of(rep_a, with_origins);
+        let width = canon.refs.len();
+        let rows = || refs.chunks_exact(width.max(1));
         let loc_names: HashSet<&str> = rep_a.locations().iter().map(Location::name).collect();
         let mut local: HashSet<String> = HashSet::default();
-        let mut slots = Vec::with_capacity(canon.refs.len());
+        let mut slots = Vec::with_capacity(width);
         for (k, r) in canon.refs.iter().enumerate() {
-            let same = args.iter().all(|a| a.get(k) == Some(r));
+            let same = rows().all(|row| row.get(k) == Some(r));
             let param = if same {
                 None
             } else {
-                let names = args
-                    .iter()
-                    .filter_map(|a| a.get(k))
+                let names = rows()
+                    .filter_map(|row| row.get(k))
                     .map(|g| global_name(net, *g).unwrap_or(""));
                 let base = common_name(names, fallback_param(*r));
                 let name = unique(&base, |s| {
@@ -540,16 +603,23 @@ fn plan_with(
             };
             slots.push(Slot { rep: *r, param });
         }
-        let names = members
-            .iter()
-            .filter_map(|m| automata.get(m.index()))
-            .map(Automaton::name);
-        let base = common_name(names, "T".to_owned());
+        // Keep only the arguments of parameters.
+        let mut args = Vec::with_capacity(members.len() * slots.len());
+        for row in rows() {
+            args.extend(
+                row.iter()
+                    .zip(&slots)
+                    .filter(|(_, s)| s.param.is_some())
+                    .map(|(g, _)| *g),
+            );
+        }
+        drop(refs);
+        let base = template_base(net, &members);
         let name = unique(&base, |s| {
             net.lookup(s).is_some()
                 || taken.contains(s)
                 || local.contains(s)
-                || all_locations.contains(s)
+                || location_clashes.contains(s)
         });
         taken.insert(name.clone());
         templates.push(Template {
@@ -566,6 +636,178 @@ fn plan_with(
     // Names of unshared templates are automaton names, which are globals and
     // already avoided above.
     templates
+}
+
+/// While grouping, the stream of an automaton with at most this many
+/// locations and edges is kept for the comparison; a larger one's is built
+/// again only if its fingerprint matches.
+const SMALL_AUTOMATON: usize = 4096;
+
+/// Automata are grouped in parallel chunks of this many.
+const GROUP_CHUNK: usize = 2048;
+
+/// Groups of automata with equal streams, being built in automaton order.
+struct Grouping<'n> {
+    net: &'n Network,
+    with_origins: bool,
+    groups: Vec<Group>,
+    /// Per group, its fingerprint (`None`: never shared).
+    prints: Vec<Option<u64>>,
+    /// Fingerprint → indices of the groups with it.
+    by_hash: HashMap<u64, Vec<usize>>,
+    /// Per group: the representative's stream and types, computed when a
+    /// candidate is first compared with it (so that only groups whose
+    /// fingerprint comes again pay for it).
+    rep_canon: Vec<Option<(Canon<'n>, Vec<ParamType>)>>,
+    /// The stream and types of the group being inserted (reused).
+    canon: Canon<'n>,
+    types: Vec<ParamType>,
+}
+
+impl<'n> Grouping<'n> {
+    fn new(net: &'n Network, with_origins: bool) -> Grouping<'n> {
+        Grouping {
+            net,
+            with_origins,
+            groups: Vec::new(),
+            prints: Vec::new(),
+            by_hash: HashMap::default(),
+            rep_canon: Vec::new(),
+            canon: Canon::empty(),
+            types: Vec::new(),
+        }
+    }
+
+    /// Adds `g` (whose members follow every member so far): merged into the
+    /// group with an equal stream if there is one, else a new group.
+    /// `filled`: `canon` and `types` already hold the stream of `g`'s
+    /// representative.
+    fn insert(&mut self, g: Group, print: Option<u64>, filled: bool) {
+        let automata = self.net.automata();
+        let mut found = None;
+        if let Some(hash) = print
+            && let Some(candidates) = self.by_hash.get(&hash)
+        {
+            if !filled && let Some(a) = automata.get(g.members[0].index()) {
+                self.canon.fill(a, self.with_origins);
+                self.canon.types_into(self.net, &mut self.types);
+            }
+            for &c in candidates {
+                let Some(rep_a) = automata.get(self.groups[c].members[0].index()) else {
+                    continue;
+                };
+                // Confirm: never trust the hash alone.
+                let (rc, rtypes) = self.rep_canon[c].get_or_insert_with(|| {
+                    let rc = Canon::of(rep_a, self.with_origins);
+                    let t = rc.types(self.net);
+                    (rc, t)
+                });
+                if rc.toks == self.canon.toks
+                    && rc.consts == self.canon.consts
+                    && *rtypes == self.types
+                {
+                    found = Some(c);
+                    break;
+                }
+            }
+        }
+        let Some(c) = found else {
+            let c = self.groups.len();
+            if let Some(hash) = print {
+                self.by_hash.entry(hash).or_default().push(c);
+            }
+            self.groups.push(g);
+            self.prints.push(print);
+            self.rep_canon.push(None);
+            return;
+        };
+        let dst = &mut self.groups[c];
+        // A group of one keeps no references: its representative's come first.
+        if dst.members.len() == 1
+            && let Some((rc, _)) = &self.rep_canon[c]
+        {
+            dst.refs.extend_from_slice(&rc.refs);
+        }
+        if g.members.len() == 1 {
+            dst.refs.extend_from_slice(&self.canon.refs);
+        } else {
+            dst.refs.extend_from_slice(&g.refs);
+        }
+        dst.members.extend_from_slice(&g.members);
+    }
+
+    /// The groups with their fingerprints.
+    fn into_groups(self) -> Vec<(Group, Option<u64>)> {
+        self.groups.into_iter().zip(self.prints).collect()
+    }
+}
+
+/// Automata whose canonical streams are equal: their ids and, once there are
+/// two, per member the globals of its stream (one row of the same width per
+/// member).
+struct Group {
+    members: Vec<AutomatonId>,
+    refs: Vec<GlobalRef>,
+}
+
+impl Group {
+    fn single(id: AutomatonId) -> Group {
+        Group {
+            members: vec![id],
+            refs: Vec::new(),
+        }
+    }
+}
+
+/// The name a shared template's name is derived from.
+fn template_base(net: &Network, members: &[AutomatonId]) -> String {
+    let names = members
+        .iter()
+        .filter_map(|m| net.automaton(*m))
+        .map(Automaton::name);
+    common_name(names, "T".to_owned())
+}
+
+/// The location names (of any automaton) that a shared template's name could
+/// take: its base name or the base name with a `_k` suffix.
+struct LocationClashes<'n> {
+    names: HashSet<&'n str>,
+}
+
+impl<'n> LocationClashes<'n> {
+    fn new(net: &'n Network, groups: &[Group]) -> LocationClashes<'n> {
+        let bases: HashSet<String> = groups
+            .iter()
+            .filter(|g| g.members.len() > 1)
+            .map(|g| template_base(net, &g.members))
+            .collect();
+        let mut names = HashSet::default();
+        if bases.is_empty() {
+            return LocationClashes { names };
+        }
+        let mut first = [false; 256];
+        for b in &bases {
+            if let Some(&c) = b.as_bytes().first() {
+                first[usize::from(c)] = true;
+            }
+        }
+        let could_take = |n: &str| {
+            bases.contains(n) || n.rmatch_indices('_').any(|(i, _)| bases.contains(&n[..i]))
+        };
+        for a in net.automata() {
+            for l in a.locations() {
+                let n = l.name();
+                if n.as_bytes().first().is_some_and(|&c| first[usize::from(c)]) && could_take(n) {
+                    names.insert(n);
+                }
+            }
+        }
+        LocationClashes { names }
+    }
+
+    fn contains(&self, s: &str) -> bool {
+        self.names.contains(s)
+    }
 }
 
 fn fallback_param(r: GlobalRef) -> String {
@@ -631,20 +873,32 @@ fn sanitize(s: &str, fallback: String) -> String {
     cleaned
 }
 
+/// The length of the longest common prefix of `a` and `b` that ends on a
+/// character boundary (compared byte by byte: equal leading bytes of two
+/// different characters are backed off).
 fn common_prefix_len(a: &str, b: &str) -> usize {
-    a.char_indices()
-        .zip(b.chars())
-        .find(|((_, x), y)| x != y)
-        .map_or(a.len().min(b.len()), |((i, _), _)| i)
+    let mut n = a
+        .bytes()
+        .zip(b.bytes())
+        .position(|(x, y)| x != y)
+        .unwrap_or(a.len().min(b.len()));
+    while !a.is_char_boundary(n) {
+        n -= 1;
+    }
+    n
 }
 
+/// The length of the longest common suffix of `a` and `b` that starts on a
+/// character boundary.
 fn common_suffix_len(a: &str, b: &str) -> usize {
-    let mut n = 0;
-    for (x, y) in a.chars().rev().zip(b.chars().rev()) {
-        if x != y {
-            break;
-        }
-        n += x.len_utf8();
+    let mut n = a
+        .bytes()
+        .rev()
+        .zip(b.bytes().rev())
+        .position(|(x, y)| x != y)
+        .unwrap_or(a.len().min(b.len()));
+    while !a.is_char_boundary(a.len() - n) {
+        n -= 1;
     }
     n
 }
@@ -766,18 +1020,15 @@ fn param_decl(net: &Network, r: GlobalRef, name: &str) -> String {
 /// The global names of one member's arguments, for its instantiation line.
 pub(crate) fn argument_names<'n>(
     net: &'n Network,
-    t: &SharedTemplate,
+    t: &'n SharedTemplate,
     member: usize,
-) -> Vec<&'n str> {
-    let Some(args) = t.args.get(member) else {
-        return Vec::new();
-    };
-    t.slots
-        .iter()
-        .zip(args)
-        .filter(|(s, _)| s.param.is_some())
-        .map(|(_, a)| global_name(net, *a).unwrap_or("?"))
-        .collect()
+) -> impl Iterator<Item = &'n str> {
+    let arity = t.arity();
+    let row = t
+        .args
+        .get(member * arity..(member + 1) * arity)
+        .unwrap_or(&[]);
+    row.iter().map(|a| global_name(net, *a).unwrap_or("?"))
 }
 
 struct Remap<'m> {
@@ -900,9 +1151,44 @@ mod tests {
         let shared = real[0].shared.as_ref().expect("shared");
         // `A` is reserved (the query operator): the next free name
         assert_eq!(shared.name, "A_2");
-        assert_eq!(argument_names(&net, shared, 2), ["v5", "v6"]);
+        assert_eq!(
+            argument_names(&net, shared, 2).collect::<Vec<_>>(),
+            ["v5", "v6"]
+        );
         assert!(real[2].shared.is_none());
         assert_eq!(groups(&plan(&net, false, true)).len(), 6);
+    }
+
+    #[test]
+    fn groups_are_merged_across_chunks() {
+        let mut net = Network::new();
+        let n = 2 * GROUP_CHUNK + 3;
+        for i in 0..n {
+            let a = net.add_int(format!("a{i}"), 0, 5, 0);
+            let b = net.add_int(format!("b{i}"), 0, 5, 0);
+            // even: two variables; odd: one variable twice
+            let b = if i % 2 == 0 { b } else { a };
+            copy_automaton(&mut net, &format!("P{i}"), a, b);
+        }
+        let evens: Vec<u32> = (0..n).step_by(2).map(|i| i as u32).collect();
+        let odds: Vec<u32> = (1..n).step_by(2).map(|i| i as u32).collect();
+        for t in [
+            plan(&net, true, true),
+            plan_with(&net, true, true, colliding),
+        ] {
+            assert_eq!(groups(&t), vec![evens.clone(), odds.clone()]);
+            let s = t[0].shared.as_ref().expect("shared");
+            let last = evens.len() - 1;
+            assert_eq!(
+                argument_names(&net, s, last).collect::<Vec<_>>(),
+                [format!("a{}", n - 1), format!("b{}", n - 1)]
+            );
+            let s = t[1].shared.as_ref().expect("shared");
+            assert_eq!(
+                argument_names(&net, s, GROUP_CHUNK / 2).collect::<Vec<_>>(),
+                [format!("a{}", GROUP_CHUNK + 1)]
+            );
+        }
     }
 
     #[test]
@@ -935,6 +1221,16 @@ mod tests {
             plp_core::ir::updates_to_uppaal(&e.updates, &mini),
             format!("{p} = l")
         );
+    }
+
+    #[test]
+    fn common_affixes_end_on_characters() {
+        assert_eq!(common_prefix_len("é1", "è1"), 0);
+        assert_eq!(common_prefix_len("aé", "aè"), 1);
+        assert_eq!(common_prefix_len("abc", "ab"), 2);
+        assert_eq!(common_suffix_len("1é", "1è"), 0);
+        assert_eq!(common_suffix_len("éa", "èa"), 1);
+        assert_eq!(common_suffix_len("xbc", "bc"), 2);
     }
 
     #[test]
