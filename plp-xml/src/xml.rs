@@ -539,6 +539,9 @@ mod tests {
             "\n<?xml version=\"1.0\"?>\n<!-- c -->\n<p:a x='1' p:y = \"2\">\n  <b/> t <!-- > -- --> u\n  <c z=\"&lt;=\"></c >\n</p:a>\n<?pi x?>\n",
             "<a v=\"x\ty\"  w=\"a&amp;b\" e=''>é<b\r\nk=\"1\"/></a>",
             "<a x=\"a = b\" b=\"1\"/>",
+            "<a x=\"t b=1\" b=\"2\"/>",
+            "<a x=\"t  b =1\"\n b='2' c=\"b= c=\" d=\"3\"/>",
+            "<c key_description=\"true == observe_goal_1\" k=\"v = w\"/>",
             "<a>text &amp; more</a>",
             "<a><![CDATA[x]]></a>",
             "<!DOCTYPE a><a/>",
@@ -568,9 +571,14 @@ mod tests {
                 assert_eq!(Ok(&p), general.as_ref(), "{d:?}");
             }
         }
-        // The plain reader takes the common documents.
+        // The plain reader takes the common documents, values holding `=`
+        // included, and leaves a value that looks like a later attribute to
+        // the general reader.
         assert!(plain::parse(docs[1]).is_some());
         assert!(plain::parse(docs[2]).is_some());
+        assert!(plain::parse(docs[3]).is_some());
+        assert!(plain::parse(docs[4]).is_none());
+        assert!(plain::parse(docs[6]).is_some());
     }
 
     #[test]

@@ -9,7 +9,9 @@
 //!
 //! It gives up (returns `None`) on anything else — a DOCTYPE, CDATA, an
 //! entity or a carriage return in text, an attribute value that quick-xml
-//! would normalize and cannot, a syntax error of any kind — and the general
+//! would normalize and cannot, an attribute whose name an earlier value
+//! repeats as ` name=` (the general reader would place it there), a syntax
+//! error of any kind — and the general
 //! reader then reads the document again and gives its diagnostics. So it
 //! accepts only documents the general reader accepts, and for them it gives
 //! the identical tree; `tests::plain_agrees_with_general` checks this.
@@ -90,6 +92,10 @@ struct Plain<'a> {
     /// The attributes of the tag being read, and their names as written.
     attrs: Vec<Attr<'a>>,
     keys: Vec<&'a str>,
+    /// Where the tag being read starts, and where (relative to it) the
+    /// general reader's search for the next attribute name would start.
+    tag_start: usize,
+    search_from: usize,
 }
 
 /// Reads a plain document into its root element; `None` when the document is
@@ -109,6 +115,8 @@ pub(super) fn parse(text: &str) -> Option<Element<'_>> {
         root: None,
         attrs: Vec::new(),
         keys: Vec::new(),
+        tag_start: 0,
+        search_from: 0,
     };
     let mut i = 0;
     while let Some(lt) = r.text_run(i)? {
@@ -174,6 +182,8 @@ impl<'a> Plain<'a> {
         let qname = self.text.get(lt + 1..name_end).filter(|n| !n.is_empty())?;
         let pos = self.cursor.pos(lt);
         self.keys.clear();
+        self.tag_start = lt;
+        self.search_from = qname.len() + 1;
         let mut i = name_end;
         let empty = loop {
             let k = self.skip_space(i);
@@ -221,15 +231,18 @@ impl<'a> Plain<'a> {
         let quote = *self.bytes.get(open).filter(|q| matches!(q, b'"' | b'\''))?;
         let len = memchr::memchr(quote, self.bytes.get(open + 1..)?)?;
         let raw = self.text.get(open + 1..open + 1 + len)?;
-        // `<` is not allowed in a value. The general reader finds each
-        // attribute by searching the tag for `key=`, which a value holding
-        // whitespace and `=` could mislead; quick-xml rejects duplicates.
-        if raw.contains('<')
-            || (raw.contains('=') && raw.bytes().any(|b| b.is_ascii_whitespace()))
-            || self.keys.contains(&key)
-        {
+        // `<` is not allowed in a value; quick-xml rejects duplicates. The
+        // general reader finds each attribute by searching the tag for
+        // `key=` after the previous key, which a value holding ` key=` could
+        // mislead: take the attribute only where that search finds it too.
+        if raw.contains('<') || self.keys.contains(&key) {
             return None;
         }
+        let found = super::find_attr(self.text.get(self.tag_start..)?, key, self.search_from);
+        if found != Some(at - self.tag_start) {
+            return None;
+        }
+        self.search_from = at - self.tag_start + key.len();
         let value = if raw
             .bytes()
             .any(|b| matches!(b, b'\t' | b'\r' | b'\n' | b'&'))
