@@ -224,15 +224,19 @@ impl Translation {
 
     fn location_name_clashes(&self) -> HashSet<String> {
         let net = &self.network;
-        let mut out = HashSet::default();
-        for a in net.automata() {
-            for l in a.locations() {
-                if net.lookup(l.name()).is_some() {
-                    out.insert(l.name().to_string());
-                }
-            }
-        }
-        out
+        // Automata are checked in parallel; the result is a set, so the
+        // order of the checks does not matter.
+        net.automata()
+            .par_iter()
+            .flat_map_iter(|a| {
+                a.locations()
+                    .iter()
+                    .filter(|l| net.lookup(l.name()).is_some())
+                    .map(|l| l.name().to_string())
+            })
+            .collect::<Vec<_>>()
+            .into_iter()
+            .collect()
     }
 }
 
