@@ -30,6 +30,26 @@ impl TempDir {
     }
 }
 
+/// `plp compile` of what `plp gen` wrote into `dir`, with `flags` first.
+fn compile(dir: &TempDir, flags: &[&str]) -> (i32, String, String) {
+    let (plps, graph, config, out) = (
+        dir.path("plps"),
+        dir.path("control_graph.xml"),
+        dir.path("configurations.xml"),
+        dir.path("system.xml"),
+    );
+    let mut args = vec!["compile"];
+    args.extend_from_slice(flags);
+    args.extend([
+        plps.as_str(),
+        graph.as_str(),
+        config.as_str(),
+        "-o",
+        out.as_str(),
+    ]);
+    plp(&args)
+}
+
 impl Drop for TempDir {
     fn drop(&mut self) {
         let _ = std::fs::remove_dir_all(&self.0);
@@ -45,14 +65,7 @@ fn gen_tree_then_compile() {
     assert!(stdout.contains("27 nodes"), "{stdout}");
     let files = std::fs::read_dir(dir.0.join("plps")).expect("plps").count();
     assert_eq!(files, 16);
-    let (code, stdout, stderr) = plp(&[
-        "compile",
-        &dir.path("plps"),
-        &dir.path("control_graph.xml"),
-        &dir.path("configurations.xml"),
-        "-o",
-        &dir.path("system.xml"),
-    ]);
+    let (code, stdout, stderr) = compile(&dir, &[]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("43 automata"), "{stdout}");
 }
@@ -63,14 +76,7 @@ fn gen_sequence_then_compile() {
     let (code, stdout, stderr) = plp(&["gen", "sequence", "12", &dir.path("")]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("wrote 12 PLP documents"), "{stdout}");
-    let (code, stdout, stderr) = plp(&[
-        "compile",
-        &dir.path("plps"),
-        &dir.path("control_graph.xml"),
-        &dir.path("configurations.xml"),
-        "-o",
-        &dir.path("system.xml"),
-    ]);
+    let (code, stdout, stderr) = compile(&dir, &[]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("13 automata"), "{stdout}");
     // Each generated PLP gives the same warning: three are shown, nine counted.
@@ -84,15 +90,7 @@ fn gen_sequence_then_compile() {
         "{stderr}"
     );
     assert!(stderr.contains("0 error(s), 12 warning(s)"), "{stderr}");
-    let (code, _, stderr) = plp(&[
-        "compile",
-        "--all-warnings",
-        &dir.path("plps"),
-        &dir.path("control_graph.xml"),
-        &dir.path("configurations.xml"),
-        "-o",
-        &dir.path("system.xml"),
-    ]);
+    let (code, _, stderr) = compile(&dir, &["--all-warnings"]);
     assert_eq!(code, 0, "{stderr}");
     assert_eq!(
         stderr.matches("warning[PLP0002]: the effects").count(),

@@ -234,8 +234,6 @@ impl Translation {
                     .filter(|l| net.lookup(l.name()).is_some())
                     .map(|l| l.name().to_string())
             })
-            .collect::<Vec<_>>()
-            .into_iter()
             .collect()
     }
 }
