@@ -596,6 +596,12 @@ impl Network {
 
     // ── look-ups by name (hash maps, O(1)) ──────────────────────────────
 
+    /// How many distinct global names the network declares (fewer than its
+    /// globals when a name is declared twice).
+    pub(crate) fn distinct_names(&self) -> usize {
+        self.names.len()
+    }
+
     /// What a global name stands for (the first declaration if it is duplicated).
     pub fn lookup(&self, name: &str) -> Option<GlobalName> {
         self.names.get(self.tables(), name)

@@ -85,6 +85,11 @@ impl NameIndex {
         }
     }
 
+    /// How many distinct names the index holds.
+    pub fn len(&self) -> usize {
+        self.table.len()
+    }
+
     /// Makes room for `n` more names.
     pub fn reserve(&mut self, tables: Tables<'_>, n: usize) {
         self.table.reserve(n, |&e| hash(tables.name_of(e)));

@@ -263,6 +263,38 @@ fn plp0301_invalid_name() {
 }
 
 #[test]
+fn plp0302_location_clash_reads_the_same_with_and_without_duplicate_globals() {
+    // Without duplicates the validator answers from the network's name
+    // index; with one it builds its own table. Both describe the clash alike.
+    for duplicate in [false, true] {
+        let (mut net, p) = base();
+        if duplicate {
+            net.add_bool("n", false);
+        }
+        net.automaton_mut(p)
+            .unwrap()
+            .add_location(Location::urgent("go"));
+        let found: Vec<String> = net
+            .validate()
+            .iter()
+            .filter(|d| d.code == Code::IrDuplicateName)
+            .map(|d| d.message.clone())
+            .collect();
+        let mut expected = vec![
+            "location name `go` is also the name of a channel; location names share UPPAAL's global namespace"
+                .to_string(),
+        ];
+        if duplicate {
+            expected.insert(
+                0,
+                "`n` is declared as a variable and again as a variable".to_string(),
+            );
+        }
+        assert_eq!(found, expected, "duplicate: {duplicate}");
+    }
+}
+
+#[test]
 fn plp0302_duplicate_name() {
     let (mut net, _) = base();
     net.add_bool("n", false); // n is an int already

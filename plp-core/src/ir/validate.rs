@@ -10,8 +10,8 @@ use crate::hash::HashMap;
 
 use super::expr::{TypeError, check_index, fits_i32};
 use super::{
-    Automaton, AutomatonId, ClockId, Edge, Expr, LValue, LocationKind, Network, Node, Ty, Update,
-    VarKind, eval, invariant_bounds, is_valid_identifier, split_guard,
+    Automaton, AutomatonId, ClockId, Edge, Expr, GlobalName, LValue, LocationKind, Network, Node,
+    Ty, Update, VarKind, eval, invariant_bounds, is_valid_identifier, split_guard,
 };
 use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 
@@ -88,8 +88,47 @@ fn automaton_path(a: &Automaton) -> ModelPath {
 struct Validator<'a> {
     net: &'a Network,
     out: Diagnostics,
-    /// Global name → description of its first declaration.
-    globals: Cow<'a, HashMap<&'a str, &'static str>>,
+    globals: Globals<'a>,
+}
+
+/// Where the validator finds what a global name stands for.
+enum Globals<'a> {
+    /// Every global name is distinct (the network's name index holds one
+    /// entry per global): the index answers, and no second table is built.
+    Distinct,
+    /// Some name is declared twice: global name → description of its first
+    /// declaration, in the order the validator visits declarations, so that
+    /// each duplicate is reported against the right first declaration.
+    Table(Cow<'a, HashMap<&'a str, &'static str>>),
+}
+
+/// How a diagnostic describes the kind of a global.
+fn describe(g: GlobalName) -> &'static str {
+    match g {
+        GlobalName::Var(_) => "variable",
+        GlobalName::Const(_) => "constant",
+        GlobalName::Clock(_) => "clock",
+        GlobalName::Channel(_) => "channel",
+        GlobalName::Automaton(_) => "automaton",
+    }
+}
+
+impl Globals<'_> {
+    /// The description of the global named `name`, if there is one.
+    fn get(&self, net: &Network, name: &str) -> Option<&'static str> {
+        match self {
+            Globals::Distinct => net.lookup(name).map(describe),
+            Globals::Table(t) => t.get(name).copied(),
+        }
+    }
+
+    /// A view for a parallel worker.
+    fn borrowed(&self) -> Globals<'_> {
+        match self {
+            Globals::Distinct => Globals::Distinct,
+            Globals::Table(t) => Globals::Table(Cow::Borrowed(&**t)),
+        }
+    }
 }
 
 /// Automata per parallel work item of [`Network::validate`]; networks with
@@ -133,16 +172,20 @@ impl Network {
     /// assert!(d.contains(Code::IrMissingInitial));
     /// ```
     pub fn validate(&self) -> Diagnostics {
+        let declared = self.vars().len()
+            + self.constants().len()
+            + self.clocks().len()
+            + self.channels().len()
+            + self.automata().len();
+        let globals = if self.distinct_names() == declared {
+            Globals::Distinct
+        } else {
+            Globals::Table(Cow::Owned(crate::hash::map_with_capacity(declared)))
+        };
         let mut v = Validator {
             net: self,
             out: Diagnostics::new(),
-            globals: Cow::Owned(crate::hash::map_with_capacity(
-                self.vars().len()
-                    + self.constants().len()
-                    + self.clocks().len()
-                    + self.channels().len()
-                    + self.automata().len(),
-            )),
+            globals,
         };
         v.declarations();
         let automata = self.automata();
@@ -156,7 +199,7 @@ impl Network {
         // Automata are checked independently: in parallel, in chunks whose
         // diagnostics are concatenated in order (the result does not depend
         // on the number of threads).
-        let globals = &*v.globals;
+        let globals = v.globals.borrowed();
         let found: Vec<Diagnostics> = automata
             .par_chunks(CHUNK)
             .enumerate()
@@ -164,7 +207,7 @@ impl Network {
                 let mut w = Validator {
                     net: self,
                     out: Diagnostics::new(),
-                    globals: Cow::Borrowed(globals),
+                    globals: globals.borrowed(),
                 };
                 let mut scratch = Scratch::default();
                 for (k, a) in chunk.iter().enumerate() {
@@ -207,14 +250,18 @@ impl<'a> Validator<'a> {
                 &path(),
             ));
         }
-        if let Some(first) = self.globals.get(name) {
-            self.push(err(
+        let Globals::Table(table) = &mut self.globals else {
+            return;
+        };
+        if let Some(first) = table.get(name) {
+            let d = err(
                 Code::IrDuplicateName,
                 format!("`{name}` is declared as a {first} and again as a {what}"),
                 &path(),
-            ));
+            );
+            self.push(d);
         } else {
-            self.globals.to_mut().insert(name, what);
+            table.to_mut().insert(name, what);
         }
     }
 
@@ -375,7 +422,7 @@ impl<'a> Validator<'a> {
                 ));
             }
             if s.names[l.name()] == 1
-                && let Some(what) = self.globals.get(l.name())
+                && let Some(what) = self.globals.get(self.net, l.name())
             {
                 self.push(err(
                     Code::IrDuplicateName,
