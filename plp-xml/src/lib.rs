@@ -161,6 +161,29 @@ fn read_text(path: &Path) -> Result<String, Diagnostics> {
     })
 }
 
+/// Reads the file at `path` into `buf` (cleared first) and passes its text
+/// to `then`. For the many small files of a PLP directory: the buffer is
+/// reused from file to file, and the file is read to its end without first
+/// asking for its size (one system call fewer than [`std::fs::read`]).
+fn with_text<T>(
+    path: &Path,
+    buf: &mut Vec<u8>,
+    then: impl FnOnce(&str) -> T,
+) -> Result<T, Diagnostics> {
+    use std::io::Read as _;
+    let failed = |e: std::io::Error| Diagnostics::from(io_error(path, &e));
+    let file = std::fs::File::open(path).map_err(failed)?;
+    buf.clear();
+    file.take(u64::MAX).read_to_end(buf).map_err(failed)?;
+    match std::str::from_utf8(buf) {
+        Ok(text) => Ok(then(text)),
+        Err(_) => {
+            let text = xml::decode(buf, &path.display().to_string()).map_err(Diagnostics::from)?;
+            Ok(then(&text))
+        }
+    }
+}
+
 /// Reads one PLP document.
 ///
 /// ```no_run
@@ -223,10 +246,13 @@ pub fn read_plp_dir(dir: impl AsRef<Path>) -> Result<PlpDir, Diagnostics> {
     let (mut plps, mut reads) = (Vec::new(), Vec::new());
     paths
         .par_iter()
-        .map(|p| match read_text(p) {
-            Ok(text) => read_one(&text, &p.display().to_string()),
-            Err(e) => (None, Read::Errors(e)),
-        })
+        .map_init(
+            || Vec::with_capacity(1 << 14),
+            |buf, p| match with_text(p, buf, |text| read_one(text, &p.display().to_string())) {
+                Ok(read) => read,
+                Err(e) => (None, Read::Errors(e)),
+            },
+        )
         .unzip_into_vecs(&mut plps, &mut reads);
     PlpDir::from_reads(plps, reads)
 }

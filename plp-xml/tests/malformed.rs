@@ -230,6 +230,23 @@ fn bad_utf8_and_missing_files() {
 }
 
 #[test]
+fn a_plp_directory_file_that_is_not_utf8_is_located() {
+    let dir = std::env::temp_dir().join(format!("plp-xml-bad-utf8-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    std::fs::write(dir.join("a.xml"), simple("a")).expect("write a");
+    let mut bad = simple("b").into_bytes();
+    let at = bad.iter().position(|b| *b == b'\n').expect("a second line") + 1;
+    bad.insert(at, 0xFF);
+    std::fs::write(dir.join("b.xml"), &bad).expect("write b");
+    let e = plp_xml::read_plp_dir(&dir).expect_err("b.xml is not UTF-8");
+    std::fs::remove_dir_all(&dir).ok();
+    let d = find(&e, Code::XmlSyntax);
+    assert!(d.message.contains(&format!("invalid byte at offset {at}")), "{d}");
+    assert_eq!(line(&d), 2, "{d}");
+    assert!(d.to_string().contains("b.xml"), "{d}");
+}
+
+#[test]
 fn all_errors_of_a_document_are_reported() {
     let text = simple("a")
         .replace("<probability value=\"1\"/>", "<probability value=\"x\"/>")
