@@ -241,7 +241,10 @@ fn a_plp_directory_file_that_is_not_utf8_is_located() {
     let e = plp_xml::read_plp_dir(&dir).expect_err("b.xml is not UTF-8");
     std::fs::remove_dir_all(&dir).ok();
     let d = find(&e, Code::XmlSyntax);
-    assert!(d.message.contains(&format!("invalid byte at offset {at}")), "{d}");
+    assert!(
+        d.message.contains(&format!("invalid byte at offset {at}")),
+        "{d}"
+    );
     assert_eq!(line(&d), 2, "{d}");
     assert!(d.to_string().contains("b.xml"), "{d}");
 }

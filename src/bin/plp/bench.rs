@@ -467,9 +467,10 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
 
     let t = Instant::now();
     let model = Model::new(&system, &[])?;
-    // As `plp compile` does: the writer needs only the network.
-    drop(system);
     let translate = t.elapsed().as_secs_f64();
+    // As `plp compile` does: the writer needs only the network, and the
+    // system is freed while it runs.
+    let freeing = crate::release::in_background(system);
     let translate_peak = peak_rss_kb();
 
     let t = Instant::now();
@@ -479,9 +480,11 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
     } else {
         WriteOptions::default()
     };
-    model
+    let written = model
         .write_uppaal_file(&file, &options)
-        .map_err(|e| Diagnostics::from(e.to_diagnostic()))?;
+        .map_err(|e| Diagnostics::from(e.to_diagnostic()));
+    freeing.wait();
+    written?;
     let write = t.elapsed().as_secs_f64();
 
     let file_bytes = std::fs::metadata(&file).map(|m| m.len()).unwrap_or(0);
@@ -504,6 +507,8 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
             "cpu_s": cpu,
         })
     );
+    // As `plp compile` does: the process ends here.
+    std::mem::forget(model);
     Ok(ExitCode::SUCCESS)
 }
 

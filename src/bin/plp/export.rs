@@ -122,11 +122,13 @@ fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics>
         system.plps.len(),
         system.graphs.iter().map(|g| g.nodes.len()).sum::<usize>()
     );
-    // The system is not needed any more: free it before the writer needs memory.
-    drop(loaded);
-    model
+    // The system is not needed any more: it is freed while the writer runs.
+    let freeing = crate::release::in_background(loaded);
+    let written = model
         .write_uppaal_file(&out.output, &out.write_options())
-        .map_err(|e| Diagnostics::from(e.to_diagnostic()))?;
+        .map_err(|e| Diagnostics::from(e.to_diagnostic()));
+    freeing.wait();
+    written?;
     let size = std::fs::metadata(&out.output).map(|m| m.len()).unwrap_or(0);
     println!("{counts}");
     println!("{}", model.summary());

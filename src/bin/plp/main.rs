@@ -24,6 +24,7 @@ mod bench_verify;
 mod export;
 #[path = "gen.rs"]
 mod generate; // `gen` is a reserved word in edition 2024
+mod release;
 mod source;
 mod status;
 mod verify;
