@@ -192,9 +192,14 @@ const RESERVED: &[&str] = &[
     "R",
 ];
 
-fn reserved() -> &'static HashSet<&'static str> {
-    static SET: OnceLock<HashSet<&'static str>> = OnceLock::new();
-    SET.get_or_init(|| RESERVED.iter().copied().collect())
+/// The reserved names, and the length of the longest (longer names need
+/// no look-up).
+fn reserved() -> &'static (HashSet<&'static str>, usize) {
+    static SET: OnceLock<(HashSet<&'static str>, usize)> = OnceLock::new();
+    SET.get_or_init(|| {
+        let longest = RESERVED.iter().map(|w| w.len()).max().unwrap_or(0);
+        (RESERVED.iter().copied().collect(), longest)
+    })
 }
 
 /// Whether `name` is an UPPAAL keyword, built-in or otherwise reserved.
@@ -205,7 +210,8 @@ fn reserved() -> &'static HashSet<&'static str> {
 /// assert!(!is_reserved("door_open"));
 /// ```
 pub fn is_reserved(name: &str) -> bool {
-    reserved().contains(name)
+    let (set, longest) = reserved();
+    name.len() <= *longest && set.contains(name)
 }
 
 /// Whether `name` can be declared in UPPAAL: `[A-Za-z_][A-Za-z0-9_]*`, not
@@ -225,4 +231,24 @@ pub fn is_valid_identifier(name: &str) -> bool {
     (first.is_ascii_alphabetic() || first == b'_')
         && bytes.all(|b| b.is_ascii_alphanumeric() || b == b'_')
         && !is_reserved(name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_reserved_word_is_reserved_whatever_its_length() {
+        for w in RESERVED {
+            assert!(is_reserved(w), "{w}");
+            assert!(!is_valid_identifier(w), "{w}");
+            // One character more is never reserved by length alone.
+            assert!(!is_reserved(&format!("{w}_")), "{w}_");
+        }
+        let longest = RESERVED.iter().max_by_key(|w| w.len()).expect("words");
+        assert!(is_reserved(longest));
+        assert!(!is_reserved(
+            "a_name_longer_than_every_reserved_word_of_uppaal"
+        ));
+    }
 }

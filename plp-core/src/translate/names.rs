@@ -7,15 +7,24 @@
 //! mapping back to the model is kept by translation, so queries keep using the
 //! model's names.
 
-use crate::hash::HashSet;
+use std::hash::BuildHasher;
 
-use crate::ir::{is_reserved, is_valid_identifier};
+use hashbrown::HashTable;
+
+use crate::hash::{FxBuildHasher, HashSet};
+use crate::ir::is_valid_identifier;
 
 /// Hands out unique global identifiers.
 #[derive(Debug, Default)]
 pub(crate) struct NameAllocator {
-    taken: HashSet<String>,
+    /// Every name handed out, in a table addressed by hash: claiming a free
+    /// name hashes it once.
+    taken: HashTable<String>,
     avoid: HashSet<String>,
+}
+
+fn hash(name: &str) -> u64 {
+    FxBuildHasher::default().hash_one(name)
 }
 
 impl NameAllocator {
@@ -23,7 +32,7 @@ impl NameAllocator {
     /// by an earlier attempt).
     pub fn avoiding(avoid: HashSet<String>) -> NameAllocator {
         NameAllocator {
-            taken: HashSet::default(),
+            taken: HashTable::new(),
             avoid,
         }
     }
@@ -50,32 +59,38 @@ impl NameAllocator {
         if base.is_empty() || base.starts_with(|c: char| c.is_ascii_digit()) {
             base.insert(0, '_');
         }
-        let free = |n: &str, me: &Self| {
-            !me.taken.contains(n)
-                && !me.avoid.contains(n)
-                && !is_reserved(n)
-                && is_valid_identifier(n)
-        };
-        let name = if free(&base, self) {
-            base
-        } else {
-            (1u64..)
-                .map(|i| format!("{base}_{i}"))
-                .find(|n| free(n, self))
-                .unwrap_or(base)
-        };
-        self.taken.insert(name.clone());
-        name
+        if self.take(&base) {
+            return base;
+        }
+        (1u64..)
+            .map(|i| format!("{base}_{i}"))
+            .find(|n| self.take(n))
+            .unwrap_or(base)
+    }
+
+    /// Takes `name` if it is a free, valid, unreserved identifier that is not
+    /// to be avoided; whether it did.
+    fn take(&mut self, name: &str) -> bool {
+        // `is_valid_identifier` also rejects reserved words.
+        if !is_valid_identifier(name) || (!self.avoid.is_empty() && self.avoid.contains(name)) {
+            return false;
+        }
+        let h = hash(name);
+        if self.taken.find(h, |t| t == name).is_some() {
+            return false;
+        }
+        self.taken.insert_unique(h, name.to_owned(), |t| hash(t));
+        true
     }
 
     /// Makes room for `n` more names.
     pub fn reserve(&mut self, n: usize) {
-        self.taken.reserve(n);
+        self.taken.reserve(n, |t| hash(t));
     }
 
     /// Whether a name has been handed out.
     pub fn is_taken(&self, name: &str) -> bool {
-        self.taken.contains(name)
+        self.taken.find(hash(name), |t| t == name).is_some()
     }
 }
 
