@@ -6,8 +6,10 @@
 //!   successor (launcher `next`, branch targets, concurrent targets) names a
 //!   node ([`Code::UnknownNode`]); nodes that cannot be reached from the root
 //!   are warned about ([`Code::UnreachableNode`]);
-//! - conditional and probabilistic nodes have branches, launchers have runs,
-//!   concurrent nodes have targets ([`Code::EmptyNode`]);
+//! - probabilistic nodes have branches ([`Code::EmptyNode`]); a launcher
+//!   without runs, a conditional node without branches and a concurrent node
+//!   without targets are warned about (the same code): they pass on, fail
+//!   visibly, and end their branch respectively;
 //! - branch probabilities lie in [0, 1] and sum to 1; guards are conditions;
 //!   waits are `>= 0`;
 //! - graph expressions (guards, node and branch updates) see the system's
@@ -97,21 +99,25 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
         if let Some(w) = node.wait {
             distribution::check_duration(ctx, w, "wait", at.clone().field("wait"));
         }
-        let empty = |ctx: &mut Ctx<'_>, what: &str, help: &str| {
-            ctx.error(
-                Code::EmptyNode,
-                at.clone(),
-                format!("the {} node `{}` {what}", node.kind_name(), node.name),
-                help,
-            );
+        // An empty launcher, conditional or concurrent node still means
+        // something (the original tool's examples use them as markers): a
+        // warning. A probabilistic node without branches cannot choose.
+        let empty = |ctx: &mut Ctx<'_>, what: &str, help: &str, error: bool| {
+            let message = format!("the {} node `{}` {what}", node.kind_name(), node.name);
+            if error {
+                ctx.error(Code::EmptyNode, at.clone(), message, help);
+            } else {
+                ctx.warning(Code::EmptyNode, at.clone(), message, help);
+            }
         };
         match &node.kind {
             NodeKind::Launcher { runs, next } => {
                 if runs.is_empty() {
                     empty(
                         ctx,
-                        "runs no PLP",
+                        "runs no PLP: once its wait is over it passes on to its successor",
                         "add an invocation, or connect its predecessors to its successor directly",
+                        false,
                     );
                 }
                 for (i, inv) in runs.iter().enumerate() {
@@ -127,6 +133,7 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
                         ctx,
                         "has no branches",
                         "add branches whose probabilities sum to 1",
+                        true,
                     );
                 }
                 let probs: Vec<_> = branches.iter().map(|b| b.probability).collect();
@@ -143,8 +150,9 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
                 if branches.is_empty() {
                     empty(
                         ctx,
-                        "has no branches",
-                        "add guarded branches (with no true guard the node fails visibly)",
+                        "has no branches: reaching it is a visible failure (its `no_branch` location)",
+                        "add guarded branches, or use a node that ends its branch",
+                        false,
                     );
                 }
                 for (i, b) in branches.iter().enumerate() {
@@ -160,8 +168,9 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
                 if targets.is_empty() {
                     empty(
                         ctx,
-                        "starts nothing",
+                        "starts nothing: once its wait is over it ends its branch",
                         "name the nodes it starts, or remove it",
+                        false,
                     );
                 }
                 for (i, t) in targets.iter().enumerate() {

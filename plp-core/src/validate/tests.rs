@@ -601,6 +601,29 @@ fn plp0109_empty_node() {
     }
     let d = only(&s, Code::EmptyNode, "graph `script` › node `nothing`");
     assert!(d.message.contains("nothing"));
+    // A conditional node without branches fails visibly when reached: a
+    // warning, as for a concurrent node without targets, which ends its
+    // branch.
+    assert_eq!(d.severity, Severity::Warning);
+    assert!(d.message.contains("no_branch"), "{d}");
+    let mut s = good();
+    s.graphs[0].nodes.push(concurrent("nothing", &[]));
+    if let NodeKind::Probabilistic { branches } = &mut node_mut(&mut s, "go").kind {
+        branches[1].target = Some("nothing".into());
+    }
+    let d = only(&s, Code::EmptyNode, "graph `script` › node `nothing`");
+    assert_eq!(d.severity, Severity::Warning);
+    assert!(d.message.contains("ends its branch"), "{d}");
+    // A probabilistic node without branches cannot choose: an error.
+    let mut s = good();
+    if let NodeKind::Probabilistic { branches } = &mut node_mut(&mut s, "go").kind {
+        branches.clear();
+    }
+    let all = validate(&s);
+    assert!(
+        all.errors().any(|d| d.code == Code::EmptyNode),
+        "expected a PLP0109 error:\n{all}"
+    );
 }
 
 #[test]
