@@ -72,6 +72,132 @@ fn compile_reads_the_original_inputs() {
     assert!(stdout.contains("17 automata"), "{stdout}");
 }
 
+/// Every control graph of the original tool's examples that it turned into a
+/// model compiles, and the file passes the document check. (The generator
+/// templates of `example_comprehensive_test` and the stale
+/// `control_graph_test_2_maintains.xml` are rejected on purpose; see
+/// `plp-xml/tests/examples.rs`.)
+#[test]
+fn compile_accepts_every_example_graph() {
+    let Some(ex) = examples() else {
+        eprintln!("skipped: the reference examples are not beside the workspace");
+        return;
+    };
+    let cases = [
+        (
+            "example_00",
+            "control_graph.xml",
+            "configurations.xml",
+            "5 PLPs, 12 control nodes",
+        ),
+        (
+            "example_02",
+            "control_graph.xml",
+            "configurations.xml",
+            "7 PLPs, 10 control nodes",
+        ),
+        (
+            "example_comprehensive_test",
+            "control_graph.xml",
+            "configurations.xml",
+            "8 PLPs",
+        ),
+        (
+            "example_loops",
+            "concurrent_control_graph.xml",
+            "concurrent_configurations.xml",
+            "7 PLPs",
+        ),
+        (
+            "example_loops",
+            "condition_control_graph.xml",
+            "condition_configurations.xml",
+            "7 PLPs",
+        ),
+        (
+            "example_loops",
+            "probability_control_graph.xml",
+            "probability_configurations.xml",
+            "7 PLPs",
+        ),
+        (
+            "example_loops",
+            "sequential_control_graph.xml",
+            "sequential_configurations.xml",
+            "7 PLPs",
+        ),
+        (
+            "example_scalability_test",
+            "control_graph.xml",
+            "configurations.xml",
+            "1 PLPs",
+        ),
+    ];
+    for (example, graph, config, counts) in cases {
+        let dir = ex.join(example);
+        let out = temp(&format!("{example}-{graph}"));
+        let (code, stdout, stderr) = plp(&[
+            "compile",
+            dir.join("plps").to_str().expect("path"),
+            dir.join(graph).to_str().expect("path"),
+            dir.join(config).to_str().expect("path"),
+            "-o",
+            out.to_str().expect("path"),
+        ]);
+        assert_eq!(code, 0, "{example}/{graph}:\n{stderr}");
+        assert!(stdout.contains(counts), "{example}/{graph}: {stdout}");
+        let xml = std::fs::read_to_string(&out).expect("written");
+        let found = plp::uppaal::check_document(&xml);
+        assert!(found.is_empty(), "{example}/{graph}: {found}");
+    }
+}
+
+/// `example_00` compiles with warnings that say what was read how: its empty
+/// nodes (PLP0109), and parameters configured as numbers but compared with
+/// TRUE/FALSE (PLP0003).
+#[test]
+fn example_00_compiles_with_located_warnings() {
+    let Some(ex) = examples() else {
+        eprintln!("skipped: the reference examples are not beside the workspace");
+        return;
+    };
+    let dir = ex.join("example_00");
+    let out = temp("example_00.xml");
+    let (code, _, stderr) = plp(&[
+        "compile",
+        dir.join("plps").to_str().expect("path"),
+        dir.join("control_graph.xml").to_str().expect("path"),
+        dir.join("configurations.xml").to_str().expect("path"),
+        "-o",
+        out.to_str().expect("path"),
+        "--all-warnings",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(stderr.matches("warning[PLP0109]").count(), 3, "{stderr}");
+    assert!(
+        stderr.contains("`node_condition_2` has no branches"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains(
+            "warning[PLP0003]: `_achieve_walk_given_distance_clear_path` is a number but is compared with or assigned TRUE or FALSE"
+        ),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("plps/achieve_walk_given_distance.xml:2:1"),
+        "{stderr}"
+    );
+    // `energy_level` (configured `0`) is assigned `energy_level -
+    // energy_consumed` with `energy_consumed` real: it is real too, an
+    // integer in units of 1/100 like every real of this system.
+    let xml = std::fs::read_to_string(&out).expect("written");
+    assert!(
+        xml.contains("int[-3276800,3276700] _achieve_walk_given_distance_energy_level = 0;"),
+        "energy_level is not declared real"
+    );
+}
+
 #[test]
 fn bad_input_gives_a_coded_error_and_status_2() {
     let out = temp("x.xml");

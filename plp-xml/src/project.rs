@@ -36,7 +36,14 @@
 //!   1/`precision_multiplier` (the next finer power of ten when the
 //!   multiplier is not one, and finer still when a literal needs it, so
 //!   every value the files mention is exact).
+//! - an untyped variable that is assigned a value reading a `real` variable
+//!   (`energy_level = energy_level - energy_consumed`) → `real`, followed
+//!   through chains of such assignments.
 //! - otherwise `int` (`integer` and `string`).
+//! - `TRUE`/`FALSE` compared with or assigned to a number are read as 1/0, with a
+//!   [`Code::TypeMismatch`] warning per PLP (or graph) and variable: the
+//!   original never evaluated conditions, and its `example_00` compares
+//!   parameters configured as `0.01` with `TRUE`.
 //! - The range comes from the configuration's `min_value`/`max_value`, else
 //!   the PLP's first `possible_range` (an excluded bound moves one step
 //!   inwards), else `-32768..=32767` (UPPAAL's default `int` range).
@@ -324,19 +331,52 @@ pub fn assemble(
             a.resolve_pending(plp, &f.file, &p, &variables, &constants);
         }
     }
-    drop(files);
-
-    // 0/1 for booleans.
+    // 0/1 compared with or assigned to a boolean read as FALSE/TRUE, and
+    // TRUE/FALSE compared with a number as 1/0 (with a warning).
     let bools: HashSet<String> = variables
         .iter()
         .filter(|v| v.ty == VarType::Bool)
         .map(|v| v.name.clone())
         .collect();
-    let mut coerce = Coerce { bools: &bools };
-    for plp in &mut plps {
+    let numbers: HashSet<String> = variables
+        .iter()
+        .filter(|v| v.ty != VarType::Bool)
+        .map(|v| v.name.clone())
+        .chain(
+            constants
+                .iter()
+                .filter(|c| matches!(c.value, Value::Num(_)))
+                .map(|c| c.name.clone()),
+        )
+        .collect();
+    for (plp, f) in plps.iter_mut().zip(&files) {
+        let mut coerce = Coerce::new(&bools, &numbers);
         visit::walk_plp(plp, &mut coerce);
+        for var in coerce.truths {
+            a.diags.push(truth_compared_with_number(
+                &var,
+                &f.file,
+                f.pos,
+                ModelPath::plp(plp.name.clone()),
+            ));
+        }
     }
+    drop(files);
+    let mut coerce = Coerce::new(&bools, &numbers);
     visit::walk_graph(&mut graph.graph, &mut coerce);
+    for var in coerce.truths {
+        let pos = graph
+            .refs
+            .iter()
+            .find(|r| r.name == var)
+            .map_or_else(Pos::default, |r| r.pos);
+        a.diags.push(truth_compared_with_number(
+            &var,
+            &graph.file,
+            pos,
+            ModelPath::graph(graph.graph.name.clone()),
+        ));
+    }
 
     if !repeat_names.is_empty() {
         for plp in &mut plps {
@@ -1068,6 +1108,104 @@ impl Assembler {
         (lo, hi)
     }
 
+    /// The type of each variable among `entries` (`None` for constants),
+    /// with its range and the diagnostics computing the range gave (added
+    /// in entry order by the caller). A variable of undeclared type that is
+    /// assigned an expression reading a real variable is real too: the
+    /// original tool's examples assign `level - consumed`, with `consumed`
+    /// declared real, to a parameter configured as `0`.
+    fn variable_types(
+        &mut self,
+        entries: &[(String, Global)],
+        ev: &Evidence,
+    ) -> Vec<Option<VarTyping>> {
+        let mut types: Vec<Option<VarTyping>> = Vec::with_capacity(entries.len());
+        for (name, g) in entries {
+            if g.is_constant() {
+                types.push(None);
+                continue;
+            }
+            let saved = std::mem::take(&mut self.diags);
+            let (lo, hi) = self.range_values(name, g);
+            let diags = std::mem::replace(&mut self.diags, saved);
+            let init = g.value.as_ref().map(|v| v.0);
+            let evidence = ev.numbers.get(name);
+            let frac_scale = [lo, hi, init]
+                .iter()
+                .flatten()
+                .filter_map(|v| match v {
+                    Value::Num(d) => Some(d.scale()),
+                    Value::Bool(_) => None,
+                })
+                .chain(evidence.into_iter().flatten().map(|d| d.scale()))
+                .max()
+                .unwrap_or(0);
+            let boolish = |v: &Option<Value>| matches!(v, Some(Value::Bool(_)));
+            let ty = match g.ty {
+                Some(DeclType::Boolean) => Kind2::Bool,
+                Some(DeclType::Real) => Kind2::Real,
+                Some(DeclType::Integer | DeclType::String) => Kind2::Int,
+                None if g.kind == Kind::Predicate || matches!(g.kind, Kind::Repeat(_)) => {
+                    Kind2::Bool
+                }
+                None if boolish(&lo) || boolish(&hi) || boolish(&init) => Kind2::Bool,
+                None if evidence.is_none()
+                    && ev.bools.contains(name)
+                    && lo.is_none()
+                    && hi.is_none() =>
+                {
+                    Kind2::Bool
+                }
+                None if frac_scale > 0 => Kind2::Real,
+                None => Kind2::Int,
+            };
+            types.push(Some(VarTyping {
+                lo,
+                hi,
+                ty,
+                frac_scale,
+                diags,
+            }));
+        }
+        if ev.assigned.is_empty() {
+            return types;
+        }
+        let index: HashMap<&str, usize> = entries
+            .iter()
+            .enumerate()
+            .map(|(i, (n, _))| (n.as_str(), i))
+            .collect();
+        // Variable read → the variables assigned values that read it.
+        let mut readers: HashMap<usize, Vec<usize>> = HashMap::default();
+        for (target, read) in &ev.assigned {
+            let Some(&t) = index.get(target.as_str()) else {
+                continue;
+            };
+            for r in read {
+                if let Some(&r) = index.get(r.as_str()) {
+                    readers.entry(r).or_default().push(t);
+                }
+            }
+        }
+        // From the real variables, along assignments (each variable is
+        // widened at most once, so this is linear).
+        let mut work: Vec<usize> = (0..entries.len())
+            .filter(|&i| types[i].as_ref().is_some_and(|t| t.ty == Kind2::Real))
+            .collect();
+        while let Some(r) = work.pop() {
+            for &t in readers.get(&r).into_iter().flatten() {
+                if entries[t].1.ty.is_none()
+                    && let Some(typing) = types[t].as_mut()
+                    && typing.ty == Kind2::Int
+                {
+                    typing.ty = Kind2::Real;
+                    work.push(t);
+                }
+            }
+        }
+        types
+    }
+
     fn finish_declarations(
         &mut self,
         ev: &Evidence,
@@ -1080,7 +1218,8 @@ impl Assembler {
             .iter()
             .map(|(k, v)| (k.clone(), v.clone()))
             .collect();
-        for (name, g) in entries {
+        let types = self.variable_types(&entries, ev);
+        for ((name, g), typed) in entries.into_iter().zip(types) {
             if g.is_constant() {
                 match g.const_value {
                     Some(v) => consts.push(Constant {
@@ -1107,38 +1246,18 @@ impl Assembler {
                 }
                 continue;
             }
-            let (lo, hi) = self.range_values(&name, &g);
-            let init = g.value.as_ref().map(|v| v.0);
-            let evidence = ev.numbers.get(&name);
-            let frac_scale = [lo, hi, init]
-                .iter()
-                .flatten()
-                .filter_map(|v| match v {
-                    Value::Num(d) => Some(d.scale()),
-                    Value::Bool(_) => None,
-                })
-                .chain(evidence.into_iter().flatten().map(|d| d.scale()))
-                .max()
-                .unwrap_or(0);
-            let boolish = |v: &Option<Value>| matches!(v, Some(Value::Bool(_)));
-            let ty = match g.ty {
-                Some(DeclType::Boolean) => Kind2::Bool,
-                Some(DeclType::Real) => Kind2::Real,
-                Some(DeclType::Integer | DeclType::String) => Kind2::Int,
-                None if g.kind == Kind::Predicate || matches!(g.kind, Kind::Repeat(_)) => {
-                    Kind2::Bool
-                }
-                None if boolish(&lo) || boolish(&hi) || boolish(&init) => Kind2::Bool,
-                None if evidence.is_none()
-                    && ev.bools.contains(&name)
-                    && lo.is_none()
-                    && hi.is_none() =>
-                {
-                    Kind2::Bool
-                }
-                None if frac_scale > 0 => Kind2::Real,
-                None => Kind2::Int,
+            let Some(VarTyping {
+                lo,
+                hi,
+                ty,
+                frac_scale,
+                diags,
+            }) = typed
+            else {
+                continue;
             };
+            self.diags.extend(diags);
+            let init = g.value.as_ref().map(|v| v.0);
             let at = |v: &Option<(Value, String, Pos)>| {
                 v.as_ref()
                     .map(|(_, f, p)| (f.clone(), *p))
@@ -1358,6 +1477,16 @@ enum Kind2 {
     Real,
 }
 
+/// What [`Assembler::variable_types`] found for one variable.
+struct VarTyping {
+    lo: Option<Value>,
+    hi: Option<Value>,
+    ty: Kind2,
+    /// The most fractional digits among its range, value and evidence.
+    frac_scale: u32,
+    diags: Diagnostics,
+}
+
 fn is_int(t: DeclType) -> bool {
     matches!(t, DeclType::Integer | DeclType::String)
 }
@@ -1442,6 +1571,8 @@ fn set_param(d: &mut Distribution, index: usize, v: Decimal) {
 struct Evidence {
     numbers: HashMap<String, Vec<Decimal>>,
     bools: HashSet<String>,
+    /// Assignment target → the variables its assigned values read.
+    assigned: HashMap<String, Vec<String>>,
 }
 
 impl Evidence {
@@ -1474,12 +1605,64 @@ impl Visitor for Evidence {
     fn assignment(&mut self, a: &mut Assignment) {
         let v = a.value.clone();
         self.note(&a.target.clone(), &v);
+        let read = a.value.names();
+        if !read.is_empty() {
+            self.assigned
+                .entry(a.target.clone())
+                .or_default()
+                .extend(read.into_iter().map(str::to_string));
+        }
     }
 }
 
-/// Rewrites 0/1 compared with or assigned to a boolean variable as false/true.
+/// Rewrites 0/1 compared with or assigned to a boolean variable as
+/// false/true, and TRUE/FALSE compared with or assigned to a numeric
+/// variable or constant as 1/0 (the original tool's examples compare parameters configured as
+/// numbers with TRUE; it never evaluated conditions, so it did not notice).
 struct Coerce<'a> {
     bools: &'a HashSet<String>,
+    numbers: &'a HashSet<String>,
+    /// The numeric names compared with TRUE/FALSE, once each, in order.
+    truths: Vec<String>,
+}
+
+impl<'a> Coerce<'a> {
+    fn new(bools: &'a HashSet<String>, numbers: &'a HashSet<String>) -> Coerce<'a> {
+        Coerce {
+            bools,
+            numbers,
+            truths: Vec::new(),
+        }
+    }
+
+    /// `TRUE`/`FALSE` on the other side of a comparison with `var`, as 1/0.
+    fn truth_as_number(&mut self, var: &str, other: &mut Expr) {
+        if let Expr::Bool(b) = *other
+            && self.numbers.contains(var)
+        {
+            *other = Expr::Num(Decimal::from(i64::from(b)));
+            if !self.truths.iter().any(|t| t == var) {
+                self.truths.push(var.to_string());
+            }
+        }
+    }
+}
+
+/// The warning for [`Coerce`]'s TRUE/FALSE read as 1/0.
+fn truth_compared_with_number(var: &str, file: &str, pos: Pos, path: ModelPath) -> Diagnostic {
+    diag(
+        false,
+        Code::TypeMismatch,
+        file,
+        pos,
+        path,
+        format!(
+            "`{var}` is a number but is compared with or assigned TRUE or FALSE; they are read as 1 and 0"
+        ),
+        format!(
+            "compare `{var}` with a number, or make it boolean (`type=\"boolean\"`, or a TRUE/FALSE value in the configuration)"
+        ),
+    )
 }
 
 fn as_bool(e: &Expr) -> Option<bool> {
@@ -1506,6 +1689,12 @@ impl Visitor for Coerce<'_> {
             if rb && let Some(b) = as_bool(lhs) {
                 **lhs = Expr::Bool(b);
             }
+            if let Expr::Var(v) = &**lhs {
+                self.truth_as_number(v, rhs);
+            }
+            if let Expr::Var(v) = &**rhs {
+                self.truth_as_number(v, lhs);
+            }
         }
     }
     fn assignment(&mut self, a: &mut Assignment) {
@@ -1514,5 +1703,6 @@ impl Visitor for Coerce<'_> {
         {
             a.value = Expr::Bool(b);
         }
+        self.truth_as_number(&a.target, &mut a.value);
     }
 }

@@ -668,6 +668,97 @@ fn types_are_inferred_and_booleans_accept_0_and_1() {
     assert_eq!(g.goal[0].to_string(), "flag = true");
 }
 
+/// Untyped variables assigned a value that reads a real are real, along a
+/// chain of assignments; a declared `integer` stays an integer (and the
+/// assignment is then a type error for the validator to report).
+#[test]
+fn assigning_a_real_makes_an_untyped_variable_real() {
+    let fx = |target: &str, value: &str| {
+        format!(
+            r#"<assignment_effect key_description="{target}"><param name="{target}"/><expression value="{value}"/></assignment_effect>"#
+        )
+    };
+    let a = achieve(
+        "a",
+        &format!(
+            r#"<variables><var name="consumed" type="real"/><var name="count" type="integer"/><var name="done" type="boolean"/></variables>
+  <side_effects>{}{}{}{}</side_effects>"#,
+            fx("total", "level"),
+            fx("level", "level - consumed"),
+            fx("count", "count + consumed"),
+            fx("steps", "steps + 1"),
+        ),
+        &eq("done", "TRUE"),
+        &tail(),
+    );
+    let cfg = r#"<configurations><variable name="level" value="0"/><variable name="total" value="0"/>
+      <variable name="steps" value="0"/><variable name="consumed" value="0"/></configurations>"#;
+    let p = ok(&[(&a, "a.xml")], &graph_running(&["a"]), cfg);
+    let ty = |n: &str| p.system.variable(n).map(|v| v.ty.clone()).expect(n);
+    assert!(
+        matches!(ty("level"), VarType::Real { .. }),
+        "{:?}",
+        ty("level")
+    );
+    // `total = level` is written before `level` turns real: still real.
+    assert!(
+        matches!(ty("total"), VarType::Real { .. }),
+        "{:?}",
+        ty("total")
+    );
+    assert!(
+        matches!(ty("count"), VarType::Int { .. }),
+        "{:?}",
+        ty("count")
+    );
+    assert!(
+        matches!(ty("steps"), VarType::Int { .. }),
+        "{:?}",
+        ty("steps")
+    );
+}
+
+/// TRUE/FALSE compared with a number read as 1/0, with one warning per PLP
+/// and variable, at the PLP's file.
+#[test]
+fn truth_values_compared_with_a_number_read_as_1_and_0() {
+    let a = achieve(
+        "a",
+        r#"<variables><var name="done" type="boolean"/></variables>"#,
+        &format!("<AND>{}{}</AND>", eq("clear", "TRUE"), eq("done", "TRUE")),
+        &format!(
+            r#"<success_probability><conditional_probability>{}<probability value="1"/></conditional_probability></success_probability>
+  {RUNTIME}
+  <failure_modes/>
+  <runtime_given_failure/>"#,
+            eq("clear", "FALSE")
+        ),
+    );
+    let cfg = r#"<configurations><variable name="clear" value="0.5" min_value="0" max_value="1"/></configurations>"#;
+    let p = ok(&[(&a, "a.xml")], &graph_running(&["a"]), cfg);
+    let warned: Vec<&plp_core::Diagnostic> = p
+        .warnings
+        .iter()
+        .filter(|d| d.code == Code::TypeMismatch)
+        .collect();
+    assert_eq!(warned.len(), 1, "{}", p.warnings);
+    assert!(
+        warned[0].message.contains("`clear` is a number"),
+        "{}",
+        warned[0]
+    );
+    assert_eq!(
+        warned[0].source.as_ref().map(|s| s.file.as_str()),
+        Some("a.xml")
+    );
+    let PlpBody::Achieve(g) = &p.system.plps[0].body else {
+        panic!("achieve")
+    };
+    assert_eq!(g.goal[0].to_string(), "clear = 1");
+    let found = plp_core::validate::validate(&p.system);
+    assert!(!found.has_errors(), "{found}");
+}
+
 #[test]
 fn probabilities_are_exact_decimals() {
     let text = achieve(
