@@ -316,6 +316,9 @@ fn translate_node(
     let succ_index = |name: &str| info.index.get(name).copied();
     match &n.kind {
         NodeKind::Launcher { runs, next } => {
+            // One `start_conflict` location per launcher, made on first need.
+            let mut conflict_at: Option<ir::LocationId> = None;
+            let cx = nc.cx;
             for (i, run) in runs.iter().enumerate() {
                 let rpath = path.clone().field("runs").index(i);
                 let Some(&pi) = nc.cx.plp_index.get(&run.plp) else {
@@ -335,8 +338,8 @@ fn translate_node(
                         &rpath.clone().field("wait"),
                     );
                 }
-                let plp = &nc.cx.system.plps[pi];
-                let info_p = nc.cx.plps[pi].clone();
+                let plp = &cx.system.plps[pi];
+                let info_p = &cx.plps[pi];
                 let mut updates = cur.updates;
                 updates.extend(nc.assignments(
                     &run.updates,
@@ -399,9 +402,13 @@ fn translate_node(
                 );
                 let ran =
                     nc.b.loc_for(Location::committed(format!("ran_{i}")), "ran", &run.plp);
-                let conflict = match nc.b.aut.location_by_name("start_conflict") {
+                let conflict = match conflict_at {
                     Some(l) => l,
-                    None => nc.b.loc(Location::normal("start_conflict"), "trap"),
+                    None => {
+                        let l = nc.b.loc(Location::normal("start_conflict"), "trap");
+                        conflict_at = Some(l);
+                        l
+                    }
                 };
                 nc.b.edge(
                     cur.at,
