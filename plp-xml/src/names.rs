@@ -69,11 +69,13 @@ pub fn sanitize(text: &str) -> String {
 
 /// Whether `text` is an identifier `[A-Za-z_][A-Za-z0-9_]*`.
 pub fn is_identifier(text: &str) -> bool {
-    let mut chars = text.chars();
-    chars
+    // Every character of an identifier is ASCII, so its bytes are its
+    // characters; any other character's bytes are not ASCII.
+    let mut bytes = text.bytes();
+    bytes
         .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == b'_')
+        && bytes.all(|c| c.is_ascii_alphanumeric() || c == b'_')
 }
 
 /// The candidate closest to `name` (edit distance at most a third of its

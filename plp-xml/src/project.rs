@@ -54,6 +54,15 @@
 //! parameters written as expressions are evaluated over constants and initial
 //! values (a warning when a variable is read: the model's distributions are
 //! fixed when the system is built).
+//!
+//! Order of work: globals are declared and the configuration applied one
+//! file and one entry at a time, as the rules above depend on that order.
+//! The passes that look at one PLP at a time (its name checks and the
+//! literals its variables meet; then its distribution parameters, its 0/1
+//! coercions and its repeat flag) and the finishing of each global run in
+//! parallel on a large system (a small one stays on the calling thread).
+//! Their results are merged in PLP (and global) order, so the diagnostics,
+//! their order and the system are the same as from a sequential run.
 
 use indexmap::IndexMap;
 use plp_core::Decimal;
@@ -64,6 +73,7 @@ use plp_core::model::{
     Constant, Distribution, Given, Initially, Plp, PlpBody, PlpKind, Resource, System, Value,
     VarType, Variable,
 };
+use rayon::prelude::*;
 
 use crate::PlpDir;
 use crate::config::{ConfigEntry, Configuration, Settings};
@@ -221,15 +231,27 @@ pub fn assemble(
     }
     drop(seen);
 
+    // Room for the globals the files declare, reserved at once: growing
+    // the table by doubling copies every global made so far.
+    a.globals.reserve(
+        files
+            .iter()
+            .map(|f| f.variables.len() + f.constants.len() + f.parameters.len())
+            .sum::<usize>()
+            + graph.predicates.len()
+            + config.variables.len(),
+    );
     let mut resources: Vec<Resource> = Vec::new();
+    let mut resource_names: HashSet<&str> = HashSet::default();
     for (plp, f) in plps.iter().zip(&files) {
         a.declare_plp(&plp.name, f);
         for r in &f.resources {
-            if !resources.iter().any(|x| x.name == r.name) {
+            if resource_names.insert(&r.name) {
                 resources.push(r.clone());
             }
         }
     }
+    drop(resource_names);
     for p in &graph.predicates {
         a.declare_predicate(&p.name, &graph.file, p.pos);
     }
@@ -266,21 +288,39 @@ pub fn assemble(
     }
     a.evaluate_constants(true);
 
-    // Names.
+    // Names, and the literals each variable meets, PLP by PLP.
     let plp_names: PlpNames = PlpNames {
         list: plps.iter().map(|p| p.name.clone()).collect(),
     };
-    let mut used: HashSet<String> = HashSet::default();
-    // Room for a diagnostic per unknown name, reserved at once: growing a
+    let NameChecks {
+        diags: plp_diags,
+        mut used,
+        mut evidence,
+    } = {
+        let a = &a;
+        let check = |mut acc: NameChecks, (plp, f): (&mut Plp, &mut PlpDecls)| {
+            a.check_plp_names(plp, f, &plp_names, &mut acc);
+            acc
+        };
+        if plps.len() < PARALLEL_MIN_PLPS {
+            plps.iter_mut()
+                .zip(&mut files)
+                .fold(NameChecks::default(), check)
+        } else {
+            plps.par_iter_mut()
+                .zip(files.par_iter_mut())
+                .with_min_len(PARALLEL_MIN_LEN)
+                .fold(NameChecks::default, check)
+                .reduce(NameChecks::default, NameChecks::merge)
+        }
+    };
+    // Room for every diagnostic of the PLPs, reserved at once: growing a
     // list of many warnings by doubling would hold two copies at its peak.
-    let unknown = files
-        .iter()
-        .flat_map(|f| &f.refs)
-        .filter(|r| !a.is_global(&r.name))
-        .count();
-    a.diags.0.reserve(unknown);
-    for (plp, f) in plps.iter_mut().zip(&mut files) {
-        a.check_plp_names(plp, f, &plp_names, &mut used);
+    a.diags
+        .0
+        .reserve(plp_diags.iter().map(Vec::len).sum::<usize>());
+    for d in plp_diags {
+        a.diags.extend(d);
     }
     a.check_graph_names(&mut graph, &files, &plp_names, &mut used);
     for (n, pos) in &config_created {
@@ -310,42 +350,53 @@ pub fn assemble(
     }
 
     // Types, initial values, constants.
-    let mut evidence = Evidence::default();
-    for plp in &mut plps {
-        visit::walk_plp(plp, &mut evidence);
-    }
     visit::walk_graph(&mut graph.graph, &mut evidence);
     let (variables, constants) = a.finish_declarations(&evidence, &used);
+    drop(evidence);
+    drop(used);
 
-    // Distribution parameters written as expressions.
-    for (plp, f) in plps.iter_mut().zip(&mut files) {
-        let pending = std::mem::take(&mut f.pending);
-        for p in pending {
-            a.resolve_pending(plp, &f.file, &p, &variables, &constants);
-        }
-    }
-    drop(files);
-
-    // 0/1 for booleans.
-    let bools: HashSet<String> = variables
+    // Distribution parameters written as expressions, 0/1 for booleans and
+    // the repeat flags, PLP by PLP.
+    let bools: HashSet<&str> = variables
         .iter()
         .filter(|v| v.ty == VarType::Bool)
-        .map(|v| v.name.clone())
+        .map(|v| v.name.as_str())
         .collect();
-    let mut coerce = Coerce { bools: &bools };
-    for plp in &mut plps {
-        visit::walk_plp(plp, &mut coerce);
-    }
-    visit::walk_graph(&mut graph.graph, &mut coerce);
-
-    if !repeat_names.is_empty() {
-        for plp in &mut plps {
-            let flag = format!("_{}_repeat", plp.name);
-            if repeat_names.contains(&flag) {
-                plp.repeat = Some(Expr::Var(flag));
-            }
+    let values = Values::new(&variables, &constants, &files);
+    // The PLPs whose repeat flag `_<plp>_repeat` is declared.
+    let repeating: HashSet<&str> = repeat_names
+        .iter()
+        .filter_map(|n| n.strip_prefix('_')?.strip_suffix("_repeat"))
+        .collect();
+    let finish_plp = |mut acc: Vec<Diagnostic>, (plp, f): (&mut Plp, &mut PlpDecls)| {
+        for p in std::mem::take(&mut f.pending) {
+            resolve_pending(plp, &f.file, &p, &values, &mut acc);
         }
-    }
+        visit::walk_plp(plp, &mut Coerce { bools: &bools });
+        if repeating.contains(plp.name.as_str()) {
+            plp.repeat = Some(Expr::Var(format!("_{}_repeat", plp.name)));
+        }
+        acc
+    };
+    let pending_diags = if plps.len() < PARALLEL_MIN_PLPS {
+        plps.iter_mut().zip(&mut files).fold(Vec::new(), finish_plp)
+    } else {
+        plps.par_iter_mut()
+            .zip(files.par_iter_mut())
+            .with_min_len(PARALLEL_MIN_LEN)
+            .fold(Vec::new, finish_plp)
+            .reduce(Vec::new, |mut earlier, mut later| {
+                earlier.append(&mut later);
+                earlier
+            })
+    };
+    a.diags.extend(pending_diags);
+    drop(files);
+    visit::walk_graph(&mut graph.graph, &mut Coerce { bools: &bools });
+    drop(bools);
+    drop(values);
+    drop(repeating);
+
     let system = System {
         name: names::sanitize(name),
         doc: String::new(),
@@ -596,10 +647,11 @@ impl Assembler {
     /// A configured literal or copied value.
     fn config_value(&mut self, text: &str, file: &str, pos: Pos, entry: &str) -> Option<Value> {
         let t = text.trim();
-        match t.to_ascii_uppercase().as_str() {
-            "TRUE" => return Some(Value::Bool(true)),
-            "FALSE" => return Some(Value::Bool(false)),
-            _ => {}
+        if t.eq_ignore_ascii_case("TRUE") {
+            return Some(Value::Bool(true));
+        }
+        if t.eq_ignore_ascii_case("FALSE") {
+            return Some(Value::Bool(false));
         }
         if t.starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '+' || c == '.') {
             return match t.parse::<Decimal>() {
@@ -844,24 +896,30 @@ impl Assembler {
         )
     }
 
+    /// Checks the names of one PLP (dropping the progress measures and
+    /// failure-mode effects that name unknown names), then notes the literals
+    /// its variables meet. Its diagnostics, the globals it uses and the
+    /// evidence go to `acc`; only reads `self`, so PLPs are checked in
+    /// parallel.
     fn check_plp_names(
-        &mut self,
+        &self,
         plp: &mut Plp,
         f: &mut PlpDecls,
         plps: &PlpNames,
-        used: &mut HashSet<String>,
+        acc: &mut NameChecks,
     ) {
+        let mut diags: Vec<Diagnostic> = Vec::new();
         let path = ModelPath::plp(plp.name.clone());
         let mut dropped: Vec<usize> = Vec::new();
         let mut dropped_effects: Vec<usize> = Vec::new();
         // Checked once, here: free them now rather than with the file.
         let refs = std::mem::take(&mut f.refs);
-        for r in &refs {
+        for r in refs {
             if self.is_global(&r.name) {
-                used.insert(r.name.clone());
+                acc.used.insert(r.name);
                 continue;
             }
-            let mut d = self.unknown_name(r, &f.file, path.clone());
+            let mut d = self.unknown_name(&r, &f.file, path.clone());
             match r.lenient {
                 Some(Lenient::ProgressMeasure(m)) => {
                     if !dropped.contains(&m) {
@@ -882,7 +940,7 @@ impl Assembler {
                 }
                 None => {}
             }
-            self.diags.push(d);
+            diags.push(d);
         }
         for m in dropped {
             if let Some(i) = f.measure_ids.iter().position(|x| *x == m) {
@@ -897,7 +955,8 @@ impl Assembler {
         };
         if let Some(modes) = modes {
             for j in dropped_effects {
-                if let Some(m) = modes.iter_mut().find(|m| m.name == format!("failure_{j}")) {
+                let name = format!("failure_{j}");
+                if let Some(m) = modes.iter_mut().find(|m| m.name == name) {
                     let fx: Vec<String> = m.effects.drain(..).map(|a| a.to_string()).collect();
                     let note = format!("holds after the failure: {}", fx.join(", "));
                     m.doc = if m.doc.is_empty() {
@@ -910,7 +969,7 @@ impl Assembler {
         }
         for (m, pos) in &f.module_refs {
             if !self.plp_index.contains_key(m) {
-                self.diags.push(diag(
+                diags.push(diag(
                     true,
                     Code::UnknownPlp,
                     &f.file,
@@ -929,7 +988,7 @@ impl Assembler {
             if let Some(g) = self.globals.get(&p.local)
                 && g.kind != Kind::Parameter
             {
-                self.diags.push(diag(
+                diags.push(diag(
                         false,
                         Code::ConflictingDeclaration,
                         &f.file,
@@ -943,6 +1002,11 @@ impl Assembler {
                     ));
             }
         }
+        if !diags.is_empty() {
+            diags.shrink_to_fit();
+            acc.diags.push(diags);
+        }
+        visit::walk_plp(plp, &mut acc.evidence);
     }
 
     fn check_graph_names(
@@ -972,9 +1036,13 @@ impl Assembler {
         }
         // Short parameter names inside run_plp updates.
         let mut renames: Vec<(String, String, String)> = Vec::new();
-        for r in &g.refs {
+        // Checked once, here: free them now rather than with the graph.
+        let refs = std::mem::take(&mut g.refs);
+        for r in &refs {
             if self.is_global(&r.name) {
-                used.insert(r.name.clone());
+                if !used.contains(&r.name) {
+                    used.insert(r.name.clone());
+                }
                 continue;
             }
             let short = r.run_plp.as_ref().and_then(|plp| {
@@ -1034,14 +1102,19 @@ impl Assembler {
         Decimal::new(1, k).unwrap_or(Decimal::ONE)
     }
 
-    fn range_values(&mut self, name: &str, g: &Global) -> (Option<Value>, Option<Value>) {
-        let eval = |this: &mut Self, e: &Expr, file: &str, pos: Pos| -> Option<Value> {
+    fn range_values(
+        &self,
+        name: &str,
+        g: &Global,
+        diags: &mut Vec<Diagnostic>,
+    ) -> (Option<Value>, Option<Value>) {
+        let mut eval = |e: &Expr, file: &str, pos: Pos| -> Option<Value> {
             match e {
                 Expr::Bool(b) => Some(Value::Bool(*b)),
-                _ => match numbers::eval(e, &|x| this.known_number(x)) {
+                _ => match numbers::eval(e, &|x| self.known_number(x)) {
                     Ok((d, _)) => Some(Value::Num(d)),
                     Err(msg) => {
-                        this.diags.push(diag(
+                        diags.push(diag(
                             true,
                             Code::MissingValue,
                             file,
@@ -1059,290 +1132,396 @@ impl Assembler {
         let mut hi = g.max.as_ref().map(|v| v.0);
         if let Some((r, file, pos)) = &g.range {
             if lo.is_none() {
-                lo = eval(self, &r.lo, file, *pos).map(|v| step(v, r.lo_incl, true));
+                lo = eval(&r.lo, file, *pos).map(|v| step(v, r.lo_incl, true));
             }
             if hi.is_none() {
-                hi = eval(self, &r.hi, file, *pos).map(|v| step(v, r.hi_incl, false));
+                hi = eval(&r.hi, file, *pos).map(|v| step(v, r.hi_incl, false));
             }
         }
         (lo, hi)
     }
 
+    /// The system's variables and constants, from the globals; their
+    /// diagnostics are added after the others.
     fn finish_declarations(
         &mut self,
         ev: &Evidence,
         used: &HashSet<String>,
     ) -> (Vec<Variable>, Vec<Constant>) {
+        let mut diags = Vec::new();
+        let (vars, consts) = self.declarations(ev, used, &mut diags);
+        self.diags.extend(diags);
+        (vars, consts)
+    }
+
+    /// The variables and constants of the globals, in order; their
+    /// diagnostics go to `diags`, global by global. Globals are finished in
+    /// parallel when there are many.
+    fn declarations(
+        &self,
+        ev: &Evidence,
+        used: &HashSet<String>,
+        diags: &mut Vec<Diagnostic>,
+    ) -> (Vec<Variable>, Vec<Constant>) {
+        let globals: Vec<(&str, &Global)> =
+            self.globals.iter().map(|(n, g)| (n.as_str(), g)).collect();
+        let finish = |&(name, g): &(&str, &Global)| {
+            let mut ds = Vec::new();
+            let d = self.declaration(name, g, ev, used, &mut ds);
+            (d, ds)
+        };
+        let finished: Vec<(Option<Decl>, Vec<Diagnostic>)> = if globals.len() < PARALLEL_MIN_GLOBALS
+        {
+            globals.iter().map(finish).collect()
+        } else {
+            globals
+                .par_iter()
+                .with_min_len(PARALLEL_MIN_LEN)
+                .map(finish)
+                .collect()
+        };
+        drop(globals);
         let mut vars = Vec::new();
         let mut consts = Vec::new();
-        let entries: Vec<(String, Global)> = self
-            .globals
-            .iter()
-            .map(|(k, v)| (k.clone(), v.clone()))
-            .collect();
-        for (name, g) in entries {
-            if g.is_constant() {
-                match g.const_value {
-                    Some(v) => consts.push(Constant {
-                        name,
-                        value: v,
-                        doc: String::new(),
-                    }),
-                    None => {
-                        let is_used = used.contains(&name);
-                        self.diags.push(diag(
-                            is_used,
-                            Code::MissingValue,
-                            &g.file,
-                            g.pos,
-                            ModelPath::constant(name.clone()),
-                            if is_used {
-                                format!("constant `{name}` is used but has no value")
-                            } else {
-                                format!("constant `{name}` has no value and is not used; it is left out")
-                            },
-                            format!("give it a value: `<constant name=\"{name}\" value=\"…\"/>`, or `<variable name=\"{name}\" value=\"…\"/>` in the configuration"),
-                        ));
-                    }
-                }
-                continue;
+        for (d, ds) in finished {
+            diags.extend(ds);
+            match d {
+                Some(Decl::Variable(v)) => vars.push(v),
+                Some(Decl::Constant(c)) => consts.push(c),
+                None => {}
             }
-            let (lo, hi) = self.range_values(&name, &g);
-            let init = g.value.as_ref().map(|v| v.0);
-            let evidence = ev.numbers.get(&name);
-            let frac_scale = [lo, hi, init]
-                .iter()
-                .flatten()
-                .filter_map(|v| match v {
-                    Value::Num(d) => Some(d.scale()),
-                    Value::Bool(_) => None,
-                })
-                .chain(evidence.into_iter().flatten().map(|d| d.scale()))
-                .max()
-                .unwrap_or(0);
-            let boolish = |v: &Option<Value>| matches!(v, Some(Value::Bool(_)));
-            let ty = match g.ty {
-                Some(DeclType::Boolean) => Kind2::Bool,
-                Some(DeclType::Real) => Kind2::Real,
-                Some(DeclType::Integer | DeclType::String) => Kind2::Int,
-                None if g.kind == Kind::Predicate || matches!(g.kind, Kind::Repeat(_)) => {
-                    Kind2::Bool
-                }
-                None if boolish(&lo) || boolish(&hi) || boolish(&init) => Kind2::Bool,
-                None if evidence.is_none()
-                    && ev.bools.contains(&name)
-                    && lo.is_none()
-                    && hi.is_none() =>
-                {
-                    Kind2::Bool
-                }
-                None if frac_scale > 0 => Kind2::Real,
-                None => Kind2::Int,
-            };
-            let at = |v: &Option<(Value, String, Pos)>| {
-                v.as_ref()
-                    .map(|(_, f, p)| (f.clone(), *p))
-                    .unwrap_or((g.file.clone(), g.pos))
-            };
-            let bad =
-                |this: &mut Self, which: &Option<(Value, String, Pos)>, msg: String, help: &str| {
-                    let (f, p) = at(which);
-                    this.diags.push(diag(
-                        true,
-                        Code::ValueOutOfRange,
-                        &f,
-                        p,
-                        ModelPath::variable(name.clone()),
-                        msg,
-                        help,
-                    ));
-                };
-            let (vt, initial) = match ty {
-                Kind2::Bool => {
-                    let to_bool = |v: Option<Value>| match v {
-                        Some(Value::Bool(b)) => Some(Some(b)),
-                        Some(Value::Num(d)) if d.is_zero() => Some(Some(false)),
-                        Some(Value::Num(d)) if d == Decimal::ONE => Some(Some(true)),
-                        Some(Value::Num(_)) => None,
-                        None => Some(None),
-                    };
-                    let Some(b) = to_bool(init) else {
-                        bad(
-                            self,
-                            &g.value,
-                            format!("`{name}` is boolean; its value must be TRUE, FALSE, 1 or 0"),
-                            "write TRUE or FALSE",
-                        );
-                        continue;
-                    };
-                    if to_bool(lo).is_none() || to_bool(hi).is_none() {
-                        bad(
-                            self,
-                            &g.min,
-                            format!("`{name}` is boolean; its range must be FALSE..TRUE"),
-                            "write min_value=\"FALSE\" max_value=\"TRUE\"",
-                        );
-                        continue;
-                    }
-                    (VarType::Bool, Value::Bool(b.unwrap_or(false)))
-                }
-                Kind2::Int | Kind2::Real => {
-                    let num = |v: Option<Value>| -> Result<Option<Decimal>, ()> {
-                        match v {
-                            None => Ok(None),
-                            Some(Value::Num(d)) => Ok(Some(d)),
-                            Some(Value::Bool(b)) => Ok(Some(Decimal::from(i64::from(b)))),
-                        }
-                    };
-                    let (Ok(lo), Ok(hi), Ok(init)) = (num(lo), num(hi), num(init)) else {
-                        continue;
-                    };
-                    let lo = lo.unwrap_or(Decimal::from(-32768));
-                    let hi = hi.unwrap_or(Decimal::from(32767));
-                    if lo > hi {
-                        bad(
-                            self,
-                            &g.min,
-                            format!("the range of `{name}` is empty ({lo} > {hi})"),
-                            "the minimum is at most the maximum",
-                        );
-                        continue;
-                    }
-                    let start = init.unwrap_or(if lo <= Decimal::ZERO && Decimal::ZERO <= hi {
-                        Decimal::ZERO
-                    } else {
-                        lo
-                    });
-                    if start < lo || start > hi {
-                        bad(
-                            self,
-                            &g.value,
-                            format!(
-                                "the value {start} of `{name}` is outside its range [{lo}, {hi}]"
-                            ),
-                            "the original tool clamped such values silently; give a value inside the range, or widen the range",
-                        );
-                        continue;
-                    }
-                    if ty == Kind2::Int {
-                        match (lo.to_i64(), hi.to_i64()) {
-                            (Some(l), Some(h)) if start.is_integer() => {
-                                (VarType::Int { lo: l, hi: h }, Value::Num(start))
-                            }
-                            _ => {
-                                bad(
-                                    self,
-                                    &g.value,
-                                    format!(
-                                        "`{name}` is an integer, but its range or value [{lo}, {hi}] / {start} is not whole"
-                                    ),
-                                    "declare it `real`, or use whole numbers",
-                                );
-                                continue;
-                            }
-                        }
-                    } else {
-                        (
-                            VarType::Real {
-                                lo,
-                                hi,
-                                resolution: self.resolution(frac_scale),
-                            },
-                            Value::Num(start),
-                        )
-                    }
-                }
-            };
-            vars.push(Variable {
-                name,
-                ty: vt,
-                initial,
-                doc: g.doc.clone(),
-            });
         }
         (vars, consts)
     }
 
-    fn resolve_pending(
-        &mut self,
-        plp: &mut Plp,
-        file: &str,
-        p: &PendingParam,
-        vars: &[Variable],
-        consts: &[Constant],
-    ) {
-        let path = ModelPath::plp(plp.name.clone()).field(p.element.clone());
-        let read_vars: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
-        let lookup = |n: &str| -> Option<Decimal> {
-            let v = consts
-                .iter()
-                .find(|c| c.name == n)
-                .map(|c| c.value)
-                .or_else(|| {
-                    let v = vars.iter().find(|v| v.name == n).map(|v| v.initial);
-                    if v.is_some() {
-                        read_vars.borrow_mut().push(n.to_string());
-                    }
-                    v
-                })?;
-            match v {
-                Value::Num(d) => Some(d),
-                Value::Bool(b) => Some(Decimal::from(i64::from(b))),
-            }
-        };
-        let value = match numbers::eval(&p.expr, &lookup) {
-            Ok((v, exact)) => {
-                if !exact {
-                    self.diags.push(diag(
-                        false,
-                        Code::InvalidNumber,
-                        file,
-                        p.pos,
-                        path.clone(),
-                        format!("`{}` is not a finite decimal; it is rounded to {v}", p.expr),
-                        "use values whose quotient is a finite decimal for an exact result",
+    /// The variable or constant `name` becomes, if any (see the module
+    /// docs); its diagnostics go to `diags`.
+    fn declaration(
+        &self,
+        name: &str,
+        g: &Global,
+        ev: &Evidence,
+        used: &HashSet<String>,
+        diags: &mut Vec<Diagnostic>,
+    ) -> Option<Decl> {
+        if g.is_constant() {
+            match g.const_value {
+                Some(v) => {
+                    return Some(Decl::Constant(Constant {
+                        name: name.to_string(),
+                        value: v,
+                        doc: String::new(),
+                    }));
+                }
+                None => {
+                    let is_used = used.contains(name);
+                    diags.push(diag(
+                        is_used,
+                        Code::MissingValue,
+                        &g.file,
+                        g.pos,
+                        ModelPath::constant(name.to_string()),
+                        if is_used {
+                            format!("constant `{name}` is used but has no value")
+                        } else {
+                            format!("constant `{name}` has no value and is not used; it is left out")
+                        },
+                        format!("give it a value: `<constant name=\"{name}\" value=\"…\"/>`, or `<variable name=\"{name}\" value=\"…\"/>` in the configuration"),
                     ));
                 }
-                if p.sqrt {
-                    match numbers::sqrt(v) {
-                        Some((sd, _)) => sd,
-                        None => {
-                            self.diags.push(diag(
-                                true,
-                                Code::InvalidDistribution,
-                                file,
-                                p.pos,
-                                path,
-                                format!("the variance `{}` = {v} is negative", p.expr),
-                                "a variance is at least 0",
-                            ));
-                            return;
+            }
+            return None;
+        }
+        let (lo, hi) = self.range_values(name, g, diags);
+        let init = g.value.as_ref().map(|v| v.0);
+        let evidence = ev.numbers.get(name);
+        let frac_scale = [lo, hi, init]
+            .iter()
+            .flatten()
+            .filter_map(|v| match v {
+                Value::Num(d) => Some(d.scale()),
+                Value::Bool(_) => None,
+            })
+            .chain(evidence.into_iter().flatten().map(|d| d.scale()))
+            .max()
+            .unwrap_or(0);
+        let boolish = |v: &Option<Value>| matches!(v, Some(Value::Bool(_)));
+        let ty = match g.ty {
+            Some(DeclType::Boolean) => Kind2::Bool,
+            Some(DeclType::Real) => Kind2::Real,
+            Some(DeclType::Integer | DeclType::String) => Kind2::Int,
+            None if g.kind == Kind::Predicate || matches!(g.kind, Kind::Repeat(_)) => Kind2::Bool,
+            None if boolish(&lo) || boolish(&hi) || boolish(&init) => Kind2::Bool,
+            None if evidence.is_none()
+                && ev.bools.contains(name)
+                && lo.is_none()
+                && hi.is_none() =>
+            {
+                Kind2::Bool
+            }
+            None if frac_scale > 0 => Kind2::Real,
+            None => Kind2::Int,
+        };
+        let at = |v: &Option<(Value, String, Pos)>| {
+            v.as_ref()
+                .map(|(_, f, p)| (f.clone(), *p))
+                .unwrap_or((g.file.clone(), g.pos))
+        };
+        let bad = |diags: &mut Vec<Diagnostic>,
+                   which: &Option<(Value, String, Pos)>,
+                   msg: String,
+                   help: &str| {
+            let (f, p) = at(which);
+            diags.push(diag(
+                true,
+                Code::ValueOutOfRange,
+                &f,
+                p,
+                ModelPath::variable(name.to_string()),
+                msg,
+                help,
+            ));
+        };
+        let (vt, initial) = match ty {
+            Kind2::Bool => {
+                let to_bool = |v: Option<Value>| match v {
+                    Some(Value::Bool(b)) => Some(Some(b)),
+                    Some(Value::Num(d)) if d.is_zero() => Some(Some(false)),
+                    Some(Value::Num(d)) if d == Decimal::ONE => Some(Some(true)),
+                    Some(Value::Num(_)) => None,
+                    None => Some(None),
+                };
+                let Some(b) = to_bool(init) else {
+                    bad(
+                        diags,
+                        &g.value,
+                        format!("`{name}` is boolean; its value must be TRUE, FALSE, 1 or 0"),
+                        "write TRUE or FALSE",
+                    );
+                    return None;
+                };
+                if to_bool(lo).is_none() || to_bool(hi).is_none() {
+                    bad(
+                        diags,
+                        &g.min,
+                        format!("`{name}` is boolean; its range must be FALSE..TRUE"),
+                        "write min_value=\"FALSE\" max_value=\"TRUE\"",
+                    );
+                    return None;
+                }
+                (VarType::Bool, Value::Bool(b.unwrap_or(false)))
+            }
+            Kind2::Int | Kind2::Real => {
+                let num = |v: Option<Value>| -> Result<Option<Decimal>, ()> {
+                    match v {
+                        None => Ok(None),
+                        Some(Value::Num(d)) => Ok(Some(d)),
+                        Some(Value::Bool(b)) => Ok(Some(Decimal::from(i64::from(b)))),
+                    }
+                };
+                let (Ok(lo), Ok(hi), Ok(init)) = (num(lo), num(hi), num(init)) else {
+                    return None;
+                };
+                let lo = lo.unwrap_or(Decimal::from(-32768));
+                let hi = hi.unwrap_or(Decimal::from(32767));
+                if lo > hi {
+                    bad(
+                        diags,
+                        &g.min,
+                        format!("the range of `{name}` is empty ({lo} > {hi})"),
+                        "the minimum is at most the maximum",
+                    );
+                    return None;
+                }
+                let start = init.unwrap_or(if lo <= Decimal::ZERO && Decimal::ZERO <= hi {
+                    Decimal::ZERO
+                } else {
+                    lo
+                });
+                if start < lo || start > hi {
+                    bad(
+                        diags,
+                        &g.value,
+                        format!("the value {start} of `{name}` is outside its range [{lo}, {hi}]"),
+                        "the original tool clamped such values silently; give a value inside the range, or widen the range",
+                    );
+                    return None;
+                }
+                if ty == Kind2::Int {
+                    match (lo.to_i64(), hi.to_i64()) {
+                        (Some(l), Some(h)) if start.is_integer() => {
+                            (VarType::Int { lo: l, hi: h }, Value::Num(start))
+                        }
+                        _ => {
+                            bad(
+                                diags,
+                                &g.value,
+                                format!(
+                                    "`{name}` is an integer, but its range or value [{lo}, {hi}] / {start} is not whole"
+                                ),
+                                "declare it `real`, or use whole numbers",
+                            );
+                            return None;
                         }
                     }
                 } else {
-                    v
+                    (
+                        VarType::Real {
+                            lo,
+                            hi,
+                            resolution: self.resolution(frac_scale),
+                        },
+                        Value::Num(start),
+                    )
                 }
             }
-            Err(msg) => {
-                self.diags.push(diag(true, Code::MissingValue, file, p.pos, path, format!("the distribution parameter `{}` cannot be computed: {msg}", p.expr), "distribution parameters are numbers or arithmetic over constants and configured values"));
-                return;
-            }
         };
-        let read = read_vars.into_inner();
-        if !read.is_empty() {
-            self.diags.push(diag(
-                false,
-                Code::UnsupportedFeature,
-                file,
-                p.pos,
-                path,
-                format!("the distribution parameter `{}` reads {}; their initial values give {value}", p.expr, read.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")),
-                "the model's distributions have fixed parameters (the original read the variables when the PLP ran); use constants or conditional distributions",
-            ));
+        Some(Decl::Variable(Variable {
+            name: name.to_string(),
+            ty: vt,
+            initial,
+            doc: g.doc.clone(),
+        }))
+    }
+}
+
+/// Evaluates a distribution parameter written as an expression (see the
+/// module docs) and sets it; its diagnostics go to `diags`.
+fn resolve_pending(
+    plp: &mut Plp,
+    file: &str,
+    p: &PendingParam,
+    values: &Values<'_>,
+    diags: &mut Vec<Diagnostic>,
+) {
+    let path = ModelPath::plp(plp.name.clone()).field(p.element.clone());
+    let read_vars: std::cell::RefCell<Vec<String>> = std::cell::RefCell::new(Vec::new());
+    let lookup = |n: &str| -> Option<Decimal> {
+        let &(v, is_var) = values.map.get(n)?;
+        if is_var {
+            read_vars.borrow_mut().push(n.to_string());
         }
-        if let Some(d) = dist_slot(&mut plp.body, p.field, p.case) {
-            set_param(d, p.param, value);
+        match v {
+            Value::Num(d) => Some(d),
+            Value::Bool(b) => Some(Decimal::from(i64::from(b))),
         }
+    };
+    let value = match numbers::eval(&p.expr, &lookup) {
+        Ok((v, exact)) => {
+            if !exact {
+                diags.push(diag(
+                    false,
+                    Code::InvalidNumber,
+                    file,
+                    p.pos,
+                    path.clone(),
+                    format!("`{}` is not a finite decimal; it is rounded to {v}", p.expr),
+                    "use values whose quotient is a finite decimal for an exact result",
+                ));
+            }
+            if p.sqrt {
+                match numbers::sqrt(v) {
+                    Some((sd, _)) => sd,
+                    None => {
+                        diags.push(diag(
+                            true,
+                            Code::InvalidDistribution,
+                            file,
+                            p.pos,
+                            path,
+                            format!("the variance `{}` = {v} is negative", p.expr),
+                            "a variance is at least 0",
+                        ));
+                        return;
+                    }
+                }
+            } else {
+                v
+            }
+        }
+        Err(msg) => {
+            diags.push(diag(true, Code::MissingValue, file, p.pos, path, format!("the distribution parameter `{}` cannot be computed: {msg}", p.expr), "distribution parameters are numbers or arithmetic over constants and configured values"));
+            return;
+        }
+    };
+    let read = read_vars.into_inner();
+    if !read.is_empty() {
+        diags.push(diag(
+            false,
+            Code::UnsupportedFeature,
+            file,
+            p.pos,
+            path,
+            format!("the distribution parameter `{}` reads {}; their initial values give {value}", p.expr, read.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")),
+            "the model's distributions have fixed parameters (the original read the variables when the PLP ran); use constants or conditional distributions",
+        ));
+    }
+    if let Some(d) = dist_slot(&mut plp.body, p.field, p.case) {
+        set_param(d, p.param, value);
+    }
+}
+
+/// The values distribution parameters may read: each constant's value and
+/// each variable's initial value (`true` for a variable), by name. Empty
+/// when no PLP has a parameter to compute.
+struct Values<'a> {
+    map: HashMap<&'a str, (Value, bool)>,
+}
+
+impl<'a> Values<'a> {
+    fn new(vars: &'a [Variable], consts: &'a [Constant], files: &[PlpDecls]) -> Values<'a> {
+        if files.iter().all(|f| f.pending.is_empty()) {
+            return Values {
+                map: HashMap::default(),
+            };
+        }
+        let mut map: HashMap<&str, (Value, bool)> =
+            plp_core::hash::map_with_capacity(vars.len() + consts.len());
+        map.extend(vars.iter().map(|v| (v.name.as_str(), (v.initial, true))));
+        // A constant comes first, as a name is looked up among the constants
+        // before the variables.
+        map.extend(consts.iter().map(|c| (c.name.as_str(), (c.value, false))));
+        Values { map }
+    }
+}
+
+/// Below this many PLPs, the per-PLP passes of assembly run on the calling
+/// thread: starting parallel work costs more than it saves.
+const PARALLEL_MIN_PLPS: usize = 64;
+
+/// Below this many globals, they are finished on the calling thread.
+const PARALLEL_MIN_GLOBALS: usize = 256;
+
+/// A global, finished.
+enum Decl {
+    Variable(Variable),
+    Constant(Constant),
+}
+
+/// The fewest PLPs (or globals) one parallel job of assembly handles.
+const PARALLEL_MIN_LEN: usize = 16;
+
+/// What checking the names of a run of PLPs found, in PLP order.
+#[derive(Default)]
+struct NameChecks {
+    /// The diagnostics of each PLP that has any, in PLP order.
+    diags: Vec<Vec<Diagnostic>>,
+    /// The global names used.
+    used: HashSet<String>,
+    /// The literals met by each variable.
+    evidence: Evidence,
+}
+
+impl NameChecks {
+    /// The findings of a run of PLPs followed by those of the next run.
+    fn merge(mut self, mut later: NameChecks) -> NameChecks {
+        self.diags.append(&mut later.diags);
+        if self.used.len() < later.used.len() {
+            std::mem::swap(&mut self.used, &mut later.used);
+        }
+        self.used.extend(later.used);
+        self.evidence.append(later.evidence);
+        self
     }
 }
 
@@ -1437,22 +1616,64 @@ fn set_param(d: &mut Distribution, index: usize, v: Decimal) {
     }
 }
 
-/// Literals compared with or assigned to each variable.
+/// Literals compared with or assigned to each variable. Only looked up by
+/// name, never iterated: the order of the maps does not show in the system.
 #[derive(Default)]
 struct Evidence {
+    /// The numbers each variable meets, in the order met.
     numbers: HashMap<String, Vec<Decimal>>,
+    /// The variables that meet `true` or `false`.
     bools: HashSet<String>,
 }
 
 impl Evidence {
     fn note(&mut self, var: &str, value: &Expr) {
         match value {
-            Expr::Num(d) => self.numbers.entry(var.to_string()).or_default().push(*d),
-            Expr::Bool(_) => {
+            Expr::Num(d) => match self.numbers.get_mut(var) {
+                Some(ds) => ds.push(*d),
+                None => {
+                    self.numbers.insert(var.to_string(), vec![*d]);
+                }
+            },
+            Expr::Bool(_) if !self.bools.contains(var) => {
                 self.bools.insert(var.to_string());
             }
             _ => {}
         }
+    }
+
+    /// Adds what `later` noted after what `self` noted: each variable's
+    /// numbers keep the order they were met in.
+    fn append(&mut self, mut later: Evidence) {
+        if self.numbers.len() < later.numbers.len() {
+            std::mem::swap(&mut self.numbers, &mut later.numbers);
+            // `self.numbers` now holds the later numbers: put the earlier
+            // ones in front.
+            for (var, mut earlier) in later.numbers {
+                match self.numbers.get_mut(&var) {
+                    Some(ds) => {
+                        earlier.append(ds);
+                        *ds = earlier;
+                    }
+                    None => {
+                        self.numbers.insert(var, earlier);
+                    }
+                }
+            }
+        } else {
+            for (var, mut ds) in later.numbers {
+                match self.numbers.get_mut(&var) {
+                    Some(earlier) => earlier.append(&mut ds),
+                    None => {
+                        self.numbers.insert(var, ds);
+                    }
+                }
+            }
+        }
+        if self.bools.len() < later.bools.len() {
+            std::mem::swap(&mut self.bools, &mut later.bools);
+        }
+        self.bools.extend(later.bools);
     }
 }
 
@@ -1462,24 +1683,19 @@ impl Visitor for Evidence {
             && op.is_comparison()
         {
             match (&**lhs, &**rhs) {
-                (Expr::Var(v), lit) | (lit, Expr::Var(v)) => {
-                    let v = v.clone();
-                    let lit = lit.clone();
-                    self.note(&v, &lit);
-                }
+                (Expr::Var(v), lit) | (lit, Expr::Var(v)) => self.note(v, lit),
                 _ => {}
             }
         }
     }
     fn assignment(&mut self, a: &mut Assignment) {
-        let v = a.value.clone();
-        self.note(&a.target.clone(), &v);
+        self.note(&a.target, &a.value);
     }
 }
 
 /// Rewrites 0/1 compared with or assigned to a boolean variable as false/true.
 struct Coerce<'a> {
-    bools: &'a HashSet<String>,
+    bools: &'a HashSet<&'a str>,
 }
 
 fn as_bool(e: &Expr) -> Option<bool> {
@@ -1498,8 +1714,8 @@ impl Visitor for Coerce<'_> {
             rhs,
         } = e
         {
-            let lb = matches!(&**lhs, Expr::Var(v) if self.bools.contains(v));
-            let rb = matches!(&**rhs, Expr::Var(v) if self.bools.contains(v));
+            let lb = matches!(&**lhs, Expr::Var(v) if self.bools.contains(v.as_str()));
+            let rb = matches!(&**rhs, Expr::Var(v) if self.bools.contains(v.as_str()));
             if lb && let Some(b) = as_bool(rhs) {
                 **rhs = Expr::Bool(b);
             }
@@ -1509,7 +1725,7 @@ impl Visitor for Coerce<'_> {
         }
     }
     fn assignment(&mut self, a: &mut Assignment) {
-        if self.bools.contains(&a.target)
+        if self.bools.contains(a.target.as_str())
             && let Some(b) = as_bool(&a.value)
         {
             a.value = Expr::Bool(b);

@@ -240,3 +240,47 @@ fn all_errors_of_a_document_are_reported() {
     assert!(e.contains(Code::UnknownElement));
     assert!(e.errors().count() >= 2, "{e}");
 }
+
+#[test]
+fn diagnostics_of_many_plps_keep_the_plp_order() {
+    // Enough PLPs for assembly to check them in parallel: the diagnostics
+    // still come PLP by PLP, each PLP's in document order.
+    let n = 300;
+    let texts: Vec<(String, String)> = (0..n)
+        .map(|i| {
+            let prefix = format!(
+                "<variables><var name=\"done\" type=\"boolean\"/></variables>\n<preconditions>\n{}\n{}\n</preconditions>",
+                eq(&format!("first_{i:03}"), "1"),
+                eq(&format!("second_{i:03}"), "1"),
+            );
+            (
+                achieve(&format!("p{i:03}"), &prefix, &eq("done", "TRUE"), &tail()),
+                format!("p{i:03}.xml"),
+            )
+        })
+        .collect();
+    let docs: Vec<(&str, &str)> = texts
+        .iter()
+        .map(|(t, f)| (t.as_str(), f.as_str()))
+        .collect();
+    let names: Vec<String> = (0..n).map(|i| format!("p{i:03}")).collect();
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let e = project(&docs, &graph_running(&names), CONFIG).expect_err("unknown names");
+    let unknown: Vec<&Diagnostic> = e.iter().filter(|d| d.code == Code::UnknownName).collect();
+    assert_eq!(unknown.len(), 2 * n);
+    for (k, d) in unknown.iter().enumerate() {
+        let (i, which) = (k / 2, if k % 2 == 0 { "first" } else { "second" });
+        let name = format!("{which}_{i:03}");
+        assert!(
+            d.message.contains(&format!("`{name}`")),
+            "diagnostic {k} should name `{name}`: {}",
+            d.message
+        );
+        let file = d
+            .source
+            .as_ref()
+            .map(|s| s.file.clone())
+            .unwrap_or_default();
+        assert!(file.ends_with(&format!("p{i:03}.xml")), "{file}");
+    }
+}
