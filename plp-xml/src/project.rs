@@ -1181,7 +1181,13 @@ impl Assembler {
                 .collect()
         };
         drop(globals);
-        let mut vars = Vec::new();
+        // Room for every variable at once: there may be many.
+        let mut vars = Vec::with_capacity(
+            finished
+                .iter()
+                .filter(|(d, _)| matches!(d, Some(Decl::Variable(_))))
+                .count(),
+        );
         let mut consts = Vec::new();
         for (d, ds) in finished {
             diags.extend(ds);
