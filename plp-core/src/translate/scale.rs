@@ -9,12 +9,18 @@
 //! `m` is the largest number of digits after the point among the real
 //! variables' ranges, resolutions and initial values and the decimal literals
 //! of all expressions.
+//!
+//! Both are maxima over the system, so PLPs are scanned in parallel.
 
 use crate::decimal::Decimal;
 use crate::expr::{Assignment, Effect, Expr};
 use crate::model::{
-    Distribution, Given, Initially, NodeKind, PlpBody, System, Termination, Value, VarType,
+    Distribution, Given, Initially, NodeKind, Plp, PlpBody, System, Termination, Value, VarType,
 };
+use rayon::prelude::*;
+
+/// Below this many PLPs the scales are computed on the calling thread.
+const PARALLEL_MIN_PLPS: usize = 1024;
 
 /// The largest exponent a scale may have: `10^9` ticks per time unit keeps
 /// `i32`-sized clock bounds for runtimes up to about two time units, and
@@ -34,12 +40,32 @@ impl Scales {
     /// Computes the scales of a system, also making the given extra time
     /// literals (query bounds) exact.
     pub fn of(system: &System, extra_times: &[Decimal]) -> Scales {
-        let mut time = TimeCollector::default();
-        time.system(system);
+        // PLP by PLP (in parallel when there are many): the scales are
+        // maxima, so the order does not matter.
+        let of_plp = |plp: &Plp| {
+            let mut time = TimeCollector::default();
+            time.plp(plp);
+            let mut value = 0u32;
+            plp_literals(plp, &mut |d: Decimal| value = value.max(d.scale()));
+            (time.exponent, value)
+        };
+        let max = |a: (u32, u32), b: (u32, u32)| (a.0.max(b.0), a.1.max(b.1));
+        let (plp_time, plp_value) = if system.plps.len() < PARALLEL_MIN_PLPS {
+            system.plps.iter().map(of_plp).fold((0, 0), max)
+        } else {
+            system
+                .plps
+                .par_iter()
+                .with_min_len(PARALLEL_MIN_PLPS / 4)
+                .map(of_plp)
+                .reduce(|| (0, 0), max)
+        };
+        let mut time = TimeCollector { exponent: plp_time };
+        time.graphs(system);
         for t in extra_times {
             time.push(*t);
         }
-        let mut value = 0u32;
+        let mut value = plp_value;
         let mut note = |d: Decimal| value = value.max(d.scale());
         for v in &system.variables {
             if let VarType::Real { lo, hi, resolution } = v.ty {
@@ -56,7 +82,7 @@ impl Scales {
                 note(d);
             }
         }
-        visit_literals(system, &mut note);
+        graph_literals(system, &mut note);
         let exp = |e: u32| 10u64.pow(e.min(MAX_SCALE_EXPONENT));
         Scales {
             time: exp(time.exponent),
@@ -116,39 +142,40 @@ impl TimeCollector {
         }
     }
 
-    fn system(&mut self, system: &System) {
-        for plp in &system.plps {
-            match &plp.body {
-                PlpBody::Achieve(a) => {
-                    self.given(&a.runtime_success);
-                    if let Some(r) = &a.runtime_failure {
-                        self.given(r);
-                    }
+    fn plp(&mut self, plp: &Plp) {
+        match &plp.body {
+            PlpBody::Achieve(a) => {
+                self.given(&a.runtime_success);
+                if let Some(r) = &a.runtime_failure {
+                    self.given(r);
                 }
-                PlpBody::Maintain(m) => {
-                    if let Initially::After(g) = &m.initially {
-                        self.given(g);
-                    }
-                    self.given(&m.runtime_success);
-                    if let Some(r) = &m.runtime_failure {
-                        self.given(r);
-                    }
-                    self.terminations(&m.success_termination);
-                    self.terminations(&m.failure_termination);
+            }
+            PlpBody::Maintain(m) => {
+                if let Initially::After(g) = &m.initially {
+                    self.given(g);
                 }
-                PlpBody::Observe(o) => {
-                    self.given(&o.runtime_success);
-                    if let Some(r) = &o.runtime_failure {
-                        self.given(r);
-                    }
+                self.given(&m.runtime_success);
+                if let Some(r) = &m.runtime_failure {
+                    self.given(r);
                 }
-                PlpBody::Detect(d) => {
-                    if let Some(r) = &d.detection_time {
-                        self.given(r);
-                    }
+                self.terminations(&m.success_termination);
+                self.terminations(&m.failure_termination);
+            }
+            PlpBody::Observe(o) => {
+                self.given(&o.runtime_success);
+                if let Some(r) = &o.runtime_failure {
+                    self.given(r);
+                }
+            }
+            PlpBody::Detect(d) => {
+                if let Some(r) = &d.detection_time {
+                    self.given(r);
                 }
             }
         }
+    }
+
+    fn graphs(&mut self, system: &System) {
         for g in &system.graphs {
             for n in &g.nodes {
                 if let Some(w) = n.wait {
@@ -260,55 +287,57 @@ fn case_literals(body: &PlpBody, f: &mut dyn FnMut(Decimal)) {
     }
 }
 
-/// Calls `f` on every numeric literal of every expression of the system.
-fn visit_literals(system: &System, f: &mut dyn FnMut(Decimal)) {
-    for plp in &system.plps {
-        for e in plp.preconditions.iter().chain(&plp.concurrency_conditions) {
-            expr_literals(e, f);
-        }
-        case_literals(&plp.body, f);
-        effect_literals(&plp.side_effects, f);
-        if let Some(r) = &plp.repeat {
-            expr_literals(r, f);
-        }
-        let (goal, modes): (&[Assignment], &[crate::model::FailureMode]) = match &plp.body {
-            PlpBody::Achieve(a) => {
-                for e in a.success_termination.iter().chain(&a.failure_termination) {
-                    expr_literals(e, f);
-                }
-                (&a.goal, &a.failure_modes)
-            }
-            PlpBody::Maintain(m) => {
-                expr_literals(&m.maintained, f);
-                for t in m.success_termination.iter().chain(&m.failure_termination) {
-                    if let Termination::When(e) = t {
-                        expr_literals(e, f);
-                    }
-                }
-                (&[], &m.failure_modes)
-            }
-            PlpBody::Observe(o) => {
-                if let Some(g) = &o.ground_truth {
-                    expr_literals(g, f);
-                }
-                for e in &o.failure_termination {
-                    expr_literals(e, f);
-                }
-                (&[], &[])
-            }
-            PlpBody::Detect(d) => {
-                expr_literals(&d.condition, f);
-                for e in &d.failure_termination {
-                    expr_literals(e, f);
-                }
-                (&[], &[])
-            }
-        };
-        assignment_literals(goal, f);
-        for m in modes {
-            assignment_literals(&m.effects, f);
-        }
+/// Calls `f` on every numeric literal of every expression of a PLP.
+fn plp_literals(plp: &Plp, f: &mut dyn FnMut(Decimal)) {
+    for e in plp.preconditions.iter().chain(&plp.concurrency_conditions) {
+        expr_literals(e, f);
     }
+    case_literals(&plp.body, f);
+    effect_literals(&plp.side_effects, f);
+    if let Some(r) = &plp.repeat {
+        expr_literals(r, f);
+    }
+    let (goal, modes): (&[Assignment], &[crate::model::FailureMode]) = match &plp.body {
+        PlpBody::Achieve(a) => {
+            for e in a.success_termination.iter().chain(&a.failure_termination) {
+                expr_literals(e, f);
+            }
+            (&a.goal, &a.failure_modes)
+        }
+        PlpBody::Maintain(m) => {
+            expr_literals(&m.maintained, f);
+            for t in m.success_termination.iter().chain(&m.failure_termination) {
+                if let Termination::When(e) = t {
+                    expr_literals(e, f);
+                }
+            }
+            (&[], &m.failure_modes)
+        }
+        PlpBody::Observe(o) => {
+            if let Some(g) = &o.ground_truth {
+                expr_literals(g, f);
+            }
+            for e in &o.failure_termination {
+                expr_literals(e, f);
+            }
+            (&[], &[])
+        }
+        PlpBody::Detect(d) => {
+            expr_literals(&d.condition, f);
+            for e in &d.failure_termination {
+                expr_literals(e, f);
+            }
+            (&[], &[])
+        }
+    };
+    assignment_literals(goal, f);
+    for m in modes {
+        assignment_literals(&m.effects, f);
+    }
+}
+
+/// Calls `f` on every numeric literal of the control graphs.
+fn graph_literals(system: &System, f: &mut dyn FnMut(Decimal)) {
     for g in &system.graphs {
         for n in &g.nodes {
             assignment_literals(&n.updates, f);
@@ -334,6 +363,35 @@ fn visit_literals(system: &System, f: &mut dyn FnMut(Decimal)) {
                 }
                 NodeKind::Concurrent { .. } => {}
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::benchmarks;
+
+    /// The finest literal decides the scales wherever it is, also when the
+    /// PLPs are scanned in parallel (above `PARALLEL_MIN_PLPS`).
+    #[test]
+    fn the_finest_literal_sets_the_scales_in_any_plp() {
+        for n in [10, PARALLEL_MIN_PLPS as u32 * 3] {
+            let mut s = benchmarks::sequence(n).expect("sequence");
+            let coarse = Scales::of(&s, &[]);
+            let last = s.plps.len() - 1;
+            let PlpBody::Achieve(a) = &mut s.plps[last].body else {
+                panic!("achieve PLPs")
+            };
+            a.runtime_success = Given::Always(Distribution::Uniform {
+                lo: Decimal::ONE,
+                hi: "1.125".parse().expect("decimal"),
+            });
+            a.goal[0].value = Expr::Num("0.25".parse().expect("decimal"));
+            let fine = Scales::of(&s, &[]);
+            assert_eq!(fine.time, 1000, "n = {n}");
+            assert!(fine.time > coarse.time, "n = {n}");
+            assert_eq!(fine.value, 100.max(coarse.value), "n = {n}");
         }
     }
 }
