@@ -18,10 +18,28 @@
 //! Two automata with the same token stream and parameter types are the same
 //! template applied to different arguments: the stream numbering makes the
 //! argument lists a bijection, so no two globals of one automaton collapse into
-//! one parameter of another. The stream is hashed to find candidates (in
-//! parallel); a hash match is always **confirmed** by comparing the streams
-//! themselves (both are computed again for that, so memory stays at one hash
-//! per automaton and one argument list per member of a shared group).
+//! one parameter of another.
+//!
+//! # Finding the groups
+//!
+//! The stream is never stored. Automata are grouped in parallel chunks, in
+//! order, and the chunks' groups are merged in order:
+//!
+//! - an automaton whose number of locations, branchpoints and edges no other
+//!   automaton has (a large control automaton, typically) is alone without
+//!   being walked;
+//! - else it is first compared with the last group of that shape, by walking
+//!   it and that group's first member **in lockstep**: both number their
+//!   globals by first occurrence, and the walk stops at the first field that
+//!   differs (most automata are decided so, without a hash);
+//! - else its stream is hashed on the fly (with its parameter types and
+//!   constants) and it is compared, in lockstep again, with the groups of
+//!   that fingerprint. A hash match is always **confirmed** by the
+//!   comparison; memory stays at one fingerprint per group and one argument
+//!   list per member of a shared group.
+//!
+//! The shared templates' parameter and template names are then derived in
+//! parallel, and the templates named in order.
 //!
 //! # When a group is shared
 //!
@@ -39,7 +57,7 @@ use std::hash::{Hash, Hasher};
 
 use plp_core::ir::{
     Automaton, AutomatonId, Branchpoint, ChannelId, ClockId, ConstId, Edge, Expr, LValue, Location,
-    Network, Sync, Update, VarId, VarKind, is_valid_identifier,
+    LocationOrigin, Network, Sync, Update, VarId, VarKind, is_valid_identifier,
 };
 
 /// A global that an automaton refers to and that can become a template
@@ -66,7 +84,7 @@ enum ParamType {
 }
 
 /// One token of the canonical stream.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Tok<'a> {
     Tag(u8),
     Int(i64),
@@ -74,6 +92,33 @@ enum Tok<'a> {
     Str(&'a str),
     Param(u32),
     Const(u32),
+}
+
+/// Per kind of token, a word mixed into its hash (any distinct constants).
+const H_TAG: u64 = 0x9e37_79b9_7f4a_7c15;
+const H_INT: u64 = 0xc2b2_ae3d_27d4_eb4f;
+const H_BITS: u64 = 0x1656_67b1_9e37_79f9;
+const H_STR: u64 = 0x27d4_eb2f_1656_67c5;
+const H_PARAM: u64 = 0x85eb_ca77_c2b2_ae63;
+const H_CONST: u64 = 0x94d0_49bb_1331_11eb;
+
+impl Hash for Tok<'_> {
+    /// One word per token (a string adds its bytes): equal tokens hash
+    /// alike, and a collision only costs a comparison.
+    #[inline]
+    fn hash<H: Hasher>(&self, h: &mut H) {
+        match *self {
+            Tok::Tag(t) => h.write_u64(H_TAG ^ u64::from(t)),
+            Tok::Int(v) => h.write_u64(H_INT ^ v.cast_unsigned()),
+            Tok::Bits(v) => h.write_u64(H_BITS ^ v),
+            Tok::Str(s) => {
+                h.write_u64(H_STR ^ s.len() as u64);
+                h.write(s.as_bytes());
+            }
+            Tok::Param(p) => h.write_u64(H_PARAM ^ u64::from(p)),
+            Tok::Const(c) => h.write_u64(H_CONST ^ u64::from(c)),
+        }
+    }
 }
 
 // Tags of the stream (any distinct bytes).
@@ -104,71 +149,85 @@ const U_ASSIGN: u8 = 30;
 const U_ASSIGN_ELEM: u8 = 31;
 const U_RESET: u8 = 32;
 
-/// The canonical form of one automaton.
-struct Canon<'a> {
-    /// The stream (empty when only its hash was computed).
-    toks: Vec<Tok<'a>>,
-    /// Whether `toks` is kept.
-    store: bool,
-    /// The hash of the stream, token by token.
-    hash: plp_core::hash::FxHasher,
+/// The globals a walk meets, numbered by first occurrence.
+#[derive(Default)]
+struct Params {
     refs: Vec<GlobalRef>,
-    consts: Vec<ConstId>,
     /// Position of each reference in `refs`, kept once there are
     /// [`LINEAR_REFS`] of them.
     index: HashMap<GlobalRef, u32>,
 }
 
-/// A reused stream buffer larger than this many tokens is freed.
-const LARGE_STREAM: usize = 1 << 16;
-
 /// Up to this many references, a reference's position is found by a scan.
 const LINEAR_REFS: usize = 16;
 
-impl<'a> Canon<'a> {
-    fn of(a: &'a Automaton, with_origins: bool) -> Canon<'a> {
+impl Params {
+    fn clear(&mut self) {
+        self.refs.clear();
+        self.index.clear();
+    }
+
+    /// The number of `r`: its position among the references met so far.
+    #[inline]
+    fn number(&mut self, r: GlobalRef) -> u32 {
+        let next = u32::try_from(self.refs.len()).unwrap_or(u32::MAX);
+        if self.refs.len() < LINEAR_REFS {
+            // Few references (the usual case): a scan beats hashing.
+            if let Some(i) = self.refs.iter().position(|x| *x == r) {
+                return u32::try_from(i).unwrap_or(u32::MAX);
+            }
+            self.refs.push(r);
+            if self.refs.len() == LINEAR_REFS {
+                self.index = self
+                    .refs
+                    .iter()
+                    .enumerate()
+                    .map(|(i, g)| (*g, u32::try_from(i).unwrap_or(u32::MAX)))
+                    .collect();
+            }
+            return next;
+        }
+        *self.index.entry(r).or_insert_with(|| {
+            self.refs.push(r);
+            next
+        })
+    }
+}
+
+/// The canonical form of one automaton: the hash of its stream (which is
+/// never stored), its references and its constants.
+struct Canon {
+    /// The hash of the stream, token by token.
+    hash: plp_core::hash::FxHasher,
+    params: Params,
+    consts: Vec<ConstId>,
+}
+
+impl Canon {
+    fn of(a: &Automaton, with_origins: bool) -> Canon {
         let mut c = Canon::empty();
         c.fill(a, with_origins);
         c
     }
 
-    fn empty() -> Canon<'a> {
+    fn empty() -> Canon {
         Canon {
-            toks: Vec::new(),
-            store: true,
             hash: plp_core::hash::FxHasher::default(),
-            refs: Vec::new(),
+            params: Params::default(),
             consts: Vec::new(),
-            index: HashMap::default(),
         }
     }
 
-    /// Frees the buffers after a very large automaton (reused buffers would
-    /// otherwise hold its stream until the end of the plan).
-    fn release_if_large(&mut self) {
-        if self.toks.capacity() > LARGE_STREAM {
-            *self = Canon::empty();
-        }
+    /// The references in stream order.
+    fn refs(&self) -> &[GlobalRef] {
+        &self.params.refs
     }
 
     /// Makes this the canonical form of `a`, reusing the buffers.
-    fn fill(&mut self, a: &'a Automaton, with_origins: bool) {
-        self.fill_with(a, with_origins, true);
-    }
-
-    /// The references, constants and stream hash of `a`, without keeping
-    /// the stream itself (a very large automaton's would take much memory).
-    fn fill_hash_only(&mut self, a: &'a Automaton, with_origins: bool) {
-        self.fill_with(a, with_origins, false);
-    }
-
-    fn fill_with(&mut self, a: &'a Automaton, with_origins: bool, store: bool) {
-        self.store = store;
+    fn fill(&mut self, a: &Automaton, with_origins: bool) {
         self.hash = plp_core::hash::FxHasher::default();
-        self.toks.clear();
-        self.refs.clear();
+        self.params.clear();
         self.consts.clear();
-        self.index.clear();
         for l in a.locations() {
             self.location(l, with_origins);
         }
@@ -185,47 +244,24 @@ impl<'a> Canon<'a> {
         }
     }
 
-    /// Appends a token to the stream (and its hash).
-    fn push(&mut self, t: Tok<'a>) {
+    /// Appends a token to the stream's hash.
+    #[inline]
+    fn push(&mut self, t: Tok<'_>) {
         t.hash(&mut self.hash);
-        if self.store {
-            self.toks.push(t);
-        }
     }
 
-    fn param(&mut self, r: GlobalRef) -> Tok<'a> {
-        let next = u32::try_from(self.refs.len()).unwrap_or(u32::MAX);
-        if self.refs.len() < LINEAR_REFS {
-            // Few references (the usual case): a scan beats hashing.
-            if let Some(i) = self.refs.iter().position(|x| *x == r) {
-                return Tok::Param(u32::try_from(i).unwrap_or(u32::MAX));
-            }
-            self.refs.push(r);
-            if self.refs.len() == LINEAR_REFS {
-                self.index = self
-                    .refs
-                    .iter()
-                    .enumerate()
-                    .map(|(i, g)| (*g, u32::try_from(i).unwrap_or(u32::MAX)))
-                    .collect();
-            }
-            return Tok::Param(next);
-        }
-        let i = *self.index.entry(r).or_insert_with(|| {
-            self.refs.push(r);
-            next
-        });
-        Tok::Param(i)
+    fn param(&mut self, r: GlobalRef) -> Tok<'static> {
+        Tok::Param(self.params.number(r))
     }
 
-    fn constant(&mut self, c: ConstId) -> Tok<'a> {
+    fn constant(&mut self, c: ConstId) -> Tok<'static> {
         if !self.consts.contains(&c) {
             self.consts.push(c);
         }
         Tok::Const(c.0)
     }
 
-    fn location(&mut self, l: &'a Location, with_origins: bool) {
+    fn location(&mut self, l: &Location, with_origins: bool) {
         self.push(Tok::Tag(T_LOC));
         self.push(Tok::Str(l.name()));
         self.push(Tok::Int(l.kind as i64));
@@ -249,14 +285,14 @@ impl<'a> Canon<'a> {
         }
     }
 
-    fn branchpoint(&mut self, b: &'a Branchpoint, with_origins: bool) {
+    fn branchpoint(&mut self, b: &Branchpoint, with_origins: bool) {
         self.push(Tok::Tag(T_BP));
         if with_origins {
             self.origin(&b.origin.role, b.origin.element.as_deref());
         }
     }
 
-    fn origin(&mut self, role: &'a str, element: Option<&'a str>) {
+    fn origin(&mut self, role: &str, element: Option<&str>) {
         self.push(Tok::Tag(T_ORIGIN));
         self.push(Tok::Str(role));
         match element {
@@ -278,7 +314,7 @@ impl<'a> Canon<'a> {
         }
     }
 
-    fn edge(&mut self, e: &'a Edge) {
+    fn edge(&mut self, e: &Edge) {
         self.push(Tok::Tag(T_EDGE));
         self.node(e.source);
         self.node(e.target);
@@ -316,7 +352,7 @@ impl<'a> Canon<'a> {
         }
     }
 
-    fn update(&mut self, u: &'a Update) {
+    fn update(&mut self, u: &Update) {
         match u {
             Update::Assign {
                 target: LValue::Var(v),
@@ -346,7 +382,7 @@ impl<'a> Canon<'a> {
         }
     }
 
-    fn expr(&mut self, e: &'a Expr) {
+    fn expr(&mut self, e: &Expr) {
         match e {
             Expr::Bool(b) => {
                 self.push(Tok::Tag(E_BOOL));
@@ -407,16 +443,172 @@ impl<'a> Canon<'a> {
         }
     }
 
-    fn types(&self, net: &Network) -> Vec<ParamType> {
-        let mut t = Vec::new();
-        self.types_into(net, &mut t);
-        t
-    }
-
     fn types_into(&self, net: &Network, out: &mut Vec<ParamType>) {
         out.clear();
-        out.extend(self.refs.iter().map(|r| param_type(net, *r)));
+        out.extend(self.refs().iter().map(|r| param_type(net, *r)));
     }
+}
+
+/// Whether two automata have the same stream, decided by walking both at
+/// once (nothing is hashed or stored; the walk stops at the first
+/// difference). Each side numbers its globals as [`Canon`] does, so the
+/// streams are equal exactly when every field the stream holds is equal and
+/// every reference of one has the number of the other's at the same place.
+#[derive(Default)]
+struct Lockstep {
+    with_origins: bool,
+    /// The references of the first automaton, then of the second (complete
+    /// when they are the same).
+    x: Params,
+    y: Params,
+}
+
+impl Lockstep {
+    fn new(with_origins: bool) -> Lockstep {
+        Lockstep {
+            with_origins,
+            ..Lockstep::default()
+        }
+    }
+
+    /// Whether `a` and `b` have equal streams.
+    fn same(&mut self, a: &Automaton, b: &Automaton) -> bool {
+        self.x.clear();
+        self.y.clear();
+        Shape::of(a) == Shape::of(b)
+            && a.locations()
+                .iter()
+                .zip(b.locations())
+                .all(|(l, m)| self.location(l, m))
+            && a.branchpoints()
+                .iter()
+                .zip(b.branchpoints())
+                .all(|(p, q)| !self.with_origins || same_origin(&p.origin, &q.origin))
+            && a.initial() == b.initial()
+            && a.edges()
+                .iter()
+                .zip(b.edges())
+                .all(|(e, f)| self.edge(e, f))
+    }
+
+    /// Whether the references met so far have pairwise equal types.
+    fn same_types(&self, net: &Network) -> bool {
+        self.x.refs.len() == self.y.refs.len()
+            && self
+                .x
+                .refs
+                .iter()
+                .zip(&self.y.refs)
+                .all(|(r, s)| param_type(net, *r) == param_type(net, *s))
+    }
+
+    fn global(&mut self, r: GlobalRef, s: GlobalRef) -> bool {
+        self.x.number(r) == self.y.number(s)
+    }
+
+    fn location(&mut self, l: &Location, m: &Location) -> bool {
+        l.name() == m.name()
+            && l.kind as i64 == m.kind as i64
+            && self.opt_expr(l.invariant.as_ref(), m.invariant.as_ref())
+            && l.rate.map(|r| (r.num, r.den)) == m.rate.map(|r| (r.num, r.den))
+            && (!self.with_origins || same_origin(&l.origin, &m.origin))
+    }
+
+    fn edge(&mut self, e: &Edge, f: &Edge) -> bool {
+        e.source == f.source
+            && e.target == f.target
+            && self.opt_expr(e.guard.as_ref(), f.guard.as_ref())
+            && match (&e.sync, &f.sync) {
+                (Some(s), Some(t)) => {
+                    self.global(GlobalRef::Chan(s.channel), GlobalRef::Chan(t.channel))
+                        && s.dir as i64 == t.dir as i64
+                        && self.opt_expr(s.index.as_ref(), t.index.as_ref())
+                }
+                (None, None) => true,
+                _ => false,
+            }
+            && e.updates.len() == f.updates.len()
+            && e.updates
+                .iter()
+                .zip(&f.updates)
+                .all(|(u, v)| self.update(u, v))
+            && e.weight == f.weight
+    }
+
+    fn update(&mut self, u: &Update, v: &Update) -> bool {
+        match (u, v) {
+            (
+                Update::Assign {
+                    target: LValue::Var(a),
+                    value: x,
+                },
+                Update::Assign {
+                    target: LValue::Var(b),
+                    value: y,
+                },
+            ) => self.global(GlobalRef::Var(*a), GlobalRef::Var(*b)) && self.expr(x, y),
+            (
+                Update::Assign {
+                    target: LValue::Elem(a, i),
+                    value: x,
+                },
+                Update::Assign {
+                    target: LValue::Elem(b, j),
+                    value: y,
+                },
+            ) => {
+                self.global(GlobalRef::Var(*a), GlobalRef::Var(*b))
+                    && self.expr(i, j)
+                    && self.expr(x, y)
+            }
+            (Update::Reset { clock: a, value: x }, Update::Reset { clock: b, value: y }) => {
+                self.global(GlobalRef::Clock(*a), GlobalRef::Clock(*b)) && self.expr(x, y)
+            }
+            _ => false,
+        }
+    }
+
+    fn opt_expr(&mut self, e: Option<&Expr>, f: Option<&Expr>) -> bool {
+        match (e, f) {
+            (Some(e), Some(f)) => self.expr(e, f),
+            (None, None) => true,
+            _ => false,
+        }
+    }
+
+    fn expr(&mut self, e: &Expr, f: &Expr) -> bool {
+        match (e, f) {
+            (Expr::Bool(a), Expr::Bool(b)) => a == b,
+            (Expr::Int(a), Expr::Int(b)) => a == b,
+            (Expr::Double(a), Expr::Double(b)) => a.to_bits() == b.to_bits(),
+            (Expr::Const(a), Expr::Const(b)) => a == b,
+            (Expr::Var(a), Expr::Var(b)) => self.global(GlobalRef::Var(*a), GlobalRef::Var(*b)),
+            (Expr::Elem(a, i), Expr::Elem(b, j)) => {
+                self.global(GlobalRef::Var(*a), GlobalRef::Var(*b)) && self.expr(i, j)
+            }
+            (Expr::Clock(a), Expr::Clock(b)) => {
+                self.global(GlobalRef::Clock(*a), GlobalRef::Clock(*b))
+            }
+            (Expr::Unary(o, x), Expr::Unary(p, y)) => *o as i64 == *p as i64 && self.expr(x, y),
+            (Expr::Binary(o, x1, x2), Expr::Binary(p, y1, y2)) => {
+                *o as i64 == *p as i64 && self.expr(x1, y1) && self.expr(x2, y2)
+            }
+            (Expr::Cond(c), Expr::Cond(d)) => {
+                self.expr(&c.0, &d.0) && self.expr(&c.1, &d.1) && self.expr(&c.2, &d.2)
+            }
+            (Expr::Call(g, xs), Expr::Call(h, ys)) => {
+                *g as i64 == *h as i64
+                    && xs.len() == ys.len()
+                    && xs.iter().zip(ys.iter()).all(|(x, y)| self.expr(x, y))
+            }
+            _ => false,
+        }
+    }
+}
+
+/// Whether two origins are the same in the stream (role and element).
+fn same_origin(o: &LocationOrigin, p: &LocationOrigin) -> bool {
+    o.role == p.role && o.element == p.element
 }
 
 fn param_type(net: &Network, r: GlobalRef) -> ParamType {
@@ -499,7 +691,7 @@ pub(crate) fn plan(net: &Network, share: bool, with_origins: bool) -> Vec<Templa
 }
 
 /// The fingerprint of a canonical stream and its parameter types.
-fn fingerprint(canon: &Canon<'_>, types: &[ParamType]) -> u64 {
+fn fingerprint(canon: &Canon, types: &[ParamType]) -> u64 {
     let mut h = plp_core::hash::FxHasher::default();
     h.write_u64(canon.hash.finish());
     types.hash(&mut h);
@@ -512,7 +704,7 @@ fn plan_with(
     net: &Network,
     share: bool,
     with_origins: bool,
-    hash_of: fn(&Canon<'_>, &[ParamType]) -> u64,
+    hash_of: fn(&Canon, &[ParamType]) -> u64,
 ) -> Vec<Template> {
     let n = net.automata().len();
     let mut templates: Vec<Template> = Vec::with_capacity(n);
@@ -529,9 +721,10 @@ fn plan_with(
     }
 
     let automata = net.automata();
+    let shapes = shape_counts(automata);
     // Each chunk of automata is grouped on its own, in parallel; the chunks'
-    // groups are then merged in order (a stream is computed again only for
-    // a chunk's group whose fingerprint an earlier chunk has).
+    // groups are then merged in order (a chunk's group is compared only with
+    // the earlier groups of its fingerprint).
     let chunks: Vec<Vec<(Group, Option<u64>)>> = automata
         .par_chunks(GROUP_CHUNK)
         .enumerate()
@@ -539,68 +732,132 @@ fn plan_with(
             let mut local = Grouping::new(net, with_origins);
             for (j, a) in chunk.iter().enumerate() {
                 let id = AutomatonId::from_index(k * GROUP_CHUNK + j);
-                // A large automaton's stream is kept only if it has to be
-                // compared; a small one's is at hand for the comparison.
-                let small = a.locations().len() + a.edges().len() <= SMALL_AUTOMATON;
-                if small {
-                    local.canon.fill(a, with_origins);
+                let shape = Shape::of(a);
+                if shapes.get(&shape).is_some_and(|&n| n < 2) {
+                    // No other automaton has as many locations, branchpoints
+                    // and edges: no other stream can be equal.
+                    local.push_group(Group::single(id), None);
                 } else {
-                    local.canon.fill_hash_only(a, with_origins);
+                    local.add(id, a, shape, hash_of);
                 }
-                local.canon.types_into(net, &mut local.types);
-                let print = (!local.types.contains(&ParamType::Unknown))
-                    .then(|| hash_of(&local.canon, &local.types));
-                local.insert(Group::single(id), print, small);
-                local.canon.release_if_large();
             }
             local.into_groups()
         })
         .collect();
     let mut all = Grouping::new(net, with_origins);
     for (g, print) in chunks.into_iter().flatten() {
-        all.insert(g, print, false);
-        all.canon.release_if_large();
+        all.insert(g, print, None);
     }
-    let groups = all.groups;
-
-    let mut taken: HashSet<String> = HashSet::default();
+    // The templates are drafted in parallel, then named in order.
+    let drafts: Vec<Draft> = all
+        .groups
+        .into_par_iter()
+        .filter_map(|g| Draft::of(net, g, with_origins))
+        .collect();
     // Location names share UPPAAL's global namespace: a template name must
     // avoid all of them. Only names a template name could take matter.
-    let location_clashes = LocationClashes::new(net, &groups);
-    for Group { members, refs } in groups {
+    let location_clashes = LocationClashes::new(
+        net,
+        drafts
+            .iter()
+            .filter_map(|d| d.shared.as_ref())
+            .map(|s| s.base.clone())
+            .collect(),
+    );
+    let mut taken: HashSet<String> = HashSet::default();
+    for Draft { members, shared } in drafts {
         let rep = members[0];
+        let shared = shared.map(|s| {
+            let name = unique(&s.base, |x| {
+                net.lookup(x).is_some()
+                    || taken.contains(x)
+                    || s.local.contains(x)
+                    || location_clashes.contains(x)
+            });
+            taken.insert(name.clone());
+            SharedTemplate {
+                name,
+                slots: s.slots,
+                consts: s.consts,
+                args: s.args,
+            }
+        });
+        templates.push(Template {
+            rep,
+            members,
+            shared,
+        });
+    }
+    // Names of unshared templates are automaton names, which are globals and
+    // already avoided above.
+    templates
+}
+
+/// A template before it is named.
+struct Draft {
+    members: Vec<AutomatonId>,
+    /// Several members: all of the shared template but its name.
+    shared: Option<SharedDraft>,
+}
+
+/// A shared template before it is named.
+struct SharedDraft {
+    /// What the template's name is derived from.
+    base: String,
+    /// The parameter names (the template's name must differ from them).
+    local: HashSet<String>,
+    slots: Vec<Slot>,
+    consts: Vec<ConstId>,
+    args: Vec<GlobalRef>,
+}
+
+impl Draft {
+    /// The template of group `g` (`None` if its representative is missing).
+    fn of(net: &Network, g: Group, with_origins: bool) -> Option<Draft> {
+        let Group { members, refs } = g;
         if members.len() < 2 {
-            templates.push(Template {
-                rep,
+            return Some(Draft {
                 members,
                 shared: None,
             });
-            continue;
         }
-        let Some(rep_a) = automata.get(rep.index()) else {
-            continue;
-        };
+        let rep_a = net.automata().get(members[0].index())?;
         let canon = Canon::of(rep_a, with_origins);
-        let width = canon.refs.len();
+        let width = canon.refs().len();
         let rows = || refs.chunks_exact(width.max(1));
+        // Per reference, whether every member passes the same global, and
+        // else what its parameter's name is derived from; and the base of
+        // the template's name: in parallel (a group can have many members).
+        let (param_bases, base) = rayon::join(
+            || -> Vec<Option<String>> {
+                canon
+                    .refs()
+                    .par_iter()
+                    .enumerate()
+                    .map(|(k, r)| {
+                        if rows().all(|row| row.get(k) == Some(r)) {
+                            return None;
+                        }
+                        let names = rows()
+                            .filter_map(|row| row.get(k))
+                            .map(|g| global_name(net, *g).unwrap_or(""));
+                        Some(common_name(names, fallback_param(*r)))
+                    })
+                    .collect()
+            },
+            || template_base(net, &members),
+        );
         let loc_names: HashSet<&str> = rep_a.locations().iter().map(Location::name).collect();
         let mut local: HashSet<String> = HashSet::default();
         let mut slots = Vec::with_capacity(width);
-        for (k, r) in canon.refs.iter().enumerate() {
-            let same = rows().all(|row| row.get(k) == Some(r));
-            let param = if same {
-                None
-            } else {
-                let names = rows()
-                    .filter_map(|row| row.get(k))
-                    .map(|g| global_name(net, *g).unwrap_or(""));
-                let base = common_name(names, fallback_param(*r));
-                let name = unique(&base, |s| {
+        for (r, param_base) in canon.refs().iter().zip(param_bases) {
+            let param = param_base.map(|b| {
+                let name = unique(&b, |s| {
                     net.lookup(s).is_some() || loc_names.contains(s) || local.contains(s)
                 });
                 local.insert(name.clone());
-                Some(name)
-            };
+                name
+            });
             slots.push(Slot { rep: *r, param });
         }
         // Keep only the arguments of parameters.
@@ -613,123 +870,174 @@ fn plan_with(
                     .map(|(g, _)| *g),
             );
         }
-        drop(refs);
-        let base = template_base(net, &members);
-        let name = unique(&base, |s| {
-            net.lookup(s).is_some()
-                || taken.contains(s)
-                || local.contains(s)
-                || location_clashes.contains(s)
-        });
-        taken.insert(name.clone());
-        templates.push(Template {
-            rep,
+        Some(Draft {
             members,
-            shared: Some(SharedTemplate {
-                name,
+            shared: Some(SharedDraft {
+                base,
+                local,
                 slots,
                 consts: canon.consts,
                 args,
             }),
-        });
+        })
     }
-    // Names of unshared templates are automaton names, which are globals and
-    // already avoided above.
-    templates
 }
-
-/// While grouping, the stream of an automaton with at most this many
-/// locations and edges is kept for the comparison; a larger one's is built
-/// again only if its fingerprint matches.
-const SMALL_AUTOMATON: usize = 4096;
 
 /// Automata are grouped in parallel chunks of this many.
 const GROUP_CHUNK: usize = 2048;
 
+/// How many locations, branchpoints and edges an automaton has: automata
+/// with equal streams have equal shapes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+struct Shape(usize, usize, usize);
+
+impl Shape {
+    fn of(a: &Automaton) -> Shape {
+        Shape(a.locations().len(), a.branchpoints().len(), a.edges().len())
+    }
+}
+
+/// How many automata have each shape (counted in parallel chunks).
+fn shape_counts(automata: &[Automaton]) -> HashMap<Shape, usize> {
+    automata
+        .par_chunks(GROUP_CHUNK)
+        .map(|chunk| {
+            let mut counts: HashMap<Shape, usize> = HashMap::default();
+            for a in chunk {
+                *counts.entry(Shape::of(a)).or_default() += 1;
+            }
+            counts
+        })
+        .reduce(HashMap::default, |mut all, part| {
+            for (s, n) in part {
+                *all.entry(s).or_default() += n;
+            }
+            all
+        })
+}
+
 /// Groups of automata with equal streams, being built in automaton order.
 struct Grouping<'n> {
     net: &'n Network,
-    with_origins: bool,
     groups: Vec<Group>,
     /// Per group, its fingerprint (`None`: never shared).
     prints: Vec<Option<u64>>,
-    /// Fingerprint → indices of the groups with it.
-    by_hash: HashMap<u64, Vec<usize>>,
-    /// Per group: the representative's stream and types, computed when a
-    /// candidate is first compared with it (so that only groups whose
-    /// fingerprint comes again pay for it).
-    rep_canon: Vec<Option<(Canon<'n>, Vec<ParamType>)>>,
-    /// The stream and types of the group being inserted (reused).
-    canon: Canon<'n>,
+    /// Fingerprint → the last group with it.
+    by_hash: HashMap<u64, usize>,
+    /// Per group, the previous group with its fingerprint ([`NO_GROUP`]:
+    /// none).
+    same_hash: Vec<usize>,
+    /// Per shape, the last group of it with a fingerprint: an automaton is
+    /// first compared with it, which decides most automata without a hash.
+    last_of_shape: HashMap<Shape, usize>,
+    /// The hash walk of the automaton being added, and its types (reused).
+    canon: Canon,
     types: Vec<ParamType>,
+    /// The comparison of two automata (reused).
+    pair: Lockstep,
 }
+
+/// No group (the end of a [`Grouping::same_hash`] chain).
+const NO_GROUP: usize = usize::MAX;
 
 impl<'n> Grouping<'n> {
     fn new(net: &'n Network, with_origins: bool) -> Grouping<'n> {
         Grouping {
             net,
-            with_origins,
             groups: Vec::new(),
             prints: Vec::new(),
             by_hash: HashMap::default(),
-            rep_canon: Vec::new(),
+            same_hash: Vec::new(),
+            last_of_shape: HashMap::default(),
             canon: Canon::empty(),
             types: Vec::new(),
+            pair: Lockstep::new(with_origins),
         }
     }
 
-    /// Adds `g` (whose members follow every member so far): merged into the
-    /// group with an equal stream if there is one, else a new group.
-    /// `filled`: `canon` and `types` already hold the stream of `g`'s
-    /// representative.
-    fn insert(&mut self, g: Group, print: Option<u64>, filled: bool) {
-        let automata = self.net.automata();
-        let mut found = None;
-        if let Some(hash) = print
-            && let Some(candidates) = self.by_hash.get(&hash)
+    /// Adds automaton `id` (`a`, of shape `shape`; it follows every member
+    /// so far). It is first compared with the last group of its shape; if
+    /// it is not in that one, its stream is hashed and it is compared with
+    /// the groups of its fingerprint.
+    fn add(
+        &mut self,
+        id: AutomatonId,
+        a: &Automaton,
+        shape: Shape,
+        hash_of: fn(&Canon, &[ParamType]) -> u64,
+    ) {
+        let last = self.last_of_shape.get(&shape).copied();
+        if let Some(c) = last
+            && self.is_in(a, c)
         {
-            if !filled && let Some(a) = automata.get(g.members[0].index()) {
-                self.canon.fill(a, self.with_origins);
-                self.canon.types_into(self.net, &mut self.types);
-            }
-            for &c in candidates {
-                let Some(rep_a) = automata.get(self.groups[c].members[0].index()) else {
-                    continue;
-                };
+            self.join(c, Group::single(id));
+            return;
+        }
+        self.canon.fill(a, self.pair.with_origins);
+        self.canon.types_into(self.net, &mut self.types);
+        let print =
+            (!self.types.contains(&ParamType::Unknown)).then(|| hash_of(&self.canon, &self.types));
+        let c = self.insert(Group::single(id), print, last);
+        if print.is_some() {
+            self.last_of_shape.insert(shape, c);
+        }
+    }
+
+    /// Whether `a` has the stream and types of group `c`'s representative;
+    /// if so, `pair` holds the references of both.
+    fn is_in(&mut self, a: &Automaton, c: usize) -> bool {
+        let automata = self.net.automata();
+        let Some(rep) = automata.get(self.groups[c].members[0].index()) else {
+            return false;
+        };
+        self.pair.same(a, rep) && self.pair.same_types(self.net)
+    }
+
+    /// Adds `g` (whose members follow every member so far): merged into the
+    /// group with an equal stream if there is one, else a new group; returns
+    /// the group's index. `tried`: a group already compared with it.
+    fn insert(&mut self, g: Group, print: Option<u64>, tried: Option<usize>) -> usize {
+        let automata = self.net.automata();
+        if let Some(hash) = print
+            && let Some(&last) = self.by_hash.get(&hash)
+            && let Some(a) = automata.get(g.members[0].index())
+        {
+            let mut c = last;
+            while c != NO_GROUP {
                 // Confirm: never trust the hash alone.
-                let (rc, rtypes) = self.rep_canon[c].get_or_insert_with(|| {
-                    let rc = Canon::of(rep_a, self.with_origins);
-                    let t = rc.types(self.net);
-                    (rc, t)
-                });
-                if rc.toks == self.canon.toks
-                    && rc.consts == self.canon.consts
-                    && *rtypes == self.types
-                {
-                    found = Some(c);
-                    break;
+                if Some(c) != tried && self.is_in(a, c) {
+                    self.join(c, g);
+                    return c;
                 }
+                c = self.same_hash[c];
             }
         }
-        let Some(c) = found else {
-            let c = self.groups.len();
-            if let Some(hash) = print {
-                self.by_hash.entry(hash).or_default().push(c);
-            }
-            self.groups.push(g);
-            self.prints.push(print);
-            self.rep_canon.push(None);
-            return;
+        self.push_group(g, print)
+    }
+
+    /// Adds `g` as a new group; returns its index.
+    fn push_group(&mut self, g: Group, print: Option<u64>) -> usize {
+        let c = self.groups.len();
+        let previous = match print {
+            Some(hash) => self.by_hash.insert(hash, c).unwrap_or(NO_GROUP),
+            None => NO_GROUP,
         };
+        self.same_hash.push(previous);
+        self.groups.push(g);
+        self.prints.push(print);
+        c
+    }
+
+    /// Merges `g` into group `c`, which [`Grouping::is_in`] has just
+    /// confirmed (so `pair` holds the references of both representatives).
+    fn join(&mut self, c: usize, g: Group) {
         let dst = &mut self.groups[c];
         // A group of one keeps no references: its representative's come first.
-        if dst.members.len() == 1
-            && let Some((rc, _)) = &self.rep_canon[c]
-        {
-            dst.refs.extend_from_slice(&rc.refs);
+        if dst.members.len() == 1 {
+            dst.refs.extend_from_slice(&self.pair.y.refs);
         }
         if g.members.len() == 1 {
-            dst.refs.extend_from_slice(&self.canon.refs);
+            dst.refs.extend_from_slice(&self.pair.x.refs);
         } else {
             dst.refs.extend_from_slice(&g.refs);
         }
@@ -775,15 +1083,13 @@ struct LocationClashes<'n> {
 }
 
 impl<'n> LocationClashes<'n> {
-    fn new(net: &'n Network, groups: &[Group]) -> LocationClashes<'n> {
-        let bases: HashSet<String> = groups
-            .iter()
-            .filter(|g| g.members.len() > 1)
-            .map(|g| template_base(net, &g.members))
-            .collect();
-        let mut names = HashSet::default();
+    /// The location names that the template names derived from `bases`
+    /// could take (found over the automata in parallel).
+    fn new(net: &'n Network, bases: HashSet<String>) -> LocationClashes<'n> {
         if bases.is_empty() {
-            return LocationClashes { names };
+            return LocationClashes {
+                names: HashSet::default(),
+            };
         }
         let mut first = [false; 256];
         for b in &bases {
@@ -792,16 +1098,20 @@ impl<'n> LocationClashes<'n> {
             }
         }
         let could_take = |n: &str| {
-            bases.contains(n) || n.rmatch_indices('_').any(|(i, _)| bases.contains(&n[..i]))
+            n.as_bytes().first().is_some_and(|&c| first[usize::from(c)])
+                && (bases.contains(n)
+                    || n.rmatch_indices('_').any(|(i, _)| bases.contains(&n[..i])))
         };
-        for a in net.automata() {
-            for l in a.locations() {
-                let n = l.name();
-                if n.as_bytes().first().is_some_and(|&c| first[usize::from(c)]) && could_take(n) {
-                    names.insert(n);
-                }
-            }
-        }
+        let names = net
+            .automata()
+            .par_iter()
+            .flat_map_iter(|a| {
+                a.locations()
+                    .iter()
+                    .map(Location::name)
+                    .filter(|n| could_take(n))
+            })
+            .collect();
         LocationClashes { names }
     }
 
@@ -1127,7 +1437,7 @@ mod tests {
             .collect()
     }
 
-    fn colliding(_: &Canon<'_>, _: &[ParamType]) -> u64 {
+    fn colliding(_: &Canon, _: &[ParamType]) -> u64 {
         0
     }
 
@@ -1157,6 +1467,124 @@ mod tests {
         );
         assert!(real[2].shared.is_none());
         assert_eq!(groups(&plan(&net, false, true)).len(), 6);
+    }
+
+    /// The globals of one [`rich_automaton`].
+    struct Globals {
+        x: VarId,
+        y: VarId,
+        arr: VarId,
+        t: ClockId,
+        ch: ChannelId,
+    }
+
+    fn globals(net: &mut Network, i: usize, x_hi: i64) -> Globals {
+        Globals {
+            x: net.add_int(format!("x{i}"), 0, x_hi, 0),
+            y: net.add_int(format!("y{i}"), 0, 5, 0),
+            arr: net.add_int_array(format!("arr{i}"), 0, 3, vec![0, 0]),
+            t: net.add_clock(format!("t{i}")),
+            ch: net.add_channel_array(format!("ch{i}"), 2),
+        }
+    }
+
+    /// An automaton using every kind of stream element; `tweak` changes one
+    /// of them (0: none).
+    fn rich_automaton(
+        net: &mut Network,
+        name: &str,
+        g: &Globals,
+        consts: (ConstId, ConstId),
+        tweak: u8,
+    ) {
+        use plp_core::ir::{BinOp, Func, LocationOrigin, Rate};
+        let lit = |base: i64, t: u8| if tweak == t { base + 1 } else { base };
+        let p = net.add_automaton(name, plp_core::ir::Origin::Other(String::new()));
+        let au = net.automaton_mut(p).expect("exists");
+        let element = if tweak == 3 { "elsewhere" } else { "here" };
+        let w = au.add_location(
+            Location::normal(if tweak == 2 { "work2" } else { "work" })
+                .with_invariant(Expr::clock(g.t).le(Expr::int(lit(5, 1))))
+                .with_origin(LocationOrigin::role("busy").with_element(element)),
+        );
+        let d = au.add_location(Location::normal("done").with_rate(Rate::new(1, lit(2, 4) as u64)));
+        let b = au.add_branchpoint(Branchpoint::new());
+        au.set_initial(w);
+        let c = if tweak == 5 { consts.1 } else { consts.0 };
+        let y = if tweak == 6 { g.x } else { g.y };
+        let op = if tweak == 7 { BinOp::Sub } else { BinOp::Add };
+        let zero = if tweak == 8 { -0.0 } else { 0.0 };
+        au.add_edge(
+            Edge::new(w, b)
+                .with_guard(
+                    Expr::var(g.x)
+                        .ge(Expr::constant(c))
+                        .and(Expr::binary(op, Expr::var(y), Expr::int(1)).lt(Expr::int(4))),
+                )
+                .with_sync(Sync::send(g.ch).at(Expr::elem(g.arr, Expr::int(lit(0, 9))))),
+        );
+        let mut first = Edge::new(b, d)
+            .with_weight(lit(3, 10) as u64)
+            .with_update(Update::assign(
+                g.x,
+                Expr::cond(Expr::bool(true), Expr::int(1), Expr::var(y)),
+            ))
+            .with_update(Update::assign_elem(g.arr, Expr::int(1), Expr::int(2)));
+        if tweak == 11 {
+            first.updates.reverse();
+        }
+        au.add_edge(first);
+        au.add_edge(
+            Edge::new(b, w)
+                .with_weight(1)
+                .with_update(Update::reset(g.t))
+                .with_guard(Expr::call(Func::Random, vec![Expr::int(10)]).lt(Expr::double(zero))),
+        );
+    }
+
+    #[test]
+    fn only_automata_equal_but_for_global_names_share() {
+        let mut net = Network::new();
+        let k1 = net.add_const("k1", 1);
+        let k2 = net.add_const("k2", 1); // the same value, another constant
+        // 0 and 1: renamed globals only; 2..=12: one difference each
+        // (12: another range of `x`, so another parameter type)
+        let tweaks = [0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];
+        for (i, &tweak) in tweaks.iter().enumerate() {
+            let g = globals(&mut net, i, 5);
+            rich_automaton(&mut net, &format!("R{i}"), &g, (k1, k2), tweak);
+        }
+        let g = globals(&mut net, tweaks.len(), 6);
+        rich_automaton(&mut net, "R_range", &g, (k1, k2), 0);
+        // again after the others, so that it is first compared with another
+        // group of its shape
+        let g = globals(&mut net, tweaks.len() + 1, 5);
+        rich_automaton(&mut net, "R_last", &g, (k1, k2), 0);
+        let n = net.automata().len() as u32;
+        let mut expected = vec![vec![0, 1, n - 1]];
+        expected.extend((2..n - 1).map(|i| vec![i]));
+        assert_eq!(groups(&plan(&net, true, true)), expected);
+        assert_eq!(groups(&plan_with(&net, true, true, colliding)), expected);
+        // Without origins, the automaton with another origin element shares.
+        let mut expected = vec![vec![0, 1, 4, n - 1]];
+        expected.extend((2..n - 1).filter(|&i| i != 4).map(|i| vec![i]));
+        assert_eq!(groups(&plan(&net, true, false)), expected);
+        // The walk in lockstep agrees with the stream's hash on every pair.
+        for with_origins in [true, false] {
+            let print = |a: &Automaton| {
+                let c = Canon::of(a, with_origins);
+                let mut types = Vec::new();
+                c.types_into(&net, &mut types);
+                fingerprint(&c, &types)
+            };
+            let mut pair = Lockstep::new(with_origins);
+            for a in net.automata() {
+                for b in net.automata() {
+                    let same = pair.same(a, b) && pair.same_types(&net);
+                    assert_eq!(same, print(a) == print(b), "{} {}", a.name(), b.name());
+                }
+            }
+        }
     }
 
     #[test]
