@@ -248,6 +248,18 @@ impl<'o> Xml<'o> {
         })
     }
 
+    /// Text escaped elsewhere (the bytes of a forked part that printed only
+    /// text), as [`Xml::stream`] would have written it: no text at all when
+    /// it is empty; a large one goes to the output as it is.
+    pub(crate) fn escaped_text(&mut self, escaped: &[u8]) -> io::Result<()> {
+        if escaped.is_empty() {
+            return Ok(());
+        }
+        self.append(escaped)?;
+        self.line_break = false;
+        Ok(())
+    }
+
     /// `<name x=… y=…>text</name>`, the text escaped.
     pub(crate) fn text_elem(&mut self, name: &str, pos: Option<(i32, i32)>, text: &str) {
         self.begin(name);
