@@ -248,9 +248,9 @@ impl<'o> Xml<'o> {
         })
     }
 
-    /// Text escaped elsewhere (the bytes of a forked part that printed only
-    /// text), as [`Xml::stream`] would have written it: no text at all when
-    /// it is empty; a large one goes to the output as it is.
+    /// Text escaped elsewhere ([`escaped_text_of`]), as [`Xml::stream`]
+    /// would have written it: no text at all when it is empty; a large one
+    /// goes to the output as it is.
     pub(crate) fn escaped_text(&mut self, escaped: &[u8]) -> io::Result<()> {
         if escaped.is_empty() {
             return Ok(());
@@ -307,6 +307,18 @@ impl fmt::Write for Xml<'_> {
             fmt::Error
         })
     }
+}
+
+/// The text printed by `f`, escaped. It is printed whole, then escaped in
+/// one pass: cheaper than escaping each of many small pieces.
+pub(crate) fn escaped_text_of(
+    f: impl FnOnce(&mut dyn fmt::Write) -> fmt::Result,
+) -> io::Result<Vec<u8>> {
+    let mut text = String::new();
+    f(&mut text).map_err(|fmt::Error| io::Error::other("formatting failed"))?;
+    let mut out = Vec::with_capacity(text.len() + text.len() / 8);
+    escape_into(&mut out, &text);
+    Ok(out)
 }
 
 /// Whether `b` is escaped in text: `<`, `>`, `&` or `\r` (`<` and `>`
