@@ -246,7 +246,7 @@ pub fn write_network<W: Write>(
         || share::plan(net, options.share_templates, options.comments),
         || doc.declarations(),
     );
-    doc.document(&mut xml, &templates, &declarations?, queries)?;
+    doc.document(&mut xml, &templates, declarations?, queries)?;
     xml.finish()?;
     Ok(())
 }
@@ -383,7 +383,7 @@ impl Doc<'_> {
         &self,
         xml: &mut Xml<'_>,
         templates: &[Template],
-        declarations: &[u8],
+        declarations: Vec<u8>,
         queries: &[QueryText],
     ) -> io::Result<()> {
         xml.markup(r#"<?xml version="1.0" encoding="utf-8"?>"#);
@@ -392,7 +392,8 @@ impl Doc<'_> {
         self.newline_if_flat(xml);
         xml.start("nta");
         xml.start("declaration");
-        xml.escaped_text(declarations)?;
+        xml.escaped_text(&declarations)?;
+        drop(declarations);
         xml.end("declaration");
         self.newline_if_flat(xml);
         self.templates(xml, templates)?;

@@ -316,6 +316,9 @@ pub(crate) fn escaped_text_of(
 ) -> io::Result<Vec<u8>> {
     let mut text = String::new();
     f(&mut text).map_err(|fmt::Error| io::Error::other("formatting failed"))?;
+    if !needs_escaping(text.as_bytes()) {
+        return Ok(text.into_bytes());
+    }
     let mut out = Vec::with_capacity(text.len() + text.len() / 8);
     escape_into(&mut out, &text);
     Ok(out)
@@ -327,11 +330,16 @@ fn needs_escape(b: u8) -> bool {
     (b | 2) == b'>' || b == b'&' || b == b'\r'
 }
 
+/// Whether any byte of `bytes` is escaped (one pass without branches).
+fn needs_escaping(bytes: &[u8]) -> bool {
+    bytes.iter().fold(false, |any, &b| any | needs_escape(b))
+}
+
 /// Appends `s` with `<`, `>`, `&` and `\r` escaped.
 fn escape_into(buf: &mut Vec<u8>, s: &str) {
     let bytes = s.as_bytes();
-    // Most texts need nothing: one pass without branches finds out.
-    if !bytes.iter().fold(false, |any, &b| any | needs_escape(b)) {
+    // Most texts need nothing: one pass finds out.
+    if !needs_escaping(bytes) {
         buf.extend_from_slice(bytes);
         return;
     }
@@ -383,6 +391,19 @@ mod tests {
             escape_into(&mut buf, s);
             assert_eq!(String::from_utf8(buf).expect("utf-8"), partial_escape(s));
         }
+    }
+
+    #[test]
+    fn text_printed_whole_escapes_as_quick_xml() {
+        for s in ["", "a < b && c > d\r\n", "plain", "é & ü"] {
+            let out = escaped_text_of(|w| {
+                // in pieces, as the printers write
+                s.split_inclusive(' ').try_for_each(|p| w.write_str(p))
+            })
+            .expect("prints");
+            assert_eq!(String::from_utf8(out).expect("utf-8"), partial_escape(s));
+        }
+        assert!(escaped_text_of(|_| Err(fmt::Error)).is_err());
     }
 
     #[test]
