@@ -371,11 +371,20 @@ pub fn load_project(
         .and_then(|n| n.to_str())
         .unwrap_or("system")
         .to_string();
-    // The graph first: its element tree (one element per run of a PLP) is
-    // gone before the PLPs are read.
-    let graph = read_control_graph(graph_path);
-    let config = read_configurations(configurations);
-    let dir = read_plp_dir(plp_dir);
+    // The graph and the configuration are read on one thread while the
+    // others start on the PLPs: reading the graph is sequential, and this
+    // way it overlaps the parallel part. Its element tree (an element per
+    // run of a PLP) is gone early, before the PLPs have accumulated.
+    let (config_path, dir_path) = (configurations.as_ref(), plp_dir.as_ref());
+    let ((graph, config), dir) = rayon::join(
+        || {
+            (
+                read_control_graph(graph_path),
+                read_configurations(config_path),
+            )
+        },
+        || read_plp_dir(dir_path),
+    );
     finish(dir, graph, config, &name)
 }
 
