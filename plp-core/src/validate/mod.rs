@@ -65,28 +65,55 @@ use crate::model::System;
 pub fn validate(system: &System) -> Diagnostics {
     let scope = declarations::system_scope(system);
     let index = Index::new(system);
-    let mut ctx = Ctx::new(system, &scope, &index);
-    declarations::check(&mut ctx);
-    // Each PLP is checked on its own (in parallel); the findings are merged
-    // in PLP order, so the result does not depend on the schedule.
-    let per_plp: Vec<_> = system
-        .plps
-        .par_iter()
-        .enumerate()
-        .map(|(i, p)| {
-            let mut c = Ctx::new(system, &scope, &index);
-            plp::check(&mut c, i, p);
-            (c.out, c.unknown_plps)
-        })
-        .collect();
-    for (out, unknown) in per_plp {
-        ctx.out.extend(out);
-        for (name, paths) in unknown {
+    // The declarations, each PLP, the graphs and the concurrency analysis
+    // are checked independently (in parallel, PLPs too); the findings are
+    // merged in that order, PLP by PLP, so the result does not depend on
+    // the schedule.
+    let fresh = || Ctx::new(system, &scope, &index);
+    let (declared, (per_plp, (graphs, concurrent))) = rayon::join(
+        || {
+            let mut c = fresh();
+            declarations::check(&mut c);
+            c
+        },
+        || {
+            rayon::join(
+                || {
+                    system
+                        .plps
+                        .par_iter()
+                        .enumerate()
+                        .map(|(i, p)| {
+                            let mut c = fresh();
+                            plp::check(&mut c, i, p);
+                            c
+                        })
+                        .collect::<Vec<_>>()
+                },
+                || {
+                    rayon::join(
+                        || {
+                            let mut c = fresh();
+                            graph::check_all(&mut c);
+                            c
+                        },
+                        || {
+                            let mut c = fresh();
+                            concurrency::check_all(&mut c);
+                            c
+                        },
+                    )
+                },
+            )
+        },
+    );
+    let mut ctx = declared;
+    for c in per_plp.into_iter().chain([graphs, concurrent]) {
+        ctx.out.extend(c.out);
+        for (name, paths) in c.unknown_plps {
             ctx.unknown_plps.entry(name).or_default().extend(paths);
         }
     }
-    graph::check_all(&mut ctx);
-    concurrency::check_all(&mut ctx);
     ctx.finish()
 }
 

@@ -1446,3 +1446,37 @@ fn per_plp_findings_keep_plp_order() {
     );
     assert_eq!(all.to_string(), validate(&s).to_string());
 }
+
+/// Declarations, PLPs, graphs and the concurrency analysis are checked in
+/// parallel; their findings come in that order, and the same on one thread
+/// as on four. An unknown PLP named by both a PLP and the graph is reported
+/// once, at the PLP's use first.
+#[test]
+fn findings_come_in_rule_order_whatever_the_threads() {
+    let mut s = good();
+    s.variables.push(s.variables[0].clone()); // a duplicate declaration
+    s.plps[0].concurrent_modules = vec![ConcurrentModule::Parallel("ghost".into())];
+    runs_mut(&mut s, "open").push(run("ghost")); // the graph names it too
+    runs_mut(&mut s, "open").push(run("hold_key")); // a concurrent start
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool")
+            .install(|| validate(&s))
+    };
+    let one = on(1);
+    assert_eq!(one.to_string(), on(4).to_string());
+    let codes: Vec<Code> = one.iter().map(|d| d.code).collect();
+    let at = |c: Code| codes.iter().position(|x| *x == c).unwrap_or(usize::MAX);
+    assert!(
+        codes.contains(&Code::DuplicateName) && codes.contains(&Code::ConcurrentStart),
+        "{one}"
+    );
+    assert!(at(Code::DuplicateName) < at(Code::ConcurrentStart), "{one}");
+    let ghost: Vec<&Diagnostic> = one.iter().filter(|d| d.code == Code::UnknownPlp).collect();
+    assert_eq!(ghost.len(), 1, "{one}");
+    assert!(ghost[0].message.contains("1 other place"), "{one}");
+    assert!(ghost[0].path.to_string().starts_with("plp `"), "{one}");
+    assert_eq!(codes.last(), Some(&Code::UnknownPlp), "{one}");
+}
