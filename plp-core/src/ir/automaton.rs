@@ -488,6 +488,13 @@ impl Automaton {
         self.edges.push(edge);
         id
     }
+    /// Makes room for `locations` more locations and `edges` more edges (a
+    /// large automaton whose size is known beforehand then grows its tables
+    /// without copying them).
+    pub fn reserve(&mut self, locations: usize, edges: usize) {
+        self.locations.reserve_exact(locations);
+        self.edges.reserve_exact(edges);
+    }
     /// Gives back the spare capacity of the tables (a network holds
     /// many automata, built by pushing one item at a time).
     pub(crate) fn shrink_to_fit(&mut self) {

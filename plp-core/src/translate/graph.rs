@@ -265,6 +265,12 @@ fn translate_node(
         cx,
         diags: Diagnostics::new(),
     };
+    // A launcher adds two locations and three edges per run, and a few of
+    // each around them: room for them at once, so that the tables of a
+    // launcher running thousands of PLPs are not copied as they grow.
+    if let NodeKind::Launcher { runs, .. } = &n.kind {
+        nc.b.aut.reserve(2 * runs.len() + 8, 3 * runs.len() + 8);
+    }
     let is_root = n.name == g.root;
     let incoming = &info.incoming[k];
     let join = join_guard(n.join, incoming);
