@@ -12,7 +12,7 @@ use std::hash::BuildHasher;
 use hashbrown::HashTable;
 
 use crate::hash::{FxBuildHasher, HashSet};
-use crate::ir::is_valid_identifier;
+use crate::ir::is_reserved;
 
 /// Hands out unique global identifiers.
 #[derive(Debug, Default)]
@@ -21,6 +21,11 @@ pub(crate) struct NameAllocator {
     /// name hashes it once.
     taken: HashTable<String>,
     avoid: HashSet<String>,
+}
+
+/// Whether `b` may appear in an identifier (`[A-Za-z0-9_]`).
+fn is_word_byte(b: u8) -> bool {
+    b.is_ascii_alphanumeric() || b == b'_'
 }
 
 fn hash(name: &str) -> u64 {
@@ -39,10 +44,9 @@ impl NameAllocator {
 
     /// A unique identifier as close to `wanted` as possible.
     pub fn claim(&mut self, wanted: &str) -> String {
-        let mut base: String = if wanted
-            .bytes()
-            .all(|b| b.is_ascii_alphanumeric() || b == b'_')
-        {
+        // Made an identifier here, so that only reserved words remain to be
+        // avoided below.
+        let mut base: String = if wanted.bytes().all(is_word_byte) {
             wanted.to_owned()
         } else {
             wanted
@@ -68,11 +72,10 @@ impl NameAllocator {
             .unwrap_or(base)
     }
 
-    /// Takes `name` if it is a free, valid, unreserved identifier that is not
-    /// to be avoided; whether it did.
+    /// Takes the identifier `name` if it is free, unreserved and not to be
+    /// avoided; whether it did.
     fn take(&mut self, name: &str) -> bool {
-        // `is_valid_identifier` also rejects reserved words.
-        if !is_valid_identifier(name) || (!self.avoid.is_empty() && self.avoid.contains(name)) {
+        if is_reserved(name) || (!self.avoid.is_empty() && self.avoid.contains(name)) {
             return false;
         }
         let h = hash(name);
@@ -107,5 +110,22 @@ mod tests {
         assert_eq!(n.claim("int"), "int_1");
         assert_eq!(n.claim("a.b"), "a_b");
         assert_eq!(n.claim("1x"), "_1x");
+    }
+
+    #[test]
+    fn every_claim_is_a_fresh_valid_identifier() {
+        let mut n = NameAllocator::default();
+        let mut seen = std::collections::HashSet::new();
+        for wanted in [
+            "", "", "1", "a-b", "a_b", "int", "int", "clock", "é", "x y", "_", "__", "A", "E",
+        ] {
+            let name = n.claim(wanted);
+            assert!(
+                crate::ir::is_valid_identifier(&name),
+                "{wanted:?} gave {name:?}"
+            );
+            assert!(seen.insert(name.clone()), "{name} handed out twice");
+            assert!(n.is_taken(&name));
+        }
     }
 }
