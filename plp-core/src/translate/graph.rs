@@ -74,7 +74,7 @@ fn declare_graph(cx: &mut Ctx<'_>, g: &ControlGraph, next_id: &mut usize) -> Gra
     let mut auts = Vec::new();
     for n in &g.nodes {
         let name = if cx.alloc.is_taken(&n.name) {
-            cx.alloc.claim(&format!("{}_{}", g.name, n.name))
+            cx.alloc.claim(format!("{}_{}", g.name, n.name))
         } else {
             cx.alloc.claim(&n.name)
         };
@@ -93,7 +93,7 @@ fn declare_graph(cx: &mut Ctx<'_>, g: &ControlGraph, next_id: &mut usize) -> Gra
                 );
                 continue;
             };
-            let name = cx.alloc.claim(&format!("{}_to_{}", auts[i].0, auts[j].0));
+            let name = cx.alloc.claim(format!("{}_to_{}", auts[i].0, auts[j].0));
             let flag = cx.net.add_var(
                 ir::VarDecl::new(name, VarKind::Bool { init: false }).with_origin(
                     VarOrigin::ControlFlow {
@@ -111,7 +111,7 @@ fn declare_graph(cx: &mut Ctx<'_>, g: &ControlGraph, next_id: &mut usize) -> Gra
         .zip(&auts)
         .map(|(inc, (name, _))| {
             (!inc.is_empty()).then(|| {
-                let c = cx.alloc.claim(&format!("go_{name}"));
+                let c = cx.alloc.claim(format!("go_{name}"));
                 cx.net.add_channel(c)
             })
         })
@@ -124,12 +124,12 @@ fn declare_graph(cx: &mut Ctx<'_>, g: &ControlGraph, next_id: &mut usize) -> Gra
             let waits = n.wait.is_some()
                 || matches!(&n.kind, NodeKind::Launcher { runs, .. } if runs.iter().any(|r| r.wait.is_some()));
             waits.then(|| {
-                let c = cx.alloc.claim(&format!("{name}_t"));
+                let c = cx.alloc.claim(format!("{name}_t"));
                 cx.net.add_clock_owned(c, *id)
             })
         })
         .collect();
-    let busy_name = cx.alloc.claim(&format!("{}_busy", g.name));
+    let busy_name = cx.alloc.claim(format!("{}_busy", g.name));
     let busy = cx.net.add_var(
         ir::VarDecl::new(
             busy_name,

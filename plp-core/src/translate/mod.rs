@@ -644,7 +644,7 @@ impl Ctx<'_> {
             let aut_name = self.alloc.claim(&p.name);
             let aut = AutomatonId::from_index(i);
             let path = ModelPath::plp(&p.name);
-            let status_name = self.alloc.claim(&format!("{}_status", p.name));
+            let status_name = self.alloc.claim(format!("{}_status", p.name));
             let status = self.net.add_var(
                 ir::VarDecl::new(
                     status_name,
@@ -658,14 +658,14 @@ impl Ctx<'_> {
                     plp: p.name.clone(),
                 }),
             );
-            let clock_name = self.alloc.claim(&format!("{}_t", p.name));
+            let clock_name = self.alloc.claim(format!("{}_t", p.name));
             let clock = self.net.add_clock_owned(clock_name, aut);
             let start = {
-                let n = self.alloc.claim(&format!("start_{}", p.name));
+                let n = self.alloc.claim(format!("start_{}", p.name));
                 self.net.add_channel(n)
             };
             let done = {
-                let n = self.alloc.claim(&format!("done_{}", p.name));
+                let n = self.alloc.claim(format!("done_{}", p.name));
                 self.net.add_channel(n)
             };
             let mut params = HashMap::default();
@@ -735,7 +735,7 @@ impl Ctx<'_> {
                     ResourceUse::Quantity(d) => self.resource_units_quiet(d, &r.name),
                 })
                 .sum();
-            let n = self.alloc.claim(&format!("{}_used", r.name));
+            let n = self.alloc.claim(format!("{}_used", r.name));
             let used = self.net.add_var(
                 ir::VarDecl::new(
                     n,

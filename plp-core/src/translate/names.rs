@@ -43,12 +43,14 @@ impl NameAllocator {
     }
 
     /// A unique identifier as close to `wanted` as possible.
-    pub fn claim(&mut self, wanted: &str) -> String {
+    /// A `String` passed in is reused as the name when it can be.
+    pub fn claim(&mut self, wanted: impl Into<String> + AsRef<str>) -> String {
         // Made an identifier here, so that only reserved words remain to be
         // avoided below.
-        let mut base: String = if wanted.bytes().all(is_word_byte) {
-            wanted.to_owned()
+        let mut base: String = if wanted.as_ref().bytes().all(is_word_byte) {
+            wanted.into()
         } else {
+            let wanted = wanted.as_ref();
             wanted
                 .chars()
                 .map(|c| {

@@ -297,7 +297,7 @@ impl PlpCx<'_, '_, '_> {
         }
         let v = match &mut self.declarer {
             Declarer::Now(alloc, net) => {
-                let name = alloc.claim(&format!("{}_d", self.plp.name));
+                let name = alloc.claim(format!("{}_d", self.plp.name));
                 net.add_var(
                     ir::VarDecl::new(name, VarKind::Double { init: 0.0 }).with_origin(
                         VarOrigin::Runtime {
