@@ -153,6 +153,7 @@ pub use automaton::{
 pub use clock::{ClockConstraint, GuardParts, invariant_bounds, split_guard};
 pub use decl::{ChannelDecl, ClockDecl, ConstDecl, VarDecl, VarKind};
 pub use expr::{BinOp, Expr, Func, Ty, TypeError, UnOp};
+pub(crate) use names::is_word_byte;
 pub use names::{is_reserved, is_valid_identifier};
 pub use origin::{LocationOrigin, Origin, VarOrigin};
 pub use print::updates_to_uppaal;

@@ -228,9 +228,25 @@ pub fn is_valid_identifier(name: &str) -> bool {
     let Some(first) = bytes.next() else {
         return false;
     };
-    (first.is_ascii_alphabetic() || first == b'_')
-        && bytes.all(|b| b.is_ascii_alphanumeric() || b == b'_')
-        && !is_reserved(name)
+    (first.is_ascii_alphabetic() || first == b'_') && bytes.all(is_word_byte) && !is_reserved(name)
+}
+
+/// Whether each byte may appear in an identifier (`[A-Za-z0-9_]`): a
+/// table, as every name of a large network is scanned with it.
+const WORD_BYTES: [bool; 256] = {
+    let mut t = [false; 256];
+    let mut b = 0;
+    while b < 256 {
+        let c = b as u8;
+        t[b] = c.is_ascii_alphanumeric() || c == b'_';
+        b += 1;
+    }
+    t
+};
+
+/// Whether `b` may appear in an identifier (`[A-Za-z0-9_]`).
+pub(crate) fn is_word_byte(b: u8) -> bool {
+    WORD_BYTES[usize::from(b)]
 }
 
 #[cfg(test)]

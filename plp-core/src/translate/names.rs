@@ -13,6 +13,7 @@ use hashbrown::HashTable;
 
 use crate::hash::{FxBuildHasher, HashSet};
 use crate::ir::is_reserved;
+use crate::ir::is_word_byte;
 
 /// Hands out unique global identifiers.
 #[derive(Debug, Default)]
@@ -21,11 +22,6 @@ pub(crate) struct NameAllocator {
     /// name hashes it once.
     taken: HashTable<String>,
     avoid: HashSet<String>,
-}
-
-/// Whether `b` may appear in an identifier (`[A-Za-z0-9_]`).
-fn is_word_byte(b: u8) -> bool {
-    b.is_ascii_alphanumeric() || b == b'_'
 }
 
 fn hash(name: &str) -> u64 {
