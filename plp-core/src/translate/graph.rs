@@ -38,6 +38,9 @@ struct GraphInfo {
     busy: VarId,
 }
 
+/// Launchers with at least this many runs reserve their tables at once.
+const LARGE_LAUNCHER: usize = 64;
+
 pub(super) fn translate_graphs(cx: &mut Ctx<'_>, watched: &HashSet<VarId>) {
     let system = cx.system;
     let mut next_id = cx.net.automata().len();
@@ -267,8 +270,12 @@ fn translate_node(
     };
     // A launcher adds two locations and three edges per run, and a few of
     // each around them: room for them at once, so that the tables of a
-    // launcher running thousands of PLPs are not copied as they grow.
-    if let NodeKind::Launcher { runs, .. } = &n.kind {
+    // launcher running thousands of PLPs are not copied (and left half
+    // empty) as they grow. Small launchers grow as usual: their few spare
+    // places would add up over many nodes.
+    if let NodeKind::Launcher { runs, .. } = &n.kind
+        && runs.len() >= LARGE_LAUNCHER
+    {
         nc.b.aut.reserve(2 * runs.len() + 8, 3 * runs.len() + 8);
     }
     let is_root = n.name == g.root;
