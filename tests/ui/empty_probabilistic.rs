@@ -1,3 +1,6 @@
+// A probabilistic node without branches cannot choose: PLP0109 is an error
+// for it (for an empty conditional node it is a warning: the node fails
+// visibly when reached, see docs/errors.md).
 #[plp::world(constants(doorway = 1))]
 pub struct W {
     #[plp(range = 0..=3)]
@@ -11,7 +14,7 @@ pub fn move_to() {}
 plp::control_graph! {
     pub script(world = W) {
         launcher go { run move_to(destination = doorway); then decide; }
-        conditional decide { }
+        probabilistic decide { }
     }
 }
 
