@@ -1217,7 +1217,7 @@ impl Assembler {
             let t = self.typing(name, g, ev, &mut ds);
             (t, ds)
         };
-        let mut typed: Vec<(Option<VarTyping>, Vec<Diagnostic>)> = if sequential {
+        let mut typed: Vec<Typed> = if sequential {
             globals.iter().map(type_one).collect()
         } else {
             globals
@@ -1227,10 +1227,7 @@ impl Assembler {
                 .collect()
         };
         widen_to_real(&globals, &mut typed, ev);
-        let finish = |(&(name, g), (t, mut ds)): (
-            &(&str, &Global),
-            (Option<VarTyping>, Vec<Diagnostic>),
-        )| {
+        let finish = |(&(name, g), (t, mut ds)): (&(&str, &Global), Typed)| {
             let d = self.declaration(name, g, t, used, &mut ds);
             (d, ds)
         };
@@ -1597,6 +1594,10 @@ enum Decl {
     Constant(Constant),
 }
 
+/// A global's typing (`None` for a constant) with the diagnostics found
+/// computing it.
+type Typed = (Option<VarTyping>, Vec<Diagnostic>);
+
 /// What [`Assembler::typing`] found for one variable.
 struct VarTyping {
     lo: Option<Value>,
@@ -1610,11 +1611,7 @@ struct VarTyping {
 /// variable is real too, along chains of assignments: the original tool's
 /// examples assign `level - consumed`, with `consumed` declared real, to a
 /// parameter configured as `0`. Linear: each variable widens at most once.
-fn widen_to_real(
-    globals: &[(&str, &Global)],
-    typed: &mut [(Option<VarTyping>, Vec<Diagnostic>)],
-    ev: &Evidence,
-) {
+fn widen_to_real(globals: &[(&str, &Global)], typed: &mut [Typed], ev: &Evidence) {
     if ev.assigned.is_empty() {
         return;
     }
@@ -1635,9 +1632,7 @@ fn widen_to_real(
             }
         }
     }
-    let is_real = |t: &(Option<VarTyping>, Vec<Diagnostic>)| {
-        t.0.as_ref().is_some_and(|t| t.ty == Kind2::Real)
-    };
+    let is_real = |t: &Typed| t.0.as_ref().is_some_and(|t| t.ty == Kind2::Real);
     let mut work: Vec<usize> = (0..typed.len()).filter(|&i| is_real(&typed[i])).collect();
     while let Some(r) = work.pop() {
         for &t in readers.get(&r).into_iter().flatten() {
