@@ -21,6 +21,27 @@ fn examples() -> Option<PathBuf> {
     dir.is_dir().then_some(dir)
 }
 
+/// `plp compile` on a reference example's PLPs, graph and configuration.
+fn compile_example(
+    dir: &Path,
+    graph: &str,
+    config: &str,
+    out: &Path,
+    extra: &[&str],
+) -> (i32, String, String) {
+    let mut args = vec![
+        "compile".to_string(),
+        dir.join("plps").display().to_string(),
+        dir.join(graph).display().to_string(),
+        dir.join(config).display().to_string(),
+        "-o".to_string(),
+        out.display().to_string(),
+    ];
+    args.extend(extra.iter().map(|a| (*a).to_string()));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    plp(&args)
+}
+
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("plp-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
@@ -57,16 +78,14 @@ fn compile_reads_the_original_inputs() {
         eprintln!("skipped: the reference examples are not beside the workspace");
         return;
     };
-    let dir = ex.join("example_02");
     let out = temp("example_02.xml");
-    let (code, stdout, stderr) = plp(&[
-        "compile",
-        dir.join("plps").to_str().expect("path"),
-        dir.join("control_graph.xml").to_str().expect("path"),
-        dir.join("configurations.xml").to_str().expect("path"),
-        "-o",
-        out.to_str().expect("path"),
-    ]);
+    let (code, stdout, stderr) = compile_example(
+        &ex.join("example_02"),
+        "control_graph.xml",
+        "configurations.xml",
+        &out,
+        &[],
+    );
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("7 PLPs, 10 control nodes"), "{stdout}");
     assert!(stdout.contains("17 automata"), "{stdout}");
@@ -134,16 +153,8 @@ fn compile_accepts_every_example_graph() {
         ),
     ];
     for (example, graph, config, counts) in cases {
-        let dir = ex.join(example);
         let out = temp(&format!("{example}-{graph}"));
-        let (code, stdout, stderr) = plp(&[
-            "compile",
-            dir.join("plps").to_str().expect("path"),
-            dir.join(graph).to_str().expect("path"),
-            dir.join(config).to_str().expect("path"),
-            "-o",
-            out.to_str().expect("path"),
-        ]);
+        let (code, stdout, stderr) = compile_example(&ex.join(example), graph, config, &out, &[]);
         assert_eq!(code, 0, "{example}/{graph}:\n{stderr}");
         assert!(stdout.contains(counts), "{example}/{graph}: {stdout}");
         let xml = std::fs::read_to_string(&out).expect("written");
@@ -161,17 +172,14 @@ fn example_00_compiles_with_located_warnings() {
         eprintln!("skipped: the reference examples are not beside the workspace");
         return;
     };
-    let dir = ex.join("example_00");
     let out = temp("example_00.xml");
-    let (code, _, stderr) = plp(&[
-        "compile",
-        dir.join("plps").to_str().expect("path"),
-        dir.join("control_graph.xml").to_str().expect("path"),
-        dir.join("configurations.xml").to_str().expect("path"),
-        "-o",
-        out.to_str().expect("path"),
-        "--all-warnings",
-    ]);
+    let (code, _, stderr) = compile_example(
+        &ex.join("example_00"),
+        "control_graph.xml",
+        "configurations.xml",
+        &out,
+        &["--all-warnings"],
+    );
     assert_eq!(code, 0, "{stderr}");
     assert_eq!(stderr.matches("warning[PLP0109]").count(), 3, "{stderr}");
     assert!(
