@@ -22,9 +22,9 @@ struct Cursor {
     updates: Vec<Update>,
 }
 
-struct GraphInfo {
+struct GraphInfo<'g> {
     /// Node name → position in the graph.
-    index: HashMap<String, usize>,
+    index: HashMap<&'g str, usize>,
     /// Per node: its automaton's IR name and id.
     auts: Vec<(String, AutomatonId)>,
     /// Per node: the flags of its incoming edges.
@@ -67,7 +67,7 @@ pub(super) fn translate_graphs(cx: &mut Ctx<'_>, watched: &HashSet<VarId>) {
     }
 }
 
-fn declare_graph(cx: &mut Ctx<'_>, g: &ControlGraph, next_id: &mut usize) -> GraphInfo {
+fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize) -> GraphInfo<'g> {
     let index: HashMap<&str, usize> = g
         .nodes
         .iter()
@@ -159,7 +159,6 @@ fn declare_graph(cx: &mut Ctx<'_>, g: &ControlGraph, next_id: &mut usize) -> Gra
             .with_help("name one of the graph's nodes as root"),
         );
     }
-    let index = index.into_iter().map(|(n, i)| (n.to_string(), i)).collect();
     GraphInfo {
         index,
         auts,
@@ -249,7 +248,7 @@ fn translate_node(
     cx: &Shared<'_>,
     watched: &HashSet<VarId>,
     g: &ControlGraph,
-    info: &GraphInfo,
+    info: &GraphInfo<'_>,
     k: usize,
     n: &Node,
 ) -> (Automaton, Diagnostics) {
