@@ -470,7 +470,7 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
     let translate = t.elapsed().as_secs_f64();
     // As `plp compile` does: the writer needs only the network, and the
     // system is freed while it runs.
-    let freeing = crate::release::in_background(system);
+    let freeing = crate::background_free::in_background(system);
     let translate_peak = peak_rss_kb();
 
     let t = Instant::now();

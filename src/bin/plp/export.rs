@@ -123,7 +123,7 @@ fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics>
         system.graphs.iter().map(|g| g.nodes.len()).sum::<usize>()
     );
     // The system is not needed any more: it is freed while the writer runs.
-    let freeing = crate::release::in_background(loaded);
+    let freeing = crate::background_free::in_background(loaded);
     let written = model
         .write_uppaal_file(&out.output, &out.write_options())
         .map_err(|e| Diagnostics::from(e.to_diagnostic()));

@@ -19,12 +19,12 @@ use clap::{Parser, Subcommand};
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
+mod background_free;
 mod bench;
 mod bench_verify;
 mod export;
 #[path = "gen.rs"]
 mod generate; // `gen` is a reserved word in edition 2024
-mod release;
 mod source;
 mod status;
 mod verify;
