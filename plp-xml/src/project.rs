@@ -264,8 +264,9 @@ pub fn assemble(
     }
     a.evaluate_constants(false);
 
-    // Repeat flags named by the configuration or the graph.
-    let mut repeat_names: HashSet<String> = HashSet::default();
+    // Repeat flags named by the configuration or the graph, and the PLPs
+    // they belong to.
+    let mut repeating: HashSet<String> = HashSet::default();
     let mut declare_repeat = |a: &mut Assembler, n: &str, file: &str, pos: Pos| {
         if let Some(plp) = a.repeats(n).map(str::to_string)
             && !a.globals.contains_key(n)
@@ -274,7 +275,7 @@ pub fn assemble(
             g.ty = Some(DeclType::Boolean);
             g.doc = format!("while true, `{plp}` starts again after each run");
             a.globals.insert(n.to_string(), g);
-            repeat_names.insert(n.to_string());
+            repeating.insert(plp);
         }
     };
     for e in &config.variables {
@@ -382,11 +383,6 @@ pub fn assemble(
         )
         .collect();
     let values = Values::new(&variables, &constants, &files);
-    // The PLPs whose repeat flag `_<plp>_repeat` is declared.
-    let repeating: HashSet<&str> = repeat_names
-        .iter()
-        .filter_map(|n| n.strip_prefix('_')?.strip_suffix("_repeat"))
-        .collect();
     let finish_plp = |mut acc: Vec<Diagnostic>, (plp, f): (&mut Plp, &mut PlpDecls)| {
         for p in std::mem::take(&mut f.pending) {
             resolve_pending(plp, &f.file, &p, &values, &mut acc);
@@ -1079,9 +1075,7 @@ impl Assembler {
         }
         // Short parameter names inside run_plp updates.
         let mut renames: Vec<(String, String, String)> = Vec::new();
-        // Checked once, here: free them now rather than with the graph.
-        let refs = std::mem::take(&mut g.refs);
-        for r in &refs {
+        for r in &g.refs {
             if self.is_global(&r.name) {
                 if !used.contains(&r.name) {
                     used.insert(r.name.clone());
@@ -1769,7 +1763,7 @@ fn set_param(d: &mut Distribution, index: usize, v: Decimal) {
 /// name, never iterated: the order of the maps does not show in the system.
 #[derive(Default)]
 struct Evidence {
-    /// The numbers each variable meets, in the order met.
+    /// The numbers each variable meets.
     numbers: HashMap<String, Vec<Decimal>>,
     /// The variables that meet `true` or `false`.
     bools: HashSet<String>,
@@ -1793,33 +1787,14 @@ impl Evidence {
         }
     }
 
-    /// Adds what `later` noted after what `self` noted: each variable's
-    /// numbers keep the order they were met in.
+    /// Adds what `later` noted (only the largest scale and the presence of
+    /// a variable's numbers are read, so their order does not matter).
     fn append(&mut self, mut later: Evidence) {
         if self.numbers.len() < later.numbers.len() {
             std::mem::swap(&mut self.numbers, &mut later.numbers);
-            // `self.numbers` now holds the later numbers: put the earlier
-            // ones in front.
-            for (var, mut earlier) in later.numbers {
-                match self.numbers.get_mut(&var) {
-                    Some(ds) => {
-                        earlier.append(ds);
-                        *ds = earlier;
-                    }
-                    None => {
-                        self.numbers.insert(var, earlier);
-                    }
-                }
-            }
-        } else {
-            for (var, mut ds) in later.numbers {
-                match self.numbers.get_mut(&var) {
-                    Some(earlier) => earlier.append(&mut ds),
-                    None => {
-                        self.numbers.insert(var, ds);
-                    }
-                }
-            }
+        }
+        for (var, ds) in later.numbers {
+            self.numbers.entry(var).or_default().extend(ds);
         }
         if self.bools.len() < later.bools.len() {
             std::mem::swap(&mut self.bools, &mut later.bools);

@@ -759,6 +759,35 @@ fn truth_values_compared_with_a_number_read_as_1_and_0() {
     assert!(!found.has_errors(), "{found}");
 }
 
+/// In the control graph, the warning points at the variable's first use.
+#[test]
+fn truth_assigned_to_a_number_in_the_graph_is_located() {
+    let graph = format!(
+        r#"<control_graph><root root_name="start"/>
+<node_concurrent node_name="start" start_policy="all_predecessor_done">
+  <update>{}</update>
+  <run_node node_name="go"/>
+</node_concurrent>
+<node_sequential node_name="go" start_policy="any_predecessor_done" next_node_name=""><run_plp plp_name="a"/></node_sequential>
+</control_graph>"#,
+        eq("level", "TRUE")
+    );
+    let cfg = r#"<configurations><variable name="level" value="0.5" min_value="0" max_value="1"/></configurations>"#;
+    let a = simple("a");
+    let p = ok(&[(&a, "a.xml")], &graph, cfg);
+    let d = p
+        .warnings
+        .iter()
+        .find(|d| d.code == Code::TypeMismatch)
+        .unwrap_or_else(|| panic!("no PLP0003 among:\n{}", p.warnings));
+    assert!(d.message.contains("`level` is a number"), "{d}");
+    assert_eq!(
+        d.source.as_ref().map(|s| s.file.as_str()),
+        Some("control_graph.xml")
+    );
+    assert_eq!(line(d), line_of(&graph, "value=\"level\""), "{d}");
+}
+
 #[test]
 fn probabilities_are_exact_decimals() {
     let text = achieve(
