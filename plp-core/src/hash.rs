@@ -16,6 +16,13 @@ pub type HashSet<T> = std::collections::HashSet<T, FxBuildHasher>;
 /// Builds [`FxHasher`]s.
 pub type FxBuildHasher = BuildHasherDefault<FxHasher>;
 
+/// The hash of a string as the workspace's maps compute it (for tables
+/// addressed by hash, such as hashbrown's `HashTable`).
+pub fn hash_str(s: &str) -> u64 {
+    use std::hash::BuildHasher;
+    FxBuildHasher::default().hash_one(s)
+}
+
 /// An empty map with room for `n` entries.
 pub fn map_with_capacity<K, V>(n: usize) -> HashMap<K, V> {
     HashMap::with_capacity_and_hasher(n, FxBuildHasher::default())

@@ -57,7 +57,7 @@ use std::hash::{Hash, Hasher};
 
 use plp_core::ir::{
     Automaton, AutomatonId, Branchpoint, ChannelId, ClockId, ConstId, Edge, Expr, LValue, Location,
-    LocationOrigin, Network, Sync, Update, VarId, VarKind, is_valid_identifier,
+    Network, Sync, Update, VarId, VarKind, is_valid_identifier,
 };
 
 /// A global that an automaton refers to and that can become a template
@@ -483,7 +483,7 @@ impl Lockstep {
             && a.branchpoints()
                 .iter()
                 .zip(b.branchpoints())
-                .all(|(p, q)| !self.with_origins || same_origin(&p.origin, &q.origin))
+                .all(|(p, q)| !self.with_origins || p.origin == q.origin)
             && a.initial() == b.initial()
             && a.edges()
                 .iter()
@@ -508,10 +508,10 @@ impl Lockstep {
 
     fn location(&mut self, l: &Location, m: &Location) -> bool {
         l.name() == m.name()
-            && l.kind as i64 == m.kind as i64
+            && l.kind == m.kind
             && self.opt_expr(l.invariant.as_ref(), m.invariant.as_ref())
-            && l.rate.map(|r| (r.num, r.den)) == m.rate.map(|r| (r.num, r.den))
-            && (!self.with_origins || same_origin(&l.origin, &m.origin))
+            && l.rate == m.rate
+            && (!self.with_origins || l.origin == m.origin)
     }
 
     fn edge(&mut self, e: &Edge, f: &Edge) -> bool {
@@ -521,7 +521,7 @@ impl Lockstep {
             && match (&e.sync, &f.sync) {
                 (Some(s), Some(t)) => {
                     self.global(GlobalRef::Chan(s.channel), GlobalRef::Chan(t.channel))
-                        && s.dir as i64 == t.dir as i64
+                        && s.dir == t.dir
                         && self.opt_expr(s.index.as_ref(), t.index.as_ref())
                 }
                 (None, None) => true,
@@ -589,26 +589,21 @@ impl Lockstep {
             (Expr::Clock(a), Expr::Clock(b)) => {
                 self.global(GlobalRef::Clock(*a), GlobalRef::Clock(*b))
             }
-            (Expr::Unary(o, x), Expr::Unary(p, y)) => *o as i64 == *p as i64 && self.expr(x, y),
+            (Expr::Unary(o, x), Expr::Unary(p, y)) => o == p && self.expr(x, y),
             (Expr::Binary(o, x1, x2), Expr::Binary(p, y1, y2)) => {
-                *o as i64 == *p as i64 && self.expr(x1, y1) && self.expr(x2, y2)
+                o == p && self.expr(x1, y1) && self.expr(x2, y2)
             }
             (Expr::Cond(c), Expr::Cond(d)) => {
                 self.expr(&c.0, &d.0) && self.expr(&c.1, &d.1) && self.expr(&c.2, &d.2)
             }
             (Expr::Call(g, xs), Expr::Call(h, ys)) => {
-                *g as i64 == *h as i64
+                g == h
                     && xs.len() == ys.len()
                     && xs.iter().zip(ys.iter()).all(|(x, y)| self.expr(x, y))
             }
             _ => false,
         }
     }
-}
-
-/// Whether two origins are the same in the stream (role and element).
-fn same_origin(o: &LocationOrigin, p: &LocationOrigin) -> bool {
-    o.role == p.role && o.element == p.element
 }
 
 fn param_type(net: &Network, r: GlobalRef) -> ParamType {

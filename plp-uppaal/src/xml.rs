@@ -320,7 +320,7 @@ pub(crate) fn escaped_text_of(
         return Ok(text.into_bytes());
     }
     let mut out = Vec::with_capacity(text.len() + text.len() / 8);
-    escape_into(&mut out, &text);
+    escape_all_into(&mut out, text.as_bytes());
     Ok(out)
 }
 
@@ -339,10 +339,16 @@ fn needs_escaping(bytes: &[u8]) -> bool {
 fn escape_into(buf: &mut Vec<u8>, s: &str) {
     let bytes = s.as_bytes();
     // Most texts need nothing: one pass finds out.
-    if !needs_escaping(bytes) {
+    if needs_escaping(bytes) {
+        escape_all_into(buf, bytes);
+    } else {
         buf.extend_from_slice(bytes);
-        return;
     }
+}
+
+/// Appends `bytes` with `<`, `>`, `&` and `\r` escaped, without first
+/// looking whether any is there.
+fn escape_all_into(buf: &mut Vec<u8>, bytes: &[u8]) {
     let mut done = 0;
     for (i, &b) in bytes.iter().enumerate() {
         let escaped: &[u8] = match b {
@@ -373,10 +379,7 @@ fn push_u64(buf: &mut Vec<u8>, mut v: u64) {
             break;
         }
     }
-    // A few bytes: pushed one by one rather than copied by a call.
-    for &d in &digits[i..] {
-        buf.push(d);
-    }
+    buf.extend_from_slice(&digits[i..]);
 }
 
 #[cfg(test)]

@@ -366,7 +366,7 @@ fn element<'a>(
             "write the element name right after `<`",
         ));
     };
-    let name = qname.rsplit(':').next().unwrap_or(qname);
+    let name = local(qname);
     let mut attrs = Vec::new();
     let mut search_from = qlen + 1;
     for a in e.attributes() {
@@ -413,9 +413,8 @@ fn element<'a>(
             Some(raw) if raw == value.as_ref() => Cow::Borrowed(raw),
             _ => Cow::Owned(value.into_owned()),
         };
-        let local = key.rsplit(':').next().unwrap_or(key);
         attrs.push(Attr {
-            name: local,
+            name: local(key),
             value,
             pos: index.pos(start + offset),
         });
@@ -458,6 +457,11 @@ fn find_attr(tag: &str, key: &str, from: usize) -> Option<usize> {
         i = at + key.len().max(1);
     }
     None
+}
+
+/// The local part of a qualified name (after the last `:`).
+pub(crate) fn local(qname: &str) -> &str {
+    qname.rsplit(':').next().unwrap_or(qname)
 }
 
 #[cfg(test)]

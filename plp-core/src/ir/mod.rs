@@ -353,17 +353,36 @@ impl Network {
         )
     }
 
+    /// The index and the tables it points into, borrowed apart.
+    fn index_and_tables(&mut self) -> (&mut name_index::NameIndex, name_index::Tables<'_>) {
+        let Network {
+            vars,
+            consts,
+            clocks,
+            channels,
+            automata,
+            names,
+        } = self;
+        (
+            names,
+            name_index::tables(vars, consts, clocks, channels, automata),
+        )
+    }
+
+    /// How many globals the network declares (variables, constants, clocks,
+    /// channels and automata), duplicates included.
+    pub(crate) fn global_count(&self) -> usize {
+        self.vars.len()
+            + self.consts.len()
+            + self.clocks.len()
+            + self.channels.len()
+            + self.automata.len()
+    }
+
     fn rebuild_names(&mut self) {
         let mut names = name_index::NameIndex::default();
         let tables = self.tables();
-        names.reserve(
-            tables,
-            self.vars.len()
-                + self.consts.len()
-                + self.clocks.len()
-                + self.channels.len()
-                + self.automata.len(),
-        );
+        names.reserve(tables, self.global_count());
         let ids = (0..self.vars.len())
             .map(|i| GlobalName::Var(VarId::from_index(i)))
             .chain((0..self.consts.len()).map(|i| GlobalName::Const(ConstId::from_index(i))))
@@ -380,18 +399,8 @@ impl Network {
 
     /// Indexes an item just added to its table.
     fn register(&mut self, g: GlobalName) {
-        let Network {
-            vars,
-            consts,
-            clocks,
-            channels,
-            automata,
-            names,
-        } = self;
-        names.insert(
-            name_index::tables(vars, consts, clocks, channels, automata),
-            g,
-        );
+        let (names, tables) = self.index_and_tables();
+        names.insert(tables, g);
     }
 
     // ── declarations ────────────────────────────────────────────────────
@@ -518,18 +527,8 @@ impl Network {
         self.vars.reserve(vars);
         self.clocks.reserve(clocks);
         self.channels.reserve(channels);
-        let Network {
-            vars: v,
-            consts,
-            clocks: c,
-            channels: ch,
-            automata,
-            names,
-        } = self;
-        names.reserve(
-            name_index::tables(v, consts, c, ch, automata),
-            vars + clocks + channels,
-        );
+        let (names, tables) = self.index_and_tables();
+        names.reserve(tables, vars + clocks + channels);
     }
 
     /// Makes room for `n` more automata (their table is large: growing it

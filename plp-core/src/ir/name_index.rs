@@ -7,12 +7,10 @@
 //! first item of a name wins when a name is declared twice (validation
 //! reports the duplicate).
 
-use std::hash::BuildHasher;
-
 use hashbrown::HashTable;
 
 use super::{Automaton, ChannelDecl, ClockDecl, ConstDecl, GlobalName, VarDecl};
-use crate::hash::FxBuildHasher;
+use crate::hash::hash_str as hash;
 
 /// The declaration tables the index points into.
 #[derive(Clone, Copy)]
@@ -55,10 +53,6 @@ impl Tables<'_> {
         };
         name.unwrap_or("")
     }
-}
-
-fn hash(name: &str) -> u64 {
-    FxBuildHasher::default().hash_one(name)
 }
 
 /// Global name → item.

@@ -172,11 +172,7 @@ impl Network {
     /// assert!(d.contains(Code::IrMissingInitial));
     /// ```
     pub fn validate(&self) -> Diagnostics {
-        let declared = self.vars().len()
-            + self.constants().len()
-            + self.clocks().len()
-            + self.channels().len()
-            + self.automata().len();
+        let declared = self.global_count();
         let globals = if self.distinct_names() == declared {
             Globals::Distinct
         } else {

@@ -837,8 +837,9 @@ impl Ctx<'_> {
             .into_par_iter()
             .map(|i| plp::translate_plp(&self.shared, &watched, i))
             .collect();
-        self.net
-            .reserve_automata(built.len() + self.system.graphs.len());
+        // Room for the PLP automata and then one automaton per control node.
+        let nodes: usize = self.system.graphs.iter().map(|g| g.nodes.len()).sum();
+        self.net.reserve_automata(built.len() + nodes);
         for (i, b) in built.into_iter().enumerate() {
             let (aut, diags) = match b {
                 Some(done) => done,

@@ -7,13 +7,10 @@
 //! mapping back to the model is kept by translation, so queries keep using the
 //! model's names.
 
-use std::hash::BuildHasher;
-
 use hashbrown::HashTable;
 
-use crate::hash::{FxBuildHasher, HashSet};
-use crate::ir::is_reserved;
-use crate::ir::is_word_byte;
+use crate::hash::{HashSet, hash_str as hash};
+use crate::ir::{is_reserved, is_word_byte};
 
 /// Hands out unique global identifiers.
 #[derive(Debug, Default)]
@@ -22,10 +19,6 @@ pub(crate) struct NameAllocator {
     /// name hashes it once.
     taken: HashTable<String>,
     avoid: HashSet<String>,
-}
-
-fn hash(name: &str) -> u64 {
-    FxBuildHasher::default().hash_one(name)
 }
 
 impl NameAllocator {
@@ -49,12 +42,9 @@ impl NameAllocator {
             let wanted = wanted.as_ref();
             wanted
                 .chars()
-                .map(|c| {
-                    if c.is_ascii_alphanumeric() || c == '_' {
-                        c
-                    } else {
-                        '_'
-                    }
+                .map(|c| match u8::try_from(c) {
+                    Ok(b) if is_word_byte(b) => c,
+                    _ => '_',
                 })
                 .collect()
         };

@@ -70,41 +70,23 @@ pub fn validate(system: &System) -> Diagnostics {
     // merged in that order, PLP by PLP, so the result does not depend on
     // the schedule.
     let fresh = || Ctx::new(system, &scope, &index);
+    let per_plp = || {
+        system
+            .plps
+            .par_iter()
+            .enumerate()
+            .map(|(i, p)| checked(fresh(), |c| plp::check(c, i, p)))
+            .collect::<Vec<_>>()
+    };
     let (declared, (per_plp, (graphs, concurrent))) = rayon::join(
+        || checked(fresh(), declarations::check),
         || {
-            let mut c = fresh();
-            declarations::check(&mut c);
-            c
-        },
-        || {
-            rayon::join(
-                || {
-                    system
-                        .plps
-                        .par_iter()
-                        .enumerate()
-                        .map(|(i, p)| {
-                            let mut c = fresh();
-                            plp::check(&mut c, i, p);
-                            c
-                        })
-                        .collect::<Vec<_>>()
-                },
-                || {
-                    rayon::join(
-                        || {
-                            let mut c = fresh();
-                            graph::check_all(&mut c);
-                            c
-                        },
-                        || {
-                            let mut c = fresh();
-                            concurrency::check_all(&mut c);
-                            c
-                        },
-                    )
-                },
-            )
+            rayon::join(per_plp, || {
+                rayon::join(
+                    || checked(fresh(), graph::check_all),
+                    || checked(fresh(), concurrency::check_all),
+                )
+            })
         },
     );
     let mut ctx = declared;
@@ -115,6 +97,12 @@ pub fn validate(system: &System) -> Diagnostics {
         }
     }
     ctx.finish()
+}
+
+/// `ctx` after `check` has run on it.
+fn checked<'s>(mut ctx: Ctx<'s>, check: impl FnOnce(&mut Ctx<'s>)) -> Ctx<'s> {
+    check(&mut ctx);
+    ctx
 }
 
 /// How many distinct unknown PLP names get a "did you mean" hint.

@@ -43,15 +43,6 @@ const NAME_BYTES: [bool; 256] = {
     t
 };
 
-/// The local part of a name (after the last `:`), as the general reader
-/// computes it.
-fn local(qname: &str) -> &str {
-    match qname.bytes().rposition(|b| b == b':') {
-        Some(colon) => qname.get(colon + 1..).unwrap_or(""),
-        None => qname,
-    }
-}
-
 /// Line and column of increasing byte offsets, each computed from the
 /// previous one (so the whole text is scanned once).
 struct Cursor<'a> {
@@ -201,7 +192,7 @@ impl<'a> Plain<'a> {
             }
         };
         let el = Element {
-            name: local(qname),
+            name: super::local(qname),
             qname,
             attrs: self.attrs.drain(..).collect(),
             children: Vec::new(),
@@ -251,18 +242,19 @@ impl<'a> Plain<'a> {
                 key: QName(key),
                 value: Cow::Borrowed(raw),
             };
-            let normalized = written.normalized_value(XmlVersion::Implicit1_0).ok()?;
-            if normalized == raw {
-                Cow::Borrowed(raw)
-            } else {
-                Cow::Owned(normalized.into_owned())
-            }
+            // A tab, line break or entity always changes when normalised.
+            Cow::Owned(
+                written
+                    .normalized_value(XmlVersion::Implicit1_0)
+                    .ok()?
+                    .into_owned(),
+            )
         } else {
             Cow::Borrowed(raw)
         };
         self.keys.push(key);
         self.attrs.push(Attr {
-            name: local(key),
+            name: super::local(key),
             value,
             pos: self.cursor.pos(at),
         });

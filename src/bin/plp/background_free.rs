@@ -6,22 +6,14 @@
 //! (the writer leaves a core idle now and then), and the network itself is
 //! never freed: the process ends right after writing it.
 
-use std::thread::JoinHandle;
-
-/// Frees `value` on a new thread; [`Freeing::wait`] waits for it to finish.
-pub fn in_background<T: Send + 'static>(value: T) -> Freeing {
-    Freeing(std::thread::spawn(move || drop(value)))
-}
-
-/// A value being freed by [`in_background`].
-pub struct Freeing(JoinHandle<()>);
-
-impl Freeing {
-    /// Waits until the value is freed. A panic while freeing (a bug in a
-    /// destructor) is raised again here.
-    pub fn wait(self) {
-        if let Err(panic) = self.0.join() {
-            std::panic::resume_unwind(panic);
-        }
+/// Runs `work` while `value` is freed on a thread of its own, and returns
+/// what `work` gave once both are done. A panic while freeing (a bug in a
+/// destructor) is raised again here.
+pub fn while_freeing<T: Send + 'static, R>(value: T, work: impl FnOnce() -> R) -> R {
+    let freeing = std::thread::spawn(move || drop(value));
+    let out = work();
+    if let Err(panic) = freeing.join() {
+        std::panic::resume_unwind(panic);
     }
+    out
 }

@@ -468,9 +468,6 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
     let t = Instant::now();
     let model = Model::new(&system, &[])?;
     let translate = t.elapsed().as_secs_f64();
-    // As `plp compile` does: the writer needs only the network, and the
-    // system is freed while it runs.
-    let freeing = crate::background_free::in_background(system);
     let translate_peak = peak_rss_kb();
 
     let t = Instant::now();
@@ -480,11 +477,10 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
     } else {
         WriteOptions::default()
     };
-    let written = model
-        .write_uppaal_file(&file, &options)
-        .map_err(|e| Diagnostics::from(e.to_diagnostic()));
-    freeing.wait();
-    written?;
+    // As `plp compile` does: the writer needs only the network, and the
+    // system is freed while it runs.
+    crate::background_free::while_freeing(system, || model.write_uppaal_file(&file, &options))
+        .map_err(|e| Diagnostics::from(e.to_diagnostic()))?;
     let write = t.elapsed().as_secs_f64();
 
     let file_bytes = std::fs::metadata(&file).map(|m| m.len()).unwrap_or(0);

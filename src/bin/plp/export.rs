@@ -123,12 +123,10 @@ fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics>
         system.graphs.iter().map(|g| g.nodes.len()).sum::<usize>()
     );
     // The system is not needed any more: it is freed while the writer runs.
-    let freeing = crate::background_free::in_background(loaded);
-    let written = model
-        .write_uppaal_file(&out.output, &out.write_options())
-        .map_err(|e| Diagnostics::from(e.to_diagnostic()));
-    freeing.wait();
-    written?;
+    crate::background_free::while_freeing(loaded, || {
+        model.write_uppaal_file(&out.output, &out.write_options())
+    })
+    .map_err(|e| Diagnostics::from(e.to_diagnostic()))?;
     let size = std::fs::metadata(&out.output).map(|m| m.len()).unwrap_or(0);
     println!("{counts}");
     println!("{}", model.summary());
