@@ -24,6 +24,7 @@
 //! );
 //! ```
 
+use std::borrow::Cow;
 use std::collections::HashMap;
 use std::fmt;
 
@@ -331,8 +332,9 @@ pub enum PathItem {
     Graph(String),
     /// A node of a control graph.
     Node(String),
-    /// A named field (`success_probability`, `preconditions`, …).
-    Field(String),
+    /// A named field (`success_probability`, `preconditions`, …); fields
+    /// named by a literal cost no allocation.
+    Field(Cow<'static, str>),
     /// An element of a list field, counted from 0.
     Index(usize),
     /// A query, counted from 0.
@@ -346,8 +348,19 @@ pub enum PathItem {
 /// let p = ModelPath::plp("move_to").field("failure_modes").index(1);
 /// assert_eq!(p.to_string(), "plp `move_to` › failure_modes[1]");
 /// ```
-#[derive(Debug, Clone, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct ModelPath(pub Vec<PathItem>);
+
+/// A copy has room for two more items: paths are cloned to be extended
+/// (`base.clone().field("when")`), and extending a copy of exact size would
+/// allocate again.
+impl Clone for ModelPath {
+    fn clone(&self) -> ModelPath {
+        let mut items = Vec::with_capacity(self.0.len() + 2);
+        items.extend(self.0.iter().cloned());
+        ModelPath(items)
+    }
+}
 
 impl ModelPath {
     /// The empty path (the system).
@@ -384,7 +397,7 @@ impl ModelPath {
         self.push(PathItem::Node(name.into()))
     }
     /// This path extended by a field.
-    pub fn field(self, name: impl Into<String>) -> ModelPath {
+    pub fn field(self, name: impl Into<Cow<'static, str>>) -> ModelPath {
         self.push(PathItem::Field(name.into()))
     }
     /// This path extended by a list index.
@@ -762,6 +775,21 @@ impl fmt::Display for Folded<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_cloned_path_extends_in_place_and_equals_the_original() {
+        let base = ModelPath::plp("move").field("failure_modes");
+        let copy = base.clone();
+        assert_eq!(copy, base);
+        assert!(copy.0.capacity() >= base.0.len() + 2);
+        let before = copy.0.as_ptr();
+        let extended = copy.index(0).field("effects");
+        assert_eq!(extended.0.as_ptr(), before, "extending the copy reallocated");
+        assert_eq!(extended.to_string(), "plp `move` › failure_modes[0] › effects");
+        // A field named at run time is kept as written.
+        let named = ModelPath::root().field(format!("failure_modes[{}].effects", 2));
+        assert_eq!(named.to_string(), "failure_modes[2].effects");
+    }
 
     #[test]
     fn codes_are_unique_and_well_formed() {

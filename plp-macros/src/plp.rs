@@ -193,7 +193,7 @@ struct Parser<'e> {
 
 impl Parser<'_> {
     fn push(&mut self, step: Step, span: Span, field: &'static str, indexed: bool) {
-        let mut path = vec![PathItem::Field(field.to_string())];
+        let mut path = vec![PathItem::Field(field.to_string().into())];
         if indexed {
             let c = self.counts.entry(field).or_default();
             path.push(PathItem::Index(*c));

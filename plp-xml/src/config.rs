@@ -114,7 +114,7 @@ pub fn read_configurations_str(text: &str, file: &str) -> Result<Configuration, 
                 root.name
             ),
         )
-        .at(ModelPath::root().field(root.name))
+        .at(ModelPath::root().field(root.name.to_string()))
         .in_file(xml::location(file, root.pos))
         .with_help("a configuration file starts with `<configurations>`")
         .into());

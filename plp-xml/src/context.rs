@@ -46,7 +46,7 @@ impl Ctx {
         } else {
             Diagnostic::warning(code, message)
         };
-        d.at(self.path.clone().field(element))
+        d.at(self.path.clone().field(element.to_string()))
             .in_file(location(&self.file, pos))
             .with_help(help)
     }

@@ -68,7 +68,7 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
             Code::WrongRootElement,
             format!("the root element `<{}>` is not `<control_graph>`", root.name),
         )
-        .at(ModelPath::graph(name).field(root.name))
+        .at(ModelPath::graph(name).field(root.name.to_string()))
         .in_file(xml::location(file, root.pos))
         .with_help("a control graph file starts with `<control_graph>`; is this a PLP or configuration file?")
         .into());

@@ -12,7 +12,7 @@ fn element(d: &Diagnostic) -> String {
         .iter()
         .rev()
         .find_map(|p| match p {
-            PathItem::Field(f) => Some(f.clone()),
+            PathItem::Field(f) => Some(f.to_string()),
             _ => None,
         })
         .unwrap_or_default()

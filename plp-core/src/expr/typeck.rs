@@ -389,7 +389,7 @@ pub fn suggest_in_scope(name: &str, scope: &dyn Scope) -> Option<String> {
 /// assert_eq!(infer_type(&"7 / 2".parse().unwrap(), &env).unwrap(), Type::Int);
 /// ```
 pub fn infer_type(expr: &Expr, env: &dyn Scope) -> Result<Type, Diagnostics> {
-    let mut c = Checker::new(env, expr.to_string(), false);
+    let mut c = Checker::new(env, Source::Expr(expr), false);
     let t = c.infer(expr);
     c.finish_with(t)
 }
@@ -424,7 +424,7 @@ pub fn check_query_predicate(expr: &Expr, env: &dyn Scope) -> Result<(), Diagnos
 }
 
 fn check_bool(expr: &Expr, env: &dyn Scope, allow_deadlock: bool) -> Result<(), Diagnostics> {
-    let mut c = Checker::new(env, expr.to_string(), allow_deadlock);
+    let mut c = Checker::new(env, Source::Expr(expr), allow_deadlock);
     if let Some(t) = c.infer(expr)
         && t != Type::Bool
     {
@@ -451,7 +451,7 @@ fn check_bool(expr: &Expr, env: &dyn Scope, allow_deadlock: bool) -> Result<(), 
 /// assert!(check_numeric(&"true".parse().unwrap(), &env).is_err());
 /// ```
 pub fn check_numeric(expr: &Expr, env: &dyn Scope) -> Result<(), Diagnostics> {
-    let mut c = Checker::new(env, expr.to_string(), false);
+    let mut c = Checker::new(env, Source::Expr(expr), false);
     if let Some(Type::Bool) = c.infer(expr) {
         let d = c.error(
             Code::TypeMismatch,
@@ -482,7 +482,7 @@ pub fn check_numeric(expr: &Expr, env: &dyn Scope) -> Result<(), Diagnostics> {
 /// assert_eq!(err.0[0].code.as_str(), "PLP0111");
 /// ```
 pub fn check_value(value: &Expr, ty: &VarType, env: &dyn Scope) -> Result<(), Diagnostics> {
-    let mut c = Checker::new(env, value.to_string(), false);
+    let mut c = Checker::new(env, Source::Expr(value), false);
     c.check_value_into(value, ty, "the target");
     c.finish_with(Some(())).map(|_| ())
 }
@@ -510,7 +510,7 @@ pub fn check_value(value: &Expr, ty: &VarType, env: &dyn Scope) -> Result<(), Di
 /// assert_eq!(err.0[0].code.as_str(), "PLP0004");
 /// ```
 pub fn check_assignment(assignment: &Assignment, env: &dyn Scope) -> Result<(), Diagnostics> {
-    let mut c = Checker::new(env, String::new(), false);
+    let mut c = Checker::new(env, Source::None, false);
     c.assignment(assignment);
     c.finish_with(Some(())).map(|_| ())
 }
@@ -533,7 +533,7 @@ pub fn check_assignment(assignment: &Assignment, env: &dyn Scope) -> Result<(), 
 /// assert!(check_effect(&fx[0], &env).is_ok());
 /// ```
 pub fn check_effect(effect: &Effect, env: &dyn Scope) -> Result<(), Diagnostics> {
-    let mut c = Checker::new(env, String::new(), false);
+    let mut c = Checker::new(env, Source::None, false);
     c.effect(effect);
     c.finish_with(Some(())).map(|_| ())
 }
@@ -577,7 +577,10 @@ pub(crate) fn find_name(text: &str, name: &str, from: usize) -> Option<TextSpan>
 
 struct Checker<'s> {
     scope: &'s dyn Scope,
-    text: String,
+    /// What the checked text is printed from: only diagnostics need the
+    /// text, so it is printed on the first one.
+    source: Source<'s>,
+    text: std::cell::OnceCell<String>,
     from: usize,
     bound: Vec<String>,
     allow_deadlock: bool,
@@ -585,11 +588,25 @@ struct Checker<'s> {
     diags: Diagnostics,
 }
 
+/// The text a [`Checker`]'s diagnostics point into.
+#[derive(Clone, Copy)]
+enum Source<'s> {
+    /// No text (effects set one per assignment).
+    None,
+    /// A printed expression.
+    Expr(&'s Expr),
+    /// A printed assignment.
+    Assignment(&'s Assignment),
+    /// A printed effect (a `forall`).
+    Effect(&'s Effect),
+}
+
 impl<'s> Checker<'s> {
-    fn new(scope: &'s dyn Scope, text: String, allow_deadlock: bool) -> Checker<'s> {
+    fn new(scope: &'s dyn Scope, source: Source<'s>, allow_deadlock: bool) -> Checker<'s> {
         Checker {
             scope,
-            text,
+            source,
+            text: std::cell::OnceCell::new(),
             from: 0,
             bound: Vec::new(),
             allow_deadlock,
@@ -605,23 +622,35 @@ impl<'s> Checker<'s> {
         }
     }
 
-    fn set_text(&mut self, text: String, from: usize) {
-        self.text = text;
+    fn set_source(&mut self, source: Source<'s>, from: usize) {
+        self.source = source;
+        self.text = std::cell::OnceCell::new();
         self.from = from;
         self.reported.clear();
     }
 
+    /// The checked text, printed on first use.
+    fn text(&self) -> &str {
+        self.text.get_or_init(|| match self.source {
+            Source::None => String::new(),
+            Source::Expr(e) => e.to_string(),
+            Source::Assignment(a) => a.to_string(),
+            Source::Effect(e) => e.to_string(),
+        })
+    }
+
     fn whole(&self) -> TextSpan {
-        TextSpan::new(self.from.min(self.text.len()), self.text.len())
+        let text = self.text();
+        TextSpan::new(self.from.min(text.len()), text.len())
     }
 
     fn span_of(&self, e: &Expr) -> TextSpan {
+        let text = self.text();
         let found = match e {
-            Expr::Var(n) => find_name(&self.text, n, self.from),
+            Expr::Var(n) => find_name(text, n, self.from),
             _ => {
                 let s = e.to_string();
-                self.text
-                    .get(self.from.min(self.text.len())..)
+                text.get(self.from.min(text.len())..)
                     .and_then(|t| t.find(&s))
                     .map(|i| TextSpan::new(self.from + i, self.from + i + s.len()))
             }
@@ -637,7 +666,7 @@ impl<'s> Checker<'s> {
         help: impl Into<String>,
     ) -> Diagnostic {
         Diagnostic::error(code, message)
-            .in_text(self.text.clone(), span)
+            .in_text(self.text().to_string(), span)
             .with_help(help)
     }
 
@@ -664,7 +693,7 @@ impl<'s> Checker<'s> {
                 "declare `{name}` as a variable, constant or parameter, or check the spelling"
             ),
         };
-        let span = find_name(&self.text, name, self.from).unwrap_or_else(|| self.whole());
+        let span = find_name(self.text(), name, self.from).unwrap_or_else(|| self.whole());
         let d = self.error(
             Code::UnknownName,
             format!("unknown {what} `{name}`"),
@@ -874,7 +903,8 @@ impl<'s> Checker<'s> {
                     Some(Symbol::Constant(_)) => {}
                     Some(Symbol::Bound) => constant = false,
                     Some(s) => {
-                        let span = find_name(&self.text, n, self.from).unwrap_or(self.whole());
+                        let span =
+                            find_name(self.text(), n, self.from).unwrap_or_else(|| self.whole());
                         let d = self.error(
                             Code::InvalidQuantifierDomain,
                             format!(
@@ -987,10 +1017,9 @@ impl<'s> Checker<'s> {
         }
     }
 
-    fn assignment(&mut self, a: &Assignment) {
-        let text = a.to_string();
+    fn assignment(&mut self, a: &'s Assignment) {
         let value_from = a.target.len() + 3;
-        self.set_text(text, 0);
+        self.set_source(Source::Assignment(a), 0);
         let target_span = TextSpan::new(0, a.target.len());
         let target_desc = format!("`{}`", a.target);
         let is_literal = a.target.is_empty()
@@ -1055,11 +1084,11 @@ impl<'s> Checker<'s> {
         }
     }
 
-    fn effect(&mut self, effect: &Effect) {
+    fn effect(&mut self, effect: &'s Effect) {
         match effect {
             Effect::Assign(a) => self.assignment(a),
             Effect::When { condition, effects } => {
-                self.set_text(condition.to_string(), 0);
+                self.set_source(Source::Expr(condition), 0);
                 match self.infer(condition) {
                     Some(Type::Bool) | None => {}
                     Some(t) => self.mismatch(
@@ -1078,7 +1107,7 @@ impl<'s> Checker<'s> {
                 hi,
                 effects,
             } => {
-                self.set_text(effect.to_string(), 0);
+                self.set_source(Source::Effect(effect), 0);
                 self.quant_bounds(lo, hi);
                 self.bound.push(var.clone());
                 for e in effects {

@@ -1,5 +1,7 @@
 //! The automaton of one PLP (semantics in the [module docs](super)).
 
+use std::borrow::Cow;
+
 use crate::hash::HashSet;
 
 use super::emit::{AutomatonBuilder, EdgeSpec, all, and, any, not};
@@ -143,12 +145,12 @@ fn add(v: VarId, delta: i64) -> Update {
 }
 
 impl PlpCx<'_, '_, '_> {
-    fn field(&self, name: &str) -> ModelPath {
+    fn field(&self, name: impl Into<Cow<'static, str>>) -> ModelPath {
         self.path.clone().field(name)
     }
 
     /// A maintain's termination list: its conditions, and its time-outs in ticks.
-    fn terminations(&mut self, ts: &[Termination], field: &str) -> (Vec<Expr>, Vec<i64>) {
+    fn terminations(&mut self, ts: &[Termination], field: &'static str) -> (Vec<Expr>, Vec<i64>) {
         let mut conditions = Vec::new();
         let mut timeouts = Vec::new();
         for (k, t) in ts.iter().enumerate() {
@@ -163,12 +165,16 @@ impl PlpCx<'_, '_, '_> {
         (conditions, timeouts)
     }
 
-    fn cond(&mut self, e: &MExpr, field: &str) -> Expr {
+    fn cond(&mut self, e: &MExpr, field: &'static str) -> Expr {
         let path = self.field(field);
         self.cx.condition(&mut self.diags, e, Some(self.i), &path)
     }
 
-    fn conds<'e>(&mut self, es: impl IntoIterator<Item = &'e MExpr>, field: &str) -> Vec<Expr> {
+    fn conds<'e>(
+        &mut self,
+        es: impl IntoIterator<Item = &'e MExpr>,
+        field: &'static str,
+    ) -> Vec<Expr> {
         let path = self.field(field);
         es.into_iter()
             .enumerate()
@@ -197,7 +203,11 @@ impl PlpCx<'_, '_, '_> {
         u
     }
 
-    fn assignments(&mut self, list: &[Assignment], field: &str) -> Vec<Update> {
+    fn assignments(
+        &mut self,
+        list: &[Assignment],
+        field: impl Into<Cow<'static, str>>,
+    ) -> Vec<Update> {
         let path = self.field(field);
         let mut out = Vec::new();
         for (k, a) in list.iter().enumerate() {
@@ -444,7 +454,7 @@ impl PlpCx<'_, '_, '_> {
         name: &str,
         runtime: &Given<Distribution>,
         bounds: &[i64],
-        field: &str,
+        field: &'static str,
     ) -> Phase {
         let path = self.field(field);
         let reset = Update::reset(self.clock);
@@ -668,7 +678,7 @@ impl PlpCx<'_, '_, '_> {
         success: &Given<Decimal>,
         modes: &[FailureMode],
         general: Option<&Given<Decimal>>,
-        field: &str,
+        field: &'static str,
     ) -> Vec<(Option<MExpr>, Vec<Decimal>)> {
         // The case list comes from the first conditional probability.
         let mut all_given: Vec<&Given<Decimal>> = vec![success];
@@ -727,7 +737,7 @@ impl PlpCx<'_, '_, '_> {
     }
 
     /// Exact integer weights for probabilities.
-    fn weights(&mut self, probs: &[Decimal], field: &str) -> Vec<u64> {
+    fn weights(&mut self, probs: &[Decimal], field: &'static str) -> Vec<u64> {
         let scale = Decimal::common_scale(probs.iter().copied());
         let path = self.field(field);
         probs
@@ -1064,7 +1074,7 @@ impl PlpCx<'_, '_, '_> {
         name: &str,
         runtime: &Given<Distribution>,
         effects: Vec<Update>,
-        field: &str,
+        field: &'static str,
     ) -> Outcome {
         let trap = self.trap(&format!("trap_failure_{name}"), name);
         let ph = self.phase(&format!("failure_{name}"), runtime, &[], field);
@@ -1093,7 +1103,7 @@ impl PlpCx<'_, '_, '_> {
         let mut out = Vec::new();
         for (k, m) in modes.iter().enumerate() {
             if live(k + 1) {
-                let fx = self.assignments(&m.effects, &format!("failure_modes[{k}].effects"));
+                let fx = self.assignments(&m.effects, format!("failure_modes[{k}].effects"));
                 out.push(Some(self.failure_phase(
                     &m.name,
                     runtime,
@@ -1147,7 +1157,7 @@ impl PlpCx<'_, '_, '_> {
         cases: Vec<(Option<MExpr>, Vec<Decimal>)>,
         success: (Node, Vec<Update>),
         failures: Vec<Option<Outcome>>,
-        field: &str,
+        field: &'static str,
     ) {
         let mut outcomes = vec![Some(Outcome {
             entry: success.0,
@@ -1164,7 +1174,7 @@ impl PlpCx<'_, '_, '_> {
         first_updates: Vec<Update>,
         cases: Vec<(Option<MExpr>, Vec<Decimal>)>,
         outcomes: Vec<Option<Outcome>>,
-        field: &str,
+        field: &'static str,
     ) {
         let path = self.field(field);
         let mut earlier: Vec<Expr> = Vec::new();

@@ -329,7 +329,7 @@ pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Di
                 root.name
             ),
         )
-        .at(ModelPath::root().field(root.name))
+        .at(ModelPath::root().field(root.name.to_string()))
         .in_file(xml::location(file, root.pos))
         .with_help(help)
         .into());
