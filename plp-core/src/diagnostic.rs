@@ -27,6 +27,7 @@
 use std::borrow::Cow;
 use std::collections::HashMap;
 use std::fmt;
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
@@ -326,8 +327,8 @@ pub enum PathItem {
     Constant(String),
     /// A resource declaration.
     Resource(String),
-    /// A PLP.
-    Plp(String),
+    /// A PLP (shared: every path into a PLP starts with its name).
+    Plp(Arc<str>),
     /// A control graph.
     Graph(String),
     /// A node of a control graph.
@@ -368,8 +369,8 @@ impl ModelPath {
         ModelPath(Vec::new())
     }
     /// A path starting at a PLP.
-    pub fn plp(name: impl Into<String>) -> ModelPath {
-        ModelPath(vec![PathItem::Plp(name.into())])
+    pub fn plp(name: impl AsRef<str>) -> ModelPath {
+        ModelPath(vec![PathItem::Plp(Arc::from(name.as_ref()))])
     }
     /// A path starting at a control graph.
     pub fn graph(name: impl Into<String>) -> ModelPath {
@@ -784,8 +785,15 @@ mod tests {
         assert!(copy.0.capacity() >= base.0.len() + 2);
         let before = copy.0.as_ptr();
         let extended = copy.index(0).field("effects");
-        assert_eq!(extended.0.as_ptr(), before, "extending the copy reallocated");
-        assert_eq!(extended.to_string(), "plp `move` › failure_modes[0] › effects");
+        assert_eq!(
+            extended.0.as_ptr(),
+            before,
+            "extending the copy reallocated"
+        );
+        assert_eq!(
+            extended.to_string(),
+            "plp `move` › failure_modes[0] › effects"
+        );
         // A field named at run time is kept as written.
         let named = ModelPath::root().field(format!("failure_modes[{}].effects", 2));
         assert_eq!(named.to_string(), "failure_modes[2].effects");

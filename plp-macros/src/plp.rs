@@ -1001,7 +1001,7 @@ pub fn validate(def: &PlpDef, errors: &mut Errors, fallback: Span, skip_missing:
         ..Default::default()
     };
     let own = |d: &plp_core::Diagnostic| match d.path.0.first() {
-        Some(PathItem::Plp(n)) => *n == plp.name,
+        Some(PathItem::Plp(n)) => **n == *plp.name,
         Some(PathItem::Resource(_)) => false,
         _ => true,
     };
