@@ -361,7 +361,7 @@ impl<'s> Ctx<'s> {
     }
 
     /// [`Shared::int32`], reporting into the translation's diagnostics.
-    pub fn int32(&mut self, v: i128, what: &str, path: &ModelPath) -> i64 {
+    pub fn int32(&mut self, v: i128, what: impl std::fmt::Display, path: &ModelPath) -> i64 {
         self.shared.int32(&mut self.diags, v, what, path)
     }
 
@@ -400,7 +400,14 @@ impl<'s> Ctx<'s> {
 
 impl Shared<'_> {
     /// An integer value that must fit UPPAAL's 32-bit int.
-    pub fn int32(&self, diags: &mut Diagnostics, v: i128, what: &str, path: &ModelPath) -> i64 {
+    /// `what` names the number in the message; it is formatted only then.
+    pub fn int32(
+        &self,
+        diags: &mut Diagnostics,
+        v: i128,
+        what: impl std::fmt::Display,
+        path: &ModelPath,
+    ) -> i64 {
         match i32::try_from(v) {
             Ok(v) => i64::from(v),
             Err(_) => {
@@ -420,7 +427,7 @@ impl Shared<'_> {
     /// A time in ticks.
     pub fn ticks(&self, diags: &mut Diagnostics, t: Decimal, path: &ModelPath) -> i64 {
         match t.scaled_to(self.scales.time.ilog10()) {
-            Some(v) => self.int32(diags, v, &format!("the time {t}"), path),
+            Some(v) => self.int32(diags, v, format_args!("the time {t}"), path),
             None => {
                 diags.push(
                     Diagnostic::error(
@@ -447,12 +454,12 @@ impl Shared<'_> {
             (Value::Bool(b), _) => i64::from(*b),
             (Value::Num(d), VarType::Real { .. }) => {
                 match d.scaled_to(self.scales.value.ilog10()) {
-                    Some(x) => self.int32(diags, x, &format!("the value {d}"), path),
+                    Some(x) => self.int32(diags, x, format_args!("the value {d}"), path),
                     None => 0,
                 }
             }
             (Value::Num(d), _) => match d.to_i64() {
-                Some(x) => self.int32(diags, i128::from(x), &format!("the value {d}"), path),
+                Some(x) => self.int32(diags, i128::from(x), format_args!("the value {d}"), path),
                 None => {
                     diags.push(
                         Diagnostic::error(Code::InexactNumber, format!("{d} is not an integer"))
@@ -621,7 +628,7 @@ impl Ctx<'_> {
                             Kind::Real,
                         ),
                     };
-                    let units = self.int32(units, &format!("the constant {}", c.name), &path);
+                    let units = self.int32(units, format_args!("the constant {}", c.name), &path);
                     let name = self.alloc.claim(&c.name);
                     Resolved::Const(self.net.add_const(name, units), kind)
                 }
@@ -754,7 +761,7 @@ impl Ctx<'_> {
     fn resource_units(&mut self, d: Decimal, name: &str, path: &ModelPath) -> i64 {
         let v = d.scaled_to(self.resource_scale(name)).unwrap_or(0);
         self.shared
-            .int32(&mut self.diags, v, &format!("the quantity {d}"), path)
+            .int32(&mut self.diags, v, format_args!("the quantity {d}"), path)
     }
 
     /// Variables read by conditions that must take effect at once.

@@ -747,7 +747,7 @@ impl PlpCx<'_, '_, '_> {
                 u64::try_from(self.cx.int32(
                     &mut self.diags,
                     w,
-                    &format!("the weight of {p}"),
+                    format_args!("the weight of {p}"),
                     &path,
                 ))
                 .unwrap_or(0)
