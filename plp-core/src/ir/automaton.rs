@@ -421,6 +421,19 @@ impl PartialEq for Automaton {
     }
 }
 
+/// Moves a table with spare capacity into one of its exact size.
+///
+/// `Vec::shrink_to_fit` asks the allocator to shrink in place, and an
+/// allocator may keep the block when the new size is not much smaller (with
+/// mimalloc: at least half); a new allocation of the exact size frees it.
+fn exact<T>(v: &mut Vec<T>) {
+    if v.capacity() > v.len() {
+        let mut fit = Vec::with_capacity(v.len());
+        fit.append(v);
+        *v = fit;
+    }
+}
+
 /// Automata with at most this many locations are searched linearly by name.
 const LINEAR_LOOKUP: usize = 16;
 
@@ -498,11 +511,11 @@ impl Automaton {
     /// Gives back the spare capacity of the tables (a network holds
     /// many automata, built by pushing one item at a time).
     pub(crate) fn shrink_to_fit(&mut self) {
-        self.locations.shrink_to_fit();
-        self.branchpoints.shrink_to_fit();
-        self.edges.shrink_to_fit();
+        exact(&mut self.locations);
+        exact(&mut self.branchpoints);
+        exact(&mut self.edges);
         for e in &mut self.edges {
-            e.updates.shrink_to_fit();
+            exact(&mut e.updates);
         }
     }
     /// Sets the initial location.
@@ -655,5 +668,34 @@ impl Adjacency {
             Node::Location(l) => self.from_location(l),
             Node::Branchpoint(b) => self.from_branchpoint(b),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shrinking_leaves_every_table_at_its_exact_size_and_content() {
+        let mut a = Automaton::new("A", Origin::Plp { name: "A".into() });
+        let mut ids = Vec::new();
+        for i in 0..9 {
+            ids.push(a.add_location(Location::normal(format!("l{i}"))));
+        }
+        a.add_branchpoint(Branchpoint::new());
+        for w in ids.windows(2) {
+            let mut e = Edge::new(w[0], w[1]);
+            e.updates.reserve(4);
+            e.updates.push(Update::reset(ClockId(0)));
+            a.add_edge(e);
+        }
+        let before = a.clone();
+        a.shrink_to_fit();
+        assert_eq!(a, before);
+        assert_eq!(a.locations.capacity(), 9);
+        assert_eq!(a.branchpoints.capacity(), 1);
+        assert_eq!(a.edges.capacity(), 8);
+        assert!(a.edges.iter().all(|e| e.updates.capacity() == 1));
+        assert_eq!(a.location_by_name("l8"), Some(ids[8]));
     }
 }
