@@ -52,6 +52,9 @@ fn err(offset: usize, message: impl Into<String>, help: impl Into<String>) -> Ex
 /// # Errors
 /// An [`ExprError`] at the first character that does not fit the grammar.
 pub fn parse_value(text: &str) -> Result<Expr, ExprError> {
+    if let Some(e) = lone_operand(text) {
+        return Ok(e);
+    }
     let operators = text.bytes().filter(|b| b"+-*/".contains(b)).count();
     if operators > MAX_OPERATORS {
         return Err(err(
@@ -82,6 +85,37 @@ pub fn parse_value(text: &str) -> Result<Expr, ExprError> {
         return Err(p.unexpected("an operator (`+ - * /`) or the end"));
     }
     Ok(e)
+}
+
+/// A text that is one name or one decimal literal (the common case) read
+/// without the parser, as the parser reads it; `None` for anything else,
+/// which the parser then reads (or explains).
+fn lone_operand(text: &str) -> Option<Expr> {
+    let t = text.trim_matches(|c: char| c.is_ascii_whitespace());
+    let first = *t.as_bytes().first()?;
+    if first.is_ascii_alphabetic() || first == b'_' {
+        t.bytes()
+            .all(|c| c.is_ascii_alphanumeric() || c == b'_')
+            .then(|| name(t))
+    } else if first.is_ascii_digit() || first == b'.' {
+        if !t.bytes().all(|c| c.is_ascii_digit() || c == b'.') {
+            return None;
+        }
+        t.parse::<Decimal>().ok().map(Expr::Num)
+    } else {
+        None
+    }
+}
+
+/// A name: `TRUE` and `FALSE` (any case) are the literals.
+fn name(name: &str) -> Expr {
+    if name.eq_ignore_ascii_case("TRUE") {
+        Expr::Bool(true)
+    } else if name.eq_ignore_ascii_case("FALSE") {
+        Expr::Bool(false)
+    } else {
+        Expr::Var(name.to_string())
+    }
 }
 
 /// Parses a plain decimal number (a probability, a time).
@@ -254,12 +288,7 @@ impl P<'_> {
                 {
                     self.i += 1;
                 }
-                let name = &self.text[start..self.i];
-                Ok(match name.to_ascii_uppercase().as_str() {
-                    "TRUE" => Expr::Bool(true),
-                    "FALSE" => Expr::Bool(false),
-                    _ => Expr::Var(name.to_string()),
-                })
+                Ok(name(&self.text[start..self.i]))
             }
             _ => Err(self.unexpected("a number, a name, TRUE, FALSE or `(`")),
         }

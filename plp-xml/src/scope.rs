@@ -119,6 +119,15 @@ impl Doc {
 
     /// Resolves every name of a parsed expression.
     pub fn resolve_expr(&mut self, e: Expr, pos: Pos, el: &Element) -> Expr {
+        // The common operands directly; the same as the general case below.
+        match e {
+            Expr::Bool(_) | Expr::Num(_) => return e,
+            Expr::Var(n) => {
+                let r = self.resolve(&n, pos, el);
+                return Expr::Var(if r == n { n } else { r });
+            }
+            _ => {}
+        }
         let mut map: HashMap<String, String> = HashMap::default();
         for n in e.names() {
             let r = self.resolve(n, pos, el);

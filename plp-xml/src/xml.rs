@@ -461,7 +461,10 @@ fn find_attr(tag: &str, key: &str, from: usize) -> Option<usize> {
 
 /// The local part of a qualified name (after the last `:`).
 pub(crate) fn local(qname: &str) -> &str {
-    qname.rsplit(':').next().unwrap_or(qname)
+    match qname.bytes().rposition(|b| b == b':') {
+        Some(colon) => qname.get(colon + 1..).unwrap_or(qname),
+        None => qname,
+    }
 }
 
 #[cfg(test)]
@@ -568,6 +571,11 @@ mod tests {
             "<a>\r\n x\r\n</a>",
             "<a>",
             "",
+            "<a x=\"=\" b=\"2\"/>",
+            "<a x=\"a b =\" b=\"2\"/>",
+            "<a x=\" b\u{a0}=\" b=\"2\"/>",
+            "<a x=\"q\u{85}b=\" \u{85}b=\"2\"/>",
+            "<p:a\n  p:x=\"1\"\n\tq:y='é'>\né<b:c é:d=\"2\"\n/></p:a>",
         ];
         for d in docs {
             let general = parse_general(d, "f");
@@ -583,6 +591,57 @@ mod tests {
         assert!(plain::parse(docs[3]).is_some());
         assert!(plain::parse(docs[4]).is_none());
         assert!(plain::parse(docs[6]).is_some());
+    }
+
+    use proptest::prelude::*;
+
+    /// Well-formed documents (mostly): prefixed names, attributes whose
+    /// values hold `=`, names of other attributes, breaks, tabs, entities
+    /// and non-ASCII text, whitespace and breaks between everything,
+    /// comments and text.
+    fn document() -> impl Strategy<Value = String> {
+        let name = "[aé](:?[ab]){0,2}";
+        let space = "[ \t\n]{0,2}";
+        let value = "[ab =é\t\n]{0,6}(&amp;)?";
+        let attr = (space, name, space, space, value, any::<bool>()).prop_map(
+            |(s, k, s1, s2, v, single)| {
+                let q = if single { '\'' } else { '"' };
+                format!(" {s}{k}{s1}={s2}{q}{v}{q}")
+            },
+        );
+        let leaf = ("[ \n]{0,2}(é|<!--a\n?-->|x\n?é?y|<\\?p\n?\\?>)?[ \n]{0,2}").boxed();
+        let element = leaf.prop_recursive(4, 24, 4, move |inner| {
+            (
+                name,
+                proptest::collection::vec(attr.clone(), 0..4),
+                proptest::collection::vec(inner, 0..4),
+                any::<bool>(),
+                "[ \n]?",
+            )
+                .prop_map(|(n, attrs, children, empty, s)| {
+                    let attrs = attrs.concat();
+                    if empty && children.is_empty() {
+                        format!("<{n}{attrs}{s}/>")
+                    } else {
+                        format!("<{n}{attrs}{s}>{}</{n}{s}>", children.concat())
+                    }
+                })
+        });
+        ("(<\\?xml version=\"1\\.0\"\\?>)?\n?", element, "\n?").prop_map(|(a, b, c)| a + &b + &c)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 1024, ..ProptestConfig::default() })]
+
+        /// Whatever the plain reader accepts, it reads as the general
+        /// reader does.
+        #[test]
+        fn plain_agrees_with_general_on_generated_documents(d in document()) {
+            let general = parse_general(&d, "f");
+            if let Some(p) = plain::parse(&d) {
+                prop_assert_eq!(Ok(&p), general.as_ref(), "{:?}", d);
+            }
+        }
     }
 
     #[test]

@@ -4,8 +4,9 @@
 //! part of XML: elements with quoted attributes, whitespace between them,
 //! comments, the XML declaration and processing instructions. This reader
 //! builds the same [`Element`] tree as the general reader (quick-xml, in the
-//! parent module) for such documents, in one pass over the text, with
-//! positions tracked incrementally instead of through a line table.
+//! parent module) for such documents, in one pass over the text: the scan
+//! counts the line breaks it passes, so a position is its line and the
+//! characters since the line's start (no line table, no second pass).
 //!
 //! It gives up (returns `None`) on anything else — a DOCTYPE, CDATA, an
 //! entity or a carriage return in text, an attribute value that quick-xml
@@ -24,11 +25,6 @@ use quick_xml::name::QName;
 
 use super::{Attr, Element, MAX_DEPTH, Pos};
 
-/// Whitespace as XML (and quick-xml) defines it.
-fn is_space(b: u8) -> bool {
-    matches!(b, b' ' | b'\t' | b'\n' | b'\r')
-}
-
 /// Bytes of the names this reader accepts: ASCII letters, digits, `_`, `-`,
 /// `.`, `:`, and any non-ASCII byte (quick-xml takes a name up to the next
 /// whitespace, `/` or `>`, so both readers end names at the same place).
@@ -43,39 +39,32 @@ const NAME_BYTES: [bool; 256] = {
     t
 };
 
-/// Line and column of increasing byte offsets, each computed from the
-/// previous one (so the whole text is scanned once).
-struct Cursor<'a> {
-    bytes: &'a [u8],
-    offset: usize,
+/// A start tag whose element is not closed yet: the element without its
+/// children, and where they start in [`Plain::done`].
+struct Open<'a> {
+    name: &'a str,
+    qname: &'a str,
+    attrs: Vec<Attr<'a>>,
+    text: String,
     pos: Pos,
-}
-
-impl Cursor<'_> {
-    /// The position of `to`, which must not be before the previous offset.
-    fn pos(&mut self, to: usize) -> Pos {
-        let seg = self.bytes.get(self.offset..to).unwrap_or(&[]);
-        // Characters are counted as the bytes that do not continue one.
-        let chars = |s: &[u8]| s.iter().filter(|b| (**b as i8) >= -0x40).count();
-        match memchr::memrchr(b'\n', seg) {
-            Some(last) => {
-                self.pos.line += memchr::memchr_iter(b'\n', seg).count();
-                self.pos.column = 1 + chars(seg.get(last + 1..).unwrap_or(&[]));
-            }
-            None => self.pos.column += chars(seg),
-        }
-        self.offset = to;
-        self.pos
-    }
+    first_child: usize,
 }
 
 /// The reader's state: the text, where it is, the open elements.
 struct Plain<'a> {
     text: &'a str,
     bytes: &'a [u8],
-    cursor: Cursor<'a>,
-    /// The open elements, each with where its children start in `done`.
-    stack: Vec<(Element<'a>, usize)>,
+    /// The line of the scan (1-based) and the offset where that line
+    /// starts: every line break the scan passes moves both.
+    line: usize,
+    line_start: usize,
+    /// Whether the text is ASCII, so that a column is a byte count.
+    ascii: bool,
+    /// The last position given (offset, column), from which the next one
+    /// on the same line counts on (for text that is not ASCII).
+    last: (usize, usize),
+    /// The open elements.
+    stack: Vec<Open<'a>>,
     /// The finished children of the open elements, in order: an element's
     /// children move into a list of their exact size when it closes.
     done: Vec<Element<'a>>,
@@ -87,6 +76,10 @@ struct Plain<'a> {
     /// general reader's search for the next attribute name would start.
     tag_start: usize,
     search_from: usize,
+    /// Whether the previous attribute value of the tag holds `=` (only then
+    /// can the general reader's search stop inside it, see
+    /// [`Plain::attribute`]).
+    value_has_eq: bool,
 }
 
 /// Reads a plain document into its root element; `None` when the document is
@@ -96,18 +89,18 @@ pub(super) fn parse(text: &str) -> Option<Element<'_>> {
     let mut r = Plain {
         text,
         bytes,
-        cursor: Cursor {
-            bytes,
-            offset: 0,
-            pos: Pos { line: 1, column: 1 },
-        },
-        stack: Vec::new(),
-        done: Vec::new(),
+        line: 1,
+        line_start: 0,
+        ascii: text.is_ascii(),
+        last: (0, 1),
+        stack: Vec::with_capacity(16),
+        done: Vec::with_capacity(32),
         root: None,
-        attrs: Vec::new(),
-        keys: Vec::new(),
+        attrs: Vec::with_capacity(8),
+        keys: Vec::with_capacity(8),
         tag_start: 0,
         search_from: 0,
+        value_has_eq: false,
     };
     let mut i = 0;
     while let Some(lt) = r.text_run(i)? {
@@ -122,46 +115,103 @@ pub(super) fn parse(text: &str) -> Option<Element<'_>> {
 }
 
 impl<'a> Plain<'a> {
+    /// Notes the line break at `at`.
+    fn line_break(&mut self, at: usize) {
+        self.line += 1;
+        self.line_start = at + 1;
+    }
+
+    /// Notes the line breaks in `from..to`, a span scanned without looking
+    /// at each byte.
+    fn line_breaks(&mut self, from: usize, to: usize) {
+        let seg = self.bytes.get(from..to).unwrap_or(&[]);
+        if let Some(last) = memchr::memrchr(b'\n', seg) {
+            self.line += memchr::memchr_iter(b'\n', seg).count();
+            self.line_start = from + last + 1;
+        }
+    }
+
+    /// The position of offset `to`, on the line of the scan: the scan has
+    /// passed every line break before `to` and none after it. Offsets are
+    /// asked for in increasing order.
+    fn pos(&mut self, to: usize) -> Pos {
+        let column = if self.ascii {
+            to - self.line_start + 1
+        } else {
+            let (from, base) = if self.last.0 >= self.line_start && self.last.0 <= to {
+                self.last
+            } else {
+                (self.line_start, 1)
+            };
+            // Characters are counted as the bytes that do not continue one.
+            let seg = self.bytes.get(from..to).unwrap_or(&[]);
+            base + seg.iter().filter(|b| (**b as i8) >= -0x40).count()
+        };
+        self.last = (to, column);
+        Pos {
+            line: self.line,
+            column,
+        }
+    }
+
     /// Text from `from` to the next markup: kept (trimmed) inside an
     /// element; outside the root only whitespace is accepted. Gives where
     /// the next markup starts, `Some(None)` at the end of the text.
     fn text_run(&mut self, from: usize) -> Option<Option<usize>> {
         // Mostly only whitespace (as `str::trim` sees it) stands between tags.
         let mut i = from;
-        while let Some(b) = self.bytes.get(i) {
+        while let Some(&b) = self.bytes.get(i) {
             match b {
                 b'<' => return Some(Some(i)),
-                b' ' | b'\t'..=b'\r' => i += 1,
+                b'\n' => self.line_break(i),
+                b' ' | b'\t'..=b'\r' => {}
                 _ => break,
             }
+            i += 1;
         }
         let lt = memchr::memchr(b'<', self.bytes.get(i..)?).map(|k| i + k);
-        let trimmed = self.text.get(from..lt.unwrap_or(self.bytes.len()))?.trim();
+        let end = lt.unwrap_or(self.bytes.len());
+        self.line_breaks(i, end);
+        let trimmed = self.text.get(from..end)?.trim();
         if !trimmed.is_empty() {
             // `&` starts an entity; `\r` is normalized by the general reader.
             if trimmed.contains(['&', '\r']) {
                 return None;
             }
-            self.stack.last_mut()?.0.text.push_str(trimmed);
+            self.stack.last_mut()?.text.push_str(trimmed);
         }
         Some(lt)
     }
 
-    /// The offset of the first non-whitespace byte from `i`.
-    fn skip_space(&self, mut i: usize) -> usize {
-        while self.bytes.get(i).copied().is_some_and(is_space) {
+    /// The offset of the first byte from `i` that is not whitespace as XML
+    /// (and quick-xml) defines it.
+    fn skip_space(&mut self, mut i: usize) -> usize {
+        while let Some(&b) = self.bytes.get(i) {
+            match b {
+                b'\n' => self.line_break(i),
+                b' ' | b'\t' | b'\r' => {}
+                _ => break,
+            }
             i += 1;
         }
         i
     }
 
-    /// The end of the name starting at `i`.
-    fn name_end(&self, i: usize) -> usize {
-        let rest = self.bytes.get(i..).unwrap_or(&[]);
-        i + rest
-            .iter()
-            .position(|b| !NAME_BYTES[usize::from(*b)])
-            .unwrap_or(rest.len())
+    /// The end of the name starting at `i`, and where its local part
+    /// starts (after its last `:`, as [`super::local`] takes it).
+    fn name_end(&self, i: usize) -> (usize, usize) {
+        let mut end = i;
+        let mut local = i;
+        while let Some(&b) = self.bytes.get(end) {
+            if !NAME_BYTES[usize::from(b)] {
+                break;
+            }
+            if b == b':' {
+                local = end + 1;
+            }
+            end += 1;
+        }
+        (end, local)
     }
 
     /// `<name attr="value" …>` or `<… />` at `lt`; returns the offset after it.
@@ -169,12 +219,14 @@ impl<'a> Plain<'a> {
         if self.root.is_some() {
             return None;
         }
-        let name_end = self.name_end(lt + 1);
+        let (name_end, local) = self.name_end(lt + 1);
         let qname = self.text.get(lt + 1..name_end).filter(|n| !n.is_empty())?;
-        let pos = self.cursor.pos(lt);
+        let name = self.text.get(local..name_end)?;
+        let pos = self.pos(lt);
         self.keys.clear();
         self.tag_start = lt;
         self.search_from = qname.len() + 1;
+        self.value_has_eq = false;
         let mut i = name_end;
         let empty = loop {
             let k = self.skip_space(i);
@@ -191,28 +243,36 @@ impl<'a> Plain<'a> {
                 _ => return None,
             }
         };
-        let el = Element {
-            name: super::local(qname),
-            qname,
-            attrs: self.attrs.drain(..).collect(),
-            children: Vec::new(),
-            text: String::new(),
-            pos,
-        };
+        let attrs = take_from(&mut self.attrs, 0);
         if empty {
-            self.close(el);
+            self.close(Element {
+                name,
+                qname,
+                attrs,
+                children: Vec::new(),
+                text: String::new(),
+                pos,
+            });
         } else {
             if self.stack.len() >= MAX_DEPTH {
                 return None;
             }
-            self.stack.push((el, self.done.len()));
+            self.stack.push(Open {
+                name,
+                qname,
+                attrs,
+                text: String::new(),
+                pos,
+                first_child: self.done.len(),
+            });
         }
         Some(i)
     }
 
     /// `key="value"` at `at`; returns the offset after the closing quote.
     fn attribute(&mut self, at: usize) -> Option<usize> {
-        let key_end = self.name_end(at);
+        let pos = self.pos(at);
+        let (key_end, local) = self.name_end(at);
         let key = self.text.get(at..key_end).filter(|k| !k.is_empty())?;
         let eq = self.skip_space(key_end);
         if self.bytes.get(eq) != Some(&b'=') {
@@ -220,29 +280,49 @@ impl<'a> Plain<'a> {
         }
         let open = self.skip_space(eq + 1);
         let quote = *self.bytes.get(open).filter(|q| matches!(q, b'"' | b'\''))?;
-        let len = memchr::memchr(quote, self.bytes.get(open + 1..)?)?;
-        let raw = self.text.get(open + 1..open + 1 + len)?;
-        // `<` is not allowed in a value; quick-xml rejects duplicates. The
-        // general reader finds each attribute by searching the tag for
+        // The value, up to the closing quote. `<` is not allowed in it; a
+        // tab, line break or entity always changes when normalised.
+        let (mut close, mut normalize, mut has_eq) = (open + 1, false, false);
+        loop {
+            match *self.bytes.get(close)? {
+                b if b == quote => break,
+                b'<' => return None,
+                b'\n' => {
+                    normalize = true;
+                    self.line_break(close);
+                }
+                b'\t' | b'\r' | b'&' => normalize = true,
+                b'=' => has_eq = true,
+                _ => {}
+            }
+            close += 1;
+        }
+        let raw = self.text.get(open + 1..close)?;
+        // quick-xml rejects duplicates.
+        if self.keys.contains(&key) {
+            return None;
+        }
+        // The general reader finds each attribute by searching the tag for
         // `key=` after the previous key, which a value holding ` key=` could
         // mislead: take the attribute only where that search finds it too.
-        if raw.contains('<') || self.keys.contains(&key) {
-            return None;
+        // Between the previous key and this one stand only `=`, quotes,
+        // whitespace and the previous value, and a name holds none of the
+        // first three, so the search can stop early only inside a previous
+        // value, followed there by `=`: without one, it finds this key.
+        if self.value_has_eq {
+            let found =
+                super::find_attr(self.text.get(self.tag_start..)?, key, self.search_from);
+            if found != Some(at - self.tag_start) {
+                return None;
+            }
         }
-        let found = super::find_attr(self.text.get(self.tag_start..)?, key, self.search_from);
-        if found != Some(at - self.tag_start) {
-            return None;
-        }
+        self.value_has_eq = has_eq;
         self.search_from = at - self.tag_start + key.len();
-        let value = if raw
-            .bytes()
-            .any(|b| matches!(b, b'\t' | b'\r' | b'\n' | b'&'))
-        {
+        let value = if normalize {
             let written = Attribute {
                 key: QName(key),
                 value: Cow::Borrowed(raw),
             };
-            // A tab, line break or entity always changes when normalised.
             Cow::Owned(
                 written
                     .normalized_value(XmlVersion::Implicit1_0)
@@ -254,11 +334,11 @@ impl<'a> Plain<'a> {
         };
         self.keys.push(key);
         self.attrs.push(Attr {
-            name: super::local(key),
+            name: self.text.get(local..key_end)?,
             value,
-            pos: self.cursor.pos(at),
+            pos,
         });
-        Some(open + 1 + len + 1)
+        Some(close + 1)
     }
 
     /// Attaches a finished element to its parent, or makes it the root.
@@ -272,27 +352,51 @@ impl<'a> Plain<'a> {
 
     /// `</name>` at `lt`, which must close the open element.
     fn end_tag(&mut self, lt: usize) -> Option<usize> {
-        let name_end = self.name_end(lt + 2);
-        let name = self.text.get(lt + 2..name_end)?;
-        let gt = self.skip_space(name_end);
-        if self.bytes.get(gt) != Some(&b'>') || self.stack.last()?.0.qname != name {
+        // The name must be the open element's, and end there.
+        let qname = self.stack.last()?.qname;
+        let name_end = lt + 2 + qname.len();
+        let named = self
+            .bytes
+            .get(lt + 2..name_end)
+            .is_some_and(|n| n == qname.as_bytes());
+        if !named
+            || self
+                .bytes
+                .get(name_end)
+                .is_some_and(|b| NAME_BYTES[usize::from(*b)])
+        {
             return None;
         }
-        let (mut el, first) = self.stack.pop()?;
-        el.children = self.done.drain(first..).collect();
-        self.close(el);
+        let gt = self.skip_space(name_end);
+        if self.bytes.get(gt) != Some(&b'>') {
+            return None;
+        }
+        let open = self.stack.pop()?;
+        let children = take_from(&mut self.done, open.first_child);
+        self.close(Element {
+            name: open.name,
+            qname: open.qname,
+            attrs: open.attrs,
+            children,
+            text: open.text,
+            pos: open.pos,
+        });
         Some(gt + 1)
     }
 
     /// `<?…?>` at `lt` (the XML declaration or an instruction), ended, as
     /// quick-xml ends it, at the first `>` after a `?`.
-    fn instruction(&self, lt: usize) -> Option<usize> {
+    fn instruction(&mut self, lt: usize) -> Option<usize> {
         let mut from = lt + 2;
         loop {
             let gt = from + memchr::memchr(b'>', self.bytes.get(from..)?)?;
             if self.bytes.get(gt - 1) == Some(&b'?') {
                 // quick-xml rejects `<?>`; `<??>` is the shortest accepted.
-                return (gt - lt >= 3).then_some(gt + 1);
+                if gt - lt < 3 {
+                    return None;
+                }
+                self.line_breaks(lt, gt);
+                return Some(gt + 1);
             }
             from = gt + 1;
         }
@@ -300,7 +404,7 @@ impl<'a> Plain<'a> {
 
     /// `<!--…-->` at `lt`, ended, as quick-xml ends it, at the first `>`
     /// after `--` at least six bytes after the `<`.
-    fn comment(&self, lt: usize) -> Option<usize> {
+    fn comment(&mut self, lt: usize) -> Option<usize> {
         if !self.bytes.get(lt..)?.starts_with(b"<!--") {
             return None;
         }
@@ -308,9 +412,22 @@ impl<'a> Plain<'a> {
         loop {
             let gt = from + memchr::memchr(b'>', self.bytes.get(from..)?)?;
             if gt - lt > 5 && self.bytes.get(gt - 2..gt) == Some(b"--") {
+                self.line_breaks(lt, gt);
                 return Some(gt + 1);
             }
             from = gt + 1;
         }
+    }
+}
+
+/// The items of `v` from `first` on, moved into a list of their exact size
+/// (`v` keeps its capacity for the next ones).
+fn take_from<T>(v: &mut Vec<T>, first: usize) -> Vec<T> {
+    if first == 0 {
+        let mut all = Vec::with_capacity(v.len());
+        all.append(v);
+        all
+    } else {
+        v.split_off(first.min(v.len()))
     }
 }
