@@ -33,6 +33,24 @@ pub(crate) const CONDITION_KINDS: &[&str] = &[
     "OR",
 ];
 
+/// `first` followed by [`CONDITION_KINDS`]: the children allowed where a
+/// condition stands next to other elements, as one constant list.
+pub(crate) const fn with_conditions<const N: usize>(first: &[&'static str]) -> [&'static str; N] {
+    assert!(N == first.len() + CONDITION_KINDS.len());
+    let mut out = [""; N];
+    let mut i = 0;
+    while i < first.len() {
+        out[i] = first[i];
+        i += 1;
+    }
+    let mut j = 0;
+    while j < CONDITION_KINDS.len() {
+        out[i + j] = CONDITION_KINDS[j];
+        j += 1;
+    }
+    out
+}
+
 /// Whether an element holds a condition.
 pub(crate) fn is_condition(el: &Element) -> bool {
     CONDITION_KINDS.contains(&el.name)
@@ -213,8 +231,8 @@ pub(crate) fn formula(d: &mut Doc, el: &Element) -> Option<Formula> {
     }
     // `key_description` is required by the schema but carries no meaning for
     // verification; the examples leave it empty, so its absence is not reported.
-    let exprs: Vec<&Element> = el.children_named("expression").collect();
-    let first = exprs.first().copied();
+    let mut exprs = el.children_named("expression");
+    let (first, second, third) = (exprs.next(), exprs.next(), exprs.next());
     let Some(first) = first else {
         d.cx.error(
             Code::MissingElement,
@@ -235,7 +253,7 @@ pub(crate) fn formula(d: &mut Doc, el: &Element) -> Option<Formula> {
             );
             return None;
         }
-        if let Some(extra) = exprs.get(1) {
+        if let Some(extra) = second {
             d.cx.error(
                 Code::UnknownElement,
                 extra,
@@ -264,7 +282,7 @@ pub(crate) fn formula(d: &mut Doc, el: &Element) -> Option<Formula> {
         );
         return None;
     };
-    let Some(second) = exprs.get(1).copied() else {
+    let Some(second) = second else {
         d.cx.error(
             Code::MissingElement,
             el,
@@ -273,7 +291,7 @@ pub(crate) fn formula(d: &mut Doc, el: &Element) -> Option<Formula> {
         );
         return None;
     };
-    if let Some(extra) = exprs.get(2) {
+    if let Some(extra) = third {
         d.cx.error(
             Code::DuplicateElement,
             extra,
@@ -281,7 +299,7 @@ pub(crate) fn formula(d: &mut Doc, el: &Element) -> Option<Formula> {
             "a comparison is `<expression/>` `<operator/>` `<expression/>`",
         );
     }
-    let op_text = d.cx.required_attr(op_el, "type")?.to_string();
+    let op_text = d.cx.required_attr(op_el, "type")?;
     let op = match op_text.trim() {
         "=" | "==" => BinOp::Eq,
         "!=" => BinOp::Ne,
@@ -305,12 +323,12 @@ pub(crate) fn formula(d: &mut Doc, el: &Element) -> Option<Formula> {
 /// Reads a `range_type` element: both bounds with their own inclusivity.
 pub(crate) fn range_bounds(d: &mut Doc, r: &Element) -> Option<(Expr, bool, Expr, bool)> {
     schema::check_empty(&mut d.cx, r);
-    let min = d.cx.required_attr(r, "min_value").map(str::to_string);
-    let max = d.cx.required_attr(r, "max_value").map(str::to_string);
+    let min = d.cx.required_attr(r, "min_value");
+    let max = d.cx.required_attr(r, "max_value");
     let lo_incl = inclusive(d, r, "min_inclusive");
     let hi_incl = inclusive(d, r, "max_inclusive");
-    let lo = d.expr_text(&min?, r, "min_value");
-    let hi = d.expr_text(&max?, r, "max_value");
+    let lo = d.expr_text(min?, r, "min_value");
+    let hi = d.expr_text(max?, r, "max_value");
     Some((lo?, lo_incl?, hi?, hi_incl?))
 }
 
@@ -323,9 +341,8 @@ fn inclusive(d: &mut Doc, r: &Element, attr: &str) -> Option<bool> {
 }
 
 fn quantified(d: &mut Doc, el: &Element) -> Option<Expr> {
-    let mut allowed = vec!["param"];
-    allowed.extend_from_slice(CONDITION_KINDS);
-    schema::check_allowed(&mut d.cx, el, &allowed);
+    const ALLOWED: [&str; 8] = with_conditions(&["param"]);
+    schema::check_allowed(&mut d.cx, el, &ALLOWED);
     let kind = if el.name == "forall_condition" {
         Quantifier::Forall
     } else {

@@ -24,7 +24,7 @@ use plp_core::diagnostic::Code;
 use plp_core::expr::Expr;
 use plp_core::model::{Case, Distribution, Given};
 
-use crate::condition::{self, CONDITION_KINDS};
+use crate::condition::{self, with_conditions};
 use crate::probability::Reported;
 use crate::schema::{self, Occurs, slot};
 use crate::scope::Doc;
@@ -69,9 +69,10 @@ pub(crate) fn runtimes(
 ) -> Result<Option<Given<Distribution>>, Reported> {
     let mark = d.cx.mark();
     schema::check_allowed(&mut d.cx, el, &["distribution", "conditional_distribution"]);
-    let fixed: Vec<&Element> = el.children_named("distribution").collect();
-    let cases: Vec<&Element> = el.children_named("conditional_distribution").collect();
-    if let Some(second) = fixed.get(1) {
+    let mut fixed = el.children_named("distribution");
+    let (first_fixed, second_fixed) = (fixed.next(), fixed.next());
+    let mut cases = el.children_named("conditional_distribution").peekable();
+    if let Some(second) = second_fixed {
         d.cx.error(
             Code::DuplicateElement,
             second,
@@ -79,7 +80,7 @@ pub(crate) fn runtimes(
             "use `<conditional_distribution>` entries for runtimes that depend on conditions",
         );
     }
-    if let (Some(f), Some(_)) = (fixed.first(), cases.first()) {
+    if let (Some(f), Some(_)) = (first_fixed, cases.peek()) {
         d.cx.error(
             Code::DuplicateElement,
             f,
@@ -90,16 +91,15 @@ pub(crate) fn runtimes(
             "use either one `<distribution>` or a list of `<conditional_distribution>`",
         );
     }
-    let result = if let Some(f) = fixed.first() {
+    let result = if let Some(f) = first_fixed {
         distribution(d, f, field, None, pending).map(Given::Always)
-    } else if cases.is_empty() {
+    } else if cases.peek().is_none() {
         None
     } else {
         let mut out = Vec::new();
-        for (i, c) in cases.into_iter().enumerate() {
-            let mut allowed = vec!["distribution"];
-            allowed.extend_from_slice(CONDITION_KINDS);
-            schema::check_allowed(&mut d.cx, c, &allowed);
+        const ALLOWED: [&str; 8] = with_conditions(&["distribution"]);
+        for (i, c) in cases.enumerate() {
+            schema::check_allowed(&mut d.cx, c, &ALLOWED);
             let Some(cond) = condition::the_condition(d, c) else {
                 continue;
             };
@@ -138,14 +138,10 @@ fn distribution(
     pending: &mut Vec<PendingParam>,
 ) -> Option<Distribution> {
     schema::check_allowed(&mut d.cx, el, KINDS);
-    let kinds: Vec<&Element> = el
-        .children
-        .iter()
-        .filter(|c| KINDS.contains(&c.name))
-        .collect();
-    let kind = match kinds.as_slice() {
-        [k] => *k,
-        [] => {
+    let mut kinds = el.children.iter().filter(|c| KINDS.contains(&c.name));
+    let kind = match (kinds.next(), kinds.next()) {
+        (Some(k), None) => k,
+        (None, _) => {
             d.cx.error(
                 Code::MissingElement,
                 el,
@@ -154,7 +150,7 @@ fn distribution(
             );
             return None;
         }
-        [_, second, ..] => {
+        (Some(_), Some(second)) => {
             d.cx.error(
                 Code::DuplicateElement,
                 second,
@@ -237,17 +233,27 @@ impl Params<'_> {
         names: [&[&'static str]; N],
         sqrt: [bool; N],
     ) -> Option<[Decimal; N]> {
-        let mut slots = Vec::new();
+        // At most five names (gamma's); a list for more, should one come.
+        let mut few = [slot("", 0, Occurs::Optional); 5];
+        let mut many = Vec::new();
+        let mut count = 0;
         for (i, alts) in names.iter().enumerate() {
             for n in alts.iter() {
-                slots.push(slot(
-                    n,
-                    u8::try_from(i).unwrap_or(u8::MAX),
-                    Occurs::Optional,
-                ));
+                let s = slot(n, u8::try_from(i).unwrap_or(u8::MAX), Occurs::Optional);
+                match few.get_mut(count) {
+                    Some(free) => *free = s,
+                    None => many.push(s),
+                }
+                count += 1;
             }
         }
-        schema::check_sequence(&mut self.d.cx, kind, &slots);
+        let slots = if many.is_empty() {
+            few.get(..count).unwrap_or_default()
+        } else {
+            many.splice(0..0, few);
+            &many[..]
+        };
+        schema::check_sequence(&mut self.d.cx, kind, slots);
         let mut out = [Decimal::ZERO; N];
         for i in 0..N {
             let found = names[i].iter().find_map(|n| kind.child(n));

@@ -161,10 +161,14 @@ fn read_text(path: &Path) -> Result<String, Diagnostics> {
     })
 }
 
-/// Reads the file at `path` into `buf` (cleared first) and passes its text
-/// to `then`. For the many small files of a PLP directory: the buffer is
-/// reused from file to file, and the file is read to its end without first
-/// asking for its size (one system call fewer than [`std::fs::read`]).
+/// Reads the file at `path` into `buf` and passes its text to `then`. For
+/// the many small files of a PLP directory: the buffer is reused from file
+/// to file (it is zero-filled once, then only overwritten), the file's size
+/// is not asked for, and a file smaller than the buffer takes one read: a
+/// regular file gives fewer bytes than asked for only at its end (the
+/// directory listing keeps only regular files), so a short read needs no
+/// second read to find the end. A file that fills the buffer is read on,
+/// the buffer doubling, until a read gives nothing.
 fn with_text<T>(
     path: &Path,
     buf: &mut Vec<u8>,
@@ -172,15 +176,45 @@ fn with_text<T>(
 ) -> Result<T, Diagnostics> {
     use std::io::Read as _;
     let failed = |e: std::io::Error| Diagnostics::from(io_error(path, &e));
-    let file = std::fs::File::open(path).map_err(failed)?;
-    buf.clear();
-    file.take(u64::MAX).read_to_end(buf).map_err(failed)?;
-    match std::str::from_utf8(buf) {
+    let mut file = std::fs::File::open(path).map_err(failed)?;
+    if buf.is_empty() {
+        buf.resize(READ_BUFFER, 0);
+    }
+    let mut len = 0;
+    loop {
+        if len == buf.len() {
+            buf.resize(2 * len, 0);
+        }
+        let n = match file.read(buf.get_mut(len..).unwrap_or_default()) {
+            Ok(n) => n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(failed(e)),
+        };
+        len += n;
+        if n == 0 || len < buf.len() {
+            break;
+        }
+    }
+    let bytes = buf.get(..len).unwrap_or_default();
+    match std::str::from_utf8(bytes) {
         Ok(text) => Ok(then(text)),
         Err(_) => {
-            let text = xml::decode(buf, &path.display().to_string()).map_err(Diagnostics::from)?;
+            let text =
+                xml::decode(bytes, &path.display().to_string()).map_err(Diagnostics::from)?;
             Ok(then(&text))
         }
+    }
+}
+
+/// The size of each thread's buffer for PLP files (most are a few kB).
+const READ_BUFFER: usize = 1 << 14;
+
+/// A path as text, as [`Path::display`] writes it (without formatting when
+/// it is UTF-8, as it nearly always is).
+fn path_text(path: &Path) -> String {
+    match path.to_str() {
+        Some(s) => s.to_string(),
+        None => path.display().to_string(),
     }
 }
 
@@ -246,13 +280,12 @@ pub fn read_plp_dir(dir: impl AsRef<Path>) -> Result<PlpDir, Diagnostics> {
     let (mut plps, mut reads) = (Vec::new(), Vec::new());
     paths
         .par_iter()
-        .map_init(
-            || Vec::with_capacity(1 << 14),
-            |buf, p| match with_text(p, buf, |text| read_one(text, &p.display().to_string())) {
+        .map_init(Vec::new, |buf, p| {
+            match with_text(p, buf, |text| read_one(text, &path_text(p))) {
                 Ok(read) => read,
                 Err(e) => (None, Read::Errors(e)),
-            },
-        )
+            }
+        })
         .unzip_into_vecs(&mut plps, &mut reads);
     PlpDir::from_reads(plps, reads)
 }

@@ -21,7 +21,7 @@ use plp_core::diagnostic::Code;
 use plp_core::model::{Case, FailureMode, Given};
 
 use crate::assignment;
-use crate::condition::{self, CONDITION_KINDS};
+use crate::condition::{self, with_conditions};
 use crate::schema;
 use crate::scope::Doc;
 use crate::xml::Element;
@@ -57,9 +57,10 @@ pub(crate) fn probability_group(
 ) -> Result<Option<Given<Decimal>>, Reported> {
     let mark = d.cx.mark();
     schema::check_allowed(&mut d.cx, el, &["probability", "conditional_probability"]);
-    let fixed: Vec<&Element> = el.children_named("probability").collect();
-    let cases: Vec<&Element> = el.children_named("conditional_probability").collect();
-    if let Some(second) = fixed.get(1) {
+    let mut fixed = el.children_named("probability");
+    let (first_fixed, second_fixed) = (fixed.next(), fixed.next());
+    let mut cases = el.children_named("conditional_probability").peekable();
+    if let Some(second) = second_fixed {
         d.cx.error(
             Code::DuplicateElement,
             second,
@@ -67,7 +68,7 @@ pub(crate) fn probability_group(
             "use `<conditional_probability>` entries for values that depend on conditions",
         );
     }
-    if let (Some(f), Some(_)) = (fixed.first(), cases.first()) {
+    if let (Some(f), Some(_)) = (first_fixed, cases.peek()) {
         d.cx.error(
             Code::DuplicateElement,
             f,
@@ -78,9 +79,9 @@ pub(crate) fn probability_group(
             "use either one `<probability>` or a list of `<conditional_probability>`",
         );
     }
-    let result = if let Some(f) = fixed.first() {
+    let result = if let Some(f) = first_fixed {
         probability_value(d, f).ok().map(Given::Always)
-    } else if cases.is_empty() {
+    } else if cases.peek().is_none() {
         None
     } else {
         let mut out = Vec::new();
@@ -100,9 +101,8 @@ pub(crate) fn probability_group(
 }
 
 fn conditional_probability(d: &mut Doc, el: &Element) -> Result<Case<Decimal>, Reported> {
-    let mut allowed = vec!["probability"];
-    allowed.extend_from_slice(CONDITION_KINDS);
-    schema::check_allowed(&mut d.cx, el, &allowed);
+    const ALLOWED: [&str; 8] = with_conditions(&["probability"]);
+    schema::check_allowed(&mut d.cx, el, &ALLOWED);
     let cond = condition::the_condition(d, el).ok_or(Reported)?;
     let when = condition::condition(d, cond);
     let Some(p) = el.child("probability") else {
@@ -140,24 +140,21 @@ pub(crate) fn failure_modes(d: &mut Doc, el: &Element) -> Result<Vec<FailureMode
 }
 
 fn failure_mode(d: &mut Doc, el: &Element, j: usize) -> Option<FailureMode> {
-    let mut allowed = vec!["description", "probability", "conditional_probability"];
-    allowed.extend_from_slice(CONDITION_KINDS);
-    schema::check_allowed(&mut d.cx, el, &allowed);
+    const ALLOWED: [&str; 10] =
+        with_conditions(&["description", "probability", "conditional_probability"]);
+    schema::check_allowed(&mut d.cx, el, &ALLOWED);
     let name = format!("failure_{j}");
     let mut effects = Vec::new();
     let mut doc = String::new();
-    let conds: Vec<&Element> = el
-        .children
-        .iter()
-        .filter(|c| condition::is_condition(c))
-        .collect();
+    let mut conds = el.children.iter().filter(|c| condition::is_condition(c));
+    let (first_cond, second_cond) = (conds.next(), conds.next());
     let desc = el.child("description");
-    match (conds.as_slice(), desc) {
-        ([], Some(desc)) => {
+    match (first_cond, second_cond, desc) {
+        (None, _, Some(desc)) => {
             schema::check_empty(&mut d.cx, desc);
             doc = d.cx.required_attr(desc, "value").unwrap_or("").to_string();
         }
-        ([c], None) => {
+        (Some(c), None, None) => {
             if assignment::is_assignable(c) {
                 // The original never used failure-mode conditions, so names
                 // unknown there drop the effects rather than the project.
@@ -183,7 +180,7 @@ fn failure_mode(d: &mut Doc, el: &Element, j: usize) -> Option<FailureMode> {
                 };
             }
         }
-        ([], None) => {
+        (None, _, None) => {
             d.cx.error(
                 Code::MissingElement,
                 el,
@@ -193,7 +190,7 @@ fn failure_mode(d: &mut Doc, el: &Element, j: usize) -> Option<FailureMode> {
             return None;
         }
         _ => {
-            let extra = conds.get(1).copied().or(desc).unwrap_or(el);
+            let extra = second_cond.or(desc).unwrap_or(el);
             d.cx.error(
                 Code::DuplicateElement,
                 extra,
@@ -203,11 +200,13 @@ fn failure_mode(d: &mut Doc, el: &Element, j: usize) -> Option<FailureMode> {
             return None;
         }
     }
-    let fixed: Vec<&Element> = el.children_named("probability").collect();
-    let cases: Vec<&Element> = el.children_named("conditional_probability").collect();
-    let probability = match (fixed.as_slice(), cases.is_empty()) {
-        ([p], true) => Given::Always(probability_value(d, p).ok()?),
-        ([], false) => {
+    let mut fixed = el.children_named("probability");
+    let (first_fixed, second_fixed) = (fixed.next(), fixed.next());
+    let mut cases = el.children_named("conditional_probability").peekable();
+    let no_cases = cases.peek().is_none();
+    let probability = match (first_fixed, second_fixed, no_cases) {
+        (Some(p), None, true) => Given::Always(probability_value(d, p).ok()?),
+        (None, _, false) => {
             let mut out = Vec::new();
             for c in cases {
                 out.push(conditional_probability(d, c).ok()?);
@@ -215,7 +214,7 @@ fn failure_mode(d: &mut Doc, el: &Element, j: usize) -> Option<FailureMode> {
             out.shrink_to_fit();
             Given::Cases(out)
         }
-        ([], true) => {
+        (None, _, true) => {
             d.cx.error(
                 Code::MissingElement,
                 el,
@@ -227,7 +226,7 @@ fn failure_mode(d: &mut Doc, el: &Element, j: usize) -> Option<FailureMode> {
         _ => {
             d.cx.error(
                 Code::DuplicateElement,
-                fixed.get(1).or(fixed.first()).copied().unwrap_or(el),
+                second_fixed.or(first_fixed).unwrap_or(el),
                 format!("failure mode `{name}` has more than one kind of probability"),
                 "use either one `<probability>` or a list of `<conditional_probability>`",
             );

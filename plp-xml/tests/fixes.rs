@@ -377,6 +377,35 @@ fn files_read_in_sorted_order() {
 }
 
 #[test]
+fn large_small_and_empty_files_of_a_directory_read_whole() {
+    // Files are read into a per-thread buffer of a few kB: a larger file
+    // is read on to its end, and reads exactly as its text does.
+    let dir = std::env::temp_dir().join(format!("plp-xml-sizes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let padding = format!("<!-- {} -->\n", "x".repeat(100_000));
+    let big = simple("big").replacen("\n", &format!("\n{padding}"), 1) + &padding;
+    std::fs::write(dir.join("a_big.xml"), &big).expect("write big");
+    std::fs::write(dir.join("b_small.xml"), simple("small")).expect("write small");
+    std::fs::write(dir.join("c_empty.xml"), "").expect("write empty");
+    let read = plp_xml::read_plp_dir(&dir);
+    std::fs::remove_dir_all(&dir).ok();
+    let e = read.expect_err("the empty file has no root");
+    assert!(e.contains(Code::XmlSyntax), "{e}");
+    assert_eq!(e.errors().count(), 1, "{e}");
+    assert!(e.to_string().contains("c_empty.xml"), "{e}");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    std::fs::write(dir.join("a_big.xml"), &big).expect("write big");
+    std::fs::write(dir.join("b_small.xml"), simple("small")).expect("write small");
+    let read = plp_xml::read_plp_dir(&dir);
+    std::fs::remove_dir_all(&dir).ok();
+    let read = read.expect("reads");
+    let names: Vec<&str> = read.plps.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["big", "small"]);
+    let alone = plp_xml::read_plp_str(&big, "a_big.xml").expect("reads");
+    assert_eq!(read.plps[0], alone.plp);
+}
+
+#[test]
 fn parameters_become_global_variables_with_the_original_names() {
     let text = achieve(
         "achieve_move_to",

@@ -310,8 +310,7 @@ impl<'a> Plain<'a> {
         // first three, so the search can stop early only inside a previous
         // value, followed there by `=`: without one, it finds this key.
         if self.value_has_eq {
-            let found =
-                super::find_attr(self.text.get(self.tag_start..)?, key, self.search_from);
+            let found = super::find_attr(self.text.get(self.tag_start..)?, key, self.search_from);
             if found != Some(at - self.tag_start) {
                 return None;
             }
