@@ -609,7 +609,7 @@ mod tests {
                 format!(" {s}{k}{s1}={s2}{q}{v}{q}")
             },
         );
-        let leaf = ("[ \n]{0,2}(é|<!--a\n?-->|x\n?é?y|<\\?p\n?\\?>)?[ \n]{0,2}").boxed();
+        let leaf = ("\n? {0,19}(é|<!--a\n?-->|x\n?é?y|<\\?p\n?\\?>)?[ \n]{0,2}").boxed();
         let element = leaf.prop_recursive(4, 24, 4, move |inner| {
             (
                 name,

@@ -163,11 +163,15 @@ impl<'a> Plain<'a> {
         while let Some(&b) = self.bytes.get(i) {
             match b {
                 b'<' => return Some(Some(i)),
-                b'\n' => self.line_break(i),
-                b' ' | b'\t'..=b'\r' => {}
+                // Indentation: runs of spaces, skipped eight at a time.
+                b' ' => i += spaces(self.bytes.get(i..).unwrap_or_default()),
+                b'\n' => {
+                    self.line_break(i);
+                    i += 1;
+                }
+                b'\t'..=b'\r' => i += 1,
                 _ => break,
             }
-            i += 1;
         }
         let lt = memchr::memchr(b'<', self.bytes.get(i..)?).map(|k| i + k);
         let end = lt.unwrap_or(self.bytes.len());
@@ -429,4 +433,27 @@ fn take_from<T>(v: &mut Vec<T>, first: usize) -> Vec<T> {
     } else {
         v.split_off(first.min(v.len()))
     }
+}
+
+/// The number of spaces (`' '`) `rest` starts with, counted eight bytes at
+/// a time.
+fn spaces(rest: &[u8]) -> usize {
+    let mut n = 0;
+    let mut chunks = rest.chunks_exact(8);
+    for chunk in &mut chunks {
+        let mut word = [0; 8];
+        word.copy_from_slice(chunk);
+        // The bytes that are not spaces become non-zero; the lowest such
+        // byte is the first one (little-endian).
+        let other = u64::from_le_bytes(word) ^ 0x2020_2020_2020_2020;
+        if other != 0 {
+            return n + (other.trailing_zeros() / 8) as usize;
+        }
+        n += 8;
+    }
+    n + chunks
+        .remainder()
+        .iter()
+        .take_while(|b| **b == b' ')
+        .count()
 }
