@@ -15,7 +15,9 @@
 //! error of any kind — and the general
 //! reader then reads the document again and gives its diagnostics. So it
 //! accepts only documents the general reader accepts, and for them it gives
-//! the identical tree; `tests::plain_agrees_with_general` checks this.
+//! the identical tree; `tests::plain_agrees_with_general` checks this on
+//! chosen documents, `tests::plain_agrees_with_general_on_generated_documents`
+//! on generated ones.
 
 use std::borrow::Cow;
 
@@ -136,7 +138,7 @@ impl<'a> Plain<'a> {
     /// asked for in increasing order.
     fn pos(&mut self, to: usize) -> Pos {
         let column = if self.ascii {
-            to - self.line_start + 1
+            to.saturating_sub(self.line_start) + 1
         } else {
             let (from, base) = if self.last.0 >= self.line_start && self.last.0 <= to {
                 self.last
