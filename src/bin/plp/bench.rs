@@ -441,25 +441,28 @@ fn cpu_seconds() -> Option<f64> {
 /// The child: load (or build), validate, translate, write; one JSON line.
 fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
     let t = Instant::now();
-    let system = match args.from {
+    let (system, warnings) = match args.from {
         From::Xml => {
             let p = plp::xml::load_project(
                 args.dir.join("plps"),
                 args.dir.join("control_graph.xml"),
                 args.dir.join("configurations.xml"),
             )?;
-            p.system
+            (p.system, p.warnings)
         }
         From::Builder => match args.family {
-            FamilyName::Tree => benchmarks::tree(args.size)?,
-            FamilyName::Sequence => benchmarks::sequence(args.size)?,
+            FamilyName::Tree => (benchmarks::tree(args.size)?, Diagnostics::new()),
+            FamilyName::Sequence => (benchmarks::sequence(args.size)?, Diagnostics::new()),
         },
     };
     let load = t.elapsed().as_secs_f64();
     let load_peak = peak_rss_kb();
 
     let t = Instant::now();
-    let found = plp::validate::validate(&system);
+    // As `plp compile` does: the loader's warnings (one per PLP in a
+    // generated system) are freed while the next step runs.
+    let found =
+        crate::background_free::while_freeing(warnings, || plp::validate::validate(&system));
     if found.has_errors() {
         return Err(found);
     }

@@ -95,12 +95,12 @@ pub fn run_compile(args: &CompileArgs) -> Result<ExitCode, Diagnostics> {
 fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics> {
     let started = Instant::now();
     let mut loaded = source.load()?;
-    // Printed, then freed: a generated system can carry a warning per PLP.
+    // Printed, then freed while the system is translated: a generated
+    // system can carry a warning per PLP.
     let warnings = std::mem::take(&mut loaded.warnings);
     if !warnings.is_empty() {
         crate::print_diagnostics(&warnings);
     }
-    drop(warnings);
     let windows = out
         .discretise
         .or(loaded.windows.filter(|_| out.discretise.is_some()));
@@ -112,7 +112,9 @@ fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics>
         query_times: Vec::new(),
     };
     let queries: Vec<&str> = out.queries.iter().map(String::as_str).collect();
-    let model = Model::with_options(&loaded.system, &queries, options)?;
+    let model = crate::background_free::while_freeing(warnings, || {
+        Model::with_options(&loaded.system, &queries, options)
+    })?;
     if !model.translation.warnings.is_empty() {
         crate::print_diagnostics(&model.translation.warnings);
     }
