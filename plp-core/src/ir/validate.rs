@@ -135,6 +135,10 @@ impl Globals<'_> {
 /// fewer automata are checked on the calling thread.
 const CHUNK: usize = 2048;
 
+/// Global declarations per parallel work item of [`Network::validate`];
+/// networks with fewer globals check them on the calling thread.
+const DECL_CHUNK: usize = 8192;
+
 impl Network {
     /// Checks the network's well-formedness and returns every problem found
     /// (empty when the network is fine). Linear in the network's size.
@@ -162,6 +166,10 @@ impl Network {
     /// | `PLP0319` [`Code::IrStrictInvariant`] (warning) | an invariant `t < e` (UPPAAL warns `$Strict_invariant`) |
     /// | `PLP0320` [`Code::IrForeignClock`] | an automaton reads or resets a clock owned by another automaton |
     ///
+    /// The diagnostics come in a fixed order, whatever the number of
+    /// threads: the declarations (constants, variables, clocks, channels,
+    /// automaton names), then each automaton in turn.
+    ///
     /// ```
     /// use plp_core::ir::{Location, Network, Origin};
     /// use plp_core::Code;
@@ -173,51 +181,105 @@ impl Network {
     /// ```
     pub fn validate(&self) -> Diagnostics {
         let declared = self.global_count();
-        let globals = if self.distinct_names() == declared {
-            Globals::Distinct
-        } else {
-            Globals::Table(Cow::Owned(crate::hash::map_with_capacity(declared)))
-        };
-        let mut v = Validator {
-            net: self,
-            out: Diagnostics::new(),
-            globals,
-        };
-        v.declarations();
-        let automata = self.automata();
-        if automata.len() <= CHUNK {
-            let mut scratch = Scratch::default();
-            for (i, a) in automata.iter().enumerate() {
-                v.automaton(AutomatonId::from_index(i), a, &mut scratch);
-            }
-            return v.out;
+        if self.distinct_names() != declared {
+            // Some name is declared twice: each duplicate is reported
+            // against the first declaration in visiting order, so the
+            // declarations are checked in order, filling the table the
+            // automata's checks then read.
+            let mut v = Validator {
+                net: self,
+                out: Diagnostics::new(),
+                globals: Globals::Table(Cow::Owned(crate::hash::map_with_capacity(declared))),
+            };
+            v.declarations_in(0, declared);
+            let found = self.check_automata(&v.globals);
+            let mut out = v.out;
+            out.extend(found);
+            return out;
         }
-        // Automata are checked independently: in parallel, in chunks whose
-        // diagnostics are concatenated in order (the result does not depend
-        // on the number of threads).
-        let globals = v.globals.borrowed();
-        let found: Vec<Diagnostics> = automata
-            .par_chunks(CHUNK)
-            .enumerate()
-            .map(|(c, chunk)| {
-                let mut w = Validator {
-                    net: self,
-                    out: Diagnostics::new(),
-                    globals: globals.borrowed(),
-                };
-                let mut scratch = Scratch::default();
-                for (k, a) in chunk.iter().enumerate() {
-                    w.automaton(AutomatonId::from_index(c * CHUNK + k), a, &mut scratch);
-                }
-                w.out
-            })
+        // Every name is distinct: the declarations' checks need nothing
+        // from each other or from the automata's, so both run side by side.
+        if declared <= DECL_CHUNK && self.automata().len() <= CHUNK {
+            let mut out = self.check_declarations(declared);
+            out.extend(self.check_automata(&Globals::Distinct));
+            return out;
+        }
+        let (mut out, found) = rayon::join(
+            || self.check_declarations(declared),
+            || self.check_automata(&Globals::Distinct),
+        );
+        out.extend(found);
+        out
+    }
+
+    /// The diagnostics of the `declared` global declarations of a network
+    /// whose global names are distinct: in parallel chunks (of
+    /// [`DECL_CHUNK`]) concatenated in declaration order.
+    fn check_declarations(&self, declared: usize) -> Diagnostics {
+        let chunk = |lo: usize, hi: usize| {
+            let mut w = Validator {
+                net: self,
+                out: Diagnostics::new(),
+                globals: Globals::Distinct,
+            };
+            w.declarations_in(lo, hi);
+            w.out
+        };
+        if declared <= DECL_CHUNK {
+            return chunk(0, declared);
+        }
+        let found: Vec<Diagnostics> = (0..declared.div_ceil(DECL_CHUNK))
+            .into_par_iter()
+            .map(|c| chunk(c * DECL_CHUNK, ((c + 1) * DECL_CHUNK).min(declared)))
             .collect();
-        let mut out = v.out;
+        let mut out = Diagnostics::new();
         for d in found {
             out.extend(d);
         }
         out
     }
+
+    /// The diagnostics of every automaton, in automaton order: checked
+    /// independently, in parallel chunks (of [`CHUNK`]) whose diagnostics
+    /// are concatenated in order (the result does not depend on the number
+    /// of threads).
+    fn check_automata(&self, globals: &Globals<'_>) -> Diagnostics {
+        let check = |first: usize, automata: &[Automaton]| {
+            let mut w = Validator {
+                net: self,
+                out: Diagnostics::new(),
+                globals: globals.borrowed(),
+            };
+            let mut scratch = Scratch::default();
+            for (k, a) in automata.iter().enumerate() {
+                w.automaton(AutomatonId::from_index(first + k), a, &mut scratch);
+            }
+            w.out
+        };
+        let automata = self.automata();
+        if automata.len() <= CHUNK {
+            return check(0, automata);
+        }
+        let found: Vec<Diagnostics> = automata
+            .par_chunks(CHUNK)
+            .enumerate()
+            .map(|(c, chunk)| check(c * CHUNK, chunk))
+            .collect();
+        let mut out = Diagnostics::new();
+        for d in found {
+            out.extend(d);
+        }
+        out
+    }
+}
+
+/// The part of `items` whose global indices, counted from `*base`, fall in
+/// `lo..hi`; advances `*base` past `items`.
+fn part<'s, T>(items: &'s [T], base: &mut usize, lo: usize, hi: usize) -> &'s [T] {
+    let start = lo.saturating_sub(*base).min(items.len());
+    let end = hi.saturating_sub(*base).min(items.len());
+    *base += items.len();
+    items.get(start..end).unwrap_or_default()
 }
 
 fn is_receive(e: &super::Edge) -> bool {
@@ -301,9 +363,13 @@ impl<'a> Validator<'a> {
         }
     }
 
-    fn declarations(&mut self) {
+    /// Checks the global declarations with indices `lo..hi`, counted in
+    /// the order they are visited: constants, variables, clocks, channels,
+    /// then the automata's names.
+    fn declarations_in(&mut self, lo: usize, hi: usize) {
         let net = self.net;
-        for c in net.constants() {
+        let mut base = 0;
+        for c in part(net.constants(), &mut base, lo, hi) {
             let path = || ModelPath::constant(c.name());
             self.name(c.name(), "constant", &path);
             if !fits_i32(c.value) {
@@ -317,7 +383,7 @@ impl<'a> Validator<'a> {
                 ));
             }
         }
-        for v in net.vars() {
+        for v in part(net.vars(), &mut base, lo, hi) {
             let path = || ModelPath::variable(v.name());
             self.name(v.name(), "variable", &path);
             match &v.kind {
@@ -359,7 +425,7 @@ impl<'a> Validator<'a> {
                 }
             }
         }
-        for c in net.clocks() {
+        for c in part(net.clocks(), &mut base, lo, hi) {
             let path = || ModelPath::root().field(format!("clock `{}`", c.name()));
             self.name(c.name(), "clock", &path);
             if let Some(o) = c.owner
@@ -372,7 +438,7 @@ impl<'a> Validator<'a> {
                 ));
             }
         }
-        for c in net.channels() {
+        for c in part(net.channels(), &mut base, lo, hi) {
             let path = || ModelPath::root().field(format!("channel `{}`", c.name()));
             self.name(c.name(), "channel", &path);
             if c.len == Some(0) {
@@ -383,7 +449,7 @@ impl<'a> Validator<'a> {
                 ));
             }
         }
-        for a in net.automata() {
+        for a in part(net.automata(), &mut base, lo, hi) {
             self.name(a.name(), "automaton", &|| automaton_path(a));
         }
     }
@@ -800,5 +866,203 @@ fn clock_exists(net: &Network, c: ClockId) -> Result<(), TypeError> {
             Code::IrDanglingId,
             format!("clock {c} does not exist in this network"),
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The parallel checks report what one thread checking everything in
+    //! order reports, whatever the number of threads.
+
+    #![allow(clippy::unwrap_used)]
+
+    use super::*;
+    use crate::ir::{Location, Origin};
+
+    /// A network with more globals than [`DECL_CHUNK`] and more automata
+    /// than [`CHUNK`], with invalid declarations of every kind spread over
+    /// the chunks (and, with `duplicate`, a global name declared twice).
+    fn broken(duplicate: bool) -> Network {
+        let mut net = Network::new();
+        for i in 0..10 {
+            let name = if i == 3 {
+                "1bad".to_string()
+            } else {
+                format!("k{i}")
+            };
+            net.add_const(name, if i == 7 { i64::MAX } else { i });
+        }
+        for i in 0..3 * DECL_CHUNK {
+            let (lo, hi, init) = match i % 5000 {
+                17 => (5, 1, 3),
+                4321 => (0, 3, 9),
+                _ => (0, 3, 0),
+            };
+            let name = match i {
+                100 => "int".to_string(),
+                20_000 => "v 20000".to_string(),
+                _ => format!("v{i}"),
+            };
+            net.add_int(name, lo, hi, init);
+        }
+        if duplicate {
+            net.add_bool("v5", false);
+        }
+        net.add_double("d", f64::NAN);
+        for i in 0..100 {
+            let c = net.add_clock(if i == 42 {
+                "c-x".to_string()
+            } else {
+                format!("c{i}")
+            });
+            if i == 60 {
+                net.set_clock_owner(c, AutomatonId::from_index(1 << 30));
+            }
+        }
+        for i in 0..50 {
+            if i == 9 {
+                net.add_channel_array(format!("ch{i}"), 0);
+            } else {
+                net.add_channel(format!("ch{i}"));
+            }
+        }
+        for i in 0..2 * CHUNK + 5 {
+            let name = match i % 1000 {
+                999 => format!("a.{i}"),
+                _ => format!("A{i}"),
+            };
+            let id = net.add_automaton(name, Origin::Other(String::new()));
+            let a = net.automaton_mut(id).unwrap();
+            let l = a.add_location(Location::urgent(if i % 700 == 5 { "v12" } else { "idle" }));
+            if i % 900 != 1 {
+                a.set_initial(l);
+            }
+        }
+        net
+    }
+
+    /// What a single validator reports, checking the declarations and then
+    /// every automaton in order on the calling thread.
+    fn in_order(net: &Network) -> Diagnostics {
+        let declared = net.global_count();
+        let globals = if net.distinct_names() == declared {
+            Globals::Distinct
+        } else {
+            Globals::Table(Cow::Owned(crate::hash::map_with_capacity(declared)))
+        };
+        let mut v = Validator {
+            net,
+            out: Diagnostics::new(),
+            globals,
+        };
+        v.declarations_in(0, declared);
+        let mut scratch = Scratch::default();
+        for (i, a) in net.automata().iter().enumerate() {
+            v.automaton(AutomatonId::from_index(i), a, &mut scratch);
+        }
+        v.out
+    }
+
+    fn with_threads(n: usize, net: &Network) -> Diagnostics {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+            .install(|| net.validate())
+    }
+
+    #[test]
+    fn diagnostics_do_not_depend_on_the_thread_count() {
+        for duplicate in [false, true] {
+            let net = broken(duplicate);
+            assert_eq!(net.distinct_names() == net.global_count(), !duplicate);
+            let one = with_threads(1, &net);
+            let four = with_threads(4, &net);
+            assert_eq!(one, four, "duplicate: {duplicate}");
+            assert_eq!(one, in_order(&net), "duplicate: {duplicate}");
+            let codes: Vec<Code> = one.iter().map(|d| d.code).collect();
+            let mut expected = vec![
+                Code::IrInvalidName,        // 1bad
+                Code::IrNumberRange,        // k7
+                Code::IrInvalidDeclaration, // v17
+                Code::IrInvalidName,        // int (v100)
+                Code::IrValueOutOfRange,    // v4321
+                Code::IrInvalidDeclaration, // v5017
+                Code::IrValueOutOfRange,    // v9321
+                Code::IrInvalidDeclaration, // v10017
+                Code::IrValueOutOfRange,    // v14321
+                Code::IrInvalidDeclaration, // v15017
+                Code::IrValueOutOfRange,    // v19321
+                Code::IrInvalidName,        // v 20000
+                Code::IrInvalidDeclaration, // v20017
+                Code::IrValueOutOfRange,    // v24321
+            ];
+            if duplicate {
+                expected.push(Code::IrDuplicateName);
+            }
+            expected.extend([
+                Code::IrNumberRange,        // d
+                Code::IrInvalidName,        // c-x
+                Code::IrDanglingId,         // owner of c60
+                Code::IrInvalidDeclaration, // ch9
+            ]);
+            expected.extend([Code::IrInvalidName; 4]); // a.999 … a.3999
+            assert_eq!(
+                codes[..expected.len()],
+                expected[..],
+                "duplicate: {duplicate}"
+            );
+            // Then the automata, in order: a location named like a variable
+            // (A5, A705, …) and a missing initial location (A1, A901, …).
+            let rest: Vec<(Code, &str)> = one.0[expected.len()..]
+                .iter()
+                .map(|d| (d.code, d.message.as_str()))
+                .take(4)
+                .collect();
+            assert_eq!(
+                rest,
+                [
+                    (
+                        Code::IrMissingInitial,
+                        "automaton `A1` has no initial location"
+                    ),
+                    (
+                        Code::IrDuplicateName,
+                        "location name `v12` is also the name of a variable; location names share UPPAAL's global namespace"
+                    ),
+                    (
+                        Code::IrDuplicateName,
+                        "location name `v12` is also the name of a variable; location names share UPPAAL's global namespace"
+                    ),
+                    (
+                        Code::IrMissingInitial,
+                        "automaton `A901` has no initial location"
+                    ),
+                ]
+            );
+        }
+    }
+
+    #[test]
+    fn small_networks_are_checked_in_order() {
+        let mut net = Network::new();
+        net.add_int("x", 2, 1, 0);
+        net.add_const("int", 1);
+        let a = net.add_automaton("P", Origin::Other(String::new()));
+        net.automaton_mut(a)
+            .unwrap()
+            .add_location(Location::urgent("x"));
+        let d = with_threads(2, &net);
+        assert_eq!(d, in_order(&net));
+        let codes: Vec<Code> = d.iter().map(|d| d.code).collect();
+        assert_eq!(
+            codes,
+            [
+                Code::IrInvalidName,
+                Code::IrInvalidDeclaration,
+                Code::IrDuplicateName,
+                Code::IrMissingInitial
+            ]
+        );
     }
 }

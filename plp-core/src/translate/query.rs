@@ -16,33 +16,37 @@
 //!
 //! Time bounds are multiplied by the ticks per time unit.
 
+use std::sync::OnceLock;
+
 use crate::hash::HashMap;
 
 use super::lower::{Kind, Lowerer, NameSink, Resolved};
-use super::{Ctx, Translation, status};
+use super::{Ctx, PlpInfo, Translation, status};
 use crate::decimal::Decimal;
 use crate::diagnostic::{Diagnostics, ModelPath};
 use crate::expr::{BinOp, Expr};
-use crate::ir::{ClockId, VarId};
+use crate::ir::{AutomatonId, VarId};
+use crate::model::VarType;
 use crate::query::Query;
 
-#[derive(Debug, Clone)]
-struct PlpNames {
-    aut: String,
-    status: VarId,
-    clock: ClockId,
-    params: HashMap<String, (VarId, Kind)>,
-}
-
-/// What names mean in queries.
+/// What names mean in queries: the tables translation built, kept as they
+/// are (moved out of the context, neither copied nor re-hashed).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct QueryNames {
-    globals: HashMap<String, Resolved>,
-    plps: HashMap<String, PlpNames>,
-    /// `node` → automaton names (several when node names repeat across graphs).
-    nodes: HashMap<String, Vec<String>>,
-    /// `graph.node` → automaton name.
-    graph_nodes: HashMap<String, String>,
+    /// The model's variables.
+    vars: HashMap<String, (VarId, Kind, VarType)>,
+    /// The model's constants (a constant hides a variable of its name).
+    consts: HashMap<String, Resolved>,
+    /// PLP name → index into `plps` (the last PLP of a repeated name).
+    plp_index: HashMap<String, usize>,
+    /// Each PLP's automaton, status, clock and parameters, in model order.
+    plps: Vec<PlpInfo>,
+    /// `(graph, node)` → the node's automaton.
+    node_auts: HashMap<(String, String), AutomatonId>,
+    /// `node` → its automaton, or `None` when the node name repeats across
+    /// graphs; built from `node_auts` when a query first needs it.
+    nodes: OnceLock<HashMap<String, Option<AutomatonId>>>,
+    /// Graph name → its count of active nodes.
     graphs: HashMap<String, VarId>,
 }
 
@@ -50,48 +54,42 @@ impl QueryNames {
     /// The names, moved out of the finished translation context (its
     /// tables are not needed afterwards, and are large for large systems).
     pub fn build(cx: &mut Ctx<'_>) -> QueryNames {
-        let mut globals = crate::hash::map_with_capacity(cx.vars.len() + cx.consts.len());
-        for (name, (v, k, _)) in std::mem::take(&mut cx.vars) {
-            globals.insert(name, Resolved::Var(v, k));
-        }
-        for (name, r) in std::mem::take(&mut cx.consts) {
-            globals.insert(name, r);
-        }
-        let infos = std::mem::take(&mut cx.plps);
-        let mut plps = crate::hash::map_with_capacity(infos.len());
-        for (p, info) in cx.system.plps.iter().zip(infos) {
-            plps.insert(
-                p.name.clone(),
-                PlpNames {
-                    aut: info.aut_name,
-                    status: info.status,
-                    clock: info.clock,
-                    params: info
-                        .params
-                        .into_iter()
-                        .map(|(n, (v, k, _))| (n, (v, k)))
-                        .collect(),
-                },
-            );
-        }
-        let mut nodes: HashMap<String, Vec<String>> = HashMap::default();
-        let mut graph_nodes = HashMap::default();
-        for ((g, n), id) in std::mem::take(&mut cx.node_auts) {
-            let name = cx
-                .net
-                .automaton(id)
-                .map(|a| a.name().to_string())
-                .unwrap_or_default();
-            graph_nodes.insert(format!("{g}.{n}"), name.clone());
-            nodes.entry(n).or_default().push(name);
-        }
         QueryNames {
-            globals,
-            plps,
-            nodes,
-            graph_nodes,
+            vars: std::mem::take(&mut cx.vars),
+            consts: std::mem::take(&mut cx.consts),
+            plp_index: std::mem::take(&mut cx.plp_index),
+            plps: std::mem::take(&mut cx.plps),
+            node_auts: std::mem::take(&mut cx.node_auts),
+            nodes: OnceLock::new(),
             graphs: std::mem::take(&mut cx.graph_busy),
         }
+    }
+
+    /// A system variable or constant.
+    fn global(&self, name: &str) -> Option<Resolved> {
+        if let Some(r) = self.consts.get(name) {
+            return Some(r.clone());
+        }
+        self.vars.get(name).map(|(v, k, _)| Resolved::Var(*v, *k))
+    }
+
+    /// The PLP of this name.
+    fn plp(&self, name: &str) -> Option<&PlpInfo> {
+        self.plps.get(*self.plp_index.get(name)?)
+    }
+
+    /// The automaton of each node name (`None` when the name repeats
+    /// across graphs), built on first use.
+    fn nodes(&self) -> &HashMap<String, Option<AutomatonId>> {
+        self.nodes.get_or_init(|| {
+            let mut out: HashMap<String, Option<AutomatonId>> = HashMap::default();
+            for ((_, n), id) in &self.node_auts {
+                out.entry(n.clone())
+                    .and_modify(|a| *a = None)
+                    .or_insert(Some(*id));
+            }
+            out
+        })
     }
 }
 
@@ -111,8 +109,8 @@ impl Translation {
             let v = VarId::from_index(idx.parse().ok()?);
             return Some(Resolved::Var(v, Kind::Int));
         }
-        if let Some(r) = names.globals.get(name) {
-            return Some(r.clone());
+        if let Some(r) = names.global(name) {
+            return Some(r);
         }
         let location = |aut: &str, loc: &str| -> Option<Resolved> {
             let id = net.automaton_id(aut)?;
@@ -120,7 +118,7 @@ impl Translation {
             Some(Resolved::Location(format!("{aut}.{loc}")))
         };
         if let Some((head, tail)) = name.split_once('.') {
-            if let Some(p) = names.plps.get(head) {
+            if let Some(p) = names.plp(head) {
                 match tail {
                     "running" => return Some(test(p.status, BinOp::Eq, status::RUNNING)),
                     "succeeded" => return Some(test(p.status, BinOp::Eq, status::SUCCEEDED)),
@@ -129,10 +127,10 @@ impl Translation {
                     "t" => return Some(Resolved::Clock(p.clock)),
                     _ => {}
                 }
-                if let Some((v, k)) = p.params.get(tail) {
+                if let Some((v, k, _)) = p.params.get(tail) {
                     return Some(Resolved::Var(*v, *k));
                 }
-                if let Some(r) = location(&p.aut, tail) {
+                if let Some(r) = location(&p.aut_name, tail) {
                     return Some(r);
                 }
             }
@@ -142,13 +140,13 @@ impl Translation {
                 return Some(test(*busy, BinOp::Eq, 0));
             }
             if let Some((node, loc)) = tail.split_once('.')
-                && let Some(aut) = names.graph_nodes.get(&format!("{head}.{node}"))
+                && let Some(&id) = names.node_auts.get(&(head.to_string(), node.to_string()))
             {
-                return location(aut, loc);
+                return location(net.automaton(id)?.name(), loc);
             }
-            if let Some(auts) = names.nodes.get(head)
-                && auts.len() == 1
-                && let Some(r) = location(&auts[0], tail)
+            if let Some(Some(id)) = names.nodes().get(head)
+                && let Some(a) = net.automaton(*id)
+                && let Some(r) = location(a.name(), tail)
             {
                 return Some(r);
             }
@@ -166,22 +164,25 @@ impl Translation {
     /// Every name a query may use, for suggestions.
     pub fn query_names(&self) -> Vec<String> {
         let n = &self.names;
-        let mut out: Vec<String> = n.globals.keys().cloned().collect();
-        for (p, info) in &n.plps {
+        let mut out: Vec<String> = n.vars.keys().chain(n.consts.keys()).cloned().collect();
+        for (p, info) in n
+            .plp_index
+            .iter()
+            .filter_map(|(p, &i)| Some((p, n.plps.get(i)?)))
+        {
             for s in ["running", "succeeded", "failed", "idle", "t"] {
                 out.push(format!("{p}.{s}"));
             }
             out.extend(info.params.keys().map(|k| format!("{p}.{k}")));
-            if let Some(id) = self.network.automaton_id(&info.aut)
+            if let Some(id) = self.network.automaton_id(&info.aut_name)
                 && let Some(a) = self.network.automaton(id)
             {
                 out.extend(a.locations().iter().map(|l| format!("{p}.{}", l.name())));
             }
         }
-        for (node, auts) in &n.nodes {
-            if let [aut] = auts.as_slice()
-                && let Some(id) = self.network.automaton_id(aut)
-                && let Some(a) = self.network.automaton(id)
+        for (node, id) in n.nodes() {
+            if let Some(id) = id
+                && let Some(a) = self.network.automaton(*id)
             {
                 out.extend(a.locations().iter().map(|l| format!("{node}.{}", l.name())));
             }
@@ -210,7 +211,13 @@ impl Translation {
     pub fn lower_query(&self, query: &Query) -> Result<Query, Diagnostics> {
         let resolve = |n: &str| self.resolve_query_name(n);
         let known = |n: &str| resolve(n).is_some();
-        let candidates = self.query_names();
+        // The candidates for suggestions are every name of the model: they
+        // are listed only when some name is unknown.
+        let candidates = if query.names().into_iter().all(known) {
+            Vec::new()
+        } else {
+            self.query_names()
+        };
         let refs: Vec<&str> = candidates.iter().map(String::as_str).collect();
         let unknown = query.check_names(&known, &refs);
         if !unknown.is_empty() {
