@@ -135,6 +135,10 @@ impl Globals<'_> {
 /// fewer automata are checked on the calling thread.
 const CHUNK: usize = 2048;
 
+/// Automata with more locations and edges than this are a parallel work
+/// item of their own in [`Network::validate`].
+const LARGE: usize = 16_384;
+
 /// Global declarations per parallel work item of [`Network::validate`];
 /// networks with fewer globals check them on the calling thread.
 const DECL_CHUNK: usize = 8192;
@@ -240,33 +244,70 @@ impl Network {
     }
 
     /// The diagnostics of every automaton, in automaton order: checked
-    /// independently, in parallel chunks (of [`CHUNK`]) whose diagnostics
-    /// are concatenated in order (the result does not depend on the number
-    /// of threads).
+    /// independently, in parallel work items (runs of at most [`CHUNK`]
+    /// automata; an automaton larger than [`LARGE`] alone) whose diagnostics
+    /// are concatenated in automaton order (the result does not depend on
+    /// the number of threads). The large automata are started first, so
+    /// that none of them is left to one thread at the end.
     fn check_automata(&self, globals: &Globals<'_>) -> Diagnostics {
-        let check = |first: usize, automata: &[Automaton]| {
+        let check = |items: std::ops::Range<usize>| {
             let mut w = Validator {
                 net: self,
                 out: Diagnostics::new(),
                 globals: globals.borrowed(),
             };
             let mut scratch = Scratch::default();
-            for (k, a) in automata.iter().enumerate() {
+            let first = items.start;
+            for (k, a) in self
+                .automata()
+                .get(items)
+                .unwrap_or_default()
+                .iter()
+                .enumerate()
+            {
                 w.automaton(AutomatonId::from_index(first + k), a, &mut scratch);
             }
             w.out
         };
         let automata = self.automata();
         if automata.len() <= CHUNK {
-            return check(0, automata);
+            return check(0..automata.len());
         }
-        let found: Vec<Diagnostics> = automata
-            .par_chunks(CHUNK)
-            .enumerate()
-            .map(|(c, chunk)| check(c * CHUNK, chunk))
+        // Work items: ranges of automata, and whether each is a large one.
+        let mut items: Vec<(std::ops::Range<usize>, bool)> = Vec::new();
+        let mut start = 0;
+        for (i, a) in automata.iter().enumerate() {
+            if a.locations().len() + a.edges().len() > LARGE {
+                if start < i {
+                    items.push((start..i, false));
+                }
+                items.push((i..i + 1, true));
+                start = i + 1;
+            } else if i + 1 - start == CHUNK {
+                items.push((start..i + 1, false));
+                start = i + 1;
+            }
+        }
+        if start < automata.len() {
+            items.push((start..automata.len(), false));
+        }
+        // The large automata first, then the others in order.
+        let order: Vec<usize> = (0..items.len())
+            .filter(|&k| items[k].1)
+            .chain((0..items.len()).filter(|&k| !items[k].1))
             .collect();
+        let found: Vec<(usize, Diagnostics)> = order
+            .into_par_iter()
+            .map(|k| (k, check(items[k].0.clone())))
+            .collect();
+        let mut slots: Vec<Diagnostics> = vec![Diagnostics::new(); items.len()];
+        for (k, d) in found {
+            if let Some(slot) = slots.get_mut(k) {
+                *slot = d;
+            }
+        }
         let mut out = Diagnostics::new();
-        for d in found {
+        for d in slots {
             out.extend(d);
         }
         out
@@ -463,6 +504,7 @@ impl<'a> Validator<'a> {
 
         // Location names: valid, unique in the automaton, distinct from global names.
         s.names.clear();
+        s.names.reserve(nl);
         for l in a.locations() {
             let path = || apath().field(format!("location `{}`", l.name()));
             if !is_valid_identifier(l.name()) {
@@ -877,7 +919,7 @@ mod tests {
     #![allow(clippy::unwrap_used)]
 
     use super::*;
-    use crate::ir::{Location, Origin};
+    use crate::ir::{Edge, Location, Origin};
 
     /// A network with more globals than [`DECL_CHUNK`] and more automata
     /// than [`CHUNK`], with invalid declarations of every kind spread over
@@ -927,6 +969,23 @@ mod tests {
             }
         }
         for i in 0..2 * CHUNK + 5 {
+            if i == CHUNK + 7 {
+                // A large automaton, checked on its own: a location named
+                // like a clock, a repeated location, a missing rate.
+                let id = net.add_automaton("Large", Origin::Other(String::new()));
+                let a = net.automaton_mut(id).unwrap();
+                let idle = a.add_location(Location::normal("idle"));
+                a.set_initial(idle);
+                for k in 0..LARGE {
+                    let name = match k {
+                        500 => "c7".to_string(),
+                        9000 | 12_000 => "twice".to_string(),
+                        _ => format!("l{k}"),
+                    };
+                    let l = a.add_location(Location::urgent(name));
+                    a.add_edge(Edge::new(idle, l));
+                }
+            }
             let name = match i % 1000 {
                 999 => format!("a.{i}"),
                 _ => format!("A{i}"),
@@ -1041,6 +1100,27 @@ mod tests {
                 ]
             );
         }
+    }
+
+    #[test]
+    fn a_large_automaton_is_reported_in_its_place() {
+        let net = broken(false);
+        let d = with_threads(2, &net);
+        let messages: Vec<&str> = d.iter().map(|d| d.message.as_str()).collect();
+        let at = messages
+            .iter()
+            .position(|m| m.starts_with("location name `c7`"))
+            .unwrap();
+        assert_eq!(
+            messages[at - 1..at + 4],
+            [
+                "automaton `A1801` has no initial location",
+                "location name `c7` is also the name of a clock; location names share UPPAAL's global namespace",
+                "two locations of `Large` are named `twice`",
+                "location `idle` of `Large` lets time pass without bound but has no exponential rate",
+                "location name `v12` is also the name of a variable; location names share UPPAAL's global namespace",
+            ]
+        );
     }
 
     #[test]
