@@ -256,8 +256,13 @@ impl Network {
                 out: Diagnostics::new(),
                 globals: globals.borrowed(),
             };
-            let mut scratch = Scratch::default();
             let first = items.start;
+            if let [a] = self.automata().get(items.clone()).unwrap_or_default()
+                && a.locations().len() + a.edges().len() > LARGE
+            {
+                return w.large_automaton(AutomatonId::from_index(first), a);
+            }
+            let mut scratch = Scratch::default();
             for (k, a) in self
                 .automata()
                 .get(items)
@@ -270,9 +275,6 @@ impl Network {
             w.out
         };
         let automata = self.automata();
-        if automata.len() <= CHUNK {
-            return check(0..automata.len());
-        }
         // Work items: ranges of automata, and whether each is a large one.
         let mut items: Vec<(std::ops::Range<usize>, bool)> = Vec::new();
         let mut start = 0;
@@ -290,6 +292,9 @@ impl Network {
         }
         if start < automata.len() {
             items.push((start..automata.len(), false));
+        }
+        if let [(only, _)] = items.as_slice() {
+            return check(only.clone());
         }
         // The large automata first, then the others in order.
         let order: Vec<usize> = (0..items.len())
@@ -321,6 +326,47 @@ fn part<'s, T>(items: &'s [T], base: &mut usize, lo: usize, hi: usize) -> &'s [T
     let end = hi.saturating_sub(*base).min(items.len());
     *base += items.len();
     items.get(start..end).unwrap_or_default()
+}
+
+/// The out-degrees of an automaton's locations (edges that are not
+/// receives) and branchpoints, counting the edges whose source exists.
+fn degrees(a: &Automaton, out_degree: &mut Vec<u32>, bp_degree: &mut Vec<u32>) {
+    out_degree.clear();
+    out_degree.resize(a.locations().len(), 0);
+    bp_degree.clear();
+    bp_degree.resize(a.branchpoints().len(), 0);
+    for e in a.edges() {
+        // Receive edges never fire on their own: only edges a location can
+        // take by itself need a delay distribution.
+        let slot = match e.source {
+            Node::Location(_) if is_receive(e) => None,
+            Node::Location(l) => out_degree.get_mut(l.index()),
+            Node::Branchpoint(b) => bp_degree.get_mut(b.index()),
+        };
+        if let Some(d) = slot {
+            *d += 1;
+        }
+    }
+}
+
+/// Locations or edges per parallel work item of a large automaton's checks.
+const PART: usize = 4096;
+
+/// The diagnostics of `check` over `0..n` in parallel parts of [`PART`],
+/// concatenated in order.
+fn in_parts(
+    n: usize,
+    check: impl Fn(std::ops::Range<usize>) -> Diagnostics + Sync + Send,
+) -> Diagnostics {
+    let found: Vec<Diagnostics> = (0..n.div_ceil(PART))
+        .into_par_iter()
+        .map(|k| check(k * PART..((k + 1) * PART).min(n)))
+        .collect();
+    let mut out = Diagnostics::new();
+    for d in found {
+        out.extend(d);
+    }
+    out
 }
 
 fn is_receive(e: &super::Edge) -> bool {
@@ -496,171 +542,262 @@ impl<'a> Validator<'a> {
     }
 
     fn automaton(&mut self, id: AutomatonId, a: &'a Automaton, s: &mut Scratch<'a>) {
-        // Paths are built only when a diagnostic needs one.
-        let apath = || automaton_path(a);
         self.foreign_clocks(id, a);
-        let nl = a.locations().len();
-        let nb = a.branchpoints().len();
-
-        // Location names: valid, unique in the automaton, distinct from global names.
         s.names.clear();
-        s.names.reserve(nl);
+        s.names.reserve(a.locations().len());
         for l in a.locations() {
-            let path = || apath().field(format!("location `{}`", l.name()));
-            if !is_valid_identifier(l.name()) {
-                self.push(err(
-                    Code::IrInvalidName,
-                    format!(
-                        "location name `{}` is not a valid UPPAAL identifier",
-                        l.name()
-                    ),
-                    &path(),
-                ));
-            }
-            *s.names.entry(l.name()).or_insert(0) += 1;
-            if s.names[l.name()] == 2 {
-                self.push(err(
-                    Code::IrDuplicateName,
-                    format!("two locations of `{}` are named `{}`", a.name(), l.name()),
-                    &path(),
-                ));
-            }
-            if s.names[l.name()] == 1
-                && let Some(what) = self.globals.get(self.net, l.name())
-            {
-                self.push(err(
-                    Code::IrDuplicateName,
-                    format!(
-                        "location name `{}` is also the name of a {what}; location names share UPPAAL's global namespace",
-                        l.name()
-                    ),
-                    &path(),
-                ));
-            }
+            let n = s.names.entry(l.name()).or_insert(0);
+            *n += 1;
+            let occurrence = *n;
+            self.location_name(a, l, occurrence);
         }
+        self.initial(a);
+        degrees(a, &mut s.out_degree, &mut s.bp_degree);
+        for (i, e) in a.edges().iter().enumerate() {
+            self.edge_at(a, i, e);
+        }
+        for (i, l) in a.locations().iter().enumerate() {
+            self.location_body(a, l, s.out_degree.get(i).copied().unwrap_or(0));
+        }
+        self.branchpoints(a, &s.bp_degree);
+    }
 
-        // Initial location.
+    /// The diagnostics of a large automaton, the same as
+    /// [`Validator::automaton`]'s and in the same order: its locations and
+    /// edges are checked in parallel chunks (of [`PART`]) concatenated in
+    /// order, while the location names are counted and the clocks scanned.
+    fn large_automaton(&self, id: AutomatonId, a: &'a Automaton) -> Diagnostics {
+        let worker = || Validator {
+            net: self.net,
+            out: Diagnostics::new(),
+            globals: self.globals.borrowed(),
+        };
+        let locations = a.locations();
+        let edges = a.edges();
+        // How often each location's name has occurred up to it, its
+        // automaton's out-degrees, and the foreign clocks, side by side
+        // with the edges' checks.
+        let ((occurrences, foreign), (edge_diags, (out_degree, bp_degree))) = rayon::join(
+            || {
+                rayon::join(
+                    || {
+                        let mut seen: HashMap<&str, usize> =
+                            crate::hash::map_with_capacity(locations.len());
+                        locations
+                            .iter()
+                            .map(|l| {
+                                let n = seen.entry(l.name()).or_insert(0);
+                                *n += 1;
+                                *n
+                            })
+                            .collect::<Vec<usize>>()
+                    },
+                    || {
+                        let mut w = worker();
+                        w.foreign_clocks(id, a);
+                        w.out
+                    },
+                )
+            },
+            || {
+                rayon::join(
+                    || {
+                        in_parts(edges.len(), |range| {
+                            let mut w = worker();
+                            for i in range {
+                                if let Some(e) = edges.get(i) {
+                                    w.edge_at(a, i, e);
+                                }
+                            }
+                            w.out
+                        })
+                    },
+                    || {
+                        let (mut out, mut bp) = (Vec::new(), Vec::new());
+                        degrees(a, &mut out, &mut bp);
+                        (out, bp)
+                    },
+                )
+            },
+        );
+        let (name_diags, body_diags) = rayon::join(
+            || {
+                in_parts(locations.len(), |range| {
+                    let mut w = worker();
+                    for i in range {
+                        if let (Some(l), Some(&n)) = (locations.get(i), occurrences.get(i)) {
+                            w.location_name(a, l, n);
+                        }
+                    }
+                    w.out
+                })
+            },
+            || {
+                in_parts(locations.len(), |range| {
+                    let mut w = worker();
+                    for i in range {
+                        if let Some(l) = locations.get(i) {
+                            w.location_body(a, l, out_degree.get(i).copied().unwrap_or(0));
+                        }
+                    }
+                    w.out
+                })
+            },
+        );
+        let mut w = worker();
+        w.out = foreign;
+        w.out.extend(name_diags);
+        w.initial(a);
+        w.out.extend(edge_diags);
+        w.out.extend(body_diags);
+        w.branchpoints(a, &bp_degree);
+        w.out
+    }
+
+    /// A location's name: valid, unique in its automaton (`occurrence` is
+    /// how often the name has occurred up to this location), distinct from
+    /// global names.
+    fn location_name(&mut self, a: &Automaton, l: &super::Location, occurrence: usize) {
+        let path = || automaton_path(a).field(format!("location `{}`", l.name()));
+        if !is_valid_identifier(l.name()) {
+            self.push(err(
+                Code::IrInvalidName,
+                format!(
+                    "location name `{}` is not a valid UPPAAL identifier",
+                    l.name()
+                ),
+                &path(),
+            ));
+        }
+        if occurrence == 2 {
+            self.push(err(
+                Code::IrDuplicateName,
+                format!("two locations of `{}` are named `{}`", a.name(), l.name()),
+                &path(),
+            ));
+        }
+        if occurrence == 1
+            && let Some(what) = self.globals.get(self.net, l.name())
+        {
+            self.push(err(
+                Code::IrDuplicateName,
+                format!(
+                    "location name `{}` is also the name of a {what}; location names share UPPAAL's global namespace",
+                    l.name()
+                ),
+                &path(),
+            ));
+        }
+    }
+
+    /// The initial location.
+    fn initial(&mut self, a: &Automaton) {
         match a.initial() {
             None => self.push(err(
                 Code::IrMissingInitial,
                 format!("automaton `{}` has no initial location", a.name()),
-                &apath(),
+                &automaton_path(a),
             )),
-            Some(l) if l.index() >= nl => self.push(err(
+            Some(l) if l.index() >= a.locations().len() => self.push(err(
                 Code::IrDanglingId,
                 format!("the initial location {l} of `{}` does not exist", a.name()),
-                &apath(),
+                &automaton_path(a),
             )),
             Some(_) => {}
         }
+    }
 
-        // Edges (and out-degrees for the location and branchpoint checks).
-        s.out_degree.clear();
-        s.out_degree.resize(nl, 0);
-        s.bp_degree.clear();
-        s.bp_degree.resize(nb, 0);
-        for (i, e) in a.edges().iter().enumerate() {
-            let path = || apath().field("edges").index(i);
-            let resolves = |n: Node, end: &str, this: &mut Self| -> bool {
-                let ok = match n {
-                    Node::Location(l) => l.index() < nl,
-                    Node::Branchpoint(b) => b.index() < nb,
+    /// Edge `i`: its ends exist, and its labels.
+    fn edge_at(&mut self, a: &Automaton, i: usize, e: &Edge) {
+        let nl = a.locations().len();
+        let nb = a.branchpoints().len();
+        let path = || automaton_path(a).field("edges").index(i);
+        let resolves = |n: Node, end: &str, this: &mut Self| {
+            let ok = match n {
+                Node::Location(l) => l.index() < nl,
+                Node::Branchpoint(b) => b.index() < nb,
+            };
+            if !ok {
+                let what = match n {
+                    Node::Location(l) => format!("location {l}"),
+                    Node::Branchpoint(b) => format!("branchpoint {b}"),
                 };
-                if !ok {
-                    let what = match n {
-                        Node::Location(l) => format!("location {l}"),
-                        Node::Branchpoint(b) => format!("branchpoint {b}"),
-                    };
-                    this.push(err(
-                        Code::IrDanglingId,
-                        format!("the {end} of edge {i}, {what}, does not exist"),
+                this.push(err(
+                    Code::IrDanglingId,
+                    format!("the {end} of edge {i}, {what}, does not exist"),
+                    &path(),
+                ));
+            }
+        };
+        resolves(e.source, "source", self);
+        resolves(e.target, "target", self);
+        self.edge(a, i, e, &path);
+    }
+
+    /// A location's invariant and rate (`out_degree`: its outgoing edges
+    /// that are not receives).
+    fn location_body(&mut self, a: &Automaton, l: &super::Location, out_degree: u32) {
+        let path = || automaton_path(a).field(format!("location `{}`", l.name()));
+        if let Some(inv) = &l.invariant {
+            match invariant_bounds(inv, self.net) {
+                Err(e) => self.push(from_type_error(e, &path().field("invariant"))),
+                Ok(bounds) => {
+                    if bounds.iter().any(|b| b.strict) {
+                        self.push(
+                            Diagnostic::warning(
+                                Code::IrStrictInvariant,
+                                format!("the invariant `{}` is strict", inv.to_uppaal(self.net)),
+                            )
+                            .at(path().field("invariant"))
+                            .with_help(help(Code::IrStrictInvariant)),
+                        );
+                    }
+                }
+            }
+        }
+        match l.rate {
+            Some(r) => {
+                if r.num == 0 || r.den == 0 {
+                    self.push(err(
+                        Code::IrInvalidRate,
+                        format!("the exponential rate {}:{} is not positive", r.num, r.den),
                         &path(),
                     ));
                 }
-                ok
-            };
-            let src_ok = resolves(e.source, "source", self);
-            resolves(e.target, "target", self);
-            if src_ok {
-                match e.source {
-                    // Receive edges never fire on their own: only edges a
-                    // location can take by itself need a delay distribution.
-                    Node::Location(l) if !is_receive(e) => s.out_degree[l.index()] += 1,
-                    Node::Location(_) => {}
-                    Node::Branchpoint(b) => s.bp_degree[b.index()] += 1,
-                }
-            }
-            self.edge(a, i, e, &path);
-        }
-
-        // Locations: invariants and rates.
-        for (i, l) in a.locations().iter().enumerate() {
-            let path = || apath().field(format!("location `{}`", l.name()));
-            if let Some(inv) = &l.invariant {
-                match invariant_bounds(inv, self.net) {
-                    Err(e) => self.push(from_type_error(e, &path().field("invariant"))),
-                    Ok(bounds) => {
-                        if bounds.iter().any(|b| b.strict) {
-                            self.push(
-                                Diagnostic::warning(
-                                    Code::IrStrictInvariant,
-                                    format!(
-                                        "the invariant `{}` is strict",
-                                        inv.to_uppaal(self.net)
-                                    ),
-                                )
-                                .at(path().field("invariant"))
-                                .with_help(help(Code::IrStrictInvariant)),
-                            );
-                        }
-                    }
-                }
-            }
-            match l.rate {
-                Some(r) => {
-                    if r.num == 0 || r.den == 0 {
+                for x in [r.num, r.den] {
+                    if x > i32::MAX as u64 {
                         self.push(err(
-                            Code::IrInvalidRate,
-                            format!("the exponential rate {}:{} is not positive", r.num, r.den),
-                            &path(),
-                        ));
-                    }
-                    for x in [r.num, r.den] {
-                        if x > i32::MAX as u64 {
-                            self.push(err(
-                                Code::IrNumberRange,
-                                format!("rate term {x} does not fit UPPAAL's 32-bit int"),
-                                &path(),
-                            ));
-                        }
-                    }
-                }
-                None => {
-                    if l.kind == LocationKind::Normal
-                        && l.invariant.is_none()
-                        && s.out_degree[i] > 0
-                    {
-                        self.push(err(
-                            Code::IrMissingRate,
-                            format!(
-                                "location `{}` of `{}` lets time pass without bound but has no exponential rate",
-                                l.name(),
-                                a.name()
-                            ),
+                            Code::IrNumberRange,
+                            format!("rate term {x} does not fit UPPAAL's 32-bit int"),
                             &path(),
                         ));
                     }
                 }
             }
+            None => {
+                if l.kind == LocationKind::Normal && l.invariant.is_none() && out_degree > 0 {
+                    self.push(err(
+                        Code::IrMissingRate,
+                        format!(
+                            "location `{}` of `{}` lets time pass without bound but has no exponential rate",
+                            l.name(),
+                            a.name()
+                        ),
+                        &path(),
+                    ));
+                }
+            }
         }
+    }
 
-        // Branchpoints need an outgoing edge.
-        for (i, d) in s.bp_degree.iter().enumerate() {
+    /// Branchpoints need an outgoing edge (`bp_degree`: their out-degrees).
+    fn branchpoints(&mut self, a: &Automaton, bp_degree: &[u32]) {
+        for (i, d) in bp_degree.iter().enumerate() {
             if *d == 0 {
                 self.push(err(
                     Code::IrDeadBranchpoint,
                     format!("branchpoint {i} of `{}` has no outgoing edge", a.name()),
-                    &apath().field("branchpoints").index(i),
+                    &automaton_path(a).field("branchpoints").index(i),
                 ));
             }
         }
@@ -919,7 +1056,7 @@ mod tests {
     #![allow(clippy::unwrap_used)]
 
     use super::*;
-    use crate::ir::{Edge, Location, Origin};
+    use crate::ir::{Branchpoint, Edge, Expr, Location, LocationId, Origin, Rate, Update};
 
     /// A network with more globals than [`DECL_CHUNK`] and more automata
     /// than [`CHUNK`], with invalid declarations of every kind spread over
@@ -972,7 +1109,11 @@ mod tests {
             if i == CHUNK + 7 {
                 // A large automaton, checked on its own: a location named
                 // like a clock, a repeated location, a missing rate.
+                // Also: a clock of A0's, a strict invariant, a zero rate, a
+                // weight off a branchpoint, a dangling edge target and a
+                // branchpoint without edges.
                 let id = net.add_automaton("Large", Origin::Other(String::new()));
+                let c0 = net.add_clock_owned("owned_by_a0", AutomatonId::from_index(0));
                 let a = net.automaton_mut(id).unwrap();
                 let idle = a.add_location(Location::normal("idle"));
                 a.set_initial(idle);
@@ -982,9 +1123,22 @@ mod tests {
                         9000 | 12_000 => "twice".to_string(),
                         _ => format!("l{k}"),
                     };
-                    let l = a.add_location(Location::urgent(name));
-                    a.add_edge(Edge::new(idle, l));
+                    let l = match k {
+                        7000 => Location::normal(name)
+                            .with_invariant(Expr::clock(c0).lt(Expr::int(3))),
+                        11_000 => Location::normal(name).with_rate(Rate::new(0, 1)),
+                        _ => Location::urgent(name),
+                    };
+                    let l = a.add_location(l);
+                    let e = Edge::new(idle, l);
+                    a.add_edge(match k {
+                        6000 => e.with_weight(2),
+                        13_000 => e.with_update(Update::reset(c0)),
+                        _ => e,
+                    });
                 }
+                a.add_edge(Edge::new(idle, LocationId::from_index(1 << 20)));
+                a.add_branchpoint(Branchpoint::new());
             }
             let name = match i % 1000 {
                 999 => format!("a.{i}"),
@@ -1109,15 +1263,21 @@ mod tests {
         let messages: Vec<&str> = d.iter().map(|d| d.message.as_str()).collect();
         let at = messages
             .iter()
-            .position(|m| m.starts_with("location name `c7`"))
+            .position(|m| m.starts_with("`Large` uses clock"))
             .unwrap();
         assert_eq!(
-            messages[at - 1..at + 4],
+            messages[at - 1..at + 10],
             [
                 "automaton `A1801` has no initial location",
+                "`Large` uses clock `owned_by_a0`, which is owned by `A0`",
                 "location name `c7` is also the name of a clock; location names share UPPAAL's global namespace",
                 "two locations of `Large` are named `twice`",
+                "edge 6000 (`idle` → `l6000`) has weight 2 but does not leave a branchpoint",
+                "the target of edge 16384, location loc1048576, does not exist",
                 "location `idle` of `Large` lets time pass without bound but has no exponential rate",
+                "the invariant `owned_by_a0 < 3` is strict",
+                "the exponential rate 0:1 is not positive",
+                "branchpoint 0 of `Large` has no outgoing edge",
                 "location name `v12` is also the name of a variable; location names share UPPAAL's global namespace",
             ]
         );
