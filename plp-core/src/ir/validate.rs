@@ -1124,8 +1124,9 @@ mod tests {
                         _ => format!("l{k}"),
                     };
                     let l = match k {
-                        7000 => Location::normal(name)
-                            .with_invariant(Expr::clock(c0).lt(Expr::int(3))),
+                        7000 => {
+                            Location::normal(name).with_invariant(Expr::clock(c0).lt(Expr::int(3)))
+                        }
                         11_000 => Location::normal(name).with_rate(Rate::new(0, 1)),
                         _ => Location::urgent(name),
                     };
