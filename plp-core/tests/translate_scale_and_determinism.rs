@@ -196,3 +196,28 @@ fn translation_does_not_depend_on_the_thread_count() {
         );
     }
 }
+
+#[test]
+fn a_model_name_equal_to_a_location_of_a_large_launcher_is_renamed() {
+    use plp_core::model::{Value, VarType, Variable};
+    // The launcher of a 5,000-PLP sequence has 10,000 locations; those of
+    // a large automaton are checked for clashes in parallel parts.
+    let mut system = benchmarks::sequence(5000).unwrap();
+    system.variables.push(Variable {
+        name: "ran_4500".into(),
+        ty: VarType::Bool,
+        initial: Value::Bool(false),
+        doc: String::new(),
+    });
+    let t = translate(&system).unwrap();
+    let net = &t.network;
+    assert!(net.var("ran_4500").is_none(), "the clash was not found");
+    assert!(net.var("ran_4500_1").is_some());
+    let launcher = net
+        .automata()
+        .iter()
+        .find(|a| a.locations().len() > 4096)
+        .expect("a large launcher");
+    assert!(launcher.location_by_name("ran_4500").is_some());
+    assert!(!net.validate().has_errors());
+}

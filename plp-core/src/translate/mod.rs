@@ -206,6 +206,10 @@ pub fn translate_with(
     Ctx::new(system, options, avoid).run()?.validated()
 }
 
+/// Automata with more locations than this have their locations checked for
+/// clashes in parallel parts.
+const LARGE_AUTOMATON: usize = 4096;
+
 impl Translation {
     /// The translation, if its network is well-formed.
     fn validated(self) -> Result<Translation, Diagnostics> {
@@ -224,17 +228,22 @@ impl Translation {
 
     fn location_name_clashes(&self) -> HashSet<String> {
         let net = &self.network;
-        // Automata are checked in parallel; the result is a set, so the
-        // order of the checks does not matter.
-        net.automata()
+        let clash = |l: &ir::Location| net.lookup(l.name()).map(|_| l.name().to_string());
+        // Automata are checked in parallel, and the locations of a large
+        // one (a sequence's launcher) in parallel parts of their own; the
+        // result is a set, so the order of the checks does not matter.
+        let (large, small): (Vec<&ir::Automaton>, Vec<&ir::Automaton>) = net
+            .automata()
+            .iter()
+            .partition(|a| a.locations().len() > LARGE_AUTOMATON);
+        let mut found: HashSet<String> = small
             .par_iter()
-            .flat_map_iter(|a| {
-                a.locations()
-                    .iter()
-                    .filter(|l| net.lookup(l.name()).is_some())
-                    .map(|l| l.name().to_string())
-            })
-            .collect()
+            .flat_map_iter(|a| a.locations().iter().filter_map(clash))
+            .collect();
+        for a in large {
+            found.par_extend(a.locations().par_iter().filter_map(clash));
+        }
+        found
     }
 }
 
