@@ -13,12 +13,15 @@
 //!
 //! The layout is a pure function of the automaton's structure, so it is
 //! deterministic and identical for every member of a shared template.
+//!
+//! [`Layout::of`] keeps only what the nodes' positions and the edges' shapes
+//! are derived from (a position and a column per node, and per edge how many
+//! earlier edges join the same two nodes), in flat arrays built without a
+//! hash table; an edge's nails and label anchor are computed when the edge
+//! is written ([`Layout::edge`]), so that the transitions of a large
+//! automaton are shaped on the threads that render them.
 
-use std::collections::VecDeque;
-
-use plp_core::hash::HashMap;
-
-use plp_core::ir::{Automaton, Node};
+use plp_core::ir::{Automaton, Edge, Node};
 
 /// Horizontal distance between columns.
 const DX: i32 = 200;
@@ -27,20 +30,43 @@ const DY: i32 = 120;
 /// Vertical distance between stacked labels.
 const LINE: i32 = 17;
 
-/// Coordinates of every node of one automaton.
+/// Marks a node not reached yet, and an edge with a missing end.
+const NONE: u32 = u32::MAX;
+
+/// Up to this many edges leave one node (as the lower end of their pair),
+/// the parallel edges among them are counted by a scan, beyond by a sort.
+const SCAN_GROUP: usize = 16;
+
+/// Coordinates of every node of one automaton, and what its edges' shapes
+/// are derived from.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Layout {
-    locations: Vec<(i32, i32)>,
-    branchpoints: Vec<(i32, i32)>,
-    /// Per edge: nails, and where its first label goes.
-    edges: Vec<EdgeLayout>,
+    /// The number of locations (the nodes before the branchpoints).
+    locations: usize,
+    /// Per node (locations, then branchpoints): its position.
+    pos: Vec<(i32, i32)>,
+    /// Per node: its column.
+    col: Vec<u32>,
+    /// Per edge: how many earlier edges join the same two nodes ([`NONE`]
+    /// for an edge with a missing end, which gets no layout).
+    parallel: Vec<u32>,
 }
 
 /// Where an edge's nails and labels go.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub(crate) struct EdgeLayout {
-    pub nails: Vec<(i32, i32)>,
+    nails: [(i32, i32); 2],
+    /// How many of `nails` are used.
+    nail_count: u8,
+    /// Where the edge's first label goes.
     pub label: (i32, i32),
+}
+
+impl EdgeLayout {
+    /// The edge's nails, in order.
+    pub(crate) fn nails(&self) -> &[(i32, i32)] {
+        &self.nails[..usize::from(self.nail_count)]
+    }
 }
 
 impl Layout {
@@ -48,23 +74,31 @@ impl Layout {
     pub(crate) fn of(a: &Automaton) -> Layout {
         let nl = a.locations().len();
         let nb = a.branchpoints().len();
-        let slot = |n: Node| match n {
-            Node::Location(l) if l.index() < nl => Some(l.index()),
-            Node::Branchpoint(b) if b.index() < nb => Some(nl + b.index()),
-            _ => None,
-        };
         let n = nl + nb;
-        let mut succ: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let ends = |e: &Edge| Some((slot(nl, nb, e.source)?, slot(nl, nb, e.target)?));
+        // Successors, in edge order, as one array indexed by node.
+        let mut succ_start = vec![0u32; n + 1];
         for e in a.edges() {
-            if let (Some(s), Some(t)) = (slot(e.source), slot(e.target)) {
-                succ[s].push(t);
+            if let Some((s, _)) = ends(e) {
+                succ_start[s + 1] += 1;
             }
         }
-        // BFS columns.
-        let mut col = vec![usize::MAX; n];
-        let mut order: Vec<usize> = Vec::with_capacity(n);
-        let mut queue = VecDeque::new();
-        let mut next_col = 0usize;
+        prefix_sums(&mut succ_start);
+        let mut fill: Vec<u32> = succ_start[..n].to_vec();
+        let mut succ = vec![0u32; to_usize(succ_start[n])];
+        for e in a.edges() {
+            if let Some((s, t)) = ends(e) {
+                succ[to_usize(fill[s])] = to_u32(t);
+                fill[s] += 1;
+            }
+        }
+        drop(fill);
+        // BFS columns; the order nodes are dequeued in is the order they
+        // are enqueued in, so `order` is the queue.
+        let mut col = vec![NONE; n];
+        let mut order: Vec<u32> = Vec::with_capacity(n);
+        let mut next_col = 0u32;
+        let mut max_col: Option<u32> = None;
         let roots = a
             .initial()
             .map(|l| l.index())
@@ -72,26 +106,35 @@ impl Layout {
             .into_iter()
             .chain(0..n);
         for root in roots {
-            if col[root] != usize::MAX {
+            if col[root] != NONE {
                 continue;
             }
             col[root] = next_col;
-            queue.push_back(root);
-            while let Some(u) = queue.pop_front() {
-                order.push(u);
-                for &v in &succ[u] {
-                    if col[v] == usize::MAX {
-                        col[v] = col[u] + 1;
-                        queue.push_back(v);
+            let mut head = order.len();
+            order.push(to_u32(root));
+            while let Some(&u) = order.get(head) {
+                head += 1;
+                let u = to_usize(u);
+                let cu = col[u];
+                max_col = Some(max_col.map_or(cu, |m| m.max(cu)));
+                let range = to_usize(succ_start[u])..to_usize(succ_start[u + 1]);
+                for &v in &succ[range] {
+                    let v = to_usize(v);
+                    if col[v] == NONE {
+                        col[v] = cu + 1;
+                        order.push(to_u32(v));
                     }
                 }
             }
-            next_col = order.iter().map(|&u| col[u]).max().map_or(0, |m| m + 1);
+            next_col = max_col.map_or(0, |m| m + 1);
         }
+        drop(succ);
+        drop(succ_start);
         let mut rows_used: Vec<i32> = Vec::new();
         let mut pos = vec![(0i32, 0i32); n];
         for &u in &order {
-            let c = col[u];
+            let u = to_usize(u);
+            let c = to_usize(col[u]);
             if rows_used.len() <= c {
                 rows_used.resize(c + 1, 0);
             }
@@ -99,63 +142,151 @@ impl Layout {
             rows_used[c] += 1;
             pos[u] = (to_i32(c) * DX, row * DY);
         }
-        let mut parallel: HashMap<(usize, usize), i32> = HashMap::default();
-        let mut edges = Vec::with_capacity(a.edges().len());
-        for e in a.edges() {
-            let (Some(s), Some(t)) = (slot(e.source), slot(e.target)) else {
-                edges.push(EdgeLayout::default());
-                continue;
-            };
-            let key = (s.min(t), s.max(t));
-            let k = *parallel.entry(key).and_modify(|k| *k += 1).or_insert(0);
-            let (sx, sy) = pos[s];
-            let (tx, ty) = pos[t];
-            let el = if s == t {
-                let lift = 50 + 25 * k;
-                let w = 25 + 10 * k;
-                EdgeLayout {
-                    nails: vec![(sx - w, sy - lift), (sx + w, sy - lift)],
-                    label: (sx - w, sy - lift - 2 * LINE - 4),
-                }
-            } else {
-                let (mx, my) = ((sx + tx) / 2, (sy + ty) / 2);
-                let back = col[t] <= col[s];
-                if !back && k == 0 {
-                    EdgeLayout {
-                        nails: Vec::new(),
-                        label: (mx + 4, my - LINE - 4),
-                    }
-                } else {
-                    let drop = 40 * (k + 1) + if back { DY / 3 } else { 0 };
-                    let nail = (mx, my.max(sy).max(ty) + drop);
-                    EdgeLayout {
-                        nails: vec![nail],
-                        label: (nail.0 + 4, nail.1 + 4),
-                    }
-                }
-            };
-            edges.push(el);
-        }
+        drop(order);
         Layout {
-            locations: pos[..nl].to_vec(),
-            branchpoints: pos[nl..].to_vec(),
-            edges,
+            locations: nl,
+            pos,
+            col,
+            parallel: parallel_counts(a, n, ends),
         }
     }
 
     /// Position of a location.
     pub(crate) fn location(&self, i: usize) -> (i32, i32) {
-        self.locations.get(i).copied().unwrap_or_default()
+        self.pos
+            .get(..self.locations)
+            .and_then(|p| p.get(i))
+            .copied()
+            .unwrap_or_default()
     }
 
     /// Position of a branchpoint.
     pub(crate) fn branchpoint(&self, i: usize) -> (i32, i32) {
-        self.branchpoints.get(i).copied().unwrap_or_default()
+        self.pos
+            .get(self.locations..)
+            .and_then(|p| p.get(i))
+            .copied()
+            .unwrap_or_default()
     }
 
-    /// Nails and label anchor of an edge.
-    pub(crate) fn edge(&self, i: usize) -> Option<&EdgeLayout> {
-        self.edges.get(i)
+    /// Nails and label anchor of edge `i`, which is `e` (an edge with a
+    /// missing end gets no nails and its labels at the origin).
+    pub(crate) fn edge(&self, i: usize, e: &Edge) -> Option<EdgeLayout> {
+        let k = *self.parallel.get(i)?;
+        let nb = self.pos.len() - self.locations;
+        let ends = (
+            slot(self.locations, nb, e.source),
+            slot(self.locations, nb, e.target),
+        );
+        let (Some(s), Some(t)) = ends else {
+            return Some(EdgeLayout::default());
+        };
+        if k == NONE {
+            return Some(EdgeLayout::default());
+        }
+        let k = i32::try_from(k).unwrap_or(i32::MAX / 2);
+        let (sx, sy) = self.pos[s];
+        let (tx, ty) = self.pos[t];
+        Some(if s == t {
+            let lift = 50 + 25 * k;
+            let w = 25 + 10 * k;
+            EdgeLayout {
+                nails: [(sx - w, sy - lift), (sx + w, sy - lift)],
+                nail_count: 2,
+                label: (sx - w, sy - lift - 2 * LINE - 4),
+            }
+        } else {
+            let (mx, my) = ((sx + tx) / 2, (sy + ty) / 2);
+            let back = self.col[t] <= self.col[s];
+            if !back && k == 0 {
+                EdgeLayout {
+                    nails: [(0, 0); 2],
+                    nail_count: 0,
+                    label: (mx + 4, my - LINE - 4),
+                }
+            } else {
+                let drop = 40 * (k + 1) + if back { DY / 3 } else { 0 };
+                let nail = (mx, my.max(sy).max(ty) + drop);
+                EdgeLayout {
+                    nails: [nail, (0, 0)],
+                    nail_count: 1,
+                    label: (nail.0 + 4, nail.1 + 4),
+                }
+            }
+        })
+    }
+}
+
+/// The node index of `n` (locations, then branchpoints), if it exists.
+#[inline]
+fn slot(nl: usize, nb: usize, n: Node) -> Option<usize> {
+    match n {
+        Node::Location(l) if l.index() < nl => Some(l.index()),
+        Node::Branchpoint(b) if b.index() < nb => Some(nl + b.index()),
+        _ => None,
+    }
+}
+
+/// Per edge of `a` (whose ends, as node indices below `n`, are given by
+/// `ends`): how many earlier edges join the same two nodes, in either
+/// direction ([`NONE`] for an edge with a missing end).
+///
+/// Edges are grouped by their lower end (a counting sort, which keeps edge
+/// order within a group); within a small group the earlier edges with the
+/// same upper end are counted, a large one is sorted by upper end and edge.
+fn parallel_counts(
+    a: &Automaton,
+    n: usize,
+    ends: impl Fn(&Edge) -> Option<(usize, usize)>,
+) -> Vec<u32> {
+    let edges = a.edges();
+    let mut parallel = vec![NONE; edges.len()];
+    let mut start = vec![0u32; n + 1];
+    for e in edges {
+        if let Some((s, t)) = ends(e) {
+            start[s.min(t) + 1] += 1;
+        }
+    }
+    prefix_sums(&mut start);
+    let mut fill: Vec<u32> = start[..n].to_vec();
+    // Per group position: (upper end, edge).
+    let mut grouped = vec![(0u32, 0u32); to_usize(start[n])];
+    for (i, e) in edges.iter().enumerate() {
+        if let Some((s, t)) = ends(e) {
+            let lo = s.min(t);
+            grouped[to_usize(fill[lo])] = (to_u32(s.max(t)), to_u32(i));
+            fill[lo] += 1;
+        }
+    }
+    drop(fill);
+    for w in start.windows(2) {
+        let group = &mut grouped[to_usize(w[0])..to_usize(w[1])];
+        if group.len() <= SCAN_GROUP {
+            for j in 0..group.len() {
+                let (hi, e) = group[j];
+                let k = group[..j].iter().filter(|(h, _)| *h == hi).count();
+                parallel[to_usize(e)] = to_u32(k);
+            }
+        } else {
+            group.sort_unstable();
+            let mut k = 0;
+            for j in 0..group.len() {
+                k = if j > 0 && group[j - 1].0 == group[j].0 {
+                    k + 1
+                } else {
+                    0
+                };
+                parallel[to_usize(group[j].1)] = k;
+            }
+        }
+    }
+    parallel
+}
+
+/// Turns counts (at `i + 1`) into start offsets (at `i`).
+fn prefix_sums(v: &mut [u32]) {
+    for i in 1..v.len() {
+        v[i] += v[i - 1];
     }
 }
 
@@ -176,4 +307,13 @@ pub(crate) fn edge_label_pos((x, y): (i32, i32), k: usize) -> (i32, i32) {
 
 fn to_i32(n: usize) -> i32 {
     i32::try_from(n).unwrap_or(i32::MAX / 2)
+}
+
+/// A node or edge index or count as stored (automata index nodes by `u32`).
+fn to_u32(n: usize) -> u32 {
+    u32::try_from(n).unwrap_or(NONE - 1)
+}
+
+fn to_usize(n: u32) -> usize {
+    n as usize
 }

@@ -1,5 +1,5 @@
-//! The XML emitter behind the writer: markup appended to a byte buffer,
-//! handed to the output in large blocks.
+//! The XML emitter behind the writer: markup appended to a chain of byte
+//! blocks, which the writer hands to the output in order.
 //!
 //! It writes exactly what [`quick_xml::Writer`] writes for the same events
 //! (the document format was fixed with it): with indentation, every tag
@@ -9,40 +9,47 @@
 //! Attribute values are written as given: the writer's are numbers, ids and
 //! fixed words, none of which needs escaping.
 //!
-//! An emitter either owns an output (the document) or only its buffer (a
-//! part rendered on another thread, appended to the document afterwards).
-//! Forked parts start at the depth of their parent and, like every element
-//! the writer renders, begin and end on a tag.
+//! An emitter holds no output: the markup goes into a buffer that becomes a
+//! block of its own once it holds about [`BLOCK`] bytes (checked between
+//! elements and text pieces), so that no buffer is ever copied to grow
+//! large. The document's emitter and the emitters of parts rendered on
+//! other threads ([`Fork::part`]) are the same; a part starts at the depth
+//! of its parent and, like every element the writer renders, begins and
+//! ends on a tag, unless it is text.
+//!
+//! Numbers, attributes and indentation are assembled in a small array on
+//! the stack and appended in one copy of a fixed size.
 
 use std::fmt;
-use std::io::{self, Write};
+use std::io;
 
-/// The buffer is handed to the output once it holds this many bytes.
-const FLUSH_AT: usize = 1 << 20;
+/// A buffer becomes a block once it holds this many bytes.
+pub(crate) const BLOCK: usize = 1 << 17;
 
-/// The initial capacity of a forked part's buffer (parts of about a thousand
-/// elements take a few hundred kilobytes).
-const PART_CAPACITY: usize = 1 << 18;
+/// The capacity of a buffer: a block and the element that fills it.
+const BLOCK_CAPACITY: usize = BLOCK + BLOCK / 4;
 
-/// Markup into a byte buffer (see the module docs).
-pub(crate) struct Xml<'o> {
+/// Up to this many bytes, what is left in the buffer is copied out rather
+/// than the buffer handed over (see [`Xml::take_blocks`]).
+const SMALL_REST: usize = 4096;
+
+/// Markup into a chain of blocks (see the module docs).
+pub(crate) struct Xml {
+    /// Full blocks, in order; `buf` follows them.
+    blocks: Vec<Vec<u8>>,
     buf: Vec<u8>,
-    out: Option<&'o mut dyn Write>,
-    /// An output error met while formatting (`fmt::Write` cannot carry it).
-    error: Option<io::Error>,
     indent: bool,
     depth: usize,
     /// Whether the next tag starts a new line (false right after a text).
     line_break: bool,
 }
 
-impl<'o> Xml<'o> {
-    /// An emitter writing to `out`.
-    pub(crate) fn new(out: &'o mut dyn Write, indent: bool) -> Xml<'o> {
+impl Xml {
+    /// The emitter of a document.
+    pub(crate) fn new(indent: bool) -> Xml {
         Xml {
-            buf: Vec::with_capacity(FLUSH_AT + FLUSH_AT / 4),
-            out: Some(out),
-            error: None,
+            blocks: Vec::new(),
+            buf: Vec::with_capacity(BLOCK_CAPACITY),
             indent,
             depth: 0,
             line_break: false,
@@ -57,63 +64,71 @@ impl<'o> Xml<'o> {
         }
     }
 
-    /// The bytes of a forked part.
-    pub(crate) fn into_bytes(self) -> Vec<u8> {
-        self.buf
+    /// The blocks of a part, in order.
+    pub(crate) fn into_blocks(mut self) -> Vec<Vec<u8>> {
+        if !self.buf.is_empty() {
+            self.blocks.push(self.buf);
+        }
+        self.blocks
     }
 
-    /// Appends a forked part (which began and ended on a tag); a large one
-    /// goes to the output as it is, without a copy.
-    pub(crate) fn append(&mut self, part: &[u8]) -> io::Result<()> {
-        self.line_break = true;
-        match self.out.as_mut() {
-            Some(out) if part.len() >= PART_CAPACITY => {
-                out.write_all(&self.buf)?;
-                self.buf.clear();
-                out.write_all(part)
-            }
-            _ => {
-                self.buf.extend_from_slice(part);
-                self.flush_if_full()
-            }
-        }
+    /// Whether any full block waits to be taken.
+    pub(crate) fn has_blocks(&self) -> bool {
+        !self.blocks.is_empty()
     }
 
-    /// Hands the buffer to the output when it is full (a forked part keeps
-    /// everything).
-    pub(crate) fn flush_if_full(&mut self) -> io::Result<()> {
-        if self.buf.len() < FLUSH_AT {
-            return Ok(());
-        }
-        match self.out.as_mut() {
-            Some(out) => {
-                out.write_all(&self.buf)?;
-                self.buf.clear();
-                Ok(())
-            }
-            None => Ok(()),
-        }
-    }
-
-    /// Writes what is left and flushes the output.
-    pub(crate) fn finish(mut self) -> io::Result<()> {
-        if let Some(out) = self.out.as_mut() {
-            out.write_all(&self.buf)?;
+    /// Everything emitted so far, in order, leaving the emitter empty (at
+    /// the same depth and line state).
+    pub(crate) fn take_blocks(&mut self) -> Vec<Vec<u8>> {
+        let mut blocks = std::mem::take(&mut self.blocks);
+        if self.buf.len() > SMALL_REST {
+            blocks.push(std::mem::replace(
+                &mut self.buf,
+                Vec::with_capacity(BLOCK_CAPACITY),
+            ));
+        } else if !self.buf.is_empty() {
+            blocks.push(self.buf.clone());
             self.buf.clear();
-            out.flush()?;
         }
-        Ok(())
+        blocks
+    }
+
+    /// Records that a part rendered elsewhere was placed here: it ended on
+    /// a tag (the next tag starts a new line), or on a text.
+    pub(crate) fn after_part(&mut self, ends_on_text: bool) {
+        self.line_break = !ends_on_text;
+    }
+
+    /// Makes the buffer a block once it is full.
+    #[inline]
+    pub(crate) fn flush_if_full(&mut self) {
+        if self.buf.len() >= BLOCK {
+            self.push_buffer();
+        }
+    }
+
+    #[cold]
+    fn push_buffer(&mut self) {
+        let full = std::mem::replace(&mut self.buf, Vec::with_capacity(BLOCK_CAPACITY));
+        self.blocks.push(full);
     }
 
     #[inline]
     fn new_line(&mut self) {
         if self.indent && self.line_break {
-            self.buf.push(b'\n');
-            self.buf.resize(self.buf.len() + self.depth, b'\t');
+            if self.depth < NEW_LINE.len() {
+                // A fixed-size copy, cut to the line break and `depth` tabs.
+                let end = self.buf.len() + 1 + self.depth;
+                self.buf.extend_from_slice(&NEW_LINE);
+                self.buf.truncate(end);
+            } else {
+                self.buf.push(b'\n');
+                self.buf.resize(self.buf.len() + self.depth, b'\t');
+            }
         }
     }
 
-    /// Bytes as they are (declarations, line breaks of the flat layout).
+    /// Bytes as they are (line breaks of the flat layout).
     pub(crate) fn raw(&mut self, s: &[u8]) {
         self.buf.extend_from_slice(s);
     }
@@ -145,29 +160,45 @@ impl<'o> Xml<'o> {
     /// ` key="v"`.
     #[inline]
     pub(crate) fn attr_int(&mut self, key: &str, v: i32) {
-        self.attr_key(key);
-        if v < 0 {
-            self.buf.push(b'-');
+        let mut s = Short::new();
+        if s.attr_int(key.as_bytes(), v) {
+            s.append_to(&mut self.buf);
+        } else {
+            self.attr_key(key);
+            self.buf.extend_from_slice(v.to_string().as_bytes());
+            self.buf.push(b'"');
         }
-        push_u64(&mut self.buf, u64::from(v.unsigned_abs()));
-        self.buf.push(b'"');
     }
 
     /// ` key="idN"`.
     #[inline]
     pub(crate) fn attr_id(&mut self, key: &str, id: u64) {
-        self.attr_key(key);
-        self.buf.extend_from_slice(b"id");
-        push_u64(&mut self.buf, id);
-        self.buf.push(b'"');
+        let mut s = Short::new();
+        if s.attr_key(key.as_bytes(), ID_ROOM) {
+            s.push(b'i');
+            s.push(b'd');
+            s.push_u64(id);
+            s.push(b'"');
+            s.append_to(&mut self.buf);
+        } else {
+            self.attr_key(key);
+            self.buf.extend_from_slice(format!("id{id}").as_bytes());
+            self.buf.push(b'"');
+        }
     }
 
     /// ` x="…" y="…"` when there is a position.
     #[inline]
     pub(crate) fn xy(&mut self, pos: Option<(i32, i32)>) {
         if let Some((x, y)) = pos {
-            self.attr_int("x", x);
-            self.attr_int("y", y);
+            let mut s = Short::new();
+            // Two attributes with one-letter keys always fit.
+            if s.attr_int(b"x", x) && s.attr_int(b"y", y) {
+                s.append_to(&mut self.buf);
+            } else {
+                self.attr_int("x", x);
+                self.attr_int("y", y);
+            }
         }
     }
 
@@ -235,29 +266,34 @@ impl<'o> Xml<'o> {
         r
     }
 
-    /// Escaped text printed by `f`, handed to the output as it grows (no
-    /// text at all when `f` prints nothing).
+    /// Escaped text printed by `f`, made into blocks as it grows (no text
+    /// at all when `f` prints nothing).
     pub(crate) fn stream(
         &mut self,
         f: impl FnOnce(&mut dyn fmt::Write) -> fmt::Result,
     ) -> io::Result<()> {
-        f(self).map_err(|fmt::Error| {
-            self.error
-                .take()
-                .unwrap_or_else(|| io::Error::other("formatting failed"))
-        })
+        f(self).map_err(|fmt::Error| formatting_failed())
     }
 
     /// Text escaped elsewhere ([`escaped_text_of`]), as [`Xml::stream`]
-    /// would have written it: no text at all when it is empty; a large one
-    /// goes to the output as it is.
-    pub(crate) fn escaped_text(&mut self, escaped: &[u8]) -> io::Result<()> {
-        if escaped.is_empty() {
-            return Ok(());
+    /// would have written it: no text at all when it is empty; its blocks
+    /// are placed as they are.
+    pub(crate) fn escaped_text(&mut self, escaped: Vec<Vec<u8>>) {
+        for block in escaped {
+            if block.is_empty() {
+                continue;
+            }
+            self.line_break = false;
+            if block.len() < SMALL_REST {
+                self.buf.extend_from_slice(&block);
+                self.flush_if_full();
+            } else {
+                if !self.buf.is_empty() {
+                    self.push_buffer();
+                }
+                self.blocks.push(block);
+            }
         }
-        self.append(escaped)?;
-        self.line_break = false;
-        Ok(())
     }
 
     /// `<name x=… y=…>text</name>`, the text escaped.
@@ -270,6 +306,10 @@ impl<'o> Xml<'o> {
     }
 }
 
+/// A line break and tabs, as a new line at depth `d` starts: its first
+/// `1 + d` bytes.
+const NEW_LINE: [u8; 16] = *b"\n\t\t\t\t\t\t\t\t\t\t\t\t\t\t\t";
+
 /// The state a part of the document starts from: it can be sent to the
 /// threads that render parts in parallel.
 #[derive(Debug, Clone, Copy)]
@@ -279,12 +319,11 @@ pub(crate) struct Fork {
 }
 
 impl Fork {
-    /// An emitter for one part, rendered into its own buffer.
-    pub(crate) fn part(self) -> Xml<'static> {
+    /// An emitter for one part, rendered into blocks of its own.
+    pub(crate) fn part(self) -> Xml {
         Xml {
-            buf: Vec::with_capacity(PART_CAPACITY),
-            out: None,
-            error: None,
+            blocks: Vec::new(),
+            buf: Vec::with_capacity(BLOCK_CAPACITY),
             indent: self.indent,
             depth: self.depth,
             line_break: true,
@@ -292,36 +331,64 @@ impl Fork {
     }
 }
 
-/// Escaped text, flushed as it grows: an empty string writes no text at all
-/// (so that the end tag of a long element that stays empty goes on its own
-/// line, as for an element without text).
-impl fmt::Write for Xml<'_> {
+/// Escaped text, made into blocks as it grows: an empty string writes no
+/// text at all (so that the end tag of a long element that stays empty
+/// goes on its own line, as for an element without text).
+impl fmt::Write for Xml {
     fn write_str(&mut self, s: &str) -> fmt::Result {
         if s.is_empty() {
             return Ok(());
         }
         escape_into(&mut self.buf, s);
         self.line_break = false;
-        self.flush_if_full().map_err(|e| {
-            self.error = Some(e);
-            fmt::Error
-        })
+        self.flush_if_full();
+        Ok(())
     }
 }
 
-/// The text printed by `f`, escaped. It is printed whole, then escaped in
-/// one pass: cheaper than escaping each of many small pieces.
+fn formatting_failed() -> io::Error {
+    io::Error::other("formatting failed")
+}
+
+/// Unescaped text in blocks of about [`BLOCK`] bytes (a piece is never
+/// split).
+struct TextBlocks {
+    blocks: Vec<Vec<u8>>,
+    buf: Vec<u8>,
+}
+
+impl fmt::Write for TextBlocks {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        if self.buf.len() >= BLOCK {
+            let full = std::mem::replace(&mut self.buf, Vec::with_capacity(BLOCK_CAPACITY));
+            self.blocks.push(full);
+        }
+        self.buf.extend_from_slice(s.as_bytes());
+        Ok(())
+    }
+}
+
+/// The text printed by `f`, escaped, in blocks of about [`BLOCK`] bytes.
+/// It is printed whole, then escaped block by block: cheaper than escaping
+/// each of many small pieces.
 pub(crate) fn escaped_text_of(
     f: impl FnOnce(&mut dyn fmt::Write) -> fmt::Result,
-) -> io::Result<Vec<u8>> {
-    let mut text = String::new();
-    f(&mut text).map_err(|fmt::Error| io::Error::other("formatting failed"))?;
-    if !needs_escaping(text.as_bytes()) {
-        return Ok(text.into_bytes());
+) -> io::Result<Vec<Vec<u8>>> {
+    let mut text = TextBlocks {
+        blocks: Vec::new(),
+        buf: Vec::with_capacity(BLOCK_CAPACITY),
+    };
+    f(&mut text).map_err(|fmt::Error| formatting_failed())?;
+    let mut blocks = text.blocks;
+    blocks.push(text.buf);
+    for block in &mut blocks {
+        if needs_escaping(block) {
+            let mut out = Vec::with_capacity(block.len() + block.len() / 8);
+            escape_all_into(&mut out, block);
+            *block = out;
+        }
     }
-    let mut out = Vec::with_capacity(text.len() + text.len() / 8);
-    escape_all_into(&mut out, text.as_bytes());
-    Ok(out)
+    Ok(blocks)
 }
 
 /// Whether `b` is escaped in text: `<`, `>`, `&` or `\r` (`<` and `>`
@@ -365,27 +432,125 @@ fn escape_all_into(buf: &mut Vec<u8>, bytes: &[u8]) {
     buf.extend_from_slice(&bytes[done..]);
 }
 
-/// Appends the decimal digits of `v`.
-#[inline]
-fn push_u64(buf: &mut Vec<u8>, mut v: u64) {
-    let mut digits = [0u8; 20];
-    let mut i = digits.len();
-    loop {
-        i -= 1;
-        // `v % 10` is a single digit.
-        digits[i] = b'0' + (v % 10) as u8;
-        v /= 10;
-        if v == 0 {
-            break;
+/// The decimal digits of 0 to 99, two bytes each.
+const DIGIT_PAIRS: &[u8; 200] = b"\
+    0001020304050607080910111213141516171819\
+    2021222324252627282930313233343536373839\
+    4041424344454647484950515253545556575859\
+    6061626364656667686970717273747576777879\
+    8081828384858687888990919293949596979899";
+
+/// A few attributes assembled on the stack and appended to a buffer in one
+/// copy of a fixed size (then cut to length).
+struct Short {
+    bytes: [u8; SHORT],
+    len: usize,
+}
+
+/// The room of a [`Short`]: two ` k="-2147483648"` attributes with keys of
+/// up to [`SHORT_KEY`] bytes, or one ` key="id18446744073709551615"`.
+const SHORT: usize = 48;
+
+/// The longest key a [`Short`] takes (longer ones take the slow path).
+const SHORT_KEY: usize = 6;
+
+/// The longest `i32` value (`-2147483648`).
+const INT_ROOM: usize = 11;
+
+/// The longest id value (`id18446744073709551615`).
+const ID_ROOM: usize = 22;
+
+impl Short {
+    #[inline]
+    fn new() -> Short {
+        Short {
+            bytes: [0; SHORT],
+            len: 0,
         }
     }
-    buf.extend_from_slice(&digits[i..]);
+
+    #[inline]
+    fn push(&mut self, b: u8) {
+        self.bytes[self.len] = b;
+        self.len += 1;
+    }
+
+    /// ` key="`, if the key is short enough and the attribute, with a
+    /// value of up to `room` bytes, fits (else nothing).
+    #[inline]
+    fn attr_key(&mut self, key: &[u8], room: usize) -> bool {
+        if key.len() > SHORT_KEY || self.len + key.len() + room + 4 > SHORT {
+            return false;
+        }
+        self.push(b' ');
+        for &b in key {
+            self.push(b);
+        }
+        self.push(b'=');
+        self.push(b'"');
+        true
+    }
+
+    /// ` key="v"`, if the key is short enough (else nothing).
+    #[inline]
+    fn attr_int(&mut self, key: &[u8], v: i32) -> bool {
+        if !self.attr_key(key, INT_ROOM) {
+            return false;
+        }
+        if v < 0 {
+            self.push(b'-');
+        }
+        self.push_u64(u64::from(v.unsigned_abs()));
+        self.push(b'"');
+        true
+    }
+
+    /// The decimal digits of `v`, two at a time.
+    #[inline]
+    fn push_u64(&mut self, mut v: u64) {
+        let mut digits = [0u8; 20];
+        let mut i = digits.len();
+        while v >= 100 {
+            // `v % 100` is below 100.
+            let r = (v % 100) as usize * 2;
+            v /= 100;
+            i -= 2;
+            digits[i] = DIGIT_PAIRS[r];
+            digits[i + 1] = DIGIT_PAIRS[r + 1];
+        }
+        if v >= 10 {
+            // `v` is below 100.
+            let r = v as usize * 2;
+            i -= 2;
+            digits[i] = DIGIT_PAIRS[r];
+            digits[i + 1] = DIGIT_PAIRS[r + 1];
+        } else {
+            i -= 1;
+            // `v` is a single digit.
+            digits[i] = b'0' + v as u8;
+        }
+        for &d in &digits[i..] {
+            self.push(d);
+        }
+    }
+
+    /// Appends what was assembled.
+    #[inline]
+    fn append_to(&self, buf: &mut Vec<u8>) {
+        let end = buf.len() + self.len;
+        buf.extend_from_slice(&self.bytes);
+        buf.truncate(end);
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use quick_xml::escape::partial_escape;
+
+    fn bytes(blocks: Vec<Vec<u8>>) -> String {
+        String::from_utf8(blocks.concat()).expect("utf-8")
+    }
 
     #[test]
     fn escapes_as_quick_xml() {
@@ -404,9 +569,18 @@ mod tests {
                 s.split_inclusive(' ').try_for_each(|p| w.write_str(p))
             })
             .expect("prints");
-            assert_eq!(String::from_utf8(out).expect("utf-8"), partial_escape(s));
+            assert_eq!(bytes(out), partial_escape(s));
         }
         assert!(escaped_text_of(|_| Err(fmt::Error)).is_err());
+    }
+
+    #[test]
+    fn long_text_in_blocks() {
+        let piece = "x < y && z;\n";
+        let n = 3 * BLOCK / piece.len();
+        let out = escaped_text_of(|w| (0..n).try_for_each(|_| w.write_str(piece))).expect("prints");
+        assert!(out.len() >= 3, "{} blocks", out.len());
+        assert_eq!(bytes(out), partial_escape(&piece.repeat(n)));
     }
 
     #[test]
@@ -422,20 +596,90 @@ mod tests {
 
     #[test]
     fn numbers() {
-        for v in [0, 1, -1, 9, 10, -10, 12345, i32::MAX, i32::MIN] {
-            let mut out = Vec::new();
-            let mut x = Xml::new(&mut out, false);
+        let mut values = vec![
+            0,
+            1,
+            -1,
+            9,
+            10,
+            -10,
+            99,
+            100,
+            -100,
+            12345,
+            i32::MAX,
+            i32::MIN,
+        ];
+        values.extend((0..31).flat_map(|p| [1 << p, (1 << p) - 1, -(1 << p)]));
+        for v in values {
+            let mut x = Xml::new(false);
             x.begin("n");
             x.attr_int("v", v);
+            x.xy(Some((v, -v.saturating_add(7))));
+            x.attr_int("a_long_key", v);
             x.close();
-            x.finish().expect("in memory");
             assert_eq!(
-                String::from_utf8(out).expect("utf-8"),
-                format!("<n v=\"{v}\"/>")
+                bytes(x.into_blocks()),
+                format!(
+                    "<n v=\"{v}\" x=\"{v}\" y=\"{}\" a_long_key=\"{v}\"/>",
+                    -v.saturating_add(7)
+                )
             );
         }
-        let mut buf = Vec::new();
-        push_u64(&mut buf, u64::MAX);
-        assert_eq!(buf, u64::MAX.to_string().as_bytes());
+        for id in [
+            0,
+            7,
+            10,
+            99,
+            100,
+            123_456_789,
+            u64::from(u32::MAX) + 1,
+            u64::MAX,
+        ] {
+            let mut x = Xml::new(false);
+            x.begin("n");
+            x.attr_id("ref", id);
+            x.attr_id("a_long_key", id);
+            x.close();
+            assert_eq!(
+                bytes(x.into_blocks()),
+                format!("<n ref=\"id{id}\" a_long_key=\"id{id}\"/>")
+            );
+        }
+    }
+
+    #[test]
+    fn indentation_at_any_depth() {
+        let mut x = Xml::new(true);
+        for d in 0..40 {
+            x.start(&format!("e{d}"));
+        }
+        for d in (0..40).rev() {
+            x.end(&format!("e{d}"));
+        }
+        let s = bytes(x.into_blocks());
+        assert!(s.starts_with("<e0>\n\t<e1>"));
+        assert!(s.ends_with("\n\t</e1>\n</e0>"));
+        for d in 1..40 {
+            let tabs = "\t".repeat(d);
+            assert!(s.contains(&format!("\n{tabs}<e{d}>")), "{d}");
+            assert!(s.contains(&format!("\n{tabs}</e{d}>")), "{d}");
+        }
+    }
+
+    #[test]
+    fn blocks_are_bounded() {
+        let mut x = Xml::new(true);
+        x.start("a");
+        for i in 0..100_000 {
+            x.begin("b");
+            x.attr_int("v", i);
+            x.close();
+            x.flush_if_full();
+        }
+        x.end("a");
+        let blocks = x.into_blocks();
+        assert!(blocks.len() > 10);
+        assert!(blocks.iter().all(|b| b.len() < BLOCK_CAPACITY));
     }
 }
