@@ -113,7 +113,7 @@ impl Xml {
         self.blocks.push(full);
     }
 
-    #[inline]
+    #[inline(always)]
     fn new_line(&mut self) {
         if self.indent && self.line_break {
             if self.depth < NEW_LINE.len() {
@@ -142,7 +142,7 @@ impl Xml {
     }
 
     /// `<name` — attributes follow, then [`Xml::open`] or [`Xml::close`].
-    #[inline]
+    #[inline(always)]
     pub(crate) fn begin(&mut self, name: &str) {
         self.new_line();
         self.buf.push(b'<');
@@ -158,7 +158,7 @@ impl Xml {
     }
 
     /// ` key="v"`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn attr_int(&mut self, key: &str, v: i32) {
         let mut s = Short::new();
         if s.attr_int(key.as_bytes(), v) {
@@ -171,7 +171,7 @@ impl Xml {
     }
 
     /// ` key="idN"`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn attr_id(&mut self, key: &str, id: u64) {
         let mut s = Short::new();
         if s.attr_key(key.as_bytes(), ID_ROOM) {
@@ -188,7 +188,7 @@ impl Xml {
     }
 
     /// ` x="…" y="…"` when there is a position.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn xy(&mut self, pos: Option<(i32, i32)>) {
         if let Some((x, y)) = pos {
             let mut s = Short::new();
@@ -239,7 +239,7 @@ impl Xml {
     }
 
     /// `</name>`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn end(&mut self, name: &str) {
         self.depth = self.depth.saturating_sub(1);
         self.new_line();
@@ -397,7 +397,8 @@ fn needs_escape(b: u8) -> bool {
     (b | 2) == b'>' || b == b'&' || b == b'\r'
 }
 
-/// Whether any byte of `bytes` is escaped (one pass without branches).
+/// Whether any byte of `bytes` is escaped (one pass without branches;
+/// texts are mostly short pieces, for which this beats word-wise tests).
 fn needs_escaping(bytes: &[u8]) -> bool {
     bytes.iter().fold(false, |any, &b| any | needs_escape(b))
 }
@@ -461,7 +462,7 @@ const INT_ROOM: usize = 11;
 const ID_ROOM: usize = 22;
 
 impl Short {
-    #[inline]
+    #[inline(always)]
     fn new() -> Short {
         Short {
             bytes: [0; SHORT],
@@ -469,7 +470,7 @@ impl Short {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn push(&mut self, b: u8) {
         self.bytes[self.len] = b;
         self.len += 1;
@@ -477,7 +478,7 @@ impl Short {
 
     /// ` key="`, if the key is short enough and the attribute, with a
     /// value of up to `room` bytes, fits (else nothing).
-    #[inline]
+    #[inline(always)]
     fn attr_key(&mut self, key: &[u8], room: usize) -> bool {
         if key.len() > SHORT_KEY || self.len + key.len() + room + 4 > SHORT {
             return false;
@@ -492,7 +493,7 @@ impl Short {
     }
 
     /// ` key="v"`, if the key is short enough (else nothing).
-    #[inline]
+    #[inline(always)]
     fn attr_int(&mut self, key: &[u8], v: i32) -> bool {
         if !self.attr_key(key, INT_ROOM) {
             return false;
@@ -505,37 +506,35 @@ impl Short {
         true
     }
 
-    /// The decimal digits of `v`, two at a time.
-    #[inline]
+    /// The decimal digits of `v`, written in place from the last, two at a
+    /// time.
+    #[inline(always)]
     fn push_u64(&mut self, mut v: u64) {
-        let mut digits = [0u8; 20];
-        let mut i = digits.len();
+        let digits = v.checked_ilog10().map_or(1, |l| l as usize + 1);
+        let end = self.len + digits;
+        let mut i = end;
         while v >= 100 {
             // `v % 100` is below 100.
             let r = (v % 100) as usize * 2;
             v /= 100;
             i -= 2;
-            digits[i] = DIGIT_PAIRS[r];
-            digits[i + 1] = DIGIT_PAIRS[r + 1];
+            self.bytes[i] = DIGIT_PAIRS[r];
+            self.bytes[i + 1] = DIGIT_PAIRS[r + 1];
         }
         if v >= 10 {
             // `v` is below 100.
             let r = v as usize * 2;
-            i -= 2;
-            digits[i] = DIGIT_PAIRS[r];
-            digits[i + 1] = DIGIT_PAIRS[r + 1];
+            self.bytes[i - 2] = DIGIT_PAIRS[r];
+            self.bytes[i - 1] = DIGIT_PAIRS[r + 1];
         } else {
-            i -= 1;
             // `v` is a single digit.
-            digits[i] = b'0' + v as u8;
+            self.bytes[i - 1] = b'0' + v as u8;
         }
-        for &d in &digits[i..] {
-            self.push(d);
-        }
+        self.len = end;
     }
 
     /// Appends what was assembled.
-    #[inline]
+    #[inline(always)]
     fn append_to(&self, buf: &mut Vec<u8>) {
         let end = buf.len() + self.len;
         buf.extend_from_slice(&self.bytes);
@@ -580,7 +579,32 @@ mod tests {
         let n = 3 * BLOCK / piece.len();
         let out = escaped_text_of(|w| (0..n).try_for_each(|_| w.write_str(piece))).expect("prints");
         assert!(out.len() >= 3, "{} blocks", out.len());
-        assert_eq!(bytes(out), partial_escape(&piece.repeat(n)));
+        assert_eq!(bytes(out), partial_escape(piece.repeat(n)));
+    }
+
+    #[test]
+    fn escaped_words() {
+        // every escaped byte at every position among harmless ones, and
+        // bytes close to the escaped ones
+        for len in 0..20 {
+            for pos in 0..len {
+                for b in [
+                    b'<', b'>', b'&', b'\r', b'=', b'?', b';', b'%', b'\n', b'\x0c', 0x80, 0xbe, 0,
+                ] {
+                    let mut v = vec![b'a'; len];
+                    v[pos] = b;
+                    assert_eq!(needs_escaping(&v), needs_escape(b), "{len} {pos} {b}");
+                }
+            }
+        }
+        for b in 0..=u8::MAX {
+            for other in [0u8, b'a', 0xff, 0x3d, 0x3f, 0x27, 0x0c] {
+                let mut v = [other; 8];
+                v[3] = b;
+                let expected = needs_escape(b) || needs_escape(other);
+                assert_eq!(needs_escaping(&v), expected, "{b} among {other}");
+            }
+        }
     }
 
     #[test]
