@@ -15,16 +15,17 @@
 //! </nta>
 //! ```
 //!
-//! The markup is emitted by the `xml` module into a buffer that is handed to
-//! the output in blocks of about a megabyte; nothing holds the document.
-//! The global declarations are rendered into a buffer while the templates
-//! are planned (the two run in parallel); the `system` element is streamed.
-//! Every text node is escaped (`<`, `>`, `&`, `\r`). Templates, long lists
-//! of locations and transitions, and the instantiation lines of the `system`
-//! element are rendered **in parallel** (rayon) into parts of about a
-//! thousand elements (lines), a bounded batch of them at a time, and written
-//! in document order, so the output does not depend on the number of
-//! threads.
+//! The markup is emitted by the `xml` module into blocks of about 128 KB;
+//! nothing holds the document. Every text node is escaped (`<`, `>`, `&`,
+//! `\r`). The global declarations, the templates (consecutive small ones
+//! together, a large one's locations and transitions in lists of about a
+//! thousand), the instantiation lines of the `system` element and the
+//! `system` line are **parts** rendered on the rayon pool; the thread that
+//! called the writer plans the templates (while the declarations render),
+//! emits the little markup between parts, and writes each part as soon as
+//! it and everything before it are done — the output is written while later
+//! parts render, at most a fixed number of parts are outstanding (bounded
+//! memory), and the bytes are the same whatever the number of threads.
 //!
 //! **Ids** are `id0`, `id1`, … in document order — per template its locations,
 //! then its branchpoints — unique across the document. **Comments**: the
@@ -206,8 +207,11 @@ impl From<WriteError> for io::Error {
 
 /// Writes `net` and `queries` as an UPPAAL XML model to `out`, streaming.
 ///
-/// `out` is buffered internally; pass a plain [`fs::File`], a socket or
-/// [`io::sink()`]. Nothing is written when a query or the network is rejected.
+/// `out` is buffered internally and written on the calling thread (it
+/// need not be `Send`); pass a plain [`fs::File`], a socket or
+/// [`io::sink()`]. Nothing is written when a query or the network is
+/// rejected; when `out` fails, the error is returned once the parts being
+/// rendered are done. May be called from inside a rayon pool (of any size).
 ///
 /// ```
 /// use plp_core::ir::*;
