@@ -15,16 +15,17 @@
 //! </nta>
 //! ```
 //!
-//! The markup is emitted by the `xml` module into a buffer that is handed to
-//! the output in blocks of about a megabyte; nothing holds the document.
-//! The global declarations are rendered into a buffer while the templates
-//! are planned (the two run in parallel); the `system` element is streamed.
-//! Every text node is escaped (`<`, `>`, `&`, `\r`). Templates, long lists
-//! of locations and transitions, and the instantiation lines of the `system`
-//! element are rendered **in parallel** (rayon) into parts of about a
-//! thousand elements (lines), a bounded batch of them at a time, and written
-//! in document order, so the output does not depend on the number of
-//! threads.
+//! The markup is emitted by the `xml` module into blocks of about 128 KB;
+//! nothing holds the document. Every text node is escaped (`<`, `>`, `&`,
+//! `\r`). The global declarations, the templates (consecutive small ones
+//! together, a large one's locations and transitions in lists of about a
+//! thousand), the instantiation lines of the `system` element and the
+//! `system` line are **parts** rendered on the rayon pool; the thread that
+//! called the writer plans the templates (while the declarations render),
+//! emits the little markup between parts, and writes each part as soon as
+//! it and everything before it are done — the output is written while later
+//! parts render, at most a fixed number of parts are outstanding (bounded
+//! memory), and the bytes are the same whatever the number of threads.
 //!
 //! **Ids** are `id0`, `id1`, … in document order — per template its locations,
 //! then its branchpoints — unique across the document. **Comments**: the
@@ -43,15 +44,19 @@
 //! every automaton has an initial location) and every query formula (one line),
 //! all before the first byte is written.
 
+use std::collections::VecDeque;
 use std::fmt;
 use std::fs;
 use std::io::{self, Write};
 use std::ops::Range;
+use std::panic;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc;
 
 use plp_core::diagnostic::{Code, Diagnostic, ModelPath};
 use plp_core::ir::print::{write_declarations, write_expr, write_sync, write_updates};
-use plp_core::ir::{Automaton, LocationKind, Network, Node};
+use plp_core::ir::{Automaton, LocationKind, LocationOrigin, Network, Node, Origin};
+use rayon::ScopeFifo;
 use rayon::prelude::*;
 
 use crate::layout::{self, Layout};
@@ -202,8 +207,11 @@ impl From<WriteError> for io::Error {
 
 /// Writes `net` and `queries` as an UPPAAL XML model to `out`, streaming.
 ///
-/// `out` is buffered internally; pass a plain [`fs::File`], a socket or
-/// [`io::sink()`]. Nothing is written when a query or the network is rejected.
+/// `out` is buffered internally and written on the calling thread (it
+/// need not be `Send`); pass a plain [`fs::File`], a socket or
+/// [`io::sink()`]. Nothing is written when a query or the network is
+/// rejected; when `out` fails, the error is returned once the parts being
+/// rendered are done. May be called from inside a rayon pool (of any size).
 ///
 /// ```
 /// use plp_core::ir::*;
@@ -232,22 +240,18 @@ pub fn write_network<W: Write>(
     net: &Network,
     queries: &[QueryText],
     options: &WriteOptions,
-    mut out: W,
+    out: W,
 ) -> Result<(), WriteError> {
     check_queries(queries)?;
     preflight(net)?;
-    let mut xml = Xml::new(&mut out, options.indent);
+    let mut out = io::BufWriter::with_capacity(SMALL_WRITES, out);
+    let mut sink = Sink::new(&mut out, options.indent);
     let doc = Doc {
         net,
         opts: *options,
     };
-    // The global declarations are rendered while the templates are planned.
-    let (templates, declarations) = rayon::join(
-        || share::plan(net, options.share_templates, options.comments),
-        || doc.declarations(),
-    );
-    doc.document(&mut xml, &templates, declarations?, queries)?;
-    xml.finish()?;
+    rayon::in_place_scope_fifo(|scope| doc.document(scope, &mut sink, queries))?;
+    sink.finish()?;
     Ok(())
 }
 
@@ -360,44 +364,66 @@ struct Doc<'n> {
     opts: WriteOptions,
 }
 
-impl Doc<'_> {
-    fn newline_if_flat(&self, xml: &mut Xml<'_>) {
+/// The id bases of the templates and the parts of the `system` element,
+/// computed once the templates are planned.
+struct Plan<'t> {
+    templates: &'t [Template],
+    /// Per template, its first id (ids are numbered in document order).
+    bases: Vec<u64>,
+    /// The instantiation lines of shared templates, in parts of
+    /// [`INSTANCES_PER_PART`] lines: template, its shared form, members.
+    instances: Vec<(&'t Template, &'t share::SharedTemplate, Range<usize>)>,
+}
+
+impl<'n> Doc<'n> {
+    fn newline_if_flat(&self, xml: &mut Xml) {
         if !self.opts.indent {
             xml.raw(b"\n");
         }
     }
 
-    /// The text of the global `<declaration>`, escaped.
-    fn declarations(&self) -> io::Result<Vec<u8>> {
-        xml::escaped_text_of(|w| {
+    /// The global `<declaration>` element (its text printed whole, then
+    /// escaped).
+    fn declaration(&self, xml: &mut Xml) -> io::Result<()> {
+        xml.start("declaration");
+        let text = xml::escaped_text_of(|w| {
             if self.opts.comments {
                 w.write_str("// Generated by plp-uppaal from a PLP system. All channels are broadcast (UPPAAL-SMC).\n")?;
             }
             write_declarations(w, self.net)
-        })
+        })?;
+        xml.escaped_text(text);
+        xml.end("declaration");
+        self.newline_if_flat(xml);
+        Ok(())
     }
 
-    /// The document; `declarations` is the escaped text of the global
-    /// `<declaration>` (see [`Doc::declarations`]).
-    fn document(
-        &self,
-        xml: &mut Xml<'_>,
-        templates: &[Template],
-        declarations: Vec<u8>,
+    /// The document. The global declarations are rendered on another thread
+    /// while the templates are planned; everything after them is rendered
+    /// in parts, on other threads, and written in order.
+    fn document<'s>(
+        self,
+        scope: &ScopeFifo<'s>,
+        sink: &mut Sink<'_>,
         queries: &[QueryText],
-    ) -> io::Result<()> {
+    ) -> io::Result<()>
+    where
+        'n: 's,
+    {
+        let xml = &mut sink.xml;
         xml.markup(r#"<?xml version="1.0" encoding="utf-8"?>"#);
         self.newline_if_flat(xml);
         xml.markup(&format!("<!DOCTYPE {DOCTYPE}>"));
         self.newline_if_flat(xml);
         xml.start("nta");
-        xml.start("declaration");
-        xml.escaped_text(&declarations)?;
-        drop(declarations);
-        xml.end("declaration");
-        self.newline_if_flat(xml);
-        self.templates(xml, templates)?;
-        self.system(xml, templates)?;
+        sink.spawn(scope, false, move |x| self.declaration(x))?;
+        let templates = share::plan(self.net, self.opts.share_templates, self.opts.comments);
+        let plan = self.plan(&templates);
+        rayon::in_place_scope_fifo(|scope| {
+            self.templates(scope, sink, &plan)?;
+            self.system(scope, sink, &plan)
+        })?;
+        let xml = &mut sink.xml;
         self.newline_if_flat(xml);
         if !queries.is_empty() {
             xml.start("queries");
@@ -415,12 +441,8 @@ impl Doc<'_> {
         Ok(())
     }
 
-    /// Every template, in order. Consecutive small templates are rendered in
-    /// parallel, in chunks of about [`CHUNK_WEIGHT`] elements; a large one
-    /// is written directly (its locations and transitions in parallel), so
-    /// that no part held in memory is large.
-    fn templates(&self, xml: &mut Xml<'_>, templates: &[Template]) -> io::Result<()> {
-        // Ids are numbered in document order: each template's first id.
+    /// Ids and parts of the document once the templates are known.
+    fn plan<'t>(&self, templates: &'t [Template]) -> Plan<'t> {
         let mut bases = Vec::with_capacity(templates.len());
         let mut next = 0u64;
         for t in templates {
@@ -429,12 +451,46 @@ impl Doc<'_> {
                 next += (a.locations().len() + a.branchpoints().len()) as u64;
             }
         }
-        let render = |x: &mut Xml<'_>, i: usize| -> io::Result<()> {
-            self.template(x, &templates[i], bases[i])?;
-            self.newline_if_flat(x);
-            Ok(())
+        let mut instances = Vec::new();
+        for t in templates {
+            if let Some(s) = &t.shared {
+                for start in (0..t.members.len()).step_by(INSTANCES_PER_PART) {
+                    let end = t.members.len().min(start + INSTANCES_PER_PART);
+                    instances.push((t, s, start..end));
+                }
+            }
+        }
+        Plan {
+            templates,
+            bases,
+            instances,
+        }
+    }
+
+    /// Every template, in order. Consecutive small templates are rendered
+    /// in parts of about [`CHUNK_WEIGHT`] elements; a large one is written
+    /// directly, its locations and transitions in parts, so that no part
+    /// held in memory is large.
+    fn templates<'s, 't: 's>(
+        self,
+        scope: &ScopeFifo<'s>,
+        sink: &mut Sink<'_>,
+        plan: &'t Plan<'t>,
+    ) -> io::Result<()>
+    where
+        'n: 's,
+    {
+        let templates = plan.templates;
+        let chunk = |sink: &mut Sink<'_>, r: Range<usize>| {
+            sink.spawn(scope, false, move |x| {
+                for i in r {
+                    self.template(x, &templates[i], plan.bases[i])?;
+                    self.newline_if_flat(x);
+                    x.flush_if_full();
+                }
+                Ok(())
+            })
         };
-        let mut chunks = Vec::new();
         let mut start = 0;
         let mut weight = 0;
         for (i, t) in templates.iter().enumerate() {
@@ -443,76 +499,106 @@ impl Doc<'_> {
             });
             if w >= LARGE_TEMPLATE {
                 if start < i {
-                    chunks.push(start..i);
+                    chunk(sink, start..i)?;
                 }
-                in_parallel(xml, &chunks, &render)?;
-                chunks.clear();
-                render(xml, i)?;
-                xml.flush_if_full()?;
+                self.large_template(sink, t, plan.bases[i])?;
                 start = i + 1;
                 weight = 0;
                 continue;
             }
             weight += w + 1;
             if weight >= CHUNK_WEIGHT {
-                chunks.push(start..i + 1);
+                chunk(sink, start..i + 1)?;
                 start = i + 1;
                 weight = 0;
-                if chunks.len() == BATCH {
-                    in_parallel(xml, &chunks, &render)?;
-                    chunks.clear();
-                }
             }
         }
         if start < templates.len() {
-            chunks.push(start..templates.len());
+            chunk(sink, start..templates.len())?;
         }
-        in_parallel(xml, &chunks, &render)
+        Ok(())
     }
 
     /// One template; its ids start at `base`.
-    fn template(&self, xml: &mut Xml<'_>, t: &Template, base: u64) -> io::Result<()> {
+    fn template(&self, xml: &mut Xml, t: &Template, base: u64) -> io::Result<()> {
         let Some(rep) = self.net.automaton(t.rep) else {
             return Ok(());
         };
         match &t.shared {
-            None => self.template_body(xml, self.net, rep, rep.name(), None, base, &|w| {
-                writeln!(w, "// {}", rep.origin())
-            }),
+            None => {
+                let body = self.body(self.net, rep, base);
+                self.template_head(xml, &body, rep.name(), None, &|w| unshared_comment(w, rep))?;
+                body.locations(xml, 0..rep.locations().len())?;
+                body.branchpoints(xml, 0..rep.branchpoints().len());
+                body.init(xml);
+                body.edges(xml, 0..rep.edges().len())?;
+            }
             Some(s) => {
                 let (mini, a, params) = share::template_view(self.net, rep, s);
-                self.template_body(xml, &mini, &a, &s.name, Some(&params), base, &|w| {
-                    writeln!(
-                        w,
-                        "// Shared by {} automata (see their instantiations in <system>), e.g. {}",
-                        t.members.len(),
-                        rep.origin()
-                    )
-                })
+                let body = self.body(&mini, &a, base);
+                self.template_head(xml, &body, &s.name, Some(&params), &|w| {
+                    shared_comment(w, t, rep)
+                })?;
+                body.locations(xml, 0..a.locations().len())?;
+                body.branchpoints(xml, 0..a.branchpoints().len());
+                body.init(xml);
+                body.edges(xml, 0..a.edges().len())?;
             }
         }
+        xml.end("template");
+        Ok(())
     }
 
-    /// A template: `a` over `net`, named `name`, with the `<declaration>`
-    /// printed by `decl` when comments are written.
-    #[allow(clippy::too_many_arguments)]
-    fn template_body(
-        &self,
-        xml: &mut Xml<'_>,
-        net: &Network,
-        a: &Automaton,
-        name: &str,
-        params: Option<&str>,
-        base: u64,
-        decl: &dyn Fn(&mut dyn fmt::Write) -> fmt::Result,
-    ) -> io::Result<()> {
-        let body = Body {
+    /// A large template, written directly: its locations, branchpoints and
+    /// transitions in parts rendered in parallel. Its ids start at `base`.
+    fn large_template(&self, sink: &mut Sink<'_>, t: &Template, base: u64) -> io::Result<()> {
+        let Some(rep) = self.net.automaton(t.rep) else {
+            return Ok(());
+        };
+        match &t.shared {
+            None => {
+                let body = self.body(self.net, rep, base);
+                self.template_head(&mut sink.xml, &body, rep.name(), None, &|w| {
+                    unshared_comment(w, rep)
+                })?;
+                large_body(sink, &body)?;
+            }
+            Some(s) => {
+                let (mini, a, params) = share::template_view(self.net, rep, s);
+                let body = self.body(&mini, &a, base);
+                self.template_head(&mut sink.xml, &body, &s.name, Some(&params), &|w| {
+                    shared_comment(w, t, rep)
+                })?;
+                large_body(sink, &body)?;
+            }
+        }
+        sink.xml.end("template");
+        self.newline_if_flat(&mut sink.xml);
+        sink.flush_emitted()
+    }
+
+    /// What a template's elements are rendered from: `a` over `net`, its
+    /// layout, ids from `base`.
+    fn body<'a>(&self, net: &'a Network, a: &'a Automaton, base: u64) -> Body<'a> {
+        Body {
             net,
             a,
             lay: self.opts.layout.then(|| Layout::of(a)),
             base,
             comments: self.opts.comments,
-        };
+        }
+    }
+
+    /// `<template>`, its name, parameters and (when comments are written)
+    /// the `<declaration>` printed by `decl`.
+    fn template_head(
+        &self,
+        xml: &mut Xml,
+        body: &Body<'_>,
+        name: &str,
+        params: Option<&str>,
+        decl: &dyn Fn(&mut dyn fmt::Write) -> fmt::Result,
+    ) -> io::Result<()> {
         xml.start("template");
         xml.text_elem("name", body.lay.as_ref().map(|_| (5, 5)), name);
         if let Some(p) = params.filter(|p| !p.is_empty()) {
@@ -523,85 +609,70 @@ impl Doc<'_> {
             xml.text_with(decl)?;
             xml.end("declaration");
         }
-        each(xml, a.locations().len(), |x, i| body.location(x, i))?;
-        for i in 0..a.branchpoints().len() {
-            xml.begin("branchpoint");
-            xml.attr_id("id", base + (a.locations().len() + i) as u64);
-            xml.xy(body.lay.as_ref().map(|ly| ly.branchpoint(i)));
-            xml.close();
-        }
-        if let Some(init) = a.initial() {
-            xml.begin("init");
-            xml.attr_id("ref", body.id_of(Node::Location(init)));
-            xml.close();
-        }
-        each(xml, a.edges().len(), |x, i| body.edge(x, i))?;
-        xml.end("template");
         Ok(())
     }
 
-    fn system(&self, xml: &mut Xml<'_>, templates: &[Template]) -> io::Result<()> {
+    /// The `<system>` element: the instantiations of shared templates and
+    /// the `system` line, rendered in parts in parallel.
+    fn system<'s, 't: 's>(
+        self,
+        scope: &ScopeFifo<'s>,
+        sink: &mut Sink<'_>,
+        plan: &'t Plan<'t>,
+    ) -> io::Result<()>
+    where
+        'n: 's,
+    {
         let net = self.net;
         let comments = self.opts.comments;
-        xml.start("system");
-        // The instantiations of shared templates, rendered in parallel in
-        // parts of [`INSTANCES_PER_PART`] lines, a batch at a time.
-        let mut parts = Vec::new();
-        for t in templates {
-            if let Some(s) = &t.shared {
-                for start in (0..t.members.len()).step_by(INSTANCES_PER_PART) {
-                    parts.push((t, s, start..t.members.len().min(start + INSTANCES_PER_PART)));
-                }
-            }
-        }
-        let any_shared = !parts.is_empty();
+        sink.xml.start("system");
+        let any_shared = !plan.instances.is_empty();
         if any_shared && comments {
-            xml.stream(|w| {
+            sink.xml.stream(|w| {
                 w.write_str("// Instances of shared templates: process = template(its globals);\n")
             })?;
         }
-        for batch in parts.chunks(BATCH) {
-            let texts: Vec<io::Result<Vec<u8>>> = batch
-                .par_iter()
-                .map(|(t, s, members)| {
-                    xml::escaped_text_of(|w| {
-                        members.clone().try_for_each(|m| self.instance(w, t, s, m))
-                    })
-                })
-                .collect();
-            for text in texts {
-                xml.escaped_text(&text?)?;
-            }
+        for (t, s, members) in &plan.instances {
+            let members = members.clone();
+            sink.spawn(scope, true, move |x| {
+                let text = xml::escaped_text_of(|w| {
+                    members.clone().try_for_each(|m| self.instance(w, t, s, m))
+                })?;
+                x.escaped_text(text);
+                Ok(())
+            })?;
         }
-        xml.stream(|w| {
-            if any_shared {
-                w.write_char('\n')?;
-            }
-            if comments {
-                w.write_str(
-                    "// Processes in IR order: broadcast receivers update in this order.\n",
-                )?;
-            }
-            w.write_str("system ")?;
-            let mut col = "system ".len();
-            for (i, a) in net.automata().iter().enumerate() {
-                if i > 0 {
-                    w.write_char(',')?;
-                    col += 1;
-                    if col + 1 + a.name().len() > SYSTEM_LINE_WIDTH {
-                        w.write_str("\n       ")?;
-                        col = 7;
-                    } else {
-                        w.write_char(' ')?;
-                        col += 1;
-                    }
+        sink.spawn(scope, true, move |x| {
+            x.stream(|w| {
+                if any_shared {
+                    w.write_char('\n')?;
                 }
-                w.write_str(a.name())?;
-                col += a.name().len();
-            }
-            w.write_str(";\n")
+                if comments {
+                    w.write_str(
+                        "// Processes in IR order: broadcast receivers update in this order.\n",
+                    )?;
+                }
+                w.write_str("system ")?;
+                let mut col = "system ".len();
+                for (i, a) in net.automata().iter().enumerate() {
+                    if i > 0 {
+                        w.write_char(',')?;
+                        col += 1;
+                        if col + 1 + a.name().len() > SYSTEM_LINE_WIDTH {
+                            w.write_str("\n       ")?;
+                            col = 7;
+                        } else {
+                            w.write_char(' ')?;
+                            col += 1;
+                        }
+                    }
+                    w.write_str(a.name())?;
+                    col += a.name().len();
+                }
+                w.write_str(";\n")
+            })
         })?;
-        xml.end("system");
+        sink.xml.end("system");
         Ok(())
     }
 
@@ -628,10 +699,46 @@ impl Doc<'_> {
         }
         w.write_str(");")?;
         if self.opts.comments {
-            write!(w, " // {}", a.origin())?;
+            w.write_str(" // ")?;
+            write_origin(w, a.origin())?;
         }
         w.write_char('\n')
     }
+}
+
+/// The `<declaration>` comment of an unshared template.
+fn unshared_comment(w: &mut dyn fmt::Write, rep: &Automaton) -> fmt::Result {
+    w.write_str("// ")?;
+    write_origin(w, rep.origin())?;
+    w.write_char('\n')
+}
+
+/// The `<declaration>` comment of a shared template.
+fn shared_comment(w: &mut dyn fmt::Write, t: &Template, rep: &Automaton) -> fmt::Result {
+    writeln!(
+        w,
+        "// Shared by {} automata (see their instantiations in <system>), e.g. {}",
+        t.members.len(),
+        rep.origin()
+    )
+}
+
+/// The locations, branchpoints, initial location and transitions of a
+/// large template, the long lists in parts rendered in parallel.
+fn large_body(sink: &mut Sink<'_>, body: &Body<'_>) -> io::Result<()> {
+    let a = body.a;
+    let locations = |x: &mut Xml, r| body.locations(x, r);
+    let branchpoints = |x: &mut Xml, r| {
+        body.branchpoints(x, r);
+        Ok(())
+    };
+    let edges = |x: &mut Xml, r| body.edges(x, r);
+    rayon::in_place_scope_fifo(|scope| {
+        sink.each(scope, a.locations().len(), &locations)?;
+        sink.each(scope, a.branchpoints().len(), &branchpoints)?;
+        body.init(&mut sink.xml);
+        sink.each(scope, a.edges().len(), &edges)
+    })
 }
 
 /// The instantiation lines of the `<system>` are rendered in parallel parts
@@ -645,52 +752,199 @@ const LARGE_TEMPLATE: usize = 4096;
 /// Parts rendered in parallel hold about this many elements each.
 const CHUNK_WEIGHT: usize = 1024;
 
-/// At most this many parts are held in memory at once.
-const BATCH: usize = 4;
+/// At most this many parts are rendered, or wait to be written, at once.
+const IN_FLIGHT: usize = 16;
 
-/// Renders the items of `chunks` (ranges of item indices, in order) in
-/// parallel, one part per chunk, and appends the parts in order.
-fn in_parallel<F>(xml: &mut Xml<'_>, chunks: &[Range<usize>], render: &F) -> io::Result<()>
-where
-    F: Fn(&mut Xml<'_>, usize) -> io::Result<()> + Sync,
-{
-    let fork = xml.fork();
-    let parts: Vec<io::Result<Vec<u8>>> = chunks
-        .par_iter()
-        .map(|r| {
-            let mut part = fork.part();
-            for i in r.clone() {
-                render(&mut part, i)?;
-            }
-            Ok(part.into_bytes())
-        })
-        .collect();
-    for p in parts {
-        xml.append(&p?)?;
-    }
-    Ok(())
+/// The output: small writes are gathered up to this many bytes (blocks are
+/// larger and written as they are).
+const SMALL_WRITES: usize = 1 << 16;
+
+/// What a part rendered on another thread gives: its blocks, or why it
+/// failed, or the panic it raised.
+type PartResult = std::thread::Result<io::Result<Vec<Vec<u8>>>>;
+
+/// What goes to the output, in document order.
+enum Slot {
+    /// Markup emitted by the writer's own thread.
+    Bytes(Vec<Vec<u8>>),
+    /// The next part rendered on another thread (see [`Sink::spawn`]).
+    Part,
 }
 
-/// Renders items `0..n` in order: a long list in parallel, in batches of
-/// parts of [`CHUNK_WEIGHT`] items.
-fn each<F>(xml: &mut Xml<'_>, n: usize, render: F) -> io::Result<()>
-where
-    F: Fn(&mut Xml<'_>, usize) -> io::Result<()> + Sync,
-{
-    if n < 2 * CHUNK_WEIGHT {
-        for i in 0..n {
-            render(xml, i)?;
+/// The document's emitter and its output, and the parts rendered on other
+/// threads: each part is numbered as it is spawned and written in that
+/// order, together with the markup emitted around it, as soon as it and
+/// everything before it are done. At most [`IN_FLIGHT`] parts are
+/// outstanding (rendering, or done and waiting for an earlier one), so the
+/// memory held stays bounded while the output is written on this thread
+/// and the parts are rendered on the others.
+struct Sink<'o> {
+    out: &'o mut dyn Write,
+    /// The document's emitter (the markup between parts).
+    xml: Xml,
+    queue: VecDeque<Slot>,
+    /// The results of the outstanding parts, the oldest first.
+    done: VecDeque<Option<io::Result<Vec<Vec<u8>>>>>,
+    /// The number of the oldest outstanding part.
+    first: u64,
+    tx: mpsc::Sender<(u64, PartResult)>,
+    rx: mpsc::Receiver<(u64, PartResult)>,
+}
+
+impl<'o> Sink<'o> {
+    fn new(out: &'o mut dyn Write, indent: bool) -> Sink<'o> {
+        let (tx, rx) = mpsc::channel();
+        Sink {
+            out,
+            xml: Xml::new(indent),
+            queue: VecDeque::new(),
+            done: VecDeque::new(),
+            first: 0,
+            tx,
+            rx,
         }
-        return xml.flush_if_full();
     }
-    let chunks: Vec<Range<usize>> = (0..n)
-        .step_by(CHUNK_WEIGHT)
-        .map(|s| s..n.min(s + CHUNK_WEIGHT))
-        .collect();
-    for batch in chunks.chunks(BATCH) {
-        in_parallel(xml, batch, &render)?;
+
+    /// Renders a part with `render` on another thread, placed here in the
+    /// document; it ends on a tag, or on a text (`ends_on_text`).
+    fn spawn<'s, F>(
+        &mut self,
+        scope: &ScopeFifo<'s>,
+        ends_on_text: bool,
+        render: F,
+    ) -> io::Result<()>
+    where
+        F: FnOnce(&mut Xml) -> io::Result<()> + Send + 's,
+    {
+        self.queue_emitted();
+        while self.done.len() >= IN_FLIGHT {
+            self.wait()?;
+        }
+        let number = self.first + self.done.len() as u64;
+        let fork = self.xml.fork();
+        let tx = self.tx.clone();
+        scope.spawn_fifo(move |_| {
+            let result = panic::catch_unwind(panic::AssertUnwindSafe(|| {
+                let mut part = fork.part();
+                render(&mut part).map(|()| part.into_blocks())
+            }));
+            // The sink outlives the scope: it receives every part.
+            let _ = tx.send((number, result));
+        });
+        self.queue.push_back(Slot::Part);
+        self.done.push_back(None);
+        self.xml.after_part(ends_on_text);
+        self.poll()
     }
-    Ok(())
+
+    /// Renders items `0..n` in order with `render` (given a range of
+    /// items): a long list in parts of [`CHUNK_WEIGHT`] items on other
+    /// threads, a short one here.
+    fn each<'s, F>(&mut self, scope: &ScopeFifo<'s>, n: usize, render: &'s F) -> io::Result<()>
+    where
+        F: Fn(&mut Xml, Range<usize>) -> io::Result<()> + Sync,
+    {
+        if n < 2 * CHUNK_WEIGHT {
+            render(&mut self.xml, 0..n)?;
+            return self.flush_emitted();
+        }
+        for start in (0..n).step_by(CHUNK_WEIGHT) {
+            let r = start..n.min(start + CHUNK_WEIGHT);
+            self.spawn(scope, false, move |x| render(x, r))?;
+        }
+        Ok(())
+    }
+
+    /// Queues the markup emitted so far.
+    fn queue_emitted(&mut self) {
+        let blocks = self.xml.take_blocks();
+        if !blocks.is_empty() {
+            self.queue.push_back(Slot::Bytes(blocks));
+        }
+    }
+
+    /// Writes the full blocks emitted here, and whatever is ready.
+    fn flush_emitted(&mut self) -> io::Result<()> {
+        if self.xml.has_blocks() {
+            self.queue_emitted();
+        }
+        self.poll()
+    }
+
+    /// Takes the parts done so far and writes what is ready.
+    fn poll(&mut self) -> io::Result<()> {
+        while let Ok(message) = self.rx.try_recv() {
+            self.record(message);
+        }
+        self.write_ready()
+    }
+
+    /// Waits for a part to be done (working on the thread pool's parts
+    /// meanwhile when this thread belongs to it), then writes what is ready.
+    fn wait(&mut self) -> io::Result<()> {
+        let message = loop {
+            if let Ok(m) = self.rx.try_recv() {
+                break Some(m);
+            }
+            match rayon::yield_now() {
+                Some(rayon::Yield::Executed) => {}
+                // Not a pool thread, or nothing left to take: the parts
+                // are rendering on the pool's other threads.
+                Some(rayon::Yield::Idle) | None => break self.rx.recv().ok(),
+            }
+        };
+        if let Some(m) = message {
+            self.record(m);
+        }
+        self.write_ready()
+    }
+
+    /// Keeps a part that is done (a panic while rendering it is raised here).
+    fn record(&mut self, (number, result): (u64, PartResult)) {
+        let result = result.unwrap_or_else(|p| panic::resume_unwind(p));
+        let slot = usize::try_from(number - self.first)
+            .ok()
+            .and_then(|i| self.done.get_mut(i));
+        if let Some(slot) = slot {
+            *slot = Some(result);
+        }
+    }
+
+    /// Writes the queue up to the first part not done yet.
+    fn write_ready(&mut self) -> io::Result<()> {
+        loop {
+            match self.queue.front() {
+                Some(Slot::Bytes(_)) => {
+                    if let Some(Slot::Bytes(blocks)) = self.queue.pop_front() {
+                        write_blocks(self.out, &blocks)?;
+                    }
+                }
+                Some(Slot::Part) if matches!(self.done.front(), Some(Some(_))) => {
+                    self.queue.pop_front();
+                    self.first += 1;
+                    if let Some(Some(result)) = self.done.pop_front() {
+                        write_blocks(self.out, &result?)?;
+                    }
+                }
+                Some(Slot::Part) | None => return Ok(()),
+            }
+        }
+    }
+
+    /// Writes everything (every part was spawned in a scope that has
+    /// ended, so all are done) and flushes the output.
+    fn finish(mut self) -> io::Result<()> {
+        self.queue_emitted();
+        self.write_ready()?;
+        while !self.queue.is_empty() {
+            self.wait()?;
+        }
+        self.out.flush()
+    }
+}
+
+fn write_blocks(out: &mut dyn Write, blocks: &[Vec<u8>]) -> io::Result<()> {
+    blocks.iter().try_for_each(|b| out.write_all(b))
 }
 
 /// The parts of one template's body: its automaton (over the network whose
@@ -711,7 +965,45 @@ impl Body<'_> {
         }
     }
 
-    fn location(&self, xml: &mut Xml<'_>, i: usize) -> io::Result<()> {
+    /// Locations `r`, in order.
+    fn locations(&self, xml: &mut Xml, r: Range<usize>) -> io::Result<()> {
+        for i in r {
+            self.location(xml, i)?;
+            xml.flush_if_full();
+        }
+        Ok(())
+    }
+
+    /// Branchpoints `r`, in order.
+    fn branchpoints(&self, xml: &mut Xml, r: Range<usize>) {
+        for i in r {
+            xml.begin("branchpoint");
+            xml.attr_id("id", self.base + (self.a.locations().len() + i) as u64);
+            xml.xy(self.lay.as_ref().map(|ly| ly.branchpoint(i)));
+            xml.close();
+            xml.flush_if_full();
+        }
+    }
+
+    /// The `<init>` element.
+    fn init(&self, xml: &mut Xml) {
+        if let Some(init) = self.a.initial() {
+            xml.begin("init");
+            xml.attr_id("ref", self.id_of(Node::Location(init)));
+            xml.close();
+        }
+    }
+
+    /// Transitions `r`, in order.
+    fn edges(&self, xml: &mut Xml, r: Range<usize>) -> io::Result<()> {
+        for i in r {
+            self.edge(xml, i)?;
+            xml.flush_if_full();
+        }
+        Ok(())
+    }
+
+    fn location(&self, xml: &mut Xml, i: usize) -> io::Result<()> {
         let Some(l) = self.a.locations().get(i) else {
             return Ok(());
         };
@@ -735,8 +1027,10 @@ impl Body<'_> {
         if let Some(rate) = l.rate {
             label(xml, "exponentialrate", next_pos(), |w| write!(w, "{rate}"))?;
         }
-        if self.comments && prints_something(&l.origin) {
-            label(xml, "comments", next_pos(), |w| write!(w, "{}", l.origin))?;
+        if self.comments && !location_origin_is_empty(&l.origin) {
+            label(xml, "comments", next_pos(), |w| {
+                write_location_origin(w, &l.origin)
+            })?;
         }
         match l.kind {
             LocationKind::Normal => {}
@@ -747,11 +1041,11 @@ impl Body<'_> {
         Ok(())
     }
 
-    fn edge(&self, xml: &mut Xml<'_>, i: usize) -> io::Result<()> {
+    fn edge(&self, xml: &mut Xml, i: usize) -> io::Result<()> {
         let Some(e) = self.a.edges().get(i) else {
             return Ok(());
         };
-        let el = self.lay.as_ref().and_then(|ly| ly.edge(i));
+        let el = self.lay.as_ref().and_then(|ly| ly.edge(i, e));
         xml.start("transition");
         xml.begin("source");
         xml.attr_id("ref", self.id_of(e.source));
@@ -785,14 +1079,15 @@ impl Body<'_> {
             && !bp.origin.role.is_empty()
         {
             label(xml, "comments", next_pos(), |w| {
-                write!(w, "to branchpoint: {}", bp.origin)
+                w.write_str("to branchpoint: ")?;
+                write_location_origin(w, &bp.origin)
             })?;
         }
         if let Some(wt) = e.weight {
             label(xml, "probability", next_pos(), |w| write!(w, "{wt}"))?;
         }
         if let Some(el) = el {
-            for &(x, y) in &el.nails {
+            for &(x, y) in el.nails() {
                 xml.begin("nail");
                 xml.xy(Some((x, y)));
                 xml.close();
@@ -805,7 +1100,7 @@ impl Body<'_> {
 
 /// `<label kind=… x=… y=…>text</label>`, the text printed by `f`.
 fn label(
-    xml: &mut Xml<'_>,
+    xml: &mut Xml,
     kind: &str,
     pos: Option<(i32, i32)>,
     f: impl FnOnce(&mut dyn fmt::Write) -> fmt::Result,
@@ -819,18 +1114,74 @@ fn label(
     Ok(())
 }
 
-/// Whether `v` prints as a non-empty text (a location without origin gets
-/// no comment).
-fn prints_something(v: &impl fmt::Display) -> bool {
-    struct Probe(bool);
-    impl fmt::Write for Probe {
-        fn write_str(&mut self, s: &str) -> fmt::Result {
-            self.0 |= !s.is_empty();
-            Ok(())
+/// Prints `o` as its `Display` does, piece by piece (without the
+/// formatting machinery).
+fn write_location_origin(w: &mut dyn fmt::Write, o: &LocationOrigin) -> fmt::Result {
+    w.write_str(&o.role)?;
+    if let Some(e) = &o.element {
+        w.write_str(" (")?;
+        w.write_str(e)?;
+        w.write_char(')')?;
+    }
+    Ok(())
+}
+
+/// Whether `o` prints as an empty text (a location without origin gets no
+/// comment).
+fn location_origin_is_empty(o: &LocationOrigin) -> bool {
+    o.role.is_empty() && o.element.is_none()
+}
+
+/// Prints `o` as its `Display` does, piece by piece.
+fn write_origin(w: &mut dyn fmt::Write, o: &Origin) -> fmt::Result {
+    match o {
+        Origin::Plp { name } => {
+            w.write_str("plp `")?;
+            w.write_str(name)?;
+            w.write_char('`')
+        }
+        Origin::Node { graph, node } => {
+            w.write_str("node `")?;
+            w.write_str(node)?;
+            w.write_str("` of graph `")?;
+            w.write_str(graph)?;
+            w.write_char('`')
+        }
+        Origin::Other(s) => w.write_str(s),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn printed(f: impl FnOnce(&mut dyn fmt::Write) -> fmt::Result) -> String {
+        let mut s = String::new();
+        f(&mut s).expect("prints");
+        s
+    }
+
+    #[test]
+    fn origins_print_as_displayed() {
+        for o in [
+            LocationOrigin::default(),
+            LocationOrigin::role("wait"),
+            LocationOrigin::role("").with_element("arm"),
+            LocationOrigin::role("trap_failure").with_element("collision <&>"),
+        ] {
+            assert_eq!(printed(|w| write_location_origin(w, &o)), o.to_string());
+            assert_eq!(location_origin_is_empty(&o), o.to_string().is_empty());
+        }
+        for o in [
+            Origin::Plp { name: "p".into() },
+            Origin::Node {
+                graph: "g".into(),
+                node: "n".into(),
+            },
+            Origin::Other("anything `x`".into()),
+            Origin::Other(String::new()),
+        ] {
+            assert_eq!(printed(|w| write_origin(w, &o)), o.to_string());
         }
     }
-    let mut p = Probe(false);
-    // The probe never fails.
-    let _ = fmt::Write::write_fmt(&mut p, format_args!("{v}"));
-    p.0
 }
