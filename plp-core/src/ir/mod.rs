@@ -158,6 +158,8 @@ pub use names::{is_reserved, is_valid_identifier};
 pub use origin::{LocationOrigin, Origin, VarOrigin};
 pub use print::updates_to_uppaal;
 
+pub(crate) use name_index::bucket_mask;
+
 macro_rules! id_type {
     ($(#[$doc:meta])* $name:ident, $prefix:literal) => {
         $(#[$doc])*
@@ -519,6 +521,50 @@ impl Network {
         self.automata.push(automaton);
         self.register(GlobalName::Automaton(id));
         id
+    }
+
+    /// Declares many globals at once, appended to their tables in the order
+    /// given: the same network as adding the variables one by one, then the
+    /// clocks, then the channels (on a duplicate name, the first of them
+    /// wins look-ups), with the names hashed in parallel and indexed in one
+    /// walk over the index.
+    ///
+    /// ```
+    /// use plp_core::ir::{ChannelDecl, ClockDecl, Network, VarDecl, VarKind};
+    /// let mut net = Network::new();
+    /// net.add_bool("b", false);
+    /// net.extend_globals(
+    ///     vec![VarDecl::new("n", VarKind::Int { lo: 0, hi: 3, init: 0 })],
+    ///     vec![ClockDecl::new("t")],
+    ///     vec![ChannelDecl::new("go", None), ChannelDecl::new("b", None)],
+    /// );
+    /// assert_eq!(net.declarations_to_string(),
+    ///     "bool b = false;\nint[0,3] n = 0;\nclock t;\nbroadcast chan go;\nbroadcast chan b;\n");
+    /// assert_eq!(net.var("n").map(|v| v.index()), Some(1));
+    /// assert!(net.channel("go").is_some() && net.var("b").is_some());
+    /// ```
+    pub fn extend_globals(
+        &mut self,
+        vars: Vec<VarDecl>,
+        clocks: Vec<ClockDecl>,
+        channels: Vec<ChannelDecl>,
+    ) {
+        let ids: Vec<GlobalName> = (self.vars.len()..self.vars.len() + vars.len())
+            .map(|i| GlobalName::Var(VarId::from_index(i)))
+            .chain(
+                (self.clocks.len()..self.clocks.len() + clocks.len())
+                    .map(|i| GlobalName::Clock(ClockId::from_index(i))),
+            )
+            .chain(
+                (self.channels.len()..self.channels.len() + channels.len())
+                    .map(|i| GlobalName::Channel(ChannelId::from_index(i))),
+            )
+            .collect();
+        self.vars.extend(vars);
+        self.clocks.extend(clocks);
+        self.channels.extend(channels);
+        let (names, tables) = self.index_and_tables();
+        names.insert_batch(tables, &ids);
     }
 
     /// Makes room for more declarations: `vars` variables, `clocks` clocks

@@ -6,8 +6,13 @@
 //! costs one 8-byte entry here instead of a second `String`. As before, the
 //! first item of a name wins when a name is declared twice (validation
 //! reports the duplicate).
+//!
+//! Many items are indexed at once by [`NameIndex::insert_batch`]: their
+//! names are hashed in parallel and entered in the order of the table's
+//! buckets, which walks the table once instead of jumping about it.
 
 use hashbrown::HashTable;
+use rayon::prelude::*;
 
 use super::{Automaton, ChannelDecl, ClockDecl, ConstDecl, GlobalName, VarDecl};
 use crate::hash::hash_str as hash;
@@ -79,6 +84,41 @@ impl NameIndex {
         }
     }
 
+    /// Indexes the items of `batch`, which must already be in `tables`, as
+    /// [`NameIndex::insert`] would one after the other: an item whose name
+    /// is taken (also by an earlier item of the batch) is left out.
+    pub fn insert_batch(&mut self, tables: Tables<'_>, batch: &[GlobalName]) {
+        self.reserve(tables, batch.len());
+        if batch.len() < 512 {
+            for &g in batch {
+                self.insert(tables, g);
+            }
+            return;
+        }
+        let mask = bucket_mask(self.table.capacity());
+        let mut order: Vec<(u64, u64, usize)> = batch
+            .par_iter()
+            .enumerate()
+            .map(|(k, &g)| {
+                let h = hash(tables.name_of(g));
+                (h & mask, h, k)
+            })
+            .collect();
+        // Items of one name are next to each other, in batch order.
+        order.par_sort_unstable();
+        for (_, h, k) in order {
+            let g = batch[k];
+            let name = tables.name_of(g);
+            if let hashbrown::hash_table::Entry::Vacant(v) = self.table.entry(
+                h,
+                |&e| tables.name_of(e) == name,
+                |&e| hash(tables.name_of(e)),
+            ) {
+                v.insert(g);
+            }
+        }
+    }
+
     /// How many distinct names the index holds.
     pub fn len(&self) -> usize {
         self.table.len()
@@ -88,6 +128,14 @@ impl NameIndex {
     pub fn reserve(&mut self, tables: Tables<'_>, n: usize) {
         self.table.reserve(n, |&e| hash(tables.name_of(e)));
     }
+}
+
+/// The bucket mask of a hashbrown table with this capacity (its buckets
+/// are a power of two, seven eighths of them usable): only an ordering hint
+/// for entering many items at once, never needed for correctness.
+pub(crate) fn bucket_mask(capacity: usize) -> u64 {
+    let buckets = (capacity / 7 * 8).max(capacity + 1).next_power_of_two();
+    (buckets as u64).wrapping_sub(1)
 }
 
 #[cfg(test)]
@@ -117,5 +165,49 @@ mod tests {
         for name in ["v0", "v17", "v17_go", "v4999"] {
             assert_eq!(back.lookup(name), net.lookup(name), "{name}");
         }
+    }
+
+    #[test]
+    fn a_batch_is_indexed_as_one_by_one_and_the_first_name_wins() {
+        use crate::ir::{ChannelDecl, ClockDecl, VarDecl, VarKind};
+        let decl = |n: String| VarDecl::new(n, VarKind::Bool { init: false });
+        let mut one = Network::new();
+        let mut batch = Network::new();
+        for net in [&mut one, &mut batch] {
+            net.add_bool("v3", true);
+        }
+        // Duplicates inside the batch and with the network, across tables.
+        let names: Vec<String> = (0..3000)
+            .map(|i| format!("v{}", if i % 1000 == 999 { 5 } else { i }))
+            .collect();
+        for n in &names {
+            one.add_var(decl(n.clone()));
+        }
+        one.add_clock("v7");
+        one.add_clock("t");
+        one.add_channel("v9");
+        one.add_channel("c");
+        batch.extend_globals(
+            names.iter().cloned().map(decl).collect(),
+            vec![ClockDecl::new("v7"), ClockDecl::new("t")],
+            vec![ChannelDecl::new("v9", None), ChannelDecl::new("c", None)],
+        );
+        assert_eq!(one, batch);
+        assert_eq!(one.distinct_names(), batch.distinct_names());
+        for n in names
+            .iter()
+            .map(String::as_str)
+            .chain(["v3", "v5", "v7", "t", "v9", "c", "x"])
+        {
+            assert_eq!(one.lookup(n), batch.lookup(n), "{n}");
+        }
+        assert_eq!(
+            batch.lookup("v3"),
+            Some(GlobalName::Var(crate::ir::VarId(0)))
+        );
+        assert_eq!(
+            batch.lookup("v5"),
+            Some(GlobalName::Var(crate::ir::VarId(6)))
+        );
     }
 }

@@ -5,6 +5,7 @@ use crate::hash::{HashMap, HashSet};
 use rayon::prelude::*;
 
 use super::emit::{AutomatonBuilder, EdgeSpec, all, and, any, not};
+use super::names::{Claim, bucket_order, joined};
 use super::{Ctx, Shared, status};
 use crate::decimal::Decimal;
 use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
@@ -67,78 +68,166 @@ pub(super) fn translate_graphs(cx: &mut Ctx<'_>, watched: &HashSet<VarId>) {
     }
 }
 
+/// Names and ids of a graph's node automata, flags, `go` channels, clocks
+/// and busy counter. The names are claimed in batches, in the order of
+/// claiming them one by one (node names, flags, channels, clocks, the
+/// counter); the rest is made in parallel and declared at once.
+#[inline(never)]
 fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize) -> GraphInfo<'g> {
-    let index: HashMap<&str, usize> = g
+    let count = g.nodes.len();
+    let alloc = &cx.alloc;
+    let (index, mut claims) = rayon::join(
+        || {
+            // Entered in bucket order; a name given twice keeps its last
+            // position, as when collecting.
+            let mut index: HashMap<&str, usize> = crate::hash::map_with_capacity(count);
+            let order = bucket_order(
+                g.nodes.par_iter().map(|n| n.name.as_str()),
+                index.capacity(),
+            );
+            for k in order {
+                index.insert(g.nodes[k].name.as_str(), k);
+            }
+            index
+        },
+        || {
+            g.nodes
+                .par_iter()
+                .map(|n| alloc.prepare(n.name.as_str()))
+                .collect::<Vec<Claim>>()
+        },
+    );
+    let first_aut = *next_id;
+    *next_id += count;
+    let auts: Vec<(String, AutomatonId)> = cx.alloc.claim_all_with(
+        &mut claims,
+        |alloc, k, c| {
+            // A node named like a PLP or an earlier node is prefixed with
+            // its graph's name.
+            let n = &g.nodes[k];
+            if alloc.is_taken(&n.name) {
+                *c = alloc.prepare(joined(&[&g.name, "_", &n.name]));
+            }
+            alloc.claim_prepared(c);
+        },
+        |claims| {
+            claims
+                .par_iter_mut()
+                .enumerate()
+                .map(|(k, c)| (c.take_name(), AutomatonId::from_index(first_aut + k)))
+                .collect()
+        },
+    );
+    // The flags, in node and successor order; unknown successors are
+    // reported in that order.
+    let resolved: Vec<Result<(usize, usize), Diagnostic>> = g
         .nodes
-        .iter()
+        .par_iter()
         .enumerate()
-        .map(|(i, n)| (n.name.as_str(), i))
-        .collect();
-    let mut auts = Vec::new();
-    for n in &g.nodes {
-        let name = if cx.alloc.is_taken(&n.name) {
-            cx.alloc.claim(format!("{}_{}", g.name, n.name))
-        } else {
-            cx.alloc.claim(&n.name)
-        };
-        auts.push((name, AutomatonId::from_index(*next_id)));
-        *next_id += 1;
-    }
-    let mut incoming = vec![Vec::new(); g.nodes.len()];
-    let mut outgoing = vec![Vec::new(); g.nodes.len()];
-    for (i, n) in g.nodes.iter().enumerate() {
-        for s in n.successors() {
-            let Some(&j) = index.get(s) else {
-                cx.error(
+        .flat_map_iter(|(i, n)| {
+            let index = &index;
+            n.successors().into_iter().map(move |s| match index.get(s) {
+                Some(&j) => Ok((i, j)),
+                None => Err(
                     Diagnostic::error(Code::UnknownNode, format!("no node named `{s}`"))
                         .at(ModelPath::graph(&g.name).node(&n.name))
                         .with_help("name a node of the same graph"),
-                );
-                continue;
-            };
-            let name = cx.alloc.claim(format!("{}_to_{}", auts[i].0, auts[j].0));
-            let flag = cx.net.add_var(
-                ir::VarDecl::new(name, VarKind::Bool { init: false }).with_origin(
-                    VarOrigin::ControlFlow {
-                        graph: g.name.clone(),
-                        node: n.name.clone(),
-                    },
                 ),
-            );
-            incoming[j].push(flag);
-            outgoing[i].push(flag);
+            })
+        })
+        .collect();
+    let mut edges = Vec::with_capacity(resolved.len());
+    for r in resolved {
+        match r {
+            Ok(e) => edges.push(e),
+            Err(d) => cx.error(d),
         }
     }
-    let go = incoming
-        .iter()
-        .zip(&auts)
-        .map(|(inc, (name, _))| {
-            (!inc.is_empty()).then(|| {
-                let c = cx.alloc.claim(format!("go_{name}"));
-                cx.net.add_channel(c)
-            })
-        })
+    let first_var = cx.net.vars().len();
+    let first_channel = cx.net.channels().len();
+    let first_clock = cx.net.clocks().len();
+    let alloc = &cx.alloc;
+    let mut flag_claims: Vec<Claim> = edges
+        .par_iter()
+        .map(|&(i, j)| alloc.prepare(joined(&[&auts[i].0, "_to_", &auts[j].0])))
         .collect();
-    let clock = g
+    let mut vars: Vec<ir::VarDecl> = cx.alloc.claim_all(&mut flag_claims, |claims| {
+        claims
+            .par_iter_mut()
+            .zip(&edges)
+            .map(|(c, &(i, _))| {
+                ir::VarDecl::new(c.take_name(), VarKind::Bool { init: false }).with_origin(
+                    VarOrigin::ControlFlow {
+                        graph: g.name.clone(),
+                        node: g.nodes[i].name.clone(),
+                    },
+                )
+            })
+            .collect()
+    });
+    let mut incoming = vec![Vec::new(); count];
+    let mut outgoing = vec![Vec::new(); count];
+    for (e, &(i, j)) in edges.iter().enumerate() {
+        let flag = VarId::from_index(first_var + e);
+        incoming[j].push(flag);
+        outgoing[i].push(flag);
+    }
+    // `go` channels of the nodes with predecessors, then clocks of the
+    // nodes that wait.
+    let alloc = &cx.alloc;
+    let go_claims: Vec<(usize, Claim)> = incoming
+        .par_iter()
+        .zip(&auts)
+        .enumerate()
+        .filter(|(_, (inc, _))| !inc.is_empty())
+        .map(|(k, (_, (name, _)))| (k, alloc.prepare(joined(&["go_", name]))))
+        .collect();
+    let clock_claims: Vec<(usize, Claim)> = g
         .nodes
-        .iter()
+        .par_iter()
         .zip(&auts)
-        .map(|(n, (name, id))| {
-            let waits = n.wait.is_some()
-                || matches!(&n.kind, NodeKind::Launcher { runs, .. } if runs.iter().any(|r| r.wait.is_some()));
-            waits.then(|| {
-                let c = cx.alloc.claim(format!("{name}_t"));
-                cx.net.add_clock_owned(c, *id)
-            })
+        .enumerate()
+        .filter(|(_, (n, _))| {
+            n.wait.is_some()
+                || matches!(&n.kind, NodeKind::Launcher { runs, .. } if runs.iter().any(|r| r.wait.is_some()))
         })
+        .map(|(k, (_, (name, _)))| (k, alloc.prepare(joined(&[name, "_t"]))))
         .collect();
-    let busy_name = cx.alloc.claim(format!("{}_busy", g.name));
-    let busy = cx.net.add_var(
+    let (go_at, mut go_names): (Vec<usize>, Vec<Claim>) = go_claims.into_iter().unzip();
+    let (clock_at, mut clock_names): (Vec<usize>, Vec<Claim>) = clock_claims.into_iter().unzip();
+    let channels: Vec<ir::ChannelDecl> = cx.alloc.claim_all(&mut go_names, |claims| {
+        claims
+            .par_iter_mut()
+            .map(|c| ir::ChannelDecl::new(c.take_name(), None))
+            .collect()
+    });
+    let clocks: Vec<ir::ClockDecl> = cx.alloc.claim_all(&mut clock_names, |claims| {
+        claims
+            .par_iter_mut()
+            .zip(&clock_at)
+            .map(|(c, &k)| {
+                let mut clock = ir::ClockDecl::new(c.take_name());
+                clock.owner = Some(auts[k].1);
+                clock
+            })
+            .collect()
+    });
+    let mut go = vec![None; count];
+    for (c, &k) in go_at.iter().enumerate() {
+        go[k] = Some(ChannelId::from_index(first_channel + c));
+    }
+    let mut clock = vec![None; count];
+    for (c, &k) in clock_at.iter().enumerate() {
+        clock[k] = Some(ClockId::from_index(first_clock + c));
+    }
+    let busy_name = cx.alloc.claim(joined(&[&g.name, "_busy"]));
+    let busy = VarId::from_index(first_var + vars.len());
+    vars.push(
         ir::VarDecl::new(
             busy_name,
             VarKind::Int {
                 lo: 0,
-                hi: i64::try_from(g.nodes.len())
+                hi: i64::try_from(count)
                     .unwrap_or(i64::from(i32::MAX))
                     .min(i64::from(i32::MAX)),
                 init: i64::from(index.contains_key(g.root.as_str())),
@@ -149,6 +238,7 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
             g.name
         ))),
     );
+    cx.net.extend_globals(vars, clocks, channels);
     if !index.contains_key(g.root.as_str()) {
         cx.error(
             Diagnostic::error(

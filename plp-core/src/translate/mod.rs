@@ -5,9 +5,13 @@
 //!
 //! # Order and parallelism
 //!
-//! Global names and ids are handed out sequentially, in model order (the
-//! model's variables and constants, then per PLP, then per graph). The
-//! automata themselves read only those declarations, so PLP automata and
+//! Global names and ids are handed out in model order (the model's
+//! variables and constants, then per PLP, then per graph), in batches: the
+//! candidate names are made and hashed in parallel, a batch in which no name
+//! collides is entered at once, and one with a collision is claimed name by
+//! name ([`names`]), so the names are those of claiming one by one. Ids
+//! follow from the order of the declarations, which are made in parallel
+//! and added together. The automata themselves read only those declarations, so PLP automata and
 //! control-node automata are built in parallel and then added in model order
 //! with their diagnostics: the network, its names and the diagnostics do not
 //! depend on the number of threads. (A PLP that declares a variable of its own,
@@ -139,7 +143,7 @@ pub use runtime::RuntimeEncoding;
 pub use scale::Scales;
 
 use lower::{IrSink, Kind, Literal, Lowerer, Resolved};
-use names::NameAllocator;
+use names::{Claim, NameAllocator, bucket_order, joined};
 
 /// How to translate.
 #[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -374,31 +378,27 @@ impl<'s> Ctx<'s> {
     ) -> ir::Expr {
         self.shared.condition(&mut self.diags, e, plp, path)
     }
-
-    /// Declares a model-typed variable.
-    pub fn declare(
-        &mut self,
-        name: &str,
-        ty: &VarType,
-        init: &Value,
-        origin: VarOrigin,
-        path: &ModelPath,
-    ) -> VarId {
-        let ir_name = self.alloc.claim(name);
-        let init = self.shared.value_units(&mut self.diags, init, ty, path);
-        let kind = match ty {
-            VarType::Bool => VarKind::Bool { init: init != 0 },
-            _ => {
-                let (lo, hi) = self.shared.range_of(&mut self.diags, ty, path);
-                VarKind::Int { lo, hi, init }
-            }
-        };
-        self.net
-            .add_var(ir::VarDecl::new(ir_name, kind).with_origin(origin))
-    }
 }
 
 impl Shared<'_> {
+    /// The IR kind of a model-typed variable with this initial value.
+    pub fn var_kind(
+        &self,
+        diags: &mut Diagnostics,
+        ty: &VarType,
+        init: &Value,
+        path: &ModelPath,
+    ) -> VarKind {
+        let init = self.value_units(diags, init, ty, path);
+        match ty {
+            VarType::Bool => VarKind::Bool { init: init != 0 },
+            _ => {
+                let (lo, hi) = self.range_of(diags, ty, path);
+                VarKind::Int { lo, hi, init }
+            }
+        }
+    }
+
     /// An integer value that must fit UPPAAL's 32-bit int.
     pub fn int32(&self, diags: &mut Diagnostics, v: i128, what: &str, path: &ModelPath) -> i64 {
         match i32::try_from(v) {
@@ -595,19 +595,71 @@ impl Shared<'_> {
 }
 
 impl Ctx<'_> {
+    /// The model's variables (claimed as one batch, their kinds made in
+    /// parallel) and constants.
     fn declare_model(&mut self) {
-        for v in &self.system.variables {
-            let path = ModelPath::variable(&v.name);
-            let origin = VarOrigin::Model {
-                name: v.name.clone(),
-                unit: match v.ty {
-                    VarType::Real { .. } => Decimal::new(1, self.scales.value.ilog10()),
-                    _ => None,
+        let system = self.system;
+        let unit = Decimal::new(1, self.scales.value.ilog10());
+        let alloc = &self.alloc;
+        let shared = &self.shared;
+        let (mut claims, kinds): (Vec<Claim>, Vec<(VarKind, Diagnostics)>) = system
+            .variables
+            .par_iter()
+            .map(|v| {
+                let mut diags = Diagnostics::new();
+                let kind =
+                    shared.var_kind(&mut diags, &v.ty, &v.initial, &ModelPath::variable(&v.name));
+                (alloc.prepare(v.name.as_str()), (kind, diags))
+            })
+            .unzip();
+        self.alloc.reserve(claims.len());
+        let first = self.net.vars().len();
+        let Ctx {
+            shared, net, alloc, ..
+        } = self;
+        let diags = alloc.claim_all(&mut claims, |claims| {
+            let (decls, diags): (Vec<ir::VarDecl>, Vec<Diagnostics>) = claims
+                .par_iter_mut()
+                .zip(kinds)
+                .zip(&system.variables)
+                .map(|((c, (kind, diags)), v)| {
+                    let origin = VarOrigin::Model {
+                        name: v.name.clone(),
+                        unit: match v.ty {
+                            VarType::Real { .. } => unit,
+                            _ => None,
+                        },
+                    };
+                    (
+                        ir::VarDecl::new(c.take_name(), kind).with_origin(origin),
+                        diags,
+                    )
+                })
+                .unzip();
+            let vars = &mut shared.vars;
+            vars.reserve(system.variables.len());
+            let order = bucket_order(
+                system.variables.par_iter().map(|v| v.name.as_str()),
+                vars.capacity(),
+            );
+            rayon::join(
+                || net.extend_globals(decls, Vec::new(), Vec::new()),
+                || {
+                    // A name declared twice keeps its last variable, as
+                    // when inserting in model order.
+                    for k in order {
+                        let v = &system.variables[k];
+                        vars.insert(
+                            v.name.clone(),
+                            (VarId::from_index(first + k), kind_of(&v.ty), v.ty.clone()),
+                        );
+                    }
                 },
-            };
-            let id = self.declare(&v.name, &v.ty, &v.initial, origin, &path);
-            self.vars
-                .insert(v.name.clone(), (id, kind_of(&v.ty), v.ty.clone()));
+            );
+            diags
+        });
+        for d in diags {
+            self.diags.extend(d);
         }
         for c in &self.system.constants {
             let resolved = match c.value {
@@ -631,75 +683,187 @@ impl Ctx<'_> {
     }
 
     /// Names and ids of every PLP automaton, parameters, status, clocks, channels.
+    ///
+    /// The names are claimed as one batch, in model order (per PLP: the
+    /// automaton, `{p}_status`, `{p}_t`, `start_{p}`, `done_{p}`, then one
+    /// per parameter); everything that does not depend on the allocator is
+    /// made in parallel, and the ids follow from the declaration order.
+    #[inline(never)]
     fn declare_plps(&mut self) {
         let system = self.system;
-        // Each PLP claims five names (automaton, status, clock, two channels).
-        self.alloc.reserve(5 * system.plps.len());
-        self.net.reserve_declarations(
-            2 * system.plps.len(),
-            system.plps.len(),
-            2 * system.plps.len(),
-        );
-        for (i, p) in system.plps.iter().enumerate() {
-            let aut_name = self.alloc.claim(&p.name);
-            let aut = AutomatonId::from_index(i);
-            let path = ModelPath::plp(&p.name);
-            let status_name = self.alloc.claim(format!("{}_status", p.name));
-            let status = self.net.add_var(
-                ir::VarDecl::new(
-                    status_name,
-                    VarKind::Int {
-                        lo: 0,
-                        hi: 3,
-                        init: status::IDLE,
-                    },
-                )
-                .with_origin(VarOrigin::Running {
-                    plp: p.name.clone(),
-                }),
-            );
-            let clock_name = self.alloc.claim(format!("{}_t", p.name));
-            let clock = self.net.add_clock_owned(clock_name, aut);
-            let start = {
-                let n = self.alloc.claim(format!("start_{}", p.name));
-                self.net.add_channel(n)
-            };
-            let done = {
-                let n = self.alloc.claim(format!("done_{}", p.name));
-                self.net.add_channel(n)
-            };
-            let mut params = HashMap::default();
-            for (k, param) in p.parameters.iter().enumerate() {
-                let ppath = path.clone().field("parameters").index(k);
-                let init = param.default.unwrap_or(match param.ty {
-                    VarType::Bool => Value::Bool(false),
-                    VarType::Int { lo, .. } => Value::from(lo),
-                    VarType::Real { lo, .. } => Value::Num(lo),
-                });
-                let id = self.declare(
-                    &format!("{}_{}", p.name, param.name),
-                    &param.ty,
-                    &init,
-                    VarOrigin::PlpParameter {
-                        plp: p.name.clone(),
-                        param: param.name.clone(),
-                    },
-                    &ppath,
-                );
-                params.insert(
-                    param.name.clone(),
-                    (id, kind_of(&param.ty), param.ty.clone()),
-                );
+        let n = system.plps.len();
+        // The kinds and diagnostics of the parameters' variables (in order).
+        let params: Vec<(Vec<VarKind>, Diagnostics)> = system
+            .plps
+            .par_iter()
+            .map(|p| {
+                let mut diags = Diagnostics::new();
+                if p.parameters.is_empty() {
+                    return (Vec::new(), diags);
+                }
+                let path = ModelPath::plp(&p.name);
+                let kinds = p
+                    .parameters
+                    .iter()
+                    .enumerate()
+                    .map(|(k, param)| {
+                        let ppath = path.clone().field("parameters").index(k);
+                        let init = param.default.unwrap_or(match param.ty {
+                            VarType::Bool => Value::Bool(false),
+                            VarType::Int { lo, .. } => Value::from(lo),
+                            VarType::Real { lo, .. } => Value::Num(lo),
+                        });
+                        self.shared.var_kind(&mut diags, &param.ty, &init, &ppath)
+                    })
+                    .collect();
+                (kinds, diags)
+            })
+            .collect();
+        let mut claims: Vec<Claim> = {
+            let alloc = &self.alloc;
+            system
+                .plps
+                .par_iter()
+                .flat_map_iter(|p| {
+                    [
+                        alloc.prepare(p.name.as_str()),
+                        alloc.prepare(joined(&[&p.name, "_status"])),
+                        alloc.prepare(joined(&[&p.name, "_t"])),
+                        alloc.prepare(joined(&["start_", &p.name])),
+                        alloc.prepare(joined(&["done_", &p.name])),
+                    ]
+                    .into_iter()
+                    .chain(
+                        p.parameters
+                            .iter()
+                            .map(move |q| alloc.prepare(joined(&[&p.name, "_", &q.name]))),
+                    )
+                })
+                .collect()
+        };
+        self.alloc.reserve(claims.len());
+        self.net.reserve_declarations(2 * n, n, 2 * n);
+        // Ids: per PLP one status variable and its parameters, one clock,
+        // two channels, its automaton at its index.
+        let mut first_var = Vec::with_capacity(n);
+        let mut next_var = self.net.vars().len();
+        for p in &system.plps {
+            first_var.push(next_var);
+            next_var += 1 + p.parameters.len();
+        }
+        let first_clock = self.net.clocks().len();
+        let first_channel = self.net.channels().len();
+        let Ctx {
+            shared, net, alloc, ..
+        } = self;
+        let (infos, plp_index) = alloc.claim_all(&mut claims, |claims| {
+            // Each PLP's names, apart.
+            let mut names: Vec<&mut [Claim]> = Vec::with_capacity(n);
+            let mut rest = claims;
+            for p in &system.plps {
+                let (head, tail) = std::mem::take(&mut rest).split_at_mut(5 + p.parameters.len());
+                names.push(head);
+                rest = tail;
             }
-            self.plp_index.insert(p.name.clone(), i);
-            self.plps.push(PlpInfo {
-                aut_name,
-                start,
-                done,
-                status,
-                clock,
-                params,
-            });
+            let vars: Vec<ir::VarDecl> = names
+                .par_iter_mut()
+                .zip(&system.plps)
+                .zip(&params)
+                .flat_map_iter(|((c, p), (kinds, _))| {
+                    let status = ir::VarDecl::new(
+                        c[1].take_name(),
+                        VarKind::Int {
+                            lo: 0,
+                            hi: 3,
+                            init: status::IDLE,
+                        },
+                    )
+                    .with_origin(VarOrigin::Running {
+                        plp: p.name.clone(),
+                    });
+                    let params = c[5..].iter_mut().zip(&p.parameters).zip(kinds).map(
+                        |((c, param), kind)| {
+                            ir::VarDecl::new(c.take_name(), kind.clone()).with_origin(
+                                VarOrigin::PlpParameter {
+                                    plp: p.name.clone(),
+                                    param: param.name.clone(),
+                                },
+                            )
+                        },
+                    );
+                    std::iter::once(status).chain(params)
+                })
+                .collect();
+            let clocks: Vec<ir::ClockDecl> = names
+                .par_iter_mut()
+                .enumerate()
+                .map(|(i, c)| {
+                    let mut clock = ir::ClockDecl::new(c[2].take_name());
+                    clock.owner = Some(AutomatonId::from_index(i));
+                    clock
+                })
+                .collect();
+            let channels: Vec<ir::ChannelDecl> = names
+                .par_iter_mut()
+                .flat_map_iter(|c| {
+                    [
+                        ir::ChannelDecl::new(c[3].take_name(), None),
+                        ir::ChannelDecl::new(c[4].take_name(), None),
+                    ]
+                })
+                .collect();
+            let infos: Vec<PlpInfo> = names
+                .par_iter_mut()
+                .zip(&system.plps)
+                .zip(&first_var)
+                .enumerate()
+                .map(|(i, ((c, p), &v))| PlpInfo {
+                    aut_name: c[0].take_name(),
+                    start: ChannelId::from_index(first_channel + 2 * i),
+                    done: ChannelId::from_index(first_channel + 2 * i + 1),
+                    status: VarId::from_index(v),
+                    clock: ClockId::from_index(first_clock + i),
+                    params: p
+                        .parameters
+                        .iter()
+                        .enumerate()
+                        .map(|(k, param)| {
+                            (
+                                param.name.clone(),
+                                (
+                                    VarId::from_index(v + 1 + k),
+                                    kind_of(&param.ty),
+                                    param.ty.clone(),
+                                ),
+                            )
+                        })
+                        .collect(),
+                })
+                .collect();
+            // The network's index and the PLP index are filled side by side.
+            let mut index = std::mem::take(&mut shared.plp_index);
+            index.reserve(n);
+            // Entered in the order of the map's buckets; names of several
+            // PLPs stay in PLP order, so the last one wins as before.
+            let order = bucket_order(
+                system.plps.par_iter().map(|p| p.name.as_str()),
+                index.capacity(),
+            );
+            let ((), plp_index) = rayon::join(
+                || net.extend_globals(vars, clocks, channels),
+                || {
+                    for i in order {
+                        index.insert(system.plps[i].name.clone(), i);
+                    }
+                    index
+                },
+            );
+            (infos, plp_index)
+        });
+        self.plps.extend(infos);
+        self.plp_index = plp_index;
+        for (_, diags) in params {
+            self.diags.extend(diags);
         }
         if system.plps.iter().any(|p| p.complete_mutex) {
             let n = self.alloc.claim("plps_running");
