@@ -523,6 +523,33 @@ impl Network {
         id
     }
 
+    /// Adds automata built on their own, in order: the same network as
+    /// [`Network::push_automaton`] one by one, with the names indexed in
+    /// one batch. Gives the id of the first.
+    ///
+    /// ```
+    /// use plp_core::ir::{Automaton, Network, Origin};
+    /// let mut net = Network::new();
+    /// net.add_automaton("A", Origin::Other(String::new()));
+    /// let other = |n: &str| Automaton::new(n, Origin::Other(String::new()));
+    /// let first = net.extend_automata(vec![other("B"), other("C")]);
+    /// assert_eq!(first.index(), 1);
+    /// assert_eq!(net.automaton_id("C").map(|a| a.index()), Some(2));
+    /// ```
+    pub fn extend_automata(&mut self, automata: Vec<Automaton>) -> AutomatonId {
+        let first = self.automata.len();
+        let ids: Vec<GlobalName> = (first..first + automata.len())
+            .map(|i| GlobalName::Automaton(AutomatonId::from_index(i)))
+            .collect();
+        self.automata.extend(automata.into_iter().map(|mut a| {
+            a.shrink_to_fit();
+            a
+        }));
+        let (names, tables) = self.index_and_tables();
+        names.insert_batch(tables, &ids);
+        AutomatonId::from_index(first)
+    }
+
     /// Declares many globals at once, appended to their tables in the order
     /// given: the same network as adding the variables one by one, then the
     /// clocks, then the channels (on a duplicate name, the first of them

@@ -42,28 +42,51 @@ struct GraphInfo<'g> {
 /// Launchers with at least this many runs reserve their tables at once.
 const LARGE_LAUNCHER: usize = 64;
 
-pub(super) fn translate_graphs(cx: &mut Ctx<'_>, watched: &HashSet<VarId>) {
+/// Declares the graphs' globals, then builds their node automata while the
+/// PLP automata (built before, given in PLP order) enter the network; the
+/// PLP automata come first in the network, then each graph's nodes in order.
+pub(super) fn translate_graphs(
+    cx: &mut Ctx<'_>,
+    watched: &HashSet<VarId>,
+    plp_automata: Vec<Automaton>,
+) {
     let system = cx.system;
-    let mut next_id = cx.net.automata().len();
+    let mut next_id = cx.net.automata().len() + plp_automata.len();
     let mut infos = Vec::new();
     for g in &system.graphs {
         infos.push(declare_graph(cx, g, &mut next_id));
     }
-    for (g, info) in system.graphs.iter().zip(&infos) {
-        // Node automata read only the shared context (everything they use is
-        // declared above): built in parallel, added in node order.
-        let built: Vec<(Automaton, Diagnostics)> = g
-            .nodes
-            .par_iter()
-            .enumerate()
-            .map(|(k, n)| translate_node(&cx.shared, watched, g, info, k, n))
-            .collect();
+    // Node automata read only the shared context (everything they use is
+    // declared above): built in parallel, added in node order.
+    let (shared, net) = (&cx.shared, &mut cx.net);
+    let ((), built) = rayon::join(
+        || {
+            net.extend_automata(plp_automata);
+        },
+        || {
+            system
+                .graphs
+                .iter()
+                .zip(&infos)
+                .map(|(g, info)| {
+                    g.nodes
+                        .par_iter()
+                        .enumerate()
+                        .map(|(k, n)| translate_node(shared, watched, g, info, k, n))
+                        .collect::<Vec<(Automaton, Diagnostics)>>()
+                })
+                .collect::<Vec<_>>()
+        },
+    );
+    for ((g, info), built) in system.graphs.iter().zip(&infos).zip(built) {
+        let mut automata = Vec::with_capacity(built.len());
         for ((k, n), (aut, diags)) in g.nodes.iter().enumerate().zip(built) {
             cx.diags.extend(diags);
             cx.node_auts
                 .insert((g.name.clone(), n.name.clone()), info.auts[k].1);
-            cx.net.push_automaton(aut);
+            automata.push(aut);
         }
+        cx.net.extend_automata(automata);
         cx.graph_busy.insert(g.name.clone(), info.busy);
     }
 }

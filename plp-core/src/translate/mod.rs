@@ -1020,6 +1020,7 @@ impl Ctx<'_> {
         // Room for the PLP automata and then one automaton per control node.
         let nodes: usize = self.system.graphs.iter().map(|g| g.nodes.len()).sum();
         self.net.reserve_automata(built.len() + nodes);
+        let mut automata = Vec::with_capacity(built.len());
         for (i, b) in built.into_iter().enumerate() {
             let (aut, diags) = match b {
                 Some(done) => done,
@@ -1032,9 +1033,10 @@ impl Ctx<'_> {
                 ),
             };
             self.diags.extend(diags);
-            self.net.push_automaton(aut);
+            automata.push(aut);
         }
-        graph::translate_graphs(&mut self, &watched);
+        // They enter the network while the control nodes are translated.
+        graph::translate_graphs(&mut self, &watched, automata);
         self.watched = watched;
         if self.diags.has_errors() {
             return Err(self.diags);
