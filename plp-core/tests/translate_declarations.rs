@@ -7,32 +7,8 @@
 
 use plp_core::prelude::*;
 use plp_core::reference::benchmarks;
-use plp_core::translate::{Translation, translate};
 
-fn json(t: &Translation) -> String {
-    serde_json::to_string(&t.network).expect("serialise")
-}
-
-/// Translates under a one-thread and a four-thread pool and checks that the
-/// networks are the same; the four-thread one.
-fn same_on_one_and_four_threads(system: &System) -> Translation {
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("a pool");
-    let four = rayon::ThreadPoolBuilder::new()
-        .num_threads(4)
-        .build()
-        .expect("a pool");
-    let a = one.install(|| translate(system)).unwrap();
-    let b = four.install(|| translate(system)).unwrap();
-    assert_eq!(json(&a), json(&b));
-    assert_eq!(
-        a.network.declarations_to_string(),
-        b.network.declarations_to_string()
-    );
-    b
-}
+mod common;
 
 /// Large enough for every batch (PLP names, graph nodes, flags, `go`
 /// channels) to be entered at once.
@@ -42,7 +18,7 @@ fn large_benchmarks_do_not_depend_on_the_thread_count() {
         benchmarks::tree(7).unwrap(),
         benchmarks::sequence(1500).unwrap(),
     ] {
-        let t = same_on_one_and_four_threads(&system);
+        let t = common::same_on_one_and_four_threads(&system);
         let net = &t.network;
         for p in &system.plps {
             // No collisions: every PLP keeps its names.
@@ -98,7 +74,7 @@ fn colliding() -> SystemBuilder {
 #[test]
 fn colliding_names_get_the_suffixes_of_claiming_in_order() {
     let system = colliding().build().unwrap();
-    let t = same_on_one_and_four_threads(&system);
+    let t = common::same_on_one_and_four_threads(&system);
     let net = &t.network;
     let var_of = |name: &str| {
         net.var(name)

@@ -9,6 +9,8 @@ use std::time::Instant;
 use plp_core::reference::{self, benchmarks};
 use plp_core::translate::translate;
 
+mod common;
+
 fn json(t: &plp_core::translate::Translation) -> String {
     serde_json::to_string(&t.network).expect("serialise")
 }
@@ -56,11 +58,7 @@ fn translation_is_deterministic() {
     ] {
         let a = translate(&system).unwrap();
         let b = translate(&system).unwrap();
-        assert_eq!(json(&a), json(&b));
-        assert_eq!(
-            a.network.declarations_to_string(),
-            b.network.declarations_to_string()
-        );
+        common::assert_same_network(&a, &b);
     }
 }
 
@@ -173,27 +171,13 @@ fn sample_variables_keep_plp_order_when_built_in_parallel() {
 /// network, byte for byte.
 #[test]
 fn translation_does_not_depend_on_the_thread_count() {
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("a pool");
-    let four = rayon::ThreadPoolBuilder::new()
-        .num_threads(4)
-        .build()
-        .expect("a pool");
     for system in [
         reference::door_crossing().unwrap(),
         reference::door_and_key().unwrap(),
         benchmarks::tree(4).unwrap(),
         benchmarks::sequence(200).unwrap(),
     ] {
-        let a = one.install(|| translate(&system)).unwrap();
-        let b = four.install(|| translate(&system)).unwrap();
-        assert_eq!(json(&a), json(&b));
-        assert_eq!(
-            a.network.declarations_to_string(),
-            b.network.declarations_to_string()
-        );
+        common::same_on_one_and_four_threads(&system);
     }
 }
 

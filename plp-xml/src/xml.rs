@@ -76,6 +76,19 @@ pub struct Element<'a> {
 }
 
 impl<'a> Element<'a> {
+    /// An element without children or text (both readers fill them in
+    /// later, if at all).
+    pub(crate) fn leaf(name: &'a str, qname: &'a str, attrs: Vec<Attr<'a>>, pos: Pos) -> Self {
+        Element {
+            name,
+            qname,
+            attrs,
+            children: Vec::new(),
+            text: String::new(),
+            pos,
+        }
+    }
+
     /// The value of an attribute, by local name.
     pub fn attr(&self, name: &str) -> Option<&str> {
         self.attr_entry(name).map(|a| a.value.as_ref())
@@ -419,14 +432,7 @@ fn element<'a>(
             pos: index.pos(start + offset),
         });
     }
-    Ok(Element {
-        name,
-        qname,
-        attrs,
-        children: Vec::new(),
-        text: String::new(),
-        pos,
-    })
+    Ok(Element::leaf(name, qname, attrs, pos))
 }
 
 /// The value as written of the attribute whose name ends at `after_key` in

@@ -5,6 +5,32 @@ use plp_core::ir::{Automaton, Edge, LocationKind, Network, Node, updates_to_uppa
 use plp_core::prelude::*;
 use plp_core::translate::{TranslateOptions, Translation, translate, translate_with};
 
+/// Checks that two translations built the same network, declarations
+/// included (compared as JSON and as UPPAAL text).
+pub fn assert_same_network(a: &Translation, b: &Translation) {
+    let json = |t: &Translation| serde_json::to_string(&t.network).expect("serialise");
+    assert_eq!(json(a), json(b));
+    assert_eq!(
+        a.network.declarations_to_string(),
+        b.network.declarations_to_string()
+    );
+}
+
+/// Translates under a one-thread and a four-thread pool, checks that the
+/// networks are the same, and gives the four-thread translation.
+pub fn same_on_one_and_four_threads(system: &System) -> Translation {
+    let pool = |n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .expect("a pool")
+    };
+    let a = pool(1).install(|| translate(system)).expect("translates");
+    let b = pool(4).install(|| translate(system)).expect("translates");
+    assert_same_network(&a, &b);
+    b
+}
+
 /// Builds and translates a system, panicking with the diagnostics on failure,
 /// and checks that the network validates.
 pub fn tr(b: SystemBuilder) -> Translation {

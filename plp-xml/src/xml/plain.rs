@@ -251,14 +251,7 @@ impl<'a> Plain<'a> {
         };
         let attrs = take_from(&mut self.attrs, 0);
         if empty {
-            self.close(Element {
-                name,
-                qname,
-                attrs,
-                children: Vec::new(),
-                text: String::new(),
-                pos,
-            });
+            self.close(Element::leaf(name, qname, attrs, pos));
         } else {
             if self.stack.len() >= MAX_DEPTH {
                 return None;
