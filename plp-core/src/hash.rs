@@ -23,6 +23,32 @@ pub fn hash_str(s: &str) -> u64 {
     FxBuildHasher::default().hash_one(s)
 }
 
+/// The bucket mask of a hashbrown table (or hash map) with this capacity
+/// (its buckets are a power of two, seven eighths of them usable): only an
+/// ordering hint for entering many keys at once, never needed for
+/// correctness.
+pub(crate) fn bucket_mask(capacity: usize) -> u64 {
+    let buckets = (capacity / 7 * 8).max(capacity + 1).next_power_of_two();
+    (buckets as u64).wrapping_sub(1)
+}
+
+/// The positions of many keys, given by their hashes, with their hashes,
+/// in the order of the buckets of a table with this capacity: entering
+/// the keys in this order walks the table once instead of jumping about
+/// it. Keys of one hash stay in their order, so an equal key that comes
+/// first is entered first. Hashed and sorted in parallel.
+pub(crate) fn bucket_order(
+    hashes: impl rayon::iter::IndexedParallelIterator<Item = u64>,
+    capacity: usize,
+) -> Vec<(u64, usize)> {
+    use rayon::prelude::*;
+    let mask = bucket_mask(capacity);
+    let mut order: Vec<(u64, u64, usize)> =
+        hashes.enumerate().map(|(k, h)| (h & mask, h, k)).collect();
+    order.par_sort_unstable();
+    order.into_iter().map(|(_, h, k)| (h, k)).collect()
+}
+
 /// An empty map with room for `n` entries.
 pub fn map_with_capacity<K, V>(n: usize) -> HashMap<K, V> {
     HashMap::with_capacity_and_hasher(n, FxBuildHasher::default())

@@ -55,7 +55,7 @@ use std::sync::mpsc;
 
 use plp_core::diagnostic::{Code, Diagnostic, ModelPath};
 use plp_core::ir::print::{write_declarations, write_expr, write_sync, write_updates};
-use plp_core::ir::{Automaton, LocationKind, LocationOrigin, Network, Node, Origin};
+use plp_core::ir::{Automaton, LocationKind, Network, Node};
 use rayon::ScopeFifo;
 use rayon::prelude::*;
 
@@ -700,7 +700,7 @@ impl<'n> Doc<'n> {
         w.write_str(");")?;
         if self.opts.comments {
             w.write_str(" // ")?;
-            write_origin(w, a.origin())?;
+            write!(w, "{}", a.origin())?;
         }
         w.write_char('\n')
     }
@@ -709,7 +709,7 @@ impl<'n> Doc<'n> {
 /// The `<declaration>` comment of an unshared template.
 fn unshared_comment(w: &mut dyn fmt::Write, rep: &Automaton) -> fmt::Result {
     w.write_str("// ")?;
-    write_origin(w, rep.origin())?;
+    write!(w, "{}", rep.origin())?;
     w.write_char('\n')
 }
 
@@ -1027,10 +1027,8 @@ impl Body<'_> {
         if let Some(rate) = l.rate {
             label(xml, "exponentialrate", next_pos(), |w| write!(w, "{rate}"))?;
         }
-        if self.comments && !location_origin_is_empty(&l.origin) {
-            label(xml, "comments", next_pos(), |w| {
-                write_location_origin(w, &l.origin)
-            })?;
+        if self.comments && !l.origin.is_empty() {
+            label(xml, "comments", next_pos(), |w| write!(w, "{}", l.origin))?;
         }
         match l.kind {
             LocationKind::Normal => {}
@@ -1080,7 +1078,7 @@ impl Body<'_> {
         {
             label(xml, "comments", next_pos(), |w| {
                 w.write_str("to branchpoint: ")?;
-                write_location_origin(w, &bp.origin)
+                write!(w, "{}", bp.origin)
             })?;
         }
         if let Some(wt) = e.weight {
@@ -1112,76 +1110,4 @@ fn label(
     xml.text_with(f)?;
     xml.end("label");
     Ok(())
-}
-
-/// Prints `o` as its `Display` does, piece by piece (without the
-/// formatting machinery).
-fn write_location_origin(w: &mut dyn fmt::Write, o: &LocationOrigin) -> fmt::Result {
-    w.write_str(&o.role)?;
-    if let Some(e) = &o.element {
-        w.write_str(" (")?;
-        w.write_str(e)?;
-        w.write_char(')')?;
-    }
-    Ok(())
-}
-
-/// Whether `o` prints as an empty text (a location without origin gets no
-/// comment).
-fn location_origin_is_empty(o: &LocationOrigin) -> bool {
-    o.role.is_empty() && o.element.is_none()
-}
-
-/// Prints `o` as its `Display` does, piece by piece.
-fn write_origin(w: &mut dyn fmt::Write, o: &Origin) -> fmt::Result {
-    match o {
-        Origin::Plp { name } => {
-            w.write_str("plp `")?;
-            w.write_str(name)?;
-            w.write_char('`')
-        }
-        Origin::Node { graph, node } => {
-            w.write_str("node `")?;
-            w.write_str(node)?;
-            w.write_str("` of graph `")?;
-            w.write_str(graph)?;
-            w.write_char('`')
-        }
-        Origin::Other(s) => w.write_str(s),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn printed(f: impl FnOnce(&mut dyn fmt::Write) -> fmt::Result) -> String {
-        let mut s = String::new();
-        f(&mut s).expect("prints");
-        s
-    }
-
-    #[test]
-    fn origins_print_as_displayed() {
-        for o in [
-            LocationOrigin::default(),
-            LocationOrigin::role("wait"),
-            LocationOrigin::role("").with_element("arm"),
-            LocationOrigin::role("trap_failure").with_element("collision <&>"),
-        ] {
-            assert_eq!(printed(|w| write_location_origin(w, &o)), o.to_string());
-            assert_eq!(location_origin_is_empty(&o), o.to_string().is_empty());
-        }
-        for o in [
-            Origin::Plp { name: "p".into() },
-            Origin::Node {
-                graph: "g".into(),
-                node: "n".into(),
-            },
-            Origin::Other("anything `x`".into()),
-            Origin::Other(String::new()),
-        ] {
-            assert_eq!(printed(|w| write_origin(w, &o)), o.to_string());
-        }
-    }
 }

@@ -158,8 +158,6 @@ pub use names::{is_reserved, is_valid_identifier};
 pub use origin::{LocationOrigin, Origin, VarOrigin};
 pub use print::updates_to_uppaal;
 
-pub(crate) use name_index::bucket_mask;
-
 macro_rules! id_type {
     ($(#[$doc:meta])* $name:ident, $prefix:literal) => {
         $(#[$doc])*

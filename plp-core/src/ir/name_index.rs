@@ -15,7 +15,7 @@ use hashbrown::HashTable;
 use rayon::prelude::*;
 
 use super::{Automaton, ChannelDecl, ClockDecl, ConstDecl, GlobalName, VarDecl};
-use crate::hash::hash_str as hash;
+use crate::hash::{bucket_order, hash_str as hash};
 
 /// The declaration tables the index points into.
 #[derive(Clone, Copy)]
@@ -95,18 +95,12 @@ impl NameIndex {
             }
             return;
         }
-        let mask = bucket_mask(self.table.capacity());
-        let mut order: Vec<(u64, u64, usize)> = batch
-            .par_iter()
-            .enumerate()
-            .map(|(k, &g)| {
-                let h = hash(tables.name_of(g));
-                (h & mask, h, k)
-            })
-            .collect();
         // Items of one name are next to each other, in batch order.
-        order.par_sort_unstable();
-        for (_, h, k) in order {
+        let order = bucket_order(
+            batch.par_iter().map(|&g| hash(tables.name_of(g))),
+            self.table.capacity(),
+        );
+        for (h, k) in order {
             let g = batch[k];
             let name = tables.name_of(g);
             if let hashbrown::hash_table::Entry::Vacant(v) = self.table.entry(
@@ -128,14 +122,6 @@ impl NameIndex {
     pub fn reserve(&mut self, tables: Tables<'_>, n: usize) {
         self.table.reserve(n, |&e| hash(tables.name_of(e)));
     }
-}
-
-/// The bucket mask of a hashbrown table with this capacity (its buckets
-/// are a power of two, seven eighths of them usable): only an ordering hint
-/// for entering many items at once, never needed for correctness.
-pub(crate) fn bucket_mask(capacity: usize) -> u64 {
-    let buckets = (capacity / 7 * 8).max(capacity + 1).next_power_of_two();
-    (buckets as u64).wrapping_sub(1)
 }
 
 #[cfg(test)]

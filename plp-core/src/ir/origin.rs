@@ -36,11 +36,23 @@ pub enum Origin {
     Other(String),
 }
 
+/// Printed piece by piece (the writer prints one per automaton and
+/// instance; formatting arguments would cost more than the text).
 impl std::fmt::Display for Origin {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Origin::Plp { name } => write!(f, "plp `{name}`"),
-            Origin::Node { graph, node } => write!(f, "node `{node}` of graph `{graph}`"),
+            Origin::Plp { name } => {
+                f.write_str("plp `")?;
+                f.write_str(name)?;
+                f.write_str("`")
+            }
+            Origin::Node { graph, node } => {
+                f.write_str("node `")?;
+                f.write_str(node)?;
+                f.write_str("` of graph `")?;
+                f.write_str(graph)?;
+                f.write_str("`")
+            }
             Origin::Other(s) => f.write_str(s),
         }
     }
@@ -74,6 +86,16 @@ impl LocationOrigin {
             element: None,
         }
     }
+    /// Whether the origin prints as an empty text (no role, no element).
+    ///
+    /// ```
+    /// use plp_core::ir::LocationOrigin;
+    /// assert!(LocationOrigin::default().is_empty());
+    /// assert!(!LocationOrigin::role("").with_element("arm").is_empty());
+    /// ```
+    pub fn is_empty(&self) -> bool {
+        self.role.is_empty() && self.element.is_none()
+    }
     /// The same origin naming a model element.
     pub fn with_element(mut self, element: impl Into<String>) -> LocationOrigin {
         self.element = Some(element.into());
@@ -81,11 +103,14 @@ impl LocationOrigin {
     }
 }
 
+/// Printed piece by piece (the writer prints one per location).
 impl std::fmt::Display for LocationOrigin {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(&self.role)?;
         if let Some(e) = &self.element {
-            write!(f, " ({e})")?;
+            f.write_str(" (")?;
+            f.write_str(e)?;
+            f.write_str(")")?;
         }
         Ok(())
     }
@@ -159,6 +184,41 @@ impl std::fmt::Display for VarOrigin {
             }
             VarOrigin::Other(s) => f.write_str(s),
             VarOrigin::Internal => f.write_str("internal"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn origins_print_their_parts() {
+        for (o, text) in [
+            (LocationOrigin::default(), ""),
+            (LocationOrigin::role("wait"), "wait"),
+            (LocationOrigin::role("").with_element("arm"), " (arm)"),
+            (
+                LocationOrigin::role("trap_failure").with_element("collision <&>"),
+                "trap_failure (collision <&>)",
+            ),
+        ] {
+            assert_eq!(o.to_string(), text);
+            assert_eq!(o.is_empty(), text.is_empty());
+        }
+        for (o, text) in [
+            (Origin::Plp { name: "p".into() }, "plp `p`"),
+            (
+                Origin::Node {
+                    graph: "g".into(),
+                    node: "n".into(),
+                },
+                "node `n` of graph `g`",
+            ),
+            (Origin::Other("anything `x`".into()), "anything `x`"),
+            (Origin::Other(String::new()), ""),
+        ] {
+            assert_eq!(o.to_string(), text);
         }
     }
 }

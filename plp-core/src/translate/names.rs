@@ -20,7 +20,7 @@ use hashbrown::HashTable;
 use rayon::prelude::*;
 
 use crate::hash::{HashSet, hash_str as hash};
-use crate::ir::{bucket_mask, is_reserved, is_word_byte};
+use crate::ir::{is_reserved, is_word_byte};
 
 /// Batches smaller than this are claimed one by one (the parallel check
 /// would cost more than it saves).
@@ -58,23 +58,15 @@ pub(crate) fn joined(parts: &[&str]) -> String {
 }
 
 /// The positions of `keys` in the order of the buckets of a hash map with
-/// this capacity that hashes as [`hash_str`](crate::hash::hash_str) (keys
-/// of one hash stay in order): entering the keys in this order walks the
-/// map once instead of jumping about it.
+/// this capacity (see [`crate::hash::bucket_order`]).
 pub(crate) fn bucket_order<'k>(
     keys: impl IndexedParallelIterator<Item = &'k str>,
     capacity: usize,
 ) -> Vec<usize> {
-    let mask = bucket_mask(capacity);
-    let mut order: Vec<(u64, u64, usize)> = keys
-        .enumerate()
-        .map(|(k, key)| {
-            let h = hash(key);
-            (h & mask, h, k)
-        })
-        .collect();
-    order.par_sort_unstable();
-    order.into_iter().map(|(_, _, k)| k).collect()
+    crate::hash::bucket_order(keys.map(hash), capacity)
+        .into_iter()
+        .map(|(_, k)| k)
+        .collect()
 }
 
 /// Hands out unique global identifiers.
@@ -239,7 +231,7 @@ impl NameAllocator {
                 let (taken, names) = (&mut self.taken, &self.names);
                 let (_, r) = rayon::join(
                     || {
-                        for (_, h, k) in order {
+                        for (h, k) in order {
                             taken.insert_unique(h, first + k, |&j| hash(names.get(j)));
                         }
                     },
@@ -261,7 +253,7 @@ impl NameAllocator {
     /// hashes in the order of the table's buckets (so that entering them
     /// walks the table once instead of jumping about it); room is made for
     /// them.
-    fn bulk(&mut self, claims: &[Claim]) -> Option<Vec<(u64, u64, usize)>> {
+    fn bulk(&mut self, claims: &[Claim]) -> Option<Vec<(u64, usize)>> {
         if claims.len() < BULK_MIN {
             return None;
         }
@@ -273,16 +265,11 @@ impl NameAllocator {
             return None;
         }
         self.taken.reserve(claims.len(), |&k| hash(names.get(k)));
-        let mask = bucket_mask(self.taken.capacity());
-        let mut order: Vec<(u64, u64, usize)> = claims
-            .par_iter()
-            .enumerate()
-            .map(|(k, c)| (c.hash & mask, c.hash, k))
-            .collect();
-        order.par_sort_unstable();
+        let order =
+            crate::hash::bucket_order(claims.par_iter().map(|c| c.hash), self.taken.capacity());
         let unique = order
             .par_windows(2)
-            .all(|w| w[0].1 != w[1].1 || claims[w[0].2].name != claims[w[1].2].name);
+            .all(|w| w[0].0 != w[1].0 || claims[w[0].1].name != claims[w[1].1].name);
         unique.then_some(order)
     }
 
