@@ -426,8 +426,13 @@ impl PartialEq for Automaton {
 /// `Vec::shrink_to_fit` asks the allocator to shrink in place, and an
 /// allocator may keep the block when the new size is not much smaller (with
 /// mimalloc: at least half); a new allocation of the exact size frees it.
+///
+/// A table whose spare room is at most 1/64 of its length is left as it
+/// is: a large automaton that reserved its size beforehand (give or take a
+/// few items) would otherwise be held twice, for the moment of the copy, to
+/// give back almost nothing.
 fn exact<T>(v: &mut Vec<T>) {
-    if v.capacity() > v.len() {
+    if (v.capacity() - v.len()) * 64 > v.len() {
         let mut fit = Vec::with_capacity(v.len());
         fit.append(v);
         *v = fit;
@@ -697,5 +702,27 @@ mod tests {
         assert_eq!(a.edges.capacity(), 8);
         assert!(a.edges.iter().all(|e| e.updates.capacity() == 1));
         assert_eq!(a.location_by_name("l8"), Some(ids[8]));
+    }
+
+    #[test]
+    fn a_large_table_reserved_almost_to_size_is_not_copied() {
+        let mut a = Automaton::new("L", Origin::Plp { name: "L".into() });
+        a.reserve(6408, 9608);
+        for i in 0..6400 {
+            a.add_location(Location::normal(format!("l{i}")));
+        }
+        for i in 0..9600 {
+            a.add_edge(Edge::new(LocationId(i % 6400), LocationId((i + 1) % 6400)));
+        }
+        let (locations, edges) = (a.locations.as_ptr(), a.edges.as_ptr());
+        a.shrink_to_fit();
+        // Spare room of 8 in 6,400 (and 9,600): kept, not copied.
+        assert_eq!((a.locations.as_ptr(), a.locations.capacity()), (locations, 6408));
+        assert_eq!((a.edges.as_ptr(), a.edges.capacity()), (edges, 9608));
+        // Spare room above 1/64 of the length: copied to size.
+        a.locations.reserve_exact(200);
+        a.shrink_to_fit();
+        assert_eq!(a.locations.capacity(), 6400);
+        assert_eq!(a.location_by_name("l6399"), Some(LocationId(6399)));
     }
 }
