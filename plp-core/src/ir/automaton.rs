@@ -717,7 +717,10 @@ mod tests {
         let (locations, edges) = (a.locations.as_ptr(), a.edges.as_ptr());
         a.shrink_to_fit();
         // Spare room of 8 in 6,400 (and 9,600): kept, not copied.
-        assert_eq!((a.locations.as_ptr(), a.locations.capacity()), (locations, 6408));
+        assert_eq!(
+            (a.locations.as_ptr(), a.locations.capacity()),
+            (locations, 6408)
+        );
         assert_eq!((a.edges.as_ptr(), a.edges.capacity()), (edges, 9608));
         // Spare room above 1/64 of the length: copied to size.
         a.locations.reserve_exact(200);

@@ -523,7 +523,9 @@ impl Network {
 
     /// Adds automata built on their own, in order: the same network as
     /// [`Network::push_automaton`] one by one, with the names indexed in
-    /// one batch. Gives the id of the first.
+    /// one batch. Gives the id of the first. A network without automata
+    /// adopts the table given, with its spare room (room reserved there for
+    /// the automata added next), instead of copying it.
     ///
     /// ```
     /// use plp_core::ir::{Automaton, Network, Origin};
@@ -539,10 +541,18 @@ impl Network {
         let ids: Vec<GlobalName> = (first..first + automata.len())
             .map(|i| GlobalName::Automaton(AutomatonId::from_index(i)))
             .collect();
-        self.automata.extend(automata.into_iter().map(|mut a| {
-            a.shrink_to_fit();
-            a
-        }));
+        if self.automata.is_empty() && automata.capacity() >= self.automata.capacity() {
+            // Adopted with its spare room rather than copied: a large table
+            // would be held twice for the copy.
+            let mut automata = automata;
+            automata.iter_mut().for_each(Automaton::shrink_to_fit);
+            self.automata = automata;
+        } else {
+            self.automata.extend(automata.into_iter().map(|mut a| {
+                a.shrink_to_fit();
+                a
+            }));
+        }
         let (names, tables) = self.index_and_tables();
         names.insert_batch(tables, &ids);
         AutomatonId::from_index(first)

@@ -1140,3 +1140,26 @@ fn eval_reads_the_layout() {
         Ok(Value::Int(0))
     );
 }
+
+#[test]
+fn an_empty_network_adopts_the_table_of_automata_it_is_given() {
+    let other = |n: String| Automaton::new(n, Origin::Other(String::new()));
+    let mut table = Vec::with_capacity(1000);
+    table.extend((0..900).map(|i| other(format!("A{i}"))));
+    let at = table.as_ptr();
+    let mut net = Network::new();
+    assert_eq!(net.extend_automata(table).index(), 0);
+    // Not copied: the same allocation, with the room left for 100 more.
+    assert_eq!(net.automata().as_ptr(), at);
+    assert_eq!(net.automata.capacity(), 1000);
+    // Later batches are appended (and indexed) as before.
+    let next = net.extend_automata((900..1100).map(|i| other(format!("A{i}"))).collect());
+    assert_eq!(next.index(), 900);
+    assert_eq!(net.automata().len(), 1100);
+    for i in [0, 899, 900, 1099] {
+        assert_eq!(
+            net.automaton_id(&format!("A{i}")).map(|a| a.index()),
+            Some(i)
+        );
+    }
+}

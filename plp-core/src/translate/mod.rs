@@ -758,7 +758,8 @@ impl Ctx<'_> {
                 .collect()
         };
         self.alloc.reserve(claims.len());
-        self.net.reserve_declarations(2 * n, n, 2 * n);
+        let parameters: usize = system.plps.iter().map(|p| p.parameters.len()).sum();
+        self.net.reserve_declarations(n + parameters, n, 2 * n);
         // Ids: per PLP one status variable and its parameters, one clock,
         // two channels, its automaton at its index.
         let mut first_var = Vec::with_capacity(n);
@@ -1017,10 +1018,10 @@ impl Ctx<'_> {
             .into_par_iter()
             .map(|i| plp::translate_plp(&self.shared, &watched, i))
             .collect();
-        // Room for the PLP automata and then one automaton per control node.
+        // Room for the PLP automata and then one automaton per control node:
+        // the network adopts this table (see `Network::extend_automata`).
         let nodes: usize = self.system.graphs.iter().map(|g| g.nodes.len()).sum();
-        self.net.reserve_automata(built.len() + nodes);
-        let mut automata = Vec::with_capacity(built.len());
+        let mut automata = Vec::with_capacity(built.len() + nodes);
         for (i, b) in built.into_iter().enumerate() {
             let (aut, diags) = match b {
                 Some(done) => done,

@@ -99,6 +99,20 @@ impl Names {
         self.text.get(start..end).unwrap_or("")
     }
 
+    /// Makes room for `names` more names of `bytes` bytes in all: exactly,
+    /// when they are at least as many as the names stored (a large batch
+    /// then leaves no spare room of its own size), else with the tables'
+    /// usual amortised growth.
+    fn reserve(&mut self, bytes: usize, names: usize) {
+        if names >= self.ends.len() {
+            self.text.reserve_exact(bytes);
+            self.ends.reserve_exact(names);
+        } else {
+            self.text.reserve(bytes);
+            self.ends.reserve(names);
+        }
+    }
+
     /// Stores a name; its position.
     fn push(&mut self, name: &str) -> usize {
         self.text.push_str(name);
@@ -222,9 +236,7 @@ impl NameAllocator {
                 // table while `then` runs.
                 let first = self.names.ends.len();
                 self.names
-                    .text
-                    .reserve(claims.iter().map(|c| c.name.len()).sum());
-                self.names.ends.reserve(claims.len());
+                    .reserve(claims.iter().map(|c| c.name.len()).sum(), claims.len());
                 for c in claims.iter() {
                     self.names.push(&c.name);
                 }
@@ -473,5 +485,24 @@ mod tests {
             (names.get(0), names.get(1), names.get(2), names.get(3)),
             ("ab", "", "c", "")
         );
+    }
+
+    #[test]
+    fn a_batch_as_large_as_the_stored_names_gets_exact_room() {
+        let mut names = Names::default();
+        for i in 0..10 {
+            names.push(&format!("n{i}"));
+        }
+        // 1,000 names of 6 bytes after 10: room for exactly those.
+        names.reserve(6000, 1000);
+        assert_eq!(names.text.capacity(), names.text.len() + 6000);
+        assert_eq!(names.ends.capacity(), 1010);
+        // A small batch after it grows as usual (at least doubling).
+        for i in 0..1000 {
+            names.push(&format!("m{i:05}"));
+        }
+        names.reserve(6, 1);
+        assert!(names.ends.capacity() >= 2020);
+        assert_eq!(names.get(1009), "m00999");
     }
 }
