@@ -431,7 +431,7 @@ impl PartialEq for Automaton {
 /// is: a large automaton that reserved its size beforehand (give or take a
 /// few items) would otherwise be held twice, for the moment of the copy, to
 /// give back almost nothing.
-fn exact<T>(v: &mut Vec<T>) {
+pub(super) fn exact<T>(v: &mut Vec<T>) {
     if (v.capacity() - v.len()) * 64 > v.len() {
         let mut fit = Vec::with_capacity(v.len());
         fit.append(v);

@@ -612,6 +612,16 @@ impl Network {
         names.reserve(tables, vars + clocks + channels);
     }
 
+    /// Gives back the spare room of the declaration tables (translation
+    /// calls it once every global is declared: a table that grew by doubling
+    /// for its last few entries would otherwise stay up to half empty).
+    pub(crate) fn trim_declarations(&mut self) {
+        automaton::exact(&mut self.vars);
+        automaton::exact(&mut self.consts);
+        automaton::exact(&mut self.clocks);
+        automaton::exact(&mut self.channels);
+    }
+
     /// Makes room for `n` more automata (their table is large: growing it
     /// by doubling would copy it and, for a moment, hold it twice).
     pub fn reserve_automata(&mut self, n: usize) {

@@ -1163,3 +1163,27 @@ fn an_empty_network_adopts_the_table_of_automata_it_is_given() {
         );
     }
 }
+
+#[test]
+fn trimmed_declaration_tables_keep_their_entries_without_spare_room() {
+    let mut net = Network::new();
+    net.reserve_declarations(1000, 1000, 1000);
+    for i in 0..600 {
+        net.add_int(format!("v{i}"), 0, 3, 0);
+        net.add_clock(format!("t{i}"));
+        net.add_channel(format!("c{i}"));
+    }
+    let before = net.clone();
+    net.trim_declarations();
+    assert_eq!(net, before);
+    assert_eq!(
+        (
+            net.vars.capacity(),
+            net.clocks.capacity(),
+            net.channels.capacity()
+        ),
+        (600, 600, 600)
+    );
+    assert_eq!(net.var("v599"), Some(VarId(599)));
+    assert_eq!(net.channel("c0"), Some(ChannelId(0)));
+}

@@ -56,6 +56,8 @@ pub(super) fn translate_graphs(
     for g in &system.graphs {
         infos.push(declare_graph(cx, g, &mut next_id));
     }
+    // Every global is declared: trimmed before the node automata are built.
+    cx.net.trim_declarations();
     // Node automata read only the shared context (everything they use is
     // declared above): built in parallel, added in node order.
     let (shared, net) = (&cx.shared, &mut cx.net);
@@ -69,22 +71,22 @@ pub(super) fn translate_graphs(
                 .iter()
                 .zip(&infos)
                 .map(|(g, info)| {
+                    // Unzipped as they are collected: the automata go to
+                    // the network as they are (no second list of them).
                     g.nodes
                         .par_iter()
                         .enumerate()
                         .map(|(k, n)| translate_node(shared, watched, g, info, k, n))
-                        .collect::<Vec<(Automaton, Diagnostics)>>()
+                        .unzip::<_, _, Vec<Automaton>, Vec<Diagnostics>>()
                 })
                 .collect::<Vec<_>>()
         },
     );
-    for ((g, info), built) in system.graphs.iter().zip(&infos).zip(built) {
-        let mut automata = Vec::with_capacity(built.len());
-        for ((k, n), (aut, diags)) in g.nodes.iter().enumerate().zip(built) {
+    for ((g, info), (automata, diags)) in system.graphs.iter().zip(&infos).zip(built) {
+        for ((k, n), diags) in g.nodes.iter().enumerate().zip(diags) {
             cx.diags.extend(diags);
             cx.node_auts
                 .insert((g.name.clone(), n.name.clone()), info.auts[k].1);
-            automata.push(aut);
         }
         cx.net.extend_automata(automata);
         cx.graph_busy.insert(g.name.clone(), info.busy);

@@ -99,18 +99,13 @@ impl Names {
         self.text.get(start..end).unwrap_or("")
     }
 
-    /// Makes room for `names` more names of `bytes` bytes in all: exactly,
-    /// when they are at least as many as the names stored (a large batch
-    /// then leaves no spare room of its own size), else with the tables'
-    /// usual amortised growth.
+    /// Makes room for a batch of `names` more names of `bytes` bytes in
+    /// all, exactly: no spare room is left of the size of the tables. (A
+    /// translation claims a handful of batches, so growing the tables by
+    /// exactly a batch each time copies them a handful of times.)
     fn reserve(&mut self, bytes: usize, names: usize) {
-        if names >= self.ends.len() {
-            self.text.reserve_exact(bytes);
-            self.ends.reserve_exact(names);
-        } else {
-            self.text.reserve(bytes);
-            self.ends.reserve(names);
-        }
+        self.text.reserve_exact(bytes);
+        self.ends.reserve_exact(names);
     }
 
     /// Stores a name; its position.
@@ -488,7 +483,7 @@ mod tests {
     }
 
     #[test]
-    fn a_batch_as_large_as_the_stored_names_gets_exact_room() {
+    fn a_batch_gets_exact_room() {
         let mut names = Names::default();
         for i in 0..10 {
             names.push(&format!("n{i}"));
@@ -497,12 +492,13 @@ mod tests {
         names.reserve(6000, 1000);
         assert_eq!(names.text.capacity(), names.text.len() + 6000);
         assert_eq!(names.ends.capacity(), 1010);
-        // A small batch after it grows as usual (at least doubling).
         for i in 0..1000 {
             names.push(&format!("m{i:05}"));
         }
-        names.reserve(6, 1);
-        assert!(names.ends.capacity() >= 2020);
+        // A smaller batch after it: exactly its room again, not double.
+        names.reserve(60, 10);
+        assert_eq!(names.text.capacity(), names.text.len() + 60);
+        assert_eq!(names.ends.capacity(), 1020);
         assert_eq!(names.get(1009), "m00999");
     }
 }
