@@ -56,8 +56,8 @@ use rayon::prelude::*;
 use std::hash::{Hash, Hasher};
 
 use plp_core::ir::{
-    Automaton, AutomatonId, Branchpoint, ChannelId, ClockId, ConstId, Edge, Expr, LValue, Location,
-    Network, Sync, Update, VarId, VarKind, is_valid_identifier,
+    Automaton, AutomatonId, Branchpoint, ChannelId, ClockId, ConstId, Edge, Expr, GlobalName,
+    LValue, Location, Network, Renaming, Sync, Update, VarId, VarKind, is_valid_identifier,
 };
 
 /// A global that an automaton refers to and that can become a template
@@ -67,6 +67,28 @@ pub(crate) enum GlobalRef {
     Var(VarId),
     Clock(ClockId),
     Chan(ChannelId),
+}
+
+impl GlobalRef {
+    /// The global an instance refers to where its base refers to this one.
+    fn renamed(self, renaming: &Renaming) -> GlobalRef {
+        match (self, renaming.get(self.into())) {
+            (GlobalRef::Var(_), GlobalName::Var(v)) => GlobalRef::Var(v),
+            (GlobalRef::Clock(_), GlobalName::Clock(c)) => GlobalRef::Clock(c),
+            (GlobalRef::Chan(_), GlobalName::Channel(c)) => GlobalRef::Chan(c),
+            (r, _) => r,
+        }
+    }
+}
+
+impl From<GlobalRef> for GlobalName {
+    fn from(r: GlobalRef) -> GlobalName {
+        match r {
+            GlobalRef::Var(v) => GlobalName::Var(v),
+            GlobalRef::Clock(c) => GlobalName::Clock(c),
+            GlobalRef::Chan(c) => GlobalName::Channel(c),
+        }
+    }
 }
 
 /// The type of a reference parameter, as UPPAAL must see it.
@@ -717,6 +739,12 @@ fn plan_with(
 
     let automata = net.automata();
     let shapes = shape_counts(automata);
+    // The automata that instances share their tables with.
+    let bases: HashSet<AutomatonId> = automata
+        .par_iter()
+        .filter_map(|a| a.instance_of().map(|(b, _)| b))
+        .collect();
+
     // Each chunk of automata is grouped on its own, in parallel; the chunks'
     // groups are then merged in order (a chunk's group is compared only with
     // the earlier groups of its fingerprint).
@@ -727,7 +755,15 @@ fn plan_with(
             let mut local = Grouping::new(net, with_origins);
             for (j, a) in chunk.iter().enumerate() {
                 let id = AutomatonId::from_index(k * GROUP_CHUNK + j);
+                if let Some((base, renaming)) = a.instance_of()
+                    && local.add_instance(id, base, renaming)
+                {
+                    continue;
+                }
                 let shape = Shape::of(a);
+                if bases.contains(&id) {
+                    local.watch(id);
+                }
                 if shapes.get(&shape).is_some_and(|&n| n < 2) {
                     // No other automaton has as many locations, branchpoints
                     // and edges: no other stream can be equal.
@@ -888,7 +924,7 @@ struct Shape(usize, usize, usize);
 
 impl Shape {
     fn of(a: &Automaton) -> Shape {
-        Shape(a.locations().len(), a.branchpoints().len(), a.edges().len())
+        Shape(a.location_count(), a.branchpoint_count(), a.edge_count())
     }
 }
 
@@ -930,6 +966,11 @@ struct Grouping<'n> {
     types: Vec<ParamType>,
     /// The comparison of two automata (reused).
     pair: Lockstep,
+    /// Bases of instances added so far (see [`Grouping::watch`]), with their
+    /// groups.
+    group_of: HashMap<AutomatonId, usize>,
+    /// Automata to enter in `group_of` when they are added.
+    watched: Option<AutomatonId>,
 }
 
 /// No group (the end of a [`Grouping::same_hash`] chain).
@@ -947,7 +988,46 @@ impl<'n> Grouping<'n> {
             canon: Canon::empty(),
             types: Vec::new(),
             pair: Lockstep::new(with_origins),
+            group_of: HashMap::default(),
+            watched: None,
         }
+    }
+
+    /// The automaton about to be added is the base of instances: its group
+    /// is remembered, for [`Grouping::add_instance`].
+    fn watch(&mut self, id: AutomatonId) {
+        self.watched = Some(id);
+    }
+
+    /// Adds instance `id` of `base` to `base`'s group, if `base` was added
+    /// here (in this chunk) to a group that can be shared: the instance's
+    /// stream is its base's with the globals renamed, so its references are
+    /// the base's renamed, and its tables are not read. Whether it was added.
+    fn add_instance(&mut self, id: AutomatonId, base: AutomatonId, renaming: &Renaming) -> bool {
+        let Some(&c) = self.group_of.get(&base) else {
+            return false;
+        };
+        if self.prints[c].is_none() {
+            return false;
+        }
+        let g = &mut self.groups[c];
+        if g.members.len() == 1 {
+            // A group of one keeps no references: its representative's first.
+            let Some(rep) = self.net.automaton(g.members[0]) else {
+                return false;
+            };
+            g.refs = Canon::of(rep, self.pair.with_origins).refs().to_vec();
+        }
+        let width = g.refs.len() / g.members.len();
+        let Some(row) = g.members.iter().position(|m| *m == base) else {
+            return false;
+        };
+        for k in row * width..(row + 1) * width {
+            let r = g.refs[k].renamed(renaming);
+            g.refs.push(r);
+        }
+        g.members.push(id);
+        true
     }
 
     /// Adds automaton `id` (`a`, of shape `shape`; it follows every member
@@ -1013,6 +1093,7 @@ impl<'n> Grouping<'n> {
     /// Adds `g` as a new group; returns its index.
     fn push_group(&mut self, g: Group, print: Option<u64>) -> usize {
         let c = self.groups.len();
+        self.remember(&g, c);
         let previous = match print {
             Some(hash) => self.by_hash.insert(hash, c).unwrap_or(NO_GROUP),
             None => NO_GROUP,
@@ -1026,6 +1107,7 @@ impl<'n> Grouping<'n> {
     /// Merges `g` into group `c`, which [`Grouping::is_in`] has just
     /// confirmed (so `pair` holds the references of both representatives).
     fn join(&mut self, c: usize, g: Group) {
+        self.remember(&g, c);
         let dst = &mut self.groups[c];
         // A group of one keeps no references: its representative's come first.
         if dst.members.len() == 1 {
@@ -1037,6 +1119,16 @@ impl<'n> Grouping<'n> {
             dst.refs.extend_from_slice(&g.refs);
         }
         dst.members.extend_from_slice(&g.members);
+    }
+
+    /// Enters the watched automaton in `group_of` if `g` holds it.
+    fn remember(&mut self, g: &Group, c: usize) {
+        if let Some(w) = self.watched
+            && g.members.contains(&w)
+        {
+            self.group_of.insert(w, c);
+            self.watched = None;
+        }
     }
 
     /// The groups with their fingerprints.
@@ -1097,15 +1189,12 @@ impl<'n> LocationClashes<'n> {
                 && (bases.contains(n)
                     || n.rmatch_indices('_').any(|(i, _)| bases.contains(&n[..i])))
         };
+        // An instance has its base's location names: the base is looked at.
         let names = net
             .automata()
             .par_iter()
-            .flat_map_iter(|a| {
-                a.locations()
-                    .iter()
-                    .map(Location::name)
-                    .filter(|n| could_take(n))
-            })
+            .filter(|a| a.instance_of().is_none())
+            .flat_map_iter(|a| a.location_names().filter(|n| could_take(n)))
             .collect();
         LocationClashes { names }
     }

@@ -328,6 +328,10 @@ fn preflight(net: &Network) -> Result<(), WriteError> {
 }
 
 fn preflight_automaton(a: &Automaton) -> Result<(), WriteError> {
+    if a.instance_of().is_some() {
+        // Its base (in the network, so checked too) has the same nodes.
+        return Ok(());
+    }
     let bad = |message: String| WriteError::InvalidNetwork {
         automaton: a.name().to_owned(),
         message,

@@ -17,12 +17,13 @@
 
 use crate::hash::HashMap;
 use std::borrow::Cow;
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 use serde::{Deserialize, Serialize};
 
 use super::{
-    BranchpointId, ChannelId, ClockId, EdgeId, Expr, LocationId, LocationOrigin, Origin, VarId,
+    AutomatonId, BranchpointId, ChannelId, ClockId, EdgeId, Expr, LocationId, LocationOrigin,
+    Origin, Renaming, VarId,
 };
 
 /// How time behaves in a location.
@@ -396,8 +397,79 @@ impl Edge {
 /// assert_eq!(a.location_by_name("done"), Some(d));
 /// assert_eq!(a.initial(), Some(w));
 /// ```
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone)]
 pub struct Automaton {
+    name: String,
+    origin: Origin,
+    /// Its own tables; for an instance, its base's (shared).
+    tables: Arc<Tables>,
+    /// Set for an instance of another automaton.
+    instance: Option<Box<Instance>>,
+}
+
+/// What an automaton holds besides its name and origin: what an instance
+/// shares with its base.
+#[derive(Debug, Clone, Default)]
+struct Tables {
+    locations: Vec<Location>,
+    branchpoints: Vec<Branchpoint>,
+    edges: Vec<Edge>,
+    initial: Option<LocationId>,
+    /// Name → location, built on first look-up in large automata.
+    index: OnceLock<HashMap<Cow<'static, str>, LocationId>>,
+}
+
+impl Tables {
+    /// These tables with the globals renamed.
+    fn renamed(&self, renaming: &Renaming) -> Tables {
+        let mut t = Tables {
+            locations: self.locations.clone(),
+            branchpoints: self.branchpoints.clone(),
+            edges: self.edges.clone(),
+            initial: self.initial,
+            index: OnceLock::new(),
+        };
+        t.locations.iter_mut().for_each(|l| renaming.location(l));
+        t.edges.iter_mut().for_each(|e| renaming.edge(e));
+        t
+    }
+}
+
+/// An instance: the base it shares its tables with, its renaming, and its
+/// own renamed tables once they are read.
+#[derive(Debug, Clone)]
+struct Instance {
+    base: AutomatonId,
+    renaming: Renaming,
+    renamed: OnceLock<Box<Tables>>,
+}
+
+impl PartialEq for Automaton {
+    fn eq(&self, other: &Automaton) -> bool {
+        self.name == other.name
+            && self.origin == other.origin
+            && self.locations() == other.locations()
+            && self.branchpoints() == other.branchpoints()
+            && self.edges() == other.edges()
+            && self.initial() == other.initial()
+    }
+}
+
+/// The serialised form of an automaton (an instance is written as the
+/// automaton it stands for).
+#[derive(Serialize)]
+struct AutomatonOut<'a> {
+    name: &'a str,
+    origin: &'a Origin,
+    locations: &'a [Location],
+    branchpoints: &'a [Branchpoint],
+    edges: &'a [Edge],
+    initial: Option<LocationId>,
+}
+
+/// The serialised form of an automaton, read.
+#[derive(Deserialize)]
+struct AutomatonIn {
     name: String,
     origin: Origin,
     locations: Vec<Location>,
@@ -405,19 +477,37 @@ pub struct Automaton {
     branchpoints: Vec<Branchpoint>,
     edges: Vec<Edge>,
     initial: Option<LocationId>,
-    /// Name → location, built on first look-up in large automata.
-    #[serde(skip)]
-    index: OnceLock<HashMap<Cow<'static, str>, LocationId>>,
 }
 
-impl PartialEq for Automaton {
-    fn eq(&self, other: &Automaton) -> bool {
-        self.name == other.name
-            && self.origin == other.origin
-            && self.locations == other.locations
-            && self.branchpoints == other.branchpoints
-            && self.edges == other.edges
-            && self.initial == other.initial
+impl Serialize for Automaton {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        AutomatonOut {
+            name: &self.name,
+            origin: &self.origin,
+            locations: self.locations(),
+            branchpoints: self.branchpoints(),
+            edges: self.edges(),
+            initial: self.initial(),
+        }
+        .serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Automaton {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Automaton, D::Error> {
+        let a = AutomatonIn::deserialize(d)?;
+        Ok(Automaton {
+            name: a.name,
+            origin: a.origin,
+            tables: Arc::new(Tables {
+                locations: a.locations,
+                branchpoints: a.branchpoints,
+                edges: a.edges,
+                initial: a.initial,
+                index: OnceLock::new(),
+            }),
+            instance: None,
+        })
     }
 }
 
@@ -448,12 +538,64 @@ impl Automaton {
         Automaton {
             name: name.into(),
             origin,
-            locations: Vec::new(),
-            branchpoints: Vec::new(),
-            edges: Vec::new(),
-            initial: None,
-            index: OnceLock::new(),
+            tables: Arc::new(Tables::default()),
+            instance: None,
         }
+    }
+
+    /// The tables as they are read: an instance's renamed ones (built on the
+    /// first read).
+    fn tables(&self) -> &Tables {
+        match &self.instance {
+            None => &self.tables,
+            Some(i) => i
+                .renamed
+                .get_or_init(|| Box::new(self.tables.renamed(&i.renaming))),
+        }
+    }
+
+    /// The tables to change: an instance becomes an automaton of its own
+    /// first, and tables shared with instances are copied.
+    fn tables_mut(&mut self) -> &mut Tables {
+        if let Some(i) = self.instance.take() {
+            let Instance {
+                renaming, renamed, ..
+            } = *i;
+            let own = renamed
+                .into_inner()
+                .map_or_else(|| self.tables.renamed(&renaming), |t| *t);
+            self.tables = Arc::new(own);
+        }
+        Arc::make_mut(&mut self.tables)
+    }
+
+    /// Makes this automaton an instance of `base` (automaton `base_id` of
+    /// the network): its tables become `base`'s, read through `renaming`.
+    /// The caller vouches that `base` with `renaming` applied is this
+    /// automaton (as [`alike`](super::alike) finds); its name and origin
+    /// stay. A `base` that is an instance itself is not shared (the automaton
+    /// is left as it is).
+    pub(crate) fn share_tables_of(
+        &mut self,
+        base: &Automaton,
+        base_id: AutomatonId,
+        renaming: Renaming,
+    ) {
+        if base.instance.is_some() {
+            return;
+        }
+        self.tables = Arc::clone(&base.tables);
+        self.instance = Some(Box::new(Instance {
+            base: base_id,
+            renaming,
+            renamed: OnceLock::new(),
+        }));
+    }
+
+    /// For an instance, the automaton of the network whose tables it shares
+    /// and the renaming of that automaton's globals to its own.
+    pub fn instance_of(&self) -> Option<(AutomatonId, &Renaming)> {
+        self.instance.as_deref().map(|i| (i.base, &i.renaming))
     }
 
     /// The automaton's (process) name.
@@ -470,100 +612,130 @@ impl Automaton {
     }
     /// The locations, indexed by [`LocationId`].
     pub fn locations(&self) -> &[Location] {
-        &self.locations
+        &self.tables().locations
     }
     /// The branchpoints, indexed by [`BranchpointId`].
     pub fn branchpoints(&self) -> &[Branchpoint] {
-        &self.branchpoints
+        &self.tables().branchpoints
     }
     /// The edges, indexed by [`EdgeId`], in document order.
     pub fn edges(&self) -> &[Edge] {
-        &self.edges
+        &self.tables().edges
     }
     /// The initial location (`None` until [`Automaton::set_initial`]; validation requires one).
     pub fn initial(&self) -> Option<LocationId> {
-        self.initial
+        self.tables.initial
+    }
+    /// How many locations there are (an instance's renamed tables are not built).
+    pub fn location_count(&self) -> usize {
+        self.tables.locations.len()
+    }
+    /// How many branchpoints there are (an instance's renamed tables are not built).
+    pub fn branchpoint_count(&self) -> usize {
+        self.tables.branchpoints.len()
+    }
+    /// How many edges there are (an instance's renamed tables are not built).
+    pub fn edge_count(&self) -> usize {
+        self.tables.edges.len()
+    }
+    /// The names of the locations, in [`LocationId`] order (an instance's
+    /// renamed tables are not built).
+    pub fn location_names(&self) -> impl ExactSizeIterator<Item = &str> {
+        self.tables.locations.iter().map(Location::name)
     }
 
     /// Adds a location.
     pub fn add_location(&mut self, location: Location) -> LocationId {
-        let id = LocationId::from_index(self.locations.len());
-        if let Some(map) = self.index.get_mut() {
+        let t = self.tables_mut();
+        let id = LocationId::from_index(t.locations.len());
+        if let Some(map) = t.index.get_mut() {
             map.entry(location.name.clone()).or_insert(id);
         }
-        self.locations.push(location);
+        t.locations.push(location);
         id
     }
     /// Adds a branchpoint.
     pub fn add_branchpoint(&mut self, branchpoint: Branchpoint) -> BranchpointId {
-        let id = BranchpointId::from_index(self.branchpoints.len());
-        self.branchpoints.push(branchpoint);
+        let t = self.tables_mut();
+        let id = BranchpointId::from_index(t.branchpoints.len());
+        t.branchpoints.push(branchpoint);
         id
     }
     /// Adds an edge.
     pub fn add_edge(&mut self, edge: Edge) -> EdgeId {
-        let id = EdgeId::from_index(self.edges.len());
-        self.edges.push(edge);
+        let t = self.tables_mut();
+        let id = EdgeId::from_index(t.edges.len());
+        t.edges.push(edge);
         id
     }
     /// Makes room for `locations` more locations and `edges` more edges (a
     /// large automaton whose size is known beforehand then grows its tables
     /// without copying them).
     pub fn reserve(&mut self, locations: usize, edges: usize) {
-        self.locations.reserve_exact(locations);
-        self.edges.reserve_exact(edges);
+        let t = self.tables_mut();
+        t.locations.reserve_exact(locations);
+        t.edges.reserve_exact(edges);
     }
     /// Gives back the spare capacity of the tables (a network holds
-    /// many automata, built by pushing one item at a time).
+    /// many automata, built by pushing one item at a time). Tables shared
+    /// with instances are left as they are.
     pub(crate) fn shrink_to_fit(&mut self) {
-        exact(&mut self.locations);
-        exact(&mut self.branchpoints);
-        exact(&mut self.edges);
-        for e in &mut self.edges {
+        if self.instance.is_some() {
+            return;
+        }
+        let Some(t) = Arc::get_mut(&mut self.tables) else {
+            return;
+        };
+        exact(&mut t.locations);
+        exact(&mut t.branchpoints);
+        exact(&mut t.edges);
+        for e in &mut t.edges {
             exact(&mut e.updates);
         }
     }
     /// Sets the initial location.
     pub fn set_initial(&mut self, location: LocationId) {
-        self.initial = Some(location);
+        self.tables_mut().initial = Some(location);
     }
 
     /// One location.
     pub fn location(&self, id: LocationId) -> Option<&Location> {
-        self.locations.get(id.index())
+        self.locations().get(id.index())
     }
     /// One location, to set its invariant, rate or origin.
     pub fn location_mut(&mut self, id: LocationId) -> Option<&mut Location> {
-        self.locations.get_mut(id.index())
+        self.tables_mut().locations.get_mut(id.index())
     }
     /// One branchpoint.
     pub fn branchpoint(&self, id: BranchpointId) -> Option<&Branchpoint> {
-        self.branchpoints.get(id.index())
+        self.branchpoints().get(id.index())
     }
     /// One edge.
     pub fn edge(&self, id: EdgeId) -> Option<&Edge> {
-        self.edges.get(id.index())
+        self.edges().get(id.index())
     }
     /// One edge, to change its labels.
     pub fn edge_mut(&mut self, id: EdgeId) -> Option<&mut Edge> {
-        self.edges.get_mut(id.index())
+        self.tables_mut().edges.get_mut(id.index())
     }
 
     /// The location with this name (the first one if duplicated).
     ///
     /// Small automata are searched linearly; larger ones build a hash index on
-    /// the first look-up, kept up to date by [`Automaton::add_location`].
+    /// the first look-up, kept up to date by [`Automaton::add_location`]. An
+    /// instance looks up its base's names (they are its own).
     pub fn location_by_name(&self, name: &str) -> Option<LocationId> {
-        if self.locations.len() <= LINEAR_LOOKUP && self.index.get().is_none() {
-            return self
+        let t = &*self.tables;
+        if t.locations.len() <= LINEAR_LOOKUP && t.index.get().is_none() {
+            return t
                 .locations
                 .iter()
                 .position(|l| l.name == name)
                 .map(LocationId::from_index);
         }
-        let map = self.index.get_or_init(|| {
-            let mut m = crate::hash::map_with_capacity(self.locations.len());
-            for (i, l) in self.locations.iter().enumerate() {
+        let map = t.index.get_or_init(|| {
+            let mut m = crate::hash::map_with_capacity(t.locations.len());
+            for (i, l) in t.locations.iter().enumerate() {
                 m.entry(l.name.clone()).or_insert(LocationId::from_index(i));
             }
             m
@@ -575,7 +747,9 @@ impl Automaton {
     pub fn node_name(&self, node: Node) -> String {
         match node {
             Node::Location(l) => self
-                .location(l)
+                .tables
+                .locations
+                .get(l.index())
                 .map_or_else(|| format!("?{l}"), |l| l.name.to_string()),
             Node::Branchpoint(b) => format!("_{b}"),
         }
@@ -614,6 +788,7 @@ pub struct Adjacency {
 
 impl Adjacency {
     fn new(a: &Automaton) -> Adjacency {
+        let a = a.tables();
         let nl = a.locations.len();
         let n = nl + a.branchpoints.len();
         let slot = |node: Node| -> Option<usize> {
@@ -694,13 +869,16 @@ mod tests {
             e.updates.push(Update::reset(ClockId(0)));
             a.add_edge(e);
         }
-        let before = a.clone();
+        // A deep copy (a clone would share the tables, which are then left
+        // as they are).
+        let before =
+            serde_json::from_str::<Automaton>(&serde_json::to_string(&a).unwrap()).unwrap();
         a.shrink_to_fit();
         assert_eq!(a, before);
-        assert_eq!(a.locations.capacity(), 9);
-        assert_eq!(a.branchpoints.capacity(), 1);
-        assert_eq!(a.edges.capacity(), 8);
-        assert!(a.edges.iter().all(|e| e.updates.capacity() == 1));
+        assert_eq!(a.tables.locations.capacity(), 9);
+        assert_eq!(a.tables.branchpoints.capacity(), 1);
+        assert_eq!(a.tables.edges.capacity(), 8);
+        assert!(a.tables.edges.iter().all(|e| e.updates.capacity() == 1));
         assert_eq!(a.location_by_name("l8"), Some(ids[8]));
     }
 
@@ -714,18 +892,24 @@ mod tests {
         for i in 0..9600 {
             a.add_edge(Edge::new(LocationId(i % 6400), LocationId((i + 1) % 6400)));
         }
-        let (locations, edges) = (a.locations.as_ptr(), a.edges.as_ptr());
+        let (locations, edges) = (a.tables.locations.as_ptr(), a.tables.edges.as_ptr());
         a.shrink_to_fit();
         // Spare room of 8 in 6,400 (and 9,600): kept, not copied.
         assert_eq!(
-            (a.locations.as_ptr(), a.locations.capacity()),
+            (a.tables.locations.as_ptr(), a.tables.locations.capacity()),
             (locations, 6408)
         );
-        assert_eq!((a.edges.as_ptr(), a.edges.capacity()), (edges, 9608));
+        assert_eq!(
+            (a.tables.edges.as_ptr(), a.tables.edges.capacity()),
+            (edges, 9608)
+        );
         // Spare room above 1/64 of the length: copied to size.
-        a.locations.reserve_exact(200);
+        Arc::get_mut(&mut a.tables)
+            .unwrap()
+            .locations
+            .reserve_exact(200);
         a.shrink_to_fit();
-        assert_eq!(a.locations.capacity(), 6400);
+        assert_eq!(a.tables.locations.capacity(), 6400);
         assert_eq!(a.location_by_name("l6399"), Some(LocationId(6399)));
     }
 }

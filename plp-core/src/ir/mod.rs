@@ -140,6 +140,7 @@ mod clock;
 mod decl;
 pub mod eval;
 mod expr;
+mod instance;
 mod name_index;
 mod names;
 mod origin;
@@ -153,6 +154,8 @@ pub use automaton::{
 pub use clock::{ClockConstraint, GuardParts, invariant_bounds, split_guard};
 pub use decl::{ChannelDecl, ClockDecl, ConstDecl, VarDecl, VarKind};
 pub use expr::{BinOp, Expr, Func, Ty, TypeError, UnOp};
+pub(crate) use instance::share_if_alike;
+pub use instance::{Renaming, alike};
 pub(crate) use names::is_word_byte;
 pub use names::{is_reserved, is_valid_identifier};
 pub use origin::{LocationOrigin, Origin, VarOrigin};
@@ -774,9 +777,9 @@ impl Network {
             ..Stats::default()
         };
         for a in &self.automata {
-            s.locations += a.locations().len();
-            s.branchpoints += a.branchpoints().len();
-            s.edges += a.edges().len();
+            s.locations += a.location_count();
+            s.branchpoints += a.branchpoint_count();
+            s.edges += a.edge_count();
         }
         s
     }

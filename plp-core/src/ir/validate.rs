@@ -6,7 +6,7 @@ use std::borrow::Cow;
 
 use rayon::prelude::*;
 
-use crate::hash::HashMap;
+use crate::hash::{HashMap, HashSet};
 
 use super::expr::{TypeError, check_index, fits_i32};
 use super::{
@@ -249,7 +249,33 @@ impl Network {
     /// are concatenated in automaton order (the result does not depend on
     /// the number of threads). The large automata are started first, so
     /// that none of them is left to one thread at the end.
+    ///
+    /// An instance whose base has no diagnostics has none: its tables are
+    /// the base's with globals of the same types renamed (see
+    /// [`super::alike`]), so every check comes out the same. The bases of
+    /// instances are checked first; only an instance of a base with
+    /// diagnostics is checked itself (its renamed tables are built).
     fn check_automata(&self, globals: &Globals<'_>) -> Diagnostics {
+        let automata = self.automata();
+        let bases: HashSet<AutomatonId> = automata
+            .par_iter()
+            .filter_map(|a| a.instance_of().map(|(b, _)| b))
+            .collect();
+        let faulty: HashSet<AutomatonId> = bases
+            .into_par_iter()
+            .filter(|&b| {
+                let Some(a) = self.automaton(b) else {
+                    return true;
+                };
+                let mut w = Validator {
+                    net: self,
+                    out: Diagnostics::new(),
+                    globals: globals.borrowed(),
+                };
+                w.automaton(b, a, &mut Scratch::default());
+                !w.out.is_empty()
+            })
+            .collect();
         let check = |items: std::ops::Range<usize>| {
             let mut w = Validator {
                 net: self,
@@ -258,7 +284,7 @@ impl Network {
             };
             let first = items.start;
             if let [a] = self.automata().get(items.clone()).unwrap_or_default()
-                && a.locations().len() + a.edges().len() > LARGE
+                && a.location_count() + a.edge_count() > LARGE
             {
                 return w.large_automaton(AutomatonId::from_index(first), a);
             }
@@ -270,16 +296,18 @@ impl Network {
                 .iter()
                 .enumerate()
             {
+                if a.instance_of().is_some_and(|(b, _)| !faulty.contains(&b)) {
+                    continue;
+                }
                 w.automaton(AutomatonId::from_index(first + k), a, &mut scratch);
             }
             w.out
         };
-        let automata = self.automata();
         // Work items: ranges of automata, and whether each is a large one.
         let mut items: Vec<(std::ops::Range<usize>, bool)> = Vec::new();
         let mut start = 0;
         for (i, a) in automata.iter().enumerate() {
-            if a.locations().len() + a.edges().len() > LARGE {
+            if a.location_count() + a.edge_count() > LARGE {
                 if start < i {
                     items.push((start..i, false));
                 }

@@ -214,6 +214,10 @@ pub fn translate_with(
 /// clashes in parallel parts.
 const LARGE_AUTOMATON: usize = 4096;
 
+/// PLP automata are built, and runs of alike ones looked for, in chunks of
+/// this many PLPs.
+const RUN_CHUNK: usize = 1024;
+
 impl Translation {
     /// The translation, if its network is well-formed.
     fn validated(self) -> Result<Translation, Diagnostics> {
@@ -232,20 +236,22 @@ impl Translation {
 
     fn location_name_clashes(&self) -> HashSet<String> {
         let net = &self.network;
-        let clash = |l: &ir::Location| net.lookup(l.name()).map(|_| l.name().to_string());
+        let clash = |l: &str| net.lookup(l).map(|_| l.to_string());
         // Automata are checked in parallel, and the locations of a large
         // one (a sequence's launcher) in parallel parts of their own; the
-        // result is a set, so the order of the checks does not matter.
+        // result is a set, so the order of the checks does not matter. An
+        // instance has its base's location names: the base is checked.
         let (large, small): (Vec<&ir::Automaton>, Vec<&ir::Automaton>) = net
             .automata()
             .iter()
-            .partition(|a| a.locations().len() > LARGE_AUTOMATON);
+            .filter(|a| a.instance_of().is_none())
+            .partition(|a| a.location_count() > LARGE_AUTOMATON);
         let mut found: HashSet<String> = small
             .par_iter()
-            .flat_map_iter(|a| a.locations().iter().filter_map(clash))
+            .flat_map_iter(|a| a.location_names().filter_map(clash))
             .collect();
         for a in large {
-            found.par_extend(a.locations().par_iter().filter_map(clash));
+            found.par_extend(a.locations().par_iter().filter_map(|l| clash(l.name())));
         }
         found
     }
@@ -1014,9 +1020,42 @@ impl Ctx<'_> {
         // parallel, then added in PLP order with their diagnostics, so the
         // result does not depend on the schedule. The few PLPs that declare a
         // variable of their own are built again, in order, declaring it.
-        let built: Vec<_> = (0..self.system.plps.len())
+        //
+        // Alike PLPs make alike automata: each automaton that is the first of
+        // its run of alike neighbours with its globals renamed becomes an
+        // instance of that first one as soon as it is built, so that a long
+        // run of alike PLPs holds one set of tables. Runs are looked for in
+        // fixed chunks of PLPs (the result does not depend on the threads).
+        let n = self.system.plps.len();
+        let first = self.net.next_automaton_id().index();
+        let (shared, net) = (&self.shared, &self.net);
+        let built: Vec<_> = (0..n.div_ceil(RUN_CHUNK))
             .into_par_iter()
-            .map(|i| plp::translate_plp(&self.shared, &watched, i))
+            .flat_map_iter(|c| {
+                let lo = c * RUN_CHUNK;
+                let plps = lo..n.min(lo + RUN_CHUNK);
+                let mut out: Vec<Option<(ir::Automaton, Diagnostics)>> =
+                    Vec::with_capacity(plps.len());
+                let mut base: Option<usize> = None;
+                for i in plps {
+                    let mut b = plp::translate_plp(shared, &watched, i);
+                    if let Some((aut, _)) = &mut b {
+                        let id = AutomatonId::from_index(first + i);
+                        let shared_tables = base.is_some_and(|k| match &out[k] {
+                            Some((base_aut, _)) => {
+                                let base_id = AutomatonId::from_index(first + lo + k);
+                                ir::share_if_alike(net, base_aut, base_id, aut, id)
+                            }
+                            None => false,
+                        });
+                        if !shared_tables {
+                            base = Some(out.len());
+                        }
+                    }
+                    out.push(b);
+                }
+                out
+            })
             .collect();
         // Room for the PLP automata and then one automaton per control node:
         // the network adopts this table (see `Network::extend_automata`).

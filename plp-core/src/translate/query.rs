@@ -177,14 +177,14 @@ impl Translation {
             if let Some(id) = self.network.automaton_id(&info.aut_name)
                 && let Some(a) = self.network.automaton(id)
             {
-                out.extend(a.locations().iter().map(|l| format!("{p}.{}", l.name())));
+                out.extend(a.location_names().map(|l| format!("{p}.{l}")));
             }
         }
         for (node, id) in n.nodes() {
             if let Some(id) = id
                 && let Some(a) = self.network.automaton(*id)
             {
-                out.extend(a.locations().iter().map(|l| format!("{node}.{}", l.name())));
+                out.extend(a.location_names().map(|l| format!("{node}.{l}")));
             }
         }
         out.extend(n.graphs.keys().map(|g| format!("{g}.done")));

@@ -1,0 +1,403 @@
+//! Instances: automata that are another automaton of the network with its
+//! globals renamed.
+//!
+//! A system of many alike components (a PLP per step of a long script)
+//! translates to many automata that differ only in the globals they use:
+//! each PLP has its own status variable, clock and channels. An
+//! [`Automaton`] can be an **instance** of such a *base*: it shares the
+//! base's tables (locations, branchpoints, edges) and holds a [`Renaming`]
+//! of the base's globals to its own, so that a network of 90,000 alike
+//! automata holds one set of tables, not 90,000.
+//!
+//! An instance is the automaton it stands for in every respect: its
+//! [`Automaton::locations`], [`Automaton::edges`], … are the base's with
+//! the globals renamed (built on the first such read, and kept), it
+//! compares equal to that automaton, serialises as it, and becomes an
+//! automaton of its own when changed. Readers that only need what the
+//! renaming leaves alone (names, kinds, sizes: [`Automaton::location_names`],
+//! [`Automaton::location_count`], …) or that work per group of alike
+//! automata (the UPPAAL writer's shared templates, validation) read the base
+//! and never build the renamed tables.
+//!
+//! [`alike`] decides whether two automata are one with its globals renamed:
+//! their tables are walked in lockstep, field by field, and a global of the
+//! first must always meet the same global of the second and no other global
+//! of the first may meet it (a bijection), with declarations of the same type
+//! (the same `int` range or array length, both clocks owned by their own
+//! automaton or by the same one, channel arrays of the same length).
+//! Constants, literals, names, kinds, rates, weights and origins must be
+//! equal.
+
+use super::{
+    Automaton, AutomatonId, ChannelId, ClockId, Edge, Expr, GlobalName, LValue, Location, Network,
+    Sync, Update, VarId, VarKind,
+};
+
+/// The globals of an instance: each global its base refers to, with the one
+/// the instance refers to in its place, in the order the base first refers to
+/// them (locations, then edges).
+///
+/// ```
+/// use plp_core::ir::{GlobalName, Renaming, VarId};
+/// let r = Renaming::new(vec![(GlobalName::Var(VarId(0)), GlobalName::Var(VarId(7)))]);
+/// assert_eq!(r.get(GlobalName::Var(VarId(0))), GlobalName::Var(VarId(7)));
+/// // A global the base does not use is left as it is.
+/// assert_eq!(r.get(GlobalName::Var(VarId(3))), GlobalName::Var(VarId(3)));
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Renaming {
+    pairs: Box<[(GlobalName, GlobalName)]>,
+}
+
+impl Renaming {
+    /// The renaming of these pairs (base global, instance global).
+    pub fn new(pairs: Vec<(GlobalName, GlobalName)>) -> Renaming {
+        Renaming {
+            pairs: pairs.into_boxed_slice(),
+        }
+    }
+    /// The pairs (base global, instance global), in the base's order of
+    /// first reference.
+    pub fn pairs(&self) -> &[(GlobalName, GlobalName)] {
+        &self.pairs
+    }
+    /// What the instance refers to where the base refers to `g`.
+    pub fn get(&self, g: GlobalName) -> GlobalName {
+        self.pairs
+            .iter()
+            .find(|(b, _)| *b == g)
+            .map_or(g, |&(_, i)| i)
+    }
+    fn var(&self, v: VarId) -> VarId {
+        match self.get(GlobalName::Var(v)) {
+            GlobalName::Var(w) => w,
+            _ => v,
+        }
+    }
+    fn clock(&self, c: ClockId) -> ClockId {
+        match self.get(GlobalName::Clock(c)) {
+            GlobalName::Clock(d) => d,
+            _ => c,
+        }
+    }
+    fn channel(&self, c: ChannelId) -> ChannelId {
+        match self.get(GlobalName::Channel(c)) {
+            GlobalName::Channel(d) => d,
+            _ => c,
+        }
+    }
+
+    /// Renames the globals of a location.
+    pub(super) fn location(&self, l: &mut Location) {
+        if let Some(e) = &mut l.invariant {
+            self.expr(e);
+        }
+    }
+    /// Renames the globals of an edge.
+    pub(super) fn edge(&self, e: &mut Edge) {
+        if let Some(g) = &mut e.guard {
+            self.expr(g);
+        }
+        if let Some(s) = &mut e.sync {
+            s.channel = self.channel(s.channel);
+            if let Some(i) = &mut s.index {
+                self.expr(i);
+            }
+        }
+        for u in &mut e.updates {
+            match u {
+                Update::Assign { target, value } => {
+                    match target {
+                        LValue::Var(v) => *v = self.var(*v),
+                        LValue::Elem(v, i) => {
+                            *v = self.var(*v);
+                            self.expr(i);
+                        }
+                    }
+                    self.expr(value);
+                }
+                Update::Reset { clock, value } => {
+                    *clock = self.clock(*clock);
+                    self.expr(value);
+                }
+            }
+        }
+    }
+    fn expr(&self, e: &mut Expr) {
+        match e {
+            Expr::Bool(_) | Expr::Int(_) | Expr::Double(_) | Expr::Const(_) => {}
+            Expr::Var(v) => *v = self.var(*v),
+            Expr::Elem(v, i) => {
+                *v = self.var(*v);
+                self.expr(i);
+            }
+            Expr::Clock(c) => *c = self.clock(*c),
+            Expr::Unary(_, a) => self.expr(a),
+            Expr::Binary(_, a, b) => {
+                self.expr(a);
+                self.expr(b);
+            }
+            Expr::Cond(parts) => {
+                let (c, a, b) = &mut **parts;
+                self.expr(c);
+                self.expr(a);
+                self.expr(b);
+            }
+            Expr::Call(_, args) => args.iter_mut().for_each(|a| self.expr(a)),
+        }
+    }
+}
+
+/// The renaming that turns automaton `base` (with id `base_id`) into
+/// `other` (with id `other_id`), if `other` is `base` with its globals
+/// renamed (see the [module documentation](self)); their names and origins
+/// are not compared.
+///
+/// ```
+/// use plp_core::ir::{alike, Automaton, AutomatonId, Edge, Expr, Location, Network, Origin, Update};
+/// let mut net = Network::new();
+/// let (x, y) = (net.add_int("x", 0, 3, 0), net.add_int("y", 0, 3, 1));
+/// let z = net.add_int("z", 0, 9, 0);
+/// let automaton = |name: &str, v| {
+///     let mut a = Automaton::new(name, Origin::Other(String::new()));
+///     let l = a.add_location(Location::normal("l"));
+///     a.set_initial(l);
+///     a.add_edge(Edge::new(l, l).with_update(Update::assign(v, Expr::int(1))));
+///     a
+/// };
+/// let (ax, ay, az) = (automaton("A", x), automaton("B", y), automaton("C", z));
+/// let ids = (AutomatonId(0), AutomatonId(1));
+/// assert!(alike(&net, &ax, ids.0, &ay, ids.1).is_some());
+/// // `z` has another range: not the same type of global.
+/// assert!(alike(&net, &ax, ids.0, &az, ids.1).is_none());
+/// ```
+pub fn alike(
+    net: &Network,
+    base: &Automaton,
+    base_id: AutomatonId,
+    other: &Automaton,
+    other_id: AutomatonId,
+) -> Option<Renaming> {
+    if base.location_count() != other.location_count()
+        || base.branchpoint_count() != other.branchpoint_count()
+        || base.edge_count() != other.edge_count()
+        || base.initial() != other.initial()
+    {
+        return None;
+    }
+    let mut walk = Lockstep {
+        net,
+        ids: (base_id, other_id),
+        pairs: Vec::new(),
+    };
+    let same = base
+        .locations()
+        .iter()
+        .zip(other.locations())
+        .all(|(l, m)| walk.location(l, m))
+        && base.branchpoints() == other.branchpoints()
+        && base
+            .edges()
+            .iter()
+            .zip(other.edges())
+            .all(|(e, f)| walk.edge(e, f));
+    same.then(|| Renaming::new(walk.pairs))
+}
+
+/// Two automata walked side by side, with the pairs of globals met so far.
+struct Lockstep<'n> {
+    net: &'n Network,
+    ids: (AutomatonId, AutomatonId),
+    pairs: Vec<(GlobalName, GlobalName)>,
+}
+
+impl Lockstep<'_> {
+    /// Whether `x` (of the first) and `y` (of the second) may stand for each
+    /// other: they met before, or neither met another and they are declared
+    /// alike.
+    fn global(&mut self, x: GlobalName, y: GlobalName) -> bool {
+        for &(a, b) in &self.pairs {
+            if a == x || b == y {
+                return a == x && b == y;
+            }
+        }
+        if !self.same_declaration(x, y) {
+            return false;
+        }
+        self.pairs.push((x, y));
+        true
+    }
+
+    fn same_declaration(&self, x: GlobalName, y: GlobalName) -> bool {
+        let net = self.net;
+        match (x, y) {
+            (GlobalName::Var(a), GlobalName::Var(b)) => {
+                match (
+                    net.var_decl(a).map(|d| &d.kind),
+                    net.var_decl(b).map(|d| &d.kind),
+                ) {
+                    (Some(k), Some(l)) => same_type(k, l),
+                    _ => false,
+                }
+            }
+            (GlobalName::Clock(a), GlobalName::Clock(b)) => {
+                match (net.clock_decl(a), net.clock_decl(b)) {
+                    (Some(c), Some(d)) => {
+                        let own = (c.owner == Some(self.ids.0), d.owner == Some(self.ids.1));
+                        own == (true, true) || (own == (false, false) && c.owner == d.owner)
+                    }
+                    _ => false,
+                }
+            }
+            (GlobalName::Channel(a), GlobalName::Channel(b)) => {
+                match (net.channel_decl(a), net.channel_decl(b)) {
+                    (Some(c), Some(d)) => c.len == d.len,
+                    _ => false,
+                }
+            }
+            _ => false,
+        }
+    }
+
+    fn location(&mut self, l: &Location, m: &Location) -> bool {
+        l.name() == m.name()
+            && l.kind == m.kind
+            && l.rate == m.rate
+            && l.origin == m.origin
+            && self.opt_expr(l.invariant.as_ref(), m.invariant.as_ref())
+    }
+
+    fn edge(&mut self, e: &Edge, f: &Edge) -> bool {
+        e.source == f.source
+            && e.target == f.target
+            && e.weight == f.weight
+            && e.updates.len() == f.updates.len()
+            && self.opt_expr(e.guard.as_ref(), f.guard.as_ref())
+            && self.sync(e.sync.as_ref(), f.sync.as_ref())
+            && e.updates
+                .iter()
+                .zip(&f.updates)
+                .all(|(u, v)| self.update(u, v))
+    }
+
+    fn sync(&mut self, s: Option<&Sync>, t: Option<&Sync>) -> bool {
+        match (s, t) {
+            (None, None) => true,
+            (Some(s), Some(t)) => {
+                s.dir == t.dir
+                    && self.global(
+                        GlobalName::Channel(s.channel),
+                        GlobalName::Channel(t.channel),
+                    )
+                    && self.opt_expr(s.index.as_ref(), t.index.as_ref())
+            }
+            _ => false,
+        }
+    }
+
+    fn update(&mut self, u: &Update, v: &Update) -> bool {
+        match (u, v) {
+            (
+                Update::Assign {
+                    target: a,
+                    value: x,
+                },
+                Update::Assign {
+                    target: b,
+                    value: y,
+                },
+            ) => {
+                let target = match (a, b) {
+                    (LValue::Var(p), LValue::Var(q)) => {
+                        self.global(GlobalName::Var(*p), GlobalName::Var(*q))
+                    }
+                    (LValue::Elem(p, i), LValue::Elem(q, j)) => {
+                        self.global(GlobalName::Var(*p), GlobalName::Var(*q)) && self.expr(i, j)
+                    }
+                    _ => false,
+                };
+                target && self.expr(x, y)
+            }
+            (Update::Reset { clock: c, value: x }, Update::Reset { clock: d, value: y }) => {
+                self.global(GlobalName::Clock(*c), GlobalName::Clock(*d)) && self.expr(x, y)
+            }
+            _ => false,
+        }
+    }
+
+    fn opt_expr(&mut self, e: Option<&Expr>, f: Option<&Expr>) -> bool {
+        match (e, f) {
+            (None, None) => true,
+            (Some(e), Some(f)) => self.expr(e, f),
+            _ => false,
+        }
+    }
+
+    fn expr(&mut self, e: &Expr, f: &Expr) -> bool {
+        match (e, f) {
+            (Expr::Bool(a), Expr::Bool(b)) => a == b,
+            (Expr::Int(a), Expr::Int(b)) => a == b,
+            (Expr::Double(a), Expr::Double(b)) => a.to_bits() == b.to_bits(),
+            (Expr::Const(a), Expr::Const(b)) => a == b,
+            (Expr::Var(a), Expr::Var(b)) => self.global(GlobalName::Var(*a), GlobalName::Var(*b)),
+            (Expr::Elem(a, i), Expr::Elem(b, j)) => {
+                self.global(GlobalName::Var(*a), GlobalName::Var(*b)) && self.expr(i, j)
+            }
+            (Expr::Clock(a), Expr::Clock(b)) => {
+                self.global(GlobalName::Clock(*a), GlobalName::Clock(*b))
+            }
+            (Expr::Unary(o, a), Expr::Unary(p, b)) => o == p && self.expr(a, b),
+            (Expr::Binary(o, a, b), Expr::Binary(p, c, d)) => {
+                o == p && self.expr(a, c) && self.expr(b, d)
+            }
+            (Expr::Cond(x), Expr::Cond(y)) => {
+                self.expr(&x.0, &y.0) && self.expr(&x.1, &y.1) && self.expr(&x.2, &y.2)
+            }
+            (Expr::Call(g, a), Expr::Call(h, b)) => {
+                g == h && a.len() == b.len() && a.iter().zip(b.iter()).all(|(x, y)| self.expr(x, y))
+            }
+            _ => false,
+        }
+    }
+}
+
+/// Whether two variables have the same type (their initial values aside).
+fn same_type(k: &VarKind, l: &VarKind) -> bool {
+    match (k, l) {
+        (VarKind::Bool { .. }, VarKind::Bool { .. })
+        | (VarKind::Double { .. }, VarKind::Double { .. }) => true,
+        (VarKind::Int { lo, hi, .. }, VarKind::Int { lo: a, hi: b, .. }) => (lo, hi) == (a, b),
+        (VarKind::BoolArray { init: x }, VarKind::BoolArray { init: y }) => x.len() == y.len(),
+        (
+            VarKind::IntArray { lo, hi, init: x },
+            VarKind::IntArray {
+                lo: a,
+                hi: b,
+                init: y,
+            },
+        ) => (lo, hi, x.len()) == (a, b, y.len()),
+        _ => false,
+    }
+}
+
+/// Makes `a` (automaton `a_id`) an instance of `base` (automaton
+/// `base_id`, not an instance itself) if it is `base` with its globals
+/// renamed, dropping its own tables; whether it did.
+pub(crate) fn share_if_alike(
+    net: &Network,
+    base: &Automaton,
+    base_id: AutomatonId,
+    a: &mut Automaton,
+    a_id: AutomatonId,
+) -> bool {
+    if base.instance_of().is_some() {
+        return false;
+    }
+    match alike(net, base, base_id, a, a_id) {
+        Some(renaming) => {
+            a.share_tables_of(base, base_id, renaming);
+            true
+        }
+        None => false,
+    }
+}
