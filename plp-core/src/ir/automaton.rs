@@ -872,7 +872,8 @@ mod tests {
         // A deep copy (a clone would share the tables, which are then left
         // as they are).
         let before =
-            serde_json::from_str::<Automaton>(&serde_json::to_string(&a).unwrap()).unwrap();
+            serde_json::from_str::<Automaton>(&serde_json::to_string(&a).expect("serialises"))
+                .expect("deserialises");
         a.shrink_to_fit();
         assert_eq!(a, before);
         assert_eq!(a.tables.locations.capacity(), 9);
@@ -905,7 +906,7 @@ mod tests {
         );
         // Spare room above 1/64 of the length: copied to size.
         Arc::get_mut(&mut a.tables)
-            .unwrap()
+            .expect("not shared")
             .locations
             .reserve_exact(200);
         a.shrink_to_fit();
