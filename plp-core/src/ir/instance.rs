@@ -29,8 +29,8 @@
 //! equal.
 
 use super::{
-    Automaton, AutomatonId, ChannelId, ClockId, Edge, Expr, GlobalName, LValue, Location, Network,
-    Sync, Update, VarId, VarKind,
+    Automaton, AutomatonId, ChannelId, ClockId, Declarations, Edge, Expr, GlobalName, LValue,
+    Location, Network, Sync, Update, VarId, VarKind,
 };
 
 /// The globals of an instance: each global its base refers to, with the one
@@ -178,6 +178,17 @@ pub fn alike(
     other: &Automaton,
     other_id: AutomatonId,
 ) -> Option<Renaming> {
+    alike_in(&net.declarations(), base, base_id, other, other_id)
+}
+
+/// [`alike`], with the network's declarations.
+fn alike_in(
+    decls: &Declarations<'_>,
+    base: &Automaton,
+    base_id: AutomatonId,
+    other: &Automaton,
+    other_id: AutomatonId,
+) -> Option<Renaming> {
     if base.location_count() != other.location_count()
         || base.branchpoint_count() != other.branchpoint_count()
         || base.edge_count() != other.edge_count()
@@ -186,7 +197,7 @@ pub fn alike(
         return None;
     }
     let mut walk = Lockstep {
-        net,
+        decls,
         ids: (base_id, other_id),
         pairs: Vec::new(),
     };
@@ -205,13 +216,13 @@ pub fn alike(
 }
 
 /// Two automata walked side by side, with the pairs of globals met so far.
-struct Lockstep<'n> {
-    net: &'n Network,
+struct Lockstep<'d, 'n> {
+    decls: &'d Declarations<'n>,
     ids: (AutomatonId, AutomatonId),
     pairs: Vec<(GlobalName, GlobalName)>,
 }
 
-impl Lockstep<'_> {
+impl Lockstep<'_, '_> {
     /// Whether `x` (of the first) and `y` (of the second) may stand for each
     /// other: they met before, or neither met another and they are declared
     /// alike.
@@ -229,19 +240,16 @@ impl Lockstep<'_> {
     }
 
     fn same_declaration(&self, x: GlobalName, y: GlobalName) -> bool {
-        let net = self.net;
+        let decls = self.decls;
         match (x, y) {
             (GlobalName::Var(a), GlobalName::Var(b)) => {
-                match (
-                    net.var_decl(a).map(|d| &d.kind),
-                    net.var_decl(b).map(|d| &d.kind),
-                ) {
+                match (decls.var(a).map(|d| &d.kind), decls.var(b).map(|d| &d.kind)) {
                     (Some(k), Some(l)) => same_type(k, l),
                     _ => false,
                 }
             }
             (GlobalName::Clock(a), GlobalName::Clock(b)) => {
-                match (net.clock_decl(a), net.clock_decl(b)) {
+                match (decls.clock(a), decls.clock(b)) {
                     (Some(c), Some(d)) => {
                         let own = (c.owner == Some(self.ids.0), d.owner == Some(self.ids.1));
                         own == (true, true) || (own == (false, false) && c.owner == d.owner)
@@ -250,7 +258,7 @@ impl Lockstep<'_> {
                 }
             }
             (GlobalName::Channel(a), GlobalName::Channel(b)) => {
-                match (net.channel_decl(a), net.channel_decl(b)) {
+                match (decls.channel(a), decls.channel(b)) {
                     (Some(c), Some(d)) => c.len == d.len,
                     _ => false,
                 }
@@ -380,24 +388,37 @@ fn same_type(k: &VarKind, l: &VarKind) -> bool {
     }
 }
 
-/// Makes `a` (automaton `a_id`) an instance of `base` (automaton
-/// `base_id`, not an instance itself) if it is `base` with its globals
-/// renamed, dropping its own tables; whether it did.
-pub(crate) fn share_if_alike(
-    net: &Network,
-    base: &Automaton,
-    base_id: AutomatonId,
-    a: &mut Automaton,
-    a_id: AutomatonId,
-) -> bool {
-    if base.instance_of().is_some() {
-        return false;
-    }
-    match alike(net, base, base_id, a, a_id) {
-        Some(renaming) => {
+/// The automata that later alike automata become instances of, while a list
+/// of automata is built one after the other: per size (locations,
+/// branchpoints, edges), the last automaton of that size that is not an
+/// instance.
+#[derive(Default)]
+pub(crate) struct Bases {
+    by_size: crate::hash::HashMap<(usize, usize, usize), (usize, AutomatonId)>,
+}
+
+impl Bases {
+    /// Makes `a` (automaton `id`, to be stored at position `pos` of the list,
+    /// whose earlier automata `earlier` gives by position) an instance of
+    /// the base of its size if it is that base with its globals renamed,
+    /// dropping its own tables; else it becomes the base of its size.
+    pub(crate) fn share<'a>(
+        &mut self,
+        decls: &Declarations<'_>,
+        earlier: impl Fn(usize) -> Option<&'a Automaton>,
+        a: &mut Automaton,
+        id: AutomatonId,
+        pos: usize,
+    ) {
+        let size = (a.location_count(), a.branchpoint_count(), a.edge_count());
+        if let Some(&(k, base_id)) = self.by_size.get(&size)
+            && let Some(base) = earlier(k)
+            && base.instance_of().is_none()
+            && let Some(renaming) = alike_in(decls, base, base_id, a, id)
+        {
             a.share_tables_of(base, base_id, renaming);
-            true
+            return;
         }
-        None => false,
+        self.by_size.insert(size, (pos, id));
     }
 }

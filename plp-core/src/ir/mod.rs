@@ -154,7 +154,7 @@ pub use automaton::{
 pub use clock::{ClockConstraint, GuardParts, invariant_bounds, split_guard};
 pub use decl::{ChannelDecl, ClockDecl, ConstDecl, VarDecl, VarKind};
 pub use expr::{BinOp, Expr, Func, Ty, TypeError, UnOp};
-pub(crate) use instance::share_if_alike;
+pub(crate) use instance::Bases;
 pub use instance::{Renaming, alike};
 pub(crate) use names::is_word_byte;
 pub use names::{is_reserved, is_valid_identifier};
@@ -287,6 +287,27 @@ impl fmt::Display for Stats {
     }
 }
 
+/// The declarations of a network's variables, clocks and channels, read
+/// apart from its automata (see [`alike`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Declarations<'n> {
+    vars: &'n [VarDecl],
+    clocks: &'n [ClockDecl],
+    channels: &'n [ChannelDecl],
+}
+
+impl<'n> Declarations<'n> {
+    pub(crate) fn var(&self, id: VarId) -> Option<&'n VarDecl> {
+        self.vars.get(id.index())
+    }
+    pub(crate) fn clock(&self, id: ClockId) -> Option<&'n ClockDecl> {
+        self.clocks.get(id.index())
+    }
+    pub(crate) fn channel(&self, id: ChannelId) -> Option<&'n ChannelDecl> {
+        self.channels.get(id.index())
+    }
+}
+
 /// A network of probabilistic timed automata with global declarations.
 ///
 /// See the [module documentation](self) for how it maps onto UPPAAL.
@@ -354,6 +375,15 @@ impl Network {
             &self.channels,
             &self.automata,
         )
+    }
+
+    /// The declarations of the variables, clocks and channels.
+    pub(crate) fn declarations(&self) -> Declarations<'_> {
+        Declarations {
+            vars: &self.vars,
+            clocks: &self.clocks,
+            channels: &self.channels,
+        }
     }
 
     /// The index and the tables it points into, borrowed apart.
@@ -540,25 +570,54 @@ impl Network {
     /// assert_eq!(net.automaton_id("C").map(|a| a.index()), Some(2));
     /// ```
     pub fn extend_automata(&mut self, automata: Vec<Automaton>) -> AutomatonId {
-        let first = self.automata.len();
-        let ids: Vec<GlobalName> = (first..first + automata.len())
-            .map(|i| GlobalName::Automaton(AutomatonId::from_index(i)))
-            .collect();
-        if self.automata.is_empty() && automata.capacity() >= self.automata.capacity() {
-            // Adopted with its spare room rather than copied: a large table
-            // would be held twice for the copy.
-            let mut automata = automata;
-            automata.iter_mut().for_each(Automaton::shrink_to_fit);
-            self.automata = automata;
-        } else {
-            self.automata.extend(automata.into_iter().map(|mut a| {
-                a.shrink_to_fit();
-                a
-            }));
-        }
-        let (names, tables) = self.index_and_tables();
-        names.insert_batch(tables, &ids);
-        AutomatonId::from_index(first)
+        self.extend_automata_beside(automata, |_| ()).0
+    }
+
+    /// [`Network::extend_automata`], while `beside` reads the network's
+    /// declarations (on another thread of the pool); gives the first id and
+    /// what `beside` gave.
+    pub(crate) fn extend_automata_beside<R: Send>(
+        &mut self,
+        automata: Vec<Automaton>,
+        beside: impl FnOnce(&Declarations<'_>) -> R + Send,
+    ) -> (AutomatonId, R) {
+        let Network {
+            vars,
+            consts,
+            clocks,
+            channels,
+            automata: table,
+            names,
+        } = self;
+        let decls = Declarations {
+            vars,
+            clocks,
+            channels,
+        };
+        let first = table.len();
+        let extend = || {
+            let ids: Vec<GlobalName> = (first..first + automata.len())
+                .map(|i| GlobalName::Automaton(AutomatonId::from_index(i)))
+                .collect();
+            if table.is_empty() && automata.capacity() >= table.capacity() {
+                // Adopted with its spare room rather than copied: a large
+                // table would be held twice for the copy.
+                let mut automata = automata;
+                automata.iter_mut().for_each(Automaton::shrink_to_fit);
+                *table = automata;
+            } else {
+                table.extend(automata.into_iter().map(|mut a| {
+                    a.shrink_to_fit();
+                    a
+                }));
+            }
+            names.insert_batch(
+                name_index::tables(decls.vars, consts, decls.clocks, decls.channels, table),
+                &ids,
+            );
+        };
+        let ((), r) = rayon::join(extend, || beside(&decls));
+        (AutomatonId::from_index(first), r)
     }
 
     /// Declares many globals at once, appended to their tables in the order

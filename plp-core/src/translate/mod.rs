@@ -214,9 +214,9 @@ pub fn translate_with(
 /// clashes in parallel parts.
 const LARGE_AUTOMATON: usize = 4096;
 
-/// PLP automata are built, and runs of alike ones looked for, in chunks of
-/// this many PLPs.
-const RUN_CHUNK: usize = 1024;
+/// PLP and node automata are built, and alike ones shared, in chunks of
+/// this many.
+pub(super) const RUN_CHUNK: usize = 1024;
 
 impl Translation {
     /// The translation, if its network is well-formed.
@@ -1021,14 +1021,14 @@ impl Ctx<'_> {
         // result does not depend on the schedule. The few PLPs that declare a
         // variable of their own are built again, in order, declaring it.
         //
-        // Alike PLPs make alike automata: each automaton that is the first of
-        // its run of alike neighbours with its globals renamed becomes an
-        // instance of that first one as soon as it is built, so that a long
-        // run of alike PLPs holds one set of tables. Runs are looked for in
-        // fixed chunks of PLPs (the result does not depend on the threads).
+        // Alike PLPs make alike automata: each automaton that is an earlier
+        // one of its size with the globals renamed becomes an instance of it
+        // as soon as it is built (see `ir::Bases`), so that many alike PLPs
+        // hold one set of tables. Bases are looked for in fixed chunks of
+        // PLPs (the result does not depend on the threads).
         let n = self.system.plps.len();
         let first = self.net.next_automaton_id().index();
-        let (shared, net) = (&self.shared, &self.net);
+        let (shared, decls) = (&self.shared, self.net.declarations());
         let built: Vec<_> = (0..n.div_ceil(RUN_CHUNK))
             .into_par_iter()
             .flat_map_iter(|c| {
@@ -1036,21 +1036,14 @@ impl Ctx<'_> {
                 let plps = lo..n.min(lo + RUN_CHUNK);
                 let mut out: Vec<Option<(ir::Automaton, Diagnostics)>> =
                     Vec::with_capacity(plps.len());
-                let mut base: Option<usize> = None;
+                let mut bases = ir::Bases::default();
                 for i in plps {
                     let mut b = plp::translate_plp(shared, &watched, i);
                     if let Some((aut, _)) = &mut b {
                         let id = AutomatonId::from_index(first + i);
-                        let shared_tables = base.is_some_and(|k| match &out[k] {
-                            Some((base_aut, _)) => {
-                                let base_id = AutomatonId::from_index(first + lo + k);
-                                ir::share_if_alike(net, base_aut, base_id, aut, id)
-                            }
-                            None => false,
-                        });
-                        if !shared_tables {
-                            base = Some(out.len());
-                        }
+                        let earlier =
+                            |k: usize| out.get(k).and_then(Option::as_ref).map(|(a, _)| a);
+                        bases.share(&decls, earlier, aut, id, i - lo);
                     }
                     out.push(b);
                 }
