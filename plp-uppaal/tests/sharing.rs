@@ -101,8 +101,8 @@ impl Parser {
             }
             ("template", "parameter") => {
                 if let Some((_, t)) = self.cur.as_mut() {
-                    t.params = text
-                        .split(',')
+                    t.params = split_parameters(&text)
+                        .into_iter()
                         .map(|p| {
                             let after = &p[p.find('&').expect("reference") + 1..];
                             after.split('[').next().unwrap_or("").trim().to_owned()
@@ -132,6 +132,25 @@ impl Parser {
             _ => {}
         }
     }
+}
+
+/// The parameters of a template, split at the commas outside brackets
+/// (`int[0,3] &a, clock &t`).
+fn split_parameters(text: &str) -> Vec<&str> {
+    let (mut parts, mut depth, mut start) = (Vec::new(), 0, 0);
+    for (i, c) in text.char_indices() {
+        match c {
+            '[' => depth += 1,
+            ']' => depth -= 1,
+            ',' if depth == 0 => {
+                parts.push(&text[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    parts.push(&text[start..]);
+    parts
 }
 
 fn substitute(text: &str, map: &HashMap<&str, &str>) -> String {
@@ -194,4 +213,49 @@ fn shared_templates_expand_to_the_unshared_automata() {
     assert_eq!(expanded_equals_unshared(&common::big_network(40, 3)), 40);
     // the small network has nothing to share
     assert_eq!(expanded_equals_unshared(&common::small_network()), 0);
+}
+
+/// A network as translation makes it (alike automata are instances of an
+/// earlier one), and the same network with every automaton holding its own
+/// tables (read back from JSON).
+fn translated(system: &plp_core::model::System) -> (Network, Network, usize) {
+    let net = plp_core::translate::translate(system)
+        .expect("translates")
+        .network;
+    let instances = net
+        .automata()
+        .iter()
+        .filter(|a| a.instance_of().is_some())
+        .count();
+    let plain: Network =
+        serde_json::from_str(&serde_json::to_string(&net).expect("serialises")).expect("reads");
+    assert!(plain.automata().iter().all(|a| a.instance_of().is_none()));
+    (net, plain, instances)
+}
+
+#[test]
+fn instances_are_written_as_the_automata_they_stand_for() {
+    use plp_core::reference::benchmarks::{sequence, tree};
+    for (system, least) in [
+        (sequence(300).expect("builds"), 299),
+        (tree(5).expect("builds"), 20),
+    ] {
+        let (net, plain, instances) = translated(&system);
+        assert!(instances >= least, "{instances} instances");
+        assert!(net.validate().is_empty());
+        for share in [true, false] {
+            let write = |n: &Network| {
+                let mut v = Vec::new();
+                let opts = WriteOptions {
+                    share_templates: share,
+                    ..WriteOptions::default()
+                };
+                write_network(n, &[], &opts, &mut v).expect("writes");
+                v
+            };
+            assert!(write(&net) == write(&plain), "share_templates: {share}");
+        }
+        // Every instantiation expands to the automaton written in full.
+        assert!(expanded_equals_unshared(&net) >= least);
+    }
 }

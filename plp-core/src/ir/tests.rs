@@ -1187,3 +1187,193 @@ fn trimmed_declaration_tables_keep_their_entries_without_spare_room() {
     assert_eq!(net.var("v599"), Some(VarId(599)));
     assert_eq!(net.channel("c0"), Some(ChannelId(0)));
 }
+
+/// A network with globals for [`alike_automaton`]s: `x`, `y` of one range,
+/// `w` of another; clocks `c0` (owned by automaton 0), `c1` (owned by
+/// automaton 1), `c2` (global); channels `go0`, `go1`; constant `k`.
+fn alike_globals() -> Network {
+    let mut net = Network::new();
+    net.add_int("x", 0, 3, 0);
+    net.add_int("y", 0, 3, 1);
+    net.add_int("w", 0, 9, 0);
+    net.add_automaton("A0", Origin::Other(String::new()));
+    net.add_automaton("A1", Origin::Other(String::new()));
+    net.add_clock_owned("c0", AutomatonId(0));
+    net.add_clock_owned("c1", AutomatonId(1));
+    net.add_clock("c2");
+    net.add_channel("go0");
+    net.add_channel("go1");
+    net.add_const("k", 5);
+    net
+}
+
+/// An automaton reading `guard_var == literal`, setting `set_var`, waiting
+/// on `clock` and sending on `chan`.
+fn alike_automaton(
+    name: &str,
+    (guard_var, set_var): (VarId, VarId),
+    clock: ClockId,
+    chan: ChannelId,
+    literal: i64,
+) -> Automaton {
+    let mut a = Automaton::new(name, Origin::Other(String::new()));
+    let l0 = a.add_location(
+        Location::normal("wait")
+            .with_invariant(Expr::clock(clock).le(Expr::constant(ConstId(0))))
+            .with_origin(LocationOrigin::role("wait").with_element("e")),
+    );
+    let l1 = a.add_location(Location::committed("done"));
+    let b = a.add_branchpoint(Branchpoint::new());
+    a.set_initial(l0);
+    a.add_edge(
+        Edge::new(l0, b)
+            .with_guard(Expr::var(guard_var).equals(Expr::int(literal)))
+            .with_sync(Sync::send(chan))
+            .with_update(Update::assign(set_var, Expr::var(set_var) + Expr::int(1))),
+    );
+    a.add_edge(
+        Edge::new(b, l1)
+            .with_weight(3)
+            .with_update(Update::reset(clock)),
+    );
+    a.add_edge(Edge::new(b, l0).with_weight(1));
+    a
+}
+
+fn deep_copy(a: &Automaton) -> Automaton {
+    serde_json::from_str(&serde_json::to_string(a).unwrap()).unwrap()
+}
+
+#[test]
+fn alike_finds_the_renaming_of_the_globals_and_nothing_else() {
+    let net = alike_globals();
+    let (x, y, w) = (VarId(0), VarId(1), VarId(2));
+    let ids = (AutomatonId(0), AutomatonId(1));
+    let a = alike_automaton("A0", (x, x), ClockId(0), ChannelId(0), 1);
+    let b = alike_automaton("A1", (y, y), ClockId(1), ChannelId(1), 1);
+    let r = alike(&net, &a, ids.0, &b, ids.1).expect("alike");
+    // In the order the base first refers to them: invariant, guard, sync.
+    assert_eq!(
+        r.pairs(),
+        &[
+            (GlobalName::Clock(ClockId(0)), GlobalName::Clock(ClockId(1))),
+            (GlobalName::Var(x), GlobalName::Var(y)),
+            (
+                GlobalName::Channel(ChannelId(0)),
+                GlobalName::Channel(ChannelId(1))
+            ),
+        ]
+    );
+    // Each automaton's own clock: the owners must follow the ids.
+    assert!(alike(&net, &a, ids.0, &b, AutomatonId(7)).is_none());
+    // An own clock against a global one.
+    let g = alike_automaton("G", (y, y), ClockId(2), ChannelId(1), 1);
+    assert!(alike(&net, &a, ids.0, &g, ids.1).is_none());
+    // Another range.
+    let c = alike_automaton("C", (w, w), ClockId(1), ChannelId(1), 1);
+    assert!(alike(&net, &a, ids.0, &c, ids.1).is_none());
+    // Another literal.
+    let d = alike_automaton("D", (y, y), ClockId(1), ChannelId(1), 2);
+    assert!(alike(&net, &a, ids.0, &d, ids.1).is_none());
+    // Not one to one: two globals of one for one of the other, either way.
+    let two = alike_automaton("T", (x, y), ClockId(0), ChannelId(0), 1);
+    let one = alike_automaton("O", (y, y), ClockId(1), ChannelId(1), 1);
+    assert!(alike(&net, &two, ids.0, &one, ids.1).is_none());
+    assert!(alike(&net, &one, ids.1, &two, ids.0).is_none());
+    // Names and kinds of locations, weights and origins must be equal.
+    let mut e = deep_copy(&b);
+    e.location_mut(LocationId(1)).unwrap().origin = LocationOrigin::role("other");
+    assert!(alike(&net, &a, ids.0, &e, ids.1).is_none());
+    let mut f = deep_copy(&b);
+    f.edge_mut(EdgeId(1)).unwrap().weight = Some(4);
+    assert!(alike(&net, &a, ids.0, &f, ids.1).is_none());
+    // Itself, with every global kept.
+    let same = alike(&net, &a, ids.0, &deep_copy(&a), ids.0).expect("itself");
+    assert!(same.pairs().iter().all(|(p, q)| p == q));
+}
+
+#[test]
+fn an_instance_reads_writes_and_changes_as_the_automaton_it_stands_for() {
+    let net = alike_globals();
+    let ids = (AutomatonId(0), AutomatonId(1));
+    let mut a = alike_automaton("A0", (VarId(0), VarId(0)), ClockId(0), ChannelId(0), 1);
+    let mut b = alike_automaton("A1", (VarId(1), VarId(1)), ClockId(1), ChannelId(1), 1);
+    let (a_before, b_before) = (deep_copy(&a), deep_copy(&b));
+    let r = alike(&net, &a, ids.0, &b, ids.1).expect("alike");
+    b.share_tables_of(&a, ids.0, r);
+    assert_eq!(b.instance_of().map(|(base, _)| base), Some(ids.0));
+    // Read without building the renamed tables.
+    assert_eq!(b.location_names().collect::<Vec<_>>(), ["wait", "done"]);
+    assert_eq!(
+        (b.location_count(), b.branchpoint_count(), b.edge_count()),
+        (2, 1, 3)
+    );
+    assert_eq!(b.location_by_name("done"), Some(LocationId(1)));
+    assert_eq!(b.node_name(Node::Location(LocationId(0))), "wait");
+    // Read in full: the automaton it stands for, field by field and as JSON.
+    assert_eq!(b, b_before);
+    assert_eq!(b.edges(), b_before.edges());
+    assert_eq!(
+        serde_json::to_string(&b).unwrap(),
+        serde_json::to_string(&b_before).unwrap()
+    );
+    // Changing the base leaves the instance as it was, and the other way round.
+    let mut c = alike_automaton("A1", (VarId(1), VarId(1)), ClockId(1), ChannelId(1), 1);
+    c.share_tables_of(&a, ids.0, alike(&net, &a, ids.0, &c, ids.1).unwrap());
+    a.edge_mut(EdgeId(1)).unwrap().weight = Some(9);
+    assert_eq!(c, b_before);
+    assert_eq!(a.edges()[1].weight, Some(9));
+    b.add_location(Location::normal("extra"));
+    assert!(b.instance_of().is_none());
+    assert_eq!(b.location_count(), 3);
+    assert_eq!(&b.locations()[..2], b_before.locations());
+    assert_eq!(a.locations(), a_before.locations());
+    // An instance is not a base.
+    let mut d = alike_automaton("A1", (VarId(1), VarId(1)), ClockId(1), ChannelId(1), 1);
+    let r = alike(&net, &c, ids.1, &d, ids.1).unwrap();
+    d.share_tables_of(&c, ids.1, r);
+    assert!(d.instance_of().is_none());
+}
+
+#[test]
+fn an_instance_of_a_faulty_base_gets_the_diagnostics_it_would_have_on_its_own() {
+    // The base's edge refers to a location that does not exist.
+    let fault = |a: &mut Automaton| a.add_edge(Edge::new(LocationId(0), LocationId(9)));
+    let build = |share: bool| {
+        let mut net = alike_globals();
+        let mut a = alike_automaton("A0", (VarId(0), VarId(0)), ClockId(0), ChannelId(0), 1);
+        let mut b = alike_automaton("A1", (VarId(1), VarId(1)), ClockId(1), ChannelId(1), 1);
+        fault(&mut a);
+        fault(&mut b);
+        if share {
+            let r = alike(&net, &a, AutomatonId(0), &b, AutomatonId(1)).expect("alike");
+            b.share_tables_of(&a, AutomatonId(0), r);
+        }
+        *net.automaton_mut(AutomatonId(0)).unwrap() = a;
+        *net.automaton_mut(AutomatonId(1)).unwrap() = b;
+        net
+    };
+    let (shared, plain) = (build(true), build(false));
+    assert!(shared.automata()[1].instance_of().is_some());
+    let found = shared.validate();
+    assert_eq!(found, plain.validate());
+    // One for each automaton, each at its own.
+    let paths: Vec<String> = found.iter().map(|d| d.path.to_string()).collect();
+    assert_eq!(paths.len(), 2, "{paths:?}");
+    assert!(
+        paths[0].contains("A0") && paths[1].contains("A1"),
+        "{paths:?}"
+    );
+    // A clean base: its instance is not read at all, and nothing is found.
+    let mut net = alike_globals();
+    let a = alike_automaton("A0", (VarId(0), VarId(0)), ClockId(0), ChannelId(0), 1);
+    let mut b = alike_automaton("A1", (VarId(1), VarId(1)), ClockId(1), ChannelId(1), 1);
+    b.share_tables_of(
+        &a,
+        AutomatonId(0),
+        alike(&net, &a, AutomatonId(0), &b, AutomatonId(1)).unwrap(),
+    );
+    *net.automaton_mut(AutomatonId(0)).unwrap() = a;
+    *net.automaton_mut(AutomatonId(1)).unwrap() = b;
+    assert!(net.validate().iter().all(|d| d.severity != Severity::Error));
+}

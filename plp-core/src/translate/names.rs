@@ -108,8 +108,17 @@ impl Names {
         self.ends.reserve_exact(names);
     }
 
-    /// Stores a name; its position.
+    /// Stores a name; its position. Full tables grow by an eighth (not by
+    /// doubling: after a large batch, a few more names would otherwise
+    /// leave the tables half empty).
     fn push(&mut self, name: &str) -> usize {
+        if self.text.capacity() - self.text.len() < name.len() {
+            self.text
+                .reserve_exact(name.len().max(self.text.len() / 8).max(64));
+        }
+        if self.ends.capacity() == self.ends.len() {
+            self.ends.reserve_exact((self.ends.len() / 8).max(16));
+        }
         self.text.push_str(name);
         self.ends.push(self.text.len());
         self.ends.len() - 1
@@ -500,5 +509,12 @@ mod tests {
         assert_eq!(names.text.capacity(), names.text.len() + 60);
         assert_eq!(names.ends.capacity(), 1020);
         assert_eq!(names.get(1009), "m00999");
+        // Names claimed one by one after it: the full tables grow by an eighth.
+        for i in 0..11 {
+            names.push(&format!("k{i:04}"));
+        }
+        assert_eq!(names.ends.capacity(), 1020 + 1020 / 8);
+        assert!(names.text.capacity() <= names.text.len() * 9 / 8 + 64);
+        assert_eq!(names.get(1020), "k0010");
     }
 }
