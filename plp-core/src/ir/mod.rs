@@ -26,6 +26,20 @@
 //! `select`, functions, templates with parameters, `meta`/`hybrid`, clock rates.
 //! None is needed to encode PLPs, and leaving them out keeps every engine simple.
 //!
+//! # Alike automata are held once
+//!
+//! An automaton can be an **instance** of an earlier automaton of the
+//! network: the same tables with its globals renamed one to one
+//! ([`alike`] finds the [`Renaming`]). It shares those tables and keeps
+//! only the renaming, so that a system of 90,000 alike PLPs holds one set of
+//! tables; translation makes alike automata instances as it builds them.
+//! This is a matter of memory, not of meaning: an instance reads, compares,
+//! serialises and changes as the automaton it stands for (see the
+//! [`instance`] module). Readers that need only names, kinds and sizes
+//! ([`Automaton::location_names`], [`Automaton::location_count`], …), or
+//! that work per group of alike automata ([`Automaton::instance_of`]),
+//! never build an instance's renamed tables.
+//!
 //! # References by dense ids
 //!
 //! Everything refers to everything else by a dense integer id ([`VarId`],
@@ -140,7 +154,7 @@ mod clock;
 mod decl;
 pub mod eval;
 mod expr;
-mod instance;
+pub mod instance;
 mod name_index;
 mod names;
 mod origin;
