@@ -79,6 +79,16 @@ impl GlobalRef {
             (r, _) => r,
         }
     }
+
+    /// The reference to a variable, clock or channel (`None` for other globals).
+    fn of(g: GlobalName) -> Option<GlobalRef> {
+        match g {
+            GlobalName::Var(v) => Some(GlobalRef::Var(v)),
+            GlobalName::Clock(c) => Some(GlobalRef::Clock(c)),
+            GlobalName::Channel(c) => Some(GlobalRef::Chan(c)),
+            GlobalName::Const(_) | GlobalName::Automaton(_) => None,
+        }
+    }
 }
 
 impl From<GlobalRef> for GlobalName {
@@ -599,32 +609,10 @@ impl Lockstep {
     }
 
     fn expr(&mut self, e: &Expr, f: &Expr) -> bool {
-        match (e, f) {
-            (Expr::Bool(a), Expr::Bool(b)) => a == b,
-            (Expr::Int(a), Expr::Int(b)) => a == b,
-            (Expr::Double(a), Expr::Double(b)) => a.to_bits() == b.to_bits(),
-            (Expr::Const(a), Expr::Const(b)) => a == b,
-            (Expr::Var(a), Expr::Var(b)) => self.global(GlobalRef::Var(*a), GlobalRef::Var(*b)),
-            (Expr::Elem(a, i), Expr::Elem(b, j)) => {
-                self.global(GlobalRef::Var(*a), GlobalRef::Var(*b)) && self.expr(i, j)
-            }
-            (Expr::Clock(a), Expr::Clock(b)) => {
-                self.global(GlobalRef::Clock(*a), GlobalRef::Clock(*b))
-            }
-            (Expr::Unary(o, x), Expr::Unary(p, y)) => o == p && self.expr(x, y),
-            (Expr::Binary(o, x1, x2), Expr::Binary(p, y1, y2)) => {
-                o == p && self.expr(x1, y1) && self.expr(x2, y2)
-            }
-            (Expr::Cond(c), Expr::Cond(d)) => {
-                self.expr(&c.0, &d.0) && self.expr(&c.1, &d.1) && self.expr(&c.2, &d.2)
-            }
-            (Expr::Call(g, xs), Expr::Call(h, ys)) => {
-                g == h
-                    && xs.len() == ys.len()
-                    && xs.iter().zip(ys.iter()).all(|(x, y)| self.expr(x, y))
-            }
+        e.same_up_to_globals(f, &mut |x, y| match (GlobalRef::of(x), GlobalRef::of(y)) {
+            (Some(r), Some(s)) => self.global(r, s),
             _ => false,
-        }
+        })
     }
 }
 

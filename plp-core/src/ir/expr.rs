@@ -25,7 +25,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{ClockId, ConstId, Network, VarId};
+use super::{ClockId, ConstId, GlobalName, Network, VarId};
 use crate::diagnostic::Code;
 
 /// A unary operator.
@@ -405,6 +405,56 @@ impl Expr {
     /// Whether a `random*` built-in occurs anywhere in the expression.
     pub fn mentions_random(&self) -> bool {
         self.any_node(&mut |e| matches!(e, Expr::Call(f, _) if f.is_random()))
+    }
+
+    /// Whether `other` is this expression with its variables and clocks
+    /// replaced: walked side by side, every node must be the same but for
+    /// the globals, and `pair` must accept each pair of globals met at the
+    /// same place (in pre-order; it sees only [`GlobalName::Var`] and
+    /// [`GlobalName::Clock`]). Constants and literals must be equal.
+    ///
+    /// ```
+    /// use plp_core::ir::{Expr, GlobalName, VarId};
+    /// let e = Expr::var(VarId(0)) + Expr::int(1);
+    /// let f = Expr::var(VarId(5)) + Expr::int(1);
+    /// let mut met = Vec::new();
+    /// assert!(e.same_up_to_globals(&f, &mut |x, y| { met.push((x, y)); true }));
+    /// assert_eq!(met, [(GlobalName::Var(VarId(0)), GlobalName::Var(VarId(5)))]);
+    /// assert!(!e.same_up_to_globals(&(Expr::var(VarId(5)) + Expr::int(2)), &mut |_, _| true));
+    /// ```
+    pub fn same_up_to_globals(
+        &self,
+        other: &Expr,
+        pair: &mut impl FnMut(GlobalName, GlobalName) -> bool,
+    ) -> bool {
+        match (self, other) {
+            (Expr::Bool(a), Expr::Bool(b)) => a == b,
+            (Expr::Int(a), Expr::Int(b)) => a == b,
+            (Expr::Double(a), Expr::Double(b)) => a.to_bits() == b.to_bits(),
+            (Expr::Const(a), Expr::Const(b)) => a == b,
+            (Expr::Var(a), Expr::Var(b)) => pair(GlobalName::Var(*a), GlobalName::Var(*b)),
+            (Expr::Elem(a, i), Expr::Elem(b, j)) => {
+                pair(GlobalName::Var(*a), GlobalName::Var(*b)) && i.same_up_to_globals(j, pair)
+            }
+            (Expr::Clock(a), Expr::Clock(b)) => pair(GlobalName::Clock(*a), GlobalName::Clock(*b)),
+            (Expr::Unary(o, a), Expr::Unary(p, b)) => o == p && a.same_up_to_globals(b, pair),
+            (Expr::Binary(o, a, b), Expr::Binary(p, c, d)) => {
+                o == p && a.same_up_to_globals(c, pair) && b.same_up_to_globals(d, pair)
+            }
+            (Expr::Cond(x), Expr::Cond(y)) => {
+                x.0.same_up_to_globals(&y.0, pair)
+                    && x.1.same_up_to_globals(&y.1, pair)
+                    && x.2.same_up_to_globals(&y.2, pair)
+            }
+            (Expr::Call(g, a), Expr::Call(h, b)) => {
+                g == h
+                    && a.len() == b.len()
+                    && a.iter()
+                        .zip(b.iter())
+                        .all(|(x, y)| x.same_up_to_globals(y, pair))
+            }
+            _ => false,
+        }
     }
 
     /// Whether `pred` holds for some node (pre-order, stops at the first hit).

@@ -342,30 +342,7 @@ impl Lockstep<'_, '_> {
     }
 
     fn expr(&mut self, e: &Expr, f: &Expr) -> bool {
-        match (e, f) {
-            (Expr::Bool(a), Expr::Bool(b)) => a == b,
-            (Expr::Int(a), Expr::Int(b)) => a == b,
-            (Expr::Double(a), Expr::Double(b)) => a.to_bits() == b.to_bits(),
-            (Expr::Const(a), Expr::Const(b)) => a == b,
-            (Expr::Var(a), Expr::Var(b)) => self.global(GlobalName::Var(*a), GlobalName::Var(*b)),
-            (Expr::Elem(a, i), Expr::Elem(b, j)) => {
-                self.global(GlobalName::Var(*a), GlobalName::Var(*b)) && self.expr(i, j)
-            }
-            (Expr::Clock(a), Expr::Clock(b)) => {
-                self.global(GlobalName::Clock(*a), GlobalName::Clock(*b))
-            }
-            (Expr::Unary(o, a), Expr::Unary(p, b)) => o == p && self.expr(a, b),
-            (Expr::Binary(o, a, b), Expr::Binary(p, c, d)) => {
-                o == p && self.expr(a, c) && self.expr(b, d)
-            }
-            (Expr::Cond(x), Expr::Cond(y)) => {
-                self.expr(&x.0, &y.0) && self.expr(&x.1, &y.1) && self.expr(&x.2, &y.2)
-            }
-            (Expr::Call(g, a), Expr::Call(h, b)) => {
-                g == h && a.len() == b.len() && a.iter().zip(b.iter()).all(|(x, y)| self.expr(x, y))
-            }
-            _ => false,
-        }
+        e.same_up_to_globals(f, &mut |x, y| self.global(x, y))
     }
 }
 
