@@ -730,7 +730,7 @@ fn plan_with(
     // The automata that instances share their tables with.
     let bases: HashSet<AutomatonId> = automata
         .par_iter()
-        .filter_map(|a| a.instance_of().map(|(b, _)| b))
+        .filter_map(|a| net.base_of(a).map(|(b, _)| b))
         .collect();
 
     // Each chunk of automata is grouped on its own, in parallel; the chunks'
@@ -743,7 +743,7 @@ fn plan_with(
             let mut local = Grouping::new(net, with_origins);
             for (j, a) in chunk.iter().enumerate() {
                 let id = AutomatonId::from_index(k * GROUP_CHUNK + j);
-                if let Some((base, renaming)) = a.instance_of()
+                if let Some((base, renaming)) = net.base_of(a)
                     && local.add_instance(id, base, renaming)
                 {
                     continue;
@@ -1181,7 +1181,7 @@ impl<'n> LocationClashes<'n> {
         let names = net
             .automata()
             .par_iter()
-            .filter(|a| a.instance_of().is_none())
+            .filter(|a| net.base_of(a).is_none())
             .flat_map_iter(|a| a.location_names().filter(|n| could_take(n)))
             .collect();
         LocationClashes { names }

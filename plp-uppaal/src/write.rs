@@ -320,15 +320,15 @@ fn preflight(net: &Network) -> Result<(), WriteError> {
     match net
         .automata()
         .par_iter()
-        .find_map_first(|a| preflight_automaton(a).err())
+        .find_map_first(|a| preflight_automaton(net, a).err())
     {
         Some(e) => Err(e),
         None => Ok(()),
     }
 }
 
-fn preflight_automaton(a: &Automaton) -> Result<(), WriteError> {
-    if a.instance_of().is_some() {
+fn preflight_automaton(net: &Network, a: &Automaton) -> Result<(), WriteError> {
+    if net.base_of(a).is_some() {
         // Its base (in the network, so checked too) has the same nodes.
         return Ok(());
     }

@@ -259,3 +259,38 @@ fn instances_are_written_as_the_automata_they_stand_for() {
         assert!(expanded_equals_unshared(&net) >= least);
     }
 }
+
+#[test]
+fn instances_of_a_changed_base_are_written_as_they_were() {
+    use plp_core::ir::{Expr, Update};
+    let system = plp_core::reference::benchmarks::sequence(40).expect("builds");
+    let (mut net, _, instances) = translated(&system);
+    assert_eq!(instances, 39);
+    // The base (the first PLP's automaton) is changed after translation,
+    // keeping its size: an update more on its first edge.
+    let base = net.automata()[0].name().to_owned();
+    let id = net.automaton_id(&base).expect("exists");
+    let v = net.var("moved").expect("declared");
+    let a = net.automaton_mut(id).expect("exists");
+    a.edge_mut(plp_core::ir::EdgeId(0))
+        .expect("exists")
+        .updates
+        .push(Update::assign(v, Expr::bool(true)));
+    assert!(net.automata().iter().all(|a| net.base_of(a).is_none()));
+    let plain: Network =
+        serde_json::from_str(&serde_json::to_string(&net).expect("serialises")).expect("reads");
+    assert_eq!(net.validate(), plain.validate());
+    for share in [true, false] {
+        let write = |n: &Network| {
+            let mut v = Vec::new();
+            let opts = WriteOptions {
+                share_templates: share,
+                ..WriteOptions::default()
+            };
+            write_network(n, &[], &opts, &mut v).expect("writes");
+            String::from_utf8(v).expect("utf-8")
+        };
+        assert!(write(&net) == write(&plain), "share_templates: {share}");
+    }
+    assert_eq!(expanded_equals_unshared(&net), 39);
+}

@@ -593,9 +593,19 @@ impl Automaton {
     }
 
     /// For an instance, the automaton of the network whose tables it shares
-    /// and the renaming of that automaton's globals to its own.
+    /// and the renaming of that automaton's globals to its own. (That
+    /// automaton may have been changed since; [`Network::base_of`]
+    /// answers only while it has not.)
+    ///
+    /// [`Network::base_of`]: super::Network::base_of
     pub fn instance_of(&self) -> Option<(AutomatonId, &Renaming)> {
         self.instance.as_deref().map(|i| (i.base, &i.renaming))
+    }
+
+    /// Whether both automata read the same tables (one is an instance of
+    /// the other, or both of a third, and none was changed since).
+    pub(crate) fn shares_tables_with(&self, other: &Automaton) -> bool {
+        Arc::ptr_eq(&self.tables, &other.tables)
     }
 
     /// The automaton's (process) name.

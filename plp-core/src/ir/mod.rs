@@ -391,6 +391,32 @@ impl Network {
         )
     }
 
+    /// For an instance whose base is still what it was when the instance
+    /// was made (automaton `b` of this network, with the same tables, not an
+    /// instance itself), `b` and the renaming: a reader may then read `b`
+    /// in its place for names, sizes, validity and template structure.
+    /// `None` for an automaton with tables of its own, or whose base has
+    /// been changed or replaced since.
+    ///
+    /// ```
+    /// use plp_core::ir::Network;
+    /// let system = plp_core::reference::benchmarks::sequence(3).expect("builds");
+    /// let mut net = plp_core::translate::translate(&system).expect("translates").network;
+    /// let (second, third) = (&net.automata()[1], &net.automata()[2]);
+    /// assert_eq!(net.base_of(second).map(|(b, _)| b.index()), Some(0));
+    /// assert_eq!(net.base_of(third).map(|(b, _)| b.index()), Some(0));
+    /// // Once the base is changed, its instances stand on their own.
+    /// let base = net.automata()[0].name().to_owned();
+    /// let id = net.automaton_id(&base).expect("exists");
+    /// net.automaton_mut(id).expect("exists").set_initial(plp_core::ir::LocationId(1));
+    /// assert!(net.base_of(&net.automata()[1]).is_none());
+    /// ```
+    pub fn base_of<'a>(&self, a: &'a Automaton) -> Option<(AutomatonId, &'a Renaming)> {
+        let (b, renaming) = a.instance_of()?;
+        let base = self.automaton(b)?;
+        (base.instance_of().is_none() && base.shares_tables_with(a)).then_some((b, renaming))
+    }
+
     /// The declarations of the variables, clocks and channels.
     pub(crate) fn declarations(&self) -> Declarations<'_> {
         Declarations {

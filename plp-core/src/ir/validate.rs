@@ -259,7 +259,7 @@ impl Network {
         let automata = self.automata();
         let bases: HashSet<AutomatonId> = automata
             .par_iter()
-            .filter_map(|a| a.instance_of().map(|(b, _)| b))
+            .filter_map(|a| self.base_of(a).map(|(b, _)| b))
             .collect();
         let faulty: HashSet<AutomatonId> = bases
             .into_par_iter()
@@ -296,7 +296,7 @@ impl Network {
                 .iter()
                 .enumerate()
             {
-                if a.instance_of().is_some_and(|(b, _)| !faulty.contains(&b)) {
+                if self.base_of(a).is_some_and(|(b, _)| !faulty.contains(&b)) {
                     continue;
                 }
                 w.automaton(AutomatonId::from_index(first + k), a, &mut scratch);

@@ -244,7 +244,7 @@ impl Translation {
         let (large, small): (Vec<&ir::Automaton>, Vec<&ir::Automaton>) = net
             .automata()
             .iter()
-            .filter(|a| a.instance_of().is_none())
+            .filter(|a| net.base_of(a).is_none())
             .partition(|a| a.location_count() > LARGE_AUTOMATON);
         let mut found: HashSet<String> = small
             .par_iter()
