@@ -749,15 +749,15 @@ fn plan_with(
                     continue;
                 }
                 let shape = Shape::of(a);
-                if bases.contains(&id) {
-                    local.watch(id);
-                }
-                if shapes.get(&shape).is_some_and(|&n| n < 2) {
+                let c = if shapes.get(&shape).is_some_and(|&n| n < 2) {
                     // No other automaton has as many locations, branchpoints
                     // and edges: no other stream can be equal.
-                    local.push_group(Group::single(id), None);
+                    local.push_group(Group::single(id), None)
                 } else {
-                    local.add(id, a, shape, hash_of);
+                    local.add(id, a, shape, hash_of)
+                };
+                if bases.contains(&id) {
+                    local.group_of.insert(id, c);
                 }
             }
             local.into_groups()
@@ -954,11 +954,8 @@ struct Grouping<'n> {
     types: Vec<ParamType>,
     /// The comparison of two automata (reused).
     pair: Lockstep,
-    /// Bases of instances added so far (see [`Grouping::watch`]), with their
-    /// groups.
+    /// The bases of instances added so far, with their groups.
     group_of: HashMap<AutomatonId, usize>,
-    /// Automata to enter in `group_of` when they are added.
-    watched: Option<AutomatonId>,
 }
 
 /// No group (the end of a [`Grouping::same_hash`] chain).
@@ -977,14 +974,7 @@ impl<'n> Grouping<'n> {
             types: Vec::new(),
             pair: Lockstep::new(with_origins),
             group_of: HashMap::default(),
-            watched: None,
         }
-    }
-
-    /// The automaton about to be added is the base of instances: its group
-    /// is remembered, for [`Grouping::add_instance`].
-    fn watch(&mut self, id: AutomatonId) {
-        self.watched = Some(id);
     }
 
     /// Adds instance `id` of `base` to `base`'s group, if `base` was added
@@ -1021,20 +1011,20 @@ impl<'n> Grouping<'n> {
     /// Adds automaton `id` (`a`, of shape `shape`; it follows every member
     /// so far). It is first compared with the last group of its shape; if
     /// it is not in that one, its stream is hashed and it is compared with
-    /// the groups of its fingerprint.
+    /// the groups of its fingerprint. Returns its group.
     fn add(
         &mut self,
         id: AutomatonId,
         a: &Automaton,
         shape: Shape,
         hash_of: fn(&Canon, &[ParamType]) -> u64,
-    ) {
+    ) -> usize {
         let last = self.last_of_shape.get(&shape).copied();
         if let Some(c) = last
             && self.is_in(a, c)
         {
             self.join(c, Group::single(id));
-            return;
+            return c;
         }
         self.canon.fill(a, self.pair.with_origins);
         self.canon.types_into(self.net, &mut self.types);
@@ -1044,6 +1034,7 @@ impl<'n> Grouping<'n> {
         if print.is_some() {
             self.last_of_shape.insert(shape, c);
         }
+        c
     }
 
     /// Whether `a` has the stream and types of group `c`'s representative;
@@ -1081,7 +1072,6 @@ impl<'n> Grouping<'n> {
     /// Adds `g` as a new group; returns its index.
     fn push_group(&mut self, g: Group, print: Option<u64>) -> usize {
         let c = self.groups.len();
-        self.remember(&g, c);
         let previous = match print {
             Some(hash) => self.by_hash.insert(hash, c).unwrap_or(NO_GROUP),
             None => NO_GROUP,
@@ -1095,7 +1085,6 @@ impl<'n> Grouping<'n> {
     /// Merges `g` into group `c`, which [`Grouping::is_in`] has just
     /// confirmed (so `pair` holds the references of both representatives).
     fn join(&mut self, c: usize, g: Group) {
-        self.remember(&g, c);
         let dst = &mut self.groups[c];
         // A group of one keeps no references: its representative's come first.
         if dst.members.len() == 1 {
@@ -1107,16 +1096,6 @@ impl<'n> Grouping<'n> {
             dst.refs.extend_from_slice(&g.refs);
         }
         dst.members.extend_from_slice(&g.members);
-    }
-
-    /// Enters the watched automaton in `group_of` if `g` holds it.
-    fn remember(&mut self, g: &Group, c: usize) {
-        if let Some(w) = self.watched
-            && g.members.contains(&w)
-        {
-            self.group_of.insert(w, c);
-            self.watched = None;
-        }
     }
 
     /// The groups with their fingerprints.

@@ -170,18 +170,21 @@ fn substitute(text: &str, map: &HashMap<&str, &str>) -> String {
     out
 }
 
-fn expanded_equals_unshared(net: &Network) -> usize {
-    let write = |share| {
-        let mut v = Vec::new();
-        let opts = WriteOptions {
-            share_templates: share,
-            ..WriteOptions::default()
-        };
-        write_network(net, &[], &opts, &mut v).expect("writes");
-        let xml = String::from_utf8(v).expect("utf-8");
-        assert!(check_document(&xml).is_empty());
-        xml
+/// The document of `net`, with or without shared templates (checked).
+fn written(net: &Network, share: bool) -> String {
+    let mut v = Vec::new();
+    let opts = WriteOptions {
+        share_templates: share,
+        ..WriteOptions::default()
     };
+    write_network(net, &[], &opts, &mut v).expect("writes");
+    let xml = String::from_utf8(v).expect("utf-8");
+    assert!(check_document(&xml).is_empty());
+    xml
+}
+
+fn expanded_equals_unshared(net: &Network) -> usize {
+    let write = |share| written(net, share);
     let (shared, system) = parse(&write(true));
     let (plain, _) = parse(&write(false));
     let mut instances = 0;
@@ -227,10 +230,17 @@ fn translated(system: &plp_core::model::System) -> (Network, Network, usize) {
         .iter()
         .filter(|a| a.instance_of().is_some())
         .count();
-    let plain: Network =
-        serde_json::from_str(&serde_json::to_string(&net).expect("serialises")).expect("reads");
-    assert!(plain.automata().iter().all(|a| a.instance_of().is_none()));
+    let plain = plain_copy(&net);
     (net, plain, instances)
+}
+
+/// The same network with every automaton holding its own tables (read back
+/// from JSON).
+fn plain_copy(net: &Network) -> Network {
+    let plain: Network =
+        serde_json::from_str(&serde_json::to_string(net).expect("serialises")).expect("reads");
+    assert!(plain.automata().iter().all(|a| a.instance_of().is_none()));
+    plain
 }
 
 #[test]
@@ -244,16 +254,10 @@ fn instances_are_written_as_the_automata_they_stand_for() {
         assert!(instances >= least, "{instances} instances");
         assert!(net.validate().is_empty());
         for share in [true, false] {
-            let write = |n: &Network| {
-                let mut v = Vec::new();
-                let opts = WriteOptions {
-                    share_templates: share,
-                    ..WriteOptions::default()
-                };
-                write_network(n, &[], &opts, &mut v).expect("writes");
-                v
-            };
-            assert!(write(&net) == write(&plain), "share_templates: {share}");
+            assert!(
+                written(&net, share) == written(&plain, share),
+                "share_templates: {share}"
+            );
         }
         // Every instantiation expands to the automaton written in full.
         assert!(expanded_equals_unshared(&net) >= least);
@@ -277,20 +281,13 @@ fn instances_of_a_changed_base_are_written_as_they_were() {
         .updates
         .push(Update::assign(v, Expr::bool(true)));
     assert!(net.automata().iter().all(|a| net.base_of(a).is_none()));
-    let plain: Network =
-        serde_json::from_str(&serde_json::to_string(&net).expect("serialises")).expect("reads");
+    let plain = plain_copy(&net);
     assert_eq!(net.validate(), plain.validate());
     for share in [true, false] {
-        let write = |n: &Network| {
-            let mut v = Vec::new();
-            let opts = WriteOptions {
-                share_templates: share,
-                ..WriteOptions::default()
-            };
-            write_network(n, &[], &opts, &mut v).expect("writes");
-            String::from_utf8(v).expect("utf-8")
-        };
-        assert!(write(&net) == write(&plain), "share_templates: {share}");
+        assert!(
+            written(&net, share) == written(&plain, share),
+            "share_templates: {share}"
+        );
     }
     assert_eq!(expanded_equals_unshared(&net), 39);
 }

@@ -378,7 +378,8 @@ impl Bases {
     /// Makes `a` (automaton `id`, to be stored at position `pos` of the list,
     /// whose earlier automata `earlier` gives by position) an instance of
     /// the base of its size if it is that base with its globals renamed,
-    /// dropping its own tables; else it becomes the base of its size.
+    /// dropping its own tables; else it becomes the base of its size. (Only
+    /// automata that are not instances become bases.)
     pub(crate) fn share<'a>(
         &mut self,
         decls: &Declarations<'_>,
@@ -390,7 +391,6 @@ impl Bases {
         let size = (a.location_count(), a.branchpoint_count(), a.edge_count());
         if let Some(&(k, base_id)) = self.by_size.get(&size)
             && let Some(base) = earlier(k)
-            && base.instance_of().is_none()
             && let Some(renaming) = alike_in(decls, base, base_id, a, id)
         {
             a.share_tables_of(base, base_id, renaming);

@@ -724,12 +724,6 @@ impl Network {
         automaton::exact(&mut self.channels);
     }
 
-    /// Makes room for `n` more automata (their table is large: growing it
-    /// by doubling would copy it and, for a moment, hold it twice).
-    pub fn reserve_automata(&mut self, n: usize) {
-        self.automata.reserve_exact(n);
-    }
-
     /// The id the next added automaton will get.
     pub fn next_automaton_id(&self) -> AutomatonId {
         AutomatonId::from_index(self.automata.len())

@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::emit::{AutomatonBuilder, EdgeSpec, all, and, any, not};
 use super::names::{Claim, bucket_order, joined};
-use super::{Ctx, RUN_CHUNK, Shared, status};
+use super::{Ctx, Shared, build_sharing_alike, status};
 use crate::decimal::Decimal;
 use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 use crate::expr::Assignment;
@@ -67,27 +67,16 @@ pub(super) fn translate_graphs(
             .iter()
             .zip(&infos)
             .map(|(g, info)| {
-                // Built in chunks, each automaton alike an earlier one of
-                // its chunk made an instance of it (as the PLPs'), and
-                // unzipped as they are collected: the automata go to the
-                // network as they are (no second list of them).
-                (0..g.nodes.len().div_ceil(RUN_CHUNK))
-                    .into_par_iter()
-                    .flat_map_iter(|c| {
-                        let nodes = c * RUN_CHUNK..g.nodes.len().min((c + 1) * RUN_CHUNK);
-                        let mut out: Vec<(Automaton, Diagnostics)> =
-                            Vec::with_capacity(nodes.len());
-                        let mut bases = ir::Bases::default();
-                        for k in nodes {
-                            let (mut aut, diags) =
-                                translate_node(shared, watched, g, info, k, &g.nodes[k]);
-                            let earlier = |j: usize| out.get(j).map(|(a, _)| a);
-                            bases.share(decls, earlier, &mut aut, info.auts[k].1, out.len());
-                            out.push((aut, diags));
-                        }
-                        out
-                    })
-                    .unzip::<_, _, Vec<Automaton>, Vec<Diagnostics>>()
+                // Built as the PLPs' (alike ones shared), and unzipped as
+                // they are collected: the automata go to the network as
+                // they are (no second list of them).
+                build_sharing_alike(
+                    g.nodes.len(),
+                    *decls,
+                    |k| info.auts[k].1,
+                    |k| translate_node(shared, watched, g, info, k, &g.nodes[k]),
+                )
+                .unzip::<_, _, Vec<Automaton>, Vec<Diagnostics>>()
             })
             .collect::<Vec<_>>()
     });

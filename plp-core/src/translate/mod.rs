@@ -216,7 +216,62 @@ const LARGE_AUTOMATON: usize = 4096;
 
 /// PLP and node automata are built, and alike ones shared, in chunks of
 /// this many.
-pub(super) const RUN_CHUNK: usize = 1024;
+const RUN_CHUNK: usize = 1024;
+
+/// What building one PLP or node gives: its automaton (if it was built)
+/// and its diagnostics.
+pub(super) trait Built {
+    fn automaton(&self) -> Option<&ir::Automaton>;
+    fn automaton_mut(&mut self) -> Option<&mut ir::Automaton>;
+}
+
+impl Built for (ir::Automaton, Diagnostics) {
+    fn automaton(&self) -> Option<&ir::Automaton> {
+        Some(&self.0)
+    }
+    fn automaton_mut(&mut self) -> Option<&mut ir::Automaton> {
+        Some(&mut self.0)
+    }
+}
+
+impl Built for Option<(ir::Automaton, Diagnostics)> {
+    fn automaton(&self) -> Option<&ir::Automaton> {
+        self.as_ref().map(|(a, _)| a)
+    }
+    fn automaton_mut(&mut self) -> Option<&mut ir::Automaton> {
+        self.as_mut().map(|(a, _)| a)
+    }
+}
+
+/// Builds items `0..n` (`build`), in parallel chunks of [`RUN_CHUNK`]
+/// built in order; each automaton built that is an earlier one of its chunk
+/// with the globals renamed becomes an instance of it at once (see
+/// `ir::Bases`), so the full tables of many alike automata never exist
+/// together. `id` gives each item's automaton id. The items come in order
+/// (collect or unzip them); the result does not depend on the threads.
+pub(super) fn build_sharing_alike<'a, T: Built + Send + 'a>(
+    n: usize,
+    decls: ir::Declarations<'a>,
+    id: impl Fn(usize) -> AutomatonId + Sync + Send + 'a,
+    build: impl Fn(usize) -> T + Sync + Send + 'a,
+) -> impl ParallelIterator<Item = T> + 'a {
+    (0..n.div_ceil(RUN_CHUNK))
+        .into_par_iter()
+        .flat_map_iter(move |c| {
+            let items = c * RUN_CHUNK..n.min((c + 1) * RUN_CHUNK);
+            let mut out: Vec<T> = Vec::with_capacity(items.len());
+            let mut bases = ir::Bases::default();
+            for k in items {
+                let mut item = build(k);
+                if let Some(aut) = item.automaton_mut() {
+                    let earlier = |j: usize| out.get(j).and_then(Built::automaton);
+                    bases.share(&decls, earlier, aut, id(k), out.len());
+                }
+                out.push(item);
+            }
+            out
+        })
+}
 
 impl Translation {
     /// The translation, if its network is well-formed.
@@ -1020,36 +1075,17 @@ impl Ctx<'_> {
         // parallel, then added in PLP order with their diagnostics, so the
         // result does not depend on the schedule. The few PLPs that declare a
         // variable of their own are built again, in order, declaring it.
-        //
-        // Alike PLPs make alike automata: each automaton that is an earlier
-        // one of its size with the globals renamed becomes an instance of it
-        // as soon as it is built (see `ir::Bases`), so that many alike PLPs
-        // hold one set of tables. Bases are looked for in fixed chunks of
-        // PLPs (the result does not depend on the threads).
+        // Alike PLPs make alike automata, held once (`build_sharing_alike`).
         let n = self.system.plps.len();
         let first = self.net.next_automaton_id().index();
         let (shared, decls) = (&self.shared, self.net.declarations());
-        let built: Vec<_> = (0..n.div_ceil(RUN_CHUNK))
-            .into_par_iter()
-            .flat_map_iter(|c| {
-                let lo = c * RUN_CHUNK;
-                let plps = lo..n.min(lo + RUN_CHUNK);
-                let mut out: Vec<Option<(ir::Automaton, Diagnostics)>> =
-                    Vec::with_capacity(plps.len());
-                let mut bases = ir::Bases::default();
-                for i in plps {
-                    let mut b = plp::translate_plp(shared, &watched, i);
-                    if let Some((aut, _)) = &mut b {
-                        let id = AutomatonId::from_index(first + i);
-                        let earlier =
-                            |k: usize| out.get(k).and_then(Option::as_ref).map(|(a, _)| a);
-                        bases.share(&decls, earlier, aut, id, i - lo);
-                    }
-                    out.push(b);
-                }
-                out
-            })
-            .collect();
+        let built: Vec<_> = build_sharing_alike(
+            n,
+            decls,
+            |i| AutomatonId::from_index(first + i),
+            |i| plp::translate_plp(shared, &watched, i),
+        )
+        .collect();
         // Room for the PLP automata and then one automaton per control node:
         // the network adopts this table (see `Network::extend_automata`).
         let nodes: usize = self.system.graphs.iter().map(|g| g.nodes.len()).sum();
