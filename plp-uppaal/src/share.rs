@@ -743,10 +743,14 @@ fn plan_with(
             let mut local = Grouping::new(net, with_origins);
             for (j, a) in chunk.iter().enumerate() {
                 let id = AutomatonId::from_index(k * GROUP_CHUNK + j);
-                if let Some((base, renaming)) = net.base_of(a)
-                    && local.add_instance(id, base, renaming)
-                {
-                    continue;
+                if let Some((base, renaming)) = net.base_of(a) {
+                    if with_origins && renaming.renames_elements() {
+                        local.add_renaming_elements(id, a, base, renaming, hash_of);
+                        continue;
+                    }
+                    if local.add_instance(id, base, renaming) {
+                        continue;
+                    }
                 }
                 let shape = Shape::of(a);
                 let c = if shapes.get(&shape).is_some_and(|&n| n < 2) {
@@ -956,6 +960,9 @@ struct Grouping<'n> {
     pair: Lockstep,
     /// The bases of instances added so far, with their groups.
     group_of: HashMap<AutomatonId, usize>,
+    /// Per base and renaming of origin elements, the group of the first
+    /// such instance added (see [`Grouping::add_renaming_elements`]).
+    by_elements: HashMap<(AutomatonId, &'n [(Box<str>, Box<str>)]), usize>,
 }
 
 /// No group (the end of a [`Grouping::same_hash`] chain).
@@ -974,7 +981,51 @@ impl<'n> Grouping<'n> {
             types: Vec::new(),
             pair: Lockstep::new(with_origins),
             group_of: HashMap::default(),
+            by_elements: HashMap::default(),
         }
+    }
+
+    /// Adds instance `id` (`a`) of `base` whose renaming also renames the
+    /// elements of location origins, which the comments show: it reads as
+    /// its base only without them. Instances of the same base with the same
+    /// renaming of elements read alike (their globals aside) and join one
+    /// group without a comparison; the first of them is added by its
+    /// fingerprint, as [`Grouping::add`] adds an automaton. Their renamed
+    /// tables are read through copies that are not kept
+    /// ([`Automaton::standalone`]): a network of many such instances never
+    /// holds all their tables. Returns the group.
+    fn add_renaming_elements(
+        &mut self,
+        id: AutomatonId,
+        a: &Automaton,
+        base: AutomatonId,
+        renaming: &'n Renaming,
+        hash_of: fn(&Canon, &[ParamType]) -> u64,
+    ) -> usize {
+        let with_origins = self.pair.with_origins;
+        let key = (base, renaming.elements());
+        if let Some(&c) = self.by_elements.get(&key)
+            && self.prints[c].is_some()
+        {
+            let g = &mut self.groups[c];
+            if g.members.len() == 1
+                && let Some(first) = self.net.automaton(g.members[0])
+            {
+                // A group of one keeps no references: its representative's first.
+                g.refs = Canon::of(&first.standalone(), with_origins).refs().to_vec();
+            }
+            self.canon.fill(&a.standalone(), with_origins);
+            g.refs.extend_from_slice(self.canon.refs());
+            g.members.push(id);
+            return c;
+        }
+        self.canon.fill(&a.standalone(), with_origins);
+        self.canon.types_into(self.net, &mut self.types);
+        let print =
+            (!self.types.contains(&ParamType::Unknown)).then(|| hash_of(&self.canon, &self.types));
+        let c = self.insert(Group::single(id), print, None);
+        self.by_elements.insert(key, c);
+        c
     }
 
     /// Adds instance `id` of `base` to `base`'s group, if `base` was added

@@ -452,7 +452,7 @@ impl<'n> Doc<'n> {
         for t in templates {
             bases.push(next);
             if let Some(a) = self.net.automaton(t.rep) {
-                next += (a.locations().len() + a.branchpoints().len()) as u64;
+                next += (a.location_count() + a.branchpoint_count()) as u64;
             }
         }
         let mut instances = Vec::new();
@@ -499,7 +499,7 @@ impl<'n> Doc<'n> {
         let mut weight = 0;
         for (i, t) in templates.iter().enumerate() {
             let w = self.net.automaton(t.rep).map_or(0, |a| {
-                a.locations().len() + a.branchpoints().len() + a.edges().len()
+                a.location_count() + a.branchpoint_count() + a.edge_count()
             });
             if w >= LARGE_TEMPLATE {
                 if start < i {
@@ -530,8 +530,11 @@ impl<'n> Doc<'n> {
         };
         match &t.shared {
             None => {
-                let body = self.body(self.net, rep, base);
-                self.template_head(xml, &body, rep.name(), None, &|w| unshared_comment(w, rep))?;
+                // An instance's renamed tables are built for this template
+                // only: written once, they need not stay.
+                let rep = rep.standalone();
+                let body = self.body(self.net, &rep, base);
+                self.template_head(xml, &body, rep.name(), None, &|w| unshared_comment(w, &rep))?;
                 body.locations(xml, 0..rep.locations().len())?;
                 body.branchpoints(xml, 0..rep.branchpoints().len());
                 body.init(xml);

@@ -172,12 +172,19 @@ fn substitute(text: &str, map: &HashMap<&str, &str>) -> String {
 
 /// The document of `net`, with or without shared templates (checked).
 fn written(net: &Network, share: bool) -> String {
+    written_with(
+        net,
+        &WriteOptions {
+            share_templates: share,
+            ..WriteOptions::default()
+        },
+    )
+}
+
+/// The document of `net` written with `opts` (checked).
+fn written_with(net: &Network, opts: &WriteOptions) -> String {
     let mut v = Vec::new();
-    let opts = WriteOptions {
-        share_templates: share,
-        ..WriteOptions::default()
-    };
-    write_network(net, &[], &opts, &mut v).expect("writes");
+    write_network(net, &[], opts, &mut v).expect("writes");
     let xml = String::from_utf8(v).expect("utf-8");
     assert!(check_document(&xml).is_empty());
     xml
@@ -246,12 +253,20 @@ fn plain_copy(net: &Network) -> Network {
 #[test]
 fn instances_are_written_as_the_automata_they_stand_for() {
     use plp_core::reference::benchmarks::{sequence, tree};
-    for (system, least) in [
-        (sequence(300).expect("builds"), 299),
-        (tree(5).expect("builds"), 20),
+    for (system, least, renaming_elements) in [
+        (sequence(300).expect("builds"), 299, 0),
+        // Leaves' achieve PLPs and launchers name their own PLPs in their
+        // location origins: instances that rename origin elements.
+        (tree(5).expect("builds"), 20, 100),
     ] {
         let (net, plain, instances) = translated(&system);
         assert!(instances >= least, "{instances} instances");
+        let renaming = net
+            .automata()
+            .iter()
+            .filter(|a| net.base_of(a).is_some_and(|(_, r)| r.renames_elements()))
+            .count();
+        assert!(renaming >= renaming_elements, "{renaming} rename elements");
         assert!(net.validate().is_empty());
         for share in [true, false] {
             assert!(
@@ -259,6 +274,25 @@ fn instances_are_written_as_the_automata_they_stand_for() {
                 "share_templates: {share}"
             );
         }
+        let no_comments = WriteOptions {
+            comments: false,
+            ..WriteOptions::default()
+        };
+        assert!(written_with(&net, &no_comments) == written_with(&plain, &no_comments));
+        // Writing reads renamed tables through copies that are not kept
+        // (the plain copy above read them all: a fresh translation).
+        let fresh = plp_core::translate::translate(&system)
+            .expect("translates")
+            .network;
+        for opts in [WriteOptions::default(), no_comments] {
+            written_with(&fresh, &opts);
+        }
+        let unbuilt = fresh
+            .automata()
+            .iter()
+            .filter(|a| matches!(a.standalone(), std::borrow::Cow::Owned(_)))
+            .count();
+        assert_eq!(unbuilt, instances);
         // Every instantiation expands to the automaton written in full.
         assert!(expanded_equals_unshared(&net) >= least);
     }
@@ -290,4 +324,84 @@ fn instances_of_a_changed_base_are_written_as_they_were() {
         );
     }
     assert_eq!(expanded_equals_unshared(&net), 39);
+}
+
+/// Launchers `first` (runs `a`), `second` and `third` (both run `b`),
+/// each starting the next, between a root and a last launcher running `c`:
+/// the second and third are instances of one base that rename its origin
+/// element the same way, the first is not.
+fn one_plp_run_twice() -> plp_core::model::System {
+    use plp_core::model::{ControlGraph, Distribution, Plp, System};
+    let plp = |name: &str| {
+        Plp::achieve(name)
+            .goal(&plp_core::expr::Assignment::new("moved", true))
+            .success(plp_core::Decimal::ONE)
+            .runtime(Distribution::uniform(1.0, 2.0))
+    };
+    let graph = ControlGraph::builder("script")
+        .launcher("root", |l| l.run("c").then("first"))
+        .launcher("first", |l| l.run("a").then("second"))
+        .launcher("second", |l| l.run("b").then("third"))
+        .launcher("third", |l| l.run("b").then("last"))
+        .launcher("last", |l| l.run("c"));
+    System::builder("twice")
+        .bool_var("moved", false)
+        .plps([plp("a"), plp("b"), plp("c")])
+        .graph(graph)
+        .build()
+        .expect("builds")
+}
+
+#[test]
+fn instances_renaming_elements_alike_share_a_template_only_with_each_other() {
+    let (net, plain, _) = translated(&one_plp_run_twice());
+    let instance = |name: &str| {
+        let a = &net.automata()[net.automaton_id(name).expect("launcher").index()];
+        net.base_of(a)
+            .map(|(base, r)| (base, r.element("b"), r.renames_elements()))
+    };
+    let (second, third) = (instance("second"), instance("third"));
+    assert!(second.is_some_and(|(_, _, renames)| renames), "{second:?}");
+    assert_eq!(second, third);
+    for share in [true, false] {
+        assert!(written(&net, share) == written(&plain, share));
+    }
+    // With comments, `second` and `third` share one template; `first`
+    // (whose comments name `a`) stands apart. Without, they all share one.
+    let template_of = |system: &str, name: &str| {
+        system.lines().find_map(|l| {
+            let rest = l.trim_start().strip_prefix(&format!("{name} = "))?;
+            Some(rest.split('(').next().unwrap_or("").to_owned())
+        })
+    };
+    let (templates, system) = parse(&written(&net, true));
+    assert!(templates.contains_key("first"));
+    assert!(template_of(&system, "first").is_none());
+    let shared = template_of(&system, "second");
+    assert!(shared.is_some());
+    assert_eq!(shared, template_of(&system, "third"));
+    let no_comments = WriteOptions {
+        comments: false,
+        ..WriteOptions::default()
+    };
+    let (_, system) = parse(&written_with(&net, &no_comments));
+    let shared = template_of(&system, "first");
+    assert!(shared.is_some());
+    assert_eq!(shared, template_of(&system, "second"));
+    assert_eq!(shared, template_of(&system, "third"));
+    assert!(written_with(&net, &no_comments) == written_with(&plain, &no_comments));
+    // Grouped without reading their tables: only the shared template's
+    // representative (`second`) has its renamed tables built.
+    let fresh = plp_core::translate::translate(&one_plp_run_twice())
+        .expect("translates")
+        .network;
+    written(&fresh, true);
+    let built: Vec<&str> = fresh
+        .automata()
+        .iter()
+        .filter(|a| a.instance_of().is_some())
+        .filter(|a| matches!(a.standalone(), std::borrow::Cow::Borrowed(_)))
+        .map(|a| a.name())
+        .collect();
+    assert_eq!(built, ["second"]);
 }

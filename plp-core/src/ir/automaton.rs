@@ -602,6 +602,33 @@ impl Automaton {
         self.instance.as_deref().map(|i| (i.base, &i.renaming))
     }
 
+    /// This automaton with tables of its own: itself, unless it is an
+    /// instance whose renamed tables are not built yet; then a copy with
+    /// them, built for the caller and not kept. A reader that goes through
+    /// many instances once each (the UPPAAL writer) holds one set of renamed
+    /// tables at a time this way, not all of them.
+    ///
+    /// ```
+    /// let system = plp_core::reference::benchmarks::sequence(3).expect("builds");
+    /// let net = plp_core::translate::translate(&system).expect("translates").network;
+    /// let second = &net.automata()[1];
+    /// assert!(second.instance_of().is_some());
+    /// let own = second.standalone();
+    /// assert!(own.instance_of().is_none());
+    /// assert_eq!(*own, *second);
+    /// ```
+    pub fn standalone(&self) -> Cow<'_, Automaton> {
+        match &self.instance {
+            Some(i) if i.renamed.get().is_none() => Cow::Owned(Automaton {
+                name: self.name.clone(),
+                origin: self.origin.clone(),
+                tables: Arc::new(self.tables.renamed(&i.renaming)),
+                instance: None,
+            }),
+            _ => Cow::Borrowed(self),
+        }
+    }
+
     /// Whether both automata read the same tables (one is an instance of
     /// the other, or both of a third, and none was changed since).
     pub(crate) fn shares_tables_with(&self, other: &Automaton) -> bool {

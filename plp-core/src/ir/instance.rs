@@ -25,8 +25,13 @@
 //! of the first may meet it (a bijection), with declarations of the same type
 //! (the same `int` range or array length, both clocks owned by their own
 //! automaton or by the same one, channel arrays of the same length).
-//! Constants, literals, names, kinds, rates, weights and origins must be
-//! equal.
+//! Constants, literals, names, kinds, rates and weights must be equal, and
+//! so must the roles of the location origins; their elements (the model
+//! element a location stands for, such as the PLP a launcher runs) may be
+//! renamed too, each element of the first always meeting the same element
+//! of the second. Readers that show origins (the writer's comments) tell an
+//! instance whose renaming changes elements apart from its base with
+//! [`Renaming::renames_elements`].
 
 use super::{
     Automaton, AutomatonId, ChannelId, ClockId, Declarations, Edge, Expr, GlobalName, LValue,
@@ -47,6 +52,8 @@ use super::{
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Renaming {
     pairs: Box<[(GlobalName, GlobalName)]>,
+    /// Location-origin elements that differ: (base element, instance element).
+    elements: Box<[(Box<str>, Box<str>)]>,
 }
 
 impl Renaming {
@@ -54,12 +61,52 @@ impl Renaming {
     pub fn new(pairs: Vec<(GlobalName, GlobalName)>) -> Renaming {
         Renaming {
             pairs: pairs.into_boxed_slice(),
+            elements: Box::default(),
         }
+    }
+    /// This renaming, which also renames the elements of location origins:
+    /// pairs (base element, instance element); an element met in no pair
+    /// is left as it is.
+    ///
+    /// ```
+    /// use plp_core::ir::Renaming;
+    /// let r = Renaming::new(Vec::new()).with_elements(vec![("arm".into(), "leg".into())]);
+    /// assert!(r.renames_elements());
+    /// assert_eq!(r.element("arm"), "leg");
+    /// assert_eq!(r.element("head"), "head");
+    /// assert!(!Renaming::new(Vec::new()).renames_elements());
+    /// ```
+    pub fn with_elements(mut self, elements: Vec<(Box<str>, Box<str>)>) -> Renaming {
+        self.elements = elements
+            .into_iter()
+            .filter(|(b, i)| b != i)
+            .collect::<Vec<_>>()
+            .into_boxed_slice();
+        self
     }
     /// The pairs (base global, instance global), in the base's order of
     /// first reference.
     pub fn pairs(&self) -> &[(GlobalName, GlobalName)] {
         &self.pairs
+    }
+    /// The location-origin elements this renaming changes: pairs (base
+    /// element, instance element), in the base's order of first use.
+    pub fn elements(&self) -> &[(Box<str>, Box<str>)] {
+        &self.elements
+    }
+    /// Whether some location origin of the instance names another element
+    /// than its base's: an instance that reads the same as its base only
+    /// where origins are left out.
+    pub fn renames_elements(&self) -> bool {
+        !self.elements.is_empty()
+    }
+    /// The element an instance's location origin names where its base's
+    /// names `e`.
+    pub fn element<'a>(&'a self, e: &'a str) -> &'a str {
+        self.elements
+            .iter()
+            .find(|(b, _)| &**b == e)
+            .map_or(e, |(_, i)| i)
     }
     /// What the instance refers to where the base refers to `g`.
     pub fn get(&self, g: GlobalName) -> GlobalName {
@@ -91,6 +138,11 @@ impl Renaming {
     pub(super) fn location(&self, l: &mut Location) {
         if let Some(e) = &mut l.invariant {
             self.expr(e);
+        }
+        if let Some(e) = &mut l.origin.element
+            && let Some((_, i)) = self.elements.iter().find(|(b, _)| **b == **e)
+        {
+            *e = i.to_string();
         }
     }
     /// Renames the globals of an edge.
@@ -182,11 +234,11 @@ pub fn alike(
 }
 
 /// [`alike`], with the network's declarations.
-fn alike_in(
+fn alike_in<'a>(
     decls: &Declarations<'_>,
-    base: &Automaton,
+    base: &'a Automaton,
     base_id: AutomatonId,
-    other: &Automaton,
+    other: &'a Automaton,
     other_id: AutomatonId,
 ) -> Option<Renaming> {
     if base.location_count() != other.location_count()
@@ -200,6 +252,7 @@ fn alike_in(
         decls,
         ids: (base_id, other_id),
         pairs: Vec::new(),
+        elements: Vec::new(),
     };
     let same = base
         .locations()
@@ -212,17 +265,42 @@ fn alike_in(
             .iter()
             .zip(other.edges())
             .all(|(e, f)| walk.edge(e, f));
-    same.then(|| Renaming::new(walk.pairs))
+    same.then(|| {
+        let elements = walk
+            .elements
+            .iter()
+            .map(|&(b, i)| (Box::from(b), Box::from(i)))
+            .collect();
+        Renaming::new(walk.pairs).with_elements(elements)
+    })
 }
 
-/// Two automata walked side by side, with the pairs of globals met so far.
-struct Lockstep<'d, 'n> {
+/// Two automata walked side by side, with the pairs of globals and of
+/// location-origin elements met so far.
+struct Lockstep<'d, 'n, 'a> {
     decls: &'d Declarations<'n>,
     ids: (AutomatonId, AutomatonId),
     pairs: Vec<(GlobalName, GlobalName)>,
+    elements: Vec<(&'a str, &'a str)>,
 }
 
-impl Lockstep<'_, '_> {
+impl<'a> Lockstep<'_, '_, 'a> {
+    /// Whether origin element `x` (of the first) may stand for `y` (of the
+    /// second): `x` met `y` before, or it meets its first.
+    fn element(&mut self, x: Option<&'a str>, y: Option<&'a str>) -> bool {
+        match (x, y) {
+            (None, None) => true,
+            (Some(x), Some(y)) => match self.elements.iter().find(|(a, _)| *a == x) {
+                Some(&(_, b)) => b == y,
+                None => {
+                    self.elements.push((x, y));
+                    true
+                }
+            },
+            _ => false,
+        }
+    }
+
     /// Whether `x` (of the first) and `y` (of the second) may stand for each
     /// other: they met before, or neither met another and they are declared
     /// alike.
@@ -267,11 +345,12 @@ impl Lockstep<'_, '_> {
         }
     }
 
-    fn location(&mut self, l: &Location, m: &Location) -> bool {
+    fn location(&mut self, l: &'a Location, m: &'a Location) -> bool {
         l.name() == m.name()
             && l.kind == m.kind
             && l.rate == m.rate
-            && l.origin == m.origin
+            && l.origin.role == m.origin.role
+            && self.element(l.origin.element.as_deref(), m.origin.element.as_deref())
             && self.opt_expr(l.invariant.as_ref(), m.invariant.as_ref())
     }
 

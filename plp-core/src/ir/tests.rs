@@ -1280,7 +1280,7 @@ fn alike_finds_the_renaming_of_the_globals_and_nothing_else() {
     let one = alike_automaton("O", (y, y), ClockId(1), ChannelId(1), 1);
     assert!(alike(&net, &two, ids.0, &one, ids.1).is_none());
     assert!(alike(&net, &one, ids.1, &two, ids.0).is_none());
-    // Names and kinds of locations, weights and origins must be equal.
+    // Names and kinds of locations, weights and origin roles must be equal.
     let mut e = deep_copy(&b);
     e.location_mut(LocationId(1)).unwrap().origin = LocationOrigin::role("other");
     assert!(alike(&net, &a, ids.0, &e, ids.1).is_none());
@@ -1376,4 +1376,53 @@ fn an_instance_of_a_faulty_base_gets_the_diagnostics_it_would_have_on_its_own() 
     *net.automaton_mut(AutomatonId(0)).unwrap() = a;
     *net.automaton_mut(AutomatonId(1)).unwrap() = b;
     assert!(net.validate().iter().all(|d| d.severity != Severity::Error));
+}
+
+#[test]
+fn origin_elements_are_renamed_one_way_consistently() {
+    let net = alike_globals();
+    let ids = (AutomatonId(0), AutomatonId(1));
+    let with_elements = |name: &str, v: u32, elements: [Option<&str>; 2]| {
+        let mut a = alike_automaton(name, (VarId(v), VarId(v)), ClockId(v), ChannelId(v), 1);
+        for (i, e) in elements.into_iter().enumerate() {
+            let l = a.location_mut(LocationId(i as u32)).unwrap();
+            l.origin = match e {
+                Some(e) => LocationOrigin::role("run").with_element(e),
+                None => LocationOrigin::role("run"),
+            };
+        }
+        a
+    };
+    let a = with_elements("A0", 0, [Some("p"), Some("p")]);
+    // Another element in both places: alike, renaming the element.
+    let mut b = with_elements("A1", 1, [Some("q"), Some("q")]);
+    let b_before = deep_copy(&b);
+    let r = alike(&net, &a, ids.0, &b, ids.1).expect("alike");
+    assert!(r.renames_elements());
+    assert_eq!(r.element("p"), "q");
+    b.share_tables_of(&a, ids.0, r);
+    assert!(b.instance_of().is_some());
+    let own = b.standalone();
+    assert!(own.instance_of().is_none());
+    assert_eq!(own.locations()[0].origin.element.as_deref(), Some("q"));
+    assert_eq!(*own, b_before);
+    // The copy was not kept: the instance builds its tables when read.
+    assert_eq!(b, b_before);
+    assert!(matches!(b.standalone(), std::borrow::Cow::Borrowed(_)));
+    // The same element: nothing to rename.
+    let same = alike(
+        &net,
+        &a,
+        ids.0,
+        &with_elements("A1", 1, [Some("p"); 2]),
+        ids.1,
+    );
+    assert!(!same.expect("alike").renames_elements());
+    // `p` cannot stand for `q` in one place and for `r` in the other.
+    let split = with_elements("A1", 1, [Some("q"), Some("r")]);
+    assert!(alike(&net, &a, ids.0, &split, ids.1).is_none());
+    // An element against none.
+    let none = with_elements("A1", 1, [Some("q"), None]);
+    assert!(alike(&net, &a, ids.0, &none, ids.1).is_none());
+    assert!(alike(&net, &none, ids.1, &a, ids.0).is_none());
 }
