@@ -962,8 +962,11 @@ struct Grouping<'n> {
     group_of: HashMap<AutomatonId, usize>,
     /// Per base and renaming of origin elements, the group of the first
     /// such instance added (see [`Grouping::add_renaming_elements`]).
-    by_elements: HashMap<(AutomatonId, &'n [(Box<str>, Box<str>)]), usize>,
+    by_elements: HashMap<(AutomatonId, ElementRenaming<'n>), usize>,
 }
+
+/// The origin elements an instance's renaming changes ([`Renaming::elements`]).
+type ElementRenaming<'n> = &'n [(Box<str>, Box<str>)];
 
 /// No group (the end of a [`Grouping::same_hash`] chain).
 const NO_GROUP: usize = usize::MAX;

@@ -334,7 +334,7 @@ fn one_plp_run_twice() -> plp_core::model::System {
     use plp_core::model::{ControlGraph, Distribution, Plp, System};
     let plp = |name: &str| {
         Plp::achieve(name)
-            .goal(&plp_core::expr::Assignment::new("moved", true))
+            .goal(plp_core::expr::Assignment::new("moved", true))
             .success(plp_core::Decimal::ONE)
             .runtime(Distribution::uniform(1.0, 2.0))
     };
