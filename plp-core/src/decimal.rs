@@ -27,10 +27,16 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 pub const MAX_SCALE: u32 = 18;
 
 /// An exact decimal number `mantissa / 10^scale`.
+///
+/// The mantissa is an `i128`, kept as its 16 bytes so that a decimal takes
+/// 17 bytes, aligned to one: models hold many (every probability, bound and
+/// literal), and an `i128` field would make each take 32.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Decimal {
-    mantissa: i128,
-    scale: u32,
+    /// The mantissa's little-endian bytes.
+    mantissa: [u8; 16],
+    /// At most [`MAX_SCALE`].
+    scale: u8,
 }
 
 /// Why a text is not a decimal literal.
@@ -53,15 +59,9 @@ const fn pow10(n: u32) -> i128 {
 
 impl Decimal {
     /// Zero.
-    pub const ZERO: Decimal = Decimal {
-        mantissa: 0,
-        scale: 0,
-    };
+    pub const ZERO: Decimal = Decimal::raw(0, 0);
     /// One.
-    pub const ONE: Decimal = Decimal {
-        mantissa: 1,
-        scale: 0,
-    };
+    pub const ONE: Decimal = Decimal::raw(1, 0);
 
     /// `mantissa / 10^scale`, normalised. Returns `None` when `scale > MAX_SCALE`.
     ///
@@ -73,15 +73,21 @@ impl Decimal {
         if scale > MAX_SCALE {
             return None;
         }
-        Some(Decimal { mantissa, scale }.normalised())
+        Some(Decimal::normalised(mantissa, scale))
+    }
+
+    /// The decimal `mantissa / 10^scale` as given (`scale` at most
+    /// [`MAX_SCALE`]; not normalised).
+    const fn raw(mantissa: i128, scale: u32) -> Decimal {
+        Decimal {
+            mantissa: mantissa.to_le_bytes(),
+            scale: scale as u8,
+        }
     }
 
     /// An integer as a decimal.
     pub const fn from_int(value: i64) -> Decimal {
-        Decimal {
-            mantissa: value as i128,
-            scale: 0,
-        }
+        Decimal::raw(value as i128, 0)
     }
 
     /// The shortest decimal that prints as `value` does (`0.1` stays `0.1`).
@@ -100,35 +106,36 @@ impl Decimal {
         format!("{value}").parse().ok()
     }
 
-    fn normalised(mut self) -> Decimal {
-        if self.mantissa == 0 {
-            self.scale = 0;
-            return self;
+    /// `mantissa / 10^scale` without trailing zeros (`scale` at most
+    /// [`MAX_SCALE`]).
+    fn normalised(mut mantissa: i128, mut scale: u32) -> Decimal {
+        if mantissa == 0 {
+            return Decimal::ZERO;
         }
-        while self.scale > 0 && self.mantissa % 10 == 0 {
-            self.mantissa /= 10;
-            self.scale -= 1;
+        while scale > 0 && mantissa % 10 == 0 {
+            mantissa /= 10;
+            scale -= 1;
         }
-        self
+        Decimal::raw(mantissa, scale)
     }
 
     /// Digits after the point (after normalisation).
     pub fn scale(self) -> u32 {
-        self.scale
+        u32::from(self.scale)
     }
 
     /// The mantissa at the current scale.
     pub fn mantissa(self) -> i128 {
-        self.mantissa
+        i128::from_le_bytes(self.mantissa)
     }
 
     /// `self × 10^scale` as an integer, if that is exact and fits.
     pub fn scaled_to(self, scale: u32) -> Option<i128> {
-        if scale < self.scale {
+        if scale < self.scale() {
             return None;
         }
-        self.mantissa
-            .checked_mul(10i128.checked_pow(scale - self.scale)?)
+        self.mantissa()
+            .checked_mul(10i128.checked_pow(scale - self.scale())?)
     }
 
     /// Whether the value is a whole number.
@@ -139,7 +146,7 @@ impl Decimal {
     /// The value as an `i64`, when it is a whole number that fits.
     pub fn to_i64(self) -> Option<i64> {
         if self.scale == 0 {
-            i64::try_from(self.mantissa).ok()
+            i64::try_from(self.mantissa()).ok()
         } else {
             None
         }
@@ -153,24 +160,21 @@ impl Decimal {
 
     /// Whether the value is below zero.
     pub fn is_negative(self) -> bool {
-        self.mantissa < 0
+        self.mantissa() < 0
     }
 
     /// Whether the value is zero.
     pub fn is_zero(self) -> bool {
-        self.mantissa == 0
+        self.mantissa() == 0
     }
 
     /// The absolute value.
     pub fn abs(self) -> Decimal {
-        Decimal {
-            mantissa: self.mantissa.abs(),
-            scale: self.scale,
-        }
+        Decimal::raw(self.mantissa().abs(), self.scale())
     }
 
     fn aligned(self, other: Decimal) -> Option<(i128, i128, u32)> {
-        let scale = self.scale.max(other.scale);
+        let scale = self.scale().max(other.scale());
         Some((self.scaled_to(scale)?, other.scaled_to(scale)?, scale))
     }
 
@@ -187,17 +191,10 @@ impl Decimal {
 
     /// Exact product, or `None` when it needs more than [`MAX_SCALE`] digits or overflows.
     pub fn checked_mul(self, other: Decimal) -> Option<Decimal> {
-        let m = self.mantissa.checked_mul(other.mantissa)?;
-        let mut d = Decimal {
-            mantissa: m,
-            scale: self.scale + other.scale,
-        }
-        .normalised();
-        if d.scale > MAX_SCALE {
-            return None;
-        }
-        d.scale = d.scale.min(MAX_SCALE);
-        Some(d)
+        let m = self.mantissa().checked_mul(other.mantissa())?;
+        // At most 2 × MAX_SCALE digits before trailing zeros go.
+        let d = Decimal::normalised(m, self.scale() + other.scale());
+        (d.scale() <= MAX_SCALE).then_some(d)
     }
 
     /// The least common scale of a set of decimals: the number of digits after
@@ -222,10 +219,7 @@ impl Default for Decimal {
 impl std::ops::Neg for Decimal {
     type Output = Decimal;
     fn neg(self) -> Decimal {
-        Decimal {
-            mantissa: -self.mantissa,
-            scale: self.scale,
-        }
+        Decimal::raw(-self.mantissa(), self.scale())
     }
 }
 
@@ -346,24 +340,25 @@ impl FromStr for Decimal {
             return Err(overflow());
         }
         let mantissa = if negative { -mantissa } else { mantissa };
-        Ok(Decimal { mantissa, scale }.normalised())
+        Ok(Decimal::normalised(mantissa, scale))
     }
 }
 
 impl fmt::Display for Decimal {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.scale == 0 {
-            return write!(f, "{}", self.mantissa);
+        let (mantissa, scale) = (self.mantissa(), self.scale());
+        if scale == 0 {
+            return write!(f, "{mantissa}");
         }
-        let sign = if self.mantissa < 0 { "-" } else { "" };
-        let abs = self.mantissa.unsigned_abs();
-        let p = pow10(self.scale).unsigned_abs();
+        let sign = if mantissa < 0 { "-" } else { "" };
+        let abs = mantissa.unsigned_abs();
+        let p = pow10(scale).unsigned_abs();
         write!(
             f,
             "{sign}{}.{:0width$}",
             abs / p,
             abs % p,
-            width = self.scale as usize
+            width = scale as usize
         )
     }
 }
@@ -412,6 +407,25 @@ mod tests {
         ] {
             assert_eq!(d(input).to_string(), printed, "{input}");
         }
+    }
+
+    #[test]
+    fn holds_the_whole_mantissa_range_in_17_bytes() {
+        assert_eq!(std::mem::size_of::<Decimal>(), 17);
+        assert_eq!(std::mem::align_of::<Decimal>(), 1);
+        for m in [i128::MAX, i128::MIN + 1, -1, 0, 1, i128::from(i64::MAX) + 1] {
+            let x = Decimal::new(m, 0).expect("in range");
+            assert_eq!(x.mantissa(), m);
+            assert_eq!(x.to_string(), m.to_string());
+            assert_eq!(x.to_string().parse::<Decimal>(), Ok(x));
+        }
+        let big = d("12345678901234567890.123456789012345678");
+        assert_eq!((big.mantissa() % 1000, big.scale()), (678, 18));
+        assert_eq!(-(-big), big);
+        assert!(d("-0.5").is_negative() && d("-0.5").abs() == d("0.5"));
+        // A product beyond MAX_SCALE digits is refused, one within is exact.
+        assert_eq!(d("0.0000000001").checked_mul(d("0.000000001")), None);
+        assert_eq!(d("0.25").checked_mul(d("0.4")), Some(d("0.1")));
     }
 
     #[test]
