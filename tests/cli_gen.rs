@@ -151,6 +151,40 @@ fn bench_compile_prints_a_table() {
 }
 
 #[test]
+fn plp_runs_with_a_short_allocator_purge_delay_unless_told_another() {
+    let dir = TempDir::new("purge");
+    std::fs::create_dir_all(&dir.0).expect("temp dir");
+    let bench = |value: Option<&str>| {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_plp"));
+        command.args([
+            "bench",
+            "compile",
+            "--sequence",
+            "10",
+            "--temp-dir",
+            &dir.path(""),
+        ]);
+        match value {
+            Some(v) => command.env("MIMALLOC_PURGE_DELAY", v),
+            None => command.env_remove("MIMALLOC_PURGE_DELAY"),
+        };
+        let out = command.output().expect("runs");
+        assert!(out.status.success());
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let stderr = bench(None);
+    assert!(
+        stderr.contains("allocator: mimalloc, MIMALLOC_PURGE_DELAY=10\n"),
+        "{stderr}"
+    );
+    let stderr = bench(Some("250"));
+    assert!(
+        stderr.contains("allocator: mimalloc, MIMALLOC_PURGE_DELAY=250\n"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn bench_rejects_a_bad_list() {
     let (code, _, stderr) = plp(&["bench", "compile", "--tree", "5..2"]);
     assert_ne!(code, 0);

@@ -239,6 +239,14 @@ fn run_compile(args: &CompileBench) -> Result<ExitCode, Diagnostics> {
     } else {
         ""
     };
+    // What the measurements depend on besides the machine.
+    match crate::allocator::purge_delay() {
+        Some(ms) => eprintln!(
+            "allocator: mimalloc, {}={ms}",
+            crate::allocator::PURGE_DELAY_VAR
+        ),
+        None => eprintln!("allocator: mimalloc, default purge delay"),
+    }
     println!(
         "| family | size | automata | wall time (s) | peak memory (MB) | UPPAAL file size (MB) |{phase_header}"
     );

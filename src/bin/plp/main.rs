@@ -11,14 +11,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand};
 
-/// mimalloc: the compile pipeline makes millions of small allocations, on
-/// several threads; it is faster than the system allocator on them and
-/// reuses memory freed by another thread (see the README's performance
-/// table). Built with `no_thp`: with transparent huge pages the kernel
-/// zeroes 2 MB per first touch, which cost more system time than it saved.
-#[global_allocator]
-static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
+mod allocator;
 mod background_free;
 mod bench;
 mod bench_verify;
@@ -75,6 +68,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    allocator::start_with_purge_delay();
     let cli = Cli::parse();
     ALL_WARNINGS.store(cli.all_warnings, Ordering::Relaxed);
     let result = match cli.command {
