@@ -284,7 +284,11 @@ fn instances_are_written_as_the_automata_they_stand_for() {
         let fresh = plp_core::translate::translate(&system)
             .expect("translates")
             .network;
-        for opts in [WriteOptions::default(), no_comments] {
+        let no_share = WriteOptions {
+            share_templates: false,
+            ..WriteOptions::default()
+        };
+        for opts in [WriteOptions::default(), no_comments, no_share] {
             written_with(&fresh, &opts);
         }
         let unbuilt = fresh
