@@ -17,7 +17,9 @@
 //! renaming leaves alone (names, kinds, sizes: [`Automaton::location_names`],
 //! [`Automaton::location_count`], …) or that work per group of alike
 //! automata (the UPPAAL writer's shared templates, validation) read the base
-//! and never build the renamed tables.
+//! and never build the renamed tables; a reader that goes through each
+//! instance once (the writer's unshared templates) reads a copy that is not
+//! kept ([`Automaton::standalone`]).
 //!
 //! [`alike`] decides whether two automata are one with its globals renamed:
 //! their tables are walked in lockstep, field by field, and a global of the
