@@ -1006,6 +1006,7 @@ impl<'n> Grouping<'n> {
         hash_of: fn(&Canon, &[ParamType]) -> u64,
     ) -> usize {
         let with_origins = self.pair.with_origins;
+        self.canon.fill(&a.standalone(), with_origins);
         let key = (base, renaming.elements());
         if let Some(&c) = self.by_elements.get(&key)
             && self.prints[c].is_some()
@@ -1017,15 +1018,11 @@ impl<'n> Grouping<'n> {
                 // A group of one keeps no references: its representative's first.
                 g.refs = Canon::of(&first.standalone(), with_origins).refs().to_vec();
             }
-            self.canon.fill(&a.standalone(), with_origins);
             g.refs.extend_from_slice(self.canon.refs());
             g.members.push(id);
             return c;
         }
-        self.canon.fill(&a.standalone(), with_origins);
-        self.canon.types_into(self.net, &mut self.types);
-        let print =
-            (!self.types.contains(&ParamType::Unknown)).then(|| hash_of(&self.canon, &self.types));
+        let print = self.fingerprint(hash_of);
         let c = self.insert(Group::single(id), print, None);
         self.by_elements.insert(key, c);
         c
@@ -1081,14 +1078,19 @@ impl<'n> Grouping<'n> {
             return c;
         }
         self.canon.fill(a, self.pair.with_origins);
-        self.canon.types_into(self.net, &mut self.types);
-        let print =
-            (!self.types.contains(&ParamType::Unknown)).then(|| hash_of(&self.canon, &self.types));
+        let print = self.fingerprint(hash_of);
         let c = self.insert(Group::single(id), print, last);
         if print.is_some() {
             self.last_of_shape.insert(shape, c);
         }
         c
+    }
+
+    /// The fingerprint of the stream in `canon` with its parameters' types
+    /// (kept in `types`); `None` when a type is unknown (never shared).
+    fn fingerprint(&mut self, hash_of: fn(&Canon, &[ParamType]) -> u64) -> Option<u64> {
+        self.canon.types_into(self.net, &mut self.types);
+        (!self.types.contains(&ParamType::Unknown)).then(|| hash_of(&self.canon, &self.types))
     }
 
     /// Whether `a` has the stream and types of group `c`'s representative;

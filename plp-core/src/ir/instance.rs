@@ -105,10 +105,15 @@ impl Renaming {
     /// The element an instance's location origin names where its base's
     /// names `e`.
     pub fn element<'a>(&'a self, e: &'a str) -> &'a str {
+        self.renamed_element(e).unwrap_or(e)
+    }
+    /// The instance's element where its base's is `e`, if the renaming
+    /// changes `e`.
+    fn renamed_element(&self, e: &str) -> Option<&str> {
         self.elements
             .iter()
             .find(|(b, _)| &**b == e)
-            .map_or(e, |(_, i)| i)
+            .map(|(_, i)| &**i)
     }
     /// What the instance refers to where the base refers to `g`.
     pub fn get(&self, g: GlobalName) -> GlobalName {
@@ -142,9 +147,9 @@ impl Renaming {
             self.expr(e);
         }
         if let Some(e) = &mut l.origin.element
-            && let Some((_, i)) = self.elements.iter().find(|(b, _)| **b == **e)
+            && let Some(i) = self.renamed_element(e)
         {
-            *e = i.to_string();
+            *e = i.to_owned();
         }
     }
     /// Renames the globals of an edge.
