@@ -50,7 +50,9 @@ pub mod __private;
 pub mod build;
 mod cross_item;
 
-use plp_core::translate::{TranslateOptions, Translation, translate_with};
+use plp_core::translate::{
+    TranslateOptions, Translation, translate_releasing_plps, translate_with,
+};
 
 /// A system translated for export and verification, with its queries.
 #[derive(Debug, Clone)]
@@ -82,7 +84,51 @@ impl Model {
     pub fn with_options(
         system: &model::System,
         queries: &[&str],
+        options: TranslateOptions,
+    ) -> Result<Model, Diagnostics> {
+        Model::translated(&system.name, queries, options, |o| {
+            translate_with(system, o)
+        })
+    }
+
+    /// As [`Model::with_options`], freeing the system's PLPs as soon as
+    /// translation no longer needs them (see
+    /// [`translate_releasing_plps`](plp_core::translate::translate_releasing_plps)):
+    /// the model is the same, the peak memory lower for large systems.
+    /// Afterwards `system.plps` is empty.
+    ///
+    /// # Errors
+    /// As [`Model::new`].
+    ///
+    /// ```
+    /// let mut system = plp::reference::door_crossing().unwrap();
+    /// let plps = system.plps.len();
+    /// let query = ["Pr[<=30](<> cross_door.done)"];
+    /// let expected = plp::Model::new(&system, &query).unwrap();
+    /// let model = plp::Model::with_options_releasing_plps(&mut system, &query, Default::default())
+    ///     .unwrap();
+    /// assert!(plps > 0 && system.plps.is_empty());
+    /// assert_eq!(model.network(), expected.network());
+    /// assert_eq!(model.query_texts(), expected.query_texts());
+    /// ```
+    pub fn with_options_releasing_plps(
+        system: &mut model::System,
+        queries: &[&str],
+        options: TranslateOptions,
+    ) -> Result<Model, Diagnostics> {
+        let name = system.name.clone();
+        Model::translated(&name, queries, options, |o| {
+            translate_releasing_plps(system, o)
+        })
+    }
+
+    /// Parses the queries, translates with `translate` (the queries' time
+    /// bounds added to the options) and lowers the queries.
+    fn translated(
+        name: &str,
+        queries: &[&str],
         mut options: TranslateOptions,
+        translate: impl FnOnce(&TranslateOptions) -> Result<Translation, Diagnostics>,
     ) -> Result<Model, Diagnostics> {
         let mut parsed = Vec::new();
         let mut errors = Diagnostics::new();
@@ -102,7 +148,7 @@ impl Model {
                 }
             }
         }
-        let translation = translate_with(system, &options)?;
+        let translation = translate(&options)?;
         let mut lowered = Vec::new();
         for (i, q) in parsed.iter().enumerate() {
             match translation.lower_query(q) {
@@ -114,7 +160,7 @@ impl Model {
             translation,
             queries: parsed,
             lowered,
-            name: system.name.clone(),
+            name: name.to_string(),
         })
     }
 

@@ -18,7 +18,7 @@ fn large_benchmarks_do_not_depend_on_the_thread_count() {
         benchmarks::tree(7).unwrap(),
         benchmarks::sequence(1500).unwrap(),
     ] {
-        let t = common::same_on_one_and_four_threads(&system);
+        let t = common::same_every_way(&system);
         let net = &t.network;
         for p in &system.plps {
             // No collisions: every PLP keeps its names.
@@ -74,7 +74,7 @@ fn colliding() -> SystemBuilder {
 #[test]
 fn colliding_names_get_the_suffixes_of_claiming_in_order() {
     let system = colliding().build().unwrap();
-    let t = common::same_on_one_and_four_threads(&system);
+    let t = common::same_every_way(&system);
     let net = &t.network;
     let var_of = |name: &str| {
         net.var(name)

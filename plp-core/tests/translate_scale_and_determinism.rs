@@ -177,7 +177,7 @@ fn translation_does_not_depend_on_the_thread_count() {
         benchmarks::tree(4).unwrap(),
         benchmarks::sequence(200).unwrap(),
     ] {
-        common::same_on_one_and_four_threads(&system);
+        common::same_every_way(&system);
     }
 }
 
@@ -193,7 +193,8 @@ fn a_model_name_equal_to_a_location_of_a_large_launcher_is_renamed() {
         initial: Value::Bool(false),
         doc: String::new(),
     });
-    let t = translate(&system).unwrap();
+    // Freeing the PLPs early keeps them for the second attempt.
+    let t = common::same_every_way(&system);
     let net = &t.network;
     assert!(net.var("ran_4500").is_none(), "the clash was not found");
     assert!(net.var("ran_4500_1").is_some());

@@ -8,6 +8,7 @@
 //! `changed!`, so the watchers see the new values (UPPAAL evaluates a
 //! receiver's guard before the sender's updates, hence the separate step).
 
+use super::node_locations::NodeLocation;
 use crate::hash::HashSet;
 
 use crate::ir::{
@@ -180,7 +181,7 @@ impl<'a> AutomatonBuilder<'a> {
         match self.changed.filter(|_| self.writes_watched(&spec.updates)) {
             None => self.raw_edge(from, to, spec),
             Some(changed) => {
-                let name = format!("notify_{}", self.notify_count);
+                let name = NodeLocation::Notify(self.notify_count).name();
                 self.notify_count += 1;
                 let mid = self.aut.add_location(
                     Location::committed(name).with_origin(LocationOrigin::role("notify")),

@@ -6,6 +6,7 @@ use rayon::prelude::*;
 
 use super::emit::{AutomatonBuilder, EdgeSpec, all, and, any, not};
 use super::names::{Claim, bucket_order, joined};
+use super::node_locations::NodeLocation;
 use super::{Ctx, Shared, build_sharing_alike, status};
 use crate::decimal::Decimal;
 use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
@@ -14,7 +15,7 @@ use crate::ir::{
     self, Automaton, AutomatonId, ChannelId, ClockId, Expr, Location, Node as IrNode, Origin, Sync,
     Update, VarId, VarKind, VarOrigin,
 };
-use crate::model::{ControlGraph, Join, Node, NodeKind, ParameterKind};
+use crate::model::{ControlGraph, Join, Node, NodeKind};
 
 /// Where the next edge of a node's work starts.
 struct Cursor {
@@ -23,7 +24,8 @@ struct Cursor {
     updates: Vec<Update>,
 }
 
-struct GraphInfo<'g> {
+/// The names and ids a graph's node automata use, made when it was declared.
+pub(super) struct GraphInfo<'g> {
     /// Node name → position in the graph.
     index: HashMap<&'g str, usize>,
     /// Per node: its automaton's IR name and id.
@@ -42,28 +44,39 @@ struct GraphInfo<'g> {
 /// Launchers with at least this many runs reserve their tables at once.
 const LARGE_LAUNCHER: usize = 64;
 
-/// Declares the graphs' globals, then builds their node automata while the
-/// PLP automata (built before, given in PLP order) enter the network; the
-/// PLP automata come first in the network, then each graph's nodes in order.
-pub(super) fn translate_graphs(
+/// Declares the graphs' globals (the last globals of the network): their
+/// node automata will have ids after the `plp_automata` PLP automata.
+pub(super) fn declare_graphs<'g>(
     cx: &mut Ctx<'_>,
+    graphs: &'g [ControlGraph],
+    plp_automata: usize,
+) -> Vec<GraphInfo<'g>> {
+    let mut next_id = cx.net.automata().len() + plp_automata;
+    let infos = graphs
+        .iter()
+        .map(|g| declare_graph(cx, g, &mut next_id))
+        .collect();
+    // Every global is declared: trimmed before the node automata are built.
+    cx.net.trim_declarations();
+    infos
+}
+
+/// Builds the graphs' node automata (declared by [`declare_graphs`]) while
+/// the PLP automata (built before, given in PLP order) enter the network;
+/// the PLP automata come first in the network, then each graph's nodes in
+/// order.
+pub(super) fn build_node_automata(
+    cx: &mut Ctx<'_>,
+    graphs: &[ControlGraph],
+    infos: Vec<GraphInfo<'_>>,
     watched: &HashSet<VarId>,
     plp_automata: Vec<Automaton>,
 ) {
-    let system = cx.system;
-    let mut next_id = cx.net.automata().len() + plp_automata.len();
-    let mut infos = Vec::new();
-    for g in &system.graphs {
-        infos.push(declare_graph(cx, g, &mut next_id));
-    }
-    // Every global is declared: trimmed before the node automata are built.
-    cx.net.trim_declarations();
     // Node automata read only the shared context (everything they use is
-    // declared above): built in parallel, added in node order.
+    // declared): built in parallel, added in node order.
     let (shared, net) = (&cx.shared, &mut cx.net);
     let (_, built) = net.extend_automata_beside(plp_automata, |decls| {
-        system
-            .graphs
+        graphs
             .iter()
             .zip(&infos)
             .map(|(g, info)| {
@@ -80,7 +93,7 @@ pub(super) fn translate_graphs(
             })
             .collect::<Vec<_>>()
     });
-    for ((g, info), (automata, diags)) in system.graphs.iter().zip(&infos).zip(built) {
+    for ((g, info), (automata, diags)) in graphs.iter().zip(&infos).zip(built) {
         for ((k, n), diags) in g.nodes.iter().enumerate().zip(diags) {
             cx.diags.extend(diags);
             cx.node_auts
@@ -333,7 +346,7 @@ impl NodeCx<'_, '_, '_> {
         cur: Cursor,
         clock: Option<ClockId>,
         w: Decimal,
-        name: &str,
+        name: NodeLocation,
         path: &ModelPath,
     ) -> Cursor {
         let ticks = self.ticks(w, path);
@@ -342,7 +355,7 @@ impl NodeCx<'_, '_, '_> {
         };
         let t = Expr::clock(clock);
         let l = self.b.loc(
-            Location::normal(name.to_string()).with_invariant(t.clone().le(Expr::Int(ticks))),
+            Location::normal(name.name()).with_invariant(t.clone().le(Expr::Int(ticks))),
             "wait",
         );
         let mut updates = cur.updates;
@@ -393,9 +406,12 @@ fn translate_node(
     let is_root = n.name == g.root;
     let incoming = &info.incoming[k];
     let join = join_guard(n.join, incoming);
-    let idle = nc.b.loc(Location::normal("idle"), "idle");
-    let start = nc.b.loc(Location::committed("start"), "started");
-    let done = nc.b.loc(Location::committed("done"), "finished");
+    let idle =
+        nc.b.loc(Location::normal(NodeLocation::Idle.name()), "idle");
+    let start =
+        nc.b.loc(Location::committed(NodeLocation::Start.name()), "started");
+    let done =
+        nc.b.loc(Location::committed(NodeLocation::Done.name()), "finished");
     nc.b.aut.set_initial(if is_root { start } else { idle });
     let busy = info.busy;
     if let Some(go) = info.go[k] {
@@ -434,7 +450,13 @@ fn translate_node(
     };
     let clock = info.clock[k];
     if let Some(w) = n.wait {
-        cur = nc.delay(cur, clock, w, "waiting", &path.clone().field("wait"));
+        cur = nc.delay(
+            cur,
+            clock,
+            w,
+            NodeLocation::Waiting,
+            &path.clone().field("wait"),
+        );
     }
     let flags = &info.outgoing[k];
     // A hash look-up: a linear search here made large graphs quadratic.
@@ -459,11 +481,10 @@ fn translate_node(
                         cur,
                         clock,
                         w,
-                        &format!("delay_{i}"),
+                        NodeLocation::Delay(i),
                         &rpath.clone().field("wait"),
                     );
                 }
-                let plp = &cx.system.plps[pi];
                 let info_p = &cx.plps[pi];
                 let mut updates = cur.updates;
                 updates.extend(nc.assignments(
@@ -474,7 +495,7 @@ fn translate_node(
                 let mut copies = Vec::new();
                 for (bi, bnd) in run.bindings.iter().enumerate() {
                     let bpath = rpath.clone().field("bindings").index(bi);
-                    let Some((pv, pk, _)) = info_p.params.get(&bnd.param).cloned() else {
+                    let Some(param) = info_p.params.get(&bnd.param) else {
                         nc.diags.push(
                             Diagnostic::error(
                                 Code::UnknownParameter,
@@ -485,10 +506,8 @@ fn translate_node(
                         );
                         continue;
                     };
-                    let output = plp
-                        .parameter(&bnd.param)
-                        .is_some_and(|p| p.kind == ParameterKind::Output);
-                    if output {
+                    let (pv, pk) = (param.var, param.kind);
+                    if param.output {
                         let target = match &bnd.value {
                             crate::expr::Expr::Var(v) => {
                                 nc.cx.target(&mut nc.diags, v, None, &bpath)
@@ -521,16 +540,20 @@ fn translate_node(
                 }
                 let status_p = Expr::var(info_p.status);
                 let running = nc.b.loc_for(
-                    Location::normal(format!("running_{i}")),
+                    Location::normal(NodeLocation::Running(i).name()),
                     "running",
                     &run.plp,
                 );
-                let ran =
-                    nc.b.loc_for(Location::committed(format!("ran_{i}")), "ran", &run.plp);
+                let ran = nc.b.loc_for(
+                    Location::committed(NodeLocation::Ran(i).name()),
+                    "ran",
+                    &run.plp,
+                );
                 let conflict = match conflict_at {
                     Some(l) => l,
                     None => {
-                        let l = nc.b.loc(Location::normal("start_conflict"), "trap");
+                        let l =
+                            nc.b.loc(Location::normal(NodeLocation::StartConflict.name()), "trap");
                         conflict_at = Some(l);
                         l
                     }
@@ -566,7 +589,10 @@ fn translate_node(
             }
             match next.as_deref().and_then(succ_index) {
                 Some(j) => {
-                    let fwd = nc.b.loc(Location::committed("forward"), "signal successor");
+                    let fwd = nc.b.loc(
+                        Location::committed(NodeLocation::Forward.name()),
+                        "signal successor",
+                    );
                     let mut u = cur.updates;
                     u.extend(flags.first().map(|f| Update::assign(*f, Expr::Bool(true))));
                     nc.b.edge(cur.at, fwd, EdgeSpec::guard(cur.guard).with_updates(u));
@@ -609,8 +635,10 @@ fn translate_node(
                 match (target, flag) {
                     (Some(j), Some(f)) => {
                         u.push(Update::assign(*f, Expr::Bool(true)));
-                        let bl =
-                            nc.b.loc(Location::committed(format!("branch_{bi}")), "branch taken");
+                        let bl = nc.b.loc(
+                            Location::committed(NodeLocation::Branch(bi).name()),
+                            "branch taken",
+                        );
                         nc.b.edge(bp, bl, EdgeSpec::updates(u).with_weight(w));
                         match info.go[j] {
                             Some(go) => nc.b.edge(bl, done, EdgeSpec::sync(Sync::send(go))),
@@ -645,8 +673,10 @@ fn translate_node(
                 match (target, flag) {
                     (Some(j), Some(f)) => {
                         u.push(Update::assign(*f, Expr::Bool(true)));
-                        let bl =
-                            nc.b.loc(Location::committed(format!("branch_{bi}")), "branch taken");
+                        let bl = nc.b.loc(
+                            Location::committed(NodeLocation::Branch(bi).name()),
+                            "branch taken",
+                        );
                         nc.b.edge(cur.at, bl, EdgeSpec::guard(guard).with_updates(u));
                         match info.go[j] {
                             Some(go) => nc.b.edge(bl, done, EdgeSpec::sync(Sync::send(go))),
@@ -660,7 +690,8 @@ fn translate_node(
             }
             let none = and(cur.guard.clone(), not(any(guards)));
             if none != Expr::Bool(false) {
-                let trap = nc.b.loc(Location::normal("no_branch"), "trap");
+                let trap =
+                    nc.b.loc(Location::normal(NodeLocation::NoBranch.name()), "trap");
                 nc.b.edge(cur.at, trap, EdgeSpec::guard(none));
             }
         }
@@ -677,7 +708,7 @@ fn translate_node(
             for (si, j) in signals.iter().enumerate() {
                 let Some(go) = info.go[*j] else { continue };
                 let fork = nc.b.loc(
-                    Location::committed(format!("fork_{si}")),
+                    Location::committed(NodeLocation::Fork(si).name()),
                     "starting successors",
                 );
                 nc.b.edge(at, fork, spec);
@@ -687,5 +718,10 @@ fn translate_node(
             nc.b.edge(at, done, spec);
         }
     }
-    (nc.b.finish(), nc.diags)
+    let aut = nc.b.finish();
+    debug_assert!(
+        aut.location_names().all(NodeLocation::could_name),
+        "a node location outside the vocabulary of `node_locations`"
+    );
+    (aut, nc.diags)
 }

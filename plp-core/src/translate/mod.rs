@@ -16,7 +16,9 @@
 //! with their diagnostics: the network, its names and the diagnostics do not
 //! depend on the number of threads. (A PLP that declares a variable of its own,
 //! the sample of an exact normal, gamma or lognormal runtime, is built again
-//! in order, so that its variable keeps its place.)
+//! in order, so that its variable keeps its place.) Node automata read only
+//! what the PLPs' translation recorded about them, so
+//! [`translate_releasing_plps`] can free the PLPs before building them.
 //!
 //! # Numbers
 //!
@@ -128,12 +130,16 @@ use serde::{Deserialize, Serialize};
 use crate::decimal::Decimal;
 use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 use crate::ir::{self, AutomatonId, ChannelId, ClockId, Network, VarId, VarKind, VarOrigin};
-use crate::model::{ConcurrentModule, PlpBody, ResourceUse, System, Value, VarType};
+use crate::model::{
+    ConcurrentModule, ControlGraph, ParameterKind, Plp, PlpBody, Resource, ResourceUse, System,
+    Value, VarType,
+};
 
 mod emit;
 mod graph;
 mod lower;
 mod names;
+mod node_locations;
 mod plp;
 mod query;
 mod runtime;
@@ -194,20 +200,106 @@ pub fn translate_with(
     system: &System,
     options: &TranslateOptions,
 ) -> Result<Translation, Diagnostics> {
+    translate_attempts(system, ModelPlps::Borrowed(&system.plps), options)
+}
+
+/// Translates a system as [`translate_with`] does, and frees its PLPs as
+/// soon as translation no longer needs them: once their automata are built
+/// and every global is named, before the control nodes' automata are
+/// built. The translation is the same; for a system of many PLPs the peak
+/// memory is lower by about their size. Afterwards `system.plps` is empty
+/// (the rest of the system is left as it was).
+///
+/// The PLPs are kept to the end when another attempt at naming might need
+/// them: when a global is named like a location (a variable `idle`, or
+/// `running_3`), it is renamed and everything is translated again.
+///
+/// # Errors
+/// As [`translate`].
+///
+/// ```
+/// use plp_core::reference::benchmarks;
+/// use plp_core::translate::{translate, translate_releasing_plps};
+/// let mut system = benchmarks::sequence(3).unwrap();
+/// let expected = translate(&system).unwrap();
+/// let t = translate_releasing_plps(&mut system, &Default::default()).unwrap();
+/// assert!(system.plps.is_empty());
+/// assert_eq!(t.network, expected.network);
+/// ```
+pub fn translate_releasing_plps(
+    system: &mut System,
+    options: &TranslateOptions,
+) -> Result<Translation, Diagnostics> {
+    let plps = std::mem::take(&mut system.plps);
+    translate_attempts(system, ModelPlps::Owned(plps), options)
+}
+
+/// The PLPs a translation reads: the system's own, or taken from it (and
+/// freed once the PLP automata are built).
+enum ModelPlps<'a> {
+    Borrowed(&'a [Plp]),
+    Owned(Vec<Plp>),
+    Released,
+}
+
+impl ModelPlps<'_> {
+    fn get(&self) -> Option<&[Plp]> {
+        match self {
+            ModelPlps::Borrowed(p) => Some(p),
+            ModelPlps::Owned(p) => Some(p),
+            ModelPlps::Released => None,
+        }
+    }
+
+    /// Frees owned PLPs, on another thread of the pool (freeing many PLPs
+    /// item by item takes a while); borrowed ones are left alone.
+    fn release(&mut self) {
+        if let ModelPlps::Owned(p) = self {
+            let p = std::mem::take(p);
+            *self = ModelPlps::Released;
+            rayon::spawn(move || drop(p));
+        }
+    }
+}
+
+/// Translates, naming the globals again when a model name equals a
+/// location name of the network (a variable called `main`): the first
+/// attempt finds such names, the next avoids them. The network is
+/// validated only once the names are settled: an attempt with a clash is
+/// ill-formed on purpose.
+fn translate_attempts(
+    system: &System,
+    mut plps: ModelPlps<'_>,
+    options: &TranslateOptions,
+) -> Result<Translation, Diagnostics> {
+    const ATTEMPTS: usize = 3;
     let mut avoid = HashSet::default();
-    // A model name may equal a location name of the network (a variable
-    // called `main`); the first attempt finds such names, the second avoids them.
-    // The network is validated only once the names are settled: an attempt
-    // with a clash is ill-formed on purpose.
-    for _ in 0..2 {
-        let t = Ctx::new(system, options, avoid.clone()).run()?;
-        let clashes = t.location_name_clashes();
+    let mut attempt = 1;
+    loop {
+        let Some(model_plps) = plps.get() else {
+            return Err(Diagnostics::from(Diagnostic::error(
+                Code::TranslateExpr,
+                "translation needed the PLPs again after freeing them (a bug in plp: please report it)",
+            )));
+        };
+        let built = Ctx::new(system, model_plps, options, avoid.clone()).build_plps(&system.graphs);
+        let needed_again = built.plps_needed_again();
+        let built = built.without_plps(system, options);
+        if !needed_again {
+            plps.release();
+        }
+        let t = built.finish()?;
+        let clashes = if attempt == ATTEMPTS {
+            HashSet::default()
+        } else {
+            t.location_name_clashes()
+        };
         if clashes.is_empty() {
             return t.validated();
         }
         avoid.extend(clashes);
+        attempt += 1;
     }
-    Ctx::new(system, options, avoid).run()?.validated()
 }
 
 /// Automata with more locations than this have their locations checked for
@@ -332,7 +424,18 @@ pub(crate) struct PlpInfo {
     pub done: ChannelId,
     pub status: VarId,
     pub clock: ClockId,
-    pub params: HashMap<String, (VarId, Kind, VarType)>,
+    pub params: HashMap<String, ParamInfo>,
+}
+
+/// What translation knows about one PLP parameter.
+#[derive(Debug, Clone)]
+pub(crate) struct ParamInfo {
+    /// Its variable.
+    pub var: VarId,
+    pub kind: Kind,
+    pub ty: VarType,
+    /// Whether the PLP writes it (an output) rather than reads it.
+    pub output: bool,
 }
 
 /// What translating one automaton reads: the system, the options and the
@@ -340,6 +443,9 @@ pub(crate) struct PlpInfo {
 /// (read-only) by the PLP automata, which are translated in parallel.
 pub(crate) struct Shared<'s> {
     pub system: &'s System,
+    /// The system's PLPs: read while their automata are built, and empty
+    /// from then on (see [`translate_releasing_plps`]).
+    pub model_plps: &'s [Plp],
     pub options: &'s TranslateOptions,
     pub scales: Scales,
     pub vars: HashMap<String, (VarId, Kind, VarType)>,
@@ -380,14 +486,14 @@ impl std::ops::DerefMut for Ctx<'_> {
 
 /// The common scale (digits after the point) of each resource's capacity
 /// and the quantities PLPs take of it, in one pass over the PLPs.
-fn resource_scales(system: &System) -> HashMap<String, u32> {
+fn resource_scales(resources: &[Resource], plps: &[Plp]) -> HashMap<String, u32> {
     let mut out: HashMap<String, u32> = HashMap::default();
-    for r in &system.resources {
+    for r in resources {
         // As `System::resource`, the first declaration of a name counts.
         out.entry(r.name.clone())
             .or_insert_with(|| r.capacity.map_or(0, Decimal::scale));
     }
-    for q in system.plps.iter().flat_map(|p| &p.resources) {
+    for q in plps.iter().flat_map(|p| &p.resources) {
         if let ResourceUse::Quantity(d) = q.usage
             && let Some(s) = out.get_mut(&q.resource)
         {
@@ -406,12 +512,18 @@ pub(crate) fn kind_of(ty: &VarType) -> Kind {
 }
 
 impl<'s> Ctx<'s> {
-    fn new(system: &'s System, options: &'s TranslateOptions, avoid: HashSet<String>) -> Ctx<'s> {
+    fn new(
+        system: &'s System,
+        model_plps: &'s [Plp],
+        options: &'s TranslateOptions,
+        avoid: HashSet<String>,
+    ) -> Ctx<'s> {
         Ctx {
             shared: Shared {
                 system,
+                model_plps,
                 options,
-                scales: Scales::of(system, &options.query_times),
+                scales: Scales::of_parts(system, model_plps, &options.query_times),
                 vars: HashMap::default(),
                 consts: HashMap::default(),
                 plps: Vec::new(),
@@ -563,9 +675,9 @@ impl Shared<'_> {
     pub fn resolver(&self, plp: Option<usize>) -> impl Fn(&str) -> Option<Resolved> + '_ {
         move |name: &str| {
             if let Some(i) = plp
-                && let Some((v, k, _)) = self.plps.get(i).and_then(|p| p.params.get(name))
+                && let Some(p) = self.plps.get(i).and_then(|p| p.params.get(name))
             {
-                return Some(Resolved::Var(*v, *k));
+                return Some(Resolved::Var(p.var, p.kind));
             }
             if let Some((v, k, _)) = self.vars.get(name) {
                 return Some(Resolved::Var(*v, *k));
@@ -671,7 +783,7 @@ impl Shared<'_> {
     }
 }
 
-impl Ctx<'_> {
+impl<'s> Ctx<'s> {
     /// The model's variables (claimed as one batch, their kinds made in
     /// parallel) and constants.
     fn declare_model(&mut self) {
@@ -768,10 +880,10 @@ impl Ctx<'_> {
     #[inline(never)]
     fn declare_plps(&mut self) {
         let system = self.system;
-        let n = system.plps.len();
+        let plps = self.model_plps;
+        let n = plps.len();
         // The kinds and diagnostics of the parameters' variables (in order).
-        let params: Vec<(Vec<VarKind>, Diagnostics)> = system
-            .plps
+        let params: Vec<(Vec<VarKind>, Diagnostics)> = plps
             .par_iter()
             .map(|p| {
                 let mut diags = Diagnostics::new();
@@ -798,9 +910,7 @@ impl Ctx<'_> {
             .collect();
         let mut claims: Vec<Claim> = {
             let alloc = &self.alloc;
-            system
-                .plps
-                .par_iter()
+            plps.par_iter()
                 .flat_map_iter(|p| {
                     [
                         alloc.prepare(p.name.as_str()),
@@ -819,13 +929,13 @@ impl Ctx<'_> {
                 .collect()
         };
         self.alloc.reserve(claims.len());
-        let parameters: usize = system.plps.iter().map(|p| p.parameters.len()).sum();
+        let parameters: usize = plps.iter().map(|p| p.parameters.len()).sum();
         self.net.reserve_declarations(n + parameters, n, 2 * n);
         // Ids: per PLP one status variable and its parameters, one clock,
         // two channels, its automaton at its index.
         let mut first_var = Vec::with_capacity(n);
         let mut next_var = self.net.vars().len();
-        for p in &system.plps {
+        for p in plps {
             first_var.push(next_var);
             next_var += 1 + p.parameters.len();
         }
@@ -838,14 +948,14 @@ impl Ctx<'_> {
             // Each PLP's names, apart.
             let mut names: Vec<&mut [Claim]> = Vec::with_capacity(n);
             let mut rest = claims;
-            for p in &system.plps {
+            for p in plps {
                 let (head, tail) = std::mem::take(&mut rest).split_at_mut(5 + p.parameters.len());
                 names.push(head);
                 rest = tail;
             }
             let vars: Vec<ir::VarDecl> = names
                 .par_iter_mut()
-                .zip(&system.plps)
+                .zip(plps)
                 .zip(&params)
                 .flat_map_iter(|((c, p), (kinds, _))| {
                     let status = ir::VarDecl::new(
@@ -892,7 +1002,7 @@ impl Ctx<'_> {
                 .collect();
             let infos: Vec<PlpInfo> = names
                 .par_iter_mut()
-                .zip(&system.plps)
+                .zip(plps)
                 .zip(&first_var)
                 .enumerate()
                 .map(|(i, ((c, p), &v))| PlpInfo {
@@ -908,11 +1018,12 @@ impl Ctx<'_> {
                         .map(|(k, param)| {
                             (
                                 param.name.clone(),
-                                (
-                                    VarId::from_index(v + 1 + k),
-                                    kind_of(&param.ty),
-                                    param.ty.clone(),
-                                ),
+                                ParamInfo {
+                                    var: VarId::from_index(v + 1 + k),
+                                    kind: kind_of(&param.ty),
+                                    ty: param.ty.clone(),
+                                    output: param.kind == ParameterKind::Output,
+                                },
                             )
                         })
                         .collect(),
@@ -923,15 +1034,12 @@ impl Ctx<'_> {
             index.reserve(n);
             // Entered in the order of the map's buckets; names of several
             // PLPs stay in PLP order, so the last one wins as before.
-            let order = bucket_order(
-                system.plps.par_iter().map(|p| p.name.as_str()),
-                index.capacity(),
-            );
+            let order = bucket_order(plps.par_iter().map(|p| p.name.as_str()), index.capacity());
             let ((), plp_index) = rayon::join(
                 || net.extend_globals(vars, clocks, channels),
                 || {
                     for i in order {
-                        index.insert(system.plps[i].name.clone(), i);
+                        index.insert(plps[i].name.clone(), i);
                     }
                     index
                 },
@@ -943,14 +1051,14 @@ impl Ctx<'_> {
         for (_, diags) in params {
             self.diags.extend(diags);
         }
-        if system.plps.iter().any(|p| p.complete_mutex) {
+        if plps.iter().any(|p| p.complete_mutex) {
             let n = self.alloc.claim("plps_running");
             let count = self.net.add_var(
                 ir::VarDecl::new(
                     n,
                     VarKind::Int {
                         lo: 0,
-                        hi: i64::try_from(system.plps.len())
+                        hi: i64::try_from(plps.len())
                             .unwrap_or(i64::from(i32::MAX))
                             .min(i64::from(i32::MAX)),
                         init: 0,
@@ -961,14 +1069,13 @@ impl Ctx<'_> {
             self.running_count = Some(count);
         }
         // Resources: a usage counter in units of the finest quantity.
-        self.resource_scales = resource_scales(system);
+        self.resource_scales = resource_scales(&system.resources, plps);
         for r in &system.resources {
             let cap = r.capacity.unwrap_or(Decimal::ONE);
             let path =
                 ModelPath::root().push(crate::diagnostic::PathItem::Resource(r.name.clone()));
             let cap_units = self.resource_units(cap, &r.name, &path);
-            let total: i64 = system
-                .plps
+            let total: i64 = plps
                 .iter()
                 .flat_map(|p| &p.resources)
                 .filter(|q| q.resource == r.name)
@@ -1001,7 +1108,7 @@ impl Ctx<'_> {
 
     /// Variables read by conditions that must take effect at once.
     fn compute_watched(&mut self) {
-        let system = self.system;
+        let plps = self.model_plps;
         let mut watched: HashSet<VarId> = HashSet::default();
         let note = |e: &ir::Expr, out: &mut HashSet<VarId>| {
             e.any_node(&mut |n| {
@@ -1011,7 +1118,7 @@ impl Ctx<'_> {
                 false
             });
         };
-        for (i, p) in system.plps.iter().enumerate() {
+        for (i, p) in plps.iter().enumerate() {
             let path = ModelPath::plp(&p.name);
             let mut conds: Vec<&crate::expr::Expr> = p.concurrency_conditions.iter().collect();
             match &p.body {
@@ -1061,7 +1168,10 @@ impl Ctx<'_> {
         self.watched = watched;
     }
 
-    fn run(mut self) -> Result<Translation, Diagnostics> {
+    /// Declares every global and builds the PLP automata: all that reads
+    /// the PLPs. The control nodes' automata are built next, by
+    /// [`PlpsBuilt::finish`].
+    fn build_plps<'g>(mut self, graphs: &'g [ControlGraph]) -> PlpsBuilt<'s, 'g> {
         self.declare_model();
         self.declare_plps();
         // Lowering during compute_watched only served to find names; real
@@ -1076,7 +1186,7 @@ impl Ctx<'_> {
         // result does not depend on the schedule. The few PLPs that declare a
         // variable of their own are built again, in order, declaring it.
         // Alike PLPs make alike automata, held once (`build_sharing_alike`).
-        let n = self.system.plps.len();
+        let n = self.model_plps.len();
         let first = self.net.next_automaton_id().index();
         let (shared, decls) = (&self.shared, self.net.declarations());
         let built: Vec<_> = build_sharing_alike(
@@ -1088,7 +1198,7 @@ impl Ctx<'_> {
         .collect();
         // Room for the PLP automata and then one automaton per control node:
         // the network adopts this table (see `Network::extend_automata`).
-        let nodes: usize = self.system.graphs.iter().map(|g| g.nodes.len()).sum();
+        let nodes: usize = graphs.iter().map(|g| g.nodes.len()).sum();
         let mut automata = Vec::with_capacity(built.len() + nodes);
         for (i, b) in built.into_iter().enumerate() {
             let (aut, diags) = match b {
@@ -1104,15 +1214,8 @@ impl Ctx<'_> {
             self.diags.extend(diags);
             automata.push(aut);
         }
-        // They enter the network while the control nodes are translated.
-        graph::translate_graphs(&mut self, &watched, automata);
-        self.watched = watched;
-        if self.diags.has_errors() {
-            return Err(self.diags);
-        }
-        let names = query::QueryNames::build(&mut self);
         let mut warnings = Diagnostics::new();
-        for p in &self.system.plps {
+        for p in self.model_plps {
             if !p.progress_measures.is_empty() {
                 warnings.push(
                     Diagnostic::warning(
@@ -1129,12 +1232,151 @@ impl Ctx<'_> {
                 );
             }
         }
+        let graph_infos = graph::declare_graphs(&mut self, graphs, automata.len());
+        PlpsBuilt {
+            cx: self,
+            watched,
+            plp_automata: automata,
+            graphs,
+            graph_infos,
+            warnings,
+        }
+    }
+}
+
+/// A translation whose globals are all declared and whose PLP automata
+/// are built: what is left, the control nodes' automata and the names for
+/// queries, reads neither the PLPs nor anything else of the system but its
+/// graphs.
+struct PlpsBuilt<'s, 'g> {
+    cx: Ctx<'s>,
+    watched: HashSet<VarId>,
+    plp_automata: Vec<ir::Automaton>,
+    graphs: &'g [ControlGraph],
+    graph_infos: Vec<graph::GraphInfo<'g>>,
+    warnings: Diagnostics,
+}
+
+impl<'g> PlpsBuilt<'_, 'g> {
+    /// Whether another attempt might be needed (a global name equals a
+    /// location name, see [`translate_attempts`]), and with it the PLPs:
+    /// a global is named like a location of a PLP automaton, or could be
+    /// named like a location of a node automaton (whose location names are
+    /// all of the forms in [`node_locations`]).
+    fn plps_needed_again(&self) -> bool {
+        let alloc = &self.cx.alloc;
+        alloc.any_name(node_locations::NodeLocation::could_name)
+            || self
+                .plp_automata
+                .par_iter()
+                .filter(|a| a.instance_of().is_none())
+                .any(|a| a.location_names().any(|l| alloc.is_taken(l)))
+    }
+
+    /// The same translation, reading `system` and `options` from now on and
+    /// no PLPs (so that they can be freed).
+    fn without_plps<'t>(
+        self,
+        system: &'t System,
+        options: &'t TranslateOptions,
+    ) -> PlpsBuilt<'t, 'g> {
+        let PlpsBuilt {
+            cx,
+            watched,
+            plp_automata,
+            graphs,
+            graph_infos,
+            warnings,
+        } = self;
+        PlpsBuilt {
+            cx: cx.reading(system, &[], options),
+            watched,
+            plp_automata,
+            graphs,
+            graph_infos,
+            warnings,
+        }
+    }
+
+    /// Builds the control nodes' automata (the PLP automata enter the
+    /// network meanwhile) and ends the translation.
+    fn finish(self) -> Result<Translation, Diagnostics> {
+        let PlpsBuilt {
+            mut cx,
+            watched,
+            plp_automata,
+            graphs,
+            graph_infos,
+            warnings,
+        } = self;
+        graph::build_node_automata(&mut cx, graphs, graph_infos, &watched, plp_automata);
+        cx.watched = watched;
+        if cx.diags.has_errors() {
+            return Err(cx.diags);
+        }
+        let names = query::QueryNames::build(&mut cx);
         Ok(Translation {
-            network: self.net,
-            scales: self.shared.scales,
-            options: self.shared.options.clone(),
+            network: cx.net,
+            scales: cx.shared.scales,
+            options: cx.shared.options.clone(),
             warnings,
             names,
         })
+    }
+}
+
+impl Ctx<'_> {
+    /// The same translation under way, reading these instead.
+    fn reading<'t>(
+        self,
+        system: &'t System,
+        model_plps: &'t [Plp],
+        options: &'t TranslateOptions,
+    ) -> Ctx<'t> {
+        let Ctx {
+            shared,
+            net,
+            alloc,
+            watched,
+            diags,
+            node_auts,
+            graph_busy,
+        } = self;
+        let Shared {
+            system: _,
+            model_plps: _,
+            options: _,
+            scales,
+            vars,
+            consts,
+            plps,
+            plp_index,
+            resources,
+            resource_scales,
+            running_count,
+            changed,
+        } = shared;
+        Ctx {
+            shared: Shared {
+                system,
+                model_plps,
+                options,
+                scales,
+                vars,
+                consts,
+                plps,
+                plp_index,
+                resources,
+                resource_scales,
+                running_count,
+                changed,
+            },
+            net,
+            alloc,
+            watched,
+            diags,
+            node_auts,
+            graph_busy,
+        }
     }
 }

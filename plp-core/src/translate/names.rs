@@ -302,6 +302,14 @@ impl NameAllocator {
             .find(hash(name), |&k| self.names.get(k) == name)
             .is_some()
     }
+
+    /// Whether some name handed out satisfies `test` (the names are
+    /// tested in parallel, in no particular order).
+    pub fn any_name(&self, test: impl Fn(&str) -> bool + Sync) -> bool {
+        (0..self.names.ends.len())
+            .into_par_iter()
+            .any(|k| test(self.names.get(k)))
+    }
 }
 
 #[cfg(test)]

@@ -107,7 +107,7 @@ fn translate_one<'d>(
     i: usize,
     declarer: Declarer<'d>,
 ) -> (Automaton, Diagnostics, Declarer<'d>) {
-    let plp = &cx.system.plps[i];
+    let plp = &cx.model_plps[i];
     let info = &cx.plps[i];
     let aut = Automaton::new(
         info.aut_name.clone(),
@@ -1360,7 +1360,7 @@ impl PlpCx<'_, '_, '_> {
         self.cx.plps[self.i]
             .params
             .get(name)
-            .map(|(_, _, t)| t.clone())
+            .map(|p| p.ty.clone())
             .or_else(|| self.cx.vars.get(name).map(|(_, _, t)| t.clone()))
             .unwrap_or(VarType::Bool)
     }

@@ -127,8 +127,8 @@ impl Translation {
                     "t" => return Some(Resolved::Clock(p.clock)),
                     _ => {}
                 }
-                if let Some((v, k, _)) = p.params.get(tail) {
-                    return Some(Resolved::Var(*v, *k));
+                if let Some(q) = p.params.get(tail) {
+                    return Some(Resolved::Var(q.var, q.kind));
                 }
                 if let Some(r) = location(&p.aut_name, tail) {
                     return Some(r);

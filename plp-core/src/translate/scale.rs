@@ -40,6 +40,12 @@ impl Scales {
     /// Computes the scales of a system, also making the given extra time
     /// literals (query bounds) exact.
     pub fn of(system: &System, extra_times: &[Decimal]) -> Scales {
+        Scales::of_parts(system, &system.plps, extra_times)
+    }
+
+    /// [`Scales::of`] a system whose PLPs are `plps` (the system's own
+    /// are not read).
+    pub(crate) fn of_parts(system: &System, plps: &[Plp], extra_times: &[Decimal]) -> Scales {
         // PLP by PLP (in parallel when there are many): the scales are
         // maxima, so the order does not matter.
         let of_plp = |plp: &Plp| {
@@ -50,12 +56,10 @@ impl Scales {
             (time.exponent, value)
         };
         let max = |a: (u32, u32), b: (u32, u32)| (a.0.max(b.0), a.1.max(b.1));
-        let (plp_time, plp_value) = if system.plps.len() < PARALLEL_MIN_PLPS {
-            system.plps.iter().map(of_plp).fold((0, 0), max)
+        let (plp_time, plp_value) = if plps.len() < PARALLEL_MIN_PLPS {
+            plps.iter().map(of_plp).fold((0, 0), max)
         } else {
-            system
-                .plps
-                .par_iter()
+            plps.par_iter()
                 .with_min_len(PARALLEL_MIN_PLPS / 4)
                 .map(of_plp)
                 .reduce(|| (0, 0), max)

@@ -449,7 +449,7 @@ fn cpu_seconds() -> Option<f64> {
 /// The child: load (or build), validate, translate, write; one JSON line.
 fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
     let t = Instant::now();
-    let (system, warnings) = match args.from {
+    let (mut system, warnings) = match args.from {
         From::Xml => {
             let p = plp::xml::load_project(
                 args.dir.join("plps"),
@@ -477,7 +477,8 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
     let validate = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let model = Model::new(&system, &[])?;
+    // As `plp compile` does: the PLPs are freed once their automata are built.
+    let model = Model::with_options_releasing_plps(&mut system, &[], Default::default())?;
     let translate = t.elapsed().as_secs_f64();
     let translate_peak = peak_rss_kb();
 

@@ -112,18 +112,19 @@ fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics>
         query_times: Vec::new(),
     };
     let queries: Vec<&str> = out.queries.iter().map(String::as_str).collect();
-    let model = crate::background_free::while_freeing(warnings, || {
-        Model::with_options(&loaded.system, &queries, options)
-    })?;
-    if !model.translation.warnings.is_empty() {
-        crate::print_diagnostics(&model.translation.warnings);
-    }
     let system = &loaded.system;
     let counts = format!(
         "{} PLPs, {} control nodes",
         system.plps.len(),
         system.graphs.iter().map(|g| g.nodes.len()).sum::<usize>()
     );
+    // The PLPs are freed as soon as their automata are built.
+    let model = crate::background_free::while_freeing(warnings, || {
+        Model::with_options_releasing_plps(&mut loaded.system, &queries, options)
+    })?;
+    if !model.translation.warnings.is_empty() {
+        crate::print_diagnostics(&model.translation.warnings);
+    }
     // The system is not needed any more: it is freed while the writer runs.
     crate::background_free::while_freeing(loaded, || {
         model.write_uppaal_file(&out.output, &out.write_options())
