@@ -608,21 +608,39 @@ impl std::error::Error for Diagnostic {}
 /// assert!(all.has_errors());
 /// assert_eq!(all.len(), 2);
 /// ```
+///
+/// A collection can also count warnings it does not hold
+/// ([`Diagnostics::keep_per_code`]): they are counted wherever warnings
+/// are, in its display among them.
 #[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Diagnostics(pub Vec<Diagnostic>);
+pub struct Diagnostics(
+    pub Vec<Diagnostic>,
+    /// Warnings counted but not held.
+    #[serde(default)]
+    OmittedWarnings,
+);
 
 impl Diagnostics {
     /// No diagnostics.
     pub fn new() -> Diagnostics {
-        Diagnostics(Vec::new())
+        Diagnostics(Vec::new(), OmittedWarnings::new())
     }
     /// Adds one.
     pub fn push(&mut self, d: Diagnostic) {
         self.0.push(d);
     }
-    /// Adds all of another collection.
+    /// Adds all of another collection (the diagnostics; to keep another
+    /// collection's count of warnings it does not hold, use
+    /// [`Diagnostics::append`]).
     pub fn extend(&mut self, other: impl IntoIterator<Item = Diagnostic>) {
         self.0.extend(other);
+    }
+    /// Adds another collection: its diagnostics and the warnings it counts
+    /// without holding them.
+    pub fn append(&mut self, other: Diagnostics) {
+        let Diagnostics(items, omitted) = other;
+        self.0.extend(items);
+        self.1.merge(&omitted);
     }
     /// Whether any is an error.
     pub fn has_errors(&self) -> bool {
@@ -636,13 +654,26 @@ impl Diagnostics {
     pub fn warnings(&self) -> impl Iterator<Item = &Diagnostic> {
         self.0.iter().filter(|d| !d.is_error())
     }
-    /// How many there are.
+    /// How many there are (held; see [`Diagnostics::omitted`] for the
+    /// warnings counted without being held).
     pub fn len(&self) -> usize {
         self.0.len()
     }
-    /// Whether there are none.
+    /// The warnings counted but not held, per code.
+    pub fn omitted(&self) -> &OmittedWarnings {
+        &self.1
+    }
+    /// Counts warnings as left out, without holding them.
+    pub fn count_omitted(&mut self, omitted: &OmittedWarnings) {
+        self.1.merge(omitted);
+    }
+    /// How many warnings there were: held, and counted without being held.
+    pub fn warning_count(&self) -> usize {
+        self.warnings().count() + self.1.total()
+    }
+    /// Whether there are none (held or counted).
     pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
+        self.0.is_empty() && self.1.is_empty()
     }
     /// Iterates over them.
     pub fn iter(&self) -> std::slice::Iter<'_, Diagnostic> {
@@ -664,7 +695,7 @@ impl Diagnostics {
 
 impl From<Diagnostic> for Diagnostics {
     fn from(d: Diagnostic) -> Self {
-        Diagnostics(vec![d])
+        Diagnostics(vec![d], OmittedWarnings::new())
     }
 }
 
@@ -686,7 +717,7 @@ impl<'a> IntoIterator for &'a Diagnostics {
 
 impl FromIterator<Diagnostic> for Diagnostics {
     fn from_iter<I: IntoIterator<Item = Diagnostic>>(iter: I) -> Self {
-        Diagnostics(iter.into_iter().collect())
+        Diagnostics(iter.into_iter().collect(), OmittedWarnings::new())
     }
 }
 
@@ -721,6 +752,104 @@ impl Diagnostics {
             per_code,
         }
     }
+
+    /// Keeps every error and the first `per_code` warnings of each code,
+    /// in order, and counts the rest as omitted ([`Diagnostics::omitted`]):
+    /// the display shows the same, the memory is given back.
+    ///
+    /// ```
+    /// use plp_core::diagnostic::{Code, Diagnostic, Diagnostics};
+    /// let all: Diagnostics = (0..10)
+    ///     .map(|i| Diagnostic::warning(Code::UnknownName, format!("`x{i}` is unknown")))
+    ///     .chain([Diagnostic::error(Code::UnknownPlp, "no PLP named `go`")])
+    ///     .collect();
+    /// let mut kept = all.clone();
+    /// kept.keep_per_code(3);
+    /// assert_eq!(kept.len(), 4);
+    /// assert_eq!(kept.omitted().count(Code::UnknownName), 7);
+    /// assert_eq!(kept.warning_count(), 10);
+    /// assert_eq!(kept.folded(3).to_string(), all.folded(3).to_string());
+    /// ```
+    pub fn keep_per_code(&mut self, per_code: usize) {
+        let mut kept: HashMap<Code, usize> = HashMap::new();
+        let mut omitted = OmittedWarnings::new();
+        self.0.retain(|d| {
+            if d.is_error() {
+                return true;
+            }
+            let n = kept.entry(d.code).or_insert(0);
+            if *n < per_code {
+                *n += 1;
+                true
+            } else {
+                omitted.add(d.code, 1);
+                false
+            }
+        });
+        if !omitted.is_empty() {
+            self.0.shrink_to_fit();
+            self.1.merge(&omitted);
+        }
+    }
+}
+
+/// How many warnings of each code were left out of a collection of
+/// diagnostics ([`Diagnostics::keep_per_code`], or a loader told to keep
+/// only the first few of each code), with the codes in the order they
+/// were first left out.
+///
+/// ```
+/// use plp_core::diagnostic::{Code, OmittedWarnings};
+/// let mut o = OmittedWarnings::new();
+/// o.add(Code::UnknownName, 5);
+/// o.add(Code::TypeMismatch, 1);
+/// o.add(Code::UnknownName, 2);
+/// assert_eq!(o.count(Code::UnknownName), 7);
+/// assert_eq!(o.total(), 8);
+/// ```
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct OmittedWarnings(Vec<(Code, usize)>);
+
+impl OmittedWarnings {
+    /// None left out.
+    pub fn new() -> OmittedWarnings {
+        OmittedWarnings(Vec::new())
+    }
+    /// Counts `n` more warnings of `code` as left out.
+    pub fn add(&mut self, code: Code, n: usize) {
+        if n == 0 {
+            return;
+        }
+        match self.0.iter_mut().find(|(c, _)| *c == code) {
+            Some((_, k)) => *k += n,
+            None => self.0.push((code, n)),
+        }
+    }
+    /// Adds the counts of another.
+    pub fn merge(&mut self, other: &OmittedWarnings) {
+        for &(code, n) in &other.0 {
+            self.add(code, n);
+        }
+    }
+    /// How many warnings of `code` were left out.
+    pub fn count(&self, code: Code) -> usize {
+        self.0
+            .iter()
+            .find(|(c, _)| *c == code)
+            .map_or(0, |(_, n)| *n)
+    }
+    /// How many warnings were left out in all.
+    pub fn total(&self) -> usize {
+        self.0.iter().map(|(_, n)| n).sum()
+    }
+    /// Whether none was left out.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+    /// Each code with its count, in the order the codes were first left out.
+    pub fn iter(&self) -> impl Iterator<Item = (Code, usize)> + '_ {
+        self.0.iter().copied()
+    }
 }
 
 /// [`Diagnostics::folded`]: the display with repeated warnings counted.
@@ -733,17 +862,16 @@ pub struct Folded<'a> {
 impl fmt::Display for Folded<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut shown: HashMap<Code, usize> = HashMap::new();
-        let mut folded: Vec<(Code, usize)> = Vec::new();
+        // Warnings not shown, per code, in the order they were first left
+        // out; then those the collection counts without holding them.
+        let mut folded = OmittedWarnings::new();
         let mut first = true;
         for d in &self.all.0 {
             if !d.is_error() {
                 let n = shown.entry(d.code).or_insert(0);
                 *n += 1;
                 if *n > self.per_code {
-                    match folded.iter_mut().find(|(c, _)| *c == d.code) {
-                        Some((_, k)) => *k += 1,
-                        None => folded.push((d.code, 1)),
-                    }
+                    folded.add(d.code, 1);
                     continue;
                 }
             }
@@ -753,7 +881,8 @@ impl fmt::Display for Folded<'_> {
             first = false;
             write!(f, "{d}")?;
         }
-        for (code, k) in &folded {
+        folded.merge(&self.all.1);
+        for (code, k) in folded.iter() {
             if !first {
                 f.write_str("\n\n")?;
             }
@@ -765,8 +894,8 @@ impl fmt::Display for Folded<'_> {
             )?;
         }
         let errors = self.all.errors().count();
-        let warnings = self.all.len() - errors;
-        if !self.all.0.is_empty() {
+        let warnings = self.all.warning_count();
+        if !first {
             write!(f, "\n\n{errors} error(s), {warnings} warning(s)")?;
         }
         Ok(())
@@ -776,6 +905,52 @@ impl fmt::Display for Folded<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn kept_warnings_display_as_all_of_them() {
+        // Errors between warnings of several codes, codes first folded in
+        // another order than they first appear.
+        let w = |code, i: usize| Diagnostic::warning(code, format!("w{i}"));
+        let mut all = Diagnostics::new();
+        for i in 0..12 {
+            all.push(w(Code::UnknownName, i));
+            if i % 4 == 0 {
+                all.push(Diagnostic::error(Code::UnknownPlp, format!("e{i}")));
+            }
+            if i > 6 {
+                all.push(w(Code::TypeMismatch, i));
+            }
+        }
+        all.push(w(Code::SkippedFile, 99));
+        for k in [0, 1, 2, 3, 5, 100] {
+            let mut kept = all.clone();
+            kept.keep_per_code(k);
+            assert_eq!(kept.errors().count(), 3);
+            assert_eq!(kept.warning_count(), all.warning_count());
+            assert_eq!(kept.to_string().matches("error[").count(), 3);
+            assert_eq!(
+                kept.folded(k).to_string(),
+                all.folded(k).to_string(),
+                "k = {k}"
+            );
+            // Cutting again keeps the count.
+            let mut again = kept.clone();
+            again.keep_per_code(k);
+            assert_eq!(again, kept);
+            // Appended to another collection, the count goes along.
+            let mut other = Diagnostics::from(Diagnostic::error(Code::UnknownPlp, "first"));
+            other.append(kept.clone());
+            assert_eq!(other.warning_count(), all.warning_count());
+        }
+        let mut none = all.clone();
+        none.keep_per_code(0);
+        assert!(none.warnings().next().is_none() && !none.is_empty());
+        assert!(
+            none.folded(3)
+                .to_string()
+                .ends_with("3 error(s), 18 warning(s)")
+        );
+    }
 
     #[test]
     fn a_cloned_path_extends_in_place_and_equals_the_original() {

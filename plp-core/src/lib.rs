@@ -25,5 +25,5 @@ pub mod validate;
 pub use builder::prelude;
 pub use builder::{ControlGraphBuilder, PlpBuilder, SystemBuilder};
 pub use decimal::Decimal;
-pub use diagnostic::{Code, Diagnostic, Diagnostics, ModelPath, Severity};
+pub use diagnostic::{Code, Diagnostic, Diagnostics, ModelPath, OmittedWarnings, Severity};
 pub use query::{Query, parse_query};

@@ -125,7 +125,7 @@ use rayon::prelude::*;
 pub use config::{Configuration, Settings, read_configurations_str};
 pub use graph::{GraphFile, read_control_graph_str};
 pub use plp::{PlpDecls, PlpFile, read_plp_str};
-pub use project::{Project, assemble};
+pub use project::{LoadOptions, Project, assemble, assemble_with};
 pub use scope::{Lenient, NameRef, PredicateUse};
 
 /// The PLP documents of a directory, and notes about the files skipped.
@@ -397,6 +397,33 @@ pub fn load_project(
     control_graph: impl AsRef<Path>,
     configurations: impl AsRef<Path>,
 ) -> Result<Project, Diagnostics> {
+    load_project_with(
+        plp_dir,
+        control_graph,
+        configurations,
+        &LoadOptions::default(),
+    )
+}
+
+/// [`load_project`], with options: for instance keeping only the first
+/// few warnings of each code, as `plp compile` does unless it is given
+/// `--all-warnings`.
+///
+/// ```no_run
+/// let options = plp_xml::LoadOptions { warnings_per_code: Some(3) };
+/// let p = plp_xml::load_project_with("ex/plps", "ex/control_graph.xml", "ex/configurations.xml", &options).unwrap();
+/// // The first 3 of each code, and a line counting the rest.
+/// eprintln!("{}", p.warnings.folded(3));
+/// ```
+///
+/// # Errors
+/// As [`load_project`].
+pub fn load_project_with(
+    plp_dir: impl AsRef<Path>,
+    control_graph: impl AsRef<Path>,
+    configurations: impl AsRef<Path>,
+    options: &LoadOptions,
+) -> Result<Project, Diagnostics> {
     let graph_path = control_graph.as_ref();
     let name = graph_path
         .parent()
@@ -418,7 +445,7 @@ pub fn load_project(
         },
         || read_plp_dir(dir_path),
     );
-    finish(dir, graph, config, &name)
+    finish(dir, graph, config, &name, options)
 }
 
 /// [`load_project`] from texts: `(text, file name)` for each PLP document,
@@ -435,7 +462,7 @@ pub fn load_project_from_strs(
     let dir = read_plp_strs(plps);
     let graph = read_control_graph_str(control_graph.0, control_graph.1);
     let config = read_configurations_str(configurations.0, configurations.1);
-    finish(dir, graph, config, name)
+    finish(dir, graph, config, name, &LoadOptions::default())
 }
 
 fn finish(
@@ -443,9 +470,10 @@ fn finish(
     graph: Result<GraphFile, Diagnostics>,
     config: Result<Configuration, Diagnostics>,
     name: &str,
+    options: &LoadOptions,
 ) -> Result<Project, Diagnostics> {
     match (dir, graph, config) {
-        (Ok(dir), Ok(graph), Ok(config)) => assemble(dir, graph, config, name),
+        (Ok(dir), Ok(graph), Ok(config)) => assemble_with(dir, graph, config, name, options),
         (dir, graph, config) => {
             let mut all = Diagnostics::new();
             for r in [dir.err(), graph.err(), config.err()].into_iter().flatten() {

@@ -73,7 +73,7 @@
 
 use indexmap::IndexMap;
 use plp_core::Decimal;
-use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
+use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath, OmittedWarnings};
 use plp_core::expr::{Assignment, BinOp, Expr};
 use plp_core::hash::{FxBuildHasher, HashMap, HashSet};
 use plp_core::model::{
@@ -101,8 +101,30 @@ pub struct Project {
     pub system: System,
     /// The configuration's settings.
     pub settings: Settings,
-    /// Warnings from every file and from assembly.
+    /// Warnings from every file and from assembly (under
+    /// [`LoadOptions::warnings_per_code`], the first few of each code, and
+    /// the count of the rest: [`Diagnostics::omitted`]).
     pub warnings: Diagnostics,
+}
+
+/// How a project is loaded.
+///
+/// ```
+/// use plp_xml::LoadOptions;
+/// // Keep every error, but only the first 3 warnings of each code: the
+/// // rest are counted (`Diagnostics::omitted`).
+/// let options = LoadOptions { warnings_per_code: Some(3) };
+/// assert_eq!(LoadOptions::default().warnings_per_code, None);
+/// # let _ = options;
+/// ```
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// Keep only the first this many warnings of each code (in the order
+    /// they are reported) and count the rest; `None` keeps all. A system of
+    /// 90,000 generated PLPs can carry the same warning 90,000 times: the
+    /// ones not kept are mostly not even made, which saves their time and
+    /// memory. Errors are always kept.
+    pub warnings_per_code: Option<usize>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -191,6 +213,20 @@ pub fn assemble(
     config: Configuration,
     name: &str,
 ) -> Result<Project, Diagnostics> {
+    assemble_with(dir, graph, config, name, &LoadOptions::default())
+}
+
+/// [`assemble`], with options.
+///
+/// # Errors
+/// As [`assemble`].
+pub fn assemble_with(
+    dir: PlpDir,
+    graph: GraphFile,
+    config: Configuration,
+    name: &str,
+    options: &LoadOptions,
+) -> Result<Project, Diagnostics> {
     let PlpDir {
         mut plps,
         decls: mut files,
@@ -215,6 +251,12 @@ pub fn assemble(
     }
     a.diags.extend(config.warnings.iter().cloned());
     a.diags.extend(graph.warnings.iter().cloned());
+    let keep_first = |diags: &mut Diagnostics| {
+        if let Some(k) = options.warnings_per_code {
+            diags.keep_per_code(k);
+        }
+    };
+    keep_first(&mut a.diags);
 
     // PLP names are unique.
     let mut seen: HashMap<&str, &str> = plp_core::hash::map_with_capacity(plps.len());
@@ -300,28 +342,35 @@ pub fn assemble(
     let plp_names: PlpNames = PlpNames {
         list: plps.iter().map(|p| p.name.clone()).collect(),
     };
+    let gate = options
+        .warnings_per_code
+        .map(|k| WarningGate::new(k, &a.diags));
     let NameChecks {
         diags: plp_diags,
         mut used,
         mut evidence,
+        omitted: gated,
     } = {
-        let a = &a;
-        let check = |mut acc: NameChecks, (plp, f): (&mut Plp, &mut PlpDecls)| {
-            a.check_plp_names(plp, f, &plp_names, &mut acc);
+        let (a, gate) = (&a, gate.as_ref());
+        let check = |mut acc: NameChecks, (i, (plp, f)): (usize, (&mut Plp, &mut PlpDecls))| {
+            a.check_plp_names(plp, f, &plp_names, (gate, i), &mut acc);
             acc
         };
         if plps.len() < PARALLEL_MIN_PLPS {
             plps.iter_mut()
                 .zip(&mut files)
+                .enumerate()
                 .fold(NameChecks::default(), check)
         } else {
             plps.par_iter_mut()
                 .zip(files.par_iter_mut())
+                .enumerate()
                 .with_min_len(PARALLEL_MIN_LEN)
                 .fold(NameChecks::default, check)
                 .reduce(NameChecks::default, NameChecks::merge)
         }
     };
+    drop(gate);
     // Room for every diagnostic of the PLPs, reserved at once: growing a
     // list of many warnings by doubling would hold two copies at its peak.
     a.diags
@@ -330,6 +379,8 @@ pub fn assemble(
     for d in plp_diags {
         a.diags.extend(d);
     }
+    a.diags.count_omitted(&gated);
+    keep_first(&mut a.diags);
     a.check_graph_names(&mut graph, &files, &plp_names, &mut used);
     for (n, pos) in &config_created {
         if !used.contains(n) {
@@ -445,6 +496,7 @@ pub fn assemble(
         plps,
         graphs: vec![graph.graph],
     };
+    keep_first(&mut a.diags);
     if a.diags.has_errors() {
         return Err(a.diags);
     }
@@ -945,6 +997,7 @@ impl Assembler {
         plp: &mut Plp,
         f: &mut PlpDecls,
         plps: &PlpNames,
+        (gate, index): (Option<&WarningGate>, usize),
         acc: &mut NameChecks,
     ) {
         let mut diags: Vec<Diagnostic> = Vec::new();
@@ -956,6 +1009,19 @@ impl Assembler {
         for r in refs {
             if self.is_global(&r.name) {
                 acc.used.insert(r.name);
+                continue;
+            }
+            // A lenient name is a warning: one that cannot be among the
+            // warnings kept is counted, not made.
+            if r.lenient.is_some() && gate.is_some_and(|g| !g.admit(Code::UnknownName, index)) {
+                match r.lenient {
+                    Some(Lenient::ProgressMeasure(m)) if !dropped.contains(&m) => dropped.push(m),
+                    Some(Lenient::FailureMode(j)) if !dropped_effects.contains(&j) => {
+                        dropped_effects.push(j);
+                    }
+                    _ => {}
+                }
+                acc.omitted.add(Code::UnknownName, 1);
                 continue;
             }
             let mut d = self.unknown_name(&r, &f.file, path.clone());
@@ -1653,6 +1719,8 @@ struct NameChecks {
     used: HashSet<String>,
     /// The literals met by each variable.
     evidence: Evidence,
+    /// Warnings not made ([`WarningGate`]).
+    omitted: OmittedWarnings,
 }
 
 impl NameChecks {
@@ -1664,7 +1732,73 @@ impl NameChecks {
         }
         self.used.extend(later.used);
         self.evidence.append(later.evidence);
+        self.omitted.merge(&later.omitted);
         self
+    }
+}
+
+/// Decides, while PLPs are checked in parallel, which warnings cannot be
+/// among the first `per_code` of their code in the final list, so that
+/// they are counted instead of made. The final list has the warnings found
+/// before the PLP checks, then each PLP's in PLP order; a warning of PLP
+/// `i` is left out only when `per_code` warnings of its code are known at
+/// earlier places (warnings found before count as place 0, PLP `i` as
+/// `i + 1`). Every warning it lets through is made and kept in order, and
+/// [`Diagnostics::keep_per_code`] then trims the list exactly.
+struct WarningGate {
+    per_code: usize,
+    /// Per code, the earliest places of the warnings let through, sorted
+    /// (at most `per_code` of them).
+    earliest: std::sync::Mutex<Vec<(Code, Vec<usize>)>>,
+}
+
+impl WarningGate {
+    fn new(per_code: usize, before: &Diagnostics) -> WarningGate {
+        let gate = WarningGate {
+            per_code,
+            earliest: std::sync::Mutex::new(Vec::new()),
+        };
+        for d in before.warnings() {
+            gate.note(d.code, 0);
+        }
+        gate
+    }
+
+    /// Whether a warning of `code` found by PLP `plp` can be among the
+    /// first `per_code` (it is noted if so).
+    fn admit(&self, code: Code, plp: usize) -> bool {
+        self.note(code, plp + 1)
+    }
+
+    fn note(&self, code: Code, place: usize) -> bool {
+        if self.per_code == 0 {
+            return false;
+        }
+        // A poisoned lock only means another check panicked; the places
+        // noted are still sound.
+        let mut earliest = self
+            .earliest
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        let k = match earliest.iter().position(|(c, _)| *c == code) {
+            Some(k) => k,
+            None => {
+                earliest.push((code, Vec::with_capacity(self.per_code)));
+                earliest.len() - 1
+            }
+        };
+        let Some((_, places)) = earliest.get_mut(k) else {
+            return true;
+        };
+        if places.len() >= self.per_code
+            && places.get(self.per_code - 1).is_some_and(|&p| p < place)
+        {
+            return false;
+        }
+        let at = places.partition_point(|&p| p <= place);
+        places.insert(at, place);
+        places.truncate(self.per_code);
+        true
     }
 }
 

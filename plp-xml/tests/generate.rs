@@ -247,3 +247,54 @@ fn sequence_of_1_is_the_scalability_example() {
     let g = write_sequence(1, &dir.0).expect("writes");
     matches_example(&g, &examples.join("example_scalability_test"));
 }
+
+/// A generated sequence gives a PLP0002 warning per PLP (its failure
+/// mode's effects name an undeclared variable). Loaded keeping the first
+/// `k` warnings of each code, the project is the same and its warnings are
+/// exactly the first `k` of each code of the full list, the rest counted:
+/// also when glue files' notes, found before any PLP is checked, are cut
+/// too, and when the PLPs are checked in parallel.
+#[test]
+fn keeping_the_first_warnings_of_each_code_keeps_exactly_those() {
+    use plp_core::diagnostic::Code;
+    use plp_xml::{LoadOptions, load_project_with};
+    let dir = TempDir::new("warnings");
+    let g = write_sequence(300, &dir.0).expect("writes");
+    for i in 0..5 {
+        std::fs::write(g.plp_dir.join(format!("glue_{i}.xml")), "<glue/>\n").expect("writes");
+    }
+    let load = |warnings_per_code| {
+        load_project_with(
+            &g.plp_dir,
+            &g.control_graph,
+            &g.configurations,
+            &LoadOptions { warnings_per_code },
+        )
+        .unwrap_or_else(|e| panic!("loads:\n{e}"))
+    };
+    let all = load(None);
+    assert!(all.warnings.omitted().is_empty());
+    let count = |code| all.warnings.iter().filter(|d| d.code == code).count();
+    assert_eq!(count(Code::UnknownName), 300, "{}", all.warnings.folded(3));
+    assert_eq!(count(Code::SkippedFile), 5);
+    for k in [0, 1, 3, 400] {
+        let kept = load(Some(k));
+        assert_eq!(kept.system, all.system, "k = {k}");
+        let mut expected = all.warnings.clone();
+        expected.keep_per_code(k);
+        assert_eq!(kept.warnings.0, expected.0, "k = {k}");
+        for code in [Code::UnknownName, Code::SkippedFile] {
+            assert_eq!(
+                kept.warnings.omitted().count(code),
+                count(code).saturating_sub(k),
+                "k = {k}, {code}"
+            );
+        }
+        assert_eq!(kept.warnings.warning_count(), all.warnings.warning_count());
+        assert_eq!(
+            kept.warnings.folded(k).to_string(),
+            all.warnings.folded(k).to_string(),
+            "k = {k}"
+        );
+    }
+}

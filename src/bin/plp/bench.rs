@@ -383,6 +383,9 @@ fn run_child(
     if args.compact {
         cmd.arg("--compact");
     }
+    if crate::load_options().warnings_per_code.is_none() {
+        cmd.arg("--all-warnings");
+    }
     let out = cmd.output().map_err(|e| {
         error(
             format!("cannot run `{}`: {e}", exe.display()),
@@ -451,10 +454,11 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
     let t = Instant::now();
     let (mut system, warnings) = match args.from {
         From::Xml => {
-            let p = plp::xml::load_project(
+            let p = plp::xml::load_project_with(
                 args.dir.join("plps"),
                 args.dir.join("control_graph.xml"),
                 args.dir.join("configurations.xml"),
+                &crate::load_options(),
             )?;
             (p.system, p.warnings)
         }

@@ -40,6 +40,14 @@ static ALL_WARNINGS: AtomicBool = AtomicBool::new(false);
 /// How many warnings of one code are printed without `--all-warnings`.
 const WARNINGS_PER_CODE: usize = 3;
 
+/// How the original tool's inputs are loaded: unless `--all-warnings` was
+/// given, only the warnings that are printed are kept (the rest counted).
+pub fn load_options() -> plp::xml::LoadOptions {
+    plp::xml::LoadOptions {
+        warnings_per_code: (!ALL_WARNINGS.load(Ordering::Relaxed)).then_some(WARNINGS_PER_CODE),
+    }
+}
+
 /// Prints diagnostics to stderr: every error, and the warnings folded per
 /// code unless `--all-warnings` was given.
 pub fn print_diagnostics(diagnostics: &plp::Diagnostics) {

@@ -50,15 +50,15 @@ impl SourceArgs {
                     )),
             ));
         };
-        let project = plp::xml::load_project(dir, graph, config)?;
+        let project = plp::xml::load_project_with(dir, graph, config, &crate::load_options())?;
         let mut warnings = project.warnings;
         let found = plp::validate::validate(&project.system);
         if found.has_errors() {
             let mut all = warnings;
-            all.extend(found);
+            all.append(found);
             return Err(all);
         }
-        warnings.extend(found);
+        warnings.append(found);
         Ok(Loaded {
             system: project.system,
             warnings,
