@@ -251,13 +251,15 @@ impl ModelPlps<'_> {
         }
     }
 
-    /// Frees owned PLPs, on another thread of the pool (freeing many PLPs
-    /// item by item takes a while); borrowed ones are left alone.
+    /// Frees owned PLPs now, in parallel (freeing many PLPs item by item
+    /// takes a while; a job left to the pool or a thread of its own would
+    /// still be freeing them while the node automata are built);
+    /// borrowed ones are left alone.
     fn release(&mut self) {
         if let ModelPlps::Owned(p) = self {
             let p = std::mem::take(p);
             *self = ModelPlps::Released;
-            rayon::spawn(move || drop(p));
+            p.into_par_iter().with_min_len(RUN_CHUNK).for_each(drop);
         }
     }
 }
