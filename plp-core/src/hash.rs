@@ -61,6 +61,24 @@ pub fn set_with_capacity<T>(n: usize) -> HashSet<T> {
 
 const K: u64 = 0xf135_7aea_2e62_a9c5;
 
+/// The multiplier of the finishing step (the 64-bit golden ratio).
+const FOLD: u64 = 0x9e37_79b9_7f4a_7c15;
+
+/// The finishing step: the two halves of a full 128-bit product, combined.
+///
+/// One multiply per word carries a change of an input bit only to the
+/// bits above it, so names that differ only in a few digits (as
+/// `p_00001_t` and `p_00201_t`) would share the low bits from which
+/// hashbrown picks a bucket (and a top byte it compares first): at 360,000
+/// generated names, only one bucket in four of those a random hash
+/// fills. The high half of the product carries every bit to every other.
+#[inline]
+fn fold(h: u64) -> u64 {
+    let full = u128::from(h) * u128::from(FOLD);
+    let [lo, hi] = [full, full >> 64].map(|x| x as u64);
+    lo ^ hi
+}
+
 /// FxHash: one multiply per word.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct FxHasher {
@@ -112,8 +130,7 @@ impl Hasher for FxHasher {
     }
     #[inline]
     fn finish(&self) -> u64 {
-        // hashbrown takes its control bits from the top of the hash.
-        self.hash.rotate_left(26)
+        fold(self.hash)
     }
 }
 
@@ -136,5 +153,35 @@ mod tests {
         };
         assert_ne!(h("a"), h("a\0"));
         assert_ne!(h("abcdefgh"), h("abcdefgh\0"));
+    }
+
+    /// Generated names that differ only in their digits fill the buckets
+    /// of a table as a random hash would (about 1 - 1/e^(n/buckets) of
+    /// them), not a fraction of them.
+    #[test]
+    fn names_that_differ_in_digits_spread_over_the_buckets() {
+        let buckets: u64 = 1 << 19;
+        let names: Vec<String> = (1..=90_000)
+            .flat_map(|i| {
+                let p = format!("move_forward_{i:05}");
+                [
+                    format!("{p}_status"),
+                    format!("{p}_t"),
+                    format!("start_{p}"),
+                    format!("done_{p}"),
+                ]
+            })
+            .collect();
+        let filled: HashSet<u64> = names.iter().map(|n| hash_str(n) & (buckets - 1)).collect();
+        let load = names.len() as f64 / buckets as f64;
+        let random = buckets as f64 * (1.0 - (-load).exp());
+        let filled = filled.len() as f64;
+        assert!(
+            filled > 0.97 * random,
+            "{filled} buckets filled, a random hash fills {random:.0}"
+        );
+        // hashbrown's control byte: the top seven bits take every value.
+        let tags: HashSet<u64> = names.iter().map(|n| hash_str(n) >> 57).collect();
+        assert_eq!(tags.len(), 128);
     }
 }

@@ -100,12 +100,14 @@ impl NameIndex {
             batch.par_iter().map(|&g| hash(tables.name_of(g))),
             self.table.capacity(),
         );
+        // The item's own name is read only when an entry's control bits
+        // match (rarely): the items come in bucket order, not table order,
+        // and reading every name would be two cache misses per item.
         for (h, k) in order {
             let g = batch[k];
-            let name = tables.name_of(g);
             if let hashbrown::hash_table::Entry::Vacant(v) = self.table.entry(
                 h,
-                |&e| tables.name_of(e) == name,
+                |&e| tables.name_of(e) == tables.name_of(g),
                 |&e| hash(tables.name_of(e)),
             ) {
                 v.insert(g);
