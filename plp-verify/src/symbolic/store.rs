@@ -30,47 +30,9 @@ use std::hash::{BuildHasherDefault, Hasher};
 pub const WIDTH: usize = 8;
 const BITS: u32 = 3;
 
-/// A fast multiplicative hasher for small integer keys (FxHash's scheme).
-#[derive(Debug, Default, Clone, Copy)]
-pub struct FxHasher {
-    hash: u64,
-}
-
-const SEED: u64 = 0x51_7c_c1_b7_27_22_0a_95;
-
-impl FxHasher {
-    #[inline]
-    fn add(&mut self, w: u64) {
-        self.hash = (self.hash.rotate_left(5) ^ w).wrapping_mul(SEED);
-    }
-}
-
-impl Hasher for FxHasher {
-    #[inline]
-    fn write(&mut self, bytes: &[u8]) {
-        for chunk in bytes.chunks(8) {
-            let mut w = [0u8; 8];
-            w[..chunk.len()].copy_from_slice(chunk);
-            self.add(u64::from_le_bytes(w));
-        }
-    }
-    #[inline]
-    fn write_u32(&mut self, i: u32) {
-        self.add(u64::from(i));
-    }
-    #[inline]
-    fn write_u64(&mut self, i: u64) {
-        self.add(i);
-    }
-    #[inline]
-    fn write_usize(&mut self, i: usize) {
-        self.add(i as u64);
-    }
-    #[inline]
-    fn finish(&self) -> u64 {
-        self.hash
-    }
-}
+/// The workspace's fast hasher (FxHash's scheme, with a finishing step that
+/// spreads every input bit over the hash).
+pub use plp_core::hash::FxHasher;
 
 /// A `HashMap` with [`FxHasher`].
 pub type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
@@ -80,10 +42,9 @@ type Node = [u32; WIDTH];
 fn node_hash(n: &Node) -> u64 {
     let mut h = FxHasher::default();
     for &x in n {
-        h.add(u64::from(x));
+        h.write_u32(x);
     }
-    // One more mixing round so that the low bits are spread.
-    h.hash ^ (h.hash >> 29)
+    h.finish()
 }
 
 /// A pool of hash-consed persistent `u32` arrays of one fixed length.
