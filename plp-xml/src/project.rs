@@ -1011,32 +1011,27 @@ impl Assembler {
                 acc.used.insert(r.name);
                 continue;
             }
-            // A lenient name is a warning: one that cannot be among the
-            // warnings kept is counted, not made.
-            if r.lenient.is_some() && gate.is_some_and(|g| !g.admit(Code::UnknownName, index)) {
-                match r.lenient {
-                    Some(Lenient::ProgressMeasure(m)) if !dropped.contains(&m) => dropped.push(m),
-                    Some(Lenient::FailureMode(j)) if !dropped_effects.contains(&j) => {
-                        dropped_effects.push(j);
-                    }
-                    _ => {}
+            // A lenient name drops the progress measure or the failure
+            // mode's effects it appears in, and is a warning: one that
+            // cannot be among the warnings kept is counted, not made.
+            match r.lenient {
+                Some(Lenient::ProgressMeasure(m)) if !dropped.contains(&m) => dropped.push(m),
+                Some(Lenient::FailureMode(j)) if !dropped_effects.contains(&j) => {
+                    dropped_effects.push(j);
                 }
+                _ => {}
+            }
+            if r.lenient.is_some() && gate.is_some_and(|g| !g.admit(Code::UnknownName, index)) {
                 acc.omitted.add(Code::UnknownName, 1);
                 continue;
             }
             let mut d = self.unknown_name(&r, &f.file, path.clone());
             match r.lenient {
                 Some(Lenient::ProgressMeasure(m)) => {
-                    if !dropped.contains(&m) {
-                        dropped.push(m);
-                    }
                     d.severity = plp_core::Severity::Warning;
                     d.message = format!("progress measure {} skipped: {}", m + 1, d.message);
                 }
                 Some(Lenient::FailureMode(j)) => {
-                    if !dropped_effects.contains(&j) {
-                        dropped_effects.push(j);
-                    }
                     d.severity = plp_core::Severity::Warning;
                     d.message = format!(
                         "the effects of failure mode `failure_{j}` are kept as documentation only: {}",

@@ -284,10 +284,9 @@ fn translate_attempts(
                 "translation needed the PLPs again after freeing them (a bug in plp: please report it)",
             )));
         };
-        let built = Ctx::new(system, model_plps, options, avoid.clone()).build_plps(&system.graphs);
-        let needed_again = built.plps_needed_again();
-        let built = built.without_plps(system, options);
-        if !needed_again {
+        let built = Ctx::new(system, model_plps, options, avoid.clone())
+            .build_plps(model_plps, &system.graphs);
+        if !built.plps_needed_again() {
             plps.release();
         }
         let t = built.finish()?;
@@ -445,9 +444,6 @@ pub(crate) struct ParamInfo {
 /// (read-only) by the PLP automata, which are translated in parallel.
 pub(crate) struct Shared<'s> {
     pub system: &'s System,
-    /// The system's PLPs: read while their automata are built, and empty
-    /// from then on (see [`translate_releasing_plps`]).
-    pub model_plps: &'s [Plp],
     pub options: &'s TranslateOptions,
     pub scales: Scales,
     pub vars: HashMap<String, (VarId, Kind, VarType)>,
@@ -514,16 +510,19 @@ pub(crate) fn kind_of(ty: &VarType) -> Kind {
 }
 
 impl<'s> Ctx<'s> {
+    /// A translation of `system` whose PLPs are `model_plps` (the
+    /// system's own, or taken from it): they are read only while the
+    /// globals are declared and the PLP automata built
+    /// ([`Ctx::build_plps`]), so the context does not hold them.
     fn new(
         system: &'s System,
-        model_plps: &'s [Plp],
+        model_plps: &[Plp],
         options: &'s TranslateOptions,
         avoid: HashSet<String>,
     ) -> Ctx<'s> {
         Ctx {
             shared: Shared {
                 system,
-                model_plps,
                 options,
                 scales: Scales::of_parts(system, model_plps, &options.query_times),
                 vars: HashMap::default(),
@@ -880,9 +879,8 @@ impl<'s> Ctx<'s> {
     /// per parameter); everything that does not depend on the allocator is
     /// made in parallel, and the ids follow from the declaration order.
     #[inline(never)]
-    fn declare_plps(&mut self) {
+    fn declare_plps(&mut self, plps: &[Plp]) {
         let system = self.system;
-        let plps = self.model_plps;
         let n = plps.len();
         // The kinds and diagnostics of the parameters' variables (in order).
         let params: Vec<(Vec<VarKind>, Diagnostics)> = plps
@@ -1109,8 +1107,7 @@ impl<'s> Ctx<'s> {
     }
 
     /// Variables read by conditions that must take effect at once.
-    fn compute_watched(&mut self) {
-        let plps = self.model_plps;
+    fn compute_watched(&mut self, plps: &[Plp]) {
         let mut watched: HashSet<VarId> = HashSet::default();
         let note = |e: &ir::Expr, out: &mut HashSet<VarId>| {
             e.any_node(&mut |n| {
@@ -1173,14 +1170,18 @@ impl<'s> Ctx<'s> {
     /// Declares every global and builds the PLP automata: all that reads
     /// the PLPs. The control nodes' automata are built next, by
     /// [`PlpsBuilt::finish`].
-    fn build_plps<'g>(mut self, graphs: &'g [ControlGraph]) -> PlpsBuilt<'s, 'g> {
+    fn build_plps<'g>(
+        mut self,
+        model_plps: &[Plp],
+        graphs: &'g [ControlGraph],
+    ) -> PlpsBuilt<'s, 'g> {
         self.declare_model();
-        self.declare_plps();
+        self.declare_plps(model_plps);
         // Lowering during compute_watched only served to find names; real
         // errors are reported again where the expressions are translated.
         // Errors of the declarations (ranges beyond 32 bits) are kept.
         let declared = std::mem::take(&mut self.diags);
-        self.compute_watched();
+        self.compute_watched(model_plps);
         self.diags = declared;
         let watched = std::mem::take(&mut self.watched);
         // PLP automata depend only on the shared context: they are built in
@@ -1188,14 +1189,14 @@ impl<'s> Ctx<'s> {
         // result does not depend on the schedule. The few PLPs that declare a
         // variable of their own are built again, in order, declaring it.
         // Alike PLPs make alike automata, held once (`build_sharing_alike`).
-        let n = self.model_plps.len();
+        let n = model_plps.len();
         let first = self.net.next_automaton_id().index();
         let (shared, decls) = (&self.shared, self.net.declarations());
         let built: Vec<_> = build_sharing_alike(
             n,
             decls,
             |i| AutomatonId::from_index(first + i),
-            |i| plp::translate_plp(shared, &watched, i),
+            |i| plp::translate_plp(shared, &watched, i, &model_plps[i]),
         )
         .collect();
         // Room for the PLP automata and then one automaton per control node:
@@ -1209,6 +1210,7 @@ impl<'s> Ctx<'s> {
                     &self.shared,
                     &watched,
                     i,
+                    &model_plps[i],
                     &mut self.alloc,
                     &mut self.net,
                 ),
@@ -1217,7 +1219,7 @@ impl<'s> Ctx<'s> {
             automata.push(aut);
         }
         let mut warnings = Diagnostics::new();
-        for p in self.model_plps {
+        for p in model_plps {
             if !p.progress_measures.is_empty() {
                 warnings.push(
                     Diagnostic::warning(
@@ -1275,31 +1277,6 @@ impl<'g> PlpsBuilt<'_, 'g> {
                 .any(|a| a.location_names().any(|l| alloc.is_taken(l)))
     }
 
-    /// The same translation, reading `system` and `options` from now on and
-    /// no PLPs (so that they can be freed).
-    fn without_plps<'t>(
-        self,
-        system: &'t System,
-        options: &'t TranslateOptions,
-    ) -> PlpsBuilt<'t, 'g> {
-        let PlpsBuilt {
-            cx,
-            watched,
-            plp_automata,
-            graphs,
-            graph_infos,
-            warnings,
-        } = self;
-        PlpsBuilt {
-            cx: cx.reading(system, &[], options),
-            watched,
-            plp_automata,
-            graphs,
-            graph_infos,
-            warnings,
-        }
-    }
-
     /// Builds the control nodes' automata (the PLP automata enter the
     /// network meanwhile) and ends the translation.
     fn finish(self) -> Result<Translation, Diagnostics> {
@@ -1324,61 +1301,5 @@ impl<'g> PlpsBuilt<'_, 'g> {
             warnings,
             names,
         })
-    }
-}
-
-impl Ctx<'_> {
-    /// The same translation under way, reading these instead.
-    fn reading<'t>(
-        self,
-        system: &'t System,
-        model_plps: &'t [Plp],
-        options: &'t TranslateOptions,
-    ) -> Ctx<'t> {
-        let Ctx {
-            shared,
-            net,
-            alloc,
-            watched,
-            diags,
-            node_auts,
-            graph_busy,
-        } = self;
-        let Shared {
-            system: _,
-            model_plps: _,
-            options: _,
-            scales,
-            vars,
-            consts,
-            plps,
-            plp_index,
-            resources,
-            resource_scales,
-            running_count,
-            changed,
-        } = shared;
-        Ctx {
-            shared: Shared {
-                system,
-                model_plps,
-                options,
-                scales,
-                vars,
-                consts,
-                plps,
-                plp_index,
-                resources,
-                resource_scales,
-                running_count,
-                changed,
-            },
-            net,
-            alloc,
-            watched,
-            diags,
-            node_auts,
-            graph_busy,
-        }
     }
 }

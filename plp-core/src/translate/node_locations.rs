@@ -6,7 +6,7 @@
 //! translation knows whether a global could clash with a node location
 //! (which would make it name the globals again): when none could, the
 //! PLPs are no longer needed for the rest of the translation (see
-//! [`super::translate_owned`]).
+//! [`super::translate_releasing_plps`]).
 
 use std::borrow::Cow;
 

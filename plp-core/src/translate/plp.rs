@@ -81,8 +81,9 @@ pub(super) fn translate_plp(
     cx: &Shared<'_>,
     watched: &HashSet<VarId>,
     i: usize,
+    plp: &Plp,
 ) -> Option<(Automaton, Diagnostics)> {
-    match translate_one(cx, watched, i, Declarer::Deferred { needed: false }) {
+    match translate_one(cx, watched, i, plp, Declarer::Deferred { needed: false }) {
         (_, _, Declarer::Deferred { needed: true }) => None,
         (aut, diags, _) => Some((aut, diags)),
     }
@@ -94,10 +95,11 @@ pub(super) fn translate_plp_declaring(
     cx: &Shared<'_>,
     watched: &HashSet<VarId>,
     i: usize,
+    plp: &Plp,
     alloc: &mut NameAllocator,
     net: &mut Network,
 ) -> (Automaton, Diagnostics) {
-    let (aut, diags, _) = translate_one(cx, watched, i, Declarer::Now(alloc, net));
+    let (aut, diags, _) = translate_one(cx, watched, i, plp, Declarer::Now(alloc, net));
     (aut, diags)
 }
 
@@ -105,9 +107,9 @@ fn translate_one<'d>(
     cx: &'d Shared<'_>,
     watched: &HashSet<VarId>,
     i: usize,
+    plp: &'d Plp,
     declarer: Declarer<'d>,
 ) -> (Automaton, Diagnostics, Declarer<'d>) {
-    let plp = &cx.model_plps[i];
     let info = &cx.plps[i];
     let aut = Automaton::new(
         info.aut_name.clone(),

@@ -51,14 +51,12 @@ impl SourceArgs {
             ));
         };
         let project = plp::xml::load_project_with(dir, graph, config, &crate::load_options())?;
+        // The loader's warnings, then validation's findings.
         let mut warnings = project.warnings;
-        let found = plp::validate::validate(&project.system);
-        if found.has_errors() {
-            let mut all = warnings;
-            all.append(found);
-            return Err(all);
+        warnings.append(plp::validate::validate(&project.system));
+        if warnings.has_errors() {
+            return Err(warnings);
         }
-        warnings.append(found);
         Ok(Loaded {
             system: project.system,
             warnings,
