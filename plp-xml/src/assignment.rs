@@ -95,7 +95,7 @@ fn collect(d: &mut Doc, el: &Element, context: &str, out: &mut Vec<Assignment>) 
         "AND" => {
             crate::schema::check_allowed(&mut d.cx, el, condition::CONDITION_KINDS);
             let mut ok = true;
-            for c in &el.children {
+            for c in el.children {
                 ok &= collect(d, c, context, out);
             }
             ok

@@ -105,7 +105,8 @@ pub struct Configuration {
 /// values that are not positive integers (or, for the maximum runtime, a
 /// positive number).
 pub fn read_configurations_str(text: &str, file: &str) -> Result<Configuration, Diagnostics> {
-    let root = xml::parse_document(text, file)?;
+    let arena = xml::Arena::new();
+    let root = xml::parse_document(text, file, &arena)?;
     if root.name != "configurations" {
         return Err(Diagnostic::error(
             Code::WrongRootElement,
@@ -133,7 +134,7 @@ pub fn read_configurations_str(text: &str, file: &str) -> Result<Configuration, 
         file: file.to_string(),
         ..Configuration::default()
     };
-    for el in &root.children {
+    for el in root.children {
         schema::check_empty(&mut cx, el);
         match el.name {
             "setting" => setting(&mut cx, el, &mut out.settings),

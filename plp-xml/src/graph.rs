@@ -61,7 +61,8 @@ const NODE_KINDS: &[&str] = &[
 /// Every error found: malformed XML, wrong root, schema violations, unknown
 /// or duplicate node names (with did-you-mean), bad start policies or numbers.
 pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagnostics> {
-    let root = xml::parse_document(text, file)?;
+    let arena = xml::Arena::new();
+    let root = xml::parse_document(text, file, &arena)?;
     let name = graph_name(file);
     if root.name != "control_graph" {
         return Err(Diagnostic::error(

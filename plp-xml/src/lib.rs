@@ -273,19 +273,25 @@ pub fn read_plp_dir(dir: impl AsRef<Path>) -> Result<PlpDir, Diagnostics> {
     // Names within a directory are distinct, so an unstable sort is exact.
     found.sort_unstable_by(|a, b| a.0.cmp(&b.0));
     let paths: Vec<std::path::PathBuf> = found.into_iter().map(|(_, p)| p).collect();
-    // Files are read and parsed in parallel, each text dropped as soon as
-    // it is parsed (so only one text per thread is in memory at a time);
+    // Files are read and parsed in parallel, each text and element tree
+    // dropped as soon as it is read (so one text and one tree per thread
+    // are in memory at a time, in a buffer and an arena the thread reuses);
     // the results are kept in sorted order.
     // Written straight into place (no per-thread lists to join).
     let (mut plps, mut reads) = (Vec::new(), Vec::new());
     paths
         .par_iter()
-        .map_init(Vec::new, |buf, p| {
-            match with_text(p, buf, |text| read_one(text, &path_text(p))) {
-                Ok(read) => read,
-                Err(e) => (None, Read::Errors(e)),
-            }
-        })
+        .map_init(
+            || (Vec::new(), xml::Arena::new()),
+            |(buf, arena), p| {
+                arena.reset();
+                let arena = &*arena;
+                match with_text(p, buf, |text| read_one(text, &path_text(p), arena)) {
+                    Ok(read) => read,
+                    Err(e) => (None, Read::Errors(e)),
+                }
+            },
+        )
         .unzip_into_vecs(&mut plps, &mut reads);
     PlpDir::from_reads(plps, reads)
 }
@@ -331,8 +337,8 @@ impl PlpDir {
 }
 
 /// Parses one PLP document; a document whose root is not a PLP gives a note.
-fn read_one(text: &str, file: &str) -> (Option<Plp>, Read) {
-    let root = match xml::parse_document(text, file) {
+fn read_one(text: &str, file: &str, arena: &xml::Arena) -> (Option<Plp>, Read) {
+    let root = match xml::parse_document(text, file, arena) {
         Ok(r) => r,
         Err(e) => return (None, Read::Errors(Diagnostics::from(e))),
     };
@@ -359,7 +365,14 @@ fn read_one(text: &str, file: &str) -> (Option<Plp>, Read) {
 /// # Errors
 /// Every error of every document.
 pub fn read_plp_strs(docs: &[(&str, &str)]) -> Result<PlpDir, Diagnostics> {
-    let (plps, reads) = docs.iter().map(|(text, file)| read_one(text, file)).unzip();
+    let mut arena = xml::Arena::new();
+    let (plps, reads) = docs
+        .iter()
+        .map(|(text, file)| {
+            arena.reset();
+            read_one(text, file, &arena)
+        })
+        .unzip();
     PlpDir::from_reads(plps, reads)
 }
 

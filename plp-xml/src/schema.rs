@@ -45,7 +45,7 @@ pub(crate) fn check_sequence(cx: &mut Ctx, el: &Element, slots: &[Slot]) -> bool
     let mark = cx.mark();
     let mut counts = vec![0usize; slots.len()];
     let mut last_rank: Option<(u8, &str)> = None;
-    for child in &el.children {
+    for child in el.children {
         let Some(i) = slots.iter().position(|s| s.name == child.name) else {
             unknown(cx, el, child, slots.iter().map(|s| s.name));
             continue;
@@ -96,7 +96,7 @@ pub(crate) fn check_sequence(cx: &mut Ctx, el: &Element, slots: &[Slot]) -> bool
 /// Checks that every child of `el` is one of `allowed` (any order, any number).
 pub(crate) fn check_allowed(cx: &mut Ctx, el: &Element, allowed: &[&str]) -> bool {
     let mark = cx.mark();
-    for child in &el.children {
+    for child in el.children {
         if !allowed.contains(&child.name) {
             unknown(cx, el, child, allowed.iter().copied());
         }

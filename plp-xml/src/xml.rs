@@ -6,8 +6,11 @@
 //! its `<`. Comments, processing instructions, the XML declaration and the
 //! document type are skipped; text content is kept only to report stray text.
 //! Names and values borrow from the document's text (an attribute value is
-//! copied only when it holds an entity or a character reference), so reading
-//! a document allocates little more than its element vectors.
+//! copied only when it holds an entity or a character reference). The
+//! element and attribute lists, and those copied values, live in an
+//! [`Arena`] that the caller owns: a tree is freed all at once with its
+//! arena, and an arena that is reset for each of many documents reads
+//! them without allocating at all once it has grown to the largest.
 //!
 //! Reading never panics: malformed or truncated input gives one
 //! [`Code::XmlSyntax`] diagnostic at the place where the problem was found.
@@ -18,15 +21,14 @@
 //! tree.
 //!
 //! ```
-//! use plp_xml::xml::parse_document;
-//! let root = parse_document("<a x=\"1\">\n  <b/>\n</a>", "t.xml").unwrap();
+//! use plp_xml::xml::{Arena, parse_document};
+//! let arena = Arena::new();
+//! let root = parse_document("<a x=\"1\">\n  <b/>\n</a>", "t.xml", &arena).unwrap();
 //! assert_eq!(root.name, "a");
 //! assert_eq!(root.attr("x"), Some("1"));
 //! assert_eq!(root.children[0].pos.line, 2);
 //! assert_eq!(root.children[0].pos.column, 3);
 //! ```
-
-use std::borrow::Cow;
 
 use plp_core::diagnostic::{Code, Diagnostic, SourceLocation};
 use quick_xml::XmlVersion;
@@ -48,67 +50,122 @@ pub struct Pos {
 }
 
 /// An attribute with where its name starts.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Attr<'a> {
     /// The local name (a prefix such as `xsi:` is stripped).
     pub name: &'a str,
-    /// The value, with entities replaced.
-    pub value: Cow<'a, str>,
+    /// The value, with entities replaced: a slice of the document, or of
+    /// the arena when an entity was replaced.
+    pub value: &'a str,
     /// Where the attribute's name starts.
     pub pos: Pos,
 }
 
 /// An element with its attributes and children.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Element<'a> {
     /// The local name (`plps:achieve_plp` gives `achieve_plp`).
     pub name: &'a str,
     /// The name as written, with its prefix.
     pub qname: &'a str,
     /// The attributes, in document order.
-    pub attrs: Vec<Attr<'a>>,
+    pub attrs: &'a [Attr<'a>],
     /// The child elements, in document order.
-    pub children: Vec<Element<'a>>,
+    pub children: &'a [Element<'a>],
     /// Non-whitespace text directly inside the element, concatenated.
-    pub text: String,
+    pub text: &'a str,
     /// Where the element's `<` is.
     pub pos: Pos,
+}
+
+/// The memory element trees live in (see the module docs).
+///
+/// ```
+/// use plp_xml::xml::{Arena, parse_document};
+/// let mut arena = Arena::new();
+/// for doc in ["<a><b/></a>", "<c/>"] {
+///     arena.reset();
+///     let root = parse_document(doc, "t.xml", &arena).unwrap();
+///     assert!(root.children.len() <= 1);
+/// }
+/// ```
+#[derive(Debug, Default)]
+pub struct Arena(bumpalo::Bump);
+
+impl Arena {
+    /// An empty arena.
+    pub fn new() -> Arena {
+        Arena::default()
+    }
+
+    /// Frees every tree read into this arena, keeping (the largest part
+    /// of) its memory for the next.
+    pub fn reset(&mut self) {
+        self.0.reset();
+    }
+
+    /// The elements, moved into a list of their own.
+    pub(crate) fn elements<'a>(
+        &'a self,
+        items: impl ExactSizeIterator<Item = Element<'a>>,
+    ) -> &'a [Element<'a>] {
+        if items.len() == 0 {
+            return &[];
+        }
+        self.0.alloc_slice_fill_iter(items)
+    }
+
+    /// A copy of the attribute list.
+    pub(crate) fn attrs<'a>(&'a self, attrs: &[Attr<'a>]) -> &'a [Attr<'a>] {
+        if attrs.is_empty() {
+            return &[];
+        }
+        self.0.alloc_slice_copy(attrs)
+    }
+
+    /// A copy of a text.
+    pub(crate) fn text<'a>(&'a self, text: &str) -> &'a str {
+        if text.is_empty() {
+            return "";
+        }
+        self.0.alloc_str(text)
+    }
 }
 
 impl<'a> Element<'a> {
     /// An element without children or text (both readers fill them in
     /// later, if at all).
-    pub(crate) fn leaf(name: &'a str, qname: &'a str, attrs: Vec<Attr<'a>>, pos: Pos) -> Self {
+    pub(crate) fn leaf(name: &'a str, qname: &'a str, attrs: &'a [Attr<'a>], pos: Pos) -> Self {
         Element {
             name,
             qname,
             attrs,
-            children: Vec::new(),
-            text: String::new(),
+            children: &[],
+            text: "",
             pos,
         }
     }
 
     /// The value of an attribute, by local name.
-    pub fn attr(&self, name: &str) -> Option<&str> {
-        self.attr_entry(name).map(|a| a.value.as_ref())
+    pub fn attr(&self, name: &str) -> Option<&'a str> {
+        self.attr_entry(name).map(|a| a.value)
     }
 
     /// The attribute entry, by local name.
-    pub fn attr_entry(&self, name: &str) -> Option<&Attr<'a>> {
+    pub fn attr_entry(&self, name: &str) -> Option<&'a Attr<'a>> {
         self.attrs.iter().find(|a| a.name == name)
     }
 
     /// The first child with that name.
-    pub fn child(&self, name: &str) -> Option<&Element<'a>> {
+    pub fn child(&self, name: &str) -> Option<&'a Element<'a>> {
         self.children.iter().find(|c| c.name == name)
     }
 
     /// Every child with that name.
-    pub fn children_named<'s>(
-        &'s self,
-        name: &'s str,
-    ) -> impl Iterator<Item = &'s Element<'a>> + 's {
+    pub fn children_named<'s>(&self, name: &'s str) -> impl Iterator<Item = &'a Element<'a>> + 's
+    where
+        'a: 's,
+    {
         self.children.iter().filter(move |c| c.name == name)
     }
 }
@@ -212,17 +269,52 @@ pub fn decode(bytes: &[u8], file: &str) -> Result<String, Diagnostic> {
 /// # Errors
 /// A [`Code::XmlSyntax`] diagnostic for malformed XML, mismatched or missing
 /// end tags (a truncated file), content after the root, or no root at all.
-pub fn parse_document<'a>(text: &'a str, file: &str) -> Result<Element<'a>, Diagnostic> {
+pub fn parse_document<'a>(
+    text: &'a str,
+    file: &str,
+    arena: &'a Arena,
+) -> Result<Element<'a>, Diagnostic> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    match plain::parse(text) {
+    match plain::parse(text, arena) {
         Some(root) => Ok(root),
-        None => parse_general(text, file),
+        None => parse_general(text, file, arena),
+    }
+}
+
+/// An element being read by the general reader: its children and text
+/// until its end tag.
+struct Open<'a> {
+    el: Element<'a>,
+    children: Vec<Element<'a>>,
+    text: String,
+}
+
+impl<'a> Open<'a> {
+    fn new(el: Element<'a>) -> Self {
+        Open {
+            el,
+            children: Vec::new(),
+            text: String::new(),
+        }
+    }
+
+    /// The element with its children and text, moved into the arena.
+    fn finish(self, arena: &'a Arena) -> Element<'a> {
+        Element {
+            children: arena.elements(self.children.into_iter()),
+            text: arena.text(&self.text),
+            ..self.el
+        }
     }
 }
 
 /// Reads any document with quick-xml: what [`plain`] does not read, and
 /// every document with an error, which this reader locates and explains.
-fn parse_general<'a>(text: &'a str, file: &str) -> Result<Element<'a>, Diagnostic> {
+fn parse_general<'a>(
+    text: &'a str,
+    file: &str,
+    arena: &'a Arena,
+) -> Result<Element<'a>, Diagnostic> {
     let index = LineIndex::new(text);
     let mut reader = Reader::from_str(text);
     {
@@ -231,7 +323,7 @@ fn parse_general<'a>(text: &'a str, file: &str) -> Result<Element<'a>, Diagnosti
         config.expand_empty_elements = false;
         config.trim_text(false);
     }
-    let mut stack: Vec<Element<'a>> = Vec::new();
+    let mut stack: Vec<Open<'a>> = Vec::new();
     let mut root: Option<Element<'a>> = None;
     loop {
         let start = usize::try_from(reader.buffer_position()).unwrap_or(usize::MAX);
@@ -242,10 +334,10 @@ fn parse_general<'a>(text: &'a str, file: &str) -> Result<Element<'a>, Diagnosti
                 let detail = e.to_string();
                 let (message, help) = if let Some(open) = stack.last() {
                     (
-                        format!("malformed XML inside `<{}>`: {detail}", open.qname),
+                        format!("malformed XML inside `<{}>`: {detail}", open.el.qname),
                         format!(
                             "check the markup near here; `<{}>` was opened at line {}",
-                            open.qname, open.pos.line
+                            open.el.qname, open.el.pos.line
                         ),
                     )
                 } else {
@@ -277,18 +369,18 @@ fn parse_general<'a>(text: &'a str, file: &str) -> Result<Element<'a>, Diagnosti
                         "no PLP, graph or configuration document needs this depth; check for unclosed elements",
                     ));
                 }
-                let el = element(&e, text, start, end, &index, file)?;
-                stack.push(el);
+                let el = element(&e, text, start, end, &index, file, arena)?;
+                stack.push(Open::new(el));
             }
             Event::Empty(e) => {
-                let el = element(&e, text, start, end, &index, file)?;
+                let el = element(&e, text, start, end, &index, file, arena)?;
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(el),
                     None => root = Some(el),
                 }
             }
             Event::End(_) => {
-                let Some(done) = stack.pop() else {
+                let Some(open) = stack.pop() else {
                     return Err(syntax_error(
                         file,
                         index.pos(start),
@@ -296,6 +388,7 @@ fn parse_general<'a>(text: &'a str, file: &str) -> Result<Element<'a>, Diagnosti
                         "remove the end tag or add its start tag",
                     ));
                 };
+                let done = open.finish(arena);
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(done),
                     None => root = Some(done),
@@ -343,7 +436,7 @@ fn parse_general<'a>(text: &'a str, file: &str) -> Result<Element<'a>, Diagnosti
             index.pos(text.len()),
             format!(
                 "unexpected end of file: `<{}>` opened at line {}, column {} is never closed",
-                open.qname, open.pos.line, open.pos.column
+                open.el.qname, open.el.pos.line, open.el.pos.column
             ),
             "the file looks truncated; add the missing end tags",
         ));
@@ -365,6 +458,7 @@ fn element<'a>(
     end: usize,
     index: &LineIndex<'_>,
     file: &str,
+    arena: &'a Arena,
 ) -> Result<Element<'a>, Diagnostic> {
     let pos = index.pos(start);
     // The tag as written, `<qname attr="…" …>`: names and plain values are
@@ -423,8 +517,8 @@ fn element<'a>(
             }
         };
         let value = match raw_value(tag, offset + key.len()) {
-            Some(raw) if raw == value.as_ref() => Cow::Borrowed(raw),
-            _ => Cow::Owned(value.into_owned()),
+            Some(raw) if raw == value.as_ref() => raw,
+            _ => arena.text(&value),
         };
         attrs.push(Attr {
             name: local(key),
@@ -432,7 +526,7 @@ fn element<'a>(
             pos: index.pos(start + offset),
         });
     }
-    Ok(Element::leaf(name, qname, attrs, pos))
+    Ok(Element::leaf(name, qname, arena.attrs(&attrs), pos))
 }
 
 /// The value as written of the attribute whose name ends at `after_key` in
@@ -479,8 +573,9 @@ mod tests {
 
     #[test]
     fn positions_of_elements_and_attributes() {
+        let arena = Arena::new();
         let t = "\u{feff}<?xml version=\"1.0\"?>\n<r:a  k='v'\n   b=\"2\">\n <c/><!-- x --></r:a>";
-        let root = parse_document(t, "f").expect("parses");
+        let root = parse_document(t, "f", &arena).expect("parses");
         assert_eq!(root.name, "a");
         assert_eq!(root.qname, "r:a");
         assert_eq!(root.pos, Pos { line: 2, column: 1 });
@@ -497,13 +592,15 @@ mod tests {
 
     #[test]
     fn values_borrow_unless_an_entity_is_replaced() {
+        let arena = Arena::new();
         let t = "<p:a v=\"x &amp; y\" p:w = 'q' z=\"&#65;\" e=\"\"/>";
-        let root = parse_document(t, "f").expect("parses");
+        let root = parse_document(t, "f", &arena).expect("parses");
         assert_eq!(root.name, "a");
         assert_eq!(root.attr("v"), Some("x & y"));
-        assert!(matches!(root.attrs[0].value, Cow::Owned(_)));
+        let in_text = |v: &str| t.as_bytes().as_ptr_range().contains(&v.as_ptr());
+        assert!(!in_text(root.attrs[0].value));
         assert_eq!(root.attr("w"), Some("q"));
-        assert!(matches!(root.attrs[1].value, Cow::Borrowed(_)));
+        assert!(in_text(root.attrs[1].value));
         assert_eq!(
             root.attrs[1].pos,
             Pos {
@@ -517,7 +614,8 @@ mod tests {
 
     #[test]
     fn truncated_file_names_the_open_element() {
-        let err = parse_document("<a>\n  <b>\n", "f.xml").expect_err("truncated");
+        let arena = Arena::new();
+        let err = parse_document("<a>\n  <b>\n", "f.xml", &arena).expect_err("truncated");
         assert_eq!(err.code, Code::XmlSyntax);
         assert!(err.message.contains("`<b>`"), "{}", err.message);
         assert_eq!(err.source.map(|s| s.line), Some(3));
@@ -525,28 +623,32 @@ mod tests {
 
     #[test]
     fn mismatched_end_tag_is_located() {
-        let err = parse_document("<a>\n<b></c>\n</a>", "f.xml").expect_err("mismatch");
+        let arena = Arena::new();
+        let err = parse_document("<a>\n<b></c>\n</a>", "f.xml", &arena).expect_err("mismatch");
         assert_eq!(err.code, Code::XmlSyntax);
         assert_eq!(err.source.map(|s| s.line), Some(2));
     }
 
     #[test]
     fn empty_and_trailing_content() {
-        assert!(parse_document("", "f").is_err());
-        assert!(parse_document("<!-- only -->", "f").is_err());
-        assert!(parse_document("<a/><b/>", "f").is_err());
-        assert!(parse_document("<a/>junk", "f").is_err());
+        let arena = Arena::new();
+        assert!(parse_document("", "f", &arena).is_err());
+        assert!(parse_document("<!-- only -->", "f", &arena).is_err());
+        assert!(parse_document("<a/><b/>", "f", &arena).is_err());
+        assert!(parse_document("<a/>junk", "f", &arena).is_err());
     }
 
     #[test]
     fn deep_nesting_is_rejected() {
+        let arena = Arena::new();
         let deep = "<a>".repeat(100_000);
-        let err = parse_document(&deep, "f").expect_err("too deep");
+        let err = parse_document(&deep, "f", &arena).expect_err("too deep");
         assert!(err.message.contains("nested"), "{}", err.message);
     }
 
     #[test]
     fn plain_agrees_with_general() {
+        let arena = Arena::new();
         let docs = [
             "<a/>",
             "\n<?xml version=\"1.0\"?>\n<!-- c -->\n<p:a x='1' p:y = \"2\">\n  <b/> t <!-- > -- --> u\n  <c z=\"&lt;=\"></c >\n</p:a>\n<?pi x?>\n",
@@ -584,19 +686,19 @@ mod tests {
             "<p:a\n  p:x=\"1\"\n\tq:y='é'>\né<b:c é:d=\"2\"\n/></p:a>",
         ];
         for d in docs {
-            let general = parse_general(d, "f");
-            if let Some(p) = plain::parse(d) {
+            let general = parse_general(d, "f", &arena);
+            if let Some(p) = plain::parse(d, &arena) {
                 assert_eq!(Ok(&p), general.as_ref(), "{d:?}");
             }
         }
         // The plain reader takes the common documents, values holding `=`
         // included, and leaves a value that looks like a later attribute to
         // the general reader.
-        assert!(plain::parse(docs[1]).is_some());
-        assert!(plain::parse(docs[2]).is_some());
-        assert!(plain::parse(docs[3]).is_some());
-        assert!(plain::parse(docs[4]).is_none());
-        assert!(plain::parse(docs[6]).is_some());
+        assert!(plain::parse(docs[1], &arena).is_some());
+        assert!(plain::parse(docs[2], &arena).is_some());
+        assert!(plain::parse(docs[3], &arena).is_some());
+        assert!(plain::parse(docs[4], &arena).is_none());
+        assert!(plain::parse(docs[6], &arena).is_some());
     }
 
     use proptest::prelude::*;
@@ -643,8 +745,9 @@ mod tests {
         /// reader does.
         #[test]
         fn plain_agrees_with_general_on_generated_documents(d in document()) {
-            let general = parse_general(&d, "f");
-            if let Some(p) = plain::parse(&d) {
+            let arena = Arena::new();
+            let general = parse_general(&d, "f", &arena);
+            if let Some(p) = plain::parse(&d, &arena) {
                 prop_assert_eq!(Ok(&p), general.as_ref(), "{:?}", d);
             }
         }

@@ -156,7 +156,7 @@ fn shape(e: &Element) -> String {
     fn walk(e: &Element, depth: usize, out: &mut String) {
         out.push_str(&"  ".repeat(depth));
         out.push_str(e.qname);
-        for a in &e.attrs {
+        for a in e.attrs {
             out.push_str(&format!(" {}={:?}", a.name, a.value));
         }
         let text = e.text.trim();
@@ -164,7 +164,7 @@ fn shape(e: &Element) -> String {
             out.push_str(&format!(" text={text:?}"));
         }
         out.push('\n');
-        for c in &e.children {
+        for c in e.children {
             walk(c, depth + 1, out);
         }
     }
@@ -174,8 +174,9 @@ fn shape(e: &Element) -> String {
 
 fn same_elements(ours: &Path, theirs: &Path) {
     let (ours_text, theirs_text) = (read(ours), read(theirs));
-    let a = parse_document(&ours_text, "ours").expect("ours parses");
-    let b = parse_document(&theirs_text, "theirs").expect("theirs parses");
+    let arena = plp_xml::xml::Arena::new();
+    let a = parse_document(&ours_text, "ours", &arena).expect("ours parses");
+    let b = parse_document(&theirs_text, "theirs", &arena).expect("theirs parses");
     assert_eq!(
         shape(&a),
         shape(&b),

@@ -173,7 +173,7 @@ fn terminations(
     allowed.extend_from_slice(condition::CONDITION_KINDS);
     schema::check_allowed(&mut r.d.cx, el, &allowed);
     let mut out = Vec::new();
-    for c in &el.children {
+    for c in el.children {
         if c.name == "time_exception" {
             schema::check_empty(&mut r.d.cx, c);
             if r.d.cx.required_attr(c, "value").is_some()

@@ -312,7 +312,8 @@ pub(crate) fn implied_success(
 /// violations, bad numbers, unsupported features); warnings travel in
 /// [`PlpFile::warnings`].
 pub fn read_plp_str(text: &str, file: &str) -> Result<PlpFile, Diagnostics> {
-    let root = xml::parse_document(text, file)?;
+    let arena = xml::Arena::new();
+    let root = xml::parse_document(text, file, &arena)?;
     read_plp_element(&root, file)
 }
 
@@ -522,7 +523,7 @@ fn variables(r: &mut PlpReader, el: &Element) -> Vec<VarDecl> {
         };
         let mut range = None;
         let mut values = Vec::new();
-        for c in &v.children {
+        for c in v.children {
             match c.name {
                 "possible_range" => {
                     if let Some((lo, lo_incl, hi, hi_incl)) = condition::range_bounds(&mut r.d, c) {

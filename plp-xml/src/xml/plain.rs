@@ -25,7 +25,7 @@ use quick_xml::XmlVersion;
 use quick_xml::events::attributes::Attribute;
 use quick_xml::name::QName;
 
-use super::{Attr, Element, MAX_DEPTH, Pos};
+use super::{Arena, Attr, Element, MAX_DEPTH, Pos};
 
 /// Bytes of the names this reader accepts: ASCII letters, digits, `_`, `-`,
 /// `.`, `:`, and any non-ASCII byte (quick-xml takes a name up to the next
@@ -42,19 +42,19 @@ const NAME_BYTES: [bool; 256] = {
 };
 
 /// A start tag whose element is not closed yet: the element without its
-/// children, and where they start in [`Plain::done`].
+/// children and text, its text so far, and where its children start in
+/// [`Plain::done`].
 struct Open<'a> {
-    name: &'a str,
-    qname: &'a str,
-    attrs: Vec<Attr<'a>>,
+    el: Element<'a>,
     text: String,
-    pos: Pos,
     first_child: usize,
 }
 
 /// The reader's state: the text, where it is, the open elements.
 struct Plain<'a> {
     text: &'a str,
+    /// Where the finished lists go.
+    arena: &'a Arena,
     bytes: &'a [u8],
     /// The line of the scan (1-based) and the offset where that line
     /// starts: every line break the scan passes moves both.
@@ -68,7 +68,7 @@ struct Plain<'a> {
     /// The open elements.
     stack: Vec<Open<'a>>,
     /// The finished children of the open elements, in order: an element's
-    /// children move into a list of their exact size when it closes.
+    /// children move into a list in the arena when it closes.
     done: Vec<Element<'a>>,
     root: Option<Element<'a>>,
     /// The attributes of the tag being read, and their names as written.
@@ -86,10 +86,11 @@ struct Plain<'a> {
 
 /// Reads a plain document into its root element; `None` when the document is
 /// not plain (see the module docs).
-pub(super) fn parse(text: &str) -> Option<Element<'_>> {
+pub(super) fn parse<'a>(text: &'a str, arena: &'a Arena) -> Option<Element<'a>> {
     let bytes = text.as_bytes();
     let mut r = Plain {
         text,
+        arena,
         bytes,
         line: 1,
         line_start: 0,
@@ -249,7 +250,8 @@ impl<'a> Plain<'a> {
                 _ => return None,
             }
         };
-        let attrs = take_from(&mut self.attrs, 0);
+        let attrs = self.arena.attrs(&self.attrs);
+        self.attrs.clear();
         if empty {
             self.close(Element::leaf(name, qname, attrs, pos));
         } else {
@@ -257,11 +259,8 @@ impl<'a> Plain<'a> {
                 return None;
             }
             self.stack.push(Open {
-                name,
-                qname,
-                attrs,
+                el: Element::leaf(name, qname, attrs, pos),
                 text: String::new(),
-                pos,
                 first_child: self.done.len(),
             });
         }
@@ -321,14 +320,10 @@ impl<'a> Plain<'a> {
                 key: QName(key),
                 value: Cow::Borrowed(raw),
             };
-            Cow::Owned(
-                written
-                    .normalized_value(XmlVersion::Implicit1_0)
-                    .ok()?
-                    .into_owned(),
-            )
+            self.arena
+                .text(&written.normalized_value(XmlVersion::Implicit1_0).ok()?)
         } else {
-            Cow::Borrowed(raw)
+            raw
         };
         self.keys.push(key);
         self.attrs.push(Attr {
@@ -351,7 +346,7 @@ impl<'a> Plain<'a> {
     /// `</name>` at `lt`, which must close the open element.
     fn end_tag(&mut self, lt: usize) -> Option<usize> {
         // The name must be the open element's, and end there.
-        let qname = self.stack.last()?.qname;
+        let qname = self.stack.last()?.el.qname;
         let name_end = lt + 2 + qname.len();
         let named = self
             .bytes
@@ -370,15 +365,14 @@ impl<'a> Plain<'a> {
             return None;
         }
         let open = self.stack.pop()?;
-        let children = take_from(&mut self.done, open.first_child);
-        self.close(Element {
-            name: open.name,
-            qname: open.qname,
-            attrs: open.attrs,
-            children,
-            text: open.text,
-            pos: open.pos,
-        });
+        let arena = self.arena;
+        let first = open.first_child.min(self.done.len());
+        let el = Element {
+            children: arena.elements(self.done.drain(first..)),
+            text: arena.text(&open.text),
+            ..open.el
+        };
+        self.close(el);
         Some(gt + 1)
     }
 
@@ -415,18 +409,6 @@ impl<'a> Plain<'a> {
             }
             from = gt + 1;
         }
-    }
-}
-
-/// The items of `v` from `first` on, moved into a list of their exact size
-/// (`v` keeps its capacity for the next ones).
-fn take_from<T>(v: &mut Vec<T>, first: usize) -> Vec<T> {
-    if first == 0 {
-        let mut all = Vec::with_capacity(v.len());
-        all.append(v);
-        all
-    } else {
-        v.split_off(first.min(v.len()))
     }
 }
 
