@@ -483,7 +483,7 @@ pub fn check_numeric(expr: &Expr, env: &dyn Scope) -> Result<(), Diagnostics> {
 /// ```
 pub fn check_value(value: &Expr, ty: &VarType, env: &dyn Scope) -> Result<(), Diagnostics> {
     let mut c = Checker::new(env, Source::Expr(value), false);
-    c.check_value_into(value, ty, "the target");
+    c.check_value_into(value, ty, &"the target");
     c.finish_with(Some(())).map(|_| ())
 }
 
@@ -973,7 +973,7 @@ impl<'s> Checker<'s> {
         evaluate(e, &consts).ok()
     }
 
-    fn check_value_into(&mut self, value: &Expr, ty: &VarType, target: &str) {
+    fn check_value_into(&mut self, value: &Expr, ty: &VarType, target: &dyn fmt::Display) {
         let Some(t) = self.infer(value) else { return };
         let want = Type::of_var_type(ty);
         if !t.fits(want) {
@@ -1021,7 +1021,6 @@ impl<'s> Checker<'s> {
         let value_from = a.target.len() + 3;
         self.set_source(Source::Assignment(a), 0);
         let target_span = TextSpan::new(0, a.target.len());
-        let target_desc = format!("`{}`", a.target);
         let is_literal = a.target.is_empty()
             || a.target == "true"
             || a.target == "false"
@@ -1079,7 +1078,7 @@ impl<'s> Checker<'s> {
             }
             Some(Symbol::Variable(ty) | Symbol::Parameter { ty, .. }) => {
                 self.from = value_from;
-                self.check_value_into(&a.value, &ty, &target_desc);
+                self.check_value_into(&a.value, &ty, &format_args!("`{}`", a.target));
             }
         }
     }

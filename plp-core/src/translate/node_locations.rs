@@ -73,7 +73,24 @@ impl NodeLocation {
                 return Cow::Borrowed(name.unwrap_or_default());
             }
         };
-        Cow::Owned(format!("{stem}_{i}"))
+        // Written without the formatting machinery: a launcher of many
+        // runs names two locations per run.
+        let mut digits = [0u8; 20];
+        let mut at = digits.len();
+        let mut rest = i;
+        loop {
+            at -= 1;
+            digits[at] = b'0' + (rest % 10) as u8;
+            rest /= 10;
+            if rest == 0 {
+                break;
+            }
+        }
+        let mut name = String::with_capacity(stem.len() + 1 + digits.len() - at);
+        name.push_str(stem);
+        name.push('_');
+        name.extend(digits[at..].iter().map(|&d| char::from(d)));
+        Cow::Owned(name)
     }
 
     /// Whether `name` is the name of some node location: one of the fixed
@@ -114,6 +131,11 @@ mod tests {
         assert_eq!(names[4], "start_conflict");
         assert_eq!(names[8], "running_12");
         assert_eq!(names[11], "fork_90000");
+        assert_eq!(names[7], "delay_0");
+        assert_eq!(
+            NodeLocation::Ran(usize::MAX).name(),
+            format!("ran_{}", usize::MAX)
+        );
         for n in &names {
             assert!(NodeLocation::could_name(n), "{n}");
         }

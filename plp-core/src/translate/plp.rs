@@ -6,7 +6,7 @@ use crate::hash::HashSet;
 
 use super::emit::{AutomatonBuilder, EdgeSpec, all, and, any, not};
 use super::lower::Kind;
-use super::names::NameAllocator;
+use super::names::{NameAllocator, joined};
 use super::runtime::{RuntimeEncoding, rate_per_tick, windows};
 use super::{Shared, status};
 use crate::decimal::Decimal;
@@ -1078,8 +1078,8 @@ impl PlpCx<'_, '_, '_> {
         effects: Vec<Update>,
         field: &'static str,
     ) -> Outcome {
-        let trap = self.trap(&format!("trap_failure_{name}"), name);
-        let ph = self.phase(&format!("failure_{name}"), runtime, &[], field);
+        let trap = self.trap(&joined(&["trap_failure_", name]), name);
+        let ph = self.phase(&joined(&["failure_", name]), runtime, &[], field);
         let mut u = effects;
         u.extend(self.fail_updates());
         self.exits(&ph, trap, u);
@@ -1105,7 +1105,11 @@ impl PlpCx<'_, '_, '_> {
         let mut out = Vec::new();
         for (k, m) in modes.iter().enumerate() {
             if live(k + 1) {
-                let fx = self.assignments(&m.effects, format!("failure_modes[{k}].effects"));
+                let fx = if m.effects.is_empty() {
+                    Vec::new()
+                } else {
+                    self.assignments(&m.effects, format!("failure_modes[{k}].effects"))
+                };
                 out.push(Some(self.failure_phase(
                     &m.name,
                     runtime,

@@ -33,15 +33,15 @@ pub(crate) fn check(ctx: &mut Ctx<'_>) {
     let sys = ctx.sys;
     names::check_unique(
         ctx,
-        "variable or constant",
+        &"variable or constant",
         sys.variables
             .iter()
-            .map(|v| (v.name.as_str(), ModelPath::variable(&v.name)))
-            .chain(
-                sys.constants
-                    .iter()
-                    .map(|c| (c.name.as_str(), ModelPath::constant(&c.name))),
-            ),
+            .map(|v| v.name.as_str())
+            .chain(sys.constants.iter().map(|c| c.name.as_str())),
+        |i| match sys.variables.get(i) {
+            Some(v) => ModelPath::variable(&v.name),
+            None => ModelPath::constant(&sys.constants[i - sys.variables.len()].name),
+        },
     );
     for v in &sys.variables {
         let path = ModelPath::variable(&v.name);
@@ -56,10 +56,9 @@ pub(crate) fn check(ctx: &mut Ctx<'_>) {
     let resource_path = |name: &str| ModelPath::root().push(PathItem::Resource(name.to_string()));
     names::check_unique(
         ctx,
-        "resource",
-        sys.resources
-            .iter()
-            .map(|r| (r.name.as_str(), resource_path(&r.name))),
+        &"resource",
+        sys.resources.iter().map(|r| r.name.as_str()),
+        |i| resource_path(&sys.resources[i].name),
     );
     for r in &sys.resources {
         let path = resource_path(&r.name);

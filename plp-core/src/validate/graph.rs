@@ -50,10 +50,9 @@ pub(crate) fn check_all(ctx: &mut Ctx<'_>) {
     let sys = ctx.sys;
     names::check_unique(
         ctx,
-        "control graph",
-        sys.graphs
-            .iter()
-            .map(|g| (g.name.as_str(), ModelPath::graph(&g.name))),
+        &"control graph",
+        sys.graphs.iter().map(|g| g.name.as_str()),
+        |i| ModelPath::graph(&sys.graphs[i].name),
     );
     for g in &sys.graphs {
         check_graph(ctx, g);
@@ -65,10 +64,9 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
     names::check_name(ctx, &g.name, "control graph", base.clone());
     names::check_unique(
         ctx,
-        &format!("node of graph `{}`", g.name),
-        g.nodes
-            .iter()
-            .map(|n| (n.name.as_str(), base.clone().node(&n.name))),
+        &format_args!("node of graph `{}`", g.name),
+        g.nodes.iter().map(|n| n.name.as_str()),
+        |i| base.clone().node(&g.nodes[i].name),
     );
     let idx = node_index(g);
     let root_ok = idx.contains_key(g.root.as_str());

@@ -87,15 +87,16 @@ pub(crate) fn check_name(ctx: &mut Ctx<'_>, name: &str, what: &str, path: ModelP
 /// the kind of element.
 pub(crate) fn check_unique<'a>(
     ctx: &mut Ctx<'_>,
-    what: &str,
-    items: impl IntoIterator<Item = (&'a str, ModelPath)>,
+    what: &dyn std::fmt::Display,
+    names: impl IntoIterator<Item = &'a str>,
+    path: impl Fn(usize) -> ModelPath,
 ) {
     let mut first: HashMap<&'a str, usize> = HashMap::default();
-    for (i, (name, path)) in items.into_iter().enumerate() {
+    for (i, name) in names.into_iter().enumerate() {
         if let Some(&j) = first.get(name) {
             ctx.error(
                 Code::DuplicateName,
-                path,
+                path(i),
                 format!(
                     "the {what} `{name}` is declared twice (declarations {} and {})",
                     j + 1,

@@ -15,6 +15,7 @@
 
 use crate::hash::HashMap;
 
+use super::probability::Outcome;
 use super::{Ctx, declarations, distribution, names, probability};
 use crate::decimal::Decimal;
 use crate::diagnostic::{Code, ModelPath};
@@ -161,14 +162,14 @@ pub(crate) fn check<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp) {
                 ctx,
                 &o.failure_to_observe,
                 &scope,
-                "failure-to-observe",
+                &"failure-to-observe",
                 base.clone().field("failure_to_observe"),
             );
             probability::check_given(
                 ctx,
                 &o.correct,
                 &scope,
-                "correct-observation",
+                &"correct-observation",
                 base.clone().field("correct"),
             );
             ctx.conditions(
@@ -190,7 +191,7 @@ pub(crate) fn check<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp) {
                 ctx,
                 &d.true_positive,
                 &scope,
-                "true-positive",
+                &"true-positive",
                 base.clone().field("true_positive"),
             );
             if let Some(r) = d.false_positive_rate {
@@ -223,11 +224,9 @@ fn check_parameters(ctx: &mut Ctx<'_>, p: &Plp, base: &ModelPath) {
     let path = |i: usize| base.clone().field("parameters").index(i);
     names::check_unique(
         ctx,
-        &format!("parameter of `{}`", p.name),
-        p.parameters
-            .iter()
-            .enumerate()
-            .map(|(i, q)| (q.name.as_str(), path(i))),
+        &format_args!("parameter of `{}`", p.name),
+        p.parameters.iter().map(|q| q.name.as_str()),
+        path,
     );
     for (i, q) in p.parameters.iter().enumerate() {
         let at = path(i);
@@ -368,17 +367,15 @@ fn check_outcomes(
         ctx,
         success,
         scope,
-        "success",
+        &Outcome::Success,
         base.clone().field("success"),
     );
     let path = |i: usize| base.clone().field("failure_modes").index(i);
     names::check_unique(
         ctx,
-        &format!("failure mode of `{}`", p.name),
-        modes
-            .iter()
-            .enumerate()
-            .map(|(i, m)| (m.name.as_str(), path(i).field("name"))),
+        &format_args!("failure mode of `{}`", p.name),
+        modes.iter().map(|m| m.name.as_str()),
+        |i| path(i).field("name"),
     );
     for (i, m) in modes.iter().enumerate() {
         let at = path(i);
@@ -387,7 +384,7 @@ fn check_outcomes(
             ctx,
             &m.probability,
             scope,
-            &format!("failure mode `{}`", m.name),
+            &Outcome::FailureMode(&m.name),
             at.clone().field("probability"),
         );
         ctx.assignments(&m.effects, scope, &at.field("effects"));
@@ -397,7 +394,7 @@ fn check_outcomes(
             ctx,
             g,
             scope,
-            "general failure",
+            &Outcome::General,
             base.clone().field("general_failure"),
         );
     }
@@ -405,11 +402,11 @@ fn check_outcomes(
         return;
     }
     let mut parts = vec![probability::Part {
-        name: "success".into(),
+        name: Outcome::Success,
         given: success,
     }];
     parts.extend(modes.iter().map(|m| probability::Part {
-        name: format!("failure mode `{}`", m.name),
+        name: Outcome::FailureMode(&m.name),
         given: &m.probability,
     }));
     probability::check_outcomes(ctx, &p.name, &parts, general, base.clone().field("success"));

@@ -36,8 +36,33 @@ use crate::expr::Expr;
 use crate::expr::typeck::Scope;
 use crate::model::Given;
 
+/// What an outcome probability belongs to, as messages name it
+/// (`success`, ``failure mode `collision` ``, `general failure`): made
+/// into text only when a message is.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Outcome<'a> {
+    Success,
+    FailureMode(&'a str),
+    General,
+}
+
+impl std::fmt::Display for Outcome<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Success => f.write_str("success"),
+            Outcome::FailureMode(m) => write!(f, "failure mode `{m}`"),
+            Outcome::General => f.write_str("general failure"),
+        }
+    }
+}
+
 /// Checks one probability; `true` when it lies in [0, 1].
-pub(crate) fn check_one(ctx: &mut Ctx<'_>, p: Decimal, what: &str, path: ModelPath) -> bool {
+pub(crate) fn check_one(
+    ctx: &mut Ctx<'_>,
+    p: Decimal,
+    what: &dyn std::fmt::Display,
+    path: ModelPath,
+) -> bool {
     if p < Decimal::ZERO || p > Decimal::ONE {
         ctx.error(
             Code::ProbabilityOutOfRange,
@@ -64,7 +89,7 @@ pub(crate) fn check_given(
     ctx: &mut Ctx<'_>,
     given: &Given<Decimal>,
     scope: &dyn Scope,
-    what: &str,
+    what: &dyn std::fmt::Display,
     path: ModelPath,
 ) -> bool {
     match given {
@@ -83,7 +108,7 @@ pub(crate) fn check_given(
 
 /// One part of an outcome choice: its name in messages and its probability.
 pub(crate) struct Part<'a> {
-    pub name: String,
+    pub name: Outcome<'a>,
     pub given: &'a Given<Decimal>,
 }
 
@@ -93,7 +118,7 @@ fn sum(values: impl IntoIterator<Item = Decimal>) -> Decimal {
         .fold(Decimal::ZERO, |a, b| a.checked_add(b).unwrap_or(a + b))
 }
 
-fn breakdown(terms: &[(String, Decimal)], total: Decimal) -> String {
+fn breakdown(terms: &[(Outcome<'_>, Decimal)], total: Decimal) -> String {
     let parts: Vec<String> = terms.iter().map(|(n, v)| format!("{n} {v}")).collect();
     format!("{} = {total}", parts.join(" + "))
 }
@@ -108,10 +133,10 @@ pub(crate) fn check_outcomes(
     general: Option<&Given<Decimal>>,
     path: ModelPath,
 ) {
-    let mut all: Vec<(&str, &Given<Decimal>)> =
-        parts.iter().map(|p| (p.name.as_str(), p.given)).collect();
+    let mut all: Vec<(Outcome<'_>, &Given<Decimal>)> =
+        parts.iter().map(|p| (p.name, p.given)).collect();
     if let Some(g) = general {
-        all.push(("general failure", g));
+        all.push((Outcome::General, g));
     }
     let explicit = general.is_some();
     let tol = tolerance();
@@ -134,14 +159,14 @@ pub(crate) fn check_outcomes(
     if conds.is_empty() || same_conditions {
         let cases = conds.first().map_or(1, Vec::len);
         for k in 0..cases {
-            let terms: Vec<(String, Decimal)> = all
+            let terms: Vec<(Outcome<'_>, Decimal)> = all
                 .iter()
                 .map(|(n, g)| {
                     let v = match g {
                         Given::Always(v) => *v,
                         Given::Cases(cs) => cs.get(k).map_or(Decimal::ZERO, |c| c.then),
                     };
-                    (n.to_string(), v)
+                    (*n, v)
                 })
                 .collect();
             let total = sum(terms.iter().map(|(_, v)| *v));
@@ -171,12 +196,12 @@ pub(crate) fn check_outcomes(
     }
 
     // Different conditions: bound the sum over all combinations.
-    let extreme = |pick_max: bool| -> Vec<(String, Decimal)> {
+    let extreme = |pick_max: bool| -> Vec<(Outcome<'_>, Decimal)> {
         all.iter()
             .map(|(n, g)| {
                 let vs = g.values().copied();
                 let v = if pick_max { vs.max() } else { vs.min() };
-                (n.to_string(), v.unwrap_or(Decimal::ZERO))
+                (*n, v.unwrap_or(Decimal::ZERO))
             })
             .collect()
     };
@@ -225,7 +250,7 @@ pub(crate) fn check_branches(ctx: &mut Ctx<'_>, node: &str, probs: &[Decimal], p
         ok &= check_one(
             ctx,
             *p,
-            "branch",
+            &"branch",
             path.clone().index(i).field("probability"),
         );
     }

@@ -513,6 +513,13 @@ fn plp0101_probability_out_of_range() {
         "plp `open_door` › failure_modes[0] › probability",
     );
     assert!(d.message.contains("1.2"), "{d}");
+    let mode = &achieve_mut(&mut s, "open_door").failure_modes[0].name;
+    assert!(
+        d.message.starts_with(&format!(
+            "the failure mode `{mode}` probability 1.2 is above 1"
+        )),
+        "{d}"
+    );
 }
 
 #[test]
@@ -522,6 +529,15 @@ fn plp0102_probability_sum() {
     let d = only(&s, Code::ProbabilitySum, "plp `open_door` › success");
     assert!(d.message.contains("1.199"), "{d}");
     assert!(d.help.as_deref().unwrap_or("").contains("0.999"), "{d}");
+    // The breakdown names each part.
+    let mode = &achieve_mut(&mut s, "open_door").failure_modes[0].name;
+    assert!(
+        d.help
+            .as_deref()
+            .unwrap_or("")
+            .starts_with(&format!("success 0.999 + failure mode `{mode}` 0.2")),
+        "{d}"
+    );
 }
 
 #[test]
