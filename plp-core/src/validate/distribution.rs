@@ -17,14 +17,14 @@
 //! and rates of progress measures are `> 0`; the false-positive rate of a
 //! detect PLP is `>= 0`.
 
-use super::Ctx;
+use super::{At, Ctx};
 use crate::decimal::Decimal;
-use crate::diagnostic::{Code, ModelPath};
+use crate::diagnostic::Code;
 use crate::expr::typeck::Scope;
 use crate::model::{Distribution, Given};
 
 /// Checks one distribution; `what` names its use ("success runtime").
-pub(crate) fn check(ctx: &mut Ctx<'_>, d: &Distribution, what: &str, path: ModelPath) {
+pub(crate) fn check(ctx: &mut Ctx<'_>, d: &Distribution, what: &str, path: impl At) {
     let zero = Decimal::ZERO;
     let problem: Option<(String, &str)> = match *d {
         Distribution::Uniform { lo, hi } => {
@@ -64,7 +64,7 @@ pub(crate) fn check(ctx: &mut Ctx<'_>, d: &Distribution, what: &str, path: Model
                 if mean < three_sd {
                     ctx.warning(
                         Code::InvalidDistribution,
-                        path.clone(),
+                        path.path(),
                         format!(
                             "the {what} {d} is less than 3 standard deviations above 0, so its negative samples are truncated to 0"
                         ),
@@ -119,22 +119,21 @@ pub(crate) fn check_given(
     given: &Given<Distribution>,
     scope: &dyn Scope,
     what: &str,
-    path: ModelPath,
+    path: impl At,
 ) {
     match given {
         Given::Always(d) => check(ctx, d, what, path),
         Given::Cases(cases) => {
             for (k, c) in cases.iter().enumerate() {
-                let at = path.clone().index(k);
-                ctx.condition(&c.when, scope, at.clone().field("when"));
-                check(ctx, &c.then, what, at.field("then"));
+                ctx.condition(&c.when, scope, || path.path().index(k).field("when"));
+                check(ctx, &c.then, what, || path.path().index(k).field("then"));
             }
         }
     }
 }
 
 /// Checks a time that must be `>= 0` (a wait, a time-out).
-pub(crate) fn check_duration(ctx: &mut Ctx<'_>, t: Decimal, what: &str, path: ModelPath) {
+pub(crate) fn check_duration(ctx: &mut Ctx<'_>, t: Decimal, what: &str, path: impl At) {
     if t < Decimal::ZERO {
         ctx.error(
             Code::InvalidTime,
@@ -146,7 +145,7 @@ pub(crate) fn check_duration(ctx: &mut Ctx<'_>, t: Decimal, what: &str, path: Mo
 }
 
 /// Checks a frequency that must be `> 0`.
-pub(crate) fn check_frequency(ctx: &mut Ctx<'_>, f: Decimal, what: &str, path: ModelPath) {
+pub(crate) fn check_frequency(ctx: &mut Ctx<'_>, f: Decimal, what: &str, path: impl At) {
     if f <= Decimal::ZERO {
         ctx.error(
             Code::InvalidTime,
@@ -158,7 +157,7 @@ pub(crate) fn check_frequency(ctx: &mut Ctx<'_>, f: Decimal, what: &str, path: M
 }
 
 /// Checks a rate that must be `>= 0`.
-pub(crate) fn check_rate(ctx: &mut Ctx<'_>, r: Decimal, what: &str, path: ModelPath) {
+pub(crate) fn check_rate(ctx: &mut Ctx<'_>, r: Decimal, what: &str, path: impl At) {
     if r < Decimal::ZERO {
         ctx.error(
             Code::InvalidTime,

@@ -30,7 +30,7 @@ use std::collections::VecDeque;
 use crate::hash::HashMap;
 
 use super::plp::plp_scope;
-use super::{Ctx, distribution, names, probability};
+use super::{At, Ctx, distribution, names, probability};
 use crate::diagnostic::{Code, ModelPath};
 use crate::expr::Expr;
 use crate::expr::typeck::{self, Scope, Symbol, Type};
@@ -93,7 +93,7 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
     for node in &g.nodes {
         let at = base.clone().node(&node.name);
         names::check_name(ctx, &node.name, "node", at.clone());
-        ctx.assignments(&node.updates, scope, &at.clone().field("updates"));
+        ctx.assignments(&node.updates, scope, &at, "updates");
         if let Some(w) = node.wait {
             distribution::check_duration(ctx, w, "wait", at.clone().field("wait"));
         }
@@ -119,7 +119,7 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
                     );
                 }
                 for (i, inv) in runs.iter().enumerate() {
-                    check_invocation(ctx, inv, at.clone().field("runs").index(i));
+                    check_invocation(ctx, inv, || at.clone().field("runs").index(i));
                 }
                 if let Some(n) = next {
                     check_target(ctx, g, &idx, n, at.clone().field("next"));
@@ -141,7 +141,7 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
                     if let Some(t) = &b.target {
                         check_target(ctx, g, &idx, t, bp.clone().field("target"));
                     }
-                    ctx.assignments(&b.updates, scope, &bp.field("updates"));
+                    ctx.assignments(&b.updates, scope, &bp, "updates");
                 }
             }
             NodeKind::Conditional { branches } => {
@@ -159,7 +159,7 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
                     if let Some(t) = &b.target {
                         check_target(ctx, g, &idx, t, bp.clone().field("target"));
                     }
-                    ctx.assignments(&b.updates, scope, &bp.field("updates"));
+                    ctx.assignments(&b.updates, scope, &bp, "updates");
                 }
             }
             NodeKind::Concurrent { targets } => {
@@ -245,18 +245,24 @@ fn check_reachability(
     }
 }
 
-fn check_invocation<'s>(ctx: &mut Ctx<'s>, inv: &'s Invocation, path: ModelPath) {
+/// Checks a run of a PLP at `path` (made into a path only for a finding:
+/// a launcher can run thousands of PLPs).
+fn check_invocation<'s>(ctx: &mut Ctx<'s>, inv: &'s Invocation, path: impl At) {
     if let Some(w) = inv.wait {
-        distribution::check_duration(ctx, w, "wait", path.clone().field("wait"));
+        distribution::check_duration(ctx, w, "wait", || path.path().field("wait"));
     }
     let sys = ctx.sys;
     let Some(&pi) = ctx.plps.get(inv.plp.as_str()) else {
         ctx.unknown_plps
             .entry(inv.plp.as_str())
             .or_default()
-            .push(path.field("plp"));
+            .push(path.path().field("plp"));
         return;
     };
+    if inv.bindings.is_empty() && inv.updates.is_empty() && sys.plps[pi].parameters.is_empty() {
+        return;
+    }
+    let path = path.path();
     let plp = &sys.plps[pi];
     let scope = plp_scope(ctx.scope, plp, true);
     let mut bound: HashMap<&str, usize> = HashMap::default();
@@ -330,7 +336,7 @@ fn check_invocation<'s>(ctx: &mut Ctx<'s>, inv: &'s Invocation, path: ModelPath)
             );
         }
     }
-    ctx.assignments(&inv.updates, &scope, &path.field("updates"));
+    ctx.assignments(&inv.updates, &scope, &path, "updates");
 }
 
 fn check_output_binding(

@@ -148,6 +148,33 @@ pub(crate) struct Ctx<'s> {
     pub out: Diagnostics,
 }
 
+/// Where in the model a check's findings point: made into a [`ModelPath`]
+/// only when there is a finding. Most checks find nothing, and a path is
+/// an allocation, so the checks run once per PLP take closures
+/// (`|| base.clone().field("success")`); a `ModelPath` itself is one too.
+pub(crate) trait At {
+    /// The path.
+    fn path(&self) -> ModelPath;
+}
+
+impl At for ModelPath {
+    fn path(&self) -> ModelPath {
+        self.clone()
+    }
+}
+
+impl At for &ModelPath {
+    fn path(&self) -> ModelPath {
+        (*self).clone()
+    }
+}
+
+impl<F: Fn() -> ModelPath> At for F {
+    fn path(&self) -> ModelPath {
+        self()
+    }
+}
+
 impl<'s> Ctx<'s> {
     fn new(sys: &'s System, scope: &'s TypeEnv<'s>, index: &'s Index<'s>) -> Ctx<'s> {
         Ctx {
@@ -193,29 +220,39 @@ impl<'s> Ctx<'s> {
     }
 
     /// Adds an error.
-    pub fn error(&mut self, code: Code, path: ModelPath, message: String, help: impl Into<String>) {
-        self.out
-            .push(Diagnostic::error(code, message).at(path).with_help(help));
+    pub fn error(&mut self, code: Code, path: impl At, message: String, help: impl Into<String>) {
+        self.out.push(
+            Diagnostic::error(code, message)
+                .at(path.path())
+                .with_help(help),
+        );
     }
 
     /// Adds a warning.
-    pub fn warning(
-        &mut self,
-        code: Code,
-        path: ModelPath,
-        message: String,
-        help: impl Into<String>,
-    ) {
-        self.out
-            .push(Diagnostic::warning(code, message).at(path).with_help(help));
+    pub fn warning(&mut self, code: Code, path: impl At, message: String, help: impl Into<String>) {
+        self.out.push(
+            Diagnostic::warning(code, message)
+                .at(path.path())
+                .with_help(help),
+        );
     }
 
     /// Records the diagnostics of an expression check at `path`; `true` when
     /// there were none.
     pub fn expr_result(&mut self, r: Result<(), Diagnostics>, path: &ModelPath) -> bool {
+        self.expr_result_at(r, || path.clone())
+    }
+
+    /// As [`Ctx::expr_result`], with the path made only for a diagnostic.
+    fn expr_result_at(
+        &mut self,
+        r: Result<(), Diagnostics>,
+        path: impl FnOnce() -> ModelPath,
+    ) -> bool {
         match r {
             Ok(()) => true,
             Err(ds) => {
+                let path = path();
                 for d in ds {
                     self.out.push(d.at(path.clone()));
                 }
@@ -225,30 +262,50 @@ impl<'s> Ctx<'s> {
     }
 
     /// Checks a condition in `scope`.
-    pub fn condition(&mut self, e: &Expr, scope: &dyn Scope, path: ModelPath) -> bool {
-        self.expr_result(typeck::check_condition(e, scope), &path)
+    pub fn condition(&mut self, e: &Expr, scope: &dyn Scope, path: impl At) -> bool {
+        self.expr_result_at(typeck::check_condition(e, scope), || path.path())
     }
 
-    /// Checks a list of conditions, each at `path[i]`.
-    pub fn conditions(&mut self, es: &[Expr], scope: &dyn Scope, path: &ModelPath) {
+    /// Checks a list of conditions, each at `base.field[i]` (the paths are
+    /// made only for diagnostics: most lists of a PLP are short or empty).
+    pub fn conditions(
+        &mut self,
+        es: &[Expr],
+        scope: &dyn Scope,
+        base: &impl At,
+        field: &'static str,
+    ) {
         for (i, e) in es.iter().enumerate() {
-            self.condition(e, scope, path.clone().index(i));
+            let r = typeck::check_condition(e, scope);
+            self.expr_result_at(r, || base.path().field(field).index(i));
         }
     }
 
-    /// Checks a list of assignments, each at `path[i]`.
-    pub fn assignments(&mut self, asg: &[Assignment], scope: &dyn Scope, path: &ModelPath) {
+    /// Checks a list of assignments, each at `base.field[i]`.
+    pub fn assignments(
+        &mut self,
+        asg: &[Assignment],
+        scope: &dyn Scope,
+        base: &impl At,
+        field: &'static str,
+    ) {
         for (i, a) in asg.iter().enumerate() {
             let r = typeck::check_assignment(a, scope);
-            self.expr_result(r, &path.clone().index(i));
+            self.expr_result_at(r, || base.path().field(field).index(i));
         }
     }
 
-    /// Checks a list of effects, each at `path[i]`.
-    pub fn effects(&mut self, fx: &[Effect], scope: &dyn Scope, path: &ModelPath) {
+    /// Checks a list of effects, each at `base.field[i]`.
+    pub fn effects(
+        &mut self,
+        fx: &[Effect],
+        scope: &dyn Scope,
+        base: &impl At,
+        field: &'static str,
+    ) {
         for (i, e) in fx.iter().enumerate() {
             let r = typeck::check_effect(e, scope);
-            self.expr_result(r, &path.clone().index(i));
+            self.expr_result_at(r, || base.path().field(field).index(i));
         }
     }
 }

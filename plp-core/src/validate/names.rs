@@ -26,7 +26,7 @@
 
 use crate::hash::HashMap;
 
-use super::Ctx;
+use super::{At, Ctx};
 use crate::diagnostic::{Code, ModelPath};
 use crate::expr::parse::KEYWORDS;
 
@@ -47,7 +47,7 @@ fn is_reserved(name: &str) -> bool {
 
 /// Reports an [`Code::InvalidName`] for `name` unless it is an identifier;
 /// `what` is the kind of element ("variable", "PLP", …).
-pub(crate) fn check_name(ctx: &mut Ctx<'_>, name: &str, what: &str, path: ModelPath) -> bool {
+pub(crate) fn check_name(ctx: &mut Ctx<'_>, name: &str, what: &str, path: impl At) -> bool {
     if is_identifier(name) {
         return true;
     }

@@ -43,7 +43,7 @@ pub(crate) fn plp_scope<'s>(parent: &'s dyn Scope, p: &'s Plp, all_writable: boo
 /// Checks the PLP at index `index`.
 pub(crate) fn check<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp) {
     let base = ModelPath::plp(&p.name);
-    names::check_name(ctx, &p.name, "PLP", base.clone());
+    names::check_name(ctx, &p.name, "PLP", &base);
     if ctx.plps.get(p.name.as_str()).is_some_and(|&i| i != index) {
         let first = ctx.plps.get(p.name.as_str()).copied().unwrap_or(0);
         ctx.error(
@@ -61,18 +61,15 @@ pub(crate) fn check<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp) {
     check_parameters(ctx, p, &base);
     let scope = plp_scope(ctx.scope, p, false);
     check_resources(ctx, p, &base);
-    ctx.conditions(
-        &p.preconditions,
-        &scope,
-        &base.clone().field("preconditions"),
-    );
+    ctx.conditions(&p.preconditions, &scope, &base, "preconditions");
     ctx.conditions(
         &p.concurrency_conditions,
         &scope,
-        &base.clone().field("concurrency_conditions"),
+        &base,
+        "concurrency_conditions",
     );
     check_modules(ctx, index, p, &base);
-    ctx.effects(&p.side_effects, &scope, &base.clone().field("side_effects"));
+    ctx.effects(&p.side_effects, &scope, &base, "side_effects");
     for (i, m) in p.progress_measures.iter().enumerate() {
         let at = base.clone().field("progress_measures").index(i);
         ctx.condition(&m.condition, &scope, at.clone().field("condition"));
@@ -88,7 +85,7 @@ pub(crate) fn check<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp) {
     }
     match &p.body {
         PlpBody::Achieve(a) => {
-            ctx.assignments(&a.goal, &scope, &base.clone().field("goal"));
+            ctx.assignments(&a.goal, &scope, &base, "goal");
             check_outcomes(
                 ctx,
                 p,
@@ -105,16 +102,8 @@ pub(crate) fn check<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp) {
                 a.runtime_failure.as_ref(),
                 &base,
             );
-            ctx.conditions(
-                &a.success_termination,
-                &scope,
-                &base.clone().field("success_termination"),
-            );
-            ctx.conditions(
-                &a.failure_termination,
-                &scope,
-                &base.clone().field("failure_termination"),
-            );
+            ctx.conditions(&a.success_termination, &scope, &base, "success_termination");
+            ctx.conditions(&a.failure_termination, &scope, &base, "failure_termination");
         }
         PlpBody::Maintain(m) => {
             ctx.condition(&m.maintained, &scope, base.clone().field("maintained"));
@@ -172,11 +161,7 @@ pub(crate) fn check<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp) {
                 &"correct-observation",
                 base.clone().field("correct"),
             );
-            ctx.conditions(
-                &o.failure_termination,
-                &scope,
-                &base.clone().field("failure_termination"),
-            );
+            ctx.conditions(&o.failure_termination, &scope, &base, "failure_termination");
             runtimes(
                 ctx,
                 &scope,
@@ -211,11 +196,7 @@ pub(crate) fn check<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp) {
                     base.clone().field("detection_time"),
                 );
             }
-            ctx.conditions(
-                &d.failure_termination,
-                &scope,
-                &base.clone().field("failure_termination"),
-            );
+            ctx.conditions(&d.failure_termination, &scope, &base, "failure_termination");
         }
     }
 }
@@ -363,13 +344,9 @@ fn check_outcomes(
     general: Option<&Given<Decimal>>,
     base: &ModelPath,
 ) {
-    let mut ok = probability::check_given(
-        ctx,
-        success,
-        scope,
-        &Outcome::Success,
-        base.clone().field("success"),
-    );
+    let mut ok = probability::check_given(ctx, success, scope, &Outcome::Success, || {
+        base.clone().field("success")
+    });
     let path = |i: usize| base.clone().field("failure_modes").index(i);
     names::check_unique(
         ctx,
@@ -378,25 +355,20 @@ fn check_outcomes(
         |i| path(i).field("name"),
     );
     for (i, m) in modes.iter().enumerate() {
-        let at = path(i);
-        names::check_name(ctx, &m.name, "failure mode", at.clone().field("name"));
+        names::check_name(ctx, &m.name, "failure mode", || path(i).field("name"));
         ok &= probability::check_given(
             ctx,
             &m.probability,
             scope,
             &Outcome::FailureMode(&m.name),
-            at.clone().field("probability"),
+            || path(i).field("probability"),
         );
-        ctx.assignments(&m.effects, scope, &at.field("effects"));
+        ctx.assignments(&m.effects, scope, &|| path(i), "effects");
     }
     if let Some(g) = general {
-        ok &= probability::check_given(
-            ctx,
-            g,
-            scope,
-            &Outcome::General,
-            base.clone().field("general_failure"),
-        );
+        ok &= probability::check_given(ctx, g, scope, &Outcome::General, || {
+            base.clone().field("general_failure")
+        });
     }
     if !ok {
         return;
@@ -409,7 +381,9 @@ fn check_outcomes(
         name: Outcome::FailureMode(&m.name),
         given: &m.probability,
     }));
-    probability::check_outcomes(ctx, &p.name, &parts, general, base.clone().field("success"));
+    probability::check_outcomes(ctx, &p.name, &parts, general, || {
+        base.clone().field("success")
+    });
 }
 
 fn runtimes(
@@ -419,21 +393,13 @@ fn runtimes(
     failure: Option<&Given<crate::model::Distribution>>,
     base: &ModelPath,
 ) {
-    distribution::check_given(
-        ctx,
-        success,
-        scope,
-        "success runtime",
-        base.clone().field("runtime_success"),
-    );
+    distribution::check_given(ctx, success, scope, "success runtime", || {
+        base.clone().field("runtime_success")
+    });
     if let Some(f) = failure {
-        distribution::check_given(
-            ctx,
-            f,
-            scope,
-            "failure runtime",
-            base.clone().field("runtime_failure"),
-        );
+        distribution::check_given(ctx, f, scope, "failure runtime", || {
+            base.clone().field("runtime_failure")
+        });
     }
 }
 

@@ -29,7 +29,7 @@
 //! **Probabilistic nodes.** Each branch in [0, 1], and the branches sum to
 //! exactly 1 within the tolerance: there is no remainder.
 
-use super::{Ctx, tolerance};
+use super::{At, Ctx, tolerance};
 use crate::decimal::Decimal;
 use crate::diagnostic::{Code, ModelPath};
 use crate::expr::Expr;
@@ -61,7 +61,7 @@ pub(crate) fn check_one(
     ctx: &mut Ctx<'_>,
     p: Decimal,
     what: &dyn std::fmt::Display,
-    path: ModelPath,
+    path: impl At,
 ) -> bool {
     if p < Decimal::ZERO || p > Decimal::ONE {
         ctx.error(
@@ -90,16 +90,15 @@ pub(crate) fn check_given(
     given: &Given<Decimal>,
     scope: &dyn Scope,
     what: &dyn std::fmt::Display,
-    path: ModelPath,
+    path: impl At,
 ) -> bool {
     match given {
         Given::Always(p) => check_one(ctx, *p, what, path),
         Given::Cases(cases) => {
             let mut ok = true;
             for (k, c) in cases.iter().enumerate() {
-                let at = path.clone().index(k);
-                ctx.condition(&c.when, scope, at.clone().field("when"));
-                ok &= check_one(ctx, c.then, what, at.field("then"));
+                ctx.condition(&c.when, scope, || path.path().index(k).field("when"));
+                ok &= check_one(ctx, c.then, what, || path.path().index(k).field("then"));
             }
             ok
         }
@@ -131,7 +130,7 @@ pub(crate) fn check_outcomes(
     plp: &str,
     parts: &[Part<'_>],
     general: Option<&Given<Decimal>>,
-    path: ModelPath,
+    path: impl At,
 ) {
     let mut all: Vec<(Outcome<'_>, &Given<Decimal>)> =
         parts.iter().map(|p| (p.name, p.given)).collect();
@@ -179,8 +178,8 @@ pub(crate) fn check_outcomes(
                 continue;
             }
             let (when, at) = match conds.first().and_then(|c| c.get(k)) {
-                Some(cond) => (format!(" when `{cond}`"), path.clone().index(k)),
-                None => (String::new(), path.clone()),
+                Some(cond) => (format!(" when `{cond}`"), path.path().index(k)),
+                None => (String::new(), path.path()),
             };
             ctx.error(
                 Code::ProbabilitySum,
