@@ -467,11 +467,13 @@ fn translate_node(
             let mut conflict_at: Option<ir::LocationId> = None;
             let cx = nc.cx;
             for (i, run) in runs.iter().enumerate() {
-                let rpath = path.clone().field("runs").index(i);
+                // Made for what a run has (and for diagnostics) only: a
+                // launcher can run thousands of PLPs.
+                let rpath = || path.clone().field("runs").index(i);
                 let Some(&pi) = nc.cx.plp_index.get(&run.plp) else {
                     nc.diags.push(
                         Diagnostic::error(Code::UnknownPlp, format!("no PLP named `{}`", run.plp))
-                            .at(rpath.clone().field("plp"))
+                            .at(rpath().field("plp"))
                             .with_help("name a PLP of the system"),
                     );
                     continue;
@@ -482,19 +484,21 @@ fn translate_node(
                         clock,
                         w,
                         NodeLocation::Delay(i),
-                        &rpath.clone().field("wait"),
+                        &rpath().field("wait"),
                     );
                 }
                 let info_p = &cx.plps[pi];
                 let mut updates = cur.updates;
-                updates.extend(nc.assignments(
-                    &run.updates,
-                    Some(pi),
-                    &rpath.clone().field("updates"),
-                ));
+                if !run.updates.is_empty() {
+                    updates.extend(nc.assignments(
+                        &run.updates,
+                        Some(pi),
+                        &rpath().field("updates"),
+                    ));
+                }
                 let mut copies = Vec::new();
                 for (bi, bnd) in run.bindings.iter().enumerate() {
-                    let bpath = rpath.clone().field("bindings").index(bi);
+                    let bpath = rpath().field("bindings").index(bi);
                     let Some(param) = info_p.params.get(&bnd.param) else {
                         nc.diags.push(
                             Diagnostic::error(

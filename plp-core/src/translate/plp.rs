@@ -177,12 +177,11 @@ impl PlpCx<'_, '_, '_> {
         es: impl IntoIterator<Item = &'e MExpr>,
         field: &'static str,
     ) -> Vec<Expr> {
-        let path = self.field(field);
         es.into_iter()
             .enumerate()
             .map(|(k, e)| {
-                self.cx
-                    .condition(&mut self.diags, e, Some(self.i), &path.clone().index(k))
+                let at = self.field(field).index(k);
+                self.cx.condition(&mut self.diags, e, Some(self.i), &at)
             })
             .collect()
     }
@@ -478,12 +477,12 @@ impl PlpCx<'_, '_, '_> {
         };
         let mut per_case: Vec<Vec<Window>> = Vec::new();
         for (k, (_, d)) in cases.iter().enumerate() {
-            let p = if runtime.is_fixed() {
-                path.clone()
+            let ws = if runtime.is_fixed() {
+                self.windows(d, bounds, &path)
             } else {
-                path.clone().index(k)
+                self.windows(d, bounds, &path.clone().index(k))
             };
-            per_case.push(self.windows(d, bounds, &p));
+            per_case.push(ws);
         }
         let total: usize = per_case.iter().map(Vec::len).sum();
         let mut locs = Vec::new();
@@ -1182,13 +1181,12 @@ impl PlpCx<'_, '_, '_> {
         outcomes: Vec<Option<Outcome>>,
         field: &'static str,
     ) {
-        let path = self.field(field);
         let mut earlier: Vec<Expr> = Vec::new();
         let conditional = cases.iter().any(|(c, _)| c.is_some());
         for (k, (c, probs)) in cases.into_iter().enumerate() {
             let cond = c.map(|c| {
-                self.cx
-                    .condition(&mut self.diags, &c, Some(self.i), &path.clone().index(k))
+                let at = self.field(field).index(k);
+                self.cx.condition(&mut self.diags, &c, Some(self.i), &at)
             });
             let guard = match &cond {
                 None => pre.clone(),
@@ -1409,10 +1407,12 @@ impl PlpCx<'_, '_, '_> {
         updates: &mut Vec<Update>,
         info: &super::PlpInfo,
     ) {
-        let mut fx = Vec::new();
-        let path = self.field("side_effects");
-        self.effects(&self.plp.side_effects, None, &path, &mut fx);
-        updates.extend(fx);
+        if !self.plp.side_effects.is_empty() {
+            let mut fx = Vec::new();
+            let path = self.field("side_effects");
+            self.effects(&self.plp.side_effects, None, &path, &mut fx);
+            updates.extend(fx);
+        }
         updates.extend(self.release.iter().cloned());
         updates.push(set(self.status, status::SUCCEEDED));
         self.b
