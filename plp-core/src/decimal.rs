@@ -39,6 +39,18 @@ pub struct Decimal {
     scale: u8,
 }
 
+/// `10^k` for every `k` whose power fits an `i128` (`10^38`; `10^39` does
+/// not): comparisons and sums align scales with them.
+const POWERS_OF_TEN: [i128; 39] = {
+    let mut t = [1i128; 39];
+    let mut k = 1;
+    while k < t.len() {
+        t[k] = t[k - 1] * 10;
+        k += 1;
+    }
+    t
+};
+
 /// Why a text is not a decimal literal.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum DecimalError {
@@ -131,11 +143,12 @@ impl Decimal {
 
     /// `self × 10^scale` as an integer, if that is exact and fits.
     pub fn scaled_to(self, scale: u32) -> Option<i128> {
-        if scale < self.scale() {
-            return None;
+        let own = self.scale();
+        if scale == own {
+            return Some(self.mantissa());
         }
-        self.mantissa()
-            .checked_mul(10i128.checked_pow(scale - self.scale())?)
+        let shift = usize::try_from(scale.checked_sub(own)?).ok()?;
+        self.mantissa().checked_mul(*POWERS_OF_TEN.get(shift)?)
     }
 
     /// Whether the value is a whole number.
@@ -389,6 +402,21 @@ mod tests {
 
     fn d(s: &str) -> Decimal {
         s.parse().expect("valid decimal")
+    }
+
+    #[test]
+    fn scaling_is_exact_up_to_the_largest_power_of_ten() {
+        assert_eq!(d("1.5").scaled_to(1), Some(15));
+        assert_eq!(d("1.5").scaled_to(4), Some(15_000));
+        assert_eq!(d("1.25").scaled_to(1), None);
+        assert_eq!(d("1").scaled_to(38), Some(10i128.pow(38)));
+        assert_eq!(d("1").scaled_to(39), None);
+        assert_eq!(d("2").scaled_to(38), None, "2·10^38 overflows");
+        assert_eq!(d("-0.1").scaled_to(38), Some(-(10i128.pow(37))));
+        assert_eq!(d("0.5").scaled_to(u32::MAX), None);
+        for k in 0..39 {
+            assert_eq!(POWERS_OF_TEN[k], 10i128.pow(u32::try_from(k).unwrap()));
+        }
     }
 
     #[test]

@@ -104,15 +104,12 @@ impl Arena {
         self.0.reset();
     }
 
-    /// The elements, moved into a list of their own.
-    pub(crate) fn elements<'a>(
-        &'a self,
-        items: impl ExactSizeIterator<Item = Element<'a>>,
-    ) -> &'a [Element<'a>] {
-        if items.len() == 0 {
+    /// A copy of the element list.
+    pub(crate) fn elements<'a>(&'a self, items: &[Element<'a>]) -> &'a [Element<'a>] {
+        if items.is_empty() {
             return &[];
         }
-        self.0.alloc_slice_fill_iter(items)
+        self.0.alloc_slice_copy(items)
     }
 
     /// A copy of the attribute list.
@@ -301,7 +298,7 @@ impl<'a> Open<'a> {
     /// The element with its children and text, moved into the arena.
     fn finish(self, arena: &'a Arena) -> Element<'a> {
         Element {
-            children: arena.elements(self.children.into_iter()),
+            children: arena.elements(&self.children),
             text: arena.text(&self.text),
             ..self.el
         }

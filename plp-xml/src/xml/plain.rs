@@ -368,10 +368,11 @@ impl<'a> Plain<'a> {
         let arena = self.arena;
         let first = open.first_child.min(self.done.len());
         let el = Element {
-            children: arena.elements(self.done.drain(first..)),
+            children: arena.elements(self.done.get(first..).unwrap_or_default()),
             text: arena.text(&open.text),
             ..open.el
         };
+        self.done.truncate(first);
         self.close(el);
         Some(gt + 1)
     }
