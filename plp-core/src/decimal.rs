@@ -414,8 +414,8 @@ mod tests {
         assert_eq!(d("2").scaled_to(38), None, "2·10^38 overflows");
         assert_eq!(d("-0.1").scaled_to(38), Some(-(10i128.pow(37))));
         assert_eq!(d("0.5").scaled_to(u32::MAX), None);
-        for k in 0..39 {
-            assert_eq!(POWERS_OF_TEN[k], 10i128.pow(u32::try_from(k).unwrap()));
+        for (k, p) in (0u32..).zip(POWERS_OF_TEN) {
+            assert_eq!(p, 10i128.pow(k));
         }
     }
 
