@@ -174,7 +174,7 @@ fn plp_runs_with_a_short_allocator_purge_delay_unless_told_another() {
     };
     let stderr = bench(None);
     assert!(
-        stderr.contains("allocator: mimalloc, MIMALLOC_PURGE_DELAY=10\n"),
+        stderr.contains("allocator: mimalloc, MIMALLOC_PURGE_DELAY=30\n"),
         "{stderr}"
     );
     let stderr = bench(Some("250"));

@@ -13,7 +13,11 @@
 //! loaded model while the file is written) and allocates as much anew, so
 //! with that delay its resident memory is the sum of both: on the
 //! 90,000-automaton benchmarks, 80 MB more than with a delay of 10 ms (the
-//! delay of mimalloc 2), at the same speed. mimalloc reads the setting
+//! delay of mimalloc 2), at the same speed. Every page given back and used
+//! again costs a page fault, though: a delay of 30 ms gave the same peaks
+//! as 10 ms and took about 5 % off the time (eight runs of each benchmark
+//! at each delay); 50 ms added 10 MB to the sequence's peak, 100 ms 20 MB.
+//! mimalloc reads the setting
 //! from the environment when the process starts (setting it later needs
 //! `unsafe` FFI, which the workspace forbids), so `plp` starts itself once
 //! more with [`PURGE_DELAY_VAR`] set to [`PURGE_DELAY_MS`] when it is not
@@ -24,7 +28,7 @@
 pub const PURGE_DELAY_VAR: &str = "MIMALLOC_PURGE_DELAY";
 
 /// The purge delay `plp` runs with unless the caller set another.
-pub const PURGE_DELAY_MS: &str = "10";
+pub const PURGE_DELAY_MS: &str = "30";
 
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
