@@ -686,20 +686,32 @@ impl Network {
         clocks: Vec<ClockDecl>,
         channels: Vec<ChannelDecl>,
     ) {
-        let ids: Vec<GlobalName> = (self.vars.len()..self.vars.len() + vars.len())
+        self.extend_globals_with(|v, c, h| {
+            v.extend(vars);
+            c.extend(clocks);
+            h.extend(channels);
+        });
+    }
+
+    /// As [`Network::extend_globals`], with the declarations written by
+    /// `append` straight into the tables (which [`Network::reserve_declarations`]
+    /// made room in): many declarations made in parallel need not exist
+    /// twice, once in lists of their own and once in the tables. `append`
+    /// only appends; what it appended is entered in the name index.
+    pub(crate) fn extend_globals_with(
+        &mut self,
+        append: impl FnOnce(&mut Vec<VarDecl>, &mut Vec<ClockDecl>, &mut Vec<ChannelDecl>),
+    ) {
+        let (vars, clocks, channels) = (self.vars.len(), self.clocks.len(), self.channels.len());
+        append(&mut self.vars, &mut self.clocks, &mut self.channels);
+        let ids: Vec<GlobalName> = (vars..self.vars.len())
             .map(|i| GlobalName::Var(VarId::from_index(i)))
+            .chain((clocks..self.clocks.len()).map(|i| GlobalName::Clock(ClockId::from_index(i))))
             .chain(
-                (self.clocks.len()..self.clocks.len() + clocks.len())
-                    .map(|i| GlobalName::Clock(ClockId::from_index(i))),
-            )
-            .chain(
-                (self.channels.len()..self.channels.len() + channels.len())
+                (channels..self.channels.len())
                     .map(|i| GlobalName::Channel(ChannelId::from_index(i))),
             )
             .collect();
-        self.vars.extend(vars);
-        self.clocks.extend(clocks);
-        self.channels.extend(channels);
         let (names, tables) = self.index_and_tables();
         names.insert_batch(tables, &ids);
     }

@@ -46,6 +46,24 @@ const LARGE_LAUNCHER: usize = 64;
 
 /// Declares the graphs' globals (the last globals of the network): their
 /// node automata will have ids after the `plp_automata` PLP automata.
+/// Room for the globals [`declare_graphs`] declares, at most: per graph a
+/// flag per successor of each node and the busy counter, a `go` channel
+/// per node, and a clock per node that waits (itself or before a run).
+/// Reserved with the PLPs' globals, the tables need not grow again (by
+/// doubling, a copy) for the few globals of the graphs.
+pub(super) fn declaration_room(graphs: &[ControlGraph]) -> (usize, usize, usize) {
+    let nodes = graphs.iter().flat_map(|g| &g.nodes);
+    let vars = graphs.len() + nodes.clone().map(|n| n.successors().len()).sum::<usize>();
+    let clocks = nodes.clone().filter(|n| waits(n)).count();
+    (vars, clocks, nodes.count())
+}
+
+/// Whether a node waits, itself or before one of its runs (and so has a clock).
+fn waits(n: &Node) -> bool {
+    n.wait.is_some()
+        || matches!(&n.kind, NodeKind::Launcher { runs, .. } if runs.iter().any(|r| r.wait.is_some()))
+}
+
 pub(super) fn declare_graphs<'g>(
     cx: &mut Ctx<'_>,
     graphs: &'g [ControlGraph],
@@ -80,16 +98,22 @@ pub(super) fn build_node_automata(
             .iter()
             .zip(&infos)
             .map(|(g, info)| {
-                // Built as the PLPs' (alike ones shared), and unzipped as
-                // they are collected: the automata go to the network as
-                // they are (no second list of them).
-                build_sharing_alike(
+                // Built as the PLPs' (alike ones shared), and unzipped
+                // chunk by chunk: the automata go to the network as they
+                // are (no second list of them).
+                let chunks = build_sharing_alike(
                     g.nodes.len(),
                     *decls,
                     |k| info.auts[k].1,
                     |k| translate_node(shared, watched, g, info, k, &g.nodes[k]),
-                )
-                .unzip::<_, _, Vec<Automaton>, Vec<Diagnostics>>()
+                );
+                let mut automata = Vec::with_capacity(g.nodes.len());
+                let mut diags = Vec::with_capacity(g.nodes.len());
+                for (a, d) in chunks.into_iter().flatten() {
+                    automata.push(a);
+                    diags.push(d);
+                }
+                (automata, diags)
             })
             .collect::<Vec<_>>()
     });
@@ -223,10 +247,7 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
         .par_iter()
         .zip(&auts)
         .enumerate()
-        .filter(|(_, (n, _))| {
-            n.wait.is_some()
-                || matches!(&n.kind, NodeKind::Launcher { runs, .. } if runs.iter().any(|r| r.wait.is_some()))
-        })
+        .filter(|(_, (n, _))| waits(n))
         .map(|(k, (_, (name, _)))| (k, alloc.prepare(joined(&[name, "_t"]))))
         .collect();
     let (go_at, mut go_names): (Vec<usize>, Vec<Claim>) = go_claims.into_iter().unzip();

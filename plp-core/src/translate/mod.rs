@@ -340,17 +340,19 @@ impl Built for Option<(ir::Automaton, Diagnostics)> {
 /// built in order; each automaton built that is an earlier one of its chunk
 /// with the globals renamed becomes an instance of it at once (see
 /// `ir::Bases`), so the full tables of many alike automata never exist
-/// together. `id` gives each item's automaton id. The items come in order
-/// (collect or unzip them); the result does not depend on the threads.
+/// together. `id` gives each item's automaton id. The items come in order,
+/// chunk by chunk: taking them out chunk after chunk frees each chunk's
+/// list as it goes (a list of all items, made of the chunks, would hold
+/// them twice while it is made). The result does not depend on the threads.
 pub(super) fn build_sharing_alike<'a, T: Built + Send + 'a>(
     n: usize,
     decls: ir::Declarations<'a>,
     id: impl Fn(usize) -> AutomatonId + Sync + Send + 'a,
     build: impl Fn(usize) -> T + Sync + Send + 'a,
-) -> impl ParallelIterator<Item = T> + 'a {
+) -> Vec<Vec<T>> {
     (0..n.div_ceil(RUN_CHUNK))
         .into_par_iter()
-        .flat_map_iter(move |c| {
+        .map(move |c| {
             let items = c * RUN_CHUNK..n.min((c + 1) * RUN_CHUNK);
             let mut out: Vec<T> = Vec::with_capacity(items.len());
             let mut bases = ir::Bases::default();
@@ -364,6 +366,7 @@ pub(super) fn build_sharing_alike<'a, T: Built + Send + 'a>(
             }
             out
         })
+        .collect()
 }
 
 impl Translation {
@@ -879,7 +882,9 @@ impl<'s> Ctx<'s> {
     /// per parameter); everything that does not depend on the allocator is
     /// made in parallel, and the ids follow from the declaration order.
     #[inline(never)]
-    fn declare_plps(&mut self, plps: &[Plp]) {
+    /// Declares the PLPs' globals; `room` is the room for more globals
+    /// (variables, clocks, channels) reserved with theirs.
+    fn declare_plps(&mut self, plps: &[Plp], room: (usize, usize, usize)) {
         let system = self.system;
         let n = plps.len();
         // The kinds and diagnostics of the parameters' variables (in order).
@@ -930,7 +935,10 @@ impl<'s> Ctx<'s> {
         };
         self.alloc.reserve(claims.len());
         let parameters: usize = plps.iter().map(|p| p.parameters.len()).sum();
-        self.net.reserve_declarations(n + parameters, n, 2 * n);
+        // Besides: the running count and a counter per resource (below).
+        let others = 1 + system.resources.len();
+        self.net
+            .reserve_declarations(n + parameters + others + room.0, n + room.1, 2 * n + room.2);
         // Ids: per PLP one status variable and its parameters, one clock,
         // two channels, its automaton at its index.
         let mut first_var = Vec::with_capacity(n);
@@ -953,53 +961,27 @@ impl<'s> Ctx<'s> {
                 names.push(head);
                 rest = tail;
             }
-            let vars: Vec<ir::VarDecl> = names
-                .par_iter_mut()
-                .zip(plps)
-                .zip(&params)
-                .flat_map_iter(|((c, p), (kinds, _))| {
-                    let status = ir::VarDecl::new(
-                        c[1].take_name(),
-                        VarKind::Int {
-                            lo: 0,
-                            hi: 3,
-                            init: status::IDLE,
-                        },
-                    )
-                    .with_origin(VarOrigin::Running {
-                        plp: p.name.clone(),
-                    });
-                    let params = c[5..].iter_mut().zip(&p.parameters).zip(kinds).map(
-                        |((c, param), kind)| {
-                            ir::VarDecl::new(c.take_name(), kind.clone()).with_origin(
-                                VarOrigin::PlpParameter {
-                                    plp: p.name.clone(),
-                                    param: param.name.clone(),
-                                },
-                            )
-                        },
-                    );
-                    std::iter::once(status).chain(params)
-                })
-                .collect();
-            let clocks: Vec<ir::ClockDecl> = names
-                .par_iter_mut()
-                .enumerate()
-                .map(|(i, c)| {
-                    let mut clock = ir::ClockDecl::new(c[2].take_name());
-                    clock.owner = Some(AutomatonId::from_index(i));
-                    clock
-                })
-                .collect();
-            let channels: Vec<ir::ChannelDecl> = names
-                .par_iter_mut()
-                .flat_map_iter(|c| {
-                    [
-                        ir::ChannelDecl::new(c[3].take_name(), None),
-                        ir::ChannelDecl::new(c[4].take_name(), None),
-                    ]
-                })
-                .collect();
+            // The globals' names, moved out of the claims in declaration
+            // order: per PLP its status variable and parameters, its
+            // clock, its two channels. The declarations made of them are
+            // written straight into the network's tables (below).
+            let mut var_names: Vec<(String, usize, Option<usize>)> =
+                Vec::with_capacity(n + parameters);
+            let mut clock_names: Vec<String> = Vec::with_capacity(n);
+            let mut channel_names: Vec<String> = Vec::with_capacity(2 * n);
+            for (i, c) in names.iter_mut().enumerate() {
+                let (fixed, params) = c.split_at_mut(5);
+                var_names.push((fixed[1].take_name(), i, None));
+                var_names.extend(
+                    params
+                        .iter_mut()
+                        .enumerate()
+                        .map(|(k, c)| (c.take_name(), i, Some(k))),
+                );
+                clock_names.push(fixed[2].take_name());
+                channel_names.push(fixed[3].take_name());
+                channel_names.push(fixed[4].take_name());
+            }
             let infos: Vec<PlpInfo> = names
                 .par_iter_mut()
                 .zip(plps)
@@ -1036,7 +1018,43 @@ impl<'s> Ctx<'s> {
             // PLPs stay in PLP order, so the last one wins as before.
             let order = bucket_order(plps.par_iter().map(|p| p.name.as_str()), index.capacity());
             let ((), plp_index) = rayon::join(
-                || net.extend_globals(vars, clocks, channels),
+                || {
+                    net.extend_globals_with(|vars, clocks, channels| {
+                        vars.par_extend(var_names.into_par_iter().map(|(name, i, param)| {
+                            let p = &plps[i];
+                            match param {
+                                None => ir::VarDecl::new(
+                                    name,
+                                    VarKind::Int {
+                                        lo: 0,
+                                        hi: 3,
+                                        init: status::IDLE,
+                                    },
+                                )
+                                .with_origin(VarOrigin::Running {
+                                    plp: p.name.clone(),
+                                }),
+                                Some(k) => ir::VarDecl::new(name, params[i].0[k].clone())
+                                    .with_origin(VarOrigin::PlpParameter {
+                                        plp: p.name.clone(),
+                                        param: p.parameters[k].name.clone(),
+                                    }),
+                            }
+                        }));
+                        clocks.par_extend(clock_names.into_par_iter().enumerate().map(
+                            |(i, name)| {
+                                let mut clock = ir::ClockDecl::new(name);
+                                clock.owner = Some(AutomatonId::from_index(i));
+                                clock
+                            },
+                        ));
+                        channels.par_extend(
+                            channel_names
+                                .into_par_iter()
+                                .map(|name| ir::ChannelDecl::new(name, None)),
+                        );
+                    });
+                },
                 || {
                     for i in order {
                         index.insert(plps[i].name.clone(), i);
@@ -1176,7 +1194,7 @@ impl<'s> Ctx<'s> {
         graphs: &'g [ControlGraph],
     ) -> PlpsBuilt<'s, 'g> {
         self.declare_model();
-        self.declare_plps(model_plps);
+        self.declare_plps(model_plps, graph::declaration_room(graphs));
         // Lowering during compute_watched only served to find names; real
         // errors are reported again where the expressions are translated.
         // Errors of the declarations (ranges beyond 32 bits) are kept.
@@ -1192,18 +1210,17 @@ impl<'s> Ctx<'s> {
         let n = model_plps.len();
         let first = self.net.next_automaton_id().index();
         let (shared, decls) = (&self.shared, self.net.declarations());
-        let built: Vec<_> = build_sharing_alike(
+        let built = build_sharing_alike(
             n,
             decls,
             |i| AutomatonId::from_index(first + i),
             |i| plp::translate_plp(shared, &watched, i, &model_plps[i]),
-        )
-        .collect();
+        );
         // Room for the PLP automata and then one automaton per control node:
         // the network adopts this table (see `Network::extend_automata`).
         let nodes: usize = graphs.iter().map(|g| g.nodes.len()).sum();
         let mut automata = Vec::with_capacity(built.len() + nodes);
-        for (i, b) in built.into_iter().enumerate() {
+        for (i, b) in built.into_iter().flatten().enumerate() {
             let (aut, diags) = match b {
                 Some(done) => done,
                 None => plp::translate_plp_declaring(
