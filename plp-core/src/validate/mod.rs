@@ -266,8 +266,22 @@ impl<'s> Ctx<'s> {
         self.expr_result_at(typeck::check_condition(e, scope), || path.path())
     }
 
-    /// Checks a list of conditions, each at `base.field[i]` (the paths are
-    /// made only for diagnostics: most lists of a PLP are short or empty).
+    /// Checks each item of a list with `check`, reporting at
+    /// `base.field[i]` (the paths are made only for diagnostics: most lists
+    /// of a PLP are short or empty).
+    fn each_at<T>(
+        &mut self,
+        items: &[T],
+        base: &impl At,
+        field: &'static str,
+        check: impl Fn(&T) -> Result<(), Diagnostics>,
+    ) {
+        for (i, item) in items.iter().enumerate() {
+            self.expr_result_at(check(item), || base.path().field(field).index(i));
+        }
+    }
+
+    /// Checks a list of conditions, each at `base.field[i]`.
     pub fn conditions(
         &mut self,
         es: &[Expr],
@@ -275,10 +289,7 @@ impl<'s> Ctx<'s> {
         base: &impl At,
         field: &'static str,
     ) {
-        for (i, e) in es.iter().enumerate() {
-            let r = typeck::check_condition(e, scope);
-            self.expr_result_at(r, || base.path().field(field).index(i));
-        }
+        self.each_at(es, base, field, |e| typeck::check_condition(e, scope));
     }
 
     /// Checks a list of assignments, each at `base.field[i]`.
@@ -289,10 +300,7 @@ impl<'s> Ctx<'s> {
         base: &impl At,
         field: &'static str,
     ) {
-        for (i, a) in asg.iter().enumerate() {
-            let r = typeck::check_assignment(a, scope);
-            self.expr_result_at(r, || base.path().field(field).index(i));
-        }
+        self.each_at(asg, base, field, |a| typeck::check_assignment(a, scope));
     }
 
     /// Checks a list of effects, each at `base.field[i]`.
@@ -303,9 +311,6 @@ impl<'s> Ctx<'s> {
         base: &impl At,
         field: &'static str,
     ) {
-        for (i, e) in fx.iter().enumerate() {
-            let r = typeck::check_effect(e, scope);
-            self.expr_result_at(r, || base.path().field(field).index(i));
-        }
+        self.each_at(fx, base, field, |e| typeck::check_effect(e, scope));
     }
 }
