@@ -1057,7 +1057,11 @@ impl Assembler {
             for j in dropped_effects {
                 let name = format!("failure_{j}");
                 if let Some(m) = modes.iter_mut().find(|m| m.name == name) {
-                    let fx: Vec<String> = m.effects.drain(..).map(|a| a.to_string()).collect();
+                    // Taken, not drained: the list's room goes with it.
+                    let fx: Vec<String> = std::mem::take(&mut m.effects)
+                        .iter()
+                        .map(ToString::to_string)
+                        .collect();
                     let note = format!("holds after the failure: {}", fx.join(", "));
                     m.doc = if m.doc.is_empty() {
                         note
