@@ -44,8 +44,6 @@ pub(super) struct GraphInfo<'g> {
 /// Launchers with at least this many runs reserve their tables at once.
 const LARGE_LAUNCHER: usize = 64;
 
-/// Declares the graphs' globals (the last globals of the network): their
-/// node automata will have ids after the `plp_automata` PLP automata.
 /// Room for the globals [`declare_graphs`] declares, at most: per graph a
 /// flag per successor of each node and the busy counter, a `go` channel
 /// per node, and a clock per node that waits (itself or before a run).
@@ -64,6 +62,8 @@ fn waits(n: &Node) -> bool {
         || matches!(&n.kind, NodeKind::Launcher { runs, .. } if runs.iter().any(|r| r.wait.is_some()))
 }
 
+/// Declares the graphs' globals (the last globals of the network): their
+/// node automata will have ids after the `plp_automata` PLP automata.
 pub(super) fn declare_graphs<'g>(
     cx: &mut Ctx<'_>,
     graphs: &'g [ControlGraph],

@@ -881,9 +881,9 @@ impl<'s> Ctx<'s> {
     /// automaton, `{p}_status`, `{p}_t`, `start_{p}`, `done_{p}`, then one
     /// per parameter); everything that does not depend on the allocator is
     /// made in parallel, and the ids follow from the declaration order.
+    /// `room` is the room for more globals (variables, clocks, channels)
+    /// reserved with the PLPs'.
     #[inline(never)]
-    /// Declares the PLPs' globals; `room` is the room for more globals
-    /// (variables, clocks, channels) reserved with theirs.
     fn declare_plps(&mut self, plps: &[Plp], room: (usize, usize, usize)) {
         let system = self.system;
         let n = plps.len();
@@ -1219,7 +1219,7 @@ impl<'s> Ctx<'s> {
         // Room for the PLP automata and then one automaton per control node:
         // the network adopts this table (see `Network::extend_automata`).
         let nodes: usize = graphs.iter().map(|g| g.nodes.len()).sum();
-        let mut automata = Vec::with_capacity(built.len() + nodes);
+        let mut automata = Vec::with_capacity(n + nodes);
         for (i, b) in built.into_iter().flatten().enumerate() {
             let (aut, diags) = match b {
                 Some(done) => done,

@@ -81,7 +81,7 @@ pub(crate) fn check<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp) {
         );
     }
     if let Some(r) = &p.repeat {
-        ctx.condition(r, &scope, base.clone().field("repeat"));
+        ctx.condition(r, &scope, || base.clone().field("repeat"));
     }
     match &p.body {
         PlpBody::Achieve(a) => {
@@ -106,15 +106,11 @@ pub(crate) fn check<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp) {
             ctx.conditions(&a.failure_termination, &scope, &base, "failure_termination");
         }
         PlpBody::Maintain(m) => {
-            ctx.condition(&m.maintained, &scope, base.clone().field("maintained"));
+            ctx.condition(&m.maintained, &scope, || base.clone().field("maintained"));
             if let Initially::After(d) = &m.initially {
-                distribution::check_given(
-                    ctx,
-                    d,
-                    &scope,
-                    "time until true",
-                    base.clone().field("initially"),
-                );
+                distribution::check_given(ctx, d, &scope, "time until true", || {
+                    base.clone().field("initially")
+                });
             }
             terminations(
                 ctx,
@@ -152,15 +148,11 @@ pub(crate) fn check<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp) {
                 &o.failure_to_observe,
                 &scope,
                 &"failure-to-observe",
-                base.clone().field("failure_to_observe"),
+                || base.clone().field("failure_to_observe"),
             );
-            probability::check_given(
-                ctx,
-                &o.correct,
-                &scope,
-                &"correct-observation",
-                base.clone().field("correct"),
-            );
+            probability::check_given(ctx, &o.correct, &scope, &"correct-observation", || {
+                base.clone().field("correct")
+            });
             ctx.conditions(&o.failure_termination, &scope, &base, "failure_termination");
             runtimes(
                 ctx,
@@ -171,30 +163,19 @@ pub(crate) fn check<'s>(ctx: &mut Ctx<'s>, index: usize, p: &'s Plp) {
             );
         }
         PlpBody::Detect(d) => {
-            ctx.condition(&d.condition, &scope, base.clone().field("condition"));
-            probability::check_given(
-                ctx,
-                &d.true_positive,
-                &scope,
-                &"true-positive",
-                base.clone().field("true_positive"),
-            );
+            ctx.condition(&d.condition, &scope, || base.clone().field("condition"));
+            probability::check_given(ctx, &d.true_positive, &scope, &"true-positive", || {
+                base.clone().field("true_positive")
+            });
             if let Some(r) = d.false_positive_rate {
-                distribution::check_rate(
-                    ctx,
-                    r,
-                    "false-positive rate",
-                    base.clone().field("false_positive_rate"),
-                );
+                distribution::check_rate(ctx, r, "false-positive rate", || {
+                    base.clone().field("false_positive_rate")
+                });
             }
             if let Some(t) = &d.detection_time {
-                distribution::check_given(
-                    ctx,
-                    t,
-                    &scope,
-                    "detection time",
-                    base.clone().field("detection_time"),
-                );
+                distribution::check_given(ctx, t, &scope, "detection time", || {
+                    base.clone().field("detection_time")
+                });
             }
             ctx.conditions(&d.failure_termination, &scope, &base, "failure_termination");
         }
