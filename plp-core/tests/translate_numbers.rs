@@ -174,9 +174,16 @@ fn real_literals_in_observe_and_detect_failure_terminations_set_the_value_scale(
         )
         .graph(ControlGraph::builder("g").launcher("l", |l| l.run("o").run("d"))));
     assert_eq!(t.scales.value, 100);
+    let judged: Vec<String> = edges_from(&t.network, "d", "check")
+        .into_iter()
+        .filter(|e| e.starts_with("check -> trap_failure_termination"))
+        .collect();
     assert_eq!(
-        the_edge(&t.network, "d", "check", "trap_failure_termination"),
-        "check -> trap_failure_termination [battery < 225] {d_status = 3}"
+        judged,
+        [
+            "check -> trap_failure_termination [battery < 225] settle! {d_status = 3}",
+            "check -> trap_failure_termination [battery < 225] settle? {d_status = 3}",
+        ]
     );
 }
 

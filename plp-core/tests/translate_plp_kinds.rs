@@ -395,11 +395,23 @@ fn achieve_terminations_checked_on_entry_and_on_change_and_repeat() {
         [
             "wait -> start start_p?",
             "main -> main_done [p_t >= 2]",
-            "check -> trap_failure_termination [abort] {p_status = 3}",
-            "check -> main_done [stop]",
-            "check -> main [!abort && !stop] {p_t = 0}",
-            "main -> trap_failure_termination [abort] changed? {p_status = 3}",
-            "main -> main_done [stop] changed?",
+            // Judged once the instant has settled, together with every
+            // other run waiting to be judged: each edge once as the sender
+            // of `settle!`, once as a receiver.
+            "check -> trap_failure_termination [abort] settle! {p_status = 3}",
+            "check -> main_done [stop] settle!",
+            "check -> main [!abort && !stop] settle! {p_t = 0}",
+            "check -> trap_failure_termination [abort] settle? {p_status = 3}",
+            "check -> main_done [stop] settle?",
+            "check -> main [!abort && !stop] settle? {p_t = 0}",
+            // A change that may matter: judged again once the instant settles.
+            "main -> main_recheck [abort || stop] changed?",
+            "main_recheck -> trap_failure_termination [abort] settle! {p_status = 3}",
+            "main_recheck -> main_done [stop] settle!",
+            "main_recheck -> main [!abort && !stop] settle!",
+            "main_recheck -> trap_failure_termination [abort] settle? {p_status = 3}",
+            "main_recheck -> main_done [stop] settle?",
+            "main_recheck -> main [!abort && !stop] settle?",
             "start -> check {p_status = 1}",
             "main_done -> end {x = 1, p_status = 2}",
             // repeat: again under the condition, done only otherwise.
@@ -407,7 +419,8 @@ fn achieve_terminations_checked_on_entry_and_on_change_and_repeat() {
             "end -> wait [x >= 2] done_p!",
         ]
     );
-    assert_eq!(loc(net, "p", "check"), "check:C");
+    assert_eq!(loc(net, "p", "check"), "check:U");
+    assert_eq!(loc(net, "p", "main_recheck"), "main_recheck:U");
     // `w` writes `abort`, read by p's watcher: a committed notification follows.
     assert_eq!(
         edges(net, "w"),
@@ -476,7 +489,7 @@ fn concurrency_conditions_modules_and_resources() {
             "trap_concurrent_2:N",
             "trap_resource_0:N",
             "main:N:p_t <= 5",
-            "check:C",
+            "check:U",
         ]
     );
     assert_eq!(
@@ -484,27 +497,47 @@ fn concurrency_conditions_modules_and_resources() {
         [
             "wait -> start start_p?",
             "main -> main_done [p_t >= 2]",
-            "check -> notify_0 [x >= 3] {arm_used = arm_used + -1, p_status = 3}",
+            "check -> notify_0 [x >= 3] settle! {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
             "notify_0 -> trap_concurrent_0 changed!",
-            "check -> notify_1 [q_status != 1] {arm_used = arm_used + -1, p_status = 3}",
+            "check -> notify_1 [q_status != 1] settle! {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
             "notify_1 -> trap_concurrent_1 changed!",
-            "check -> notify_2 [r_status == 1] {arm_used = arm_used + -1, p_status = 3}",
+            "check -> notify_2 [r_status == 1] settle! {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
             "notify_2 -> trap_concurrent_2 changed!",
-            "check -> notify_3 [arm_used > 1] {arm_used = arm_used + -1, p_status = 3}",
+            "check -> notify_3 [arm_fresh > 1] settle! {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
             "notify_3 -> trap_resource_0 changed!",
-            "check -> main [x < 3 && q_status == 1 && r_status != 1 && arm_used <= 1] {p_t = 0}",
-            "main -> notify_4 [x >= 3] changed? {arm_used = arm_used + -1, p_status = 3}",
+            "check -> main [x < 3 && q_status == 1 && r_status != 1 && arm_fresh <= 1] settle! {p_t = 0, arm_fresh = arm_fresh + -1}",
+            "check -> notify_4 [x >= 3] settle? {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
             "notify_4 -> trap_concurrent_0 changed!",
-            "main -> notify_5 [q_status != 1] changed? {arm_used = arm_used + -1, p_status = 3}",
+            "check -> notify_5 [q_status != 1] settle? {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
             "notify_5 -> trap_concurrent_1 changed!",
-            "main -> notify_6 [r_status == 1] changed? {arm_used = arm_used + -1, p_status = 3}",
+            "check -> notify_6 [r_status == 1] settle? {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
             "notify_6 -> trap_concurrent_2 changed!",
-            "main -> notify_7 [arm_used > 1] changed? {arm_used = arm_used + -1, p_status = 3}",
+            "check -> notify_7 [arm_fresh > 1] settle? {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
             "notify_7 -> trap_resource_0 changed!",
-            "start -> notify_8 {p_status = 1, arm_used = arm_used + 1}",
-            "notify_8 -> check changed!",
-            "main_done -> notify_9 {arm_used = arm_used + -1, p_status = 2}",
-            "notify_9 -> end changed!",
+            "check -> main [x < 3 && q_status == 1 && r_status != 1 && arm_fresh <= 1] settle? {p_t = 0, arm_fresh = arm_fresh + -1}",
+            "main -> main_recheck [x >= 3 || q_status != 1 || r_status == 1 || arm_used > 1] changed?",
+            "main_recheck -> notify_8 [x >= 3] settle! {arm_used = arm_used + -1, p_status = 3}",
+            "notify_8 -> trap_concurrent_0 changed!",
+            "main_recheck -> notify_9 [q_status != 1] settle! {arm_used = arm_used + -1, p_status = 3}",
+            "notify_9 -> trap_concurrent_1 changed!",
+            "main_recheck -> notify_10 [r_status == 1] settle! {arm_used = arm_used + -1, p_status = 3}",
+            "notify_10 -> trap_concurrent_2 changed!",
+            "main_recheck -> notify_11 [arm_used > 1] settle! {arm_used = arm_used + -1, p_status = 3}",
+            "notify_11 -> trap_resource_0 changed!",
+            "main_recheck -> main [x < 3 && q_status == 1 && r_status != 1 && arm_used <= 1] settle!",
+            "main_recheck -> notify_12 [x >= 3] settle? {arm_used = arm_used + -1, p_status = 3}",
+            "notify_12 -> trap_concurrent_0 changed!",
+            "main_recheck -> notify_13 [q_status != 1] settle? {arm_used = arm_used + -1, p_status = 3}",
+            "notify_13 -> trap_concurrent_1 changed!",
+            "main_recheck -> notify_14 [r_status == 1] settle? {arm_used = arm_used + -1, p_status = 3}",
+            "notify_14 -> trap_concurrent_2 changed!",
+            "main_recheck -> notify_15 [arm_used > 1] settle? {arm_used = arm_used + -1, p_status = 3}",
+            "notify_15 -> trap_resource_0 changed!",
+            "main_recheck -> main [x < 3 && q_status == 1 && r_status != 1 && arm_used <= 1] settle?",
+            "start -> notify_16 {p_status = 1, arm_used = arm_used + 1, arm_fresh = arm_fresh + 1}",
+            "notify_16 -> check changed!",
+            "main_done -> notify_17 {arm_used = arm_used + -1, p_status = 2}",
+            "notify_17 -> end changed!",
             "end -> wait done_p!",
         ]
     );
@@ -526,15 +559,23 @@ fn concurrency_conditions_modules_and_resources() {
         [
             "wait -> start start_r?",
             "main -> main_done [r_t >= 1]",
-            "check -> notify_0 [arm_used > 1] {arm_used = arm_used + -1, r_status = 3}",
+            "check -> notify_0 [arm_fresh > 1] settle! {arm_used = arm_used + -1, r_status = 3, arm_fresh = arm_fresh + -1}",
             "notify_0 -> trap_resource_0 changed!",
-            "check -> main [arm_used <= 1] {r_t = 0}",
-            "main -> notify_1 [arm_used > 1] changed? {arm_used = arm_used + -1, r_status = 3}",
+            "check -> main [arm_fresh <= 1] settle! {r_t = 0, arm_fresh = arm_fresh + -1}",
+            "check -> notify_1 [arm_fresh > 1] settle? {arm_used = arm_used + -1, r_status = 3, arm_fresh = arm_fresh + -1}",
             "notify_1 -> trap_resource_0 changed!",
-            "start -> notify_2 {r_status = 1, arm_used = arm_used + 1}",
-            "notify_2 -> check changed!",
-            "main_done -> notify_3 {arm_used = arm_used + -1, r_status = 2}",
-            "notify_3 -> end changed!",
+            "check -> main [arm_fresh <= 1] settle? {r_t = 0, arm_fresh = arm_fresh + -1}",
+            "main -> main_recheck [arm_used > 1] changed?",
+            "main_recheck -> notify_2 [arm_used > 1] settle! {arm_used = arm_used + -1, r_status = 3}",
+            "notify_2 -> trap_resource_0 changed!",
+            "main_recheck -> main [arm_used <= 1] settle!",
+            "main_recheck -> notify_3 [arm_used > 1] settle? {arm_used = arm_used + -1, r_status = 3}",
+            "notify_3 -> trap_resource_0 changed!",
+            "main_recheck -> main [arm_used <= 1] settle?",
+            "start -> notify_4 {r_status = 1, arm_used = arm_used + 1, arm_fresh = arm_fresh + 1}",
+            "notify_4 -> check changed!",
+            "main_done -> notify_5 {arm_used = arm_used + -1, r_status = 2}",
+            "notify_5 -> end changed!",
             "end -> wait done_r!",
         ]
     );
@@ -558,15 +599,23 @@ fn complete_mutex_counts_running_plps() {
         [
             "wait -> start start_p?",
             "main -> main_done [p_t >= 2]",
-            "check -> notify_0 [plps_running > 1] {plps_running = plps_running + -1, p_status = 3}",
+            "check -> notify_0 [plps_running > 1] settle! {plps_running = plps_running + -1, p_status = 3}",
             "notify_0 -> trap_concurrent_0 changed!",
-            "check -> main [plps_running <= 1] {p_t = 0}",
-            "main -> notify_1 [plps_running > 1] changed? {plps_running = plps_running + -1, p_status = 3}",
+            "check -> main [plps_running <= 1] settle! {p_t = 0}",
+            "check -> notify_1 [plps_running > 1] settle? {plps_running = plps_running + -1, p_status = 3}",
             "notify_1 -> trap_concurrent_0 changed!",
-            "start -> notify_2 {p_status = 1, plps_running = plps_running + 1}",
-            "notify_2 -> check changed!",
-            "main_done -> notify_3 {plps_running = plps_running + -1, p_status = 2}",
-            "notify_3 -> end changed!",
+            "check -> main [plps_running <= 1] settle? {p_t = 0}",
+            "main -> main_recheck [plps_running > 1] changed?",
+            "main_recheck -> notify_2 [plps_running > 1] settle! {plps_running = plps_running + -1, p_status = 3}",
+            "notify_2 -> trap_concurrent_0 changed!",
+            "main_recheck -> main [plps_running <= 1] settle!",
+            "main_recheck -> notify_3 [plps_running > 1] settle? {plps_running = plps_running + -1, p_status = 3}",
+            "notify_3 -> trap_concurrent_0 changed!",
+            "main_recheck -> main [plps_running <= 1] settle?",
+            "start -> notify_4 {p_status = 1, plps_running = plps_running + 1}",
+            "notify_4 -> check changed!",
+            "main_done -> notify_5 {plps_running = plps_running + -1, p_status = 2}",
+            "notify_5 -> end changed!",
             "end -> wait done_p!",
         ]
     );
@@ -578,8 +627,9 @@ fn complete_mutex_counts_running_plps() {
     assert_notifies(net);
 }
 
-/// Two PLPs that need the same exclusive resource.
-fn arm_conflict() -> SystemBuilder {
+/// Two PLPs that need the same exclusive resource, started together or,
+/// with a `later` wait, `r` a while after `p`.
+fn arm_conflict_after(later: Option<f64>) -> SystemBuilder {
     System::builder("s")
         .resource("arm")
         .plp(
@@ -596,25 +646,47 @@ fn arm_conflict() -> SystemBuilder {
             ControlGraph::builder("g")
                 .concurrent("both", |c| c.targets(["lp", "lr"]))
                 .launcher("lp", |l| l.run("p"))
-                .launcher("lr", |l| l.run("r"))
+                .launcher("lr", |l| match later {
+                    Some(w) => l.invoke("r", |r| r.wait(w)),
+                    None => l.run("r"),
+                })
                 .root("both"),
         )
+}
+
+fn arm_conflict() -> SystemBuilder {
+    arm_conflict_after(Some(1.0))
 }
 
 /// Runs the conflict: p starts and runs, then r starts and takes the arm.
 fn run_arm_conflict(net: &plp_core::ir::Network) -> Run<'_> {
     let mut run = Run::new(net);
-    run.step("both", "fork_0").step("both", "fork_1"); // go_lp!
-    run.step("lp", "running_0").advance("p"); // start_p!
+    run.settle(); // p starts and is judged; lr waits
     assert_eq!(run.loc("p"), "main");
+    assert_eq!(run.loc("lr"), "delay_0");
     assert_eq!(run.var("arm_used"), 1);
-    run.step("both", "done"); // go_lr!
-    run.step("lr", "running_0"); // start_r!
-    run.step("r", "notify_2"); // r takes the arm
+    assert_eq!(run.var("arm_fresh"), 0);
+    run.step("lr", "running_0").advance("r"); // a second later, start_r!
     assert_eq!(run.var("arm_used"), 2);
-    // r's notification reaches p, which holds the arm.
-    run.step("r", "check").advance("p").advance("r").settle();
+    assert_eq!(run.var("arm_fresh"), 1);
+    // r's notification moved p, which holds the arm, to be judged again.
+    assert_eq!(run.loc("p"), "main_recheck");
+    assert_eq!(run.loc("r"), "check");
+    run.settle();
     run
+}
+
+#[test]
+fn two_runs_that_take_a_resource_in_one_instant_both_lose_it() {
+    // Neither took it first: judged on the settled instant, both are over
+    // the capacity, whatever the order of their starts.
+    let t = tr(arm_conflict_after(None));
+    let mut run = Run::new(&t.network);
+    run.settle();
+    assert_eq!(run.loc("p"), "trap_resource_0");
+    assert_eq!(run.loc("r"), "trap_resource_0");
+    assert_eq!(run.var("arm_used"), 0);
+    assert_eq!(run.var("arm_fresh"), 0);
 }
 
 #[test]
@@ -679,7 +751,8 @@ fn maintain_initially_true_terminations_and_timeouts() {
             "trap_failure_termination:N",
             // Time-outs bound the invariant.
             "main:N:m_t <= 50 && (m_t <= 20 && m_t <= 30)",
-            "check:C",
+            "check:U",
+            "main_recheck:U",
             "trap_failure_general:N",
             "failure_general:N:m_t <= 50",
             "notify_0:C",
@@ -692,16 +765,25 @@ fn maintain_initially_true_terminations_and_timeouts() {
             "main -> main_done [m_t >= 1]",
             "main -> main_done [m_t >= 20]",
             "main -> trap_failure_termination [m_t >= 30] {m_status = 3}",
-            "check -> trap_maintained [!holding || x != 2] {m_status = 3}",
-            "check -> trap_failure_termination [bad] {m_status = 3}",
-            "check -> main_done [ok]",
-            "check -> main [holding && x == 2 && !bad && !ok] {m_t = 0}",
-            "main -> trap_maintained [!holding || x != 2] changed? {m_status = 3}",
-            "main -> trap_failure_termination [bad] changed? {m_status = 3}",
-            "main -> main_done [ok] changed?",
+            "check -> trap_maintained [!holding || x != 2] settle! {m_status = 3}",
+            "check -> trap_failure_termination [bad] settle! {m_status = 3}",
+            "check -> main_done [ok] settle!",
+            "check -> main [holding && x == 2 && !bad && !ok] settle! {m_t = 0}",
+            "check -> trap_maintained [!holding || x != 2] settle? {m_status = 3}",
+            "check -> trap_failure_termination [bad] settle? {m_status = 3}",
+            "check -> main_done [ok] settle?",
+            "check -> main [holding && x == 2 && !bad && !ok] settle? {m_t = 0}",
+            "main -> main_recheck [!holding || x != 2 || bad || ok] changed?",
+            "main_recheck -> trap_maintained [!holding || x != 2] settle! {m_status = 3}",
+            "main_recheck -> trap_failure_termination [bad] settle! {m_status = 3}",
+            "main_recheck -> main_done [ok] settle!",
+            "main_recheck -> main [holding && x == 2 && !bad && !ok] settle!",
+            "main_recheck -> trap_maintained [!holding || x != 2] settle? {m_status = 3}",
+            "main_recheck -> trap_failure_termination [bad] settle? {m_status = 3}",
+            "main_recheck -> main_done [ok] settle?",
+            "main_recheck -> main [holding && x == 2 && !bad && !ok] settle?",
             "failure_general -> trap_failure_general [m_t >= 1] {m_status = 3}",
             "start -> _bp0 {m_status = 1}",
-            // The maintained condition is made true before it is checked.
             "_bp0 -> notify_0 {holding = true, x = 2} w=9",
             "notify_0 -> check changed!",
             "_bp0 -> failure_general {m_t = 0} w=1",
@@ -724,7 +806,8 @@ fn maintain_time_until_true() {
             "end:C",
             "trap_maintained:N",
             "main:N:m2_t <= 50",
-            "check:C",
+            "check:U",
+            "main_recheck:U",
             "wait_maintain_true:N:m2_t <= 2",
             "notify_0:C",
         ]
@@ -734,9 +817,15 @@ fn maintain_time_until_true() {
         [
             "wait -> start start_m2?",
             "main -> main_done [m2_t >= 1]",
-            "check -> trap_maintained [holding] {m2_status = 3}",
-            "check -> main [!holding] {m2_t = 0}",
-            "main -> trap_maintained [holding] changed? {m2_status = 3}",
+            "check -> trap_maintained [holding] settle! {m2_status = 3}",
+            "check -> main [!holding] settle! {m2_t = 0}",
+            "check -> trap_maintained [holding] settle? {m2_status = 3}",
+            "check -> main [!holding] settle? {m2_t = 0}",
+            "main -> main_recheck [holding] changed?",
+            "main_recheck -> trap_maintained [holding] settle! {m2_status = 3}",
+            "main_recheck -> main [!holding] settle!",
+            "main_recheck -> trap_maintained [holding] settle? {m2_status = 3}",
+            "main_recheck -> main [!holding] settle?",
             "wait_maintain_true -> notify_0 [m2_t >= 1] {holding = false}",
             "notify_0 -> check changed!",
             "start -> wait_maintain_true {m2_status = 1, m2_t = 0}",
@@ -775,9 +864,15 @@ fn maintain_losing_the_condition_traps() {
         [
             "wait -> start start_m?",
             "main -> main_done [m_t >= 1]",
-            "check -> trap_maintained [!holding] {m_status = 3}",
-            "check -> main [holding] {m_t = 0}",
-            "main -> trap_maintained [!holding] changed? {m_status = 3}",
+            "check -> trap_maintained [!holding] settle! {m_status = 3}",
+            "check -> main [holding] settle! {m_t = 0}",
+            "check -> trap_maintained [!holding] settle? {m_status = 3}",
+            "check -> main [holding] settle? {m_t = 0}",
+            "main -> main_recheck [!holding] changed?",
+            "main_recheck -> trap_maintained [!holding] settle! {m_status = 3}",
+            "main_recheck -> main [holding] settle!",
+            "main_recheck -> trap_maintained [!holding] settle? {m_status = 3}",
+            "main_recheck -> main [holding] settle?",
             "start -> notify_0 {m_status = 1, holding = true}",
             "notify_0 -> check changed!",
             "main_done -> end {m_status = 2}",
@@ -787,9 +882,11 @@ fn maintain_losing_the_condition_traps() {
     let mut run = Run::new(net);
     run.step("both", "fork_0").step("both", "fork_1");
     run.step("lm", "running_0").advance("m");
-    assert_eq!(run.loc("m"), "main");
+    // m waits to be judged until the instant has settled: drop starts first.
+    assert_eq!(run.loc("m"), "check");
     assert_eq!(run.var("holding"), 1);
-    run.step("both", "done").settle(); // drop starts
+    run.step("both", "done").settle(); // drop starts, then both are judged
+    assert_eq!(run.loc("m"), "main");
     assert_eq!(run.loc("drop"), "main");
     run.step("drop", "main_done").settle();
     assert_eq!(run.var("holding"), 0);
@@ -940,7 +1037,8 @@ fn detect_on_entry_on_change_true_positive_false_positive_and_detection_time() {
             // 0.01 per unit at 10 ticks per unit.
             "main:N:rate=1:1000",
             "false_positive:C",
-            "check:C",
+            "check:U",
+            "main_recheck:U",
             "detecting:N:d_t <= 10",
             "trap_missed:N",
         ]
@@ -951,11 +1049,19 @@ fn detect_on_entry_on_change_true_positive_false_positive_and_detection_time() {
             "wait -> start start_d?",
             "main -> false_positive [!wall]",
             "false_positive -> main_done",
-            "check -> trap_failure_termination [bad] {d_status = 3}",
-            "check -> detected [wall]",
-            "check -> main [!bad && !wall]",
-            "main -> trap_failure_termination [bad] changed? {d_status = 3}",
-            "main -> detected [wall] changed?",
+            "check -> trap_failure_termination [bad] settle! {d_status = 3}",
+            "check -> detected [wall] settle!",
+            "check -> main [!bad && !wall] settle!",
+            "check -> trap_failure_termination [bad] settle? {d_status = 3}",
+            "check -> detected [wall] settle?",
+            "check -> main [!bad && !wall] settle?",
+            "main -> main_recheck [bad || wall] changed?",
+            "main_recheck -> trap_failure_termination [bad] settle! {d_status = 3}",
+            "main_recheck -> detected [wall] settle!",
+            "main_recheck -> main [!bad && !wall] settle!",
+            "main_recheck -> trap_failure_termination [bad] settle? {d_status = 3}",
+            "main_recheck -> detected [wall] settle?",
+            "main_recheck -> main [!bad && !wall] settle?",
             "start -> check {d_status = 1}",
             "detecting -> main_done [d_t >= 5]",
             "detected -> _bp0",

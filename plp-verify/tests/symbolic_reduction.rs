@@ -117,14 +117,26 @@ fn tree_verdicts_agree() {
 #[test]
 fn tree_reduction_is_large_and_linear() {
     let mut per_leaf = Vec::new();
+    let mut ratios: Vec<f64> = Vec::new();
     for h in 2..=6 {
         let t = translate(&benchmarks::tree(h).expect("builds")).expect("translates");
         let q = format!("E<> {}.main_done", benchmarks::tree_last_achieve_false(h));
         let (red, full) = agree(&t.network, &q);
         println!("H={h}: {red} states with the reduction, {full} without");
-        assert!(red * 4 < full, "H={h}: {red} vs {full}");
+        assert!(red * 3 < full, "H={h}: {red} vs {full}");
+        let ratio = full as f64 / red as f64;
+        // Without it the states grow like 4^H, with it like 2^H: the gain
+        // grows by a factor near 2 with each level.
+        if let Some(&before) = ratios.last() {
+            assert!(
+                ratio > 1.5 * before,
+                "H={h}: gain {ratio:.2} after {before:.2}"
+            );
+        }
+        ratios.push(ratio);
         per_leaf.push(red as f64 / f64::from(1u32 << h));
     }
+    assert!(ratios[4] > 30.0, "{ratios:?}");
     // Linear in the number of leaves: the states per leaf stay put.
     let (lo, hi) = per_leaf
         .iter()

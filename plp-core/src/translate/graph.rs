@@ -56,10 +56,13 @@ pub(super) fn declaration_room(graphs: &[ControlGraph]) -> (usize, usize, usize)
     (vars, clocks, nodes.count())
 }
 
-/// Whether a node waits, itself or before one of its runs (and so has a clock).
+/// Whether a node waits, itself or before one of its runs (and so has a
+/// clock). A wait of 0 is no wait: the step it delays is a zero-time step
+/// of the instant, as if no wait were given.
 fn waits(n: &Node) -> bool {
-    n.wait.is_some()
-        || matches!(&n.kind, NodeKind::Launcher { runs, .. } if runs.iter().any(|r| r.wait.is_some()))
+    let positive = |w: &Option<Decimal>| w.is_some_and(|w| !w.is_zero());
+    positive(&n.wait)
+        || matches!(&n.kind, NodeKind::Launcher { runs, .. } if runs.iter().any(|r| positive(&r.wait)))
 }
 
 /// Declares the graphs' globals (the last globals of the network): their
@@ -371,7 +374,7 @@ impl NodeCx<'_, '_, '_> {
         path: &ModelPath,
     ) -> Cursor {
         let ticks = self.ticks(w, path);
-        let Some(clock) = clock else {
+        let Some(clock) = clock.filter(|_| ticks != 0) else {
             return cur;
         };
         let t = Expr::clock(clock);

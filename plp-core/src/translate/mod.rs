@@ -38,20 +38,21 @@
 //! | `<plp>_status` | `0` never run, `1` running, `2` last run succeeded, `3` failed (a trap) |
 //! | `<plp>_t` | the PLP's clock |
 //! | `<resource>_used` | how much of a resource running PLPs hold |
+//! | `<resource>_fresh` | how much of it the runs that start in this instant took (0 once they are judged) |
 //! | `<a>_to_<b>` | control flag: node `a` finished and lets `b` start |
 //! | `<graph>_busy` | number of active nodes of a graph |
 //!
-//! Channels (all broadcast): `start_<plp>`, `done_<plp>`, `go_<node>`, and
-//! `changed` (see [`emit`]). A name that collides with another gets a numeric
+//! Channels (all broadcast): `start_<plp>`, `done_<plp>`, `go_<node>`,
+//! `changed` (see [`emit`]) and `settle` (below). A name that collides with another gets a numeric
 //! suffix; [`Translation::lower_query`] maps the model's names for you.
 //!
 //! # A PLP
 //!
 //! ```text
 //! wait ─start_p?─▶ start ─¬pre─▶ trap_precondition
-//!                    │ pre ∧ case_k (status = 1, resources taken)
+//!                    │ pre ∧ case_k (status = 1)
 //!                    ▼
-//!                 choose_k ─w(success)─▶ [check] ─▶ main ─runtime─▶ main_done ─goal, effects─▶ end ─done_p!─▶ wait
+//!                 choose_k ─w(success), resources taken─▶ [check] ─settle─▶ main ─runtime─▶ main_done ─goal, effects─▶ end ─done_p!─▶ wait
 //!                    ├─w(mode m)─▶ failure_m ─failure runtime─▶ trap_failure_m
 //!                    └─w(rest)───▶ failure_general ─▶ trap_failure_general
 //! ```
@@ -62,19 +63,28 @@
 //!   case whose condition holds; if none holds, `trap_no_condition`.
 //! - Weights: success, each failure mode, and the general failure (given, or
 //!   the remainder up to 1), all at the scale of their most precise literal.
-//! - `main` holds for the success runtime ([`runtime`]). While there, and once
-//!   on entry (`check`), these leave at once: a violated concurrency
-//!   condition, a `parallel` module that is not running, a `mutex` module that
-//!   is, another running PLP under `complete_mutex` → `trap_concurrent_<k>`
-//!   (numbered in that order); a resource taken beyond its capacity by a PLP
-//!   that starts later → the holder loses it and fails (`trap_resource_<k>`),
-//!   the newcomer runs on; a success termination
-//!   condition → `main_done`; a failure termination → `trap_failure_termination`.
+//! - `main` holds for the success runtime ([`runtime`]); a runtime of
+//!   exactly 0 (`constant(0)`, `uniform(0, 0)`) makes it a committed
+//!   location, so the run ends within the instant it starts. While in
+//!   `main`, and once on entry (`check`), these are **judged once the
+//!   instant has settled** (next section) and leave at once: a violated
+//!   concurrency condition, a `parallel` module that is not running, a
+//!   `mutex` module that is, another running PLP under `complete_mutex` →
+//!   `trap_concurrent_<k>` (numbered in that order); a resource over its
+//!   capacity → `trap_resource_<k>`; a success termination condition →
+//!   `main_done`; a failure termination → `trap_failure_termination`.
+//! - Resources are taken on the way into `check` (the failure branches do
+//!   not hold them) and given back when the run ends. A run that starts in
+//!   this instant loses a resource only if the runs starting with it took
+//!   more than its capacity (`<r>_fresh > capacity`): then they all lose
+//!   it. A run that held it before loses it whenever it is over capacity
+//!   (`<r>_used > capacity`): so a PLP that takes a held resource makes the
+//!   holders lose it and fail, and runs on.
 //! - `main_done → end` applies the goal's assignments, then the side effects
-//!   (conditional effects as `x = c ? v : x`), sets the status to 2, releases
-//!   resources; `end` sends `done_p!` and returns to `wait`, or, when `repeat`
-//!   holds, starts again without reporting done.
-//! - Every trap sets the status to 3 and releases resources. Traps are final:
+//!   (conditional effects as `x = c ? v : x`), sets the status to 2, gives
+//!   back the resources; `end` sends `done_p!` and returns to `wait`, or,
+//!   when `repeat` holds, starts again without reporting done.
+//! - Every trap sets the status to 3 and gives back what the run holds. Traps are final:
 //!   the launcher that started the PLP waits for ever, so a script whose PLP
 //!   failed does not finish (`graph.done` stays false).
 //!
@@ -99,6 +109,40 @@
 //! With a false-positive rate λ, `main` also leaves, at rate λ while the
 //! condition is false, through `false_positive` to success.
 //!
+//! # Instants settle before runs are judged
+//!
+//! Everything that happens in zero time at one instant happens before any
+//! run is judged: a concurrent node starting all its successors, launchers
+//! starting their first PLP (a wait of 0 is no wait), nodes finishing and
+//! signalling their successors, PLPs ending (a runtime of 0 included),
+//! updates, `changed` broadcasts. The conditions a running PLP watches
+//! (concurrency conditions, `parallel` / `mutex` modules, `complete_mutex`,
+//! resources, termination, maintained and detected conditions) are judged
+//! on the **settled** state; a violation that persists once the instant
+//! has settled still leaves `main` at once, in the same instant.
+//!
+//! The encoding uses standard constructs only. Every zero-time step of the
+//! graph and the PLPs is committed. A run waiting to be judged sits in an
+//! **urgent** location: `check` on entry, or `l_recheck` for a running
+//! location `l`, which it enters on `changed?` when a watched condition
+//! holds. UPPAAL lets no edge leave an urgent location while some automaton
+//! is in a committed one, and lets no time pass while one is urgent: so the
+//! judgement comes after every committed step of the instant and before
+//! time moves on. Every edge that leaves `check` or `l_recheck` exists
+//! twice, once sending and once receiving the broadcast `settle`: the first
+//! run judged sends it, every other waiting run receives it, and all
+//! guards of a broadcast are read in the state before it, so **every
+//! waiting run is judged in one step, on the same settled state**. The
+//! judgement's updates (a trap's status, the resources it gives back) add
+//! up whatever the order of the receivers. Hence the results do not depend
+//! on the order in which a concurrent node lists its successors, nor on
+//! the order in which the engines (or UPPAAL) interleave committed steps.
+//! The one thing left to the interleaving is what UPPAAL leaves to it
+//! too: two timed events due at exactly the same time (two constant
+//! runtimes that end together) happen one after the other, each followed
+//! by its own settling; a violation that persists after both is caught
+//! either way.
+//!
 //! # A control node
 //!
 //! ```text
@@ -111,7 +155,8 @@
 //!   the node last started); starting clears the flags. A node that is busy
 //!   when a predecessor finishes starts again from `done`, so no signal is lost.
 //!   The root starts at time 0 in `start`, also when it sits in a loop.
-//! - **launcher**: for each invocation, an optional delay (`delay_<i>`), the
+//! - **launcher**: for each invocation, an optional delay (`delay_<i>`; a
+//!   wait of 0 is none), the
 //!   bindings and updates, `start_p!` (`running_<i>`, waiting for `done_p?`;
 //!   output bindings are copied when it arrives). Starting a PLP that is still
 //!   running leads to `start_conflict`.
@@ -453,11 +498,28 @@ pub(crate) struct Shared<'s> {
     pub consts: HashMap<String, Resolved>,
     pub plps: Vec<PlpInfo>,
     pub plp_index: HashMap<String, usize>,
-    pub resources: HashMap<String, (VarId, i64)>,
+    /// Per resource: its `<r>_used` counter, its capacity, and its
+    /// `<r>_fresh` counter (what runs that start in this instant took).
+    pub resources: HashMap<String, ResourceVars>,
     /// The common scale of each resource's capacity and quantities.
     pub resource_scales: HashMap<String, u32>,
     pub running_count: Option<VarId>,
     pub changed: Option<ChannelId>,
+    /// The `settle` channel on which the runs that wait for an instant to
+    /// settle are judged together (see [`plp`](self::plp) and the module
+    /// docs), declared when some PLP has constraints to judge.
+    pub settle: Option<ChannelId>,
+}
+
+/// The counters of one resource.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ResourceVars {
+    /// How much the running PLPs hold.
+    pub used: VarId,
+    /// How much the runs started in this instant, not yet judged, hold.
+    pub fresh: VarId,
+    /// The capacity, in the resource's units.
+    pub capacity: i64,
 }
 
 /// The translation under way: the shared part, the network being built, the
@@ -536,6 +598,7 @@ impl<'s> Ctx<'s> {
                 resource_scales: HashMap::default(),
                 running_count: None,
                 changed: None,
+                settle: None,
             },
             net: Network::new(),
             alloc: NameAllocator::avoiding(avoid),
@@ -751,14 +814,14 @@ impl Shared<'_> {
             .unwrap_or(0)
     }
 
-    /// The units a PLP takes of a resource.
-    pub fn resource_take(&self, name: &str, usage: ResourceUse) -> Option<(VarId, i64, i64)> {
-        let (used, cap) = *self.resources.get(name)?;
+    /// The counters of a resource and the units a PLP takes of it.
+    pub fn resource_take(&self, name: &str, usage: ResourceUse) -> Option<(ResourceVars, i64)> {
+        let r = *self.resources.get(name)?;
         let q = match usage {
-            ResourceUse::Exclusive => cap,
+            ResourceUse::Exclusive => r.capacity,
             ResourceUse::Quantity(d) => self.resource_units_quiet(d, name),
         };
-        Some((used, q, cap))
+        Some((r, q))
     }
 
     /// The IR variable an assignment target names, with its kind.
@@ -935,10 +998,14 @@ impl<'s> Ctx<'s> {
         };
         self.alloc.reserve(claims.len());
         let parameters: usize = plps.iter().map(|p| p.parameters.len()).sum();
-        // Besides: the running count and a counter per resource (below).
-        let others = 1 + system.resources.len();
-        self.net
-            .reserve_declarations(n + parameters + others + room.0, n + room.1, 2 * n + room.2);
+        // Besides: the running count and two counters per resource
+        // (below), and the `changed` and `settle` channels.
+        let others = 1 + 2 * system.resources.len();
+        self.net.reserve_declarations(
+            n + parameters + others + room.0,
+            n + room.1,
+            2 * n + 2 + room.2,
+        );
         // Ids: per PLP one status variable and its parameters, one clock,
         // two channels, its automaton at its index.
         let mut first_var = Vec::with_capacity(n);
@@ -1102,19 +1169,24 @@ impl<'s> Ctx<'s> {
                     ResourceUse::Quantity(d) => self.resource_units_quiet(d, &r.name),
                 })
                 .sum();
-            let n = self.alloc.claim(format!("{}_used", r.name));
-            let used = self.net.add_var(
-                ir::VarDecl::new(
-                    n,
-                    VarKind::Int {
-                        lo: 0,
-                        hi: total.max(cap_units).max(1),
-                        init: 0,
-                    },
+            let hi = total.max(cap_units).max(1);
+            let mut counter = |suffix: &str, what: &str| {
+                let n = self.alloc.claim(format!("{}_{suffix}", r.name));
+                self.net.add_var(
+                    ir::VarDecl::new(n, VarKind::Int { lo: 0, hi, init: 0 })
+                        .with_origin(VarOrigin::Other(format!("{what} of resource `{}`", r.name))),
                 )
-                .with_origin(VarOrigin::Other(format!("use of resource `{}`", r.name))),
+            };
+            let used = counter("used", "use");
+            let fresh = counter("fresh", "use by runs starting now");
+            self.resources.insert(
+                r.name.clone(),
+                ResourceVars {
+                    used,
+                    fresh,
+                    capacity: cap_units,
+                },
             );
-            self.resources.insert(r.name.clone(), (used, cap_units));
         }
     }
 
@@ -1170,8 +1242,8 @@ impl<'s> Ctx<'s> {
                 }
             }
             for r in &p.resources {
-                if let Some((used, _)) = self.resources.get(&r.resource) {
-                    watched.insert(*used);
+                if let Some(rv) = self.resources.get(&r.resource) {
+                    watched.insert(rv.used);
                 }
             }
         }
@@ -1181,6 +1253,10 @@ impl<'s> Ctx<'s> {
         if !watched.is_empty() {
             let n = self.alloc.claim("changed");
             self.changed = Some(self.net.add_channel(n));
+        }
+        if plps.iter().any(plp::has_constraints) {
+            let n = self.alloc.claim("settle");
+            self.settle = Some(self.net.add_channel(n));
         }
         self.watched = watched;
     }

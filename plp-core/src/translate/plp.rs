@@ -28,6 +28,10 @@ struct Window {
     exit: Option<Expr>,
     updates: Vec<Update>,
     weight: u64,
+    /// The window is `[0, 0]`: the phase ends in the instant it begins,
+    /// so its location is committed (its end is a zero-time step of the
+    /// instant, settled before the instant's judgements).
+    instant: bool,
 }
 
 /// A timed phase: one or more timed locations with a common entry.
@@ -37,12 +41,45 @@ struct Phase {
     entry_updates: Vec<Update>,
 }
 
-/// Where a watcher leads.
+/// A condition a run is judged by, and where it leads when it holds.
 #[derive(Clone)]
 struct Watcher {
-    guard: Expr,
+    /// The condition for a run judged on entry, in the instant it starts.
+    on_entry: Expr,
+    /// The condition for a run judged while it runs.
+    running: Expr,
     target: LocationId,
     updates: Vec<Update>,
+}
+
+impl Watcher {
+    /// A watcher whose condition is the same on entry and while running.
+    fn new(guard: Expr, target: LocationId, updates: Vec<Update>) -> Watcher {
+        Watcher {
+            on_entry: guard.clone(),
+            running: guard,
+            target,
+            updates,
+        }
+    }
+}
+
+/// Whether a PLP has conditions that are judged while it runs (and so a
+/// `check` location): concurrency conditions and modules, a complete
+/// mutex, resources, termination conditions, a maintained or detected
+/// condition. Translation declares the `settle` channel when one has.
+pub(super) fn has_constraints(p: &Plp) -> bool {
+    !p.concurrency_conditions.is_empty()
+        || !p.concurrent_modules.is_empty()
+        || p.complete_mutex
+        || !p.resources.is_empty()
+        || match &p.body {
+            PlpBody::Achieve(a) => {
+                !a.success_termination.is_empty() || !a.failure_termination.is_empty()
+            }
+            PlpBody::Maintain(_) | PlpBody::Detect(_) => true,
+            PlpBody::Observe(o) => !o.failure_termination.is_empty(),
+        }
 }
 
 /// Where a PLP's own declarations (its runtime sample variable) go.
@@ -65,10 +102,17 @@ struct PlpCx<'c, 's, 'w> {
     clock: ir::ClockId,
     status: VarId,
     sample: Option<VarId>,
-    /// Updates when a run starts (status, counters, resources).
+    /// Updates when a run starts (status, the running count).
     start_updates: Vec<Update>,
-    /// Updates that release what a run holds.
+    /// Updates that end a run (the running count).
     release: Vec<Update>,
+    /// Updates that take the resources, on the way into `check`.
+    take: Vec<Update>,
+    /// Updates that give the resources back, when a run that holds them ends.
+    give_back: Vec<Update>,
+    /// Updates on every edge out of `check`: the run is no longer one
+    /// that starts in this instant (the resources' `fresh` counters).
+    judged: Vec<Update>,
     traps: Vec<(String, LocationId)>,
     wait: Option<LocationId>,
     start: Option<LocationId>,
@@ -127,6 +171,9 @@ fn translate_one<'d>(
         sample: None,
         start_updates: Vec::new(),
         release: Vec::new(),
+        take: Vec::new(),
+        give_back: Vec::new(),
+        judged: Vec::new(),
         traps: Vec::new(),
         wait: None,
         start: None,
@@ -198,8 +245,13 @@ impl PlpCx<'_, '_, '_> {
         l
     }
 
-    fn fail_updates(&self) -> Vec<Update> {
+    /// The updates of a failure: the run ends (giving back its resources
+    /// when it `holds` them: from `check` on) and the status is 3.
+    fn fail_updates(&self, holds: bool) -> Vec<Update> {
         let mut u = self.release.clone();
+        if holds {
+            u.extend(self.give_back.iter().cloned());
+        }
         u.push(set(self.status, status::FAILED));
         u
     }
@@ -332,18 +384,22 @@ impl PlpCx<'_, '_, '_> {
         let t = Expr::clock(self.clock);
         let extra = all(bounds.iter().map(|b| t.clone().le(Expr::Int(*b))));
         let scale = self.cx.scales.time;
-        let window =
-            |inv: Option<Expr>, exit: Option<Expr>, updates: Vec<Update>, weight: u64| Window {
-                invariant: match inv {
-                    Some(i) => Some(and(i, extra.clone())),
-                    None if bounds.is_empty() => None,
-                    None => Some(extra.clone()),
-                },
-                rate: None,
-                exit,
-                updates,
-                weight,
-            };
+        let window = |inv: Option<Expr>,
+                      exit: Option<Expr>,
+                      updates: Vec<Update>,
+                      weight: u64,
+                      instant: bool| Window {
+            invariant: match inv {
+                Some(i) => Some(and(i, extra.clone())),
+                None if bounds.is_empty() => None,
+                None => Some(extra.clone()),
+            },
+            rate: None,
+            exit,
+            updates,
+            weight,
+            instant,
+        };
         match *d {
             Distribution::Uniform { lo, hi } => {
                 let (lo, hi) = (
@@ -356,6 +412,7 @@ impl PlpCx<'_, '_, '_> {
                     exit,
                     Vec::new(),
                     1,
+                    hi == 0,
                 )]
             }
             Distribution::Constant { value } => {
@@ -365,6 +422,7 @@ impl PlpCx<'_, '_, '_> {
                     (c > 0).then(|| t.clone().ge(Expr::Int(c))),
                     Vec::new(),
                     1,
+                    c == 0,
                 )]
             }
             Distribution::Exponential { rate } if bounds.is_empty() => {
@@ -375,6 +433,7 @@ impl PlpCx<'_, '_, '_> {
                         exit: None,
                         updates: Vec::new(),
                         weight: 1,
+                        instant: false,
                     }],
                     _ => {
                         self.diags.push(
@@ -401,6 +460,7 @@ impl PlpCx<'_, '_, '_> {
                                 (w.lo > 0).then(|| t.clone().ge(Expr::Int(w.lo))),
                                 Vec::new(),
                                 w.weight,
+                                w.hi == 0,
                             )
                         })
                         .collect()
@@ -443,19 +503,22 @@ impl PlpCx<'_, '_, '_> {
                         Some(t.clone().ge(sv)),
                         vec![Update::assign(s, draw), Update::assign(s, clamp)],
                         1,
+                        false,
                     )]
                 }
             },
         }
     }
 
-    /// Builds a timed phase for a runtime.
+    /// Builds a timed phase for a runtime; a run in it `holds` its
+    /// resources or not.
     fn phase(
         &mut self,
         name: &str,
         runtime: &Given<Distribution>,
         bounds: &[i64],
         field: &'static str,
+        holds: bool,
     ) -> Phase {
         let path = self.field(field);
         let reset = Update::reset(self.clock);
@@ -495,8 +558,12 @@ impl PlpCx<'_, '_, '_> {
                 } else {
                     format!("{name}_{}", locs.len())
                 };
-                let mut l = Location::normal(lname);
-                if let Some(inv) = &w.invariant {
+                let mut l = if w.instant {
+                    Location::committed(lname)
+                } else {
+                    Location::normal(lname)
+                };
+                if let Some(inv) = w.invariant.as_ref().filter(|_| !w.instant) {
                     l = l.with_invariant(inv.clone());
                 }
                 if let Some(r) = w.rate {
@@ -564,7 +631,7 @@ impl PlpCx<'_, '_, '_> {
         if !runtime.is_fixed() {
             let none = not(any(earlier));
             let trap = self.trap("trap_no_runtime", field);
-            let fail = self.fail_updates();
+            let fail = self.fail_updates(holds);
             self.b
                 .edge(setup, trap, EdgeSpec::guard(none).with_updates(fail));
         }
@@ -578,16 +645,12 @@ impl PlpCx<'_, '_, '_> {
     /// The watchers of the running phase common to all kinds.
     fn common_watchers(&mut self) -> Vec<Watcher> {
         let mut out = Vec::new();
-        let fail = self.fail_updates();
+        let fail = self.fail_updates(true);
         let conds = self.conds(&self.plp.concurrency_conditions, "concurrency_conditions");
         let mut k = 0usize;
         for c in conds {
             let trap = self.trap(&format!("trap_concurrent_{k}"), "concurrency condition");
-            out.push(Watcher {
-                guard: not(c),
-                target: trap,
-                updates: fail.clone(),
-            });
+            out.push(Watcher::new(not(c), trap, fail.clone()));
             k += 1;
         }
         for m in &self.plp.concurrent_modules {
@@ -605,28 +668,30 @@ impl PlpCx<'_, '_, '_> {
                 ConcurrentModule::Mutex(_) => st.equals(Expr::Int(status::RUNNING)),
             };
             let trap = self.trap(&format!("trap_concurrent_{k}"), m.plp());
-            out.push(Watcher {
-                guard,
-                target: trap,
-                updates: fail.clone(),
-            });
+            out.push(Watcher::new(guard, trap, fail.clone()));
             k += 1;
         }
         if self.plp.complete_mutex
             && let Some(count) = self.cx.running_count
         {
             let trap = self.trap(&format!("trap_concurrent_{k}"), "complete mutex");
-            out.push(Watcher {
-                guard: Expr::var(count).gt(Expr::Int(1)),
-                target: trap,
-                updates: fail.clone(),
-            });
+            out.push(Watcher::new(
+                Expr::var(count).gt(Expr::Int(1)),
+                trap,
+                fail.clone(),
+            ));
         }
+        // A run that starts in this instant loses a resource only when the
+        // runs starting with it take more than its capacity; the runs that
+        // held it before lose it whenever it is over capacity, so a
+        // newcomer takes it from them.
         for (r, req) in self.plp.resources.iter().enumerate() {
-            if let Some((used, _, cap)) = self.cx.resource_take(&req.resource, req.usage) {
+            if let Some((rv, _)) = self.cx.resource_take(&req.resource, req.usage) {
                 let trap = self.trap(&format!("trap_resource_{r}"), &req.resource);
+                let cap = Expr::Int(rv.capacity);
                 out.push(Watcher {
-                    guard: Expr::var(used).gt(Expr::Int(cap)),
+                    on_entry: Expr::var(rv.fresh).gt(cap.clone()),
+                    running: Expr::var(rv.used).gt(cap),
                     target: trap,
                     updates: fail.clone(),
                 });
@@ -635,7 +700,15 @@ impl PlpCx<'_, '_, '_> {
         out
     }
 
-    /// `check` (on entry) and the watcher edges of the running locations.
+    /// The judgement of a run by its watchers, once each instant has
+    /// settled: `check` on entry (urgent), and for each running location
+    /// `l` a `l_recheck` (urgent) that `l` enters on `changed?` when some
+    /// watcher's condition holds. Both are left only on `settle`, which
+    /// every run waiting in one of them sends or receives: so all the runs
+    /// are judged together, on the same settled state, after every
+    /// committed step of the instant (urgent locations yield to committed
+    /// ones). The resources are taken on the way into `check` (the updates
+    /// returned with it).
     fn watch(
         &mut self,
         watchers: &[Watcher],
@@ -646,31 +719,72 @@ impl PlpCx<'_, '_, '_> {
         if watchers.is_empty() {
             return (then, then_updates);
         }
-        let check = self.b.loc(Location::committed("check"), "check on entry");
-        for w in watchers {
-            self.b.edge(
-                check,
-                w.target,
-                EdgeSpec::guard(w.guard.clone()).with_updates(w.updates.iter().cloned()),
-            );
-        }
-        let ok = not(any(watchers.iter().map(|w| w.guard.clone())));
-        self.b
-            .edge(check, then, EdgeSpec::guard(ok).with_updates(then_updates));
-        if let Some(changed) = self.b.changed() {
-            for &l in locs {
-                for w in watchers {
-                    self.b.edge(
-                        l,
-                        w.target,
-                        EdgeSpec::guard(w.guard.clone())
-                            .with_sync(Sync::recv(changed))
-                            .with_updates(w.updates.iter().cloned()),
-                    );
-                }
+        let check = self.b.loc(Location::urgent("check"), "check on entry");
+        let judged = self.judged.clone();
+        let on_entry: Vec<(Expr, LocationId, Vec<Update>)> = watchers
+            .iter()
+            .map(|w| {
+                let mut u = w.updates.clone();
+                u.extend(judged.iter().cloned());
+                (w.on_entry.clone(), w.target, u)
+            })
+            .collect();
+        let mut ok_updates = then_updates;
+        ok_updates.extend(judged);
+        self.judge(check, &on_entry, then, ok_updates);
+        let running: Vec<(Expr, LocationId, Vec<Update>)> = watchers
+            .iter()
+            .map(|w| (w.running.clone(), w.target, w.updates.clone()))
+            .collect();
+        let any_violated = any(watchers.iter().map(|w| w.running.clone()));
+        for &l in locs {
+            let name = match self.b.aut.location(l) {
+                Some(loc) => joined(&[loc.name(), "_recheck"]),
+                None => continue,
+            };
+            let recheck = self.b.loc(Location::urgent(name), "recheck");
+            if let Some(changed) = self.b.changed() {
+                self.b.edge(
+                    l,
+                    recheck,
+                    EdgeSpec::guard(any_violated.clone()).with_sync(Sync::recv(changed)),
+                );
             }
+            self.judge(recheck, &running, l.into(), Vec::new());
         }
-        (check.into(), Vec::new())
+        (check.into(), self.take.clone())
+    }
+
+    /// The edges that leave `from` once the instant has settled: to each
+    /// case's target when its condition holds, else to `ok`; each once as
+    /// the sender of `settle!` and once as a receiver of `settle?`.
+    fn judge(
+        &mut self,
+        from: LocationId,
+        cases: &[(Expr, LocationId, Vec<Update>)],
+        ok: Node,
+        ok_updates: Vec<Update>,
+    ) {
+        let ok_guard = not(any(cases.iter().map(|(g, _, _)| g.clone())));
+        let syncs = match self.cx.settle {
+            Some(c) => vec![Some(Sync::send(c)), Some(Sync::recv(c))],
+            None => vec![None],
+        };
+        for sync in syncs {
+            for (guard, target, updates) in cases {
+                let mut spec = EdgeSpec::guard(guard.clone()).with_updates(updates.iter().cloned());
+                if let Some(y) = sync.clone() {
+                    spec = spec.with_sync(y);
+                }
+                self.b.edge(from, *target, spec);
+            }
+            let mut spec =
+                EdgeSpec::guard(ok_guard.clone()).with_updates(ok_updates.iter().cloned());
+            if let Some(y) = sync {
+                spec = spec.with_sync(y);
+            }
+            self.b.edge(from, ok, spec);
+        }
     }
 
     /// The probabilities of each case of the initial choice.
@@ -766,9 +880,11 @@ impl PlpCx<'_, '_, '_> {
         }
         for req in &plp.resources {
             match self.cx.resource_take(&req.resource, req.usage) {
-                Some((used, q, _)) => {
-                    self.start_updates.push(add(used, q));
-                    self.release.push(add(used, -q));
+                Some((rv, q)) => {
+                    self.take.push(add(rv.used, q));
+                    self.take.push(add(rv.fresh, q));
+                    self.give_back.push(add(rv.used, -q));
+                    self.judged.push(add(rv.fresh, -q));
                 }
                 None => self.diags.push(
                     Diagnostic::error(
@@ -811,25 +927,17 @@ impl PlpCx<'_, '_, '_> {
                     "success",
                 );
                 let mut watchers = self.common_watchers();
-                let fail = self.fail_updates();
+                let fail = self.fail_updates(true);
                 if !a.failure_termination.is_empty() {
                     let f = any(self.conds(&a.failure_termination, "failure_termination"));
                     let trap = self.trap("trap_failure_termination", "failure termination");
-                    watchers.push(Watcher {
-                        guard: f,
-                        target: trap,
-                        updates: fail,
-                    });
+                    watchers.push(Watcher::new(f, trap, fail));
                 }
                 if !a.success_termination.is_empty() {
                     let s = any(self.conds(&a.success_termination, "success_termination"));
-                    watchers.push(Watcher {
-                        guard: s,
-                        target: main_done,
-                        updates: Vec::new(),
-                    });
+                    watchers.push(Watcher::new(s, main_done, Vec::new()));
                 }
-                let main = self.phase("main", &a.runtime_success, &[], "runtime_success");
+                let main = self.phase("main", &a.runtime_success, &[], "runtime_success", true);
                 self.exits(&main, main_done, Vec::new());
                 let locs: Vec<LocationId> = main.locs.iter().map(|(l, _)| *l).collect();
                 let (entry, entry_updates) =
@@ -854,14 +962,10 @@ impl PlpCx<'_, '_, '_> {
                     "success",
                 );
                 let mut watchers = self.common_watchers();
-                let fail = self.fail_updates();
+                let fail = self.fail_updates(true);
                 let maintained = self.cond(&m.maintained, "maintained");
                 let trap_m = self.trap("trap_maintained", "maintained condition");
-                watchers.push(Watcher {
-                    guard: not(maintained),
-                    target: trap_m,
-                    updates: fail.clone(),
-                });
+                watchers.push(Watcher::new(not(maintained), trap_m, fail.clone()));
                 let (succ, timeouts_ok) =
                     self.terminations(&m.success_termination, "success_termination");
                 let (failc, timeouts_fail) =
@@ -871,21 +975,13 @@ impl PlpCx<'_, '_, '_> {
                 if let Some(trap) = trap_ft
                     && !failc.is_empty()
                 {
-                    watchers.push(Watcher {
-                        guard: any(failc),
-                        target: trap,
-                        updates: fail.clone(),
-                    });
+                    watchers.push(Watcher::new(any(failc), trap, fail.clone()));
                 }
                 if !succ.is_empty() {
-                    watchers.push(Watcher {
-                        guard: any(succ),
-                        target: main_done,
-                        updates: Vec::new(),
-                    });
+                    watchers.push(Watcher::new(any(succ), main_done, Vec::new()));
                 }
                 let bounds: Vec<i64> = timeouts_ok.iter().chain(&timeouts_fail).copied().collect();
-                let main = self.phase("main", &m.runtime_success, &bounds, "runtime_success");
+                let main = self.phase("main", &m.runtime_success, &bounds, "runtime_success", true);
                 self.exits(&main, main_done, Vec::new());
                 let t = Expr::clock(self.clock);
                 for &(l, _) in &main.locs {
@@ -917,7 +1013,8 @@ impl PlpCx<'_, '_, '_> {
                     Initially::After(dist) => {
                         let (check, check_updates) =
                             self.watch(&watchers, &locs, main.entry, main.entry_updates.clone());
-                        let wait_true = self.phase("wait_maintain_true", dist, &[], "initially");
+                        let wait_true =
+                            self.phase("wait_maintain_true", dist, &[], "initially", false);
                         let mut exit_updates = establish;
                         exit_updates.extend(check_updates);
                         self.exits(&wait_true, check, exit_updates);
@@ -944,17 +1041,13 @@ impl PlpCx<'_, '_, '_> {
                     probs.truncate(2);
                 }
                 let mut watchers = self.common_watchers();
-                let fail = self.fail_updates();
+                let fail = self.fail_updates(true);
                 if !o.failure_termination.is_empty() {
                     let f = any(self.conds(&o.failure_termination, "failure_termination"));
                     let trap = self.trap("trap_failure_termination", "failure termination");
-                    watchers.push(Watcher {
-                        guard: f,
-                        target: trap,
-                        updates: fail,
-                    });
+                    watchers.push(Watcher::new(f, trap, fail));
                 }
-                let main = self.phase("main", &o.runtime_success, &[], "runtime_success");
+                let main = self.phase("main", &o.runtime_success, &[], "runtime_success", true);
                 self.exits(&main, main_done, Vec::new());
                 let locs: Vec<LocationId> = main.locs.iter().map(|(l, _)| *l).collect();
                 let (entry, entry_updates) =
@@ -989,25 +1082,17 @@ impl PlpCx<'_, '_, '_> {
             }
             PlpBody::Detect(d) => {
                 let mut watchers = self.common_watchers();
-                let fail = self.fail_updates();
+                let fail = self.fail_updates(true);
                 if !d.failure_termination.is_empty() {
                     let f = any(self.conds(&d.failure_termination, "failure_termination"));
                     let trap = self.trap("trap_failure_termination", "failure termination");
-                    watchers.push(Watcher {
-                        guard: f,
-                        target: trap,
-                        updates: fail.clone(),
-                    });
+                    watchers.push(Watcher::new(f, trap, fail.clone()));
                 }
                 let c = self.cond(&d.condition, "condition");
                 let detected = self
                     .b
                     .loc(Location::committed("detected"), "condition detected");
-                watchers.push(Watcher {
-                    guard: c.clone(),
-                    target: detected,
-                    updates: Vec::new(),
-                });
+                watchers.push(Watcher::new(c.clone(), detected, Vec::new()));
                 let mut main = Location::normal("main");
                 let fp = d.false_positive_rate.filter(|r| !r.is_zero());
                 let fp_rate = fp.and_then(|r| rate_per_tick(r, self.cx.scales.time));
@@ -1033,7 +1118,7 @@ impl PlpCx<'_, '_, '_> {
                 let success_entry = match &d.detection_time {
                     None => (Node::from(main_done), Vec::new()),
                     Some(dt) => {
-                        let ph = self.phase("detecting", dt, &[], "detection_time");
+                        let ph = self.phase("detecting", dt, &[], "detection_time", true);
                         self.exits(&ph, main_done, Vec::new());
                         (ph.entry, ph.entry_updates.clone())
                     }
@@ -1041,7 +1126,7 @@ impl PlpCx<'_, '_, '_> {
                 let trap = self.trap("trap_missed", "missed detection");
                 let missed = Outcome {
                     entry: trap.into(),
-                    updates: self.fail_updates(),
+                    updates: self.fail_updates(true),
                 };
                 self.decide(
                     detected,
@@ -1078,9 +1163,9 @@ impl PlpCx<'_, '_, '_> {
         field: &'static str,
     ) -> Outcome {
         let trap = self.trap(&joined(&["trap_failure_", name]), name);
-        let ph = self.phase(&joined(&["failure_", name]), runtime, &[], field);
+        let ph = self.phase(&joined(&["failure_", name]), runtime, &[], field, false);
         let mut u = effects;
-        u.extend(self.fail_updates());
+        u.extend(self.fail_updates(false));
         self.exits(&ph, trap, u);
         Outcome {
             entry: ph.entry,
@@ -1414,6 +1499,7 @@ impl PlpCx<'_, '_, '_> {
             updates.extend(fx);
         }
         updates.extend(self.release.iter().cloned());
+        updates.extend(self.give_back.iter().cloned());
         updates.push(set(self.status, status::SUCCEEDED));
         self.b
             .edge(from, end, EdgeSpec::updates(std::mem::take(updates)));

@@ -365,10 +365,16 @@ impl<'n> Run<'n> {
     }
 
     /// Lets every automaton in a committed location or a branchpoint move
-    /// along its only enabled edge, until none is committed.
+    /// along its only enabled edge, until none is committed; then, if runs
+    /// wait to be judged (an urgent location with a `settle!` edge), fires
+    /// the first one's enabled `settle!` edge (every other waiting run
+    /// receives it) and goes on, until the instant has settled.
     pub fn settle(&mut self) -> &mut Self {
         for _ in 0..1000 {
             let Some(i) = (0..self.at.len()).find(|&j| self.committed(j)) else {
+                if self.judge() {
+                    continue;
+                }
                 return self;
             };
             let a = &self.net.automata()[i];
@@ -394,6 +400,43 @@ impl<'n> Run<'n> {
             self.fire(i, enabled[0]);
         }
         panic!("settle did not terminate");
+    }
+
+    /// Fires the `settle!` edge of the first automaton waiting to be judged
+    /// (exactly one of its `settle!` edges is enabled); false if none waits.
+    pub fn judge(&mut self) -> bool {
+        let Some(settle) = self.net.channel("settle") else {
+            return false;
+        };
+        for i in 0..self.at.len() {
+            let a = &self.net.automata()[i];
+            let from = self.at[i];
+            let enabled: Vec<&Edge> = a
+                .edges()
+                .iter()
+                .filter(|e| {
+                    e.source == from
+                        && e.sync.as_ref().is_some_and(|s| {
+                            s.channel == settle && s.dir == plp_core::ir::SyncDir::Send
+                        })
+                        && self.holds(&e.guard)
+                })
+                .collect();
+            if enabled.is_empty() {
+                continue;
+            }
+            assert_eq!(
+                enabled.len(),
+                1,
+                "judge: {} at {} has {} enabled settle! edges",
+                a.name(),
+                a.node_name(from),
+                enabled.len()
+            );
+            self.fire(i, enabled[0]);
+            return true;
+        }
+        false
     }
 
     /// Moves one automaton along its only enabled edge while it is committed.
