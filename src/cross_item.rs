@@ -279,6 +279,9 @@ pub struct PlpMeta {
     pub modules: &'static [&'static str],
     /// The resources it requires.
     pub resources: &'static [ResourceUse],
+    /// How a run of it can fail (`Plp::failure_names`), for failure edges
+    /// and outcomes (`on_failure(slip)`, `grasp.failed_slip`).
+    pub failures: &'static [&'static str],
     /// The names its expressions read, besides its parameters.
     pub reads: &'static [&'static str],
     /// The names it assigns, besides its parameters.
@@ -349,6 +352,112 @@ pub const fn param_index(plp: &PlpMeta, param: &str) -> Result<usize, Msg> {
         None => m
             .all(&["the parameters of `", plp.name, "` are "])
             .names(plp.params),
+    })
+}
+
+/// Whether `failure` names failures of `plp`: one of its failures, or
+/// `concurrent` / `resource` when it has numbered ones.
+const fn has_failure(plp: &PlpMeta, failure: &str) -> bool {
+    if contains(plp.failures, failure) {
+        return true;
+    }
+    if !(str_eq(failure, "concurrent") || str_eq(failure, "resource")) {
+        return false;
+    }
+    let stem = failure.as_bytes();
+    let mut i = 0;
+    while i < plp.failures.len() {
+        let f = plp.failures[i].as_bytes();
+        if f.len() > stem.len() && f[stem.len()] == b'_' {
+            let mut k = 0;
+            let mut same = true;
+            while k < stem.len() {
+                if f[k] != stem[k] {
+                    same = false;
+                }
+                k += 1;
+            }
+            if same {
+                return true;
+            }
+        }
+        i += 1;
+    }
+    false
+}
+
+/// PLP0123: a failure edge of a run of `plp` names a failure it does not have.
+pub const fn failure_named(plp: &PlpMeta, failure: &str) -> Option<Msg> {
+    if has_failure(plp, failure) {
+        return None;
+    }
+    let m = Msg::new().all(&[
+        "`",
+        plp.name,
+        "` has no failure named `",
+        failure,
+        "` [",
+        Code::UnknownFailure.as_str(),
+        "]\n  = help: ",
+    ]);
+    Some(match suggest(failure, plp.failures) {
+        Some(s) => m.all(&["did you mean `", s, "`?"]),
+        None => m
+            .all(&["the failures of `", plp.name, "` are "])
+            .names(plp.failures),
+    })
+}
+
+/// PLP0002: a condition reads an outcome `plp.<outcome>` that `plp` does
+/// not have (`idle`, `running`, `succeeded`, `failed`, `failed_<failure>`).
+pub const fn outcome_named(plp: &PlpMeta, outcome: &str) -> Option<Msg> {
+    const BASIC: &[&str] = &["idle", "running", "succeeded", "failed"];
+    if contains(BASIC, outcome) {
+        return None;
+    }
+    let bytes = outcome.as_bytes();
+    let prefix = b"failed_";
+    let mut failed = bytes.len() > prefix.len();
+    let mut k = 0;
+    while failed && k < prefix.len() {
+        if bytes[k] != prefix[k] {
+            failed = false;
+        }
+        k += 1;
+    }
+    let failure = match (failed, outcome.split_at_checked(prefix.len())) {
+        (true, Some((_, f))) => Some(f),
+        _ => None,
+    };
+    if let Some(f) = failure
+        && has_failure(plp, f)
+    {
+        return None;
+    }
+    let m = Msg::new().all(&[
+        "`",
+        plp.name,
+        "` has no outcome `",
+        outcome,
+        "` [",
+        Code::UnknownName.as_str(),
+        "]\n  = help: ",
+    ]);
+    let near = match failure {
+        Some(f) => match suggest(f, plp.failures) {
+            Some(s) => Some(("failed_", s)),
+            None => None,
+        },
+        None => match suggest(outcome, BASIC) {
+            Some(s) => Some(("", s)),
+            None => None,
+        },
+    };
+    Some(match near {
+        Some((pre, s)) => m.all(&["did you mean `", plp.name, ".", pre, s, "`?"]),
+        None => m.push(
+            "a PLP's outcomes are `idle`, `running`, `succeeded`, `failed` and `failed_<failure>`",
+        ),
     })
 }
 
@@ -853,6 +962,18 @@ mod tests {
                 }),
             },
         ],
+        failures: &[
+            "blocked",
+            "general",
+            "precondition",
+            "no_condition",
+            "no_outcome",
+            "no_runtime",
+            "concurrent_0",
+            "resource_0",
+            "resource_1",
+            "termination",
+        ],
         reads: &["robot_location", "doorway"],
         writes: &["robot_location"],
         world: None,
@@ -1064,6 +1185,31 @@ mod tests {
         assert!(
             m.as_str()
                 .starts_with("`move_to` requires the unknown resource `arm` [PLP0115]")
+        );
+    }
+
+    #[test]
+    fn failures_and_outcomes_are_named() {
+        assert!(failure_named(&MOVE_TO, "blocked").is_none());
+        assert!(failure_named(&MOVE_TO, "concurrent").is_none());
+        assert!(failure_named(&MOVE_TO, "resource_1").is_none());
+        let m = failure_named(&MOVE_TO, "blokced").unwrap_or_default();
+        assert_eq!(
+            m.as_str(),
+            "`move_to` has no failure named `blokced` [PLP0123]\n  = help: did you mean `blocked`?"
+        );
+        assert!(outcome_named(&MOVE_TO, "succeeded").is_none());
+        assert!(outcome_named(&MOVE_TO, "failed_blocked").is_none());
+        assert!(outcome_named(&MOVE_TO, "failed_resource").is_none());
+        let m = outcome_named(&MOVE_TO, "failed_blokced").unwrap_or_default();
+        assert_eq!(
+            m.as_str(),
+            "`move_to` has no outcome `failed_blokced` [PLP0002]\n  = help: did you mean `move_to.failed_blocked`?"
+        );
+        let m = outcome_named(&MOVE_TO, "suceeded").unwrap_or_default();
+        assert!(
+            m.as_str().contains("did you mean `move_to.succeeded`?"),
+            "{m:?}"
         );
     }
 }

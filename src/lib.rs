@@ -210,8 +210,8 @@ impl Model {
     ///
     /// For a probability or hypothesis query, it also watches every PLP with
     /// preconditions: when some runs started it and every one of them ended
-    /// with it in `trap_precondition` (traps are final, so the end state
-    /// tells whether its last start failed its preconditions), the result
+    /// with its last start failing its preconditions (`failed_precondition`:
+    /// its status keeps the last outcome), the result
     /// carries a [`Code::PreconditionsNeverHeld`] warning. The end
     /// predicates it adds for this are not reported in
     /// [`CheckResult::end_states`](verify::CheckResult::end_states), which
@@ -291,7 +291,7 @@ impl Model {
     }
 
     /// Every PLP with a `trap_precondition` location, with the end
-    /// predicates "it is in `trap_precondition`" and "it has started",
+    /// predicates "its last start failed its preconditions" and "it has started",
     /// over the network's names.
     fn precondition_watches(&self) -> Vec<PreconditionWatch> {
         let lower = |e: expr::Expr| -> Option<String> {
@@ -308,7 +308,9 @@ impl Model {
             if a.location_by_name("trap_precondition").is_none() {
                 continue;
             }
-            let trapped = lower(expr::Expr::var(format!("{name}.trap_precondition")));
+            // The status keeps the last run's outcome, also when the PLP
+            // recovers (its trap is then passed, not final).
+            let trapped = lower(expr::Expr::var(format!("{name}.failed_precondition")));
             let started = lower(expr::Expr::var(format!("{name}.idle")).not());
             if let (Some(trapped), Some(started)) = (trapped, started) {
                 out.push(PreconditionWatch {

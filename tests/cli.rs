@@ -280,3 +280,36 @@ fn verify_symbolic_with_and_without_reduction() {
         "{stdout}"
     );
 }
+
+#[test]
+fn verify_fetch_contains_the_exact_probability() {
+    let (code, stdout, stderr) = plp(&[
+        "verify",
+        "--example",
+        "fetch",
+        "--query",
+        "Pr[<=100](<> fetch.done)",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).expect("JSON");
+    let (lo, hi) = (
+        v["lower"].as_f64().unwrap_or(1.0),
+        v["upper"].as_f64().unwrap_or(0.0),
+    );
+    let exact = plp::reference::fetch_done_probability();
+    assert!(
+        lo <= exact && exact <= hi,
+        "[{lo}, {hi}] ∌ {exact}: {stdout}"
+    );
+    let (code, stdout, stderr) = plp(&[
+        "verify",
+        "--example",
+        "fetch",
+        "--query",
+        "A[] !grasp.trap_concurrent_0",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("\"satisfied\":true"), "{stdout}");
+}

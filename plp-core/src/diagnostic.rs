@@ -124,6 +124,14 @@ codes! {
     InvalidObservation = "0120", "invalid observation target";
     /// A resource requirement is impossible (a quantity <= 0, or above the resource's capacity).
     InvalidResourceUse = "0121", "invalid resource requirement";
+    /// A run's retry is impossible: `retry(0)` or a negative count, or a retry wait without retries.
+    InvalidRetry = "0122", "invalid retry";
+    /// A failure edge names a failure the PLP does not have.
+    UnknownFailure = "0123", "unknown failure";
+    /// (warning) A retry or failure edge can never apply: the PLP (or that failure of it) cannot happen.
+    RecoveryNeverUsed = "0124", "recovery that never applies";
+    /// A failure edge where it cannot be taken: after an edge for any failure, or on a run of a fallback node.
+    MisplacedFailureEdge = "0125", "misplaced failure edge";
     /// A builder left a required field unset (an achieve PLP without a runtime, …).
     MissingField = "0150", "required field missing";
     /// A generated system (a benchmark family member) would exceed the supported size.

@@ -94,7 +94,7 @@ fn reals_are_scaled_integers() {
     assert_eq!(decl(&t.network, "battery"), "int[0,10000] battery = 8050;");
     assert_eq!(
         the_edge(&t.network, "p", "start", "trap_precondition"),
-        "start -> trap_precondition [battery <= 2025] {p_status = 3}"
+        "start -> trap_precondition [battery <= 2025] {p_status = 4}"
     );
     // int * real: the int is not scaled, the product is a real.
     assert_eq!(
@@ -120,7 +120,7 @@ fn real_products_and_int_promotion() {
     // real * real is divided by the scale once; an int meeting a real is multiplied by it.
     assert_eq!(
         the_edge(&t.network, "p", "start", "trap_precondition"),
-        "start -> trap_precondition [a * b / 10 <= k * 10 || a + k * 10 >= 95] {p_status = 3}"
+        "start -> trap_precondition [a * b / 10 <= k * 10 || a + k * 10 >= 95] {p_status = 4}"
     );
 }
 
@@ -181,8 +181,8 @@ fn real_literals_in_observe_and_detect_failure_terminations_set_the_value_scale(
     assert_eq!(
         judged,
         [
-            "check -> trap_failure_termination [battery < 225] settle! {d_status = 3}",
-            "check -> trap_failure_termination [battery < 225] settle? {d_status = 3}",
+            "check -> trap_failure_termination [battery < 225] settle! {d_status = 8}",
+            "check -> trap_failure_termination [battery < 225] settle? {d_status = 8}",
         ]
     );
 }

@@ -9,6 +9,14 @@ use common::*;
 use plp_core::prelude::*;
 use plp_core::translate::{RuntimeEncoding, TranslateOptions};
 
+/// The status of `plp` after it failed with `failure`: 3 + the failure's
+/// position among the PLP's failures.
+fn failed_status(system: &System, plp: &str, failure: &str) -> i64 {
+    let p = system.plp(plp).expect("the PLP");
+    let code = p.failures().code(failure).expect("the failure");
+    plp_core::translate::status::failed(code)
+}
+
 // ---------------------------------------------------------------- achieve
 
 #[test]
@@ -48,10 +56,10 @@ fn achieve_preconditions_weights_goal_and_side_effects() {
         [
             "wait -> start start_p?",
             // The negated precondition, in negation normal form.
-            "start -> trap_precondition [x <= 1 || door_open] {p_status = 3}",
+            "start -> trap_precondition [x <= 1 || door_open] {p_status = 5}",
             "main -> main_done [p_t >= 2]",
             "failure_stuck -> trap_failure_stuck [p_t >= 1] {p_status = 3}",
-            "failure_general -> trap_failure_general [p_t >= 1] {p_status = 3}",
+            "failure_general -> trap_failure_general [p_t >= 1] {p_status = 4}",
             "start -> _bp0 [x > 1 && !door_open] {p_status = 1}",
             // 0.7 : 0.2 : remainder 0.1.
             "_bp0 -> main {p_t = 0} w=7",
@@ -120,7 +128,7 @@ fn achieve_weights_are_exact() {
     );
     assert_eq!(
         the_edge(net, "q", "failure_general", "trap_failure_general"),
-        "failure_general -> trap_failure_general [q_t >= 3] {q_status = 3}"
+        "failure_general -> trap_failure_general [q_t >= 3] {q_status = 4}"
     );
     // Weights are reduced to the precision of the most precise literal: 5:5.
     assert_eq!(
@@ -178,7 +186,7 @@ fn achieve_conditional_probabilities_first_match() {
             "start -> _bp1 [!wet && !wet] {p_status = 1}",
             "_bp1 -> main {p_t = 0} w=9",
             "_bp1 -> failure_slip {p_t = 0} w=1",
-            "start -> trap_no_condition [!wet && wet] {p_status = 3}",
+            "start -> trap_no_condition [!wet && wet] {p_status = 6}",
             "main_done -> end {p_status = 2}",
             "end -> wait done_p!",
         ]
@@ -333,7 +341,7 @@ fn conditional_runtimes_one_timed_location_per_case() {
             "wait -> start start_p?",
             "main_setup -> main [wet]",
             "main_setup -> main_1 [!wet && !wet]",
-            "main_setup -> trap_no_runtime [!wet && wet] {p_status = 3}",
+            "main_setup -> trap_no_runtime [!wet && wet] {p_status = 7}",
             "main -> main_done [p_t >= 2]",
             "main_1 -> main_done",
             "start -> main_setup {p_status = 1, p_t = 0}",
@@ -398,18 +406,18 @@ fn achieve_terminations_checked_on_entry_and_on_change_and_repeat() {
             // Judged once the instant has settled, together with every
             // other run waiting to be judged: each edge once as the sender
             // of `settle!`, once as a receiver.
-            "check -> trap_failure_termination [abort] settle! {p_status = 3}",
+            "check -> trap_failure_termination [abort] settle! {p_status = 8}",
             "check -> main_done [stop] settle!",
             "check -> main [!abort && !stop] settle! {p_t = 0}",
-            "check -> trap_failure_termination [abort] settle? {p_status = 3}",
+            "check -> trap_failure_termination [abort] settle? {p_status = 8}",
             "check -> main_done [stop] settle?",
             "check -> main [!abort && !stop] settle? {p_t = 0}",
             // A change that may matter: judged again once the instant settles.
             "main -> main_recheck [abort || stop] changed?",
-            "main_recheck -> trap_failure_termination [abort] settle! {p_status = 3}",
+            "main_recheck -> trap_failure_termination [abort] settle! {p_status = 8}",
             "main_recheck -> main_done [stop] settle!",
             "main_recheck -> main [!abort && !stop] settle!",
-            "main_recheck -> trap_failure_termination [abort] settle? {p_status = 3}",
+            "main_recheck -> trap_failure_termination [abort] settle? {p_status = 8}",
             "main_recheck -> main_done [stop] settle?",
             "main_recheck -> main [!abort && !stop] settle?",
             "start -> check {p_status = 1}",
@@ -497,41 +505,41 @@ fn concurrency_conditions_modules_and_resources() {
         [
             "wait -> start start_p?",
             "main -> main_done [p_t >= 2]",
-            "check -> notify_0 [x >= 3] settle! {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
+            "check -> notify_0 [x >= 3] settle! {arm_used = arm_used + -1, p_status = 8, arm_fresh = arm_fresh + -1}",
             "notify_0 -> trap_concurrent_0 changed!",
-            "check -> notify_1 [q_status != 1] settle! {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
+            "check -> notify_1 [q_status != 1] settle! {arm_used = arm_used + -1, p_status = 9, arm_fresh = arm_fresh + -1}",
             "notify_1 -> trap_concurrent_1 changed!",
-            "check -> notify_2 [r_status == 1] settle! {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
+            "check -> notify_2 [r_status == 1] settle! {arm_used = arm_used + -1, p_status = 10, arm_fresh = arm_fresh + -1}",
             "notify_2 -> trap_concurrent_2 changed!",
-            "check -> notify_3 [arm_fresh > 1] settle! {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
+            "check -> notify_3 [arm_fresh > 1] settle! {arm_used = arm_used + -1, p_status = 11, arm_fresh = arm_fresh + -1}",
             "notify_3 -> trap_resource_0 changed!",
             "check -> main [x < 3 && q_status == 1 && r_status != 1 && arm_fresh <= 1] settle! {p_t = 0, arm_fresh = arm_fresh + -1}",
-            "check -> notify_4 [x >= 3] settle? {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
+            "check -> notify_4 [x >= 3] settle? {arm_used = arm_used + -1, p_status = 8, arm_fresh = arm_fresh + -1}",
             "notify_4 -> trap_concurrent_0 changed!",
-            "check -> notify_5 [q_status != 1] settle? {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
+            "check -> notify_5 [q_status != 1] settle? {arm_used = arm_used + -1, p_status = 9, arm_fresh = arm_fresh + -1}",
             "notify_5 -> trap_concurrent_1 changed!",
-            "check -> notify_6 [r_status == 1] settle? {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
+            "check -> notify_6 [r_status == 1] settle? {arm_used = arm_used + -1, p_status = 10, arm_fresh = arm_fresh + -1}",
             "notify_6 -> trap_concurrent_2 changed!",
-            "check -> notify_7 [arm_fresh > 1] settle? {arm_used = arm_used + -1, p_status = 3, arm_fresh = arm_fresh + -1}",
+            "check -> notify_7 [arm_fresh > 1] settle? {arm_used = arm_used + -1, p_status = 11, arm_fresh = arm_fresh + -1}",
             "notify_7 -> trap_resource_0 changed!",
             "check -> main [x < 3 && q_status == 1 && r_status != 1 && arm_fresh <= 1] settle? {p_t = 0, arm_fresh = arm_fresh + -1}",
             "main -> main_recheck [x >= 3 || q_status != 1 || r_status == 1 || arm_used > 1] changed?",
-            "main_recheck -> notify_8 [x >= 3] settle! {arm_used = arm_used + -1, p_status = 3}",
+            "main_recheck -> notify_8 [x >= 3] settle! {arm_used = arm_used + -1, p_status = 8}",
             "notify_8 -> trap_concurrent_0 changed!",
-            "main_recheck -> notify_9 [q_status != 1] settle! {arm_used = arm_used + -1, p_status = 3}",
+            "main_recheck -> notify_9 [q_status != 1] settle! {arm_used = arm_used + -1, p_status = 9}",
             "notify_9 -> trap_concurrent_1 changed!",
-            "main_recheck -> notify_10 [r_status == 1] settle! {arm_used = arm_used + -1, p_status = 3}",
+            "main_recheck -> notify_10 [r_status == 1] settle! {arm_used = arm_used + -1, p_status = 10}",
             "notify_10 -> trap_concurrent_2 changed!",
-            "main_recheck -> notify_11 [arm_used > 1] settle! {arm_used = arm_used + -1, p_status = 3}",
+            "main_recheck -> notify_11 [arm_used > 1] settle! {arm_used = arm_used + -1, p_status = 11}",
             "notify_11 -> trap_resource_0 changed!",
             "main_recheck -> main [x < 3 && q_status == 1 && r_status != 1 && arm_used <= 1] settle!",
-            "main_recheck -> notify_12 [x >= 3] settle? {arm_used = arm_used + -1, p_status = 3}",
+            "main_recheck -> notify_12 [x >= 3] settle? {arm_used = arm_used + -1, p_status = 8}",
             "notify_12 -> trap_concurrent_0 changed!",
-            "main_recheck -> notify_13 [q_status != 1] settle? {arm_used = arm_used + -1, p_status = 3}",
+            "main_recheck -> notify_13 [q_status != 1] settle? {arm_used = arm_used + -1, p_status = 9}",
             "notify_13 -> trap_concurrent_1 changed!",
-            "main_recheck -> notify_14 [r_status == 1] settle? {arm_used = arm_used + -1, p_status = 3}",
+            "main_recheck -> notify_14 [r_status == 1] settle? {arm_used = arm_used + -1, p_status = 10}",
             "notify_14 -> trap_concurrent_2 changed!",
-            "main_recheck -> notify_15 [arm_used > 1] settle? {arm_used = arm_used + -1, p_status = 3}",
+            "main_recheck -> notify_15 [arm_used > 1] settle? {arm_used = arm_used + -1, p_status = 11}",
             "notify_15 -> trap_resource_0 changed!",
             "main_recheck -> main [x < 3 && q_status == 1 && r_status != 1 && arm_used <= 1] settle?",
             "start -> notify_16 {p_status = 1, arm_used = arm_used + 1, arm_fresh = arm_fresh + 1}",
@@ -559,17 +567,17 @@ fn concurrency_conditions_modules_and_resources() {
         [
             "wait -> start start_r?",
             "main -> main_done [r_t >= 1]",
-            "check -> notify_0 [arm_fresh > 1] settle! {arm_used = arm_used + -1, r_status = 3, arm_fresh = arm_fresh + -1}",
+            "check -> notify_0 [arm_fresh > 1] settle! {arm_used = arm_used + -1, r_status = 8, arm_fresh = arm_fresh + -1}",
             "notify_0 -> trap_resource_0 changed!",
             "check -> main [arm_fresh <= 1] settle! {r_t = 0, arm_fresh = arm_fresh + -1}",
-            "check -> notify_1 [arm_fresh > 1] settle? {arm_used = arm_used + -1, r_status = 3, arm_fresh = arm_fresh + -1}",
+            "check -> notify_1 [arm_fresh > 1] settle? {arm_used = arm_used + -1, r_status = 8, arm_fresh = arm_fresh + -1}",
             "notify_1 -> trap_resource_0 changed!",
             "check -> main [arm_fresh <= 1] settle? {r_t = 0, arm_fresh = arm_fresh + -1}",
             "main -> main_recheck [arm_used > 1] changed?",
-            "main_recheck -> notify_2 [arm_used > 1] settle! {arm_used = arm_used + -1, r_status = 3}",
+            "main_recheck -> notify_2 [arm_used > 1] settle! {arm_used = arm_used + -1, r_status = 8}",
             "notify_2 -> trap_resource_0 changed!",
             "main_recheck -> main [arm_used <= 1] settle!",
-            "main_recheck -> notify_3 [arm_used > 1] settle? {arm_used = arm_used + -1, r_status = 3}",
+            "main_recheck -> notify_3 [arm_used > 1] settle? {arm_used = arm_used + -1, r_status = 8}",
             "notify_3 -> trap_resource_0 changed!",
             "main_recheck -> main [arm_used <= 1] settle?",
             "start -> notify_4 {r_status = 1, arm_used = arm_used + 1, arm_fresh = arm_fresh + 1}",
@@ -599,17 +607,17 @@ fn complete_mutex_counts_running_plps() {
         [
             "wait -> start start_p?",
             "main -> main_done [p_t >= 2]",
-            "check -> notify_0 [plps_running > 1] settle! {plps_running = plps_running + -1, p_status = 3}",
+            "check -> notify_0 [plps_running > 1] settle! {plps_running = plps_running + -1, p_status = 8}",
             "notify_0 -> trap_concurrent_0 changed!",
             "check -> main [plps_running <= 1] settle! {p_t = 0}",
-            "check -> notify_1 [plps_running > 1] settle? {plps_running = plps_running + -1, p_status = 3}",
+            "check -> notify_1 [plps_running > 1] settle? {plps_running = plps_running + -1, p_status = 8}",
             "notify_1 -> trap_concurrent_0 changed!",
             "check -> main [plps_running <= 1] settle? {p_t = 0}",
             "main -> main_recheck [plps_running > 1] changed?",
-            "main_recheck -> notify_2 [plps_running > 1] settle! {plps_running = plps_running + -1, p_status = 3}",
+            "main_recheck -> notify_2 [plps_running > 1] settle! {plps_running = plps_running + -1, p_status = 8}",
             "notify_2 -> trap_concurrent_0 changed!",
             "main_recheck -> main [plps_running <= 1] settle!",
-            "main_recheck -> notify_3 [plps_running > 1] settle? {plps_running = plps_running + -1, p_status = 3}",
+            "main_recheck -> notify_3 [plps_running > 1] settle? {plps_running = plps_running + -1, p_status = 8}",
             "notify_3 -> trap_concurrent_0 changed!",
             "main_recheck -> main [plps_running <= 1] settle?",
             "start -> notify_4 {p_status = 1, plps_running = plps_running + 1}",
@@ -694,7 +702,11 @@ fn a_resource_conflict_traps_the_plp_that_holds_it() {
     let t = tr(arm_conflict());
     let run = run_arm_conflict(&t.network);
     assert_eq!(run.loc("p"), "trap_resource_0");
-    assert_eq!(run.var("p_status"), 3);
+    let system = arm_conflict().build().unwrap();
+    assert_eq!(
+        run.var("p_status"),
+        failed_status(&system, "p", "resource_0")
+    );
 }
 
 #[test]
@@ -764,22 +776,22 @@ fn maintain_initially_true_terminations_and_timeouts() {
             "wait -> start start_m?",
             "main -> main_done [m_t >= 1]",
             "main -> main_done [m_t >= 20]",
-            "main -> trap_failure_termination [m_t >= 30] {m_status = 3}",
-            "check -> trap_maintained [!holding || x != 2] settle! {m_status = 3}",
-            "check -> trap_failure_termination [bad] settle! {m_status = 3}",
+            "main -> trap_failure_termination [m_t >= 30] {m_status = 8}",
+            "check -> trap_maintained [!holding || x != 2] settle! {m_status = 9}",
+            "check -> trap_failure_termination [bad] settle! {m_status = 8}",
             "check -> main_done [ok] settle!",
             "check -> main [holding && x == 2 && !bad && !ok] settle! {m_t = 0}",
-            "check -> trap_maintained [!holding || x != 2] settle? {m_status = 3}",
-            "check -> trap_failure_termination [bad] settle? {m_status = 3}",
+            "check -> trap_maintained [!holding || x != 2] settle? {m_status = 9}",
+            "check -> trap_failure_termination [bad] settle? {m_status = 8}",
             "check -> main_done [ok] settle?",
             "check -> main [holding && x == 2 && !bad && !ok] settle? {m_t = 0}",
             "main -> main_recheck [!holding || x != 2 || bad || ok] changed?",
-            "main_recheck -> trap_maintained [!holding || x != 2] settle! {m_status = 3}",
-            "main_recheck -> trap_failure_termination [bad] settle! {m_status = 3}",
+            "main_recheck -> trap_maintained [!holding || x != 2] settle! {m_status = 9}",
+            "main_recheck -> trap_failure_termination [bad] settle! {m_status = 8}",
             "main_recheck -> main_done [ok] settle!",
             "main_recheck -> main [holding && x == 2 && !bad && !ok] settle!",
-            "main_recheck -> trap_maintained [!holding || x != 2] settle? {m_status = 3}",
-            "main_recheck -> trap_failure_termination [bad] settle? {m_status = 3}",
+            "main_recheck -> trap_maintained [!holding || x != 2] settle? {m_status = 9}",
+            "main_recheck -> trap_failure_termination [bad] settle? {m_status = 8}",
             "main_recheck -> main_done [ok] settle?",
             "main_recheck -> main [holding && x == 2 && !bad && !ok] settle?",
             "failure_general -> trap_failure_general [m_t >= 1] {m_status = 3}",
@@ -817,14 +829,14 @@ fn maintain_time_until_true() {
         [
             "wait -> start start_m2?",
             "main -> main_done [m2_t >= 1]",
-            "check -> trap_maintained [holding] settle! {m2_status = 3}",
+            "check -> trap_maintained [holding] settle! {m2_status = 9}",
             "check -> main [!holding] settle! {m2_t = 0}",
-            "check -> trap_maintained [holding] settle? {m2_status = 3}",
+            "check -> trap_maintained [holding] settle? {m2_status = 9}",
             "check -> main [!holding] settle? {m2_t = 0}",
             "main -> main_recheck [holding] changed?",
-            "main_recheck -> trap_maintained [holding] settle! {m2_status = 3}",
+            "main_recheck -> trap_maintained [holding] settle! {m2_status = 9}",
             "main_recheck -> main [!holding] settle!",
-            "main_recheck -> trap_maintained [holding] settle? {m2_status = 3}",
+            "main_recheck -> trap_maintained [holding] settle? {m2_status = 9}",
             "main_recheck -> main [!holding] settle?",
             "wait_maintain_true -> notify_0 [m2_t >= 1] {holding = false}",
             "notify_0 -> check changed!",
@@ -838,7 +850,7 @@ fn maintain_time_until_true() {
 #[test]
 fn maintain_losing_the_condition_traps() {
     // m keeps `holding`; `drop` makes it false while m runs.
-    let t = tr(System::builder("s")
+    let builder = System::builder("s")
         .bool_var("holding", false)
         .plp(
             Plp::maintain("m")
@@ -857,21 +869,23 @@ fn maintain_losing_the_condition_traps() {
                 .launcher("lm", |l| l.run("m"))
                 .launcher("ld", |l| l.run("drop"))
                 .root("both"),
-        ));
+        );
+    let system = builder.clone().build().unwrap();
+    let t = tr(builder);
     let net = &t.network;
     assert_eq!(
         edges(net, "m"),
         [
             "wait -> start start_m?",
             "main -> main_done [m_t >= 1]",
-            "check -> trap_maintained [!holding] settle! {m_status = 3}",
+            "check -> trap_maintained [!holding] settle! {m_status = 9}",
             "check -> main [holding] settle! {m_t = 0}",
-            "check -> trap_maintained [!holding] settle? {m_status = 3}",
+            "check -> trap_maintained [!holding] settle? {m_status = 9}",
             "check -> main [holding] settle? {m_t = 0}",
             "main -> main_recheck [!holding] changed?",
-            "main_recheck -> trap_maintained [!holding] settle! {m_status = 3}",
+            "main_recheck -> trap_maintained [!holding] settle! {m_status = 9}",
             "main_recheck -> main [holding] settle!",
-            "main_recheck -> trap_maintained [!holding] settle? {m_status = 3}",
+            "main_recheck -> trap_maintained [!holding] settle? {m_status = 9}",
             "main_recheck -> main [holding] settle?",
             "start -> notify_0 {m_status = 1, holding = true}",
             "notify_0 -> check changed!",
@@ -891,7 +905,11 @@ fn maintain_losing_the_condition_traps() {
     run.step("drop", "main_done").settle();
     assert_eq!(run.var("holding"), 0);
     assert_eq!(run.loc("m"), "trap_maintained");
-    assert_eq!(run.var("m_status"), 3);
+    // The status records the failure: `maintained`.
+    assert_eq!(
+        run.var("m_status"),
+        failed_status(&system, "m", "maintained")
+    );
 }
 
 // ---------------------------------------------------------------- observe
@@ -945,7 +963,7 @@ fn observe_bool_with_ground_truth() {
         [
             "wait -> start start_o?",
             "main -> main_done [o_t >= 1]",
-            "failure_observe -> trap_failure_observe [o_t >= 1] {o_status = 3}",
+            "failure_observe -> trap_failure_observe [o_t >= 1] {o_status = 9}",
             "start -> _bp0 {o_status = 1}",
             "_bp0 -> main {o_t = 0} w=9",
             "_bp0 -> failure_observe {o_t = 0} w=1",
@@ -1049,24 +1067,24 @@ fn detect_on_entry_on_change_true_positive_false_positive_and_detection_time() {
             "wait -> start start_d?",
             "main -> false_positive [!wall]",
             "false_positive -> main_done",
-            "check -> trap_failure_termination [bad] settle! {d_status = 3}",
+            "check -> trap_failure_termination [bad] settle! {d_status = 8}",
             "check -> detected [wall] settle!",
             "check -> main [!bad && !wall] settle!",
-            "check -> trap_failure_termination [bad] settle? {d_status = 3}",
+            "check -> trap_failure_termination [bad] settle? {d_status = 8}",
             "check -> detected [wall] settle?",
             "check -> main [!bad && !wall] settle?",
             "main -> main_recheck [bad || wall] changed?",
-            "main_recheck -> trap_failure_termination [bad] settle! {d_status = 3}",
+            "main_recheck -> trap_failure_termination [bad] settle! {d_status = 8}",
             "main_recheck -> detected [wall] settle!",
             "main_recheck -> main [!bad && !wall] settle!",
-            "main_recheck -> trap_failure_termination [bad] settle? {d_status = 3}",
+            "main_recheck -> trap_failure_termination [bad] settle? {d_status = 8}",
             "main_recheck -> detected [wall] settle?",
             "main_recheck -> main [!bad && !wall] settle?",
             "start -> check {d_status = 1}",
             "detecting -> main_done [d_t >= 5]",
             "detected -> _bp0",
             "_bp0 -> detecting {d_t = 0} w=95",
-            "_bp0 -> trap_missed {d_status = 3} w=5",
+            "_bp0 -> trap_missed {d_status = 9} w=5",
             "main_done -> end {d_status = 2}",
             "end -> wait done_d!",
         ]

@@ -46,7 +46,7 @@ fn model_names_map_to_network_names() {
         lower(&t, "E<> move_to.succeeded"),
         "E<> move_to_status == 2"
     );
-    assert_eq!(lower(&t, "E<> move_to.failed"), "E<> move_to_status == 3");
+    assert_eq!(lower(&t, "E<> move_to.failed"), "E<> move_to_status >= 3");
     assert_eq!(lower(&t, "E<> move_to.running"), "E<> move_to_status == 1");
     assert_eq!(
         lower(&t, "A[] !move_to.idle || door_open"),
@@ -134,7 +134,7 @@ fn variables_named_like_locations_are_renamed_and_still_found() {
     }
     assert_eq!(
         the_edge(net, "p", "start", "trap_precondition"),
-        "start -> trap_precondition [!main_1 || wait_1 >= 3] {p_status = 3}"
+        "start -> trap_precondition [!main_1 || wait_1 >= 3] {p_status = 4}"
     );
     assert_eq!(
         lower(&t, "E<> main && wait == 2"),
@@ -160,7 +160,7 @@ fn model_names_that_take_generated_names_push_those_aside() {
         .graph(run_graph("p")));
     let net = &t.network;
     assert_eq!(decl(net, "p_status"), "bool p_status = false;");
-    assert_eq!(decl(net, "p_status_1"), "int[0,3] p_status_1 = 0;");
+    assert_eq!(decl(net, "p_status_1"), "int[0,8] p_status_1 = 0;");
     assert!(net.channel("changed_1").is_some());
     assert_eq!(
         lower(&t, "E<> p.succeeded && p_status"),

@@ -181,6 +181,16 @@ fn print(e: &Expr, out: &mut String, errors: &mut Errors) {
                 "a name in a condition must be a variable, constant or parameter of the world (one identifier)",
             ),
         },
+        // A PLP's outcome: `grasp.succeeded`, `grasp.failed_slip`.
+        Expr::Field(f) => match (single_ident(&f.base), &f.member) {
+            (Some(plp), syn::Member::Named(outcome)) => {
+                out.push_str(&format!("{plp}.{outcome}"));
+            }
+            _ => errors.at(
+                e.span(),
+                "only a PLP's outcome can be read with `.` in a condition (`grasp.succeeded`, `grasp.failed_slip`)",
+            ),
+        },
         Expr::Paren(p) => {
             out.push('(');
             print(&p.expr, out, errors);
@@ -196,7 +206,10 @@ fn print(e: &Expr, out: &mut String, errors: &mut Errors) {
                     return;
                 }
             }
-            let atomic = matches!(&*u.expr, Expr::Lit(_) | Expr::Path(_) | Expr::Paren(_));
+            let atomic = matches!(
+                &*u.expr,
+                Expr::Lit(_) | Expr::Path(_) | Expr::Paren(_) | Expr::Field(_)
+            );
             if !atomic {
                 out.push('(');
             }

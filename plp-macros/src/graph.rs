@@ -24,9 +24,19 @@
 //!         probabilistic pick { 0.75 => room_b; 0.25 => end update gave_up = true; }
 //!         concurrent fork { start a; start b; }
 //!         launcher both { join all; wait 2.0; update attempts = 0; run p wait 1.0 update x = 1; }
+//!         launcher pick_up {
+//!             run grasp retry(2, wait = 0.5) on_failure(slip) -> regrasp on_failure -> give_up;
+//!             then go_home;
+//!         }
+//!         conditional why { if grasp.failed_slip => regrasp; if !grasp.failed_slip => give_up; }
+//!         fallback route { run navigate(via = 1); run navigate(via = 2) retry(1); then deliver; on_failure -> give_up; }
 //!     }
 //! }
 //! ```
+//!
+//! A condition may read the outcome of a PLP's last run (`grasp.succeeded`,
+//! `grasp.failed_slip`): the PLP is named by its path, as in `run`, and the
+//! outcome is checked against it at compile time (`PLP0002`).
 
 use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
 use quote::{format_ident, quote, quote_spanned};
@@ -48,6 +58,11 @@ struct Run {
     bindings: Vec<(Ident, String, Expr)>,
     wait: Option<Num>,
     updates: Vec<String>,
+    /// `retry(n)` and its `wait = w`, with the span of the count.
+    retry: Option<(i64, Span)>,
+    retry_wait: Option<Num>,
+    /// `on_failure[(failure)] -> node`, in order.
+    on_failure: Vec<(Option<Ident>, Ident)>,
     /// The names its bindings and updates read and write.
     access: Access,
 }
@@ -60,10 +75,37 @@ struct Branch<C> {
 }
 
 enum Kind {
-    Launcher { runs: Vec<Run>, then: Option<Ident> },
+    Launcher {
+        runs: Vec<Run>,
+        then: Option<Ident>,
+    },
     Probabilistic(Vec<Branch<Num>>),
     Conditional(Vec<Branch<String>>),
     Concurrent(Vec<Ident>),
+    Fallback {
+        runs: Vec<Run>,
+        then: Option<Ident>,
+        on_failure: Option<Ident>,
+    },
+}
+
+impl Kind {
+    fn runs(&self) -> &[Run] {
+        match self {
+            Kind::Launcher { runs, .. } | Kind::Fallback { runs, .. } => runs,
+            _ => &[],
+        }
+    }
+
+    fn name(&self) -> &'static str {
+        match self {
+            Kind::Launcher { .. } => "launcher",
+            Kind::Conditional(_) => "conditional",
+            Kind::Probabilistic(_) => "probabilistic",
+            Kind::Concurrent(_) => "concurrent",
+            Kind::Fallback { .. } => "fallback",
+        }
+    }
 }
 
 struct Node {
@@ -86,13 +128,21 @@ struct Graph {
     nodes: Vec<Node>,
     /// Distinct PLP paths, each with its alias.
     plps: Vec<(String, Ident, syn::Path)>,
+    /// The outcomes conditions read: the PLP's alias and the outcome.
+    outcomes: Vec<(Ident, Ident)>,
     conds: Vec<Expr>,
     stmts: Vec<TokenStream>,
     /// The names the guards and node and branch updates read and write.
     access: Access,
 }
 
-const NODE_KINDS: &[&str] = &["launcher", "probabilistic", "conditional", "concurrent"];
+const NODE_KINDS: &[&str] = &[
+    "launcher",
+    "probabilistic",
+    "conditional",
+    "concurrent",
+    "fallback",
+];
 
 /// Splits tokens at top-level `;`.
 fn statements(ts: TokenStream) -> Vec<TokenStream> {
@@ -203,6 +253,129 @@ fn arrow(ts: TokenStream) -> Option<(TokenStream, TokenStream)> {
     ))
 }
 
+/// Splits a run statement after `run` into its head (the PLP and its
+/// bindings) and its clauses: `wait w`, `retry(…)`, `on_failure… -> node`,
+/// and `update …` (which takes the rest of the statement).
+fn run_tail(ts: TokenStream) -> (TokenStream, Vec<(Ident, TokenStream)>) {
+    let mut head = TokenStream::new();
+    let mut clauses: Vec<(Ident, TokenStream)> = Vec::new();
+    for t in ts {
+        if let TokenTree::Ident(i) = &t {
+            let in_update = clauses.last().is_some_and(|(k, _)| k == "update");
+            if !in_update
+                && ["wait", "retry", "on_failure", "update"]
+                    .iter()
+                    .any(|k| i == k)
+            {
+                clauses.push((i.clone(), TokenStream::new()));
+                continue;
+            }
+        }
+        match clauses.last_mut() {
+            Some((_, c)) => c.extend([t]),
+            None => head.extend([t]),
+        }
+    }
+    (head, clauses)
+}
+
+/// `retry(n)` or `retry(n, wait = w)` of a run.
+fn retry(run: &mut Run, key: &Ident, ts: TokenStream, errors: &mut Errors) {
+    let usage = "write `retry(n)` or `retry(n, wait = seconds)`, with n the number of attempts after the first";
+    let group = match syn::parse2::<proc_macro2::Group>(ts) {
+        Ok(g) if g.delimiter() == Delimiter::Parenthesis => g,
+        _ => return errors.at(key.span(), usage),
+    };
+    let args = match list::<Expr>(&group.stream()) {
+        Ok(a) => a,
+        Err(e) => return errors.push(e),
+    };
+    let mut args = args.into_iter();
+    let Some(count) = args.next() else {
+        return errors.at(group.span(), usage);
+    };
+    let Some(n) = expr::num(&count, errors) else {
+        return;
+    };
+    match n.text.parse::<i64>() {
+        Ok(k) => run.retry = Some((k, n.span)),
+        Err(_) => errors.at(
+            n.span,
+            format!(
+                "`retry({})` needs a whole number of attempts [{}]",
+                n.text,
+                Code::InvalidRetry
+            ),
+        ),
+    }
+    for a in args {
+        match &a {
+            Expr::Assign(w) if expr::single_ident(&w.left).is_some_and(|i| i == "wait") => {
+                run.retry_wait = expr::num(&w.right, errors);
+            }
+            other => errors.at(other.span(), usage),
+        }
+    }
+}
+
+/// `on_failure -> node` or `on_failure(failure) -> node`.
+fn failure_edge(
+    key: &Ident,
+    ts: TokenStream,
+    errors: &mut Errors,
+) -> Option<(Option<Ident>, Ident)> {
+    let parsed = (|input: ParseStream| {
+        let failure = if input.peek(syn::token::Paren) {
+            let c;
+            syn::parenthesized!(c in input);
+            Some(c.parse::<Ident>()?)
+        } else {
+            None
+        };
+        input.parse::<syn::Token![->]>()?;
+        let target: Ident = input.parse()?;
+        Ok((failure, target))
+    })
+    .parse2(ts);
+    match parsed {
+        Ok(edge) => Some(edge),
+        Err(_) => {
+            errors.at(
+                key.span(),
+                "write `on_failure -> node` (any failure) or `on_failure(failure) -> node` (one failure, e.g. a failure mode)",
+            );
+            None
+        }
+    }
+}
+
+/// Replaces each outcome a condition reads (`grasp.failed_slip`) by a
+/// boolean for the world's type check, and records it (with the PLP's
+/// alias) for the check that the PLP has that outcome.
+fn outcomes(g: &mut Graph, e: &mut Expr) {
+    match e {
+        Expr::Field(f) => {
+            if let (Some(base), syn::Member::Named(member)) =
+                (expr::single_ident(&f.base), &f.member)
+            {
+                let path = syn::Path::from(base.clone());
+                let (alias, _) = plp_alias(g, &path);
+                g.outcomes.push((alias, member.clone()));
+                let span = member.span();
+                *e = syn::parse_quote_spanned!(span=> ::plp::__private::any::<bool>());
+            }
+        }
+        Expr::Paren(p) => outcomes(g, &mut p.expr),
+        Expr::Group(x) => outcomes(g, &mut x.expr),
+        Expr::Unary(u) => outcomes(g, &mut u.expr),
+        Expr::Binary(b) => {
+            outcomes(g, &mut b.left);
+            outcomes(g, &mut b.right);
+        }
+        _ => {}
+    }
+}
+
 fn plp_alias(g: &mut Graph, path: &syn::Path) -> (Ident, String) {
     let key = quote!(#path).to_string();
     let name = path
@@ -236,19 +409,21 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
         Kind::Conditional(_) => &["join", "wait", "update", "if"],
         Kind::Probabilistic(_) => &["join", "wait", "update"],
         Kind::Concurrent(_) => &["join", "wait", "update", "start"],
+        Kind::Fallback { .. } => &["join", "wait", "update", "run", "then", "on_failure"],
     };
+    let has_runs = matches!(node.kind, Kind::Launcher { .. } | Kind::Fallback { .. });
     match word.as_str() {
         "join" => match syn::parse2::<Ident>(rest) {
             Ok(j) if j == "all" => node.join = Some(Join::All),
             Ok(j) if j == "any" => node.join = Some(Join::Any),
             _ => errors.at(span, "write `join all;` or `join any;`"),
         },
-        "wait" if !matches!(node.kind, Kind::Launcher { .. }) || !rest.is_empty() => {
+        "wait" if !has_runs || !rest.is_empty() => {
             node.wait = number(rest, span, errors);
         }
         "update" => node.updates.extend(updates(g, rest, errors, None)),
-        "run" if matches!(node.kind, Kind::Launcher { .. }) => {
-            let (head, wait, upd, wspan) = tail(rest);
+        "run" if has_runs => {
+            let (head, tail) = run_tail(rest);
             let parsed = (|input: ParseStream| {
                 let path: syn::Path = input.parse()?;
                 let args = if input.peek(syn::token::Paren) {
@@ -298,31 +473,65 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
                     }
                 }
             }
-            let wait = wait.and_then(|w| number(w, wspan, errors));
             let mut access = Access::default();
             for (_, _, v) in &bindings {
                 access.of(v);
             }
-            let updates = upd
-                .map(|u| updates(g, u, errors, Some(&mut access)))
-                .unwrap_or_default();
-            if let Kind::Launcher { runs, .. } = &mut node.kind {
-                runs.push(Run {
-                    path,
-                    alias,
-                    name,
-                    bindings,
-                    wait,
-                    updates,
-                    access,
-                });
+            let mut run = Run {
+                path,
+                alias,
+                name,
+                bindings,
+                wait: None,
+                updates: Vec::new(),
+                retry: None,
+                retry_wait: None,
+                on_failure: Vec::new(),
+                access,
+            };
+            for (key, ts) in tail {
+                match key.to_string().as_str() {
+                    "wait" => run.wait = number(ts, key.span(), errors),
+                    "retry" => retry(&mut run, &key, ts, errors),
+                    "on_failure" => {
+                        if let Some(edge) = failure_edge(&key, ts, errors) {
+                            run.on_failure.push(edge);
+                        }
+                    }
+                    _ => run.updates = updates(g, ts, errors, Some(&mut run.access)),
+                }
+            }
+            match &mut node.kind {
+                Kind::Launcher { runs, .. } | Kind::Fallback { runs, .. } => runs.push(run),
+                _ => {}
             }
         }
-        "then" if matches!(node.kind, Kind::Launcher { .. }) => {
-            if let Some(t) = target(rest, errors, span)
-                && let Kind::Launcher { then, .. } = &mut node.kind
-            {
-                *then = t;
+        "then" if has_runs => {
+            if let Some(t) = target(rest, errors, span) {
+                match &mut node.kind {
+                    Kind::Launcher { then, .. } | Kind::Fallback { then, .. } => *then = t,
+                    _ => {}
+                }
+            }
+        }
+        "on_failure" if matches!(node.kind, Kind::Fallback { .. }) => {
+            let Some(TokenTree::Ident(key)) = first.clone() else {
+                return;
+            };
+            match failure_edge(&key, rest, errors) {
+                Some((None, t)) => {
+                    if let Kind::Fallback { on_failure, .. } = &mut node.kind {
+                        *on_failure = Some(t);
+                    }
+                }
+                Some((Some(f), _)) => errors.at(
+                    f.span(),
+                    format!(
+                        "a fallback's failure edge is taken when every run has failed, whatever the failure; write `on_failure -> node;` [{}]",
+                        Code::MisplacedFailureEdge
+                    ),
+                ),
+                None => {}
             }
         }
         "start" if matches!(node.kind, Kind::Concurrent(_)) => match syn::parse2::<Ident>(rest) {
@@ -346,7 +555,9 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
                 return;
             };
             g.access.of(&c);
-            g.conds.push(c.clone());
+            let mut checked = c.clone();
+            outcomes(g, &mut checked);
+            g.conds.push(checked);
             let Some(t) = target(to, errors, span) else {
                 return;
             };
@@ -382,12 +593,7 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
             }
         }
         w => {
-            let kind = match node.kind {
-                Kind::Launcher { .. } => "launcher",
-                Kind::Conditional(_) => "conditional",
-                Kind::Probabilistic(_) => "probabilistic",
-                Kind::Concurrent(_) => "concurrent",
-            };
+            let kind = node.kind.name();
             let hint = if matches!(node.kind, Kind::Probabilistic(_)) {
                 " (branches are `0.5 => node;`)"
             } else {
@@ -444,6 +650,7 @@ fn parse(input: TokenStream, errors: &mut Errors) -> Option<Graph> {
         deny_warnings: false,
         nodes: Vec::new(),
         plps: Vec::new(),
+        outcomes: Vec::new(),
         conds: Vec::new(),
         stmts: Vec::new(),
         access: Access::default(),
@@ -519,6 +726,11 @@ fn parse(input: TokenStream, errors: &mut Errors) -> Option<Graph> {
                     "probabilistic" => Kind::Probabilistic(Vec::new()),
                     "conditional" => Kind::Conditional(Vec::new()),
                     "concurrent" => Kind::Concurrent(Vec::new()),
+                    "fallback" => Kind::Fallback {
+                        runs: Vec::new(),
+                        then: None,
+                        on_failure: None,
+                    },
                     other => {
                         unknown_key(errors, kind.span(), "node kind", other, NODE_KINDS);
                         continue;
@@ -571,6 +783,101 @@ fn common<K>(
 
 type Table = Vec<(Vec<PathItem>, Span)>;
 
+/// The spans of run `i` of node `np`: the PLP, its bindings, its retry and
+/// its failure edges (their failures and targets).
+fn run_spans(spans: &mut Table, np: &[PathItem], i: usize, r: &Run) {
+    let at = |items: &[PathItem]| {
+        let mut v = np.to_vec();
+        v.extend_from_slice(&[PathItem::Field("runs".into()), PathItem::Index(i)]);
+        v.extend_from_slice(items);
+        v
+    };
+    spans.push((at(&[]), r.path.span()));
+    for (j, (p, _, _)) in r.bindings.iter().enumerate() {
+        spans.push((
+            at(&[PathItem::Field("bindings".into()), PathItem::Index(j)]),
+            p.span(),
+        ));
+    }
+    if let Some((_, span)) = r.retry {
+        spans.push((at(&[PathItem::Field("retry".into())]), span));
+    }
+    if let Some(w) = &r.retry_wait {
+        spans.push((at(&[PathItem::Field("retry_wait".into())]), w.span));
+    }
+    for (j, (failure, target)) in r.on_failure.iter().enumerate() {
+        let edge = [PathItem::Field("on_failure".into()), PathItem::Index(j)];
+        spans.push((
+            at(&edge),
+            failure.as_ref().map_or(target.span(), Ident::span),
+        ));
+        if let Some(f) = failure {
+            let mut p = edge.to_vec();
+            p.push(PathItem::Field("failure".into()));
+            spans.push((at(&p), f.span()));
+        }
+        let mut p = edge.to_vec();
+        p.push(PathItem::Field("target".into()));
+        spans.push((at(&p), target.span()));
+    }
+}
+
+/// A run's builder calls: its bindings, wait, updates and recovery.
+fn run_builder(r: &Run, mut rb: plp_core::builder::RunBuilder) -> plp_core::builder::RunBuilder {
+    for (p, t, _) in &r.bindings {
+        rb = rb.bind(p.to_string(), t.as_str());
+    }
+    if let Some(w) = &r.wait {
+        rb = rb.wait(w.text.as_str());
+    }
+    for u in &r.updates {
+        rb = rb.update(u.as_str());
+    }
+    if let Some((n, _)) = r.retry {
+        rb = rb.retry(n);
+    }
+    if let Some(w) = &r.retry_wait {
+        rb = rb.retry_wait(w.text.as_str());
+    }
+    for (failure, target) in &r.on_failure {
+        rb = match failure {
+            Some(f) => rb.on_failure_of(f.to_string(), target.to_string()),
+            None => rb.on_failure(target.to_string()),
+        };
+    }
+    rb
+}
+
+/// The tokens of a run's builder calls, as [`run_builder`] makes them.
+fn run_tokens(r: &Run) -> TokenStream {
+    let a = &r.alias;
+    let binds = r.bindings.iter().map(|(p, t, _)| {
+        let p = p.to_string();
+        quote!(.bind(#p, #t))
+    });
+    let wait = r.wait.as_ref().map(|w| {
+        let t = &w.text;
+        quote!(.wait(#t))
+    });
+    let ups = &r.updates;
+    let retry = r.retry.map(|(n, _)| quote!(.retry(#n)));
+    let retry_wait = r.retry_wait.as_ref().map(|w| {
+        let t = &w.text;
+        quote!(.retry_wait(#t))
+    });
+    let edges = r.on_failure.iter().map(|(failure, target)| {
+        let t = target.to_string();
+        match failure {
+            Some(f) => {
+                let f = f.to_string();
+                quote!(.on_failure_of(#f, #t))
+            }
+            None => quote!(.on_failure(#t)),
+        }
+    });
+    quote!(.invoke(#a::NAME, |r| r #(#binds)* #wait #(.update(#ups))* #retry #retry_wait #(#edges)*))
+}
+
 fn build(g: &Graph) -> (plp_core::builder::ControlGraphBuilder, Table) {
     let mut spans: Table = vec![(vec![], g.ident.span())];
     let mut b = ControlGraph::builder(g.name.as_str()).doc(g.doc.as_str());
@@ -583,45 +890,48 @@ fn build(g: &Graph) -> (plp_core::builder::ControlGraphBuilder, Table) {
             v
         };
         let name = n.name.to_string();
+        if let Kind::Launcher { runs, then } | Kind::Fallback { runs, then, .. } = &n.kind {
+            for (i, r) in runs.iter().enumerate() {
+                run_spans(&mut spans, &np, i, r);
+            }
+            if let Some(t) = then {
+                spans.push((f(&np, &[PathItem::Field("then".into())]), t.span()));
+                spans.push((f(&np, &[PathItem::Field("next".into())]), t.span()));
+            }
+        }
         match &n.kind {
             Kind::Launcher { runs, then } => {
-                for (i, r) in runs.iter().enumerate() {
-                    let rp = f(&np, &[PathItem::Field("runs".into()), PathItem::Index(i)]);
-                    spans.push((rp.clone(), r.path.span()));
-                    for (j, (p, _, _)) in r.bindings.iter().enumerate() {
-                        spans.push((
-                            f(
-                                &rp,
-                                &[PathItem::Field("bindings".into()), PathItem::Index(j)],
-                            ),
-                            p.span(),
-                        ));
-                    }
-                }
-                if let Some(t) = then {
-                    spans.push((f(&np, &[PathItem::Field("then".into())]), t.span()));
-                    spans.push((f(&np, &[PathItem::Field("next".into())]), t.span()));
-                }
                 b = b.launcher(name, |l| {
                     let mut l = common(n, l);
                     for r in runs {
-                        l = l.invoke(r.name.as_str(), |mut rb| {
-                            for (p, t, _) in &r.bindings {
-                                rb = rb.bind(p.to_string(), t.as_str());
-                            }
-                            if let Some(w) = &r.wait {
-                                rb = rb.wait(w.text.as_str());
-                            }
-                            for u in &r.updates {
-                                rb = rb.update(u.as_str());
-                            }
-                            rb
-                        });
+                        l = l.invoke(r.name.as_str(), |rb| run_builder(r, rb));
                     }
                     if let Some(t) = then {
                         l = l.then(t.to_string());
                     }
                     l
+                });
+            }
+            Kind::Fallback {
+                runs,
+                then,
+                on_failure,
+            } => {
+                if let Some(t) = on_failure {
+                    spans.push((f(&np, &[PathItem::Field("on_failure".into())]), t.span()));
+                }
+                b = b.fallback(name, |fb| {
+                    let mut fb = common(n, fb);
+                    for r in runs {
+                        fb = fb.invoke(r.name.as_str(), |rb| run_builder(r, rb));
+                    }
+                    if let Some(t) = then {
+                        fb = fb.then(t.to_string());
+                    }
+                    if let Some(t) = on_failure {
+                        fb = fb.on_failure(t.to_string());
+                    }
+                    fb
                 });
             }
             Kind::Probabilistic(bs) => {
@@ -773,24 +1083,28 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
         let common = quote!(n #join #wait #(.update(#ups))* #ndoc);
         match &n.kind {
             Kind::Launcher { runs, then } => {
-                let runs = runs.iter().map(|r| {
-                    let a = &r.alias;
-                    let binds = r.bindings.iter().map(|(p, t, _)| {
-                        let p = p.to_string();
-                        quote!(.bind(#p, #t))
-                    });
-                    let wait = r.wait.as_ref().map(|w| {
-                        let t = &w.text;
-                        quote!(.wait(#t))
-                    });
-                    let ups = &r.updates;
-                    quote!(.invoke(#a::NAME, |r| r #(#binds)* #wait #(.update(#ups))*))
-                });
+                let runs = runs.iter().map(run_tokens);
                 let then = then.as_ref().map(|t| {
                     let t = t.to_string();
                     quote!(.then(#t))
                 });
                 quote!(.launcher(#nn, |n| #common #(#runs)* #then))
+            }
+            Kind::Fallback {
+                runs,
+                then,
+                on_failure,
+            } => {
+                let runs = runs.iter().map(run_tokens);
+                let then = then.as_ref().map(|t| {
+                    let t = t.to_string();
+                    quote!(.then(#t))
+                });
+                let on_failure = on_failure.as_ref().map(|t| {
+                    let t = t.to_string();
+                    quote!(.on_failure(#t))
+                });
+                quote!(.fallback(#nn, |n| #common #(#runs)* #then #on_failure))
             }
             Kind::Probabilistic(bs) => {
                 let bs = bs.iter().map(|b| {
@@ -835,14 +1149,33 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
     } else {
         quote!(::plp::__private::invalid(NAME))
     };
-    let runs: Vec<&Run> = g
-        .nodes
-        .iter()
-        .flat_map(|n| match &n.kind {
-            Kind::Launcher { runs, .. } => runs.iter().collect(),
-            _ => Vec::new(),
+    let runs: Vec<&Run> = g.nodes.iter().flat_map(|n| n.kind.runs()).collect();
+    // Each failure an edge names is one of its PLP's (PLP0123), and each
+    // outcome a condition reads one of its PLP's (PLP0002).
+    let failures = runs.iter().flat_map(|r| {
+        let a = &r.alias;
+        r.on_failure.iter().filter_map(move |(f, _)| {
+            let f = f.as_ref()?;
+            let name = f.to_string();
+            Some(quote_spanned! {f.span()=>
+                const _: () = if let ::core::option::Option::Some(m) =
+                    ::plp::__private::failure_named(&#a::META, #name)
+                {
+                    ::core::panic!("{}", m.as_str())
+                };
+            })
         })
-        .collect();
+    });
+    let outcomes = g.outcomes.iter().map(|(a, o)| {
+        let name = o.to_string();
+        quote_spanned! {o.span()=>
+            const _: () = if let ::core::option::Option::Some(m) =
+                ::plp::__private::outcome_named(&#a::META, #name)
+            {
+                ::core::panic!("{}", m.as_str())
+            };
+        }
+    });
     // Each invocation binds every required input of its PLP (PLP0114).
     let missing = runs.iter().map(|r| {
         let a = &r.alias;
@@ -946,6 +1279,8 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
             };
             #(#missing)*
             #(#unknown)*
+            #(#failures)*
+            #(#outcomes)*
             #check
         }
     }

@@ -1200,6 +1200,7 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
         );
         quote!(::plp::__private::ResourceUse { name: #r, quantity: #q })
     });
+    let failures = build(def).0.failure_names();
     let params: Vec<String> = def.params.iter().map(|(n, _, _)| n.to_string()).collect();
     let mut access = expr::Access::default();
     for c in &def.checks {
@@ -1289,6 +1290,7 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
             required: &[#(#required),*],
             modules: &[#(#modules),*],
             resources: &[#(#resources),*],
+            failures: &[#(#failures),*],
             reads: &[#(#reads),*],
             writes: &[#(#writes),*],
             world: #world_id,

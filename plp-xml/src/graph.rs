@@ -272,10 +272,9 @@ fn node_body(
                 let ups = element_updates(d, r);
                 d.scope.run_plp = None;
                 runs.push(Invocation {
-                    plp,
-                    bindings: Vec::new(),
                     wait: wait?,
                     updates: ups?,
+                    ..Invocation::new(plp)
                 });
             }
             NodeKind::Launcher { runs, next }

@@ -162,7 +162,7 @@ pub(crate) fn walk_graph(g: &mut ControlGraph, v: &mut dyn Visitor) {
     for n in &mut g.nodes {
         n.updates.iter_mut().for_each(|a| walk_assignment(a, v));
         match &mut n.kind {
-            NodeKind::Launcher { runs, .. } => {
+            NodeKind::Launcher { runs, .. } | NodeKind::Fallback { runs, .. } => {
                 for r in runs {
                     r.updates.iter_mut().for_each(|a| walk_assignment(a, v));
                     r.bindings

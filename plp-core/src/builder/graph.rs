@@ -2,7 +2,10 @@
 //! configured by a closure over a [`NodeBuilder<K>`] whose common methods
 //! (join, updates, wait, doc) exist once for every kind and whose
 //! kind-specific methods live in impl blocks for [`LauncherKind`],
-//! [`ProbabilisticKind`], [`ConditionalKind`] and [`ConcurrentKind`].
+//! [`ProbabilisticKind`], [`ConditionalKind`], [`ConcurrentKind`] and
+//! [`FallbackKind`]; the runs of launchers and fallbacks are added by the
+//! same methods (`run`, `run_with`, `invoke`, `then`), and a run's
+//! recovery (`retry`, `on_failure`) is set on its [`RunBuilder`].
 //!
 //! Problems are recorded at the path of the element they concern
 //! (`graph `cross_door` › node `decide` › branches[1]`) and reported by
@@ -13,7 +16,7 @@ use crate::decimal::Decimal;
 use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath, PathItem};
 use crate::expr::{Assignment, Expr};
 use crate::model::{
-    Binding, CondBranch, ControlGraph, Invocation, Join, Node, NodeKind, ProbBranch,
+    Binding, CondBranch, ControlGraph, FailureEdge, Invocation, Join, Node, NodeKind, ProbBranch,
 };
 
 /// A fluent builder of one [`ControlGraph`]. The root defaults to the first
@@ -179,6 +182,34 @@ impl ControlGraphBuilder {
         configure: impl FnOnce(ConcurrentBuilder) -> ConcurrentBuilder,
     ) -> Self {
         self.add(name.into(), ConcurrentKind::default(), configure)
+    }
+
+    /// Adds a fallback node: it tries its runs in order until one
+    /// succeeds, then goes to its `then` node; when every run failed (each
+    /// after its retries), to its `on_failure` node, or it stops there.
+    ///
+    /// ```
+    /// use plp_core::prelude::*;
+    /// let g = ControlGraph::builder("s")
+    ///     .fallback("route", |f| f
+    ///         .run_with("navigate", [("via", 1)])
+    ///         .invoke("navigate", |r| r.bind("via", 2).retry(1))
+    ///         .then("deliver")
+    ///         .on_failure("give_up"))
+    ///     .launcher("deliver", |l| l.run("drop_off"))
+    ///     .launcher("give_up", |l| l.run("call_for_help"))
+    ///     .build()?;
+    /// let NodeKind::Fallback { runs, next, on_failure } = &g.nodes[0].kind else { unreachable!() };
+    /// assert_eq!((runs.len(), next.as_deref(), on_failure.as_deref()), (2, Some("deliver"), Some("give_up")));
+    /// assert_eq!(runs[1].recovery.retry, Some(1));
+    /// # Ok::<(), Diagnostics>(())
+    /// ```
+    pub fn fallback(
+        self,
+        name: impl Into<String>,
+        configure: impl FnOnce(FallbackBuilder) -> FallbackBuilder,
+    ) -> Self {
+        self.add(name.into(), FallbackKind::default(), configure)
     }
 
     /// Adds a ready-made node.
@@ -352,6 +383,58 @@ impl IntoNodeKind for ConcurrentKind {
     }
 }
 
+/// State of a fallback node being built.
+///
+/// ```
+/// use plp_core::prelude::*;
+/// let g = ControlGraph::builder("s").fallback("n", |f: FallbackBuilder| f.run("a").run("b")).build()?;
+/// # Ok::<(), Diagnostics>(())
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct FallbackKind {
+    runs: Vec<Invocation>,
+    next: Option<String>,
+    on_failure: Option<String>,
+}
+
+impl IntoNodeKind for FallbackKind {
+    fn into_node_kind(self) -> NodeKind {
+        NodeKind::Fallback {
+            runs: self.runs,
+            next: self.next,
+            on_failure: self.on_failure,
+        }
+    }
+}
+
+/// The node kinds made of PLP runs: launchers and fallbacks.
+pub trait RunsKind {
+    /// The runs so far.
+    #[doc(hidden)]
+    fn runs_mut(&mut self) -> &mut Vec<Invocation>;
+    /// The successor once the runs are done.
+    #[doc(hidden)]
+    fn next_mut(&mut self) -> &mut Option<String>;
+}
+
+impl RunsKind for LauncherKind {
+    fn runs_mut(&mut self) -> &mut Vec<Invocation> {
+        &mut self.runs
+    }
+    fn next_mut(&mut self) -> &mut Option<String> {
+        &mut self.next
+    }
+}
+
+impl RunsKind for FallbackKind {
+    fn runs_mut(&mut self) -> &mut Vec<Invocation> {
+        &mut self.runs
+    }
+    fn next_mut(&mut self) -> &mut Option<String> {
+        &mut self.next
+    }
+}
+
 /// A builder of a launcher node (see [`ControlGraphBuilder::launcher`]).
 ///
 /// ```
@@ -388,6 +471,15 @@ pub type ConditionalBuilder = NodeBuilder<ConditionalKind>;
 /// # Ok::<(), Diagnostics>(())
 /// ```
 pub type ConcurrentBuilder = NodeBuilder<ConcurrentKind>;
+/// A builder of a fallback node (see [`ControlGraphBuilder::fallback`]).
+///
+/// ```
+/// use plp_core::prelude::*;
+/// let configure = |f: FallbackBuilder| f.run("grasp_left").run("grasp_right").on_failure("ask");
+/// let g = ControlGraph::builder("s").fallback("n", configure).launcher("ask", |l| l.run("p")).build()?;
+/// # Ok::<(), Diagnostics>(())
+/// ```
+pub type FallbackBuilder = NodeBuilder<FallbackKind>;
 
 /// A builder of one node: the fields every node has (join, updates, wait,
 /// doc) for any kind `K`, plus the kind's own methods.
@@ -546,7 +638,7 @@ fn finish_node<K: IntoNodeKind>(b: NodeBuilder<K>) -> (Node, Diagnostics) {
     )
 }
 
-impl NodeBuilder<LauncherKind> {
+impl<K: RunsKind> NodeBuilder<K> {
     /// Runs a PLP with no bindings.
     ///
     /// ```
@@ -557,7 +649,7 @@ impl NodeBuilder<LauncherKind> {
     /// # Ok::<(), Diagnostics>(())
     /// ```
     pub fn run(mut self, plp: impl Into<String>) -> Self {
-        self.kind.runs.push(Invocation::new(plp));
+        self.kind.runs_mut().push(Invocation::new(plp));
         self
     }
 
@@ -582,7 +674,7 @@ impl NodeBuilder<LauncherKind> {
         P: Into<String>,
         V: IntoExpr,
     {
-        let i = self.kind.runs.len();
+        let i = self.kind.runs_mut().len();
         let mut invocation = Invocation::new(plp);
         for (j, (param, value)) in bindings.into_iter().enumerate() {
             let value = self.expr(value, |p| {
@@ -593,7 +685,7 @@ impl NodeBuilder<LauncherKind> {
                 value,
             });
         }
-        self.kind.runs.push(invocation);
+        self.kind.runs_mut().push(invocation);
         self
     }
 
@@ -615,14 +707,14 @@ impl NodeBuilder<LauncherKind> {
         plp: impl Into<String>,
         configure: impl FnOnce(RunBuilder) -> RunBuilder,
     ) -> Self {
-        let base = self.path().field("runs").index(self.kind.runs.len());
+        let base = self.path().field("runs").index(self.kind.runs_mut().len());
         let run = configure(RunBuilder {
             invocation: Invocation::new(plp),
             base,
             errors: Diagnostics::new(),
         });
         self.errors.extend(run.errors);
-        self.kind.runs.push(run.invocation);
+        self.kind.runs_mut().push(run.invocation);
         self
     }
 
@@ -636,7 +728,26 @@ impl NodeBuilder<LauncherKind> {
     /// # Ok::<(), Diagnostics>(())
     /// ```
     pub fn then(mut self, next: impl Into<String>) -> Self {
-        self.kind.next = Some(next.into());
+        *self.kind.next_mut() = Some(next.into());
+        self
+    }
+}
+
+impl NodeBuilder<FallbackKind> {
+    /// Sets the node that follows when every run has failed (without one,
+    /// such a failure is final: the node stops).
+    ///
+    /// ```
+    /// use plp_core::prelude::*;
+    /// let g = ControlGraph::builder("s")
+    ///     .fallback("grasp", |f| f.run("grasp_top").run("grasp_side").on_failure("ask"))
+    ///     .launcher("ask", |l| l.run("call_for_help"))
+    ///     .build()?;
+    /// assert_eq!(g.nodes[0].successors(), vec!["ask"]);
+    /// # Ok::<(), Diagnostics>(())
+    /// ```
+    pub fn on_failure(mut self, node: impl Into<String>) -> Self {
+        self.kind.on_failure = Some(node.into());
         self
     }
 }
@@ -713,6 +824,84 @@ impl RunBuilder {
             Ok(a) => self.invocation.updates.extend(a),
             Err(d) => self.errors.push(d.at(self.base.clone().field("updates"))),
         }
+        self
+    }
+
+    /// Starts the PLP again when it fails, up to `n` more times (`n + 1`
+    /// attempts in all), before the failure edges apply; `n` is at least
+    /// 1 (validation reports `retry(0)` and negative counts).
+    ///
+    /// ```
+    /// use plp_core::prelude::*;
+    /// let g = ControlGraph::builder("s").launcher("n", |l| l.invoke("grasp", |r| r.retry(2))).build()?;
+    /// let NodeKind::Launcher { runs, .. } = &g.nodes[0].kind else { unreachable!() };
+    /// assert_eq!(runs[0].recovery.retry, Some(2));
+    /// # Ok::<(), Diagnostics>(())
+    /// ```
+    pub fn retry(mut self, n: i64) -> Self {
+        self.invocation.recovery.retry = Some(n);
+        self
+    }
+
+    /// Waits this long, in time units, before each new attempt.
+    ///
+    /// ```
+    /// use plp_core::prelude::*;
+    /// let g = ControlGraph::builder("s").launcher("n", |l| l.invoke("grasp", |r| r.retry(2).retry_wait(0.5))).build()?;
+    /// # Ok::<(), Diagnostics>(())
+    /// ```
+    pub fn retry_wait(mut self, time: impl IntoDecimal) -> Self {
+        match time.into_decimal() {
+            Ok(t) => self.invocation.recovery.retry_wait = Some(t),
+            Err(d) => self
+                .errors
+                .push(d.at(self.base.clone().field("retry_wait"))),
+        }
+        self
+    }
+
+    /// When the PLP has failed (after its retries), goes to `node` instead
+    /// of stopping: the rest of the launcher is skipped. Edges for one
+    /// failure ([`RunBuilder::on_failure_of`]) are tried first.
+    ///
+    /// ```
+    /// use plp_core::prelude::*;
+    /// let g = ControlGraph::builder("s")
+    ///     .launcher("go", |l| l.invoke("navigate", |r| r.on_failure("go_home")).then("work"))
+    ///     .launcher("work", |l| l.run("grasp"))
+    ///     .launcher("go_home", |l| l.run("return_home"))
+    ///     .build()?;
+    /// assert_eq!(g.nodes[0].successors(), vec!["work", "go_home"]);
+    /// # Ok::<(), Diagnostics>(())
+    /// ```
+    pub fn on_failure(mut self, node: impl Into<String>) -> Self {
+        self.invocation
+            .recovery
+            .on_failure
+            .push(FailureEdge::any(node));
+        self
+    }
+
+    /// When the PLP has failed with `failure` (a failure mode's name, or
+    /// `precondition`, `concurrent`, `resource`, `termination`, …: see
+    /// [`Plp::failure_names`](crate::model::Plp::failure_names)), goes to
+    /// `node`.
+    ///
+    /// ```
+    /// use plp_core::prelude::*;
+    /// let g = ControlGraph::builder("s")
+    ///     .launcher("pick", |l| l.invoke("grasp", |r| r.retry(1).on_failure_of("slip", "regrasp")))
+    ///     .launcher("regrasp", |l| l.run("grasp_slowly"))
+    ///     .build()?;
+    /// let NodeKind::Launcher { runs, .. } = &g.nodes[0].kind else { unreachable!() };
+    /// assert_eq!(runs[0].recovery.on_failure[0].failure.as_deref(), Some("slip"));
+    /// # Ok::<(), Diagnostics>(())
+    /// ```
+    pub fn on_failure_of(mut self, failure: impl Into<String>, node: impl Into<String>) -> Self {
+        self.invocation
+            .recovery
+            .on_failure
+            .push(FailureEdge::on(failure, node));
         self
     }
 }

@@ -106,8 +106,8 @@ pub use convert::{
 };
 pub use graph::{
     ConcurrentBuilder, ConcurrentKind, ConditionalBuilder, ConditionalKind, ControlGraphBuilder,
-    LauncherBuilder, LauncherKind, NodeBuilder, ProbabilisticBuilder, ProbabilisticKind,
-    RunBuilder,
+    FallbackBuilder, FallbackKind, LauncherBuilder, LauncherKind, NodeBuilder,
+    ProbabilisticBuilder, ProbabilisticKind, RunBuilder, RunsKind,
 };
 pub use plp::{
     AchieveBuilder, AchieveKind, DetectBuilder, DetectKind, FailureModeBuilder, MaintainBuilder,
@@ -126,17 +126,18 @@ pub use system::{IntoGraph, IntoPlp, SystemBuilder};
 pub mod prelude {
     pub use super::{
         AchieveBuilder, ConcurrentBuilder, ConditionalBuilder, ControlGraphBuilder, DetectBuilder,
-        FailureModeBuilder, IntoAssignments, IntoDecimal, IntoEffects, IntoExpr, IntoGivenDecimal,
-        IntoGraph, IntoPlp, IntoValue, LauncherBuilder, MaintainBuilder, NodeBuilder,
-        ObserveBuilder, PlpBuilder, ProbabilisticBuilder, RunBuilder, SystemBuilder,
+        FailureModeBuilder, FallbackBuilder, IntoAssignments, IntoDecimal, IntoEffects, IntoExpr,
+        IntoGivenDecimal, IntoGraph, IntoPlp, IntoValue, LauncherBuilder, MaintainBuilder,
+        NodeBuilder, ObserveBuilder, PlpBuilder, ProbabilisticBuilder, RunBuilder, SystemBuilder,
     };
     pub use crate::decimal::Decimal;
     pub use crate::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath, Severity};
     pub use crate::expr::{Assignment, Effect, Expr};
     pub use crate::model::{
         Achieve, Binding, Case, ConcurrentModule, CondBranch, Constant, ControlGraph, Detect,
-        Distribution, FailureMode, Given, Initially, Invocation, Join, Maintain, Node, NodeKind,
-        Observe, Parameter, ParameterKind, Plp, PlpBody, PlpKind, ProbBranch, ProgressMeasure,
-        Resource, ResourceRequirement, ResourceUse, System, Termination, Value, VarType, Variable,
+        Distribution, FailureEdge, FailureMode, Given, Initially, Invocation, Join, Maintain, Node,
+        NodeKind, Observe, Parameter, ParameterKind, Plp, PlpBody, PlpKind, ProbBranch,
+        ProgressMeasure, Recovery, Resource, ResourceRequirement, ResourceUse, System, Termination,
+        Value, VarType, Variable,
     };
 }

@@ -140,6 +140,9 @@ pub enum Symbol {
     },
     /// A variable bound by `forall`/`exists`: an integer.
     Bound,
+    /// A PLP's outcome (`grasp.succeeded`, `grasp.failed_slip`): a boolean
+    /// that cannot be assigned.
+    Outcome,
 }
 
 impl Symbol {
@@ -149,6 +152,7 @@ impl Symbol {
             Symbol::Variable(t) | Symbol::Parameter { ty: t, .. } => Type::of_var_type(t),
             Symbol::Constant(v) => Type::of_value(v),
             Symbol::Bound => Type::Int,
+            Symbol::Outcome => Type::Bool,
         }
     }
 
@@ -159,6 +163,7 @@ impl Symbol {
             Symbol::Constant(_) => "constant",
             Symbol::Parameter { .. } => "parameter",
             Symbol::Bound => "quantified variable",
+            Symbol::Outcome => "PLP outcome",
         }
     }
 }
@@ -171,6 +176,14 @@ pub trait Scope: Sync {
 
     /// Calls `f` with every name in scope (for "did you mean" hints).
     fn for_each_name(&self, f: &mut dyn FnMut(&str));
+
+    /// Calls `f` with the names in scope that could be meant by the unknown
+    /// `name`: by default every name; a scope of many names built on
+    /// demand (the outcomes of every PLP) offers only those near it.
+    fn for_each_name_like(&self, name: &str, f: &mut dyn FnMut(&str)) {
+        let _ = name;
+        self.for_each_name(f);
+    }
 }
 
 /// A scope of named symbols, optionally nested in a parent scope whose names
@@ -272,6 +285,15 @@ impl Scope for TypeEnv<'_> {
         }
         if let Some(p) = self.parent {
             p.for_each_name(f);
+        }
+    }
+
+    fn for_each_name_like(&self, name: &str, f: &mut dyn FnMut(&str)) {
+        for n in self.symbols.keys() {
+            f(n);
+        }
+        if let Some(p) = self.parent {
+            p.for_each_name_like(name, f);
         }
     }
 }
@@ -686,7 +708,7 @@ impl<'s> Checker<'s> {
         for b in &self.bound {
             s.offer(b);
         }
-        self.scope.for_each_name(&mut |c| s.offer(c));
+        self.scope.for_each_name_like(name, &mut |c| s.offer(c));
         let help = match s.finish() {
             Some(best) => format!("did you mean `{best}`?"),
             None => format!(
@@ -1062,6 +1084,7 @@ impl<'s> Checker<'s> {
             }
             Some(
                 s @ (Symbol::Bound
+                | Symbol::Outcome
                 | Symbol::Parameter {
                     writable: false, ..
                 }),

@@ -453,18 +453,22 @@ fn same_type(k: &VarKind, l: &VarKind) -> bool {
 
 /// The automata that later alike automata become instances of, while a list
 /// of automata is built one after the other: per size (locations,
-/// branchpoints, edges), the last automaton of that size that is not an
-/// instance.
+/// branchpoints, edges), the last few automata of that size that are not
+/// instances (automata of one size often come in a few kinds that
+/// alternate, such as a benchmark's `achieve_true` and `achieve_false`).
 #[derive(Default)]
 pub(crate) struct Bases {
-    by_size: crate::hash::HashMap<(usize, usize, usize), (usize, AutomatonId)>,
+    by_size: crate::hash::HashMap<(usize, usize, usize), Vec<(usize, AutomatonId)>>,
 }
+
+/// How many bases of one size are tried, the most recent first.
+const BASES_PER_SIZE: usize = 4;
 
 impl Bases {
     /// Makes `a` (automaton `id`, to be stored at position `pos` of the list,
     /// whose earlier automata `earlier` gives by position) an instance of
-    /// the base of its size if it is that base with its globals renamed,
-    /// dropping its own tables; else it becomes the base of its size. (Only
+    /// a base of its size if it is that base with its globals renamed,
+    /// dropping its own tables; else it becomes a base of its size. (Only
     /// automata that are not instances become bases.)
     pub(crate) fn share<'a>(
         &mut self,
@@ -475,13 +479,21 @@ impl Bases {
         pos: usize,
     ) {
         let size = (a.location_count(), a.branchpoint_count(), a.edge_count());
-        if let Some(&(k, base_id)) = self.by_size.get(&size)
-            && let Some(base) = earlier(k)
-            && let Some(renaming) = alike_in(decls, base, base_id, a, id)
-        {
-            a.share_tables_of(base, base_id, renaming);
-            return;
+        let bases = self.by_size.entry(size).or_default();
+        for (i, &(k, base_id)) in bases.iter().enumerate().rev() {
+            if let Some(base) = earlier(k)
+                && let Some(renaming) = alike_in(decls, base, base_id, a, id)
+            {
+                a.share_tables_of(base, base_id, renaming);
+                // The base found stays among the most recent.
+                let found = bases.remove(i);
+                bases.push(found);
+                return;
+            }
         }
-        self.by_size.insert(size, (pos, id));
+        if bases.len() == BASES_PER_SIZE {
+            bases.remove(0);
+        }
+        bases.push((pos, id));
     }
 }

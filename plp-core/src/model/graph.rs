@@ -4,9 +4,16 @@
 //! invocations one after another; a [`NodeKind::Probabilistic`] node picks a
 //! successor by weight; a [`NodeKind::Conditional`] node picks a successor whose
 //! guard holds (several: nondeterministic choice; none: a visible `no_branch`
-//! failure); a [`NodeKind::Concurrent`] node starts all its successors. Each
-//! node starts when its predecessors have finished, per its [`Join`]. Edges
-//! back to earlier nodes make loops; the root may sit inside one.
+//! failure); a [`NodeKind::Concurrent`] node starts all its successors; a
+//! [`NodeKind::Fallback`] node tries its runs in order until one succeeds.
+//! Each node starts when its predecessors have finished, per its [`Join`].
+//! Edges back to earlier nodes make loops; the root may sit inside one.
+//!
+//! **Recovery** (beyond the paper, opt-in): an [`Invocation`] may carry a
+//! [`Recovery`] — `retry(n)` reruns a failed PLP up to `n` more times, and
+//! failure edges send control to another node when it fails (for any
+//! failure, or for one failure by name). Without recovery a failure is
+//! final, as in the paper.
 
 use serde::{Deserialize, Serialize};
 
@@ -79,10 +86,19 @@ impl Node {
         }
     }
 
-    /// The names of the successors, in order (`None` targets left out).
+    /// The names of the successors, in order (`None` targets left out): a
+    /// launcher's `next`, then its runs' failure edges in run order; a
+    /// fallback's `next`, then its own failure edge.
     pub fn successors(&self) -> Vec<&str> {
         match &self.kind {
-            NodeKind::Launcher { next, .. } => next.iter().map(String::as_str).collect(),
+            NodeKind::Launcher { next, runs } => next
+                .iter()
+                .map(String::as_str)
+                .chain(runs.iter().flat_map(|r| r.recovery.targets()))
+                .collect(),
+            NodeKind::Fallback {
+                next, on_failure, ..
+            } => next.iter().chain(on_failure).map(String::as_str).collect(),
             NodeKind::Probabilistic { branches } => branches
                 .iter()
                 .filter_map(|b| b.target.as_deref())
@@ -102,6 +118,15 @@ impl Node {
             NodeKind::Probabilistic { .. } => "probabilistic",
             NodeKind::Conditional { .. } => "conditional",
             NodeKind::Concurrent { .. } => "concurrent",
+            NodeKind::Fallback { .. } => "fallback",
+        }
+    }
+
+    /// The PLP runs of the node (a launcher's or a fallback's), in order.
+    pub fn runs(&self) -> &[Invocation] {
+        match &self.kind {
+            NodeKind::Launcher { runs, .. } | NodeKind::Fallback { runs, .. } => runs,
+            _ => &[],
         }
     }
 }
@@ -132,6 +157,19 @@ pub enum NodeKind {
     Concurrent {
         /// The successors.
         targets: Vec<String>,
+    },
+    /// Tries its runs in order until one succeeds (a behaviour tree's
+    /// selector), then continues to `next`; when every run has failed (each
+    /// after its retries), it follows `on_failure`, or stops there.
+    Fallback {
+        /// The runs, tried in order.
+        runs: Vec<Invocation>,
+        /// The successor once a run has succeeded; `None` ends this branch.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        next: Option<String>,
+        /// The successor when every run failed; `None`: the failure is final.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        on_failure: Option<String>,
     },
 }
 
@@ -175,16 +213,96 @@ pub struct Invocation {
     /// Assignments made just before the PLP is started.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub updates: Vec<Assignment>,
+    /// What happens when the PLP fails; by default the failure is final.
+    #[serde(default, skip_serializing_if = "Recovery::is_final")]
+    pub recovery: Recovery,
 }
 
 impl Invocation {
-    /// An invocation with no bindings, wait or updates.
+    /// An invocation with no bindings, wait, updates or recovery.
     pub fn new(plp: impl Into<String>) -> Invocation {
         Invocation {
             plp: plp.into(),
             bindings: Vec::new(),
             wait: None,
             updates: Vec::new(),
+            recovery: Recovery::default(),
+        }
+    }
+}
+
+/// What a run does when its PLP fails: retry it, then follow a failure
+/// edge. The default is no recovery: the failure is final.
+///
+/// ```
+/// use plp_core::model::{FailureEdge, Recovery};
+/// let r = Recovery {
+///     retry: Some(2),
+///     on_failure: vec![FailureEdge::on("slip", "regrasp"), FailureEdge::any("give_up")],
+///     ..Recovery::default()
+/// };
+/// assert_eq!(r.targets().collect::<Vec<_>>(), ["regrasp", "give_up"]);
+/// assert!(!r.is_final() && Recovery::default().is_final());
+/// ```
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Recovery {
+    /// How many more times a failed run is started again before the failure
+    /// edges apply (`retry(n)`: `n + 1` attempts in all); at least 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub retry: Option<i64>,
+    /// A wait, in time units, before each new attempt.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub retry_wait: Option<Decimal>,
+    /// Where control goes when the PLP has failed (after the retries): the
+    /// first edge whose failure matches; an edge without a failure matches
+    /// any. When none matches, the failure is final.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub on_failure: Vec<FailureEdge>,
+}
+
+impl Recovery {
+    /// Whether a failure stays final: no retry and no failure edge.
+    pub fn is_final(&self) -> bool {
+        self.retry.is_none() && self.on_failure.is_empty()
+    }
+
+    /// The targets of the failure edges, in order.
+    pub fn targets(&self) -> impl Iterator<Item = &str> {
+        self.on_failure.iter().map(|e| e.target.as_str())
+    }
+}
+
+/// A failure edge: when the PLP failed with `failure` (any failure when
+/// `None`), control goes to `target`.
+///
+/// A failure is named as in queries (`grasp.failed_slip`): a failure mode's
+/// name, or `general`, `precondition`, `concurrent` (`concurrent_<k>`),
+/// `resource` (`resource_<k>`), `termination`, `maintained`, `missed`,
+/// `observe`, `no_condition`, `no_outcome`, `no_runtime` (see
+/// [`Plp::failure_names`](super::Plp::failure_names)).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FailureEdge {
+    /// The failure it applies to; `None` for any failure.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
+    /// The node control goes to.
+    pub target: String,
+}
+
+impl FailureEdge {
+    /// An edge taken on any failure.
+    pub fn any(target: impl Into<String>) -> FailureEdge {
+        FailureEdge {
+            failure: None,
+            target: target.into(),
+        }
+    }
+
+    /// An edge taken on one failure (a failure mode's name, `precondition`, …).
+    pub fn on(failure: impl Into<String>, target: impl Into<String>) -> FailureEdge {
+        FailureEdge {
+            failure: Some(failure.into()),
+            target: target.into(),
         }
     }
 }

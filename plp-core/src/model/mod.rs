@@ -17,11 +17,14 @@ mod system;
 mod variable;
 
 pub use distribution::{Case, Distribution, Given};
-pub use graph::{Binding, CondBranch, ControlGraph, Invocation, Join, Node, NodeKind, ProbBranch};
+pub use graph::{
+    Binding, CondBranch, ControlGraph, FailureEdge, Invocation, Join, Node, NodeKind, ProbBranch,
+    Recovery,
+};
 pub use plp::{
-    Achieve, ConcurrentModule, Detect, FailureMode, Initially, Maintain, Observe, Parameter,
-    ParameterKind, Plp, PlpBody, PlpKind, Probability, ProgressMeasure, ResourceRequirement,
-    ResourceUse, Termination,
+    Achieve, ConcurrentModule, Detect, FAILURES, FailureLayout, FailureMode, Initially, Maintain,
+    Observe, Outcome, Parameter, ParameterKind, Plp, PlpBody, PlpKind, Probability,
+    ProgressMeasure, ResourceRequirement, ResourceUse, Termination, is_reserved_failure_name,
 };
 pub use system::System;
 pub use variable::{Constant, Resource, Value, VarType, Variable};

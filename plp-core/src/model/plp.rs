@@ -114,6 +114,246 @@ impl Plp {
     pub fn parameter(&self, name: &str) -> Option<&Parameter> {
         self.parameters.iter().find(|p| p.name == name)
     }
+
+    /// The failure modes of an achieve or maintain PLP.
+    pub fn failure_modes(&self) -> &[FailureMode] {
+        match &self.body {
+            PlpBody::Achieve(a) => &a.failure_modes,
+            PlpBody::Maintain(m) => &m.failure_modes,
+            PlpBody::Observe(_) | PlpBody::Detect(_) => &[],
+        }
+    }
+
+    /// How a run of this PLP can fail, by the names queries and failure
+    /// edges use (`grasp.failed_slip`, `on_failure(slip) -> …`), in a fixed
+    /// order: the failure modes, then the [`FAILURES`] that do not depend
+    /// on the kind, `concurrent_<k>` for each concurrency condition,
+    /// concurrent module and complete mutex (in that order), `resource_<k>`
+    /// for each required resource, `termination`, and the kind's own
+    /// failure (`maintained`, `observe` or `missed`; none for achieve).
+    /// Translation records failure `k` as the status `3 + k`.
+    ///
+    /// ```
+    /// use plp_core::prelude::*;
+    /// let p = Plp::achieve("grasp").success(0.8).failure_mode("slip", 0.2)
+    ///     .parallel_with("hold").runtime(Distribution::uniform(1.0, 2.0)).build()?;
+    /// assert_eq!(
+    ///     p.failure_names(),
+    ///     ["slip", "general", "precondition", "no_condition", "no_outcome", "no_runtime",
+    ///      "concurrent_0", "termination"]
+    /// );
+    /// assert_eq!(p.failures().code("concurrent_0"), Some(6));
+    /// assert_eq!(p.failures().codes_matching("concurrent"), [6]);
+    /// # Ok::<(), Diagnostics>(())
+    /// ```
+    pub fn failure_names(&self) -> Vec<String> {
+        self.failures().names()
+    }
+
+    /// The layout of [`Plp::failure_names`]: what turns a failure's name
+    /// into its position without the PLP.
+    pub fn failures(&self) -> FailureLayout {
+        let modes: Vec<&str> = self
+            .failure_modes()
+            .iter()
+            .map(|m| m.name.as_str())
+            .collect();
+        FailureLayout {
+            modes: modes.join(",").into_boxed_str(),
+            concurrent: self.concurrency_conditions.len()
+                + self.concurrent_modules.len()
+                + usize::from(self.complete_mutex),
+            resources: self.resources.len(),
+            kind: match self.body {
+                PlpBody::Achieve(_) => None,
+                PlpBody::Maintain(_) => Some("maintained"),
+                PlpBody::Observe(_) => Some("observe"),
+                PlpBody::Detect(_) => Some("missed"),
+            },
+        }
+    }
+}
+
+/// The names of a PLP's failures, in the order of
+/// [`Plp::failure_names`], held compactly (translation keeps one per PLP,
+/// to name failures in queries and conditions once the PLPs are freed).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct FailureLayout {
+    /// The failure modes' names, joined by `,`.
+    modes: Box<str>,
+    concurrent: usize,
+    resources: usize,
+    kind: Option<&'static str>,
+}
+
+impl FailureLayout {
+    fn mode_names(&self) -> impl Iterator<Item = &str> {
+        self.modes.split(',').filter(|m| !m.is_empty())
+    }
+
+    /// Every failure's name, in order.
+    pub fn names(&self) -> Vec<String> {
+        let mut out: Vec<String> = self.mode_names().map(str::to_string).collect();
+        out.extend(FAILURES.iter().map(|f| (*f).to_string()));
+        out.extend((0..self.concurrent).map(|k| format!("concurrent_{k}")));
+        out.extend((0..self.resources).map(|k| format!("resource_{k}")));
+        out.push("termination".into());
+        out.extend(self.kind.map(str::to_string));
+        out
+    }
+
+    /// How many failures there are.
+    pub fn count(&self) -> usize {
+        self.mode_names().count()
+            + FAILURES.len()
+            + self.concurrent
+            + self.resources
+            + 1
+            + usize::from(self.kind.is_some())
+    }
+
+    /// The position of the failure of that name.
+    pub fn code(&self, failure: &str) -> Option<usize> {
+        let mut base = 0;
+        for m in self.mode_names() {
+            if m == failure {
+                return Some(base);
+            }
+            base += 1;
+        }
+        if let Some(i) = FAILURES.iter().position(|f| *f == failure) {
+            return Some(base + i);
+        }
+        base += FAILURES.len();
+        let numbered = |stem: &str| -> Option<usize> {
+            let k = failure.strip_prefix(stem)?.strip_prefix('_')?;
+            let canonical = !k.is_empty()
+                && k.bytes().all(|b| b.is_ascii_digit())
+                && (k.len() == 1 || !k.starts_with('0'));
+            if canonical { k.parse().ok() } else { None }
+        };
+        if let Some(k) = numbered("concurrent").filter(|&k| k < self.concurrent) {
+            return Some(base + k);
+        }
+        base += self.concurrent;
+        if let Some(k) = numbered("resource").filter(|&k| k < self.resources) {
+            return Some(base + k);
+        }
+        base += self.resources;
+        if failure == "termination" {
+            return Some(base);
+        }
+        (self.kind == Some(failure)).then_some(base + 1)
+    }
+
+    /// What `p.<attr>` means for this PLP in a condition or a query:
+    /// `idle`, `running`, `succeeded`, `failed` (any failure) or
+    /// `failed_<x>` for a failure `x` (or `failed_concurrent`,
+    /// `failed_resource` for every numbered one).
+    ///
+    /// ```
+    /// use plp_core::model::Outcome;
+    /// use plp_core::prelude::*;
+    /// let p = Plp::achieve("grasp").success(0.8).failure_mode("slip", 0.2)
+    ///     .runtime(Distribution::uniform(1.0, 2.0)).build()?;
+    /// let f = p.failures();
+    /// assert_eq!(f.outcome("succeeded"), Some(Outcome::Succeeded));
+    /// assert_eq!(f.outcome("failed_slip"), Some(Outcome::Failed(vec![0])));
+    /// assert_eq!(f.outcome("failed_slp"), None);
+    /// # Ok::<(), Diagnostics>(())
+    /// ```
+    pub fn outcome(&self, attr: &str) -> Option<Outcome> {
+        match attr {
+            "idle" => Some(Outcome::Idle),
+            "running" => Some(Outcome::Running),
+            "succeeded" => Some(Outcome::Succeeded),
+            "failed" => Some(Outcome::Failed(Vec::new())),
+            _ => {
+                let codes = self.codes_matching(attr.strip_prefix("failed_")?);
+                (!codes.is_empty()).then_some(Outcome::Failed(codes))
+            }
+        }
+    }
+
+    /// Every `<attr>` that [`FailureLayout::outcome`] knows, for hints.
+    pub fn outcome_names(&self) -> Vec<String> {
+        let mut out: Vec<String> = ["idle", "running", "succeeded", "failed"]
+            .iter()
+            .map(|s| (*s).to_string())
+            .collect();
+        out.extend(self.names().into_iter().map(|n| format!("failed_{n}")));
+        if self.concurrent > 0 {
+            out.push("failed_concurrent".into());
+        }
+        if self.resources > 0 {
+            out.push("failed_resource".into());
+        }
+        out
+    }
+
+    /// The failures a name stands for: the failure of that name, or for
+    /// `concurrent` and `resource` every numbered one; empty when none.
+    pub fn codes_matching(&self, failure: &str) -> Vec<usize> {
+        if let Some(c) = self.code(failure) {
+            return vec![c];
+        }
+        let count = match failure {
+            "concurrent" => self.concurrent,
+            "resource" => self.resources,
+            _ => return Vec::new(),
+        };
+        match self.code(&format!("{failure}_0")) {
+            Some(c) => (c..c + count).collect(),
+            None => Vec::new(),
+        }
+    }
+}
+
+/// The outcome of a PLP's last run, as conditions and queries name it
+/// (`grasp.succeeded`, `grasp.failed_slip`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Outcome {
+    /// Never started.
+    Idle,
+    /// Running now.
+    Running,
+    /// The last run succeeded.
+    Succeeded,
+    /// The last run failed: with one of these failures (positions in
+    /// [`Plp::failure_names`]), or with any when the list is empty.
+    Failed(Vec<usize>),
+}
+
+/// The failures every PLP may have besides its failure modes, as
+/// [`Plp::failure_names`] lists them: the general failure, preconditions
+/// that do not hold at the start, and no case of a conditional probability
+/// (or runtime) holding, or every probability being zero.
+pub const FAILURES: [&str; 5] = [
+    "general",
+    "precondition",
+    "no_condition",
+    "no_outcome",
+    "no_runtime",
+];
+
+/// Names a failure mode may not take, because other failures have them
+/// (see [`Plp::failure_names`]): [`FAILURES`], `termination`, the kinds'
+/// own failures, and `concurrent`, `resource` and their numbered forms.
+pub fn is_reserved_failure_name(name: &str) -> bool {
+    FAILURES.contains(&name)
+        || [
+            "termination",
+            "maintained",
+            "observe",
+            "missed",
+            "concurrent",
+            "resource",
+        ]
+        .contains(&name)
+        || ["concurrent_", "resource_"].iter().any(|stem| {
+            name.strip_prefix(stem)
+                .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()))
+        })
 }
 
 /// The kind-specific part of a PLP.

@@ -9,6 +9,8 @@
 //!   closed, go through), with the numbers documented there.
 //! - [`door_and_key`]: the original tool's `Examples/example_02` (a locked door
 //!   and a key), field for field.
+//! - [`fetch`]: a mobile manipulator that retries a slipped grasp while
+//!   holding its arm steady (recovery, and two PLPs started together).
 //! - [`benchmarks::tree`] and [`benchmarks::sequence`]: the paper's
 //!   "comprehensive" probability tree of height H and its "scalability"
 //!   sequence of N PLPs, with the original generators' exact names.
@@ -27,6 +29,9 @@
 
 pub mod benchmarks;
 mod door;
+mod fetch;
+
+pub use fetch::{FETCH_GRASP_RETRIES, FETCH_MAX_DURATION, fetch, fetch_done_probability};
 
 pub use door::{
     DOOR_AND_KEY_MAX_DURATION, DOOR_CROSSING_MAX_DURATION, door_and_key,

@@ -38,6 +38,9 @@ pub(super) struct GraphInfo<'g> {
     go: Vec<Option<ChannelId>>,
     /// Per node: its clock, if it waits.
     clock: Vec<Option<ClockId>>,
+    /// Per node: `<node>_tries`, the attempts of the run under way, if a
+    /// run of it retries.
+    tries: Vec<Option<VarId>>,
     busy: VarId,
 }
 
@@ -51,18 +54,31 @@ const LARGE_LAUNCHER: usize = 64;
 /// doubling, a copy) for the few globals of the graphs.
 pub(super) fn declaration_room(graphs: &[ControlGraph]) -> (usize, usize, usize) {
     let nodes = graphs.iter().flat_map(|g| &g.nodes);
-    let vars = graphs.len() + nodes.clone().map(|n| n.successors().len()).sum::<usize>();
+    let vars = graphs.len()
+        + nodes.clone().map(|n| n.successors().len()).sum::<usize>()
+        + nodes.clone().filter(|n| max_retry(n).is_some()).count();
     let clocks = nodes.clone().filter(|n| waits(n)).count();
     (vars, clocks, nodes.count())
 }
 
-/// Whether a node waits, itself or before one of its runs (and so has a
-/// clock). A wait of 0 is no wait: the step it delays is a zero-time step
-/// of the instant, as if no wait were given.
+/// Whether a node waits, itself, before one of its runs or before a new
+/// attempt (and so has a clock). A wait of 0 is no wait: the step it
+/// delays is a zero-time step of the instant, as if no wait were given.
 fn waits(n: &Node) -> bool {
     let positive = |w: &Option<Decimal>| w.is_some_and(|w| !w.is_zero());
     positive(&n.wait)
-        || matches!(&n.kind, NodeKind::Launcher { runs, .. } if runs.iter().any(|r| positive(&r.wait)))
+        || n.runs()
+            .iter()
+            .any(|r| positive(&r.wait) || positive(&r.recovery.retry_wait))
+}
+
+/// The most retries a run of the node makes, if one retries.
+fn max_retry(n: &Node) -> Option<i64> {
+    n.runs()
+        .iter()
+        .filter_map(|r| r.recovery.retry)
+        .filter(|&k| k > 0)
+        .max()
 }
 
 /// Declares the graphs' globals (the last globals of the network): their
@@ -298,6 +314,28 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
             g.name
         ))),
     );
+    // Then the attempt counters of the nodes whose runs retry.
+    let mut tries = vec![None; count];
+    for (k, n) in g.nodes.iter().enumerate() {
+        if let Some(most) = max_retry(n) {
+            let name = cx.alloc.claim(joined(&[&auts[k].0, "_tries"]));
+            tries[k] = Some(VarId::from_index(first_var + vars.len()));
+            vars.push(
+                ir::VarDecl::new(
+                    name,
+                    VarKind::Int {
+                        lo: 0,
+                        hi: most.min(i64::from(i32::MAX)),
+                        init: 0,
+                    },
+                )
+                .with_origin(VarOrigin::ControlFlow {
+                    graph: g.name.clone(),
+                    node: n.name.clone(),
+                }),
+            );
+        }
+    }
     cx.net.extend_globals(vars, clocks, channels);
     if !index.contains_key(g.root.as_str()) {
         cx.error(
@@ -316,6 +354,7 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
         outgoing,
         go,
         clock,
+        tries,
         busy,
     }
 }
@@ -390,6 +429,488 @@ impl NodeCx<'_, '_, '_> {
             at: l.into(),
             guard: t.ge(Expr::Int(ticks)),
             updates: Vec::new(),
+        }
+    }
+}
+
+/// How the runs of a node follow one another.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum RunOrder {
+    /// A launcher's: one after another; a failure is final unless the run
+    /// recovers (retries, failure edges).
+    Sequence,
+    /// A fallback's: when a run has failed (after its retries) the next is
+    /// tried; the first that succeeds ends the node.
+    Fallback,
+}
+
+/// What the runs of one node share while they are translated: the one
+/// `start_conflict`, `stopped` and `forward` locations (made on first need), the
+/// number of `recover_<k>` steps so far, and the node's flags, taken in
+/// successor order.
+struct RunsState<'f> {
+    conflict: Option<ir::LocationId>,
+    stopped: Option<ir::LocationId>,
+    forward: Option<ir::LocationId>,
+    recovers: usize,
+    flags: std::slice::Iter<'f, VarId>,
+}
+
+/// One run, as its PLP and the updates of a start.
+struct RunStart {
+    plp: usize,
+    /// The run's updates and input bindings, made with every start.
+    updates: Vec<Update>,
+    /// The output bindings, copied when the run is done.
+    copies: Vec<Update>,
+}
+
+impl NodeCx<'_, '_, '_> {
+    /// The runs of a launcher or a fallback from `cur`, then the successor
+    /// (`ends.0`) or the end of the node; for a fallback whose runs all
+    /// failed, the failure edge (`ends.1`).
+    #[allow(clippy::too_many_arguments)]
+    fn runs(
+        &mut self,
+        info: &GraphInfo<'_>,
+        k: usize,
+        mut cur: Cursor,
+        done: ir::LocationId,
+        runs: &[crate::model::Invocation],
+        order: RunOrder,
+        ends: (Option<&str>, Option<&str>),
+    ) {
+        let succ_index = |name: &str| info.index.get(name).copied();
+        let mut st = RunsState {
+            conflict: None,
+            stopped: None,
+            forward: None,
+            recovers: 0,
+            flags: info.outgoing[k].iter(),
+        };
+        // Successor order: `next` first, then the failure edges.
+        let next = ends.0.and_then(succ_index);
+        let next = next.zip(next.and_then(|_| st.flags.next().copied()));
+        let path = self.path.clone();
+        // Where the node goes on after a run that succeeded: a launcher's
+        // last run, each of a fallback's.
+        let mut succeeded: Vec<Cursor> = Vec::new();
+        for (i, run) in runs.iter().enumerate() {
+            let rpath = || path.clone().field("runs").index(i);
+            let Some(start) = self.run_start(run, &rpath) else {
+                continue;
+            };
+            if let Some(w) = run.wait {
+                cur = self.delay(
+                    cur,
+                    info.clock[k],
+                    w,
+                    NodeLocation::Delay(i),
+                    &rpath().field("wait"),
+                );
+            }
+            let plp = &self.cx.plps[start.plp];
+            let (done_ch, failed_ch) = (plp.done, plp.failed);
+            let running = self.b.loc_for(
+                Location::normal(NodeLocation::Running(i).name()),
+                "running",
+                &run.plp,
+            );
+            let ran = self.b.loc_for(
+                Location::committed(NodeLocation::Ran(i).name()),
+                "ran",
+                &run.plp,
+            );
+            let mut pre = cur.updates;
+            pre.extend(start.updates.iter().cloned());
+            self.start_edges(&mut st, &start, cur.at, cur.guard, pre, running);
+            let tries = info.tries[k].filter(|_| run.recovery.retry.is_some_and(|n| n > 0));
+            let mut copies = start.copies.clone();
+            copies.extend(tries.map(|t| Update::assign(t, Expr::Int(0))));
+            self.b.edge(
+                running,
+                ran,
+                EdgeSpec::sync(Sync::recv(done_ch)).with_updates(copies),
+            );
+            let after_success = Cursor {
+                at: ran.into(),
+                guard: Expr::Bool(true),
+                updates: Vec::new(),
+            };
+            cur = match order {
+                RunOrder::Sequence => after_success,
+                RunOrder::Fallback => {
+                    succeeded.push(after_success);
+                    // Until its failure is known, no later run can start.
+                    Cursor {
+                        at: ran.into(),
+                        guard: Expr::Bool(false),
+                        updates: Vec::new(),
+                    }
+                }
+            };
+            let Some(failed_ch) = failed_ch else {
+                continue;
+            };
+            if order == RunOrder::Sequence && run.recovery.is_final() {
+                // The PLP recovers elsewhere; here its failure is final.
+                let stopped = self.stopped(&mut st);
+                self.b
+                    .edge(running, stopped, EdgeSpec::sync(Sync::recv(failed_ch)));
+                continue;
+            }
+            let failed = self.b.loc_for(
+                Location::committed(NodeLocation::Failed(i).name()),
+                "failed",
+                &run.plp,
+            );
+            self.b
+                .edge(running, failed, EdgeSpec::sync(Sync::recv(failed_ch)));
+            let given_up = self.retries(&mut st, info, k, i, run, &start, failed, running, tries);
+            match order {
+                RunOrder::Sequence => {
+                    let edges = &run.recovery.on_failure;
+                    let unmatched = self.leave_on_failure(
+                        &mut st,
+                        info,
+                        edges,
+                        Some(start.plp),
+                        given_up,
+                        done,
+                    );
+                    self.stop_if(&mut st, unmatched);
+                }
+                // The next run is tried.
+                RunOrder::Fallback if i + 1 < runs.len() => cur = given_up,
+                RunOrder::Fallback => {
+                    let edge: Vec<_> = ends
+                        .1
+                        .map(crate::model::FailureEdge::any)
+                        .into_iter()
+                        .collect();
+                    let unmatched =
+                        self.leave_on_failure(&mut st, info, &edge, None, given_up, done);
+                    self.stop_if(&mut st, unmatched);
+                }
+            }
+        }
+        if order == RunOrder::Sequence {
+            succeeded.push(cur);
+        }
+        for c in succeeded {
+            self.finish_runs(&mut st, info, c, next, done);
+        }
+    }
+
+    /// The PLP of a run and what each start of it updates, or `None` (with
+    /// a diagnostic) for an unknown PLP.
+    fn run_start(
+        &mut self,
+        run: &crate::model::Invocation,
+        rpath: &dyn Fn() -> ModelPath,
+    ) -> Option<RunStart> {
+        let Some(&pi) = self.cx.plp_index.get(&run.plp) else {
+            self.diags.push(
+                Diagnostic::error(Code::UnknownPlp, format!("no PLP named `{}`", run.plp))
+                    .at(rpath().field("plp"))
+                    .with_help("name a PLP of the system"),
+            );
+            return None;
+        };
+        let cx = self.cx;
+        let info_p = &cx.plps[pi];
+        let mut updates = Vec::new();
+        if !run.updates.is_empty() {
+            updates.extend(self.assignments(&run.updates, Some(pi), &rpath().field("updates")));
+        }
+        let mut copies = Vec::new();
+        for (bi, bnd) in run.bindings.iter().enumerate() {
+            let bpath = rpath().field("bindings").index(bi);
+            let Some(param) = info_p.params.get(&bnd.param) else {
+                self.diags.push(
+                    Diagnostic::error(
+                        Code::UnknownParameter,
+                        format!("`{}` has no parameter `{}`", run.plp, bnd.param),
+                    )
+                    .at(bpath)
+                    .with_help("bind a declared parameter"),
+                );
+                continue;
+            };
+            let (pv, pk) = (param.var, param.kind);
+            if param.output {
+                let target = match &bnd.value {
+                    crate::expr::Expr::Var(v) => cx.target(&mut self.diags, v, None, &bpath),
+                    _ => None,
+                };
+                if let Some((tv, _)) = target {
+                    copies.push(Update::assign(tv, Expr::var(pv)));
+                } else {
+                    self.diags.push(
+                        Diagnostic::error(
+                            Code::InvalidObservation,
+                            format!("the output `{}` must be bound to a variable", bnd.param),
+                        )
+                        .at(bpath)
+                        .with_help("write the name of the variable that receives the result"),
+                    );
+                }
+            } else {
+                let value = cx.value_for(&mut self.diags, &bnd.value, pk, Some(pi), &bpath);
+                updates.push(Update::assign(pv, value));
+            }
+        }
+        Some(RunStart {
+            plp: pi,
+            updates,
+            copies,
+        })
+    }
+
+    /// The edges that start a run from `from` under `guard`: into
+    /// `start_conflict` when its PLP is still running, else `start_p!`
+    /// with `updates` into `running`.
+    fn start_edges(
+        &mut self,
+        st: &mut RunsState<'_>,
+        start: &RunStart,
+        from: IrNode,
+        guard: Expr,
+        updates: Vec<Update>,
+        running: ir::LocationId,
+    ) {
+        let info_p = &self.cx.plps[start.plp];
+        let (status_p, start_ch) = (Expr::var(info_p.status), info_p.start);
+        let conflict = match st.conflict {
+            Some(l) => l,
+            None => {
+                let l = self
+                    .b
+                    .loc(Location::normal(NodeLocation::StartConflict.name()), "trap");
+                st.conflict = Some(l);
+                l
+            }
+        };
+        self.b.edge(
+            from,
+            conflict,
+            EdgeSpec::guard(and(
+                guard.clone(),
+                status_p.clone().equals(Expr::Int(status::RUNNING)),
+            )),
+        );
+        self.b.edge(
+            from,
+            running,
+            EdgeSpec::guard(and(guard, status_p.not_equals(Expr::Int(status::RUNNING))))
+                .with_updates(updates)
+                .with_sync(Sync::send(start_ch)),
+        );
+    }
+
+    /// A run's retries from `failed`: while attempts are left, count one
+    /// and start the run again (after the retry wait, in `retry_<i>`).
+    /// Gives the cursor of a run whose retries are used up (the counter
+    /// set back to 0).
+    #[allow(clippy::too_many_arguments)]
+    fn retries(
+        &mut self,
+        st: &mut RunsState<'_>,
+        info: &GraphInfo<'_>,
+        k: usize,
+        i: usize,
+        run: &crate::model::Invocation,
+        start: &RunStart,
+        failed: ir::LocationId,
+        running: ir::LocationId,
+        tries: Option<VarId>,
+    ) -> Cursor {
+        let (Some(t), Some(n)) = (tries, run.recovery.retry.filter(|&n| n > 0)) else {
+            return Cursor {
+                at: failed.into(),
+                guard: Expr::Bool(true),
+                updates: Vec::new(),
+            };
+        };
+        let tv = Expr::var(t);
+        let again = tv.clone().lt(Expr::Int(n));
+        let count = Update::assign(t, tv.clone() + Expr::Int(1));
+        let wait = run.recovery.retry_wait.filter(|w| !w.is_zero());
+        match (wait, info.clock[k]) {
+            (Some(w), Some(clock)) => {
+                let path = self.path.clone().field("runs").index(i).field("retry_wait");
+                let ticks = self.ticks(w, &path);
+                let c = Expr::clock(clock);
+                let retry = self.b.loc_for(
+                    Location::normal(NodeLocation::Retry(i).name())
+                        .with_invariant(c.clone().le(Expr::Int(ticks))),
+                    "waiting to retry",
+                    &run.plp,
+                );
+                self.b.edge(
+                    failed,
+                    retry,
+                    EdgeSpec::guard(again).with_updates([count, Update::reset(clock)]),
+                );
+                self.start_edges(
+                    st,
+                    start,
+                    retry.into(),
+                    c.ge(Expr::Int(ticks)),
+                    start.updates.clone(),
+                    running,
+                );
+            }
+            _ => {
+                let mut updates = vec![count];
+                updates.extend(start.updates.iter().cloned());
+                self.start_edges(st, start, failed.into(), again, updates, running);
+            }
+        }
+        Cursor {
+            at: failed.into(),
+            guard: tv.ge(Expr::Int(n)),
+            updates: vec![Update::assign(t, Expr::Int(0))],
+        }
+    }
+
+    /// For each failure edge in order, taken when its failure matches the
+    /// PLP's status (and no earlier edge's does): its flag set, the
+    /// successor signalled in `recover_<k>`, then the node's end. Gives the
+    /// cursor of a failure that no edge takes (none when an edge takes
+    /// any failure).
+    #[allow(clippy::too_many_arguments)]
+    fn leave_on_failure(
+        &mut self,
+        st: &mut RunsState<'_>,
+        info: &GraphInfo<'_>,
+        edges: &[crate::model::FailureEdge],
+        plp: Option<usize>,
+        given_up: Cursor,
+        done: ir::LocationId,
+    ) -> Cursor {
+        let failed = given_up.at;
+        let mut earlier: Vec<Expr> = Vec::new();
+        let mut rest = Some(given_up);
+        for e in edges {
+            let Some(j) = info.index.get(e.target.as_str()).copied() else {
+                continue;
+            };
+            // Every edge has its flag, also one no failure can take.
+            let flag = st.flags.next().copied();
+            let Some(cur) = rest.as_ref() else { continue };
+            let matches = match (&e.failure, plp) {
+                (Some(f), Some(pi)) => {
+                    let p = &self.cx.plps[pi];
+                    let codes = p.failures.codes_matching(f);
+                    any(codes
+                        .into_iter()
+                        .map(|c| Expr::var(p.status).equals(Expr::Int(status::failed(c)))))
+                }
+                _ => Expr::Bool(true),
+            };
+            let guard = and(
+                cur.guard.clone(),
+                and(matches.clone(), not(any(earlier.iter().cloned()))),
+            );
+            let mut u = cur.updates.clone();
+            u.extend(flag.map(|f| Update::assign(f, Expr::Bool(true))));
+            let recover = self.b.loc(
+                Location::committed(NodeLocation::Recover(st.recovers).name()),
+                "recovering",
+            );
+            st.recovers += 1;
+            self.b
+                .edge(failed, recover, EdgeSpec::guard(guard).with_updates(u));
+            match info.go[j] {
+                Some(go) => self.b.edge(recover, done, EdgeSpec::sync(Sync::send(go))),
+                None => self.b.edge(recover, done, EdgeSpec::default()),
+            }
+            if e.failure.is_none() {
+                rest = None;
+            } else {
+                earlier.push(matches);
+            }
+        }
+        match rest {
+            Some(cur) => Cursor {
+                guard: and(cur.guard, not(any(earlier))),
+                ..cur
+            },
+            None => Cursor {
+                at: failed,
+                guard: Expr::Bool(false),
+                updates: Vec::new(),
+            },
+        }
+    }
+
+    /// The `stopped` location: a failure no recovery is left for, final.
+    fn stopped(&mut self, st: &mut RunsState<'_>) -> ir::LocationId {
+        match st.stopped {
+            Some(l) => l,
+            None => {
+                let l = self
+                    .b
+                    .loc(Location::normal(NodeLocation::Stopped.name()), "trap");
+                st.stopped = Some(l);
+                l
+            }
+        }
+    }
+
+    /// Stops from the cursor, unless its guard is false.
+    fn stop_if(&mut self, st: &mut RunsState<'_>, cur: Cursor) {
+        if cur.guard == Expr::Bool(false) {
+            return;
+        }
+        let stopped = self.stopped(st);
+        self.b.edge(
+            cur.at,
+            stopped,
+            EdgeSpec::guard(cur.guard).with_updates(cur.updates),
+        );
+    }
+
+    /// From the cursor to the successor `next` (its flag set, then `go`
+    /// in `forward`), or to the end of the node.
+    fn finish_runs(
+        &mut self,
+        st: &mut RunsState<'_>,
+        info: &GraphInfo<'_>,
+        cur: Cursor,
+        next: Option<(usize, VarId)>,
+        done: ir::LocationId,
+    ) {
+        match next {
+            Some((j, flag)) => {
+                let (fwd, new) = match st.forward {
+                    Some(l) => (l, false),
+                    None => {
+                        let l = self.b.loc(
+                            Location::committed(NodeLocation::Forward.name()),
+                            "signal successor",
+                        );
+                        st.forward = Some(l);
+                        (l, true)
+                    }
+                };
+                let mut u = cur.updates;
+                u.push(Update::assign(flag, Expr::Bool(true)));
+                self.b
+                    .edge(cur.at, fwd, EdgeSpec::guard(cur.guard).with_updates(u));
+                if new {
+                    match info.go[j] {
+                        Some(go) => self.b.edge(fwd, done, EdgeSpec::sync(Sync::send(go))),
+                        None => self.b.edge(fwd, done, EdgeSpec::default()),
+                    }
+                }
+            }
+            None => self.b.edge(
+                cur.at,
+                done,
+                EdgeSpec::guard(cur.guard).with_updates(cur.updates),
+            ),
         }
     }
 }
@@ -487,154 +1008,23 @@ fn translate_node(
     let succ_index = |name: &str| info.index.get(name).copied();
     match &n.kind {
         NodeKind::Launcher { runs, next } => {
-            // One `start_conflict` location per launcher, made on first need.
-            let mut conflict_at: Option<ir::LocationId> = None;
-            let cx = nc.cx;
-            for (i, run) in runs.iter().enumerate() {
-                // Made for what a run has (and for diagnostics) only: a
-                // launcher can run thousands of PLPs.
-                let rpath = || path.clone().field("runs").index(i);
-                let Some(&pi) = nc.cx.plp_index.get(&run.plp) else {
-                    nc.diags.push(
-                        Diagnostic::error(Code::UnknownPlp, format!("no PLP named `{}`", run.plp))
-                            .at(rpath().field("plp"))
-                            .with_help("name a PLP of the system"),
-                    );
-                    continue;
-                };
-                if let Some(w) = run.wait {
-                    cur = nc.delay(
-                        cur,
-                        clock,
-                        w,
-                        NodeLocation::Delay(i),
-                        &rpath().field("wait"),
-                    );
-                }
-                let info_p = &cx.plps[pi];
-                let mut updates = cur.updates;
-                if !run.updates.is_empty() {
-                    updates.extend(nc.assignments(
-                        &run.updates,
-                        Some(pi),
-                        &rpath().field("updates"),
-                    ));
-                }
-                let mut copies = Vec::new();
-                for (bi, bnd) in run.bindings.iter().enumerate() {
-                    let bpath = rpath().field("bindings").index(bi);
-                    let Some(param) = info_p.params.get(&bnd.param) else {
-                        nc.diags.push(
-                            Diagnostic::error(
-                                Code::UnknownParameter,
-                                format!("`{}` has no parameter `{}`", run.plp, bnd.param),
-                            )
-                            .at(bpath)
-                            .with_help("bind a declared parameter"),
-                        );
-                        continue;
-                    };
-                    let (pv, pk) = (param.var, param.kind);
-                    if param.output {
-                        let target = match &bnd.value {
-                            crate::expr::Expr::Var(v) => {
-                                nc.cx.target(&mut nc.diags, v, None, &bpath)
-                            }
-                            _ => None,
-                        };
-                        if let Some((tv, _)) = target {
-                            copies.push(Update::assign(tv, Expr::var(pv)));
-                        } else {
-                            nc.diags.push(
-                                Diagnostic::error(
-                                    Code::InvalidObservation,
-                                    format!(
-                                        "the output `{}` must be bound to a variable",
-                                        bnd.param
-                                    ),
-                                )
-                                .at(bpath)
-                                .with_help(
-                                    "write the name of the variable that receives the result",
-                                ),
-                            );
-                        }
-                    } else {
-                        let value =
-                            nc.cx
-                                .value_for(&mut nc.diags, &bnd.value, pk, Some(pi), &bpath);
-                        updates.push(Update::assign(pv, value));
-                    }
-                }
-                let status_p = Expr::var(info_p.status);
-                let running = nc.b.loc_for(
-                    Location::normal(NodeLocation::Running(i).name()),
-                    "running",
-                    &run.plp,
-                );
-                let ran = nc.b.loc_for(
-                    Location::committed(NodeLocation::Ran(i).name()),
-                    "ran",
-                    &run.plp,
-                );
-                let conflict = match conflict_at {
-                    Some(l) => l,
-                    None => {
-                        let l =
-                            nc.b.loc(Location::normal(NodeLocation::StartConflict.name()), "trap");
-                        conflict_at = Some(l);
-                        l
-                    }
-                };
-                nc.b.edge(
-                    cur.at,
-                    conflict,
-                    EdgeSpec::guard(and(
-                        cur.guard.clone(),
-                        status_p.clone().equals(Expr::Int(status::RUNNING)),
-                    )),
-                );
-                nc.b.edge(
-                    cur.at,
-                    running,
-                    EdgeSpec::guard(and(
-                        cur.guard,
-                        status_p.not_equals(Expr::Int(status::RUNNING)),
-                    ))
-                    .with_updates(updates)
-                    .with_sync(Sync::send(info_p.start)),
-                );
-                nc.b.edge(
-                    running,
-                    ran,
-                    EdgeSpec::sync(Sync::recv(info_p.done)).with_updates(copies),
-                );
-                cur = Cursor {
-                    at: ran.into(),
-                    guard: Expr::Bool(true),
-                    updates: Vec::new(),
-                };
-            }
-            match next.as_deref().and_then(succ_index) {
-                Some(j) => {
-                    let fwd = nc.b.loc(
-                        Location::committed(NodeLocation::Forward.name()),
-                        "signal successor",
-                    );
-                    let mut u = cur.updates;
-                    u.extend(flags.first().map(|f| Update::assign(*f, Expr::Bool(true))));
-                    nc.b.edge(cur.at, fwd, EdgeSpec::guard(cur.guard).with_updates(u));
-                    match info.go[j] {
-                        Some(go) => nc.b.edge(fwd, done, EdgeSpec::sync(Sync::send(go))),
-                        None => nc.b.edge(fwd, done, EdgeSpec::default()),
-                    }
-                }
-                None => nc.b.edge(
-                    cur.at,
-                    done,
-                    EdgeSpec::guard(cur.guard).with_updates(cur.updates),
-                ),
-            }
+            nc.runs(
+                info,
+                k,
+                cur,
+                done,
+                runs,
+                RunOrder::Sequence,
+                (next.as_deref(), None),
+            );
+        }
+        NodeKind::Fallback {
+            runs,
+            next,
+            on_failure,
+        } => {
+            let ends = (next.as_deref(), on_failure.as_deref());
+            nc.runs(info, k, cur, done, runs, RunOrder::Fallback, ends);
         }
         NodeKind::Probabilistic { branches } => {
             let scale = Decimal::common_scale(branches.iter().map(|b| b.probability));

@@ -122,10 +122,9 @@ impl Sink for IrSink {
     }
     fn unary(&self, op: UnOp, e: ir::Expr) -> ir::Expr {
         match op {
-            UnOp::Not => match e {
-                ir::Expr::Bool(b) => ir::Expr::Bool(!b),
-                e => ir::Expr::Unary(ir::UnOp::Not, Box::new(e)),
-            },
+            // In negation normal form: a test made for a name (`!grasp.failed_slip`)
+            // is negated like any comparison.
+            UnOp::Not => super::emit::not(e),
             UnOp::Neg => e.negated(),
         }
     }

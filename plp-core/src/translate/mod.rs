@@ -461,8 +461,15 @@ pub mod status {
     pub const RUNNING: i64 = 1;
     /// The last run succeeded.
     pub const SUCCEEDED: i64 = 2;
-    /// Failed: the PLP sits in a trap.
+    /// The last run failed (this and above): with its failure `k` (the
+    /// position in [`Plp::failure_names`](crate::model::Plp::failure_names)),
+    /// the status is `FAILED + k`.
     pub const FAILED: i64 = 3;
+
+    /// The status of a run that failed with failure `k`.
+    pub fn failed(k: usize) -> i64 {
+        FAILED + i64::try_from(k).unwrap_or(i64::from(i32::MAX) - FAILED)
+    }
 }
 
 /// What translation knows about one PLP.
@@ -471,7 +478,12 @@ pub(crate) struct PlpInfo {
     pub aut_name: String,
     pub start: ChannelId,
     pub done: ChannelId,
+    /// `failed_<p>`, on which the PLP reports a failure when some run of
+    /// it recovers (its traps are then passed, not final).
+    pub failed: Option<ChannelId>,
     pub status: VarId,
+    /// Its failures' names, for `p.failed_<x>` in conditions and queries.
+    pub failures: crate::model::FailureLayout,
     pub clock: ClockId,
     pub params: HashMap<String, ParamInfo>,
 }
@@ -545,6 +557,21 @@ impl std::ops::DerefMut for Ctx<'_> {
     fn deref_mut(&mut self) -> &mut Self::Target {
         &mut self.shared
     }
+}
+
+/// The PLPs that some run recovers from: run with a retry or a failure
+/// edge, or by a fallback node.
+fn recoverable_plps(graphs: &[ControlGraph]) -> HashSet<&str> {
+    let mut out = HashSet::default();
+    for n in graphs.iter().flat_map(|g| &g.nodes) {
+        let fallback = matches!(n.kind, crate::model::NodeKind::Fallback { .. });
+        for r in n.runs() {
+            if fallback || !r.recovery.is_final() {
+                out.insert(r.plp.as_str());
+            }
+        }
+    }
+    out
 }
 
 /// The common scale (digits after the point) of each resource's capacity
@@ -749,7 +776,17 @@ impl Shared<'_> {
             if let Some((v, k, _)) = self.vars.get(name) {
                 return Some(Resolved::Var(*v, *k));
             }
-            self.consts.get(name).cloned()
+            if let Some(r) = self.consts.get(name) {
+                return Some(r.clone());
+            }
+            // The outcome of a PLP's last run, as a test of its status
+            // (a test refers to the status by its internal name).
+            if let Some(v) = query::internal_var(name) {
+                return Some(Resolved::Var(v, Kind::Int));
+            }
+            let (head, attr) = name.split_once('.')?;
+            let p = self.plps.get(*self.plp_index.get(head)?)?;
+            query::outcome_test(p, attr)
         }
     }
 
@@ -1058,7 +1095,9 @@ impl<'s> Ctx<'s> {
                     aut_name: c[0].take_name(),
                     start: ChannelId::from_index(first_channel + 2 * i),
                     done: ChannelId::from_index(first_channel + 2 * i + 1),
+                    failed: None,
                     status: VarId::from_index(v),
+                    failures: p.failures(),
                     clock: ClockId::from_index(first_clock + i),
                     params: p
                         .parameters
@@ -1094,7 +1133,7 @@ impl<'s> Ctx<'s> {
                                     name,
                                     VarKind::Int {
                                         lo: 0,
-                                        hi: 3,
+                                        hi: status::failed(infos[i].failures.count() - 1),
                                         init: status::IDLE,
                                     },
                                 )
@@ -1135,6 +1174,16 @@ impl<'s> Ctx<'s> {
         self.plp_index = plp_index;
         for (_, diags) in params {
             self.diags.extend(diags);
+        }
+        // The PLPs that some run recovers from report their failures.
+        let recoverable = recoverable_plps(&system.graphs);
+        if !recoverable.is_empty() {
+            for (i, p) in plps.iter().enumerate() {
+                if recoverable.contains(p.name.as_str()) {
+                    let name = self.alloc.claim(joined(&["failed_", &p.name]));
+                    self.plps[i].failed = Some(self.net.add_channel(name));
+                }
+            }
         }
         if plps.iter().any(|p| p.complete_mutex) {
             let n = self.alloc.claim("plps_running");

@@ -28,6 +28,8 @@ pub(super) enum NodeLocation {
     Forward,
     /// `no_branch`: no branch condition of a conditional node held.
     NoBranch,
+    /// `stopped`: a run failed and no recovery is left (final).
+    Stopped,
     /// `delay_<i>`: the wait before a launcher's run `i`.
     Delay(usize),
     /// `running_<i>`: a launcher's run `i` is under way.
@@ -42,10 +44,16 @@ pub(super) enum NodeLocation {
     /// signals `changed` (made by the automaton builder, so PLP automata
     /// have them too).
     Notify(usize),
+    /// `failed_<i>`: the PLP of run `i` failed; the run recovers from here.
+    Failed(usize),
+    /// `retry_<i>`: the wait before run `i` is attempted again.
+    Retry(usize),
+    /// `recover_<i>`: the node signals the target of its `i`-th failure edge.
+    Recover(usize),
 }
 
 /// The names without a number.
-const FIXED: [(NodeLocation, &str); 7] = [
+const FIXED: [(NodeLocation, &str); 8] = [
     (NodeLocation::Idle, "idle"),
     (NodeLocation::Start, "start"),
     (NodeLocation::Done, "done"),
@@ -53,10 +61,13 @@ const FIXED: [(NodeLocation, &str); 7] = [
     (NodeLocation::StartConflict, "start_conflict"),
     (NodeLocation::Forward, "forward"),
     (NodeLocation::NoBranch, "no_branch"),
+    (NodeLocation::Stopped, "stopped"),
 ];
 
 /// The stems of the numbered names (`<stem>_<i>`).
-const NUMBERED: [&str; 6] = ["delay", "running", "ran", "branch", "fork", "notify"];
+const NUMBERED: [&str; 9] = [
+    "delay", "running", "ran", "branch", "fork", "notify", "failed", "retry", "recover",
+];
 
 impl NodeLocation {
     /// The location's name.
@@ -68,6 +79,9 @@ impl NodeLocation {
             NodeLocation::Branch(i) => (NUMBERED[3], i),
             NodeLocation::Fork(i) => (NUMBERED[4], i),
             NodeLocation::Notify(i) => (NUMBERED[5], i),
+            NodeLocation::Failed(i) => (NUMBERED[6], i),
+            NodeLocation::Retry(i) => (NUMBERED[7], i),
+            NodeLocation::Recover(i) => (NUMBERED[8], i),
             fixed => {
                 let name = FIXED.iter().find(|(l, _)| *l == fixed).map(|(_, n)| *n);
                 return Cow::Borrowed(name.unwrap_or_default());
@@ -125,6 +139,10 @@ mod tests {
             NodeLocation::Branch(3),
             NodeLocation::Fork(90_000),
             NodeLocation::Notify(1),
+            NodeLocation::Stopped,
+            NodeLocation::Failed(2),
+            NodeLocation::Retry(0),
+            NodeLocation::Recover(5),
         ];
         let names: Vec<_> = all.iter().map(|l| l.name()).collect();
         assert_eq!(names[0], "idle");

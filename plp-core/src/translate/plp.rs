@@ -245,15 +245,28 @@ impl PlpCx<'_, '_, '_> {
         l
     }
 
-    /// The updates of a failure: the run ends (giving back its resources
-    /// when it `holds` them: from `check` on) and the status is 3.
-    fn fail_updates(&self, holds: bool) -> Vec<Update> {
+    /// The updates of a failure into `trap`: the run ends (giving back its
+    /// resources when it `holds` them: from `check` on) and the status
+    /// records which failure it was.
+    fn fail_updates(&self, trap: LocationId, holds: bool) -> Vec<Update> {
         let mut u = self.release.clone();
         if holds {
             u.extend(self.give_back.iter().cloned());
         }
-        u.push(set(self.status, status::FAILED));
+        u.push(self.failed_status(trap));
         u
+    }
+
+    /// `status = 3 + k` for the failure `k` that `trap` stands for.
+    fn failed_status(&self, trap: LocationId) -> Update {
+        let failures = &self.cx.plps[self.i].failures;
+        let code = self
+            .traps
+            .iter()
+            .find(|(_, l)| *l == trap)
+            .and_then(|(name, _)| failures.code(failure_of_trap(name)))
+            .unwrap_or(0);
+        set(self.status, status::failed(code))
     }
 
     fn assignments(
@@ -631,7 +644,7 @@ impl PlpCx<'_, '_, '_> {
         if !runtime.is_fixed() {
             let none = not(any(earlier));
             let trap = self.trap("trap_no_runtime", field);
-            let fail = self.fail_updates(holds);
+            let fail = self.fail_updates(trap, holds);
             self.b
                 .edge(setup, trap, EdgeSpec::guard(none).with_updates(fail));
         }
@@ -645,12 +658,11 @@ impl PlpCx<'_, '_, '_> {
     /// The watchers of the running phase common to all kinds.
     fn common_watchers(&mut self) -> Vec<Watcher> {
         let mut out = Vec::new();
-        let fail = self.fail_updates(true);
         let conds = self.conds(&self.plp.concurrency_conditions, "concurrency_conditions");
         let mut k = 0usize;
         for c in conds {
             let trap = self.trap(&format!("trap_concurrent_{k}"), "concurrency condition");
-            out.push(Watcher::new(not(c), trap, fail.clone()));
+            out.push(Watcher::new(not(c), trap, self.fail_updates(trap, true)));
             k += 1;
         }
         for m in &self.plp.concurrent_modules {
@@ -668,7 +680,7 @@ impl PlpCx<'_, '_, '_> {
                 ConcurrentModule::Mutex(_) => st.equals(Expr::Int(status::RUNNING)),
             };
             let trap = self.trap(&format!("trap_concurrent_{k}"), m.plp());
-            out.push(Watcher::new(guard, trap, fail.clone()));
+            out.push(Watcher::new(guard, trap, self.fail_updates(trap, true)));
             k += 1;
         }
         if self.plp.complete_mutex
@@ -678,7 +690,7 @@ impl PlpCx<'_, '_, '_> {
             out.push(Watcher::new(
                 Expr::var(count).gt(Expr::Int(1)),
                 trap,
-                fail.clone(),
+                self.fail_updates(trap, true),
             ));
         }
         // A run that starts in this instant loses a resource only when the
@@ -693,7 +705,7 @@ impl PlpCx<'_, '_, '_> {
                     on_entry: Expr::var(rv.fresh).gt(cap.clone()),
                     running: Expr::var(rv.used).gt(cap),
                     target: trap,
-                    updates: fail.clone(),
+                    updates: self.fail_updates(trap, true),
                 });
             }
         }
@@ -914,7 +926,7 @@ impl PlpCx<'_, '_, '_> {
             self.b.edge(
                 start,
                 trap,
-                EdgeSpec::guard(not(pre.clone())).with_updates([set(self.status, status::FAILED)]),
+                EdgeSpec::guard(not(pre.clone())).with_updates([self.failed_status(trap)]),
             );
         }
 
@@ -927,11 +939,10 @@ impl PlpCx<'_, '_, '_> {
                     "success",
                 );
                 let mut watchers = self.common_watchers();
-                let fail = self.fail_updates(true);
                 if !a.failure_termination.is_empty() {
                     let f = any(self.conds(&a.failure_termination, "failure_termination"));
                     let trap = self.trap("trap_failure_termination", "failure termination");
-                    watchers.push(Watcher::new(f, trap, fail));
+                    watchers.push(Watcher::new(f, trap, self.fail_updates(trap, true)));
                 }
                 if !a.success_termination.is_empty() {
                     let s = any(self.conds(&a.success_termination, "success_termination"));
@@ -962,10 +973,13 @@ impl PlpCx<'_, '_, '_> {
                     "success",
                 );
                 let mut watchers = self.common_watchers();
-                let fail = self.fail_updates(true);
                 let maintained = self.cond(&m.maintained, "maintained");
                 let trap_m = self.trap("trap_maintained", "maintained condition");
-                watchers.push(Watcher::new(not(maintained), trap_m, fail.clone()));
+                watchers.push(Watcher::new(
+                    not(maintained),
+                    trap_m,
+                    self.fail_updates(trap_m, true),
+                ));
                 let (succ, timeouts_ok) =
                     self.terminations(&m.success_termination, "success_termination");
                 let (failc, timeouts_fail) =
@@ -975,7 +989,11 @@ impl PlpCx<'_, '_, '_> {
                 if let Some(trap) = trap_ft
                     && !failc.is_empty()
                 {
-                    watchers.push(Watcher::new(any(failc), trap, fail.clone()));
+                    watchers.push(Watcher::new(
+                        any(failc),
+                        trap,
+                        self.fail_updates(trap, true),
+                    ));
                 }
                 if !succ.is_empty() {
                     watchers.push(Watcher::new(any(succ), main_done, Vec::new()));
@@ -995,7 +1013,7 @@ impl PlpCx<'_, '_, '_> {
                                 l,
                                 trap,
                                 EdgeSpec::guard(t.clone().ge(Expr::Int(to)))
-                                    .with_updates(fail.clone()),
+                                    .with_updates(self.fail_updates(trap, true)),
                             );
                         }
                     }
@@ -1041,11 +1059,10 @@ impl PlpCx<'_, '_, '_> {
                     probs.truncate(2);
                 }
                 let mut watchers = self.common_watchers();
-                let fail = self.fail_updates(true);
                 if !o.failure_termination.is_empty() {
                     let f = any(self.conds(&o.failure_termination, "failure_termination"));
                     let trap = self.trap("trap_failure_termination", "failure termination");
-                    watchers.push(Watcher::new(f, trap, fail));
+                    watchers.push(Watcher::new(f, trap, self.fail_updates(trap, true)));
                 }
                 let main = self.phase("main", &o.runtime_success, &[], "runtime_success", true);
                 self.exits(&main, main_done, Vec::new());
@@ -1082,11 +1099,10 @@ impl PlpCx<'_, '_, '_> {
             }
             PlpBody::Detect(d) => {
                 let mut watchers = self.common_watchers();
-                let fail = self.fail_updates(true);
                 if !d.failure_termination.is_empty() {
                     let f = any(self.conds(&d.failure_termination, "failure_termination"));
                     let trap = self.trap("trap_failure_termination", "failure termination");
-                    watchers.push(Watcher::new(f, trap, fail.clone()));
+                    watchers.push(Watcher::new(f, trap, self.fail_updates(trap, true)));
                 }
                 let c = self.cond(&d.condition, "condition");
                 let detected = self
@@ -1126,7 +1142,7 @@ impl PlpCx<'_, '_, '_> {
                 let trap = self.trap("trap_missed", "missed detection");
                 let missed = Outcome {
                     entry: trap.into(),
-                    updates: self.fail_updates(true),
+                    updates: self.fail_updates(trap, true),
                 };
                 self.decide(
                     detected,
@@ -1140,6 +1156,23 @@ impl PlpCx<'_, '_, '_> {
                 let mut fin = Vec::new();
                 self.finish(main_done, end, &mut fin, info);
             }
+        }
+        self.report_failures(info);
+    }
+
+    /// When some run of the PLP recovers from its failures, a failure is
+    /// not final: each trap is a committed step that reports `failed_p!`
+    /// and returns to `wait` (the status keeps the failure until the next
+    /// start), so the PLP can be started again.
+    fn report_failures(&mut self, info: &super::PlpInfo) {
+        let (Some(failed), Some(wait)) = (info.failed, self.wait) else {
+            return;
+        };
+        for (_, trap) in self.traps.clone() {
+            if let Some(l) = self.b.aut.location_mut(trap) {
+                l.kind = ir::LocationKind::Committed;
+            }
+            self.b.edge(trap, wait, EdgeSpec::sync(Sync::send(failed)));
         }
     }
 
@@ -1165,7 +1198,7 @@ impl PlpCx<'_, '_, '_> {
         let trap = self.trap(&joined(&["trap_failure_", name]), name);
         let ph = self.phase(&joined(&["failure_", name]), runtime, &[], field, false);
         let mut u = effects;
-        u.extend(self.fail_updates(false));
+        u.extend(self.fail_updates(trap, false));
         self.exits(&ph, trap, u);
         Outcome {
             entry: ph.entry,
@@ -1295,7 +1328,7 @@ impl PlpCx<'_, '_, '_> {
                     self.b.edge(
                         from,
                         trap,
-                        EdgeSpec::guard(guard).with_updates([set(self.status, status::FAILED)]),
+                        EdgeSpec::guard(guard).with_updates([self.failed_status(trap)]),
                     );
                 }
                 [(_, o)] => {
@@ -1327,7 +1360,7 @@ impl PlpCx<'_, '_, '_> {
             self.b.edge(
                 from,
                 trap,
-                EdgeSpec::guard(none).with_updates([set(self.status, status::FAILED)]),
+                EdgeSpec::guard(none).with_updates([self.failed_status(trap)]),
             );
         }
     }
@@ -1541,4 +1574,12 @@ fn conjuncts<'e>(e: &'e MExpr, out: &mut Vec<&'e MExpr>) {
         }
         other => out.push(other),
     }
+}
+
+/// The name of the failure a trap location stands for: `trap_failure_slip`
+/// → `slip`, `trap_precondition` → `precondition`, `trap_concurrent_0` →
+/// `concurrent_0` (as [`Plp::failure_names`] lists them).
+pub(super) fn failure_of_trap(trap: &str) -> &str {
+    let rest = trap.strip_prefix("trap_").unwrap_or(trap);
+    rest.strip_prefix("failure_").unwrap_or(rest)
 }

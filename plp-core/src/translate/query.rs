@@ -5,7 +5,8 @@
 //! | name | meaning |
 //! |---|---|
 //! | `door_open` | a system variable (reals compare in the model's units) or constant |
-//! | `open_door.running`, `.succeeded`, `.failed`, `.idle` | the PLP's status (`failed` means it sits in a trap) |
+//! | `open_door.running`, `.succeeded`, `.failed`, `.idle` | the outcome of the PLP's last run (`failed`: it ended in a trap) |
+//! | `grasp.failed_slip`, `.failed_precondition`, `.failed_concurrent`, … | the last run failed that way (see [`Plp::failure_names`](crate::model::Plp::failure_names)) |
 //! | `move_to.destination` | a PLP parameter |
 //! | `open_door.trap_failure_stuck`, `open_door.main`, … | a location of the PLP's automaton |
 //! | `open_door.t` | the PLP's clock, in ticks (see [`Scales`](super::Scales)) |
@@ -26,7 +27,7 @@ use crate::decimal::Decimal;
 use crate::diagnostic::{Diagnostics, ModelPath};
 use crate::expr::{BinOp, Expr};
 use crate::ir::{AutomatonId, VarId};
-use crate::model::VarType;
+use crate::model::{Outcome, VarType};
 use crate::query::Query;
 
 /// What names mean in queries: the tables translation built, kept as they
@@ -93,20 +94,48 @@ impl QueryNames {
     }
 }
 
-fn internal(v: VarId) -> Expr {
+/// A network variable in a model expression: `@<index>`, a name no model
+/// element can have, which the resolvers map back to the variable.
+pub(crate) fn internal(v: VarId) -> Expr {
     Expr::Var(format!("@{}", v.index()))
+}
+
+/// The variable an internal name (`@<index>`) stands for.
+pub(crate) fn internal_var(name: &str) -> Option<VarId> {
+    Some(VarId::from_index(name.strip_prefix('@')?.parse().ok()?))
 }
 
 fn test(v: VarId, op: BinOp, value: i64) -> Resolved {
     Resolved::Test(Box::new(Expr::binary(op, internal(v), Expr::num(value))))
 }
 
+/// `p.<attr>`, an outcome of the PLP's last run, as a test of its status
+/// (`grasp.succeeded`: `grasp_status == 2`; `grasp.failed`:
+/// `grasp_status >= 3`; `grasp.failed_slip`: the status of that failure).
+pub(crate) fn outcome_test(info: &PlpInfo, attr: &str) -> Option<Resolved> {
+    let st = info.status;
+    Some(match info.failures.outcome(attr)? {
+        Outcome::Idle => test(st, BinOp::Eq, status::IDLE),
+        Outcome::Running => test(st, BinOp::Eq, status::RUNNING),
+        Outcome::Succeeded => test(st, BinOp::Eq, status::SUCCEEDED),
+        Outcome::Failed(codes) if codes.is_empty() => test(st, BinOp::Ge, status::FAILED),
+        Outcome::Failed(codes) => {
+            let one =
+                |c: usize| Expr::binary(BinOp::Eq, internal(st), Expr::num(status::failed(c)));
+            let mut tests = codes.into_iter().map(one);
+            let first = tests.next()?;
+            Resolved::Test(Box::new(
+                tests.fold(first, |a, b| Expr::binary(BinOp::Or, a, b)),
+            ))
+        }
+    })
+}
+
 impl Translation {
     fn resolve_query_name(&self, name: &str) -> Option<Resolved> {
         let names = &self.names;
         let net = &self.network;
-        if let Some(idx) = name.strip_prefix('@') {
-            let v = VarId::from_index(idx.parse().ok()?);
+        if let Some(v) = internal_var(name) {
             return Some(Resolved::Var(v, Kind::Int));
         }
         if let Some(r) = names.global(name) {
@@ -119,13 +148,11 @@ impl Translation {
         };
         if let Some((head, tail)) = name.split_once('.') {
             if let Some(p) = names.plp(head) {
-                match tail {
-                    "running" => return Some(test(p.status, BinOp::Eq, status::RUNNING)),
-                    "succeeded" => return Some(test(p.status, BinOp::Eq, status::SUCCEEDED)),
-                    "failed" => return Some(test(p.status, BinOp::Eq, status::FAILED)),
-                    "idle" => return Some(test(p.status, BinOp::Eq, status::IDLE)),
-                    "t" => return Some(Resolved::Clock(p.clock)),
-                    _ => {}
+                if let Some(r) = outcome_test(p, tail) {
+                    return Some(r);
+                }
+                if tail == "t" {
+                    return Some(Resolved::Clock(p.clock));
                 }
                 if let Some(q) = p.params.get(tail) {
                     return Some(Resolved::Var(q.var, q.kind));
@@ -170,9 +197,13 @@ impl Translation {
             .iter()
             .filter_map(|(p, &i)| Some((p, n.plps.get(i)?)))
         {
-            for s in ["running", "succeeded", "failed", "idle", "t"] {
-                out.push(format!("{p}.{s}"));
-            }
+            out.extend(
+                info.failures
+                    .outcome_names()
+                    .iter()
+                    .map(|s| format!("{p}.{s}")),
+            );
+            out.push(format!("{p}.t"));
             out.extend(info.params.keys().map(|k| format!("{p}.{k}")));
             if let Some(id) = self.network.automaton_id(&info.aut_name)
                 && let Some(a) = self.network.automaton(id)

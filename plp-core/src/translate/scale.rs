@@ -185,11 +185,12 @@ impl TimeCollector {
                 if let Some(w) = n.wait {
                     self.push(w);
                 }
-                if let NodeKind::Launcher { runs, .. } = &n.kind {
-                    for r in runs {
-                        if let Some(w) = r.wait {
-                            self.push(w);
-                        }
+                for r in n.runs() {
+                    if let Some(w) = r.wait {
+                        self.push(w);
+                    }
+                    if let Some(w) = r.recovery.retry_wait {
+                        self.push(w);
                     }
                 }
             }
@@ -346,7 +347,7 @@ fn graph_literals(system: &System, f: &mut dyn FnMut(Decimal)) {
         for n in &g.nodes {
             assignment_literals(&n.updates, f);
             match &n.kind {
-                NodeKind::Launcher { runs, .. } => {
+                NodeKind::Launcher { runs, .. } | NodeKind::Fallback { runs, .. } => {
                     for r in runs {
                         assignment_literals(&r.updates, f);
                         for b in &r.bindings {

@@ -178,9 +178,7 @@ impl<'g> Walker<'g> {
             let mut plps: Vec<&'g str> = Vec::new();
             let stop = |i: usize| i == c || joins.contains(&i);
             self.walk(s, budget, &stop, &mut |_| {}, &mut |i| {
-                if let NodeKind::Launcher { runs, .. } = &g.nodes[i].kind {
-                    plps.extend(runs.iter().map(|r| r.plp.as_str()));
-                }
+                plps.extend(g.nodes[i].runs().iter().map(|r| r.plp.as_str()));
             })?;
             for p in plps {
                 match owner.get(p) {

@@ -12,13 +12,14 @@
 use super::{Ctx, names};
 use crate::decimal::Decimal;
 use crate::diagnostic::{Code, ModelPath, PathItem};
-use crate::expr::typeck::{Type, TypeEnv};
+use crate::expr::typeck::{Scope, Symbol, Type, TypeEnv};
+use crate::hash::HashMap;
 use crate::model::{System, Value, VarType};
 
 /// The expression scope of the system: its variables, then its constants
-/// (the first declaration of a name wins).
-pub(crate) fn system_scope(sys: &System) -> TypeEnv<'_> {
-    let mut env = TypeEnv::new();
+/// (the first declaration of a name wins), then the outcomes of its PLPs.
+pub(crate) fn system_scope<'s>(sys: &'s System, outcomes: &'s Outcomes<'s>) -> TypeEnv<'s> {
+    let mut env = TypeEnv::child(outcomes);
     for v in &sys.variables {
         env.add_variable(v.name.as_str(), v.ty.clone());
     }
@@ -26,6 +27,45 @@ pub(crate) fn system_scope(sys: &System) -> TypeEnv<'_> {
         env.add_constant(c.name.as_str(), c.value);
     }
     env
+}
+
+/// The outcomes of the system's PLPs as names (`grasp.succeeded`,
+/// `grasp.failed_slip`, see [`FailureLayout::outcome`](crate::model::FailureLayout::outcome)): resolved when
+/// asked for, not stored (a system may have many PLPs), and offered as
+/// hints only for a name that starts with a PLP's name and a dot.
+pub(crate) struct Outcomes<'s> {
+    sys: &'s System,
+    plps: &'s HashMap<&'s str, usize>,
+}
+
+impl<'s> Outcomes<'s> {
+    pub(crate) fn new(sys: &'s System, plps: &'s HashMap<&'s str, usize>) -> Outcomes<'s> {
+        Outcomes { sys, plps }
+    }
+
+    fn plp(&self, name: &str) -> Option<&'s crate::model::Plp> {
+        self.plps.get(name).map(|&i| &self.sys.plps[i])
+    }
+}
+
+impl Scope for Outcomes<'_> {
+    fn lookup(&self, name: &str) -> Option<Symbol> {
+        let (head, attr) = name.split_once('.')?;
+        self.plp(head)?.failures().outcome(attr)?;
+        Some(Symbol::Outcome)
+    }
+
+    fn for_each_name(&self, _: &mut dyn FnMut(&str)) {}
+
+    fn for_each_name_like(&self, name: &str, f: &mut dyn FnMut(&str)) {
+        if let Some((head, _)) = name.split_once('.')
+            && let Some(p) = self.plp(head)
+        {
+            for attr in p.failures().outcome_names() {
+                f(&format!("{head}.{attr}"));
+            }
+        }
+    }
 }
 
 /// Checks the declarations of the system.

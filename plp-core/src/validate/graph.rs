@@ -6,10 +6,20 @@
 //!   successor (launcher `next`, branch targets, concurrent targets) names a
 //!   node ([`Code::UnknownNode`]); nodes that cannot be reached from the root
 //!   are warned about ([`Code::UnreachableNode`]);
-//! - probabilistic nodes have branches ([`Code::EmptyNode`]); a launcher
+//! - probabilistic nodes have branches ([`Code::EmptyNode`]), and fallback
+//!   nodes runs to try; a launcher
 //!   without runs, a conditional node without branches and a concurrent node
 //!   without targets are warned about (the same code): they pass on, fail
 //!   visibly, and end their branch respectively;
+//! - recovery: a retry count is at least 1, and a retry wait comes with a
+//!   retry ([`Code::InvalidRetry`]); a failure edge names a failure of its
+//!   PLP ([`Code::UnknownFailure`], with the PLP's failures as hint) and a
+//!   node; no two edges take the same failure ([`Code::DuplicateName`]); an
+//!   edge for any failure comes last, and a fallback's runs have no edges
+//!   of their own ([`Code::MisplacedFailureEdge`]); a retry or failure edge
+//!   of a PLP that cannot fail that way is warned about
+//!   ([`Code::RecoveryNeverUsed`]), and so is a node reached only through
+//!   such edges ([`Code::UnreachableNode`]);
 //! - branch probabilities lie in [0, 1] and sum to 1; guards are conditions;
 //!   waits are `>= 0`;
 //! - graph expressions (guards, node and branch updates) see the system's
@@ -31,10 +41,14 @@ use crate::hash::HashMap;
 
 use super::plp::plp_scope;
 use super::{At, Ctx, distribution, names, probability};
+use crate::decimal::Decimal;
 use crate::diagnostic::{Code, ModelPath};
 use crate::expr::Expr;
 use crate::expr::typeck::{self, Scope, Symbol, Type};
-use crate::model::{ControlGraph, Invocation, NodeKind, ParameterKind, VarType};
+use crate::model::{
+    ControlGraph, Distribution, Given, Invocation, Node, NodeKind, ParameterKind, Plp, PlpBody,
+    Recovery, System, VarType,
+};
 
 /// The first node of each name in a graph.
 pub(crate) fn node_index(g: &ControlGraph) -> HashMap<&str, usize> {
@@ -120,9 +134,38 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
                 }
                 for (i, inv) in runs.iter().enumerate() {
                     check_invocation(ctx, inv, || at.clone().field("runs").index(i));
+                    if inv.recovery != Recovery::default() {
+                        let rp = at.clone().field("runs").index(i);
+                        check_recovery(ctx, g, &idx, inv, &rp, false);
+                    }
                 }
                 if let Some(n) = next {
                     check_target(ctx, g, &idx, n, at.clone().field("next"));
+                }
+            }
+            NodeKind::Fallback {
+                runs,
+                next,
+                on_failure,
+            } => {
+                if runs.is_empty() {
+                    empty(
+                        ctx,
+                        "has no runs to try",
+                        "add the runs it tries in order (`.run(…)`), or use a launcher",
+                        true,
+                    );
+                }
+                for (i, inv) in runs.iter().enumerate() {
+                    let rp = at.clone().field("runs").index(i);
+                    check_invocation(ctx, inv, &rp);
+                    check_recovery(ctx, g, &idx, inv, &rp, true);
+                }
+                if let Some(n) = next {
+                    check_target(ctx, g, &idx, n, at.clone().field("next"));
+                }
+                if let Some(n) = on_failure {
+                    check_target(ctx, g, &idx, n, at.clone().field("on_failure"));
                 }
             }
             NodeKind::Probabilistic { branches } => {
@@ -216,22 +259,19 @@ fn check_reachability(
     let Some(&root) = idx.get(g.root.as_str()) else {
         return;
     };
-    let mut seen = vec![false; g.nodes.len()];
-    let mut queue = VecDeque::from([root]);
-    seen[root] = true;
-    while let Some(i) = queue.pop_front() {
-        for s in g.nodes[i].successors() {
-            if let Some(&j) = idx.get(s)
-                && !seen[j]
-            {
-                seen[j] = true;
-                queue.push_back(j);
-            }
-        }
-    }
+    let seen = reachable(g, idx, root, |_, _| true);
+    // Failure edges that no failure can take lead nowhere.
+    let sys = ctx.sys;
+    let plps = ctx.plps;
+    let live = reachable(g, idx, root, |n, target| {
+        edge_can_be_taken(sys, plps, n, target)
+    });
     for (i, n) in g.nodes.iter().enumerate() {
         // Duplicates are reported as such, not as unreachable.
-        if !seen[i] && idx.get(n.name.as_str()) == Some(&i) {
+        if idx.get(n.name.as_str()) != Some(&i) {
+            continue;
+        }
+        if !seen[i] {
             ctx.warning(
                 Code::UnreachableNode,
                 base.clone().node(&n.name),
@@ -241,6 +281,315 @@ fn check_reachability(
                 ),
                 "connect it from a reachable node, or remove it",
             );
+        } else if !live[i] {
+            ctx.warning(
+                Code::UnreachableNode,
+                base.clone().node(&n.name),
+                format!(
+                    "node `{}` is reached only through failure edges that no failure can take",
+                    n.name
+                ),
+                "a PLP that cannot fail (or cannot fail that way) never follows its failure edge: connect the node otherwise, or remove it",
+            );
+        }
+    }
+}
+
+/// The nodes reachable from `root` along the successors that `follow`
+/// accepts (`follow(node, successor)`).
+fn reachable(
+    g: &ControlGraph,
+    idx: &HashMap<&str, usize>,
+    root: usize,
+    follow: impl Fn(&Node, &str) -> bool,
+) -> Vec<bool> {
+    let mut seen = vec![false; g.nodes.len()];
+    let mut queue = VecDeque::from([root]);
+    seen[root] = true;
+    while let Some(i) = queue.pop_front() {
+        let n = &g.nodes[i];
+        for s in n.successors() {
+            if let Some(&j) = idx.get(s)
+                && !seen[j]
+                && follow(n, s)
+            {
+                seen[j] = true;
+                queue.push_back(j);
+            }
+        }
+    }
+    seen
+}
+
+/// Whether some run may go from `n` to `target`: along an edge that is
+/// not a failure edge, or along a failure edge that a failure can take.
+fn edge_can_be_taken(sys: &System, plps: &HashMap<&str, usize>, n: &Node, target: &str) -> bool {
+    let plp = |name: &str| plps.get(name).map(|&i| &sys.plps[i]);
+    match &n.kind {
+        NodeKind::Launcher { next, runs } => {
+            next.as_deref() == Some(target)
+                || runs.iter().any(|r| {
+                    r.recovery.on_failure.iter().any(|e| {
+                        e.target == target
+                            && plp(&r.plp).is_none_or(|p| can_fail_with(p, e.failure.as_deref()))
+                    })
+                })
+        }
+        NodeKind::Fallback {
+            next,
+            runs,
+            on_failure,
+        } => {
+            next.as_deref() == Some(target)
+                || on_failure.as_deref() == Some(target)
+                    && runs
+                        .iter()
+                        .all(|r| plp(&r.plp).is_none_or(|p| can_fail_with(p, None)))
+        }
+        _ => true,
+    }
+}
+
+/// Whether a run of `p` can fail (with `failure`, when given): judged
+/// from the model alone, erring towards yes (a constraint may always hold,
+/// a case may never match: that is not known here).
+pub(crate) fn can_fail_with(p: &Plp, failure: Option<&str>) -> bool {
+    let positive = |g: &Given<Decimal>| match g {
+        Given::Always(x) => !x.is_zero(),
+        Given::Cases(cs) => cs.iter().any(|c| !c.then.is_zero()),
+    };
+    let below_one = |g: &Given<Decimal>| match g {
+        Given::Always(x) => *x < Decimal::ONE,
+        Given::Cases(_) => true,
+    };
+    let conditional = |g: &Given<Distribution>| !g.is_fixed();
+    let failures = p.failures();
+    let codes = match failure {
+        Some(f) => failures.codes_matching(f),
+        None => (0..failures.count()).collect(),
+    };
+    let names = failures.names();
+    let possible = |name: &str| -> bool {
+        if let Some(m) = p.failure_modes().iter().find(|m| m.name == name) {
+            return positive(&m.probability);
+        }
+        match (name, &p.body) {
+            ("general", PlpBody::Achieve(a)) => {
+                general_possible(&a.success, &a.failure_modes, a.general_failure.as_ref())
+            }
+            ("general", PlpBody::Maintain(m)) => {
+                general_possible(&m.success, &m.failure_modes, m.general_failure.as_ref())
+            }
+            ("general", _) => false,
+            ("precondition", _) => !p.preconditions.is_empty(),
+            ("no_runtime", PlpBody::Achieve(a)) => {
+                conditional(&a.runtime_success)
+                    || a.runtime_failure.as_ref().is_some_and(conditional)
+            }
+            ("no_runtime", _) => true,
+            ("termination", PlpBody::Achieve(a)) => !a.failure_termination.is_empty(),
+            ("termination", PlpBody::Maintain(m)) => !m.failure_termination.is_empty(),
+            ("termination", PlpBody::Observe(o)) => !o.failure_termination.is_empty(),
+            ("termination", PlpBody::Detect(d)) => !d.failure_termination.is_empty(),
+            ("observe", PlpBody::Observe(o)) => positive(&o.failure_to_observe),
+            ("missed", PlpBody::Detect(d)) => below_one(&d.true_positive),
+            // Concurrency, resources, a maintained condition lost.
+            _ => true,
+        }
+    };
+    codes.iter().any(|&c| {
+        let name = &names[c];
+        match name.as_str() {
+            // A conditional probability may have no case, or only zeros.
+            "no_condition" | "no_outcome" => has_cases(p),
+            n => possible(n),
+        }
+    })
+}
+
+/// Whether the remainder of an achieve or maintain choice, its general
+/// failure, can be positive.
+fn general_possible(
+    success: &Given<Decimal>,
+    modes: &[crate::model::FailureMode],
+    general: Option<&Given<Decimal>>,
+) -> bool {
+    if let Some(g) = general {
+        return match g {
+            Given::Always(x) => !x.is_zero(),
+            Given::Cases(cs) => cs.iter().any(|c| !c.then.is_zero()),
+        };
+    }
+    let sum = |g: &Given<Decimal>| -> Option<Decimal> {
+        match g {
+            Given::Always(x) => Some(*x),
+            Given::Cases(_) => None,
+        }
+    };
+    let mut total = match sum(success) {
+        Some(x) => x,
+        None => return true,
+    };
+    for m in modes {
+        match sum(&m.probability) {
+            Some(x) => total = total + x,
+            None => return true,
+        }
+    }
+    total < Decimal::ONE
+}
+
+/// Whether some probability of the PLP is conditional (then no case may
+/// hold, or every probability of a case may be zero).
+fn has_cases(p: &Plp) -> bool {
+    let cases = |g: &Given<Decimal>| matches!(g, Given::Cases(_));
+    match &p.body {
+        PlpBody::Achieve(a) => {
+            cases(&a.success)
+                || a.failure_modes.iter().any(|m| cases(&m.probability))
+                || a.general_failure.as_ref().is_some_and(cases)
+        }
+        PlpBody::Maintain(m) => {
+            cases(&m.success)
+                || m.failure_modes.iter().any(|f| cases(&f.probability))
+                || m.general_failure.as_ref().is_some_and(cases)
+        }
+        PlpBody::Observe(o) => cases(&o.failure_to_observe) || cases(&o.correct),
+        PlpBody::Detect(d) => cases(&d.true_positive),
+    }
+}
+
+/// Checks a run's recovery: its retry, and its failure edges (a fallback's
+/// runs have none: the fallback tries the next run).
+fn check_recovery(
+    ctx: &mut Ctx<'_>,
+    g: &ControlGraph,
+    idx: &HashMap<&str, usize>,
+    inv: &Invocation,
+    path: &ModelPath,
+    in_fallback: bool,
+) {
+    let r = &inv.recovery;
+    match r.retry {
+        Some(n) if n < 1 => ctx.error(
+            Code::InvalidRetry,
+            path.clone().field("retry"),
+            format!("`retry({n})` never runs `{}` again", inv.plp),
+            "retry at least once (`retry(1)`), or leave the retry out",
+        ),
+        None if r.retry_wait.is_some() => ctx.error(
+            Code::InvalidRetry,
+            path.clone().field("retry_wait"),
+            format!(
+                "a wait between attempts of `{}`, which is not retried",
+                inv.plp
+            ),
+            "give the number of retries (`retry(2)`), or leave the wait out",
+        ),
+        _ => {}
+    }
+    if let Some(w) = r.retry_wait {
+        distribution::check_duration(ctx, w, "retry wait", path.clone().field("retry_wait"));
+    }
+    let plp = ctx.plps.get(inv.plp.as_str()).map(|&i| &ctx.sys.plps[i]);
+    if let Some(p) = plp
+        && (r.retry.is_some() || !r.on_failure.is_empty())
+        && !can_fail_with(p, None)
+    {
+        ctx.warning(
+            Code::RecoveryNeverUsed,
+            path.clone(),
+            format!(
+                "`{}` cannot fail, so its {} never apply",
+                p.name,
+                if r.on_failure.is_empty() { "retries" } else { "retries and failure edges" }
+            ),
+            "give the PLP a way to fail (a failure mode, a success probability below 1, …), or drop the recovery",
+        );
+    }
+    let mut any_at: Option<usize> = None;
+    let mut seen: Vec<&str> = Vec::new();
+    for (j, e) in r.on_failure.iter().enumerate() {
+        let at = path.clone().field("on_failure").index(j);
+        if in_fallback {
+            ctx.error(
+                Code::MisplacedFailureEdge,
+                at.clone(),
+                format!(
+                    "a run of a fallback node has a failure edge (to `{}`)",
+                    e.target
+                ),
+                "when a run fails, the fallback tries the next one; give the fallback node itself the failure edge (`on_failure`)",
+            );
+            continue;
+        }
+        check_target(ctx, g, idx, &e.target, at.clone().field("target"));
+        if let Some(first) = any_at {
+            ctx.error(
+                Code::MisplacedFailureEdge,
+                at.clone(),
+                format!(
+                    "this failure edge of `{}` comes after the edge for any failure (edge {}), which takes every failure first",
+                    inv.plp,
+                    first + 1
+                ),
+                "put the edges for named failures before the one for any failure",
+            );
+        }
+        let key = e.failure.as_deref().unwrap_or("");
+        if seen.contains(&key) {
+            ctx.error(
+                Code::DuplicateName,
+                at.clone(),
+                match &e.failure {
+                    Some(f) => format!("two failure edges of `{}` for `{f}`", inv.plp),
+                    None => format!("two failure edges of `{}` for any failure", inv.plp),
+                },
+                "keep one edge per failure",
+            );
+        }
+        seen.push(key);
+        match &e.failure {
+            None => {
+                any_at.get_or_insert(j);
+            }
+            Some(f) => {
+                let Some(p) = plp else { continue };
+                let failures = p.failures();
+                if failures.codes_matching(f).is_empty() {
+                    let mut names = failures.names();
+                    names.extend(["concurrent".to_string(), "resource".to_string()]);
+                    let help = match typeck::suggest(f, names.iter().map(String::as_str)) {
+                        Some(s) => format!("did you mean `{s}`?"),
+                        None => format!(
+                            "the failures of `{}` are {}",
+                            p.name,
+                            failures
+                                .names()
+                                .iter()
+                                .map(|n| format!("`{n}`"))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    };
+                    ctx.error(
+                        Code::UnknownFailure,
+                        at.field("failure"),
+                        format!("`{}` has no failure named `{f}`", p.name),
+                        help,
+                    );
+                } else if !can_fail_with(p, Some(f)) && can_fail_with(p, None) {
+                    ctx.warning(
+                        Code::RecoveryNeverUsed,
+                        at,
+                        format!(
+                            "`{}` never fails with `{f}`, so this edge to `{}` is never taken",
+                            p.name, e.target
+                        ),
+                        "give the failure a positive probability, or drop the edge",
+                    );
+                }
+            }
         }
     }
 }

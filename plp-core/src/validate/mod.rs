@@ -63,8 +63,9 @@ use crate::model::System;
 /// See the [module documentation](self) for the rules; `docs/errors.md`
 /// lists every code with a failing example.
 pub fn validate(system: &System) -> Diagnostics {
-    let scope = declarations::system_scope(system);
     let index = Index::new(system);
+    let outcomes = declarations::Outcomes::new(system, &index.plps);
+    let scope = declarations::system_scope(system, &outcomes);
     // The declarations, each PLP, the graphs and the concurrency analysis
     // are checked independently (in parallel, PLPs too); the findings are
     // merged in that order, PLP by PLP, so the result does not depend on

@@ -337,6 +337,20 @@ fn check_outcomes(
     );
     for (i, m) in modes.iter().enumerate() {
         names::check_name(ctx, &m.name, "failure mode", || path(i).field("name"));
+        if crate::model::is_reserved_failure_name(&m.name) {
+            ctx.error(
+                Code::InvalidName,
+                || path(i).field("name"),
+                format!(
+                    "`{}` cannot name a failure mode of `{}`: it names another way a run fails",
+                    m.name, p.name
+                ),
+                format!(
+                    "rename the mode (e.g. `{}_failure`); queries and failure edges use `{}` for the PLP's own failure",
+                    m.name, m.name
+                ),
+            );
+        }
         ok &= probability::check_given(
             ctx,
             &m.probability,

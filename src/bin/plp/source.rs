@@ -10,12 +10,12 @@ use plp::reference::{self, benchmarks};
 use plp::{Code, Diagnostic, Diagnostics};
 
 /// The built-in systems, as named on the command line.
-pub const BUILT_IN: &str = "door, door_and_key, tree:<H>, sequence:<N>";
+pub const BUILT_IN: &str = "door, door_and_key, fetch, tree:<H>, sequence:<N>";
 
 /// Which system a command works on.
 #[derive(Args, Debug, Clone)]
 pub struct SourceArgs {
-    /// A built-in system: door, door_and_key, tree:<H>, sequence:<N>.
+    /// A built-in system: door, door_and_key, fetch, tree:<H>, sequence:<N>.
     #[arg(long, value_name = "NAME", conflicts_with = "inputs")]
     pub example: Option<String>,
     /// The original tool's inputs: PLP directory, control graph, configurations.
@@ -65,7 +65,7 @@ impl SourceArgs {
     }
 }
 
-/// Builds a built-in system by name (`door`, `door_and_key`, `tree:3`, `sequence:700`).
+/// Builds a built-in system by name (`door`, `door_and_key`, `fetch`, `tree:3`, `sequence:700`).
 pub fn built_in(name: &str) -> Result<System, Diagnostics> {
     let unknown = || {
         Diagnostics::from(
@@ -80,6 +80,7 @@ pub fn built_in(name: &str) -> Result<System, Diagnostics> {
     match name.split_once(':') {
         None if name == "door" => reference::door_crossing(),
         None if name == "door_and_key" => reference::door_and_key(),
+        None if name == "fetch" => reference::fetch(),
         Some(("tree", h)) => benchmarks::tree(size(h)?),
         Some(("sequence", n)) => benchmarks::sequence(size(n)?),
         _ => Err(unknown()),
