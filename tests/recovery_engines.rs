@@ -232,3 +232,139 @@ fn a_conditional_node_branches_on_the_last_outcome() {
     assert_near(&system, "Pr[<=50](<> look_again.succeeded)", 0.1);
     assert!(!symbolic(&system, "E<> why.no_branch"));
 }
+
+/// The fallback and outcome-reading systems above, with the macros.
+mod with_macros {
+    #![allow(missing_docs, dead_code)]
+
+    #[plp::world]
+    pub struct Nothing {}
+
+    #[plp::plp(achieve, success = 0.5, failure(blocked = 0.5), runtime = uniform(1.0, 2.0))]
+    pub fn via_hall() {}
+    #[plp::plp(achieve, success = 0.5, failure(blocked = 0.5), runtime = uniform(1.0, 2.0))]
+    pub fn via_garden() {}
+    #[plp::plp(achieve, runtime = uniform(1.0, 2.0))]
+    pub fn deliver() {}
+    #[plp::plp(achieve, runtime = uniform(1.0, 2.0))]
+    pub fn call_for_help() {}
+
+    plp::control_graph! {
+        pub g {
+            fallback route {
+                run via_hall retry(1);
+                run via_garden;
+                then arrive;
+                on_failure -> help;
+            }
+            launcher arrive { run deliver; }
+            launcher help { run call_for_help; }
+        }
+    }
+
+    plp::system! {
+        pub fn routes {
+            plps: [via_hall, via_garden, deliver, call_for_help],
+            graphs: [g],
+        }
+    }
+
+    #[plp::plp(achieve, success = 0.6, failure(slip = 0.3), failure(miss = 0.1), runtime = uniform(1.0, 2.0))]
+    pub fn grasp() {}
+    #[plp::plp(achieve, runtime = uniform(1.0, 2.0))]
+    pub fn wipe_gripper() {}
+    #[plp::plp(achieve, runtime = uniform(1.0, 2.0))]
+    pub fn look_again() {}
+
+    plp::control_graph! {
+        pub why_graph(name = "g") {
+            launcher pick { run grasp on_failure -> why; }
+            conditional why {
+                if grasp.failed_slip => wipe;
+                if grasp.failed_miss => look;
+            }
+            launcher wipe { run wipe_gripper; }
+            launcher look { run look_again; }
+        }
+    }
+
+    plp::system! {
+        pub fn s {
+            plps: [grasp, wipe_gripper, look_again],
+            graphs: [why_graph],
+        }
+    }
+
+    // A PLP's condition may read another's outcome too.
+    #[plp::plp(maintain, maintained(true), initially_true, success_termination(grasp.succeeded || grasp.failed_miss), runtime = uniform(50.0, 60.0))]
+    pub fn watch_grasp() {}
+
+    plp::control_graph! {
+        pub watch_graph(name = "g") {
+            concurrent both { start pick; start watch; }
+            launcher pick { run grasp; }
+            launcher watch { run watch_grasp; }
+        }
+    }
+
+    plp::system! {
+        pub fn watching {
+            plps: [grasp, watch_grasp],
+            graphs: [watch_graph],
+        }
+    }
+}
+
+#[test]
+fn the_macros_write_the_same_recovery() {
+    let mut macros = with_macros::routes();
+    macros.name = "routes".into();
+    assert_eq!(macros, routes(true));
+    let m = with_macros::s();
+    let g = &m.graphs[0];
+    let plp::model::NodeKind::Conditional { branches } = &g.nodes[1].kind else {
+        panic!("{g:?}")
+    };
+    assert_eq!(branches[0].condition.to_string(), "grasp.failed_slip");
+    assert_near(&m, "Pr[<=50](<> wipe_gripper.succeeded)", 0.3);
+}
+
+#[test]
+fn a_plp_condition_reads_another_plps_outcome() {
+    let m = with_macros::watching();
+    let p = m.plp("watch_grasp").expect("PLP");
+    let plp::model::PlpBody::Maintain(body) = &p.body else {
+        panic!("{p:?}")
+    };
+    assert_eq!(
+        body.success_termination[0],
+        plp::model::Termination::When(
+            "grasp.succeeded || grasp.failed_miss"
+                .parse()
+                .expect("expr")
+        )
+    );
+    // `watch_grasp` ends with `grasp` when it succeeds or misses, else at
+    // its runtime (50 to 60).
+    assert_near(&m, "Pr[<=10](<> watch_grasp.succeeded)", 0.7);
+    assert_near(&m, "Pr[<=70](<> watch_grasp.succeeded)", 1.0);
+}
+
+#[test]
+fn recovery_survives_the_json_model() {
+    for system in [
+        plp::reference::fetch().unwrap_or_else(|e| panic!("{e}")),
+        routes(true),
+    ] {
+        let text = serde_json::to_string(&system).unwrap_or_default();
+        let back: System = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(back, system);
+    }
+    // A system without recovery writes none of its fields.
+    let door = plp::reference::door_crossing().unwrap_or_else(|e| panic!("{e}"));
+    let text = serde_json::to_string(&door).unwrap_or_default();
+    assert!(
+        !text.contains("recovery") && !text.contains("retry"),
+        "{text}"
+    );
+}

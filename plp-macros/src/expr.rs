@@ -324,3 +324,27 @@ impl Access {
         self
     }
 }
+
+/// Replaces each PLP outcome an expression reads (`grasp.failed_slip`) by
+/// a boolean of no particular value (for the world's type check, which
+/// knows no PLPs), and gives them: the PLP and the outcome, for the check
+/// that the PLP has that outcome.
+pub fn take_outcomes(e: &mut Expr, found: &mut Vec<(syn::Ident, syn::Ident)>) {
+    match e {
+        Expr::Field(f) => {
+            if let (Some(plp), syn::Member::Named(outcome)) = (single_ident(&f.base), &f.member) {
+                found.push((plp.clone(), outcome.clone()));
+                let span = outcome.span();
+                *e = syn::parse_quote_spanned!(span=> ::plp::__private::any::<bool>());
+            }
+        }
+        Expr::Paren(p) => take_outcomes(&mut p.expr, found),
+        Expr::Group(x) => take_outcomes(&mut x.expr, found),
+        Expr::Unary(u) => take_outcomes(&mut u.expr, found),
+        Expr::Binary(b) => {
+            take_outcomes(&mut b.left, found);
+            take_outcomes(&mut b.right, found);
+        }
+        _ => {}
+    }
+}

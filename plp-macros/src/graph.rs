@@ -349,30 +349,15 @@ fn failure_edge(
     }
 }
 
-/// Replaces each outcome a condition reads (`grasp.failed_slip`) by a
-/// boolean for the world's type check, and records it (with the PLP's
-/// alias) for the check that the PLP has that outcome.
+/// Takes the outcomes a condition reads (`grasp.failed_slip`) out of it
+/// for the world's type check, and records each with the PLP's alias, for
+/// the check that the PLP has that outcome.
 fn outcomes(g: &mut Graph, e: &mut Expr) {
-    match e {
-        Expr::Field(f) => {
-            if let (Some(base), syn::Member::Named(member)) =
-                (expr::single_ident(&f.base), &f.member)
-            {
-                let path = syn::Path::from(base.clone());
-                let (alias, _) = plp_alias(g, &path);
-                g.outcomes.push((alias, member.clone()));
-                let span = member.span();
-                *e = syn::parse_quote_spanned!(span=> ::plp::__private::any::<bool>());
-            }
-        }
-        Expr::Paren(p) => outcomes(g, &mut p.expr),
-        Expr::Group(x) => outcomes(g, &mut x.expr),
-        Expr::Unary(u) => outcomes(g, &mut u.expr),
-        Expr::Binary(b) => {
-            outcomes(g, &mut b.left);
-            outcomes(g, &mut b.right);
-        }
-        _ => {}
+    let mut found = Vec::new();
+    expr::take_outcomes(e, &mut found);
+    for (plp, outcome) in found {
+        let (alias, _) = plp_alias(g, &syn::Path::from(plp));
+        g.outcomes.push((alias, outcome));
     }
 }
 

@@ -157,12 +157,16 @@ pub fn world(attr: TokenStream, item: TokenStream) -> TokenStream {
 /// }
 /// ```
 ///
-/// Node statements: `run plp(param = value, …) [wait t] [update x = v, …];`,
-/// `then node;` (launcher); `if cond => node | end [update …];`
-/// (conditional); `p => node | end [update …];` (probabilistic); `start
-/// node;` (concurrent); and for every kind `join all | any;`, `wait t;`,
-/// `update x = v, …;`. Graph options: `world = W`, `root = node`, `name =
-/// "…"`, `deny_warnings` (warnings such as an unreachable node become errors).
+/// Node kinds: `launcher`, `conditional`, `probabilistic`, `concurrent`,
+/// `fallback`. Node statements: `run plp(param = value, …) [wait t]
+/// [retry(n[, wait = t])] [on_failure[(failure)] -> node]… [update x = v,
+/// …];` and `then node;` (launcher, fallback); `on_failure -> node;`
+/// (fallback: when every run failed); `if cond => node | end [update …];`
+/// (conditional; a condition may read a PLP's outcome, `grasp.failed_slip`);
+/// `p => node | end [update …];` (probabilistic); `start node;`
+/// (concurrent); and for every kind `join all | any;`, `wait t;`, `update x
+/// = v, …;`. Graph options: `world = W`, `root = node`, `name = "…"`,
+/// `deny_warnings` (warnings such as an unreachable node become errors).
 #[proc_macro]
 pub fn control_graph(input: TokenStream) -> TokenStream {
     graph::expand(input.into()).into()

@@ -1236,7 +1236,12 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
             }
         });
         let conds = def.checks.iter().filter_map(|c| match c {
-            Check::Cond(e) => Some(quote!({ #e })),
+            Check::Cond(e) => {
+                // Outcomes of PLPs are checked below, not by the world.
+                let mut e = e.clone();
+                expr::take_outcomes(&mut e, &mut Vec::new());
+                Some(quote!({ #e }))
+            }
             _ => None,
         });
         let stmts = def.checks.iter().filter_map(|c| match c {
@@ -1259,7 +1264,27 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
             } }
         }
     });
+    // Each outcome of a PLP its conditions read is one of that PLP's (PLP0002).
+    let outcomes = def.checks.iter().flat_map(|c| {
+        let mut found = Vec::new();
+        if let Check::Cond(e) = c {
+            expr::take_outcomes(&mut e.clone(), &mut found);
+        }
+        found.into_iter().map(|(plp, outcome)| {
+            let based = rebase(&syn::Path::from(plp));
+            let name = outcome.to_string();
+            quote_spanned! {outcome.span()=>
+                const _: () = if let ::core::option::Option::Some(m) =
+                    ::plp::__private::outcome_named(&#based::__META, #name)
+                {
+                    ::core::panic!("{}", m.as_str())
+                };
+            }
+        })
+    });
     quote! {
+        #(#outcomes)*
+
         /// The name of this PLP in the model.
         pub const NAME: &str = #name;
 

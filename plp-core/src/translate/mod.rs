@@ -35,15 +35,17 @@
 //! | the model's name (`door_open`) | each system variable: `bool`, `int[lo,hi]`, or a real as `int[lo·V, hi·V]` |
 //! | the model's name | each constant: `const int` (booleans are inlined) |
 //! | `<plp>_<param>` | each PLP parameter, written by invocations (inputs) or by the PLP (outputs) |
-//! | `<plp>_status` | `0` never run, `1` running, `2` last run succeeded, `3` failed (a trap) |
+//! | `<plp>_status` | `0` never run, `1` running, `2` last run succeeded, `3 + k` last run failed with failure `k` (its position in [`Plp::failure_names`](crate::model::Plp::failure_names)) |
 //! | `<plp>_t` | the PLP's clock |
 //! | `<resource>_used` | how much of a resource running PLPs hold |
 //! | `<resource>_fresh` | how much of it the runs that start in this instant took (0 once they are judged) |
 //! | `<a>_to_<b>` | control flag: node `a` finished and lets `b` start |
 //! | `<graph>_busy` | number of active nodes of a graph |
+//! | `<node>_tries` | the attempts of a node's run after the first (nodes whose runs retry) |
 //!
-//! Channels (all broadcast): `start_<plp>`, `done_<plp>`, `go_<node>`,
-//! `changed` (see [`emit`]) and `settle` (below). A name that collides with another gets a numeric
+//! Channels (all broadcast): `start_<plp>`, `done_<plp>`, `failed_<plp>`
+//! (PLPs that some run recovers from), `go_<node>`, `changed` (see
+//! [`emit`]) and `settle` (below). A name that collides with another gets a numeric
 //! suffix; [`Translation::lower_query`] maps the model's names for you.
 //!
 //! # A PLP
@@ -84,9 +86,14 @@
 //!   (conditional effects as `x = c ? v : x`), sets the status to 2, gives
 //!   back the resources; `end` sends `done_p!` and returns to `wait`, or,
 //!   when `repeat` holds, starts again without reporting done.
-//! - Every trap sets the status to 3 and gives back what the run holds. Traps are final:
-//!   the launcher that started the PLP waits for ever, so a script whose PLP
-//!   failed does not finish (`graph.done` stays false).
+//! - Every trap records the failure in the status (`3 + k`) and gives back
+//!   what the run holds. Without recovery, traps are final: the launcher
+//!   that started the PLP waits for ever, so a script whose PLP failed does
+//!   not finish (`graph.done` stays false). When some run recovers from the
+//!   PLP's failures (next sections), every trap of it is a committed step
+//!   that sends `failed_p!` and returns to `wait`: the failure's effects are
+//!   applied, the status keeps the failure, and the PLP can be started
+//!   again.
 //!
 //! **Maintain**: the success branch first waits `wait_maintain_true` (the
 //! `time_until_true` distribution) unless the condition is initially true,
@@ -164,8 +171,41 @@
 //!   weights; **conditional**: every branch whose condition holds may be taken
 //!   (nondeterminism); none → `no_branch`; **concurrent**: sets every
 //!   successor's flag, then signals them one by one.
+//! - **fallback**: its runs one after another as a launcher's, until one
+//!   succeeds: then `next`; a run that failed (after its retries) starts the
+//!   next; when the last one has failed, the node's failure edge, or
+//!   `stopped`.
 //! - `<node>.done` is the location `done`, passed each time the node finishes;
 //!   `<graph>.done` holds when no node of the graph is active.
+//!
+//! # Recovery
+//!
+//! ```text
+//! running_i ─done_p?─▶ ran_i ─▶ (next run, or the node's successor)
+//!     └─failed_p?─▶ failed_i ─[tries < n] tries += 1─▶ [retry_i] ─start_p!─▶ running_i
+//!                       ├─[tries = n ∧ failure f] flag─▶ recover_k ─go_target!─▶ done
+//!                       └─[tries = n, no edge]─────────▶ stopped
+//! ```
+//!
+//! A run with `retry(n)` starts its PLP again (after `retry_i`, the retry
+//! wait, when one is given) while fewer than `n` retries were made; the
+//! counter `<node>_tries` is reset when the run succeeds or gives up. Then
+//! its failure edges are tried in order: an edge for a named failure is
+//! taken when the PLP's status is that failure, an edge without one takes
+//! any failure; it sets the flag of its target, which `recover_k` signals,
+//! and the node ends (the launcher's remaining runs are skipped). With no
+//! matching edge the node stops in `stopped` (final, as a trap). A run
+//! without recovery of a PLP that recovers elsewhere stops there too when
+//! its PLP fails. The failure edges are successors of the node: the
+//! launcher's `next` comes first, then the edges in run order (each with its
+//! own flag).
+//!
+//! # Outcomes in conditions
+//!
+//! Conditions and queries may read the outcome of a PLP's last run:
+//! `p.idle`, `p.running`, `p.succeeded` (status 0, 1, 2), `p.failed`
+//! (status ≥ 3), `p.failed_<x>` (the status of failure `x`;
+//! `p.failed_concurrent` and `p.failed_resource` for any numbered one).
 
 use crate::hash::{HashMap, HashSet};
 
