@@ -409,13 +409,10 @@ impl Input {
                 let span = v.span();
                 let q = crate::values::quantity_at(&d.to_string(), span);
                 let pn = p.to_string();
-                ranges.push(quote_spanned! {span=>
-                    const _: () = if let ::core::option::Option::Some(m) =
-                        ::plp::__private::binding_in_range(&#a::META, #pn, #q)
-                    {
-                        ::core::panic!("{}", m.as_str())
-                    };
-                });
+                ranges.push(crate::diag::panic_if(
+                    span,
+                    quote!(::plp::__private::binding_in_range(&#a::META, #pn, #q)),
+                ));
             }
         }
         (typed, ranges)

@@ -89,6 +89,20 @@ pub fn render(d: &plp_core::Diagnostic) -> String {
     s
 }
 
+/// `const _: () = if let Some(m) = check { panic!(m) };` at `span`: a
+/// check across items, evaluated by rustc, whose message (a `Msg`) it
+/// reports at the user's token.
+pub fn panic_if(
+    span: proc_macro2::Span,
+    check: proc_macro2::TokenStream,
+) -> proc_macro2::TokenStream {
+    quote::quote_spanned! {span=>
+        const _: () = if let ::core::option::Option::Some(m) = #check {
+            ::core::panic!("{}", m.as_str())
+        };
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -807,6 +807,21 @@ fn run_spans(spans: &mut Table, np: &[PathItem], i: usize, r: &Run) {
     }
 }
 
+/// A launcher's or fallback's runs and successor, as builder calls.
+fn with_runs<K: plp_core::builder::RunsKind>(
+    mut nb: plp_core::builder::NodeBuilder<K>,
+    runs: &[Run],
+    then: Option<&Ident>,
+) -> plp_core::builder::NodeBuilder<K> {
+    for r in runs {
+        nb = nb.invoke(r.name.as_str(), |rb| run_builder(r, rb));
+    }
+    match then {
+        Some(t) => nb.then(t.to_string()),
+        None => nb,
+    }
+}
+
 /// A run's builder calls: its bindings, wait, updates and recovery.
 fn run_builder(r: &Run, mut rb: plp_core::builder::RunBuilder) -> plp_core::builder::RunBuilder {
     for (p, t, _) in &r.bindings {
@@ -886,16 +901,7 @@ fn build(g: &Graph) -> (plp_core::builder::ControlGraphBuilder, Table) {
         }
         match &n.kind {
             Kind::Launcher { runs, then } => {
-                b = b.launcher(name, |l| {
-                    let mut l = common(n, l);
-                    for r in runs {
-                        l = l.invoke(r.name.as_str(), |rb| run_builder(r, rb));
-                    }
-                    if let Some(t) = then {
-                        l = l.then(t.to_string());
-                    }
-                    l
-                });
+                b = b.launcher(name, |l| with_runs(common(n, l), runs, then.as_ref()));
             }
             Kind::Fallback {
                 runs,
@@ -906,17 +912,11 @@ fn build(g: &Graph) -> (plp_core::builder::ControlGraphBuilder, Table) {
                     spans.push((f(&np, &[PathItem::Field("on_failure".into())]), t.span()));
                 }
                 b = b.fallback(name, |fb| {
-                    let mut fb = common(n, fb);
-                    for r in runs {
-                        fb = fb.invoke(r.name.as_str(), |rb| run_builder(r, rb));
+                    let fb = with_runs(common(n, fb), runs, then.as_ref());
+                    match on_failure {
+                        Some(t) => fb.on_failure(t.to_string()),
+                        None => fb,
                     }
-                    if let Some(t) = then {
-                        fb = fb.then(t.to_string());
-                    }
-                    if let Some(t) = on_failure {
-                        fb = fb.on_failure(t.to_string());
-                    }
-                    fb
                 });
             }
             Kind::Probabilistic(bs) => {
@@ -1142,36 +1142,27 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
         r.on_failure.iter().filter_map(move |(f, _)| {
             let f = f.as_ref()?;
             let name = f.to_string();
-            Some(quote_spanned! {f.span()=>
-                const _: () = if let ::core::option::Option::Some(m) =
-                    ::plp::__private::failure_named(&#a::META, #name)
-                {
-                    ::core::panic!("{}", m.as_str())
-                };
-            })
+            Some(crate::diag::panic_if(
+                f.span(),
+                quote!(::plp::__private::failure_named(&#a::META, #name)),
+            ))
         })
     });
     let outcomes = g.outcomes.iter().map(|(a, o)| {
         let name = o.to_string();
-        quote_spanned! {o.span()=>
-            const _: () = if let ::core::option::Option::Some(m) =
-                ::plp::__private::outcome_named(&#a::META, #name)
-            {
-                ::core::panic!("{}", m.as_str())
-            };
-        }
+        crate::diag::panic_if(
+            o.span(),
+            quote!(::plp::__private::outcome_named(&#a::META, #name)),
+        )
     });
     // Each invocation binds every required input of its PLP (PLP0114).
     let missing = runs.iter().map(|r| {
         let a = &r.alias;
         let bound = r.bindings.iter().map(|(p, _, _)| p.to_string());
-        quote_spanned! {r.path.span()=>
-            const _: () = if let ::core::option::Option::Some(m) =
-                ::plp::__private::missing_bindings(&#a::META, &[#(#bound),*])
-            {
-                ::core::panic!("{}", m.as_str())
-            };
-        }
+        crate::diag::panic_if(
+            r.path.span(),
+            quote!(::plp::__private::missing_bindings(&#a::META, &[#(#bound),*])),
+        )
     });
     // Each binding names a parameter of the PLP (PLP0113) and a constant
     // value lies in the parameter's type (PLP0111): with a world,
@@ -1195,13 +1186,10 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
                     let mut scratch = Errors::default();
                     if let Some(n) = expr::num(v, &mut scratch) {
                         let q = crate::values::quantity_at(&n.text, n.span);
-                        out.push(quote_spanned! {n.span=>
-                            const _: () = if let ::core::option::Option::Some(m) =
-                                ::plp::__private::binding_in_range(&#a::META, #pn, #q)
-                            {
-                                ::core::panic!("{}", m.as_str())
-                            };
-                        });
+                        out.push(crate::diag::panic_if(
+                            n.span,
+                            quote!(::plp::__private::binding_in_range(&#a::META, #pn, #q)),
+                        ));
                     }
                     out
                 })

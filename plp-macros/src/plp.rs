@@ -1273,13 +1273,10 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
         found.into_iter().map(|(plp, outcome)| {
             let based = rebase(&syn::Path::from(plp));
             let name = outcome.to_string();
-            quote_spanned! {outcome.span()=>
-                const _: () = if let ::core::option::Option::Some(m) =
-                    ::plp::__private::outcome_named(&#based::__META, #name)
-                {
-                    ::core::panic!("{}", m.as_str())
-                };
-            }
+            crate::diag::panic_if(
+                outcome.span(),
+                quote!(::plp::__private::outcome_named(&#based::__META, #name)),
+            )
         })
     });
     quote! {

@@ -150,15 +150,6 @@ fn verify(attr: &syn::Attribute, errors: &mut Errors) -> Option<Verify> {
     })
 }
 
-/// `const _: () = if let Some(m) = check { panic!(m) };` at `span`.
-fn panic_if(span: proc_macro2::Span, check: TokenStream) -> TokenStream {
-    quote_spanned! {span=>
-        const _: () = if let ::core::option::Option::Some(m) = #check {
-            ::core::panic!("{}", m.as_str())
-        };
-    }
-}
-
 /// The compile-time checks across the items the system lists, each a
 /// const block spanned at the item's entry in `plps: […]` / `graphs: […]`:
 /// distinct names (PLP0104), one world (PLP0602), every PLP a graph runs or
@@ -208,7 +199,7 @@ fn cross_checks(
         for i in 0..items.len() {
             for j in 0..i {
                 let (a, b) = (&items[i], &items[j]);
-                out.push(panic_if(
+                out.push(crate::diag::panic_if(
                     a.span(),
                     quote!(::plp::__private::distinct_names(#what, #a::NAME, #b::NAME)),
                 ));
@@ -216,33 +207,33 @@ fn cross_checks(
         }
     }
     for p in plps.iter() {
-        out.push(panic_if(
+        out.push(crate::diag::panic_if(
             p.span(),
             quote!(::plp::__private::same_world("PLP", #p::NAME, #p::__META.world, #system, #world_id)),
         ));
-        out.push(panic_if(
+        out.push(crate::diag::panic_if(
             p.span(),
             quote!(::plp::__private::modules_listed(&#p::__META, &[#(#names),*], #system)),
         ));
-        out.push(panic_if(
+        out.push(crate::diag::panic_if(
             p.span(),
             quote!(::plp::__private::resources_declared(&#p::__META, #world_id, #resources)),
         ));
-        out.push(panic_if(
+        out.push(crate::diag::panic_if(
             p.span(),
             quote!(::plp::__private::plp_names_declared(&#p::__META, &#world_names)),
         ));
     }
     for g in graphs.iter() {
-        out.push(panic_if(
+        out.push(crate::diag::panic_if(
             g.span(),
             quote!(::plp::__private::same_world("control graph", #g::NAME, #g::__META.world, #system, #world_id)),
         ));
-        out.push(panic_if(
+        out.push(crate::diag::panic_if(
             g.span(),
             quote!(::plp::__private::graph_plps_listed(&#g::__META, &[#(#names),*], #system)),
         ));
-        out.push(panic_if(
+        out.push(crate::diag::panic_if(
             g.span(),
             quote!(::plp::__private::graph_names_declared(&#g::__META, &#world_names)),
         ));
