@@ -240,13 +240,10 @@ fn run_compile(args: &CompileBench) -> Result<ExitCode, Diagnostics> {
         ""
     };
     // What the measurements depend on besides the machine.
-    match crate::allocator::purge_delay() {
-        Some(ms) => eprintln!(
-            "allocator: mimalloc, {}={ms}",
-            crate::allocator::PURGE_DELAY_VAR
-        ),
-        None => eprintln!("allocator: mimalloc, default purge delay"),
-    }
+    eprintln!(
+        "allocator: mimalloc, purge delay {} ms",
+        crate::allocator::purge_delay()
+    );
     println!(
         "| family | size | automata | wall time (s) | peak memory (MB) | UPPAAL file size (MB) |{phase_header}"
     );

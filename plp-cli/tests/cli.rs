@@ -17,7 +17,7 @@ fn plp(args: &[&str]) -> (i32, String, String) {
 
 fn examples() -> Option<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/reference/plps_verification/Examples");
+        .join("../../shared/reference/plps_verification/Examples");
     dir.is_dir().then_some(dir)
 }
 

@@ -174,12 +174,12 @@ fn plp_runs_with_a_short_allocator_purge_delay_unless_told_another() {
     };
     let stderr = bench(None);
     assert!(
-        stderr.contains("allocator: mimalloc, MIMALLOC_PURGE_DELAY=30\n"),
+        stderr.contains("allocator: mimalloc, purge delay 30 ms\n"),
         "{stderr}"
     );
     let stderr = bench(Some("250"));
     assert!(
-        stderr.contains("allocator: mimalloc, MIMALLOC_PURGE_DELAY=250\n"),
+        stderr.contains("allocator: mimalloc, purge delay 250 ms\n"),
         "{stderr}"
     );
 }

@@ -4,8 +4,6 @@
 //! options. Diagnostics go to stderr with their code, location and hint;
 //! the exit status is 0 on success, 1 when a verification fails, 2 on bad input.
 
-#![forbid(unsafe_code)]
-
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -76,7 +74,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    allocator::start_with_purge_delay();
+    allocator::set_purge_delay();
     let cli = Cli::parse();
     ALL_WARNINGS.store(cli.all_warnings, Ordering::Relaxed);
     let result = match cli.command {
