@@ -11,7 +11,7 @@
 //! // build.rs
 //! # fn door() -> plp::model::System { plp::reference::door_crossing().expect("builds") }
 //! fn main() {
-//!     let path = plp::build::write_uppaal(&door(), &["Pr[<=30](<> cross_door.done)"], "door.xml")
+//!     let path = plp::build::write_uppaal(door(), &["Pr[<=30](<> cross_door.done)"], "door.xml")
 //!         .unwrap_or_else(|e| panic!("{e}"));
 //!     println!("cargo:rerun-if-changed=src/system.rs");
 //!     println!("cargo:warning=wrote {}", path.display());
@@ -21,7 +21,7 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use crate::Model;
+use crate::pipeline::{Pipeline, Source};
 use plp_core::Diagnostics;
 use plp_core::model::System;
 
@@ -56,7 +56,7 @@ impl std::error::Error for BuildError {}
 /// # Errors
 /// [`BuildError`]: no `OUT_DIR`, an invalid system or query, an I/O error.
 pub fn write_uppaal(
-    system: &System,
+    system: System,
     queries: &[&str],
     file_name: &str,
 ) -> Result<PathBuf, BuildError> {
@@ -69,7 +69,7 @@ pub fn write_uppaal(
 /// ```
 /// let dir = std::env::temp_dir().join("plp-build-doc");
 /// let system = plp::reference::door_crossing()?;
-/// let path = plp::build::write_uppaal_to(&dir, &system, &["Pr[<=30](<> cross_door.done)"], "door.xml")?;
+/// let path = plp::build::write_uppaal_to(&dir, system, &["Pr[<=30](<> cross_door.done)"], "door.xml")?;
 /// let xml = std::fs::read_to_string(&path)?;
 /// assert!(plp::uppaal::check_document(&xml).iter().all(|d| !d.is_error()));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -79,15 +79,20 @@ pub fn write_uppaal(
 /// As [`write_uppaal`].
 pub fn write_uppaal_to(
     dir: &Path,
-    system: &System,
+    system: System,
     queries: &[&str],
     file_name: &str,
 ) -> Result<PathBuf, BuildError> {
-    let model = Model::new(system, queries).map_err(BuildError::Model)?;
     std::fs::create_dir_all(dir).map_err(|e| BuildError::Write(plp_uppaal::WriteError::from(e)))?;
     let path = dir.join(file_name);
-    model
-        .write_uppaal_file(&path, &plp_uppaal::WriteOptions::default())
-        .map_err(BuildError::Write)?;
+    Pipeline::new()
+        .queries(queries.iter().copied())
+        .compile(
+            Source::System(system),
+            &path,
+            &plp_uppaal::WriteOptions::default(),
+            &mut (),
+        )
+        .map_err(BuildError::Model)?;
     Ok(path)
 }

@@ -49,10 +49,9 @@ pub use plp_macros::{control_graph, plp, system, world};
 pub mod __private;
 pub mod build;
 mod cross_item;
+pub mod pipeline;
 
-use plp_core::translate::{
-    TranslateOptions, Translation, translate_releasing_plps, translate_with,
-};
+use plp_core::translate::{Input, TranslateOptions, Translation, translate_with};
 
 /// A system translated for export and verification, with its queries.
 #[derive(Debug, Clone)]
@@ -73,53 +72,36 @@ impl Model {
     /// # Errors
     /// Diagnostics for queries that do not parse or name unknown things,
     /// and for anything translation cannot express.
-    pub fn new(system: &model::System, queries: &[&str]) -> Result<Model, Diagnostics> {
+    pub fn new<'a>(system: impl Into<Input<'a>>, queries: &[&str]) -> Result<Model, Diagnostics> {
         Model::with_options(system, queries, TranslateOptions::default())
     }
 
-    /// As [`Model::new`], with translation options.
-    ///
-    /// # Errors
-    /// As [`Model::new`].
-    pub fn with_options(
-        system: &model::System,
-        queries: &[&str],
-        options: TranslateOptions,
-    ) -> Result<Model, Diagnostics> {
-        Model::translated(&system.name, queries, options, |o| {
-            translate_with(system, o)
-        })
-    }
-
-    /// As [`Model::with_options`], freeing the system's PLPs as soon as
-    /// translation no longer needs them (see
-    /// [`translate_releasing_plps`](plp_core::translate::translate_releasing_plps)):
-    /// the model is the same, the peak memory lower for large systems.
-    /// Afterwards `system.plps` is empty.
+    /// As [`Model::new`], with translation options. A system given by value
+    /// is freed on the way (see [`Input`]): the model is the same, the peak
+    /// memory lower for large systems.
     ///
     /// # Errors
     /// As [`Model::new`].
     ///
     /// ```
-    /// let mut system = plp::reference::door_crossing().unwrap();
-    /// let plps = system.plps.len();
+    /// let system = plp::reference::door_crossing().unwrap();
     /// let query = ["Pr[<=30](<> cross_door.done)"];
-    /// let expected = plp::Model::new(&system, &query).unwrap();
-    /// let model = plp::Model::with_options_releasing_plps(&mut system, &query, Default::default())
-    ///     .unwrap();
-    /// assert!(plps > 0 && system.plps.is_empty());
-    /// assert_eq!(model.network(), expected.network());
-    /// assert_eq!(model.query_texts(), expected.query_texts());
+    /// let borrowed = plp::Model::new(&system, &query).unwrap();
+    /// let given = plp::Model::with_options(system, &query, Default::default()).unwrap();
+    /// assert_eq!(given.network(), borrowed.network());
+    /// assert_eq!(given.query_texts(), borrowed.query_texts());
     /// ```
-    pub fn with_options_releasing_plps(
-        system: &mut model::System,
+    pub fn with_options<'a>(
+        system: impl Into<Input<'a>>,
         queries: &[&str],
         options: TranslateOptions,
     ) -> Result<Model, Diagnostics> {
-        let name = system.name.clone();
-        Model::translated(&name, queries, options, |o| {
-            translate_releasing_plps(system, o)
-        })
+        let system = system.into();
+        let name = match &system {
+            Input::Borrowed(s) => s.name.clone(),
+            Input::Given(s) => s.name.clone(),
+        };
+        Model::translated(&name, queries, options, |o| translate_with(system, o))
     }
 
     /// Parses the queries, translates with `translate` (the queries' time

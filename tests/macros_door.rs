@@ -16,9 +16,9 @@ fn macros_and_builder_give_the_same_model() {
 #[test]
 fn macros_and_builder_give_the_same_ir() {
     let macros =
-        plp::translate::translate(&system::door_crossing()).unwrap_or_else(|e| panic!("{e}"));
+        plp::translate::translate(system::door_crossing()).unwrap_or_else(|e| panic!("{e}"));
     let builder = plp::translate::translate(
-        &plp::reference::door_crossing().unwrap_or_else(|e| panic!("{e}")),
+        plp::reference::door_crossing().unwrap_or_else(|e| panic!("{e}")),
     )
     .unwrap_or_else(|e| panic!("{e}"));
     let a = serde_json::to_string(&macros.network).unwrap_or_default();

@@ -278,7 +278,7 @@ fn the_exported_model_judges_on_settled_instants() {
     // The UPPAAL file carries the same encoding: `check` is urgent and
     // left on the `settle` broadcast.
     let model =
-        Model::new(&builder_system(ORDERS[0], LONGER), &[TRAP]).unwrap_or_else(|e| panic!("{e}"));
+        Model::new(builder_system(ORDERS[0], LONGER), &[TRAP]).unwrap_or_else(|e| panic!("{e}"));
     let mut out = Vec::new();
     model
         .write_uppaal(&mut out, &plp::uppaal::WriteOptions::default())

@@ -10,7 +10,7 @@ mod system;
 fn main() {
     println!("cargo:rerun-if-changed=src/system.rs");
     let door = system::door_crossing();
-    if let Err(e) = plp::build::write_uppaal(&door, system::QUERIES, "door.xml") {
+    if let Err(e) = plp::build::write_uppaal(door, system::QUERIES, "door.xml") {
         panic!("{e}");
     }
 }

@@ -18,9 +18,10 @@ use std::process::{Command, ExitCode};
 use std::time::Instant;
 
 use clap::{Args, Subcommand, ValueEnum};
+use plp::pipeline::{Observer, Source, Step};
 use plp::reference::benchmarks;
 use plp::uppaal::WriteOptions;
-use plp::{Code, Diagnostic, Diagnostics, Model};
+use plp::{Code, Diagnostic, Diagnostics};
 use serde_json::json;
 
 /// `plp bench`.
@@ -446,61 +447,68 @@ fn cpu_seconds() -> Option<f64> {
     Some((utime + stime) as f64 / 100.0)
 }
 
-/// The child: load (or build), validate, translate, write; one JSON line.
-fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
-    let t = Instant::now();
-    let (mut system, warnings) = match args.from {
-        From::Xml => {
-            let p = plp::xml::load_project_with(
-                args.dir.join("plps"),
-                args.dir.join("control_graph.xml"),
-                args.dir.join("configurations.xml"),
-                &crate::load_options(),
-            )?;
-            (p.system, p.warnings)
+/// Times the pipeline's steps and reads the peak memory after loading
+/// and after translating.
+struct StepClock {
+    last: Instant,
+    seconds: [f64; 4],
+    load_peak: Option<u64>,
+    translate_peak: Option<u64>,
+}
+
+impl Observer for StepClock {
+    fn step_done(&mut self, step: Step, _: &Diagnostics) {
+        let now = Instant::now();
+        let k = match step {
+            Step::Load => 0,
+            Step::Validate => 1,
+            Step::Translate => 2,
+            Step::Write => 3,
+        };
+        self.seconds[k] += (now - self.last).as_secs_f64();
+        self.last = now;
+        match step {
+            Step::Load => self.load_peak = peak_rss_kb(),
+            Step::Translate => self.translate_peak = peak_rss_kb(),
+            Step::Validate | Step::Write => {}
         }
-        From::Builder => match args.family {
-            FamilyName::Tree => (benchmarks::tree(args.size)?, Diagnostics::new()),
-            FamilyName::Sequence => (benchmarks::sequence(args.size)?, Diagnostics::new()),
-        },
-    };
-    let load = t.elapsed().as_secs_f64();
-    let load_peak = peak_rss_kb();
-
-    let t = Instant::now();
-    // As `plp compile` does: the loader's warnings (one per PLP in a
-    // generated system) are freed while the next step runs.
-    let found =
-        crate::background_free::while_freeing(warnings, || plp::validate::validate(&system));
-    if found.has_errors() {
-        return Err(found);
     }
-    let validate = t.elapsed().as_secs_f64();
+}
 
-    let t = Instant::now();
-    // As `plp compile` does: the PLPs are freed once their automata are built.
-    let model = Model::with_options_releasing_plps(&mut system, &[], Default::default())?;
-    let translate = t.elapsed().as_secs_f64();
-    let translate_peak = peak_rss_kb();
-
-    let t = Instant::now();
+/// The child: load (or build), validate, translate, write with the
+/// pipeline of `plp compile`; one JSON line.
+fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
+    let mut clock = StepClock {
+        last: Instant::now(),
+        seconds: [0.0; 4],
+        load_peak: None,
+        translate_peak: None,
+    };
+    let source = match args.from {
+        From::Xml => Source::OriginalFormat {
+            plp_dir: args.dir.join("plps"),
+            control_graph: args.dir.join("control_graph.xml"),
+            configurations: args.dir.join("configurations.xml"),
+        },
+        // Building is the "load" of the builder.
+        From::Builder => Source::System(match args.family {
+            FamilyName::Tree => benchmarks::tree(args.size)?,
+            FamilyName::Sequence => benchmarks::sequence(args.size)?,
+        }),
+    };
     let file = args.dir.join("system.xml");
     let options = if args.compact {
         WriteOptions::compact()
     } else {
         WriteOptions::default()
     };
-    // As `plp compile` does: the writer needs only the network, and the
-    // system is freed while it runs.
-    crate::background_free::while_freeing(system, || model.write_uppaal_file(&file, &options))
-        .map_err(|e| Diagnostics::from(e.to_diagnostic()))?;
-    let write = t.elapsed().as_secs_f64();
-
-    let file_bytes = std::fs::metadata(&file).map(|m| m.len()).unwrap_or(0);
+    let compiled =
+        crate::export::pipeline(&[], None).compile(source, &file, &options, &mut clock)?;
     let _ = std::fs::remove_file(&file);
-    let automata = model.network().stats().automata;
+    let automata = compiled.model.network().stats().automata;
     let peak = peak_rss_kb();
     let cpu = cpu_seconds();
+    let [load, validate, translate, write] = clock.seconds;
     println!(
         "{}",
         json!({
@@ -509,15 +517,15 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
             "validate_s": validate,
             "translate_s": translate,
             "write_s": write,
-            "file_bytes": file_bytes,
+            "file_bytes": compiled.file_bytes,
             "peak_rss_kb": peak,
-            "load_peak_rss_kb": load_peak,
-            "translate_peak_rss_kb": translate_peak,
+            "load_peak_rss_kb": clock.load_peak,
+            "translate_peak_rss_kb": clock.translate_peak,
             "cpu_s": cpu,
         })
     );
     // As `plp compile` does: the process ends here.
-    std::mem::forget(model);
+    std::mem::forget(compiled);
     Ok(ExitCode::SUCCESS)
 }
 

@@ -5,9 +5,10 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Args;
+use plp::Diagnostics;
+use plp::pipeline::{Observer, Pipeline, Source, Step};
 use plp::translate::{RuntimeEncoding, TranslateOptions};
 use plp::uppaal::WriteOptions;
-use plp::{Diagnostics, Model};
 
 use crate::source::SourceArgs;
 
@@ -76,71 +77,63 @@ pub struct CompileArgs {
 
 /// Runs `plp export`.
 pub fn run(args: &ExportArgs) -> Result<ExitCode, Diagnostics> {
-    write(&args.source, &args.output)
+    write(args.source.source()?, &args.output)
 }
 
 /// Runs `plp compile`.
 pub fn run_compile(args: &CompileArgs) -> Result<ExitCode, Diagnostics> {
-    let source = SourceArgs {
-        example: None,
-        inputs: vec![
-            args.plp_dir.clone(),
-            args.control_graph.clone(),
-            args.configurations.clone(),
-        ],
+    let source = Source::OriginalFormat {
+        plp_dir: args.plp_dir.clone(),
+        control_graph: args.control_graph.clone(),
+        configurations: args.configurations.clone(),
     };
-    write(&source, &args.output)
+    write(source, &args.output)
 }
 
-fn write(source: &SourceArgs, out: &OutputArgs) -> Result<ExitCode, Diagnostics> {
+/// The pipeline of a command: its queries and translation options, and
+/// how it loads the original format.
+pub fn pipeline(queries: &[String], discretise: Option<u32>) -> Pipeline {
+    Pipeline::new()
+        .load_options(crate::load_options())
+        .translate_options(TranslateOptions {
+            runtime: match discretise {
+                Some(k) => RuntimeEncoding::Discretised { windows: k.max(1) },
+                None => RuntimeEncoding::Exact,
+            },
+            query_times: Vec::new(),
+        })
+        .queries(queries)
+}
+
+/// Prints the warnings of each step as soon as it ends.
+pub struct PrintWarnings;
+
+impl Observer for PrintWarnings {
+    fn step_done(&mut self, _: Step, warnings: &Diagnostics) {
+        if !warnings.is_empty() {
+            crate::print_diagnostics(warnings);
+        }
+    }
+}
+
+fn write(source: Source, out: &OutputArgs) -> Result<ExitCode, Diagnostics> {
     let started = Instant::now();
-    let mut loaded = source.load()?;
-    // Printed, then freed while the system is translated: a generated
-    // system can carry a warning per PLP.
-    let warnings = std::mem::take(&mut loaded.warnings);
-    if !warnings.is_empty() {
-        crate::print_diagnostics(&warnings);
-    }
-    let windows = out
-        .discretise
-        .or(loaded.windows.filter(|_| out.discretise.is_some()));
-    let options = TranslateOptions {
-        runtime: match windows {
-            Some(k) => RuntimeEncoding::Discretised { windows: k.max(1) },
-            None => RuntimeEncoding::Exact,
-        },
-        query_times: Vec::new(),
-    };
-    let queries: Vec<&str> = out.queries.iter().map(String::as_str).collect();
-    let system = &loaded.system;
-    let counts = format!(
-        "{} PLPs, {} control nodes",
-        system.plps.len(),
-        system.graphs.iter().map(|g| g.nodes.len()).sum::<usize>()
-    );
-    // The PLPs are freed as soon as their automata are built.
-    let model = crate::background_free::while_freeing(warnings, || {
-        Model::with_options_releasing_plps(&mut loaded.system, &queries, options)
-    })?;
-    if !model.translation.warnings.is_empty() {
-        crate::print_diagnostics(&model.translation.warnings);
-    }
-    // The system is not needed any more: it is freed while the writer runs.
-    crate::background_free::while_freeing(loaded, || {
-        model.write_uppaal_file(&out.output, &out.write_options())
-    })
-    .map_err(|e| Diagnostics::from(e.to_diagnostic()))?;
-    let size = std::fs::metadata(&out.output).map(|m| m.len()).unwrap_or(0);
-    println!("{counts}");
-    println!("{}", model.summary());
+    let compiled = pipeline(&out.queries, out.discretise).compile(
+        source,
+        &out.output,
+        &out.write_options(),
+        &mut PrintWarnings,
+    )?;
+    println!("{} PLPs, {} control nodes", compiled.plps, compiled.nodes);
+    println!("{}", compiled.model.summary());
     println!(
         "wrote {} ({:.1} MB, {} queries) in {:.2} s",
         out.output.display(),
-        size as f64 / 1e6,
-        model.queries.len(),
+        compiled.file_bytes as f64 / 1e6,
+        compiled.model.queries.len(),
         started.elapsed().as_secs_f64()
     );
     // The process ends here: freeing a large network item by item only costs time.
-    std::mem::forget(model);
+    std::mem::forget(compiled);
     Ok(ExitCode::SUCCESS)
 }

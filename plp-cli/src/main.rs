@@ -10,7 +10,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use clap::{Parser, Subcommand};
 
 mod allocator;
-mod background_free;
 mod bench;
 mod bench_verify;
 mod export;

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use plp::model::System;
+use plp::pipeline::Source;
 use plp::reference::{self, benchmarks};
 use plp::{Code, Diagnostic, Diagnostics};
 
@@ -23,24 +24,11 @@ pub struct SourceArgs {
     pub inputs: Vec<PathBuf>,
 }
 
-/// A loaded system and the warnings found while loading it.
-pub struct Loaded {
-    pub system: System,
-    pub warnings: Diagnostics,
-    /// Discretisation windows suggested by the inputs' settings.
-    pub windows: Option<u32>,
-}
-
 impl SourceArgs {
-    /// Loads the system, validating it.
-    pub fn load(&self) -> Result<Loaded, Diagnostics> {
+    /// The system these arguments name, for the pipeline.
+    pub fn source(&self) -> Result<Source, Diagnostics> {
         if let Some(name) = &self.example {
-            let system = built_in(name)?;
-            return Ok(Loaded {
-                system,
-                warnings: Diagnostics::new(),
-                windows: None,
-            });
+            return Ok(Source::System(built_in(name)?));
         }
         let [dir, graph, config] = self.inputs.as_slice() else {
             return Err(Diagnostics::from(
@@ -50,17 +38,10 @@ impl SourceArgs {
                     )),
             ));
         };
-        let project = plp::xml::load_project_with(dir, graph, config, &crate::load_options())?;
-        // The loader's warnings, then validation's findings.
-        let mut warnings = project.warnings;
-        warnings.append(plp::validate::validate(&project.system));
-        if warnings.has_errors() {
-            return Err(warnings);
-        }
-        Ok(Loaded {
-            system: project.system,
-            warnings,
-            windows: Some(project.settings.discretisation_intervals),
+        Ok(Source::OriginalFormat {
+            plp_dir: dir.clone(),
+            control_graph: graph.clone(),
+            configurations: config.clone(),
         })
     }
 }

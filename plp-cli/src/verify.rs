@@ -5,9 +5,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use plp::translate::{RuntimeEncoding, TranslateOptions};
 use plp::verify::{CheckResult, Options};
-use plp::{Code, Diagnostic, Diagnostics, Model};
+use plp::{Code, Diagnostic, Diagnostics};
 
 use crate::source::SourceArgs;
 
@@ -140,23 +139,11 @@ fn json(result: &CheckResult) -> String {
 
 /// Runs `plp verify`.
 pub fn run(args: &VerifyArgs) -> Result<ExitCode, Diagnostics> {
-    let loaded = args.source.load()?;
-    if !loaded.warnings.is_empty() {
-        crate::print_diagnostics(&loaded.warnings);
-    }
+    let source = args.source.source()?;
     let texts = args.query_texts()?;
-    let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
-    let options = TranslateOptions {
-        runtime: match args.discretise {
-            Some(k) => RuntimeEncoding::Discretised { windows: k.max(1) },
-            None => RuntimeEncoding::Exact,
-        },
-        query_times: Vec::new(),
-    };
-    let model = Model::with_options(&loaded.system, &refs, options)?;
-    if !model.translation.warnings.is_empty() {
-        crate::print_diagnostics(&model.translation.warnings);
-    }
+    let model = crate::export::pipeline(&texts, args.discretise)
+        .model(source, &mut crate::export::PrintWarnings)?
+        .model;
     let opts = args.options();
     let progress = std::io::stderr().is_terminal() && !args.json;
     let mut failed = false;

@@ -396,7 +396,7 @@ fn instances_renaming_elements_alike_share_a_template_only_with_each_other() {
     assert!(written_with(&net, &no_comments) == written_with(&plain, &no_comments));
     // Grouped without reading their tables: only the shared template's
     // representative (`second`) has its renamed tables built.
-    let fresh = plp_core::translate::translate(&one_plp_run_twice())
+    let fresh = plp_core::translate::translate(one_plp_run_twice())
         .expect("translates")
         .network;
     written(&fresh, true);

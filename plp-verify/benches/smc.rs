@@ -17,7 +17,7 @@ use plp_verify::{Checker, fixtures, throughput};
 fn chains(c: &mut Criterion) {
     let mut g = c.benchmark_group("simulate");
     g.sample_size(10);
-    let translated = plp_core::translate::translate(&benchmarks::sequence(700).unwrap())
+    let translated = plp_core::translate::translate(benchmarks::sequence(700).unwrap())
         .unwrap()
         .network;
     let cases = [

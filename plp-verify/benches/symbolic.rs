@@ -29,7 +29,7 @@ fn tree(c: &mut Criterion) {
     let mut g = c.benchmark_group("symbolic_tree");
     g.sample_size(10);
     for h in [4u32, 6, 8] {
-        let t = translate(&benchmarks::tree(h).unwrap()).unwrap();
+        let t = translate(benchmarks::tree(h).unwrap()).unwrap();
         let q = format!("E<> {}.main_done", benchmarks::tree_last_achieve_false(h));
         for order in [Order::Bfs, Order::Dfs] {
             g.bench_function(format!("h{h}_{order:?}"), |b| {
@@ -49,7 +49,7 @@ fn sequence(c: &mut Criterion) {
     let mut g = c.benchmark_group("symbolic_sequence");
     g.sample_size(10);
     for n in [700u32, 5600] {
-        let t = translate(&benchmarks::sequence(n).unwrap()).unwrap();
+        let t = translate(benchmarks::sequence(n).unwrap()).unwrap();
         for order in [Order::Bfs, Order::Dfs] {
             g.bench_function(format!("n{n}_{order:?}"), |b| {
                 b.iter(|| check(&t.network, "E<> node_sequential_00001.done", order, true))

@@ -12,7 +12,7 @@ fn lower(t: &plp_core::translate::Translation, q: &str) -> Query {
 
 #[test]
 fn sequence_reaches_its_end_in_both_orders() {
-    let t = translate(&benchmarks::sequence(10).expect("builds")).expect("translates");
+    let t = translate(benchmarks::sequence(10).expect("builds")).expect("translates");
     for order in [Order::Bfs, Order::Dfs] {
         let r = SymbolicChecker::new(&t.network)
             .order(order)
@@ -31,7 +31,7 @@ fn sequence_reaches_its_end_in_both_orders() {
 
 #[test]
 fn tree_reaches_direction_one_and_the_last_leaf() {
-    let t = translate(&benchmarks::tree(2).expect("builds")).expect("translates");
+    let t = translate(benchmarks::tree(2).expect("builds")).expect("translates");
     let last = benchmarks::tree_last_achieve_false(2);
     for q in [
         "E<> direction == 1".to_owned(),
@@ -56,7 +56,7 @@ fn tree_reaches_direction_one_and_the_last_leaf() {
 /// and the tree's scripts always finish their maintain successfully.
 #[test]
 fn tree_unreachable_location_and_invariants() {
-    let t = translate(&benchmarks::tree(2).expect("builds")).expect("translates");
+    let t = translate(benchmarks::tree(2).expect("builds")).expect("translates");
     let last = benchmarks::tree_last_achieve_false(2);
     let c = SymbolicChecker::new(&t.network);
     let r = c
@@ -69,7 +69,7 @@ fn tree_unreachable_location_and_invariants() {
     assert_eq!(r.satisfied, Some(true), "{r}");
     // The sequence: a PLP's collision failure is a trap, so the script can stop
     // there and `done` is not inevitable.
-    let s = translate(&benchmarks::sequence(3).expect("builds")).expect("translates");
+    let s = translate(benchmarks::sequence(3).expect("builds")).expect("translates");
     let r = SymbolicChecker::new(&s.network)
         .check_str("A<> node_sequential_00001.done")
         .expect("checks");

@@ -73,7 +73,7 @@ fn location_queries(net: &Network, only: Option<&[&str]>) -> Vec<String> {
 #[test]
 fn tree_verdicts_agree() {
     for h in 1..=2 {
-        let t = translate(&benchmarks::tree(h).expect("builds")).expect("translates");
+        let t = translate(benchmarks::tree(h).expect("builds")).expect("translates");
         let mut qs = location_queries(&t.network, None);
         qs.extend(
             [
@@ -93,7 +93,7 @@ fn tree_verdicts_agree() {
     }
     // H = 3, 4: the last leaf, the path to it and the variables.
     for h in 3..=4 {
-        let t = translate(&benchmarks::tree(h).expect("builds")).expect("translates");
+        let t = translate(benchmarks::tree(h).expect("builds")).expect("translates");
         let last = benchmarks::tree_last_achieve_false(h);
         let mut qs = vec![
             format!("E<> {last}.main_done"),
@@ -119,7 +119,7 @@ fn tree_reduction_is_large_and_linear() {
     let mut per_leaf = Vec::new();
     let mut ratios: Vec<f64> = Vec::new();
     for h in 2..=6 {
-        let t = translate(&benchmarks::tree(h).expect("builds")).expect("translates");
+        let t = translate(benchmarks::tree(h).expect("builds")).expect("translates");
         let q = format!("E<> {}.main_done", benchmarks::tree_last_achieve_false(h));
         let (red, full) = agree(&t.network, &q);
         println!("H={h}: {red} states with the reduction, {full} without");
@@ -147,7 +147,7 @@ fn tree_reduction_is_large_and_linear() {
 #[test]
 fn sequence_verdicts_agree() {
     for n in 1..=4 {
-        let t = translate(&benchmarks::sequence(n).expect("builds")).expect("translates");
+        let t = translate(benchmarks::sequence(n).expect("builds")).expect("translates");
         let mut qs = location_queries(&t.network, None);
         qs.extend(
             [
@@ -188,7 +188,7 @@ fn door_verdicts_agree() {
 /// Goals with a negative `deadlock` and liveness queries are explored in full.
 #[test]
 fn reduction_switched_off_where_it_does_not_apply() {
-    let t = translate(&benchmarks::tree(2).expect("builds")).expect("translates");
+    let t = translate(benchmarks::tree(2).expect("builds")).expect("translates");
     let net = &t.network;
     let r = run(net, "E<> !deadlock && direction == 1", Order::Bfs, true);
     assert!(!r.reduction && r.states_reduced == 0, "{r}");

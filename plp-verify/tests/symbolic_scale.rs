@@ -25,11 +25,11 @@ fn scale_targets() {
     let started = std::time::Instant::now();
     let (net, query) = if which == "seq" {
         let n: u32 = env("SYM_N", "90000").parse().unwrap_or(90_000);
-        let t = translate(&benchmarks::sequence(n).expect("builds")).expect("translates");
+        let t = translate(benchmarks::sequence(n).expect("builds")).expect("translates");
         (t.network, "E<> node_sequential_00001.done".to_owned())
     } else {
         let h: u32 = env("SYM_H", "13").parse().unwrap_or(13);
-        let t = translate(&benchmarks::tree(h).expect("builds")).expect("translates");
+        let t = translate(benchmarks::tree(h).expect("builds")).expect("translates");
         let q = if which == "dir" {
             "E<> direction == 1".to_owned()
         } else {

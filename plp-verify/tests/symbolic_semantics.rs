@@ -237,7 +237,7 @@ fn doubles_in_clock_constraints_are_rejected() {
 
 #[test]
 fn limits_end_with_partial_statistics() {
-    let t = translate(&plp_core::reference::benchmarks::sequence(50).expect("builds"))
+    let t = translate(plp_core::reference::benchmarks::sequence(50).expect("builds"))
         .expect("translates");
     let r = SymbolicChecker::new(&t.network)
         .max_states(20)
@@ -275,7 +275,7 @@ fn door_with_hold(hold: f64) -> plp_core::model::System {
 #[test]
 fn door_and_key_reaches_the_target_on_all_paths_only_with_25_01() {
     for (hold, expected) in [(25.01, true), (25.0, false)] {
-        let t = translate(&door_with_hold(hold)).expect("translates");
+        let t = translate(door_with_hold(hold)).expect("translates");
         let q: Query = "A<> robot_location == at_b_target".parse().expect("parses");
         let q = t.lower_query(&q).expect("lowers");
         let r = SymbolicChecker::new(&t.network)

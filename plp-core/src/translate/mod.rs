@@ -17,8 +17,10 @@
 //! depend on the number of threads. (A PLP that declares a variable of its own,
 //! the sample of an exact normal, gamma or lognormal runtime, is built again
 //! in order, so that its variable keeps its place.) Node automata read only
-//! what the PLPs' translation recorded about them, so
-//! [`translate_releasing_plps`] can free the PLPs before building them.
+//! what the PLPs' translation recorded about them, so a system given by
+//! value ([`Input::Given`]) has its PLPs freed before they are built. The
+//! globals are named once: every name the network's locations can have is
+//! known from the model before ([`location_names`]).
 //!
 //! # Numbers
 //!
@@ -222,6 +224,7 @@ use crate::model::{
 
 mod emit;
 mod graph;
+mod location_names;
 mod lower;
 mod names;
 mod node_locations;
@@ -260,6 +263,32 @@ pub struct Translation {
     names: query::QueryNames,
 }
 
+/// A system to translate: borrowed, or given. A given system is freed as
+/// translation goes: its PLPs once their automata are built and every
+/// global is named (before the control nodes' automata are built: for a
+/// system of many PLPs the peak memory is lower by about their size), the
+/// rest on the thread pool once the network is built. The translation is
+/// the same either way.
+#[derive(Debug)]
+pub enum Input<'a> {
+    /// A system the caller keeps.
+    Borrowed(&'a System),
+    /// A system translation may free.
+    Given(System),
+}
+
+impl<'a> From<&'a System> for Input<'a> {
+    fn from(system: &'a System) -> Input<'a> {
+        Input::Borrowed(system)
+    }
+}
+
+impl From<System> for Input<'static> {
+    fn from(system: System) -> Input<'static> {
+        Input::Given(system)
+    }
+}
+
 /// Translates a system with default options.
 ///
 /// # Errors
@@ -273,50 +302,39 @@ pub struct Translation {
 /// assert_eq!(t.network.automata().len(), 4);
 /// assert_eq!(t.scales.time, 1);
 /// ```
-pub fn translate(system: &System) -> Result<Translation, Diagnostics> {
+pub fn translate<'a>(system: impl Into<Input<'a>>) -> Result<Translation, Diagnostics> {
     translate_with(system, &TranslateOptions::default())
 }
 
-/// Translates a system.
-///
-/// # Errors
-/// As [`translate`].
-pub fn translate_with(
-    system: &System,
-    options: &TranslateOptions,
-) -> Result<Translation, Diagnostics> {
-    translate_attempts(system, ModelPlps::Borrowed(&system.plps), options)
-}
-
-/// Translates a system as [`translate_with`] does, and frees its PLPs as
-/// soon as translation no longer needs them: once their automata are built
-/// and every global is named, before the control nodes' automata are
-/// built. The translation is the same; for a system of many PLPs the peak
-/// memory is lower by about their size. Afterwards `system.plps` is empty
-/// (the rest of the system is left as it was).
-///
-/// The PLPs are kept to the end when another attempt at naming might need
-/// them: when a global is named like a location (a variable `idle`, or
-/// `running_3`), it is renamed and everything is translated again.
+/// Translates a system (see [`Input`] for a system given by value).
 ///
 /// # Errors
 /// As [`translate`].
 ///
 /// ```
 /// use plp_core::reference::benchmarks;
-/// use plp_core::translate::{translate, translate_releasing_plps};
-/// let mut system = benchmarks::sequence(3).unwrap();
-/// let expected = translate(&system).unwrap();
-/// let t = translate_releasing_plps(&mut system, &Default::default()).unwrap();
-/// assert!(system.plps.is_empty());
-/// assert_eq!(t.network, expected.network);
+/// use plp_core::translate::translate_with;
+/// let system = benchmarks::sequence(3).unwrap();
+/// let borrowed = translate_with(&system, &Default::default()).unwrap();
+/// // Given by value, the system is freed on the way; the result is the same.
+/// let given = translate_with(system, &Default::default()).unwrap();
+/// assert_eq!(given.network, borrowed.network);
 /// ```
-pub fn translate_releasing_plps(
-    system: &mut System,
+pub fn translate_with<'a>(
+    system: impl Into<Input<'a>>,
     options: &TranslateOptions,
 ) -> Result<Translation, Diagnostics> {
-    let plps = std::mem::take(&mut system.plps);
-    translate_attempts(system, ModelPlps::Owned(plps), options)
+    match system.into() {
+        Input::Borrowed(system) => {
+            translate_parts(system, ModelPlps::Borrowed(&system.plps), options)
+        }
+        Input::Given(mut system) => {
+            let plps = std::mem::take(&mut system.plps);
+            let t = translate_parts(&system, ModelPlps::Owned(plps), options);
+            rayon::spawn(move || drop(system));
+            t
+        }
+    }
 }
 
 /// The PLPs a translation reads: the system's own, or taken from it (and
@@ -324,15 +342,13 @@ pub fn translate_releasing_plps(
 enum ModelPlps<'a> {
     Borrowed(&'a [Plp]),
     Owned(Vec<Plp>),
-    Released,
 }
 
 impl ModelPlps<'_> {
-    fn get(&self) -> Option<&[Plp]> {
+    fn get(&self) -> &[Plp] {
         match self {
-            ModelPlps::Borrowed(p) => Some(p),
-            ModelPlps::Owned(p) => Some(p),
-            ModelPlps::Released => None,
+            ModelPlps::Borrowed(p) => p,
+            ModelPlps::Owned(p) => p,
         }
     }
 
@@ -340,57 +356,29 @@ impl ModelPlps<'_> {
     /// takes a while; a job left to the pool or a thread of its own would
     /// still be freeing them while the node automata are built);
     /// borrowed ones are left alone.
-    fn release(&mut self) {
+    fn release(self) {
         if let ModelPlps::Owned(p) = self {
-            let p = std::mem::take(p);
-            *self = ModelPlps::Released;
             p.into_par_iter().with_min_len(RUN_CHUNK).for_each(drop);
         }
     }
 }
 
-/// Translates, naming the globals again when a model name equals a
-/// location name of the network (a variable called `main`): the first
-/// attempt finds such names, the next avoids them. The network is
-/// validated only once the names are settled: an attempt with a clash is
-/// ill-formed on purpose.
-fn translate_attempts(
+/// Translates `system` whose PLPs are `plps` (the system's own, or taken
+/// from it): the globals (named avoiding every name the network's
+/// locations can have, [`location_names`]), the PLP automata, then,
+/// the PLPs released, the control nodes' automata.
+fn translate_parts(
     system: &System,
-    mut plps: ModelPlps<'_>,
+    plps: ModelPlps<'_>,
     options: &TranslateOptions,
 ) -> Result<Translation, Diagnostics> {
-    const ATTEMPTS: usize = 3;
-    let mut avoid = HashSet::default();
-    let mut attempt = 1;
-    loop {
-        let Some(model_plps) = plps.get() else {
-            return Err(Diagnostics::from(Diagnostic::error(
-                Code::TranslateExpr,
-                "translation needed the PLPs again after freeing them (a bug in plp: please report it)",
-            )));
-        };
-        let built = Ctx::new(system, model_plps, options, avoid.clone())
-            .build_plps(model_plps, &system.graphs);
-        if !built.plps_needed_again() {
-            plps.release();
-        }
-        let t = built.finish()?;
-        let clashes = if attempt == ATTEMPTS {
-            HashSet::default()
-        } else {
-            t.location_name_clashes()
-        };
-        if clashes.is_empty() {
-            return t.validated();
-        }
-        avoid.extend(clashes);
-        attempt += 1;
-    }
+    let model_plps = plps.get();
+    let locations = location_names::LocationNames::of(model_plps, options.runtime);
+    let built =
+        Ctx::new(system, model_plps, options, locations).build_plps(model_plps, &system.graphs);
+    plps.release();
+    built.finish()?.validated()
 }
-
-/// Automata with more locations than this have their locations checked for
-/// clashes in parallel parts.
-const LARGE_AUTOMATON: usize = 4096;
 
 /// PLP and node automata are built, and alike ones shared, in chunks of
 /// this many.
@@ -468,28 +456,6 @@ impl Translation {
             return Err(out);
         }
         Ok(self)
-    }
-
-    fn location_name_clashes(&self) -> HashSet<String> {
-        let net = &self.network;
-        let clash = |l: &str| net.lookup(l).map(|_| l.to_string());
-        // Automata are checked in parallel, and the locations of a large
-        // one (a sequence's launcher) in parallel parts of their own; the
-        // result is a set, so the order of the checks does not matter. An
-        // instance has its base's location names: the base is checked.
-        let (large, small): (Vec<&ir::Automaton>, Vec<&ir::Automaton>) = net
-            .automata()
-            .iter()
-            .filter(|a| net.base_of(a).is_none())
-            .partition(|a| a.location_count() > LARGE_AUTOMATON);
-        let mut found: HashSet<String> = small
-            .par_iter()
-            .flat_map_iter(|a| a.location_names().filter_map(clash))
-            .collect();
-        for a in large {
-            found.par_extend(a.locations().par_iter().filter_map(|l| clash(l.name())));
-        }
-        found
     }
 }
 
@@ -650,7 +616,7 @@ impl<'s> Ctx<'s> {
         system: &'s System,
         model_plps: &[Plp],
         options: &'s TranslateOptions,
-        avoid: HashSet<String>,
+        locations: location_names::LocationNames,
     ) -> Ctx<'s> {
         Ctx {
             shared: Shared {
@@ -668,7 +634,7 @@ impl<'s> Ctx<'s> {
                 settle: None,
             },
             net: Network::new(),
-            alloc: NameAllocator::avoiding(avoid),
+            alloc: NameAllocator::avoiding(locations),
             watched: HashSet::default(),
             diags: Diagnostics::new(),
             node_auts: HashMap::default(),
@@ -1444,21 +1410,6 @@ struct PlpsBuilt<'s, 'g> {
 }
 
 impl<'g> PlpsBuilt<'_, 'g> {
-    /// Whether another attempt might be needed (a global name equals a
-    /// location name, see [`translate_attempts`]), and with it the PLPs:
-    /// a global is named like a location of a PLP automaton, or could be
-    /// named like a location of a node automaton (whose location names are
-    /// all of the forms in [`node_locations`]).
-    fn plps_needed_again(&self) -> bool {
-        let alloc = &self.cx.alloc;
-        alloc.any_name(node_locations::NodeLocation::could_name)
-            || self
-                .plp_automata
-                .par_iter()
-                .filter(|a| a.instance_of().is_none())
-                .any(|a| a.location_names().any(|l| alloc.is_taken(l)))
-    }
-
     /// Builds the control nodes' automata (the PLP automata enter the
     /// network meanwhile) and ends the translation.
     fn finish(self) -> Result<Translation, Diagnostics> {

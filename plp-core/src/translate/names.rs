@@ -2,8 +2,9 @@
 //!
 //! UPPAAL has one namespace for variables, constants, clocks, channels and
 //! processes, and location names must differ from all of them. Model names
-//! are kept where possible; a name that is taken, reserved, or equal to a
-//! location name used in the network gets a numeric suffix (`main_1`). The
+//! are kept where possible; a name that is taken, reserved, or one the
+//! network's locations can have ([`LocationNames`], known from the model
+//! before any name is claimed) gets a numeric suffix (`main_1`). The
 //! mapping back to the model is kept by translation, so queries keep using the
 //! model's names.
 //!
@@ -19,7 +20,8 @@
 use hashbrown::HashTable;
 use rayon::prelude::*;
 
-use crate::hash::{HashSet, hash_str as hash};
+use super::location_names::LocationNames;
+use crate::hash::hash_str as hash;
 use crate::ir::{is_reserved, is_word_byte};
 
 /// Batches smaller than this are claimed one by one (the parallel check
@@ -78,7 +80,8 @@ pub(crate) struct NameAllocator {
     /// The names handed out, one after the other in one text (no
     /// allocation per name).
     names: Names,
-    avoid: HashSet<String>,
+    /// The names the network's locations can have.
+    locations: LocationNames,
 }
 
 /// Names stored end to end.
@@ -126,13 +129,12 @@ impl Names {
 }
 
 impl NameAllocator {
-    /// An allocator that also avoids the given names (location names found
-    /// by an earlier attempt).
-    pub fn avoiding(avoid: HashSet<String>) -> NameAllocator {
+    /// An allocator that also avoids the names locations can have.
+    pub fn avoiding(locations: LocationNames) -> NameAllocator {
         NameAllocator {
             taken: HashTable::new(),
             names: Names::default(),
-            avoid,
+            locations,
         }
     }
 
@@ -171,9 +173,9 @@ impl NameAllocator {
         }
     }
 
-    /// Whether an identifier is reserved or to be avoided.
+    /// Whether an identifier is reserved or a location's.
     fn blocked(&self, name: &str) -> bool {
-        is_reserved(name) || (!self.avoid.is_empty() && self.avoid.contains(name))
+        is_reserved(name) || self.locations.could_name(name)
     }
 
     /// Claims a prepared name: afterwards it holds the identifier handed
@@ -302,14 +304,6 @@ impl NameAllocator {
             .find(hash(name), |&k| self.names.get(k) == name)
             .is_some()
     }
-
-    /// Whether some name handed out satisfies `test` (the names are
-    /// tested in parallel, in no particular order).
-    pub fn any_name(&self, test: impl Fn(&str) -> bool + Sync) -> bool {
-        (0..self.names.ends.len())
-            .into_par_iter()
-            .any(|k| test(self.names.get(k)))
-    }
 }
 
 #[cfg(test)]
@@ -318,7 +312,7 @@ mod tests {
 
     #[test]
     fn suffixes_on_collision_and_reserved_words() {
-        let mut n = NameAllocator::avoiding(["main".to_string()].into_iter().collect());
+        let mut n = NameAllocator::avoiding(LocationNames::only(&["main"]));
         assert_eq!(n.claim("door_open"), "door_open");
         assert_eq!(n.claim("door_open"), "door_open_1");
         assert_eq!(n.claim("main"), "main_1");
@@ -347,7 +341,7 @@ mod tests {
     /// Claims `wanted` one by one on a fresh allocator that first claims
     /// `before` and avoids `avoid`.
     fn one_by_one(before: &[String], avoid: &[&str], wanted: &[String]) -> Vec<String> {
-        let mut n = NameAllocator::avoiding(avoid.iter().map(|s| s.to_string()).collect());
+        let mut n = NameAllocator::avoiding(LocationNames::only(avoid));
         for b in before {
             n.claim(b.as_str());
         }
@@ -356,7 +350,7 @@ mod tests {
 
     /// The same as a batch, and what the next claims of every name give.
     fn batched(before: &[String], avoid: &[&str], wanted: &[String]) -> (Vec<String>, Vec<String>) {
-        let mut n = NameAllocator::avoiding(avoid.iter().map(|s| s.to_string()).collect());
+        let mut n = NameAllocator::avoiding(LocationNames::only(avoid));
         for b in before {
             n.claim(b.as_str());
         }
@@ -440,7 +434,7 @@ mod tests {
             (vec![], vec!["p42", "main"], base.clone()),
         ];
         for (before, avoid, wanted) in &cases {
-            let mut n = NameAllocator::avoiding(avoid.iter().map(|s| s.to_string()).collect());
+            let mut n = NameAllocator::avoiding(LocationNames::only(avoid));
             for b in before {
                 n.claim(b.as_str());
             }

@@ -1,12 +1,9 @@
 //! The location names of control-node automata, in one place.
 //!
 //! The node automata take every location name from [`NodeLocation`], and
-//! [`NodeLocation::could_name`] tells whether a name is of that form. So,
-//! once the globals are named and before any node automaton is built,
-//! translation knows whether a global could clash with a node location
-//! (which would make it name the globals again): when none could, the
-//! PLPs are no longer needed for the rest of the translation (see
-//! [`super::translate_releasing_plps`]).
+//! [`NodeLocation::could_name`] tells whether a name is of that form: so
+//! the globals, named before any automaton is built, can avoid them (see
+//! [`super::location_names`]).
 
 use std::borrow::Cow;
 

@@ -3,9 +3,7 @@
 
 use plp_core::ir::{Automaton, Edge, LocationKind, Network, Node, updates_to_uppaal};
 use plp_core::prelude::*;
-use plp_core::translate::{
-    TranslateOptions, Translation, translate, translate_releasing_plps, translate_with,
-};
+use plp_core::translate::{TranslateOptions, Translation, translate, translate_with};
 
 /// Checks that two translations built the same network, declarations
 /// included (compared as JSON and as UPPAAL text).
@@ -19,8 +17,8 @@ pub fn assert_same_network(a: &Translation, b: &Translation) {
 }
 
 /// Translates under a one-thread and a four-thread pool, and once more
-/// freeing the PLPs early ([`translate_releasing_plps`]); checks that the
-/// networks and warnings are the same, and gives the four-thread translation.
+/// given by value (its PLPs freed on the way); checks that the networks and
+/// warnings are the same, and gives the four-thread translation.
 pub fn same_every_way(system: &System) -> Translation {
     let pool = |n| {
         rayon::ThreadPoolBuilder::new()
@@ -31,10 +29,8 @@ pub fn same_every_way(system: &System) -> Translation {
     let a = pool(1).install(|| translate(system)).expect("translates");
     let b = pool(4).install(|| translate(system)).expect("translates");
     assert_same_network(&a, &b);
-    let mut taken = system.clone();
-    let c = translate_releasing_plps(&mut taken, &TranslateOptions::default())
-        .expect("translates when releasing the PLPs");
-    assert!(taken.plps.is_empty(), "the PLPs were taken");
+    let c = translate_with(system.clone(), &TranslateOptions::default())
+        .expect("translates when given by value");
     assert_same_network(&b, &c);
     assert_eq!(b.warnings.to_string(), c.warnings.to_string());
     assert_eq!(b.scales, c.scales);

@@ -1114,7 +1114,7 @@ mod tests {
     #[test]
     fn the_graph_busy_counter_is_safe() {
         let t = plp_core::translate::translate(
-            &plp_core::reference::benchmarks::tree(2).expect("builds"),
+            plp_core::reference::benchmarks::tree(2).expect("builds"),
         )
         .expect("translates");
         let sys = System::compile(&t.network, &[]).expect("compiles");
