@@ -146,70 +146,10 @@ const fn contains(list: &[&str], s: &str) -> bool {
     false
 }
 
-/// The longest name "did you mean" compares.
-const MAX_WORD: usize = 64;
-
-/// The Levenshtein distance of two byte strings (`usize::MAX` for names
-/// longer than [`MAX_WORD`]).
-const fn distance(a: &[u8], b: &[u8]) -> usize {
-    if a.len() > MAX_WORD || b.len() > MAX_WORD {
-        return usize::MAX;
-    }
-    let mut prev = [0usize; MAX_WORD + 1];
-    let mut cur = [0usize; MAX_WORD + 1];
-    let mut j = 0;
-    while j <= b.len() {
-        prev[j] = j;
-        j += 1;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        cur[0] = i + 1;
-        let mut j = 0;
-        while j < b.len() {
-            let sub = prev[j] + if a[i] == b[j] { 0 } else { 1 };
-            let del = prev[j + 1] + 1;
-            let ins = cur[j] + 1;
-            let mut m = sub;
-            if del < m {
-                m = del;
-            }
-            if ins < m {
-                m = ins;
-            }
-            cur[j + 1] = m;
-            j += 1;
-        }
-        let mut k = 0;
-        while k <= b.len() {
-            prev[k] = cur[k];
-            k += 1;
-        }
-        i += 1;
-    }
-    prev[b.len()]
-}
-
-/// The candidate closest to `word`, if it is close enough to be a typo (the
-/// rule of the macros' own "did you mean").
+/// The candidate to suggest for `word`: plp's one "did you mean" rule
+/// ([`plp_core::suggest`]), which const evaluation can run.
 const fn suggest<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
-    let mut limit = word.len() / 3;
-    if limit < 1 {
-        limit = 1;
-    }
-    limit += 1;
-    let mut best: Option<&str> = None;
-    let mut best_d = usize::MAX;
-    let mut i = 0;
-    while i < candidates.len() {
-        let d = distance(word.as_bytes(), candidates[i].as_bytes());
-        if d <= limit && d < best_d {
-            best = Some(candidates[i]);
-            best_d = d;
-        }
-        i += 1;
-    }
-    best
+    plp_core::suggest::closest(word, candidates)
 }
 
 /// A world as `#[plp::world]` identifies it: its name, and an identity that
@@ -779,7 +719,7 @@ const fn suggest_in<'a>(word: &str, lists: &[&[&'a str]]) -> Option<&'a str> {
     let mut i = 0;
     while i < lists.len() {
         if let Some(s) = suggest(word, lists[i]) {
-            let d = distance(word.as_bytes(), s.as_bytes());
+            let d = plp_core::suggest::edit_distance(word, s);
             if d < best_d {
                 best = Some(s);
                 best_d = d;
@@ -999,7 +939,6 @@ mod tests {
 
     #[test]
     fn distances_and_suggestions() {
-        assert_eq!(distance(b"kitten", b"sitting"), 3);
         assert_eq!(
             suggest("destinaton", &["destination", "speed"]),
             Some("destination")

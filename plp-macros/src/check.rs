@@ -44,7 +44,8 @@ use plp_core::expr::typeck::{self, TypeEnv};
 use plp_core::model::{Value, VarType};
 
 use crate::args::{ArgValue, Args};
-use crate::diag::{Errors, did_you_mean};
+use crate::diag::Errors;
+use plp_core::suggest::suggest;
 
 struct Field {
     name: Ident,
@@ -237,8 +238,7 @@ impl Input {
             let name = r.key.to_string();
             let Some((_, cap)) = self.world_resources.iter().find(|(n, _)| *n == name) else {
                 let help =
-                    match did_you_mean(&name, self.world_resources.iter().map(|(n, _)| n.as_str()))
-                    {
+                    match suggest(&name, self.world_resources.iter().map(|(n, _)| n.as_str())) {
                         Some(s) => format!("did you mean `{s}`?"),
                         None => format!(
                             "declare it in the world {}: `#[plp::world(resources({name}))]`",

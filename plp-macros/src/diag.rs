@@ -40,38 +40,9 @@ impl Errors {
     }
 }
 
-/// The Levenshtein distance between two words.
-fn distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != *cb);
-            cur.push(sub.min(prev[j + 1] + 1).min(cur[j] + 1));
-        }
-        prev = cur;
-    }
-    prev[b.len()]
-}
-
-/// The candidate closest to `word`, if it is close enough to be a typo.
-pub fn did_you_mean<'a>(
-    word: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<&'a str> {
-    let limit = (word.chars().count() / 3).max(1) + 1;
-    candidates
-        .into_iter()
-        .map(|c| (distance(word, c), c))
-        .filter(|(d, _)| *d <= limit)
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
-}
-
 /// "unknown key `x`", with a hint.
 pub fn unknown_key(errors: &mut Errors, span: Span, what: &str, word: &str, known: &[&str]) {
-    let hint = match did_you_mean(word, known.iter().copied()) {
+    let hint = match plp_core::suggest::suggest(word, known.iter().copied()) {
         Some(s) => format!("; did you mean `{s}`?"),
         None => format!("; expected one of: {}", known.join(", ")),
     };
@@ -100,20 +71,5 @@ pub fn panic_if(
         const _: () = if let ::core::option::Option::Some(m) = #check {
             ::core::panic!("{}", m.as_str())
         };
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn suggestions() {
-        assert_eq!(
-            did_you_mean("sucess", ["success", "runtime"]),
-            Some("success")
-        );
-        assert_eq!(did_you_mean("zzz", ["success", "runtime"]), None);
-        assert_eq!(distance("kitten", "sitting"), 3);
     }
 }

@@ -48,8 +48,9 @@ use plp_core::diagnostic::{Code, PathItem};
 use plp_core::model::{ControlGraph, Join};
 
 use crate::args::{ArgValue, Args, doc_of, list, rebase};
-use crate::diag::{Errors, did_you_mean, unknown_key};
+use crate::diag::{Errors, unknown_key};
 use crate::expr::{self, Access, Num};
+use plp_core::suggest::suggest;
 
 struct Run {
     path: syn::Path,
@@ -584,7 +585,7 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
             } else {
                 ""
             };
-            match did_you_mean(w, statement_words.iter().copied()) {
+            match suggest(w, statement_words.iter().copied()) {
                 Some(s) if !w.is_empty() => errors.at(
                     span,
                     format!("unknown statement `{w}` in a {kind} node; did you mean `{s}`?"),

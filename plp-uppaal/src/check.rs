@@ -825,7 +825,7 @@ impl State {
                     } else {
                         format!("`{kind}` is not a {what} label kind; libutap ignores the label")
                     };
-                    let hint = known.iter().find(|k| edit_distance(k, &kind) <= 2);
+                    let hint = plp_core::suggest::suggest(&kind, known.iter().copied());
                     let mut d = Diagnostic::error(Code::UppaalUnknownLabelKind, msg);
                     d = match hint {
                         Some(h) => d.with_help(format!("did you mean `{h}`?")),
@@ -1144,22 +1144,6 @@ fn tokens(text: &str) -> impl Iterator<Item = (usize, &str)> {
     })
 }
 
-/// Levenshtein distance, for "did you mean" hints on short words.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.iter().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1194,11 +1178,5 @@ mod tests {
                 ";"
             ]
         );
-    }
-
-    #[test]
-    fn edit_distances() {
-        assert_eq!(edit_distance("guard", "gaurd"), 2);
-        assert_eq!(edit_distance("", "abc"), 3);
     }
 }

@@ -53,11 +53,12 @@ use serde::{Deserialize, Serialize};
 use crate::estimate::{Estimator, clopper_pearson};
 use crate::model::Model;
 use crate::observe::{ExtremeObs, Nothing, PathObs, TraceStep, Tracing, TrajObs, Watched};
-use crate::predicate::{Predicate, closest, compile_expr, compile_predicate};
+use crate::predicate::{Predicate, compile_expr, compile_predicate};
 use crate::report::{Abnormal, CheckResult, Details, EndState, Trajectory, Vacuity};
 use crate::sim::{Horizon, Limits, Observer, RunEnd, Sim};
 use crate::special::t_quantile;
 use crate::sprt::{Decision, Sprt};
+use plp_core::suggest::closest;
 
 /// The default master seed.
 pub const DEFAULT_SEED: u64 = 1;

@@ -54,6 +54,7 @@ use plp_core::expr::lex::{Tok, tokenize};
 use plp_core::expr::{BinOp as MBin, Expr, Quantifier, UnOp as MUn};
 use plp_core::ir::eval::{EvalError, Layout, SlotKind, Value};
 use plp_core::ir::{AutomatonId, ClockId, GlobalName, LocationId, Network, VarId};
+use plp_core::suggest::closest;
 
 /// The type of a compiled expression.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -607,47 +608,6 @@ fn suggest(net: &Network, name: &str) -> Option<String> {
         .chain(net.clocks().iter().map(|c| c.name()))
         .collect();
     closest(name, &names).map(str::to_owned)
-}
-
-/// The candidate nearest to `name` (Levenshtein), if within a third of its length.
-pub(crate) fn closest<'c>(name: &str, candidates: &[&'c str]) -> Option<&'c str> {
-    let n = name.chars().count();
-    let limit = (n / 3).max(1);
-    candidates
-        .iter()
-        .filter(|c| c.chars().count().abs_diff(n) <= limit)
-        .map(|c| (edit_distance(name, c), *c))
-        .filter(|(d, c)| *d <= limit && *d < n && *c != name)
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
-}
-
-/// Optimal-string-alignment distance: insertions, deletions, substitutions
-/// and transpositions of neighbours (`idel` → `idle`) cost 1.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let w = b.len() + 1;
-    let mut d = vec![0usize; (a.len() + 1) * w];
-    for i in 0..=a.len() {
-        d[i * w] = i;
-    }
-    for (j, x) in d.iter_mut().enumerate().take(w) {
-        *x = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut v = (d[(i - 1) * w + j] + 1)
-                .min(d[i * w + j - 1] + 1)
-                .min(d[(i - 1) * w + j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                v = v.min(d[(i - 2) * w + j - 2] + 1);
-            }
-            d[i * w + j] = v;
-        }
-    }
-    d[a.len() * w + b.len()]
 }
 
 /// The value of a state-free expression.

@@ -20,7 +20,6 @@ use plp_core::Decimal;
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 
 use crate::context::Ctx;
-use crate::names;
 use crate::schema::{self, Occurs, slot};
 use crate::xml::{self, Element, Pos};
 
@@ -211,7 +210,7 @@ fn setting(cx: &mut Ctx, el: &Element, s: &mut Settings) {
             Ctx::attr_pos(el, "name"),
             el.name,
             format!("unknown setting `{name}` is ignored"),
-            names::hint(
+            plp_core::suggest::hint(
                 &name,
                 SETTING_NAMES.iter().copied(),
                 &format!("known settings: {}", SETTING_NAMES.join(", ")),

@@ -7,7 +7,6 @@
 
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 
-use crate::names;
 use crate::xml::{Element, Pos, location};
 
 /// Collects the diagnostics of one file.
@@ -122,7 +121,7 @@ impl Ctx {
 
     /// Reports a value that is not one of `allowed`, with a did-you-mean.
     pub fn bad_keyword(&mut self, el: &Element, attr: &str, value: &str, allowed: &[&str]) {
-        let help = match names::did_you_mean(value, allowed.iter().copied()) {
+        let help = match plp_core::suggest::suggest(value, allowed.iter().copied()) {
             Some(s) => format!("did you mean `{s}`? allowed: {}", allowed.join(", ")),
             None => format!("allowed: {}", allowed.join(", ")),
         };

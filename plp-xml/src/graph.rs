@@ -145,7 +145,7 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
             root_pos,
             "root",
             format!("the root `{root_name}` is not a node of the graph"),
-            names::hint(
+            plp_core::suggest::hint(
                 &root_name,
                 known.iter().copied(),
                 "name one of the graph's nodes",
@@ -159,7 +159,7 @@ pub fn read_control_graph_str(text: &str, file: &str) -> Result<GraphFile, Diagn
                 *pos,
                 element,
                 format!("no node is named `{target}`"),
-                names::hint(
+                plp_core::suggest::hint(
                     target,
                     known.iter().copied(),
                     "name one of the graph's nodes, or \"\" for none",

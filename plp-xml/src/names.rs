@@ -1,4 +1,4 @@
-//! Names: identifiers, the original tool's name mangling, and "did you mean".
+//! Names: identifiers and the original tool's name mangling.
 //!
 //! - A PLP parameter `p` of PLP `plp` becomes the system variable `_plp_p`; a
 //!   parameter with fields `f1 … fn` becomes one variable per field,
@@ -9,10 +9,9 @@
 //!   entries naming `at(areaA)` or `wet_path()` are mapped the same way.
 //!
 //! ```
-//! use plp_xml::names::{mangle_param, predicate_variable, did_you_mean};
+//! use plp_xml::names::{mangle_param, predicate_variable};
 //! assert_eq!(mangle_param("observe_door", "is_open"), "_observe_door_is_open");
 //! assert_eq!(predicate_variable("connected", &["areaA", "areaB"]), "connected_areaA_areaB");
-//! assert_eq!(did_you_mean("robot_locaton", ["robot_location", "key"]), Some("robot_location"));
 //! ```
 
 /// The system variable of PLP `plp`'s parameter `param` (`_<plp>_<param>`).
@@ -78,67 +77,6 @@ pub fn is_identifier(text: &str) -> bool {
         && bytes.all(|c| c.is_ascii_alphanumeric() || c == b'_')
 }
 
-/// The candidate closest to `name` (edit distance at most a third of its
-/// length, at least 1), if any.
-pub fn did_you_mean<'a>(
-    name: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<&'a str> {
-    const LONGEST: usize = 128;
-    let len = name.chars().count();
-    if len > LONGEST {
-        return None;
-    }
-    let limit = (len / 3).max(1);
-    let lower = name.to_ascii_lowercase();
-    candidates
-        .into_iter()
-        .filter(|c| *c != name && c.len() <= LONGEST && c.chars().count().abs_diff(len) <= limit)
-        .map(|c| (distance(&lower, &c.to_ascii_lowercase()), c))
-        .filter(|(d, _)| *d <= limit)
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
-}
-
-/// A "did you mean" hint, or `fallback`.
-pub fn hint<'a>(
-    name: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-    fallback: &str,
-) -> String {
-    match did_you_mean(name, candidates) {
-        Some(c) => format!("did you mean `{c}`?"),
-        None => fallback.to_string(),
-    }
-}
-
-/// Edit distance over characters, counting a transposition of neighbours as
-/// one edit (optimal string alignment).
-fn distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let mut rows = vec![vec![0usize; b.len() + 1]; a.len() + 1];
-    for (i, row) in rows.iter_mut().enumerate() {
-        row[0] = i;
-    }
-    for (j, cell) in rows[0].iter_mut().enumerate() {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut v = (rows[i - 1][j - 1] + cost)
-                .min(rows[i - 1][j] + 1)
-                .min(rows[i][j - 1] + 1);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                v = v.min(rows[i - 2][j - 2] + 1);
-            }
-            rows[i][j] = v;
-        }
-    }
-    rows[a.len()][b.len()]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -161,11 +99,5 @@ mod tests {
         assert!(!is_identifier(""));
         assert_eq!(sanitize("control graph-1"), "control_graph_1");
         assert_eq!(sanitize("1x"), "_1x");
-    }
-
-    #[test]
-    fn suggestions() {
-        assert_eq!(did_you_mean("nod_a", ["node_a", "zzz"]), Some("node_a"));
-        assert_eq!(did_you_mean("qqqqqq", ["node_a"]), None);
     }
 }

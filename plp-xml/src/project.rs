@@ -403,7 +403,7 @@ pub fn assemble_with(
                 *pos,
                 ModelPath::variable(n.clone()),
                 format!("`{n}` is declared by no PLP and used nowhere; the configuration creates it anyway"),
-                names::hint(n, candidates, "remove the entry, or check its spelling"),
+                plp_core::suggest::hint(n, candidates, "remove the entry, or check its spelling"),
             ));
         }
     }
@@ -789,7 +789,7 @@ impl Assembler {
                     pos,
                     ModelPath::variable(entry.to_string()),
                     msg,
-                    names::hint(
+                    plp_core::suggest::hint(
                         &n,
                         known,
                         "configure the named variable earlier in the file, or write a literal",
@@ -920,7 +920,7 @@ impl Assembler {
                 e.pos,
                 ModelPath::plp(plp.clone()),
                 format!("the configuration names PLP `{plp}`, which is not loaded"),
-                names::hint(&plp, known, "name a PLP of the PLP directory"),
+                plp_core::suggest::hint(&plp, known, "name a PLP of the PLP directory"),
             ));
             return;
         };
@@ -934,7 +934,7 @@ impl Assembler {
                 e.pos,
                 ModelPath::plp(plp.clone()),
                 format!("PLP `{plp}` has no parameter `{local}`"),
-                names::hint(
+                plp_core::suggest::hint(
                     &local,
                     known,
                     "name one of the PLP's parameters (a field `f` of `p` is `p_f`)",
@@ -979,7 +979,7 @@ impl Assembler {
             format!(
                 "{shown} in `<{element}>` is not a declared variable, constant, parameter or predicate"
             ),
-            names::hint(
+            plp_core::suggest::hint(
                 name,
                 candidates,
                 "declare it in a PLP's `<variables>` or `<constants>`, or give it in the configuration",
@@ -1080,7 +1080,7 @@ impl Assembler {
                     *pos,
                     path.clone().field("module"),
                     format!("concurrent module `{m}` is not a loaded PLP"),
-                    names::hint(
+                    plp_core::suggest::hint(
                         m,
                         plps.list.iter().map(String::as_str),
                         "name a PLP of the PLP directory",
@@ -1130,7 +1130,7 @@ impl Assembler {
                     *pos,
                     path.clone().field("run_plp"),
                     format!("`run_plp` names `{p}`, which is not a loaded PLP"),
-                    names::hint(
+                    plp_core::suggest::hint(
                         p,
                         plp_names.list.iter().map(String::as_str),
                         "name a PLP of the PLP directory",

@@ -13,7 +13,6 @@
 use plp_core::diagnostic::Code;
 
 use crate::context::Ctx;
-use crate::names;
 use crate::xml::Element;
 
 /// How often a child may occur.
@@ -119,7 +118,7 @@ fn unknown<'a>(
     let help = if allowed.is_empty() {
         format!("`<{}>` has no child elements", parent.name)
     } else {
-        match names::did_you_mean(child.name, allowed.iter().copied()) {
+        match plp_core::suggest::suggest(child.name, allowed.iter().copied()) {
             Some(s) => format!("did you mean `<{s}>`?"),
             None => format!("allowed here: {}", allowed.join(", ")),
         }

@@ -58,6 +58,7 @@ use super::quantifier::MAX_QUANTIFIER_DOMAIN;
 use super::{Assignment, BinOp, Effect, Expr, UnOp};
 use crate::diagnostic::{Code, Diagnostic, Diagnostics, TextSpan};
 use crate::model::{Value, VarType};
+use crate::suggest::Suggester;
 
 /// The type of an expression.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -295,100 +296,6 @@ impl Scope for TypeEnv<'_> {
         if let Some(p) = self.parent {
             p.for_each_name_like(name, f);
         }
-    }
-}
-
-/// The edit distance between two names: insertions, deletions, substitutions
-/// and transpositions of adjacent characters each cost 1 (optimal string
-/// alignment).
-///
-/// ```
-/// use plp_core::expr::typeck::edit_distance;
-/// assert_eq!(edit_distance("dor_open", "door_open"), 1);
-/// assert_eq!(edit_distance("opne", "open"), 1);
-/// assert_eq!(edit_distance("abc", "xyz"), 3);
-/// ```
-pub fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let w = b.len() + 1;
-    // Three rolling rows: i-2, i-1, i.
-    let mut rows = vec![vec![0usize; w]; 3];
-    for (j, cell) in rows[0].iter_mut().enumerate() {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        let (cur, prev, prev2) = (i % 3, (i + 2) % 3, (i + 1) % 3);
-        rows[cur][0] = i;
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut v = (rows[prev][j] + 1)
-                .min(rows[cur][j - 1] + 1)
-                .min(rows[prev][j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                v = v.min(rows[prev2][j - 2] + 1);
-            }
-            rows[cur][j] = v;
-        }
-    }
-    rows[a.len() % 3][b.len()]
-}
-
-/// The candidate closest to `name`, if one is close enough to be a likely
-/// typo: at most one edit per three characters (at least one, at most three),
-/// or equal ignoring case. Ties go to the first candidate.
-///
-/// ```
-/// use plp_core::expr::typeck::suggest;
-/// assert_eq!(suggest("opn_door", ["open_door", "close_door"]), Some("open_door".to_string()));
-/// assert_eq!(suggest("xyz", ["open_door"]), None);
-/// ```
-pub fn suggest<'c>(name: &str, candidates: impl IntoIterator<Item = &'c str>) -> Option<String> {
-    let mut best = Suggester::new(name);
-    for c in candidates {
-        best.offer(c);
-    }
-    best.finish()
-}
-
-/// Incremental [`suggest`], for candidates produced by a callback.
-struct Suggester<'n> {
-    name: &'n str,
-    len: usize,
-    limit: usize,
-    best: Option<(usize, String)>,
-}
-
-impl<'n> Suggester<'n> {
-    fn new(name: &'n str) -> Suggester<'n> {
-        let len = name.chars().count();
-        Suggester {
-            name,
-            len,
-            limit: len.div_ceil(3).clamp(1, 3),
-            best: None,
-        }
-    }
-
-    fn offer(&mut self, candidate: &str) {
-        if candidate == self.name {
-            return;
-        }
-        let d = if candidate.eq_ignore_ascii_case(self.name) {
-            0
-        } else {
-            if candidate.chars().count().abs_diff(self.len) > self.limit {
-                return;
-            }
-            edit_distance(self.name, candidate)
-        };
-        if d <= self.limit && self.best.as_ref().is_none_or(|(bd, _)| d < *bd) {
-            self.best = Some((d, candidate.to_string()));
-        }
-    }
-
-    fn finish(self) -> Option<String> {
-        self.best.map(|(_, s)| s)
     }
 }
 
@@ -1303,20 +1210,5 @@ mod tests {
         assert_eq!(err("x = at_door + 3").code, Code::ValueOutOfRange);
         assert_eq!(err("battery = 0.25").code, Code::ValueOutOfRange);
         assert_eq!(err("if (x) { x = 1 }").code, Code::TypeMismatch);
-    }
-
-    #[test]
-    fn suggestions() {
-        assert_eq!(edit_distance("", "abc"), 3);
-        assert_eq!(edit_distance("abc", ""), 3);
-        assert_eq!(edit_distance("", ""), 0);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
-        assert_eq!(edit_distance("ab", "ba"), 1);
-        assert_eq!(
-            suggest("Door_Open", ["door_open"]),
-            Some("door_open".into())
-        );
-        assert_eq!(suggest("a", ["b", "ab"]), Some("b".into()));
-        assert_eq!(suggest("door_open", ["door_open"]), None);
     }
 }

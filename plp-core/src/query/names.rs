@@ -59,64 +59,21 @@ impl Query {
             } else {
                 d = d.in_text(text.clone(), TextSpan::new(0, text.len()));
             }
-            let help = match closest(name, candidates) {
-                Some(c) => format!("did you mean `{c}`?"),
-                None => "a query reads variables and constants, `plp.succeeded`, `plp.failed`, \
-                         `plp.running`, `node.done`, `graph.done`, or a location `automaton.location`"
-                    .to_string(),
-            };
+            let help = crate::suggest::hint(
+                name,
+                candidates.iter().copied(),
+                "a query reads variables and constants, `plp.succeeded`, `plp.failed`, \
+                 `plp.running`, `node.done`, `graph.done`, or a location `automaton.location`",
+            );
             out.push(d.with_help(help));
         }
         out
     }
 }
 
-/// The candidate nearest to `name`, if near enough to be a likely misspelling.
-pub(crate) fn closest<'c>(name: &str, candidates: &[&'c str]) -> Option<&'c str> {
-    let limit = (name.chars().count() / 3).max(1);
-    candidates
-        .iter()
-        .map(|c| (edit_distance(name, c), *c))
-        .filter(|(d, c)| *d <= limit && *d < name.chars().count() && *c != name)
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
-}
-
-/// Levenshtein distance, counting characters; a case change costs nothing
-/// extra beyond one substitution.
-pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    let mut cur = vec![0; b.len() + 1];
-    for (i, ca) in a.iter().enumerate() {
-        cur[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        std::mem::swap(&mut prev, &mut cur);
-    }
-    prev[b.len()]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn distances() {
-        assert_eq!(edit_distance("", "abc"), 3);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
-        assert_eq!(edit_distance("dor_open", "door_open"), 1);
-        assert_eq!(
-            closest("dor_open", &["door_open", "battery"]),
-            Some("door_open")
-        );
-        assert_eq!(closest("xyz", &["door_open", "battery"]), None);
-        assert_eq!(closest("x", &["y", "xx"]), None);
-        assert_eq!(closest("Battery", &["battery"]), Some("battery"));
-    }
 
     #[test]
     fn every_unknown_name_is_reported_once_with_its_span() {

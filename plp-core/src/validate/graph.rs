@@ -85,7 +85,7 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
     let idx = node_index(g);
     let root_ok = idx.contains_key(g.root.as_str());
     if !root_ok {
-        let help = match typeck::suggest(&g.root, g.nodes.iter().map(|n| n.name.as_str())) {
+        let help = match crate::suggest::suggest(&g.root, g.nodes.iter().map(|n| n.name.as_str())) {
             Some(s) => format!("did you mean `{s}`?"),
             None if g.nodes.is_empty() => "add nodes to the graph and name one as its root".into(),
             None => format!(
@@ -235,7 +235,7 @@ fn check_target(
     if idx.contains_key(name) {
         return;
     }
-    let help = match typeck::suggest(name, g.nodes.iter().map(|n| n.name.as_str())) {
+    let help = match crate::suggest::suggest(name, g.nodes.iter().map(|n| n.name.as_str())) {
         Some(s) => format!("did you mean `{s}`?"),
         None => format!(
             "add a node `{name}` to graph `{}`, or leave the target out to end the branch",
@@ -559,7 +559,7 @@ fn check_recovery(
                 if failures.codes_matching(f).is_empty() {
                     let mut names = failures.names();
                     names.extend(["concurrent".to_string(), "resource".to_string()]);
-                    let help = match typeck::suggest(f, names.iter().map(String::as_str)) {
+                    let help = match crate::suggest::suggest(f, names.iter().map(String::as_str)) {
                         Some(s) => format!("did you mean `{s}`?"),
                         None => format!(
                             "the failures of `{}` are {}",
@@ -618,22 +618,24 @@ fn check_invocation<'s>(ctx: &mut Ctx<'s>, inv: &'s Invocation, path: impl At) {
     for (j, b) in inv.bindings.iter().enumerate() {
         let at = path.clone().field("bindings").index(j);
         let Some(param) = plp.parameter(&b.param) else {
-            let help =
-                match typeck::suggest(&b.param, plp.parameters.iter().map(|q| q.name.as_str())) {
-                    Some(s) => format!("did you mean `{s}`?"),
-                    None if plp.parameters.is_empty() => {
-                        format!("`{}` has no parameters", plp.name)
-                    }
-                    None => format!(
-                        "the parameters of `{}` are {}",
-                        plp.name,
-                        plp.parameters
-                            .iter()
-                            .map(|q| format!("`{}`", q.name))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                };
+            let help = match crate::suggest::suggest(
+                &b.param,
+                plp.parameters.iter().map(|q| q.name.as_str()),
+            ) {
+                Some(s) => format!("did you mean `{s}`?"),
+                None if plp.parameters.is_empty() => {
+                    format!("`{}` has no parameters", plp.name)
+                }
+                None => format!(
+                    "the parameters of `{}` are {}",
+                    plp.name,
+                    plp.parameters
+                        .iter()
+                        .map(|q| format!("`{}`", q.name))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            };
             ctx.error(
                 Code::UnknownParameter,
                 at.field("param"),

@@ -197,7 +197,9 @@ impl<'s> Ctx<'s> {
             // Each suggestion scans every PLP name: bound the work when a
             // system has many distinct unknown names.
             let suggestion = (k < MAX_PLP_SUGGESTIONS)
-                .then(|| typeck::suggest(name, self.sys.plps.iter().map(|p| p.name.as_str())))
+                .then(|| {
+                    crate::suggest::suggest(name, self.sys.plps.iter().map(|p| p.name.as_str()))
+                })
                 .flatten();
             let help = match suggestion {
                 Some(s) => format!("did you mean `{s}`?"),

@@ -219,7 +219,7 @@ fn check_resources(ctx: &mut Ctx<'_>, p: &Plp, base: &ModelPath) {
     for (i, r) in p.resources.iter().enumerate() {
         let at = base.clone().field("resources").index(i);
         let Some(&ri) = ctx.resources.get(r.resource.as_str()) else {
-            let help = match typeck::suggest(
+            let help = match crate::suggest::suggest(
                 &r.resource,
                 ctx.sys.resources.iter().map(|r| r.name.as_str()),
             ) {
@@ -454,7 +454,7 @@ fn check_observation(
                     .filter(|q| q.kind == ParameterKind::Output)
                     .map(|q| q.name.as_str());
                 let variables = ctx.sys.variables.iter().map(|v| v.name.as_str());
-                let help = match typeck::suggest(&o.output, outputs.chain(variables)) {
+                let help = match crate::suggest::suggest(&o.output, outputs.chain(variables)) {
                     Some(s) => format!("did you mean `{s}`?"),
                     None => format!(
                         "declare an output parameter `{}` in `{}`, or observe into a variable",

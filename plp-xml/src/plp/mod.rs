@@ -319,7 +319,7 @@ pub fn read_plp_str(text: &str, file: &str) -> Result<PlpFile, Diagnostics> {
 
 pub(crate) fn read_plp_element(root: &Element, file: &str) -> Result<PlpFile, Diagnostics> {
     let Some(kind) = kind_of_root(root.name) else {
-        let help = match names::did_you_mean(root.name, PLP_ROOTS.iter().copied()) {
+        let help = match plp_core::suggest::suggest(root.name, PLP_ROOTS.iter().copied()) {
             Some(s) => format!("did you mean `<{s}>`?"),
             None => format!("a PLP document's root is one of {}", PLP_ROOTS.join(", ")),
         };

@@ -124,7 +124,7 @@ fn parameter_goal(
                 Code::InvalidObservation,
                 p,
                 format!("the observed `{written}` is not a parameter of this PLP"),
-                names::hint(&written, locals, "declare it in `<output_parameters>`"),
+                plp_core::suggest::hint(&written, locals, "declare it in `<output_parameters>`"),
             );
             return None;
         }
