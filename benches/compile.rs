@@ -10,7 +10,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use plp::Model;
+use plp::Analysis;
 use plp::model::System;
 use plp::reference::benchmarks;
 use plp::uppaal::WriteOptions;
@@ -18,7 +18,7 @@ use plp::uppaal::WriteOptions;
 /// Builds, translates and writes one system; returns the automata count.
 fn compile(build: impl Fn() -> Option<System>) -> usize {
     let Some(system) = build() else { return 0 };
-    let Ok(model) = Model::new(&system, &[]) else {
+    let Ok(model) = Analysis::new(&system, &[]) else {
         return 0;
     };
     if model

@@ -9,7 +9,6 @@
 //! answers the queries with the built-in statistical and symbolic engines.
 
 use plp::prelude::*;
-use plp::verify::Options;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let system = plp::reference::door_crossing()?;
@@ -27,18 +26,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "E<> open_door.failed",
         "A<> cross_door.done",
     ];
-    let model = Model::new(&system, &queries)?;
-    println!("{}\n", model.summary());
+    let analysis = Analysis::new(&system, &queries)?;
+    println!("{}\n", analysis.summary());
     let path = "door.xml";
-    model.write_uppaal_file(path, &plp::uppaal::WriteOptions::default())?;
+    analysis.write_uppaal_file(path, &plp::uppaal::WriteOptions::default())?;
     println!("wrote {path} with {} queries\n", queries.len());
-    let options = Options::default();
+    let options = CheckOptions::default();
     for i in 0..queries.len() {
-        if model.lowered[i].is_symbolic() {
-            println!("{}", model.check_symbolic(i, |c| c)?);
-        } else {
-            println!("{}", model.check(i, &options)?);
-        }
+        println!("{}", analysis.check(i, &options)?);
     }
     println!(
         "exact probability that the robot reaches the target: {:.6}",

@@ -7,7 +7,6 @@
 //! `door_and_key.xml` and answers a few queries.
 
 use plp::prelude::*;
-use plp::verify::Options;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let system = plp::reference::door_and_key()?;
@@ -16,12 +15,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "Pr[<=50](<> achieve_door_unlock.failed)",
         "Pr[<=50](<> node_sequential_door_unlock.done)",
     ];
-    let model = Model::new(&system, &queries)?;
-    println!("{}\n", model.summary());
-    model.write_uppaal_file("door_and_key.xml", &plp::uppaal::WriteOptions::default())?;
+    let analysis = Analysis::new(&system, &queries)?;
+    println!("{}\n", analysis.summary());
+    analysis.write_uppaal_file("door_and_key.xml", &plp::uppaal::WriteOptions::default())?;
     println!("wrote door_and_key.xml with {} queries\n", queries.len());
     for i in 0..queries.len() {
-        println!("{}", model.check(i, &Options::default())?);
+        println!("{}", analysis.check(i, &CheckOptions::default())?);
     }
     Ok(())
 }

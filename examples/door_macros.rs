@@ -10,8 +10,8 @@ mod system;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let door = system::door_crossing();
-    let model = plp::Model::new(&door, system::QUERIES)?;
-    println!("{}", model.summary());
+    let analysis = plp::Analysis::new(&door, system::QUERIES)?;
+    println!("{}", analysis.summary());
     let twin = plp::reference::door_crossing()?;
     println!("same model as the builder twin: {}", door == twin);
     Ok(())

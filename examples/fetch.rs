@@ -14,7 +14,6 @@
 mod system;
 
 use plp::prelude::*;
-use plp::verify::Options;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let fetch = system::fetch();
@@ -22,18 +21,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "same model as the builder twin: {}",
         fetch == plp::reference::fetch()?
     );
-    let model = Model::new(&fetch, system::QUERIES)?;
-    println!("{}\n", model.summary());
+    let analysis = Analysis::new(&fetch, system::QUERIES)?;
+    println!("{}\n", analysis.summary());
     let path = "fetch.xml";
-    model.write_uppaal_file(path, &plp::uppaal::WriteOptions::default())?;
+    analysis.write_uppaal_file(path, &plp::uppaal::WriteOptions::default())?;
     println!("wrote {path} with {} queries\n", system::QUERIES.len());
-    let options = Options::default();
+    let options = CheckOptions::default();
     for i in 0..system::QUERIES.len() {
-        if model.lowered[i].is_symbolic() {
-            println!("{}", model.check_symbolic(i, |c| c)?);
-        } else {
-            println!("{}", model.check(i, &options)?);
-        }
+        println!("{}", analysis.check(i, &options)?);
     }
     println!(
         "exact probability that the script finishes: {:.6}",

@@ -204,11 +204,12 @@ impl Analysis {
     pub fn check(&self, index: usize, options: &CheckOptions) -> Result<Answer, Diagnostics> {
         let (lowered, user) = self.query(index)?;
         if lowered.is_symbolic() {
-            let mut symbolic = options.symbolic.clone();
-            symbolic.time_scale = self.translation.scales.time;
-            let mut result =
-                verify::symbolic::SymbolicChecker::with_options(self.network(), symbolic)
-                    .check(lowered)?;
+            let mut result = verify::symbolic::SymbolicChecker::with_options(
+                self.network(),
+                options.symbolic.clone(),
+            )
+            .time_scale(self.translation.scales.time)
+            .check(lowered)?;
             result.query = user.to_string();
             return Ok(Answer::Symbolic(result));
         }

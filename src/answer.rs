@@ -167,6 +167,29 @@ impl Answer {
             Answer::Statistical(_) => None,
         }
     }
+
+    /// The statistical engine's result, when it answered (else the answer
+    /// back).
+    ///
+    /// # Errors
+    /// The answer itself when the symbolic engine gave it.
+    pub fn into_statistical(self) -> Result<verify::CheckResult, Answer> {
+        match self {
+            Answer::Statistical(r) => Ok(r),
+            other => Err(other),
+        }
+    }
+
+    /// The symbolic engine's result, when it answered (else the answer back).
+    ///
+    /// # Errors
+    /// The answer itself when the statistical engine gave it.
+    pub fn into_symbolic(self) -> Result<SymbolicResult, Answer> {
+        match self {
+            Answer::Symbolic(r) => Ok(r),
+            other => Err(other),
+        }
+    }
 }
 
 impl fmt::Display for Answer {

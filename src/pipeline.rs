@@ -1,6 +1,6 @@
 //! The compile pipeline: load → validate → translate → write.
 //!
-//! Every way of turning a system into a model goes through it: `plp
+//! Every way of turning a system into an [`Analysis`] goes through it: `plp
 //! compile`, `plp export`, `plp verify`, `plp bench compile` (which times
 //! its steps), the build-script helper [`crate::build`], and the tests of
 //! all of them; so the benchmark measures the code that ships.
@@ -32,7 +32,7 @@ use plp_core::Diagnostics;
 use plp_core::model::System;
 use plp_core::translate::TranslateOptions;
 
-use crate::Model;
+use crate::Analysis;
 
 /// Where a system comes from.
 #[derive(Debug)]
@@ -91,8 +91,8 @@ pub struct Pipeline {
 /// What a run of the pipeline made.
 #[derive(Debug)]
 pub struct Compiled {
-    /// The model (the network and its queries).
-    pub model: Model,
+    /// The analysis (the network and its queries).
+    pub analysis: Analysis,
     /// How many PLPs the system had.
     pub plps: usize,
     /// How many control nodes the system had.
@@ -132,12 +132,12 @@ impl Pipeline {
         self
     }
 
-    /// Load → validate → translate: the model, and the system's size.
+    /// Load → validate → translate: the [`Analysis`], and the system's size.
     ///
     /// # Errors
     /// Every error of loading (with its warnings), of validation, of the
     /// queries, or of translation.
-    pub fn model(
+    pub fn analysis(
         &self,
         source: Source,
         observer: &mut dyn Observer,
@@ -155,12 +155,12 @@ impl Pipeline {
         let queries: Vec<&str> = self.queries.iter().map(String::as_str).collect();
         // The findings are freed while the system is translated (with
         // every warning kept, a generated system has one per PLP).
-        let model = while_freeing(findings, || {
-            Model::with_options(system, &queries, self.translate.clone())
+        let analysis = while_freeing(findings, || {
+            Analysis::with_options(system, &queries, self.translate.clone())
         })?;
-        observer.step_done(Step::Translate, &model.translation.warnings);
+        observer.step_done(Step::Translate, &analysis.translation().warnings);
         Ok(Compiled {
-            model,
+            analysis,
             plps,
             nodes,
             file_bytes: 0,
@@ -171,7 +171,7 @@ impl Pipeline {
     /// temporary file renamed).
     ///
     /// # Errors
-    /// As [`Pipeline::model`], and the errors of writing.
+    /// As [`Pipeline::analysis`], and the errors of writing.
     pub fn compile(
         &self,
         source: Source,
@@ -179,9 +179,9 @@ impl Pipeline {
         write: &plp_uppaal::WriteOptions,
         observer: &mut dyn Observer,
     ) -> Result<Compiled, Diagnostics> {
-        let mut compiled = self.model(source, observer)?;
+        let mut compiled = self.analysis(source, observer)?;
         compiled
-            .model
+            .analysis
             .write_uppaal_file(output, write)
             .map_err(|e| Diagnostics::from(e.to_diagnostic()))?;
         compiled.file_bytes = std::fs::metadata(output).map(|m| m.len()).unwrap_or(0);

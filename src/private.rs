@@ -80,55 +80,51 @@ pub fn invalid<T>(name: &str) -> T {
     panic!("`{name}` did not compile cleanly; see the compile errors")
 }
 
-fn model(system: &System, query: &str) -> crate::Model {
-    match crate::Model::new(system, &[query]) {
-        Ok(m) => m,
+/// Answers the one query of a `#[verify]` test, with the seed it names.
+fn answer(system: &System, query: &str, seed: u64) -> crate::Answer {
+    let options = crate::CheckOptions::from(plp_verify::Options {
+        seed,
+        ..plp_verify::Options::default()
+    });
+    match crate::Analysis::new(system, &[query]).and_then(|a| a.check(0, &options)) {
+        Ok(answer) => answer,
         Err(ds) => fail("query", query, &ds),
     }
 }
 
-/// The `#[verify("…")]` test: a hypothesis must be accepted; other forms
-/// must be computable.
+/// The `#[verify("…")]` test: a hypothesis, comparison or symbolic
+/// property must hold; other forms must be computable.
 pub fn verify(system: &System, query: &str, seed: u64) {
-    let m = model(system, query);
-    let r = plp_verify::Checker::new(m.network())
-        .seed(seed)
-        .check(&m.lowered[0]);
-    match r {
-        Ok(r)
-            if r.satisfied == Some(false)
-                || (r.satisfied.is_none()
-                    && matches!(r.kind.as_str(), "hypothesis" | "comparison")) =>
-        {
-            panic!(
-                "`{query}` does not hold on `{}` (seed {seed}):\n{r}",
-                system.name
-            )
-        }
-        Ok(r) => println!("{r}"),
-        Err(ds) => fail("query", query, &ds),
+    let answer = answer(system, query, seed);
+    if answer.verdict().fails() {
+        panic!(
+            "`{query}` does not hold on `{}` (seed {seed}):\n{answer}",
+            system.name
+        )
     }
+    println!("{answer}");
 }
 
 /// The `#[verify(estimate = "…", within = lo..=hi)]` test: the estimate must
 /// fall in the interval.
 pub fn estimate(system: &System, query: &str, lo: f64, hi: f64, seed: u64) {
-    let m = model(system, query);
-    match plp_verify::Checker::new(m.network())
-        .seed(seed)
-        .check(&m.lowered[0])
-    {
-        Ok(r) if lo <= r.estimate && r.estimate <= hi => println!("{r}"),
-        Ok(r) => panic!(
+    let answer = answer(system, query, seed);
+    let Some(r) = answer.statistical() else {
+        panic!(
+            "`{query}` is answered exactly, not estimated: use `#[verify(\"{query}\")]`\n{answer}"
+        )
+    };
+    if !(lo <= r.estimate && r.estimate <= hi) {
+        panic!(
             "estimate of `{query}` on `{}` is {}, outside {lo}..={hi} (seed {seed}):\n{r}",
             system.name, r.estimate
-        ),
-        Err(ds) => fail("query", query, &ds),
+        )
     }
+    println!("{r}");
 }
 
 // ── assert_probability! ──
-use crate::{Model, model, verify};
+use crate::{Analysis, Answer, model, verify};
 
 /// The body of [`assert_probability!`](crate::assert_probability).
 #[track_caller]
@@ -140,18 +136,19 @@ pub fn assert_probability(
     options: &verify::Options,
 ) -> verify::CheckResult {
     let text = format!("{query} {relation} {}", verify::__theta(theta));
-    let model = match Model::new(system, &[&text]) {
-        Ok(m) => m,
+    let analysis = match Analysis::new(system, &[&text]) {
+        Ok(a) => a,
         Err(d) => panic!("cannot check `{text}`:\n{d}"),
     };
-    let result = match model.check(0, options) {
-        Ok(r) => r,
+    let result = match analysis.check(0, &options.clone().into()) {
+        Ok(Answer::Statistical(r)) => r,
+        Ok(other) => panic!("cannot check `{text}` statistically:\n{other}"),
         Err(d) => panic!("cannot check `{text}`:\n{d}"),
     };
     if result.satisfied != Some(true) {
         let replay = result.failing_run.map_or_else(String::new, |run| {
             format!(
-                "\nreplay a run that violated it: `Model::new(&system, &[{text:?}])?.replay(0, {}, {run})` \
+                "\nreplay a run that violated it: `Analysis::new(&system, &[{text:?}])?.replay(0, {}, {run})` \
                  or `plp verify … --query {text:?} --seed {} --replay {run}`",
                 result.seed, result.seed
             )

@@ -3,12 +3,12 @@
 //! unbounded (all checked by reading the XML back), deterministic, and
 //! snapshot-tested for the two reference systems.
 
-use plp::Model;
+use plp::Analysis;
 use plp::reference::{self, benchmarks};
 use plp::uppaal::{CheckOptions, WriteOptions, check_document_with};
 
 fn export(system: &plp::model::System, queries: &[&str], options: &WriteOptions) -> String {
-    let model = Model::new(system, queries).unwrap_or_else(|e| panic!("{e}"));
+    let model = Analysis::new(system, queries).unwrap_or_else(|e| panic!("{e}"));
     let mut out = Vec::new();
     model
         .write_uppaal(&mut out, options)

@@ -16,7 +16,14 @@ fn contains(r: &CheckResult, exact: f64) {
 }
 
 fn estimate(system: &System, query: &str) -> CheckResult {
-    plp::check(system, query, &Options::default()).unwrap_or_else(|e| panic!("{query}: {e}"))
+    estimate_with(system, query, Options::default())
+}
+
+fn estimate_with(system: &System, query: &str, options: Options) -> CheckResult {
+    plp::check(system, query, &options.into())
+        .unwrap_or_else(|e| panic!("{query}: {e}"))
+        .into_statistical()
+        .unwrap_or_else(|a| panic!("not estimated: {a}"))
 }
 
 #[test]
@@ -138,10 +145,11 @@ fn retry_loop_with_the_root_inside_it() {
 fn hypothesis_tests_decide_on_both_sides() {
     let system = benchmarks::sequence(10).expect("builds");
     let q = "Pr[<=30](<> node_sequential_00001.done)";
-    let above = plp::check(&system, &format!("{q} >= 0.95"), &Options::default()).expect("checks");
-    assert_eq!(above.satisfied, Some(true), "{above}");
-    let below = plp::check(&system, &format!("{q} >= 0.999"), &Options::default()).expect("checks");
-    assert_eq!(below.satisfied, Some(false), "{below}");
+    let options = CheckOptions::default();
+    let above = plp::check(&system, &format!("{q} >= 0.95"), &options).expect("checks");
+    assert_eq!(above.verdict(), Verdict::Satisfied, "{above}");
+    let below = plp::check(&system, &format!("{q} >= 0.999"), &options).expect("checks");
+    assert_eq!(below.verdict(), Verdict::Violated, "{below}");
 }
 
 #[test]
@@ -161,23 +169,21 @@ fn assertion_failure_explains_and_tells_how_to_replay() {
 fn results_do_not_depend_on_the_thread_count() {
     let system = reference::door_crossing().expect("builds");
     let q = "Pr[<=30](<> cross_door.done)";
-    let one = plp::check(
+    let one = estimate_with(
         &system,
         q,
-        &Options {
+        Options {
             threads: Some(1),
             ..Options::default()
         },
-    )
-    .expect("checks");
-    let two = plp::check(
+    );
+    let two = estimate_with(
         &system,
         q,
-        &Options {
+        Options {
             threads: Some(2),
             ..Options::default()
         },
-    )
-    .expect("checks");
+    );
     assert_eq!((one.runs, one.successes), (two.runs, two.successes));
 }

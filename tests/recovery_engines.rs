@@ -4,12 +4,14 @@
 
 use plp::model::PlpBody;
 use plp::prelude::*;
-use plp::verify::Options;
 
 /// `Pr[...]` with a fixed number of runs: (runs where it held, runs).
 fn estimate(system: &System, query: &str, runs: u64) -> (u64, u64) {
     let bounded = query.replacen("](", &format!("; {runs}]("), 1);
-    let r = plp::check(system, &bounded, &Options::default()).unwrap_or_else(|e| panic!("{e}"));
+    let r = plp::check(system, &bounded, &CheckOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_statistical()
+        .unwrap_or_else(|a| panic!("not estimated: {a}"));
     (r.successes, r.runs)
 }
 
@@ -26,11 +28,13 @@ fn assert_near(system: &System, query: &str, p: f64) {
 }
 
 fn symbolic(system: &System, query: &str) -> bool {
-    let model = Model::new(system, &[query]).unwrap_or_else(|e| panic!("{e}"));
-    let r = model
-        .check_symbolic(0, |c| c)
-        .unwrap_or_else(|e| panic!("{e}"));
-    r.satisfied.unwrap_or_else(|| panic!("{query}: {r}"))
+    let answer =
+        plp::check(system, query, &CheckOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    match answer.verdict() {
+        Verdict::Satisfied => true,
+        Verdict::Violated => false,
+        _ => panic!("`{query}` undecided: {answer}"),
+    }
 }
 
 fn success_of(system: &System, plp: &str) -> f64 {

@@ -16,7 +16,6 @@
 //! probability exactly 0.8.
 
 use plp::prelude::*;
-use plp::verify::Options;
 
 /// The successors of the concurrent node, in the two orders.
 const ORDERS: [[&str; 2]; 2] = [["do_grasp", "steady"], ["steady", "do_grasp"]];
@@ -193,17 +192,21 @@ mod with_macros {
 /// `Pr[<=60](<> p)` with a fixed number of runs: the runs where `p` held.
 fn runs_where(system: &System, query: &str) -> (u64, u64) {
     let bounded = query.replacen("<=60]", "<=60; 2000]", 1);
-    let r = plp::check(system, &bounded, &Options::default()).unwrap_or_else(|e| panic!("{e}"));
+    let r = plp::check(system, &bounded, &CheckOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_statistical()
+        .unwrap_or_else(|a| panic!("not estimated: {a}"));
     (r.successes, r.runs)
 }
 
 fn symbolic(system: &System, query: &str) -> bool {
-    let model = Model::new(system, &[query]).unwrap_or_else(|e| panic!("{e}"));
-    let r = model
-        .check_symbolic(0, |c| c)
-        .unwrap_or_else(|e| panic!("{e}"));
-    r.satisfied
-        .unwrap_or_else(|| panic!("`{query}` undecided: {r}"))
+    let answer =
+        plp::check(system, query, &CheckOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    match answer.verdict() {
+        Verdict::Satisfied => true,
+        Verdict::Violated => false,
+        _ => panic!("`{query}` undecided: {answer}"),
+    }
 }
 
 /// Checks one form of the system: with the longer partner the trap is
@@ -278,7 +281,7 @@ fn the_exported_model_judges_on_settled_instants() {
     // The UPPAAL file carries the same encoding: `check` is urgent and
     // left on the `settle` broadcast.
     let model =
-        Model::new(builder_system(ORDERS[0], LONGER), &[TRAP]).unwrap_or_else(|e| panic!("{e}"));
+        Analysis::new(builder_system(ORDERS[0], LONGER), &[TRAP]).unwrap_or_else(|e| panic!("{e}"));
     let mut out = Vec::new();
     model
         .write_uppaal(&mut out, &plp::uppaal::WriteOptions::default())

@@ -1,4 +1,4 @@
-//! Vacuity of PLP preconditions: `Model::check` warns (PLP0711) when every
+//! Vacuity of PLP preconditions: `Analysis::check` warns (PLP0711) when every
 //! run that started a PLP ended with it in `trap_precondition`, and the
 //! checker's end predicates count final states the same for any thread count.
 
@@ -22,6 +22,14 @@ fn door(initially_open: bool) -> System {
         .expect("the door system builds")
 }
 
+/// The statistical answer to `query`, with default options.
+fn statistical(system: &System, query: &str) -> plp::verify::CheckResult {
+    plp::check(system, query, &CheckOptions::default())
+        .expect("checks")
+        .into_statistical()
+        .unwrap_or_else(|a| panic!("not estimated: {a}"))
+}
+
 fn precondition_warnings(r: &plp::verify::CheckResult) -> Vec<&Diagnostic> {
     r.warnings
         .iter()
@@ -36,7 +44,7 @@ fn preconditions_that_never_hold_are_reported() {
         "Pr[<=10](<> open_door.succeeded)",
         "Pr[<=10](<> open_door.failed) >= 0.5",
     ] {
-        let r = plp::check(&system, query, &Options::default()).expect("checks");
+        let r = statistical(&system, query);
         let w = precondition_warnings(&r);
         assert_eq!(w.len(), 1, "{query}: {r}");
         assert_eq!(
@@ -64,12 +72,7 @@ fn preconditions_that_never_hold_are_reported() {
 #[test]
 fn preconditions_that_hold_are_not_reported() {
     let system = door(false);
-    let r = plp::check(
-        &system,
-        "Pr[<=10](<> open_door.succeeded)",
-        &Options::default(),
-    )
-    .expect("checks");
+    let r = statistical(&system, "Pr[<=10](<> open_door.succeeded)");
     assert!(r.successes > 0, "{r}");
     assert!(precondition_warnings(&r).is_empty(), "{r}");
 }
@@ -78,48 +81,40 @@ fn preconditions_that_hold_are_not_reported() {
 fn a_plp_that_never_starts_is_not_reported() {
     // At time 0 the script has not started the PLP yet: no run started it.
     let system = door(true);
-    let r = plp::check(
-        &system,
-        "Pr[#<=0](<> open_door.succeeded)",
-        &Options::default(),
-    )
-    .expect("checks");
+    let r = statistical(&system, "Pr[#<=0](<> open_door.succeeded)");
     assert!(precondition_warnings(&r).is_empty(), "{r}");
 }
 
 #[test]
 fn other_query_forms_are_not_watched() {
     let system = door(true);
-    let r = plp::check(
-        &system,
-        "E[<=10; 20](max: open_door.t)",
-        &Options::default(),
-    )
-    .expect("checks");
+    let r = statistical(&system, "E[<=10; 20](max: open_door.t)");
     assert!(precondition_warnings(&r).is_empty(), "{r}");
 }
 
 #[test]
 fn user_end_predicates_are_counted_and_kept() {
     let system = door(true);
-    let model = Model::new(&system, &["Pr[<=10; 200](<> open_door.succeeded)"]).expect("model");
-    let options = Options {
+    let analysis =
+        Analysis::new(&system, &["Pr[<=10; 200](<> open_door.succeeded)"]).expect("model");
+    let options = CheckOptions::from(Options {
         end_predicates: vec!["door_open".into(), "open_door.trap_precondition".into()],
         ..Options::default()
-    };
-    let r = model.check(0, &options).expect("checks");
+    });
+    let answer = analysis.check(0, &options).expect("checks");
+    let r = answer.statistical().expect("estimated");
     assert_eq!(r.runs, 200);
     assert_eq!(r.end_states.len(), 2);
     assert_eq!(r.end_states[0].predicate, "door_open");
     assert_eq!(r.end_states[0].held_in_runs, 200);
     assert_eq!(r.end_states[1].held_in_runs, 200);
-    assert_eq!(precondition_warnings(&r).len(), 1);
+    assert_eq!(precondition_warnings(r).len(), 1);
 }
 
 #[test]
 fn end_states_do_not_depend_on_the_thread_count() {
     let system = door(false);
-    let model = Model::new(
+    let model = Analysis::new(
         &system,
         &[
             "Pr[<=4](<> open_door.succeeded)",
@@ -128,7 +123,7 @@ fn end_states_do_not_depend_on_the_thread_count() {
     )
     .expect("model");
     let net = model.network();
-    for query in &model.lowered {
+    for query in model.lowered() {
         let run = |threads: usize| {
             let mut r = Checker::new(net)
                 .seed(5)
@@ -156,10 +151,10 @@ fn end_states_do_not_depend_on_the_thread_count() {
 #[test]
 fn end_predicates_with_unknown_names_are_errors() {
     let system = door(false);
-    let model = Model::new(&system, &["Pr[<=4](<> open_door.succeeded)"]).expect("model");
+    let model = Analysis::new(&system, &["Pr[<=4](<> open_door.succeeded)"]).expect("model");
     let err = Checker::new(model.network())
         .end_predicate("open_door.trap_nowhere")
-        .check(&model.lowered[0])
+        .check(&model.lowered()[0])
         .expect_err("an unknown location");
     assert!(
         err.iter().any(|d| d.code == Code::UnknownPredicateName),
@@ -167,7 +162,7 @@ fn end_predicates_with_unknown_names_are_errors() {
     );
     let err = Checker::new(model.network())
         .end_predicate("door_open &&")
-        .check(&model.lowered[0])
+        .check(&model.lowered()[0])
         .expect_err("a syntax error");
     assert!(err.has_errors(), "{err}");
 }
@@ -175,12 +170,7 @@ fn end_predicates_with_unknown_names_are_errors() {
 #[test]
 fn results_without_end_states_still_deserialise() {
     let system = door(false);
-    let r = plp::check(
-        &system,
-        "Pr[<=4](<> open_door.succeeded)",
-        &Options::default(),
-    )
-    .expect("checks");
+    let r = statistical(&system, "Pr[<=4](<> open_door.succeeded)");
     let mut json = serde_json::to_value(&r).expect("serialises");
     json.as_object_mut().expect("object").remove("end_states");
     let back: plp::verify::CheckResult = serde_json::from_value(json).expect("deserialises");

@@ -78,6 +78,7 @@ plp::system! {
     #[verify("Pr[<=100](<> fetch.done) >= 0.85")]
     #[verify(estimate = "Pr[<=100](<> fetch.done)", within = 0.85..=0.94)]
     #[verify("Pr[<=100](<> grasp.trap_concurrent_0) <= 0.01")]
+    #[verify("A[] !grasp.trap_concurrent_0")]
     pub fn fetch {
         world: Fetch,
         plps: [navigate, grasp, hold_arm_steady, return_home],

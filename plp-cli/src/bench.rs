@@ -505,7 +505,7 @@ fn run_one(args: &CompileOne) -> Result<ExitCode, Diagnostics> {
     let compiled =
         crate::export::pipeline(&[], None).compile(source, &file, &options, &mut clock)?;
     let _ = std::fs::remove_file(&file);
-    let automata = compiled.model.network().stats().automata;
+    let automata = compiled.analysis.network().stats().automata;
     let peak = peak_rss_kb();
     let cpu = cpu_seconds();
     let [load, validate, translate, write] = clock.seconds;

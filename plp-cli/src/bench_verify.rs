@@ -7,8 +7,8 @@ use std::time::Instant;
 use clap::{Args, ValueEnum};
 use plp::reference::benchmarks;
 use plp::verify::Options;
-use plp::verify::symbolic::Order;
-use plp::{Diagnostics, Model};
+use plp::verify::symbolic::{Order, SymbolicOptions};
+use plp::{Analysis, CheckOptions, Code, Diagnostic, Diagnostics};
 
 use crate::bench::Sizes;
 
@@ -96,18 +96,19 @@ pub fn run_smc(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
     for (family, size) in sizes(args, &[2, 3, 4, 5, 6], &[50, 100, 200, 400, 700]) {
         let started = Instant::now();
         let (system, query) = case(family, size, false)?;
-        let model = Model::new(&system, &[query.as_str()])?;
-        let r = model.check(
-            0,
-            &Options {
-                seed: args.seed,
-                ..Options::default()
-            },
-        )?;
+        let analysis = Analysis::new(&system, &[query.as_str()])?;
+        let options = CheckOptions::from(Options {
+            seed: args.seed,
+            ..Options::default()
+        });
+        let answer = analysis.check(0, &options)?;
+        let r = answer
+            .statistical()
+            .ok_or_else(|| not_answered_by("statistical", &query))?;
         let wall = started.elapsed().as_secs_f64();
         println!(
             "| {family} | {size} | {} | `{query}` | {} | {} | {:.3} | {wall:.3} | {:.2} | {:.4} | [{:.4}, {:.4}] |",
-            model.network().automata().len(),
+            analysis.network().automata().len(),
             r.runs,
             r.transitions,
             r.wall_time_s,
@@ -133,13 +134,21 @@ pub fn run_symbolic(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
     for (family, size) in sizes(args, &[2, 3, 4, 5, 6], &[50, 100, 200, 400, 700]) {
         let started = Instant::now();
         let (system, query) = case(family, size, true)?;
-        let model = Model::new(&system, &[query.as_str()])?;
-        let reduction = !args.no_reduction;
-        let r = model.check_symbolic(0, |c| c.order(order).trace(false).reduction(reduction))?;
+        let analysis = Analysis::new(&system, &[query.as_str()])?;
+        let options = CheckOptions::from(SymbolicOptions {
+            order,
+            trace: false,
+            reduction: !args.no_reduction,
+            ..SymbolicOptions::default()
+        });
+        let answer = analysis.check(0, &options)?;
+        let r = answer
+            .symbolic()
+            .ok_or_else(|| not_answered_by("symbolic", &query))?;
         let wall = started.elapsed().as_secs_f64();
         println!(
             "| {family} | {size} | {} | `{query}` | {order:?} | {} | {} | {:.3} | {wall:.3} | {} |",
-            model.network().automata().len(),
+            analysis.network().automata().len(),
             r.states_stored,
             if r.reduction {
                 r.states_reduced.to_string()
@@ -151,4 +160,15 @@ pub fn run_symbolic(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The benchmark's query was not answered by the engine it measures.
+fn not_answered_by(engine: &str, query: &str) -> Diagnostics {
+    Diagnostics::from(
+        Diagnostic::error(
+            Code::UnsupportedQuery,
+            format!("`{query}` is not answered by the {engine} engine"),
+        )
+        .with_help("the benchmark measures one engine; give a query of its form"),
+    )
 }

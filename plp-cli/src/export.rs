@@ -125,12 +125,12 @@ fn write(source: Source, out: &OutputArgs) -> Result<ExitCode, Diagnostics> {
         &mut PrintWarnings,
     )?;
     println!("{} PLPs, {} control nodes", compiled.plps, compiled.nodes);
-    println!("{}", compiled.model.summary());
+    println!("{}", compiled.analysis.summary());
     println!(
         "wrote {} ({:.1} MB, {} queries) in {:.2} s",
         out.output.display(),
         compiled.file_bytes as f64 / 1e6,
-        compiled.model.queries.len(),
+        compiled.analysis.queries().len(),
         started.elapsed().as_secs_f64()
     );
     // The process ends here: freeing a large network item by item only costs time.

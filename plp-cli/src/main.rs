@@ -2,7 +2,9 @@
 //!
 //! Run `plp --help` for the commands and `plp <command> --help` for their
 //! options. Diagnostics go to stderr with their code, location and hint;
-//! the exit status is 0 on success, 1 when a verification fails, 2 on bad input.
+//! the exit status is 0 on success, 1 when a verification fails (a property
+//! violated, or a verdict asked for and not reached: a search or test stopped
+//! by a limit), 2 on bad input.
 
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -65,6 +67,7 @@ enum Command {
     /// Answer queries about a system: statistical ones (`Pr[<=T](<> p)`,
     /// `Pr[…] >= θ`, `E[…](max: e)`, `simulate …`) by simulation, symbolic ones
     /// (`E<> p`, `A[] p`, `E[] p`, `A<> p`, `p --> q`) exhaustively over zones.
+    /// Exits with 1 when a property is violated or left undecided by a limit.
     Verify(verify::VerifyArgs),
     /// Write the paper's benchmark families in the original tool's XML format.
     Gen(generate::GenArgs),

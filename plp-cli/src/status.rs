@@ -1,6 +1,7 @@
 //! The status line `plp verify` keeps on stderr (when it is a terminal)
-//! while the statistical engine runs: the query, the runs simulated so far
-//! and the time taken, redrawn four times a second.
+//! while a query is checked: the query, the runs simulated so far (once the
+//! statistical engine has finished one) and the time taken, redrawn four
+//! times a second.
 
 use std::io::Write;
 use std::sync::Arc;
@@ -18,12 +19,11 @@ pub fn with_run_counter<T>(label: &str, work: impl FnOnce(Arc<AtomicU64>) -> T) 
             let start = Instant::now();
             let mut err = std::io::stderr();
             while !done.load(Ordering::Relaxed) {
-                let _ = write!(
-                    err,
-                    "\r\x1b[2K{label}: {} runs, {:.1} s",
-                    runs.load(Ordering::Relaxed),
-                    start.elapsed().as_secs_f64()
-                );
+                let seconds = start.elapsed().as_secs_f64();
+                let _ = match runs.load(Ordering::Relaxed) {
+                    0 => write!(err, "\r\x1b[2K{label}: {seconds:.1} s"),
+                    n => write!(err, "\r\x1b[2K{label}: {n} runs, {seconds:.1} s"),
+                };
                 let _ = err.flush();
                 // Sleep in short steps so that a fast query ends at once.
                 for _ in 0..25 {

@@ -5,8 +5,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use plp::verify::{CheckResult, Options};
-use plp::{Code, Diagnostic, Diagnostics};
+use plp::verify::Options;
+use plp::verify::symbolic::{Limits, Order, SymbolicOptions};
+use plp::{Answer, CheckOptions, Code, Diagnostic, Diagnostics};
 
 use crate::source::SourceArgs;
 
@@ -80,8 +81,8 @@ pub enum SearchOrder {
 }
 
 impl VerifyArgs {
-    fn options(&self) -> Options {
-        Options {
+    fn check_options(&self) -> CheckOptions {
+        let statistical = Options {
             seed: self.seed,
             epsilon: self.epsilon,
             alpha: self.alpha,
@@ -90,6 +91,24 @@ impl VerifyArgs {
             runs: self.runs,
             threads: self.threads,
             ..Options::default()
+        };
+        let symbolic = SymbolicOptions {
+            order: match self.order {
+                SearchOrder::Bfs => Order::Bfs,
+                SearchOrder::Dfs => Order::Dfs,
+            },
+            limits: Limits {
+                max_states: self.max_states,
+                max_memory: self.memory_limit.map(|mb| mb << 20),
+                max_seconds: self.time_limit,
+            },
+            reduction: !self.no_reduction,
+            ..SymbolicOptions::default()
+        };
+        CheckOptions {
+            statistical,
+            symbolic,
+            progress: None,
         }
     }
 
@@ -118,7 +137,26 @@ impl VerifyArgs {
     }
 }
 
-fn json(result: &CheckResult) -> String {
+/// One answer as the JSON object `--json` prints.
+fn json(answer: &Answer) -> String {
+    let result = match answer {
+        Answer::Statistical(result) => result,
+        Answer::Symbolic(r) => {
+            return serde_json::json!({
+                "query": r.query,
+                "kind": r.kind,
+                "satisfied": r.satisfied,
+                "states": r.states_stored,
+                "states_explored": r.states_explored,
+                "states_reduced": r.states_reduced,
+                "reduction": r.reduction,
+                "seconds": r.seconds,
+                "peak_memory_mb": r.peak_memory_bytes >> 20,
+                "limit": r.limit,
+            })
+            .to_string();
+        }
+    };
     serde_json::json!({
         "query": result.query,
         "kind": result.kind,
@@ -141,93 +179,46 @@ fn json(result: &CheckResult) -> String {
 pub fn run(args: &VerifyArgs) -> Result<ExitCode, Diagnostics> {
     let source = args.source.source()?;
     let texts = args.query_texts()?;
-    let model = crate::export::pipeline(&texts, args.discretise)
-        .model(source, &mut crate::export::PrintWarnings)?
-        .model;
-    let opts = args.options();
+    let analysis = crate::export::pipeline(&texts, args.discretise)
+        .analysis(source, &mut crate::export::PrintWarnings)?
+        .analysis;
+    let options = args.check_options();
     let progress = std::io::stderr().is_terminal() && !args.json;
     let mut failed = false;
     let mut errors = Diagnostics::new();
     for (i, text) in texts.iter().enumerate() {
-        let label = format!("[{}/{}] {text}", i + 1, texts.len());
-        if model.lowered[i].is_symbolic() {
-            if progress {
-                eprint!("{label} …\r");
-            }
-            let result = model.check_symbolic(i, |mut c| {
-                c = c.order(match args.order {
-                    SearchOrder::Bfs => plp::verify::symbolic::Order::Bfs,
-                    SearchOrder::Dfs => plp::verify::symbolic::Order::Dfs,
-                });
-                c = c.reduction(!args.no_reduction);
-                if let Some(n) = args.max_states {
-                    c = c.max_states(n);
-                }
-                if let Some(t) = args.time_limit {
-                    c = c.time_limit(t);
-                }
-                if let Some(mb) = args.memory_limit {
-                    c = c.max_memory(mb << 20);
-                }
-                c
-            });
-            if progress {
-                eprint!("\x1b[2K");
-            }
-            match result {
-                Ok(r) => {
-                    failed |= r.satisfied != Some(true);
-                    if args.json {
-                        println!(
-                            "{}",
-                            serde_json::json!({
-                                "query": r.query,
-                                "kind": r.kind,
-                                "satisfied": r.satisfied,
-                                "states": r.states_stored,
-                                "states_explored": r.states_explored,
-                                "states_reduced": r.states_reduced,
-                                "reduction": r.reduction,
-                                "seconds": r.seconds,
-                                "peak_memory_mb": r.peak_memory_bytes >> 20,
-                                "limit": r.limit,
-                            })
-                        );
-                    } else {
-                        println!("{r}");
-                    }
-                }
-                Err(d) => errors.extend(d.into_iter().map(|d| d.at(plp::ModelPath::query(i)))),
-            }
-            continue;
-        }
         let checked = if progress {
+            let label = format!("[{}/{}] {text}", i + 1, texts.len());
             crate::status::with_run_counter(&label, |runs| {
-                model.check_with(i, &opts, |c| c.progress(runs))
+                let options = CheckOptions {
+                    progress: Some(runs),
+                    ..options.clone()
+                };
+                analysis.check(i, &options)
             })
         } else {
-            model.check(i, &opts)
+            analysis.check(i, &options)
         };
-        match checked {
-            Ok(result) => {
-                failed |= result.satisfied == Some(false);
-                if args.json {
-                    println!("{}", json(&result));
-                } else {
-                    println!("{result}");
-                    for w in &result.warnings {
-                        eprintln!("{w}");
-                    }
-                }
-                if i == 0
-                    && let Some(run) = args.replay
-                {
-                    println!("{}", model.replay(0, args.seed, run)?);
-                }
-            }
+        let answer = match checked {
+            Ok(answer) => answer,
             Err(d) => {
                 errors.extend(d.into_iter().map(|d| d.at(plp::ModelPath::query(i))));
+                continue;
             }
+        };
+        failed |= answer.verdict().fails();
+        if args.json {
+            println!("{}", json(&answer));
+        } else {
+            println!("{answer}");
+            for w in answer.warnings() {
+                eprintln!("{w}");
+            }
+        }
+        if i == 0
+            && let (Some(run), Answer::Statistical(_)) = (args.replay, &answer)
+        {
+            println!("{}", analysis.replay(0, args.seed, run)?);
         }
     }
     if errors.has_errors() {

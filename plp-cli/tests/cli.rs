@@ -313,3 +313,38 @@ fn verify_fetch_contains_the_exact_probability() {
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("\"satisfied\":true"), "{stdout}");
 }
+
+/// The exit status follows the verdict, whichever engine answered: 0 when
+/// every property holds or only estimates were asked, 1 when one is
+/// violated or undecided (a symbolic search stopped by a limit, a
+/// sequential test stopped by its run limit).
+#[test]
+fn verify_exit_status_follows_the_verdict() {
+    let cases: [(&[&str], i32); 6] = [
+        (&["--query", "Pr[<=30](<> cross_door.done)"], 0),
+        (&["--query", "Pr[<=30](<> cross_door.done) >= 0.5"], 0),
+        (&["--query", "Pr[<=30](<> cross_door.done) >= 0.95"], 1),
+        (&["--query", "E<> cross_door.done"], 0),
+        (&["--query", "A[] !cross_door.done"], 1),
+        (&["--query", "A[] !cross_door.done", "--max-states", "2"], 1),
+    ];
+    for (extra, expected) in cases {
+        let mut args = vec!["verify", "--example", "door", "--json"];
+        args.extend_from_slice(extra);
+        let (code, stdout, stderr) = plp(&args);
+        assert_eq!(code, expected, "{extra:?}\n{stdout}\n{stderr}");
+    }
+    let (_, stdout, _) = plp(&[
+        "verify",
+        "--example",
+        "door",
+        "--json",
+        "--query",
+        "A[] !cross_door.done",
+        "--max-states",
+        "2",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&stdout).expect("JSON");
+    assert_eq!(v["satisfied"], serde_json::Value::Null, "{stdout}");
+    assert!(v["limit"].is_string(), "{stdout}");
+}

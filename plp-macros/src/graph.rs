@@ -1182,7 +1182,7 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
                 r.bindings.iter().flat_map(|(p, _, v)| {
                     let a = &r.alias;
                     let pn = p.to_string();
-                    let i = crate::check::param_index(a, p);
+                    let i = crate::world_callback::param_index(a, p);
                     let mut out = vec![quote_spanned!(p.span()=> const _: usize = #i;)];
                     let mut scratch = Errors::default();
                     if let Some(n) = expr::num(v, &mut scratch) {

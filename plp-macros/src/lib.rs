@@ -38,7 +38,6 @@
 use proc_macro::TokenStream;
 
 mod args;
-mod check;
 mod diag;
 mod expr;
 mod graph;
@@ -46,6 +45,7 @@ mod plp;
 mod system;
 mod values;
 mod world;
+mod world_callback;
 
 /// Declares the PLP of a component: `#[plp(achieve, key = value, …)]` on an
 /// inline module or a function.
@@ -202,5 +202,5 @@ pub fn system(input: TokenStream) -> TokenStream {
 #[doc(hidden)]
 #[proc_macro]
 pub fn with_world(input: TokenStream) -> TokenStream {
-    check::expand(input.into()).into()
+    world_callback::expand(input.into()).into()
 }

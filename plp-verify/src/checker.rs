@@ -51,11 +51,11 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::estimate::{Estimator, clopper_pearson};
-use crate::model::Model;
 use crate::observe::{ExtremeObs, Nothing, PathObs, TraceStep, Tracing, TrajObs, Watched};
 use crate::predicate::{Predicate, compile_expr, compile_predicate};
 use crate::report::{Abnormal, CheckResult, Details, EndState, Trajectory, Vacuity};
 use crate::sim::{Horizon, Limits, Observer, RunEnd, Sim};
+use crate::sim_network::SimNetwork;
 use crate::special::t_quantile;
 use crate::sprt::{Decision, Sprt};
 use plp_core::suggest::closest;
@@ -266,7 +266,7 @@ impl<O: Observer> Observer for AtEnd<'_, '_, O> {
 pub struct Checker<'n> {
     net: &'n Network,
     opts: Options,
-    model: OnceLock<Result<Model, Diagnostics>>,
+    model: OnceLock<Result<SimNetwork, Diagnostics>>,
     runs_done: Option<Arc<AtomicU64>>,
 }
 
@@ -369,7 +369,7 @@ impl<'n> Checker<'n> {
         self
     }
 
-    fn model(&self) -> Result<&Model, Diagnostics> {
+    fn model(&self) -> Result<&SimNetwork, Diagnostics> {
         let r = self.model.get_or_init(|| {
             let v = self.net.validate();
             if v.has_errors() {
@@ -383,7 +383,7 @@ impl<'n> Checker<'n> {
                 out.extend(v.into_iter().filter(Diagnostic::is_error));
                 return Err(out);
             }
-            Model::compile(self.net)
+            SimNetwork::compile(self.net)
         });
         r.as_ref().map_err(Clone::clone)
     }
@@ -534,7 +534,7 @@ impl<'n> Checker<'n> {
     // ── running ─────────────────────────────────────────────────────────
 
     /// Runs `n` runs from index `start` in parallel; results in index order.
-    fn batch<R, F>(&self, model: &Model, start: u64, n: u64, f: F) -> Vec<R>
+    fn batch<R, F>(&self, model: &SimNetwork, start: u64, n: u64, f: F) -> Vec<R>
     where
         R: Send,
         F: Fn(&mut Sim<'_>, u64) -> R + Sync + Send,
@@ -561,7 +561,7 @@ impl<'n> Checker<'n> {
     /// `take` in run-index order (memory stays bounded for any `n`).
     fn chunked<R, F>(
         &self,
-        model: &Model,
+        model: &SimNetwork,
         n: u64,
         f: F,
         mut take: impl FnMut(u64, R) -> Result<(), Diagnostics>,
@@ -619,7 +619,7 @@ impl<'n> Checker<'n> {
     /// Returns the counted records' summary.
     fn sequential(
         &self,
-        model: &Model,
+        model: &SimNetwork,
         plan: &PathPlan,
         ends: &[Predicate],
         fixed: Option<u64>,
@@ -653,7 +653,7 @@ impl<'n> Checker<'n> {
 
     fn probability(
         &self,
-        model: &Model,
+        model: &SimNetwork,
         p: &ProbabilityQuery,
         text: &str,
     ) -> Result<CheckResult, Diagnostics> {
@@ -684,7 +684,7 @@ impl<'n> Checker<'n> {
 
     fn hypothesis(
         &self,
-        model: &Model,
+        model: &SimNetwork,
         h: &HypothesisQuery,
         text: &str,
     ) -> Result<CheckResult, Diagnostics> {
@@ -736,7 +736,7 @@ impl<'n> Checker<'n> {
 
     fn comparison(
         &self,
-        model: &Model,
+        model: &SimNetwork,
         c: &ComparisonQuery,
         text: &str,
     ) -> Result<CheckResult, Diagnostics> {
@@ -844,7 +844,7 @@ impl<'n> Checker<'n> {
 
     fn expectation(
         &self,
-        model: &Model,
+        model: &SimNetwork,
         e: &ExpectationQuery,
         text: &str,
     ) -> Result<CheckResult, Diagnostics> {
@@ -922,7 +922,7 @@ impl<'n> Checker<'n> {
 
     fn simulate(
         &self,
-        model: &Model,
+        model: &SimNetwork,
         q: &SimulateQuery,
         text: &str,
     ) -> Result<CheckResult, Diagnostics> {

@@ -51,9 +51,9 @@ use plp_core::ir::eval::{EvalError, NoRandom, apply_update, eval};
 use plp_core::ir::{AutomatonId, ClockId, LocationId, LocationKind, Network, Node, Update};
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Atom, EdgeM, LiteralUpdate, Model, Num, SendChan, Target};
 use crate::predicate::StateView;
 use crate::rng::SimRng;
+use crate::sim_network::{Atom, EdgeM, LiteralUpdate, Num, SendChan, SimNetwork, Target};
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -230,7 +230,7 @@ enum Stop {
 
 /// The simulator's state for one run at a time (reused across runs).
 pub(crate) struct Sim<'m> {
-    pub(crate) m: &'m Model,
+    pub(crate) m: &'m SimNetwork,
     pub(crate) net: &'m Network,
     pub(crate) now: f64,
     pub(crate) cur: Vec<u32>,
@@ -268,7 +268,7 @@ pub(crate) struct Sim<'m> {
 const ABSENT: u32 = u32::MAX;
 
 impl<'m> Sim<'m> {
-    pub(crate) fn new(m: &'m Model, net: &'m Network) -> Sim<'m> {
+    pub(crate) fn new(m: &'m SimNetwork, net: &'m Network) -> Sim<'m> {
         let n = m.auts.len();
         Sim {
             m,
@@ -1203,7 +1203,11 @@ impl StateView for View<'_, '_> {
 }
 
 /// Names of the nodes an edge connects, for traces.
-pub(crate) fn edge_names(net: &Network, m: &Model, ge: u32) -> Option<(String, String, String)> {
+pub(crate) fn edge_names(
+    net: &Network,
+    m: &SimNetwork,
+    ge: u32,
+) -> Option<(String, String, String)> {
     let e = m.edges.get(ge as usize)?;
     let a = net.automata().get(e.aut as usize)?;
     let x = a.edges().get(e.local.index())?;

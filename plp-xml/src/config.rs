@@ -213,7 +213,7 @@ fn setting(cx: &mut Ctx, el: &Element, s: &mut Settings) {
             plp_core::suggest::hint(
                 &name,
                 SETTING_NAMES.iter().copied(),
-                &format!("known settings: {}", SETTING_NAMES.join(", ")),
+                format!("known settings: {}", SETTING_NAMES.join(", ")),
             ),
         ),
     }

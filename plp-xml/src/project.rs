@@ -1348,20 +1348,22 @@ impl Assembler {
             .unwrap_or(0);
         let boolish = |v: &Option<Value>| matches!(v, Some(Value::Bool(_)));
         let ty = match g.ty {
-            Some(DeclType::Boolean) => Kind2::Bool,
-            Some(DeclType::Real) => Kind2::Real,
-            Some(DeclType::Integer | DeclType::String) => Kind2::Int,
-            None if g.kind == Kind::Predicate || matches!(g.kind, Kind::Repeat(_)) => Kind2::Bool,
-            None if boolish(&lo) || boolish(&hi) || boolish(&init) => Kind2::Bool,
+            Some(DeclType::Boolean) => ValueKind::Bool,
+            Some(DeclType::Real) => ValueKind::Real,
+            Some(DeclType::Integer | DeclType::String) => ValueKind::Int,
+            None if g.kind == Kind::Predicate || matches!(g.kind, Kind::Repeat(_)) => {
+                ValueKind::Bool
+            }
+            None if boolish(&lo) || boolish(&hi) || boolish(&init) => ValueKind::Bool,
             None if evidence.is_none()
                 && ev.bools.contains(name)
                 && lo.is_none()
                 && hi.is_none() =>
             {
-                Kind2::Bool
+                ValueKind::Bool
             }
-            None if frac_scale > 0 => Kind2::Real,
-            None => Kind2::Int,
+            None if frac_scale > 0 => ValueKind::Real,
+            None => ValueKind::Int,
         };
         Some(VarTyping {
             lo,
@@ -1438,7 +1440,7 @@ impl Assembler {
             ));
         };
         let (vt, initial) = match ty {
-            Kind2::Bool => {
+            ValueKind::Bool => {
                 let to_bool = |v: Option<Value>| match v {
                     Some(Value::Bool(b)) => Some(Some(b)),
                     Some(Value::Num(d)) if d.is_zero() => Some(Some(false)),
@@ -1466,7 +1468,7 @@ impl Assembler {
                 }
                 (VarType::Bool, Value::Bool(b.unwrap_or(false)))
             }
-            Kind2::Int | Kind2::Real => {
+            ValueKind::Int | ValueKind::Real => {
                 let num = |v: Option<Value>| -> Result<Option<Decimal>, ()> {
                     match v {
                         None => Ok(None),
@@ -1502,7 +1504,7 @@ impl Assembler {
                     );
                     return None;
                 }
-                if ty == Kind2::Int {
+                if ty == ValueKind::Int {
                     match (lo.to_i64(), hi.to_i64()) {
                         (Some(l), Some(h)) if start.is_integer() => {
                             (VarType::Int { lo: l, hi: h }, Value::Num(start))
@@ -1661,7 +1663,7 @@ type Typed = (Option<VarTyping>, Vec<Diagnostic>);
 struct VarTyping {
     lo: Option<Value>,
     hi: Option<Value>,
-    ty: Kind2,
+    ty: ValueKind,
     /// The most fractional digits among its range, value and evidence.
     frac_scale: u32,
 }
@@ -1691,15 +1693,15 @@ fn widen_to_real(globals: &[(&str, &Global)], typed: &mut [Typed], ev: &Evidence
             }
         }
     }
-    let is_real = |t: &Typed| t.0.as_ref().is_some_and(|t| t.ty == Kind2::Real);
+    let is_real = |t: &Typed| t.0.as_ref().is_some_and(|t| t.ty == ValueKind::Real);
     let mut work: Vec<usize> = (0..typed.len()).filter(|&i| is_real(&typed[i])).collect();
     while let Some(r) = work.pop() {
         for &t in readers.get(&r).into_iter().flatten() {
             if globals[t].1.ty.is_none()
                 && let Some(typing) = typed[t].0.as_mut()
-                && typing.ty == Kind2::Int
+                && typing.ty == ValueKind::Int
             {
-                typing.ty = Kind2::Real;
+                typing.ty = ValueKind::Real;
                 work.push(t);
             }
         }
@@ -1806,8 +1808,10 @@ struct PlpNames {
     list: Vec<String>,
 }
 
+/// The kind of value a global holds once its declared or inferred type is
+/// known (strings are integers, as in the original tool).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Kind2 {
+enum ValueKind {
     Bool,
     Int,
     Real,

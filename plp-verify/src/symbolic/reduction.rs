@@ -135,8 +135,8 @@ use super::satisfy::subtract;
 use super::store::{FxHasher, FxMap};
 use super::successor::{Engine, Succ, SymState};
 use super::system::{SNum, System};
-use crate::model::{SendChan, Target};
 use crate::predicate::PExpr;
+use crate::sim_network::{SendChan, Target};
 
 /// Largest phase closure (automaton-location pairs) examined for one candidate.
 pub const PHASE_LIMIT: usize = 4096;

@@ -33,7 +33,7 @@ use plp_core::ir::{ConstId, LValue, LocationKind, Update, VarId};
 use super::dbm::{Dbm, MAX_CONSTANT, le, lt};
 use super::store::{FxMap, Pool};
 use super::system::{SAtom, SNum, System};
-use crate::model::{SendChan, Target};
+use crate::sim_network::{SendChan, Target};
 
 /// A symbolic state.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]

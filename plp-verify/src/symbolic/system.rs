@@ -1,5 +1,5 @@
 //! The network compiled for symbolic exploration: the simulator's flat
-//! tables ([`crate::model::Model`]) plus what zones need.
+//! tables ([`crate::sim_network::SimNetwork`]) plus what zones need.
 //!
 //! # Active clocks
 //!
@@ -52,7 +52,7 @@ use plp_core::ir::{
 };
 
 use super::dbm::MAX_CONSTANT;
-use crate::model::{Model, Target};
+use crate::sim_network::{SimNetwork, Target};
 
 /// Channels with more receiving locations than this find receivers by scanning the interesting set.
 pub const BIG_CHANNEL: usize = 8;
@@ -88,7 +88,7 @@ pub struct System<'n> {
     /// The network.
     pub net: &'n Network,
     /// The simulator's tables (global numbering of locations, edges, receivers).
-    pub(crate) model: Model,
+    pub(crate) model: SimNetwork,
     /// Number of automata (the first entries of a discrete state).
     pub n_aut: usize,
     /// Number of int-store slots (the rest of a discrete state).
@@ -371,7 +371,7 @@ impl<'n> System<'n> {
         if errors.has_errors() {
             return Err(errors);
         }
-        let model = Model::compile(net)?;
+        let model = SimNetwork::compile(net)?;
         let nlocs = model.locs.len();
         let n_aut = net.automata().len();
         let n_ints = model.layout.int_store_len();

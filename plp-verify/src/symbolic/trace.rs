@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use super::dbm::{INF, is_weak, value};
 use super::successor::{Engine, Move, Succ, SymState, Transition};
 use super::system::System;
-use crate::model::Target;
+use crate::sim_network::Target;
 
 /// The time window of a step, in clock ticks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

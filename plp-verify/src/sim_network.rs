@@ -266,9 +266,9 @@ pub(crate) struct AutInfo {
     pub initial: u32,
 }
 
-/// The compiled network.
+/// The network compiled for simulation (and for the symbolic engine's tables).
 #[derive(Debug)]
-pub(crate) struct Model {
+pub(crate) struct SimNetwork {
     pub layout: Layout,
     pub nvars: usize,
     pub nclocks: usize,
@@ -370,9 +370,9 @@ fn data_guard(data: Option<Expr>, net: &Network) -> (Option<Expr>, bool) {
     }
 }
 
-impl Model {
+impl SimNetwork {
     /// Compiles a network; the network should be valid ([`Network::validate`]).
-    pub(crate) fn compile(net: &Network) -> Result<Model, Diagnostics> {
+    pub(crate) fn compile(net: &Network) -> Result<SimNetwork, Diagnostics> {
         let layout = Layout::new(net);
         let nvars = net.vars().len();
         let nclocks = net.clocks().len();
@@ -651,7 +651,7 @@ impl Model {
         if errors.has_errors() {
             return Err(errors);
         }
-        Ok(Model {
+        Ok(SimNetwork {
             layout,
             nvars,
             nclocks,
