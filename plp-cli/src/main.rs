@@ -13,7 +13,6 @@ use clap::{Parser, Subcommand};
 
 mod allocator;
 mod bench;
-mod bench_verify;
 mod export;
 #[path = "gen.rs"]
 mod generate; // `gen` is a reserved word in edition 2024

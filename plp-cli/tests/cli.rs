@@ -348,3 +348,33 @@ fn verify_exit_status_follows_the_verdict() {
     assert_eq!(v["satisfied"], serde_json::Value::Null, "{stdout}");
     assert!(v["limit"].is_string(), "{stdout}");
 }
+
+/// `plp bench report` writes the performance document: the command and the
+/// machine first, then every table.
+#[test]
+fn bench_report_writes_the_performance_document() {
+    let out = temp("performance.md");
+    let o = out.to_str().expect("utf-8 path");
+    let (code, _, stderr) = plp(&["bench", "report", "--quick", "-o", o]);
+    assert_eq!(code, 0, "{stderr}");
+    let doc = std::fs::read_to_string(&out).expect("written");
+    assert!(
+        doc.starts_with("# Performance\n\nProduced by `plp bench report --quick -o "),
+        "{doc}"
+    );
+    for section in [
+        "## Compiling",
+        "## Against the original tool",
+        "## Statistical engine",
+        "| 1 | ",
+        "## Symbolic engine",
+        "### Breadth-first",
+        "### Depth-first",
+        "### Without the reduction",
+        "| tree | H=4 | 175 |",
+        "| sequence | 100 | 101 | `E<> node_sequential_00001.done` | Dfs |",
+        "| off |",
+    ] {
+        assert!(doc.contains(section), "missing `{section}`:\n{doc}");
+    }
+}

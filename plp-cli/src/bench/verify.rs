@@ -1,6 +1,8 @@
 //! `plp bench smc` and `plp bench symbolic`: the paper's verification
-//! queries on both benchmark families, as a markdown table.
+//! queries on both benchmark families, as markdown tables; and the
+//! simulator's throughput for `plp bench report`.
 
+use std::fmt::Write as _;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -89,10 +91,22 @@ fn case(
 
 /// Runs `plp bench smc`.
 pub fn run_smc(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
-    println!(
-        "| family | size | automata | query | runs | transitions | engine (s) | wall (s) | M transitions/s | estimate | interval |"
+    print!("{}", smc_table(args)?);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Runs `plp bench symbolic`.
+pub fn run_symbolic(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
+    print!("{}", symbolic_table(args)?);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The statistical engine on the paper's `Pr` query per size, at UPPAAL's
+/// defaults (ε = α = 0.05): a markdown table.
+pub fn smc_table(args: &VerifyBench) -> Result<String, Diagnostics> {
+    let mut out = String::from(
+        "| family | size | automata | query | runs | transitions | engine (s) | wall (s) | M transitions/s | estimate | interval |\n|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---|\n",
     );
-    println!("|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---|");
     for (family, size) in sizes(args, &[2, 3, 4, 5, 6], &[50, 100, 200, 400, 700]) {
         let started = Instant::now();
         let (system, query) = case(family, size, false)?;
@@ -106,7 +120,8 @@ pub fn run_smc(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
             .statistical()
             .ok_or_else(|| not_answered_by("statistical", &query))?;
         let wall = started.elapsed().as_secs_f64();
-        println!(
+        let _ = writeln!(
+            out,
             "| {family} | {size} | {} | `{query}` | {} | {} | {:.3} | {wall:.3} | {:.2} | {:.4} | [{:.4}, {:.4}] |",
             analysis.network().automata().len(),
             r.runs,
@@ -118,19 +133,19 @@ pub fn run_smc(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
             r.interval.1,
         );
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(out)
 }
 
-/// Runs `plp bench symbolic`.
-pub fn run_symbolic(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
+/// The symbolic engine on the paper's `E<>` query per size, without
+/// traces: a markdown table.
+pub fn symbolic_table(args: &VerifyBench) -> Result<String, Diagnostics> {
     let order = match args.order {
         BenchOrder::Bfs => Order::Bfs,
         BenchOrder::Dfs => Order::Dfs,
     };
-    println!(
-        "| family | size | automata | query | order | states | reduced | engine (s) | wall (s) | satisfied |"
+    let mut out = String::from(
+        "| family | size | automata | query | order | states | reduced | engine (s) | wall (s) | satisfied |\n|---|---:|---:|---|---|---:|---:|---:|---:|---|\n",
     );
-    println!("|---|---:|---:|---|---|---:|---:|---:|---:|---|");
     for (family, size) in sizes(args, &[2, 3, 4, 5, 6], &[50, 100, 200, 400, 700]) {
         let started = Instant::now();
         let (system, query) = case(family, size, true)?;
@@ -146,7 +161,8 @@ pub fn run_symbolic(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
             .symbolic()
             .ok_or_else(|| not_answered_by("symbolic", &query))?;
         let wall = started.elapsed().as_secs_f64();
-        println!(
+        let _ = writeln!(
+            out,
             "| {family} | {size} | {} | `{query}` | {order:?} | {} | {} | {:.3} | {wall:.3} | {} |",
             analysis.network().automata().len(),
             r.states_stored,
@@ -159,7 +175,29 @@ pub fn run_symbolic(args: &VerifyBench) -> Result<ExitCode, Diagnostics> {
             r.satisfied.map_or("unknown".to_string(), |s| s.to_string()),
         );
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(out)
+}
+
+/// The simulator's throughput: `runs` runs of the sequence of `n` PLPs to
+/// the bound 3N on `threads` threads, in transitions per second of engine
+/// time; and the result it came from.
+pub fn throughput(
+    n: u32,
+    runs: u64,
+    threads: usize,
+) -> Result<(f64, plp::verify::CheckResult), Diagnostics> {
+    let (system, query) = case("sequence", n, false)?;
+    let query = query.replacen("](", &format!("; {runs}]("), 1);
+    let analysis = Analysis::new(&system, &[query.as_str()])?;
+    let options = CheckOptions::from(Options {
+        threads: Some(threads),
+        ..Options::default()
+    });
+    let r = analysis
+        .check(0, &options)?
+        .into_statistical()
+        .map_err(|_| not_answered_by("statistical", &query))?;
+    Ok((r.transitions as f64 / r.wall_time_s.max(1e-9), r))
 }
 
 /// The benchmark's query was not answered by the engine it measures.
