@@ -83,6 +83,22 @@ impl Verdict {
     pub fn fails(self) -> bool {
         matches!(self, Verdict::Violated | Verdict::Undecided)
     }
+
+    /// Whether the property holds, when the verdict says: `Some(true)` for
+    /// `Satisfied`, `Some(false)` for `Violated`, `None` otherwise.
+    ///
+    /// ```
+    /// use plp::Verdict;
+    /// assert_eq!(Verdict::Violated.holds(), Some(false));
+    /// assert_eq!(Verdict::Estimated.holds(), None);
+    /// ```
+    pub fn holds(self) -> Option<bool> {
+        match self {
+            Verdict::Satisfied => Some(true),
+            Verdict::Violated => Some(false),
+            Verdict::Undecided | Verdict::Estimated => None,
+        }
+    }
 }
 
 impl fmt::Display for Verdict {

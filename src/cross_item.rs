@@ -119,21 +119,7 @@ impl std::fmt::Debug for Msg {
     }
 }
 
-/// Const string equality.
-pub const fn str_eq(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    if a.len() != b.len() {
-        return false;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        if a[i] != b[i] {
-            return false;
-        }
-        i += 1;
-    }
-    true
-}
+pub use plp_core::suggest::str_eq;
 
 const fn contains(list: &[&str], s: &str) -> bool {
     let mut i = 0;

@@ -30,11 +30,8 @@ fn assert_near(system: &System, query: &str, p: f64) {
 fn symbolic(system: &System, query: &str) -> bool {
     let answer =
         plp::check(system, query, &CheckOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-    match answer.verdict() {
-        Verdict::Satisfied => true,
-        Verdict::Violated => false,
-        _ => panic!("`{query}` undecided: {answer}"),
-    }
+    let holds = answer.verdict().holds();
+    holds.unwrap_or_else(|| panic!("`{query}` undecided: {answer}"))
 }
 
 fn success_of(system: &System, plp: &str) -> f64 {

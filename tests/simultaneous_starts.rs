@@ -202,11 +202,8 @@ fn runs_where(system: &System, query: &str) -> (u64, u64) {
 fn symbolic(system: &System, query: &str) -> bool {
     let answer =
         plp::check(system, query, &CheckOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-    match answer.verdict() {
-        Verdict::Satisfied => true,
-        Verdict::Violated => false,
-        _ => panic!("`{query}` undecided: {answer}"),
-    }
+    let holds = answer.verdict().holds();
+    holds.unwrap_or_else(|| panic!("`{query}` undecided: {answer}"))
 }
 
 /// Checks one form of the system: with the longer partner the trap is

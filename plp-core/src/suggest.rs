@@ -90,7 +90,13 @@ pub const fn edit_distance(a: &str, b: &str) -> usize {
     rows[a.len() % 3][b.len()]
 }
 
-const fn same(a: &str, b: &str) -> bool {
+/// String equality in const evaluation (which has no `==` on `str`).
+///
+/// ```
+/// assert!(plp_core::suggest::str_eq("idle", "idle"));
+/// assert!(!plp_core::suggest::str_eq("idle", "Idle"));
+/// ```
+pub const fn str_eq(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
     if a.len() != b.len() {
         return false;
@@ -107,7 +113,7 @@ const fn same(a: &str, b: &str) -> bool {
 
 /// How far `candidate` is from `word` if it may be suggested for it.
 const fn near(word: &str, candidate: &str) -> Option<usize> {
-    if same(word, candidate) || candidate.len().abs_diff(word.len()) > limit(word.len()) {
+    if str_eq(word, candidate) || candidate.len().abs_diff(word.len()) > limit(word.len()) {
         return None;
     }
     let d = edit_distance(word, candidate);
