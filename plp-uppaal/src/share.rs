@@ -1,63 +1,38 @@
-//! Shared templates: finding automata that are identical up to the names of
-//! the globals they use, and writing each such group as one parameterised
-//! UPPAAL template.
+//! Shared templates: writing each group of alike automata as one
+//! parameterised UPPAAL template.
 //!
-//! # The fingerprint
+//! # The groups
 //!
-//! An automaton is walked in document order (locations, branchpoints, initial
-//! location, edges, every label expression in prefix form) and turned into a
-//! token stream in which every **variable, clock and channel** it refers to is
-//! replaced by a positional parameter, numbered by first occurrence. The
-//! declared type of each parameter (`bool`, `int[lo,hi]`, array length,
-//! `clock`, `broadcast chan[n]`) is part of the stream, because UPPAAL's
-//! reference parameters must match their argument's type exactly; initial
-//! values are not (they stay in the global declarations). Constants stay
-//! global: they are part of the stream by identity. Location names, kinds and
-//! (when comments are written) location origins are part of the stream too.
-//!
-//! Two automata with the same token stream and parameter types are the same
-//! template applied to different arguments: the stream numbering makes the
-//! argument lists a bijection, so no two globals of one automaton collapse into
-//! one parameter of another.
-//!
-//! # Finding the groups
-//!
-//! The stream is never stored. Automata are grouped in parallel chunks, in
-//! order, and the chunks' groups are merged in order:
-//!
-//! - an automaton whose number of locations, branchpoints and edges no other
-//!   automaton has (a large control automaton, typically) is alone without
-//!   being walked;
-//! - else it is first compared with the last group of that shape, by walking
-//!   it and that group's first member **in lockstep**: both number their
-//!   globals by first occurrence, and the walk stops at the first field that
-//!   differs (most automata are decided so, without a hash);
-//! - else its stream is hashed on the fly (with its parameter types and
-//!   constants) and it is compared, in lockstep again, with the groups of
-//!   that fingerprint. A hash match is always **confirmed** by the
-//!   comparison; memory stays at one fingerprint per group and one argument
-//!   list per member of a shared group.
-//!
-//! The shared templates' parameter and template names are then derived in
-//! parallel, and the templates named in order.
+//! Which automata are alike is the IR's to say ([`Network::alike_classes`],
+//! built on [`plp_core::ir::alike`]): automata that are one automaton with
+//! the variables, clocks and channels it refers to renamed, one-to-one and
+//! type for type (UPPAAL's reference parameters must match their argument's
+//! type exactly), constants, literals, location names and kinds equal. An
+//! instance is in its base's class without being read; the writer reads
+//! nothing of the members but their names. When comments are written, the
+//! location origins they show must be equal too: a class is split by the
+//! elements its members' origins name (an instance naming its own PLP needs
+//! a template of its own).
 //!
 //! # When a group is shared
 //!
 //! A group of at least two automata is written as one template (one member
-//! alone gains nothing). A parameter position to which every member passes the
-//! same global is not a parameter at all: the template names the global
-//! directly. Parameter and template names are derived from what the members'
-//! names have in common (`running_00001`, `running_00002` → `running`) and are
-//! made distinct from every global name, every location name of the template
-//! and each other.
+//! alone gains nothing). Its parameters are the globals its first member
+//! refers to, in the order they first occur (locations, then edges: guard,
+//! synchronisation, updates); each member's arguments are the globals the
+//! IR's renaming gives it in their place. A parameter position to which
+//! every member passes the same global is not a parameter at all: the
+//! template names the global directly. Parameter and template names are
+//! derived from what the members' names have in common (`running_00001`,
+//! `running_00002` → `running`) and are made distinct from every global
+//! name, every location name of the template and each other.
 
 use plp_core::hash::{HashMap, HashSet};
 use rayon::prelude::*;
-use std::hash::{Hash, Hasher};
 
 use plp_core::ir::{
-    Automaton, AutomatonId, Branchpoint, ChannelId, ClockId, ConstId, Edge, Expr, GlobalName,
-    LValue, Location, Network, Renaming, Sync, Update, VarId, VarKind, is_valid_identifier,
+    AlikeClass, Automaton, AutomatonId, ChannelId, ClockId, ConstId, Edge, Expr, GlobalName,
+    LValue, Network, Sync, Update, VarId, VarKind, is_valid_identifier,
 };
 
 /// A global that an automaton refers to and that can become a template
@@ -70,23 +45,19 @@ pub(crate) enum GlobalRef {
 }
 
 impl GlobalRef {
-    /// The global an instance refers to where its base refers to this one.
-    fn renamed(self, renaming: &Renaming) -> GlobalRef {
-        match (self, renaming.get(self.into())) {
+    /// The global member `k` of `class` refers to where the class's first
+    /// member refers to this one.
+    fn in_member(self, class: &AlikeClass<'_>, k: usize) -> GlobalRef {
+        self.same_kind(class.global(k, self.into()))
+    }
+
+    /// `g` if it is a global of this one's kind, else this one.
+    fn same_kind(self, g: GlobalName) -> GlobalRef {
+        match (self, g) {
             (GlobalRef::Var(_), GlobalName::Var(v)) => GlobalRef::Var(v),
             (GlobalRef::Clock(_), GlobalName::Clock(c)) => GlobalRef::Clock(c),
             (GlobalRef::Chan(_), GlobalName::Channel(c)) => GlobalRef::Chan(c),
             (r, _) => r,
-        }
-    }
-
-    /// The reference to a variable, clock or channel (`None` for other globals).
-    fn of(g: GlobalName) -> Option<GlobalRef> {
-        match g {
-            GlobalName::Var(v) => Some(GlobalRef::Var(v)),
-            GlobalName::Clock(c) => Some(GlobalRef::Clock(c)),
-            GlobalName::Channel(c) => Some(GlobalRef::Chan(c)),
-            GlobalName::Const(_) | GlobalName::Automaton(_) => None,
         }
     }
 }
@@ -115,72 +86,6 @@ enum ParamType {
     Unknown,
 }
 
-/// One token of the canonical stream.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Tok<'a> {
-    Tag(u8),
-    Int(i64),
-    Bits(u64),
-    Str(&'a str),
-    Param(u32),
-    Const(u32),
-}
-
-/// Per kind of token, a word mixed into its hash (any distinct constants).
-const H_TAG: u64 = 0x9e37_79b9_7f4a_7c15;
-const H_INT: u64 = 0xc2b2_ae3d_27d4_eb4f;
-const H_BITS: u64 = 0x1656_67b1_9e37_79f9;
-const H_STR: u64 = 0x27d4_eb2f_1656_67c5;
-const H_PARAM: u64 = 0x85eb_ca77_c2b2_ae63;
-const H_CONST: u64 = 0x94d0_49bb_1331_11eb;
-
-impl Hash for Tok<'_> {
-    /// One word per token (a string adds its bytes): equal tokens hash
-    /// alike, and a collision only costs a comparison.
-    #[inline]
-    fn hash<H: Hasher>(&self, h: &mut H) {
-        match *self {
-            Tok::Tag(t) => h.write_u64(H_TAG ^ u64::from(t)),
-            Tok::Int(v) => h.write_u64(H_INT ^ v.cast_unsigned()),
-            Tok::Bits(v) => h.write_u64(H_BITS ^ v),
-            Tok::Str(s) => {
-                h.write_u64(H_STR ^ s.len() as u64);
-                h.write(s.as_bytes());
-            }
-            Tok::Param(p) => h.write_u64(H_PARAM ^ u64::from(p)),
-            Tok::Const(c) => h.write_u64(H_CONST ^ u64::from(c)),
-        }
-    }
-}
-
-// Tags of the stream (any distinct bytes).
-const T_LOC: u8 = 1;
-const T_INV: u8 = 2;
-const T_RATE: u8 = 3;
-const T_BP: u8 = 4;
-const T_INIT: u8 = 5;
-const T_EDGE: u8 = 6;
-const T_GUARD: u8 = 7;
-const T_SYNC: u8 = 8;
-const T_UPD: u8 = 9;
-const T_WEIGHT: u8 = 10;
-const T_NONE: u8 = 11;
-const T_ORIGIN: u8 = 12;
-const T_NODE_L: u8 = 13;
-const T_NODE_B: u8 = 14;
-const E_BOOL: u8 = 20;
-const E_INT: u8 = 21;
-const E_DOUBLE: u8 = 22;
-const E_ELEM: u8 = 23;
-const E_UN: u8 = 24;
-const E_BIN: u8 = 25;
-const E_COND: u8 = 26;
-const E_CALL: u8 = 27;
-const E_VAR: u8 = 28;
-const U_ASSIGN: u8 = 30;
-const U_ASSIGN_ELEM: u8 = 31;
-const U_RESET: u8 = 32;
-
 /// The globals a walk meets, numbered by first occurrence.
 #[derive(Default)]
 struct Params {
@@ -194,11 +99,6 @@ struct Params {
 const LINEAR_REFS: usize = 16;
 
 impl Params {
-    fn clear(&mut self) {
-        self.refs.clear();
-        self.index.clear();
-    }
-
     /// The number of `r`: its position among the references met so far.
     #[inline]
     fn number(&mut self, r: GlobalRef) -> u32 {
@@ -226,393 +126,101 @@ impl Params {
     }
 }
 
-/// The canonical form of one automaton: the hash of its stream (which is
-/// never stored), its references and its constants.
-struct Canon {
-    /// The hash of the stream, token by token.
-    hash: plp_core::hash::FxHasher,
+/// The globals an automaton refers to, in the order a shared template's
+/// parameters follow (first occurrence: location invariants, then per edge
+/// its guard, synchronisation and updates), and its constants.
+struct References {
     params: Params,
     consts: Vec<ConstId>,
 }
 
-impl Canon {
-    fn of(a: &Automaton, with_origins: bool) -> Canon {
-        let mut c = Canon::empty();
-        c.fill(a, with_origins);
-        c
-    }
-
-    fn empty() -> Canon {
-        Canon {
-            hash: plp_core::hash::FxHasher::default(),
+impl References {
+    fn of(a: &Automaton) -> References {
+        let mut r = References {
             params: Params::default(),
             consts: Vec::new(),
+        };
+        for l in a.locations() {
+            if let Some(e) = &l.invariant {
+                r.expr(e);
+            }
         }
+        for e in a.edges() {
+            r.edge(e);
+        }
+        r
     }
 
-    /// The references in stream order.
+    /// The references in order.
     fn refs(&self) -> &[GlobalRef] {
         &self.params.refs
     }
 
-    /// Makes this the canonical form of `a`, reusing the buffers.
-    fn fill(&mut self, a: &Automaton, with_origins: bool) {
-        self.hash = plp_core::hash::FxHasher::default();
-        self.params.clear();
-        self.consts.clear();
-        for l in a.locations() {
-            self.location(l, with_origins);
-        }
-        for b in a.branchpoints() {
-            self.branchpoint(b, with_origins);
-        }
-        self.push(Tok::Tag(T_INIT));
-        match a.initial() {
-            Some(l) => self.push(Tok::Int(i64::from(l.0))),
-            None => self.push(Tok::Tag(T_NONE)),
-        }
-        for e in a.edges() {
-            self.edge(e);
-        }
-    }
-
-    /// Appends a token to the stream's hash.
-    #[inline]
-    fn push(&mut self, t: Tok<'_>) {
-        t.hash(&mut self.hash);
-    }
-
-    fn param(&mut self, r: GlobalRef) -> Tok<'static> {
-        Tok::Param(self.params.number(r))
-    }
-
-    fn constant(&mut self, c: ConstId) -> Tok<'static> {
-        if !self.consts.contains(&c) {
-            self.consts.push(c);
-        }
-        Tok::Const(c.0)
-    }
-
-    fn location(&mut self, l: &Location, with_origins: bool) {
-        self.push(Tok::Tag(T_LOC));
-        self.push(Tok::Str(l.name()));
-        self.push(Tok::Int(l.kind as i64));
-        match &l.invariant {
-            Some(e) => {
-                self.push(Tok::Tag(T_INV));
-                self.expr(e);
-            }
-            None => self.push(Tok::Tag(T_NONE)),
-        }
-        match l.rate {
-            Some(r) => {
-                self.push(Tok::Tag(T_RATE));
-                self.push(Tok::Bits(r.num));
-                self.push(Tok::Bits(r.den));
-            }
-            None => self.push(Tok::Tag(T_NONE)),
-        }
-        if with_origins {
-            self.origin(&l.origin.role, l.origin.element.as_deref());
-        }
-    }
-
-    fn branchpoint(&mut self, b: &Branchpoint, with_origins: bool) {
-        self.push(Tok::Tag(T_BP));
-        if with_origins {
-            self.origin(&b.origin.role, b.origin.element.as_deref());
-        }
-    }
-
-    fn origin(&mut self, role: &str, element: Option<&str>) {
-        self.push(Tok::Tag(T_ORIGIN));
-        self.push(Tok::Str(role));
-        match element {
-            Some(e) => self.push(Tok::Str(e)),
-            None => self.push(Tok::Tag(T_NONE)),
-        }
-    }
-
-    fn node(&mut self, n: plp_core::ir::Node) {
-        match n {
-            plp_core::ir::Node::Location(l) => {
-                self.push(Tok::Tag(T_NODE_L));
-                self.push(Tok::Int(i64::from(l.0)));
-            }
-            plp_core::ir::Node::Branchpoint(b) => {
-                self.push(Tok::Tag(T_NODE_B));
-                self.push(Tok::Int(i64::from(b.0)));
-            }
-        }
+    fn global(&mut self, g: GlobalRef) {
+        self.params.number(g);
     }
 
     fn edge(&mut self, e: &Edge) {
-        self.push(Tok::Tag(T_EDGE));
-        self.node(e.source);
-        self.node(e.target);
-        match &e.guard {
-            Some(g) => {
-                self.push(Tok::Tag(T_GUARD));
-                self.expr(g);
-            }
-            None => self.push(Tok::Tag(T_NONE)),
+        if let Some(g) = &e.guard {
+            self.expr(g);
         }
-        match &e.sync {
-            Some(s) => {
-                self.push(Tok::Tag(T_SYNC));
-                let p = self.param(GlobalRef::Chan(s.channel));
-                self.push(p);
-                self.push(Tok::Int(s.dir as i64));
-                match &s.index {
-                    Some(i) => self.expr(i),
-                    None => self.push(Tok::Tag(T_NONE)),
-                }
-            }
-            None => self.push(Tok::Tag(T_NONE)),
-        }
-        self.push(Tok::Tag(T_UPD));
-        self.push(Tok::Int(i64::try_from(e.updates.len()).unwrap_or(i64::MAX)));
-        for u in &e.updates {
-            self.update(u);
-        }
-        match e.weight {
-            Some(w) => {
-                self.push(Tok::Tag(T_WEIGHT));
-                self.push(Tok::Bits(w));
-            }
-            None => self.push(Tok::Tag(T_NONE)),
-        }
-    }
-
-    fn update(&mut self, u: &Update) {
-        match u {
-            Update::Assign {
-                target: LValue::Var(v),
-                value,
-            } => {
-                self.push(Tok::Tag(U_ASSIGN));
-                let p = self.param(GlobalRef::Var(*v));
-                self.push(p);
-                self.expr(value);
-            }
-            Update::Assign {
-                target: LValue::Elem(v, i),
-                value,
-            } => {
-                self.push(Tok::Tag(U_ASSIGN_ELEM));
-                let p = self.param(GlobalRef::Var(*v));
-                self.push(p);
+        if let Some(s) = &e.sync {
+            self.global(GlobalRef::Chan(s.channel));
+            if let Some(i) = &s.index {
                 self.expr(i);
-                self.expr(value);
             }
-            Update::Reset { clock, value } => {
-                self.push(Tok::Tag(U_RESET));
-                let p = self.param(GlobalRef::Clock(*clock));
-                self.push(p);
-                self.expr(value);
+        }
+        for u in &e.updates {
+            match u {
+                Update::Assign {
+                    target: LValue::Var(v),
+                    value,
+                } => {
+                    self.global(GlobalRef::Var(*v));
+                    self.expr(value);
+                }
+                Update::Assign {
+                    target: LValue::Elem(v, i),
+                    value,
+                } => {
+                    self.global(GlobalRef::Var(*v));
+                    self.expr(i);
+                    self.expr(value);
+                }
+                Update::Reset { clock, value } => {
+                    self.global(GlobalRef::Clock(*clock));
+                    self.expr(value);
+                }
             }
         }
     }
 
     fn expr(&mut self, e: &Expr) {
         match e {
-            Expr::Bool(b) => {
-                self.push(Tok::Tag(E_BOOL));
-                self.push(Tok::Int(i64::from(*b)));
-            }
-            Expr::Int(v) => {
-                self.push(Tok::Tag(E_INT));
-                self.push(Tok::Int(*v));
-            }
-            Expr::Double(v) => {
-                self.push(Tok::Tag(E_DOUBLE));
-                self.push(Tok::Bits(v.to_bits()));
-            }
+            Expr::Bool(_) | Expr::Int(_) | Expr::Double(_) => {}
             Expr::Const(c) => {
-                let t = self.constant(*c);
-                self.push(t);
+                if !self.consts.contains(c) {
+                    self.consts.push(*c);
+                }
             }
-            Expr::Var(v) => {
-                self.push(Tok::Tag(E_VAR));
-                let p = self.param(GlobalRef::Var(*v));
-                self.push(p);
-            }
+            Expr::Var(v) => self.global(GlobalRef::Var(*v)),
             Expr::Elem(v, i) => {
-                self.push(Tok::Tag(E_ELEM));
-                let p = self.param(GlobalRef::Var(*v));
-                self.push(p);
+                self.global(GlobalRef::Var(*v));
                 self.expr(i);
             }
-            Expr::Clock(c) => {
-                let p = self.param(GlobalRef::Clock(*c));
-                self.push(p);
-            }
-            Expr::Unary(op, x) => {
-                self.push(Tok::Tag(E_UN));
-                self.push(Tok::Int(*op as i64));
-                self.expr(x);
-            }
-            Expr::Binary(op, l, r) => {
-                self.push(Tok::Tag(E_BIN));
-                self.push(Tok::Int(*op as i64));
+            Expr::Clock(c) => self.global(GlobalRef::Clock(*c)),
+            Expr::Unary(_, x) => self.expr(x),
+            Expr::Binary(_, l, r) => {
                 self.expr(l);
                 self.expr(r);
             }
             Expr::Cond(c) => {
-                self.push(Tok::Tag(E_COND));
                 self.expr(&c.0);
                 self.expr(&c.1);
                 self.expr(&c.2);
             }
-            Expr::Call(f, args) => {
-                self.push(Tok::Tag(E_CALL));
-                self.push(Tok::Int(*f as i64));
-                self.push(Tok::Int(i64::try_from(args.len()).unwrap_or(i64::MAX)));
-                for a in args.iter() {
-                    self.expr(a);
-                }
-            }
+            Expr::Call(_, args) => args.iter().for_each(|a| self.expr(a)),
         }
-    }
-
-    fn types_into(&self, net: &Network, out: &mut Vec<ParamType>) {
-        out.clear();
-        out.extend(self.refs().iter().map(|r| param_type(net, *r)));
-    }
-}
-
-/// Whether two automata have the same stream, decided by walking both at
-/// once (nothing is hashed or stored; the walk stops at the first
-/// difference). Each side numbers its globals as [`Canon`] does, so the
-/// streams are equal exactly when every field the stream holds is equal and
-/// every reference of one has the number of the other's at the same place.
-#[derive(Default)]
-struct Lockstep {
-    with_origins: bool,
-    /// The references of the first automaton, then of the second (complete
-    /// when they are the same).
-    x: Params,
-    y: Params,
-}
-
-impl Lockstep {
-    fn new(with_origins: bool) -> Lockstep {
-        Lockstep {
-            with_origins,
-            ..Lockstep::default()
-        }
-    }
-
-    /// Whether `a` and `b` have equal streams.
-    fn same(&mut self, a: &Automaton, b: &Automaton) -> bool {
-        self.x.clear();
-        self.y.clear();
-        Shape::of(a) == Shape::of(b)
-            && a.locations()
-                .iter()
-                .zip(b.locations())
-                .all(|(l, m)| self.location(l, m))
-            && a.branchpoints()
-                .iter()
-                .zip(b.branchpoints())
-                .all(|(p, q)| !self.with_origins || p.origin == q.origin)
-            && a.initial() == b.initial()
-            && a.edges()
-                .iter()
-                .zip(b.edges())
-                .all(|(e, f)| self.edge(e, f))
-    }
-
-    /// Whether the references met so far have pairwise equal types.
-    fn same_types(&self, net: &Network) -> bool {
-        self.x.refs.len() == self.y.refs.len()
-            && self
-                .x
-                .refs
-                .iter()
-                .zip(&self.y.refs)
-                .all(|(r, s)| param_type(net, *r) == param_type(net, *s))
-    }
-
-    fn global(&mut self, r: GlobalRef, s: GlobalRef) -> bool {
-        self.x.number(r) == self.y.number(s)
-    }
-
-    fn location(&mut self, l: &Location, m: &Location) -> bool {
-        l.name() == m.name()
-            && l.kind == m.kind
-            && self.opt_expr(l.invariant.as_ref(), m.invariant.as_ref())
-            && l.rate == m.rate
-            && (!self.with_origins || l.origin == m.origin)
-    }
-
-    fn edge(&mut self, e: &Edge, f: &Edge) -> bool {
-        e.source == f.source
-            && e.target == f.target
-            && self.opt_expr(e.guard.as_ref(), f.guard.as_ref())
-            && match (&e.sync, &f.sync) {
-                (Some(s), Some(t)) => {
-                    self.global(GlobalRef::Chan(s.channel), GlobalRef::Chan(t.channel))
-                        && s.dir == t.dir
-                        && self.opt_expr(s.index.as_ref(), t.index.as_ref())
-                }
-                (None, None) => true,
-                _ => false,
-            }
-            && e.updates.len() == f.updates.len()
-            && e.updates
-                .iter()
-                .zip(&f.updates)
-                .all(|(u, v)| self.update(u, v))
-            && e.weight == f.weight
-    }
-
-    fn update(&mut self, u: &Update, v: &Update) -> bool {
-        match (u, v) {
-            (
-                Update::Assign {
-                    target: LValue::Var(a),
-                    value: x,
-                },
-                Update::Assign {
-                    target: LValue::Var(b),
-                    value: y,
-                },
-            ) => self.global(GlobalRef::Var(*a), GlobalRef::Var(*b)) && self.expr(x, y),
-            (
-                Update::Assign {
-                    target: LValue::Elem(a, i),
-                    value: x,
-                },
-                Update::Assign {
-                    target: LValue::Elem(b, j),
-                    value: y,
-                },
-            ) => {
-                self.global(GlobalRef::Var(*a), GlobalRef::Var(*b))
-                    && self.expr(i, j)
-                    && self.expr(x, y)
-            }
-            (Update::Reset { clock: a, value: x }, Update::Reset { clock: b, value: y }) => {
-                self.global(GlobalRef::Clock(*a), GlobalRef::Clock(*b)) && self.expr(x, y)
-            }
-            _ => false,
-        }
-    }
-
-    fn opt_expr(&mut self, e: Option<&Expr>, f: Option<&Expr>) -> bool {
-        match (e, f) {
-            (Some(e), Some(f)) => self.expr(e, f),
-            (None, None) => true,
-            _ => false,
-        }
-    }
-
-    fn expr(&mut self, e: &Expr, f: &Expr) -> bool {
-        e.same_up_to_globals(f, &mut |x, y| match (GlobalRef::of(x), GlobalRef::of(y)) {
-            (Some(r), Some(s)) => self.global(r, s),
-            _ => false,
-        })
     }
 }
 
@@ -692,25 +300,6 @@ pub(crate) struct Slot {
 /// group has several members). Templates come in the order of their first
 /// member.
 pub(crate) fn plan(net: &Network, share: bool, with_origins: bool) -> Vec<Template> {
-    plan_with(net, share, with_origins, fingerprint)
-}
-
-/// The fingerprint of a canonical stream and its parameter types.
-fn fingerprint(canon: &Canon, types: &[ParamType]) -> u64 {
-    let mut h = plp_core::hash::FxHasher::default();
-    h.write_u64(canon.hash.finish());
-    types.hash(&mut h);
-    canon.consts.hash(&mut h);
-    h.finish()
-}
-
-/// [`plan`] with a given fingerprint function (tests use a colliding one).
-fn plan_with(
-    net: &Network,
-    share: bool,
-    with_origins: bool,
-    hash_of: fn(&Canon, &[ParamType]) -> u64,
-) -> Vec<Template> {
     let n = net.automata().len();
     let mut templates: Vec<Template> = Vec::with_capacity(n);
     if !share {
@@ -724,58 +313,16 @@ fn plan_with(
         }
         return templates;
     }
-
-    let automata = net.automata();
-    let shapes = shape_counts(automata);
-    // The automata that instances share their tables with.
-    let bases: HashSet<AutomatonId> = automata
+    let classes = net.alike_classes();
+    let mut groups: Vec<Group<'_, '_>> = classes
         .par_iter()
-        .filter_map(|a| net.base_of(a).map(|(b, _)| b))
+        .flat_map_iter(|class| Group::split(net, class, with_origins))
         .collect();
-
-    // Each chunk of automata is grouped on its own, in parallel; the chunks'
-    // groups are then merged in order (a chunk's group is compared only with
-    // the earlier groups of its fingerprint).
-    let chunks: Vec<Vec<(Group, Option<u64>)>> = automata
-        .par_chunks(GROUP_CHUNK)
-        .enumerate()
-        .map(|(k, chunk)| {
-            let mut local = Grouping::new(net, with_origins);
-            for (j, a) in chunk.iter().enumerate() {
-                let id = AutomatonId::from_index(k * GROUP_CHUNK + j);
-                if let Some((base, renaming)) = net.base_of(a) {
-                    if with_origins && renaming.renames_elements() {
-                        local.add_renaming_elements(id, a, base, renaming, hash_of);
-                        continue;
-                    }
-                    if local.add_instance(id, base, renaming) {
-                        continue;
-                    }
-                }
-                let shape = Shape::of(a);
-                let c = if shapes.get(&shape).is_some_and(|&n| n < 2) {
-                    // No other automaton has as many locations, branchpoints
-                    // and edges: no other stream can be equal.
-                    local.push_group(Group::single(id), None)
-                } else {
-                    local.add(id, a, shape, hash_of)
-                };
-                if bases.contains(&id) {
-                    local.group_of.insert(id, c);
-                }
-            }
-            local.into_groups()
-        })
-        .collect();
-    let mut all = Grouping::new(net, with_origins);
-    for (g, print) in chunks.into_iter().flatten() {
-        all.insert(g, print, None);
-    }
+    groups.par_sort_unstable_by_key(|g| g.members[0]);
     // The templates are drafted in parallel, then named in order.
-    let drafts: Vec<Draft> = all
-        .groups
+    let drafts: Vec<Draft> = groups
         .into_par_iter()
-        .filter_map(|g| Draft::of(net, g, with_origins))
+        .filter_map(|g| Draft::of(net, g))
         .collect();
     // Location names share UPPAAL's global namespace: a template name must
     // avoid all of them. Only names a template name could take matter.
@@ -816,6 +363,76 @@ fn plan_with(
     templates
 }
 
+/// Members of one alike class that one template can stand for.
+struct Group<'c, 'n> {
+    class: &'c AlikeClass<'n>,
+    /// The members, in automaton order.
+    members: Vec<AutomatonId>,
+    /// Each member's position in the class.
+    positions: Vec<usize>,
+}
+
+impl<'c, 'n> Group<'c, 'n> {
+    /// The groups of `class`: all of it, or with `with_origins` one group
+    /// per list of elements its members' location origins name; each
+    /// member alone when a global it refers to has no type (a dangling id,
+    /// never in a validated network).
+    fn split(net: &Network, class: &'c AlikeClass<'n>, with_origins: bool) -> Vec<Group<'c, 'n>> {
+        let members = class.members();
+        let alone = |k: usize| Group {
+            class,
+            members: vec![members[k]],
+            positions: vec![k],
+        };
+        let Some(first) = net.automaton(members[0]) else {
+            return (0..members.len()).map(alone).collect();
+        };
+        if members.len() > 1
+            && References::of(first)
+                .refs()
+                .iter()
+                .any(|r| param_type(net, *r) == ParamType::Unknown)
+        {
+            return (0..members.len()).map(alone).collect();
+        }
+        if !with_origins || !(0..members.len()).any(|k| class.renames_elements(k)) {
+            return vec![Group {
+                class,
+                members: members.to_vec(),
+                positions: (0..members.len()).collect(),
+            }];
+        }
+        // The elements the first member's origins name, in order.
+        let mut elements: Vec<&str> = Vec::new();
+        let origins = first
+            .locations()
+            .iter()
+            .map(|l| &l.origin)
+            .chain(first.branchpoints().iter().map(|b| &b.origin));
+        for e in origins.filter_map(|o| o.element.as_deref()) {
+            if !elements.contains(&e) {
+                elements.push(e);
+            }
+        }
+        let mut groups: Vec<Group<'c, 'n>> = Vec::new();
+        let mut by_elements: HashMap<Vec<&str>, usize> = HashMap::default();
+        for (k, m) in members.iter().enumerate() {
+            let named: Vec<&str> = elements.iter().map(|e| class.element(k, e)).collect();
+            let g = *by_elements.entry(named).or_insert_with(|| {
+                groups.push(Group {
+                    class,
+                    members: Vec::new(),
+                    positions: Vec::new(),
+                });
+                groups.len() - 1
+            });
+            groups[g].members.push(*m);
+            groups[g].positions.push(k);
+        }
+        groups
+    }
+}
+
 /// A template before it is named.
 struct Draft {
     members: Vec<AutomatonId>,
@@ -835,26 +452,37 @@ struct SharedDraft {
 }
 
 impl Draft {
-    /// The template of group `g` (`None` if its representative is missing).
-    fn of(net: &Network, g: Group, with_origins: bool) -> Option<Draft> {
-        let Group { members, refs } = g;
+    /// The template of group `g` (`None` if its class's first member is
+    /// missing).
+    fn of(net: &Network, g: Group<'_, '_>) -> Option<Draft> {
+        let Group {
+            class,
+            members,
+            positions,
+        } = g;
         if members.len() < 2 {
             return Some(Draft {
                 members,
                 shared: None,
             });
         }
-        let rep_a = net.automata().get(members[0].index())?;
-        let canon = Canon::of(rep_a, with_origins);
-        let width = canon.refs().len();
+        // The class's first member's references, and per member the
+        // globals the renaming gives it in their place: one row each.
+        let first = net.automaton(*class.members().first()?)?;
+        let references = References::of(first);
+        let width = references.refs().len();
+        let refs: Vec<GlobalRef> = positions
+            .par_iter()
+            .flat_map_iter(|&k| references.refs().iter().map(move |r| r.in_member(class, k)))
+            .collect();
         let rows = || refs.chunks_exact(width.max(1));
+        let rep_row: &[GlobalRef] = rows().next().unwrap_or(&[]);
         // Per reference, whether every member passes the same global, and
         // else what its parameter's name is derived from; and the base of
         // the template's name: in parallel (a group can have many members).
         let (param_bases, base) = rayon::join(
             || -> Vec<Option<String>> {
-                canon
-                    .refs()
+                rep_row
                     .par_iter()
                     .enumerate()
                     .map(|(k, r)| {
@@ -870,10 +498,11 @@ impl Draft {
             },
             || template_base(net, &members),
         );
-        let loc_names: HashSet<&str> = rep_a.locations().iter().map(Location::name).collect();
+        let rep_a = net.automaton(members[0])?;
+        let loc_names: HashSet<&str> = rep_a.location_names().collect();
         let mut local: HashSet<String> = HashSet::default();
         let mut slots = Vec::with_capacity(width);
-        for (r, param_base) in canon.refs().iter().zip(param_bases) {
+        for (r, param_base) in rep_row.iter().zip(param_bases) {
             let param = param_base.map(|b| {
                 let name = unique(&b, |s| {
                     net.lookup(s).is_some() || loc_names.contains(s) || local.contains(s)
@@ -899,281 +528,10 @@ impl Draft {
                 base,
                 local,
                 slots,
-                consts: canon.consts,
+                consts: references.consts,
                 args,
             }),
         })
-    }
-}
-
-/// Automata are grouped in parallel chunks of this many.
-const GROUP_CHUNK: usize = 2048;
-
-/// How many locations, branchpoints and edges an automaton has: automata
-/// with equal streams have equal shapes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-struct Shape(usize, usize, usize);
-
-impl Shape {
-    fn of(a: &Automaton) -> Shape {
-        Shape(a.location_count(), a.branchpoint_count(), a.edge_count())
-    }
-}
-
-/// How many automata have each shape (counted in parallel chunks).
-fn shape_counts(automata: &[Automaton]) -> HashMap<Shape, usize> {
-    automata
-        .par_chunks(GROUP_CHUNK)
-        .map(|chunk| {
-            let mut counts: HashMap<Shape, usize> = HashMap::default();
-            for a in chunk {
-                *counts.entry(Shape::of(a)).or_default() += 1;
-            }
-            counts
-        })
-        .reduce(HashMap::default, |mut all, part| {
-            for (s, n) in part {
-                *all.entry(s).or_default() += n;
-            }
-            all
-        })
-}
-
-/// Groups of automata with equal streams, being built in automaton order.
-struct Grouping<'n> {
-    net: &'n Network,
-    groups: Vec<Group>,
-    /// Per group, its fingerprint (`None`: never shared).
-    prints: Vec<Option<u64>>,
-    /// Fingerprint → the last group with it.
-    by_hash: HashMap<u64, usize>,
-    /// Per group, the previous group with its fingerprint ([`NO_GROUP`]:
-    /// none).
-    same_hash: Vec<usize>,
-    /// Per shape, the last group of it with a fingerprint: an automaton is
-    /// first compared with it, which decides most automata without a hash.
-    last_of_shape: HashMap<Shape, usize>,
-    /// The hash walk of the automaton being added, and its types (reused).
-    canon: Canon,
-    types: Vec<ParamType>,
-    /// The comparison of two automata (reused).
-    pair: Lockstep,
-    /// The bases of instances added so far, with their groups.
-    group_of: HashMap<AutomatonId, usize>,
-    /// Per base and renaming of origin elements, the group of the first
-    /// such instance added (see [`Grouping::add_renaming_elements`]).
-    by_elements: HashMap<(AutomatonId, ElementRenaming<'n>), usize>,
-}
-
-/// The origin elements an instance's renaming changes ([`Renaming::elements`]).
-type ElementRenaming<'n> = &'n [(Box<str>, Box<str>)];
-
-/// No group (the end of a [`Grouping::same_hash`] chain).
-const NO_GROUP: usize = usize::MAX;
-
-impl<'n> Grouping<'n> {
-    fn new(net: &'n Network, with_origins: bool) -> Grouping<'n> {
-        Grouping {
-            net,
-            groups: Vec::new(),
-            prints: Vec::new(),
-            by_hash: HashMap::default(),
-            same_hash: Vec::new(),
-            last_of_shape: HashMap::default(),
-            canon: Canon::empty(),
-            types: Vec::new(),
-            pair: Lockstep::new(with_origins),
-            group_of: HashMap::default(),
-            by_elements: HashMap::default(),
-        }
-    }
-
-    /// Adds instance `id` (`a`) of `base` whose renaming also renames the
-    /// elements of location origins, which the comments show: it reads as
-    /// its base only without them. Instances of the same base with the same
-    /// renaming of elements read alike (their globals aside) and join one
-    /// group without a comparison; the first of them is added by its
-    /// fingerprint, as [`Grouping::add`] adds an automaton. Their renamed
-    /// tables are read through copies that are not kept
-    /// ([`Automaton::standalone`]): a network of many such instances never
-    /// holds all their tables. Returns the group.
-    fn add_renaming_elements(
-        &mut self,
-        id: AutomatonId,
-        a: &Automaton,
-        base: AutomatonId,
-        renaming: &'n Renaming,
-        hash_of: fn(&Canon, &[ParamType]) -> u64,
-    ) -> usize {
-        let with_origins = self.pair.with_origins;
-        self.canon.fill(&a.standalone(), with_origins);
-        let key = (base, renaming.elements());
-        if let Some(&c) = self.by_elements.get(&key)
-            && self.prints[c].is_some()
-        {
-            let g = &mut self.groups[c];
-            if g.members.len() == 1
-                && let Some(first) = self.net.automaton(g.members[0])
-            {
-                // A group of one keeps no references: its representative's first.
-                g.refs = Canon::of(&first.standalone(), with_origins).refs().to_vec();
-            }
-            g.refs.extend_from_slice(self.canon.refs());
-            g.members.push(id);
-            return c;
-        }
-        let print = self.fingerprint(hash_of);
-        let c = self.insert(Group::single(id), print, None);
-        self.by_elements.insert(key, c);
-        c
-    }
-
-    /// Adds instance `id` of `base` to `base`'s group, if `base` was added
-    /// here (in this chunk) to a group that can be shared: the instance's
-    /// stream is its base's with the globals renamed, so its references are
-    /// the base's renamed, and its tables are not read. Whether it was added.
-    fn add_instance(&mut self, id: AutomatonId, base: AutomatonId, renaming: &Renaming) -> bool {
-        let Some(&c) = self.group_of.get(&base) else {
-            return false;
-        };
-        if self.prints[c].is_none() {
-            return false;
-        }
-        let g = &mut self.groups[c];
-        if g.members.len() == 1 {
-            // A group of one keeps no references: its representative's first.
-            let Some(rep) = self.net.automaton(g.members[0]) else {
-                return false;
-            };
-            g.refs = Canon::of(rep, self.pair.with_origins).refs().to_vec();
-        }
-        let width = g.refs.len() / g.members.len();
-        let Some(row) = g.members.iter().position(|m| *m == base) else {
-            return false;
-        };
-        for k in row * width..(row + 1) * width {
-            let r = g.refs[k].renamed(renaming);
-            g.refs.push(r);
-        }
-        g.members.push(id);
-        true
-    }
-
-    /// Adds automaton `id` (`a`, of shape `shape`; it follows every member
-    /// so far). It is first compared with the last group of its shape; if
-    /// it is not in that one, its stream is hashed and it is compared with
-    /// the groups of its fingerprint. Returns its group.
-    fn add(
-        &mut self,
-        id: AutomatonId,
-        a: &Automaton,
-        shape: Shape,
-        hash_of: fn(&Canon, &[ParamType]) -> u64,
-    ) -> usize {
-        let last = self.last_of_shape.get(&shape).copied();
-        if let Some(c) = last
-            && self.is_in(a, c)
-        {
-            self.join(c, Group::single(id));
-            return c;
-        }
-        self.canon.fill(a, self.pair.with_origins);
-        let print = self.fingerprint(hash_of);
-        let c = self.insert(Group::single(id), print, last);
-        if print.is_some() {
-            self.last_of_shape.insert(shape, c);
-        }
-        c
-    }
-
-    /// The fingerprint of the stream in `canon` with its parameters' types
-    /// (kept in `types`); `None` when a type is unknown (never shared).
-    fn fingerprint(&mut self, hash_of: fn(&Canon, &[ParamType]) -> u64) -> Option<u64> {
-        self.canon.types_into(self.net, &mut self.types);
-        (!self.types.contains(&ParamType::Unknown)).then(|| hash_of(&self.canon, &self.types))
-    }
-
-    /// Whether `a` has the stream and types of group `c`'s representative;
-    /// if so, `pair` holds the references of both.
-    fn is_in(&mut self, a: &Automaton, c: usize) -> bool {
-        let automata = self.net.automata();
-        let Some(rep) = automata.get(self.groups[c].members[0].index()) else {
-            return false;
-        };
-        self.pair.same(a, rep) && self.pair.same_types(self.net)
-    }
-
-    /// Adds `g` (whose members follow every member so far): merged into the
-    /// group with an equal stream if there is one, else a new group; returns
-    /// the group's index. `tried`: a group already compared with it.
-    fn insert(&mut self, g: Group, print: Option<u64>, tried: Option<usize>) -> usize {
-        let automata = self.net.automata();
-        if let Some(hash) = print
-            && let Some(&last) = self.by_hash.get(&hash)
-            && let Some(a) = automata.get(g.members[0].index())
-        {
-            let mut c = last;
-            while c != NO_GROUP {
-                // Confirm: never trust the hash alone.
-                if Some(c) != tried && self.is_in(a, c) {
-                    self.join(c, g);
-                    return c;
-                }
-                c = self.same_hash[c];
-            }
-        }
-        self.push_group(g, print)
-    }
-
-    /// Adds `g` as a new group; returns its index.
-    fn push_group(&mut self, g: Group, print: Option<u64>) -> usize {
-        let c = self.groups.len();
-        let previous = match print {
-            Some(hash) => self.by_hash.insert(hash, c).unwrap_or(NO_GROUP),
-            None => NO_GROUP,
-        };
-        self.same_hash.push(previous);
-        self.groups.push(g);
-        self.prints.push(print);
-        c
-    }
-
-    /// Merges `g` into group `c`, which [`Grouping::is_in`] has just
-    /// confirmed (so `pair` holds the references of both representatives).
-    fn join(&mut self, c: usize, g: Group) {
-        let dst = &mut self.groups[c];
-        // A group of one keeps no references: its representative's come first.
-        if dst.members.len() == 1 {
-            dst.refs.extend_from_slice(&self.pair.y.refs);
-        }
-        if g.members.len() == 1 {
-            dst.refs.extend_from_slice(&self.pair.x.refs);
-        } else {
-            dst.refs.extend_from_slice(&g.refs);
-        }
-        dst.members.extend_from_slice(&g.members);
-    }
-
-    /// The groups with their fingerprints.
-    fn into_groups(self) -> Vec<(Group, Option<u64>)> {
-        self.groups.into_iter().zip(self.prints).collect()
-    }
-}
-
-/// Automata whose canonical streams are equal: their ids and, once there are
-/// two, per member the globals of its stream (one row of the same width per
-/// member).
-struct Group {
-    members: Vec<AutomatonId>,
-    refs: Vec<GlobalRef>,
-}
-
-impl Group {
-    fn single(id: AutomatonId) -> Group {
-        Group {
-            members: vec![id],
-            refs: Vec::new(),
-        }
     }
 }
 
@@ -1505,6 +863,7 @@ impl Remap<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use plp_core::ir::{Branchpoint, Location};
 
     #[test]
     fn common_names() {
@@ -1544,12 +903,8 @@ mod tests {
             .collect()
     }
 
-    fn colliding(_: &Canon, _: &[ParamType]) -> u64 {
-        0
-    }
-
     #[test]
-    fn equality_is_confirmed_on_hash_collisions() {
+    fn only_a_renaming_one_to_one_and_type_for_type_shares() {
         let mut net = Network::new();
         let v: Vec<VarId> = (0..8)
             .map(|i| net.add_int(format!("v{i}"), 0, 5, 0))
@@ -1562,9 +917,7 @@ mod tests {
         copy_automaton(&mut net, "C0", v[7], w); // another range: not the same parameter type
         copy_automaton(&mut net, "B1", v[6], v[6]);
         let real = plan(&net, true, true);
-        let collide = plan_with(&net, true, true, colliding);
         assert_eq!(groups(&real), vec![vec![0, 1, 3], vec![2, 5], vec![4]]);
-        assert_eq!(groups(&real), groups(&collide));
         let shared = real[0].shared.as_ref().expect("shared");
         // `A` is reserved (the query operator): the next free name
         assert_eq!(shared.name, "A_2");
@@ -1671,33 +1024,16 @@ mod tests {
         let mut expected = vec![vec![0, 1, n - 1]];
         expected.extend((2..n - 1).map(|i| vec![i]));
         assert_eq!(groups(&plan(&net, true, true)), expected);
-        assert_eq!(groups(&plan_with(&net, true, true, colliding)), expected);
         // Without origins, the automaton with another origin element shares.
         let mut expected = vec![vec![0, 1, 4, n - 1]];
         expected.extend((2..n - 1).filter(|&i| i != 4).map(|i| vec![i]));
         assert_eq!(groups(&plan(&net, true, false)), expected);
-        // The walk in lockstep agrees with the stream's hash on every pair.
-        for with_origins in [true, false] {
-            let print = |a: &Automaton| {
-                let c = Canon::of(a, with_origins);
-                let mut types = Vec::new();
-                c.types_into(&net, &mut types);
-                fingerprint(&c, &types)
-            };
-            let mut pair = Lockstep::new(with_origins);
-            for a in net.automata() {
-                for b in net.automata() {
-                    let same = pair.same(a, b) && pair.same_types(&net);
-                    assert_eq!(same, print(a) == print(b), "{} {}", a.name(), b.name());
-                }
-            }
-        }
     }
 
     #[test]
-    fn groups_are_merged_across_chunks() {
+    fn many_automata_form_few_groups() {
         let mut net = Network::new();
-        let n = 2 * GROUP_CHUNK + 3;
+        let n = 4099;
         for i in 0..n {
             let a = net.add_int(format!("a{i}"), 0, 5, 0);
             let b = net.add_int(format!("b{i}"), 0, 5, 0);
@@ -1707,10 +1043,8 @@ mod tests {
         }
         let evens: Vec<u32> = (0..n).step_by(2).map(|i| i as u32).collect();
         let odds: Vec<u32> = (1..n).step_by(2).map(|i| i as u32).collect();
-        for t in [
-            plan(&net, true, true),
-            plan_with(&net, true, true, colliding),
-        ] {
+        {
+            let t = plan(&net, true, true);
             assert_eq!(groups(&t), vec![evens.clone(), odds.clone()]);
             let s = t[0].shared.as_ref().expect("shared");
             let last = evens.len() - 1;
@@ -1720,8 +1054,8 @@ mod tests {
             );
             let s = t[1].shared.as_ref().expect("shared");
             assert_eq!(
-                argument_names(&net, s, GROUP_CHUNK / 2).collect::<Vec<_>>(),
-                [format!("a{}", GROUP_CHUNK + 1)]
+                argument_names(&net, s, 1024).collect::<Vec<_>>(),
+                [format!("a{}", 2049)]
             );
         }
     }

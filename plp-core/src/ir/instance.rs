@@ -37,7 +37,7 @@
 
 use super::{
     Automaton, AutomatonId, ChannelId, ClockId, Declarations, Edge, Expr, GlobalName, LValue,
-    Location, Network, Sync, Update, VarId, VarKind,
+    Location, LocationId, Network, Sync, Update, VarId, VarKind,
 };
 
 /// The globals of an instance: each global its base refers to, with the one
@@ -495,5 +495,141 @@ impl Bases {
             bases.remove(0);
         }
         bases.push((pos, id));
+    }
+}
+
+/// A class of alike automata of a network: automata that are one automaton
+/// (the class's first member) with its globals, and the elements of its
+/// location origins, renamed. [`Network::alike_classes`] finds them.
+///
+/// ```
+/// let system = plp_core::reference::benchmarks::sequence(3).expect("builds");
+/// let net = plp_core::translate::translate(&system).expect("translates").network;
+/// let classes = net.alike_classes();
+/// // The three PLPs are one class; the launcher is alone.
+/// let sizes: Vec<usize> = classes.iter().map(|c| c.members().len()).collect();
+/// assert_eq!(sizes.iter().sum::<usize>(), net.automata().len());
+/// assert!(sizes.contains(&3), "{sizes:?}");
+/// ```
+#[derive(Debug, Clone)]
+pub struct AlikeClass<'n> {
+    members: Vec<AutomatonId>,
+    /// Per member: the renaming of the first member to the member's root
+    /// (an index into `roots`; `None`: the root is the first member) and
+    /// of the root to the member (`None`: the member is the root).
+    links: Vec<(Option<usize>, Option<&'n Renaming>)>,
+    /// The renamings of the first member to the other roots of the class.
+    roots: Vec<Renaming>,
+}
+
+impl AlikeClass<'_> {
+    /// The members, in automaton order.
+    pub fn members(&self) -> &[AutomatonId] {
+        &self.members
+    }
+
+    /// The global member `k` refers to where the first member refers to `g`.
+    pub fn global(&self, k: usize, g: GlobalName) -> GlobalName {
+        let Some(&(root, own)) = self.links.get(k) else {
+            return g;
+        };
+        let g = root.map_or(g, |r| self.roots[r].get(g));
+        own.map_or(g, |o| o.get(g))
+    }
+
+    /// Whether some location origin of member `k` names another element
+    /// than the first member's.
+    pub fn renames_elements(&self, k: usize) -> bool {
+        let Some(&(root, own)) = self.links.get(k) else {
+            return false;
+        };
+        root.is_some_and(|r| self.roots[r].renames_elements())
+            || own.is_some_and(Renaming::renames_elements)
+    }
+
+    /// The element a location origin of member `k` names where the first
+    /// member's names `e`.
+    pub fn element<'a>(&'a self, k: usize, e: &'a str) -> &'a str {
+        let Some(&(root, own)) = self.links.get(k) else {
+            return e;
+        };
+        let e = root.map_or(e, |r| self.roots[r].element(e));
+        own.map_or(e, |o| o.element(e))
+    }
+}
+
+/// What roots (automata that are no instance) must share to be compared:
+/// their sizes, initial location, and location names and kinds.
+fn root_key(a: &Automaton) -> (usize, usize, usize, Option<LocationId>, u64) {
+    use std::hash::{Hash, Hasher};
+    let mut h = crate::hash::FxHasher::default();
+    for l in a.locations() {
+        l.name().hash(&mut h);
+        l.kind.hash(&mut h);
+    }
+    (
+        a.location_count(),
+        a.branchpoint_count(),
+        a.edge_count(),
+        a.initial(),
+        h.finish(),
+    )
+}
+
+impl Network {
+    /// The network's automata in classes of alike automata (see
+    /// [`alike`]), the classes in the order of their first members. An
+    /// instance is in its base's class without being read; automata that
+    /// are no instance are compared with the first of each class of their
+    /// size and location names, so alike automata that translation did not
+    /// make instances of one base (such as the bases of parallel chunks)
+    /// are found too.
+    pub fn alike_classes(&self) -> Vec<AlikeClass<'_>> {
+        let decls = self.declarations();
+        let automata = self.automata();
+        let mut classes: Vec<AlikeClass<'_>> = Vec::new();
+        // Per root, its class and its link to the class's first member.
+        let mut class_of: crate::hash::HashMap<AutomatonId, (usize, Option<usize>)> =
+            crate::hash::HashMap::default();
+        let mut by_key: crate::hash::HashMap<_, Vec<usize>> = crate::hash::HashMap::default();
+        for (i, a) in automata.iter().enumerate() {
+            let id = AutomatonId::from_index(i);
+            if let Some((base, renaming)) = self.base_of(a)
+                && let Some(&(c, root)) = class_of.get(&base)
+            {
+                let class = &mut classes[c];
+                class.members.push(id);
+                class.links.push((root, Some(renaming)));
+                continue;
+            }
+            let key = root_key(a);
+            let candidates = by_key.entry(key).or_default();
+            let joined = candidates.iter().find_map(|&c| {
+                let first_id = classes[c].members[0];
+                let first = automata.get(first_id.index())?;
+                alike_in(&decls, first, first_id, a, id).map(|r| (c, r))
+            });
+            let (c, root) = match joined {
+                Some((c, renaming)) => {
+                    let class = &mut classes[c];
+                    class.roots.push(renaming);
+                    let root = Some(class.roots.len() - 1);
+                    class.members.push(id);
+                    class.links.push((root, None));
+                    (c, root)
+                }
+                None => {
+                    candidates.push(classes.len());
+                    classes.push(AlikeClass {
+                        members: vec![id],
+                        links: vec![(None, None)],
+                        roots: Vec::new(),
+                    });
+                    (classes.len() - 1, None)
+                }
+            };
+            class_of.insert(id, (c, root));
+        }
+        classes
     }
 }

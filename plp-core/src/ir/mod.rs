@@ -169,7 +169,7 @@ pub use clock::{ClockConstraint, GuardParts, invariant_bounds, split_guard};
 pub use decl::{ChannelDecl, ClockDecl, ConstDecl, VarDecl, VarKind};
 pub use expr::{BinOp, Expr, Func, Ty, TypeError, UnOp};
 pub(crate) use instance::Bases;
-pub use instance::{Renaming, alike};
+pub use instance::{AlikeClass, Renaming, alike};
 pub(crate) use names::is_word_byte;
 pub use names::{is_reserved, is_valid_identifier};
 pub use origin::{LocationOrigin, Origin, VarOrigin};

@@ -1426,3 +1426,57 @@ fn origin_elements_are_renamed_one_way_consistently() {
     assert!(alike(&net, &a, ids.0, &none, ids.1).is_none());
     assert!(alike(&net, &none, ids.1, &a, ids.0).is_none());
 }
+
+#[test]
+fn alike_classes_join_bases_and_compose_their_renamings() {
+    let mut net = Network::new();
+    let v: Vec<VarId> = (0..5)
+        .map(|i| net.add_int(format!("v{i}"), 0, 3, 0))
+        .collect();
+    let t: Vec<ClockId> = (0..5).map(|i| net.add_clock(format!("t{i}"))).collect();
+    let go: Vec<ChannelId> = (0..5).map(|i| net.add_channel(format!("go{i}"))).collect();
+    net.add_const("k", 5);
+    let make =
+        |i: usize, literal| alike_automaton(&format!("A{i}"), (v[i], v[i]), t[i], go[i], literal);
+    // 0 and 1 are bases (of different chunks, say), 2 an instance of 1,
+    // 3 another literal, 4 an instance of 0 whose origin names another element.
+    let a0 = make(0, 1);
+    let a1 = make(1, 1);
+    let mut a2 = make(2, 1);
+    let r = alike(&net, &a1, AutomatonId(1), &a2, AutomatonId(2)).expect("alike");
+    a2.share_tables_of(&a1, AutomatonId(1), r);
+    let a3 = make(3, 2);
+    let mut a4 = make(4, 1);
+    a4.location_mut(LocationId(0)).expect("exists").origin =
+        LocationOrigin::role("wait").with_element("f");
+    let r = alike(&net, &a0, AutomatonId(0), &a4, AutomatonId(4)).expect("alike");
+    a4.share_tables_of(&a0, AutomatonId(0), r);
+    for a in [a0, a1, a2, a3, a4] {
+        net.push_automaton(a);
+    }
+    let classes = net.alike_classes();
+    let members: Vec<Vec<u32>> = classes
+        .iter()
+        .map(|c| c.members().iter().map(|m| m.0).collect())
+        .collect();
+    assert_eq!(members, vec![vec![0, 1, 2, 4], vec![3]]);
+    let c = &classes[0];
+    // Member 2 (an instance of base 1, which is alike to 0): 0's globals
+    // renamed twice.
+    for (k, i) in [(0, 0), (1, 1), (2, 2), (3, 4)] {
+        assert_eq!(c.global(k, GlobalName::Var(v[0])), GlobalName::Var(v[i]));
+        assert_eq!(
+            c.global(k, GlobalName::Clock(t[0])),
+            GlobalName::Clock(t[i])
+        );
+        assert_eq!(
+            c.global(k, GlobalName::Channel(go[0])),
+            GlobalName::Channel(go[i])
+        );
+    }
+    // A global the class does not use is left alone.
+    assert_eq!(c.global(2, GlobalName::Var(v[3])), GlobalName::Var(v[3]));
+    assert_eq!(c.element(3, "e"), "f");
+    assert_eq!(c.element(2, "e"), "e");
+    assert!(c.renames_elements(3) && !c.renames_elements(2));
+}
