@@ -11,7 +11,7 @@ use proc_macro2::Span;
 use syn::spanned::Spanned;
 use syn::{BinOp, Expr, Lit, UnOp};
 
-use crate::diag::Errors;
+use crate::diag::Ctxt;
 
 /// A number written in an attribute: its exact text and its span.
 #[derive(Clone)]
@@ -34,7 +34,7 @@ impl Num {
 }
 
 /// Reads a numeric literal, possibly negated.
-pub fn num(e: &Expr, errors: &mut Errors) -> Option<Num> {
+pub fn num(e: &Expr, errors: &mut Ctxt) -> Option<Num> {
     match e {
         Expr::Lit(l) => match &l.lit {
             Lit::Int(i) => {
@@ -78,7 +78,7 @@ pub fn num(e: &Expr, errors: &mut Errors) -> Option<Num> {
 }
 
 /// Prints a condition or value.
-pub fn text(e: &Expr, errors: &mut Errors) -> Option<String> {
+pub fn text(e: &Expr, errors: &mut Ctxt) -> Option<String> {
     let mut out = String::new();
     let before = errors.len();
     print(e, &mut out, errors);
@@ -86,7 +86,7 @@ pub fn text(e: &Expr, errors: &mut Errors) -> Option<String> {
 }
 
 /// Prints an assignment `x = e` (several may be separated by `,` in the key).
-pub fn assignment(e: &Expr, errors: &mut Errors) -> Option<String> {
+pub fn assignment(e: &Expr, errors: &mut Ctxt) -> Option<String> {
     match e {
         Expr::Assign(a) => {
             let target = single_ident(&a.left);
@@ -111,7 +111,7 @@ pub fn assignment(e: &Expr, errors: &mut Errors) -> Option<String> {
 }
 
 /// Prints an effect: an assignment, or `if cond { assignments }`.
-pub fn effect(e: &Expr, errors: &mut Errors) -> Option<String> {
+pub fn effect(e: &Expr, errors: &mut Ctxt) -> Option<String> {
     match e {
         Expr::If(i) => {
             if let Some((_, els)) = &i.else_branch {
@@ -166,7 +166,7 @@ fn binop(op: &BinOp) -> Option<&'static str> {
     })
 }
 
-fn print(e: &Expr, out: &mut String, errors: &mut Errors) {
+fn print(e: &Expr, out: &mut String, errors: &mut Ctxt) {
     match e {
         Expr::Lit(l) => match &l.lit {
             Lit::Bool(b) => out.push_str(if b.value { "true" } else { "false" }),
@@ -241,7 +241,7 @@ fn print(e: &Expr, out: &mut String, errors: &mut Errors) {
     }
 }
 
-fn operand(e: &Expr, out: &mut String, errors: &mut Errors) {
+fn operand(e: &Expr, out: &mut String, errors: &mut Ctxt) {
     if matches!(e, Expr::Binary(_)) {
         out.push('(');
         print(e, out, errors);

@@ -48,7 +48,7 @@ use plp_core::diagnostic::{Code, PathItem};
 use plp_core::model::{ControlGraph, Join};
 
 use crate::args::{ArgValue, Args, doc_of, list, rebase};
-use crate::diag::{Errors, unknown_key};
+use crate::diag::{Ctxt, unknown_key};
 use crate::expr::{self, Access, Num};
 use plp_core::suggest::suggest;
 
@@ -165,7 +165,7 @@ fn statements(ts: TokenStream) -> Vec<TokenStream> {
 fn updates(
     g: &mut Graph,
     ts: TokenStream,
-    errors: &mut Errors,
+    errors: &mut Ctxt,
     access: Option<&mut Access>,
 ) -> Vec<String> {
     let exprs = match list::<Expr>(&ts) {
@@ -221,7 +221,7 @@ fn tail(ts: TokenStream) -> (TokenStream, Option<TokenStream>, Option<TokenStrea
     (head, wait, update, span)
 }
 
-fn number(ts: TokenStream, span: Span, errors: &mut Errors) -> Option<Num> {
+fn number(ts: TokenStream, span: Span, errors: &mut Ctxt) -> Option<Num> {
     match syn::parse2::<Expr>(ts) {
         Ok(e) => expr::num(&e, errors),
         Err(_) => {
@@ -231,7 +231,7 @@ fn number(ts: TokenStream, span: Span, errors: &mut Errors) -> Option<Num> {
     }
 }
 
-fn target(ts: TokenStream, errors: &mut Errors, span: Span) -> Option<Option<Ident>> {
+fn target(ts: TokenStream, errors: &mut Ctxt, span: Span) -> Option<Option<Ident>> {
     match syn::parse2::<Ident>(ts) {
         Ok(i) if i == "end" => Some(None),
         Ok(i) => Some(Some(i)),
@@ -281,7 +281,7 @@ fn run_tail(ts: TokenStream) -> (TokenStream, Vec<(Ident, TokenStream)>) {
 }
 
 /// `retry(n)` or `retry(n, wait = w)` of a run.
-fn retry(run: &mut Run, key: &Ident, ts: TokenStream, errors: &mut Errors) {
+fn retry(run: &mut Run, key: &Ident, ts: TokenStream, errors: &mut Ctxt) {
     let usage = "write `retry(n)` or `retry(n, wait = seconds)`, with n the number of attempts after the first";
     let group = match syn::parse2::<proc_macro2::Group>(ts) {
         Ok(g) if g.delimiter() == Delimiter::Parenthesis => g,
@@ -320,11 +320,7 @@ fn retry(run: &mut Run, key: &Ident, ts: TokenStream, errors: &mut Errors) {
 }
 
 /// `on_failure -> node` or `on_failure(failure) -> node`.
-fn failure_edge(
-    key: &Ident,
-    ts: TokenStream,
-    errors: &mut Errors,
-) -> Option<(Option<Ident>, Ident)> {
+fn failure_edge(key: &Ident, ts: TokenStream, errors: &mut Ctxt) -> Option<(Option<Ident>, Ident)> {
     let parsed = (|input: ParseStream| {
         let failure = if input.peek(syn::token::Paren) {
             let c;
@@ -377,7 +373,7 @@ fn plp_alias(g: &mut Graph, path: &syn::Path) -> (Ident, String) {
     (alias, name)
 }
 
-fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Errors) {
+fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Ctxt) {
     let span = stmt
         .clone()
         .into_iter()
@@ -602,7 +598,7 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Err
     }
 }
 
-fn parse(input: TokenStream, errors: &mut Errors) -> Option<Graph> {
+fn parse(input: TokenStream, errors: &mut Ctxt) -> Option<Graph> {
     let head = |input: ParseStream| {
         let attrs = input.call(syn::Attribute::parse_outer)?;
         let vis: syn::Visibility = input.parse()?;
@@ -1008,7 +1004,7 @@ const NEEDS_SYSTEM: &[Code] = &[
     Code::TranslateExpr,
 ];
 
-fn validate(g: &Graph, errors: &mut Errors) {
+fn validate(g: &Graph, errors: &mut Ctxt) {
     if g.nodes.is_empty() {
         errors.at(
             g.ident.span(),
@@ -1184,8 +1180,7 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
                     let pn = p.to_string();
                     let i = crate::world_callback::param_index(a, p);
                     let mut out = vec![quote_spanned!(p.span()=> const _: usize = #i;)];
-                    let mut scratch = Errors::default();
-                    if let Some(n) = expr::num(v, &mut scratch) {
+                    if let Some(n) = Ctxt::quietly(|c| expr::num(v, c)) {
                         let q = crate::values::quantity_at(&n.text, n.span);
                         out.push(crate::diag::panic_if(
                             n.span,
@@ -1262,14 +1257,15 @@ fn codegen(g: &Graph, valid: bool) -> TokenStream {
 
 /// The whole expansion of `control_graph!`.
 pub fn expand(input: TokenStream) -> TokenStream {
-    let mut errors = Errors::default();
+    let mut errors = Ctxt::new();
     let Some(g) = parse(input, &mut errors) else {
-        return errors.to_compile_errors();
+        return errors.into_compile_errors();
     };
     if errors.is_empty() {
         validate(&g, &mut errors);
     }
-    let mut out = errors.to_compile_errors();
-    out.extend(codegen(&g, errors.is_empty()));
+    let valid = errors.is_empty();
+    let mut out = errors.into_compile_errors();
+    out.extend(codegen(&g, valid));
     out
 }

@@ -21,7 +21,7 @@ use plp_core::diagnostic::{Code, Diagnostics, PathItem};
 use plp_core::model::{ParameterKind, Plp, PlpKind, VarType};
 
 use crate::args::{Arg, ArgValue, Args, Case, doc_of, list, rebase};
-use crate::diag::{Errors, unknown_key};
+use crate::diag::{Ctxt, unknown_key};
 use crate::expr::{self, Num};
 use crate::values::{self, Dist, Ty};
 
@@ -186,7 +186,7 @@ const ONCE: &[&str] = &[
 ];
 
 struct Parser<'e> {
-    errors: &'e mut Errors,
+    errors: &'e mut Ctxt,
     def: PlpDef,
     counts: std::collections::HashMap<&'static str, usize>,
 }
@@ -699,7 +699,7 @@ impl syn::parse::Parse for ParamDecl {
 }
 
 /// Parses the attribute's arguments; `default_name` is the item's name.
-pub fn parse(args: Args, default_name: &Ident, doc: String, errors: &mut Errors) -> Option<PlpDef> {
+pub fn parse(args: Args, default_name: &Ident, doc: String, errors: &mut Ctxt) -> Option<PlpDef> {
     let mut it = args.0.into_iter().peekable();
     let kind_arg = it.next();
     let Some(kind_arg) = kind_arg else {
@@ -971,7 +971,7 @@ pub const NEEDS_SYSTEM: &[Code] = &[
 /// a quantity <= 0) are checked here; whether those PLPs and resources exist,
 /// and the real capacities, are checked where the system is known
 /// (`system!`, and `with_world!` for a PLP that names its world).
-pub fn validate(def: &PlpDef, errors: &mut Errors, fallback: Span, skip_missing: bool) {
+pub fn validate(def: &PlpDef, errors: &mut Ctxt, fallback: Span, skip_missing: bool) {
     let (plp, mut found) = build(def);
     let flagged: Vec<Vec<PathItem>> = found.iter().map(|d| d.path.0.clone()).collect();
     let mut plps = vec![plp.clone()];
@@ -1324,7 +1324,6 @@ fn generated(def: &PlpDef, valid: bool) -> TokenStream {
 
 /// The whole expansion of `#[plp(…)]`.
 pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
-    let mut errors = Errors::default();
     let args: Args = match syn::parse2(attr) {
         Ok(a) => a,
         Err(e) => {
@@ -1357,16 +1356,18 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
         }
     };
     let doc = doc_of(attrs);
+    let mut errors = Ctxt::new();
     let Some(def) = parse(args, &ident, doc, &mut errors) else {
-        let e = errors.to_compile_errors();
+        let e = errors.into_compile_errors();
         return quote!(#e #item);
     };
     // Validate even after key errors (all errors at once), but leave out
     // missing fields then: a misspelt `runtim` would also report "no runtime".
     let parse_failed = !errors.is_empty();
     validate(&def, &mut errors, def.kind_span, parse_failed);
-    let mut extra = errors.to_compile_errors();
-    extra.extend(generated(&def, errors.is_empty()));
+    let valid = errors.is_empty();
+    let mut extra = errors.into_compile_errors();
+    extra.extend(generated(&def, valid));
     match item {
         Item::Mod(mut m) => {
             if let Some((_, items)) = &mut m.content {

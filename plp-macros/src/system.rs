@@ -24,7 +24,7 @@ use syn::spanned::Spanned;
 use syn::{Expr, Ident, Lit, Token};
 
 use crate::args::{ArgValue, doc_of};
-use crate::diag::{Errors, unknown_key};
+use crate::diag::{Ctxt, unknown_key};
 use crate::expr;
 
 struct Verify {
@@ -33,7 +33,7 @@ struct Verify {
     seed: u64,
 }
 
-fn verify(attr: &syn::Attribute, errors: &mut Errors) -> Option<Verify> {
+fn verify(attr: &syn::Attribute, errors: &mut Ctxt) -> Option<Verify> {
     let tokens = match &attr.meta {
         syn::Meta::List(l) => l.tokens.clone(),
         _ => {
@@ -243,7 +243,6 @@ fn cross_checks(
 
 /// The whole expansion of `system!`.
 pub fn expand(input: TokenStream) -> TokenStream {
-    let mut errors = Errors::default();
     let head = |input: ParseStream| {
         let attrs = input.call(syn::Attribute::parse_outer)?;
         let vis: syn::Visibility = input.parse()?;
@@ -264,6 +263,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
         Ok(h) => h,
         Err(e) => return e.to_compile_error(),
     };
+    let mut errors = Ctxt::new();
     let mut world = None;
     let mut plps = Vec::new();
     let mut graphs = Vec::new();
@@ -345,7 +345,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
         }
     });
     let valid_test = format_ident!("{}_is_valid", ident);
-    let errs = errors.to_compile_errors();
+    let errs = errors.into_compile_errors();
     quote! {
         #errs
         #(#doc_attrs)*

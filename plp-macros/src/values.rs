@@ -9,7 +9,7 @@ use syn::{Expr, RangeLimits};
 
 use plp_core::model::{Distribution, Value, VarType};
 
-use crate::diag::{Errors, unknown_key};
+use crate::diag::{Ctxt, unknown_key};
 use crate::expr::{Num, num, single_ident};
 
 /// A distribution as written: its kind, its parameters in order, its span.
@@ -34,7 +34,7 @@ const DISTS: &[(&str, &[&str])] = &[
 
 /// Reads `uniform(2.0, 5.0)`, `normal(mean = 3.0, sd = 0.5)`, … (a bare
 /// number is a constant).
-pub fn dist(e: &Expr, errors: &mut Errors) -> Option<Dist> {
+pub fn dist(e: &Expr, errors: &mut Ctxt) -> Option<Dist> {
     let call = match e {
         Expr::Call(c) => c,
         Expr::Lit(_) | Expr::Unary(_) => {
@@ -170,7 +170,7 @@ pub fn ty(
     rust: &syn::Type,
     range: Option<&Expr>,
     resolution: Option<&Expr>,
-    errors: &mut Errors,
+    errors: &mut Ctxt,
 ) -> Option<Ty> {
     let name = quote!(#rust).to_string();
     let span = rust.span();
@@ -244,7 +244,7 @@ pub fn ty(
     }
 }
 
-fn bounds(r: &Expr, errors: &mut Errors) -> Option<(Num, Num)> {
+fn bounds(r: &Expr, errors: &mut Ctxt) -> Option<(Num, Num)> {
     match r {
         Expr::Range(rg) if matches!(rg.limits, RangeLimits::Closed(_)) => {
             let (Some(lo), Some(hi)) = (&rg.start, &rg.end) else {
@@ -277,7 +277,7 @@ pub fn ty_tokens(t: &VarType) -> TokenStream {
 }
 
 /// A value written for a declared type (an initial value, a default).
-pub fn value(e: &Expr, t: &VarType, errors: &mut Errors) -> Option<(Value, TokenStream)> {
+pub fn value(e: &Expr, t: &VarType, errors: &mut Ctxt) -> Option<(Value, TokenStream)> {
     match t {
         VarType::Bool => match e {
             Expr::Lit(syn::ExprLit {

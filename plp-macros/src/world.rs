@@ -14,7 +14,7 @@ use plp_core::diagnostic::{Code, PathItem};
 use plp_core::model::VarType;
 
 use crate::args::{ArgValue, Args, list};
-use crate::diag::{Errors, unknown_key};
+use crate::diag::{Ctxt, unknown_key};
 use crate::expr;
 use crate::values;
 
@@ -32,7 +32,6 @@ fn identity(st: &ItemStruct, declare: &[TokenStream]) -> u64 {
 
 /// Expands the attribute.
 pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
-    let mut errors = Errors::default();
     let mut st: ItemStruct = match syn::parse2(item.clone()) {
         Ok(s) => s,
         Err(_) => {
@@ -50,6 +49,7 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
             return quote!(#e #st);
         }
     };
+    let mut errors = Ctxt::new();
     let name = st.ident.clone();
     let vis = st.vis.clone();
     let mut declare = Vec::new();
@@ -174,11 +174,11 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     }
 
     let syn::Fields::Named(fields) = &mut st.fields else {
-        return syn::Error::new(
+        errors.at(
             st.span(),
             "a world struct has named fields: `struct World { door_open: bool }`",
-        )
-        .to_compile_error();
+        );
+        return errors.into_compile_errors();
     };
     let mut field_list = Vec::new();
     let mut variable_names: Vec<String> = Vec::new();
@@ -280,7 +280,7 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     }
 
     let mac = format_ident!("__plp_world_{}", name);
-    let errs = errors.to_compile_errors();
+    let errs = errors.into_compile_errors();
     let world_name = name.to_string();
     let id = format!("{world_name}#{:016x}", identity(&st, &declare));
     let world_id = quote!(::plp::__private::WorldId { name: #world_name, id: #id });

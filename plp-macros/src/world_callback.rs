@@ -44,7 +44,7 @@ use plp_core::expr::typeck::{self, TypeEnv};
 use plp_core::model::{Value, VarType};
 
 use crate::args::{ArgValue, Args};
-use crate::diag::Errors;
+use crate::diag::Ctxt;
 use plp_core::suggest::suggest;
 
 struct Field {
@@ -233,7 +233,7 @@ impl Input {
     }
 
     /// The resources the item requires, against the world's.
-    fn check_resources(&self, errors: &mut Errors) {
+    fn check_resources(&self, errors: &mut Ctxt) {
         for r in &self.resources.0 {
             let name = r.key.to_string();
             let Some((_, cap)) = self.world_resources.iter().find(|(n, _)| *n == name) else {
@@ -325,7 +325,7 @@ impl Input {
     /// own); and the constant values outside the assigned variable's type
     /// ([`Code::ValueOutOfRange`]), which rustc cannot see (it knows `i64`,
     /// not `0..=3`).
-    fn assignments(&self, e: &mut Expr, env: &TypeEnv<'_>, errors: &mut Errors) {
+    fn assignments(&self, e: &mut Expr, env: &TypeEnv<'_>, errors: &mut Ctxt) {
         match e {
             Expr::Assign(a) => {
                 let Some(t) = crate::expr::single_ident(&a.left) else {
@@ -337,8 +337,7 @@ impl Input {
                     *e = syn::parse_quote_spanned!(right.span()=> { let _ = #right; });
                     return;
                 }
-                let mut scratch = Errors::default();
-                let text = crate::expr::assignment(e, &mut scratch);
+                let text = Ctxt::quietly(|c| crate::expr::assignment(e, c));
                 let Some(asg) = text
                     .and_then(|t| plp_core::expr::parse_assignments(&t).ok())
                     .and_then(|v| v.into_iter().next())
@@ -360,7 +359,7 @@ impl Input {
         }
     }
 
-    fn block(&self, b: &mut syn::Block, env: &TypeEnv<'_>, errors: &mut Errors) {
+    fn block(&self, b: &mut syn::Block, env: &TypeEnv<'_>, errors: &mut Ctxt) {
         for s in &mut b.stmts {
             if let syn::Stmt::Expr(e, _) = s {
                 self.assignments(e, env, errors);
@@ -393,8 +392,7 @@ impl Input {
             let i = param_index(a, p);
             let ty = quote_spanned!(p.span()=> <#a as ::plp::__private::Param<{ #i }>>::Ty);
             typed.push(quote!(let _: #ty = #v;));
-            let mut scratch = Errors::default();
-            let value = crate::expr::text(v, &mut scratch)
+            let value = Ctxt::quietly(|c| crate::expr::text(v, c))
                 .and_then(|t| t.parse::<plp_core::expr::Expr>().ok())
                 .and_then(|e| {
                     let consts = |n: &str| {
@@ -425,7 +423,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
         Ok(i) => i,
         Err(e) => return e.to_compile_error(),
     };
-    let mut errors = Errors::default();
+    let mut errors = Ctxt::new();
     input.check_resources(&mut errors);
     let env = input.scope();
     let stmts: Vec<TokenStream> = input
@@ -441,7 +439,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
         .collect();
     let (typed, ranges) = input.bindings();
     let stmts: Vec<TokenStream> = stmts.into_iter().chain(typed).collect();
-    let errs = errors.to_compile_errors();
+    let errs = errors.into_compile_errors();
     // The locals take the hygiene of the user's own tokens.
     let values: Vec<TokenStream> = input.binds.iter().map(|(_, _, v)| quote!(#v)).collect();
     let user = first_span(&input.conds)
