@@ -8,6 +8,7 @@ use syn::punctuated::Punctuated;
 use syn::{Expr, Ident, Token};
 
 /// One argument of an attribute.
+#[derive(Clone)]
 pub struct Arg {
     /// The key.
     pub key: Ident,
@@ -16,6 +17,7 @@ pub struct Arg {
 }
 
 /// What follows a key.
+#[derive(Clone)]
 pub enum ArgValue {
     /// Nothing: a flag or a kind (`achieve`, `initially_true`).
     Flag,
@@ -50,8 +52,45 @@ impl Parse for Arg {
 }
 
 /// A comma-separated list of arguments.
-#[derive(Default)]
+#[derive(Default, Clone)]
 pub struct Args(pub Vec<Arg>);
+
+impl Args {
+    /// Parses the arguments one by one, each up to the next top-level
+    /// comma: an argument with a syntax error is reported and left out, and
+    /// the others are kept, so that one typo costs one error and the item
+    /// is still generated from the rest.
+    pub fn recover(tokens: TokenStream, errors: &mut crate::diag::Ctxt) -> Args {
+        let mut chunks = vec![TokenStream::new()];
+        for t in tokens {
+            match &t {
+                proc_macro2::TokenTree::Punct(p) if p.as_char() == ',' => {
+                    chunks.push(TokenStream::new());
+                }
+                _ => {
+                    if let Some(c) = chunks.last_mut() {
+                        c.extend([t]);
+                    }
+                }
+            }
+        }
+        let one = |input: ParseStream| {
+            let arg: Arg = input.parse()?;
+            if !input.is_empty() {
+                return Err(input.error("expected `,`"));
+            }
+            Ok(arg)
+        };
+        let mut args = Vec::new();
+        for chunk in chunks.into_iter().filter(|c| !c.is_empty()) {
+            match syn::parse::Parser::parse2(one, chunk) {
+                Ok(a) => args.push(a),
+                Err(e) => errors.push(e),
+            }
+        }
+        Args(args)
+    }
+}
 
 impl Parse for Args {
     fn parse(input: ParseStream) -> syn::Result<Args> {

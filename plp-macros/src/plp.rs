@@ -359,13 +359,6 @@ fn outcome_checks(def: &PlpDef) -> impl Iterator<Item = TokenStream> + '_ {
 
 /// The whole expansion of `#[plp(…)]`.
 pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
-    let args: Args = match syn::parse2(attr) {
-        Ok(a) => a,
-        Err(e) => {
-            let e = e.to_compile_error();
-            return quote!(#e #item);
-        }
-    };
     let item: Item = match syn::parse2(item.clone()) {
         Ok(i) => i,
         Err(e) => return e.to_compile_error(),
@@ -373,14 +366,6 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     let (ident, attrs, vis) = match &item {
         Item::Mod(m) if m.content.is_some() => (m.ident.clone(), &m.attrs, m.vis.clone()),
         Item::Fn(f) => (f.sig.ident.clone(), &f.attrs, f.vis.clone()),
-        Item::Mod(m) => {
-            let e = syn::Error::new(
-                m.span(),
-                "`#[plp]` goes on an inline module (`mod name { … }`) or a function",
-            );
-            let e = e.to_compile_error();
-            return quote!(#e #item);
-        }
         other => {
             let e = syn::Error::new(
                 other.span(),
@@ -392,14 +377,21 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
     };
     let doc = doc_of(attrs);
     let mut errors = Ctxt::new();
-    let Some(def) = parse::parse(args, &ident, doc, &mut errors) else {
-        let e = errors.into_compile_errors();
-        return quote!(#e #item);
+    // An argument with a syntax error is left out; the item and its module
+    // are still generated (as invalid), so that the graphs and systems using
+    // the PLP report nothing more.
+    let args = Args::recover(attr, &mut errors);
+    let def = match parse::parse(args.clone(), &ident, doc, &mut errors) {
+        Some(def) => {
+            // Validate even after key errors (all errors at once), but leave
+            // out missing fields then: a misspelt `runtim` would also report
+            // "no runtime".
+            let parse_failed = !errors.is_empty();
+            validate(&def, &mut errors, def.kind_span, parse_failed);
+            def
+        }
+        None => parse::stand_in(args, &ident),
     };
-    // Validate even after key errors (all errors at once), but leave out
-    // missing fields then: a misspelt `runtim` would also report "no runtime".
-    let parse_failed = !errors.is_empty();
-    validate(&def, &mut errors, def.kind_span, parse_failed);
     let valid = errors.is_empty();
     let mut extra = errors.into_compile_errors();
     extra.extend(generated(&def, valid));

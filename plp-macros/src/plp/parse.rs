@@ -579,11 +579,30 @@ pub fn parse(args: Args, default_name: &Ident, doc: String, errors: &mut Ctxt) -
         return None;
     };
     let kind = kind(&kind_arg, errors)?;
+    Some(keys_of(
+        kind,
+        kind_arg.span(),
+        it,
+        default_name,
+        doc,
+        errors,
+    ))
+}
+
+/// Reads the keys after the kind.
+fn keys_of(
+    kind: PlpKind,
+    kind_span: Span,
+    args: impl Iterator<Item = Arg>,
+    default_name: &Ident,
+    doc: String,
+    errors: &mut Ctxt,
+) -> PlpDef {
     let mut p = Parser {
         errors,
         def: PlpDef {
             kind,
-            kind_span: kind_arg.span(),
+            kind_span,
             name: default_name.to_string(),
             world: None,
             steps: Vec::new(),
@@ -601,8 +620,34 @@ pub fn parse(args: Args, default_name: &Ident, doc: String, errors: &mut Ctxt) -
         });
     }
     let mut seen = Vec::new();
-    for arg in it {
+    for arg in args {
         p.key(&arg, &mut seen);
     }
-    Some(p.def)
+    p.def
+}
+
+/// A stand-in for a PLP whose kind is missing or unknown (that error is
+/// reported by [`parse`]): the keys read quietly as the kind that has the
+/// most of them, so that the generated module still names the PLP and its
+/// parameters and the graphs and systems using it report nothing more.
+pub fn stand_in(args: Args, default_name: &Ident) -> PlpDef {
+    let has = |kind: PlpKind| {
+        let of_kind =
+            |a: &&Arg| keys::find(&a.key.to_string()).is_some_and(|k| k.kinds.contains(&kind));
+        args.0.iter().filter(of_kind).count()
+    };
+    let kinds = [
+        PlpKind::Achieve,
+        PlpKind::Maintain,
+        PlpKind::Observe,
+        PlpKind::Detect,
+    ];
+    let kind = kinds
+        .into_iter()
+        .rev()
+        .max_by_key(|k| has(*k))
+        .unwrap_or(PlpKind::Achieve);
+    let span = args.0.first().map_or_else(Span::call_site, Arg::span);
+    let rest = args.0.into_iter().skip(1);
+    Ctxt::quietly(|c| keys_of(kind, span, rest, default_name, String::new(), c))
 }
