@@ -30,160 +30,151 @@ fn identity(st: &ItemStruct, declare: &[TokenStream]) -> u64 {
     h.finish()
 }
 
-/// Expands the attribute.
-pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
-    let mut st: ItemStruct = match syn::parse2(item.clone()) {
-        Ok(s) => s,
-        Err(_) => {
-            return syn::Error::new(
-                Span::call_site(),
-                "`#[plp::world]` goes on a struct with named fields",
-            )
-            .to_compile_error();
-        }
-    };
-    let args: Args = match syn::parse2(attr) {
-        Ok(a) => a,
-        Err(e) => {
-            let e = e.to_compile_error();
-            return quote!(#e #st);
-        }
-    };
-    let mut errors = Ctxt::new();
-    let name = st.ident.clone();
-    let vis = st.vis.clone();
-    let mut declare = Vec::new();
-    let mut consts = Vec::new();
-    let mut spans: Vec<(Vec<PathItem>, Span)> = Vec::new();
+/// What the world declares, gathered from its attribute and its fields.
+struct Decl {
+    vis: syn::Visibility,
+    /// The builder calls of `World::declare`.
+    declare: Vec<TokenStream>,
+    /// One Rust `const` per constant.
+    consts: Vec<TokenStream>,
+    /// Span table: model path → the token that declared it.
+    spans: Vec<(Vec<PathItem>, Span)>,
     // For the checks of the PLPs and graphs that name this world, and of
     // `system!`: the constants' names, the resources with their capacities.
-    let mut constant_names = Vec::new();
-    let mut resource_payload = Vec::new();
-    let mut constant_payload = Vec::new();
-    let mut type_payload = Vec::new();
-    let mut resource_consts = Vec::new();
-    let mut builder = plp_core::model::System::builder("__plp_world");
+    constant_names: Vec<String>,
+    resource_payload: Vec<TokenStream>,
+    constant_payload: Vec<TokenStream>,
+    type_payload: Vec<TokenStream>,
+    resource_consts: Vec<TokenStream>,
+    /// The fields with their Rust types, for the callback's locals.
+    field_list: Vec<TokenStream>,
+    variable_names: Vec<String>,
+    /// The same declarations in a `plp-core` builder, to validate them.
+    builder: plp_core::builder::SystemBuilder,
+}
 
-    for a in &args.0 {
-        match (a.key.to_string().as_str(), &a.value) {
-            ("constants", ArgValue::List(ts, _)) => {
-                let items = match list::<Expr>(ts) {
-                    Ok(i) => i,
-                    Err(e) => {
-                        errors.push(e);
-                        continue;
-                    }
-                };
-                for it in items {
-                    let Expr::Assign(asg) = &it else {
-                        errors.at(it.span(), "write `NAME = value`");
+impl Decl {
+    /// Applies one call to the validation builder.
+    fn with(
+        &mut self,
+        f: impl FnOnce(plp_core::builder::SystemBuilder) -> plp_core::builder::SystemBuilder,
+    ) {
+        let b = std::mem::replace(
+            &mut self.builder,
+            plp_core::model::System::builder("__plp_world"),
+        );
+        self.builder = f(b);
+    }
+
+    /// `constants(NAME = value, …)`.
+    fn constants(&mut self, ts: &TokenStream, errors: &mut Ctxt) {
+        let vis = self.vis.clone();
+        let items = match list::<Expr>(ts) {
+            Ok(i) => i,
+            Err(e) => {
+                errors.push(e);
+                return;
+            }
+        };
+        for it in items {
+            let Expr::Assign(asg) = &it else {
+                errors.at(it.span(), "write `NAME = value`");
+                continue;
+            };
+            let Some(id) = expr::single_ident(&asg.left).cloned() else {
+                errors.at(asg.left.span(), "expected a constant name");
+                continue;
+            };
+            let n = id.to_string();
+            self.constant_names.push(n.clone());
+            self.spans
+                .push((vec![PathItem::Constant(n.clone())], id.span()));
+            match &*asg.right {
+                Expr::Lit(syn::ExprLit {
+                    lit: Lit::Bool(b), ..
+                }) => {
+                    let v = b.value;
+                    self.constant_payload.push(quote!(#id = #v,));
+                    self.with(|b| b.constant(n.as_str(), v));
+                    self.declare.push(quote!(.constant(#n, #v)));
+                    self.consts.push(quote_spanned!(id.span()=> #[allow(non_upper_case_globals, dead_code)] #vis const #id: bool = #v;));
+                }
+                value => {
+                    let Some(num) = expr::num(value, errors) else {
                         continue;
                     };
-                    let Some(id) = expr::single_ident(&asg.left).cloned() else {
-                        errors.at(asg.left.span(), "expected a constant name");
+                    let Ok(d) = num.text.parse::<plp_core::Decimal>() else {
+                        errors.at(num.span, "this number cannot be represented exactly");
                         continue;
                     };
-                    let n = id.to_string();
-                    constant_names.push(n.clone());
-                    spans.push((vec![PathItem::Constant(n.clone())], id.span()));
-                    match &*asg.right {
-                        Expr::Lit(syn::ExprLit {
-                            lit: Lit::Bool(b), ..
-                        }) => {
-                            let v = b.value;
-                            constant_payload.push(quote!(#id = #v,));
-                            builder = builder.constant(n.as_str(), v);
-                            declare.push(quote!(.constant(#n, #v)));
-                            consts.push(quote_spanned!(id.span()=> #[allow(non_upper_case_globals, dead_code)] #vis const #id: bool = #v;));
-                        }
-                        value => {
-                            let Some(num) = expr::num(value, &mut errors) else {
-                                continue;
-                            };
-                            let Ok(d) = num.text.parse::<plp_core::Decimal>() else {
-                                errors.at(num.span, "this number cannot be represented exactly");
-                                continue;
-                            };
-                            builder = builder.constant(n.as_str(), d);
-                            let text = &num.text;
-                            constant_payload.push(quote!(#id = #text,));
-                            declare.push(quote!(.constant(#n, ::plp::__private::num(#text))));
-                            let (ty, lit) = if d.is_integer() {
-                                (quote!(i64), {
-                                    let v: i64 = d.to_i64().unwrap_or_default();
-                                    let mut l = proc_macro2::Literal::i64_unsuffixed(v);
-                                    l.set_span(num.span);
-                                    quote!(#l)
-                                })
-                            } else {
-                                let l = num.f64_lit();
-                                (quote!(f64), quote!(#l))
-                            };
-                            consts.push(quote_spanned!(id.span()=> #[allow(non_upper_case_globals, dead_code)] #vis const #id: #ty = #lit;));
-                        }
-                    }
+                    self.with(|b| b.constant(n.as_str(), d));
+                    let text = &num.text;
+                    self.constant_payload.push(quote!(#id = #text,));
+                    self.declare
+                        .push(quote!(.constant(#n, ::plp::__private::num(#text))));
+                    let (ty, lit) = if d.is_integer() {
+                        (quote!(i64), {
+                            let v: i64 = d.to_i64().unwrap_or_default();
+                            let mut l = proc_macro2::Literal::i64_unsuffixed(v);
+                            l.set_span(num.span);
+                            quote!(#l)
+                        })
+                    } else {
+                        let l = num.f64_lit();
+                        (quote!(f64), quote!(#l))
+                    };
+                    self.consts.push(quote_spanned!(id.span()=> #[allow(non_upper_case_globals, dead_code)] #vis const #id: #ty = #lit;));
                 }
             }
-            ("resources", ArgValue::List(ts, _)) => {
-                let rs: Args = match syn::parse2(ts.clone()) {
-                    Ok(r) => r,
-                    Err(e) => {
-                        errors.push(e);
-                        continue;
-                    }
-                };
-                for r in &rs.0 {
-                    let n = r.key.to_string();
-                    spans.push((vec![PathItem::Resource(n.clone())], r.span()));
-                    match &r.value {
-                        ArgValue::Flag => {
-                            builder = builder.resource(n.as_str());
-                            declare.push(quote!(.resource(#n)));
-                            let id = format_ident!("{}", n);
-                            resource_payload.push(quote!(#id,));
-                            resource_consts.push(
-                                quote!(::plp::__private::Resource { name: #n, capacity: ::core::option::Option::None }),
-                            );
-                        }
-                        ArgValue::Eq(e) => {
-                            let Some(num) = expr::num(e, &mut errors) else {
-                                continue;
-                            };
-                            let text = num.text.clone();
-                            builder = builder.resource_with_capacity(n.as_str(), text.as_str());
-                            declare.push(quote!(.resource_with_capacity(#n, #text)));
-                            let id = format_ident!("{}", n);
-                            resource_payload.push(quote!(#id = #text,));
-                            let q = crate::values::quantity(&text);
-                            resource_consts.push(
-                                quote!(::plp::__private::Resource { name: #n, capacity: ::core::option::Option::Some(#q) }),
-                            );
-                        }
-                        ArgValue::List(_, s) => errors.at(*s, "write `resources(arm, power = 4)`"),
-                    }
-                }
-            }
-            (k, _) => unknown_key(
-                &mut errors,
-                a.span(),
-                "world option",
-                k,
-                &["constants", "resources"],
-            ),
         }
     }
 
-    let syn::Fields::Named(fields) = &mut st.fields else {
-        errors.at(
-            st.span(),
-            "a world struct has named fields: `struct World { door_open: bool }`",
-        );
-        return errors.into_compile_errors();
-    };
-    let mut field_list = Vec::new();
-    let mut variable_names: Vec<String> = Vec::new();
-    for f in fields.named.iter_mut() {
-        let Some(id) = f.ident.clone() else { continue };
+    /// `resources(arm, power = 4)`.
+    fn resources(&mut self, ts: &TokenStream, errors: &mut Ctxt) {
+        let rs: Args = match syn::parse2(ts.clone()) {
+            Ok(r) => r,
+            Err(e) => {
+                errors.push(e);
+                return;
+            }
+        };
+        for r in &rs.0 {
+            let n = r.key.to_string();
+            self.spans
+                .push((vec![PathItem::Resource(n.clone())], r.span()));
+            match &r.value {
+                ArgValue::Flag => {
+                    self.with(|b| b.resource(n.as_str()));
+                    self.declare.push(quote!(.resource(#n)));
+                    let id = format_ident!("{}", n);
+                    self.resource_payload.push(quote!(#id,));
+                    self.resource_consts.push(
+                        quote!(::plp::__private::Resource { name: #n, capacity: ::core::option::Option::None }),
+                    );
+                }
+                ArgValue::Eq(e) => {
+                    let Some(num) = expr::num(e, errors) else {
+                        continue;
+                    };
+                    let text = num.text.clone();
+                    self.with(|b| b.resource_with_capacity(n.as_str(), text.as_str()));
+                    self.declare
+                        .push(quote!(.resource_with_capacity(#n, #text)));
+                    let id = format_ident!("{}", n);
+                    self.resource_payload.push(quote!(#id = #text,));
+                    let q = crate::values::quantity(&text);
+                    self.resource_consts.push(
+                        quote!(::plp::__private::Resource { name: #n, capacity: ::core::option::Option::Some(#q) }),
+                    );
+                }
+                ArgValue::List(_, s) => errors.at(*s, "write `resources(arm, power = 4)`"),
+            }
+        }
+    }
+
+    /// One field: a variable, with its `#[plp(range, resolution, init)]`.
+    fn field(&mut self, f: &mut syn::Field, errors: &mut Ctxt) {
+        let Some(id) = f.ident.clone() else { return };
         let mut range = None;
         let mut resolution = None;
         let mut init = None;
@@ -206,7 +197,7 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                     ("resolution", ArgValue::Eq(e)) => resolution = Some(e),
                     ("init", ArgValue::Eq(e)) => init = Some(e),
                     (k, _) => unknown_key(
-                        &mut errors,
+                        errors,
                         x.key.span(),
                         "field option",
                         k,
@@ -216,13 +207,14 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
             }
         }
         f.attrs = keep;
-        let Some(ty) = values::ty(&f.ty, range.as_ref(), resolution.as_ref(), &mut errors) else {
-            continue;
+        let Some(ty) = values::ty(&f.ty, range.as_ref(), resolution.as_ref(), errors) else {
+            return;
         };
         let n = id.to_string();
-        spans.push((vec![PathItem::Variable(n.clone())], id.span()));
+        self.spans
+            .push((vec![PathItem::Variable(n.clone())], id.span()));
         if let Some(i) = &init {
-            spans.push((
+            self.spans.push((
                 vec![
                     PathItem::Variable(n.clone()),
                     PathItem::Field("initial".into()),
@@ -231,9 +223,9 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
             ));
         }
         let (value, tokens) = match &init {
-            Some(e) => match values::value(e, &ty.model, &mut errors) {
+            Some(e) => match values::value(e, &ty.model, errors) {
                 Some(v) => v,
-                None => continue,
+                None => return,
             },
             None => match &ty.model {
                 VarType::Bool => (plp_core::model::Value::Bool(false), quote!(false)),
@@ -253,20 +245,91 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
                 }
             },
         };
-        builder = builder.add_variable(plp_core::model::Variable::new(
-            n.as_str(),
-            ty.model.clone(),
-            value,
-        ));
+        let variable = plp_core::model::Variable::new(n.as_str(), ty.model.clone(), value);
+        self.with(|b| b.add_variable(variable));
         let t = values::ty_tokens(&ty.model);
-        declare.push(quote!(.add_variable(::plp::__private::Variable::new(#n, #t, #tokens))));
+        self.declare
+            .push(quote!(.add_variable(::plp::__private::Variable::new(#n, #t, #tokens))));
         let rust = ty.rust;
-        field_list.push(quote!(#id: #rust));
+        self.field_list.push(quote!(#id: #rust));
         let encoded = crate::values::encode_type(&ty.model);
-        type_payload.push(quote!(#id = #encoded,));
-        variable_names.push(n);
+        self.type_payload.push(quote!(#id = #encoded,));
+        self.variable_names.push(n);
     }
+}
 
+/// Expands the attribute.
+pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
+    let mut st: ItemStruct = match syn::parse2(item.clone()) {
+        Ok(s) => s,
+        Err(_) => {
+            return syn::Error::new(
+                Span::call_site(),
+                "`#[plp::world]` goes on a struct with named fields",
+            )
+            .to_compile_error();
+        }
+    };
+    let args: Args = match syn::parse2(attr) {
+        Ok(a) => a,
+        Err(e) => {
+            let e = e.to_compile_error();
+            return quote!(#e #st);
+        }
+    };
+    let mut errors = Ctxt::new();
+    let name = st.ident.clone();
+    let mut d = Decl {
+        vis: st.vis.clone(),
+        declare: Vec::new(),
+        consts: Vec::new(),
+        spans: Vec::new(),
+        constant_names: Vec::new(),
+        resource_payload: Vec::new(),
+        constant_payload: Vec::new(),
+        type_payload: Vec::new(),
+        resource_consts: Vec::new(),
+        field_list: Vec::new(),
+        variable_names: Vec::new(),
+        builder: plp_core::model::System::builder("__plp_world"),
+    };
+    for a in &args.0 {
+        match (a.key.to_string().as_str(), &a.value) {
+            ("constants", ArgValue::List(ts, _)) => d.constants(ts, &mut errors),
+            ("resources", ArgValue::List(ts, _)) => d.resources(ts, &mut errors),
+            (k, _) => unknown_key(
+                &mut errors,
+                a.span(),
+                "world option",
+                k,
+                &["constants", "resources"],
+            ),
+        }
+    }
+    let syn::Fields::Named(fields) = &mut st.fields else {
+        errors.at(
+            st.span(),
+            "a world struct has named fields: `struct World { door_open: bool }`",
+        );
+        return errors.into_compile_errors();
+    };
+    for f in fields.named.iter_mut() {
+        d.field(f, &mut errors);
+    }
+    let Decl {
+        declare,
+        consts,
+        spans,
+        constant_names,
+        resource_payload,
+        constant_payload,
+        type_payload,
+        resource_consts,
+        field_list,
+        variable_names,
+        builder,
+        ..
+    } = d;
     if errors.is_empty()
         && let Err(ds) = builder.build_with_warnings()
     {
