@@ -38,7 +38,7 @@
 //! `grasp.failed_slip`): the PLP is named by its path, as in `run`, and the
 //! outcome is checked against it at compile time (`PLP0002`).
 
-use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
+use proc_macro2::{Span, TokenStream};
 use quote::{format_ident, quote, quote_spanned};
 use syn::parse::{ParseStream, Parser};
 use syn::spanned::Spanned;
@@ -47,10 +47,12 @@ use syn::{Expr, Ident};
 use plp_core::diagnostic::{Code, PathItem};
 use plp_core::model::{ControlGraph, Join};
 
-use crate::args::{ArgValue, Args, doc_of, list, rebase};
+use crate::args::{ArgValue, Args, doc_of, rebase};
 use crate::diag::{Ctxt, unknown_key};
 use crate::expr::{self, Access, Num};
 use plp_core::suggest::suggest;
+
+mod syntax;
 
 struct Run {
     path: syn::Path,
@@ -145,36 +147,14 @@ const NODE_KINDS: &[&str] = &[
     "fallback",
 ];
 
-/// Splits tokens at top-level `;`.
-fn statements(ts: TokenStream) -> Vec<TokenStream> {
-    let mut out = vec![TokenStream::new()];
-    for t in ts {
-        match &t {
-            TokenTree::Punct(p) if p.as_char() == ';' => out.push(TokenStream::new()),
-            _ => out
-                .last_mut()
-                .into_iter()
-                .for_each(|l| l.extend([t.clone()])),
-        }
-    }
-    out.into_iter().filter(|s| !s.is_empty()).collect()
-}
-
-/// Parses `x = 1, y = 2` as assignments, recording them for the check code
+/// Lowers `x = 1, y = 2` as assignments, recording them for the check code
 /// and what they read and write in `access` (the graph's when `None`).
 fn updates(
     g: &mut Graph,
-    ts: TokenStream,
+    exprs: Vec<Expr>,
     errors: &mut Ctxt,
     access: Option<&mut Access>,
 ) -> Vec<String> {
-    let exprs = match list::<Expr>(&ts) {
-        Ok(e) => e,
-        Err(e) => {
-            errors.push(e);
-            return Vec::new();
-        }
-    };
     let mut out = Vec::new();
     let mut local = Access::default();
     for e in exprs {
@@ -191,109 +171,12 @@ fn updates(
     out
 }
 
-/// Splits a statement's tail at the keywords `wait` / `update`.
-fn tail(ts: TokenStream) -> (TokenStream, Option<TokenStream>, Option<TokenStream>, Span) {
-    let mut head = TokenStream::new();
-    let mut wait = None;
-    let mut update: Option<TokenStream> = None;
-    let mut span = Span::call_site();
-    let mut mode = 0;
-    for t in ts {
-        if let TokenTree::Ident(i) = &t {
-            if i == "wait" && mode != 2 {
-                mode = 1;
-                wait = Some(TokenStream::new());
-                span = i.span();
-                continue;
-            }
-            if i == "update" {
-                mode = 2;
-                update = Some(TokenStream::new());
-                continue;
-            }
-        }
-        match mode {
-            0 => head.extend([t]),
-            1 => wait.iter_mut().for_each(|w| w.extend([t.clone()])),
-            _ => update.iter_mut().for_each(|w| w.extend([t.clone()])),
-        }
-    }
-    (head, wait, update, span)
-}
-
-fn number(ts: TokenStream, span: Span, errors: &mut Ctxt) -> Option<Num> {
-    match syn::parse2::<Expr>(ts) {
-        Ok(e) => expr::num(&e, errors),
-        Err(_) => {
-            errors.at(span, "expected a number of time units after `wait`");
-            None
-        }
-    }
-}
-
-fn target(ts: TokenStream, errors: &mut Ctxt, span: Span) -> Option<Option<Ident>> {
-    match syn::parse2::<Ident>(ts) {
-        Ok(i) if i == "end" => Some(None),
-        Ok(i) => Some(Some(i)),
-        Err(_) => {
-            errors.at(span, "expected the name of the next node (or `end`)");
-            None
-        }
-    }
-}
-
-/// Splits `a => b` at the top-level `=>`.
-fn arrow(ts: TokenStream) -> Option<(TokenStream, TokenStream)> {
-    let toks: Vec<TokenTree> = ts.into_iter().collect();
-    let at = toks.windows(2).position(|w| {
-        matches!((&w[0], &w[1]), (TokenTree::Punct(a), TokenTree::Punct(b)) if a.as_char() == '=' && b.as_char() == '>')
-    })?;
-    Some((
-        toks[..at].iter().cloned().collect(),
-        toks[at + 2..].iter().cloned().collect(),
-    ))
-}
-
-/// Splits a run statement after `run` into its head (the PLP and its
-/// bindings) and its clauses: `wait w`, `retry(…)`, `on_failure… -> node`,
-/// and `update …` (which takes the rest of the statement).
-fn run_tail(ts: TokenStream) -> (TokenStream, Vec<(Ident, TokenStream)>) {
-    let mut head = TokenStream::new();
-    let mut clauses: Vec<(Ident, TokenStream)> = Vec::new();
-    for t in ts {
-        if let TokenTree::Ident(i) = &t {
-            let in_update = clauses.last().is_some_and(|(k, _)| k == "update");
-            if !in_update
-                && ["wait", "retry", "on_failure", "update"]
-                    .iter()
-                    .any(|k| i == k)
-            {
-                clauses.push((i.clone(), TokenStream::new()));
-                continue;
-            }
-        }
-        match clauses.last_mut() {
-            Some((_, c)) => c.extend([t]),
-            None => head.extend([t]),
-        }
-    }
-    (head, clauses)
-}
-
 /// `retry(n)` or `retry(n, wait = w)` of a run.
-fn retry(run: &mut Run, key: &Ident, ts: TokenStream, errors: &mut Ctxt) {
-    let usage = "write `retry(n)` or `retry(n, wait = seconds)`, with n the number of attempts after the first";
-    let group = match syn::parse2::<proc_macro2::Group>(ts) {
-        Ok(g) if g.delimiter() == Delimiter::Parenthesis => g,
-        _ => return errors.at(key.span(), usage),
-    };
-    let args = match list::<Expr>(&group.stream()) {
-        Ok(a) => a,
-        Err(e) => return errors.push(e),
-    };
-    let mut args = args.into_iter();
+fn retry(run: &mut Run, r: syntax::Retry, errors: &mut Ctxt) {
+    let usage = syntax::RETRY_USAGE;
+    let mut args = r.args.into_iter();
     let Some(count) = args.next() else {
-        return errors.at(group.span(), usage);
+        return errors.at(r.span, usage);
     };
     let Some(n) = expr::num(&count, errors) else {
         return;
@@ -315,33 +198,6 @@ fn retry(run: &mut Run, key: &Ident, ts: TokenStream, errors: &mut Ctxt) {
                 run.retry_wait = expr::num(&w.right, errors);
             }
             other => errors.at(other.span(), usage),
-        }
-    }
-}
-
-/// `on_failure -> node` or `on_failure(failure) -> node`.
-fn failure_edge(key: &Ident, ts: TokenStream, errors: &mut Ctxt) -> Option<(Option<Ident>, Ident)> {
-    let parsed = (|input: ParseStream| {
-        let failure = if input.peek(syn::token::Paren) {
-            let c;
-            syn::parenthesized!(c in input);
-            Some(c.parse::<Ident>()?)
-        } else {
-            None
-        };
-        input.parse::<syn::Token![->]>()?;
-        let target: Ident = input.parse()?;
-        Ok((failure, target))
-    })
-    .parse2(ts);
-    match parsed {
-        Ok(edge) => Some(edge),
-        Err(_) => {
-            errors.at(
-                key.span(),
-                "write `on_failure -> node` (any failure) or `on_failure(failure) -> node` (one failure, e.g. a failure mode)",
-            );
-            None
         }
     }
 }
@@ -373,229 +229,261 @@ fn plp_alias(g: &mut Graph, path: &syn::Path) -> (Ident, String) {
     (alias, name)
 }
 
-fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Ctxt) {
-    let span = stmt
-        .clone()
-        .into_iter()
-        .next()
-        .map_or(Span::call_site(), |t| t.span());
-    let mut toks = stmt.clone().into_iter();
-    let first = toks.next();
-    let rest: TokenStream = toks.collect();
-    let word = match &first {
-        Some(TokenTree::Ident(i)) => i.to_string(),
-        _ => String::new(),
+/// The bindings of a run, `param = value`: each parameter once.
+fn bindings(name: &str, exprs: Vec<Expr>, errors: &mut Ctxt) -> Vec<(Ident, String, Expr)> {
+    let mut bindings: Vec<(Ident, String, Expr)> = Vec::new();
+    for e in exprs {
+        let Expr::Assign(asg) = &e else {
+            errors.at(e.span(), "write a binding as `parameter = value`");
+            continue;
+        };
+        let Some(p) = expr::single_ident(&asg.left).cloned() else {
+            errors.at(asg.left.span(), "expected a parameter name");
+            continue;
+        };
+        if bindings.iter().any(|(b, _, _)| *b == p) {
+            errors.at(
+                p.span(),
+                format!(
+                    "the parameter `{p}` of `{name}` is bound twice [{}]\n  = help: bind each parameter once",
+                    Code::DuplicateName
+                ),
+            );
+            continue;
+        }
+        if let Some(t) = expr::text(&asg.right, errors) {
+            bindings.push((p, t, (*asg.right).clone()));
+        }
+    }
+    bindings
+}
+
+/// `run plp(…) [clauses]`: one run of a launcher or fallback.
+fn run(g: &mut Graph, s: syntax::RunStmt, errors: &mut Ctxt) -> Run {
+    let (alias, name) = plp_alias(g, &s.path);
+    let bindings = bindings(&name, s.bindings.unwrap_or_default(), errors);
+    let mut access = Access::default();
+    for (_, _, v) in &bindings {
+        access.of(v);
+    }
+    let mut run = Run {
+        path: s.path,
+        alias,
+        name,
+        bindings,
+        wait: None,
+        updates: Vec::new(),
+        retry: None,
+        retry_wait: None,
+        on_failure: Vec::new(),
+        access,
     };
-    let statement_words: &[&str] = match node.kind {
-        Kind::Launcher { .. } => &["join", "wait", "update", "run", "then"],
-        Kind::Conditional(_) => &["join", "wait", "update", "if"],
-        Kind::Probabilistic(_) => &["join", "wait", "update"],
-        Kind::Concurrent(_) => &["join", "wait", "update", "start"],
-        Kind::Fallback { .. } => &["join", "wait", "update", "run", "then", "on_failure"],
-    };
-    let has_runs = matches!(node.kind, Kind::Launcher { .. } | Kind::Fallback { .. });
-    match word.as_str() {
-        "join" => match syn::parse2::<Ident>(rest) {
-            Ok(j) if j == "all" => node.join = Some(Join::All),
-            Ok(j) if j == "any" => node.join = Some(Join::Any),
-            _ => errors.at(span, "write `join all;` or `join any;`"),
-        },
-        "wait" if !has_runs || !rest.is_empty() => {
-            node.wait = number(rest, span, errors);
-        }
-        "update" => node.updates.extend(updates(g, rest, errors, None)),
-        "run" if has_runs => {
-            let (head, tail) = run_tail(rest);
-            let parsed = (|input: ParseStream| {
-                let path: syn::Path = input.parse()?;
-                let args = if input.peek(syn::token::Paren) {
-                    let c;
-                    syn::parenthesized!(c in input);
-                    Some(c.parse::<TokenStream>()?)
-                } else {
-                    None
-                };
-                Ok((path, args))
-            })
-            .parse2(head);
-            let (path, args) = match parsed {
-                Ok(p) => p,
-                Err(e) => return errors.push(e),
-            };
-            let (alias, name) = plp_alias(g, &path);
-            let mut bindings = Vec::new();
-            if let Some(a) = args {
-                for e in list::<Expr>(&a).unwrap_or_else(|e| {
-                    errors.push(e);
-                    Vec::new()
-                }) {
-                    let Expr::Assign(asg) = &e else {
-                        errors.at(e.span(), "write a binding as `parameter = value`");
-                        continue;
-                    };
-                    let Some(p) = expr::single_ident(&asg.left).cloned() else {
-                        errors.at(asg.left.span(), "expected a parameter name");
-                        continue;
-                    };
-                    if bindings
-                        .iter()
-                        .any(|(b, _, _): &(Ident, String, Expr)| *b == p)
-                    {
-                        errors.at(
-                            p.span(),
-                            format!(
-                                "the parameter `{p}` of `{name}` is bound twice [{}]\n  = help: bind each parameter once",
-                                Code::DuplicateName
-                            ),
-                        );
-                        continue;
-                    }
-                    if let Some(t) = expr::text(&asg.right, errors) {
-                        bindings.push((p, t, (*asg.right).clone()));
-                    }
-                }
-            }
-            let mut access = Access::default();
-            for (_, _, v) in &bindings {
-                access.of(v);
-            }
-            let mut run = Run {
-                path,
-                alias,
-                name,
-                bindings,
-                wait: None,
-                updates: Vec::new(),
-                retry: None,
-                retry_wait: None,
-                on_failure: Vec::new(),
-                access,
-            };
-            for (key, ts) in tail {
-                match key.to_string().as_str() {
-                    "wait" => run.wait = number(ts, key.span(), errors),
-                    "retry" => retry(&mut run, &key, ts, errors),
-                    "on_failure" => {
-                        if let Some(edge) = failure_edge(&key, ts, errors) {
-                            run.on_failure.push(edge);
-                        }
-                    }
-                    _ => run.updates = updates(g, ts, errors, Some(&mut run.access)),
-                }
-            }
-            match &mut node.kind {
-                Kind::Launcher { runs, .. } | Kind::Fallback { runs, .. } => runs.push(run),
-                _ => {}
-            }
-        }
-        "then" if has_runs => {
-            if let Some(t) = target(rest, errors, span) {
-                match &mut node.kind {
-                    Kind::Launcher { then, .. } | Kind::Fallback { then, .. } => *then = t,
-                    _ => {}
-                }
-            }
-        }
-        "on_failure" if matches!(node.kind, Kind::Fallback { .. }) => {
-            let Some(TokenTree::Ident(key)) = first.clone() else {
-                return;
-            };
-            match failure_edge(&key, rest, errors) {
-                Some((None, t)) => {
-                    if let Kind::Fallback { on_failure, .. } = &mut node.kind {
-                        *on_failure = Some(t);
-                    }
-                }
-                Some((Some(f), _)) => errors.at(
-                    f.span(),
-                    format!(
-                        "a fallback's failure edge is taken when every run has failed, whatever the failure; write `on_failure -> node;` [{}]",
-                        Code::MisplacedFailureEdge
-                    ),
-                ),
-                None => {}
-            }
-        }
-        "start" if matches!(node.kind, Kind::Concurrent(_)) => match syn::parse2::<Ident>(rest) {
-            Ok(t) => {
-                if let Kind::Concurrent(ts) = &mut node.kind {
-                    ts.push(t);
-                }
-            }
-            Err(_) => errors.at(span, "write `start node_name;`"),
-        },
-        "if" if matches!(node.kind, Kind::Conditional(_)) => {
-            let Some((cond, to)) = arrow(rest) else {
-                return errors.at(span, "write `if condition => next_node;`");
-            };
-            let (to, _, upd, _) = tail(to);
-            let c = match syn::parse2::<Expr>(cond) {
-                Ok(c) => c,
-                Err(e) => return errors.push(e),
-            };
-            let Some(text) = expr::text(&c, errors) else {
-                return;
-            };
-            g.access.of(&c);
-            let mut checked = c.clone();
-            outcomes(g, &mut checked);
-            g.conds.push(checked);
-            let Some(t) = target(to, errors, span) else {
-                return;
-            };
-            let updates = upd.map(|u| updates(g, u, errors, None)).unwrap_or_default();
-            if let Kind::Conditional(bs) = &mut node.kind {
-                bs.push(Branch {
-                    on: text,
-                    target: t,
-                    updates,
-                    span: c.span(),
-                });
-            }
-        }
-        _ if matches!(node.kind, Kind::Probabilistic(_)) && arrow(stmt.clone()).is_some() => {
-            let Some((p, to)) = arrow(stmt) else { return };
-            let (to, _, upd, _) = tail(to);
-            let n = match syn::parse2::<Expr>(p) {
-                Ok(e) => expr::num(&e, errors),
-                Err(e) => return errors.push(e),
-            };
-            let Some(n) = n else { return };
-            let Some(t) = target(to, errors, span) else {
-                return;
-            };
-            let updates = upd.map(|u| updates(g, u, errors, None)).unwrap_or_default();
-            if let Kind::Probabilistic(bs) = &mut node.kind {
-                bs.push(Branch {
-                    span: n.span,
-                    on: n,
-                    target: t,
-                    updates,
-                });
-            }
-        }
-        w => {
-            let kind = node.kind.name();
-            let hint = if matches!(node.kind, Kind::Probabilistic(_)) {
-                " (branches are `0.5 => node;`)"
-            } else {
-                ""
-            };
-            match suggest(w, statement_words.iter().copied()) {
-                Some(s) if !w.is_empty() => errors.at(
-                    span,
-                    format!("unknown statement `{w}` in a {kind} node; did you mean `{s}`?"),
-                ),
-                _ => errors.at(
-                    span,
-                    format!(
-                        "unexpected statement in a {kind} node; expected one of: {}{hint}",
-                        statement_words.join(", ")
-                    ),
-                ),
+    for clause in s.clauses {
+        match clause {
+            syntax::Clause::Wait(e) => run.wait = expr::num(&e, errors),
+            syntax::Clause::Retry(r) => retry(&mut run, r, errors),
+            syntax::Clause::OnFailure(e) => run.on_failure.push((e.failure, e.target)),
+            syntax::Clause::Update(u) => {
+                run.updates = updates(g, u, errors, Some(&mut run.access));
             }
         }
     }
+    run
+}
+
+/// `if cond => node [update …]` of a conditional node.
+fn condition_branch(g: &mut Graph, b: syntax::Branch, errors: &mut Ctxt) -> Option<Branch<String>> {
+    let text = expr::text(&b.on, errors)?;
+    g.access.of(&b.on);
+    let mut checked = b.on.clone();
+    outcomes(g, &mut checked);
+    g.conds.push(checked);
+    Some(Branch {
+        on: text,
+        target: b.target.0,
+        updates: updates(g, b.updates, errors, None),
+        span: b.on.span(),
+    })
+}
+
+/// `p => node [update …]` of a probabilistic node.
+fn weighted_branch(g: &mut Graph, b: syntax::Branch, errors: &mut Ctxt) -> Option<Branch<Num>> {
+    let n = expr::num(&b.on, errors)?;
+    Some(Branch {
+        span: n.span,
+        on: n,
+        target: b.target.0,
+        updates: updates(g, b.updates, errors, None),
+    })
+}
+
+impl Kind {
+    /// The statements this kind of node has, by first word.
+    fn words(&self) -> &'static [&'static str] {
+        match self {
+            Kind::Launcher { .. } => &["join", "wait", "update", "run", "then"],
+            Kind::Conditional(_) => &["join", "wait", "update", "if"],
+            Kind::Probabilistic(_) => &["join", "wait", "update"],
+            Kind::Concurrent(_) => &["join", "wait", "update", "start"],
+            Kind::Fallback { .. } => &["join", "wait", "update", "run", "then", "on_failure"],
+        }
+    }
+
+    /// Whether the statement ahead is one this node has: a statement word
+    /// of the kind, or (probabilistic) a branch `p => node`.
+    fn has_statement(&self, input: ParseStream) -> bool {
+        let word = syntax::first_word(input).map(|w| w.to_string());
+        if word.as_deref().is_some_and(|w| self.words().contains(&w)) {
+            return true;
+        }
+        matches!(self, Kind::Probabilistic(_)) && {
+            let fork = input.fork();
+            Expr::parse_without_eager_brace(&fork).is_ok() && fork.peek(syn::Token![=>])
+        }
+    }
+
+    /// The error for a statement this node does not have.
+    fn unknown_statement(&self, input: ParseStream, errors: &mut Ctxt) {
+        let span = input.span();
+        let w = syntax::first_word(input)
+            .map(|w| w.to_string())
+            .unwrap_or_default();
+        let kind = self.name();
+        let hint = if matches!(self, Kind::Probabilistic(_)) {
+            " (branches are `0.5 => node;`)"
+        } else {
+            ""
+        };
+        match suggest(&w, self.words().iter().copied()) {
+            Some(s) if !w.is_empty() => errors.at(
+                span,
+                format!("unknown statement `{w}` in a {kind} node; did you mean `{s}`?"),
+            ),
+            _ => errors.at(
+                span,
+                format!(
+                    "unexpected statement in a {kind} node; expected one of: {}{hint}",
+                    self.words().join(", ")
+                ),
+            ),
+        }
+    }
+}
+
+/// Lowers one statement into the node.
+fn node_stmt(g: &mut Graph, node: &mut Node, stmt: syntax::Stmt, errors: &mut Ctxt) {
+    use syntax::Stmt;
+    match (stmt, &mut node.kind) {
+        (Stmt::Join(j), _) => node.join = Some(j),
+        (Stmt::Wait(e), _) => node.wait = expr::num(&e, errors),
+        (Stmt::Update(u), _) => node.updates.extend(updates(g, u, errors, None)),
+        (Stmt::Run(r), Kind::Launcher { runs, .. } | Kind::Fallback { runs, .. }) => {
+            runs.push(run(g, r, errors));
+        }
+        (Stmt::Then(t), Kind::Launcher { then, .. } | Kind::Fallback { then, .. }) => *then = t.0,
+        (Stmt::OnFailure(e), Kind::Fallback { on_failure, .. }) => match e.failure {
+            None => *on_failure = Some(e.target),
+            Some(f) => errors.at(
+                f.span(),
+                format!(
+                    "a fallback's failure edge is taken when every run has failed, whatever the failure; write `on_failure -> node;` [{}]",
+                    Code::MisplacedFailureEdge
+                ),
+            ),
+        },
+        (Stmt::Start(t), Kind::Concurrent(ts)) => ts.push(t),
+        (Stmt::If(b), Kind::Conditional(_)) => {
+            if let Some(b) = condition_branch(g, b, errors)
+                && let Kind::Conditional(bs) = &mut node.kind
+            {
+                bs.push(b);
+            }
+        }
+        (Stmt::Weighted(b), Kind::Probabilistic(_)) => {
+            if let Some(b) = weighted_branch(g, b, errors)
+                && let Kind::Probabilistic(bs) = &mut node.kind
+            {
+                bs.push(b);
+            }
+        }
+        // `has_statement` lets through only the statements of the kind.
+        _ => {}
+    }
+}
+
+/// Reads a node's body statement by statement: a statement the node does
+/// not have, or with a syntax error, is reported and skipped, and the rest
+/// are read.
+fn node_body(g: &mut Graph, node: &mut Node, body: TokenStream, errors: &mut Ctxt) {
+    let mut stmts = Vec::new();
+    let read = |input: ParseStream| {
+        while !input.is_empty() {
+            if input.peek(syn::Token![;]) {
+                input.parse::<syn::Token![;]>()?;
+                continue;
+            }
+            if !node.kind.has_statement(input) {
+                node.kind.unknown_statement(input, errors);
+                syntax::skip_statement(input)?;
+                continue;
+            }
+            match input.parse::<syntax::Stmt>().and_then(|s| {
+                syntax::semicolon(input)?;
+                Ok(s)
+            }) {
+                Ok(s) => stmts.push(s),
+                Err(e) => {
+                    errors.push(e);
+                    syntax::skip_statement(input)?;
+                }
+            }
+        }
+        Ok(())
+    };
+    if let Err(e) = Parser::parse2(read, body) {
+        errors.push(e);
+    }
+    for s in stmts {
+        node_stmt(g, node, s, errors);
+    }
+}
+
+/// A node declaration: its kind, a unique name, its statements.
+fn node(g: &mut Graph, decl: syntax::NodeDecl, errors: &mut Ctxt) {
+    let kind = match decl.kind.to_string().as_str() {
+        "launcher" => Kind::Launcher {
+            runs: Vec::new(),
+            then: None,
+        },
+        "probabilistic" => Kind::Probabilistic(Vec::new()),
+        "conditional" => Kind::Conditional(Vec::new()),
+        "concurrent" => Kind::Concurrent(Vec::new()),
+        "fallback" => Kind::Fallback {
+            runs: Vec::new(),
+            then: None,
+            on_failure: None,
+        },
+        other => {
+            return unknown_key(errors, decl.kind.span(), "node kind", other, NODE_KINDS);
+        }
+    };
+    let name = decl.name;
+    if g.nodes.iter().any(|n| n.name == name) {
+        return errors.at(
+            name.span(),
+            format!("duplicate node `{name}`: node names are unique within a graph [PLP0104]"),
+        );
+    }
+    let mut node = Node {
+        name,
+        doc: doc_of(&decl.attrs),
+        join: None,
+        wait: None,
+        updates: Vec::new(),
+        kind,
+    };
+    node_body(g, &mut node, decl.body, errors);
+    g.nodes.push(node);
 }
 
 fn parse(input: TokenStream, errors: &mut Ctxt) -> Option<Graph> {
@@ -666,80 +554,20 @@ fn parse(input: TokenStream, errors: &mut Ctxt) -> Option<Graph> {
             ),
         }
     }
-    // Nodes: [attrs] kind name { statements }
-    let mut toks = body.into_iter().peekable();
-    let mut pending_attrs: Vec<TokenTree> = Vec::new();
-    while let Some(t) = toks.next() {
-        match &t {
-            TokenTree::Punct(p) if p.as_char() == '#' => {
-                pending_attrs.push(t.clone());
-                if let Some(a) = toks.next() {
-                    pending_attrs.push(a);
-                }
-            }
-            TokenTree::Ident(kind) => {
-                let kind_word = kind.to_string();
-                let name = match toks.next() {
-                    Some(TokenTree::Ident(n)) => n,
-                    _ => {
-                        errors.at(kind.span(), "expected `<kind> <name> { … }`");
-                        break;
-                    }
-                };
-                let body = match toks.next() {
-                    Some(TokenTree::Group(b)) if b.delimiter() == Delimiter::Brace => b.stream(),
-                    _ => {
-                        errors.at(
-                            name.span(),
-                            format!("expected `{{ … }}` after the node name `{name}`"),
-                        );
-                        break;
-                    }
-                };
-                let attr_ts: TokenStream = std::mem::take(&mut pending_attrs).into_iter().collect();
-                let doc = Parser::parse2(syn::Attribute::parse_outer, attr_ts)
-                    .map(|a| doc_of(&a))
-                    .unwrap_or_default();
-                let kind = match kind_word.as_str() {
-                    "launcher" => Kind::Launcher {
-                        runs: Vec::new(),
-                        then: None,
-                    },
-                    "probabilistic" => Kind::Probabilistic(Vec::new()),
-                    "conditional" => Kind::Conditional(Vec::new()),
-                    "concurrent" => Kind::Concurrent(Vec::new()),
-                    "fallback" => Kind::Fallback {
-                        runs: Vec::new(),
-                        then: None,
-                        on_failure: None,
-                    },
-                    other => {
-                        unknown_key(errors, kind.span(), "node kind", other, NODE_KINDS);
-                        continue;
-                    }
-                };
-                if g.nodes.iter().any(|n| n.name == name) {
-                    errors.at(name.span(), format!("duplicate node `{name}`: node names are unique within a graph [PLP0104]"));
-                    continue;
-                }
-                let mut node = Node {
-                    name,
-                    doc,
-                    join: None,
-                    wait: None,
-                    updates: Vec::new(),
-                    kind,
-                };
-                for s in statements(body) {
-                    node_stmt(&mut g, &mut node, s, errors);
-                }
-                g.nodes.push(node);
-            }
-            other => {
-                errors.at(other.span(), "expected a node: `launcher name { … }`, `conditional`, `probabilistic` or `concurrent`");
-                break;
-            }
+    // Nodes: [attrs] kind name { statements }; a malformed one ends the list.
+    let mut decls = Vec::new();
+    let read = |input: ParseStream| {
+        while !input.is_empty() {
+            decls.push(input.parse::<syntax::NodeDecl>()?);
         }
+        Ok(())
+    };
+    let malformed = Parser::parse2(read, body).err();
+    for d in decls {
+        node(&mut g, d, errors);
+    }
+    if let Some(e) = malformed {
+        errors.push(e);
     }
     Some(g)
 }
