@@ -415,7 +415,6 @@ fn node_stmt(g: &mut Graph, node: &mut Node, stmt: syntax::Stmt, errors: &mut Ct
 /// not have, or with a syntax error, is reported and skipped, and the rest
 /// are read.
 fn node_body(g: &mut Graph, node: &mut Node, body: TokenStream, errors: &mut Ctxt) {
-    let mut stmts = Vec::new();
     let read = |input: ParseStream| {
         while !input.is_empty() {
             if input.peek(syn::Token![;]) {
@@ -431,7 +430,7 @@ fn node_body(g: &mut Graph, node: &mut Node, body: TokenStream, errors: &mut Ctx
                 syntax::semicolon(input)?;
                 Ok(s)
             }) {
-                Ok(s) => stmts.push(s),
+                Ok(s) => node_stmt(g, node, s, errors),
                 Err(e) => {
                     errors.push(e);
                     syntax::skip_statement(input)?;
@@ -442,9 +441,6 @@ fn node_body(g: &mut Graph, node: &mut Node, body: TokenStream, errors: &mut Ctx
     };
     if let Err(e) = Parser::parse2(read, body) {
         errors.push(e);
-    }
-    for s in stmts {
-        node_stmt(g, node, s, errors);
     }
 }
 

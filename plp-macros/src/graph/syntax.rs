@@ -72,7 +72,7 @@ pub struct Target(pub Option<Ident>);
 impl Target {
     /// Parses a target; `at` spans the error (the statement's first word).
     fn parse_at(input: ParseStream, at: Span) -> syn::Result<Target> {
-        let error = || syn::Error::new(at, "expected the name of the next node (or `end`)");
+        let error = || syn::Error::new(at, TARGET_USAGE);
         if input.peek(kw::end) {
             input.parse::<kw::end>()?;
             return Ok(Target(None));
@@ -83,6 +83,9 @@ impl Target {
             .map_err(|_| error())
     }
 }
+
+/// What a target is.
+const TARGET_USAGE: &str = "expected the name of the next node (or `end`)";
 
 /// `x = 1, y = 2`: the assignments of an `update`, up to the statement's end.
 pub struct Updates(pub Vec<Expr>);
@@ -307,14 +310,20 @@ impl Parse for Stmt {
             input.parse().map(Stmt::Run)
         } else if input.peek(kw::then) {
             input.parse::<kw::then>()?;
-            Target::parse_at(input, at).map(Stmt::Then)
+            let t = Target::parse_at(input, at)?;
+            if !end_of_statement(input) {
+                return Err(syn::Error::new(at, TARGET_USAGE));
+            }
+            Ok(Stmt::Then(t))
         } else if input.peek(kw::on_failure) {
             input.parse().map(Stmt::OnFailure)
         } else if input.peek(kw::start) {
             input.parse::<kw::start>()?;
-            let t: Ident = input
-                .parse()
-                .map_err(|_| syn::Error::new(at, "write `start node_name;`"))?;
+            let usage = || syn::Error::new(at, "write `start node_name;`");
+            let t: Ident = input.parse().map_err(|_| usage())?;
+            if !end_of_statement(input) {
+                return Err(usage());
+            }
             Ok(Stmt::Start(t))
         } else if input.peek(Token![if]) {
             input.parse::<Token![if]>()?;
