@@ -39,7 +39,7 @@
 //! outcome is checked against it at compile time (`PLP0002`).
 
 use proc_macro2::{Span, TokenStream};
-use quote::{format_ident, quote, quote_spanned};
+use quote::{format_ident, quote};
 use syn::parse::{ParseStream, Parser};
 use syn::spanned::Spanned;
 use syn::{Expr, Ident};
@@ -47,11 +47,12 @@ use syn::{Expr, Ident};
 use plp_core::diagnostic::{Code, PathItem};
 use plp_core::model::{ControlGraph, Join};
 
-use crate::args::{ArgValue, Args, doc_of, rebase};
+use crate::args::{ArgValue, Args, doc_of};
 use crate::diag::{Ctxt, unknown_key};
 use crate::expr::{self, Access, Num};
 use plp_core::suggest::suggest;
 
+mod codegen;
 mod syntax;
 
 struct Run {
@@ -669,36 +670,6 @@ fn run_builder(r: &Run, mut rb: plp_core::builder::RunBuilder) -> plp_core::buil
     rb
 }
 
-/// The tokens of a run's builder calls, as [`run_builder`] makes them.
-fn run_tokens(r: &Run) -> TokenStream {
-    let a = &r.alias;
-    let binds = r.bindings.iter().map(|(p, t, _)| {
-        let p = p.to_string();
-        quote!(.bind(#p, #t))
-    });
-    let wait = r.wait.as_ref().map(|w| {
-        let t = &w.text;
-        quote!(.wait(#t))
-    });
-    let ups = &r.updates;
-    let retry = r.retry.map(|(n, _)| quote!(.retry(#n)));
-    let retry_wait = r.retry_wait.as_ref().map(|w| {
-        let t = &w.text;
-        quote!(.retry_wait(#t))
-    });
-    let edges = r.on_failure.iter().map(|(failure, target)| {
-        let t = target.to_string();
-        match failure {
-            Some(f) => {
-                let f = f.to_string();
-                quote!(.on_failure_of(#f, #t))
-            }
-            None => quote!(.on_failure(#t)),
-        }
-    });
-    quote!(.invoke(#a::NAME, |r| r #(#binds)* #wait #(.update(#ups))* #retry #retry_wait #(#edges)*))
-}
-
 fn build(g: &Graph) -> (plp_core::builder::ControlGraphBuilder, Table) {
     let mut spans: Table = vec![(vec![], g.ident.span())];
     let mut b = ControlGraph::builder(g.name.as_str()).doc(g.doc.as_str());
@@ -864,221 +835,6 @@ fn validate(g: &Graph, errors: &mut Ctxt) {
     }
 }
 
-fn codegen(g: &Graph, valid: bool) -> TokenStream {
-    let name = &g.name;
-    let aliases = g.plps.iter().map(|(_, a, p)| {
-        let based = rebase(p);
-        quote_spanned!(p.span()=> #[doc(hidden)] #[allow(non_camel_case_types)] pub type #a = #based::__Params;)
-    });
-    let doc = &g.doc;
-    let nodes = g.nodes.iter().map(|n| {
-        let nn = n.name.to_string();
-        let join = n.join.map(|j| match j {
-            Join::All => quote!(.join(::plp::__private::Join::All)),
-            Join::Any => quote!(.join(::plp::__private::Join::Any)),
-        });
-        let wait = n.wait.as_ref().map(|w| {
-            let t = &w.text;
-            quote!(.wait(#t))
-        });
-        let ups = &n.updates;
-        let ndoc = (!n.doc.is_empty()).then(|| {
-            let d = &n.doc;
-            quote!(.doc(#d))
-        });
-        let common = quote!(n #join #wait #(.update(#ups))* #ndoc);
-        match &n.kind {
-            Kind::Launcher { runs, then } => {
-                let runs = runs.iter().map(run_tokens);
-                let then = then.as_ref().map(|t| {
-                    let t = t.to_string();
-                    quote!(.then(#t))
-                });
-                quote!(.launcher(#nn, |n| #common #(#runs)* #then))
-            }
-            Kind::Fallback {
-                runs,
-                then,
-                on_failure,
-            } => {
-                let runs = runs.iter().map(run_tokens);
-                let then = then.as_ref().map(|t| {
-                    let t = t.to_string();
-                    quote!(.then(#t))
-                });
-                let on_failure = on_failure.as_ref().map(|t| {
-                    let t = t.to_string();
-                    quote!(.on_failure(#t))
-                });
-                quote!(.fallback(#nn, |n| #common #(#runs)* #then #on_failure))
-            }
-            Kind::Probabilistic(bs) => {
-                let bs = bs.iter().map(|b| {
-                    let p = &b.on.text;
-                    let u = b.updates.join("; ");
-                    match &b.target {
-                        Some(t) => {
-                            let t = t.to_string();
-                            quote!(.branch_with(#p, #t, #u))
-                        }
-                        None => quote!(.end_with(#p, #u)),
-                    }
-                });
-                quote!(.probabilistic(#nn, |n| #common #(#bs)*))
-            }
-            Kind::Conditional(bs) => {
-                let bs = bs.iter().map(|b| {
-                    let c = &b.on;
-                    let u = b.updates.join("; ");
-                    match &b.target {
-                        Some(t) => {
-                            let t = t.to_string();
-                            quote!(.branch_with(#c, #t, #u))
-                        }
-                        None => quote!(.end_with(#c, #u)),
-                    }
-                });
-                quote!(.conditional(#nn, |n| #common #(#bs)*))
-            }
-            Kind::Concurrent(ts) => {
-                let ts = ts.iter().map(|t| t.to_string());
-                quote!(.concurrent(#nn, |n| #common #(.target(#ts))*))
-            }
-        }
-    });
-    let root = g.root.as_ref().map(|r| {
-        let r = r.to_string();
-        quote!(.root(#r))
-    });
-    let body = if valid {
-        quote!(::plp::__private::finish_graph(::plp::__private::ControlGraph::builder(NAME).doc(#doc) #(#nodes)* #root))
-    } else {
-        quote!(::plp::__private::invalid(NAME))
-    };
-    let runs: Vec<&Run> = g.nodes.iter().flat_map(|n| n.kind.runs()).collect();
-    // Each failure an edge names is one of its PLP's (PLP0123), and each
-    // outcome a condition reads one of its PLP's (PLP0002).
-    let failures = runs.iter().flat_map(|r| {
-        let a = &r.alias;
-        r.on_failure.iter().filter_map(move |(f, _)| {
-            let f = f.as_ref()?;
-            let name = f.to_string();
-            Some(crate::diag::panic_if(
-                f.span(),
-                quote!(::plp::__private::failure_named(&#a::META, #name)),
-            ))
-        })
-    });
-    let outcomes = g.outcomes.iter().map(|(a, o)| {
-        let name = o.to_string();
-        crate::diag::panic_if(
-            o.span(),
-            quote!(::plp::__private::outcome_named(&#a::META, #name)),
-        )
-    });
-    // Each invocation binds every required input of its PLP (PLP0114).
-    let missing = runs.iter().map(|r| {
-        let a = &r.alias;
-        let bound = r.bindings.iter().map(|(p, _, _)| p.to_string());
-        crate::diag::panic_if(
-            r.path.span(),
-            quote!(::plp::__private::missing_bindings(&#a::META, &[#(#bound),*])),
-        )
-    });
-    // Each binding names a parameter of the PLP (PLP0113) and a constant
-    // value lies in the parameter's type (PLP0111): with a world,
-    // `with_world!` checks them, types the value against the parameter and
-    // evaluates the world's constants; without, const blocks of their own
-    // (for literal values).
-    let binds = runs.iter().flat_map(|r| {
-        let a = &r.alias;
-        r.bindings
-            .iter()
-            .map(move |(p, _, v)| quote!({ #a #p { #v } }))
-    });
-    let unknown = g.world.is_none().then(|| {
-        runs.iter()
-            .flat_map(|r| {
-                r.bindings.iter().flat_map(|(p, _, v)| {
-                    let a = &r.alias;
-                    let pn = p.to_string();
-                    let i = crate::world_callback::param_index(a, p);
-                    let mut out = vec![quote_spanned!(p.span()=> const _: usize = #i;)];
-                    if let Some(n) = Ctxt::quietly(|c| expr::num(v, c)) {
-                        let q = crate::values::quantity_at(&n.text, n.span);
-                        out.push(crate::diag::panic_if(
-                            n.span,
-                            quote!(::plp::__private::binding_in_range(&#a::META, #pn, #q)),
-                        ));
-                    }
-                    out
-                })
-            })
-            .collect::<Vec<_>>()
-    });
-    let unknown = unknown.into_iter().flatten();
-    let check = g.world.as_ref().map(|w| {
-        let w = rebase(w);
-        let conds = g.conds.iter().map(|c| quote!({ #c }));
-        let stmts = g.stmts.iter().map(|s| quote!({ #s }));
-        quote!(#w! { @check { plp { #name } params {} binds { #(#binds)* } conds { #(#conds)* } stmts { #(#stmts)* } } })
-    });
-    let world_id = g.world.as_ref().map_or_else(
-        || quote!(::core::option::Option::None),
-        |w| {
-            let w = rebase(w);
-            quote!(::core::option::Option::Some(#w!(@id)))
-        },
-    );
-    let plp_names = g.plps.iter().map(|(_, a, _)| quote!(#a::NAME));
-    let (reads, writes) = (&g.access.reads, &g.access.writes);
-    let run_metas = runs.iter().map(|r| {
-        let a = &r.alias;
-        let (reads, writes) = (&r.access.reads, &r.access.writes);
-        quote! {
-            ::plp::__private::RunMeta {
-                plp: &#a::META,
-                reads: &[#(#reads),*],
-                writes: &[#(#writes),*],
-            }
-        }
-    });
-    let vis = &g.vis;
-    let ident = &g.ident;
-    let mdoc = if g.doc.is_empty() {
-        format!("The control graph `{name}` (generated by `control_graph!`).")
-    } else {
-        g.doc.clone()
-    };
-    quote! {
-        #[doc = #mdoc]
-        #vis mod #ident {
-            /// The name of this graph in the model.
-            pub const NAME: &str = #name;
-            #(#aliases)*
-            /// The control graph (generated by `control_graph!`).
-            pub fn graph() -> ::plp::__private::ControlGraph {
-                #body
-            }
-            /// What the compile-time checks of systems know of this graph.
-            #[doc(hidden)]
-            pub const __META: ::plp::__private::GraphMeta = ::plp::__private::GraphMeta {
-                name: NAME,
-                plps: &[#(#plp_names),*],
-                reads: &[#(#reads),*],
-                writes: &[#(#writes),*],
-                runs: &[#(#run_metas),*],
-                world: #world_id,
-            };
-            #(#missing)*
-            #(#unknown)*
-            #(#failures)*
-            #(#outcomes)*
-            #check
-        }
-    }
-}
-
 /// The whole expansion of `control_graph!`.
 pub fn expand(input: TokenStream) -> TokenStream {
     let mut errors = Ctxt::new();
@@ -1090,6 +846,6 @@ pub fn expand(input: TokenStream) -> TokenStream {
     }
     let valid = errors.is_empty();
     let mut out = errors.into_compile_errors();
-    out.extend(codegen(&g, valid));
+    out.extend(codegen::codegen(&g, valid));
     out
 }
