@@ -491,9 +491,9 @@ fn parse(input: TokenStream, errors: &mut Ctxt) -> Option<Graph> {
         let opts = if input.peek(syn::token::Paren) {
             let c;
             syn::parenthesized!(c in input);
-            c.parse::<Args>()?
+            c.parse::<TokenStream>()?
         } else {
-            Args(Vec::new())
+            TokenStream::new()
         };
         let body;
         syn::braced!(body in input);
@@ -507,6 +507,8 @@ fn parse(input: TokenStream, errors: &mut Ctxt) -> Option<Graph> {
             return None;
         }
     };
+    // An option with a syntax error is left out; the graph is still generated.
+    let opts = Args::recover(opts, errors);
     let mut g = Graph {
         name: ident.to_string(),
         ident: ident.clone(),

@@ -270,14 +270,10 @@ pub fn expand(attr: TokenStream, item: TokenStream) -> TokenStream {
             .to_compile_error();
         }
     };
-    let args: Args = match syn::parse2(attr) {
-        Ok(a) => a,
-        Err(e) => {
-            let e = e.to_compile_error();
-            return quote!(#e #st);
-        }
-    };
     let mut errors = Ctxt::new();
+    // An argument with a syntax error is left out; the world is still
+    // generated, so the PLPs and graphs naming it report nothing more.
+    let args = Args::recover(attr, &mut errors);
     let name = st.ident.clone();
     let mut d = Decl {
         vis: st.vis.clone(),
