@@ -135,6 +135,26 @@ pub fn effect(e: &Expr, errors: &mut Ctxt) -> Option<String> {
     }
 }
 
+/// `name = value`: the name and the value; else an error, `usage` when it
+/// is no assignment and "expected a {what} name" when its left side is no
+/// name.
+pub fn named<'e>(
+    e: &'e Expr,
+    usage: &str,
+    what: &str,
+    errors: &mut Ctxt,
+) -> Option<(syn::Ident, &'e Expr)> {
+    let Expr::Assign(asg) = e else {
+        errors.at(e.span(), usage);
+        return None;
+    };
+    let Some(id) = single_ident(&asg.left).cloned() else {
+        errors.at(asg.left.span(), format!("expected a {what} name"));
+        return None;
+    };
+    Some((id, &asg.right))
+}
+
 /// The identifier of a one-segment path expression.
 pub fn single_ident(e: &Expr) -> Option<&syn::Ident> {
     match e {

@@ -234,12 +234,8 @@ fn plp_alias(g: &mut Graph, path: &syn::Path) -> (Ident, String) {
 fn bindings(name: &str, exprs: Vec<Expr>, errors: &mut Ctxt) -> Vec<(Ident, String, Expr)> {
     let mut bindings: Vec<(Ident, String, Expr)> = Vec::new();
     for e in exprs {
-        let Expr::Assign(asg) = &e else {
-            errors.at(e.span(), "write a binding as `parameter = value`");
-            continue;
-        };
-        let Some(p) = expr::single_ident(&asg.left).cloned() else {
-            errors.at(asg.left.span(), "expected a parameter name");
+        let usage = "write a binding as `parameter = value`";
+        let Some((p, value)) = expr::named(&e, usage, "parameter", errors) else {
             continue;
         };
         if bindings.iter().any(|(b, _, _)| *b == p) {
@@ -252,8 +248,8 @@ fn bindings(name: &str, exprs: Vec<Expr>, errors: &mut Ctxt) -> Vec<(Ident, Stri
             );
             continue;
         }
-        if let Some(t) = expr::text(&asg.right, errors) {
-            bindings.push((p, t, (*asg.right).clone()));
+        if let Some(t) = expr::text(value, errors) {
+            bindings.push((p, t, value.clone()));
         }
     }
     bindings

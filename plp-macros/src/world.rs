@@ -77,19 +77,15 @@ impl Decl {
             }
         };
         for it in items {
-            let Expr::Assign(asg) = &it else {
-                errors.at(it.span(), "write `NAME = value`");
-                continue;
-            };
-            let Some(id) = expr::single_ident(&asg.left).cloned() else {
-                errors.at(asg.left.span(), "expected a constant name");
+            let Some((id, value)) = expr::named(&it, "write `NAME = value`", "constant", errors)
+            else {
                 continue;
             };
             let n = id.to_string();
             self.constant_names.push(n.clone());
             self.spans
                 .push((vec![PathItem::Constant(n.clone())], id.span()));
-            match &*asg.right {
+            match value {
                 Expr::Lit(syn::ExprLit {
                     lit: Lit::Bool(b), ..
                 }) => {

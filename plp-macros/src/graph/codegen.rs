@@ -9,7 +9,7 @@ use syn::spanned::Spanned;
 
 use plp_core::model::Join;
 
-use super::{Graph, Kind, Node, Run};
+use super::{Branch, Graph, Kind, Node, Run};
 use crate::args::rebase;
 use crate::diag::Ctxt;
 use crate::expr;
@@ -129,37 +129,30 @@ fn node_tokens(n: &Node) -> TokenStream {
             quote!(.fallback(#nn, |n| #common #(#runs)* #then #on_failure))
         }
         Kind::Probabilistic(bs) => {
-            let bs = bs.iter().map(|b| {
-                let p = &b.on.text;
-                let u = b.updates.join("; ");
-                match &b.target {
-                    Some(t) => {
-                        let t = t.to_string();
-                        quote!(.branch_with(#p, #t, #u))
-                    }
-                    None => quote!(.end_with(#p, #u)),
-                }
-            });
+            let bs = bs.iter().map(|b| branch_tokens(&b.on.text, b));
             quote!(.probabilistic(#nn, |n| #common #(#bs)*))
         }
         Kind::Conditional(bs) => {
-            let bs = bs.iter().map(|b| {
-                let c = &b.on;
-                let u = b.updates.join("; ");
-                match &b.target {
-                    Some(t) => {
-                        let t = t.to_string();
-                        quote!(.branch_with(#c, #t, #u))
-                    }
-                    None => quote!(.end_with(#c, #u)),
-                }
-            });
+            let bs = bs.iter().map(|b| branch_tokens(&b.on, b));
             quote!(.conditional(#nn, |n| #common #(#bs)*))
         }
         Kind::Concurrent(ts) => {
             let ts = ts.iter().map(|t| t.to_string());
             quote!(.concurrent(#nn, |n| #common #(.target(#ts))*))
         }
+    }
+}
+
+/// A branch's builder call: to a node or the end, with its updates; `on`
+/// is its probability or condition.
+fn branch_tokens<C>(on: &str, b: &Branch<C>) -> TokenStream {
+    let u = b.updates.join("; ");
+    match &b.target {
+        Some(t) => {
+            let t = t.to_string();
+            quote!(.branch_with(#on, #t, #u))
+        }
+        None => quote!(.end_with(#on, #u)),
     }
 }
 

@@ -162,39 +162,47 @@ impl Parser<'_> {
         }
     }
 
-    /// A probability, `key = p` or `key(if c => p, p)`.
+    /// A probability, `key = p` or `key(if c => p, p)`; a conditional
+    /// one is spanned at its condition.
     pub fn prob(&mut self, arg: &Arg, key: &'static Key) {
-        for c in self.cases(arg) {
-            let Some(n) = expr::num(&c.value, self.errors) else {
-                continue;
-            };
-            let span = n.span;
-            match &c.when {
-                None => self.push(Payload::Prob(None, n), span, key),
-                Some(w) => {
-                    if let Some(t) = self.cond(w) {
-                        self.push(Payload::Prob(Some(t), n), w.span(), key);
-                    }
-                }
-            }
-        }
+        self.given(
+            arg,
+            key,
+            expr::num,
+            |n, when| when.map_or(n.span, Spanned::span),
+            Payload::Prob,
+        );
     }
 
-    /// A distribution, `key = d` or `key(if c => d, d)`.
+    /// A distribution, `key = d` or `key(if c => d, d)`; spanned at the
+    /// distribution.
     pub fn dist(&mut self, arg: &Arg, key: &'static Key) {
+        self.given(arg, key, values::dist, |d, _| d.span, Payload::Dist);
+    }
+
+    /// A value of a key that may be given under conditions: one step per
+    /// case, spanned where `span` says (from the value and the condition).
+    fn given<V>(
+        &mut self,
+        arg: &Arg,
+        key: &'static Key,
+        read: fn(&Expr, &mut Ctxt) -> Option<V>,
+        span: fn(&V, Option<&Expr>) -> Span,
+        payload: fn(Option<String>, V) -> Payload,
+    ) {
         for c in self.cases(arg) {
-            let Some(d) = values::dist(&c.value, self.errors) else {
+            let Some(v) = read(&c.value, self.errors) else {
                 continue;
             };
-            let span = d.span;
-            match &c.when {
-                None => self.push(Payload::Dist(None, d), span, key),
-                Some(w) => {
-                    if let Some(t) = self.cond(w) {
-                        self.push(Payload::Dist(Some(t), d), span, key);
-                    }
-                }
-            }
+            let at = span(&v, c.when.as_ref());
+            let when = match &c.when {
+                None => None,
+                Some(w) => match self.cond(w) {
+                    Some(t) => Some(t),
+                    None => continue,
+                },
+            };
+            self.push(payload(when, v), at, key);
         }
     }
 
