@@ -7,7 +7,7 @@
 //! [`keys`] table: a builder call with its span and the model path it
 //! fills. The steps are applied twice, both from the row: here, to a real
 //! `plp_core` builder whose diagnostics come back as spanned errors (the span
-//! table maps each diagnostic's [`ModelPath`] to the token that produced it);
+//! table maps each diagnostic's [`ModelPath`](plp_core::diagnostic::ModelPath) to the token that produced it);
 //! and in the generated `plp()`, as the same method calls.
 
 use proc_macro2::{Span, TokenStream};

@@ -1,4 +1,4 @@
-//! From the syntax of `control_graph!` ([`syntax`](super::syntax)) to the
+//! From the syntax of `control_graph!` ([`syntax`]) to the
 //! graph IR: the head and its options, then each node and statement,
 //! checked as it is read (what a node's kind has, bindings, updates,
 //! retries and branches), with every mistake reported and the rest read.

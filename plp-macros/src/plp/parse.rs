@@ -1,5 +1,5 @@
 //! Reading `#[plp(kind, key = value, …)]` into a [`PlpDef`]: the kind, then
-//! each key through its row of the [`keys`](super::keys) table, whose value
+//! each key through its row of the [`keys`] table, whose value
 //! parser (a method here) turns it into steps, checks for rustc and span
 //! table entries.
 
