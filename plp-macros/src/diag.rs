@@ -121,3 +121,42 @@ pub fn panic_if(
         };
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn check_combines_the_errors_in_order() {
+        let mut c = Ctxt::new();
+        assert!(c.is_empty());
+        c.at(Span::call_site(), "first");
+        c.push(syn::Error::new(Span::call_site(), "second"));
+        assert_eq!(c.len(), 2);
+        let e = c.check().expect_err("two errors were recorded");
+        let messages: Vec<String> = e.into_iter().map(|e| e.to_string()).collect();
+        assert_eq!(messages, ["first", "second"]);
+    }
+
+    #[test]
+    fn check_without_errors_is_ok() {
+        assert!(Ctxt::new().check().is_ok());
+        assert!(Ctxt::new().into_compile_errors().is_empty());
+    }
+
+    #[test]
+    fn quietly_drops_its_errors() {
+        let n = Ctxt::quietly(|c| {
+            c.at(Span::call_site(), "not the user's");
+            c.len()
+        });
+        assert_eq!(n, 1);
+    }
+
+    #[test]
+    #[should_panic(expected = "dropped without being checked")]
+    fn an_unchecked_context_panics() {
+        let mut c = Ctxt::new();
+        c.at(Span::call_site(), "forgotten");
+    }
+}

@@ -403,3 +403,62 @@ pub fn build(kind: PlpKind, name: &str, steps: &[Step]) -> (Plp, Diagnostics) {
         AnyBuilder::Detect(b) => b.into_plp(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_key_is_declared_once_for_some_kind() {
+        for (i, k) in KEYS.iter().enumerate() {
+            assert!(!k.kinds.is_empty(), "`{}` applies to no kind", k.name);
+            assert!(
+                KEYS[i + 1..].iter().all(|o| o.name != k.name),
+                "`{}` is declared twice",
+                k.name
+            );
+        }
+    }
+
+    #[test]
+    fn the_keys_of_a_kind_keep_their_order() {
+        let detect = of_kind(PlpKind::Detect);
+        let tail = &detect[detect.len() - 4..];
+        assert_eq!(
+            tail,
+            [
+                "condition",
+                "true_positive",
+                "false_positive_rate",
+                "detection_time"
+            ]
+        );
+        assert_eq!(detect[0], "name");
+    }
+
+    #[test]
+    fn a_step_becomes_its_rows_builder_call() {
+        let key = find("success").expect("`success` is a key");
+        let n = Num {
+            text: "0.9".into(),
+            value: 0.9,
+            span: proc_macro2::Span::call_site(),
+        };
+        let plain = Step {
+            key,
+            payload: Payload::Prob(None, n.clone()),
+        };
+        assert_eq!(
+            plain.tokens().to_string(),
+            quote!(.success("0.9")).to_string()
+        );
+        let given = Step {
+            key,
+            payload: Payload::Prob(Some("busy".into()), n),
+        };
+        assert_eq!(
+            given.tokens().to_string(),
+            quote!(.success_given("busy", "0.9")).to_string()
+        );
+    }
+}
