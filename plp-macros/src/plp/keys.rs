@@ -25,8 +25,7 @@ pub struct Key {
     pub kinds: &'static [PlpKind],
     /// Whether it may be given more than once.
     pub repeat: bool,
-    /// The model field its steps fill (the span table's path), and whether
-    /// each step is an entry of a list there.
+    /// The model field its steps fill (the span table's path to it).
     pub field: &'static str,
     /// Whether each step is an entry of a list in `field`.
     pub indexed: bool,
