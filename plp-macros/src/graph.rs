@@ -1,12 +1,13 @@
-//! `control_graph! { … }`: a control graph as a Rust item. Parse (statement
-//! by statement, so every mistake is reported) → build and validate with
-//! the `plp-core` graph builder → generate a module with `graph()`, a type
-//! alias per PLP path (the one place rustc resolves it: a typo is one
-//! "cannot find" error), the graph's `__META` description for `system!`,
-//! const checks of each invocation's bindings against the PLP's parameters
-//! (unknown parameter, unbound input) and, with a world, the check code for
-//! conditions, updates and parameter bindings (each value typed against its
-//! parameter through `Param<i>::Ty`).
+//! `control_graph! { … }`: a control graph as a Rust item. Parse (the
+//! grammar as `syn` Parse impls in [`syntax`], turned into the IR below by
+//! [`lower`], statement by statement, so every mistake is reported) → build
+//! and validate with the `plp-core` graph builder (here) → generate
+//! ([`codegen`]) a module with `graph()`, a type alias per PLP path (the one
+//! place rustc resolves it: a typo is one "cannot find" error), the graph's
+//! `__META` description for `system!`, const checks of each invocation's
+//! bindings against the PLP's parameters (unknown parameter, unbound input)
+//! and, with a world, the check code for conditions, updates and parameter
+//! bindings (each value typed against its parameter through `Param<i>::Ty`).
 //!
 //! ```text
 //! control_graph! {
@@ -38,20 +39,21 @@
 //! `grasp.failed_slip`): the PLP is named by its path, as in `run`, and the
 //! outcome is checked against it at compile time (`PLP0002`).
 
-use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
-use quote::{format_ident, quote, quote_spanned};
-use syn::parse::{ParseStream, Parser};
+use proc_macro2::{Span, TokenStream};
 use syn::spanned::Spanned;
 use syn::{Expr, Ident};
 
 use plp_core::diagnostic::{Code, PathItem};
 use plp_core::model::{ControlGraph, Join};
 
-use crate::args::{ArgValue, Args, doc_of, list, rebase};
-use crate::diag::{Errors, unknown_key};
-use crate::expr::{self, Access, Num};
-use plp_core::suggest::suggest;
+use crate::diag::Ctxt;
+use crate::expr::{Access, Num};
 
+mod codegen;
+mod lower;
+mod syntax;
+
+/// One run of a PLP in a launcher or fallback.
 struct Run {
     path: syn::Path,
     alias: Ident,
@@ -68,6 +70,8 @@ struct Run {
     access: Access,
 }
 
+/// A branch of a conditional (`C`: the condition text) or probabilistic
+/// (`C`: the probability) node.
 struct Branch<C> {
     on: C,
     target: Option<Ident>,
@@ -75,6 +79,7 @@ struct Branch<C> {
     span: Span,
 }
 
+/// What a node does, by kind.
 enum Kind {
     Launcher {
         runs: Vec<Run>,
@@ -91,6 +96,7 @@ enum Kind {
 }
 
 impl Kind {
+    /// The runs of a launcher or fallback (none for other kinds).
     fn runs(&self) -> &[Run] {
         match self {
             Kind::Launcher { runs, .. } | Kind::Fallback { runs, .. } => runs,
@@ -98,6 +104,7 @@ impl Kind {
         }
     }
 
+    /// The kind's word in the macro.
     fn name(&self) -> &'static str {
         match self {
             Kind::Launcher { .. } => "launcher",
@@ -109,6 +116,7 @@ impl Kind {
     }
 }
 
+/// One node of the graph.
 struct Node {
     name: Ident,
     doc: String,
@@ -118,6 +126,7 @@ struct Node {
     kind: Kind,
 }
 
+/// The parsed graph: its head, nodes, and what the checks need.
 struct Graph {
     name: String,
     ident: Ident,
@@ -135,617 +144,6 @@ struct Graph {
     stmts: Vec<TokenStream>,
     /// The names the guards and node and branch updates read and write.
     access: Access,
-}
-
-const NODE_KINDS: &[&str] = &[
-    "launcher",
-    "probabilistic",
-    "conditional",
-    "concurrent",
-    "fallback",
-];
-
-/// Splits tokens at top-level `;`.
-fn statements(ts: TokenStream) -> Vec<TokenStream> {
-    let mut out = vec![TokenStream::new()];
-    for t in ts {
-        match &t {
-            TokenTree::Punct(p) if p.as_char() == ';' => out.push(TokenStream::new()),
-            _ => out
-                .last_mut()
-                .into_iter()
-                .for_each(|l| l.extend([t.clone()])),
-        }
-    }
-    out.into_iter().filter(|s| !s.is_empty()).collect()
-}
-
-/// Parses `x = 1, y = 2` as assignments, recording them for the check code
-/// and what they read and write in `access` (the graph's when `None`).
-fn updates(
-    g: &mut Graph,
-    ts: TokenStream,
-    errors: &mut Errors,
-    access: Option<&mut Access>,
-) -> Vec<String> {
-    let exprs = match list::<Expr>(&ts) {
-        Ok(e) => e,
-        Err(e) => {
-            errors.push(e);
-            return Vec::new();
-        }
-    };
-    let mut out = Vec::new();
-    let mut local = Access::default();
-    for e in exprs {
-        if let Some(t) = expr::assignment(&e, errors) {
-            local.of(&e);
-            g.stmts.push(quote!(#e));
-            out.push(t);
-        }
-    }
-    match access {
-        Some(a) => a.merge(local),
-        None => g.access.merge(local),
-    }
-    out
-}
-
-/// Splits a statement's tail at the keywords `wait` / `update`.
-fn tail(ts: TokenStream) -> (TokenStream, Option<TokenStream>, Option<TokenStream>, Span) {
-    let mut head = TokenStream::new();
-    let mut wait = None;
-    let mut update: Option<TokenStream> = None;
-    let mut span = Span::call_site();
-    let mut mode = 0;
-    for t in ts {
-        if let TokenTree::Ident(i) = &t {
-            if i == "wait" && mode != 2 {
-                mode = 1;
-                wait = Some(TokenStream::new());
-                span = i.span();
-                continue;
-            }
-            if i == "update" {
-                mode = 2;
-                update = Some(TokenStream::new());
-                continue;
-            }
-        }
-        match mode {
-            0 => head.extend([t]),
-            1 => wait.iter_mut().for_each(|w| w.extend([t.clone()])),
-            _ => update.iter_mut().for_each(|w| w.extend([t.clone()])),
-        }
-    }
-    (head, wait, update, span)
-}
-
-fn number(ts: TokenStream, span: Span, errors: &mut Errors) -> Option<Num> {
-    match syn::parse2::<Expr>(ts) {
-        Ok(e) => expr::num(&e, errors),
-        Err(_) => {
-            errors.at(span, "expected a number of time units after `wait`");
-            None
-        }
-    }
-}
-
-fn target(ts: TokenStream, errors: &mut Errors, span: Span) -> Option<Option<Ident>> {
-    match syn::parse2::<Ident>(ts) {
-        Ok(i) if i == "end" => Some(None),
-        Ok(i) => Some(Some(i)),
-        Err(_) => {
-            errors.at(span, "expected the name of the next node (or `end`)");
-            None
-        }
-    }
-}
-
-/// Splits `a => b` at the top-level `=>`.
-fn arrow(ts: TokenStream) -> Option<(TokenStream, TokenStream)> {
-    let toks: Vec<TokenTree> = ts.into_iter().collect();
-    let at = toks.windows(2).position(|w| {
-        matches!((&w[0], &w[1]), (TokenTree::Punct(a), TokenTree::Punct(b)) if a.as_char() == '=' && b.as_char() == '>')
-    })?;
-    Some((
-        toks[..at].iter().cloned().collect(),
-        toks[at + 2..].iter().cloned().collect(),
-    ))
-}
-
-/// Splits a run statement after `run` into its head (the PLP and its
-/// bindings) and its clauses: `wait w`, `retry(…)`, `on_failure… -> node`,
-/// and `update …` (which takes the rest of the statement).
-fn run_tail(ts: TokenStream) -> (TokenStream, Vec<(Ident, TokenStream)>) {
-    let mut head = TokenStream::new();
-    let mut clauses: Vec<(Ident, TokenStream)> = Vec::new();
-    for t in ts {
-        if let TokenTree::Ident(i) = &t {
-            let in_update = clauses.last().is_some_and(|(k, _)| k == "update");
-            if !in_update
-                && ["wait", "retry", "on_failure", "update"]
-                    .iter()
-                    .any(|k| i == k)
-            {
-                clauses.push((i.clone(), TokenStream::new()));
-                continue;
-            }
-        }
-        match clauses.last_mut() {
-            Some((_, c)) => c.extend([t]),
-            None => head.extend([t]),
-        }
-    }
-    (head, clauses)
-}
-
-/// `retry(n)` or `retry(n, wait = w)` of a run.
-fn retry(run: &mut Run, key: &Ident, ts: TokenStream, errors: &mut Errors) {
-    let usage = "write `retry(n)` or `retry(n, wait = seconds)`, with n the number of attempts after the first";
-    let group = match syn::parse2::<proc_macro2::Group>(ts) {
-        Ok(g) if g.delimiter() == Delimiter::Parenthesis => g,
-        _ => return errors.at(key.span(), usage),
-    };
-    let args = match list::<Expr>(&group.stream()) {
-        Ok(a) => a,
-        Err(e) => return errors.push(e),
-    };
-    let mut args = args.into_iter();
-    let Some(count) = args.next() else {
-        return errors.at(group.span(), usage);
-    };
-    let Some(n) = expr::num(&count, errors) else {
-        return;
-    };
-    match n.text.parse::<i64>() {
-        Ok(k) => run.retry = Some((k, n.span)),
-        Err(_) => errors.at(
-            n.span,
-            format!(
-                "`retry({})` needs a whole number of attempts [{}]",
-                n.text,
-                Code::InvalidRetry
-            ),
-        ),
-    }
-    for a in args {
-        match &a {
-            Expr::Assign(w) if expr::single_ident(&w.left).is_some_and(|i| i == "wait") => {
-                run.retry_wait = expr::num(&w.right, errors);
-            }
-            other => errors.at(other.span(), usage),
-        }
-    }
-}
-
-/// `on_failure -> node` or `on_failure(failure) -> node`.
-fn failure_edge(
-    key: &Ident,
-    ts: TokenStream,
-    errors: &mut Errors,
-) -> Option<(Option<Ident>, Ident)> {
-    let parsed = (|input: ParseStream| {
-        let failure = if input.peek(syn::token::Paren) {
-            let c;
-            syn::parenthesized!(c in input);
-            Some(c.parse::<Ident>()?)
-        } else {
-            None
-        };
-        input.parse::<syn::Token![->]>()?;
-        let target: Ident = input.parse()?;
-        Ok((failure, target))
-    })
-    .parse2(ts);
-    match parsed {
-        Ok(edge) => Some(edge),
-        Err(_) => {
-            errors.at(
-                key.span(),
-                "write `on_failure -> node` (any failure) or `on_failure(failure) -> node` (one failure, e.g. a failure mode)",
-            );
-            None
-        }
-    }
-}
-
-/// Takes the outcomes a condition reads (`grasp.failed_slip`) out of it
-/// for the world's type check, and records each with the PLP's alias, for
-/// the check that the PLP has that outcome.
-fn outcomes(g: &mut Graph, e: &mut Expr) {
-    let mut found = Vec::new();
-    expr::take_outcomes(e, &mut found);
-    for (plp, outcome) in found {
-        let (alias, _) = plp_alias(g, &syn::Path::from(plp));
-        g.outcomes.push((alias, outcome));
-    }
-}
-
-fn plp_alias(g: &mut Graph, path: &syn::Path) -> (Ident, String) {
-    let key = quote!(#path).to_string();
-    let name = path
-        .segments
-        .last()
-        .map(|s| s.ident.to_string())
-        .unwrap_or_default();
-    if let Some((_, a, _)) = g.plps.iter().find(|(k, _, _)| *k == key) {
-        return (a.clone(), name);
-    }
-    let alias = format_ident!("__plp_{}", g.plps.len());
-    g.plps.push((key, alias.clone(), path.clone()));
-    (alias, name)
-}
-
-fn node_stmt(g: &mut Graph, node: &mut Node, stmt: TokenStream, errors: &mut Errors) {
-    let span = stmt
-        .clone()
-        .into_iter()
-        .next()
-        .map_or(Span::call_site(), |t| t.span());
-    let mut toks = stmt.clone().into_iter();
-    let first = toks.next();
-    let rest: TokenStream = toks.collect();
-    let word = match &first {
-        Some(TokenTree::Ident(i)) => i.to_string(),
-        _ => String::new(),
-    };
-    let statement_words: &[&str] = match node.kind {
-        Kind::Launcher { .. } => &["join", "wait", "update", "run", "then"],
-        Kind::Conditional(_) => &["join", "wait", "update", "if"],
-        Kind::Probabilistic(_) => &["join", "wait", "update"],
-        Kind::Concurrent(_) => &["join", "wait", "update", "start"],
-        Kind::Fallback { .. } => &["join", "wait", "update", "run", "then", "on_failure"],
-    };
-    let has_runs = matches!(node.kind, Kind::Launcher { .. } | Kind::Fallback { .. });
-    match word.as_str() {
-        "join" => match syn::parse2::<Ident>(rest) {
-            Ok(j) if j == "all" => node.join = Some(Join::All),
-            Ok(j) if j == "any" => node.join = Some(Join::Any),
-            _ => errors.at(span, "write `join all;` or `join any;`"),
-        },
-        "wait" if !has_runs || !rest.is_empty() => {
-            node.wait = number(rest, span, errors);
-        }
-        "update" => node.updates.extend(updates(g, rest, errors, None)),
-        "run" if has_runs => {
-            let (head, tail) = run_tail(rest);
-            let parsed = (|input: ParseStream| {
-                let path: syn::Path = input.parse()?;
-                let args = if input.peek(syn::token::Paren) {
-                    let c;
-                    syn::parenthesized!(c in input);
-                    Some(c.parse::<TokenStream>()?)
-                } else {
-                    None
-                };
-                Ok((path, args))
-            })
-            .parse2(head);
-            let (path, args) = match parsed {
-                Ok(p) => p,
-                Err(e) => return errors.push(e),
-            };
-            let (alias, name) = plp_alias(g, &path);
-            let mut bindings = Vec::new();
-            if let Some(a) = args {
-                for e in list::<Expr>(&a).unwrap_or_else(|e| {
-                    errors.push(e);
-                    Vec::new()
-                }) {
-                    let Expr::Assign(asg) = &e else {
-                        errors.at(e.span(), "write a binding as `parameter = value`");
-                        continue;
-                    };
-                    let Some(p) = expr::single_ident(&asg.left).cloned() else {
-                        errors.at(asg.left.span(), "expected a parameter name");
-                        continue;
-                    };
-                    if bindings
-                        .iter()
-                        .any(|(b, _, _): &(Ident, String, Expr)| *b == p)
-                    {
-                        errors.at(
-                            p.span(),
-                            format!(
-                                "the parameter `{p}` of `{name}` is bound twice [{}]\n  = help: bind each parameter once",
-                                Code::DuplicateName
-                            ),
-                        );
-                        continue;
-                    }
-                    if let Some(t) = expr::text(&asg.right, errors) {
-                        bindings.push((p, t, (*asg.right).clone()));
-                    }
-                }
-            }
-            let mut access = Access::default();
-            for (_, _, v) in &bindings {
-                access.of(v);
-            }
-            let mut run = Run {
-                path,
-                alias,
-                name,
-                bindings,
-                wait: None,
-                updates: Vec::new(),
-                retry: None,
-                retry_wait: None,
-                on_failure: Vec::new(),
-                access,
-            };
-            for (key, ts) in tail {
-                match key.to_string().as_str() {
-                    "wait" => run.wait = number(ts, key.span(), errors),
-                    "retry" => retry(&mut run, &key, ts, errors),
-                    "on_failure" => {
-                        if let Some(edge) = failure_edge(&key, ts, errors) {
-                            run.on_failure.push(edge);
-                        }
-                    }
-                    _ => run.updates = updates(g, ts, errors, Some(&mut run.access)),
-                }
-            }
-            match &mut node.kind {
-                Kind::Launcher { runs, .. } | Kind::Fallback { runs, .. } => runs.push(run),
-                _ => {}
-            }
-        }
-        "then" if has_runs => {
-            if let Some(t) = target(rest, errors, span) {
-                match &mut node.kind {
-                    Kind::Launcher { then, .. } | Kind::Fallback { then, .. } => *then = t,
-                    _ => {}
-                }
-            }
-        }
-        "on_failure" if matches!(node.kind, Kind::Fallback { .. }) => {
-            let Some(TokenTree::Ident(key)) = first.clone() else {
-                return;
-            };
-            match failure_edge(&key, rest, errors) {
-                Some((None, t)) => {
-                    if let Kind::Fallback { on_failure, .. } = &mut node.kind {
-                        *on_failure = Some(t);
-                    }
-                }
-                Some((Some(f), _)) => errors.at(
-                    f.span(),
-                    format!(
-                        "a fallback's failure edge is taken when every run has failed, whatever the failure; write `on_failure -> node;` [{}]",
-                        Code::MisplacedFailureEdge
-                    ),
-                ),
-                None => {}
-            }
-        }
-        "start" if matches!(node.kind, Kind::Concurrent(_)) => match syn::parse2::<Ident>(rest) {
-            Ok(t) => {
-                if let Kind::Concurrent(ts) = &mut node.kind {
-                    ts.push(t);
-                }
-            }
-            Err(_) => errors.at(span, "write `start node_name;`"),
-        },
-        "if" if matches!(node.kind, Kind::Conditional(_)) => {
-            let Some((cond, to)) = arrow(rest) else {
-                return errors.at(span, "write `if condition => next_node;`");
-            };
-            let (to, _, upd, _) = tail(to);
-            let c = match syn::parse2::<Expr>(cond) {
-                Ok(c) => c,
-                Err(e) => return errors.push(e),
-            };
-            let Some(text) = expr::text(&c, errors) else {
-                return;
-            };
-            g.access.of(&c);
-            let mut checked = c.clone();
-            outcomes(g, &mut checked);
-            g.conds.push(checked);
-            let Some(t) = target(to, errors, span) else {
-                return;
-            };
-            let updates = upd.map(|u| updates(g, u, errors, None)).unwrap_or_default();
-            if let Kind::Conditional(bs) = &mut node.kind {
-                bs.push(Branch {
-                    on: text,
-                    target: t,
-                    updates,
-                    span: c.span(),
-                });
-            }
-        }
-        _ if matches!(node.kind, Kind::Probabilistic(_)) && arrow(stmt.clone()).is_some() => {
-            let Some((p, to)) = arrow(stmt) else { return };
-            let (to, _, upd, _) = tail(to);
-            let n = match syn::parse2::<Expr>(p) {
-                Ok(e) => expr::num(&e, errors),
-                Err(e) => return errors.push(e),
-            };
-            let Some(n) = n else { return };
-            let Some(t) = target(to, errors, span) else {
-                return;
-            };
-            let updates = upd.map(|u| updates(g, u, errors, None)).unwrap_or_default();
-            if let Kind::Probabilistic(bs) = &mut node.kind {
-                bs.push(Branch {
-                    span: n.span,
-                    on: n,
-                    target: t,
-                    updates,
-                });
-            }
-        }
-        w => {
-            let kind = node.kind.name();
-            let hint = if matches!(node.kind, Kind::Probabilistic(_)) {
-                " (branches are `0.5 => node;`)"
-            } else {
-                ""
-            };
-            match suggest(w, statement_words.iter().copied()) {
-                Some(s) if !w.is_empty() => errors.at(
-                    span,
-                    format!("unknown statement `{w}` in a {kind} node; did you mean `{s}`?"),
-                ),
-                _ => errors.at(
-                    span,
-                    format!(
-                        "unexpected statement in a {kind} node; expected one of: {}{hint}",
-                        statement_words.join(", ")
-                    ),
-                ),
-            }
-        }
-    }
-}
-
-fn parse(input: TokenStream, errors: &mut Errors) -> Option<Graph> {
-    let head = |input: ParseStream| {
-        let attrs = input.call(syn::Attribute::parse_outer)?;
-        let vis: syn::Visibility = input.parse()?;
-        let ident: Ident = input.parse()?;
-        let opts = if input.peek(syn::token::Paren) {
-            let c;
-            syn::parenthesized!(c in input);
-            c.parse::<Args>()?
-        } else {
-            Args(Vec::new())
-        };
-        let body;
-        syn::braced!(body in input);
-        let body: TokenStream = body.parse()?;
-        Ok((attrs, vis, ident, opts, body))
-    };
-    let (attrs, vis, ident, opts, body) = match head.parse2(input) {
-        Ok(h) => h,
-        Err(e) => {
-            errors.push(e);
-            return None;
-        }
-    };
-    let mut g = Graph {
-        name: ident.to_string(),
-        ident: ident.clone(),
-        vis,
-        doc: doc_of(&attrs),
-        world: None,
-        root: None,
-        deny_warnings: false,
-        nodes: Vec::new(),
-        plps: Vec::new(),
-        outcomes: Vec::new(),
-        conds: Vec::new(),
-        stmts: Vec::new(),
-        access: Access::default(),
-    };
-    for a in &opts.0 {
-        match (a.key.to_string().as_str(), &a.value) {
-            ("world", ArgValue::Eq(Expr::Path(p))) => g.world = Some(p.path.clone()),
-            ("root", ArgValue::Eq(e)) => match expr::single_ident(e) {
-                Some(r) => g.root = Some(r.clone()),
-                None => errors.at(e.span(), "expected a node name"),
-            },
-            (
-                "name",
-                ArgValue::Eq(Expr::Lit(syn::ExprLit {
-                    lit: syn::Lit::Str(s),
-                    ..
-                })),
-            ) => g.name = s.value(),
-            ("deny_warnings", ArgValue::Flag) => g.deny_warnings = true,
-            (k, _) => unknown_key(
-                errors,
-                a.span(),
-                "graph option",
-                k,
-                &[
-                    "world = World",
-                    "root = node",
-                    "name = \"…\"",
-                    "deny_warnings",
-                ],
-            ),
-        }
-    }
-    // Nodes: [attrs] kind name { statements }
-    let mut toks = body.into_iter().peekable();
-    let mut pending_attrs: Vec<TokenTree> = Vec::new();
-    while let Some(t) = toks.next() {
-        match &t {
-            TokenTree::Punct(p) if p.as_char() == '#' => {
-                pending_attrs.push(t.clone());
-                if let Some(a) = toks.next() {
-                    pending_attrs.push(a);
-                }
-            }
-            TokenTree::Ident(kind) => {
-                let kind_word = kind.to_string();
-                let name = match toks.next() {
-                    Some(TokenTree::Ident(n)) => n,
-                    _ => {
-                        errors.at(kind.span(), "expected `<kind> <name> { … }`");
-                        break;
-                    }
-                };
-                let body = match toks.next() {
-                    Some(TokenTree::Group(b)) if b.delimiter() == Delimiter::Brace => b.stream(),
-                    _ => {
-                        errors.at(
-                            name.span(),
-                            format!("expected `{{ … }}` after the node name `{name}`"),
-                        );
-                        break;
-                    }
-                };
-                let attr_ts: TokenStream = std::mem::take(&mut pending_attrs).into_iter().collect();
-                let doc = Parser::parse2(syn::Attribute::parse_outer, attr_ts)
-                    .map(|a| doc_of(&a))
-                    .unwrap_or_default();
-                let kind = match kind_word.as_str() {
-                    "launcher" => Kind::Launcher {
-                        runs: Vec::new(),
-                        then: None,
-                    },
-                    "probabilistic" => Kind::Probabilistic(Vec::new()),
-                    "conditional" => Kind::Conditional(Vec::new()),
-                    "concurrent" => Kind::Concurrent(Vec::new()),
-                    "fallback" => Kind::Fallback {
-                        runs: Vec::new(),
-                        then: None,
-                        on_failure: None,
-                    },
-                    other => {
-                        unknown_key(errors, kind.span(), "node kind", other, NODE_KINDS);
-                        continue;
-                    }
-                };
-                if g.nodes.iter().any(|n| n.name == name) {
-                    errors.at(name.span(), format!("duplicate node `{name}`: node names are unique within a graph [PLP0104]"));
-                    continue;
-                }
-                let mut node = Node {
-                    name,
-                    doc,
-                    join: None,
-                    wait: None,
-                    updates: Vec::new(),
-                    kind,
-                };
-                for s in statements(body) {
-                    node_stmt(&mut g, &mut node, s, errors);
-                }
-                g.nodes.push(node);
-            }
-            other => {
-                errors.at(other.span(), "expected a node: `launcher name { … }`, `conditional`, `probabilistic` or `concurrent`");
-                break;
-            }
-        }
-    }
-    Some(g)
 }
 
 fn common<K>(
@@ -847,36 +245,6 @@ fn run_builder(r: &Run, mut rb: plp_core::builder::RunBuilder) -> plp_core::buil
         };
     }
     rb
-}
-
-/// The tokens of a run's builder calls, as [`run_builder`] makes them.
-fn run_tokens(r: &Run) -> TokenStream {
-    let a = &r.alias;
-    let binds = r.bindings.iter().map(|(p, t, _)| {
-        let p = p.to_string();
-        quote!(.bind(#p, #t))
-    });
-    let wait = r.wait.as_ref().map(|w| {
-        let t = &w.text;
-        quote!(.wait(#t))
-    });
-    let ups = &r.updates;
-    let retry = r.retry.map(|(n, _)| quote!(.retry(#n)));
-    let retry_wait = r.retry_wait.as_ref().map(|w| {
-        let t = &w.text;
-        quote!(.retry_wait(#t))
-    });
-    let edges = r.on_failure.iter().map(|(failure, target)| {
-        let t = target.to_string();
-        match failure {
-            Some(f) => {
-                let f = f.to_string();
-                quote!(.on_failure_of(#f, #t))
-            }
-            None => quote!(.on_failure(#t)),
-        }
-    });
-    quote!(.invoke(#a::NAME, |r| r #(#binds)* #wait #(.update(#ups))* #retry #retry_wait #(#edges)*))
 }
 
 fn build(g: &Graph) -> (plp_core::builder::ControlGraphBuilder, Table) {
@@ -1008,7 +376,7 @@ const NEEDS_SYSTEM: &[Code] = &[
     Code::TranslateExpr,
 ];
 
-fn validate(g: &Graph, errors: &mut Errors) {
+fn validate(g: &Graph, errors: &mut Ctxt) {
     if g.nodes.is_empty() {
         errors.at(
             g.ident.span(),
@@ -1044,232 +412,17 @@ fn validate(g: &Graph, errors: &mut Errors) {
     }
 }
 
-fn codegen(g: &Graph, valid: bool) -> TokenStream {
-    let name = &g.name;
-    let aliases = g.plps.iter().map(|(_, a, p)| {
-        let based = rebase(p);
-        quote_spanned!(p.span()=> #[doc(hidden)] #[allow(non_camel_case_types)] pub type #a = #based::__Params;)
-    });
-    let doc = &g.doc;
-    let nodes = g.nodes.iter().map(|n| {
-        let nn = n.name.to_string();
-        let join = n.join.map(|j| match j {
-            Join::All => quote!(.join(::plp::__private::Join::All)),
-            Join::Any => quote!(.join(::plp::__private::Join::Any)),
-        });
-        let wait = n.wait.as_ref().map(|w| {
-            let t = &w.text;
-            quote!(.wait(#t))
-        });
-        let ups = &n.updates;
-        let ndoc = (!n.doc.is_empty()).then(|| {
-            let d = &n.doc;
-            quote!(.doc(#d))
-        });
-        let common = quote!(n #join #wait #(.update(#ups))* #ndoc);
-        match &n.kind {
-            Kind::Launcher { runs, then } => {
-                let runs = runs.iter().map(run_tokens);
-                let then = then.as_ref().map(|t| {
-                    let t = t.to_string();
-                    quote!(.then(#t))
-                });
-                quote!(.launcher(#nn, |n| #common #(#runs)* #then))
-            }
-            Kind::Fallback {
-                runs,
-                then,
-                on_failure,
-            } => {
-                let runs = runs.iter().map(run_tokens);
-                let then = then.as_ref().map(|t| {
-                    let t = t.to_string();
-                    quote!(.then(#t))
-                });
-                let on_failure = on_failure.as_ref().map(|t| {
-                    let t = t.to_string();
-                    quote!(.on_failure(#t))
-                });
-                quote!(.fallback(#nn, |n| #common #(#runs)* #then #on_failure))
-            }
-            Kind::Probabilistic(bs) => {
-                let bs = bs.iter().map(|b| {
-                    let p = &b.on.text;
-                    let u = b.updates.join("; ");
-                    match &b.target {
-                        Some(t) => {
-                            let t = t.to_string();
-                            quote!(.branch_with(#p, #t, #u))
-                        }
-                        None => quote!(.end_with(#p, #u)),
-                    }
-                });
-                quote!(.probabilistic(#nn, |n| #common #(#bs)*))
-            }
-            Kind::Conditional(bs) => {
-                let bs = bs.iter().map(|b| {
-                    let c = &b.on;
-                    let u = b.updates.join("; ");
-                    match &b.target {
-                        Some(t) => {
-                            let t = t.to_string();
-                            quote!(.branch_with(#c, #t, #u))
-                        }
-                        None => quote!(.end_with(#c, #u)),
-                    }
-                });
-                quote!(.conditional(#nn, |n| #common #(#bs)*))
-            }
-            Kind::Concurrent(ts) => {
-                let ts = ts.iter().map(|t| t.to_string());
-                quote!(.concurrent(#nn, |n| #common #(.target(#ts))*))
-            }
-        }
-    });
-    let root = g.root.as_ref().map(|r| {
-        let r = r.to_string();
-        quote!(.root(#r))
-    });
-    let body = if valid {
-        quote!(::plp::__private::finish_graph(::plp::__private::ControlGraph::builder(NAME).doc(#doc) #(#nodes)* #root))
-    } else {
-        quote!(::plp::__private::invalid(NAME))
-    };
-    let runs: Vec<&Run> = g.nodes.iter().flat_map(|n| n.kind.runs()).collect();
-    // Each failure an edge names is one of its PLP's (PLP0123), and each
-    // outcome a condition reads one of its PLP's (PLP0002).
-    let failures = runs.iter().flat_map(|r| {
-        let a = &r.alias;
-        r.on_failure.iter().filter_map(move |(f, _)| {
-            let f = f.as_ref()?;
-            let name = f.to_string();
-            Some(crate::diag::panic_if(
-                f.span(),
-                quote!(::plp::__private::failure_named(&#a::META, #name)),
-            ))
-        })
-    });
-    let outcomes = g.outcomes.iter().map(|(a, o)| {
-        let name = o.to_string();
-        crate::diag::panic_if(
-            o.span(),
-            quote!(::plp::__private::outcome_named(&#a::META, #name)),
-        )
-    });
-    // Each invocation binds every required input of its PLP (PLP0114).
-    let missing = runs.iter().map(|r| {
-        let a = &r.alias;
-        let bound = r.bindings.iter().map(|(p, _, _)| p.to_string());
-        crate::diag::panic_if(
-            r.path.span(),
-            quote!(::plp::__private::missing_bindings(&#a::META, &[#(#bound),*])),
-        )
-    });
-    // Each binding names a parameter of the PLP (PLP0113) and a constant
-    // value lies in the parameter's type (PLP0111): with a world,
-    // `with_world!` checks them, types the value against the parameter and
-    // evaluates the world's constants; without, const blocks of their own
-    // (for literal values).
-    let binds = runs.iter().flat_map(|r| {
-        let a = &r.alias;
-        r.bindings
-            .iter()
-            .map(move |(p, _, v)| quote!({ #a #p { #v } }))
-    });
-    let unknown = g.world.is_none().then(|| {
-        runs.iter()
-            .flat_map(|r| {
-                r.bindings.iter().flat_map(|(p, _, v)| {
-                    let a = &r.alias;
-                    let pn = p.to_string();
-                    let i = crate::world_callback::param_index(a, p);
-                    let mut out = vec![quote_spanned!(p.span()=> const _: usize = #i;)];
-                    let mut scratch = Errors::default();
-                    if let Some(n) = expr::num(v, &mut scratch) {
-                        let q = crate::values::quantity_at(&n.text, n.span);
-                        out.push(crate::diag::panic_if(
-                            n.span,
-                            quote!(::plp::__private::binding_in_range(&#a::META, #pn, #q)),
-                        ));
-                    }
-                    out
-                })
-            })
-            .collect::<Vec<_>>()
-    });
-    let unknown = unknown.into_iter().flatten();
-    let check = g.world.as_ref().map(|w| {
-        let w = rebase(w);
-        let conds = g.conds.iter().map(|c| quote!({ #c }));
-        let stmts = g.stmts.iter().map(|s| quote!({ #s }));
-        quote!(#w! { @check { plp { #name } params {} binds { #(#binds)* } conds { #(#conds)* } stmts { #(#stmts)* } } })
-    });
-    let world_id = g.world.as_ref().map_or_else(
-        || quote!(::core::option::Option::None),
-        |w| {
-            let w = rebase(w);
-            quote!(::core::option::Option::Some(#w!(@id)))
-        },
-    );
-    let plp_names = g.plps.iter().map(|(_, a, _)| quote!(#a::NAME));
-    let (reads, writes) = (&g.access.reads, &g.access.writes);
-    let run_metas = runs.iter().map(|r| {
-        let a = &r.alias;
-        let (reads, writes) = (&r.access.reads, &r.access.writes);
-        quote! {
-            ::plp::__private::RunMeta {
-                plp: &#a::META,
-                reads: &[#(#reads),*],
-                writes: &[#(#writes),*],
-            }
-        }
-    });
-    let vis = &g.vis;
-    let ident = &g.ident;
-    let mdoc = if g.doc.is_empty() {
-        format!("The control graph `{name}` (generated by `control_graph!`).")
-    } else {
-        g.doc.clone()
-    };
-    quote! {
-        #[doc = #mdoc]
-        #vis mod #ident {
-            /// The name of this graph in the model.
-            pub const NAME: &str = #name;
-            #(#aliases)*
-            /// The control graph (generated by `control_graph!`).
-            pub fn graph() -> ::plp::__private::ControlGraph {
-                #body
-            }
-            /// What the compile-time checks of systems know of this graph.
-            #[doc(hidden)]
-            pub const __META: ::plp::__private::GraphMeta = ::plp::__private::GraphMeta {
-                name: NAME,
-                plps: &[#(#plp_names),*],
-                reads: &[#(#reads),*],
-                writes: &[#(#writes),*],
-                runs: &[#(#run_metas),*],
-                world: #world_id,
-            };
-            #(#missing)*
-            #(#unknown)*
-            #(#failures)*
-            #(#outcomes)*
-            #check
-        }
-    }
-}
-
 /// The whole expansion of `control_graph!`.
 pub fn expand(input: TokenStream) -> TokenStream {
-    let mut errors = Errors::default();
-    let Some(g) = parse(input, &mut errors) else {
-        return errors.to_compile_errors();
+    let mut errors = Ctxt::new();
+    let Some(g) = lower::parse(input, &mut errors) else {
+        return errors.into_compile_errors();
     };
     if errors.is_empty() {
         validate(&g, &mut errors);
     }
-    let mut out = errors.to_compile_errors();
-    out.extend(codegen(&g, errors.is_empty()));
+    let valid = errors.is_empty();
+    let mut out = errors.into_compile_errors();
+    out.extend(codegen::codegen(&g, valid));
     out
 }
