@@ -3,17 +3,8 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-fn plp(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_plp"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::plp;
 
 /// A fresh directory, removed on drop.
 struct TempDir(PathBuf);
