@@ -53,7 +53,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::predicate::StateView;
 use crate::rng::SimRng;
-use crate::sim_network::{Atom, EdgeM, LiteralUpdate, Num, SendChan, SimNetwork, Target};
+use crate::sim_network::{Atom, EdgeM, LiteralUpdate, Num, Receiver, SendChan, SimNetwork, Target};
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -801,153 +801,207 @@ impl<'m> Sim<'m> {
 
     /// Fires automaton `a` at `now`. `Ok(false)`: it had no enabled edge (drew again).
     fn fire(&mut self, a: u32) -> Result<bool, Stop> {
-        let m = self.m;
-        let gl = self.cur[a as usize];
-        let (s, e) = m.locs[gl as usize].own;
-        let ge = if e == s + 1 {
-            // One own edge (the common case): no list to build.
-            let ge = m.own[s as usize];
-            match self.enabled_now(&m.edges[ge as usize]) {
-                Ok(true) => ge,
-                Ok(false) => {
-                    self.reschedule(a, true)?;
-                    return Ok(false);
-                }
-                Err(err) => return Err(Stop::Error(self.error_text(err, a, Some(ge)))),
-            }
-        } else {
-            let mut enabled = std::mem::take(&mut self.enabled);
-            enabled.clear();
-            for i in s..e {
-                let ge = m.own[i as usize];
-                match self.enabled_now(&m.edges[ge as usize]) {
-                    Ok(true) => enabled.push(ge),
-                    Ok(false) => {}
-                    Err(err) => {
-                        self.enabled = enabled;
-                        return Err(Stop::Error(self.error_text(err, a, Some(ge))));
-                    }
-                }
-            }
-            if enabled.is_empty() {
-                self.enabled = enabled;
-                self.reschedule(a, true)?;
-                return Ok(false);
-            }
-            let ge = enabled[self.rng.below(enabled.len())];
-            self.enabled = enabled;
-            ge
+        let Some(ge) = self.pick_own_edge(a)? else {
+            self.reschedule(a, true)?;
+            return Ok(false);
         };
-        let edge = &m.edges[ge as usize];
         // Receivers, in the source state.
         let mut recv = std::mem::take(&mut self.recv_buf);
         recv.clear();
-        if let Some(ch) = &edge.send {
-            let k = match ch {
-                SendChan::Fixed(k) => Some(*k),
-                SendChan::Dynamic { base, len, index } => {
-                    let env = m.layout.env(&self.ints, &self.doubles);
-                    match eval(index, &env, &mut NoRandom) {
-                        Ok(v) => match v.as_int().and_then(|i| u32::try_from(i).ok()) {
-                            Some(i) if i < *len => Some(base + i),
-                            _ => {
-                                self.recv_buf = recv;
-                                return Err(Stop::Error(self.error_text(
-                                    EvalError::IndexOutOfRange {
-                                        var: plp_core::ir::VarId(u32::MAX),
-                                        index: v.as_int().unwrap_or(-1),
-                                    },
-                                    a,
-                                    Some(ge),
-                                )));
-                            }
-                        },
-                        Err(err) => {
-                            self.recv_buf = recv;
-                            return Err(Stop::Error(self.error_text(err, a, Some(ge))));
-                        }
-                    }
-                }
+        let result = self
+            .pick_receivers(a, ge, &mut recv)
+            .and_then(|()| self.apply_moves(a, ge, &recv));
+        self.recv_buf = recv;
+        result?;
+        self.reschedule_affected()?;
+        self.steps += 1;
+        Ok(true)
+    }
+
+    /// The own edge of `a` to fire at `now`, drawn uniformly among its enabled
+    /// edges; `None` if none is enabled.
+    #[inline(always)]
+    fn pick_own_edge(&mut self, a: u32) -> Result<Option<u32>, Stop> {
+        let m = self.m;
+        let gl = self.cur[a as usize];
+        let (s, e) = m.locs[gl as usize].own;
+        if e == s + 1 {
+            // One own edge (the common case): no list to build.
+            let ge = m.own[s as usize];
+            return match self.enabled_now(&m.edges[ge as usize]) {
+                Ok(true) => Ok(Some(ge)),
+                Ok(false) => Ok(None),
+                Err(err) => Err(Stop::Error(self.error_text(err, a, Some(ge)))),
             };
-            if let Some(list) = k.and_then(|k| m.recv.get(k as usize)) {
-                let mut cand = std::mem::take(&mut self.cand);
-                for r in list {
-                    if r.aut == a || self.cur[r.aut as usize] != r.loc {
-                        continue;
-                    }
-                    cand.clear();
-                    for &re in r.edges.iter() {
-                        let redge = &m.edges[re as usize];
-                        let ok = (|| -> Result<bool, EvalError> {
-                            if let Some(ix) = &redge.recv_index {
-                                let env = m.layout.env(&self.ints, &self.doubles);
-                                let i = eval(ix, &env, &mut NoRandom)?.as_int();
-                                if i != Some(i64::from(r.elem)) {
-                                    return Ok(false);
-                                }
-                            }
-                            self.enabled_now(redge)
-                        })();
-                        match ok {
-                            Ok(true) => cand.push(re),
-                            Ok(false) => {}
-                            Err(err) => {
-                                self.cand = cand;
-                                self.recv_buf = recv;
-                                return Err(Stop::Error(self.error_text(err, r.aut, Some(re))));
-                            }
-                        }
-                    }
-                    if !cand.is_empty() {
-                        let pick = cand[self.rng.below(cand.len())];
-                        recv.push((r.aut, pick));
-                    }
+        }
+        let mut enabled = std::mem::take(&mut self.enabled);
+        enabled.clear();
+        for i in s..e {
+            let ge = m.own[i as usize];
+            match self.enabled_now(&m.edges[ge as usize]) {
+                Ok(true) => enabled.push(ge),
+                Ok(false) => {}
+                Err(err) => {
+                    self.enabled = enabled;
+                    return Err(Stop::Error(self.error_text(err, a, Some(ge))));
                 }
-                self.cand = cand;
             }
         }
-        // Apply: sender first, then receivers in automaton order.
+        let ge = if enabled.is_empty() {
+            None
+        } else {
+            Some(enabled[self.rng.below(enabled.len())])
+        };
+        self.enabled = enabled;
+        Ok(ge)
+    }
+
+    /// The flat channel index the send `ch` of edge `ge` (of sender `a`) is on,
+    /// evaluating a computed array index in the current state.
+    #[inline(always)]
+    fn send_channel(&self, ch: &SendChan, a: u32, ge: u32) -> Result<u32, Stop> {
+        let (base, len, index) = match ch {
+            SendChan::Fixed(k) => return Ok(*k),
+            SendChan::Dynamic { base, len, index } => (*base, *len, index),
+        };
+        let env = self.m.layout.env(&self.ints, &self.doubles);
+        let v = match eval(index, &env, &mut NoRandom) {
+            Ok(v) => v,
+            Err(err) => return Err(Stop::Error(self.error_text(err, a, Some(ge)))),
+        };
+        match v.as_int().and_then(|i| u32::try_from(i).ok()) {
+            Some(i) if i < len => Ok(base + i),
+            _ => Err(Stop::Error(self.error_text(
+                EvalError::IndexOutOfRange {
+                    var: plp_core::ir::VarId(u32::MAX),
+                    index: v.as_int().unwrap_or(-1),
+                },
+                a,
+                Some(ge),
+            ))),
+        }
+    }
+
+    /// Fills `recv` with the receivers of edge `ge`'s send (if it sends), in
+    /// automaton order: for each other automaton waiting on the channel with an
+    /// enabled receiving edge, one such edge drawn uniformly.
+    #[inline(always)]
+    fn pick_receivers(&mut self, a: u32, ge: u32, recv: &mut Vec<(u32, u32)>) -> Result<(), Stop> {
+        let m = self.m;
+        let Some(ch) = &m.edges[ge as usize].send else {
+            return Ok(());
+        };
+        let k = self.send_channel(ch, a, ge)?;
+        let Some(list) = m.recv.get(k as usize) else {
+            return Ok(());
+        };
+        let mut cand = std::mem::take(&mut self.cand);
+        for r in list {
+            if r.aut == a || self.cur[r.aut as usize] != r.loc {
+                continue;
+            }
+            if let Err(stop) = self.receiving_edges(r, &mut cand) {
+                self.cand = cand;
+                return Err(stop);
+            }
+            if !cand.is_empty() {
+                let pick = cand[self.rng.below(cand.len())];
+                recv.push((r.aut, pick));
+            }
+        }
+        self.cand = cand;
+        Ok(())
+    }
+
+    /// Fills `cand` with the edges of receiver `r` that can receive now.
+    #[inline(always)]
+    fn receiving_edges(&self, r: &Receiver, cand: &mut Vec<u32>) -> Result<(), Stop> {
+        cand.clear();
+        for &re in r.edges.iter() {
+            match self.can_receive(r, re) {
+                Ok(true) => cand.push(re),
+                Ok(false) => {}
+                Err(err) => return Err(Stop::Error(self.error_text(err, r.aut, Some(re)))),
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether edge `re` of receiver `r` can receive now: its computed channel
+    /// index (if any) is `r`'s element and it is enabled.
+    #[inline(always)]
+    fn can_receive(&self, r: &Receiver, re: u32) -> Result<bool, EvalError> {
+        let redge = &self.m.edges[re as usize];
+        if let Some(ix) = &redge.recv_index {
+            let env = self.m.layout.env(&self.ints, &self.doubles);
+            let i = eval(ix, &env, &mut NoRandom)?.as_int();
+            if i != Some(i64::from(r.elem)) {
+                return Ok(false);
+            }
+        }
+        self.enabled_now(redge)
+    }
+
+    /// Applies the sender's edge `ge`, then each receiver's in automaton order,
+    /// moving each automaton to its edge's target.
+    #[inline(always)]
+    fn apply_moves(&mut self, a: u32, ge: u32, recv: &[(u32, u32)]) -> Result<(), Stop> {
         self.moved.clear();
         self.written.clear();
         self.fired.clear();
-        let result = (|| -> Result<(), Stop> {
-            self.apply_edge(ge)?;
-            let l = self.follow(a, m.edges[ge as usize].target)?;
-            self.set_loc(a, l);
-            self.moved.push(a);
-            for &(b, re) in &recv {
-                self.apply_edge(re)?;
-                let l = self.follow(b, m.edges[re as usize].target)?;
-                self.set_loc(b, l);
-                self.moved.push(b);
-            }
-            Ok(())
-        })();
-        self.recv_buf = recv;
-        result?;
-        // Re-schedule what moved, then what reads what changed.
+        self.take_edge(a, ge)?;
+        for &(b, re) in recv {
+            self.take_edge(b, re)?;
+        }
+        Ok(())
+    }
+
+    /// Applies edge `ge` of automaton `a` and moves `a` to the edge's target.
+    #[inline(always)]
+    fn take_edge(&mut self, a: u32, ge: u32) -> Result<(), Stop> {
+        self.apply_edge(ge)?;
+        let l = self.follow(a, self.m.edges[ge as usize].target)?;
+        self.set_loc(a, l);
+        self.moved.push(a);
+        Ok(())
+    }
+
+    /// Re-schedules what moved, then what reads what changed: each automaton
+    /// once per step.
+    #[inline(always)]
+    fn reschedule_affected(&mut self) -> Result<(), Stop> {
+        let stamp = self.next_stamp();
+        let moved = std::mem::take(&mut self.moved);
+        for &b in &moved {
+            self.stamp[b as usize] = stamp;
+        }
+        let res = moved.iter().try_for_each(|&b| self.reschedule(b, true));
+        self.moved = moved;
+        res?;
+        let written = std::mem::take(&mut self.written);
+        let res = self.reschedule_readers(&written, stamp);
+        self.written = written;
+        res
+    }
+
+    /// A fresh stamp for this step's re-scheduled automata (all stamps clear
+    /// when the counter wraps).
+    #[inline(always)]
+    fn next_stamp(&mut self) -> u32 {
         self.cur_stamp = self.cur_stamp.wrapping_add(1);
         if self.cur_stamp == 0 {
             self.stamp.fill(0);
             self.cur_stamp = 1;
         }
-        let stamp = self.cur_stamp;
-        let moved = std::mem::take(&mut self.moved);
-        for &b in &moved {
-            self.stamp[b as usize] = stamp;
-        }
-        let mut res = Ok(());
-        for &b in &moved {
-            res = self.reschedule(b, true);
-            if res.is_err() {
-                break;
-            }
-        }
-        self.moved = moved;
-        res?;
-        let written = std::mem::take(&mut self.written);
-        let mut res = Ok(());
-        'outer: for &k in &written {
+        self.cur_stamp
+    }
+
+    /// Re-schedules each automaton not stamped `stamp` whose current location
+    /// reads a variable or clock in `written`, stamping it.
+    #[inline(always)]
+    fn reschedule_readers(&mut self, written: &[u32], stamp: u32) -> Result<(), Stop> {
+        let m = self.m;
+        for &k in written {
             let Some(readers) = m.deps.get(k as usize) else {
                 continue;
             };
@@ -955,17 +1009,11 @@ impl<'m> Sim<'m> {
                 let b = m.locs[rl as usize].aut;
                 if self.cur[b as usize] == rl && self.stamp[b as usize] != stamp {
                     self.stamp[b as usize] = stamp;
-                    res = self.reschedule(b, false);
-                    if res.is_err() {
-                        break 'outer;
-                    }
+                    self.reschedule(b, false)?;
                 }
             }
         }
-        self.written = written;
-        res?;
-        self.steps += 1;
-        Ok(true)
+        Ok(())
     }
 
     fn stop_to_end(&self, s: Stop) -> RunEnd {
