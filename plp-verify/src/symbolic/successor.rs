@@ -198,6 +198,45 @@ fn runtime_error(sys: &System<'_>, aut: u32, edge: u32, e: EvalError) -> Diagnos
     .with_help("UPPAAL aborts the verification on this error too; fix the model (ranges, indices, divisions)")
 }
 
+/// A receiver of a send: (automaton, location, candidate receiving edges).
+type Receiving = (u32, u32, Vec<u32>);
+
+/// One way the receivers take part: the zone where it holds and the chosen
+/// receivers as (automaton, location, edge).
+type Combo = (Dbm, Vec<(u32, u32, u32)>);
+
+/// The flat channel index that send `send` of edge `ge` (of automaton `a`) is
+/// on in `view`; a computed index out of the array's range is an error.
+#[inline]
+fn send_channel(
+    sys: &System<'_>,
+    send: &SendChan,
+    a: u32,
+    ge: u32,
+    view: &View<'_>,
+) -> Result<u32, Diagnostic> {
+    match send {
+        SendChan::Fixed(c) => Ok(*c),
+        SendChan::Dynamic { base, len, index } => {
+            let i = eval::eval(index, view, &mut NoRandom)
+                .map_err(|e| runtime_error(sys, a, ge, e))?
+                .as_int()
+                .unwrap_or(-1);
+            if i < 0 || i >= i64::from(*len) {
+                return Err(runtime_error(
+                    sys,
+                    a,
+                    ge,
+                    EvalError::IndexOutOfRange {
+                        var: VarId(0),
+                        index: i,
+                    },
+                ));
+            }
+            Ok(base + i as u32)
+        }
+    }
+}
 /// A participant while a transition is being built.
 #[derive(Debug, Clone)]
 struct Part {
@@ -444,6 +483,8 @@ impl<'s> Engine<'s> {
         }
     }
 
+    /// The successors of `s` in which automaton `a` (in location `la`) takes
+    /// its own edge `ge`, with every receiver if it sends, appended to `out`.
     #[allow(clippy::too_many_arguments)]
     fn fire(
         &mut self,
@@ -476,117 +517,14 @@ impl<'s> Engine<'s> {
         if zg.is_empty() {
             return Ok(());
         }
-        // Receivers: (automaton, location, candidate edges).
-        let mut receivers: Vec<(u32, u32, Vec<u32>)> = Vec::new();
-        if let Some(send) = &em.send {
-            let chan = match send {
-                SendChan::Fixed(c) => Some(*c),
-                SendChan::Dynamic { base, len, index } => {
-                    let i = eval::eval(index, &view, &mut NoRandom)
-                        .map_err(|e| runtime_error(sys, a, ge, e))?
-                        .as_int()
-                        .unwrap_or(-1);
-                    if i < 0 || i >= i64::from(*len) {
-                        return Err(runtime_error(
-                            sys,
-                            a,
-                            ge,
-                            EvalError::IndexOutOfRange {
-                                var: VarId(0),
-                                index: i,
-                            },
-                        ));
-                    }
-                    Some(base + i as u32)
-                }
-            };
-            let Some(c) = chan else {
-                return Ok(());
-            };
-            let mut consider =
-                |r: u32, gl: u32, elem: u32, edges: &[u32]| -> Result<(), Diagnostic> {
-                    if r == a {
-                        return Ok(());
-                    }
-                    let mut cands = Vec::new();
-                    for &re in edges {
-                        let Some(rm) = sys.model.edges.get(re as usize) else {
-                            continue;
-                        };
-                        if let Some(ix) = &rm.recv_index {
-                            let i = eval::eval(ix, &view, &mut NoRandom)
-                                .map_err(|e| runtime_error(sys, r, re, e))?
-                                .as_int()
-                                .unwrap_or(-1);
-                            if i != i64::from(elem) {
-                                continue;
-                            }
-                        }
-                        if self
-                            .data_ok(re, &view)
-                            .map_err(|e| runtime_error(sys, r, re, e))?
-                        {
-                            cands.push(re);
-                        }
-                    }
-                    if !cands.is_empty() {
-                        receivers.push((r, gl, cands));
-                    }
-                    Ok(())
-                };
-            if sys.big_channel.get(c as usize).copied().unwrap_or(false) {
-                for &r in active {
-                    let gl = self.loc(s.disc, r);
-                    if let Some((elem, es)) = self.receive_edges(gl, c) {
-                        consider(r, gl, elem, es)?;
-                    }
-                }
-            } else if let Some(list) = sys.model.recv.get(c as usize) {
-                for rc in list {
-                    if self.loc(s.disc, rc.aut) == rc.loc {
-                        consider(rc.aut, rc.loc, rc.elem, &rc.edges)?;
-                    }
-                }
+        let receivers = match &em.send {
+            None => Vec::new(),
+            Some(send) => {
+                let c = send_channel(sys, send, a, ge, &view)?;
+                self.receivers(s, a, c, active, &view)?
             }
-            receivers.sort_by_key(|r| r.0);
-        }
-        // Combine the receivers' choices (zone splits for clock guards).
-        // (zone, chosen receivers as (automaton, location, edge))
-        type Combo = (Dbm, Vec<(u32, u32, u32)>);
-        let mut combos: Vec<Combo> = vec![(zg, Vec::new())];
-        for (r, gl, cands) in &receivers {
-            let mut next = Vec::new();
-            for (z, chosen) in combos {
-                let mut joined: Vec<Dbm> = Vec::new();
-                let mut clocked = false;
-                for &re in cands {
-                    let atoms = &sys.edge_atoms[re as usize];
-                    let mut zr = z.clone();
-                    if !atoms.is_empty() {
-                        clocked = true;
-                        self.apply_atoms(&mut zr, atoms, &view)
-                            .map_err(|e| runtime_error(sys, *r, re, e))?;
-                    }
-                    if !zr.is_empty() {
-                        let mut ch = chosen.clone();
-                        ch.push((*r, *gl, re));
-                        joined.push(zr.clone());
-                        next.push((zr, ch));
-                    }
-                }
-                if clocked {
-                    // Where no candidate's clock guard holds, r stays put.
-                    let mut rest = vec![z];
-                    for j in &joined {
-                        rest = rest.iter().flat_map(|p| p.subtract(j)).collect();
-                    }
-                    for p in rest {
-                        next.push((p, chosen.clone()));
-                    }
-                }
-            }
-            combos = next;
-        }
+        };
+        let combos = self.combine_receivers(zg, &receivers, &view)?;
         for (zc, chosen) in combos {
             if committed_now
                 && !src_committed
@@ -596,43 +534,191 @@ impl<'s> Engine<'s> {
             {
                 continue;
             }
-            let mut parts = vec![Part {
-                aut: a,
-                edges: vec![ge],
-                target: 0,
-            }];
-            for &(r, _, re) in &chosen {
-                parts.push(Part {
-                    aut: r,
-                    edges: vec![re],
-                    target: 0,
-                });
-            }
-            // Expand branchpoints: the product of every participant's branch choices.
-            let mut choices: Vec<Vec<Part>> = vec![Vec::new()];
-            for p in &parts {
-                let paths = self.branch_paths(p.edges[0]);
-                let mut next = Vec::with_capacity(choices.len() * paths.len());
-                for c in &choices {
-                    for (edges, target) in &paths {
-                        let mut c2 = c.clone();
-                        c2.push(Part {
-                            aut: p.aut,
-                            edges: edges.clone(),
-                            target: *target,
-                        });
-                        next.push(c2);
-                    }
-                }
-                choices = next;
-            }
-            for parts in choices {
+            for parts in self.branch_choices(a, ge, &chosen) {
                 if let Some(succ) = self.apply(s, &zc, &parts, active)? {
                     out.push(succ);
                 }
             }
         }
         Ok(())
+    }
+
+    /// The receivers of a send by automaton `a` on flat channel `c` in `s`,
+    /// sorted by automaton: each other automaton with a receiving edge for
+    /// `c` whose data guard holds.
+    #[inline]
+    fn receivers(
+        &self,
+        s: &SymState,
+        a: u32,
+        c: u32,
+        active: &[u32],
+        view: &View<'_>,
+    ) -> Result<Vec<Receiving>, Diagnostic> {
+        let sys = self.sys;
+        let mut receivers: Vec<Receiving> = Vec::new();
+        let mut consider = |r: u32, gl: u32, elem: u32, edges: &[u32]| -> Result<(), Diagnostic> {
+            if r == a {
+                return Ok(());
+            }
+            let cands = self.receiving_edges(r, elem, edges, view)?;
+            if !cands.is_empty() {
+                receivers.push((r, gl, cands));
+            }
+            Ok(())
+        };
+        if sys.big_channel.get(c as usize).copied().unwrap_or(false) {
+            for &r in active {
+                let gl = self.loc(s.disc, r);
+                if let Some((elem, es)) = self.receive_edges(gl, c) {
+                    consider(r, gl, elem, es)?;
+                }
+            }
+        } else if let Some(list) = sys.model.recv.get(c as usize) {
+            for rc in list {
+                if self.loc(s.disc, rc.aut) == rc.loc {
+                    consider(rc.aut, rc.loc, rc.elem, &rc.edges)?;
+                }
+            }
+        }
+        receivers.sort_by_key(|r| r.0);
+        Ok(receivers)
+    }
+
+    /// Which of `edges` (of receiver `r`, for channel element `elem`) can
+    /// receive in `view`: computed index equal to `elem`, data guard true.
+    #[inline]
+    fn receiving_edges(
+        &self,
+        r: u32,
+        elem: u32,
+        edges: &[u32],
+        view: &View<'_>,
+    ) -> Result<Vec<u32>, Diagnostic> {
+        let sys = self.sys;
+        let mut cands = Vec::new();
+        for &re in edges {
+            let Some(rm) = sys.model.edges.get(re as usize) else {
+                continue;
+            };
+            if let Some(ix) = &rm.recv_index {
+                let i = eval::eval(ix, view, &mut NoRandom)
+                    .map_err(|e| runtime_error(sys, r, re, e))?
+                    .as_int()
+                    .unwrap_or(-1);
+                if i != i64::from(elem) {
+                    continue;
+                }
+            }
+            if self
+                .data_ok(re, view)
+                .map_err(|e| runtime_error(sys, r, re, e))?
+            {
+                cands.push(re);
+            }
+        }
+        Ok(cands)
+    }
+
+    /// Combines the receivers' choices, starting from the sender's zone `zg`:
+    /// every way the receivers can take part, each with its zone (a clock
+    /// guard splits the zone).
+    #[inline]
+    fn combine_receivers(
+        &self,
+        zg: Dbm,
+        receivers: &[Receiving],
+        view: &View<'_>,
+    ) -> Result<Vec<Combo>, Diagnostic> {
+        let mut combos: Vec<Combo> = vec![(zg, Vec::new())];
+        for receiver in receivers {
+            let mut next = Vec::new();
+            for (z, chosen) in combos {
+                self.join_receiver(z, chosen, receiver, view, &mut next)?;
+            }
+            combos = next;
+        }
+        Ok(combos)
+    }
+
+    /// Appends to `next` the combinations extending `(z, chosen)` with
+    /// `receiver`: one per candidate edge whose clock guard meets `z`, and,
+    /// if a candidate has a clock guard, the rest of `z` where it stays put.
+    #[inline]
+    fn join_receiver(
+        &self,
+        z: Dbm,
+        chosen: Vec<(u32, u32, u32)>,
+        (r, gl, cands): &Receiving,
+        view: &View<'_>,
+        next: &mut Vec<Combo>,
+    ) -> Result<(), Diagnostic> {
+        let sys = self.sys;
+        let mut joined: Vec<Dbm> = Vec::new();
+        let mut clocked = false;
+        for &re in cands {
+            let atoms = &sys.edge_atoms[re as usize];
+            let mut zr = z.clone();
+            if !atoms.is_empty() {
+                clocked = true;
+                self.apply_atoms(&mut zr, atoms, view)
+                    .map_err(|e| runtime_error(sys, *r, re, e))?;
+            }
+            if !zr.is_empty() {
+                let mut ch = chosen.clone();
+                ch.push((*r, *gl, re));
+                joined.push(zr.clone());
+                next.push((zr, ch));
+            }
+        }
+        if clocked {
+            // Where no candidate's clock guard holds, r stays put.
+            let mut rest = vec![z];
+            for j in &joined {
+                rest = rest.iter().flat_map(|p| p.subtract(j)).collect();
+            }
+            for p in rest {
+                next.push((p, chosen.clone()));
+            }
+        }
+        Ok(())
+    }
+
+    /// The participants of a transition, sender `a` with edge `ge` first, then
+    /// the `chosen` receivers, expanded through branchpoints: the product of
+    /// every participant's branch choices.
+    #[inline]
+    fn branch_choices(&self, a: u32, ge: u32, chosen: &[(u32, u32, u32)]) -> Vec<Vec<Part>> {
+        let mut parts = vec![Part {
+            aut: a,
+            edges: vec![ge],
+            target: 0,
+        }];
+        for &(r, _, re) in chosen {
+            parts.push(Part {
+                aut: r,
+                edges: vec![re],
+                target: 0,
+            });
+        }
+        let mut choices: Vec<Vec<Part>> = vec![Vec::new()];
+        for p in &parts {
+            let paths = self.branch_paths(p.edges[0]);
+            let mut next = Vec::with_capacity(choices.len() * paths.len());
+            for c in &choices {
+                for (edges, target) in &paths {
+                    let mut c2 = c.clone();
+                    c2.push(Part {
+                        aut: p.aut,
+                        edges: edges.clone(),
+                        target: *target,
+                    });
+                    next.push(c2);
+                }
+            }
+            choices = next;
+        }
+        choices
     }
 
     /// The ways an edge continues through branchpoints: `(edges, final location)`.
