@@ -55,7 +55,7 @@ use crate::observe::{ExtremeObs, Nothing, PathObs, TraceStep, Tracing, TrajObs, 
 use crate::predicate::{Predicate, compile_expr, compile_predicate};
 use crate::report::{Abnormal, CheckResult, Details, EndState, Trajectory, Vacuity};
 use crate::sim::{Horizon, Limits, Observer, RunEnd, Sim};
-use crate::sim_network::SimNetwork;
+use crate::sim_network::{SimNetwork, require_valid};
 use crate::special::t_quantile;
 use crate::sprt::{Decision, Sprt};
 use plp_core::suggest::closest;
@@ -371,18 +371,7 @@ impl<'n> Checker<'n> {
 
     fn model(&self) -> Result<&SimNetwork, Diagnostics> {
         let r = self.model.get_or_init(|| {
-            let v = self.net.validate();
-            if v.has_errors() {
-                let mut out = Diagnostics::from(
-                    Diagnostic::error(
-                        Code::NotSimulable,
-                        "the network is not valid, so it cannot be simulated",
-                    )
-                    .with_help("fix the errors below (from `Network::validate`)"),
-                );
-                out.extend(v.into_iter().filter(Diagnostic::is_error));
-                return Err(out);
-            }
+            require_valid(self.net, "simulated")?;
             SimNetwork::compile(self.net)
         });
         r.as_ref().map_err(Clone::clone)

@@ -19,8 +19,8 @@
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
 use plp_core::ir::eval::{Layout, SlotKind, Value, fold};
 use plp_core::ir::{
-    BinOp, ClockConstraint, EdgeId, Expr, LValue, LocationKind, Network, Node, SyncDir, UnOp,
-    Update, invariant_bounds, split_guard,
+    Adjacency, Automaton, BinOp, ClockConstraint, Edge, EdgeId, Expr, LValue, Location,
+    LocationKind, Network, Node, Sync, SyncDir, UnOp, Update, invariant_bounds, split_guard,
 };
 
 /// A clock bound, folded when constant.
@@ -370,302 +370,453 @@ fn data_guard(data: Option<Expr>, net: &Network) -> (Option<Expr>, bool) {
     }
 }
 
-impl SimNetwork {
-    /// Compiles a network; the network should be valid ([`Network::validate`]).
-    pub(crate) fn compile(net: &Network) -> Result<SimNetwork, Diagnostics> {
+/// `Err` with the validation errors if `net` is not valid, saying it
+/// cannot be `purpose` (simulated, model-checked).
+pub(crate) fn require_valid(net: &Network, purpose: &str) -> Result<(), Diagnostics> {
+    let v = net.validate();
+    if v.has_errors() {
+        let mut out = Diagnostics::from(
+            Diagnostic::error(
+                Code::NotSimulable,
+                format!("the network is not valid, so it cannot be {purpose}"),
+            )
+            .with_help("fix the errors below (from `Network::validate`)"),
+        );
+        out.extend(v.into_iter().filter(Diagnostic::is_error));
+        return Err(out);
+    }
+    Ok(())
+}
+
+/// The store keys an edge's updates write (variables, then clocks after
+/// `nvars`), sorted and deduplicated.
+fn edge_writes(updates: &[Update], nvars: usize) -> Box<[u32]> {
+    let mut writes: Vec<u32> = updates
+        .iter()
+        .map(|u| match u {
+            Update::Assign { target, .. } => match target {
+                LValue::Var(v) | LValue::Elem(v, _) => v.0,
+            },
+            Update::Reset { clock, .. } => to_u32(nvars) + clock.0,
+        })
+        .collect();
+    writes.sort_unstable();
+    writes.dedup();
+    writes.into_boxed_slice()
+}
+
+/// The tables of a [`SimNetwork`] while [`SimNetwork::compile`] fills them,
+/// one automaton after the other.
+struct Compiler<'n> {
+    net: &'n Network,
+    layout: Layout,
+    nvars: usize,
+    errors: Diagnostics,
+    auts: Vec<AutInfo>,
+    locs: Vec<Loc>,
+    bps: Vec<Bp>,
+    edges: Vec<EdgeM>,
+    own: Vec<u32>,
+    recv: Vec<Vec<Receiver>>,
+    deps: Vec<Vec<u32>>,
+    active_init: Vec<u32>,
+    /// The automaton owning each clock (`None`: shared).
+    clock_owner: Vec<Option<u32>>,
+    /// Scratch: the store keys one location reads.
+    keys: Vec<u32>,
+}
+
+/// The automaton being compiled and where its items start in the global
+/// numbering.
+struct AutCtx<'n> {
+    a: &'n Automaton,
+    aid: u32,
+    loc_base: u32,
+    bp_base: u32,
+    edge_base: u32,
+    adj: Adjacency,
+}
+
+impl AutCtx<'_> {
+    /// The global target of a node of the automaton.
+    fn target_of(&self, n: Node) -> Target {
+        match n {
+            Node::Location(l) => Target::Loc(self.loc_base + l.0),
+            Node::Branchpoint(b) => Target::Bp(self.bp_base + b.0),
+        }
+    }
+}
+
+impl<'n> Compiler<'n> {
+    /// Empty tables for `net`.
+    fn new(net: &'n Network) -> Compiler<'n> {
         let layout = Layout::new(net);
         let nvars = net.vars().len();
         let nclocks = net.clocks().len();
-        let store = layout.initial_store(net);
-        let mut errors = Diagnostics::new();
-        let mut auts = Vec::with_capacity(net.automata().len());
-        let mut locs = Vec::new();
-        let mut bps = Vec::new();
-        let mut edges = Vec::new();
-        let mut own = Vec::new();
-        let mut recv: Vec<Vec<Receiver>> = vec![Vec::new(); layout.channel_count()];
-        let mut deps: Vec<Vec<u32>> = vec![Vec::new(); nvars + nclocks];
-        let mut active_init = Vec::new();
-        let clock_owner: Vec<Option<u32>> =
-            net.clocks().iter().map(|c| c.owner.map(|o| o.0)).collect();
-        let mut keys: Vec<u32> = Vec::new();
-
-        for (ai, a) in net.automata().iter().enumerate() {
-            let aid = to_u32(ai);
-            let loc_base = to_u32(locs.len());
-            let bp_base = to_u32(bps.len());
-            let edge_base = to_u32(edges.len());
-            let path = || ModelPath::root().field(format!("automaton `{}`", a.name()));
-            let mut bad = |msg: String| {
-                errors.push(
-                    Diagnostic::error(Code::NotSimulable, msg)
-                        .at(path())
-                        .with_help("run `Network::validate` for the full list of problems"),
-                );
-            };
-            let target_of = |n: Node| match n {
-                Node::Location(l) => Target::Loc(loc_base + l.0),
-                Node::Branchpoint(b) => Target::Bp(bp_base + b.0),
-            };
-            // Edges.
-            for (ei, e) in a.edges().iter().enumerate() {
-                let (data, atoms_) = match &e.guard {
-                    None => (None, Box::default()),
-                    Some(g) => match split_guard(g, net) {
-                        Ok(p) => (p.data, atoms(&p.clocks, net)),
-                        Err(err) => {
-                            bad(format!(
-                                "edge {ei} has a guard that cannot be simulated: {err}"
-                            ));
-                            (None, Box::default())
-                        }
-                    },
-                };
-                let mut send = None;
-                let mut recv_index = None;
-                if let Some(s) = &e.sync {
-                    let decl = net.channel_decl(s.channel);
-                    let base = layout.channel_index(s.channel, 0);
-                    let len = decl.map_or(0, |d| to_u32(d.count()));
-                    let fixed = match &s.index {
-                        None => base,
-                        Some(ix) => match fold(ix, net) {
-                            Some(Value::Int(i)) => layout.channel_index(s.channel, i),
-                            _ => None,
-                        },
-                    };
-                    match (s.dir, fixed, base) {
-                        (SyncDir::Send, Some(k), _) => send = Some(SendChan::Fixed(to_u32(k))),
-                        (SyncDir::Send, None, Some(b)) if s.index.is_some() => {
-                            send = Some(SendChan::Dynamic {
-                                base: to_u32(b),
-                                len,
-                                index: s.index.clone().unwrap_or(Expr::Int(0)),
-                            })
-                        }
-                        (SyncDir::Recv, None, Some(_)) if s.index.is_some() => {
-                            recv_index = s.index.clone();
-                        }
-                        (SyncDir::Recv, Some(_), _) => {}
-                        _ => bad(format!("edge {ei} synchronises on an invalid channel")),
-                    }
-                }
-                let mut writes: Vec<u32> = e
-                    .updates
-                    .iter()
-                    .map(|u| match u {
-                        Update::Assign { target, .. } => match target {
-                            LValue::Var(v) | LValue::Elem(v, _) => v.0,
-                        },
-                        Update::Reset { clock, .. } => to_u32(nvars) + clock.0,
-                    })
-                    .collect();
-                writes.sort_unstable();
-                writes.dedup();
-                let (data, never) = data_guard(data, net);
-                let tests = data.as_ref().and_then(|d| int_tests(d, &layout));
-                let literal = literal_updates(&e.updates, &layout);
-                edges.push(EdgeM {
-                    aut: aid,
-                    local: EdgeId::from_index(ei),
-                    target: target_of(e.target),
-                    never,
-                    tests,
-                    literal,
-                    data,
-                    atoms: atoms_,
-                    send,
-                    recv_index,
-                    updates: e.updates.clone().into_boxed_slice(),
-                    writes: writes.into_boxed_slice(),
-                });
-            }
-            let adj = a.adjacency();
-            // Branchpoints.
-            for (bi, _) in a.branchpoints().iter().enumerate() {
-                let mut acc = 0u64;
-                let list: Box<[(u32, u64)]> = adj
-                    .from_branchpoint(plp_core::ir::BranchpointId::from_index(bi))
-                    .iter()
-                    .filter_map(|e| {
-                        let w = a.edges().get(e.index())?.weight.unwrap_or(0);
-                        if w == 0 {
-                            return None;
-                        }
-                        acc = acc.saturating_add(w);
-                        Some((edge_base + e.0, acc))
-                    })
-                    .collect();
-                if list.is_empty() {
-                    bad(format!(
-                        "branchpoint _bp{bi} has no edge with a positive weight"
-                    ));
-                }
-                bps.push(Bp {
-                    edges: list,
-                    total: acc,
-                });
-            }
-            // Locations.
-            for (li, l) in a.locations().iter().enumerate() {
-                let gl = loc_base + to_u32(li);
-                let inv = match &l.invariant {
-                    None => Box::default(),
-                    Some(i) => match invariant_bounds(i, net) {
-                        Ok(b) => atoms(&b, net),
-                        Err(err) => {
-                            bad(format!(
-                                "location `{}` has an invariant that cannot be simulated: {err}",
-                                l.name()
-                            ));
-                            Box::default()
-                        }
-                    },
-                };
-                let start = to_u32(own.len());
-                keys.clear();
-                let read_atoms = |atoms: &[Atom], keys: &mut Vec<u32>| {
-                    for at in atoms {
-                        for c in [at.lhs, at.rhs].into_iter().flatten() {
-                            if clock_owner.get(c as usize).copied().flatten() != Some(aid) {
-                                keys.push(to_u32(nvars) + c);
-                            }
-                        }
-                        if let Num::Expr(e) = &at.bound {
-                            vars_of(e, keys);
-                        }
-                    }
-                };
-                read_atoms(&inv, &mut keys);
-                for e in adj.from_location(plp_core::ir::LocationId::from_index(li)) {
-                    let ge = edge_base + e.0;
-                    let Some(em) = edges.get(ge as usize) else {
-                        continue;
-                    };
-                    let is_recv = a
-                        .edges()
-                        .get(e.index())
-                        .and_then(|x| x.sync.as_ref())
-                        .is_some_and(|s| s.dir == SyncDir::Recv);
-                    if is_recv || em.never {
-                        continue;
-                    }
-                    own.push(ge);
-                    if let Some(d) = &em.data {
-                        vars_of(d, &mut keys);
-                    }
-                    read_atoms(&em.atoms, &mut keys);
-                    if let Some(SendChan::Dynamic { index, .. }) = &em.send {
-                        vars_of(index, &mut keys);
-                    }
-                }
-                let end = to_u32(own.len());
-                keys.sort_unstable();
-                keys.dedup();
-                for &k in &keys {
-                    if let Some(d) = deps.get_mut(k as usize) {
-                        d.push(gl);
-                    }
-                }
-                let idle = l.kind == LocationKind::Normal && inv.is_empty() && start == end;
-                locs.push(Loc {
-                    aut: aid,
-                    kind: l.kind,
-                    inv,
-                    rate: l.rate.map_or(1.0, |r| r.value()),
-                    own: (start, end),
-                    idle,
-                });
-            }
-            // Receivers, per flat channel and location, in automaton order.
-            for (li, _) in a.locations().iter().enumerate() {
-                let gl = loc_base + to_u32(li);
-                let mut by_chan: Vec<(u32, u32, u32)> = Vec::new(); // (flat, elem, edge)
-                for e in adj.from_location(plp_core::ir::LocationId::from_index(li)) {
-                    let Some(s) = a.edges().get(e.index()).and_then(|x| x.sync.as_ref()) else {
-                        continue;
-                    };
-                    if s.dir != SyncDir::Recv {
-                        continue;
-                    }
-                    let ge = edge_base + e.0;
-                    if edges.get(ge as usize).is_some_and(|x| x.never) {
-                        continue;
-                    }
-                    let count = net.channel_decl(s.channel).map_or(1, |d| d.count());
-                    let Some(base) = layout.channel_index(s.channel, 0) else {
-                        continue;
-                    };
-                    let dynamic = edges
-                        .get(ge as usize)
-                        .is_some_and(|x| x.recv_index.is_some());
-                    if dynamic {
-                        for i in 0..count {
-                            by_chan.push((to_u32(base + i), to_u32(i), ge));
-                        }
-                    } else {
-                        let k = match &s.index {
-                            None => Some(base),
-                            Some(ix) => match fold(ix, net) {
-                                Some(Value::Int(i)) => layout.channel_index(s.channel, i),
-                                _ => None,
-                            },
-                        };
-                        if let Some(k) = k {
-                            by_chan.push((to_u32(k), to_u32(k - base), ge));
-                        }
-                    }
-                }
-                by_chan.sort_unstable();
-                let mut i = 0;
-                while i < by_chan.len() {
-                    let (flat, elem, _) = by_chan[i];
-                    let mut j = i;
-                    while j < by_chan.len() && by_chan[j].0 == flat {
-                        j += 1;
-                    }
-                    let list: Box<[u32]> = by_chan[i..j].iter().map(|x| x.2).collect();
-                    if let Some(r) = recv.get_mut(flat as usize) {
-                        r.push(Receiver {
-                            aut: aid,
-                            loc: gl,
-                            elem,
-                            edges: list,
-                        });
-                    }
-                    i = j;
-                }
-            }
-            let initial = match a.initial() {
-                Some(l) if l.index() < a.locations().len() => loc_base + l.0,
-                _ => {
-                    bad("the automaton has no (valid) initial location".to_owned());
-                    loc_base
-                }
-            };
-            if locs.get(initial as usize).is_some_and(|l| !l.idle) {
-                active_init.push(aid);
-            }
-            auts.push(AutInfo { loc_base, initial });
-        }
-        if errors.has_errors() {
-            return Err(errors);
-        }
-        Ok(SimNetwork {
+        let recv = vec![Vec::new(); layout.channel_count()];
+        Compiler {
+            net,
             layout,
             nvars,
-            nclocks,
-            auts,
-            locs,
-            bps,
-            edges,
-            own,
+            errors: Diagnostics::new(),
+            auts: Vec::with_capacity(net.automata().len()),
+            locs: Vec::new(),
+            bps: Vec::new(),
+            edges: Vec::new(),
+            own: Vec::new(),
             recv,
-            deps,
+            deps: vec![Vec::new(); nvars + nclocks],
+            active_init: Vec::new(),
+            clock_owner: net.clocks().iter().map(|c| c.owner.map(|o| o.0)).collect(),
+            keys: Vec::new(),
+        }
+    }
+
+    /// Reports that automaton `a` cannot be simulated.
+    fn bad(&mut self, a: &Automaton, msg: String) {
+        self.errors.push(
+            Diagnostic::error(Code::NotSimulable, msg)
+                .at(ModelPath::root().field(format!("automaton `{}`", a.name())))
+                .with_help("run `Network::validate` for the full list of problems"),
+        );
+    }
+
+    /// Compiles automaton `a`, number `aid`: its edges, branchpoints,
+    /// locations and receivers, then its initial location.
+    fn automaton(&mut self, aid: u32, a: &'n Automaton) {
+        let ctx = AutCtx {
+            a,
+            aid,
+            loc_base: to_u32(self.locs.len()),
+            bp_base: to_u32(self.bps.len()),
+            edge_base: to_u32(self.edges.len()),
+            adj: a.adjacency(),
+        };
+        for (ei, e) in a.edges().iter().enumerate() {
+            let em = self.edge(&ctx, ei, e);
+            self.edges.push(em);
+        }
+        for bi in 0..a.branchpoints().len() {
+            self.branchpoint(&ctx, bi);
+        }
+        for (li, l) in a.locations().iter().enumerate() {
+            self.location(&ctx, li, l);
+        }
+        // Receivers, per flat channel and location, in automaton order.
+        for li in 0..a.locations().len() {
+            self.location_receivers(&ctx, li);
+        }
+        let initial = match a.initial() {
+            Some(l) if l.index() < a.locations().len() => ctx.loc_base + l.0,
+            _ => {
+                self.bad(
+                    a,
+                    "the automaton has no (valid) initial location".to_owned(),
+                );
+                ctx.loc_base
+            }
+        };
+        if self.locs.get(initial as usize).is_some_and(|l| !l.idle) {
+            self.active_init.push(aid);
+        }
+        self.auts.push(AutInfo {
+            loc_base: ctx.loc_base,
+            initial,
+        });
+    }
+
+    /// Compiles edge `ei` of the automaton: its guard split into a simplified
+    /// data guard and clock atoms, its synchronisation resolved, its writes.
+    fn edge(&mut self, ctx: &AutCtx<'n>, ei: usize, e: &Edge) -> EdgeM {
+        let net = self.net;
+        let (data, atoms_) = match &e.guard {
+            None => (None, Box::default()),
+            Some(g) => match split_guard(g, net) {
+                Ok(p) => (p.data, atoms(&p.clocks, net)),
+                Err(err) => {
+                    self.bad(
+                        ctx.a,
+                        format!("edge {ei} has a guard that cannot be simulated: {err}"),
+                    );
+                    (None, Box::default())
+                }
+            },
+        };
+        let (send, recv_index) = match &e.sync {
+            None => (None, None),
+            Some(s) => self.sync(ctx.a, ei, s),
+        };
+        let writes = edge_writes(&e.updates, self.nvars);
+        let (data, never) = data_guard(data, net);
+        let tests = data.as_ref().and_then(|d| int_tests(d, &self.layout));
+        let literal = literal_updates(&e.updates, &self.layout);
+        EdgeM {
+            aut: ctx.aid,
+            local: EdgeId::from_index(ei),
+            target: ctx.target_of(e.target),
+            never,
+            tests,
+            literal,
+            data,
+            atoms: atoms_,
+            send,
+            recv_index,
+            updates: e.updates.clone().into_boxed_slice(),
+            writes,
+        }
+    }
+
+    /// The flat index of the channel `s` synchronises on when it is known
+    /// without a store: no index, or one that folds to a constant.
+    fn fixed_channel(&self, s: &Sync) -> Option<usize> {
+        match &s.index {
+            None => self.layout.channel_index(s.channel, 0),
+            Some(ix) => match fold(ix, self.net) {
+                Some(Value::Int(i)) => self.layout.channel_index(s.channel, i),
+                _ => None,
+            },
+        }
+    }
+
+    /// The send channel and the computed receive index of synchronisation `s`
+    /// on edge `ei` of `a`; an invalid channel is reported.
+    fn sync(&mut self, a: &Automaton, ei: usize, s: &Sync) -> (Option<SendChan>, Option<Expr>) {
+        let decl = self.net.channel_decl(s.channel);
+        let base = self.layout.channel_index(s.channel, 0);
+        let len = decl.map_or(0, |d| to_u32(d.count()));
+        match (s.dir, self.fixed_channel(s), base) {
+            (SyncDir::Send, Some(k), _) => (Some(SendChan::Fixed(to_u32(k))), None),
+            (SyncDir::Send, None, Some(b)) if s.index.is_some() => {
+                let send = SendChan::Dynamic {
+                    base: to_u32(b),
+                    len,
+                    index: s.index.clone().unwrap_or(Expr::Int(0)),
+                };
+                (Some(send), None)
+            }
+            (SyncDir::Recv, None, Some(_)) if s.index.is_some() => (None, s.index.clone()),
+            (SyncDir::Recv, Some(_), _) => (None, None),
+            _ => {
+                self.bad(a, format!("edge {ei} synchronises on an invalid channel"));
+                (None, None)
+            }
+        }
+    }
+
+    /// Compiles branchpoint `bi`: its edges with a positive weight, with
+    /// cumulative weights.
+    fn branchpoint(&mut self, ctx: &AutCtx<'n>, bi: usize) {
+        let a = ctx.a;
+        let mut acc = 0u64;
+        let list: Box<[(u32, u64)]> = ctx
+            .adj
+            .from_branchpoint(plp_core::ir::BranchpointId::from_index(bi))
+            .iter()
+            .filter_map(|e| {
+                let w = a.edges().get(e.index())?.weight.unwrap_or(0);
+                if w == 0 {
+                    return None;
+                }
+                acc = acc.saturating_add(w);
+                Some((ctx.edge_base + e.0, acc))
+            })
+            .collect();
+        if list.is_empty() {
+            self.bad(
+                a,
+                format!("branchpoint _bp{bi} has no edge with a positive weight"),
+            );
+        }
+        self.bps.push(Bp {
+            edges: list,
+            total: acc,
+        });
+    }
+
+    /// Compiles location `li`: its invariant atoms and own moves, and lists
+    /// it as a reader of every variable and shared clock its enabling window
+    /// reads.
+    fn location(&mut self, ctx: &AutCtx<'n>, li: usize, l: &Location) {
+        let gl = ctx.loc_base + to_u32(li);
+        let inv = match &l.invariant {
+            None => Box::default(),
+            Some(i) => match invariant_bounds(i, self.net) {
+                Ok(b) => atoms(&b, self.net),
+                Err(err) => {
+                    self.bad(
+                        ctx.a,
+                        format!(
+                            "location `{}` has an invariant that cannot be simulated: {err}",
+                            l.name()
+                        ),
+                    );
+                    Box::default()
+                }
+            },
+        };
+        let start = to_u32(self.own.len());
+        let mut keys = std::mem::take(&mut self.keys);
+        keys.clear();
+        self.atom_reads(ctx.aid, &inv, &mut keys);
+        self.own_moves(ctx, li, &mut keys);
+        let end = to_u32(self.own.len());
+        keys.sort_unstable();
+        keys.dedup();
+        for &k in &keys {
+            if let Some(d) = self.deps.get_mut(k as usize) {
+                d.push(gl);
+            }
+        }
+        self.keys = keys;
+        let idle = l.kind == LocationKind::Normal && inv.is_empty() && start == end;
+        self.locs.push(Loc {
+            aut: ctx.aid,
+            kind: l.kind,
+            inv,
+            rate: l.rate.map_or(1.0, |r| r.value()),
+            own: (start, end),
+            idle,
+        });
+    }
+
+    /// Adds to `keys` what clock atoms of automaton `aid` read: the clocks it
+    /// does not own, and the variables of non-constant bounds.
+    fn atom_reads(&self, aid: u32, atoms: &[Atom], keys: &mut Vec<u32>) {
+        for at in atoms {
+            for c in [at.lhs, at.rhs].into_iter().flatten() {
+                if self.clock_owner.get(c as usize).copied().flatten() != Some(aid) {
+                    keys.push(to_u32(self.nvars) + c);
+                }
+            }
+            if let Num::Expr(e) = &at.bound {
+                vars_of(e, keys);
+            }
+        }
+    }
+
+    /// Appends the own moves of location `li` (edges that neither receive nor
+    /// are never enabled) to `own`, adding what their guards and computed
+    /// send indices read to `keys`.
+    fn own_moves(&mut self, ctx: &AutCtx<'n>, li: usize, keys: &mut Vec<u32>) {
+        let a = ctx.a;
+        for e in ctx
+            .adj
+            .from_location(plp_core::ir::LocationId::from_index(li))
+        {
+            let ge = ctx.edge_base + e.0;
+            let Some(em) = self.edges.get(ge as usize) else {
+                continue;
+            };
+            let is_recv = a
+                .edges()
+                .get(e.index())
+                .and_then(|x| x.sync.as_ref())
+                .is_some_and(|s| s.dir == SyncDir::Recv);
+            if is_recv || em.never {
+                continue;
+            }
+            self.own.push(ge);
+            if let Some(d) = &em.data {
+                vars_of(d, keys);
+            }
+            self.atom_reads(ctx.aid, &em.atoms, keys);
+            if let Some(SendChan::Dynamic { index, .. }) = &em.send {
+                vars_of(index, keys);
+            }
+        }
+    }
+
+    /// Lists location `li` as a receiver of each flat channel it can receive
+    /// on, with its receiving edges for that channel.
+    fn location_receivers(&mut self, ctx: &AutCtx<'n>, li: usize) {
+        let gl = ctx.loc_base + to_u32(li);
+        let by_chan = self.receiving_edges(ctx, li);
+        for group in by_chan.chunk_by(|x, y| x.0 == y.0) {
+            let (flat, elem, _) = group[0];
+            let list: Box<[u32]> = group.iter().map(|x| x.2).collect();
+            if let Some(r) = self.recv.get_mut(flat as usize) {
+                r.push(Receiver {
+                    aut: ctx.aid,
+                    loc: gl,
+                    elem,
+                    edges: list,
+                });
+            }
+        }
+    }
+
+    /// The receiving edges of location `li` that can be enabled, as sorted
+    /// `(flat channel, element, edge)`: an edge with a computed index once
+    /// per element of its channel array.
+    fn receiving_edges(&self, ctx: &AutCtx<'n>, li: usize) -> Vec<(u32, u32, u32)> {
+        let a = ctx.a;
+        let mut by_chan: Vec<(u32, u32, u32)> = Vec::new();
+        for e in ctx
+            .adj
+            .from_location(plp_core::ir::LocationId::from_index(li))
+        {
+            let Some(s) = a.edges().get(e.index()).and_then(|x| x.sync.as_ref()) else {
+                continue;
+            };
+            if s.dir != SyncDir::Recv {
+                continue;
+            }
+            let ge = ctx.edge_base + e.0;
+            if self.edges.get(ge as usize).is_some_and(|x| x.never) {
+                continue;
+            }
+            let count = self.net.channel_decl(s.channel).map_or(1, |d| d.count());
+            let Some(base) = self.layout.channel_index(s.channel, 0) else {
+                continue;
+            };
+            let dynamic = self
+                .edges
+                .get(ge as usize)
+                .is_some_and(|x| x.recv_index.is_some());
+            if dynamic {
+                for i in 0..count {
+                    by_chan.push((to_u32(base + i), to_u32(i), ge));
+                }
+            } else if let Some(k) = self.fixed_channel(s) {
+                by_chan.push((to_u32(k), to_u32(k - base), ge));
+            }
+        }
+        by_chan.sort_unstable();
+        by_chan
+    }
+
+    /// The compiled network, or every problem found.
+    fn finish(self) -> Result<SimNetwork, Diagnostics> {
+        if self.errors.has_errors() {
+            return Err(self.errors);
+        }
+        let store = self.layout.initial_store(self.net);
+        Ok(SimNetwork {
+            nvars: self.nvars,
+            nclocks: self.net.clocks().len(),
+            auts: self.auts,
+            locs: self.locs,
+            bps: self.bps,
+            edges: self.edges,
+            own: self.own,
+            recv: self.recv,
+            deps: self.deps,
             init_ints: store.ints,
             init_doubles: store.doubles,
-            active_init,
+            active_init: self.active_init,
+            layout: self.layout,
         })
+    }
+}
+
+impl SimNetwork {
+    /// Compiles a network; the network should be valid ([`Network::validate`]).
+    pub(crate) fn compile(net: &Network) -> Result<SimNetwork, Diagnostics> {
+        let mut compiler = Compiler::new(net);
+        for (ai, a) in net.automata().iter().enumerate() {
+            compiler.automaton(to_u32(ai), a);
+        }
+        compiler.finish()
     }
 
     /// The automaton index and local location id of a global location.
