@@ -45,14 +45,14 @@
 //! a `double` never influence behaviour and are ignored.
 
 use plp_core::diagnostic::{Code, Diagnostic, Diagnostics, ModelPath};
-use plp_core::ir::eval::{SlotKind, Value, fold};
+use plp_core::ir::eval::{Value, fold};
 use plp_core::ir::{
-    BinOp, ClockConstraint, Expr, LocationKind, Network, Node, UnOp, Update, VarKind,
-    invariant_bounds, split_guard,
+    Automaton, BinOp, ClockConstraint, Edge, Expr, Location, LocationKind, Network, Node, UnOp,
+    Update, VarKind, invariant_bounds, split_guard,
 };
 
 use super::dbm::MAX_CONSTANT;
-use crate::sim_network::{SimNetwork, Target};
+use crate::sim_network::{SimNetwork, require_valid};
 
 /// Channels with more receiving locations than this find receivers by scanning the interesting set.
 pub const BIG_CHANNEL: usize = 8;
@@ -191,6 +191,362 @@ fn not_symbolic(what: String, path: ModelPath) -> Diagnostic {
         .with_help("doubles are not symbolic: translate with `RuntimeEncoding::Discretised { windows }` (`--discretise`) so runtimes become integer clock windows")
 }
 
+/// The clock atoms and LU constants of a network, gathered in the Model's
+/// global order, with every construct outside the symbolic fragment
+/// reported.
+struct Scan<'n> {
+    net: &'n Network,
+    errors: Diagnostics,
+    lower: Vec<i32>,
+    upper: Vec<i32>,
+    extrapolate: bool,
+    edge_atoms: Vec<Box<[SAtom]>>,
+    inv_atoms: Vec<Box<[SAtom]>>,
+    double_update: Vec<Box<[bool]>>,
+}
+
+impl<'n> Scan<'n> {
+    /// Scans every automaton of `net`, then the query's clock constants
+    /// `pred_clocks` and the variables' ranges; `Err` with every problem.
+    fn run(net: &'n Network, pred_clocks: &[(u32, i32, i32)]) -> Result<Scan<'n>, Diagnostics> {
+        let nclocks = net.clocks().len();
+        let mut scan = Scan {
+            net,
+            errors: Diagnostics::new(),
+            lower: vec![-1i32; nclocks],
+            upper: vec![-1i32; nclocks],
+            extrapolate: true,
+            edge_atoms: Vec::new(),
+            inv_atoms: Vec::new(),
+            double_update: Vec::new(),
+        };
+        for a in net.automata() {
+            let path = || ModelPath::root().field(format!("automaton `{}`", a.name()));
+            for (ei, e) in a.edges().iter().enumerate() {
+                scan.edge(e, &|| path().field(format!("edge {ei}")));
+            }
+            for l in a.locations() {
+                scan.location(l, &|| path().field(format!("location `{}`", l.name())));
+            }
+        }
+        scan.predicate_clocks(pred_clocks);
+        scan.check_var_ranges();
+        if scan.errors.has_errors() {
+            return Err(scan.errors);
+        }
+        Ok(scan)
+    }
+
+    /// Scans an edge: its clock guard's atoms, and the doubles its data
+    /// guard, channel index and updates read.
+    fn edge(&mut self, e: &Edge, epath: &dyn Fn() -> ModelPath) {
+        let net = self.net;
+        let mut atoms = Vec::new();
+        if let Some(g) = &e.guard
+            && let Ok(parts) = split_guard(g, net)
+        {
+            if parts.data.as_ref().is_some_and(|d| reads_double(d, net)) {
+                self.errors.push(not_symbolic(
+                    format!("the guard `{}` reads a double", g.to_uppaal(net)),
+                    epath(),
+                ));
+            }
+            for c in &parts.clocks {
+                if let Some(at) = self.atom(c, epath) {
+                    atoms.push(at);
+                }
+            }
+        }
+        if let Some(ix) = e.sync.as_ref().and_then(|s| s.index.as_ref())
+            && reads_double(ix, net)
+        {
+            self.errors.push(not_symbolic(
+                "a channel index reads a double".to_owned(),
+                epath(),
+            ));
+        }
+        let dbl = self.double_updates(&e.updates, epath);
+        self.edge_atoms.push(atoms.into_boxed_slice());
+        self.double_update.push(dbl);
+    }
+
+    /// Which of `updates` write a `double` (ignored); an update that writes
+    /// an int from a double is reported.
+    fn double_updates(&mut self, updates: &[Update], epath: &dyn Fn() -> ModelPath) -> Box<[bool]> {
+        let net = self.net;
+        let mut dbl = Vec::with_capacity(updates.len());
+        for u in updates {
+            let (writes_double, value) = match u {
+                Update::Assign { target, value } => (
+                    net.var_decl(target.var())
+                        .is_some_and(|d| matches!(d.kind, VarKind::Double { .. })),
+                    value,
+                ),
+                Update::Reset { value, .. } => (false, value),
+            };
+            dbl.push(writes_double);
+            if !writes_double && reads_double(value, net) {
+                self.errors.push(not_symbolic(
+                    format!(
+                        "the update `{}` reads a double",
+                        plp_core::ir::updates_to_uppaal(std::slice::from_ref(u), net)
+                    ),
+                    epath(),
+                ));
+            }
+        }
+        dbl.into_boxed_slice()
+    }
+
+    /// Scans a location: its invariant's atoms.
+    fn location(&mut self, l: &Location, lpath: &dyn Fn() -> ModelPath) {
+        let mut atoms = Vec::new();
+        if let Some(i) = &l.invariant
+            && let Ok(bs) = invariant_bounds(i, self.net)
+        {
+            for c in &bs {
+                if let Some(at) = self.atom(c, lpath) {
+                    atoms.push(at);
+                }
+            }
+        }
+        self.inv_atoms.push(atoms.into_boxed_slice());
+    }
+
+    /// The symbolic atom of clock constraint `c`, its constant recorded in
+    /// the LU bounds; `None` (reported) if it is outside the fragment.
+    fn atom(&mut self, c: &ClockConstraint, path: &dyn Fn() -> ModelPath) -> Option<SAtom> {
+        let bound = self.bound(c, path)?;
+        self.record_lu(c, &bound);
+        Some(SAtom {
+            lhs: c.lhs.map(|x| x.0),
+            rhs: c.rhs.map(|x| x.0),
+            strict: c.strict,
+            bound,
+        })
+    }
+
+    /// The bound of `c`, folded when constant; a bound reading a double or a
+    /// constant beyond ±2^28 is reported.
+    fn bound(&mut self, c: &ClockConstraint, path: &dyn Fn() -> ModelPath) -> Option<SNum> {
+        let net = self.net;
+        if reads_double(&c.bound, net) {
+            self.errors.push(not_symbolic(
+                format!(
+                    "the clock constraint `{}` compares a clock with a double",
+                    c.to_uppaal(net)
+                ),
+                path(),
+            ));
+            return None;
+        }
+        match fold(&c.bound, net) {
+            Some(Value::Int(i)) if i.abs() < MAX_CONSTANT => Some(SNum::Const(i as i32)),
+            Some(_) => {
+                self.errors.push(not_symbolic(
+                    format!(
+                        "the clock constraint `{}` has a constant beyond ±2^28",
+                        c.to_uppaal(net)
+                    ),
+                    path(),
+                ));
+                None
+            }
+            None => Some(SNum::Expr(c.bound.clone())),
+        }
+    }
+
+    /// Raises the LU constants of `c`'s clock to `bound` (an expression by
+    /// its interval); a diagonal constraint turns extrapolation off.
+    fn record_lu(&mut self, c: &ClockConstraint, bound: &SNum) {
+        let (lo, hi) = match bound {
+            SNum::Const(v) => (i64::from(*v), i64::from(*v)),
+            SNum::Expr(e) => {
+                interval(e, self.net).unwrap_or((-(MAX_CONSTANT - 1), MAX_CONSTANT - 1))
+            }
+        };
+        let clamp = |x: i64| x.clamp(-1, MAX_CONSTANT - 1) as i32;
+        match (c.lhs, c.rhs) {
+            (Some(x), None) => {
+                let u = &mut self.upper[x.index()];
+                *u = (*u).max(clamp(hi));
+            }
+            (None, Some(y)) => {
+                let l = &mut self.lower[y.index()];
+                *l = (*l).max(clamp(-lo));
+            }
+            (Some(_), Some(_)) => self.extrapolate = false,
+            (None, None) => {}
+        }
+    }
+
+    /// Raises the LU constants by the query's `(clock, lower, upper)`.
+    fn predicate_clocks(&mut self, pred_clocks: &[(u32, i32, i32)]) {
+        for &(c, l, u) in pred_clocks {
+            if let Some(x) = self.lower.get_mut(c as usize) {
+                *x = (*x).max(l);
+            }
+            if let Some(x) = self.upper.get_mut(c as usize) {
+                *x = (*x).max(u);
+            }
+        }
+    }
+
+    /// Reports int variables whose range is beyond 32-bit integers.
+    fn check_var_ranges(&mut self) {
+        for d in self.net.vars() {
+            if let VarKind::Int { lo, hi, .. } | VarKind::IntArray { lo, hi, .. } = d.kind
+                && (lo < i64::from(i32::MIN) || hi > i64::from(i32::MAX))
+            {
+                self.errors.push(not_symbolic(
+                    format!("variable `{}` has a range beyond 32-bit integers", d.name()),
+                    ModelPath::root().field(format!("variable `{}`", d.name())),
+                ));
+            }
+        }
+    }
+}
+
+/// The receivers' tables: per global location its receive edges by flat
+/// channel, per flat channel whether it is big, and per global location
+/// whether it is interesting (not idle, or receiving on a big channel).
+fn receiver_tables(model: &SimNetwork) -> (Vec<Box<[RecvEntry]>>, Vec<bool>, Vec<bool>) {
+    let nlocs = model.locs.len();
+    let nchan = model.recv.len();
+    let mut big_channel = vec![false; nchan];
+    let mut recv_lists: Vec<Vec<RecvEntry>> = vec![Vec::new(); nlocs];
+    for (c, rs) in model.recv.iter().enumerate() {
+        big_channel[c] = rs.len() > BIG_CHANNEL;
+        for r in rs {
+            if let Some(l) = recv_lists.get_mut(r.loc as usize) {
+                l.push((to_u32(c), r.elem, r.edges.clone()));
+            }
+        }
+    }
+    let mut interesting: Vec<bool> = model.locs.iter().map(|l| !l.idle).collect();
+    for (gl, l) in recv_lists.iter().enumerate() {
+        if l.iter().any(|(c, _, _)| big_channel[*c as usize]) {
+            interesting[gl] = true;
+        }
+    }
+    let recv_at = recv_lists.into_iter().map(Vec::into_boxed_slice).collect();
+    (recv_at, big_channel, interesting)
+}
+
+/// The live clocks of every global location, a backwards fix-point per
+/// automaton; an automaton with more than 64 clocks keeps them all active
+/// (marked in `always`).
+fn live_clocks(
+    net: &Network,
+    model: &SimNetwork,
+    owned: &[Box<[u32]>],
+    scan: &Scan<'_>,
+    always: &mut [bool],
+) -> Vec<Box<[u32]>> {
+    let mut live: Vec<Box<[u32]>> = vec![Box::default(); model.locs.len()];
+    let mut edge_base = 0usize;
+    for (ai, a) in net.automata().iter().enumerate() {
+        let mine = &owned[ai];
+        let loc_base = model.auts.get(ai).map_or(0, |x| x.loc_base as usize);
+        if mine.len() > 64 {
+            // Too many to track: all of them stay active.
+            for &c in mine.iter() {
+                always[c as usize] = true;
+            }
+        } else if !mine.is_empty() {
+            let val = live_masks(a, mine, loc_base, edge_base, scan);
+            for li in 0..a.locations().len() {
+                let m = val[li];
+                live[loc_base + li] = mine
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| m >> i & 1 == 1)
+                    .map(|(_, c)| *c)
+                    .collect();
+            }
+        }
+        edge_base += a.edges().len();
+    }
+    live
+}
+
+/// The live clocks of automaton `a` (owning the at most 64 clocks `mine`)
+/// as bit masks over `mine`, per node: locations first, then branchpoints.
+fn live_masks(
+    a: &Automaton,
+    mine: &[u32],
+    loc_base: usize,
+    edge_base: usize,
+    scan: &Scan<'_>,
+) -> Vec<u64> {
+    let nl = a.locations().len();
+    let nb = a.branchpoints().len();
+    let bit = |c: u32| mine.binary_search(&c).ok().map(|i| 1u64 << i);
+    let mask_of_atoms = |atoms: &[SAtom]| {
+        atoms
+            .iter()
+            .flat_map(|x| [x.lhs, x.rhs])
+            .flatten()
+            .filter_map(bit)
+            .fold(0u64, |m, b| m | b)
+    };
+    // node index: locations 0..nl, branchpoints nl..nl+nb
+    let mut val = vec![0u64; nl + nb];
+    for (li, v) in val.iter_mut().take(nl).enumerate() {
+        *v = scan
+            .inv_atoms
+            .get(loc_base + li)
+            .map_or(0, |x| mask_of_atoms(x));
+    }
+    let node_ix = |n: Node| match n {
+        Node::Location(l) => l.index(),
+        Node::Branchpoint(b) => nl + b.index(),
+    };
+    let edges: Vec<(usize, usize, u64, u64)> = a
+        .edges()
+        .iter()
+        .enumerate()
+        .map(|(ei, e)| {
+            let reads = scan
+                .edge_atoms
+                .get(edge_base + ei)
+                .map_or(0, |x| mask_of_atoms(x));
+            let resets = e
+                .updates
+                .iter()
+                .filter_map(|u| match u {
+                    Update::Reset { clock, .. } => bit(clock.0),
+                    Update::Assign { .. } => None,
+                })
+                .fold(0u64, |m, b| m | b);
+            (node_ix(e.source), node_ix(e.target), reads, resets)
+        })
+        .collect();
+    propagate_live(&mut val, &edges);
+    val
+}
+
+/// Propagates live-clock masks backwards along `edges` `(source, target,
+/// reads, resets)` until nothing changes.
+fn propagate_live(val: &mut [u64], edges: &[(usize, usize, u64, u64)]) {
+    loop {
+        let mut changed = false;
+        for &(s, t, reads, resets) in edges {
+            let (Some(&vt), Some(&vs)) = (val.get(t), val.get(s)) else {
+                continue;
+            };
+            let add = reads | (vt & !resets);
+            if vs | add != vs {
+                val[s] = vs | add;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+}
+
 impl<'n> System<'n> {
     /// Compiles a valid network, with the clocks `pred_clocks` read by the
     /// query (always active) and their constants `(clock, lower, upper)`.
@@ -202,180 +558,11 @@ impl<'n> System<'n> {
         net: &'n Network,
         pred_clocks: &[(u32, i32, i32)],
     ) -> Result<System<'n>, Diagnostics> {
-        let v = net.validate();
-        if v.has_errors() {
-            let mut out = Diagnostics::from(
-                Diagnostic::error(
-                    Code::NotSimulable,
-                    "the network is not valid, so it cannot be model-checked",
-                )
-                .with_help("fix the errors below (from `Network::validate`)"),
-            );
-            out.extend(v.into_iter().filter(Diagnostic::is_error));
-            return Err(out);
-        }
-        let mut errors = Diagnostics::new();
-        let nclocks = net.clocks().len();
-        let mut lower = vec![-1i32; nclocks];
-        let mut upper = vec![-1i32; nclocks];
-        let mut extrapolate = true;
-        let mut edge_atoms = Vec::new();
-        let mut inv_atoms = Vec::new();
-        let mut double_update = Vec::new();
-        let mut edge_clocks: Vec<Vec<ClockConstraint>> = Vec::new();
-
-        // Atoms, LU constants and the double check, in the Model's global order.
-        let mut lu = |c: &ClockConstraint,
-                      errors: &mut Diagnostics,
-                      path: &dyn Fn() -> ModelPath|
-         -> Option<SAtom> {
-            if reads_double(&c.bound, net) {
-                errors.push(not_symbolic(
-                    format!(
-                        "the clock constraint `{}` compares a clock with a double",
-                        c.to_uppaal(net)
-                    ),
-                    path(),
-                ));
-                return None;
-            }
-            let bound = match fold(&c.bound, net) {
-                Some(Value::Int(i)) if i.abs() < MAX_CONSTANT => SNum::Const(i as i32),
-                Some(_) => {
-                    errors.push(not_symbolic(
-                        format!(
-                            "the clock constraint `{}` has a constant beyond ±2^28",
-                            c.to_uppaal(net)
-                        ),
-                        path(),
-                    ));
-                    return None;
-                }
-                None => SNum::Expr(c.bound.clone()),
-            };
-            let (lo, hi) = match &bound {
-                SNum::Const(v) => (i64::from(*v), i64::from(*v)),
-                SNum::Expr(e) => {
-                    interval(e, net).unwrap_or((-(MAX_CONSTANT - 1), MAX_CONSTANT - 1))
-                }
-            };
-            let clamp = |x: i64| x.clamp(-1, MAX_CONSTANT - 1) as i32;
-            match (c.lhs, c.rhs) {
-                (Some(x), None) => {
-                    let u = &mut upper[x.index()];
-                    *u = (*u).max(clamp(hi));
-                }
-                (None, Some(y)) => {
-                    let l = &mut lower[y.index()];
-                    *l = (*l).max(clamp(-lo));
-                }
-                (Some(_), Some(_)) => extrapolate = false,
-                (None, None) => {}
-            }
-            Some(SAtom {
-                lhs: c.lhs.map(|x| x.0),
-                rhs: c.rhs.map(|x| x.0),
-                strict: c.strict,
-                bound,
-            })
-        };
-
-        for a in net.automata() {
-            let path = || ModelPath::root().field(format!("automaton `{}`", a.name()));
-            for (ei, e) in a.edges().iter().enumerate() {
-                let epath = || path().field(format!("edge {ei}"));
-                let mut atoms = Vec::new();
-                let mut cs = Vec::new();
-                if let Some(g) = &e.guard
-                    && let Ok(parts) = split_guard(g, net)
-                {
-                    if parts.data.as_ref().is_some_and(|d| reads_double(d, net)) {
-                        errors.push(not_symbolic(
-                            format!("the guard `{}` reads a double", g.to_uppaal(net)),
-                            epath(),
-                        ));
-                    }
-                    for c in &parts.clocks {
-                        if let Some(at) = lu(c, &mut errors, &epath) {
-                            atoms.push(at);
-                        }
-                    }
-                    cs = parts.clocks;
-                }
-                if let Some(ix) = e.sync.as_ref().and_then(|s| s.index.as_ref())
-                    && reads_double(ix, net)
-                {
-                    errors.push(not_symbolic(
-                        "a channel index reads a double".to_owned(),
-                        epath(),
-                    ));
-                }
-                let mut dbl = Vec::with_capacity(e.updates.len());
-                for u in &e.updates {
-                    let (writes_double, value) = match u {
-                        Update::Assign { target, value } => (
-                            net.var_decl(target.var())
-                                .is_some_and(|d| matches!(d.kind, VarKind::Double { .. })),
-                            value,
-                        ),
-                        Update::Reset { value, .. } => (false, value),
-                    };
-                    dbl.push(writes_double);
-                    if !writes_double && reads_double(value, net) {
-                        errors.push(not_symbolic(
-                            format!(
-                                "the update `{}` reads a double",
-                                plp_core::ir::updates_to_uppaal(std::slice::from_ref(u), net)
-                            ),
-                            epath(),
-                        ));
-                    }
-                }
-                edge_atoms.push(atoms.into_boxed_slice());
-                edge_clocks.push(cs);
-                double_update.push(dbl.into_boxed_slice());
-            }
-            for l in a.locations() {
-                let lpath = || path().field(format!("location `{}`", l.name()));
-                let mut atoms = Vec::new();
-                if let Some(i) = &l.invariant
-                    && let Ok(bs) = invariant_bounds(i, net)
-                {
-                    for c in &bs {
-                        if let Some(at) = lu(c, &mut errors, &lpath) {
-                            atoms.push(at);
-                        }
-                    }
-                }
-                inv_atoms.push(atoms.into_boxed_slice());
-            }
-        }
-        for &(c, l, u) in pred_clocks {
-            if let Some(x) = lower.get_mut(c as usize) {
-                *x = (*x).max(l);
-            }
-            if let Some(x) = upper.get_mut(c as usize) {
-                *x = (*x).max(u);
-            }
-        }
-        for d in net.vars() {
-            if let VarKind::Int { lo, hi, .. } | VarKind::IntArray { lo, hi, .. } = d.kind
-                && (lo < i64::from(i32::MIN) || hi > i64::from(i32::MAX))
-            {
-                errors.push(not_symbolic(
-                    format!("variable `{}` has a range beyond 32-bit integers", d.name()),
-                    ModelPath::root().field(format!("variable `{}`", d.name())),
-                ));
-            }
-        }
-        if errors.has_errors() {
-            return Err(errors);
-        }
+        require_valid(net, "model-checked")?;
+        let scan = Scan::run(net, pred_clocks)?;
         let model = SimNetwork::compile(net)?;
-        let nlocs = model.locs.len();
         let n_aut = net.automata().len();
         let n_ints = model.layout.int_store_len();
-        let _ = SlotKind::Int;
 
         // Owned clocks and the always-active ones.
         let by_owner = net.clocks_by_owner();
@@ -389,115 +576,8 @@ impl<'n> System<'n> {
                 *a = true;
             }
         }
-
-        // Receivers per location, and big channels.
-        let nchan = model.recv.len();
-        let mut big_channel = vec![false; nchan];
-        let mut recv_lists: Vec<Vec<RecvEntry>> = vec![Vec::new(); nlocs];
-        for (c, rs) in model.recv.iter().enumerate() {
-            big_channel[c] = rs.len() > BIG_CHANNEL;
-            for r in rs {
-                if let Some(l) = recv_lists.get_mut(r.loc as usize) {
-                    l.push((to_u32(c), r.elem, r.edges.clone()));
-                }
-            }
-        }
-        let mut interesting: Vec<bool> = model.locs.iter().map(|l| !l.idle).collect();
-        for (gl, l) in recv_lists.iter().enumerate() {
-            if l.iter().any(|(c, _, _)| big_channel[*c as usize]) {
-                interesting[gl] = true;
-            }
-        }
-        let recv_at: Vec<Box<[RecvEntry]>> =
-            recv_lists.into_iter().map(Vec::into_boxed_slice).collect();
-
-        // Live clocks per location: a backwards fix-point per automaton.
-        let mut live: Vec<Box<[u32]>> = vec![Box::default(); nlocs];
-        let mut edge_base = 0usize;
-        let mut bp_base = 0usize;
-        for (ai, a) in net.automata().iter().enumerate() {
-            let mine = &owned[ai];
-            let loc_base = model.auts.get(ai).map_or(0, |x| x.loc_base as usize);
-            let nl = a.locations().len();
-            let nb = a.branchpoints().len();
-            if mine.is_empty() || mine.len() > 64 {
-                // No clocks, or too many to track: all of them stay active.
-                if mine.len() > 64 {
-                    for &c in mine.iter() {
-                        always[c as usize] = true;
-                    }
-                }
-                edge_base += a.edges().len();
-                bp_base += nb;
-                continue;
-            }
-            let bit = |c: u32| mine.binary_search(&c).ok().map(|i| 1u64 << i);
-            let mask_of_atoms = |atoms: &[SAtom]| {
-                atoms
-                    .iter()
-                    .flat_map(|x| [x.lhs, x.rhs])
-                    .flatten()
-                    .filter_map(bit)
-                    .fold(0u64, |m, b| m | b)
-            };
-            // node index: locations 0..nl, branchpoints nl..nl+nb
-            let mut val = vec![0u64; nl + nb];
-            for (li, v) in val.iter_mut().take(nl).enumerate() {
-                *v = inv_atoms.get(loc_base + li).map_or(0, |x| mask_of_atoms(x));
-            }
-            let node_ix = |n: Node| match n {
-                Node::Location(l) => l.index(),
-                Node::Branchpoint(b) => nl + b.index(),
-            };
-            let edges: Vec<(usize, usize, u64, u64)> = a
-                .edges()
-                .iter()
-                .enumerate()
-                .map(|(ei, e)| {
-                    let reads = edge_atoms
-                        .get(edge_base + ei)
-                        .map_or(0, |x| mask_of_atoms(x));
-                    let resets = e
-                        .updates
-                        .iter()
-                        .filter_map(|u| match u {
-                            Update::Reset { clock, .. } => bit(clock.0),
-                            Update::Assign { .. } => None,
-                        })
-                        .fold(0u64, |m, b| m | b);
-                    (node_ix(e.source), node_ix(e.target), reads, resets)
-                })
-                .collect();
-            loop {
-                let mut changed = false;
-                for &(s, t, reads, resets) in &edges {
-                    let (Some(&vt), Some(&vs)) = (val.get(t), val.get(s)) else {
-                        continue;
-                    };
-                    let add = reads | (vt & !resets);
-                    if vs | add != vs {
-                        val[s] = vs | add;
-                        changed = true;
-                    }
-                }
-                if !changed {
-                    break;
-                }
-            }
-            for li in 0..nl {
-                let m = val[li];
-                live[loc_base + li] = mine
-                    .iter()
-                    .enumerate()
-                    .filter(|(i, _)| m >> i & 1 == 1)
-                    .map(|(_, c)| *c)
-                    .collect();
-            }
-            edge_base += a.edges().len();
-            bp_base += nb;
-        }
-        let _ = bp_base;
-        let _ = Target::Loc(0);
+        let (recv_at, big_channel, interesting) = receiver_tables(&model);
+        let live = live_clocks(net, &model, &owned, &scan, &mut always);
         let consts = net.constants().iter().map(|c| c.value).collect();
         Ok(System {
             net,
@@ -505,18 +585,18 @@ impl<'n> System<'n> {
             n_aut,
             n_ints,
             consts,
-            edge_atoms,
-            inv_atoms,
+            edge_atoms: scan.edge_atoms,
+            inv_atoms: scan.inv_atoms,
             interesting,
             live,
             recv_at,
             big_channel,
             owned,
             always,
-            lower,
-            upper,
-            extrapolate,
-            double_update,
+            lower: scan.lower,
+            upper: scan.upper,
+            extrapolate: scan.extrapolate,
+            double_update: scan.double_update,
         })
     }
 
