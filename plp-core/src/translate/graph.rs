@@ -5,7 +5,7 @@ use crate::hash::{HashMap, HashSet};
 use rayon::prelude::*;
 
 use super::emit::{AutomatonBuilder, EdgeSpec, all, and, any, not};
-use super::names::{Claim, bucket_order, joined};
+use super::names::{Claim, NameAllocator, bucket_order, joined};
 use super::node_locations::NodeLocation;
 use super::{Ctx, Shared, build_sharing_alike, status};
 use crate::decimal::Decimal;
@@ -15,7 +15,7 @@ use crate::ir::{
     self, Automaton, AutomatonId, ChannelId, ClockId, Expr, Location, Node as IrNode, Origin, Sync,
     Update, VarId, VarKind, VarOrigin,
 };
-use crate::model::{ControlGraph, Join, Node, NodeKind};
+use crate::model::{CondBranch, ControlGraph, Join, Node, NodeKind, ProbBranch};
 
 /// Where the next edge of a node's work starts.
 struct Cursor {
@@ -154,8 +154,54 @@ pub(super) fn build_node_automata(
 #[inline(never)]
 fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize) -> GraphInfo<'g> {
     let count = g.nodes.len();
-    let alloc = &cx.alloc;
-    let (index, mut claims) = rayon::join(
+    let (index, claims) = node_index_and_claims(&cx.alloc, g);
+    let first_aut = *next_id;
+    *next_id += count;
+    let auts = claim_node_names(cx, g, claims, first_aut);
+    let edges = resolve_successors(cx, g, &index);
+    let first_var = cx.net.vars().len();
+    let mut vars = declare_flags(cx, g, &auts, &edges);
+    let mut incoming = vec![Vec::new(); count];
+    let mut outgoing = vec![Vec::new(); count];
+    for (e, &(i, j)) in edges.iter().enumerate() {
+        let flag = VarId::from_index(first_var + e);
+        incoming[j].push(flag);
+        outgoing[i].push(flag);
+    }
+    let (channels, go, clocks, clock) = declare_go_and_clocks(cx, g, &auts, &incoming);
+    let busy = declare_busy(cx, g, &index, first_var, &mut vars);
+    let tries = declare_tries(cx, g, &auts, first_var, &mut vars);
+    cx.net.extend_globals(vars, clocks, channels);
+    if !index.contains_key(g.root.as_str()) {
+        cx.error(
+            Diagnostic::error(
+                Code::MissingRoot,
+                format!("the root `{}` is not a node", g.root),
+            )
+            .at(ModelPath::graph(&g.name))
+            .with_help("name one of the graph's nodes as root"),
+        );
+    }
+    GraphInfo {
+        index,
+        auts,
+        incoming,
+        outgoing,
+        go,
+        clock,
+        tries,
+        busy,
+    }
+}
+
+/// The graph's node name → position index, and a prepared name claim per
+/// node, made in parallel.
+fn node_index_and_claims<'g>(
+    alloc: &NameAllocator,
+    g: &'g ControlGraph,
+) -> (HashMap<&'g str, usize>, Vec<Claim>) {
+    let count = g.nodes.len();
+    rayon::join(
         || {
             // Entered in bucket order; a name given twice keeps its last
             // position, as when collecting.
@@ -175,14 +221,20 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
                 .map(|n| alloc.prepare(n.name.as_str()))
                 .collect::<Vec<Claim>>()
         },
-    );
-    let first_aut = *next_id;
-    *next_id += count;
-    let auts: Vec<(String, AutomatonId)> = cx.alloc.claim_all_with(
+    )
+}
+
+/// Claims the node automata's names (a node named like a PLP or an earlier
+/// node is prefixed with its graph's name), numbered from `first_aut`.
+fn claim_node_names(
+    cx: &mut Ctx<'_>,
+    g: &ControlGraph,
+    mut claims: Vec<Claim>,
+    first_aut: usize,
+) -> Vec<(String, AutomatonId)> {
+    cx.alloc.claim_all_with(
         &mut claims,
         |alloc, k, c| {
-            // A node named like a PLP or an earlier node is prefixed with
-            // its graph's name.
             let n = &g.nodes[k];
             if alloc.is_taken(&n.name) {
                 *c = alloc.prepare(joined(&[&g.name, "_", &n.name]));
@@ -196,15 +248,21 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
                 .map(|(k, c)| (c.take_name(), AutomatonId::from_index(first_aut + k)))
                 .collect()
         },
-    );
-    // The flags, in node and successor order; unknown successors are
-    // reported in that order.
+    )
+}
+
+/// The graph's edges `(node, successor)` as positions, in node and
+/// successor order; unknown successors are reported in that order.
+fn resolve_successors(
+    cx: &mut Ctx<'_>,
+    g: &ControlGraph,
+    index: &HashMap<&str, usize>,
+) -> Vec<(usize, usize)> {
     let resolved: Vec<Result<(usize, usize), Diagnostic>> = g
         .nodes
         .par_iter()
         .enumerate()
         .flat_map_iter(|(i, n)| {
-            let index = &index;
             n.successors().into_iter().map(move |s| match index.get(s) {
                 Some(&j) => Ok((i, j)),
                 None => Err(
@@ -222,18 +280,26 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
             Err(d) => cx.error(d),
         }
     }
-    let first_var = cx.net.vars().len();
-    let first_channel = cx.net.channels().len();
-    let first_clock = cx.net.clocks().len();
+    edges
+}
+
+/// The flags of the graph's edges, `<node>_to_<successor>`, in edge order
+/// (not declared yet).
+fn declare_flags(
+    cx: &mut Ctx<'_>,
+    g: &ControlGraph,
+    auts: &[(String, AutomatonId)],
+    edges: &[(usize, usize)],
+) -> Vec<ir::VarDecl> {
     let alloc = &cx.alloc;
     let mut flag_claims: Vec<Claim> = edges
         .par_iter()
         .map(|&(i, j)| alloc.prepare(joined(&[&auts[i].0, "_to_", &auts[j].0])))
         .collect();
-    let mut vars: Vec<ir::VarDecl> = cx.alloc.claim_all(&mut flag_claims, |claims| {
+    cx.alloc.claim_all(&mut flag_claims, |claims| {
         claims
             .par_iter_mut()
-            .zip(&edges)
+            .zip(edges)
             .map(|(c, &(i, _))| {
                 ir::VarDecl::new(c.take_name(), VarKind::Bool { init: false }).with_origin(
                     VarOrigin::ControlFlow {
@@ -243,20 +309,30 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
                 )
             })
             .collect()
-    });
-    let mut incoming = vec![Vec::new(); count];
-    let mut outgoing = vec![Vec::new(); count];
-    for (e, &(i, j)) in edges.iter().enumerate() {
-        let flag = VarId::from_index(first_var + e);
-        incoming[j].push(flag);
-        outgoing[i].push(flag);
-    }
-    // `go` channels of the nodes with predecessors, then clocks of the
-    // nodes that wait.
+    })
+}
+
+/// The `go` channels of the nodes with predecessors, then the clocks of the
+/// nodes that wait (not declared yet), each with its id per node.
+#[allow(clippy::type_complexity)]
+fn declare_go_and_clocks(
+    cx: &mut Ctx<'_>,
+    g: &ControlGraph,
+    auts: &[(String, AutomatonId)],
+    incoming: &[Vec<VarId>],
+) -> (
+    Vec<ir::ChannelDecl>,
+    Vec<Option<ChannelId>>,
+    Vec<ir::ClockDecl>,
+    Vec<Option<ClockId>>,
+) {
+    let count = g.nodes.len();
+    let first_channel = cx.net.channels().len();
+    let first_clock = cx.net.clocks().len();
     let alloc = &cx.alloc;
     let go_claims: Vec<(usize, Claim)> = incoming
         .par_iter()
-        .zip(&auts)
+        .zip(auts)
         .enumerate()
         .filter(|(_, (inc, _))| !inc.is_empty())
         .map(|(k, (_, (name, _)))| (k, alloc.prepare(joined(&["go_", name]))))
@@ -264,7 +340,7 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
     let clock_claims: Vec<(usize, Claim)> = g
         .nodes
         .par_iter()
-        .zip(&auts)
+        .zip(auts)
         .enumerate()
         .filter(|(_, (n, _))| waits(n))
         .map(|(k, (_, (name, _)))| (k, alloc.prepare(joined(&[name, "_t"]))))
@@ -296,6 +372,18 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
     for (c, &k) in clock_at.iter().enumerate() {
         clock[k] = Some(ClockId::from_index(first_clock + c));
     }
+    (channels, go, clocks, clock)
+}
+
+/// Appends the graph's busy counter `<graph>_busy` (its active nodes: 1 at
+/// first if the root is a node) to `vars`, numbered from `first_var`.
+fn declare_busy(
+    cx: &mut Ctx<'_>,
+    g: &ControlGraph,
+    index: &HashMap<&str, usize>,
+    first_var: usize,
+    vars: &mut Vec<ir::VarDecl>,
+) -> VarId {
     let busy_name = cx.alloc.claim(joined(&[&g.name, "_busy"]));
     let busy = VarId::from_index(first_var + vars.len());
     vars.push(
@@ -303,7 +391,7 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
             busy_name,
             VarKind::Int {
                 lo: 0,
-                hi: i64::try_from(count)
+                hi: i64::try_from(g.nodes.len())
                     .unwrap_or(i64::from(i32::MAX))
                     .min(i64::from(i32::MAX)),
                 init: i64::from(index.contains_key(g.root.as_str())),
@@ -314,8 +402,19 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
             g.name
         ))),
     );
-    // Then the attempt counters of the nodes whose runs retry.
-    let mut tries = vec![None; count];
+    busy
+}
+
+/// Appends the attempt counters `<node>_tries` of the nodes whose runs retry
+/// to `vars`, numbered from `first_var`; their ids per node.
+fn declare_tries(
+    cx: &mut Ctx<'_>,
+    g: &ControlGraph,
+    auts: &[(String, AutomatonId)],
+    first_var: usize,
+    vars: &mut Vec<ir::VarDecl>,
+) -> Vec<Option<VarId>> {
+    let mut tries = vec![None; g.nodes.len()];
     for (k, n) in g.nodes.iter().enumerate() {
         if let Some(most) = max_retry(n) {
             let name = cx.alloc.claim(joined(&[&auts[k].0, "_tries"]));
@@ -336,27 +435,7 @@ fn declare_graph<'g>(cx: &mut Ctx<'_>, g: &'g ControlGraph, next_id: &mut usize)
             );
         }
     }
-    cx.net.extend_globals(vars, clocks, channels);
-    if !index.contains_key(g.root.as_str()) {
-        cx.error(
-            Diagnostic::error(
-                Code::MissingRoot,
-                format!("the root `{}` is not a node", g.root),
-            )
-            .at(ModelPath::graph(&g.name))
-            .with_help("name one of the graph's nodes as root"),
-        );
-    }
-    GraphInfo {
-        index,
-        auts,
-        incoming,
-        outgoing,
-        go,
-        clock,
-        tries,
-        busy,
-    }
+    tries
 }
 
 fn join_guard(join: Join, flags: &[VarId]) -> Expr {
@@ -915,6 +994,8 @@ impl NodeCx<'_, '_, '_> {
     }
 }
 
+/// The automaton of node `k` of graph `g`: its frame (idle, started,
+/// finished), its updates and wait, then the work of its kind.
 fn translate_node(
     cx: &Shared<'_>,
     watched: &HashSet<VarId>,
@@ -948,44 +1029,7 @@ fn translate_node(
     {
         nc.b.aut.reserve(2 * runs.len() + 8, 3 * runs.len() + 8);
     }
-    let is_root = n.name == g.root;
-    let incoming = &info.incoming[k];
-    let join = join_guard(n.join, incoming);
-    let idle =
-        nc.b.loc(Location::normal(NodeLocation::Idle.name()), "idle");
-    let start =
-        nc.b.loc(Location::committed(NodeLocation::Start.name()), "started");
-    let done =
-        nc.b.loc(Location::committed(NodeLocation::Done.name()), "finished");
-    nc.b.aut.set_initial(if is_root { start } else { idle });
-    let busy = info.busy;
-    if let Some(go) = info.go[k] {
-        let mut u = clear(incoming);
-        u.push(Update::assign(busy, Expr::var(busy) + Expr::Int(1)));
-        nc.b.edge(
-            idle,
-            start,
-            EdgeSpec::guard(join.clone())
-                .with_sync(Sync::recv(go))
-                .with_updates(u),
-        );
-        nc.b.edge(
-            done,
-            start,
-            EdgeSpec::guard(join.clone()).with_updates(clear(incoming)),
-        );
-    }
-    nc.b.edge(
-        done,
-        idle,
-        EdgeSpec::guard(if incoming.is_empty() {
-            Expr::Bool(true)
-        } else {
-            not(join)
-        })
-        .with_updates([Update::assign(busy, Expr::var(busy) - Expr::Int(1))]),
-    );
-
+    let (start, done) = nc.frame(info, k, n.join, n.name == g.root);
     let path = nc.path.clone();
     let updates = nc.assignments(&n.updates, None, &path.clone().field("updates"));
     let mut cur = Cursor {
@@ -1003,9 +1047,6 @@ fn translate_node(
             &path.clone().field("wait"),
         );
     }
-    let flags = &info.outgoing[k];
-    // A hash look-up: a linear search here made large graphs quadratic.
-    let succ_index = |name: &str| info.index.get(name).copied();
     match &n.kind {
         NodeKind::Launcher { runs, next } => {
             nc.runs(
@@ -1026,115 +1067,9 @@ fn translate_node(
             let ends = (next.as_deref(), on_failure.as_deref());
             nc.runs(info, k, cur, done, runs, RunOrder::Fallback, ends);
         }
-        NodeKind::Probabilistic { branches } => {
-            let scale = Decimal::common_scale(branches.iter().map(|b| b.probability));
-            let bp = nc.b.branchpoint("choose branch");
-            nc.b.edge(
-                cur.at,
-                bp,
-                EdgeSpec::guard(cur.guard).with_updates(cur.updates),
-            );
-            let mut flag_iter = flags.iter();
-            for (bi, br) in branches.iter().enumerate() {
-                let bpath = path.clone().field("branches").index(bi);
-                let w = br.probability.scaled_to(scale).unwrap_or(0).max(0);
-                let w = u64::try_from(nc.cx.int32(&mut nc.diags, w, "a branch weight", &bpath))
-                    .unwrap_or(0);
-                let mut u = nc.assignments(&br.updates, None, &bpath.clone().field("updates"));
-                let target = br.target.as_deref().and_then(succ_index);
-                let flag = if target.is_some() {
-                    flag_iter.next()
-                } else {
-                    None
-                };
-                if w == 0 {
-                    continue;
-                }
-                match (target, flag) {
-                    (Some(j), Some(f)) => {
-                        u.push(Update::assign(*f, Expr::Bool(true)));
-                        let bl = nc.b.loc(
-                            Location::committed(NodeLocation::Branch(bi).name()),
-                            "branch taken",
-                        );
-                        nc.b.edge(bp, bl, EdgeSpec::updates(u).with_weight(w));
-                        match info.go[j] {
-                            Some(go) => nc.b.edge(bl, done, EdgeSpec::sync(Sync::send(go))),
-                            None => nc.b.edge(bl, done, EdgeSpec::default()),
-                        }
-                    }
-                    _ => nc.b.edge(bp, done, EdgeSpec::updates(u).with_weight(w)),
-                }
-            }
-        }
-        NodeKind::Conditional { branches } => {
-            let mut guards = Vec::new();
-            let mut flag_iter = flags.iter();
-            for (bi, br) in branches.iter().enumerate() {
-                let bpath = path.clone().field("branches").index(bi);
-                let c = nc.cx.condition(
-                    &mut nc.diags,
-                    &br.condition,
-                    None,
-                    &bpath.clone().field("condition"),
-                );
-                guards.push(c.clone());
-                let mut u = cur.updates.clone();
-                u.extend(nc.assignments(&br.updates, None, &bpath.clone().field("updates")));
-                let target = br.target.as_deref().and_then(succ_index);
-                let flag = if target.is_some() {
-                    flag_iter.next()
-                } else {
-                    None
-                };
-                let guard = and(cur.guard.clone(), c);
-                match (target, flag) {
-                    (Some(j), Some(f)) => {
-                        u.push(Update::assign(*f, Expr::Bool(true)));
-                        let bl = nc.b.loc(
-                            Location::committed(NodeLocation::Branch(bi).name()),
-                            "branch taken",
-                        );
-                        nc.b.edge(cur.at, bl, EdgeSpec::guard(guard).with_updates(u));
-                        match info.go[j] {
-                            Some(go) => nc.b.edge(bl, done, EdgeSpec::sync(Sync::send(go))),
-                            None => nc.b.edge(bl, done, EdgeSpec::default()),
-                        }
-                    }
-                    _ => {
-                        nc.b.edge(cur.at, done, EdgeSpec::guard(guard).with_updates(u))
-                    }
-                }
-            }
-            let none = and(cur.guard.clone(), not(any(guards)));
-            if none != Expr::Bool(false) {
-                let trap =
-                    nc.b.loc(Location::normal(NodeLocation::NoBranch.name()), "trap");
-                nc.b.edge(cur.at, trap, EdgeSpec::guard(none));
-            }
-        }
-        NodeKind::Concurrent { targets } => {
-            let mut u = cur.updates;
-            let mut signals = Vec::new();
-            for (t, f) in targets.iter().filter_map(|t| succ_index(t)).zip(flags) {
-                u.push(Update::assign(*f, Expr::Bool(true)));
-                signals.push(t);
-            }
-            // Set every flag at once, then signal the successors one by one.
-            let mut at = cur.at;
-            let mut spec = EdgeSpec::guard(cur.guard).with_updates(u);
-            for (si, j) in signals.iter().enumerate() {
-                let Some(go) = info.go[*j] else { continue };
-                let fork = nc.b.loc(
-                    Location::committed(NodeLocation::Fork(si).name()),
-                    "starting successors",
-                );
-                nc.b.edge(at, fork, spec);
-                at = fork.into();
-                spec = EdgeSpec::sync(Sync::send(go));
-            }
-            nc.b.edge(at, done, spec);
-        }
+        NodeKind::Probabilistic { branches } => nc.probabilistic(info, k, cur, done, branches),
+        NodeKind::Conditional { branches } => nc.conditional(info, k, cur, done, branches),
+        NodeKind::Concurrent { targets } => nc.concurrent(info, k, cur, done, targets),
     }
     let aut = nc.b.finish();
     debug_assert!(
@@ -1142,4 +1077,216 @@ fn translate_node(
         "a node location outside the vocabulary of `node_locations`"
     );
     (aut, nc.diags)
+}
+
+/// A branch's successor: its position in the graph and the flag of the
+/// edge to it, taken from `flags` (in successor order) if it has a target.
+fn branch_successor<'f>(
+    info: &GraphInfo<'_>,
+    target: Option<&str>,
+    flags: &mut std::slice::Iter<'f, VarId>,
+) -> Option<(usize, &'f VarId)> {
+    // A hash look-up: a linear search here made large graphs quadratic.
+    let target = target.and_then(|name| info.index.get(name).copied());
+    let flag = if target.is_some() { flags.next() } else { None };
+    target.zip(flag)
+}
+
+impl NodeCx<'_, '_, '_> {
+    /// The frame of node `k`: its idle, started and finished locations (the
+    /// root starts started), the edges from idle (on `go`) and finished to
+    /// started when the `join` of its incoming flags holds, and from finished
+    /// to idle otherwise; `(started, finished)`.
+    fn frame(
+        &mut self,
+        info: &GraphInfo<'_>,
+        k: usize,
+        join: Join,
+        is_root: bool,
+    ) -> (ir::LocationId, ir::LocationId) {
+        let incoming = &info.incoming[k];
+        let join = join_guard(join, incoming);
+        let idle = self
+            .b
+            .loc(Location::normal(NodeLocation::Idle.name()), "idle");
+        let start = self
+            .b
+            .loc(Location::committed(NodeLocation::Start.name()), "started");
+        let done = self
+            .b
+            .loc(Location::committed(NodeLocation::Done.name()), "finished");
+        self.b.aut.set_initial(if is_root { start } else { idle });
+        let busy = info.busy;
+        if let Some(go) = info.go[k] {
+            let mut u = clear(incoming);
+            u.push(Update::assign(busy, Expr::var(busy) + Expr::Int(1)));
+            self.b.edge(
+                idle,
+                start,
+                EdgeSpec::guard(join.clone())
+                    .with_sync(Sync::recv(go))
+                    .with_updates(u),
+            );
+            self.b.edge(
+                done,
+                start,
+                EdgeSpec::guard(join.clone()).with_updates(clear(incoming)),
+            );
+        }
+        self.b.edge(
+            done,
+            idle,
+            EdgeSpec::guard(if incoming.is_empty() {
+                Expr::Bool(true)
+            } else {
+                not(join)
+            })
+            .with_updates([Update::assign(busy, Expr::var(busy) - Expr::Int(1))]),
+        );
+        (start, done)
+    }
+
+    /// The edge of branch `bi` from `from`, made by `spec` from the updates
+    /// `u`: to `done` if it has no successor, else setting the successor's
+    /// flag, into a committed location from which the successor's `go` is
+    /// sent on the way to `done`.
+    #[allow(clippy::too_many_arguments)]
+    fn branch_edge(
+        &mut self,
+        info: &GraphInfo<'_>,
+        bi: usize,
+        from: IrNode,
+        done: ir::LocationId,
+        succ: Option<(usize, &VarId)>,
+        mut u: Vec<Update>,
+        spec: impl FnOnce(Vec<Update>) -> EdgeSpec,
+    ) {
+        match succ {
+            Some((j, f)) => {
+                u.push(Update::assign(*f, Expr::Bool(true)));
+                let bl = self.b.loc(
+                    Location::committed(NodeLocation::Branch(bi).name()),
+                    "branch taken",
+                );
+                self.b.edge(from, bl, spec(u));
+                match info.go[j] {
+                    Some(go) => self.b.edge(bl, done, EdgeSpec::sync(Sync::send(go))),
+                    None => self.b.edge(bl, done, EdgeSpec::default()),
+                }
+            }
+            None => self.b.edge(from, done, spec(u)),
+        }
+    }
+
+    /// A probabilistic node's work from `cur`: a branchpoint with an edge per
+    /// branch of positive weight (weights at the branches' common scale).
+    fn probabilistic(
+        &mut self,
+        info: &GraphInfo<'_>,
+        k: usize,
+        cur: Cursor,
+        done: ir::LocationId,
+        branches: &[ProbBranch],
+    ) {
+        let path = self.path.clone();
+        let scale = Decimal::common_scale(branches.iter().map(|b| b.probability));
+        let bp = self.b.branchpoint("choose branch");
+        self.b.edge(
+            cur.at,
+            bp,
+            EdgeSpec::guard(cur.guard).with_updates(cur.updates),
+        );
+        let mut flag_iter = info.outgoing[k].iter();
+        for (bi, br) in branches.iter().enumerate() {
+            let bpath = path.clone().field("branches").index(bi);
+            let w = br.probability.scaled_to(scale).unwrap_or(0).max(0);
+            let w = u64::try_from(self.cx.int32(&mut self.diags, w, "a branch weight", &bpath))
+                .unwrap_or(0);
+            let u = self.assignments(&br.updates, None, &bpath.clone().field("updates"));
+            let succ = branch_successor(info, br.target.as_deref(), &mut flag_iter);
+            if w == 0 {
+                continue;
+            }
+            self.branch_edge(info, bi, bp.into(), done, succ, u, |u| {
+                EdgeSpec::updates(u).with_weight(w)
+            });
+        }
+    }
+
+    /// A conditional node's work from `cur`: an edge per branch guarded by its
+    /// condition, and a trap location where no condition holds.
+    fn conditional(
+        &mut self,
+        info: &GraphInfo<'_>,
+        k: usize,
+        cur: Cursor,
+        done: ir::LocationId,
+        branches: &[CondBranch],
+    ) {
+        let path = self.path.clone();
+        let mut guards = Vec::new();
+        let mut flag_iter = info.outgoing[k].iter();
+        for (bi, br) in branches.iter().enumerate() {
+            let bpath = path.clone().field("branches").index(bi);
+            let c = self.cx.condition(
+                &mut self.diags,
+                &br.condition,
+                None,
+                &bpath.clone().field("condition"),
+            );
+            guards.push(c.clone());
+            let mut u = cur.updates.clone();
+            u.extend(self.assignments(&br.updates, None, &bpath.clone().field("updates")));
+            let succ = branch_successor(info, br.target.as_deref(), &mut flag_iter);
+            let guard = and(cur.guard.clone(), c);
+            self.branch_edge(info, bi, cur.at, done, succ, u, |u| {
+                EdgeSpec::guard(guard).with_updates(u)
+            });
+        }
+        let none = and(cur.guard.clone(), not(any(guards)));
+        if none != Expr::Bool(false) {
+            let trap = self
+                .b
+                .loc(Location::normal(NodeLocation::NoBranch.name()), "trap");
+            self.b.edge(cur.at, trap, EdgeSpec::guard(none));
+        }
+    }
+
+    /// A concurrent node's work from `cur`: every successor's flag set at
+    /// once, then the successors signalled one by one through committed
+    /// locations.
+    fn concurrent(
+        &mut self,
+        info: &GraphInfo<'_>,
+        k: usize,
+        cur: Cursor,
+        done: ir::LocationId,
+        targets: &[String],
+    ) {
+        let mut u = cur.updates;
+        let mut signals = Vec::new();
+        // A hash look-up: a linear search here made large graphs quadratic.
+        let succ_index = |name: &str| info.index.get(name).copied();
+        for (t, f) in targets
+            .iter()
+            .filter_map(|t| succ_index(t))
+            .zip(&info.outgoing[k])
+        {
+            u.push(Update::assign(*f, Expr::Bool(true)));
+            signals.push(t);
+        }
+        let mut at = cur.at;
+        let mut spec = EdgeSpec::guard(cur.guard).with_updates(u);
+        for (si, j) in signals.iter().enumerate() {
+            let Some(go) = info.go[*j] else { continue };
+            let fork = self.b.loc(
+                Location::committed(NodeLocation::Fork(si).name()),
+                "starting successors",
+            );
+            self.b.edge(at, fork, spec);
+            at = fork.into();
+            spec = EdgeSpec::sync(Sync::send(go));
+        }
+        self.b.edge(at, done, spec);
+    }
 }
