@@ -991,11 +991,59 @@ impl<'s> Ctx<'s> {
     /// reserved with the PLPs'.
     #[inline(never)]
     fn declare_plps(&mut self, plps: &[Plp], room: (usize, usize, usize)) {
-        let system = self.system;
         let n = plps.len();
-        // The kinds and diagnostics of the parameters' variables (in order).
-        let params: Vec<(Vec<VarKind>, Diagnostics)> = plps
-            .par_iter()
+        let params = self.parameter_kinds(plps);
+        let mut claims = self.prepare_plp_names(plps);
+        self.alloc.reserve(claims.len());
+        self.reserve_plp_declarations(plps, room);
+        // Ids: per PLP one status variable and its parameters, one clock,
+        // two channels, its automaton at its index.
+        let mut first_var = Vec::with_capacity(n);
+        let mut next_var = self.net.vars().len();
+        for p in plps {
+            first_var.push(next_var);
+            next_var += 1 + p.parameters.len();
+        }
+        let first_clock = self.net.clocks().len();
+        let first_channel = self.net.channels().len();
+        let Ctx {
+            shared, net, alloc, ..
+        } = self;
+        let (infos, plp_index) = alloc.claim_all(&mut claims, |claims| {
+            let mut names = split_plp_claims(plps, claims);
+            let globals = PlpGlobalNames::take(&mut names, plps);
+            let infos = plp_infos(&mut names, plps, &first_var, first_clock, first_channel);
+            // The network's index and the PLP index are filled side by side.
+            let mut index = std::mem::take(&mut shared.plp_index);
+            index.reserve(n);
+            // Entered in the order of the map's buckets; names of several
+            // PLPs stay in PLP order, so the last one wins as before.
+            let order = bucket_order(plps.par_iter().map(|p| p.name.as_str()), index.capacity());
+            let ((), plp_index) = rayon::join(
+                || globals.declare(net, plps, &infos, &params),
+                || {
+                    for i in order {
+                        index.insert(plps[i].name.clone(), i);
+                    }
+                    index
+                },
+            );
+            (infos, plp_index)
+        });
+        self.plps.extend(infos);
+        self.plp_index = plp_index;
+        for (_, diags) in params {
+            self.diags.extend(diags);
+        }
+        self.declare_failed_channels(plps);
+        self.declare_running_count(plps);
+        self.declare_resources(plps);
+    }
+
+    /// The kinds and diagnostics of each PLP's parameters' variables (in
+    /// order), made in parallel.
+    fn parameter_kinds(&self, plps: &[Plp]) -> Vec<(Vec<VarKind>, Diagnostics)> {
+        plps.par_iter()
             .map(|p| {
                 let mut diags = Diagnostics::new();
                 if p.parameters.is_empty() {
@@ -1018,171 +1066,52 @@ impl<'s> Ctx<'s> {
                     .collect();
                 (kinds, diags)
             })
-            .collect();
-        let mut claims: Vec<Claim> = {
-            let alloc = &self.alloc;
-            plps.par_iter()
-                .flat_map_iter(|p| {
-                    [
-                        alloc.prepare(p.name.as_str()),
-                        alloc.prepare(joined(&[&p.name, "_status"])),
-                        alloc.prepare(joined(&[&p.name, "_t"])),
-                        alloc.prepare(joined(&["start_", &p.name])),
-                        alloc.prepare(joined(&["done_", &p.name])),
-                    ]
-                    .into_iter()
-                    .chain(
-                        p.parameters
-                            .iter()
-                            .map(move |q| alloc.prepare(joined(&[&p.name, "_", &q.name]))),
-                    )
-                })
-                .collect()
-        };
-        self.alloc.reserve(claims.len());
+            .collect()
+    }
+
+    /// The PLPs' name claims, prepared in parallel, in model order: per PLP
+    /// the automaton, `{p}_status`, `{p}_t`, `start_{p}`, `done_{p}`, then
+    /// `{p}_{param}` per parameter.
+    fn prepare_plp_names(&self, plps: &[Plp]) -> Vec<Claim> {
+        let alloc = &self.alloc;
+        plps.par_iter()
+            .flat_map_iter(|p| {
+                [
+                    alloc.prepare(p.name.as_str()),
+                    alloc.prepare(joined(&[&p.name, "_status"])),
+                    alloc.prepare(joined(&[&p.name, "_t"])),
+                    alloc.prepare(joined(&["start_", &p.name])),
+                    alloc.prepare(joined(&["done_", &p.name])),
+                ]
+                .into_iter()
+                .chain(
+                    p.parameters
+                        .iter()
+                        .map(move |q| alloc.prepare(joined(&[&p.name, "_", &q.name]))),
+                )
+            })
+            .collect()
+    }
+
+    /// Reserves the network's tables for the PLPs' globals, the others
+    /// declared with them and `room` more (variables, clocks, channels).
+    fn reserve_plp_declarations(&mut self, plps: &[Plp], room: (usize, usize, usize)) {
+        let n = plps.len();
         let parameters: usize = plps.iter().map(|p| p.parameters.len()).sum();
         // Besides: the running count and two counters per resource
         // (below), and the `changed` and `settle` channels.
-        let others = 1 + 2 * system.resources.len();
+        let others = 1 + 2 * self.system.resources.len();
         self.net.reserve_declarations(
             n + parameters + others + room.0,
             n + room.1,
             2 * n + 2 + room.2,
         );
-        // Ids: per PLP one status variable and its parameters, one clock,
-        // two channels, its automaton at its index.
-        let mut first_var = Vec::with_capacity(n);
-        let mut next_var = self.net.vars().len();
-        for p in plps {
-            first_var.push(next_var);
-            next_var += 1 + p.parameters.len();
-        }
-        let first_clock = self.net.clocks().len();
-        let first_channel = self.net.channels().len();
-        let Ctx {
-            shared, net, alloc, ..
-        } = self;
-        let (infos, plp_index) = alloc.claim_all(&mut claims, |claims| {
-            // Each PLP's names, apart.
-            let mut names: Vec<&mut [Claim]> = Vec::with_capacity(n);
-            let mut rest = claims;
-            for p in plps {
-                let (head, tail) = std::mem::take(&mut rest).split_at_mut(5 + p.parameters.len());
-                names.push(head);
-                rest = tail;
-            }
-            // The globals' names, moved out of the claims in declaration
-            // order: per PLP its status variable and parameters, its
-            // clock, its two channels. The declarations made of them are
-            // written straight into the network's tables (below).
-            let mut var_names: Vec<(String, usize, Option<usize>)> =
-                Vec::with_capacity(n + parameters);
-            let mut clock_names: Vec<String> = Vec::with_capacity(n);
-            let mut channel_names: Vec<String> = Vec::with_capacity(2 * n);
-            for (i, c) in names.iter_mut().enumerate() {
-                let (fixed, params) = c.split_at_mut(5);
-                var_names.push((fixed[1].take_name(), i, None));
-                var_names.extend(
-                    params
-                        .iter_mut()
-                        .enumerate()
-                        .map(|(k, c)| (c.take_name(), i, Some(k))),
-                );
-                clock_names.push(fixed[2].take_name());
-                channel_names.push(fixed[3].take_name());
-                channel_names.push(fixed[4].take_name());
-            }
-            let infos: Vec<PlpInfo> = names
-                .par_iter_mut()
-                .zip(plps)
-                .zip(&first_var)
-                .enumerate()
-                .map(|(i, ((c, p), &v))| PlpInfo {
-                    aut_name: c[0].take_name(),
-                    start: ChannelId::from_index(first_channel + 2 * i),
-                    done: ChannelId::from_index(first_channel + 2 * i + 1),
-                    failed: None,
-                    status: VarId::from_index(v),
-                    failures: p.failures(),
-                    clock: ClockId::from_index(first_clock + i),
-                    params: p
-                        .parameters
-                        .iter()
-                        .enumerate()
-                        .map(|(k, param)| {
-                            (
-                                param.name.clone(),
-                                ParamInfo {
-                                    var: VarId::from_index(v + 1 + k),
-                                    kind: kind_of(&param.ty),
-                                    ty: param.ty.clone(),
-                                    output: param.kind == ParameterKind::Output,
-                                },
-                            )
-                        })
-                        .collect(),
-                })
-                .collect();
-            // The network's index and the PLP index are filled side by side.
-            let mut index = std::mem::take(&mut shared.plp_index);
-            index.reserve(n);
-            // Entered in the order of the map's buckets; names of several
-            // PLPs stay in PLP order, so the last one wins as before.
-            let order = bucket_order(plps.par_iter().map(|p| p.name.as_str()), index.capacity());
-            let ((), plp_index) = rayon::join(
-                || {
-                    net.extend_globals_with(|vars, clocks, channels| {
-                        vars.par_extend(var_names.into_par_iter().map(|(name, i, param)| {
-                            let p = &plps[i];
-                            match param {
-                                None => ir::VarDecl::new(
-                                    name,
-                                    VarKind::Int {
-                                        lo: 0,
-                                        hi: status::failed(infos[i].failures.count() - 1),
-                                        init: status::IDLE,
-                                    },
-                                )
-                                .with_origin(VarOrigin::Running {
-                                    plp: p.name.clone(),
-                                }),
-                                Some(k) => ir::VarDecl::new(name, params[i].0[k].clone())
-                                    .with_origin(VarOrigin::PlpParameter {
-                                        plp: p.name.clone(),
-                                        param: p.parameters[k].name.clone(),
-                                    }),
-                            }
-                        }));
-                        clocks.par_extend(clock_names.into_par_iter().enumerate().map(
-                            |(i, name)| {
-                                let mut clock = ir::ClockDecl::new(name);
-                                clock.owner = Some(AutomatonId::from_index(i));
-                                clock
-                            },
-                        ));
-                        channels.par_extend(
-                            channel_names
-                                .into_par_iter()
-                                .map(|name| ir::ChannelDecl::new(name, None)),
-                        );
-                    });
-                },
-                || {
-                    for i in order {
-                        index.insert(plps[i].name.clone(), i);
-                    }
-                    index
-                },
-            );
-            (infos, plp_index)
-        });
-        self.plps.extend(infos);
-        self.plp_index = plp_index;
-        for (_, diags) in params {
-            self.diags.extend(diags);
-        }
-        // The PLPs that some run recovers from report their failures.
-        let recoverable = recoverable_plps(&system.graphs);
+    }
+
+    /// The PLPs that some run recovers from report their failures: a
+    /// `failed_{p}` channel each.
+    fn declare_failed_channels(&mut self, plps: &[Plp]) {
+        let recoverable = recoverable_plps(&self.system.graphs);
         if !recoverable.is_empty() {
             for (i, p) in plps.iter().enumerate() {
                 if recoverable.contains(p.name.as_str()) {
@@ -1191,6 +1120,11 @@ impl<'s> Ctx<'s> {
                 }
             }
         }
+    }
+
+    /// The count of running PLPs, `plps_running`, if some PLP excludes every
+    /// other while it runs.
+    fn declare_running_count(&mut self, plps: &[Plp]) {
         if plps.iter().any(|p| p.complete_mutex) {
             let n = self.alloc.claim("plps_running");
             let count = self.net.add_var(
@@ -1208,7 +1142,12 @@ impl<'s> Ctx<'s> {
             );
             self.running_count = Some(count);
         }
-        // Resources: a usage counter in units of the finest quantity.
+    }
+
+    /// Resources: per resource a usage counter and a counter of the use by
+    /// runs starting now, in units of the finest quantity.
+    fn declare_resources(&mut self, plps: &[Plp]) {
+        let system = self.system;
         self.resource_scales = resource_scales(&system.resources, plps);
         for r in &system.resources {
             let cap = r.capacity.unwrap_or(Decimal::ONE);
@@ -1394,6 +1333,151 @@ impl<'s> Ctx<'s> {
             warnings,
         }
     }
+}
+
+/// Each PLP's claims apart: its five fixed names, then its parameters'.
+fn split_plp_claims<'c>(plps: &[Plp], claims: &'c mut [Claim]) -> Vec<&'c mut [Claim]> {
+    let mut names: Vec<&mut [Claim]> = Vec::with_capacity(plps.len());
+    let mut rest = claims;
+    for p in plps {
+        let (head, tail) = std::mem::take(&mut rest).split_at_mut(5 + p.parameters.len());
+        names.push(head);
+        rest = tail;
+    }
+    names
+}
+
+/// The PLPs' globals' names, moved out of the claims in declaration order:
+/// per PLP its status variable and parameters, its clock, its two channels.
+struct PlpGlobalNames {
+    /// `(name, PLP, parameter)`: the status variable has no parameter.
+    vars: Vec<(String, usize, Option<usize>)>,
+    clocks: Vec<String>,
+    channels: Vec<String>,
+}
+
+impl PlpGlobalNames {
+    /// Moves the globals' names out of each PLP's claims `names`.
+    fn take(names: &mut [&mut [Claim]], plps: &[Plp]) -> PlpGlobalNames {
+        let n = plps.len();
+        let parameters: usize = plps.iter().map(|p| p.parameters.len()).sum();
+        let mut vars: Vec<(String, usize, Option<usize>)> = Vec::with_capacity(n + parameters);
+        let mut clocks: Vec<String> = Vec::with_capacity(n);
+        let mut channels: Vec<String> = Vec::with_capacity(2 * n);
+        for (i, c) in names.iter_mut().enumerate() {
+            let (fixed, params) = c.split_at_mut(5);
+            vars.push((fixed[1].take_name(), i, None));
+            vars.extend(
+                params
+                    .iter_mut()
+                    .enumerate()
+                    .map(|(k, c)| (c.take_name(), i, Some(k))),
+            );
+            clocks.push(fixed[2].take_name());
+            channels.push(fixed[3].take_name());
+            channels.push(fixed[4].take_name());
+        }
+        PlpGlobalNames {
+            vars,
+            clocks,
+            channels,
+        }
+    }
+
+    /// Writes the declarations made of the names straight into the network's
+    /// tables, in parallel: the status variables (ranging over the PLPs'
+    /// statuses) and parameters (of the kinds `params`), the clocks (owned
+    /// by their PLP's automaton), the channels.
+    fn declare(
+        self,
+        net: &mut Network,
+        plps: &[Plp],
+        infos: &[PlpInfo],
+        params: &[(Vec<VarKind>, Diagnostics)],
+    ) {
+        let PlpGlobalNames {
+            vars: var_names,
+            clocks: clock_names,
+            channels: channel_names,
+        } = self;
+        net.extend_globals_with(|vars, clocks, channels| {
+            vars.par_extend(var_names.into_par_iter().map(|(name, i, param)| {
+                let p = &plps[i];
+                match param {
+                    None => ir::VarDecl::new(
+                        name,
+                        VarKind::Int {
+                            lo: 0,
+                            hi: status::failed(infos[i].failures.count() - 1),
+                            init: status::IDLE,
+                        },
+                    )
+                    .with_origin(VarOrigin::Running {
+                        plp: p.name.clone(),
+                    }),
+                    Some(k) => ir::VarDecl::new(name, params[i].0[k].clone()).with_origin(
+                        VarOrigin::PlpParameter {
+                            plp: p.name.clone(),
+                            param: p.parameters[k].name.clone(),
+                        },
+                    ),
+                }
+            }));
+            clocks.par_extend(clock_names.into_par_iter().enumerate().map(|(i, name)| {
+                let mut clock = ir::ClockDecl::new(name);
+                clock.owner = Some(AutomatonId::from_index(i));
+                clock
+            }));
+            channels.par_extend(
+                channel_names
+                    .into_par_iter()
+                    .map(|name| ir::ChannelDecl::new(name, None)),
+            );
+        });
+    }
+}
+
+/// What translation knows about each PLP, its automaton's name moved out of
+/// its claims `names`; its variables from `first_var`, its clock and
+/// channels numbered from `first_clock` and `first_channel`.
+fn plp_infos(
+    names: &mut [&mut [Claim]],
+    plps: &[Plp],
+    first_var: &[usize],
+    first_clock: usize,
+    first_channel: usize,
+) -> Vec<PlpInfo> {
+    names
+        .par_iter_mut()
+        .zip(plps)
+        .zip(first_var)
+        .enumerate()
+        .map(|(i, ((c, p), &v))| PlpInfo {
+            aut_name: c[0].take_name(),
+            start: ChannelId::from_index(first_channel + 2 * i),
+            done: ChannelId::from_index(first_channel + 2 * i + 1),
+            failed: None,
+            status: VarId::from_index(v),
+            failures: p.failures(),
+            clock: ClockId::from_index(first_clock + i),
+            params: p
+                .parameters
+                .iter()
+                .enumerate()
+                .map(|(k, param)| {
+                    (
+                        param.name.clone(),
+                        ParamInfo {
+                            var: VarId::from_index(v + 1 + k),
+                            kind: kind_of(&param.ty),
+                            ty: param.ty.clone(),
+                            output: param.kind == ParameterKind::Output,
+                        },
+                    )
+                })
+                .collect(),
+        })
+        .collect()
 }
 
 /// A translation whose globals are all declared and whose PLP automata
