@@ -17,8 +17,8 @@ use crate::ir::{
     VarKind, VarOrigin,
 };
 use crate::model::{
-    ConcurrentModule, Distribution, FailureMode, Given, Initially, Plp, PlpBody, Termination,
-    VarType,
+    Achieve, ConcurrentModule, Detect, Distribution, FailureMode, Given, Initially, Maintain,
+    Observe, Plp, PlpBody, Termination, VarType,
 };
 
 /// One uniform-like window of a timed location.
@@ -41,6 +41,28 @@ struct Phase {
     entry_updates: Vec<Update>,
 }
 
+/// The locations and preconditions every kind of PLP shares.
+struct Frame {
+    /// Where a start leads.
+    start: LocationId,
+    /// The preconditions, all together.
+    pre: Expr,
+    /// Where the run's main work ends.
+    main_done: LocationId,
+    /// Where the run reports it is done.
+    end: LocationId,
+}
+
+/// A maintain PLP's termination timeouts.
+struct Timeouts {
+    /// The success timeouts, in ticks.
+    ok: Vec<i64>,
+    /// The failure timeouts, in ticks.
+    fail: Vec<i64>,
+    /// The failure termination trap, if there are failure conditions or
+    /// timeouts.
+    trap: Option<LocationId>,
+}
 /// A condition a run is judged by, and where it leads when it holds.
 #[derive(Clone)]
 struct Watcher {
@@ -882,15 +904,32 @@ impl PlpCx<'_, '_, '_> {
             .collect()
     }
 
+    /// Builds the PLP's automaton: its counters and resources, the frame
+    /// every kind shares (waiting, started, preconditions), the body of its
+    /// kind, then the reports of its failures.
     fn build(&mut self, info: &super::PlpInfo) {
         let plp = self.plp;
-        // Counters and resources.
+        self.counters_and_resources();
+        let frame = self.frame(info);
+        match &plp.body {
+            PlpBody::Achieve(a) => self.achieve(a, &frame, info),
+            PlpBody::Maintain(m) => self.maintain(m, &frame, info),
+            PlpBody::Observe(o) => self.observe(o, &frame, info),
+            PlpBody::Detect(d) => self.detect(d, &frame, info),
+        }
+        self.report_failures(info);
+    }
+
+    /// The start's status and running count updates, and the updates that
+    /// take, give back and judge each resource the PLP uses; an unknown
+    /// resource is reported.
+    fn counters_and_resources(&mut self) {
         self.start_updates.push(set(self.status, status::RUNNING));
         if let Some(c) = self.cx.running_count {
             self.start_updates.push(add(c, 1));
             self.release.push(add(c, -1));
         }
-        for req in &plp.resources {
+        for req in &self.plp.resources {
             match self.cx.resource_take(&req.resource, req.usage) {
                 Some((rv, q)) => {
                     self.take.push(add(rv.used, q));
@@ -908,7 +947,12 @@ impl PlpCx<'_, '_, '_> {
                 ),
             }
         }
+    }
 
+    /// The locations every kind of PLP has (waiting for a start, started,
+    /// run finished, reporting done) and the preconditions, whose failure
+    /// leads to their trap.
+    fn frame(&mut self, info: &super::PlpInfo) -> Frame {
         let wait = self.b.loc(Location::normal("wait"), "waiting for a start");
         self.b.aut.set_initial(wait);
         let start = self.b.loc(Location::committed("start"), "started");
@@ -918,9 +962,7 @@ impl PlpCx<'_, '_, '_> {
         self.start = Some(start);
         let main_done = self.b.loc(Location::committed("main_done"), "run finished");
         let end = self.b.loc(Location::committed("end"), "reporting done");
-
-        // Preconditions.
-        let pre = all(self.conds(&plp.preconditions, "preconditions"));
+        let pre = all(self.conds(&self.plp.preconditions, "preconditions"));
         if pre != Expr::Bool(true) {
             let trap = self.trap("trap_precondition", "preconditions");
             self.b.edge(
@@ -929,235 +971,275 @@ impl PlpCx<'_, '_, '_> {
                 EdgeSpec::guard(not(pre.clone())).with_updates([self.failed_status(trap)]),
             );
         }
+        Frame {
+            start,
+            pre,
+            main_done,
+            end,
+        }
+    }
 
-        match &plp.body {
-            PlpBody::Achieve(a) => {
-                let cases = self.outcome_cases(
-                    &a.success,
-                    &a.failure_modes,
-                    a.general_failure.as_ref(),
-                    "success",
-                );
-                let mut watchers = self.common_watchers();
-                if !a.failure_termination.is_empty() {
-                    let f = any(self.conds(&a.failure_termination, "failure_termination"));
-                    let trap = self.trap("trap_failure_termination", "failure termination");
-                    watchers.push(Watcher::new(f, trap, self.fail_updates(trap, true)));
-                }
-                if !a.success_termination.is_empty() {
-                    let s = any(self.conds(&a.success_termination, "success_termination"));
-                    watchers.push(Watcher::new(s, main_done, Vec::new()));
-                }
-                let main = self.phase("main", &a.runtime_success, &[], "runtime_success", true);
-                self.exits(&main, main_done, Vec::new());
-                let locs: Vec<LocationId> = main.locs.iter().map(|(l, _)| *l).collect();
-                let (entry, entry_updates) =
+    /// The common watchers, then one for the failure termination conditions
+    /// `conds` (if any), leading to their trap.
+    fn watchers_failing_on(&mut self, conds: &[MExpr]) -> Vec<Watcher> {
+        let mut watchers = self.common_watchers();
+        if !conds.is_empty() {
+            let f = any(self.conds(conds, "failure_termination"));
+            let trap = self.trap("trap_failure_termination", "failure termination");
+            watchers.push(Watcher::new(f, trap, self.fail_updates(trap, true)));
+        }
+        watchers
+    }
+
+    /// The main phase, timed by `runtime` and exiting to `main_done`, and
+    /// the entry into it through the `watchers`.
+    fn watched_main(
+        &mut self,
+        runtime: &Given<Distribution>,
+        watchers: &[Watcher],
+        main_done: LocationId,
+    ) -> (Node, Vec<Update>) {
+        let main = self.phase("main", runtime, &[], "runtime_success", true);
+        self.exits(&main, main_done, Vec::new());
+        let locs: Vec<LocationId> = main.locs.iter().map(|(l, _)| *l).collect();
+        self.watch(watchers, &locs, main.entry, main.entry_updates.clone())
+    }
+
+    /// An achieve PLP: its outcomes decided at the start, the main phase
+    /// watched by its termination conditions, then its goal.
+    fn achieve(&mut self, a: &Achieve, frame: &Frame, info: &super::PlpInfo) {
+        let cases = self.outcome_cases(
+            &a.success,
+            &a.failure_modes,
+            a.general_failure.as_ref(),
+            "success",
+        );
+        let mut watchers = self.watchers_failing_on(&a.failure_termination);
+        if !a.success_termination.is_empty() {
+            let s = any(self.conds(&a.success_termination, "success_termination"));
+            watchers.push(Watcher::new(s, frame.main_done, Vec::new()));
+        }
+        let entry = self.watched_main(&a.runtime_success, &watchers, frame.main_done);
+        let runtimes = (&a.runtime_success, a.runtime_failure.as_ref());
+        self.start_choice(
+            frame.start,
+            &frame.pre,
+            cases,
+            entry,
+            &a.failure_modes,
+            runtimes,
+        );
+        let mut fin = self.assignments(&a.goal, "goal");
+        self.finish(frame.main_done, frame.end, &mut fin, info);
+    }
+
+    /// A maintain PLP: its outcomes decided at the start, the maintained
+    /// condition made true (at once or after a phase), then the main phase
+    /// watched by it and by the termination conditions and timeouts.
+    fn maintain(&mut self, m: &Maintain, frame: &Frame, info: &super::PlpInfo) {
+        let main_done = frame.main_done;
+        let cases = self.outcome_cases(
+            &m.success,
+            &m.failure_modes,
+            m.general_failure.as_ref(),
+            "success",
+        );
+        let (watchers, timeouts) = self.maintain_watchers(m, main_done);
+        let bounds: Vec<i64> = timeouts.ok.iter().chain(&timeouts.fail).copied().collect();
+        let main = self.phase("main", &m.runtime_success, &bounds, "runtime_success", true);
+        self.exits(&main, main_done, Vec::new());
+        self.timeout_edges(&main, main_done, &timeouts);
+        let locs: Vec<LocationId> = main.locs.iter().map(|(l, _)| *l).collect();
+        let mut establish = self.maintained_assignments(&m.maintained);
+        let (entry, entry_updates) = match &m.initially {
+            Initially::True => {
+                // Make the condition true first, then check it with the rest.
+                let (entry, updates) =
                     self.watch(&watchers, &locs, main.entry, main.entry_updates.clone());
-                let runtimes = (&a.runtime_success, a.runtime_failure.as_ref());
-                self.start_choice(
-                    start,
-                    &pre,
-                    cases,
-                    (entry, entry_updates),
-                    &a.failure_modes,
-                    runtimes,
-                );
-                let mut fin = self.assignments(&a.goal, "goal");
-                self.finish(main_done, end, &mut fin, info);
+                establish.extend(updates);
+                (entry, establish)
             }
-            PlpBody::Maintain(m) => {
-                let cases = self.outcome_cases(
-                    &m.success,
-                    &m.failure_modes,
-                    m.general_failure.as_ref(),
-                    "success",
-                );
-                let mut watchers = self.common_watchers();
-                let maintained = self.cond(&m.maintained, "maintained");
-                let trap_m = self.trap("trap_maintained", "maintained condition");
-                watchers.push(Watcher::new(
-                    not(maintained),
-                    trap_m,
-                    self.fail_updates(trap_m, true),
-                ));
-                let (succ, timeouts_ok) =
-                    self.terminations(&m.success_termination, "success_termination");
-                let (failc, timeouts_fail) =
-                    self.terminations(&m.failure_termination, "failure_termination");
-                let trap_ft = (!failc.is_empty() || !timeouts_fail.is_empty())
-                    .then(|| self.trap("trap_failure_termination", "failure termination"));
-                if let Some(trap) = trap_ft
-                    && !failc.is_empty()
-                {
-                    watchers.push(Watcher::new(
-                        any(failc),
-                        trap,
-                        self.fail_updates(trap, true),
-                    ));
-                }
-                if !succ.is_empty() {
-                    watchers.push(Watcher::new(any(succ), main_done, Vec::new()));
-                }
-                let bounds: Vec<i64> = timeouts_ok.iter().chain(&timeouts_fail).copied().collect();
-                let main = self.phase("main", &m.runtime_success, &bounds, "runtime_success", true);
-                self.exits(&main, main_done, Vec::new());
-                let t = Expr::clock(self.clock);
-                for &(l, _) in &main.locs {
-                    for &to in &timeouts_ok {
-                        self.b
-                            .edge(l, main_done, EdgeSpec::guard(t.clone().ge(Expr::Int(to))));
-                    }
-                    if let Some(trap) = trap_ft {
-                        for &to in &timeouts_fail {
-                            self.b.edge(
-                                l,
-                                trap,
-                                EdgeSpec::guard(t.clone().ge(Expr::Int(to)))
-                                    .with_updates(self.fail_updates(trap, true)),
-                            );
-                        }
-                    }
-                }
-                let locs: Vec<LocationId> = main.locs.iter().map(|(l, _)| *l).collect();
-                let mut establish = self.maintained_assignments(&m.maintained);
-                let (entry, entry_updates) = match &m.initially {
-                    Initially::True => {
-                        // Make the condition true first, then check it with the rest.
-                        let (entry, updates) =
-                            self.watch(&watchers, &locs, main.entry, main.entry_updates.clone());
-                        establish.extend(updates);
-                        (entry, establish)
-                    }
-                    Initially::After(dist) => {
-                        let (check, check_updates) =
-                            self.watch(&watchers, &locs, main.entry, main.entry_updates.clone());
-                        let wait_true =
-                            self.phase("wait_maintain_true", dist, &[], "initially", false);
-                        let mut exit_updates = establish;
-                        exit_updates.extend(check_updates);
-                        self.exits(&wait_true, check, exit_updates);
-                        (wait_true.entry, wait_true.entry_updates.clone())
-                    }
-                };
-                let runtimes = (&m.runtime_success, m.runtime_failure.as_ref());
-                self.start_choice(
-                    start,
-                    &pre,
-                    cases,
-                    (entry, entry_updates),
-                    &m.failure_modes,
-                    runtimes,
-                );
-                let mut fin = Vec::new();
-                self.finish(main_done, end, &mut fin, info);
-            }
-            PlpBody::Observe(o) => {
-                let success: Given<Decimal> = o.failure_to_observe.map(|p| Decimal::ONE - *p);
-                let mut cases = self.outcome_cases(&success, &[], None, "failure_to_observe");
-                // outcome_cases appended the remainder: [success, failure].
-                for (_, probs) in &mut cases {
-                    probs.truncate(2);
-                }
-                let mut watchers = self.common_watchers();
-                if !o.failure_termination.is_empty() {
-                    let f = any(self.conds(&o.failure_termination, "failure_termination"));
-                    let trap = self.trap("trap_failure_termination", "failure termination");
-                    watchers.push(Watcher::new(f, trap, self.fail_updates(trap, true)));
-                }
-                let main = self.phase("main", &o.runtime_success, &[], "runtime_success", true);
-                self.exits(&main, main_done, Vec::new());
-                let locs: Vec<LocationId> = main.locs.iter().map(|(l, _)| *l).collect();
-                let (entry, entry_updates) =
+            Initially::After(dist) => {
+                let (check, check_updates) =
                     self.watch(&watchers, &locs, main.entry, main.entry_updates.clone());
-                let failure_runtime = o.runtime_failure.as_ref().unwrap_or(&o.runtime_success);
-                let failure = cases
-                    .iter()
-                    .any(|(_, p)| p.get(1).is_some_and(|x| *x > Decimal::ZERO))
-                    .then(|| {
-                        self.failure_phase(
-                            "observe",
-                            failure_runtime,
-                            Vec::new(),
-                            "runtime_failure",
-                        )
-                    });
-                self.decide(
-                    start,
-                    &pre,
-                    self.start_updates.clone(),
-                    cases,
-                    (entry, entry_updates),
-                    vec![failure],
-                    "failure_to_observe",
-                );
-                let observed = self
-                    .b
-                    .loc(Location::committed("observed"), "observation written");
-                self.observation(o, main_done, observed);
-                let mut fin = Vec::new();
-                self.finish(observed, end, &mut fin, info);
+                let wait_true = self.phase("wait_maintain_true", dist, &[], "initially", false);
+                let mut exit_updates = establish;
+                exit_updates.extend(check_updates);
+                self.exits(&wait_true, check, exit_updates);
+                (wait_true.entry, wait_true.entry_updates.clone())
             }
-            PlpBody::Detect(d) => {
-                let mut watchers = self.common_watchers();
-                if !d.failure_termination.is_empty() {
-                    let f = any(self.conds(&d.failure_termination, "failure_termination"));
-                    let trap = self.trap("trap_failure_termination", "failure termination");
-                    watchers.push(Watcher::new(f, trap, self.fail_updates(trap, true)));
-                }
-                let c = self.cond(&d.condition, "condition");
-                let detected = self
-                    .b
-                    .loc(Location::committed("detected"), "condition detected");
-                watchers.push(Watcher::new(c.clone(), detected, Vec::new()));
-                let mut main = Location::normal("main");
-                let fp = d.false_positive_rate.filter(|r| !r.is_zero());
-                let fp_rate = fp.and_then(|r| rate_per_tick(r, self.cx.scales.time));
-                if let Some((num, den)) = fp_rate {
-                    main = main.with_rate(Rate::new(num, den));
-                }
-                let main = self.b.loc_for(main, "timed", "condition");
-                if fp_rate.is_some() {
-                    let fpl = self
-                        .b
-                        .loc(Location::committed("false_positive"), "false detection");
-                    self.b.edge(main, fpl, EdgeSpec::guard(not(c.clone())));
-                    self.b.edge(fpl, main_done, EdgeSpec::default());
-                }
-                let (entry, entry_updates) =
-                    self.watch(&watchers, &[main], main.into(), Vec::new());
-                let mut su = self.start_updates.clone();
-                su.extend(entry_updates);
+        };
+        let runtimes = (&m.runtime_success, m.runtime_failure.as_ref());
+        self.start_choice(
+            frame.start,
+            &frame.pre,
+            cases,
+            (entry, entry_updates),
+            &m.failure_modes,
+            runtimes,
+        );
+        let mut fin = Vec::new();
+        self.finish(main_done, frame.end, &mut fin, info);
+    }
+
+    /// A maintain PLP's watchers (the common ones, the maintained condition
+    /// failing into its trap, the failure and success termination
+    /// conditions) and its termination timeouts.
+    fn maintain_watchers(
+        &mut self,
+        m: &Maintain,
+        main_done: LocationId,
+    ) -> (Vec<Watcher>, Timeouts) {
+        let mut watchers = self.common_watchers();
+        let maintained = self.cond(&m.maintained, "maintained");
+        let trap_m = self.trap("trap_maintained", "maintained condition");
+        watchers.push(Watcher::new(
+            not(maintained),
+            trap_m,
+            self.fail_updates(trap_m, true),
+        ));
+        let (succ, ok) = self.terminations(&m.success_termination, "success_termination");
+        let (failc, fail) = self.terminations(&m.failure_termination, "failure_termination");
+        let trap = (!failc.is_empty() || !fail.is_empty())
+            .then(|| self.trap("trap_failure_termination", "failure termination"));
+        if let Some(trap) = trap
+            && !failc.is_empty()
+        {
+            watchers.push(Watcher::new(
+                any(failc),
+                trap,
+                self.fail_updates(trap, true),
+            ));
+        }
+        if !succ.is_empty() {
+            watchers.push(Watcher::new(any(succ), main_done, Vec::new()));
+        }
+        (watchers, Timeouts { ok, fail, trap })
+    }
+
+    /// The timeout edges from each location of the main phase: to
+    /// `main_done` for a success timeout, to the failure termination trap
+    /// for a failure one.
+    fn timeout_edges(&mut self, main: &Phase, main_done: LocationId, timeouts: &Timeouts) {
+        let t = Expr::clock(self.clock);
+        for &(l, _) in &main.locs {
+            for &to in &timeouts.ok {
                 self.b
-                    .edge(start, entry, EdgeSpec::guard(pre.clone()).with_updates(su));
-                // True positive or missed.
-                let cases = self.outcome_cases(&d.true_positive, &[], None, "true_positive");
-                let success_entry = match &d.detection_time {
-                    None => (Node::from(main_done), Vec::new()),
-                    Some(dt) => {
-                        let ph = self.phase("detecting", dt, &[], "detection_time", true);
-                        self.exits(&ph, main_done, Vec::new());
-                        (ph.entry, ph.entry_updates.clone())
-                    }
-                };
-                let trap = self.trap("trap_missed", "missed detection");
-                let missed = Outcome {
-                    entry: trap.into(),
-                    updates: self.fail_updates(trap, true),
-                };
-                self.decide(
-                    detected,
-                    &Expr::Bool(true),
-                    Vec::new(),
-                    cases,
-                    success_entry,
-                    vec![Some(missed)],
-                    "true_positive",
-                );
-                let mut fin = Vec::new();
-                self.finish(main_done, end, &mut fin, info);
+                    .edge(l, main_done, EdgeSpec::guard(t.clone().ge(Expr::Int(to))));
+            }
+            if let Some(trap) = timeouts.trap {
+                for &to in &timeouts.fail {
+                    self.b.edge(
+                        l,
+                        trap,
+                        EdgeSpec::guard(t.clone().ge(Expr::Int(to)))
+                            .with_updates(self.fail_updates(trap, true)),
+                    );
+                }
             }
         }
-        self.report_failures(info);
+    }
+
+    /// An observe PLP: whether the observation fails decided at the start,
+    /// the main phase (or the failure phase), then the observation written.
+    fn observe(&mut self, o: &Observe, frame: &Frame, info: &super::PlpInfo) {
+        let success: Given<Decimal> = o.failure_to_observe.map(|p| Decimal::ONE - *p);
+        let mut cases = self.outcome_cases(&success, &[], None, "failure_to_observe");
+        // outcome_cases appended the remainder: [success, failure].
+        for (_, probs) in &mut cases {
+            probs.truncate(2);
+        }
+        let watchers = self.watchers_failing_on(&o.failure_termination);
+        let entry = self.watched_main(&o.runtime_success, &watchers, frame.main_done);
+        let failure_runtime = o.runtime_failure.as_ref().unwrap_or(&o.runtime_success);
+        let failure = cases
+            .iter()
+            .any(|(_, p)| p.get(1).is_some_and(|x| *x > Decimal::ZERO))
+            .then(|| self.failure_phase("observe", failure_runtime, Vec::new(), "runtime_failure"));
+        self.decide(
+            frame.start,
+            &frame.pre,
+            self.start_updates.clone(),
+            cases,
+            entry,
+            vec![failure],
+            "failure_to_observe",
+        );
+        let observed = self
+            .b
+            .loc(Location::committed("observed"), "observation written");
+        self.observation(o, frame.main_done, observed);
+        let mut fin = Vec::new();
+        self.finish(observed, frame.end, &mut fin, info);
+    }
+
+    /// A detect PLP: the condition watched from the start (with false
+    /// detections at their rate), then on detection a true positive (after
+    /// the detection time) or a missed detection.
+    fn detect(&mut self, d: &Detect, frame: &Frame, info: &super::PlpInfo) {
+        let main_done = frame.main_done;
+        let mut watchers = self.watchers_failing_on(&d.failure_termination);
+        let c = self.cond(&d.condition, "condition");
+        let detected = self
+            .b
+            .loc(Location::committed("detected"), "condition detected");
+        watchers.push(Watcher::new(c.clone(), detected, Vec::new()));
+        let main = self.detect_main(d, &c, main_done);
+        let (entry, entry_updates) = self.watch(&watchers, &[main], main.into(), Vec::new());
+        let mut su = self.start_updates.clone();
+        su.extend(entry_updates);
+        self.b.edge(
+            frame.start,
+            entry,
+            EdgeSpec::guard(frame.pre.clone()).with_updates(su),
+        );
+        // True positive or missed.
+        let cases = self.outcome_cases(&d.true_positive, &[], None, "true_positive");
+        let success_entry = match &d.detection_time {
+            None => (Node::from(main_done), Vec::new()),
+            Some(dt) => {
+                let ph = self.phase("detecting", dt, &[], "detection_time", true);
+                self.exits(&ph, main_done, Vec::new());
+                (ph.entry, ph.entry_updates.clone())
+            }
+        };
+        let trap = self.trap("trap_missed", "missed detection");
+        let missed = Outcome {
+            entry: trap.into(),
+            updates: self.fail_updates(trap, true),
+        };
+        self.decide(
+            detected,
+            &Expr::Bool(true),
+            Vec::new(),
+            cases,
+            success_entry,
+            vec![Some(missed)],
+            "true_positive",
+        );
+        let mut fin = Vec::new();
+        self.finish(main_done, frame.end, &mut fin, info);
+    }
+
+    /// A detect PLP's timed main location, waiting for condition `c`; with a
+    /// false positive rate, it detects falsely (to `main_done`) at that rate
+    /// while `c` does not hold.
+    fn detect_main(&mut self, d: &Detect, c: &Expr, main_done: LocationId) -> LocationId {
+        let mut main = Location::normal("main");
+        let fp = d.false_positive_rate.filter(|r| !r.is_zero());
+        let fp_rate = fp.and_then(|r| rate_per_tick(r, self.cx.scales.time));
+        if let Some((num, den)) = fp_rate {
+            main = main.with_rate(Rate::new(num, den));
+        }
+        let main = self.b.loc_for(main, "timed", "condition");
+        if fp_rate.is_some() {
+            let fpl = self
+                .b
+                .loc(Location::committed("false_positive"), "false detection");
+            self.b.edge(main, fpl, EdgeSpec::guard(not(c.clone())));
+            self.b.edge(fpl, main_done, EdgeSpec::default());
+        }
+        main
     }
 
     /// When some run of the PLP recovers from its failures, a failure is
