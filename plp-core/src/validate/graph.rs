@@ -43,8 +43,8 @@ use super::plp::plp_scope;
 use super::{At, Ctx, distribution, names, probability};
 use crate::decimal::Decimal;
 use crate::diagnostic::{Code, ModelPath};
-use crate::expr::Expr;
 use crate::expr::typeck::{self, Scope, Symbol, Type};
+use crate::expr::{Assignment, Expr};
 use crate::model::{
     ControlGraph, Distribution, Given, Invocation, Node, NodeKind, ParameterKind, Plp, PlpBody,
     Recovery, System, VarType,
@@ -73,6 +73,8 @@ pub(crate) fn check_all(ctx: &mut Ctx<'_>) {
     }
 }
 
+/// Checks a control graph: its name, its nodes' names, its root, each node,
+/// and (with a root) which nodes the root reaches.
 fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
     let base = ModelPath::graph(&g.name);
     names::check_name(ctx, &g.name, "control graph", base.clone());
@@ -83,6 +85,23 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
         |i| base.clone().node(&g.nodes[i].name),
     );
     let idx = node_index(g);
+    let root_ok = check_root(ctx, g, &idx, &base);
+    for node in &g.nodes {
+        check_node(ctx, g, &idx, &base, node);
+    }
+    if root_ok {
+        check_reachability(ctx, g, &idx, &base);
+    }
+}
+
+/// Whether the graph's root is one of its nodes (reported if not, with a
+/// suggestion).
+fn check_root(
+    ctx: &mut Ctx<'_>,
+    g: &ControlGraph,
+    idx: &HashMap<&str, usize>,
+    base: &ModelPath,
+) -> bool {
     let root_ok = idx.contains_key(g.root.as_str());
     if !root_ok {
         let help = match crate::suggest::suggest(&g.root, g.nodes.iter().map(|n| n.name.as_str())) {
@@ -103,126 +122,156 @@ fn check_graph<'s>(ctx: &mut Ctx<'s>, g: &'s ControlGraph) {
         };
         ctx.error(Code::MissingRoot, base.clone().field("root"), message, help);
     }
+    root_ok
+}
+
+/// Checks a node: its name, updates and wait, then what its kind needs.
+fn check_node<'s>(
+    ctx: &mut Ctx<'s>,
+    g: &'s ControlGraph,
+    idx: &HashMap<&str, usize>,
+    base: &ModelPath,
+    node: &'s Node,
+) {
     let scope = ctx.scope;
-    for node in &g.nodes {
-        let at = base.clone().node(&node.name);
-        names::check_name(ctx, &node.name, "node", at.clone());
-        ctx.assignments(&node.updates, scope, &at, "updates");
-        if let Some(w) = node.wait {
-            distribution::check_duration(ctx, w, "wait", at.clone().field("wait"));
+    let at = base.clone().node(&node.name);
+    names::check_name(ctx, &node.name, "node", at.clone());
+    ctx.assignments(&node.updates, scope, &at, "updates");
+    if let Some(w) = node.wait {
+        distribution::check_duration(ctx, w, "wait", at.clone().field("wait"));
+    }
+    check_node_kind(ctx, g, idx, node, &at);
+}
+
+/// Checks what a node's kind needs: its runs, branches or targets (an
+/// empty node is reported), and the successors it names.
+fn check_node_kind<'s>(
+    ctx: &mut Ctx<'s>,
+    g: &'s ControlGraph,
+    idx: &HashMap<&str, usize>,
+    node: &'s Node,
+    at: &ModelPath,
+) {
+    let scope = ctx.scope;
+    // An empty launcher, conditional or concurrent node still means
+    // something (the original tool's examples use them as markers): a
+    // warning. A probabilistic node without branches cannot choose.
+    let empty = |ctx: &mut Ctx<'_>, what: &str, help: &str, error: bool| {
+        let message = format!("the {} node `{}` {what}", node.kind_name(), node.name);
+        if error {
+            ctx.error(Code::EmptyNode, at.clone(), message, help);
+        } else {
+            ctx.warning(Code::EmptyNode, at.clone(), message, help);
         }
-        // An empty launcher, conditional or concurrent node still means
-        // something (the original tool's examples use them as markers): a
-        // warning. A probabilistic node without branches cannot choose.
-        let empty = |ctx: &mut Ctx<'_>, what: &str, help: &str, error: bool| {
-            let message = format!("the {} node `{}` {what}", node.kind_name(), node.name);
-            if error {
-                ctx.error(Code::EmptyNode, at.clone(), message, help);
-            } else {
-                ctx.warning(Code::EmptyNode, at.clone(), message, help);
+    };
+    match &node.kind {
+        NodeKind::Launcher { runs, next } => {
+            if runs.is_empty() {
+                empty(
+                    ctx,
+                    "runs no PLP: once its wait is over it passes on to its successor",
+                    "add an invocation, or connect its predecessors to its successor directly",
+                    false,
+                );
             }
-        };
-        match &node.kind {
-            NodeKind::Launcher { runs, next } => {
-                if runs.is_empty() {
-                    empty(
-                        ctx,
-                        "runs no PLP: once its wait is over it passes on to its successor",
-                        "add an invocation, or connect its predecessors to its successor directly",
-                        false,
-                    );
-                }
-                for (i, inv) in runs.iter().enumerate() {
-                    check_invocation(ctx, inv, || at.clone().field("runs").index(i));
-                    if inv.recovery != Recovery::default() {
-                        let rp = at.clone().field("runs").index(i);
-                        check_recovery(ctx, g, &idx, inv, &rp, false);
-                    }
-                }
-                if let Some(n) = next {
-                    check_target(ctx, g, &idx, n, at.clone().field("next"));
-                }
-            }
-            NodeKind::Fallback {
-                runs,
-                next,
-                on_failure,
-            } => {
-                if runs.is_empty() {
-                    empty(
-                        ctx,
-                        "has no runs to try",
-                        "add the runs it tries in order (`.run(…)`), or use a launcher",
-                        true,
-                    );
-                }
-                for (i, inv) in runs.iter().enumerate() {
+            for (i, inv) in runs.iter().enumerate() {
+                check_invocation(ctx, inv, || at.clone().field("runs").index(i));
+                if inv.recovery != Recovery::default() {
                     let rp = at.clone().field("runs").index(i);
-                    check_invocation(ctx, inv, &rp);
-                    check_recovery(ctx, g, &idx, inv, &rp, true);
-                }
-                if let Some(n) = next {
-                    check_target(ctx, g, &idx, n, at.clone().field("next"));
-                }
-                if let Some(n) = on_failure {
-                    check_target(ctx, g, &idx, n, at.clone().field("on_failure"));
+                    check_recovery(ctx, g, idx, inv, &rp, false);
                 }
             }
-            NodeKind::Probabilistic { branches } => {
-                if branches.is_empty() {
-                    empty(
-                        ctx,
-                        "has no branches",
-                        "add branches whose probabilities sum to 1",
-                        true,
-                    );
-                }
-                let probs: Vec<_> = branches.iter().map(|b| b.probability).collect();
-                probability::check_branches(ctx, &node.name, &probs, at.clone().field("branches"));
-                for (i, b) in branches.iter().enumerate() {
-                    let bp = at.clone().field("branches").index(i);
-                    if let Some(t) = &b.target {
-                        check_target(ctx, g, &idx, t, bp.clone().field("target"));
-                    }
-                    ctx.assignments(&b.updates, scope, &bp, "updates");
-                }
+            if let Some(n) = next {
+                check_target(ctx, g, idx, n, at.clone().field("next"));
             }
-            NodeKind::Conditional { branches } => {
-                if branches.is_empty() {
-                    empty(
-                        ctx,
-                        "has no branches: reaching it is a visible failure (its `no_branch` location)",
-                        "add guarded branches, or use a node that ends its branch",
-                        false,
-                    );
-                }
-                for (i, b) in branches.iter().enumerate() {
-                    let bp = at.clone().field("branches").index(i);
-                    ctx.condition(&b.condition, scope, bp.clone().field("condition"));
-                    if let Some(t) = &b.target {
-                        check_target(ctx, g, &idx, t, bp.clone().field("target"));
-                    }
-                    ctx.assignments(&b.updates, scope, &bp, "updates");
-                }
+        }
+        NodeKind::Fallback {
+            runs,
+            next,
+            on_failure,
+        } => {
+            if runs.is_empty() {
+                empty(
+                    ctx,
+                    "has no runs to try",
+                    "add the runs it tries in order (`.run(…)`), or use a launcher",
+                    true,
+                );
             }
-            NodeKind::Concurrent { targets } => {
-                if targets.is_empty() {
-                    empty(
-                        ctx,
-                        "starts nothing: once its wait is over it ends its branch",
-                        "name the nodes it starts, or remove it",
-                        false,
-                    );
-                }
-                for (i, t) in targets.iter().enumerate() {
-                    check_target(ctx, g, &idx, t, at.clone().field("targets").index(i));
-                }
+            for (i, inv) in runs.iter().enumerate() {
+                let rp = at.clone().field("runs").index(i);
+                check_invocation(ctx, inv, &rp);
+                check_recovery(ctx, g, idx, inv, &rp, true);
+            }
+            if let Some(n) = next {
+                check_target(ctx, g, idx, n, at.clone().field("next"));
+            }
+            if let Some(n) = on_failure {
+                check_target(ctx, g, idx, n, at.clone().field("on_failure"));
+            }
+        }
+        NodeKind::Probabilistic { branches } => {
+            if branches.is_empty() {
+                empty(
+                    ctx,
+                    "has no branches",
+                    "add branches whose probabilities sum to 1",
+                    true,
+                );
+            }
+            let probs: Vec<_> = branches.iter().map(|b| b.probability).collect();
+            probability::check_branches(ctx, &node.name, &probs, at.clone().field("branches"));
+            for (i, b) in branches.iter().enumerate() {
+                let bp = at.clone().field("branches").index(i);
+                check_branch_end(ctx, g, idx, b.target.as_deref(), &b.updates, &bp);
+            }
+        }
+        NodeKind::Conditional { branches } => {
+            if branches.is_empty() {
+                empty(
+                    ctx,
+                    "has no branches: reaching it is a visible failure (its `no_branch` location)",
+                    "add guarded branches, or use a node that ends its branch",
+                    false,
+                );
+            }
+            for (i, b) in branches.iter().enumerate() {
+                let bp = at.clone().field("branches").index(i);
+                ctx.condition(&b.condition, scope, bp.clone().field("condition"));
+                check_branch_end(ctx, g, idx, b.target.as_deref(), &b.updates, &bp);
+            }
+        }
+        NodeKind::Concurrent { targets } => {
+            if targets.is_empty() {
+                empty(
+                    ctx,
+                    "starts nothing: once its wait is over it ends its branch",
+                    "name the nodes it starts, or remove it",
+                    false,
+                );
+            }
+            for (i, t) in targets.iter().enumerate() {
+                check_target(ctx, g, idx, t, at.clone().field("targets").index(i));
             }
         }
     }
-    if root_ok {
-        check_reachability(ctx, g, &idx, &base);
+}
+
+/// Checks the end of the branch at `bp`: the successor it names, if any,
+/// and its updates.
+fn check_branch_end(
+    ctx: &mut Ctx<'_>,
+    g: &ControlGraph,
+    idx: &HashMap<&str, usize>,
+    target: Option<&str>,
+    updates: &[Assignment],
+    bp: &ModelPath,
+) {
+    if let Some(t) = target {
+        check_target(ctx, g, idx, t, bp.clone().field("target"));
     }
+    let scope = ctx.scope;
+    ctx.assignments(updates, scope, bp, "updates");
 }
 
 fn check_target(
