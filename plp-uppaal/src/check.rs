@@ -495,8 +495,34 @@ impl State {
         }
     }
 
+    /// Opens element `e` at `at`: checks its attributes, id and place, notes
+    /// what it means, and pushes its frame (closed at once if `empty`).
     fn open(&mut self, e: &BytesStart<'_>, at: Pos, empty: bool) {
         let name = e.name().as_ref().to_owned();
+        let attrs = self.attributes(e, &name, at);
+        if let Some(id) = attr(&attrs, "id") {
+            self.id(&id, &name, at);
+        }
+        let parent = self.stack.last().map_or(Kind::Root, |f| f.kind);
+        let kind = match parent {
+            Kind::Root => self.root_kind(&name, at),
+            Kind::Text | Kind::Opaque => Kind::Opaque,
+            p => self.order(p, &name, at),
+        };
+        self.note_meaning(parent, kind, &name, &attrs, at);
+        let mut frame = Frame::new(&name, kind, at);
+        if name == "label" {
+            frame.label_kind = Some(attr(&attrs, "kind").unwrap_or_default());
+        }
+        self.stack.push(frame);
+        if empty {
+            self.close(at);
+        }
+    }
+
+    /// The attributes of element `e` (named `name`), normalised; malformed
+    /// ones are reported and left out.
+    fn attributes(&mut self, e: &BytesStart<'_>, name: &str, at: Pos) -> Vec<(String, String)> {
         let mut attrs: Vec<(String, String)> = Vec::new();
         for a in e.attributes() {
             match a {
@@ -522,56 +548,54 @@ impl State {
                 ),
             }
         }
-        let attr = |k: &str| {
-            attrs
-                .iter()
-                .find(|(key, _)| key == k)
-                .map(|(_, v)| v.clone())
-        };
+        attrs
+    }
 
-        if let Some(id) = attr("id") {
-            self.id(&id, &name, at);
+    /// The kind of a root element named `name`: `<nta>` (or `<project>`);
+    /// a second root or another name is reported and opaque.
+    fn root_kind(&mut self, name: &str, at: Pos) -> Kind {
+        if self.root_seen {
+            self.push(
+                at,
+                Diagnostic::error(
+                    Code::UppaalMalformedXml,
+                    format!("a second root element <{name}>"),
+                ),
+            );
+            return Kind::Opaque;
         }
+        self.root_seen = true;
+        if name == "nta" || name == "project" {
+            Kind::Nta
+        } else {
+            self.push(
+                at,
+                Diagnostic::error(
+                    Code::UppaalElementOrder,
+                    format!("the root element is <{name}>, not <nta>"),
+                ),
+            );
+            Kind::Opaque
+        }
+    }
 
-        let parent = self.stack.last().map_or(Kind::Root, |f| f.kind);
-        let kind = match parent {
-            Kind::Root => {
-                if self.root_seen {
-                    self.push(
-                        at,
-                        Diagnostic::error(
-                            Code::UppaalMalformedXml,
-                            format!("a second root element <{name}>"),
-                        ),
-                    );
-                    Kind::Opaque
-                } else {
-                    self.root_seen = true;
-                    if name == "nta" || name == "project" {
-                        Kind::Nta
-                    } else {
-                        self.push(
-                            at,
-                            Diagnostic::error(
-                                Code::UppaalElementOrder,
-                                format!("the root element is <{name}>, not <nta>"),
-                            ),
-                        );
-                        Kind::Opaque
-                    }
-                }
-            }
-            Kind::Text | Kind::Opaque => Kind::Opaque,
-            p => self.order(p, &name, at),
-        };
-
-        // What the element means.
-        match (parent, name.as_str()) {
+    /// Notes what element `name` (of `kind`, in `parent`) means: a template,
+    /// location, branchpoint, initial location, transition, or their parts;
+    /// a missing `id` or `ref` is reported.
+    fn note_meaning(
+        &mut self,
+        parent: Kind,
+        kind: Kind,
+        name: &str,
+        attrs: &[(String, String)],
+        at: Pos,
+    ) {
+        match (parent, name) {
             (Kind::Nta, "template") if kind == Kind::Template => {
                 self.template = Some(TemplateInfo::default());
             }
             (Kind::Template, "location") => {
-                let id = attr("id");
+                let id = attr(attrs, "id");
                 if id.as_deref().is_none_or(|s| s.trim().is_empty()) {
                     self.push(
                         at,
@@ -584,7 +608,7 @@ impl State {
                     ..LocInfo::default()
                 });
             }
-            (Kind::Template, "branchpoint") => match attr("id") {
+            (Kind::Template, "branchpoint") => match attr(attrs, "id") {
                 Some(id) if !id.trim().is_empty() => {
                     if let Some(t) = self.template.as_mut() {
                         t.branchpoints.insert(id);
@@ -596,7 +620,7 @@ impl State {
                 ),
             },
             (Kind::Template, "init") => {
-                let r = attr("ref");
+                let r = attr(attrs, "ref");
                 if r.is_none() {
                     self.push(
                         at,
@@ -618,34 +642,22 @@ impl State {
                     l.urgent_or_committed = true;
                 }
             }
-            (Kind::Transition, "source" | "target") => {
-                let r = attr("ref");
-                match r {
-                    None => self.push(
-                        at,
-                        Diagnostic::error(Code::UppaalMissingId, format!("<{name}> without `ref`")),
-                    ),
-                    Some(r) => {
-                        if let Some(t) = self.transition.as_mut() {
-                            if name == "source" {
-                                t.source = Some((r, at));
-                            } else {
-                                t.target = Some((r, at));
-                            }
+            (Kind::Transition, "source" | "target") => match attr(attrs, "ref") {
+                None => self.push(
+                    at,
+                    Diagnostic::error(Code::UppaalMissingId, format!("<{name}> without `ref`")),
+                ),
+                Some(r) => {
+                    if let Some(t) = self.transition.as_mut() {
+                        if name == "source" {
+                            t.source = Some((r, at));
+                        } else {
+                            t.target = Some((r, at));
                         }
                     }
                 }
-            }
+            },
             _ => {}
-        }
-
-        let mut frame = Frame::new(&name, kind, at);
-        if name == "label" {
-            frame.label_kind = Some(attr("kind").unwrap_or_default());
-        }
-        self.stack.push(frame);
-        if empty {
-            self.close(at);
         }
     }
 
@@ -1142,6 +1154,14 @@ fn tokens(text: &str) -> impl Iterator<Item = (usize, &str)> {
             }
         }
     })
+}
+
+/// The value of attribute `k` in `attrs`, if given.
+fn attr(attrs: &[(String, String)], k: &str) -> Option<String> {
+    attrs
+        .iter()
+        .find(|(key, _)| key == k)
+        .map(|(_, v)| v.clone())
 }
 
 #[cfg(test)]
