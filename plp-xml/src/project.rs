@@ -232,261 +232,32 @@ pub fn assemble_with(
         decls: mut files,
         notes,
     } = dir;
-    let mut a = Assembler {
-        globals: IndexMap::default(),
-        diags: notes,
-        multiplier: config.settings.precision_multiplier,
-        plp_index: plp_core::hash::map_with_capacity(plps.len()),
-    };
-    for (i, p) in plps.iter().enumerate() {
-        let repeats = matches!(p.kind(), PlpKind::Achieve | PlpKind::Observe);
-        a.plp_index
-            .entry(p.name.clone())
-            .and_modify(|e| *e = (i, e.1 || repeats))
-            .or_insert((i, repeats));
-    }
+    let mut a = Assembler::new(notes, config.settings.precision_multiplier, &plps);
     let mut graph = graph;
-    for f in &mut files {
-        a.diags.extend(std::mem::take(&mut f.warnings));
-    }
-    a.diags.extend(config.warnings.iter().cloned());
-    a.diags.extend(graph.warnings.iter().cloned());
-    let keep_first = |diags: &mut Diagnostics| {
-        if let Some(k) = options.warnings_per_code {
-            diags.keep_per_code(k);
-        }
-    };
-    keep_first(&mut a.diags);
-
-    // PLP names are unique.
-    let mut seen: HashMap<&str, &str> = plp_core::hash::map_with_capacity(plps.len());
-    for (plp, f) in plps.iter().zip(&files) {
-        if let Some(first) = seen.get(plp.name.as_str()) {
-            a.diags.push(diag(
-                true,
-                Code::DuplicateName,
-                &f.file,
-                f.pos,
-                ModelPath::plp(plp.name.clone()),
-                format!(
-                    "two PLPs are named `{}` (the other is in {first})",
-                    plp.name
-                ),
-                "PLP names are unique within a system; rename one of them",
-            ));
-        } else {
-            seen.insert(&plp.name, &f.file);
-        }
-    }
-    drop(seen);
-
-    // Room for the globals the files declare, reserved at once: growing
-    // the table by doubling copies every global made so far.
-    a.globals.reserve(
-        files
-            .iter()
-            .map(|f| f.variables.len() + f.constants.len() + f.parameters.len())
-            .sum::<usize>()
-            + graph.predicates.len()
-            + config.variables.len(),
-    );
-    let mut resources: Vec<Resource> = Vec::new();
-    let mut resource_names: HashSet<&str> = HashSet::default();
-    for (plp, f) in plps.iter().zip(&files) {
-        a.declare_plp(&plp.name, f);
-        for r in &f.resources {
-            if resource_names.insert(&r.name) {
-                resources.push(r.clone());
-            }
-        }
-    }
-    drop(resource_names);
+    a.collect_warnings(&mut files, &config, &graph, options);
+    a.check_unique_plp_names(&plps, &files);
+    a.reserve_globals(&files, &graph, &config);
+    let mut resources = a.declare_plp_globals(&plps, &files);
     for p in &graph.predicates {
         a.declare_predicate(&p.name, &graph.file, p.pos);
     }
     a.evaluate_constants(false);
-
-    // Repeat flags named by the configuration or the graph, and the PLPs
-    // they belong to.
-    let mut repeating: HashSet<String> = HashSet::default();
-    let mut declare_repeat = |a: &mut Assembler, n: &str, file: &str, pos: Pos| {
-        if let Some(plp) = a.repeats(n).map(str::to_string)
-            && !a.globals.contains_key(n)
-        {
-            let mut g = Global::new(Kind::Repeat(plp.clone()), file, pos);
-            g.ty = Some(DeclType::Boolean);
-            g.doc = format!("while true, `{plp}` starts again after each run");
-            a.globals.insert(n.to_string(), g);
-            repeating.insert(plp);
-        }
-    };
-    for e in &config.variables {
-        let n = names::normalize_config_name(&e.name);
-        declare_repeat(&mut a, &n, &config.file, e.pos);
-    }
-    for r in &graph.refs {
-        declare_repeat(&mut a, &r.name, &graph.file, r.pos);
-    }
-
-    // Configuration.
-    let mut config_created: Vec<(String, Pos)> = Vec::new();
-    for e in &config.variables {
-        a.apply_variable(e, &config.file, &mut resources, &mut config_created);
-    }
-    for e in &config.parameters {
-        a.apply_parameter(e, &config.file, &plps, &files);
-    }
-    a.evaluate_constants(true);
-
-    // Names, and the literals each variable meets, PLP by PLP.
-    let plp_names: PlpNames = PlpNames {
-        list: plps.iter().map(|p| p.name.clone()).collect(),
-    };
-    let gate = options
-        .warnings_per_code
-        .map(|k| WarningGate::new(k, &a.diags));
-    let NameChecks {
-        diags: plp_diags,
-        mut used,
-        mut evidence,
-        omitted: gated,
-    } = {
-        let (a, gate) = (&a, gate.as_ref());
-        let check = |mut acc: NameChecks, (i, (plp, f)): (usize, (&mut Plp, &mut PlpDecls))| {
-            a.check_plp_names(plp, f, &plp_names, (gate, i), &mut acc);
-            acc
-        };
-        if plps.len() < PARALLEL_MIN_PLPS {
-            plps.iter_mut()
-                .zip(&mut files)
-                .enumerate()
-                .fold(NameChecks::default(), check)
-        } else {
-            plps.par_iter_mut()
-                .zip(files.par_iter_mut())
-                .enumerate()
-                .with_min_len(PARALLEL_MIN_LEN)
-                .fold(NameChecks::default, check)
-                .reduce(NameChecks::default, NameChecks::merge)
-        }
-    };
-    drop(gate);
-    // Room for every diagnostic of the PLPs, reserved at once: growing a
-    // list of many warnings by doubling would hold two copies at its peak.
-    a.diags
-        .0
-        .reserve(plp_diags.iter().map(Vec::len).sum::<usize>());
-    for d in plp_diags {
-        a.diags.extend(d);
-    }
-    a.diags.count_omitted(&gated);
-    keep_first(&mut a.diags);
-    a.check_graph_names(&mut graph, &files, &plp_names, &mut used);
-    for (n, pos) in &config_created {
-        if !used.contains(n) {
-            let flags: Vec<String> = plps
-                .iter()
-                .filter(|p| matches!(p.kind(), PlpKind::Achieve | PlpKind::Observe))
-                .map(|p| format!("_{}_repeat", p.name))
-                .collect();
-            let candidates: Vec<&str> = a
-                .globals
-                .keys()
-                .chain(&flags)
-                .map(String::as_str)
-                .filter(|k| k != n)
-                .collect();
-            a.diags.push(diag(
-                false,
-                Code::UndeclaredVariable,
-                &config.file,
-                *pos,
-                ModelPath::variable(n.clone()),
-                format!("`{n}` is declared by no PLP and used nowhere; the configuration creates it anyway"),
-                plp_core::suggest::hint(n, candidates, "remove the entry, or check its spelling"),
-            ));
-        }
-    }
-
-    // Types, initial values, constants.
-    visit::walk_graph(&mut graph.graph, &mut evidence);
-    let (variables, constants) = a.finish_declarations(&evidence, &used);
-    drop(evidence);
-    drop(used);
-
-    // Distribution parameters written as expressions, 0/1 for booleans and
-    // the repeat flags, PLP by PLP.
-    let bools: HashSet<&str> = variables
-        .iter()
-        .filter(|v| v.ty == VarType::Bool)
-        .map(|v| v.name.as_str())
-        .collect();
-    // TRUE/FALSE compared with or assigned to these read as 1/0.
-    let numbers: HashSet<&str> = variables
-        .iter()
-        .filter(|v| v.ty != VarType::Bool)
-        .map(|v| v.name.as_str())
-        .chain(
-            constants
-                .iter()
-                .filter(|c| matches!(c.value, Value::Num(_)))
-                .map(|c| c.name.as_str()),
-        )
-        .collect();
-    let values = Values::new(&variables, &constants, &files);
-    let finish_plp = |mut acc: Vec<Diagnostic>, (plp, f): (&mut Plp, &mut PlpDecls)| {
-        for p in std::mem::take(&mut f.pending) {
-            resolve_pending(plp, &f.file, &p, &values, &mut acc);
-        }
-        let mut coerce = Coerce::new(&bools, &numbers);
-        visit::walk_plp(plp, &mut coerce);
-        for var in coerce.truths {
-            acc.push(truth_compared_with_number(
-                &var,
-                &f.file,
-                f.pos,
-                ModelPath::plp(plp.name.clone()),
-            ));
-        }
-        if repeating.contains(plp.name.as_str()) {
-            plp.repeat = Some(Expr::Var(format!("_{}_repeat", plp.name)));
-        }
-        acc
-    };
-    let pending_diags = if plps.len() < PARALLEL_MIN_PLPS {
-        plps.iter_mut().zip(&mut files).fold(Vec::new(), finish_plp)
-    } else {
-        plps.par_iter_mut()
-            .zip(files.par_iter_mut())
-            .with_min_len(PARALLEL_MIN_LEN)
-            .fold(Vec::new, finish_plp)
-            .reduce(Vec::new, |mut earlier, mut later| {
-                earlier.append(&mut later);
-                earlier
-            })
-    };
-    a.diags.extend(pending_diags);
-    drop(files);
-    let mut coerce = Coerce::new(&bools, &numbers);
-    visit::walk_graph(&mut graph.graph, &mut coerce);
-    for var in coerce.truths {
-        let pos = graph
-            .refs
-            .iter()
-            .find(|r| r.name == var)
-            .map_or_else(Pos::default, |r| r.pos);
-        a.diags.push(truth_compared_with_number(
-            &var,
-            &graph.file,
-            pos,
-            ModelPath::graph(graph.graph.name.clone()),
-        ));
-    }
-    drop(bools);
-    drop(numbers);
-    drop(values);
-    drop(repeating);
-
+    let repeating = a.declare_repeat_flags(&config, &graph);
+    let config_created = a.apply_configuration(&config, &plps, &files, &mut resources);
+    let (variables, constants) = a.check_names_and_declare(
+        (&mut plps, &mut files),
+        &mut graph,
+        &config,
+        &config_created,
+        options,
+    );
+    a.finish_plps_and_graph(
+        (&mut plps, files),
+        &mut graph,
+        &variables,
+        &constants,
+        repeating,
+    );
     let system = System {
         name: names::sanitize(name),
         doc: String::new(),
@@ -496,7 +267,7 @@ pub fn assemble_with(
         plps,
         graphs: vec![graph.graph],
     };
-    keep_first(&mut a.diags);
+    a.keep_first(options);
     if a.diags.has_errors() {
         return Err(a.diags);
     }
@@ -505,6 +276,383 @@ pub fn assemble_with(
         settings: config.settings,
         warnings: a.diags,
     })
+}
+
+/// Folds `f` over the PLPs, each with its index and declarations, in PLP
+/// order: one after the other for few PLPs, else in parallel runs (of
+/// `init()` each) whose results `merge` joins in order.
+fn fold_plps<A: Send>(
+    plps: &mut [Plp],
+    files: &mut [PlpDecls],
+    init: impl Fn() -> A + Sync + Send,
+    f: impl Fn(A, (usize, (&mut Plp, &mut PlpDecls))) -> A + Sync + Send,
+    merge: impl Fn(A, A) -> A + Sync + Send,
+) -> A {
+    if plps.len() < PARALLEL_MIN_PLPS {
+        plps.iter_mut().zip(files).enumerate().fold(init(), f)
+    } else {
+        plps.par_iter_mut()
+            .zip(files.par_iter_mut())
+            .enumerate()
+            .with_min_len(PARALLEL_MIN_LEN)
+            .fold(&init, &f)
+            .reduce(&init, merge)
+    }
+}
+
+/// What finishing the PLPs and the graph reads. Its fields are freed in
+/// this order, at once, before the system is made.
+struct Finishing<'v> {
+    /// The boolean variables.
+    bools: HashSet<&'v str>,
+    /// The numeric variables and constants: TRUE/FALSE compared with or
+    /// assigned to these read as 1/0.
+    numbers: HashSet<&'v str>,
+    /// The values distribution parameters written as expressions read.
+    values: Values<'v>,
+    /// The PLPs whose repeat flag is declared.
+    repeating: HashSet<String>,
+}
+
+impl<'v> Finishing<'v> {
+    /// What finishing reads, from the system's declarations.
+    fn new(
+        variables: &'v [Variable],
+        constants: &'v [Constant],
+        files: &[PlpDecls],
+        repeating: HashSet<String>,
+    ) -> Finishing<'v> {
+        let bools: HashSet<&str> = variables
+            .iter()
+            .filter(|v| v.ty == VarType::Bool)
+            .map(|v| v.name.as_str())
+            .collect();
+        let numbers: HashSet<&str> = variables
+            .iter()
+            .filter(|v| v.ty != VarType::Bool)
+            .map(|v| v.name.as_str())
+            .chain(
+                constants
+                    .iter()
+                    .filter(|c| matches!(c.value, Value::Num(_)))
+                    .map(|c| c.name.as_str()),
+            )
+            .collect();
+        let values = Values::new(variables, constants, files);
+        Finishing {
+            bools,
+            numbers,
+            values,
+            repeating,
+        }
+    }
+}
+
+impl Assembler {
+    /// An assembler with the directory's `notes` as its first diagnostics,
+    /// and the index of the PLPs' names.
+    fn new(notes: Diagnostics, multiplier: u32, plps: &[Plp]) -> Assembler {
+        let mut a = Assembler {
+            globals: IndexMap::default(),
+            diags: notes,
+            multiplier,
+            plp_index: plp_core::hash::map_with_capacity(plps.len()),
+        };
+        for (i, p) in plps.iter().enumerate() {
+            let repeats = matches!(p.kind(), PlpKind::Achieve | PlpKind::Observe);
+            a.plp_index
+                .entry(p.name.clone())
+                .and_modify(|e| *e = (i, e.1 || repeats))
+                .or_insert((i, repeats));
+        }
+        a
+    }
+
+    /// Keeps the first warnings of each code, as many as the options say.
+    fn keep_first(&mut self, options: &LoadOptions) {
+        if let Some(k) = options.warnings_per_code {
+            self.diags.keep_per_code(k);
+        }
+    }
+
+    /// Takes the files' warnings, then the configuration's and the graph's.
+    fn collect_warnings(
+        &mut self,
+        files: &mut [PlpDecls],
+        config: &Configuration,
+        graph: &GraphFile,
+        options: &LoadOptions,
+    ) {
+        for f in files {
+            self.diags.extend(std::mem::take(&mut f.warnings));
+        }
+        self.diags.extend(config.warnings.iter().cloned());
+        self.diags.extend(graph.warnings.iter().cloned());
+        self.keep_first(options);
+    }
+
+    /// Reports PLPs named like an earlier one.
+    fn check_unique_plp_names(&mut self, plps: &[Plp], files: &[PlpDecls]) {
+        let mut seen: HashMap<&str, &str> = plp_core::hash::map_with_capacity(plps.len());
+        for (plp, f) in plps.iter().zip(files) {
+            if let Some(first) = seen.get(plp.name.as_str()) {
+                self.diags.push(diag(
+                    true,
+                    Code::DuplicateName,
+                    &f.file,
+                    f.pos,
+                    ModelPath::plp(plp.name.clone()),
+                    format!(
+                        "two PLPs are named `{}` (the other is in {first})",
+                        plp.name
+                    ),
+                    "PLP names are unique within a system; rename one of them",
+                ));
+            } else {
+                seen.insert(&plp.name, &f.file);
+            }
+        }
+    }
+
+    /// Room for the globals the files declare, reserved at once: growing
+    /// the table by doubling copies every global made so far.
+    fn reserve_globals(&mut self, files: &[PlpDecls], graph: &GraphFile, config: &Configuration) {
+        self.globals.reserve(
+            files
+                .iter()
+                .map(|f| f.variables.len() + f.constants.len() + f.parameters.len())
+                .sum::<usize>()
+                + graph.predicates.len()
+                + config.variables.len(),
+        );
+    }
+
+    /// Declares each PLP's globals; the resources they require, each once.
+    fn declare_plp_globals(&mut self, plps: &[Plp], files: &[PlpDecls]) -> Vec<Resource> {
+        let mut resources: Vec<Resource> = Vec::new();
+        let mut resource_names: HashSet<&str> = HashSet::default();
+        for (plp, f) in plps.iter().zip(files) {
+            self.declare_plp(&plp.name, f);
+            for r in &f.resources {
+                if resource_names.insert(&r.name) {
+                    resources.push(r.clone());
+                }
+            }
+        }
+        resources
+    }
+
+    /// Declares the repeat flags named by the configuration or the graph;
+    /// the PLPs they belong to.
+    fn declare_repeat_flags(
+        &mut self,
+        config: &Configuration,
+        graph: &GraphFile,
+    ) -> HashSet<String> {
+        let mut repeating: HashSet<String> = HashSet::default();
+        for e in &config.variables {
+            let n = names::normalize_config_name(&e.name);
+            self.declare_repeat(&n, &config.file, e.pos, &mut repeating);
+        }
+        for r in &graph.refs {
+            self.declare_repeat(&r.name, &graph.file, r.pos, &mut repeating);
+        }
+        repeating
+    }
+
+    /// Declares `n` as a repeat flag if it names one and is not declared,
+    /// entering its PLP in `repeating`.
+    fn declare_repeat(&mut self, n: &str, file: &str, pos: Pos, repeating: &mut HashSet<String>) {
+        if let Some(plp) = self.repeats(n).map(str::to_string)
+            && !self.globals.contains_key(n)
+        {
+            let mut g = Global::new(Kind::Repeat(plp.clone()), file, pos);
+            g.ty = Some(DeclType::Boolean);
+            g.doc = format!("while true, `{plp}` starts again after each run");
+            self.globals.insert(n.to_string(), g);
+            repeating.insert(plp);
+        }
+    }
+
+    /// Applies the configuration's variables and parameters, then evaluates
+    /// the constants; the variables it created, with their positions.
+    fn apply_configuration(
+        &mut self,
+        config: &Configuration,
+        plps: &[Plp],
+        files: &[PlpDecls],
+        resources: &mut [Resource],
+    ) -> Vec<(String, Pos)> {
+        let mut config_created: Vec<(String, Pos)> = Vec::new();
+        for e in &config.variables {
+            self.apply_variable(e, &config.file, resources, &mut config_created);
+        }
+        for e in &config.parameters {
+            self.apply_parameter(e, &config.file, plps, files);
+        }
+        self.evaluate_constants(true);
+        config_created
+    }
+
+    /// Checks the names PLP by PLP (and the literals each variable meets),
+    /// then the graph's; warns of configured variables used nowhere; then
+    /// makes the system's variables and constants.
+    fn check_names_and_declare(
+        &mut self,
+        (plps, files): (&mut [Plp], &mut [PlpDecls]),
+        graph: &mut GraphFile,
+        config: &Configuration,
+        config_created: &[(String, Pos)],
+        options: &LoadOptions,
+    ) -> (Vec<Variable>, Vec<Constant>) {
+        let plp_names: PlpNames = PlpNames {
+            list: plps.iter().map(|p| p.name.clone()).collect(),
+        };
+        let NameChecks {
+            diags: plp_diags,
+            mut used,
+            mut evidence,
+            omitted: gated,
+        } = self.check_all_plp_names(plps, files, &plp_names, options);
+        // Room for every diagnostic of the PLPs, reserved at once: growing a
+        // list of many warnings by doubling would hold two copies at its peak.
+        self.diags
+            .0
+            .reserve(plp_diags.iter().map(Vec::len).sum::<usize>());
+        for d in plp_diags {
+            self.diags.extend(d);
+        }
+        self.diags.count_omitted(&gated);
+        self.keep_first(options);
+        self.check_graph_names(graph, files, &plp_names, &mut used);
+        self.warn_unused_config_variables(config, config_created, plps, &used);
+        // Types, initial values, constants.
+        visit::walk_graph(&mut graph.graph, &mut evidence);
+        self.finish_declarations(&evidence, &used)
+    }
+
+    /// Checks each PLP's names (in parallel for many PLPs), making only the
+    /// warnings that can be among the first of their code.
+    fn check_all_plp_names(
+        &self,
+        plps: &mut [Plp],
+        files: &mut [PlpDecls],
+        plp_names: &PlpNames,
+        options: &LoadOptions,
+    ) -> NameChecks {
+        let gate = options
+            .warnings_per_code
+            .map(|k| WarningGate::new(k, &self.diags));
+        let gate = gate.as_ref();
+        let check = |mut acc: NameChecks, (i, (plp, f)): (usize, (&mut Plp, &mut PlpDecls))| {
+            self.check_plp_names(plp, f, plp_names, (gate, i), &mut acc);
+            acc
+        };
+        fold_plps(plps, files, NameChecks::default, check, NameChecks::merge)
+    }
+
+    /// Warns of each variable the configuration created that nothing uses
+    /// (probably a typo), suggesting the names it may mean.
+    fn warn_unused_config_variables(
+        &mut self,
+        config: &Configuration,
+        config_created: &[(String, Pos)],
+        plps: &[Plp],
+        used: &HashSet<String>,
+    ) {
+        for (n, pos) in config_created {
+            if !used.contains(n) {
+                let flags: Vec<String> = plps
+                    .iter()
+                    .filter(|p| matches!(p.kind(), PlpKind::Achieve | PlpKind::Observe))
+                    .map(|p| format!("_{}_repeat", p.name))
+                    .collect();
+                let candidates: Vec<&str> = self
+                    .globals
+                    .keys()
+                    .chain(&flags)
+                    .map(String::as_str)
+                    .filter(|k| k != n)
+                    .collect();
+                self.diags.push(diag(
+                    false,
+                    Code::UndeclaredVariable,
+                    &config.file,
+                    *pos,
+                    ModelPath::variable(n.clone()),
+                    format!("`{n}` is declared by no PLP and used nowhere; the configuration creates it anyway"),
+                    plp_core::suggest::hint(n, candidates, "remove the entry, or check its spelling"),
+                ));
+            }
+        }
+    }
+
+    /// Distribution parameters written as expressions, 0/1 for booleans and
+    /// the repeat flags, PLP by PLP (the files are freed then), then 0/1 for
+    /// booleans in the graph.
+    fn finish_plps_and_graph(
+        &mut self,
+        (plps, files): (&mut [Plp], Vec<PlpDecls>),
+        graph: &mut GraphFile,
+        variables: &[Variable],
+        constants: &[Constant],
+        repeating: HashSet<String>,
+    ) {
+        let finishing = Finishing::new(variables, constants, &files, repeating);
+        self.finish_plps(plps, files, &finishing);
+        let mut coerce = Coerce::new(&finishing.bools, &finishing.numbers);
+        visit::walk_graph(&mut graph.graph, &mut coerce);
+        for var in coerce.truths {
+            let pos = graph
+                .refs
+                .iter()
+                .find(|r| r.name == var)
+                .map_or_else(Pos::default, |r| r.pos);
+            self.diags.push(truth_compared_with_number(
+                &var,
+                &graph.file,
+                pos,
+                ModelPath::graph(graph.graph.name.clone()),
+            ));
+        }
+    }
+
+    /// Resolves each PLP's pending distribution parameters, reads TRUE/FALSE
+    /// met with numbers as 1/0 and sets the repeat conditions (in parallel
+    /// for many PLPs); the files are freed once done.
+    fn finish_plps(&mut self, plps: &mut [Plp], mut files: Vec<PlpDecls>, fin: &Finishing<'_>) {
+        let finish_plp =
+            |mut acc: Vec<Diagnostic>, (_, (plp, f)): (usize, (&mut Plp, &mut PlpDecls))| {
+                for p in std::mem::take(&mut f.pending) {
+                    resolve_pending(plp, &f.file, &p, &fin.values, &mut acc);
+                }
+                let mut coerce = Coerce::new(&fin.bools, &fin.numbers);
+                visit::walk_plp(plp, &mut coerce);
+                for var in coerce.truths {
+                    acc.push(truth_compared_with_number(
+                        &var,
+                        &f.file,
+                        f.pos,
+                        ModelPath::plp(plp.name.clone()),
+                    ));
+                }
+                if fin.repeating.contains(plp.name.as_str()) {
+                    plp.repeat = Some(Expr::Var(format!("_{}_repeat", plp.name)));
+                }
+                acc
+            };
+        let pending_diags = fold_plps(
+            plps,
+            &mut files,
+            Vec::new,
+            finish_plp,
+            |mut earlier, mut later| {
+                earlier.append(&mut later);
+                earlier
+            },
+        );
+        self.diags.extend(pending_diags);
+    }
 }
 
 impl Assembler {
@@ -1385,153 +1533,12 @@ impl Assembler {
         diags: &mut Vec<Diagnostic>,
     ) -> Option<Decl> {
         if g.is_constant() {
-            match g.const_value {
-                Some(v) => {
-                    return Some(Decl::Constant(Constant {
-                        name: name.to_string(),
-                        value: v,
-                        doc: String::new(),
-                    }));
-                }
-                None => {
-                    let is_used = used.contains(name);
-                    diags.push(diag(
-                        is_used,
-                        Code::MissingValue,
-                        &g.file,
-                        g.pos,
-                        ModelPath::constant(name.to_string()),
-                        if is_used {
-                            format!("constant `{name}` is used but has no value")
-                        } else {
-                            format!("constant `{name}` has no value and is not used; it is left out")
-                        },
-                        format!("give it a value: `<constant name=\"{name}\" value=\"…\"/>`, or `<variable name=\"{name}\" value=\"…\"/>` in the configuration"),
-                    ));
-                }
-            }
-            return None;
+            return constant_declaration(name, g, used, diags);
         }
-        let VarTyping {
-            lo,
-            hi,
-            ty,
-            frac_scale,
-        } = typing?;
-        let init = g.value.as_ref().map(|v| v.0);
-        let at = |v: &Option<(Value, String, Pos)>| {
-            v.as_ref()
-                .map(|(_, f, p)| (f.clone(), *p))
-                .unwrap_or((g.file.clone(), g.pos))
-        };
-        let bad = |diags: &mut Vec<Diagnostic>,
-                   which: &Option<(Value, String, Pos)>,
-                   msg: String,
-                   help: &str| {
-            let (f, p) = at(which);
-            diags.push(diag(
-                true,
-                Code::ValueOutOfRange,
-                &f,
-                p,
-                ModelPath::variable(name.to_string()),
-                msg,
-                help,
-            ));
-        };
-        let (vt, initial) = match ty {
-            ValueKind::Bool => {
-                let to_bool = |v: Option<Value>| match v {
-                    Some(Value::Bool(b)) => Some(Some(b)),
-                    Some(Value::Num(d)) if d.is_zero() => Some(Some(false)),
-                    Some(Value::Num(d)) if d == Decimal::ONE => Some(Some(true)),
-                    Some(Value::Num(_)) => None,
-                    None => Some(None),
-                };
-                let Some(b) = to_bool(init) else {
-                    bad(
-                        diags,
-                        &g.value,
-                        format!("`{name}` is boolean; its value must be TRUE, FALSE, 1 or 0"),
-                        "write TRUE or FALSE",
-                    );
-                    return None;
-                };
-                if to_bool(lo).is_none() || to_bool(hi).is_none() {
-                    bad(
-                        diags,
-                        &g.min,
-                        format!("`{name}` is boolean; its range must be FALSE..TRUE"),
-                        "write min_value=\"FALSE\" max_value=\"TRUE\"",
-                    );
-                    return None;
-                }
-                (VarType::Bool, Value::Bool(b.unwrap_or(false)))
-            }
-            ValueKind::Int | ValueKind::Real => {
-                let num = |v: Option<Value>| -> Result<Option<Decimal>, ()> {
-                    match v {
-                        None => Ok(None),
-                        Some(Value::Num(d)) => Ok(Some(d)),
-                        Some(Value::Bool(b)) => Ok(Some(Decimal::from(i64::from(b)))),
-                    }
-                };
-                let (Ok(lo), Ok(hi), Ok(init)) = (num(lo), num(hi), num(init)) else {
-                    return None;
-                };
-                let lo = lo.unwrap_or(Decimal::from(-32768));
-                let hi = hi.unwrap_or(Decimal::from(32767));
-                if lo > hi {
-                    bad(
-                        diags,
-                        &g.min,
-                        format!("the range of `{name}` is empty ({lo} > {hi})"),
-                        "the minimum is at most the maximum",
-                    );
-                    return None;
-                }
-                let start = init.unwrap_or(if lo <= Decimal::ZERO && Decimal::ZERO <= hi {
-                    Decimal::ZERO
-                } else {
-                    lo
-                });
-                if start < lo || start > hi {
-                    bad(
-                        diags,
-                        &g.value,
-                        format!("the value {start} of `{name}` is outside its range [{lo}, {hi}]"),
-                        "the original tool clamped such values silently; give a value inside the range, or widen the range",
-                    );
-                    return None;
-                }
-                if ty == ValueKind::Int {
-                    match (lo.to_i64(), hi.to_i64()) {
-                        (Some(l), Some(h)) if start.is_integer() => {
-                            (VarType::Int { lo: l, hi: h }, Value::Num(start))
-                        }
-                        _ => {
-                            bad(
-                                diags,
-                                &g.value,
-                                format!(
-                                    "`{name}` is an integer, but its range or value [{lo}, {hi}] / {start} is not whole"
-                                ),
-                                "declare it `real`, or use whole numbers",
-                            );
-                            return None;
-                        }
-                    }
-                } else {
-                    (
-                        VarType::Real {
-                            lo,
-                            hi,
-                            resolution: self.resolution(frac_scale),
-                        },
-                        Value::Num(start),
-                    )
-                }
-            }
+        let typing = typing?;
+        let (vt, initial) = match typing.ty {
+            ValueKind::Bool => bool_variable(name, g, typing, diags)?,
+            ValueKind::Int | ValueKind::Real => self.numeric_variable(name, g, typing, diags)?,
         };
         Some(Decl::Variable(Variable {
             name: name.to_string(),
@@ -1540,6 +1547,184 @@ impl Assembler {
             doc: g.doc.clone(),
         }))
     }
+
+    /// The type and initial value of the int or real variable `name`: its
+    /// range (by default UPPAAL's `int` range) must hold its value (by
+    /// default 0, or the lowest value when 0 is outside), whole for an int.
+    fn numeric_variable(
+        &self,
+        name: &str,
+        g: &Global,
+        typing: VarTyping,
+        diags: &mut Vec<Diagnostic>,
+    ) -> Option<(VarType, Value)> {
+        let VarTyping {
+            lo,
+            hi,
+            ty,
+            frac_scale,
+        } = typing;
+        let init = g.value.as_ref().map(|v| v.0);
+        let num = |v: Option<Value>| -> Result<Option<Decimal>, ()> {
+            match v {
+                None => Ok(None),
+                Some(Value::Num(d)) => Ok(Some(d)),
+                Some(Value::Bool(b)) => Ok(Some(Decimal::from(i64::from(b)))),
+            }
+        };
+        let (Ok(lo), Ok(hi), Ok(init)) = (num(lo), num(hi), num(init)) else {
+            return None;
+        };
+        let lo = lo.unwrap_or(Decimal::from(-32768));
+        let hi = hi.unwrap_or(Decimal::from(32767));
+        if lo > hi {
+            out_of_range(
+                diags,
+                name,
+                g,
+                &g.min,
+                format!("the range of `{name}` is empty ({lo} > {hi})"),
+                "the minimum is at most the maximum",
+            );
+            return None;
+        }
+        let start = init.unwrap_or(if lo <= Decimal::ZERO && Decimal::ZERO <= hi {
+            Decimal::ZERO
+        } else {
+            lo
+        });
+        if start < lo || start > hi {
+            out_of_range(
+                diags,
+                name,
+                g,
+                &g.value,
+                format!("the value {start} of `{name}` is outside its range [{lo}, {hi}]"),
+                "the original tool clamped such values silently; give a value inside the range, or widen the range",
+            );
+            return None;
+        }
+        if ty != ValueKind::Int {
+            let resolution = self.resolution(frac_scale);
+            return Some((VarType::Real { lo, hi, resolution }, Value::Num(start)));
+        }
+        match (lo.to_i64(), hi.to_i64()) {
+            (Some(l), Some(h)) if start.is_integer() => {
+                Some((VarType::Int { lo: l, hi: h }, Value::Num(start)))
+            }
+            _ => {
+                out_of_range(
+                    diags,
+                    name,
+                    g,
+                    &g.value,
+                    format!(
+                        "`{name}` is an integer, but its range or value [{lo}, {hi}] / {start} is not whole"
+                    ),
+                    "declare it `real`, or use whole numbers",
+                );
+                None
+            }
+        }
+    }
+}
+
+/// The declaration of constant `name`: `None` when it has no value (an
+/// error if it is used, else a warning).
+fn constant_declaration(
+    name: &str,
+    g: &Global,
+    used: &HashSet<String>,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<Decl> {
+    if let Some(v) = g.const_value {
+        return Some(Decl::Constant(Constant {
+            name: name.to_string(),
+            value: v,
+            doc: String::new(),
+        }));
+    }
+    let is_used = used.contains(name);
+    diags.push(diag(
+        is_used,
+        Code::MissingValue,
+        &g.file,
+        g.pos,
+        ModelPath::constant(name.to_string()),
+        if is_used {
+            format!("constant `{name}` is used but has no value")
+        } else {
+            format!("constant `{name}` has no value and is not used; it is left out")
+        },
+        format!("give it a value: `<constant name=\"{name}\" value=\"…\"/>`, or `<variable name=\"{name}\" value=\"…\"/>` in the configuration"),
+    ));
+    None
+}
+
+/// Reports that the value or bound `which` of variable `name` (at its
+/// position, else at the global's) is out of place.
+fn out_of_range(
+    diags: &mut Vec<Diagnostic>,
+    name: &str,
+    g: &Global,
+    which: &Option<(Value, String, Pos)>,
+    msg: String,
+    help: &str,
+) {
+    let (f, p) = which
+        .as_ref()
+        .map(|(_, f, p)| (f.clone(), *p))
+        .unwrap_or((g.file.clone(), g.pos));
+    diags.push(diag(
+        true,
+        Code::ValueOutOfRange,
+        &f,
+        p,
+        ModelPath::variable(name.to_string()),
+        msg,
+        help,
+    ));
+}
+
+/// The type and initial value of the boolean variable `name`: its value
+/// and range must be TRUE, FALSE, 1 or 0 (by default false).
+fn bool_variable(
+    name: &str,
+    g: &Global,
+    typing: VarTyping,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<(VarType, Value)> {
+    let init = g.value.as_ref().map(|v| v.0);
+    let to_bool = |v: Option<Value>| match v {
+        Some(Value::Bool(b)) => Some(Some(b)),
+        Some(Value::Num(d)) if d.is_zero() => Some(Some(false)),
+        Some(Value::Num(d)) if d == Decimal::ONE => Some(Some(true)),
+        Some(Value::Num(_)) => None,
+        None => Some(None),
+    };
+    let Some(b) = to_bool(init) else {
+        out_of_range(
+            diags,
+            name,
+            g,
+            &g.value,
+            format!("`{name}` is boolean; its value must be TRUE, FALSE, 1 or 0"),
+            "write TRUE or FALSE",
+        );
+        return None;
+    };
+    if to_bool(typing.lo).is_none() || to_bool(typing.hi).is_none() {
+        out_of_range(
+            diags,
+            name,
+            g,
+            &g.min,
+            format!("`{name}` is boolean; its range must be FALSE..TRUE"),
+            "write min_value=\"FALSE\" max_value=\"TRUE\"",
+        );
+        return None;
+    }
+    Some((VarType::Bool, Value::Bool(b.unwrap_or(false))))
 }
 
 /// Evaluates a distribution parameter written as an expression (see the
