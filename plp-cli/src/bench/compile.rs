@@ -13,7 +13,7 @@ use std::process::ExitCode;
 
 use plp::Diagnostics;
 
-use super::measure::{Measured, measure};
+use super::measure::{Job, Measured, measure};
 use super::{CompileBench, FamilyName, From, SEQUENCE_DEFAULT, TREE_DEFAULT, error, family_name};
 
 /// One size's measurement.
@@ -66,7 +66,13 @@ pub fn measure_sizes(args: &CompileBench) -> Result<Vec<CompileRow>, Diagnostics
             std::process::id(),
             family_name(family)
         ));
-        let measured = measure(&exe, &dir, family, size, args);
+        let measured = measure(&Job {
+            exe: &exe,
+            dir: &dir,
+            family,
+            size,
+            args,
+        });
         let _ = std::fs::remove_dir_all(&dir);
         let measured = measured?;
         eprintln!(

@@ -46,15 +46,26 @@ impl Measured {
     }
 }
 
+/// One size to measure: the executable to run as the child, the directory
+/// of its inputs and output, the family and size, and the options.
+pub struct Job<'a> {
+    pub exe: &'a Path,
+    pub dir: &'a Path,
+    pub family: FamilyName,
+    pub size: u32,
+    pub args: &'a CompileBench,
+}
+
 /// Generates the inputs (if from XML), runs the child (`--repeat` times),
 /// keeps the fastest run.
-pub fn measure(
-    exe: &Path,
-    dir: &Path,
-    family: FamilyName,
-    size: u32,
-    args: &CompileBench,
-) -> Result<Measured, Diagnostics> {
+pub fn measure(job: &Job<'_>) -> Result<Measured, Diagnostics> {
+    let Job {
+        dir,
+        family,
+        size,
+        args,
+        ..
+    } = *job;
     std::fs::create_dir_all(dir).map_err(|e| {
         error(
             format!("cannot create `{}`: {e}", dir.display()),
@@ -70,7 +81,7 @@ pub fn measure(
     let mut best: Option<Measured> = None;
     let mut peak: Option<u64> = None;
     for _ in 0..args.repeat.max(1) {
-        let m = run_child(exe, dir, family, size, args)?;
+        let m = run_child(job)?;
         peak = peak.max(m.peak_kb);
         if best.as_ref().is_none_or(|b| m.total() < b.total()) {
             best = Some(m);
@@ -82,13 +93,14 @@ pub fn measure(
 }
 
 /// Runs `plp bench compile-one` once and parses its report.
-fn run_child(
-    exe: &Path,
-    dir: &Path,
-    family: FamilyName,
-    size: u32,
-    args: &CompileBench,
-) -> Result<Measured, Diagnostics> {
+fn run_child(job: &Job<'_>) -> Result<Measured, Diagnostics> {
+    let Job {
+        exe,
+        dir,
+        family,
+        size,
+        args,
+    } = *job;
     let size_arg = size.to_string();
     let dir_arg = dir.as_os_str();
     let mut cmd = Command::new(exe);
