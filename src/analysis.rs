@@ -6,7 +6,7 @@
 //! network's names. [`Analysis::check`] sends a query to the engine that
 //! answers it — symbolic forms (`E<>`, `A[]`, `E[]`, `A<>`, `-->`) to the
 //! zone-based checker, everything else to the statistical one — and returns
-//! an [`Answer`] with a [`Verdict`], so callers never branch on the form.
+//! an [`Answer`] with a [`Verdict`](crate::Verdict), so callers never branch on the form.
 
 use std::io;
 use std::path::Path;

@@ -140,7 +140,7 @@ codes! {
     // ── queries: PLP02xx ────────────────────────────────────────────────
     /// A query does not follow the query syntax.
     QuerySyntax = "0201", "malformed query";
-    /// A query bound or threshold is impossible (negative time, θ outside [0,1], zero runs).
+    /// A query bound or threshold is impossible (negative time, θ outside \[0, 1\], zero runs).
     InvalidQueryBound = "0202", "invalid query bound";
     /// `deadlock` is used where UPPAAL forbids it (only inside `E<>` and `A[]`).
     MisplacedDeadlock = "0203", "deadlock outside E<> / A[]";

@@ -59,8 +59,9 @@ pub struct Generated {
 }
 
 /// Writes the probability tree of height `h` (the "comprehensive test") into
-/// `dir`, as `create_tree.py <dir>/control_graph.xml <dir>/configurations.xml
-/// <dir>/plps <h>` does: 4·2^h PLP documents, a graph of 7·2^h − 1 nodes,
+/// `dir`, as
+/// `create_tree.py <dir>/control_graph.xml <dir>/configurations.xml <dir>/plps <h>`
+/// does: 4·2^h PLP documents, a graph of 7·2^h − 1 nodes,
 /// and the configuration (multiplier 10, 10 observe samples, 5 intervals; per
 /// leaf the maintain variables, FALSE in FALSE..TRUE, and the observed
 /// parameter's range FALSE..TRUE; `direction` = 0 and `collision_alert` =
@@ -146,8 +147,9 @@ pub fn write_tree(h: u32, dir: impl AsRef<Path>) -> Result<Generated, Diagnostic
 }
 
 /// Writes one launcher running `n` PLPs in sequence (the "scalability test")
-/// into `dir`, as `multiply_ptas.py <dir>/control_graph.xml
-/// <dir>/plps/move_forward_xml <n>` does: `plps/move_forward_00001.xml` …
+/// into `dir`, as
+/// `multiply_ptas.py <dir>/control_graph.xml <dir>/plps/move_forward_xml <n>`
+/// does: `plps/move_forward_00001.xml` …
 /// `move_forward_<n>.xml` (5-digit counters), the root `node_sequential_00001`
 /// running them in order, and the configuration (multiplier 1000, 10 observe
 /// samples, 5 intervals, `moved` = 0).

@@ -9,7 +9,7 @@
 //! variables and constants, then per PLP, then per graph), in batches: the
 //! candidate names are made and hashed in parallel, a batch in which no name
 //! collides is entered at once, and one with a collision is claimed name by
-//! name ([`names`]), so the names are those of claiming one by one. Ids
+//! name (`translate::names`), so the names are those of claiming one by one. Ids
 //! follow from the order of the declarations, which are made in parallel
 //! and added together. The automata themselves read only those declarations, so PLP automata and
 //! control-node automata are built in parallel and then added in model order
@@ -20,7 +20,7 @@
 //! what the PLPs' translation recorded about them, so a system given by
 //! value ([`Input::Given`]) has its PLPs freed before they are built. The
 //! globals are named once: every name the network's locations can have is
-//! known from the model before ([`location_names`]).
+//! known from the model before (`translate::location_names`).
 //!
 //! # Numbers
 //!
@@ -47,7 +47,7 @@
 //!
 //! Channels (all broadcast): `start_<plp>`, `done_<plp>`, `failed_<plp>`
 //! (PLPs that some run recovers from), `go_<node>`, `changed` (see
-//! [`emit`]) and `settle` (below). A name that collides with another gets a numeric
+//! `translate::emit`) and `settle` (below). A name that collides with another gets a numeric
 //! suffix; [`Translation::lower_query`] maps the model's names for you.
 //!
 //! # A PLP
@@ -67,7 +67,7 @@
 //!   case whose condition holds; if none holds, `trap_no_condition`.
 //! - Weights: success, each failure mode, and the general failure (given, or
 //!   the remainder up to 1), all at the scale of their most precise literal.
-//! - `main` holds for the success runtime ([`runtime`]); a runtime of
+//! - `main` holds for the success runtime (`translate::runtime`); a runtime of
 //!   exactly 0 (`constant(0)`, `uniform(0, 0)`) makes it a committed
 //!   location, so the run ends within the instant it starts. While in
 //!   `main`, and once on entry (`check`), these are **judged once the

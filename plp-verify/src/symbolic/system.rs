@@ -1,5 +1,5 @@
 //! The network compiled for symbolic exploration: the simulator's flat
-//! tables ([`crate::sim_network::SimNetwork`]) plus what zones need.
+//! tables (`sim_network::SimNetwork`) plus what zones need.
 //!
 //! # Active clocks
 //!

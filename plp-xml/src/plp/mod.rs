@@ -310,7 +310,7 @@ pub(crate) fn implied_success(
 /// # Errors
 /// Every error found (malformed XML, a root that is not a PLP, schema
 /// violations, bad numbers, unsupported features); warnings travel in
-/// [`PlpFile::warnings`].
+/// [`PlpDecls::warnings`].
 pub fn read_plp_str(text: &str, file: &str) -> Result<PlpFile, Diagnostics> {
     let arena = xml::Arena::new();
     let root = xml::parse_document(text, file, &arena)?;
