@@ -4,7 +4,7 @@
 //!
 //! `cargo bench --bench compile` takes a few minutes on 2 cores (10 samples
 //! per case). The end-to-end numbers from original-format XML, with peak
-//! memory and file sizes, come from `plp bench compile` (see README.md).
+//! memory and file sizes, come from `plp bench compile` (see docs/performance.md, written by `plp bench report`).
 
 use std::hint::black_box;
 use std::time::Duration;
