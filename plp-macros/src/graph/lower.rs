@@ -359,10 +359,24 @@ fn node(g: &mut Graph, decl: syntax::NodeDecl, errors: &mut Ctxt) {
 
 /// Parses the whole invocation into the graph IR.
 pub fn parse(input: TokenStream, errors: &mut Ctxt) -> Option<Graph> {
-    let head = |input: ParseStream| {
+    // The name first: once it is known, a graph is generated whatever
+    // follows (an invalid one when the options or the body do not parse),
+    // so that items using it report nothing more.
+    let name = |input: ParseStream| {
         let attrs = input.call(syn::Attribute::parse_outer)?;
         let vis: syn::Visibility = input.parse()?;
         let ident: Ident = input.parse()?;
+        let rest: TokenStream = input.parse()?;
+        Ok((attrs, vis, ident, rest))
+    };
+    let (attrs, vis, ident, rest) = match name.parse2(input) {
+        Ok(h) => h,
+        Err(e) => {
+            errors.push(e);
+            return None;
+        }
+    };
+    let tail = |input: ParseStream| {
         let opts = if input.peek(syn::token::Paren) {
             let c;
             syn::parenthesized!(c in input);
@@ -373,13 +387,13 @@ pub fn parse(input: TokenStream, errors: &mut Ctxt) -> Option<Graph> {
         let body;
         syn::braced!(body in input);
         let body: TokenStream = body.parse()?;
-        Ok((attrs, vis, ident, opts, body))
+        Ok((opts, body))
     };
-    let (attrs, vis, ident, opts, body) = match head.parse2(input) {
-        Ok(h) => h,
+    let (opts, body) = match tail.parse2(rest) {
+        Ok(t) => t,
         Err(e) => {
             errors.push(e);
-            return None;
+            (TokenStream::new(), TokenStream::new())
         }
     };
     // An option with a syntax error is left out; the graph is still generated.
