@@ -78,10 +78,7 @@ impl Analysis {
         mut options: TranslateOptions,
     ) -> Result<Analysis, Diagnostics> {
         let system = system.into();
-        let name = match &system {
-            Input::Borrowed(s) => s.name.clone(),
-            Input::Given(s) => s.name.clone(),
-        };
+        let name = system.system().name.clone();
         let parsed = parse_all(queries)?;
         for q in &parsed {
             for b in q.bounds() {

@@ -142,19 +142,24 @@ impl Answer {
 
     /// What the answer says about the query.
     pub fn verdict(&self) -> Verdict {
-        let decides = match self {
-            Answer::Statistical(r) => {
-                r.satisfied
-                    .map(Some)
-                    .or(matches!(r.kind.as_str(), "hypothesis" | "comparison").then_some(None))
-            }
-            Answer::Symbolic(r) => Some(r.satisfied),
+        // Symbolic queries and hypothesis tests ask for a verdict; the
+        // other statistical forms ask for a number.
+        let asks_verdict = match self {
+            Answer::Statistical(r) => matches!(
+                r.details,
+                verify::Details::Hypothesis { .. } | verify::Details::Comparison { .. }
+            ),
+            Answer::Symbolic(_) => true,
         };
-        match decides {
-            Some(Some(true)) => Verdict::Satisfied,
-            Some(Some(false)) => Verdict::Violated,
-            Some(None) => Verdict::Undecided,
-            None => Verdict::Estimated,
+        let satisfied = match self {
+            Answer::Statistical(r) => r.satisfied,
+            Answer::Symbolic(r) => r.satisfied,
+        };
+        match (satisfied, asks_verdict) {
+            (Some(true), _) => Verdict::Satisfied,
+            (Some(false), _) => Verdict::Violated,
+            (None, true) => Verdict::Undecided,
+            (None, false) => Verdict::Estimated,
         }
     }
 

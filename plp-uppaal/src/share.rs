@@ -29,6 +29,7 @@
 
 use plp_core::hash::{HashMap, HashSet};
 use rayon::prelude::*;
+use std::sync::Arc;
 
 use plp_core::ir::{
     AlikeClass, Automaton, AutomatonId, ChannelId, ClockId, ConstId, Edge, Expr, GlobalName,
@@ -370,6 +371,9 @@ struct Group<'c, 'n> {
     members: Vec<AutomatonId>,
     /// Each member's position in the class.
     positions: Vec<usize>,
+    /// The references of the class's first member (walked once per class
+    /// that can be shared; `None` for a member alone).
+    references: Option<Arc<References>>,
 }
 
 impl<'c, 'n> Group<'c, 'n> {
@@ -383,23 +387,26 @@ impl<'c, 'n> Group<'c, 'n> {
             class,
             members: vec![members[k]],
             positions: vec![k],
+            references: None,
         };
-        let Some(first) = net.automaton(members[0]) else {
+        let Some(first) = net.automaton(members[0]).filter(|_| members.len() > 1) else {
             return (0..members.len()).map(alone).collect();
         };
-        if members.len() > 1
-            && References::of(first)
-                .refs()
-                .iter()
-                .any(|r| param_type(net, *r) == ParamType::Unknown)
+        let references = References::of(first);
+        if references
+            .refs()
+            .iter()
+            .any(|r| param_type(net, *r) == ParamType::Unknown)
         {
             return (0..members.len()).map(alone).collect();
         }
+        let references = Arc::new(references);
         if !with_origins || !(0..members.len()).any(|k| class.renames_elements(k)) {
             return vec![Group {
                 class,
                 members: members.to_vec(),
                 positions: (0..members.len()).collect(),
+                references: Some(references),
             }];
         }
         // The elements the first member's origins name, in order.
@@ -423,6 +430,7 @@ impl<'c, 'n> Group<'c, 'n> {
                     class,
                     members: Vec::new(),
                     positions: Vec::new(),
+                    references: Some(Arc::clone(&references)),
                 });
                 groups.len() - 1
             });
@@ -452,24 +460,22 @@ struct SharedDraft {
 }
 
 impl Draft {
-    /// The template of group `g` (`None` if its class's first member is
-    /// missing).
+    /// The template of group `g` (`None` if its first member is missing).
     fn of(net: &Network, g: Group<'_, '_>) -> Option<Draft> {
         let Group {
             class,
             members,
             positions,
+            references,
         } = g;
-        if members.len() < 2 {
+        let Some(references) = references.filter(|_| members.len() > 1) else {
             return Some(Draft {
                 members,
                 shared: None,
             });
-        }
-        // The class's first member's references, and per member the
-        // globals the renaming gives it in their place: one row each.
-        let first = net.automaton(*class.members().first()?)?;
-        let references = References::of(first);
+        };
+        // Per member, the globals the renaming gives it in place of the
+        // class's first member's references: one row each.
         let width = references.refs().len();
         let refs: Vec<GlobalRef> = positions
             .par_iter()
@@ -528,7 +534,7 @@ impl Draft {
                 base,
                 local,
                 slots,
-                consts: references.consts,
+                consts: references.consts.clone(),
                 args,
             }),
         })

@@ -277,6 +277,16 @@ pub enum Input<'a> {
     Given(System),
 }
 
+impl Input<'_> {
+    /// The system, however it is given.
+    pub fn system(&self) -> &System {
+        match self {
+            Input::Borrowed(system) => system,
+            Input::Given(system) => system,
+        }
+    }
+}
+
 impl<'a> From<&'a System> for Input<'a> {
     fn from(system: &'a System) -> Input<'a> {
         Input::Borrowed(system)
