@@ -120,6 +120,9 @@ impl std::fmt::Debug for Msg {
 }
 
 pub use plp_core::suggest::str_eq;
+// The "did you mean" of these checks is plp's one rule, which const
+// evaluation can run.
+use plp_core::suggest::closest as suggest;
 
 const fn contains(list: &[&str], s: &str) -> bool {
     let mut i = 0;
@@ -130,12 +133,6 @@ const fn contains(list: &[&str], s: &str) -> bool {
         i += 1;
     }
     false
-}
-
-/// The candidate to suggest for `word`: plp's one "did you mean" rule
-/// ([`plp_core::suggest`]), which const evaluation can run.
-const fn suggest<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
-    plp_core::suggest::closest(word, candidates)
 }
 
 /// A world as `#[plp::world]` identifies it: its name, and an identity that
