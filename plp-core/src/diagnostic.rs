@@ -10,7 +10,8 @@
 //! Code ranges: `PLP00xx` expressions, `PLP01xx` model validation, `PLP02xx`
 //! queries, `PLP03xx` the PTA network IR, `PLP04xx` the original tool's XML
 //! formats, `PLP05xx` translation, `PLP06xx` macros (checks across items),
-//! `PLP07xx` verification, `PLP08xx` UPPAAL export.
+//! `PLP07xx` verification, `PLP08xx` UPPAAL export, `PLP09xx` execution logs
+//! (reading, learning, monitoring).
 //!
 //! ```
 //! use plp_core::diagnostic::{Code, Diagnostic, ModelPath};
@@ -277,6 +278,26 @@ codes! {
     UppaalMissingId = "0812", "missing id or ref";
     /// The network cannot be written: a node id does not resolve, or an automaton has no initial location.
     UppaalInvalidNetwork = "0813", "network cannot be exported";
+
+    // ── execution logs: PLP09xx ─────────────────────────────────────────
+    /// A log file cannot be opened or read, or its format cannot be told from its name.
+    LogRead = "0901", "log cannot be read";
+    /// A record is not well-formed: not JSON, a malformed CSV row, a CDR payload that does not decode.
+    LogSyntax = "0902", "malformed log record";
+    /// A record lacks a field, has one of the wrong type, or an impossible value (a negative or non-finite time, an unknown event or outcome, a time before the previous record's).
+    LogField = "0903", "invalid log record";
+    /// An MCAP file is not MCAP, is corrupt, uses a compression this build cannot read, lacks the topic, or carries another encoding or schema.
+    LogMcap = "0904", "MCAP container error";
+    /// A record names a PLP, parameter, variable or failure mode the system does not have.
+    LogUnknownName = "0905", "log names what the system lacks";
+    /// An end without a start, a second start of a running PLP, or a run still open when the log ends.
+    LogPairing = "0906", "unmatched run in the log";
+    /// An option of learning or monitoring is impossible (a confidence outside (0, 1), a negative prior weight, a time scale <= 0, an unknown `--by` name).
+    LogOption = "0907", "invalid learning or monitoring option";
+    /// Too few runs to estimate a number or fit a runtime (a warning).
+    TooFewRuns = "0908", "too few runs";
+    /// Learned PLPs cannot be written (`--emit xml DIR`).
+    EmitFailed = "0909", "learned PLPs cannot be written";
 
     // ── verification: PLP07xx ──────────────────────────────────────────
     /// A query predicate reads a name the network does not define (variable, constant, clock, `automaton.location`).

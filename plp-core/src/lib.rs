@@ -19,6 +19,7 @@ pub mod ir;
 pub mod model;
 pub mod query;
 pub mod reference;
+pub mod special;
 pub mod suggest;
 pub mod translate;
 pub mod validate;

@@ -46,7 +46,7 @@ pub mod rng;
 pub mod sim;
 mod sim_network;
 pub mod simulate;
-pub mod special;
+pub use plp_core::special;
 pub mod sprt;
 pub mod symbolic;
 

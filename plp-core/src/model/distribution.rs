@@ -140,6 +140,59 @@ impl Distribution {
         m.is_finite().then_some(m)
     }
 
+    /// The probability of `(-inf, x]` under the distribution (durations, so
+    /// 0 below 0 for the positive families; the normal is not truncated).
+    ///
+    /// ```
+    /// use plp_core::model::Distribution;
+    /// assert_eq!(Distribution::uniform(2.0, 4.0).cdf(3.0), 0.5);
+    /// assert!((Distribution::exponential(1.0).cdf(1.0) - 0.632_120_558_8).abs() < 1e-9);
+    /// ```
+    pub fn cdf(&self, x: f64) -> f64 {
+        use crate::special::{gamma_p, normal_cdf};
+        match *self {
+            Distribution::Normal { mean, sd } => normal_cdf((x - mean.to_f64()) / sd.to_f64()),
+            Distribution::LogNormal { mu, sigma } => {
+                if x <= 0.0 {
+                    0.0
+                } else {
+                    normal_cdf((x.ln() - mu.to_f64()) / sigma.to_f64())
+                }
+            }
+            Distribution::Gamma { shape, scale } => {
+                if x <= 0.0 {
+                    0.0
+                } else {
+                    gamma_p(shape.to_f64(), x / scale.to_f64())
+                }
+            }
+            Distribution::Exponential { rate } => {
+                if x <= 0.0 {
+                    0.0
+                } else {
+                    1.0 - (-rate.to_f64() * x).exp()
+                }
+            }
+            Distribution::Uniform { lo, hi } => {
+                let (a, b) = (lo.to_f64(), hi.to_f64());
+                if x < a {
+                    0.0
+                } else if x >= b {
+                    1.0
+                } else {
+                    (x - a) / (b - a)
+                }
+            }
+            Distribution::Constant { value } => {
+                if x < value.to_f64() {
+                    0.0
+                } else {
+                    1.0
+                }
+            }
+        }
+    }
+
     /// Whether the duration is bounded above (uniform and constant are).
     pub fn is_bounded(&self) -> bool {
         matches!(

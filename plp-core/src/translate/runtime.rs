@@ -38,63 +38,18 @@ pub(crate) struct Window {
     pub weight: u64,
 }
 
-/// The probability of `(-inf, x]` under the distribution (durations, so 0 below 0).
-pub(crate) fn cdf(d: &Distribution, x: f64) -> f64 {
-    match *d {
-        Distribution::Normal { mean, sd } => normal_cdf((x - mean.to_f64()) / sd.to_f64()),
-        Distribution::LogNormal { mu, sigma } => {
-            if x <= 0.0 {
-                0.0
-            } else {
-                normal_cdf((x.ln() - mu.to_f64()) / sigma.to_f64())
-            }
-        }
-        Distribution::Gamma { shape, scale } => {
-            if x <= 0.0 {
-                0.0
-            } else {
-                lower_gamma_regularized(shape.to_f64(), x / scale.to_f64())
-            }
-        }
-        Distribution::Exponential { rate } => {
-            if x <= 0.0 {
-                0.0
-            } else {
-                1.0 - (-rate.to_f64() * x).exp()
-            }
-        }
-        Distribution::Uniform { lo, hi } => {
-            let (a, b) = (lo.to_f64(), hi.to_f64());
-            if x < a {
-                0.0
-            } else if x >= b {
-                1.0
-            } else {
-                (x - a) / (b - a)
-            }
-        }
-        Distribution::Constant { value } => {
-            if x < value.to_f64() {
-                0.0
-            } else {
-                1.0
-            }
-        }
-    }
-}
-
 fn quantile(d: &Distribution, p: f64) -> f64 {
     let mean = d.mean().unwrap_or(1.0).max(1e-9);
     let mut hi = mean.max(1.0);
     let mut guard = 0;
-    while cdf(d, hi) < p && guard < 200 {
+    while d.cdf(hi) < p && guard < 200 {
         hi *= 2.0;
         guard += 1;
     }
     let mut lo = 0.0;
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if cdf(d, mid) < p {
+        if d.cdf(mid) < p {
             lo = mid;
         } else {
             hi = mid;
@@ -109,13 +64,13 @@ pub(crate) fn windows(d: &Distribution, k: u32, ticks_per_unit: f64) -> Vec<Wind
     let a = quantile(d, 0.0015).max(0.0);
     let b = quantile(d, 0.9985).max(a);
     let width = (b - a) / f64::from(k);
-    let total = cdf(d, b) - cdf(d, a);
+    let total = d.cdf(b) - d.cdf(a);
     let mut out = Vec::with_capacity(k as usize);
     for i in 0..k {
         let lo = a + width * f64::from(i);
         let hi = if i + 1 == k { b } else { lo + width };
         let mass = if total > 0.0 {
-            (cdf(d, hi) - cdf(d, lo)) / total
+            (d.cdf(hi) - d.cdf(lo)) / total
         } else {
             1.0 / f64::from(k)
         };
@@ -129,104 +84,6 @@ pub(crate) fn windows(d: &Distribution, k: u32, ticks_per_unit: f64) -> Vec<Wind
         });
     }
     out
-}
-
-/// The standard normal CDF, via a high-precision complementary error function.
-pub(crate) fn normal_cdf(z: f64) -> f64 {
-    0.5 * erfc(-z / std::f64::consts::SQRT_2)
-}
-
-/// Complementary error function (W. J. Cody's rational approximations are
-/// overkill here; this Chebyshev fit has relative error below 1.2e-7).
-fn erfc(x: f64) -> f64 {
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let r = t
-        * (-z * z - 1.265_512_23
-            + t * (1.000_023_68
-                + t * (0.374_091_96
-                    + t * (0.096_784_18
-                        + t * (-0.186_288_06
-                            + t * (0.278_868_07
-                                + t * (-1.135_203_98
-                                    + t * (1.488_515_87
-                                        + t * (-0.822_152_23 + t * 0.170_872_77)))))))))
-            .exp();
-    if x >= 0.0 { r } else { 2.0 - r }
-}
-
-fn ln_gamma(x: f64) -> f64 {
-    // Lanczos approximation (g = 7, n = 9).
-    const C: [f64; 9] = [
-        0.999_999_999_999_809_9,
-        676.520_368_121_885_1,
-        -1_259.139_216_722_402_8,
-        771.323_428_777_653_1,
-        -176.615_029_162_140_6,
-        12.507_343_278_686_905,
-        -0.138_571_095_265_720_12,
-        9.984_369_578_019_572e-6,
-        1.505_632_735_149_311_6e-7,
-    ];
-    if x < 0.5 {
-        let pi = std::f64::consts::PI;
-        return (pi / (pi * x).sin()).ln() - ln_gamma(1.0 - x);
-    }
-    let x = x - 1.0;
-    let mut a = C[0];
-    let t = x + 7.5;
-    for (i, c) in C.iter().enumerate().skip(1) {
-        a += c / (x + i as f64);
-    }
-    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
-}
-
-/// P(a, x), the regularized lower incomplete gamma function.
-fn lower_gamma_regularized(a: f64, x: f64) -> f64 {
-    if x <= 0.0 || a <= 0.0 {
-        return 0.0;
-    }
-    let gln = ln_gamma(a);
-    if x < a + 1.0 {
-        let mut sum = 1.0 / a;
-        let mut del = sum;
-        let mut ap = a;
-        for _ in 0..500 {
-            ap += 1.0;
-            del *= x / ap;
-            sum += del;
-            if del.abs() < sum.abs() * 1e-15 {
-                break;
-            }
-        }
-        (sum * (-x + a * x.ln() - gln).exp()).clamp(0.0, 1.0)
-    } else {
-        // Continued fraction (modified Lentz).
-        let tiny = 1e-300;
-        let mut b = x + 1.0 - a;
-        let mut c = 1.0 / tiny;
-        let mut d = 1.0 / b;
-        let mut h = d;
-        for i in 1..500 {
-            let an = -(i as f64) * (i as f64 - a);
-            b += 2.0;
-            d = an * d + b;
-            if d.abs() < tiny {
-                d = tiny;
-            }
-            c = b + an / c;
-            if c.abs() < tiny {
-                c = tiny;
-            }
-            d = 1.0 / d;
-            let del = d * c;
-            h *= del;
-            if (del - 1.0).abs() < 1e-15 {
-                break;
-            }
-        }
-        (1.0 - (-x + a * x.ln() - gln).exp() * h).clamp(0.0, 1.0)
-    }
 }
 
 /// An exponential rate per time unit as a rate per tick, `num / den`.
@@ -250,22 +107,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn normal_cdf_matches_tables() {
-        assert!((normal_cdf(0.0) - 0.5).abs() < 1e-7);
-        assert!((normal_cdf(1.0) - 0.841_344_746).abs() < 1e-6);
-        assert!((normal_cdf(-1.96) - 0.024_997_895).abs() < 1e-6);
-    }
-
-    #[test]
     fn gamma_cdf_matches_exponential_and_erlang() {
         let exp = Distribution::gamma(1.0, 2.0);
-        assert!((cdf(&exp, 2.0) - (1.0 - (-1.0f64).exp())).abs() < 1e-9);
+        assert!((exp.cdf(2.0) - (1.0 - (-1.0f64).exp())).abs() < 1e-9);
         // Erlang(3, 1) at 2: 1 - e^-2 (1 + 2 + 2).
         let erlang = Distribution::gamma(3.0, 1.0);
         let expect = 1.0 - (-2.0f64).exp() * 5.0;
-        assert!((cdf(&erlang, 2.0) - expect).abs() < 1e-9);
+        assert!((erlang.cdf(2.0) - expect).abs() < 1e-9);
         let big = Distribution::gamma(3.0, 1.0);
-        assert!((cdf(&big, 10.0) - (1.0 - (-10.0f64).exp() * (1.0 + 10.0 + 50.0))).abs() < 1e-9);
+        assert!((big.cdf(10.0) - (1.0 - (-10.0f64).exp() * (1.0 + 10.0 + 50.0))).abs() < 1e-9);
     }
 
     #[test]

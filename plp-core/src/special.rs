@@ -1,11 +1,12 @@
-//! Special functions for the statistics: log-gamma, the regularized
-//! incomplete beta function, and the quantiles built on it (Beta and
-//! Student-t). No external crate: these are small, well-known algorithms
-//! (Lanczos' log-gamma, Lentz's continued fraction for `I_x(a, b)`,
-//! bisection refined by the monotone CDF), tested against reference values.
+//! Special functions for the statistics of the engines and of learning:
+//! log-gamma, the regularized incomplete beta and gamma functions, the
+//! normal CDF, and the quantiles built on them (Beta and Student-t). No
+//! external crate: these are small, well-known algorithms (Lanczos'
+//! log-gamma, Lentz's continued fractions, bisection on the monotone CDF),
+//! tested against reference values.
 //!
 //! ```
-//! use plp_verify::special::{beta_cdf, beta_quantile, t_quantile};
+//! use plp_core::special::{beta_cdf, beta_quantile, t_quantile};
 //! // I_0.5(2, 3) = 11/16
 //! assert!((beta_cdf(0.5, 2.0, 3.0) - 0.6875).abs() < 1e-12);
 //! let q = beta_quantile(0.025, 1.0, 72.0);
@@ -179,6 +180,79 @@ pub fn t_quantile(p: f64, nu: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// The standard normal CDF, via a high-precision complementary error function.
+pub fn normal_cdf(z: f64) -> f64 {
+    0.5 * erfc(-z / std::f64::consts::SQRT_2)
+}
+
+/// Complementary error function (W. J. Cody's rational approximations are
+/// overkill here; this Chebyshev fit has relative error below 1.2e-7).
+fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let r = t
+        * (-z * z - 1.265_512_23
+            + t * (1.000_023_68
+                + t * (0.374_091_96
+                    + t * (0.096_784_18
+                        + t * (-0.186_288_06
+                            + t * (0.278_868_07
+                                + t * (-1.135_203_98
+                                    + t * (1.488_515_87
+                                        + t * (-0.822_152_23 + t * 0.170_872_77)))))))))
+            .exp();
+    if x >= 0.0 { r } else { 2.0 - r }
+}
+
+/// `P(a, x)`, the regularized lower incomplete gamma function: the CDF of
+/// Gamma(a, 1) at `x` (0 for `x <= 0` or `a <= 0`).
+pub fn gamma_p(a: f64, x: f64) -> f64 {
+    if x <= 0.0 || a <= 0.0 {
+        return 0.0;
+    }
+    let gln = ln_gamma(a);
+    if x < a + 1.0 {
+        let mut sum = 1.0 / a;
+        let mut del = sum;
+        let mut ap = a;
+        for _ in 0..500 {
+            ap += 1.0;
+            del *= x / ap;
+            sum += del;
+            if del.abs() < sum.abs() * 1e-15 {
+                break;
+            }
+        }
+        (sum * (-x + a * x.ln() - gln).exp()).clamp(0.0, 1.0)
+    } else {
+        // Continued fraction (modified Lentz).
+        let tiny = 1e-300;
+        let mut b = x + 1.0 - a;
+        let mut c = 1.0 / tiny;
+        let mut d = 1.0 / b;
+        let mut h = d;
+        for i in 1..500 {
+            let an = -(i as f64) * (i as f64 - a);
+            b += 2.0;
+            d = an * d + b;
+            if d.abs() < tiny {
+                d = tiny;
+            }
+            c = b + an / c;
+            if c.abs() < tiny {
+                c = tiny;
+            }
+            d = 1.0 / d;
+            let del = d * c;
+            h *= del;
+            if (del - 1.0).abs() < 1e-15 {
+                break;
+            }
+        }
+        (1.0 - (-x + a * x.ln() - gln).exp() * h).clamp(0.0, 1.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -219,6 +293,22 @@ mod tests {
             1.0 - beta_cdf(0.8, 2.0, 3.5),
             1e-12
         ));
+    }
+
+    #[test]
+    fn normal_and_gamma_cdfs_match_tables() {
+        assert!((normal_cdf(0.0) - 0.5).abs() < 1e-7);
+        assert!((normal_cdf(1.0) - 0.841_344_746).abs() < 1e-6);
+        assert!((normal_cdf(-1.96) - 0.024_997_895).abs() < 1e-6);
+        // P(1, x) = 1 - e^-x; P(3, 2) = 1 - e^-2 (1 + 2 + 2).
+        assert!(close(gamma_p(1.0, 2.0), 1.0 - (-2.0f64).exp(), 1e-12));
+        assert!(close(gamma_p(3.0, 2.0), 1.0 - (-2.0f64).exp() * 5.0, 1e-12));
+        assert!(close(
+            gamma_p(3.0, 10.0),
+            1.0 - (-10.0f64).exp() * 61.0,
+            1e-12
+        ));
+        assert_eq!(gamma_p(2.0, 0.0), 0.0);
     }
 
     #[test]
