@@ -37,6 +37,7 @@ use std::fmt;
 
 pub use plp_core as core;
 pub use plp_core::*;
+pub use plp_logs as logs;
 pub use plp_uppaal as uppaal;
 pub use plp_verify as verify;
 pub use plp_xml as xml;
@@ -49,6 +50,7 @@ pub mod __private;
 pub mod build;
 mod cross_item;
 pub mod pipeline;
+pub mod simulated_log;
 
 pub mod analysis;
 pub mod answer;

@@ -142,16 +142,11 @@ impl Pipeline {
         source: Source,
         observer: &mut dyn Observer,
     ) -> Result<Compiled, Diagnostics> {
-        let (system, mut findings) = self.load(source, observer)?;
+        let (system, findings) = self.checked_system(source, observer)?;
         let (plps, nodes) = (
             system.plps.len(),
             system.graphs.iter().map(|g| g.nodes.len()).sum(),
         );
-        findings.append(plp_core::validate::validate(&system));
-        if findings.has_errors() {
-            return Err(findings);
-        }
-        observer.step_done(Step::Validate, &findings);
         let queries: Vec<&str> = self.queries.iter().map(String::as_str).collect();
         // The findings are freed while the system is translated (with
         // every warning kept, a generated system has one per PLP).
@@ -165,6 +160,33 @@ impl Pipeline {
             nodes,
             file_bytes: 0,
         })
+    }
+
+    /// Load → validate: the checked system and its warnings, for the
+    /// commands that read a system without translating it (learning from
+    /// logs, monitoring them).
+    ///
+    /// # Errors
+    /// Every error of loading (with its warnings) or of validation.
+    ///
+    /// ```
+    /// use plp::pipeline::{Pipeline, Source};
+    /// let door = plp::reference::door_crossing().unwrap();
+    /// let (system, warnings) = Pipeline::new().checked_system(Source::System(door), &mut ()).unwrap();
+    /// assert!(system.plp("open_door").is_some() && !warnings.has_errors());
+    /// ```
+    pub fn checked_system(
+        &self,
+        source: Source,
+        observer: &mut dyn Observer,
+    ) -> Result<(System, Diagnostics), Diagnostics> {
+        let (system, mut findings) = self.load(source, observer)?;
+        findings.append(plp_core::validate::validate(&system));
+        if findings.has_errors() {
+            return Err(findings);
+        }
+        observer.step_done(Step::Validate, &findings);
+        Ok((system, findings))
     }
 
     /// Load → validate → translate → write `output` (atomically: a

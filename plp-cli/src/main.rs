@@ -1,4 +1,5 @@
-//! The `plp` command: export, compile, verify and benchmark PLP systems.
+//! The `plp` command: export, compile, verify and benchmark PLP systems;
+//! simulate their execution logs, learn PLPs from logs, monitor logs.
 //!
 //! Run `plp --help` for the commands and `plp <command> --help` for their
 //! options. Diagnostics go to stderr with their code, location and hint;
@@ -16,6 +17,10 @@ mod bench;
 mod export;
 #[path = "gen.rs"]
 mod generate; // `gen` is a reserved word in edition 2024
+mod learn;
+mod log_input;
+mod monitor;
+mod simulate;
 mod source;
 mod status;
 mod verify;
@@ -72,6 +77,17 @@ enum Command {
     Gen(generate::GenArgs),
     /// Measure compile time, peak memory and file size on the benchmark families.
     Bench(bench::BenchArgs),
+    /// Simulate missions of a system and write their execution log (JSON
+    /// Lines, CSV or MCAP).
+    Simulate(simulate::SimulateArgs),
+    /// Learn PLP numbers from an execution log: probabilities with exact
+    /// intervals, fitted runtimes; with a system, flag the declared numbers
+    /// the log contradicts (exit 1) and write the learned PLPs back.
+    Learn(learn::LearnArgs),
+    /// Check an execution log against a system: preconditions, runtimes,
+    /// outcomes, concurrency, resources, drift of success probabilities
+    /// (exit 1 on any violation).
+    Monitor(monitor::MonitorArgs),
 }
 
 fn main() -> ExitCode {
@@ -84,6 +100,9 @@ fn main() -> ExitCode {
         Command::Verify(args) => verify::run(&args),
         Command::Gen(args) => generate::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Simulate(args) => simulate::run(&args),
+        Command::Learn(args) => learn::run(&args),
+        Command::Monitor(args) => monitor::run(&args),
     };
     match result {
         Ok(code) => code,

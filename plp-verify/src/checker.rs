@@ -119,7 +119,7 @@ impl Default for Options {
 }
 
 impl Options {
-    fn check(&self) -> Result<(), Diagnostics> {
+    pub(crate) fn check(&self) -> Result<(), Diagnostics> {
         let mut out = Diagnostics::new();
         let unit = |name: &str, v: f64, out: &mut Diagnostics| {
             if !(v > 0.0 && v < 1.0) {
@@ -157,7 +157,7 @@ impl Options {
         out.into_result(())
     }
 
-    fn limits(&self) -> Limits {
+    pub(crate) fn limits(&self) -> Limits {
         Limits {
             zeno: self.zeno_limit,
             max_steps: self.max_steps,
@@ -291,6 +291,11 @@ impl<'n> Checker<'n> {
         &self.opts
     }
 
+    /// The network.
+    pub(crate) fn net(&self) -> &'n Network {
+        self.net
+    }
+
     /// Counts every simulated run into `runs_done`, so that another thread
     /// can show progress (the `plp` command's status line does). Runs are
     /// simulated in parallel batches, so the count can pass the result's
@@ -369,7 +374,8 @@ impl<'n> Checker<'n> {
         self
     }
 
-    fn model(&self) -> Result<&SimNetwork, Diagnostics> {
+    /// The network compiled for simulation (once).
+    pub(crate) fn model(&self) -> Result<&SimNetwork, Diagnostics> {
         let r = self.model.get_or_init(|| {
             require_valid(self.net, "simulated")?;
             SimNetwork::compile(self.net)

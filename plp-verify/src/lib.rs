@@ -41,6 +41,7 @@ pub mod estimate;
 pub mod fixtures;
 mod observe;
 pub mod predicate;
+pub mod record;
 pub mod report;
 pub mod rng;
 pub mod sim;

@@ -131,6 +131,52 @@ pub(crate) fn outcome_test(info: &PlpInfo, attr: &str) -> Option<Resolved> {
     })
 }
 
+/// The network variables that stand for a model's values, for reading a
+/// simulated state in the model's terms (e.g. to write an execution log).
+///
+/// ```
+/// use plp_core::model::{Value, VarType};
+/// use plp_core::{reference, translate::translate, Decimal};
+/// let system = reference::door_crossing().unwrap();
+/// let t = translate(&system).unwrap();
+/// let status = t.plp_status("open_door").unwrap();
+/// assert_eq!(t.network.var("open_door_status"), Some(status));
+/// assert!(t.variable("door_open").is_some());
+/// assert_eq!(t.plp_parameter("open_door", "nope"), None);
+/// assert_eq!(t.model_value(&VarType::Bool, 1), Value::Bool(true));
+/// ```
+impl Translation {
+    /// The variable of a system variable.
+    pub fn variable(&self, name: &str) -> Option<VarId> {
+        self.names.vars.get(name).map(|(v, _, _)| *v)
+    }
+
+    /// The status variable of a PLP (see [`status`](super::status)).
+    pub fn plp_status(&self, plp: &str) -> Option<VarId> {
+        self.names.plp(plp).map(|p| p.status)
+    }
+
+    /// The variable of a PLP's parameter.
+    pub fn plp_parameter(&self, plp: &str, parameter: &str) -> Option<VarId> {
+        self.names.plp(plp)?.params.get(parameter).map(|q| q.var)
+    }
+
+    /// The model value of a variable of this type that holds `units` in the
+    /// network (booleans are 0 or 1; reals are in units of `1 / Scales::value`).
+    pub fn model_value(&self, ty: &VarType, units: i64) -> crate::model::Value {
+        use crate::model::Value;
+        match ty {
+            VarType::Bool => Value::Bool(units != 0),
+            VarType::Int { .. } => Value::from(units),
+            VarType::Real { .. } => {
+                let scale = self.scales.value.max(1);
+                let digits = scale.ilog10();
+                Value::Num(Decimal::new(i128::from(units), digits).unwrap_or(Decimal::ZERO))
+            }
+        }
+    }
+}
+
 impl Translation {
     fn resolve_query_name(&self, name: &str) -> Option<Resolved> {
         let names = &self.names;
