@@ -1,6 +1,7 @@
 //! Special functions for the statistics of the engines and of learning:
-//! log-gamma, the regularized incomplete beta and gamma functions, the
-//! normal CDF, and the quantiles built on them (Beta and Student-t). No
+//! log-gamma and its derivatives (digamma, trigamma), the regularized
+//! incomplete beta and gamma functions, the normal CDF, and the quantiles
+//! built on them (Beta and Student-t). No
 //! external crate: these are small, well-known algorithms (Lanczos'
 //! log-gamma, Lentz's continued fractions, bisection on the monotone CDF),
 //! tested against reference values.
@@ -41,6 +42,100 @@ pub fn ln_gamma(x: f64) -> f64 {
         a += c / (x + i as f64);
     }
     0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
+}
+
+/// Below this the recurrences of [`digamma`] and [`trigamma`] shift the
+/// argument up before the asymptotic series (accurate to ~1e-16 from 10 on).
+const SERIES_FROM: f64 = 10.0;
+
+/// The digamma function `ψ(x) = d/dx ln Γ(x)`.
+///
+/// For `x > 0` it shifts the argument above 10 with `ψ(x) = ψ(x + 1) − 1/x`
+/// and sums the asymptotic (Bernoulli) series there; negative non-integers
+/// use the reflection `ψ(x) = ψ(1 − x) − π / tan(πx)`. The poles (0 and the
+/// negative integers) and NaN give NaN; `ψ(+∞) = +∞`. Absolute error below
+/// 1e-14 for moderate arguments, relative error below 1e-14 for large ones.
+///
+/// ```
+/// use plp_core::special::digamma;
+/// // ψ(1) = −γ (the Euler–Mascheroni constant)
+/// assert!((digamma(1.0) + 0.577_215_664_901_532_9).abs() < 1e-14);
+/// ```
+pub fn digamma(x: f64) -> f64 {
+    if x.is_nan() || x == f64::NEG_INFINITY {
+        return f64::NAN;
+    }
+    if x == f64::INFINITY {
+        return f64::INFINITY;
+    }
+    if x <= 0.0 {
+        if x == x.floor() {
+            return f64::NAN;
+        }
+        let pi = std::f64::consts::PI;
+        return digamma(1.0 - x) - pi / (pi * x).tan();
+    }
+    let mut x = x;
+    let mut shift = 0.0;
+    while x < SERIES_FROM {
+        shift -= 1.0 / x;
+        x += 1.0;
+    }
+    // ψ(x) ~ ln x − 1/(2x) − Σ B₂ₖ / (2k x²ᵏ)
+    let r = 1.0 / (x * x);
+    let tail = r
+        * (1.0 / 12.0
+            - r * (1.0 / 120.0
+                - r * (1.0 / 252.0
+                    - r * (1.0 / 240.0 - r * (1.0 / 132.0 - r * (691.0 / 32_760.0 - r / 12.0))))));
+    shift + x.ln() - 0.5 / x - tail
+}
+
+/// The trigamma function `ψ'(x) = d²/dx² ln Γ(x)`.
+///
+/// For `x > 0` it shifts the argument above 10 with `ψ'(x) = ψ'(x + 1) + 1/x²`
+/// and sums the asymptotic series there; negative non-integers use the
+/// reflection `ψ'(x) = π² / sin²(πx) − ψ'(1 − x)`. At the poles (0 and the
+/// negative integers) it is `+∞`; NaN and `−∞` give NaN; `ψ'(+∞) = 0`.
+/// Relative error below 1e-14.
+///
+/// ```
+/// use plp_core::special::trigamma;
+/// // ψ'(1) = π²/6
+/// let pi = std::f64::consts::PI;
+/// assert!((trigamma(1.0) - pi * pi / 6.0).abs() < 1e-14);
+/// ```
+pub fn trigamma(x: f64) -> f64 {
+    if x.is_nan() || x == f64::NEG_INFINITY {
+        return f64::NAN;
+    }
+    if x == f64::INFINITY {
+        return 0.0;
+    }
+    if x <= 0.0 {
+        if x == x.floor() {
+            return f64::INFINITY;
+        }
+        let pi = std::f64::consts::PI;
+        let s = (pi * x).sin();
+        return pi * pi / (s * s) - trigamma(1.0 - x);
+    }
+    let mut x = x;
+    let mut shift = 0.0;
+    while x < SERIES_FROM {
+        shift += 1.0 / (x * x);
+        x += 1.0;
+    }
+    // ψ'(x) ~ 1/x + 1/(2x²) + Σ B₂ₖ / x²ᵏ⁺¹
+    let r = 1.0 / (x * x);
+    let series = (1.0
+        + r * (1.0 / 6.0
+            - r * (1.0 / 30.0
+                - r * (1.0 / 42.0
+                    - r * (1.0 / 30.0
+                        - r * (5.0 / 66.0 - r * (691.0 / 2_730.0 - r * 7.0 / 6.0)))))))
+        / x;
+    shift + series + 0.5 * r
 }
 
 /// The continued fraction of the incomplete beta function (modified Lentz).
@@ -309,6 +404,38 @@ mod tests {
             1e-12
         ));
         assert_eq!(gamma_p(2.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn digamma_and_trigamma_match_references() {
+        // (x, ψ(x), ψ'(x)), computed with 30-digit arithmetic.
+        let table = [
+            (1.0, -0.577_215_664_901_532_9, 1.644_934_066_848_226_4),
+            (0.5, -1.963_510_026_021_423_5, 4.934_802_200_544_679),
+            (10.0, 2.251_752_589_066_721, 0.105_166_335_681_685_75),
+            (2.5, 0.703_156_640_645_243_2, 0.490_357_756_100_234_86),
+            (1e-3, -1_000.575_571_931_810_3, 1_000_001.642_533_195_8),
+            (100.0, 4.600_161_852_738_087, 0.010_050_166_663_333_571),
+            (-0.5, 0.036_489_973_978_576_52, 8.934_802_200_544_679),
+            (-2.5, 1.103_156_640_645_243, 9.539_246_644_989_124),
+        ];
+        for (x, psi, psi1) in table {
+            assert!(close(digamma(x), psi, 1e-13), "ψ({x}) = {}", digamma(x));
+            assert!(close(trigamma(x), psi1, 1e-13), "ψ'({x}) = {}", trigamma(x));
+        }
+        // Large arguments: ψ(x) ≈ ln x − 1/(2x), ψ'(x) ≈ 1/x + 1/(2x²).
+        let x = 1e12;
+        assert!(close(digamma(x), x.ln() - 0.5 / x, 1e-15));
+        assert!(((trigamma(x) - 1.0 / x) * x * x - 0.5).abs() < 1e-3);
+        // ψ(x + 1) = ψ(x) + 1/x, ψ'(x + 1) = ψ'(x) − 1/x².
+        for x in [0.1, 3.7, 9.5, 42.0] {
+            assert!(close(digamma(x + 1.0), digamma(x) + 1.0 / x, 1e-14));
+            assert!(close(trigamma(x + 1.0), trigamma(x) - 1.0 / (x * x), 1e-13));
+        }
+        assert!(digamma(0.0).is_nan() && digamma(-3.0).is_nan() && digamma(f64::NAN).is_nan());
+        assert_eq!(trigamma(-2.0), f64::INFINITY);
+        assert_eq!(digamma(f64::INFINITY), f64::INFINITY);
+        assert_eq!(trigamma(f64::INFINITY), 0.0);
     }
 
     #[test]
