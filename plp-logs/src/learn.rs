@@ -474,7 +474,8 @@ impl<'s> Learner<'s> {
     /// start, and the number of cases; `None` when the probability is
     /// unconditional or no case can be judged.
     fn case_at_start(&self, plp: &Plp, run: &Run) -> Option<(usize, usize)> {
-        let Given::Cases(cases) = declared_success(plp)? else {
+        let success = declared_success(plp)?;
+        let Given::Cases(cases) = success.as_ref() else {
             return None;
         };
         let lookup = |n: &str| self.lookup(plp, run, &run.at_start, n);
@@ -582,14 +583,15 @@ fn at_record(d: Diagnostic, record: u64) -> Diagnostic {
 /// `PLP0905` for names the system does not have.
 fn check_names(s: &System, e: &Event, record: u64) -> Result<(), Diagnostic> {
     let unknown = |what: &str, name: &str, candidates: Vec<&str>| {
-        let mut d = Diagnostic::error(
+        Diagnostic::error(
             Code::LogUnknownName,
             format!("record {record}: the system has no {what} `{name}`"),
-        );
-        if let Some(h) = suggest::hint(name, candidates) {
-            d = d.with_help(h);
-        }
-        d
+        )
+        .with_help(suggest::hint(
+            name,
+            candidates,
+            "log the names the system uses, or learn without a system",
+        ))
     };
     let var_names = || s.variables.iter().map(|v| v.name.as_str()).collect::<Vec<_>>();
     let check_vars = |vars: &[(String, Value)]| -> Result<(), Diagnostic> {
@@ -900,13 +902,13 @@ fn compare(out: &mut LearnedPlp, acc: &Acc, p: &Plp, opts: &LearnOptions) {
             declared: json!(d.to_string()),
             observed: json!({"fit": learned, "ks_statistic": test.statistic, "ks_p": test.p_value}),
             message: format!(
-                "`{}` declares a {} runtime {d}; the {} durations reject it (KS D = {:.4}, p = {:.3g} < {:.3g}){}",
+                "`{}` declares a {} runtime {d}; the {} durations reject it (KS D = {:.4}, p = {} < {}){}",
                 out.name,
                 if field == "runtime_failure" { "failure" } else { "success" },
                 times.len(),
                 test.statistic,
-                test.p_value,
-                1.0 - conf,
+                p_text(test.p_value),
+                p_text(1.0 - conf),
                 learned.map(|l| format!("; they fit {l}")).unwrap_or_default()
             ),
         });
@@ -914,6 +916,15 @@ fn compare(out: &mut LearnedPlp, acc: &Acc, p: &Plp, opts: &LearnOptions) {
     runtime("runtime_success", success_rt, &acc.all.success_times, &out.runtime);
     runtime("runtime_failure", failure_rt, &acc.all.failure_times, &out.failure_runtime);
     out.flags = flags;
+}
+
+/// A p-value in a sentence: 3 decimals, or 3 significant digits when small.
+fn p_text(p: f64) -> String {
+    if p >= 0.001 || p == 0.0 {
+        format!("{p:.3}")
+    } else {
+        format!("{p:.2e}")
+    }
 }
 
 /// A PLP's unconditional success and failure runtimes (the failure
