@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 use plp::logs::read::Format;
-use plp::logs::write::McapEncoding;
+use plp::logs::write::{LogFile, McapEncoding};
 use plp::pipeline::Pipeline;
 use plp::simulated_log::{SimulatedLog, simulate_log};
 use plp::{Code, Diagnostic, Diagnostics};
@@ -72,8 +72,12 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, Diagnostics> {
     };
     let events = simulate_log(&system, &options)?;
     let count = events.len();
-    plp::logs::write::write_log_with(&args.log, format, &args.topic, encoding, events)
-        .map_err(Diagnostics::from)?;
+    let file = LogFile {
+        format,
+        topic: args.topic.clone(),
+        encoding,
+    };
+    plp::logs::write::write_log(&args.log, file, events).map_err(Diagnostics::from)?;
     eprintln!(
         "wrote {count} records of {} missions to {}",
         args.runs,
