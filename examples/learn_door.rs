@@ -39,7 +39,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &SimulatedLog {
             runs: 500,
             time_bound: 60.0,
-            seed: 2026,
+            seed: 1,
         },
     )?;
     let path = std::env::temp_dir().join("door-log.jsonl");

@@ -51,6 +51,7 @@ pub mod build;
 mod cross_item;
 pub mod pipeline;
 pub mod simulated_log;
+pub mod system_file;
 
 pub mod analysis;
 pub mod answer;

@@ -49,6 +49,8 @@ pub enum Source {
         /// The configurations document.
         configurations: PathBuf,
     },
+    /// A system document (`<name>.plp.json`, see [`crate::system_file`]).
+    Document(PathBuf),
 }
 
 /// A step of the pipeline.
@@ -229,6 +231,7 @@ impl Pipeline {
                     plp_xml::load_project_with(plp_dir, control_graph, configurations, &self.load)?;
                 (project.system, project.warnings)
             }
+            Source::Document(path) => (crate::system_file::read(path)?, Diagnostics::new()),
         };
         observer.step_done(Step::Load, &Diagnostics::new());
         Ok(loaded)

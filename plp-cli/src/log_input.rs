@@ -72,8 +72,9 @@ pub struct LogSystemArgs {
     /// A built-in system: door, door_and_key, fetch, tree:<H>, sequence:<N>.
     #[arg(long, value_name = "NAME", conflicts_with = "inputs")]
     pub example: Option<String>,
-    /// The original tool's inputs: PLP directory, control graph, configurations.
-    #[arg(num_args = 3, value_names = ["PLP_DIR", "CONTROL_GRAPH", "CONFIGURATIONS"])]
+    /// A system document (`<name>.plp.json`), or the original tool's
+    /// inputs: PLP directory, control graph, configurations.
+    #[arg(num_args = 1..=3, value_names = ["SYSTEM.plp.json | PLP_DIR", "CONTROL_GRAPH", "CONFIGURATIONS"])]
     pub inputs: Vec<PathBuf>,
 }
 
@@ -82,14 +83,22 @@ impl LogSystemArgs {
     pub fn system(&self) -> Result<Option<System>, Diagnostics> {
         let source = if let Some(name) = &self.example {
             Source::System(crate::source::built_in(name)?)
-        } else if let [dir, graph, config] = self.inputs.as_slice() {
-            Source::OriginalFormat {
-                plp_dir: dir.clone(),
-                control_graph: graph.clone(),
-                configurations: config.clone(),
-            }
         } else {
-            return Ok(None);
+            match self.inputs.as_slice() {
+                [] => return Ok(None),
+                [document] => Source::Document(document.clone()),
+                [dir, graph, config] => Source::OriginalFormat {
+                    plp_dir: dir.clone(),
+                    control_graph: graph.clone(),
+                    configurations: config.clone(),
+                },
+                _ => {
+                    return Err(Diagnostics::from(
+                        Diagnostic::error(Code::MissingField, "two system inputs given")
+                            .with_help("give a system document, or PLP_DIR CONTROL_GRAPH CONFIGURATIONS"),
+                    ));
+                }
+            }
         };
         let (system, warnings) = Pipeline::new()
             .load_options(crate::load_options())
@@ -106,7 +115,7 @@ impl LogSystemArgs {
             Diagnostics::from(
                 Diagnostic::error(Code::MissingField, format!("`plp {command}` needs a system"))
                     .with_help(format!(
-                        "give PLP_DIR CONTROL_GRAPH CONFIGURATIONS after the log, or --example with one of: {}",
+                        "give SYSTEM.plp.json or PLP_DIR CONTROL_GRAPH CONFIGURATIONS after the log, or --example with one of: {}",
                         crate::source::BUILT_IN
                     )),
             )

@@ -8,8 +8,8 @@
 //! than stopping at the first.
 //!
 //! Code ranges: `PLP00xx` expressions, `PLP01xx` model validation, `PLP02xx`
-//! queries, `PLP03xx` the PTA network IR, `PLP04xx` the original tool's XML
-//! formats, `PLP05xx` translation, `PLP06xx` macros (checks across items),
+//! queries, `PLP03xx` the PTA network IR, `PLP04xx` input files (the original
+//! tool's XML formats, system documents), `PLP05xx` translation, `PLP06xx` macros (checks across items),
 //! `PLP07xx` verification, `PLP08xx` UPPAAL export, `PLP09xx` execution logs
 //! (reading, learning, monitoring).
 //!
@@ -230,6 +230,8 @@ codes! {
     UndeclaredVariable = "0418", "variable created by the configuration";
     /// A file or directory cannot be read.
     Io = "0419", "file cannot be read";
+    /// A system document (`<name>.plp.json`) is not JSON, not a system document, of another version, or does not describe a system.
+    SystemDocument = "0420", "malformed system document";
 
     // ── translation: PLP05xx ────────────────────────────────────────────
     /// An expression cannot be translated (unknown name, wrong type, not constant where it must be).

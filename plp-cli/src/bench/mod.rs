@@ -3,6 +3,7 @@
 //! - `compile` ([`compile`]): original-format XML to an UPPAAL file, per
 //!   size, each measurement in a child process ([`measure`]);
 //! - `smc` and `symbolic` ([`verify`]): the paper's queries with each engine;
+//! - `logs` ([`logs`]): learning and monitoring on a log of 1,000,000 events;
 //! - `report` ([`report`]): all of them, written as `docs/performance.md`.
 //!
 //! Every table is markdown, so it can be pasted or written as it is.
@@ -14,6 +15,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use plp::{Code, Diagnostic, Diagnostics};
 
 pub mod compile;
+pub mod logs;
 pub mod measure;
 pub mod report;
 pub mod verify;
@@ -40,6 +42,9 @@ pub enum BenchCommand {
     /// The symbolic engine on the paper's `E<>` queries (the last leaf's
     /// `achieve_false` succeeds; the sequence's launcher is done).
     Symbolic(verify::VerifyBench),
+    /// `plp learn` and `plp monitor` on a simulated log of about 1,000,000
+    /// events, and the online monitor's throughput.
+    Logs(logs::LogsBench),
     /// Run every benchmark and write the performance document (by default
     /// `docs/performance.md`), saying the command and the machine at its top.
     Report(report::ReportArgs),
@@ -186,6 +191,7 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, Diagnostics> {
         BenchCommand::CompileOne(a) => measure::run_one(a),
         BenchCommand::Smc(a) => verify::run_smc(a),
         BenchCommand::Symbolic(a) => verify::run_symbolic(a),
+        BenchCommand::Logs(a) => logs::run(a),
         BenchCommand::Report(a) => report::run(a),
     }
 }

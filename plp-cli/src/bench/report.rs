@@ -2,7 +2,8 @@
 //! performance document (`docs/performance.md`): the command and the
 //! machine at its top, then the compile table, the comparison with the
 //! original tool, the statistical engine per size and its throughput, and
-//! the symbolic engine per size in both orders and without its reduction.
+//! the symbolic engine per size in both orders and without its reduction,
+//! and learning and monitoring on a log of 1,000,000 events.
 //!
 //! The original tool's numbers are the measurements of
 //! `../shared/reference/benchmarks.md` (one run each on a 2-core machine);
@@ -62,6 +63,8 @@ struct Plan {
     unreduced: Vec<u32>,
     repeat: u32,
     throughput_runs: u64,
+    /// Events of the log that learning and monitoring read.
+    log_events: u64,
 }
 
 impl Plan {
@@ -73,6 +76,7 @@ impl Plan {
                 unreduced: vec![2, 3],
                 repeat: 1,
                 throughput_runs: 200,
+                log_events: 20_000,
             }
         } else {
             Plan {
@@ -81,6 +85,7 @@ impl Plan {
                 unreduced: (2..=7).collect(),
                 repeat: args.repeat.max(1),
                 throughput_runs: 5000,
+                log_events: 1_000_000,
             }
         }
     }
@@ -143,6 +148,14 @@ pub fn run(args: &ReportArgs) -> Result<ExitCode, Diagnostics> {
         ..plan.verify_bench(BenchOrder::Bfs, true)
     };
     doc.push_str(&symbolic_table(&unreduced)?);
+
+    eprintln!("execution logs …");
+    doc.push_str(LOGS_TEXT);
+    doc.push_str(&super::logs::table(&super::logs::LogsBench {
+        events: plan.log_events,
+        repeat: plan.repeat.min(3),
+        temp_dir: args.temp_dir.clone(),
+    })?);
 
     std::fs::write(&args.output, doc).map_err(|e| {
         error(
@@ -264,6 +277,18 @@ states; `reduced` the states expanded with the moves of a single committed
 automaton (partial-order reduction, `plp_verify::symbolic::reduction`);
 `engine` is the checker's time, `wall` includes building and translating
 the system.
+";
+
+const LOGS_TEXT: &str = "
+## Execution logs
+
+Learning and monitoring (`plp bench logs`) on the JSON Lines log of
+simulated missions of the door-crossing system (`plp simulate --example door
+--time 60`): the commands in a child process each (wall time, the fastest of
+the runs: reading, pairing runs, fitting every runtime family, comparing
+with the system), and the online monitor on the same events in memory, on
+one thread.
+
 ";
 
 const UNREDUCED_TEXT: &str = "

@@ -1,9 +1,10 @@
-//! Reading benchmark: 1,000,000 JSON Lines records generated in memory
+//! Log benchmarks on 1,000,000 JSON Lines records generated in memory
 //! (starts with a parameter and a variable, ends of both outcomes, var
-//! events), read by `read_events_from` into a counting sink; beside it,
-//! the floor: serde_json only checking the lines' syntax.
+//! events): reading by `read_events_from` into a counting sink, beside the
+//! floor (serde_json only checking the lines' syntax); and reading and
+//! learning (`Learner`, every runtime family fitted), what `plp learn` does.
 //!
-//! `cargo bench -p plp-logs --bench read` (10 samples; `-- --quick` for a
+//! `cargo bench -p plp-logs --bench logs` (10 samples; `-- --quick` for a
 //! shorter run).
 
 use std::hint::black_box;
@@ -11,6 +12,7 @@ use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use plp_logs::event::number;
+use plp_logs::learn::{LearnOptions, Learner};
 use plp_logs::read::{Format, ReadOptions, read_events_from};
 use plp_logs::write::JsonLinesWriter;
 use plp_logs::{Event, LoggedOutcome, Value};
@@ -84,6 +86,23 @@ fn bench_read(c: &mut Criterion) {
                 })
                 .count();
             assert_eq!(parsed as u64, RECORDS);
+        });
+    });
+    group.bench_function("read_and_learn_1m", |b| {
+        b.iter(|| {
+            let mut learner = Learner::new(None, LearnOptions::default()).expect("options");
+            let summary = read_events_from(
+                black_box(&bytes[..]),
+                Format::JsonLines,
+                "bench.jsonl",
+                &opts,
+                |e, n| {
+                    let _ = learner.push(e, n);
+                },
+            );
+            let learned = learner.finish();
+            assert!(summary.is_ok_and(|s| s.records == RECORDS));
+            assert_eq!(learned.plps[0].runs, RECORDS / 4);
         });
     });
     group.finish();
