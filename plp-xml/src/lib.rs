@@ -1,4 +1,5 @@
-//! Readers for the original PLP tool's XML formats.
+//! Readers for the original PLP tool's XML formats, and a writer of its PLP
+//! documents.
 //!
 //! Users of the original Java research tool (Kovalchuk & Brafman's
 //! `plps_verification`) have PLP documents, control graphs and configuration
@@ -44,6 +45,11 @@
 //! (runtimes), [`plp`] (the four kinds), [`graph`] (control graphs),
 //! [`config`] (configurations, settings), [`project`] (assembly: globals,
 //! types, names), [`names`] (mangling, did-you-mean).
+//!
+//! [`write`](mod@write) goes the other way: it writes PLPs (learned ones, `plp learn
+//! --emit xml`) as PLP documents of the original format, which this reader
+//! reads back, and reports with a coded diagnostic what the format cannot
+//! hold.
 //!
 //! The main decisions:
 //! - Every global of the original becomes a system declaration: PLP
@@ -114,6 +120,7 @@ pub mod project;
 mod schema;
 mod scope;
 mod visit;
+pub mod write;
 pub mod xml;
 
 use std::path::Path;

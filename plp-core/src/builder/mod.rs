@@ -95,7 +95,11 @@
 //! [`WithOutcomes`], [`WithRuntimes`], [`WithSuccessTermination`] share the
 //! methods of fields several kinds have. Nodes work the same way with
 //! [`NodeBuilder<K>`].
+//!
+//! **Back to source.** [`code`] prints a PLP as the builder calls that
+//! rebuild it, and as the `#[plp::plp(…)]` attribute of the macros.
 
+pub mod code;
 mod convert;
 mod graph;
 mod plp;
