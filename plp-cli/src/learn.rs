@@ -92,7 +92,7 @@ pub fn run(args: &LearnArgs) -> Result<ExitCode, Diagnostics> {
         Some(Emit::Rust) => print!("{}", rust(&learned, system.as_ref())),
         Some(Emit::Xml(dir)) => {
             let plps = learned_plps(&learned, system.as_ref());
-            let written = plp::xml::write::write_plp_dir(&plps, &dir)?;
+            let written = plp::xml::write::write_plp_dir(&plps, system.as_ref(), &dir)?;
             eprintln!("wrote {} PLP documents to {}", written.len(), dir.display());
         }
         None => {}
@@ -113,16 +113,14 @@ fn learned_plps(learned: &Learned, system: Option<&System>) -> Vec<plp::model::P
         .collect()
 }
 
-/// The learned PLPs as builder code and as attributes.
+/// The learned PLPs as builder code (a module of functions) and as attributes.
 fn rust(learned: &Learned, system: Option<&System>) -> String {
-    let mut out = String::from("\n// Learned PLPs, builder form:\n");
     let plps = learned_plps(learned, system);
+    let mut out = String::from("\n// ── The learned PLPs, builder form ──\n\n");
+    out.push_str(&plp::builder::code::plp_builder_module(&plps, "plp::prelude"));
+    out.push_str("\n// ── The learned PLPs, attribute form (add `world = …` to check them against your world) ──\n\n");
     for p in &plps {
-        let _ = writeln!(out, "{}", plp::builder::code::plp_builder_code(p));
-    }
-    out.push_str("\n// Learned PLPs, attribute form:\n");
-    for p in &plps {
-        let _ = writeln!(out, "{}", plp::builder::code::plp_attribute(p));
+        let _ = writeln!(out, "{}", plp::builder::code::plp_attribute(p, None, system));
     }
     out
 }

@@ -143,12 +143,37 @@ fn learned_plps_are_emitted_as_rust_and_as_xml() {
     let (_, out, err) = plp(&["learn", &log, "--example", "door", "--emit", "rust"]);
     assert!(out.contains("Plp::achieve(\"open_door\")"), "{out}\n{err}");
     assert!(out.contains("#[plp::plp(achieve"), "{out}");
-    let dir = temp("learned-xml");
+    // The door's observation writes a system variable, which the original
+    // format cannot hold: nothing is written, and the error says why.
+    let dir = temp("learned-door-xml");
     let (code, _, err) = plp(&["learn", &log, "--example", "door", "--emit", "xml", &dir.display().to_string()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("PLP0909") && err.contains("is_door_open"), "{err}");
+    // A system in the original format is written back in it, with the learned numbers.
+    let inputs = temp("seq3");
+    let inputs_s = inputs.display().to_string();
+    let (code, _, err) = plp(&["gen", "sequence", "3", &inputs_s]);
+    assert_eq!(code, 0, "{err}");
+    let original = [
+        inputs.join("plps").display().to_string(),
+        inputs.join("control_graph.xml").display().to_string(),
+        inputs.join("configurations.xml").display().to_string(),
+    ];
+    let seq_log = temp("seq3.jsonl").display().to_string();
+    let mut args = vec!["simulate"];
+    args.extend(original.iter().map(String::as_str));
+    args.extend(["--runs", "200", "--time", "20", "--log", seq_log.as_str()]);
+    let (code, _, err) = plp(&args);
+    assert_eq!(code, 0, "{err}");
+    let out_dir = temp("learned-seq3");
+    let out_s = out_dir.display().to_string();
+    let mut args = vec!["learn", seq_log.as_str()];
+    args.extend(original.iter().map(String::as_str));
+    args.extend(["--emit", "xml", out_s.as_str()]);
+    let (code, _, err) = plp(&args);
     assert!(code == 0 || code == 1, "{err}");
-    assert!(dir.join("open_door.xml").is_file(), "{err}");
-    let read = plp::xml::read_plp_dir(&dir).expect("the documents read back");
-    assert_eq!(read.plps.len(), 3);
+    let read = plp::xml::read_plp_dir(&out_dir).expect("the documents read back");
+    assert_eq!(read.plps.len(), 3, "{err}");
 }
 
 #[test]
@@ -182,4 +207,22 @@ fn monitor_reports_violations_and_exits_with_1() {
     let (code, _, err) = plp(&["monitor", &clean]);
     assert_eq!(code, 2);
     assert!(err.contains("needs a system"), "{err}");
+}
+
+#[test]
+fn a_system_document_is_a_system_for_learn_and_monitor() {
+    let log = simulate("doc.jsonl", "50");
+    let doc = temp("door.plp.json");
+    plp::system_file::write(&plp::reference::door_crossing().expect("builds"), &doc).expect("written");
+    let doc = doc.display().to_string();
+    let (code, out, err) = plp(&["learn", &log, &doc, "--json"]);
+    assert!(code == 0 || code == 1, "{err}");
+    assert!(out.contains("\"open_door\""), "{out}");
+    let (code, _, err) = plp(&["monitor", &log, &doc]);
+    assert!(code == 0 || code == 1, "{err}");
+    let broken = temp("broken.plp.json");
+    std::fs::write(&broken, "{\"format\": \"plp-system\", \"version\": 1, \"system\": 7}").expect("written");
+    let (code, _, err) = plp(&["learn", &log, &broken.display().to_string()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("PLP0420"), "{err}");
 }
