@@ -118,13 +118,22 @@ pub fn simulate_log_into(
         let params = p
             .parameters
             .iter()
-            .filter_map(|q| Some((q.name.clone(), t.plp_parameter(&p.name, &q.name)?, q.ty.clone())))
+            .filter_map(|q| {
+                Some((
+                    q.name.clone(),
+                    t.plp_parameter(&p.name, &q.name)?,
+                    q.ty.clone(),
+                ))
+            })
             .collect();
         let output = match &p.body {
             PlpBody::Observe(o) => t
                 .plp_parameter(&p.name, &o.output)
                 .zip(p.parameter(&o.output).map(|q| q.ty.clone()))
-                .or_else(|| t.variable(&o.output).zip(system.variable(&o.output).map(|v| v.ty.clone()))),
+                .or_else(|| {
+                    t.variable(&o.output)
+                        .zip(system.variable(&o.output).map(|v| v.ty.clone()))
+                }),
             _ => None,
         };
         what.push((st, Watch::Status(plps.len())));
@@ -163,102 +172,118 @@ pub fn simulate_log_into(
     let value = |ty: &VarType, state: &RunState<'_, '_>, id: VarId| {
         state.int(id).map(|units| t.model_value(ty, units))
     };
-    checker.record(options.runs, bound * ticks, &watched, &mut |r: &Recorded<'_>, state| match r {
-        Recorded::Begin { run } => {
-            offset = *run as f64 * bound;
-            for (name, id, ty, last) in &mut vars {
-                let now = value(ty, state, *id);
-                if now.is_some() && now != *last {
-                    *last = now;
-                    if let Some(v) = now {
-                        mission.push(Event::var(offset, name.clone(), v));
-                    }
-                }
-            }
-            for p in &mut plps {
-                p.running = false;
-            }
-        }
-        Recorded::Write { time, var, value: units, .. } => {
-            let at = offset + time / ticks;
-            match find(*var) {
-                Some(Watch::Variable(i)) => {
-                    let (name, _, ty, last) = &mut vars[*i];
-                    let now = Some(t.model_value(ty, *units));
-                    if now != *last {
+    checker.record(
+        options.runs,
+        bound * ticks,
+        &watched,
+        &mut |r: &Recorded<'_>, state| match r {
+            Recorded::Begin { run } => {
+                offset = *run as f64 * bound;
+                for (name, id, ty, last) in &mut vars {
+                    let now = value(ty, state, *id);
+                    if now.is_some() && now != *last {
                         *last = now;
                         if let Some(v) = now {
-                            mission.push(Event::var(at, name.clone(), v));
+                            mission.push(Event::var(offset, name.clone(), v));
                         }
                     }
                 }
-                Some(Watch::Status(i)) => {
-                    let p = &mut plps[*i];
-                    let start = |p: &PlpLog| {
-                        let params = p
-                            .params
-                            .iter()
-                            .filter_map(|(n, id, ty)| Some((n.clone(), value(ty, state, *id)?)))
-                            .collect();
-                        Event {
-                            t: at,
-                            kind: EventKind::Start {
-                                plp: p.name.clone(),
-                                id: None,
-                                params,
-                                vars: Vec::new(),
-                            },
-                        }
-                    };
-                    match *units {
-                        status::RUNNING => {
-                            mission.push(start(p));
-                            p.running = true;
-                        }
-                        status::SUCCEEDED => {
-                            let mut end = Event::end(at, p.name.clone(), LoggedOutcome::Success);
-                            if let Some((id, ty)) = &p.output
-                                && let Some(v) = value(ty, state, *id)
-                            {
-                                end = end.with_observed(v);
+                for p in &mut plps {
+                    p.running = false;
+                }
+            }
+            Recorded::Write {
+                time,
+                var,
+                value: units,
+                ..
+            } => {
+                let at = offset + time / ticks;
+                match find(*var) {
+                    Some(Watch::Variable(i)) => {
+                        let (name, _, ty, last) = &mut vars[*i];
+                        let now = Some(t.model_value(ty, *units));
+                        if now != *last {
+                            *last = now;
+                            if let Some(v) = now {
+                                mission.push(Event::var(at, name.clone(), v));
                             }
-                            mission.push(end);
-                            p.running = false;
                         }
-                        code if code >= status::FAILED => {
-                            if !p.running {
-                                // A failure decided at the start (a precondition).
+                    }
+                    Some(Watch::Status(i)) => {
+                        let p = &mut plps[*i];
+                        let start = |p: &PlpLog| {
+                            let params = p
+                                .params
+                                .iter()
+                                .filter_map(|(n, id, ty)| Some((n.clone(), value(ty, state, *id)?)))
+                                .collect();
+                            Event {
+                                t: at,
+                                kind: EventKind::Start {
+                                    plp: p.name.clone(),
+                                    id: None,
+                                    params,
+                                    vars: Vec::new(),
+                                },
+                            }
+                        };
+                        match *units {
+                            status::RUNNING => {
                                 mission.push(start(p));
+                                p.running = true;
                             }
-                            let k = usize::try_from(code - status::FAILED).unwrap_or(usize::MAX);
-                            let mode = p
-                                .failures
-                                .get(k)
-                                .filter(|m| m.as_str() != "general")
-                                .cloned();
-                            mission.push(Event::end(at, p.name.clone(), LoggedOutcome::Failure { mode }));
-                            p.running = false;
+                            status::SUCCEEDED => {
+                                let mut end =
+                                    Event::end(at, p.name.clone(), LoggedOutcome::Success);
+                                if let Some((id, ty)) = &p.output
+                                    && let Some(v) = value(ty, state, *id)
+                                {
+                                    end = end.with_observed(v);
+                                }
+                                mission.push(end);
+                                p.running = false;
+                            }
+                            code if code >= status::FAILED => {
+                                if !p.running {
+                                    // A failure decided at the start (a precondition).
+                                    mission.push(start(p));
+                                }
+                                let k =
+                                    usize::try_from(code - status::FAILED).unwrap_or(usize::MAX);
+                                let mode = p
+                                    .failures
+                                    .get(k)
+                                    .filter(|m| m.as_str() != "general")
+                                    .cloned();
+                                mission.push(Event::end(
+                                    at,
+                                    p.name.clone(),
+                                    LoggedOutcome::Failure { mode },
+                                ));
+                                p.running = false;
+                            }
+                            _ => {}
                         }
-                        _ => {}
+                    }
+                    None => {}
+                }
+            }
+            Recorded::End { .. } => {
+                // Drop the starts of runs the mission's end cut off.
+                for p in &plps {
+                    if p.running
+                        && let Some(k) = mission.iter().rposition(
+                            |e| matches!(&e.kind, EventKind::Start { plp, .. } if *plp == p.name),
+                        )
+                    {
+                        mission.remove(k);
                     }
                 }
-                None => {}
-            }
-        }
-        Recorded::End { .. } => {
-            // Drop the starts of runs the mission's end cut off.
-            for p in &plps {
-                if p.running
-                    && let Some(k) = mission.iter().rposition(|e| {
-                        matches!(&e.kind, EventKind::Start { plp, .. } if *plp == p.name)
-                    })
-                {
-                    mission.remove(k);
+                for e in mission.drain(..) {
+                    sink(e);
                 }
             }
-            for e in mission.drain(..) {
-                sink(e);
-            }
-        }
-    })
+        },
+    )
 }

@@ -69,9 +69,8 @@ pub fn to_string(system: &System) -> String {
 /// `PLP0419` when the file cannot be written.
 pub fn write(system: &System, path: impl AsRef<Path>) -> Result<(), Diagnostic> {
     let path = path.as_ref();
-    std::fs::write(path, to_string(system) + "\n").map_err(|e| {
-        Diagnostic::error(Code::Io, format!("cannot write `{}`: {e}", path.display()))
-    })
+    std::fs::write(path, to_string(system) + "\n")
+        .map_err(|e| Diagnostic::error(Code::Io, format!("cannot write `{}`: {e}", path.display())))
 }
 
 fn malformed(name: &str, message: String, e: Option<&serde_json::Error>) -> Diagnostics {
@@ -116,7 +115,9 @@ pub fn parse(text: &str, name: &str) -> Result<System, Diagnostics> {
             name,
             format!(
                 "not a system document (its `format` is {}, not \"{FORMAT}\")",
-                header.format.map_or("missing".to_string(), |f| format!("\"{f}\""))
+                header
+                    .format
+                    .map_or("missing".to_string(), |f| format!("\"{f}\""))
             ),
             None,
         ));

@@ -37,12 +37,36 @@ fn confident() -> LearnOptions {
 #[test]
 fn every_runtime_family_is_learned_back_from_1000_missions() {
     let cases = [
-        (Distribution::constant(3.0), Family::Constant, vec![("value", 3.0)]),
-        (Distribution::uniform(2.0, 5.0), Family::Uniform, vec![("lo", 2.0), ("hi", 5.0)]),
-        (Distribution::exponential(0.5), Family::Exponential, vec![("rate", 0.5)]),
-        (Distribution::normal(10.0, 2.0), Family::Normal, vec![("mean", 10.0), ("sd", 2.0)]),
-        (Distribution::gamma(2.0, 1.5), Family::Gamma, vec![("shape", 2.0), ("scale", 1.5)]),
-        (Distribution::lognormal(1.0, 0.5), Family::LogNormal, vec![("mu", 1.0), ("sigma", 0.5)]),
+        (
+            Distribution::constant(3.0),
+            Family::Constant,
+            vec![("value", 3.0)],
+        ),
+        (
+            Distribution::uniform(2.0, 5.0),
+            Family::Uniform,
+            vec![("lo", 2.0), ("hi", 5.0)],
+        ),
+        (
+            Distribution::exponential(0.5),
+            Family::Exponential,
+            vec![("rate", 0.5)],
+        ),
+        (
+            Distribution::normal(10.0, 2.0),
+            Family::Normal,
+            vec![("mean", 10.0), ("sd", 2.0)],
+        ),
+        (
+            Distribution::gamma(2.0, 1.5),
+            Family::Gamma,
+            vec![("shape", 2.0), ("scale", 1.5)],
+        ),
+        (
+            Distribution::lognormal(1.0, 0.5),
+            Family::LogNormal,
+            vec![("mu", 1.0), ("sigma", 0.5)],
+        ),
     ];
     for (d, family, params) in cases {
         let system = one_plp(d.clone());
@@ -58,10 +82,18 @@ fn every_runtime_family_is_learned_back_from_1000_missions() {
         let learned = learn(log.into_iter().zip(1..), Some(&system), confident()).expect("learns");
         let work = learned.plp("work").expect("learned");
         assert_eq!(work.runs, RUNS, "{d}");
-        assert!(work.success.contains(0.9), "{d}: success {:?}", work.success);
+        assert!(
+            work.success.contains(0.9),
+            "{d}: success {:?}",
+            work.success
+        );
         let stuck = &work.failure_modes[0];
         assert_eq!(stuck.name, "stuck");
-        assert!(stuck.probability.contains(0.1), "{d}: stuck {:?}", stuck.probability);
+        assert!(
+            stuck.probability.contains(0.1),
+            "{d}: stuck {:?}",
+            stuck.probability
+        );
         let rt = work.runtime.as_ref().expect("a success runtime");
         assert_eq!(rt.family, family, "{d}: chose {}", rt.distribution());
         for (key, truth) in params {
@@ -102,22 +134,37 @@ fn a_wrong_declaration_is_flagged_with_both_values() {
         .graph(ControlGraph::builder("g").launcher("n", |l| l.run("work")))
         .build()
         .expect("builds");
-    let learned = learn(log.into_iter().zip(1..), Some(&declared), LearnOptions::default())
-        .expect("learns");
+    let learned = learn(
+        log.into_iter().zip(1..),
+        Some(&declared),
+        LearnOptions::default(),
+    )
+    .expect("learns");
     let work = learned.plp("work").expect("learned");
     let fields: Vec<&str> = work.flags.iter().map(|f| f.field.as_str()).collect();
-    assert_eq!(fields, ["success", "failure_modes.stuck", "runtime_success"]);
+    assert_eq!(
+        fields,
+        ["success", "failure_modes.stuck", "runtime_success"]
+    );
     let success = &work.flags[0];
     assert_eq!(success.declared, serde_json::json!(0.6));
     assert!(success.message.contains("0.6"), "{}", success.message);
-    assert!(work.flags[2].message.contains("uniform(2, 3)"), "{}", work.flags[2].message);
+    assert!(
+        work.flags[2].message.contains("uniform(2, 3)"),
+        "{}",
+        work.flags[2].message
+    );
     // The learned numbers, applied, make a system that verifies again.
     let updated = plp::logs::emit::apply(&declared, &learned).expect("applies");
     let open = updated.plp("work").expect("kept");
-    let p = open.failure_modes()[0].probability.fixed().expect("fixed").to_f64();
+    let p = open.failure_modes()[0]
+        .probability
+        .fixed()
+        .expect("fixed")
+        .to_f64();
     assert!((p - 0.1).abs() < 0.05, "learned stuck {p}");
-    let answer = plp::check(&updated, "Pr[<=10](<> work.succeeded)", &Default::default())
-        .expect("verifies");
+    let answer =
+        plp::check(&updated, "Pr[<=10](<> work.succeeded)", &Default::default()).expect("verifies");
     assert!(answer.to_string().contains("Pr"), "{answer}");
 }
 
@@ -133,8 +180,12 @@ fn the_three_containers_give_the_same_numbers() {
         },
     )
     .expect("simulates");
-    let direct = learn(log.iter().cloned().zip(1..), Some(&system), LearnOptions::default())
-        .expect("learns");
+    let direct = learn(
+        log.iter().cloned().zip(1..),
+        Some(&system),
+        LearnOptions::default(),
+    )
+    .expect("learns");
     let dir = std::env::temp_dir().join(format!("plp-learn-containers-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     for (name, format) in [
@@ -153,7 +204,11 @@ fn the_three_containers_give_the_same_numbers() {
         )
         .expect("learns");
         for (a, b) in direct.plps.iter().zip(&again.plps) {
-            assert_eq!((a.name.as_str(), a.runs, a.successes), (b.name.as_str(), b.runs, b.successes), "{name}");
+            assert_eq!(
+                (a.name.as_str(), a.runs, a.successes),
+                (b.name.as_str(), b.runs, b.successes),
+                "{name}"
+            );
             assert_eq!(
                 a.runtime.as_ref().map(|r| r.distribution()),
                 b.runtime.as_ref().map(|r| r.distribution()),

@@ -16,7 +16,8 @@ fn every_built_in_system_round_trips() {
         plp::reference::fetch().expect("builds"),
         plp::reference::benchmarks::tree(3).expect("builds"),
     ] {
-        let path = std::env::temp_dir().join(format!("{}-{}.plp.json", system.name, std::process::id()));
+        let path =
+            std::env::temp_dir().join(format!("{}-{}.plp.json", system.name, std::process::id()));
         plp::system_file::write(&system, &path).expect("written");
         let back = plp::system_file::read(&path).expect("read");
         assert_eq!(back, system);
@@ -28,14 +29,19 @@ fn every_built_in_system_round_trips() {
 fn malformed_documents_are_coded() {
     let (code, text) = first_code("not json");
     assert_eq!(code, Code::SystemDocument);
-    assert!(text.contains("not a JSON object") && text.contains("s.plp.json:1:"), "{text}");
+    assert!(
+        text.contains("not a JSON object") && text.contains("s.plp.json:1:"),
+        "{text}"
+    );
     let (code, text) = first_code(r#"{"format": "uppaal", "version": 1}"#);
     assert_eq!(code, Code::SystemDocument);
     assert!(text.contains(r#"its `format` is "uppaal""#), "{text}");
     let (code, text) = first_code(r#"{"format": "plp-system", "version": 2, "system": {}}"#);
     assert_eq!(code, Code::SystemDocument);
     assert!(text.contains("version 2"), "{text}");
-    let (code, text) = first_code(r#"{"format": "plp-system", "version": 1, "system": {"name": "door", "plps": [{"name": 3}]}}"#);
+    let (code, text) = first_code(
+        r#"{"format": "plp-system", "version": 1, "system": {"name": "door", "plps": [{"name": 3}]}}"#,
+    );
     assert_eq!(code, Code::SystemDocument);
     assert!(text.contains("expected a string"), "{text}");
     // Well-formed but invalid: validation's own code.

@@ -52,7 +52,8 @@ impl LearnArgs {
     fn emit(&self) -> Result<Option<Emit>, Diagnostics> {
         let bad = |m: String| {
             Diagnostics::from(
-                Diagnostic::error(Code::LogOption, m).with_help("write --emit rust, or --emit xml DIR"),
+                Diagnostic::error(Code::LogOption, m)
+                    .with_help("write --emit rust, or --emit xml DIR"),
             )
         };
         match self.emit.as_slice() {
@@ -75,7 +76,8 @@ pub fn run(args: &LearnArgs) -> Result<ExitCode, Diagnostics> {
         prior_weight: args.prior_weight,
     };
     let mut learner = Learner::new(system.as_ref(), opts)?;
-    let (records, skipped, mut warnings) = crate::log_input::read(&args.log, |e, n| learner.push(e, n))?;
+    let (records, skipped, mut warnings) =
+        crate::log_input::read(&args.log, |e, n| learner.push(e, n))?;
     let mut learned = learner.finish();
     learned.records = records;
     learned.skipped = skipped;
@@ -117,10 +119,17 @@ fn learned_plps(learned: &Learned, system: Option<&System>) -> Vec<plp::model::P
 fn rust(learned: &Learned, system: Option<&System>) -> String {
     let plps = learned_plps(learned, system);
     let mut out = String::from("\n// ── The learned PLPs, builder form ──\n\n");
-    out.push_str(&plp::builder::code::plp_builder_module(&plps, "plp::prelude"));
+    out.push_str(&plp::builder::code::plp_builder_module(
+        &plps,
+        "plp::prelude",
+    ));
     out.push_str("\n// ── The learned PLPs, attribute form (add `world = …` to check them against your world) ──\n\n");
     for p in &plps {
-        let _ = writeln!(out, "{}", plp::builder::code::plp_attribute(p, None, system));
+        let _ = writeln!(
+            out,
+            "{}",
+            plp::builder::code::plp_attribute(p, None, system)
+        );
     }
     out
 }
@@ -161,7 +170,11 @@ fn text(learned: &Learned) -> String {
     }
     let flags = learned.flags().count();
     if flags > 0 {
-        let _ = writeln!(out, "\n{flags} declared number{} contradicted by the log", if flags == 1 { " is" } else { "s are" });
+        let _ = writeln!(
+            out,
+            "\n{flags} declared number{} contradicted by the log",
+            if flags == 1 { " is" } else { "s are" }
+        );
     }
     out
 }
@@ -186,13 +199,25 @@ fn plp_text(out: &mut String, p: &LearnedPlp) {
         let _ = writeln!(out, "  failed {:<11} {}", m.name, interval(&m.probability));
     }
     if let Some(o) = &p.observation {
-        let _ = writeln!(out, "  fails to observe   {}", interval(&o.failure_to_observe));
+        let _ = writeln!(
+            out,
+            "  fails to observe   {}",
+            interval(&o.failure_to_observe)
+        );
         match &o.correct {
             Some(c) => {
-                let _ = writeln!(out, "  correct            {}  ({} judged)", interval(c), o.judged);
+                let _ = writeln!(
+                    out,
+                    "  correct            {}  ({} judged)",
+                    interval(c),
+                    o.judged
+                );
             }
             None => {
-                let _ = writeln!(out, "  correct            — (the log carries no ground truth)");
+                let _ = writeln!(
+                    out,
+                    "  correct            — (the log carries no ground truth)"
+                );
             }
         }
     }
@@ -204,7 +229,9 @@ fn plp_text(out: &mut String, p: &LearnedPlp) {
     }
     if let Some(by) = &p.by {
         for g in &by.groups {
-            let value = g.value.map_or("(not logged)".to_string(), |v| v.to_string());
+            let value = g
+                .value
+                .map_or("(not logged)".to_string(), |v| v.to_string());
             let _ = writeln!(
                 out,
                 "  {} = {:<10} success {}  ({} runs){}",

@@ -94,8 +94,9 @@ impl LogSystemArgs {
                 },
                 _ => {
                     return Err(Diagnostics::from(
-                        Diagnostic::error(Code::MissingField, "two system inputs given")
-                            .with_help("give a system document, or PLP_DIR CONTROL_GRAPH CONFIGURATIONS"),
+                        Diagnostic::error(Code::MissingField, "two system inputs given").with_help(
+                            "give a system document, or PLP_DIR CONTROL_GRAPH CONFIGURATIONS",
+                        ),
                     ));
                 }
             }

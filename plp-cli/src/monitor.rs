@@ -41,7 +41,13 @@ pub fn run(args: &MonitorArgs) -> Result<ExitCode, Diagnostics> {
         if json {
             println!("{}", serde_json::to_string(v).unwrap_or_default());
         } else {
-            println!("t={:<10} {:<16} {:<18} {}", v.t, v.plp, kind_name(v), v.message);
+            println!(
+                "t={:<10} {:<16} {:<18} {}",
+                v.t,
+                v.plp,
+                kind_name(v),
+                v.message
+            );
         }
     };
     let (records, skipped, warnings) = crate::log_input::read(&args.log, |e, _| {
@@ -60,11 +66,19 @@ pub fn run(args: &MonitorArgs) -> Result<ExitCode, Diagnostics> {
     if !json {
         eprintln!(
             "{records} records{}: {count} violation{}",
-            if skipped > 0 { format!(" ({skipped} skipped)") } else { String::new() },
+            if skipped > 0 {
+                format!(" ({skipped} skipped)")
+            } else {
+                String::new()
+            },
             if count == 1 { "" } else { "s" }
         );
     }
-    Ok(if count > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
+    Ok(if count > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
 fn kind_name(v: &plp::logs::monitor::Violation) -> String {

@@ -46,7 +46,9 @@ pub struct SimulateArgs {
 /// Runs `plp simulate`.
 pub fn run(args: &SimulateArgs) -> Result<ExitCode, Diagnostics> {
     let format = match &args.format {
-        Some(f) => f.parse::<Format>().map_err(|e| option(format!("--format {f}: {e}")))?,
+        Some(f) => f
+            .parse::<Format>()
+            .map_err(|e| option(format!("--format {f}: {e}")))?,
         None => Format::from_path(&args.log).ok_or_else(|| {
             option(format!(
                 "cannot tell the format of `{}` from its extension",

@@ -15,7 +15,15 @@ fn temp(name: &str) -> PathBuf {
 fn simulate(name: &str, runs: &str) -> String {
     let path = temp(name).display().to_string();
     let (code, _, err) = plp(&[
-        "simulate", "--example", "door", "--runs", runs, "--time", "60", "--log", &path,
+        "simulate",
+        "--example",
+        "door",
+        "--runs",
+        runs,
+        "--time",
+        "60",
+        "--log",
+        &path,
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains(&format!("missions to {path}")), "{err}");
@@ -62,9 +70,17 @@ fn a_contradicted_declaration_exits_with_1_and_says_both_numbers() {
     let mut text = String::new();
     for i in 0..40 {
         let t = f64::from(i) * 10.0;
-        text.push_str(&format!("{{\"t\": {t}, \"event\": \"var\", \"var\": \"robot_location\", \"value\": 1}}\n"));
-        text.push_str(&format!("{{\"t\": {t}, \"plp\": \"open_door\", \"event\": \"start\"}}\n"));
-        let outcome = if i % 2 == 0 { r#""success""# } else { r#""failure", "mode": "stuck""# };
+        text.push_str(&format!(
+            "{{\"t\": {t}, \"event\": \"var\", \"var\": \"robot_location\", \"value\": 1}}\n"
+        ));
+        text.push_str(&format!(
+            "{{\"t\": {t}, \"plp\": \"open_door\", \"event\": \"start\"}}\n"
+        ));
+        let outcome = if i % 2 == 0 {
+            r#""success""#
+        } else {
+            r#""failure", "mode": "stuck""#
+        };
         text.push_str(&format!(
             "{{\"t\": {}, \"plp\": \"open_door\", \"event\": \"end\", \"outcome\": {outcome}}}\n",
             t + 3.0
@@ -74,12 +90,26 @@ fn a_contradicted_declaration_exits_with_1_and_says_both_numbers() {
     let log = log.display().to_string();
     let (code, out, err) = plp(&["learn", &log, "--example", "door"]);
     assert_eq!(code, 1, "{out}\n{err}");
-    assert!(out.contains("declares a success probability of 0.9; the log shows 0.5000"), "{out}");
-    assert!(out.contains("2 declared numbers are contradicted"), "{out}");
+    assert!(
+        out.contains("declares a success probability of 0.9; the log shows 0.5000"),
+        "{out}"
+    );
+    // Success, `stuck`, and both runtimes (every run took exactly 3).
+    assert!(out.contains("4 declared numbers are contradicted"), "{out}");
     // With a prior worth 1,000 runs the posterior stays near the declaration.
-    let (_, out, _) = plp(&["learn", &log, "--example", "door", "--prior-weight", "1000", "--json"]);
+    let (_, out, _) = plp(&[
+        "learn",
+        &log,
+        "--example",
+        "door",
+        "--prior-weight",
+        "1000",
+        "--json",
+    ]);
     let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
-    let post = v["plps"][0]["posterior"]["estimate"].as_f64().expect("posterior");
+    let post = v["plps"][0]["posterior"]["estimate"]
+        .as_f64()
+        .expect("posterior");
     assert!(post > 0.85 && post < 0.9, "{post}");
     // Split by a variable at the start.
     let (_, out, err) = plp(&["learn", &log, "--example", "door", "--by", "robot_location"]);
@@ -110,10 +140,17 @@ fn bad_records_stop_with_their_line_or_are_skipped() {
     assert!(err.contains("PLP0902"), "{err}");
     // A PLP the system lacks, with a suggestion.
     let unknown = temp("unknown.jsonl");
-    std::fs::write(&unknown, "{\"t\": 1, \"plp\": \"open_dor\", \"event\": \"start\"}\n").expect("written");
+    std::fs::write(
+        &unknown,
+        "{\"t\": 1, \"plp\": \"open_dor\", \"event\": \"start\"}\n",
+    )
+    .expect("written");
     let (code, _, err) = plp(&["learn", &unknown.display().to_string(), "--example", "door"]);
     assert_eq!(code, 2);
-    assert!(err.contains("PLP0905") && err.contains("did you mean `open_door`?"), "{err}");
+    assert!(
+        err.contains("PLP0905") && err.contains("did you mean `open_door`?"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -130,7 +167,10 @@ fn impossible_options_are_refused() {
         all.extend(args);
         let (code, _, err) = plp(&all);
         assert_eq!(code, 2, "{all:?}: {err}");
-        assert!(err.contains("PLP0907") && err.contains(needle), "{all:?}: {err}");
+        assert!(
+            err.contains("PLP0907") && err.contains(needle),
+            "{all:?}: {err}"
+        );
     }
     let (code, _, err) = plp(&["learn", "runs.log"]);
     assert_eq!(code, 2);
@@ -146,9 +186,20 @@ fn learned_plps_are_emitted_as_rust_and_as_xml() {
     // The door's observation writes a system variable, which the original
     // format cannot hold: nothing is written, and the error says why.
     let dir = temp("learned-door-xml");
-    let (code, _, err) = plp(&["learn", &log, "--example", "door", "--emit", "xml", &dir.display().to_string()]);
+    let (code, _, err) = plp(&[
+        "learn",
+        &log,
+        "--example",
+        "door",
+        "--emit",
+        "xml",
+        &dir.display().to_string(),
+    ]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("PLP0909") && err.contains("is_door_open"), "{err}");
+    assert!(
+        err.contains("PLP0909") && err.contains("is_door_open"),
+        "{err}"
+    );
     // A system in the original format is written back in it, with the learned numbers.
     let inputs = temp("seq3");
     let inputs_s = inputs.display().to_string();
@@ -213,7 +264,8 @@ fn monitor_reports_violations_and_exits_with_1() {
 fn a_system_document_is_a_system_for_learn_and_monitor() {
     let log = simulate("doc.jsonl", "50");
     let doc = temp("door.plp.json");
-    plp::system_file::write(&plp::reference::door_crossing().expect("builds"), &doc).expect("written");
+    plp::system_file::write(&plp::reference::door_crossing().expect("builds"), &doc)
+        .expect("written");
     let doc = doc.display().to_string();
     let (code, out, err) = plp(&["learn", &log, &doc, "--json"]);
     assert!(code == 0 || code == 1, "{err}");
@@ -221,7 +273,11 @@ fn a_system_document_is_a_system_for_learn_and_monitor() {
     let (code, _, err) = plp(&["monitor", &log, &doc]);
     assert!(code == 0 || code == 1, "{err}");
     let broken = temp("broken.plp.json");
-    std::fs::write(&broken, "{\"format\": \"plp-system\", \"version\": 1, \"system\": 7}").expect("written");
+    std::fs::write(
+        &broken,
+        "{\"format\": \"plp-system\", \"version\": 1, \"system\": 7}",
+    )
+    .expect("written");
     let (code, _, err) = plp(&["learn", &log, &broken.display().to_string()]);
     assert_eq!(code, 2);
     assert!(err.contains("PLP0420"), "{err}");

@@ -409,7 +409,11 @@ impl<'s> Learner<'s> {
         if let Some(s) = self.system {
             check_names(s, &event, record)?;
         }
-        let Some(run) = self.pairer.push(event, record).map_err(|d| at_record(d, record))? else {
+        let Some(run) = self
+            .pairer
+            .push(event, record)
+            .map_err(|d| at_record(d, record))?
+        else {
             return Ok(());
         };
         let i = match self.index.get(run.plp.as_str()) {
@@ -479,9 +483,9 @@ impl<'s> Learner<'s> {
             return None;
         };
         let lookup = |n: &str| self.lookup(plp, run, &run.at_start, n);
-        let k = cases.iter().position(|c| {
-            matches!(evaluate(&c.when, &lookup), Ok(Value::Bool(true)))
-        })?;
+        let k = cases
+            .iter()
+            .position(|c| matches!(evaluate(&c.when, &lookup), Ok(Value::Bool(true))))?;
         Some((k, cases.len()))
     }
 
@@ -593,7 +597,12 @@ fn check_names(s: &System, e: &Event, record: u64) -> Result<(), Diagnostic> {
             "log the names the system uses, or learn without a system",
         ))
     };
-    let var_names = || s.variables.iter().map(|v| v.name.as_str()).collect::<Vec<_>>();
+    let var_names = || {
+        s.variables
+            .iter()
+            .map(|v| v.name.as_str())
+            .collect::<Vec<_>>()
+    };
     let check_vars = |vars: &[(String, Value)]| -> Result<(), Diagnostic> {
         for (k, _) in vars {
             if s.variable(k).is_none() {
@@ -647,7 +656,9 @@ fn declared_success(plp: &Plp) -> Option<Cow<'_, Given<plp_core::Decimal>>> {
     Some(match &plp.body {
         PlpBody::Achieve(a) => Cow::Borrowed(&a.success),
         PlpBody::Maintain(m) => Cow::Borrowed(&m.success),
-        PlpBody::Observe(o) => Cow::Owned(o.failure_to_observe.map(|p| plp_core::Decimal::ONE - *p)),
+        PlpBody::Observe(o) => {
+            Cow::Owned(o.failure_to_observe.map(|p| plp_core::Decimal::ONE - *p))
+        }
         PlpBody::Detect(d) => Cow::Borrowed(&d.true_positive),
     })
 }
@@ -729,8 +740,18 @@ fn summarise(
                     runs: g.runs,
                     success: interval::clopper_pearson(g.successes, g.runs, conf),
                     failure_modes: mode_estimates(g, &declared_modes, conf),
-                    runtime: runtime_fit(&acc.name, "successful", &g.success_times, &mut Diagnostics::new()),
-                    failure_runtime: runtime_fit(&acc.name, "failed", &g.failure_times, &mut Diagnostics::new()),
+                    runtime: runtime_fit(
+                        &acc.name,
+                        "successful",
+                        &g.success_times,
+                        &mut Diagnostics::new(),
+                    ),
+                    failure_runtime: runtime_fit(
+                        &acc.name,
+                        "failed",
+                        &g.failure_times,
+                        &mut Diagnostics::new(),
+                    ),
                 })
                 .collect(),
         });
@@ -774,7 +795,12 @@ fn mode_estimates(t: &Tally, declared: &[&str], conf: f64) -> Vec<ModeEstimate> 
         .collect()
 }
 
-fn runtime_fit(plp: &str, which: &str, times: &[f64], warnings: &mut Diagnostics) -> Option<RuntimeFit> {
+fn runtime_fit(
+    plp: &str,
+    which: &str,
+    times: &[f64],
+    warnings: &mut Diagnostics,
+) -> Option<RuntimeFit> {
     if times.is_empty() {
         return None;
     }
@@ -785,7 +811,11 @@ fn runtime_fit(plp: &str, which: &str, times: &[f64], warnings: &mut Diagnostics
                 "`{plp}` has {} {which} run{}: no {} runtime is fitted",
                 times.len(),
                 if times.len() == 1 { "" } else { "s" },
-                if which == "failed" { "failure" } else { "success" }
+                if which == "failed" {
+                    "failure"
+                } else {
+                    "success"
+                }
             ),
         ));
         return None;
@@ -832,10 +862,21 @@ fn compare(out: &mut LearnedPlp, acc: &Acc, p: &Plp, opts: &LearnOptions) {
         Some(Given::Always(d)) => {
             let d = d.to_f64();
             if p.kind() != PlpKind::Observe {
-                prob("success".into(), d, &out.success, "a success probability of");
+                prob(
+                    "success".into(),
+                    d,
+                    &out.success,
+                    "a success probability of",
+                );
             }
             if let Some(k) = opts.prior_weight {
-                out.posterior = Some(interval::beta_posterior(out.successes, out.runs, d, k, conf));
+                out.posterior = Some(interval::beta_posterior(
+                    out.successes,
+                    out.runs,
+                    d,
+                    k,
+                    conf,
+                ));
             }
         }
         Some(Given::Cases(cases)) => {
@@ -880,14 +921,27 @@ fn compare(out: &mut LearnedPlp, acc: &Acc, p: &Plp, opts: &LearnOptions) {
         && let Some(obs) = &out.observation
     {
         if let Given::Always(d) = &o.failure_to_observe {
-            prob("failure_to_observe".into(), d.to_f64(), &obs.failure_to_observe, "a probability of failing to observe of");
+            prob(
+                "failure_to_observe".into(),
+                d.to_f64(),
+                &obs.failure_to_observe,
+                "a probability of failing to observe of",
+            );
         }
         if let (Given::Always(d), Some(c)) = (&o.correct, &obs.correct) {
-            prob("correct".into(), d.to_f64(), c, "a probability of a correct observation of");
+            prob(
+                "correct".into(),
+                d.to_f64(),
+                c,
+                "a probability of a correct observation of",
+            );
         }
     }
     let (success_rt, failure_rt) = declared_runtimes(p);
-    let mut runtime = |field: &str, declared: Option<&Distribution>, times: &[f64], fit: &Option<RuntimeFit>| {
+    let mut runtime = |field: &str,
+                       declared: Option<&Distribution>,
+                       times: &[f64],
+                       fit: &Option<RuntimeFit>| {
         let Some(d) = declared else { return };
         if times.len() < 2 {
             return;
@@ -913,8 +967,18 @@ fn compare(out: &mut LearnedPlp, acc: &Acc, p: &Plp, opts: &LearnOptions) {
             ),
         });
     };
-    runtime("runtime_success", success_rt, &acc.all.success_times, &out.runtime);
-    runtime("runtime_failure", failure_rt, &acc.all.failure_times, &out.failure_runtime);
+    runtime(
+        "runtime_success",
+        success_rt,
+        &acc.all.success_times,
+        &out.runtime,
+    );
+    runtime(
+        "runtime_failure",
+        failure_rt,
+        &acc.all.failure_times,
+        &out.failure_runtime,
+    );
     out.flags = flags;
 }
 

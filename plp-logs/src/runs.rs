@@ -229,17 +229,23 @@ mod tests {
     #[test]
     fn overlapping_runs_pair_by_id() {
         let mut p = Pairer::new(Vec::new());
-        p.push(Event::start(0.0, "scan").with_id("a"), 1).unwrap();
-        p.push(Event::start(1.0, "scan").with_id("b"), 2).unwrap();
+        p.push(Event::start(0.0, "scan").with_id("a"), 1).expect("accepted");
+        p.push(Event::start(1.0, "scan").with_id("b"), 2).expect("accepted");
         let b = p
-            .push(Event::end(2.0, "scan", LoggedOutcome::Success).with_id("b"), 3)
-            .unwrap()
-            .unwrap();
+            .push(
+                Event::end(2.0, "scan", LoggedOutcome::Success).with_id("b"),
+                3,
+            )
+            .expect("accepted")
+            .expect("a run");
         assert_eq!((b.start, b.record), (1.0, 2));
         let a = p
-            .push(Event::end(5.0, "scan", LoggedOutcome::Success).with_id("a"), 4)
-            .unwrap()
-            .unwrap();
+            .push(
+                Event::end(5.0, "scan", LoggedOutcome::Success).with_id("a"),
+                4,
+            )
+            .expect("accepted")
+            .expect("a run");
         assert_eq!(a.duration(), 5.0);
         assert!(p.finish().is_empty());
     }
@@ -249,11 +255,11 @@ mod tests {
         let mut p = Pairer::new(Vec::new());
         let e = p
             .push(Event::end(1.0, "open_door", LoggedOutcome::Success), 7)
-            .unwrap_err();
+            .expect_err("rejected");
         assert_eq!(e.code, Code::LogPairing);
         assert!(e.message.contains("no run of it started"), "{e}");
-        p.push(Event::start(2.0, "open_door"), 8).unwrap();
-        let again = p.push(Event::start(3.0, "open_door"), 9).unwrap_err();
+        p.push(Event::start(2.0, "open_door"), 8).expect("accepted");
+        let again = p.push(Event::start(3.0, "open_door"), 9).expect_err("rejected");
         assert!(again.message.contains("record 8"), "{again}");
         let left = p.finish();
         assert_eq!(left.len(), 1);

@@ -119,13 +119,7 @@ impl Observer for Recorder<'_, '_> {
         Ok(true)
     }
     fn end(&mut self, s: &Sim<'_>, _: f64, end: &RunEnd) {
-        (self.sink)(
-            &Recorded::End {
-                run: self.run,
-                end,
-            },
-            &RunState { sim: s },
-        );
+        (self.sink)(&Recorded::End { run: self.run, end }, &RunState { sim: s });
     }
 }
 

@@ -58,8 +58,12 @@ fn simulated(events: u64) -> Result<Vec<Event>, Diagnostics> {
 
 /// The fastest wall time of `plp <args…>` over `repeat` runs.
 fn command_time(args: &[&str], repeat: u32) -> Result<f64, Diagnostics> {
-    let exe = std::env::current_exe()
-        .map_err(|e| error(format!("cannot find the plp binary: {e}"), "run plp from its build"))?;
+    let exe = std::env::current_exe().map_err(|e| {
+        error(
+            format!("cannot find the plp binary: {e}"),
+            "run plp from its build",
+        )
+    })?;
     let mut best = f64::INFINITY;
     for _ in 0..repeat.max(1) {
         let started = Instant::now();
@@ -68,7 +72,12 @@ fn command_time(args: &[&str], repeat: u32) -> Result<f64, Diagnostics> {
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .status()
-            .map_err(|e| error(format!("cannot run `plp {}`: {e}", args.join(" ")), "check the binary"))?;
+            .map_err(|e| {
+                error(
+                    format!("cannot run `plp {}`: {e}", args.join(" ")),
+                    "check the binary",
+                )
+            })?;
         let seconds = started.elapsed().as_secs_f64();
         // learn and monitor exit with 1 when they flag something; 2 is an error.
         if status.code() == Some(2) || status.code().is_none() {
@@ -98,7 +107,9 @@ fn monitor_times(events: &[Event]) -> Result<(f64, f64), Diagnostics> {
         .filter_map(|e| {
             let f = match &e.kind {
                 EventKind::Start { plp, .. } => Fast::Start(monitor.plp_id(plp)?),
-                EventKind::End { plp, outcome, .. } => Fast::End(monitor.plp_id(plp)?, outcome.clone()),
+                EventKind::End { plp, outcome, .. } => {
+                    Fast::End(monitor.plp_id(plp)?, outcome.clone())
+                }
                 EventKind::Var { var, value } => Fast::Var(monitor.var_id(var)?, *value),
             };
             Some((e.t, f))
@@ -134,8 +145,14 @@ pub fn table(args: &LogsBench) -> Result<String, Diagnostics> {
         .map_err(Diagnostics::from)?;
     let file = path.to_string_lossy().into_owned();
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
-    let learn = command_time(&["learn", &file, "--example", "door", "--json"], args.repeat);
-    let monitor = command_time(&["monitor", &file, "--example", "door", "--json"], args.repeat);
+    let learn = command_time(
+        &["learn", &file, "--example", "door", "--json"],
+        args.repeat,
+    );
+    let monitor = command_time(
+        &["monitor", &file, "--example", "door", "--json"],
+        args.repeat,
+    );
     let _ = std::fs::remove_file(&path);
     let (learn, monitor) = (learn?, monitor?);
     let (fast, named) = monitor_times(&events)?;
