@@ -22,8 +22,9 @@
 //!     Some(&door),
 //!     Default::default(),
 //! )?;
-//! let open = learned.plp("open_door").unwrap();
-//! assert!(open.runs >= 20);
+//! // Every mission drives to the door first.
+//! let move_to = learned.plp("move_to").unwrap();
+//! assert!(move_to.runs >= 20);
 //! # Ok::<(), plp::Diagnostics>(())
 //! ```
 
