@@ -52,7 +52,8 @@ fn simulated(events: u64) -> Result<Vec<Event>, Diagnostics> {
     };
     let sample = simulate_log(&door, &options(1_000))?;
     let per_mission = (sample.len() as f64 / 1_000.0).max(1.0);
-    let missions = ((events as f64 / per_mission).ceil() as u64).max(1);
+    // A little more than needed: the rate of the sample is an estimate.
+    let missions = ((events as f64 / per_mission * 1.02).ceil() as u64).max(1);
     simulate_log(&door, &options(missions))
 }
 
