@@ -231,6 +231,35 @@ pub fn beta_quantile(p: f64, a: f64, b: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// The exact (Clopper–Pearson) interval `[lower, upper]` for `k`
+/// successes in `n` runs at confidence `1 − alpha` (`[0, 1]` when `n = 0`):
+/// the Beta quantiles `α/2` of Beta(k, n − k + 1) and `1 − α/2` of
+/// Beta(k + 1, n − k).
+///
+/// ```
+/// let (lo, hi) = plp_core::special::clopper_pearson(0, 10, 0.05);
+/// assert_eq!(lo, 0.0);
+/// assert!((hi - (1.0 - 0.025f64.powf(0.1))).abs() < 1e-12);
+/// ```
+pub fn clopper_pearson(k: u64, n: u64, alpha: f64) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    let k = k.min(n);
+    let (kf, nf) = (k as f64, n as f64);
+    let lower = if k == 0 {
+        0.0
+    } else {
+        beta_quantile(alpha / 2.0, kf, nf - kf + 1.0)
+    };
+    let upper = if k == n {
+        1.0
+    } else {
+        beta_quantile(1.0 - alpha / 2.0, kf + 1.0, nf - kf)
+    };
+    (lower, upper)
+}
+
 /// The CDF of Student's t distribution with `nu > 0` degrees of freedom.
 pub fn t_cdf(t: f64, nu: f64) -> f64 {
     if t.is_nan() {

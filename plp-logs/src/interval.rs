@@ -28,7 +28,7 @@
 //! assert!(bayes.estimate > 0.9 && bayes.upper - bayes.lower < exact.upper - exact.lower);
 //! ```
 
-use plp_core::special::beta_quantile;
+use plp_core::special::{self, beta_quantile};
 
 /// A point estimate of a probability with the bounds of an interval around it.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -88,20 +88,9 @@ pub fn clopper_pearson(successes: u64, runs: u64, confidence: f64) -> Interval {
         };
     }
     let k = successes.min(runs);
-    let (kf, nf) = (k as f64, runs as f64);
-    let a = alpha(confidence);
-    let lower = if k == 0 {
-        0.0
-    } else {
-        beta_quantile(a / 2.0, kf, nf - kf + 1.0)
-    };
-    let upper = if k == runs {
-        1.0
-    } else {
-        beta_quantile(1.0 - a / 2.0, kf + 1.0, nf - kf)
-    };
+    let (lower, upper) = special::clopper_pearson(k, runs, alpha(confidence));
     Interval {
-        estimate: kf / nf,
+        estimate: k as f64 / runs as f64,
         lower,
         upper,
     }

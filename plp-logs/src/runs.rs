@@ -229,8 +229,10 @@ mod tests {
     #[test]
     fn overlapping_runs_pair_by_id() {
         let mut p = Pairer::new(Vec::new());
-        p.push(Event::start(0.0, "scan").with_id("a"), 1).expect("accepted");
-        p.push(Event::start(1.0, "scan").with_id("b"), 2).expect("accepted");
+        p.push(Event::start(0.0, "scan").with_id("a"), 1)
+            .expect("accepted");
+        p.push(Event::start(1.0, "scan").with_id("b"), 2)
+            .expect("accepted");
         let b = p
             .push(
                 Event::end(2.0, "scan", LoggedOutcome::Success).with_id("b"),
@@ -259,7 +261,9 @@ mod tests {
         assert_eq!(e.code, Code::LogPairing);
         assert!(e.message.contains("no run of it started"), "{e}");
         p.push(Event::start(2.0, "open_door"), 8).expect("accepted");
-        let again = p.push(Event::start(3.0, "open_door"), 9).expect_err("rejected");
+        let again = p
+            .push(Event::start(3.0, "open_door"), 9)
+            .expect_err("rejected");
         assert!(again.message.contains("record 8"), "{again}");
         let left = p.finish();
         assert_eq!(left.len(), 1);

@@ -20,28 +20,9 @@
 //! assert!(!precise_enough(0, 71, 0.05, 0.05));
 //! ```
 
-use crate::special::{beta_cdf, beta_quantile};
+use crate::special::beta_cdf;
 
-/// The Clopper–Pearson interval `[lower, upper]` for `k` successes in `n`
-/// runs at confidence `1 − alpha` (`[0, 1]` when `n = 0`).
-pub fn clopper_pearson(k: u64, n: u64, alpha: f64) -> (f64, f64) {
-    if n == 0 {
-        return (0.0, 1.0);
-    }
-    let k = k.min(n);
-    let (kf, nf) = (k as f64, n as f64);
-    let lower = if k == 0 {
-        0.0
-    } else {
-        beta_quantile(alpha / 2.0, kf, nf - kf + 1.0)
-    };
-    let upper = if k == n {
-        1.0
-    } else {
-        beta_quantile(1.0 - alpha / 2.0, kf + 1.0, nf - kf)
-    };
-    (lower, upper)
-}
+pub use plp_core::special::clopper_pearson;
 
 /// Whether the interval after `k` successes in `n` runs is within ±`epsilon`
 /// of `k/n` on both sides (UPPAAL's sequential stopping rule).
