@@ -63,7 +63,9 @@ pub enum Family {
     Normal,
     /// Gamma with a `shape` and a `scale` (2 parameters).
     Gamma,
-    /// Log-normal with the `mu` and `sigma` of the logarithm (2 parameters).
+    /// Log-normal with the `mu` and `sigma` of the logarithm (2 parameters);
+    /// `lognormal` in JSON, as the model writes it.
+    #[serde(rename = "lognormal")]
     LogNormal,
 }
 

@@ -120,7 +120,8 @@ impl LearnOptions {
 pub struct Learned {
     /// Per PLP, in the order the log first mentions them.
     pub plps: Vec<LearnedPlp>,
-    /// Records read (set by the caller that read the log).
+    /// Records read ([`learn`] counts the events it is given; a caller that
+    /// feeds a [`Learner`] sets it from the reader's summary).
     pub records: u64,
     /// Records skipped as bad (set by the caller).
     pub skipped: u64,
@@ -563,7 +564,8 @@ impl<'s> Learner<'s> {
     }
 }
 
-/// Learns from a whole log (events with their record numbers).
+/// Learns from a whole log (events with their record numbers); `records`
+/// counts the events, `skipped` stays 0 (the reader's to say).
 ///
 /// # Errors
 /// The first rejected event's diagnostic (see [`Learner::push`]), or bad options.
@@ -573,10 +575,14 @@ pub fn learn(
     opts: LearnOptions,
 ) -> Result<Learned, Diagnostics> {
     let mut l = Learner::new(system, opts)?;
+    let mut records = 0;
     for (e, n) in events {
         l.push(e, n)?;
+        records += 1;
     }
-    Ok(l.finish())
+    let mut learned = l.finish();
+    learned.records = records;
+    Ok(learned)
 }
 
 fn at_record(d: Diagnostic, record: u64) -> Diagnostic {

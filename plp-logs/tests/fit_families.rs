@@ -183,3 +183,10 @@ fn exponential_samples_mostly_choose_the_exponential() {
         .count();
     assert!(wins >= 26, "{wins} of 40");
 }
+
+#[test]
+fn families_are_named_in_json_as_the_model_writes_them() {
+    for f in plp_logs::fit::Family::ALL {
+        assert_eq!(serde_json::to_value(f).expect("serialises"), f.name());
+    }
+}
