@@ -11,7 +11,10 @@
 //!   observation is correct;
 //! - the runtime given success and given failure: the maximum-likelihood
 //!   fit of every family ([`fit`]), the family with the smallest AIC, and the
-//!   Kolmogorov–Smirnov statistic and p-value of that fit ([`ks`]);
+//!   Kolmogorov–Smirnov statistic and p-value of that fit ([`ks`]); the
+//!   failure runtime is fitted to the failures in a mode, general failures
+//!   and failures to observe (not to failures that end a run at any moment:
+//!   a false precondition, a concurrency or resource failure, a termination);
 //! - with `by`, the same numbers per value of a parameter or variable at the
 //!   start (what `success(if NAME == v => p, …)` writes).
 //!
@@ -323,10 +326,21 @@ impl Tally {
                     Some((_, c)) => *c += 1,
                     None => self.modes.push((name.to_string(), 1)),
                 }
-                self.failure_times.push(d);
+                if follows_failure_runtime(name) {
+                    self.failure_times.push(d);
+                }
             }
         }
     }
+}
+
+/// Whether a run that failed this way lasted its failure runtime: a
+/// failure mode, the general failure, an observe PLP's failure to observe.
+/// The other failures (a false precondition, a concurrency or resource
+/// failure, a termination, a maintained condition lost) end a run at any
+/// moment, so their durations say nothing about the failure runtime.
+fn follows_failure_runtime(failure: &str) -> bool {
+    matches!(failure, "general" | "observe") || !plp_core::model::is_reserved_failure_name(failure)
 }
 
 /// What is known about one PLP while the log is read.
