@@ -12,7 +12,8 @@ use plp::logs::{emit, interval::Interval};
 use plp::model::System;
 use plp::{Code, Diagnostic, Diagnostics};
 
-use crate::log_input::{LogArgs, LogSystemArgs};
+use crate::log_input::LogArgs;
+use crate::source::SourceArgs;
 
 /// `plp learn`.
 #[derive(Args, Debug)]
@@ -20,7 +21,7 @@ pub struct LearnArgs {
     #[command(flatten)]
     pub log: LogArgs,
     #[command(flatten)]
-    pub system: LogSystemArgs,
+    pub system: SourceArgs,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
@@ -69,7 +70,7 @@ impl LearnArgs {
 /// Runs `plp learn`.
 pub fn run(args: &LearnArgs) -> Result<ExitCode, Diagnostics> {
     let emit = args.emit()?;
-    let system = args.system.system()?;
+    let system = crate::log_input::system(&args.system)?;
     let opts = LearnOptions {
         confidence: args.confidence,
         by: args.by.clone(),

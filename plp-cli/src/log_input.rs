@@ -1,13 +1,16 @@
 //! What `plp learn` and `plp monitor` read: an execution log (its format,
 //! topic, time scale, what to do with bad records) and, optionally, the
-//! system it is a log of (a built-in, or the original tool's three inputs).
+//! system it is a log of ([`SourceArgs`]: a built-in, a system document, or
+//! the original tool's three inputs).
 
 use std::path::PathBuf;
 
 use clap::Args;
 use plp::logs::read::{Format, ReadOptions};
 use plp::model::System;
-use plp::pipeline::{Pipeline, Source};
+use plp::pipeline::Pipeline;
+
+use crate::source::SourceArgs;
 use plp::{Code, Diagnostic, Diagnostics};
 
 /// The log and how to read it.
@@ -66,62 +69,31 @@ impl LogArgs {
     }
 }
 
-/// The system a log is read against.
-#[derive(Args, Debug, Clone)]
-pub struct LogSystemArgs {
-    /// A built-in system: door, door_and_key, fetch, tree:<H>, sequence:<N>.
-    #[arg(long, value_name = "NAME", conflicts_with = "inputs")]
-    pub example: Option<String>,
-    /// A system document (`<name>.plp.json`), or the original tool's
-    /// inputs: PLP directory, control graph, configurations.
-    #[arg(num_args = 1..=3, value_names = ["SYSTEM.plp.json | PLP_DIR", "CONTROL_GRAPH", "CONFIGURATIONS"])]
-    pub inputs: Vec<PathBuf>,
+/// The checked system of a log command, if one is given (its warnings printed).
+pub fn system(source: &SourceArgs) -> Result<Option<System>, Diagnostics> {
+    let Some(source) = source.given()? else {
+        return Ok(None);
+    };
+    let (system, warnings) = Pipeline::new()
+        .load_options(crate::load_options())
+        .checked_system(source, &mut ())?;
+    if !warnings.is_empty() {
+        crate::print_diagnostics(&warnings);
+    }
+    Ok(Some(system))
 }
 
-impl LogSystemArgs {
-    /// The checked system, if one is given (its warnings printed).
-    pub fn system(&self) -> Result<Option<System>, Diagnostics> {
-        let source = if let Some(name) = &self.example {
-            Source::System(crate::source::built_in(name)?)
-        } else {
-            match self.inputs.as_slice() {
-                [] => return Ok(None),
-                [document] => Source::Document(document.clone()),
-                [dir, graph, config] => Source::OriginalFormat {
-                    plp_dir: dir.clone(),
-                    control_graph: graph.clone(),
-                    configurations: config.clone(),
-                },
-                _ => {
-                    return Err(Diagnostics::from(
-                        Diagnostic::error(Code::MissingField, "two system inputs given").with_help(
-                            "give a system document, or PLP_DIR CONTROL_GRAPH CONFIGURATIONS",
-                        ),
-                    ));
-                }
-            }
-        };
-        let (system, warnings) = Pipeline::new()
-            .load_options(crate::load_options())
-            .checked_system(source, &mut ())?;
-        if !warnings.is_empty() {
-            crate::print_diagnostics(&warnings);
-        }
-        Ok(Some(system))
-    }
-
-    /// The system, which this command needs.
-    pub fn required(&self, command: &str) -> Result<System, Diagnostics> {
-        self.system()?.ok_or_else(|| {
-            Diagnostics::from(
-                Diagnostic::error(Code::MissingField, format!("`plp {command}` needs a system"))
-                    .with_help(format!(
-                        "give SYSTEM.plp.json or PLP_DIR CONTROL_GRAPH CONFIGURATIONS after the log, or --example with one of: {}",
-                        crate::source::BUILT_IN
-                    )),
-            )
-        })
-    }
+/// The system, which this command needs.
+pub fn required_system(source: &SourceArgs, command: &str) -> Result<System, Diagnostics> {
+    system(source)?.ok_or_else(|| {
+        Diagnostics::from(
+            Diagnostic::error(Code::MissingField, format!("`plp {command}` needs a system"))
+                .with_help(format!(
+                    "give SYSTEM.plp.json or PLP_DIR CONTROL_GRAPH CONFIGURATIONS after the log, or --example with one of: {}",
+                    crate::source::BUILT_IN
+                )),
+        )
+    })
 }
 
 /// Reads a log into `push`, counting what `push` rejects as skipped when

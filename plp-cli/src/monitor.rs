@@ -7,7 +7,8 @@ use clap::Args;
 use plp::Diagnostics;
 use plp::logs::monitor::Monitor;
 
-use crate::log_input::{LogArgs, LogSystemArgs};
+use crate::log_input::LogArgs;
+use crate::source::SourceArgs;
 
 /// `plp monitor`.
 #[derive(Args, Debug)]
@@ -15,7 +16,7 @@ pub struct MonitorArgs {
     #[command(flatten)]
     pub log: LogArgs,
     #[command(flatten)]
-    pub system: LogSystemArgs,
+    pub system: SourceArgs,
     /// Print one JSON object per violation (`{"t", "plp", "kind", "message"}`) instead of text.
     #[arg(long)]
     pub json: bool,
@@ -29,7 +30,7 @@ pub struct MonitorArgs {
 
 /// Runs `plp monitor`: exits with 1 when the log violates the system.
 pub fn run(args: &MonitorArgs) -> Result<ExitCode, Diagnostics> {
-    let system = args.system.required("monitor")?;
+    let system = crate::log_input::required_system(&args.system, "monitor")?;
     let mut monitor = Monitor::new(&system)
         .with_alpha(args.alpha)?
         .with_drift_delta(args.drift_delta)?;

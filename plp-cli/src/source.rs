@@ -19,29 +19,45 @@ pub struct SourceArgs {
     /// A built-in system: door, door_and_key, fetch, tree:<H>, sequence:<N>.
     #[arg(long, value_name = "NAME", conflicts_with = "inputs")]
     pub example: Option<String>,
-    /// The original tool's inputs: PLP directory, control graph, configurations.
-    #[arg(num_args = 3, value_names = ["PLP_DIR", "CONTROL_GRAPH", "CONFIGURATIONS"])]
+    /// A system document (`<name>.plp.json`, written by `plp::build` or
+    /// `plp::system_file::write`), or the original tool's inputs: PLP
+    /// directory, control graph, configurations.
+    #[arg(num_args = 1..=3, value_names = ["SYSTEM.plp.json | PLP_DIR", "CONTROL_GRAPH", "CONFIGURATIONS"])]
     pub inputs: Vec<PathBuf>,
 }
 
 impl SourceArgs {
     /// The system these arguments name, for the pipeline.
     pub fn source(&self) -> Result<Source, Diagnostics> {
+        self.given()?.ok_or_else(|| {
+            Diagnostics::from(
+                Diagnostic::error(Code::MissingField, "no system given").with_help(format!(
+                    "give SYSTEM.plp.json, or PLP_DIR CONTROL_GRAPH CONFIGURATIONS, or --example with one of: {BUILT_IN}"
+                )),
+            )
+        })
+    }
+
+    /// The system these arguments name, if they name one.
+    pub fn given(&self) -> Result<Option<Source>, Diagnostics> {
         if let Some(name) = &self.example {
-            return Ok(Source::System(built_in(name)?));
+            return Ok(Some(Source::System(built_in(name)?)));
         }
-        let [dir, graph, config] = self.inputs.as_slice() else {
-            return Err(Diagnostics::from(
-                Diagnostic::error(Code::MissingField, "no system given")
-                    .with_help(format!(
-                        "give PLP_DIR CONTROL_GRAPH CONFIGURATIONS, or --example with one of: {BUILT_IN}"
-                    )),
-            ));
-        };
-        Ok(Source::OriginalFormat {
-            plp_dir: dir.clone(),
-            control_graph: graph.clone(),
-            configurations: config.clone(),
+        Ok(match self.inputs.as_slice() {
+            [] => None,
+            [document] => Some(Source::Document(document.clone())),
+            [dir, graph, config] => Some(Source::OriginalFormat {
+                plp_dir: dir.clone(),
+                control_graph: graph.clone(),
+                configurations: config.clone(),
+            }),
+            _ => {
+                return Err(Diagnostics::from(
+                    Diagnostic::error(Code::MissingField, "two system inputs given").with_help(
+                        "give a system document, or PLP_DIR CONTROL_GRAPH CONFIGURATIONS",
+                    ),
+                ));
+            }
         })
     }
 }

@@ -368,3 +368,37 @@ fn bench_report_writes_the_performance_document() {
         assert!(doc.contains(section), "missing `{section}`:\n{doc}");
     }
 }
+
+#[test]
+fn a_system_document_is_a_system_for_verify_and_export() {
+    let doc = temp("door_crossing.plp.json");
+    plp::system_file::write(&plp::reference::door_crossing().expect("builds"), &doc)
+        .expect("written");
+    let doc = doc.display().to_string();
+    let (code, out, err) = plp(&["verify", &doc, "--query", "E<> cross_door.done"]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert!(out.contains("E<> cross_door.done"), "{out}");
+    let xml = temp("from_document.xml");
+    let (code, _, err) = plp(&["export", &doc, "-o", &xml.display().to_string()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        std::fs::read_to_string(&xml)
+            .expect("written")
+            .contains("open_door")
+    );
+    // Hand-edited into something that is not a system: a coded error.
+    let bad = temp("bad.plp.json");
+    std::fs::write(
+        &bad,
+        "{\"format\": \"plp-system\", \"version\": 1, \"system\": []}",
+    )
+    .expect("written");
+    let (code, _, err) = plp(&[
+        "verify",
+        &bad.display().to_string(),
+        "--query",
+        "E<> deadlock",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("PLP0420"), "{err}");
+}

@@ -3,7 +3,10 @@
 //! - [`system`] holds the world, the three components with their PLPs, the
 //!   control graph and the system with its `#[verify]` tests;
 //! - `build.rs` compiles the same file and writes `door.xml` (an UPPAAL
-//!   model with [`system::QUERIES`]) into `OUT_DIR`; [`UPPAAL_XML`] is that file.
+//!   model with [`system::QUERIES`]) into `OUT_DIR`; [`UPPAAL_XML`] is that
+//!   file. Beside it, `door_crossing.plp.json` is the system for the `plp`
+//!   command (`plp verify "$PATH" --query …`); the build prints both paths,
+//!   and `env!("PLP_SYSTEM_DOOR_CROSSING")` is the document's.
 //!
 //! `cargo test -p door-robot` runs the generated probability tests.
 
