@@ -48,18 +48,6 @@ impl LogArgs {
                 )
             })?),
         };
-        if !(self.time_scale.is_finite() && self.time_scale > 0.0) {
-            return Err(Diagnostics::from(
-                Diagnostic::error(
-                    Code::LogOption,
-                    format!(
-                        "--time-scale is {}; it must be a positive number",
-                        self.time_scale
-                    ),
-                )
-                .with_help("1e-9 converts nanoseconds to seconds"),
-            ));
-        }
         Ok(ReadOptions {
             format,
             topic: self.topic.clone(),

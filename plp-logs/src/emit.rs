@@ -131,12 +131,8 @@ pub fn learned_plp(learned: &LearnedPlp, declared: Option<&Plp>) -> Plp {
         }
         PlpBody::Observe(o) => {
             o.failure_to_observe = Given::Always(Decimal::ONE - success);
-            if let Some(c) = learned.observation.as_ref().and_then(|o| o.correct)
-                && learned.observation.as_ref().is_some_and(|o| o.judged > 0)
-            {
-                let judged = learned.observation.as_ref().map_or(0, |o| o.judged);
-                let correct = (c.estimate * judged as f64).round() as u64;
-                o.correct = Given::Always(rounded(correct, judged));
+            if let Some(obs) = learned.observation.as_ref().filter(|o| o.judged > 0) {
+                o.correct = Given::Always(rounded(obs.judged_correct, obs.judged));
             }
             set_runtimes(&mut o.runtime_success, &mut o.runtime_failure);
         }

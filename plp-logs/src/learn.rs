@@ -210,6 +210,8 @@ pub struct ObservationEstimate {
     pub correct: Option<Interval>,
     /// Observations compared with their ground truth.
     pub judged: u64,
+    /// How many of them were correct.
+    pub judged_correct: u64,
 }
 
 /// A fitted runtime distribution.
@@ -746,6 +748,7 @@ fn summarise(
             correct: (acc.judged > 0)
                 .then(|| interval::clopper_pearson(acc.correct, acc.judged, conf)),
             judged: acc.judged,
+            judged_correct: acc.correct,
         });
     }
     if opts.by.is_some() {

@@ -1092,28 +1092,16 @@ impl<'s> Monitor<'s> {
     /// Run `r` of `p` started: the requirements of other running PLPs that
     /// exclude it.
     fn check_others_on_start(&mut self, t: f64, p: usize, r: usize) {
+        let pn = self.plan.plps[p].name;
         for k in 0..self.plan.mutex_dependents[p].len() {
             let (q, item) = self.plan.mutex_dependents[p][k];
-            for j in 0..self.st.open[q].len() {
-                let rq = self.st.open[q][j];
-                if rq == r || !self.first_report(rq, item) {
-                    continue;
-                }
-                let (qn, pn) = (self.plan.plps[q].name, self.plan.plps[p].name);
-                let since = self.st.runs[rq].t_start;
-                report(
-                    &mut self.out,
-                    &mut self.total,
-                    t,
-                    qn,
-                    ViolationKind::Concurrency,
-                    format!(
-                        "its mutex module `{pn}` starts at t = {} while `{qn}` is running (since t = {})",
-                        num(t),
-                        num(since)
-                    ),
-                );
-            }
+            self.report_open_runs(t, q, item, Some(r), |qn, since| {
+                format!(
+                    "its mutex module `{pn}` starts at t = {} while `{qn}` is running (since t = {})",
+                    num(t),
+                    num(since)
+                )
+            });
         }
         for k in 0..self.plan.complete_mutex.len() {
             let q = self.plan.complete_mutex[k];
@@ -1123,26 +1111,13 @@ impl<'s> Monitor<'s> {
             let Some(item) = self.plan.plps[q].complete_mutex else {
                 continue;
             };
-            for j in 0..self.st.open[q].len() {
-                let rq = self.st.open[q][j];
-                if !self.first_report(rq, item) {
-                    continue;
-                }
-                let (qn, pn) = (self.plan.plps[q].name, self.plan.plps[p].name);
-                let since = self.st.runs[rq].t_start;
-                report(
-                    &mut self.out,
-                    &mut self.total,
-                    t,
-                    qn,
-                    ViolationKind::Concurrency,
-                    format!(
-                        "`{pn}` starts at t = {} while `{qn}` (complete mutex) is running (since t = {})",
-                        num(t),
-                        num(since)
-                    ),
-                );
-            }
+            self.report_open_runs(t, q, item, None, |qn, since| {
+                format!(
+                    "`{pn}` starts at t = {} while `{qn}` (complete mutex) is running (since t = {})",
+                    num(t),
+                    num(since)
+                )
+            });
         }
     }
 
@@ -1509,28 +1484,45 @@ impl<'s> Monitor<'s> {
 
     /// The last run of `p` ended: PLPs that need it `parallel`.
     fn check_parallel_dependents(&mut self, t: f64, p: usize) {
+        let pn = self.plan.plps[p].name;
         for k in 0..self.plan.parallel_dependents[p].len() {
             let (q, item) = self.plan.parallel_dependents[p][k];
-            for j in 0..self.st.open[q].len() {
-                let rq = self.st.open[q][j];
-                if !self.first_report(rq, item) {
-                    continue;
-                }
-                let (qn, pn) = (self.plan.plps[q].name, self.plan.plps[p].name);
-                let since = self.st.runs[rq].t_start;
-                report(
-                    &mut self.out,
-                    &mut self.total,
-                    t,
-                    qn,
-                    ViolationKind::Concurrency,
-                    format!(
-                        "its parallel module `{pn}` ends at t = {} while `{qn}` is running (since t = {})",
-                        num(t),
-                        num(since)
-                    ),
-                );
+            self.report_open_runs(t, q, item, None, |qn, since| {
+                format!(
+                    "its parallel module `{pn}` ends at t = {} while `{qn}` is running (since t = {})",
+                    num(t),
+                    num(since)
+                )
+            });
+        }
+    }
+
+    /// A `concurrency` violation of requirement `item` for every open run
+    /// of `q` (but `skip`) not yet reported for it; `message` is given
+    /// `q`'s name and the run's start.
+    fn report_open_runs(
+        &mut self,
+        t: f64,
+        q: usize,
+        item: usize,
+        skip: Option<usize>,
+        message: impl Fn(&str, f64) -> String,
+    ) {
+        let qn = self.plan.plps[q].name;
+        for j in 0..self.st.open[q].len() {
+            let rq = self.st.open[q][j];
+            if Some(rq) == skip || !self.first_report(rq, item) {
+                continue;
             }
+            let since = self.st.runs[rq].t_start;
+            report(
+                &mut self.out,
+                &mut self.total,
+                t,
+                qn,
+                ViolationKind::Concurrency,
+                message(qn, since),
+            );
         }
     }
 }

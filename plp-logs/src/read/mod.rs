@@ -325,7 +325,7 @@ fn check_time_scale(opts: &ReadOptions) -> Result<(), Diagnostics> {
     Err(Diagnostic::error(
         Code::LogOption,
         format!(
-            "the time scale is {}; it must be a positive finite number",
+            "the time scale (`--time-scale`) is {}; it must be a positive finite number",
             opts.time_scale
         ),
     )
